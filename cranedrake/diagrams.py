@@ -1,0 +1,221 @@
+"""The one builder of the planar crane diagram, and a simulation helper.
+
+    ship ──roll, heave──► boom tip kinematics / boom-cargo plant ──cable──► DiscreteTimeDelay(tau)
+                                    ▲                                             │
+                                    │                                  delayed_cable
+                       boom angle (FIXED, IDEAL) / torque (PID)                   ▼
+                                    └────────── boom PID ◄── DelayedFeedbackLaw (eqs 5.4, 5.14)
+
+Three boom drives:
+
+* ``BoomDrive.FIXED``: the boom is rigid on the deck at its nominal luff angle (the
+  uncontrolled crane of Figs 6.3-6.5). Plant: ``CargoPendulum`` (eq 5.3) under a
+  ``BoomTipKinematics`` fed a constant boom angle.
+* ``BoomDrive.IDEAL``: the boom follows the law's reference exactly, including its
+  acceleration (the boom tip follows the law, as in the linear analysis of section 5.3).
+* ``BoomDrive.PID``: the coupled ``BoomCargoPlant`` driven by the luff torque of a PID that
+  tracks the reference (section 5.5, Fig 5.5b; the thesis's ch 6 simulations). Without a law,
+  the PID holds the nominal angle.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
+
+from .params import Crane, DelayedFeedback, ShipMotion
+from .systems import (BoomCargoPlant, BoomTipKinematics, CargoPendulum, DelayedFeedbackLaw,
+                      ShipMotionSource, holding_torque, make_boom_pid, make_cable_delay)
+
+
+class BoomDrive(enum.Enum):
+    FIXED = "fixed"
+    IDEAL = "ideal"
+    PID = "pid"
+
+
+@dataclass
+class CraneDiagram:
+    """Handles to a built crane diagram. Loggers record every ``log_period`` seconds."""
+
+    diagram: Diagram
+    crane: Crane
+    motion: ShipMotion
+    feedback: DelayedFeedback | None
+    drive: BoomDrive
+    ship: ShipMotionSource
+    plant: object  # CargoPendulum or BoomCargoPlant
+    law: object | None
+    delay: object | None
+    pid: object | None
+    boom_reference: object  # output port: [beta, beta', beta''] the boom is told to follow
+    cable_log: object
+    boom_log: object
+    roll_log: object
+    heave_log: object
+    tip_log: object
+    torque_log: object | None
+
+    def initial_context(self, theta0: float = 0.0, theta_dot0: float = 0.0) -> Context:
+        """A context with the cable at (theta0, theta_dot0) and the boom at its reference.
+
+        The delay line is filled with the constant history theta(t) = theta0, theta' =
+        theta'' = 0 for t < 0 (the cargo was held at theta0 long enough for the controller to
+        settle to it, then released at t = 0), and the boom starts where the law (or, without
+        a law, the nominal angle beta_0) puts it. With the PID drive the boom also starts at
+        its reference rate, and the PID's integrator at the torque that holds the boom still,
+        so the run starts without a jump in the reference.
+        """
+        context = self.diagram.CreateDefaultContext()
+        if self.delay is not None:
+            delay_context = self.delay.GetMyMutableContextFromRoot(context)
+            steps = self.feedback.delay_steps + 1  # DiscreteTimeDelay holds N + 1 samples
+            delay_context.SetDiscreteState(0, np.tile([theta0, 0.0, 0.0], steps))
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        if self.drive is BoomDrive.PID:
+            self.plant.set_state(plant_context, 0.0, theta0, 0.0, theta_dot0)
+            beta, beta_dot = self.boom_reference.Eval(
+                self.boom_reference.get_system().GetMyContextFromRoot(context))[0:2]
+            self.plant.set_state(plant_context, beta, theta0, beta_dot, theta_dot0)
+            if self.crane.pid.ki > 0:
+                pid_context = self.pid.GetMyMutableContextFromRoot(context)
+                pid_context.get_mutable_continuous_state_vector().SetFromVector(
+                    [holding_torque(beta, theta0, self.crane) / self.crane.pid.ki])
+        else:
+            self.plant.set_cable_state(plant_context, theta0, theta_dot0)
+        return context
+
+    def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
+                 accuracy: float = 1e-7) -> "CraneRun":
+        """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds."""
+        if not (np.isfinite(horizon) and horizon > 0):
+            raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
+        context = self.initial_context(theta0, theta_dot0)
+        simulator = Simulator(self.diagram, context)
+        integrator = simulator.get_mutable_integrator()
+        integrator.set_target_accuracy(accuracy)
+        simulator.Initialize()
+        simulator.AdvanceTo(horizon)
+        return CraneRun.from_logs(self, simulator.get_context(), horizon)
+
+
+@dataclass
+class CraneRun:
+    """Time histories of one simulation (SI units, radians)."""
+
+    horizon: float
+    t: np.ndarray
+    theta: np.ndarray  # cable angle [rad]
+    theta_dot: np.ndarray
+    beta: np.ndarray  # boom angle relative to the deck [rad]
+    roll: np.ndarray
+    heave: np.ndarray
+    tip: np.ndarray  # (6, n): x, y, x', y', x'', y''
+    torque: np.ndarray | None
+
+    @classmethod
+    def from_logs(cls, handles: CraneDiagram, context: Context, horizon: float) -> "CraneRun":
+        def log(logger):
+            return logger.FindLog(context)
+
+        cable = log(handles.cable_log)
+        t = cable.sample_times()
+        return cls(horizon=horizon, t=t, theta=cable.data()[0].copy(),
+                   theta_dot=cable.data()[1].copy(),
+                   beta=log(handles.boom_log).data()[0].copy(),
+                   roll=log(handles.roll_log).data()[0].copy(),
+                   heave=log(handles.heave_log).data()[0].copy(),
+                   tip=log(handles.tip_log).data().copy(),
+                   torque=(log(handles.torque_log).data()[0].copy()
+                           if handles.torque_log is not None else None))
+
+    def as_arrays(self) -> dict:
+        out = {"t": self.t, "theta": self.theta, "theta_dot": self.theta_dot, "beta": self.beta,
+               "roll": self.roll, "heave": self.heave, "tip_x": self.tip[0], "tip_y": self.tip[1]}
+        if self.torque is not None:
+            out["torque"] = self.torque
+        return out
+
+
+def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedback | None = None,
+                        drive: BoomDrive = BoomDrive.PID, log_period: float | None = None,
+                        x0: float | None = None) -> CraneDiagram:
+    """Wire ship motion, boom, cargo and (optionally) the delayed-feedback controller.
+
+    ``feedback=None`` is the uncontrolled crane; then ``drive`` may be FIXED (rigid boom) or
+    PID (boom held at beta_0 by its servo). With a law, ``drive`` is IDEAL or PID. ``x0`` is
+    the tip's inertial reference (default: the nominal tip position). ``log_period`` defaults
+    to the delay's sample period, or T/200 uncontrolled.
+    """
+    drive = BoomDrive(drive)
+    if feedback is not None and drive is BoomDrive.FIXED:
+        raise ValueError("drive must be BoomDrive.IDEAL or BoomDrive.PID when a feedback law is "
+                         "given; BoomDrive.FIXED is the uncontrolled crane")
+    if log_period is None:
+        log_period = (feedback.sample_period if feedback is not None
+                      else crane.cargo.period / 200.0)
+    if not (np.isfinite(log_period) and log_period > 0):
+        raise ValueError(f"log_period must be > 0 s; got {log_period!r}")
+
+    builder = DiagramBuilder()
+    ship = builder.AddNamedSystem("ship_motion", ShipMotionSource(motion))
+
+    law = delay = pid = torque_log = None
+    if feedback is not None:
+        law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
+        delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
+        builder.Connect(delay.get_output_port(), law.delayed_cable_input)
+        builder.Connect(ship.roll_output, law.roll_input)
+        reference = law.boom_reference_output
+    else:
+        beta0 = crane.boom.luff_angle
+        hold = builder.AddNamedSystem("boom_reference",
+                                      ConstantVectorSource(np.array([beta0, 0.0, 0.0])))
+        reference = hold.get_output_port()
+
+    if drive is BoomDrive.PID:
+        plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane))
+        builder.Connect(ship.roll_output, plant.roll_input)
+        builder.Connect(ship.heave_output, plant.heave_input)
+        pid = builder.AddNamedSystem("boom_pid", make_boom_pid(crane.pid))
+        select = builder.AddNamedSystem("reference_angle_and_rate",
+                                        MatrixGain(np.eye(2, 3)))
+        builder.Connect(reference, select.get_input_port())
+        builder.Connect(select.get_output_port(), pid.get_input_port_desired_state())
+        builder.Connect(plant.boom_state_output, pid.get_input_port_estimated_state())
+        builder.Connect(pid.get_output_port_control(), plant.torque_input)
+        tip_port = plant.tip_output
+        boom_port = plant.boom_state_output
+        torque_log = LogVectorOutput(pid.get_output_port_control(), builder, log_period)
+    else:
+        tip = builder.AddNamedSystem("boom_tip", BoomTipKinematics(crane.boom))
+        plant = builder.AddNamedSystem("cargo_pendulum", CargoPendulum(crane.cargo))
+        builder.Connect(ship.roll_output, tip.roll_input)
+        builder.Connect(ship.heave_output, tip.heave_input)
+        builder.Connect(reference, tip.boom_input)
+        builder.Connect(tip.tip_output, plant.tip_input)
+        tip_port = tip.tip_output
+        boom_port = reference
+
+    if delay is not None:
+        builder.Connect(plant.cable_output, delay.get_input_port())
+
+    handles = dict(
+        cable_log=LogVectorOutput(plant.cable_output, builder, log_period),
+        boom_log=LogVectorOutput(boom_port, builder, log_period),
+        roll_log=LogVectorOutput(ship.roll_output, builder, log_period),
+        heave_log=LogVectorOutput(ship.heave_output, builder, log_period),
+        tip_log=LogVectorOutput(tip_port, builder, log_period),
+    )
+    for name, logger in handles.items():
+        logger.set_name(name)
+    diagram = builder.Build()
+    diagram.set_name("crane")
+    return CraneDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
+                        drive=drive, ship=ship, plant=plant, law=law, delay=delay, pid=pid,
+                        boom_reference=reference, torque_log=torque_log, **handles)

@@ -1,0 +1,69 @@
+"""The thesis's figures, each reproduced by a ``run(out) -> FigureResult`` function, and
+``reproduce``, which runs them (in parallel) and writes ``summary.md`` and ``summary.json``."""
+
+from __future__ import annotations
+
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from importlib import import_module
+from pathlib import Path
+
+from ._common import FigureResult, Row
+
+#: Figure name -> module. Later chapters add theirs here.
+FIGURES = {
+    "fig6_3": "cranedrake.figures.fig6_3",
+    "fig6_5": "cranedrake.figures.fig6_5",
+    "fig6_7": "cranedrake.figures.fig6_7",
+}
+
+
+def _run_one(name: str, out: str) -> FigureResult:
+    return import_module(FIGURES[name]).run(out)
+
+
+def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, FigureResult]:
+    """Run the figures (all, or those named in ``only``) into ``out``; write the summaries."""
+    names = list(FIGURES) if not only else list(only)
+    unknown = [n for n in names if n not in FIGURES]
+    if unknown:
+        raise ValueError(f"unknown figure(s) {', '.join(unknown)}; choose from {', '.join(FIGURES)}")
+    if jobs < 1:
+        raise ValueError(f"jobs must be >= 1; got {jobs}")
+    out_path = Path(out)
+    out_path.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    results: dict[str, FigureResult] = {}
+    if jobs == 1 or len(names) == 1:
+        for name in names:
+            results[name] = _run_one(name, str(out_path))
+            echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
+    else:
+        with ProcessPoolExecutor(max_workers=min(jobs, len(names))) as pool:
+            futures = {name: pool.submit(_run_one, name, str(out_path)) for name in names}
+            for name in names:
+                results[name] = futures[name].result()
+                echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
+    write_summary(out_path, results)
+    return results
+
+
+def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
+    summary = {name: result.values() for name, result in results.items()}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=False) + "\n")
+    lines = ["# cranedrake reproduce: computed against the thesis", "",
+             "| figure | quantity | thesis | computed | unit | note |",
+             "|---|---|---|---|---|---|"]
+    for name, result in results.items():
+        for row in result.rows:
+            thesis = "" if row.thesis is None else f"{row.thesis:g}"
+            lines.append(f"| {name} | {row.key} | {thesis} | {row.computed:.4g} | {row.unit} | "
+                         f"{row.note} |")
+        lines.append(f"| {name} | horizon_s | | {result.horizon_s:g} | s | simulated horizon |")
+    lines += ["", "Files: " + ", ".join(f for r in results.values() for f in r.files if
+                                          f.endswith(".png")), ""]
+    (out / "summary.md").write_text("\n".join(lines))
+
+
+__all__ = ["FIGURES", "FigureResult", "Row", "reproduce", "write_summary"]

@@ -1,0 +1,100 @@
+"""What every reproduced figure shares: its result record, file output and plotting setup."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+@dataclass
+class Row:
+    """One number of a figure: computed beside the thesis's (None when the thesis gives none)."""
+
+    key: str
+    computed: float
+    unit: str
+    thesis: float | None = None
+    note: str = ""
+
+
+@dataclass
+class FigureResult:
+    name: str  # e.g. "fig6_5", the key in summary.json
+    title: str
+    horizon_s: float
+    rows: list[Row] = field(default_factory=list)
+    files: list[str] = field(default_factory=list)
+
+    def values(self) -> dict:
+        out = {row.key: row.computed for row in self.rows}
+        out["horizon_s"] = self.horizon_s
+        return out
+
+    def print(self) -> None:
+        print(f"{self.name}: {self.title} (simulated horizon {self.horizon_s:g} s)")
+        for row in self.rows:
+            thesis = "" if row.thesis is None else f"   thesis {row.thesis:g}"
+            note = f"   ({row.note})" if row.note else ""
+            print(f"  {row.key:32s} {row.computed:12.5g} {row.unit:8s}{thesis}{note}")
+
+
+def output_dir(out) -> Path:
+    path = Path(out)
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def save_figure(fig, out: Path, stem: str, result: FigureResult) -> None:
+    path = out / f"{stem}.png"
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    result.files.append(path.name)
+
+
+def save_runs(out: Path, stem: str, runs: dict, result: FigureResult) -> None:
+    """Each run's time series as ``<stem>_<run>.csv``, and all of them in ``<stem>.npz``."""
+    arrays = {}
+    for name, run in runs.items():
+        cols = run.as_arrays()
+        for key, value in cols.items():
+            arrays[f"{name}.{key}"] = value
+        path = out / f"{stem}_{name}.csv"
+        with open(path, "w", newline="") as f:
+            writer = csv.writer(f)
+            keys = list(cols)
+            writer.writerow([_csv_header(k) for k in keys])
+            writer.writerows(np.column_stack([cols[k] for k in keys]).tolist())
+        result.files.append(path.name)
+    np.savez_compressed(out / f"{stem}.npz", **arrays)
+    result.files.append(f"{stem}.npz")
+
+
+_UNITS = {"t": "s", "theta": "rad", "theta_dot": "rad/s", "beta": "rad", "roll": "rad",
+          "heave": "m", "tip_x": "m", "tip_y": "m", "torque": "N m"}
+
+
+def _csv_header(key: str) -> str:
+    return f"{key} [{_UNITS[key]}]" if key in _UNITS else key
+
+
+def script_main(run, doc: str):
+    """A command-line entry point for one figure: ``--out DIR``, then print its numbers."""
+
+    def main(argv=None) -> None:
+        import argparse
+
+        parser = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
+        parser.add_argument("--out", default="results", help="output folder (default: results/)")
+        run(parser.parse_args(argv).out).print()
+
+    return main
+
+
+__all__ = ["script_main", "FigureResult", "Row", "output_dir", "plt", "save_figure", "save_runs"]

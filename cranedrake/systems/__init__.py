@@ -1,0 +1,17 @@
+"""One module per modelled element, each a Drake LeafSystem convertible to AutoDiffXd
+(or a factory of Drake primitives)."""
+
+from .boom_cargo_plant import (BoomCargoPlant, BoomCargoPlant_, boom_cargo_accelerations,
+                               holding_torque)
+from .boom_controller import make_boom_pid
+from .boom_tip import BoomTipKinematics, BoomTipKinematics_
+from .cargo_pendulum import CargoPendulum, CargoPendulum_, cargo_angular_acceleration
+from .delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, make_cable_delay
+from .ship_motion import ShipMotionSource, ShipMotionSource_
+
+__all__ = [
+    "BoomCargoPlant", "BoomCargoPlant_", "BoomTipKinematics", "BoomTipKinematics_",
+    "CargoPendulum", "CargoPendulum_", "DelayedFeedbackLaw", "DelayedFeedbackLaw_",
+    "ShipMotionSource", "ShipMotionSource_", "boom_cargo_accelerations",
+    "cargo_angular_acceleration", "holding_torque", "make_boom_pid", "make_cable_delay",
+]

@@ -1,0 +1,171 @@
+"""The coupled boom-cargo plant: a rigid boom, driven by a luff torque, on the moving deck,
+with the cargo pendulum hanging from its tip (the "full nonlinear equations of motion" of
+thesis section 6.1)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ..kinematics import pivot_motion, tip_motion
+from ._scalars import SCALARS
+from ..params import Crane
+
+
+def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane):
+    """(beta'', theta'') of the boom-cargo plant, from Lagrange's equations.
+
+    Generalized coordinates q = (beta, theta): the boom angle relative to the deck and the
+    cable angle from the downward vertical. The ship's roll alpha(t) and heave h(t) are
+    prescribed (rheonomic) motions of the pivot O. With gamma = alpha + beta,
+    e = (cos gamma, sin gamma), n_g = (-sin gamma, cos gamma), u = (sin theta, -cos theta),
+    n = (cos theta, sin theta):
+
+        r_c = r_O + (L/2) e          (boom centre of mass, uniform beam)
+        r_P = r_O + L e              (tip, eq 5.12)
+        r_G = r_P + l u              (cargo, eq 5.1)
+
+    Kinetic energy T = 1/2 m_b |v_c|^2 + 1/2 I_c gamma'^2 + 1/2 m |v_G|^2, potential
+    V = g (m_b y_c + m y_G), generalized forces: the luff torque on beta and the linear drag
+    F = -2 mu m (v_G . n) n of eq 5.2 on the cargo. Lagrange's equations give
+
+        M(q) q'' = [tau, 0] - b(q, q', t),
+        M = [[I_O + m L^2,           m L l sin(theta - gamma)],
+             [m L l sin(theta - gamma),  m l^2               ]],   I_O = I_c + m_b L^2 / 4,
+
+    where b collects every term evaluated at q'' = 0 (ship accelerations, centripetal terms,
+    gravity, drag):
+
+        b_beta  = I_O alpha'' + m_b (L/2) n_g . a_O + m_b g (L/2) cos gamma
+                  + m L n_g . (a_G0 + g j + 2 mu (v_G . n) n)
+        b_theta = m l (n . a_G0 + g sin theta + 2 mu v_G . n),
+
+    a_G0 being the cargo's acceleration with q'' = 0. The second row is eq 5.3 multiplied by
+    m l^2. The 2x2 system is solved by Cramer's rule (det = m l^2 (I_O + m L^2 cos^2(theta -
+    gamma)) > 0), so the function runs on AutoDiffXd too.
+    """
+    boom, cargo = crane.boom, crane.cargo
+    d, phi, L = boom.pivot_distance, boom.pivot_angle, boom.length
+    m_b, I_O = boom.mass, boom.inertia_about_pivot
+    m, l, mu, g = cargo.mass, cargo.cable_length, cargo.damping, cargo.gravity
+    beta, theta = q
+    beta_d, theta_d = v
+
+    _, _, _, _, aox, aoy = pivot_motion(roll, heave, d, phi)
+    _, _, pvx, pvy, pax, pay = tip_motion(roll, heave, (beta, beta_d, 0.0), d, phi, L)
+    gamma = roll[0] + beta
+    ngx, ngy = -np.sin(gamma), np.cos(gamma)
+    st, ct = np.sin(theta), np.cos(theta)
+    # Cargo velocity and its acceleration at q'' = 0.
+    vgx, vgy = pvx + l * theta_d * ct, pvy + l * theta_d * st
+    agx, agy = pax - l * theta_d * theta_d * st, pay + l * theta_d * theta_d * ct
+    drag = 2.0 * mu * (vgx * ct + vgy * st)  # 2 mu (v_G . n)
+
+    b_beta = (I_O * roll[2] + m_b * (L / 2) * (ngx * aox + ngy * aoy)
+              + m_b * g * (L / 2) * np.cos(gamma)
+              + m * L * (ngx * (agx + drag * ct) + ngy * (agy + g + drag * st)))
+    b_theta = m * l * (ct * agx + st * agy + g * st + drag)
+
+    m11 = I_O + m * L * L
+    m12 = m * L * l * np.sin(theta - gamma)
+    m22 = m * l * l
+    r1 = torque - b_beta
+    r2 = -b_theta
+    det = m11 * m22 - m12 * m12
+    return (r1 * m22 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+
+
+@TemplateSystem.define("BoomCargoPlant_", T_list=SCALARS)
+def BoomCargoPlant_(T):
+    class Impl(LeafSystem_[T]):
+        """Two-degree-of-freedom boom-cargo plant (see ``boom_cargo_accelerations``).
+
+        Input ports: ``roll`` [alpha, alpha', alpha''], ``heave`` [h, h', h''],
+        ``boom_torque`` [tau] (N m, about the pivot, positive raising the boom).
+        State: [beta, theta, beta', theta'].
+        Output ports: ``boom_state`` [beta, beta'] (for the boom PID), ``cable``
+        [theta, theta', theta''], ``tip`` [x, y, x', y', x'', y''],
+        ``cargo_position`` [x_G, y_G].
+        """
+
+        def _construct(self, crane: Crane, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            if not isinstance(crane, Crane):
+                raise TypeError(f"crane must be a Crane; got {type(crane).__name__}")
+            self.crane = crane
+            self.DeclareContinuousState(2, 2, 0)
+            self.roll_input = self.DeclareVectorInputPort("roll", 3)
+            self.heave_input = self.DeclareVectorInputPort("heave", 3)
+            self.torque_input = self.DeclareVectorInputPort("boom_torque", 1)
+            # Feedthrough is declared, so the PID loop through boom_state is not mistaken for
+            # an algebraic loop: the boom state depends on the state only.
+            state = {self.xc_ticket()}
+            ship = state | {self.roll_input.ticket(), self.heave_input.ticket()}
+            self.boom_state_output = self.DeclareVectorOutputPort(
+                "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state)
+            self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
+            self.tip_output = self.DeclareVectorOutputPort("tip", 6, self.CalcTip)
+            self.cargo_position_output = self.DeclareVectorOutputPort(
+                "cargo_position", 2, self.CalcCargoPosition, prerequisites_of_calc=ship)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.crane, converter=converter)
+
+        def _accelerations(self, context, x):
+            return boom_cargo_accelerations(
+                x[0:2], x[2:4], self.roll_input.Eval(context), self.heave_input.Eval(context),
+                self.torque_input.Eval(context)[0], self.crane)
+
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            x = context.get_continuous_state_vector().CopyToVector()
+            beta_dd, theta_dd = self._accelerations(context, x)
+            derivatives.get_mutable_vector().SetFromVector(
+                np.array([x[2], x[3], beta_dd, theta_dd]))
+
+        def CalcBoomState(self, context, output):
+            x = context.get_continuous_state_vector().CopyToVector()
+            output.SetFromVector(np.array([x[0], x[2]]))
+
+        def CalcCable(self, context, output):
+            # The accelerations come from Drake's cached time derivatives.
+            x = context.get_continuous_state_vector().CopyToVector()
+            xd = self.EvalTimeDerivatives(context).CopyToVector()
+            output.SetFromVector(np.array([x[1], x[3], xd[3]]))
+
+        def _tip(self, context, x, with_acceleration):
+            b = self.crane.boom
+            beta_dd = (self.EvalTimeDerivatives(context).CopyToVector()[2]
+                       if with_acceleration else 0.0)
+            return tip_motion(self.roll_input.Eval(context), self.heave_input.Eval(context),
+                              (x[0], x[2], beta_dd), b.pivot_distance, b.pivot_angle, b.length)
+
+        def CalcTip(self, context, output):
+            x = context.get_continuous_state_vector().CopyToVector()
+            output.SetFromVector(np.array(self._tip(context, x, True)))
+
+        def CalcCargoPosition(self, context, output):
+            x = context.get_continuous_state_vector().CopyToVector()
+            px, py = self._tip(context, x, False)[0:2]
+            l = self.crane.cargo.cable_length
+            output.SetFromVector(np.array([px + l * np.sin(x[1]), py - l * np.cos(x[1])]))
+
+        def set_state(self, context, beta, theta, beta_dot=0.0, theta_dot=0.0):
+            """Set [beta, theta, beta', theta'] in this system's context."""
+            context.get_mutable_continuous_state_vector().SetFromVector(
+                np.array([beta, theta, beta_dot, theta_dot]))
+
+    return Impl
+
+
+def holding_torque(beta, theta, crane: Crane):
+    """Luff torque [N m] that gives beta'' = 0 on a still ship with boom and cargo at rest."""
+    # beta'' is affine in tau: beta''(tau) = beta''(0) + tau m22 / det.
+    b0, _ = boom_cargo_accelerations((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
+                                     (0.0, 0.0, 0.0), 0.0, crane)
+    b1, _ = boom_cargo_accelerations((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
+                                     (0.0, 0.0, 0.0), 1.0, crane)
+    return -b0 / (b1 - b0)
+
+
+BoomCargoPlant = BoomCargoPlant_[None]

@@ -1,0 +1,52 @@
+"""Sinusoidal ship motion: roll, pitch and heave with their rates and accelerations."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ._scalars import SCALARS
+from ..params import ShipMotion
+
+
+@TemplateSystem.define("ShipMotionSource_", T_list=SCALARS)
+def ShipMotionSource_(T):
+    class Impl(LeafSystem_[T]):
+        """Regular-sea ship motion, each degree of freedom A sin(w t + phase).
+
+        Output ports (each [value, rate, acceleration]):
+          ``roll`` [rad, rad/s, rad/s^2], ``pitch`` [rad, ...], ``heave`` [m, m/s, m/s^2].
+        """
+
+        def _construct(self, motion: ShipMotion, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            if not isinstance(motion, ShipMotion):
+                raise TypeError(f"motion must be a ShipMotion; got {type(motion).__name__}")
+            self.motion = motion
+            time = {self.time_ticket()}
+            self.roll_output = self.DeclareVectorOutputPort(
+                "roll", 3, self._make_calc(motion.roll), prerequisites_of_calc=time)
+            self.pitch_output = self.DeclareVectorOutputPort(
+                "pitch", 3, self._make_calc(motion.pitch), prerequisites_of_calc=time)
+            self.heave_output = self.DeclareVectorOutputPort(
+                "heave", 3, self._make_calc(motion.heave), prerequisites_of_calc=time)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.motion, converter=converter)
+
+        @staticmethod
+        def _make_calc(harmonic):
+            A, w, ph = harmonic.amplitude, harmonic.omega, harmonic.phase
+
+            def CalcHarmonic(context, output):
+                arg = w * context.get_time() + ph
+                s, c = np.sin(arg), np.cos(arg)
+                output.SetFromVector(np.array([A * s, A * w * c, -A * w * w * s]))
+
+            return CalcHarmonic
+
+    return Impl
+
+
+ShipMotionSource = ShipMotionSource_[None]
