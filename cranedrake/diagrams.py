@@ -24,7 +24,7 @@ import enum
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
 
@@ -91,17 +91,22 @@ class CraneDiagram:
         return context
 
     def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
-                 accuracy: float = 1e-7) -> "CraneRun":
-        """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds."""
+                 accuracy: float = 1e-7, integrator: str = "runge_kutta3") -> "CraneRun":
+        """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds.
+
+        ``integrator`` is a Drake integrator scheme name (error-controlled at ``accuracy``,
+        steps at most T/20). The delay line's samples bound the step in a controlled run.
+        """
         if not (np.isfinite(horizon) and horizon > 0):
             raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
         context = self.initial_context(theta0, theta_dot0)
         simulator = Simulator(self.diagram, context)
-        integrator = simulator.get_mutable_integrator()
-        integrator.set_target_accuracy(accuracy)
+        scheme = ResetIntegratorFromFlags(simulator, integrator, self.crane.cargo.period / 20)
+        scheme.set_target_accuracy(accuracy)
         simulator.Initialize()
         simulator.AdvanceTo(horizon)
-        return CraneRun.from_logs(self, simulator.get_context(), horizon)
+        return CraneRun.from_logs(self, simulator.get_context(), horizon,
+                                  scheme.get_num_steps_taken())
 
 
 @dataclass
@@ -117,9 +122,11 @@ class CraneRun:
     heave: np.ndarray
     tip: np.ndarray  # (6, n): x, y, x', y', x'', y''
     torque: np.ndarray | None
+    steps: int = 0  # integrator steps taken
 
     @classmethod
-    def from_logs(cls, handles: CraneDiagram, context: Context, horizon: float) -> "CraneRun":
+    def from_logs(cls, handles: CraneDiagram, context: Context, horizon: float,
+                  steps: int = 0) -> "CraneRun":
         def log(logger):
             return logger.FindLog(context)
 
@@ -132,7 +139,8 @@ class CraneRun:
                    heave=log(handles.heave_log).data()[0].copy(),
                    tip=log(handles.tip_log).data().copy(),
                    torque=(log(handles.torque_log).data()[0].copy()
-                           if handles.torque_log is not None else None))
+                           if handles.torque_log is not None else None),
+                   steps=steps)
 
     def as_arrays(self) -> dict:
         out = {"t": self.t, "theta": self.theta, "theta_dot": self.theta_dot, "beta": self.beta,

@@ -45,6 +45,18 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane):
     m l^2. The 2x2 system is solved by Cramer's rule (det = m l^2 (I_O + m L^2 cos^2(theta -
     gamma)) > 0), so the function runs on AutoDiffXd too.
     """
+    m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, crane)
+    r1 = torque - b_beta
+    r2 = -b_theta
+    det = m11 * m22 - m12 * m12
+    return (r1 * m22 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+
+
+def lagrange_terms(q, v, roll, heave, crane: Crane):
+    """The mass matrix entries and the bias terms of ``boom_cargo_accelerations``.
+
+    Returns (M11, M12, M22, b_beta, b_theta).
+    """
     boom, cargo = crane.boom, crane.cargo
     d, phi, L = boom.pivot_distance, boom.pivot_angle, boom.length
     m_b, I_O = boom.mass, boom.inertia_about_pivot
@@ -66,14 +78,10 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane):
               + m_b * g * (L / 2) * np.cos(gamma)
               + m * L * (ngx * (agx + drag * ct) + ngy * (agy + g + drag * st)))
     b_theta = m * l * (ct * agx + st * agy + g * st + drag)
-
     m11 = I_O + m * L * L
     m12 = m * L * l * np.sin(theta - gamma)
     m22 = m * l * l
-    r1 = torque - b_beta
-    r2 = -b_theta
-    det = m11 * m22 - m12 * m12
-    return (r1 * m22 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+    return m11, m12, m22, b_beta, b_theta
 
 
 @TemplateSystem.define("BoomCargoPlant_", T_list=SCALARS)
@@ -159,13 +167,13 @@ def BoomCargoPlant_(T):
 
 
 def holding_torque(beta, theta, crane: Crane):
-    """Luff torque [N m] that gives beta'' = 0 on a still ship with boom and cargo at rest."""
-    # beta'' is affine in tau: beta''(tau) = beta''(0) + tau m22 / det.
-    b0, _ = boom_cargo_accelerations((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
-                                     (0.0, 0.0, 0.0), 0.0, crane)
-    b1, _ = boom_cargo_accelerations((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
-                                     (0.0, 0.0, 0.0), 1.0, crane)
-    return -b0 / (b1 - b0)
+    """Luff torque [N m] that gives beta'' = 0 on a still ship with boom and cargo at rest.
+
+    From the first row of M q'' = [tau, 0] - b with beta'' = 0: tau = b_beta - M12 b_theta / M22.
+    """
+    _, m12, m22, b_beta, b_theta = lagrange_terms((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
+                                                  (0.0, 0.0, 0.0), crane)
+    return b_beta - m12 * b_theta / m22
 
 
 BoomCargoPlant = BoomCargoPlant_[None]
