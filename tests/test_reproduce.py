@@ -1,0 +1,63 @@
+"""End to end: `cranedrake reproduce` writes the figures and the summaries, and the numbers
+land where the physics puts them (issue #2's ranges)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cranedrake.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+REQUIRED = {
+    "fig6_3": ["peak_resonant_rad", "peak_detuned_rad", "detuned_reduction_pct"],
+    "fig6_5": ["peak_uncontrolled_rad", "peak_controlled_rad", "peak_reduction_pct",
+               "boom_relative_pp_rad"],
+    "fig6_7": ["settle_periods_tacs", "settle_periods_scale"],
+}
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    out = tmp_path_factory.mktemp("results")
+    assert main(["reproduce", "--out", str(out), "--jobs", "2"]) == 0
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_summary_has_every_key_and_horizon(reproduced):
+    out, summary = reproduced
+    for figure, keys in REQUIRED.items():
+        for key in keys + ["horizon_s"]:
+            assert isinstance(summary[figure][key], float), (figure, key)
+        assert (out / f"{figure}.png").stat().st_size > 10_000
+        assert (out / f"{figure}.npz").exists()
+    table = (out / "summary.md").read_text()
+    assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
+
+
+def test_numbers_land_in_the_expected_ranges(reproduced):
+    _, s = reproduced
+    assert 60 <= s["fig6_3"]["detuned_reduction_pct"] <= 92
+    assert s["fig6_5"]["peak_reduction_pct"] >= 95
+    assert 0.03 <= s["fig6_5"]["boom_relative_pp_rad"] <= 0.12
+    assert s["fig6_7"]["settle_periods_scale"] <= 8
+    # The T-ACS gains damp slowly (linear damping ratio ~0.026): many more periods.
+    assert s["fig6_7"]["settle_periods_tacs"] > s["fig6_7"]["settle_periods_scale"]
+
+
+def test_cli_usage_errors_are_one_line(tmp_path, capsys):
+    assert main(["reproduce", "--out", str(tmp_path), "--only", "fig9_9"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("cranedrake: error: unknown figure") and err.count("\n") == 1
+    help_text = subprocess.run([sys.executable, "-m", "cranedrake.cli", "reproduce", "--help"],
+                               capture_output=True, text=True, check=True).stdout
+    assert "--out" in help_text
+
+
+def test_ci_runs_the_readme_test_command():
+    readme = (ROOT / "README.md").read_text().splitlines()
+    commands = [line for line in readme[:6] if line.startswith("python3 -m venv")]
+    assert len(commands) == 2 and "cranedrake reproduce" in commands[0]
+    assert commands[1] in (ROOT / ".ci" / "run").read_text().splitlines()
