@@ -276,12 +276,17 @@ def _crane(boom: Boom, cargo: Cargo, pole_over_omega0: float) -> Crane:
     return Crane(boom, cargo, gains)
 
 
-def tacs1(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0, **boom_overrides) -> Crane:
-    """The T-ACS 1 crane 2 of Table 6.1 with an 89 ft hoist (section 6.1): no damping."""
-    pivot_height = TACS_SLEW_RING_ABOVE_KEEL - TACS_KG + TACS_PIVOT_ABOVE_SLEW_RING
-    boom_kwargs = dict(length=TACS_BOOM_LENGTH, luff_angle=TACS_LUFF_ANGLE, mass=TACS_BOOM_MASS)
-    boom_kwargs.update(boom_overrides)
-    boom = Boom.from_offsets(TACS_CRANE2_OUTBOARD, pivot_height, **boom_kwargs)
+def tacs1(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
+          pivot_above_slew_ring: float = TACS_PIVOT_ABOVE_SLEW_RING,
+          luff_angle: float = TACS_LUFF_ANGLE, boom_mass: float = TACS_BOOM_MASS) -> Crane:
+    """The T-ACS 1 crane 2 of Table 6.1 with an 89 ft hoist (section 6.1): no damping.
+
+    The keyword arguments are the values the thesis leaves open (module constants marked
+    ASSUMPTION); ``analysis/sensitivity_assumptions.py`` varies them.
+    """
+    pivot_height = TACS_SLEW_RING_ABOVE_KEEL - TACS_KG + pivot_above_slew_ring
+    boom = Boom.from_offsets(TACS_CRANE2_OUTBOARD, pivot_height, length=TACS_BOOM_LENGTH,
+                             luff_angle=luff_angle, mass=boom_mass)
     cargo = Cargo(cable_length=TACS_CABLE_LENGTH, damping=0.0, mass=TACS_CARGO_MASS)
     return _crane(boom, cargo, pole_over_omega0)
 

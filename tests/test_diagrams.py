@@ -90,3 +90,15 @@ def test_unreachable_target_during_a_run_stops_with_a_clear_error():
                                   params.DelayedFeedback(0.9, 0.5, 0.005), BoomDrive.IDEAL)
     with pytest.raises(UnreachableTipTarget, match="beyond the boom's reach"):
         handles.simulate(5.0, theta0=0.6)
+
+
+@pytest.mark.parametrize("drive, controlled", [(BoomDrive.FIXED, False), (BoomDrive.PID, False),
+                                               (BoomDrive.IDEAL, True), (BoomDrive.PID, True)])
+def test_whole_diagram_converts_to_autodiff(drive, controlled):
+    crane = params.scale_model()
+    feedback = params.SCALE_CONTROL if controlled else None
+    handles = build_crane_diagram(crane, params.scale_model_resonant_motion(), feedback, drive)
+    assert handles.diagram.ToAutoDiffXd() is not None
+    names = {s.get_name() for s in handles.diagram.GetSystems()}
+    assert "ship_motion" in names
+    assert ("cable_delay" in names) == controlled
