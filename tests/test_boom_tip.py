@@ -36,7 +36,7 @@ def test_tip_position_is_eq_5_12_and_derivatives_are_consistent():
 
 def test_luff_for_tip_x_inverts_eq_5_12_with_its_derivatives():
     d, phi, L = BOOM.pivot_distance, BOOM.pivot_angle, BOOM.length
-    t, dt = 1.1, 1e-5
+    t = 1.1
 
     def traj(t):
         roll, heave, boom = _trajectory(t)
