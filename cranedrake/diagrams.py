@@ -72,6 +72,8 @@ class CraneDiagram:
         so the run starts without a jump in the reference.
         """
         context = self.diagram.CreateDefaultContext()
+        if self.feedback is not None and self.delay is None:  # open loop: fix the input
+            self.diagram.get_input_port().FixValue(context, [theta0, 0.0, 0.0])
         if self.delay is not None:
             delay_context = self.delay.GetMyMutableContextFromRoot(context)
             steps = self.feedback.delay_steps + 1  # DiscreteTimeDelay holds N + 1 samples
@@ -152,15 +154,21 @@ class CraneRun:
 
 def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedback | None = None,
                         drive: BoomDrive = BoomDrive.PID, log_period: float | None = None,
-                        x0: float | None = None) -> CraneDiagram:
+                        x0: float | None = None, close_loop: bool = True) -> CraneDiagram:
     """Wire ship motion, boom, cargo and (optionally) the delayed-feedback controller.
 
     ``feedback=None`` is the uncontrolled crane; then ``drive`` may be FIXED (rigid boom) or
     PID (boom held at beta_0 by its servo). With a law, ``drive`` is IDEAL or PID. ``x0`` is
     the tip's inertial reference (default: the nominal tip position). ``log_period`` defaults
     to the delay's sample period, or T/200 uncontrolled.
+
+    ``close_loop=False`` (with a law) leaves the delay line out: the diagram is then purely
+    continuous, with the law's input exported as ``delayed_cable`` and the plant's cable
+    signal as ``cable``, ready for ``Linearize`` (``cranedrake.linearization``).
     """
     drive = BoomDrive(drive)
+    if not close_loop and feedback is None:
+        raise ValueError("close_loop=False needs a feedback law: it opens the loop at the delay")
     if feedback is not None and drive is BoomDrive.FIXED:
         raise ValueError("drive must be BoomDrive.IDEAL or BoomDrive.PID when a feedback law is "
                          "given; BoomDrive.FIXED is the uncontrolled crane")
@@ -176,8 +184,11 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
     law = delay = pid = torque_log = None
     if feedback is not None:
         law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
-        delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
-        builder.Connect(delay.get_output_port(), law.delayed_cable_input)
+        if close_loop:
+            delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
+            builder.Connect(delay.get_output_port(), law.delayed_cable_input)
+        else:
+            builder.ExportInput(law.delayed_cable_input, "delayed_cable")
         builder.Connect(ship.roll_output, law.roll_input)
         reference = law.boom_reference_output
     else:
@@ -212,6 +223,8 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
 
     if delay is not None:
         builder.Connect(plant.cable_output, delay.get_input_port())
+    elif feedback is not None:
+        builder.ExportOutput(plant.cable_output, "cable")
 
     handles = dict(
         cable_log=LogVectorOutput(plant.cable_output, builder, log_period),

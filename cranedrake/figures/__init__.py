@@ -13,6 +13,9 @@ from ._common import FigureResult, Row
 
 #: Figure name -> module. Later chapters add theirs here.
 FIGURES = {
+    "fig5_2": "cranedrake.figures.fig5_2",
+    "fig5_3": "cranedrake.figures.fig5_3",
+    "linear_crosscheck": "cranedrake.figures.linear_crosscheck",
     "fig6_3": "cranedrake.figures.fig6_3",
     "fig6_5": "cranedrake.figures.fig6_5",
     "fig6_7": "cranedrake.figures.fig6_7",
@@ -60,7 +63,8 @@ def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
             thesis = "" if row.thesis is None else f"{row.thesis:g}"
             lines.append(f"| {name} | {row.key} | {thesis} | {row.computed:.4g} | {row.unit} | "
                          f"{row.note} |")
-        lines.append(f"| {name} | horizon_s | | {result.horizon_s:g} | s | simulated horizon |")
+        if result.horizon_s is not None:
+            lines.append(f"| {name} | horizon_s | | {result.horizon_s:g} | s | simulated horizon |")
     lines += ["", "Files: " + ", ".join(f for r in results.values() for f in r.files if
                                           f.endswith(".png")), ""]
     (out / "summary.md").write_text("\n".join(lines))

@@ -28,17 +28,20 @@ class Row:
 class FigureResult:
     name: str  # e.g. "fig6_5", the key in summary.json
     title: str
-    horizon_s: float
+    horizon_s: float | None  # simulated horizon; None for a figure with no simulation
     rows: list[Row] = field(default_factory=list)
     files: list[str] = field(default_factory=list)
 
     def values(self) -> dict:
         out = {row.key: row.computed for row in self.rows}
-        out["horizon_s"] = self.horizon_s
+        if self.horizon_s is not None:
+            out["horizon_s"] = self.horizon_s
         return out
 
     def print(self) -> None:
-        print(f"{self.name}: {self.title} (simulated horizon {self.horizon_s:g} s)")
+        horizon = ("" if self.horizon_s is None
+                   else f" (simulated horizon {self.horizon_s:g} s)")
+        print(f"{self.name}: {self.title}{horizon}")
         for row in self.rows:
             thesis = "" if row.thesis is None else f"   thesis {row.thesis:g}"
             note = f"   ({row.note})" if row.note else ""

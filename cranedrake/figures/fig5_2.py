@@ -1,0 +1,57 @@
+"""Fig 5.2: the linear stability chart, gain k against delay tau / T, unstable regions shaded.
+
+Shading from the sign of the rightmost characteristic root on a grid (``stability.damping_map``:
+every root, including the neutral chain's), the transition curves of eqs 5.10-5.11 drawn over
+it (``stability.stability_boundaries``). For the scale model (the thesis's parameters) and the
+T-ACS. The headline number: the smallest tau / T at which the scale model's loop with
+k = 0.05 loses stability (the thesis: near T/2 as k -> 0).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import stability
+from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from ._stability_cases import CASES
+
+TAU_OVER_T_MAX = 2.0
+K_MAX = 0.95
+
+
+def run(out="results", grid: int = 160) -> FigureResult:
+    out = output_dir(out)
+    result = FigureResult("fig5_2", "linear stability chart (k, tau / T)", None)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    arrays = {}
+    for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
+        w0, mu, T = cargo.natural_frequency, cargo.damping, cargo.period
+        k = np.linspace(0.0, K_MAX, grid)
+        tau_T = np.linspace(TAU_OVER_T_MAX / grid, TAU_OVER_T_MAX, grid)
+        dmap = stability.damping_map(k, tau_T * T, w0, mu)
+        unstable = dmap.damping < 0
+        ax.contourf(tau_T, k, unstable.astype(float), levels=[0.5, 1.5], colors=["0.75"])
+        for br in stability.stability_boundaries(w0, mu, TAU_OVER_T_MAX * T, k_max=K_MAX):
+            keep = br.k >= 0
+            ax.plot(br.tau[keep] / T, br.k[keep], "k", lw=0.8)
+        ax.set_xlim(0, TAU_OVER_T_MAX)
+        ax.set_ylim(0, K_MAX)
+        ax.set_xlabel("tau / T")
+        ax.set_title(label)
+        first = stability.first_instability_delay(0.05, w0, mu, TAU_OVER_T_MAX * T) / T
+        key = "first_boundary_tau_over_T" if name == "scale" else "first_boundary_tau_over_T_tacs"
+        result.rows.append(Row(key, first, "tau/T", note=f"{name}, k = 0.05; thesis: near 1/2"))
+        arrays[f"{name}.k"], arrays[f"{name}.tau_over_T"] = k, tau_T
+        arrays[f"{name}.damping"] = dmap.damping
+    closed = np.sqrt(1 - 0.05) / 2
+    result.rows.append(Row("first_boundary_closed_form_mu0", closed, "tau/T",
+                           note="pi sqrt(1 - k) / w0 for mu = 0, k = 0.05"))
+    axes[0].set_ylabel("gain k")
+    fig.suptitle("Fig 5.2: linear stability (shaded: unstable)")
+    save_figure(fig, out, "fig5_2", result)
+    np.savez_compressed(out / "fig5_2.npz", **arrays)
+    result.files.append("fig5_2.npz")
+    return result
+
+
+main = script_main(run, __doc__)

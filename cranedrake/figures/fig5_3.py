@@ -1,0 +1,63 @@
+"""Fig 5.3: the damping -Re(s) of the rightmost root over (k, tau / T); darker is more damped.
+
+For the scale model (the thesis's parameters) and the T-ACS. The headline numbers, for the
+scale model with k = 0.5: the delay that damps most (``stability.best_delay``; the thesis
+advises choosing tau after k) and that damping.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import stability
+from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from ._stability_cases import CASES
+
+TAU_OVER_T_MAX = 1.0
+K_MAX = 0.95
+
+
+def run(out="results", grid: int = 200) -> FigureResult:
+    out = output_dir(out)
+    result = FigureResult("fig5_3", "damping of the rightmost root over (k, tau / T)", None)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    arrays = {}
+    for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
+        w0, mu, T = cargo.natural_frequency, cargo.damping, cargo.period
+        k = np.linspace(0.0, K_MAX, grid)
+        tau_T = np.linspace(TAU_OVER_T_MAX / grid, TAU_OVER_T_MAX, grid)
+        dmap = stability.damping_map(k, tau_T * T, w0, mu)
+        damping = dmap.damping
+        levels = np.linspace(0, np.nanmax(damping), 12)
+        cs = ax.contourf(tau_T, k, np.where(damping > 0, damping, np.nan), levels=levels,
+                         cmap="Greys")
+        fig.colorbar(cs, ax=ax, label="damping -Re(s) [1/s]")
+        ax.contour(tau_T, k, damping, levels=[0.0], colors="r", linewidths=0.8)
+        ax.set_xlabel("tau / T")
+        ax.set_title(label)
+        arrays[f"{name}.k"], arrays[f"{name}.tau_over_T"] = k, tau_T
+        arrays[f"{name}.damping"], arrays[f"{name}.damping_ratio"] = damping, dmap.damping_ratio
+    axes[0].set_ylabel("gain k")
+    scale = CASES["scale"][1]
+    w0, mu, T = scale.natural_frequency, scale.damping, scale.period
+    tau_best, damp_best = stability.best_delay(0.5, w0, mu, tau_max=TAU_OVER_T_MAX * T)
+    thesis_root = stability.rightmost_root(0.5, 0.55, w0, mu)
+    tacs = CASES["tacs"][1]
+    tacs_root = stability.rightmost_root(0.05, 2.5, tacs.natural_frequency, tacs.damping)
+    result.rows = [
+        Row("best_tau_over_T", tau_best / T, "tau/T", note="scale model, k = 0.5"),
+        Row("best_tau_s", tau_best, "s", thesis=0.55, note="the thesis's choice for k = 0.5"),
+        Row("max_damping_per_s", damp_best, "1/s", note="scale model, k = 0.5"),
+        Row("damping_at_thesis_tau_per_s", -thesis_root.real, "1/s",
+            note="k = 0.5, tau = 0.55 s"),
+        Row("damping_ratio_tacs", -tacs_root.real / abs(tacs_root), "",
+            note="T-ACS, k = 0.05, tau = 2.5 s"),
+    ]
+    fig.suptitle("Fig 5.3: damping of the delayed-feedback loop (red: stability boundary)")
+    save_figure(fig, out, "fig5_3", result)
+    np.savez_compressed(out / "fig5_3.npz", **arrays)
+    result.files.append("fig5_3.npz")
+    return result
+
+
+main = script_main(run, __doc__)
