@@ -11,7 +11,11 @@ import pytest
 from cranedrake.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
+SIMULATED = ("fig6_3", "fig6_5", "fig6_7")
 REQUIRED = {
+    "fig5_2": ["first_boundary_tau_over_T"],
+    "fig5_3": ["best_tau_over_T", "max_damping_per_s"],
+    "linear_crosscheck": ["order_scale", "pid_shift_real_tacs"],
     "fig6_3": ["peak_resonant_rad", "peak_detuned_rad", "detuned_reduction_pct"],
     "fig6_5": ["peak_uncontrolled_rad", "peak_controlled_rad", "peak_reduction_pct",
                "boom_relative_pp_rad"],
@@ -29,10 +33,11 @@ def reproduced(tmp_path_factory):
 def test_summary_has_every_key_and_horizon(reproduced):
     out, summary = reproduced
     for figure, keys in REQUIRED.items():
-        for key in keys + ["horizon_s"]:
+        for key in keys + (["horizon_s"] if figure in SIMULATED else []):
             assert isinstance(summary[figure][key], float), (figure, key)
-        assert (out / f"{figure}.png").stat().st_size > 10_000
-        assert (out / f"{figure}.npz").exists()
+        if figure.startswith("fig"):
+            assert (out / f"{figure}.png").stat().st_size > 10_000
+            assert (out / f"{figure}.npz").exists()
     table = (out / "summary.md").read_text()
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
 
@@ -43,6 +48,11 @@ def test_numbers_land_in_the_expected_ranges(reproduced):
     assert s["fig6_5"]["peak_reduction_pct"] >= 95
     assert 0.03 <= s["fig6_5"]["boom_relative_pp_rad"] <= 0.12
     assert s["fig6_7"]["settle_periods_scale"] <= 8
+    # Figs 5.2, 5.3: first loss of stability near T/2, best delay near T/4 for k = 0.5.
+    assert 0.45 < s["fig5_2"]["first_boundary_tau_over_T"] < 0.55
+    assert 0.2 < s["fig5_3"]["best_tau_over_T"] < 0.35
+    assert s["fig5_3"]["max_damping_per_s"] > 0
+    assert 0.8 < s["linear_crosscheck"]["order_scale"] < 1.2
     # The T-ACS gains damp slowly (linear damping ratio ~0.026): many more periods.
     assert s["fig6_7"]["settle_periods_tacs"] > s["fig6_7"]["settle_periods_scale"]
 
