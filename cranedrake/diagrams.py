@@ -240,3 +240,119 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
     return CraneDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
                         drive=drive, ship=ship, plant=plant, law=law, delay=delay, pid=pid,
                         boom_reference=reference, torque_log=torque_log, **handles)
+
+
+# ---------------------------------------------------------------------------------------
+# The ship-motion platform (chapters 3-4, Fig 4.9)
+# ---------------------------------------------------------------------------------------
+
+@dataclass
+class PlatformDiagram:
+    """Handles to the platform diagram (see ``build_platform_diagram``)."""
+
+    diagram: Diagram
+    wrist: object
+    drive: object
+    reduction: float
+    home_leg_angle: float
+    reference: object  # StateInterpolatorWithDiscreteDerivative of the leg angles
+    motors: object
+    logs: dict
+
+    def simulate(self, horizon: float, accuracy: float = 1e-6) -> dict:
+        """Run from the home pose; returns the logged arrays (``t`` and one per log)."""
+        if not (np.isfinite(horizon) and horizon > 0):
+            raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
+        context = self.diagram.CreateDefaultContext()
+        home = np.full(3, self.home_leg_angle)
+        self.reference.set_initial_position(
+            self.reference.GetMyMutableContextFromRoot(context), home)
+        self.motors.GetMyMutableContextFromRoot(context).SetContinuousState(
+            np.concatenate([self.reduction * home, np.zeros(3)]))
+        simulator = Simulator(self.diagram, context)
+        simulator.get_mutable_integrator().set_target_accuracy(accuracy)
+        simulator.AdvanceTo(horizon)
+        out = {}
+        for name, logger in self.logs.items():
+            log = logger.FindLog(simulator.get_context())
+            out["t"] = log.sample_times()
+            out[name] = log.data().copy()
+        return out
+
+
+def build_platform_diagram(motion: ShipMotion, wrist=None, drive=None, cg_offset=(0.0, 0.0),
+                           control_period: float = 1e-3,
+                           log_period: float = 0.01) -> PlatformDiagram:
+    """Ship motion -> Euler-rate integrator -> platform pose -> wrist IK -> three PD ->
+    amplifier -> motor -> gearhead loops -> forward kinematics of the actual leg angles.
+
+        body rates (p, q, 0) = (roll rate, pitch rate, 0) of ``motion``  (eq 3.9)
+        Euler angles, R (eq 3.8, 3.2) -> plunge, deck normal (eqs 3.36-3.41) -> leg angles
+        desired leg [angle, rate]: Drake's StateInterpolatorWithDiscreteDerivative at
+            ``control_period`` (the thesis's software differentiated sampled positions too)
+        motor reference = reduction x leg reference; PD (eq 4.6) on the motor angle; K_a;
+        motors (eq 4.16, L = 0); leg angle = motor angle / reduction (100:1, 1:1 four-bar).
+
+    ``cg_offset`` places the simulated centre of gravity horizontally in the initial
+    midplane. Logs: ``euler_angles``, ``desired_legs``, ``actual_legs``, ``desired_normal``,
+    ``desired_plunge``, ``achieved_normal``, ``achieved_plunge``, ``parasitic``, ``voltage``.
+    """
+    from pydrake.systems.primitives import (Multiplexer,
+                                            StateInterpolatorWithDiscreteDerivative)
+
+    from .carpal_wrist import home_leg_angle
+    from .params import PLATFORM_DRIVE, PLATFORM_WRIST
+    from .systems import (EulerRateIntegrator, PlatformPose, WristForwardKinematics,
+                          WristInverseKinematics, make_amplifier, make_leg_pd, make_motors)
+
+    wrist = PLATFORM_WRIST if wrist is None else wrist
+    drive = PLATFORM_DRIVE if drive is None else drive
+    for name, value in (("control_period", control_period), ("log_period", log_period)):
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be > 0 s; got {value!r}")
+    builder = DiagramBuilder()
+    ship = builder.AddNamedSystem("ship_motion", ShipMotionSource(motion))
+    mux = builder.AddNamedSystem("roll_and_pitch", Multiplexer([3, 3]))
+    builder.Connect(ship.roll_output, mux.get_input_port(0))
+    builder.Connect(ship.pitch_output, mux.get_input_port(1))
+    pick = np.zeros((3, 6))
+    pick[0, 1] = pick[1, 4] = 1.0  # p = roll rate, q = pitch rate, r = 0
+    rates = builder.AddNamedSystem("body_rates", MatrixGain(pick))
+    builder.Connect(mux.get_output_port(), rates.get_input_port())
+    euler = builder.AddNamedSystem("euler_rate_integrator", EulerRateIntegrator())
+    builder.Connect(rates.get_output_port(), euler.body_rates_input)
+    pose = builder.AddNamedSystem("platform_pose", PlatformPose(wrist, cg_offset))
+    builder.Connect(ship.heave_output, pose.heave_input)
+    builder.Connect(euler.rotation_output, pose.rotation_input)
+    ik = builder.AddNamedSystem("wrist_ik", WristInverseKinematics(wrist))
+    builder.Connect(pose.deck_normal_output, ik.deck_normal_input)
+    builder.Connect(pose.plunge_output, ik.plunge_input)
+    reference = builder.AddNamedSystem(
+        "leg_reference", StateInterpolatorWithDiscreteDerivative(3, control_period, True))
+    builder.Connect(ik.leg_angles_output, reference.get_input_port())
+    to_motor = builder.AddNamedSystem("motor_reference",
+                                      MatrixGain(drive.reduction * np.eye(6)))
+    builder.Connect(reference.get_output_port(), to_motor.get_input_port())
+    pd = builder.AddNamedSystem("leg_pd", make_leg_pd(drive))
+    amp = builder.AddNamedSystem("amplifiers", make_amplifier(drive))
+    motors = builder.AddNamedSystem("motors", make_motors(drive.motor))
+    builder.Connect(to_motor.get_output_port(), pd.get_input_port_desired_state())
+    builder.Connect(motors.get_output_port(), pd.get_input_port_estimated_state())
+    builder.Connect(pd.get_output_port_control(), amp.get_input_port())
+    builder.Connect(amp.get_output_port(), motors.get_input_port())
+    gear = builder.AddNamedSystem(
+        "gearheads", MatrixGain(np.hstack([np.eye(3) / drive.reduction, np.zeros((3, 3))])))
+    builder.Connect(motors.get_output_port(), gear.get_input_port())
+    fk = builder.AddNamedSystem("wrist_fk", WristForwardKinematics(wrist))
+    builder.Connect(gear.get_output_port(), fk.leg_angles_input)
+    ports = {"euler_angles": euler.euler_angles_output, "desired_legs": ik.leg_angles_output,
+             "actual_legs": gear.get_output_port(), "desired_normal": pose.deck_normal_output,
+             "desired_plunge": pose.plunge_output, "achieved_normal": fk.deck_normal_output,
+             "achieved_plunge": fk.plunge_output, "parasitic": pose.parasitic_output,
+             "voltage": pd.get_output_port_control()}
+    logs = {name: LogVectorOutput(port, builder, log_period) for name, port in ports.items()}
+    diagram = builder.Build()
+    diagram.set_name("platform")
+    return PlatformDiagram(diagram=diagram, wrist=wrist, drive=drive, reduction=drive.reduction,
+                           home_leg_angle=home_leg_angle(wrist), reference=reference,
+                           motors=motors, logs=logs)

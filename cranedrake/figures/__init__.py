@@ -16,14 +16,20 @@ FIGURES = {
     "fig5_2": "cranedrake.figures.fig5_2",
     "fig5_3": "cranedrake.figures.fig5_3",
     "linear_crosscheck": "cranedrake.figures.linear_crosscheck",
+    "fig2_3": "cranedrake.figures.fig2_3",
+    "fig3_2": "cranedrake.figures.fig3_2",
+    "fig4_5_to_4_7": "cranedrake.figures.fig4_5_to_4_7",
+    "fig4_9": "cranedrake.figures.fig4_9",
     "fig6_3": "cranedrake.figures.fig6_3",
     "fig6_5": "cranedrake.figures.fig6_5",
     "fig6_7": "cranedrake.figures.fig6_7",
 }
 
 
-def _run_one(name: str, out: str) -> FigureResult:
-    return import_module(FIGURES[name]).run(out)
+def _run_one(name: str, out: str) -> list[FigureResult]:
+    """A module's ``run`` returns one FigureResult or a list of them (one per thesis figure)."""
+    result = import_module(FIGURES[name]).run(out)
+    return result if isinstance(result, list) else [result]
 
 
 def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, FigureResult]:
@@ -38,16 +44,20 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
     out_path.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     results: dict[str, FigureResult] = {}
+
+    def collect(name, figure_results):
+        for result in figure_results:
+            results[result.name] = result
+        echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
+
     if jobs == 1 or len(names) == 1:
         for name in names:
-            results[name] = _run_one(name, str(out_path))
-            echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
+            collect(name, _run_one(name, str(out_path)))
     else:
         with ProcessPoolExecutor(max_workers=min(jobs, len(names))) as pool:
             futures = {name: pool.submit(_run_one, name, str(out_path)) for name in names}
             for name in names:
-                results[name] = futures[name].result()
-                echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
+                collect(name, futures[name].result())
     write_summary(out_path, results)
     return results
 

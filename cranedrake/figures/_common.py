@@ -95,7 +95,9 @@ def script_main(run, doc: str):
 
         parser = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
         parser.add_argument("--out", default="results", help="output folder (default: results/)")
-        run(parser.parse_args(argv).out).print()
+        results = run(parser.parse_args(argv).out)
+        for result in results if isinstance(results, list) else [results]:
+            result.print()
 
     return main
 

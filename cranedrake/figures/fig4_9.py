@@ -1,0 +1,72 @@
+"""Fig 4.9: the platform tracking a ship motion: actual against desired leg angles.
+
+Roll 2 deg and pitch 1 deg at 0.5 Hz, heave 0.5 in at 1 Hz (as body rates p, q of eq 3.9 and
+the heave), the simulated centre of gravity at the midjoint of leg pair one (section 4.5), no
+crane on the platform. The full diagram (``diagrams.build_platform_diagram``): integrator,
+pose, IK, three PD-amplifier-motor-gearhead loops, forward kinematics of the actual legs.
+Reports the tracking error per leg, the achieved deck pose against the asked one (normal,
+plunge), the heading (twist) error the wrist's symmetry leaves, and the parasitic surge and
+sway of eq 3.41.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..carpal_wrist import home_leg_angle, midjoints, twist_error
+from ..diagrams import build_platform_diagram
+from ..params import PLATFORM_WRIST, Harmonic, ShipMotion
+from ..rotation import rotation_matrix
+from ..units import deg, inch
+from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+
+HORIZON = 10.0  # s: five roll periods
+MOTION = ShipMotion(roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5),
+                    heave=Harmonic(inch(0.5), 1.0))
+
+
+def run(out="results", horizon: float = HORIZON) -> FigureResult:
+    out = output_dir(out)
+    wrist = PLATFORM_WRIST
+    cg = midjoints(np.full(3, home_leg_angle(wrist)), wrist)[0][:2]
+    handles = build_platform_diagram(MOTION, wrist, cg_offset=cg)
+    logs = handles.simulate(horizon)
+    t = logs["t"]
+    err = logs["actual_legs"] - logs["desired_legs"]
+    per_leg = np.max(np.abs(err), axis=1)
+    cosang = np.clip(np.sum(logs["achieved_normal"] * logs["desired_normal"], axis=0), -1, 1)
+    normal_err = float(np.max(np.arccos(cosang)))
+    plunge_err = float(np.max(np.abs(logs["achieved_plunge"] - logs["desired_plunge"])))
+    twist = max(abs(twist_error(rotation_matrix(*e))) for e in logs["euler_angles"].T)
+    result = FigureResult("fig4_9", "platform tracking: actual vs desired leg angles", horizon)
+    result.rows = [Row("max_tracking_error_rad", float(per_leg.max()), "rad",
+                       note="largest over the three legs")]
+    result.rows += [Row(f"max_tracking_error_leg{i + 1}_rad", float(e), "rad")
+                    for i, e in enumerate(per_leg)]
+    result.rows += [
+        Row("rms_tracking_error_rad", float(np.sqrt(np.mean(err**2))), "rad"),
+        Row("max_deck_normal_error_rad", normal_err, "rad", note="achieved vs asked"),
+        Row("max_plunge_error_m", plunge_err, "m", note="achieved vs asked"),
+        Row("max_heading_error_rad", float(twist), "rad",
+            note="the wrist's twist vs the 3-2-1 rotation"),
+        Row("max_parasitic_surge_m", float(np.max(np.abs(logs["parasitic"][0]))), "m"),
+        Row("max_parasitic_sway_m", float(np.max(np.abs(logs["parasitic"][1]))), "m"),
+        Row("max_amplifier_input_V", float(np.max(np.abs(logs["voltage"]))), "V"),
+    ]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for i, ax in enumerate(axes):
+        ax.plot(t, np.degrees(logs["desired_legs"][i]), "--", lw=1.0, label="desired")
+        ax.plot(t, np.degrees(logs["actual_legs"][i]), lw=1.0, label="actual")
+        ax.set_ylabel(f"leg {i + 1} [deg]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right")
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle("Fig 4.9: platform leg angles, roll 2 deg, pitch 1 deg (0.5 Hz), heave 0.5 in "
+                 "(1 Hz)")
+    save_figure(fig, out, "fig4_9", result)
+    np.savez_compressed(out / "fig4_9.npz", **logs)
+    result.files.append("fig4_9.npz")
+    return result
+
+
+main = script_main(run, __doc__)

@@ -1,0 +1,6 @@
+"""Reproduce thesis Fig 4.9; see cranedrake.figures.fig4_9. Usage: python diagrams/fig4_9.py [--out DIR]"""
+
+from cranedrake.figures.fig4_9 import main
+
+if __name__ == "__main__":
+    main()
