@@ -11,8 +11,13 @@ import pytest
 from cranedrake.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-SIMULATED = ("fig6_3", "fig6_5", "fig6_7")
+SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_5", "fig6_7")
 REQUIRED = {
+    "fig2_3": ["max_tilt_at_home_plunge_deg_Rb_0.667"],
+    "fig3_2": ["max_error_rad"],
+    "fig4_6": ["damping_ratio"],
+    "fig4_7": ["overshoot_pct"],
+    "fig4_9": ["max_tracking_error_rad"],
     "fig5_2": ["first_boundary_tau_over_T"],
     "fig5_3": ["best_tau_over_T", "max_damping_per_s"],
     "linear_crosscheck": ["order_scale", "pid_shift_real_tacs"],
@@ -53,6 +58,12 @@ def test_numbers_land_in_the_expected_ranges(reproduced):
     assert 0.2 < s["fig5_3"]["best_tau_over_T"] < 0.35
     assert s["fig5_3"]["max_damping_per_s"] > 0
     assert 0.8 < s["linear_crosscheck"]["order_scale"] < 1.2
+    # Chapters 3-4: perturbation error of fourth order; poles near 45 deg; a PD overshoot of
+    # a few percent; the platform tracks within a degree.
+    assert s["fig3_2"]["max_error_rad"] < 1e-4
+    assert 0.6 < s["fig4_6"]["damping_ratio"] < 0.75
+    assert 0 < s["fig4_7"]["overshoot_pct"] < 10
+    assert 0 < s["fig4_9"]["max_tracking_error_rad"] < 0.02
     # The T-ACS gains damp slowly (linear damping ratio ~0.026): many more periods.
     assert s["fig6_7"]["settle_periods_tacs"] > s["fig6_7"]["settle_periods_scale"]
 
