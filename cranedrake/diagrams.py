@@ -201,6 +201,7 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
         plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane))
         builder.Connect(ship.roll_output, plant.roll_input)
         builder.Connect(ship.heave_output, plant.heave_input)
+        builder.Connect(ship.sway_output, plant.sway_input)
         pid = builder.AddNamedSystem("boom_pid", make_boom_pid(crane.pid))
         select = builder.AddNamedSystem("reference_angle_and_rate",
                                         MatrixGain(np.eye(2, 3)))
@@ -216,6 +217,7 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
         plant = builder.AddNamedSystem("cargo_pendulum", CargoPendulum(crane.cargo))
         builder.Connect(ship.roll_output, tip.roll_input)
         builder.Connect(ship.heave_output, tip.heave_input)
+        builder.Connect(ship.sway_output, tip.sway_input)
         builder.Connect(reference, tip.boom_input)
         builder.Connect(tip.tip_output, plant.tip_input)
         tip_port = tip.tip_output

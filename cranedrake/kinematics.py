@@ -16,30 +16,36 @@ from __future__ import annotations
 import numpy as np
 
 
-def pivot_motion(roll, heave, d, phi):
+STILL = (0.0, 0.0, 0.0)
+
+
+def pivot_motion(roll, heave, d, phi, sway=STILL):
     """Position, velocity and acceleration of the boom pivot O.
 
-    r_O = (d cos(phi + alpha), h + d sin(phi + alpha)), the first term of eq 5.12 with the
-    heave added vertically.
+    r_O = (s + d cos(phi + alpha), h + d sin(phi + alpha)): the first term of eq 5.12, with
+    the heave h added vertically and the sway s (the ship's in-plane horizontal motion, zero
+    in the thesis) horizontally.
 
     Returns (x, y, vx, vy, ax, ay).
     """
     a, ad, add = roll
     h, hd, hdd = heave
+    sw, swd, swdd = sway
     c, s = np.cos(phi + a), np.sin(phi + a)
-    return (d * c, h + d * s,
-            -d * s * ad, hd + d * c * ad,
-            -d * c * ad * ad - d * s * add, hdd - d * s * ad * ad + d * c * add)
+    return (sw + d * c, h + d * s,
+            swd - d * s * ad, hd + d * c * ad,
+            swdd - d * c * ad * ad - d * s * add, hdd - d * s * ad * ad + d * c * add)
 
 
-def tip_motion(roll, heave, boom, d, phi, L):
+def tip_motion(roll, heave, boom, d, phi, L, sway=STILL):
     """Position, velocity and acceleration of the boom tip P (eq 5.12, with heave).
 
     r_P = r_O + L (cos gamma, sin gamma), gamma = alpha + beta.
 
-    ``boom`` is (beta, beta_dot, beta_ddot). Returns (x, y, vx, vy, ax, ay).
+    ``boom`` is (beta, beta_dot, beta_ddot); ``sway`` as in ``pivot_motion``.
+    Returns (x, y, vx, vy, ax, ay).
     """
-    ox, oy, ovx, ovy, oax, oay = pivot_motion(roll, heave, d, phi)
+    ox, oy, ovx, ovy, oax, oay = pivot_motion(roll, heave, d, phi, sway)
     g = roll[0] + boom[0]
     gd = roll[1] + boom[1]
     gdd = roll[2] + boom[2]

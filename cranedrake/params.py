@@ -192,15 +192,17 @@ class Harmonic:
 
 @dataclass(frozen=True)
 class ShipMotion:
-    """Sinusoidal roll [rad], pitch [rad] and heave [m] of the ship (or of the platform deck).
+    """Sinusoidal roll [rad], pitch [rad], heave [m] and sway [m] of the ship (or platform).
 
-    The planar crane uses roll and heave (the boom reaches over the side, perpendicular to
-    the ship's axis, thesis section 6.1); pitch is carried for the platform.
+    The planar crane uses roll, heave and sway (the boom reaches over the side, perpendicular
+    to the ship's axis, thesis section 6.1; the thesis's ship does not sway); pitch is carried
+    for the platform.
     """
 
     roll: Harmonic = field(default_factory=Harmonic)
     pitch: Harmonic = field(default_factory=Harmonic)
     heave: Harmonic = field(default_factory=Harmonic)
+    sway: Harmonic = field(default_factory=Harmonic)
 
     def __post_init__(self):
         require(abs(self.roll.amplitude) < math.pi / 2, "roll amplitude", "below pi/2 rad",

@@ -24,14 +24,17 @@ def _mbp_crane(crane):
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -c.gravity])
     axis = np.array([0.0, -1.0, 0.0])
     tiny = UnitInertia(1e-3, 1e-3, 1e-3)
+    sway_carrier = plant.AddRigidBody("sway_carrier", SpatialInertia(1.0, np.zeros(3), tiny))
     carrier = plant.AddRigidBody("heave_carrier", SpatialInertia(1.0, np.zeros(3), tiny))
     ship = plant.AddRigidBody("ship", SpatialInertia(1.0, np.zeros(3), tiny))
     boom = plant.AddRigidBody("boom", SpatialInertia.MakeFromCentralInertia(
         b.mass, [b.length / 2, 0.0, 0.0], RotationalInertia(1e-6 * b.inertia, b.inertia, b.inertia)))
     cargo = plant.AddRigidBody("cargo", SpatialInertia(
         c.mass, [0.0, 0.0, -c.cable_length], UnitInertia.PointMass([0.0, 0.0, -c.cable_length])))
-    heave = plant.AddJoint(PrismaticJoint("heave", plant.world_frame(), carrier.body_frame(),
-                                          [0.0, 0.0, 1.0]))
+    sway = plant.AddJoint(PrismaticJoint("sway", plant.world_frame(), sway_carrier.body_frame(),
+                                         [1.0, 0.0, 0.0]))
+    heave = plant.AddJoint(PrismaticJoint("heave", sway_carrier.body_frame(),
+                                          carrier.body_frame(), [0.0, 0.0, 1.0]))
     roll = plant.AddJoint(RevoluteJoint("roll", carrier.body_frame(), ship.body_frame(), axis))
     pivot = plant.AddFrame(FixedOffsetFrame("pivot", ship.body_frame(), RigidTransform(
         [b.pivot_distance * np.cos(b.pivot_angle), 0.0, b.pivot_distance * np.sin(b.pivot_angle)])))
@@ -40,7 +43,7 @@ def _mbp_crane(crane):
                                           RigidTransform([b.length, 0.0, 0.0])))
     swing = plant.AddJoint(RevoluteJoint("swing", tip, cargo.body_frame(), axis))
     plant.Finalize()
-    return plant, (heave, roll, luff, swing)
+    return plant, (sway, heave, roll, luff, swing)
 
 
 @pytest.mark.parametrize("preset", [params.tacs1, params.scale_model])
@@ -48,22 +51,24 @@ def test_matches_multibody_inverse_dynamics(preset):
     crane = preset()
     crane = params.Crane(crane.boom, params.Cargo(crane.cargo.cable_length, 0.0,
                                                   crane.cargo.mass), crane.pid)
-    plant, (heave, roll, luff, swing) = _mbp_crane(crane)
+    plant, (sway, heave, roll, luff, swing) = _mbp_crane(crane)
     context = plant.CreateDefaultContext()
     rng = np.random.default_rng(3)
     worst = 0.0
     for _ in range(20):
         r = rng.uniform(-1, 1, 3) * [0.1, 0.2, 0.3]  # roll, rate, acceleration
         h = rng.uniform(-1, 1, 3) * [1.0, 1.0, 1.0]
+        sw = rng.uniform(-1, 1, 3) * [0.5, 0.5, 0.5]
         beta, theta = rng.uniform(0.2, 1.2), rng.uniform(-1.0, 1.0)
         beta_d, theta_d = rng.uniform(-0.5, 0.5, 2)
         tau = rng.uniform(-1, 1) * holding_torque(beta, 0.0, crane) * 2
         beta_dd, theta_dd = boom_cargo_accelerations((beta, theta), (beta_d, theta_d), r, h, tau,
-                                                     crane)
+                                                     crane, sw)
         # MBP coordinates: the swing joint angle is relative to the boom.
-        q = {heave: h[0], roll: r[0], luff: beta, swing: theta - r[0] - beta}
-        v = {heave: h[1], roll: r[1], luff: beta_d, swing: theta_d - r[1] - beta_d}
-        a = {heave: h[2], roll: r[2], luff: beta_dd, swing: theta_dd - r[2] - beta_dd}
+        q = {sway: sw[0], heave: h[0], roll: r[0], luff: beta, swing: theta - r[0] - beta}
+        v = {sway: sw[1], heave: h[1], roll: r[1], luff: beta_d, swing: theta_d - r[1] - beta_d}
+        a = {sway: sw[2], heave: h[2], roll: r[2], luff: beta_dd,
+             swing: theta_dd - r[2] - beta_dd}
         qv, vv, vdot = (np.zeros(plant.num_positions()), np.zeros(plant.num_velocities()),
                         np.zeros(plant.num_velocities()))
         for joint in q:
@@ -104,6 +109,7 @@ def test_energy_conserved_with_free_boom_on_still_ship():
     still = builder.AddSystem(ConstantVectorSource(np.zeros(3)))
     builder.Connect(still.get_output_port(), plant.roll_input)
     builder.Connect(still.get_output_port(), plant.heave_input)
+    builder.Connect(still.get_output_port(), plant.sway_input)
     zero = builder.AddSystem(ConstantVectorSource(np.zeros(1)))
     builder.Connect(zero.get_output_port(), plant.torque_input)
     diagram = builder.Build()
@@ -157,6 +163,7 @@ def test_autodiff_linearization_matches_finite_differences():
     ctx.SetContinuousState(x0)
     plant.roll_input.FixValue(ctx, roll)
     plant.heave_input.FixValue(ctx, heave)
+    plant.sway_input.FixValue(ctx, np.zeros(3))
     plant.torque_input.FixValue(ctx, u0)
     lin = Linearize(plant, ctx, input_port_index=plant.torque_input.get_index(),
                     output_port_index=plant.boom_state_output.get_index(),
@@ -175,7 +182,7 @@ def test_autodiff_linearization_matches_finite_differences():
     # At theta = 0 the torque accelerates the boom by 1 / (I_O + m L^2 cos^2 beta).
     lin0_ctx = plant.CreateDefaultContext()
     plant.set_state(lin0_ctx, crane.boom.luff_angle, 0.0)
-    for port in (plant.roll_input, plant.heave_input):
+    for port in (plant.roll_input, plant.heave_input, plant.sway_input):
         port.FixValue(lin0_ctx, np.zeros(3))
     plant.torque_input.FixValue(lin0_ctx, u0)
     lin0 = Linearize(plant, lin0_ctx, input_port_index=plant.torque_input.get_index(),

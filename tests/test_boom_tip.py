@@ -53,6 +53,7 @@ def test_system_matches_function_and_converts_to_autodiff():
     roll, heave, boom = _trajectory(0.8)
     system.roll_input.FixValue(ctx, roll)
     system.heave_input.FixValue(ctx, heave)
+    system.sway_input.FixValue(ctx, np.zeros(3))
     system.boom_input.FixValue(ctx, boom)
     np.testing.assert_allclose(system.tip_output.Eval(ctx),
                                tip_motion(roll, heave, boom, BOOM.pivot_distance,
@@ -62,6 +63,7 @@ def test_system_matches_function_and_converts_to_autodiff():
     x = AutoDiffXd(boom[0], np.array([1.0]))
     ad.GetInputPort("roll").FixValue(ctx_ad, np.array([AutoDiffXd(v) for v in roll]))
     ad.GetInputPort("heave").FixValue(ctx_ad, np.array([AutoDiffXd(v) for v in heave]))
+    ad.GetInputPort("sway").FixValue(ctx_ad, np.array([AutoDiffXd(0.0)] * 3))
     ad.GetInputPort("boom").FixValue(ctx_ad, np.array([x, AutoDiffXd(boom[1]), AutoDiffXd(boom[2])]))
     tip_x = ad.GetOutputPort("tip").Eval(ctx_ad)[0]
     # d x_p / d beta = -L sin(alpha + beta)

@@ -8,17 +8,17 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..kinematics import pivot_motion, tip_motion
+from ..kinematics import STILL, pivot_motion, tip_motion
 from ._scalars import SCALARS
 from ..params import Crane
 
 
-def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane):
+def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane, sway=STILL):
     """(beta'', theta'') of the boom-cargo plant, from Lagrange's equations.
 
     Generalized coordinates q = (beta, theta): the boom angle relative to the deck and the
-    cable angle from the downward vertical. The ship's roll alpha(t) and heave h(t) are
-    prescribed (rheonomic) motions of the pivot O. With gamma = alpha + beta,
+    cable angle from the downward vertical. The ship's roll alpha(t), heave h(t) and (zero
+    for the thesis's ship) sway s(t) are prescribed (rheonomic) motions of the pivot O. With gamma = alpha + beta,
     e = (cos gamma, sin gamma), n_g = (-sin gamma, cos gamma), u = (sin theta, -cos theta),
     n = (cos theta, sin theta):
 
@@ -45,14 +45,14 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane):
     m l^2. The 2x2 system is solved by Cramer's rule (det = m l^2 (I_O + m L^2 cos^2(theta -
     gamma)) > 0), so the function runs on AutoDiffXd too.
     """
-    m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, crane)
+    m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, crane, sway)
     r1 = torque - b_beta
     r2 = -b_theta
     det = m11 * m22 - m12 * m12
     return (r1 * m22 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
 
 
-def lagrange_terms(q, v, roll, heave, crane: Crane):
+def lagrange_terms(q, v, roll, heave, crane: Crane, sway=STILL):
     """The mass matrix entries and the bias terms of ``boom_cargo_accelerations``.
 
     Returns (M11, M12, M22, b_beta, b_theta).
@@ -64,8 +64,8 @@ def lagrange_terms(q, v, roll, heave, crane: Crane):
     beta, theta = q
     beta_d, theta_d = v
 
-    _, _, _, _, aox, aoy = pivot_motion(roll, heave, d, phi)
-    _, _, pvx, pvy, pax, pay = tip_motion(roll, heave, (beta, beta_d, 0.0), d, phi, L)
+    _, _, _, _, aox, aoy = pivot_motion(roll, heave, d, phi, sway)
+    _, _, pvx, pvy, pax, pay = tip_motion(roll, heave, (beta, beta_d, 0.0), d, phi, L, sway)
     gamma = roll[0] + beta
     ngx, ngy = -np.sin(gamma), np.cos(gamma)
     st, ct = np.sin(theta), np.cos(theta)
@@ -89,8 +89,8 @@ def BoomCargoPlant_(T):
     class Impl(LeafSystem_[T]):
         """Two-degree-of-freedom boom-cargo plant (see ``boom_cargo_accelerations``).
 
-        Input ports: ``roll`` [alpha, alpha', alpha''], ``heave`` [h, h', h''],
-        ``boom_torque`` [tau] (N m, about the pivot, positive raising the boom).
+        Input ports: ``roll`` [alpha, alpha', alpha''], ``heave`` [h, h', h''], ``sway``
+        [s, s', s''], ``boom_torque`` [tau] (N m, about the pivot, positive raising the boom).
         State: [beta, theta, beta', theta'].
         Output ports: ``boom_state`` [beta, beta'] (for the boom PID), ``cable``
         [theta, theta', theta''], ``tip`` [x, y, x', y', x'', y''],
@@ -105,11 +105,13 @@ def BoomCargoPlant_(T):
             self.DeclareContinuousState(2, 2, 0)
             self.roll_input = self.DeclareVectorInputPort("roll", 3)
             self.heave_input = self.DeclareVectorInputPort("heave", 3)
+            self.sway_input = self.DeclareVectorInputPort("sway", 3)
             self.torque_input = self.DeclareVectorInputPort("boom_torque", 1)
             # Feedthrough is declared, so the PID loop through boom_state is not mistaken for
             # an algebraic loop: the boom state depends on the state only.
             state = {self.xc_ticket()}
-            ship = state | {self.roll_input.ticket(), self.heave_input.ticket()}
+            ship = state | {self.roll_input.ticket(), self.heave_input.ticket(),
+                            self.sway_input.ticket()}
             self.boom_state_output = self.DeclareVectorOutputPort(
                 "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state)
             self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
@@ -123,7 +125,7 @@ def BoomCargoPlant_(T):
         def _accelerations(self, context, x):
             return boom_cargo_accelerations(
                 x[0:2], x[2:4], self.roll_input.Eval(context), self.heave_input.Eval(context),
-                self.torque_input.Eval(context)[0], self.crane)
+                self.torque_input.Eval(context)[0], self.crane, self.sway_input.Eval(context))
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
@@ -146,7 +148,8 @@ def BoomCargoPlant_(T):
             beta_dd = (self.EvalTimeDerivatives(context).CopyToVector()[2]
                        if with_acceleration else 0.0)
             return tip_motion(self.roll_input.Eval(context), self.heave_input.Eval(context),
-                              (x[0], x[2], beta_dd), b.pivot_distance, b.pivot_angle, b.length)
+                              (x[0], x[2], beta_dd), b.pivot_distance, b.pivot_angle, b.length,
+                              self.sway_input.Eval(context))
 
         def CalcTip(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()

@@ -16,7 +16,8 @@ def ShipMotionSource_(T):
         """Regular-sea ship motion, each degree of freedom A sin(w t + phase).
 
         Output ports (each [value, rate, acceleration]):
-          ``roll`` [rad, rad/s, rad/s^2], ``pitch`` [rad, ...], ``heave`` [m, m/s, m/s^2].
+          ``roll`` [rad, rad/s, rad/s^2], ``pitch`` [rad, ...], ``heave`` [m, m/s, m/s^2],
+          ``sway`` [m, m/s, m/s^2].
         """
 
         def _construct(self, motion: ShipMotion, converter=None):
@@ -31,6 +32,8 @@ def ShipMotionSource_(T):
                 "pitch", 3, self._make_calc(motion.pitch), prerequisites_of_calc=time)
             self.heave_output = self.DeclareVectorOutputPort(
                 "heave", 3, self._make_calc(motion.heave), prerequisites_of_calc=time)
+            self.sway_output = self.DeclareVectorOutputPort(
+                "sway", 3, self._make_calc(motion.sway), prerequisites_of_calc=time)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.motion, converter=converter)
