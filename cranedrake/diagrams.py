@@ -299,20 +299,39 @@ def build_platform_diagram(motion: ShipMotion, wrist=None, drive=None, cg_offset
     midplane. Logs: ``euler_angles``, ``desired_legs``, ``actual_legs``, ``desired_normal``,
     ``desired_plunge``, ``achieved_normal``, ``achieved_plunge``, ``parasitic``, ``voltage``.
     """
+    from .params import PLATFORM_DRIVE, PLATFORM_WRIST
+
+    wrist = PLATFORM_WRIST if wrist is None else wrist
+    drive = PLATFORM_DRIVE if drive is None else drive
+    if not (np.isfinite(log_period) and log_period > 0):
+        raise ValueError(f"log_period must be > 0 s; got {log_period!r}")
+    builder = DiagramBuilder()
+    p = _add_platform(builder, motion, wrist, drive, cg_offset, control_period)
+    euler, ik, pose, gear, fk, pd = p["euler"], p["ik"], p["pose"], p["gear"], p["fk"], p["pd"]
+    ports = {"euler_angles": euler.euler_angles_output, "desired_legs": ik.leg_angles_output,
+             "actual_legs": gear.get_output_port(), "desired_normal": pose.deck_normal_output,
+             "desired_plunge": pose.plunge_output, "achieved_normal": fk.deck_normal_output,
+             "achieved_plunge": fk.plunge_output, "parasitic": pose.parasitic_output,
+             "voltage": pd.get_output_port_control()}
+    logs = {name: LogVectorOutput(port, builder, log_period) for name, port in ports.items()}
+    diagram = builder.Build()
+    diagram.set_name("platform")
+    return PlatformDiagram(diagram=diagram, wrist=wrist, drive=drive, reduction=drive.reduction,
+                           home_leg_angle=p["home"], reference=p["reference"],
+                           motors=p["motors"], logs=logs)
+
+
+def _add_platform(builder, motion, wrist, drive, cg_offset, control_period) -> dict:
+    """Add the platform chain to ``builder``; returns its systems by role."""
     from pydrake.systems.primitives import (Multiplexer,
                                             StateInterpolatorWithDiscreteDerivative)
 
     from .carpal_wrist import home_leg_angle
-    from .params import PLATFORM_DRIVE, PLATFORM_WRIST
     from .systems import (EulerRateIntegrator, PlatformPose, WristForwardKinematics,
                           WristInverseKinematics, make_amplifier, make_leg_pd, make_motors)
 
-    wrist = PLATFORM_WRIST if wrist is None else wrist
-    drive = PLATFORM_DRIVE if drive is None else drive
-    for name, value in (("control_period", control_period), ("log_period", log_period)):
-        if not (np.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be > 0 s; got {value!r}")
-    builder = DiagramBuilder()
+    if not (np.isfinite(control_period) and control_period > 0):
+        raise ValueError(f"control_period must be > 0 s; got {control_period!r}")
     ship = builder.AddNamedSystem("ship_motion", ShipMotionSource(motion))
     mux = builder.AddNamedSystem("roll_and_pitch", Multiplexer([3, 3]))
     builder.Connect(ship.roll_output, mux.get_input_port(0))
@@ -347,14 +366,267 @@ def build_platform_diagram(motion: ShipMotion, wrist=None, drive=None, cg_offset
     builder.Connect(motors.get_output_port(), gear.get_input_port())
     fk = builder.AddNamedSystem("wrist_fk", WristForwardKinematics(wrist))
     builder.Connect(gear.get_output_port(), fk.leg_angles_input)
-    ports = {"euler_angles": euler.euler_angles_output, "desired_legs": ik.leg_angles_output,
-             "actual_legs": gear.get_output_port(), "desired_normal": pose.deck_normal_output,
-             "desired_plunge": pose.plunge_output, "achieved_normal": fk.deck_normal_output,
-             "achieved_plunge": fk.plunge_output, "parasitic": pose.parasitic_output,
-             "voltage": pd.get_output_port_control()}
+    return dict(ship=ship, euler=euler, pose=pose, ik=ik, reference=reference, pd=pd, amplifiers=amp,
+                motors=motors, gear=gear, fk=fk, home=home_leg_angle(wrist))
+
+
+# ---------------------------------------------------------------------------------------
+# The scale-model experiment: the crane on the platform, with its sensors (Figs 6.4, 6.6)
+# ---------------------------------------------------------------------------------------
+
+@dataclass
+class ExperimentRun:
+    """A scale-model run: arrays and, if the cargo came within ``clearance`` of the boom, the
+    time it would have struck (the run stops there)."""
+
+    t: np.ndarray
+    theta: np.ndarray
+    beta: np.ndarray
+    roll: np.ndarray
+    horizon: float
+    strike_time: float | None
+    arrays: dict
+
+
+@dataclass
+class ExperimentDiagram:
+    diagram: Diagram
+    crane: Crane
+    feedback: DelayedFeedback | None
+    sensors: object
+    servo: object
+    plant: object
+    pid: object
+    delay: object | None
+    reference: object  # the platform's leg-reference interpolator
+    motors: object
+    home_leg_angle: float
+    reduction: float
+    boom_reference: object
+    logs: dict
+    clearance: float
+    pid_gains: object  # the boom PID's gains in volts
+
+    def initial_context(self, theta0: float = 0.0) -> Context:
+        """Platform at home, boom at rest at its reference, the delay line filled with
+        theta0, the PID's integrator at the command that holds the boom (through the dead
+        zone)."""
+        context = self.diagram.CreateDefaultContext()
+        home = np.full(3, self.home_leg_angle)
+        self.reference.set_initial_position(
+            self.reference.GetMyMutableContextFromRoot(context), home)
+        self.motors.GetMyMutableContextFromRoot(context).SetContinuousState(
+            np.concatenate([self.reduction * home, np.zeros(3)]))
+        if self.delay is not None:
+            steps = self.feedback.delay_steps + 1
+            self.delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
+                0, np.tile([theta0, 0.0, 0.0], steps))
+        beta0 = self.crane.boom.luff_angle
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        self.plant.set_state(plant_context, beta0, theta0)
+        if self.feedback is not None:
+            law_ctx = self.boom_reference.get_system().GetMyContextFromRoot(context)
+            beta0 = self.boom_reference.Eval(law_ctx)[0]
+            self.plant.set_state(plant_context, beta0, theta0)
+        for system in self.diagram.GetSystems():  # sampled sensors start on the true values
+            if system.get_name() == "boom_encoder":
+                q = system.quantize(beta0)
+                system.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
+            elif system.get_name() == "cable_encoder":
+                q = system.quantize(theta0 - beta0)
+                system.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
+        hold = holding_torque(beta0, theta0, self.crane) / self.servo.torque_per_volt
+        command = hold + np.sign(hold) * self.sensors.dead_zone
+        ki = self.pid_gains.ki
+        if ki > 0:
+            self.pid.GetMyMutableContextFromRoot(context).SetContinuousState([command / ki])
+        return context
+
+    def simulate(self, horizon: float, theta0: float = 0.0, accuracy: float = 1e-6,
+                 stop_on_strike: bool = True, integrator: str = "runge_kutta3",
+                 max_step: float = 1e-3) -> ExperimentRun:
+        """Run; stops cleanly (and says when) if the cargo would strike the boom.
+
+        ``integrator`` is a Drake scheme name; with a fixed-step scheme (``runge_kutta2``)
+        ``max_step`` is the step and ``accuracy`` is unused."""
+        from pydrake.systems.framework import EventStatus
+
+        if not (np.isfinite(horizon) and horizon > 0):
+            raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
+        context = self.initial_context(theta0)
+        simulator = Simulator(self.diagram, context)
+        scheme = ResetIntegratorFromFlags(simulator, integrator, max_step)
+        if integrator not in ("runge_kutta2", "semi_explicit_euler"):  # fixed-step schemes
+            scheme.set_target_accuracy(accuracy)
+        strike = {"t": None}
+        swing = np.arctan2(self.clearance, 2 * self.crane.cargo.cable_length)
+
+        def monitor(root_context):
+            plant_ctx = self.plant.GetMyContextFromRoot(root_context)
+            theta = plant_ctx.get_continuous_state_vector()[1]
+            if abs(theta) < np.pi / 2 - self.crane.boom.luff_angle - swing:
+                return EventStatus.Succeeded()  # the cable is well clear of the boom line
+            gap = boom_clearance(self.plant, plant_ctx)
+            if gap < self.clearance:
+                strike["t"] = root_context.get_time()
+                return EventStatus.ReachedTermination(
+                    self.diagram, f"cargo within {gap:.3f} m of the boom at "
+                                  f"t = {strike['t']:.2f} s")
+            return EventStatus.Succeeded()
+
+        if stop_on_strike:
+            simulator.set_monitor(monitor)
+        simulator.AdvanceTo(horizon)
+        arrays = {}
+        for name, logger in self.logs.items():
+            log = logger.FindLog(simulator.get_context())
+            arrays["t"] = log.sample_times().copy()
+            arrays[name] = log.data().copy()
+        return ExperimentRun(t=arrays["t"], theta=arrays["cable"][0], beta=arrays["boom"][0],
+                             roll=arrays["deck_roll"][0], horizon=horizon,
+                             strike_time=strike["t"], arrays=arrays)
+
+
+def boom_clearance(plant, plant_context) -> float:
+    """Distance [m] from the cargo's centre to the boom's centre line (pivot to tip)."""
+    from .kinematics import pivot_motion
+
+    b = plant.crane.boom
+    roll = plant.roll_input.Eval(plant_context)
+    heave = plant.heave_input.Eval(plant_context)
+    sway = plant.sway_input.Eval(plant_context)
+    pivot = np.array(pivot_motion(roll, heave, b.pivot_distance, b.pivot_angle, sway)[0:2])
+    tip = plant.tip_output.Eval(plant_context)[0:2]
+    cargo = plant.cargo_position_output.Eval(plant_context)
+    seg = tip - pivot
+    s = np.clip((cargo - pivot) @ seg / (seg @ seg), 0.0, 1.0)
+    return float(np.linalg.norm(cargo - (pivot + s * seg)))
+
+
+def build_scale_experiment(crane: Crane, motion: ShipMotion,
+                           feedback: DelayedFeedback | None = None, sensors=None, servo=None,
+                           clearance: float = 0.076, log_period: float = 0.005,
+                           platform_period: float = 1e-3) -> ExperimentDiagram:
+    """The 1/24 scale crane on the ship-motion platform, with the experiment's sensors.
+
+    Platform (as ``build_platform_diagram``, simulated CG on the wrist axis in the initial
+    midplane) -> its achieved deck motion from the forward kinematics of the motors' leg
+    angles (``PlatformDeckMotion``) -> the boom-cargo plant. Boom drive: PID on the measured
+    boom angle, in volts, -> friction dead zone -> servo (``BoomServo``) -> luff torque. The
+    law (if any) gets the delayed *measured* cable angle and the *measured* roll.
+
+    Sensors (``params.Sensors``; each None/0 is ideal): the tilt sensor samples the deck's
+    roll; the boom-pivot encoder quantizes beta; the boom-tip encoder quantizes the cable's
+    angle relative to the boom, theta - alpha - beta, from which the computer rebuilds theta
+    with the measured alpha and beta. Encoders are read, and their rates differenced, every
+    ``sensors.control_period``.
+
+    ``clearance``: the cargo strikes the boom when its centre comes this close to the boom's
+    centre line (default 2 in of cargo half-height + 1 in of boom half-width).
+    """
+    from pydrake.systems.primitives import Adder, Demultiplexer, Gain, Multiplexer
+
+    from .params import PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, PidGains, Sensors
+    from .systems.platform_deck import LegStates, PlatformDeckMotion
+    from .systems.sensors import DeadZone, Encoder, SampledTiltSensor
+
+    sensors = Sensors() if sensors is None else sensors
+    servo = SCALE_SERVO if servo is None else servo
+    wrist, drive = PLATFORM_WRIST, PLATFORM_DRIVE
+    if feedback is not None and abs(feedback.sample_period - sensors.control_period) > 1e-12:
+        raise ValueError(f"the feedback's sample_period ({feedback.sample_period} s) must equal "
+                         f"sensors.control_period ({sensors.control_period} s)")
+    builder = DiagramBuilder()
+    platform = _add_platform(builder, motion, wrist, drive, (0.0, 0.0), platform_period)
+    legs = builder.AddNamedSystem("leg_states", LegStates(drive.motor, drive.reduction))
+    builder.Connect(platform["motors"].get_output_port(), legs.motor_state_input)
+    builder.Connect(platform["amplifiers"].get_output_port(), legs.voltage_input)
+    deck = builder.AddNamedSystem("deck_motion",
+                                  PlatformDeckMotion(wrist, crane.boom, platform_period))
+    builder.Connect(legs.legs_output, deck.legs_input)
+
+    plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane))
+    builder.Connect(deck.roll_output, plant.roll_input)
+    builder.Connect(deck.heave_output, plant.heave_input)
+    builder.Connect(deck.sway_output, plant.sway_input)
+
+    # Measured roll.
+    if sensors.tilt_sample_rate is None:
+        roll_meas = deck.roll_output
+    else:
+        tilt = builder.AddNamedSystem("tilt_sensor",
+                                      SampledTiltSensor(1.0 / sensors.tilt_sample_rate))
+        builder.Connect(deck.roll_output, tilt.roll_input)
+        roll_meas = tilt.measured_roll_output
+    # Measured boom angle [beta, beta', 0].
+    pad = builder.AddNamedSystem("boom_state_padded", MatrixGain(np.eye(3, 2)))
+    builder.Connect(plant.boom_state_output, pad.get_input_port())
+    if sensors.encoder_resolution is None:
+        boom_meas = pad.get_output_port()
+        cable_meas = plant.cable_output
+    else:
+        pick_beta = builder.AddNamedSystem("beta", MatrixGain(np.array([[1.0, 0.0]])))
+        builder.Connect(plant.boom_state_output, pick_beta.get_input_port())
+        boom_enc = builder.AddNamedSystem("boom_encoder", Encoder(sensors.encoder_resolution,
+                                                                  sensors.control_period))
+        builder.Connect(pick_beta.get_output_port(), boom_enc.angle_input)
+        boom_meas = boom_enc.measured_output
+        # The tip encoder: theta relative to the boom, theta - alpha - beta.
+        mux = builder.AddNamedSystem("cable_roll_boom", Multiplexer([3, 3, 3]))
+        builder.Connect(plant.cable_output, mux.get_input_port(0))
+        builder.Connect(deck.roll_output, mux.get_input_port(1))
+        builder.Connect(pad.get_output_port(), mux.get_input_port(2))
+        rel = np.zeros((1, 9))
+        rel[0, 0], rel[0, 3], rel[0, 6] = 1.0, -1.0, -1.0
+        relative = builder.AddNamedSystem("cable_relative_to_boom", MatrixGain(rel))
+        builder.Connect(mux.get_output_port(), relative.get_input_port())
+        tip_enc = builder.AddNamedSystem("cable_encoder", Encoder(sensors.encoder_resolution,
+                                                                  sensors.control_period))
+        builder.Connect(relative.get_output_port(), tip_enc.angle_input)
+        rebuild = builder.AddNamedSystem("cable_rebuilt", Adder(3, 3))
+        builder.Connect(tip_enc.measured_output, rebuild.get_input_port(0))
+        builder.Connect(roll_meas, rebuild.get_input_port(1))
+        builder.Connect(boom_meas, rebuild.get_input_port(2))
+        cable_meas = rebuild.get_output_port()
+
+    # Boom reference and PID (in volts).
+    delay = None
+    if feedback is not None:
+        law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback))
+        delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
+        builder.Connect(cable_meas, delay.get_input_port())
+        builder.Connect(delay.get_output_port(), law.delayed_cable_input)
+        builder.Connect(roll_meas, law.roll_input)
+        reference = law.boom_reference_output
+    else:
+        hold = builder.AddNamedSystem("boom_reference", ConstantVectorSource(
+            np.array([crane.boom.luff_angle, 0.0, 0.0])))
+        reference = hold.get_output_port()
+    g = servo.torque_per_volt
+    volts = PidGains(crane.pid.kp / g, crane.pid.ki / g, crane.pid.kd / g)
+    pid = builder.AddNamedSystem("boom_pid", make_boom_pid(volts))
+    select = builder.AddNamedSystem("reference_angle_and_rate", MatrixGain(np.eye(2, 3)))
+    builder.Connect(reference, select.get_input_port())
+    builder.Connect(select.get_output_port(), pid.get_input_port_desired_state())
+    measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
+    builder.Connect(boom_meas, measured2.get_input_port())
+    builder.Connect(measured2.get_output_port(), pid.get_input_port_estimated_state())
+    friction = builder.AddNamedSystem("boom_motor_friction", DeadZone(sensors.dead_zone))
+    builder.Connect(pid.get_output_port_control(), friction.u_input)
+    motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
+    builder.Connect(friction.y_output, motor.get_input_port())
+    builder.Connect(motor.get_output_port(), plant.torque_input)
+
+    ports = {"cable": plant.cable_output, "boom": plant.boom_state_output,
+             "deck_roll": deck.roll_output, "deck_heave": deck.heave_output,
+             "deck_sway": deck.sway_output, "measured_cable": cable_meas,
+             "measured_roll": roll_meas, "command": pid.get_output_port_control(),
+             "cargo": plant.cargo_position_output}
     logs = {name: LogVectorOutput(port, builder, log_period) for name, port in ports.items()}
     diagram = builder.Build()
-    diagram.set_name("platform")
-    return PlatformDiagram(diagram=diagram, wrist=wrist, drive=drive, reduction=drive.reduction,
-                           home_leg_angle=home_leg_angle(wrist), reference=reference,
-                           motors=motors, logs=logs)
+    diagram.set_name("scale_experiment")
+    return ExperimentDiagram(
+        diagram=diagram, crane=crane, feedback=feedback, sensors=sensors, servo=servo,
+        plant=plant, pid=pid, delay=delay, reference=platform["reference"],
+        motors=platform["motors"], home_leg_angle=platform["home"], reduction=drive.reduction,
+        boom_reference=reference, logs=logs, clearance=clearance, pid_gains=volts)
