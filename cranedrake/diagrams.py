@@ -409,8 +409,7 @@ class ExperimentDiagram:
 
     def initial_context(self, theta0: float = 0.0) -> Context:
         """Platform at home, boom at rest at its reference, the delay line filled with
-        theta0, the PID's integrator at the command that holds the boom (through the dead
-        zone)."""
+        theta0, the PID's integrator at the command that holds the boom."""
         context = self.diagram.CreateDefaultContext()
         home = np.full(3, self.home_leg_angle)
         self.reference.set_initial_position(
@@ -435,8 +434,7 @@ class ExperimentDiagram:
             elif system.get_name() == "cable_encoder":
                 q = system.quantize(theta0 - beta0)
                 system.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
-        hold = holding_torque(beta0, theta0, self.crane) / self.servo.torque_per_volt
-        command = hold + np.sign(hold) * self.sensors.dead_zone
+        command = holding_torque(beta0, theta0, self.crane) / self.servo.torque_per_volt
         ki = self.pid_gains.ki
         if ki > 0:
             self.pid.GetMyMutableContextFromRoot(context).SetContinuousState([command / ki])
@@ -512,14 +510,16 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
     Platform (as ``build_platform_diagram``, simulated CG on the wrist axis in the initial
     midplane) -> its achieved deck motion from the forward kinematics of the motors' leg
     angles (``PlatformDeckMotion``) -> the boom-cargo plant. Boom drive: PID on the measured
-    boom angle, in volts, -> friction dead zone -> servo (``BoomServo``) -> luff torque. The
+    boom angle, in volts, -> servo (``BoomServo``) -> less the motor's friction -> luff
+    torque. The
     law (if any) gets the delayed *measured* cable angle and the *measured* roll.
 
     Sensors (``params.Sensors``; each None/0 is ideal): the tilt sensor samples the deck's
     roll; the boom-pivot encoder quantizes beta; the boom-tip encoder quantizes the cable's
     angle relative to the boom, theta - alpha - beta, from which the computer rebuilds theta
     with the measured alpha and beta. Encoders are read, and their rates differenced, every
-    ``sensors.control_period``.
+    ``sensors.control_period``. The boom motor's Coulomb friction (``BoomMotorFriction``)
+    acts between the servo and the boom.
 
     ``clearance``: the cargo strikes the boom when its centre comes this close to the boom's
     centre line (default 2 in of cargo half-height + 1 in of boom half-width).
@@ -528,7 +528,7 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
 
     from .params import PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, PidGains, Sensors
     from .systems.platform_deck import LegStates, PlatformDeckMotion
-    from .systems.sensors import DeadZone, Encoder, SampledTiltSensor
+    from .systems.sensors import BoomMotorFriction, Encoder, SampledTiltSensor
 
     sensors = Sensors() if sensors is None else sensors
     servo = SCALE_SERVO if servo is None else servo
@@ -611,11 +611,14 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
     measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
     builder.Connect(boom_meas, measured2.get_input_port())
     builder.Connect(measured2.get_output_port(), pid.get_input_port_estimated_state())
-    friction = builder.AddNamedSystem("boom_motor_friction", DeadZone(sensors.dead_zone))
-    builder.Connect(pid.get_output_port_control(), friction.u_input)
     motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
-    builder.Connect(friction.y_output, motor.get_input_port())
-    builder.Connect(motor.get_output_port(), plant.torque_input)
+    builder.Connect(pid.get_output_port_control(), motor.get_input_port())
+    friction = builder.AddNamedSystem("boom_motor_friction", BoomMotorFriction(sensors.friction))
+    builder.Connect(motor.get_output_port(), friction.drive_torque_input)
+    rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))
+    builder.Connect(plant.boom_state_output, rate.get_input_port())
+    builder.Connect(rate.get_output_port(), friction.boom_rate_input)
+    builder.Connect(friction.boom_torque_output, plant.torque_input)
 
     ports = {"cable": plant.cable_output, "boom": plant.boom_state_output,
              "deck_roll": deck.roll_output, "deck_heave": deck.heave_output,

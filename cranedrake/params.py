@@ -293,13 +293,14 @@ def tacs1(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
     return _crane(boom, cargo, pole_over_omega0)
 
 
-def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0) -> Crane:
+def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
+                luff_angle: float = TACS_LUFF_ANGLE) -> Crane:
     """The 1/24.175 scale crane of section 6.2: 3.33 ft cable (0.495 Hz), mu = 0.01 1/s, 3.0 lb.
 
     Geometry is the T-ACS preset divided by the scale; the boom mass is scaled by SCALE^3
     (ASSUMPTION: the thesis gives neither the model's boom mass nor its inertia).
     """
-    full = tacs1(pole_over_omega0)
+    full = tacs1(pole_over_omega0, luff_angle=luff_angle)
     b = full.boom
     boom = Boom(pivot_distance=b.pivot_distance / SCALE, pivot_angle=b.pivot_angle,
                 length=b.length / SCALE, luff_angle=b.luff_angle, mass=b.mass / SCALE**3)
@@ -432,15 +433,16 @@ class Sensors:
         sampled roll, its rate by backward difference, no acceleration.
     encoder_resolution: quantum of the boom-pivot and boom-tip encoders [rad]. ASSUMPTION:
         1000-line encoders read in quadrature, as on the platform's motors: 2 pi / 4000.
-    dead_zone: the boom motor's friction dead zone [V of command]. ASSUMPTION: 0.5 V, about
-        9 % of the command that holds the boom up (the thesis calls it "significant").
+    friction: the boom motor's Coulomb friction, felt at the boom [N m]: the dead zone the
+        thesis reports. ASSUMPTION: 2 N m, about 9 % of the torque that holds the boom up
+        (the thesis calls it "significant").
     control_period: the computer's loop period [s], at which the encoders are read and the
         delay line is fed. ASSUMPTION: 5 ms.
     """
 
     tilt_sample_rate: float | None = 20.0
     encoder_resolution: float | None = 2 * math.pi / 4000
-    dead_zone: float = 0.5
+    friction: float = 2.0
     control_period: float = 0.005
 
     def __post_init__(self):
@@ -452,14 +454,14 @@ class Sensors:
             require(_finite(self.encoder_resolution) and self.encoder_resolution > 0,
                     "encoder_resolution", "> 0 rad, or None for ideal encoders",
                     self.encoder_resolution)
-        require(_finite(self.dead_zone) and self.dead_zone >= 0, "dead_zone", ">= 0 V",
-                self.dead_zone)
+        require(_finite(self.friction) and self.friction >= 0, "friction", ">= 0 N m",
+                self.friction)
         require(_finite(self.control_period) and self.control_period > 0, "control_period",
                 "> 0 s", self.control_period)
 
     @classmethod
     def ideal(cls, control_period: float = 0.005) -> "Sensors":
-        return cls(tilt_sample_rate=None, encoder_resolution=None, dead_zone=0.0,
+        return cls(tilt_sample_rate=None, encoder_resolution=None, friction=0.0,
                    control_period=control_period)
 
 

@@ -11,7 +11,8 @@ import pytest
 from cranedrake.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_5", "fig6_7")
+SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
+             "sensor_study")
 REQUIRED = {
     "fig2_3": ["max_tilt_at_home_plunge_deg_Rb_0.667"],
     "fig3_2": ["max_error_rad"],
@@ -25,6 +26,9 @@ REQUIRED = {
     "fig6_5": ["peak_uncontrolled_rad", "peak_controlled_rad", "peak_reduction_pct",
                "boom_relative_pp_rad"],
     "fig6_7": ["settle_periods_tacs", "settle_periods_scale"],
+    "fig6_4": ["peak_resonant_rad", "peak_detuned_rad"],
+    "fig6_6": ["peak_controlled_rad", "boom_pp_rad"],
+    "sensor_study": ["steady_amplitude_ideal_rad", "steady_amplitude_all_rad"],
 }
 
 
@@ -64,6 +68,15 @@ def test_numbers_land_in_the_expected_ranges(reproduced):
     assert 0.6 < s["fig4_6"]["damping_ratio"] < 0.75
     assert 0 < s["fig4_7"]["overshoot_pct"] < 10
     assert 0 < s["fig4_9"]["max_tracking_error_rad"] < 0.02
+    # Figs 6.4, 6.6: the uncontrolled swing grows large; detuning bounds it; the control
+    # holds it small; realistic sensors do worse than ideal ones. fig6_4.strike_time_s is
+    # null when the cargo does not strike within the horizon (the boom's luff angle decides).
+    assert "strike_time_s" in s["fig6_4"]
+    assert s["fig6_4"]["peak_resonant_rad"] > 2 * s["fig6_4"]["peak_detuned_rad"]
+    assert s["fig6_4"]["strike_time_luff60_s"] is not None
+    assert s["fig6_6"]["peak_controlled_rad"] < 0.1 * s["fig6_6"]["peak_uncontrolled_rad"]
+    study = s["sensor_study"]
+    assert study["steady_amplitude_all_rad"] > study["steady_amplitude_ideal_rad"]
     # The T-ACS gains damp slowly (linear damping ratio ~0.026): many more periods.
     assert s["fig6_7"]["settle_periods_tacs"] > s["fig6_7"]["settle_periods_scale"]
 

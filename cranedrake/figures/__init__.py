@@ -23,6 +23,9 @@ FIGURES = {
     "fig6_3": "cranedrake.figures.fig6_3",
     "fig6_5": "cranedrake.figures.fig6_5",
     "fig6_7": "cranedrake.figures.fig6_7",
+    "fig6_4": "cranedrake.figures.fig6_4",
+    "fig6_6": "cranedrake.figures.fig6_6",
+    "sensor_study": "cranedrake.figures.sensor_study",
 }
 
 
@@ -71,8 +74,8 @@ def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
     for name, result in results.items():
         for row in result.rows:
             thesis = "" if row.thesis is None else f"{row.thesis:g}"
-            lines.append(f"| {name} | {row.key} | {thesis} | {row.computed:.4g} | {row.unit} | "
-                         f"{row.note} |")
+            value = "none" if row.computed is None else f"{row.computed:.4g}"
+            lines.append(f"| {name} | {row.key} | {thesis} | {value} | {row.unit} | {row.note} |")
         if result.horizon_s is not None:
             lines.append(f"| {name} | horizon_s | | {result.horizon_s:g} | s | simulated horizon |")
     lines += ["", "Files: " + ", ".join(f for r in results.values() for f in r.files if

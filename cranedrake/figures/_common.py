@@ -18,7 +18,7 @@ class Row:
     """One number of a figure: computed beside the thesis's (None when the thesis gives none)."""
 
     key: str
-    computed: float
+    computed: float | None  # None: the quantity did not occur (e.g. no strike in the run)
     unit: str
     thesis: float | None = None
     note: str = ""
@@ -45,7 +45,8 @@ class FigureResult:
         for row in self.rows:
             thesis = "" if row.thesis is None else f"   thesis {row.thesis:g}"
             note = f"   ({row.note})" if row.note else ""
-            print(f"  {row.key:32s} {row.computed:12.5g} {row.unit:8s}{thesis}{note}")
+            value = "none" if row.computed is None else f"{row.computed:12.5g}"
+            print(f"  {row.key:32s} {value:>12s} {row.unit:8s}{thesis}{note}")
 
 
 def output_dir(out) -> Path:

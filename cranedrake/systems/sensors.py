@@ -1,5 +1,5 @@
 """The scale model's sensors and the friction of its boom motor (thesis sections 6.2, ch 7):
-a tilt sensor sampled at 20 samples/s, quantized optical encoders, a friction dead zone.
+a tilt sensor sampled at 20 samples/s, quantized optical encoders, the motor's friction.
 Each is a LeafSystem with its own parameters; the experiment's builder leaves any of them
 out to make it ideal."""
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.systems.framework import BasicVector_, LeafSystem_
+from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ._scalars import SCALARS
@@ -105,32 +105,42 @@ def Encoder_(T):
 Encoder = Encoder_[None]
 
 
-@TemplateSystem.define("DeadZone_", T_list=SCALARS)
-def DeadZone_(T):
+@TemplateSystem.define("BoomMotorFriction_", T_list=SCALARS)
+def BoomMotorFriction_(T):
     class Impl(LeafSystem_[T]):
-        """Friction dead zone of a motor: y = 0 for |u| <= w, else u - w sign(u).
+        """Coulomb friction of the boom motor and its pulleys, felt at the boom: the dead zone
+        the thesis reports ("hard to operate the motor at slow speeds", ch 7).
 
-        Input ``u``, output ``y`` (same size); ``width`` w >= 0 in the units of u.
+            tau_out = tau_drive - F_c tanh(beta' / w_s)
+
+        ``friction`` F_c [N m at the boom] >= 0; ``smoothing_rate`` w_s [rad/s] > 0 rounds the
+        sign function so the dynamics stay integrable (the boom sticks, to within w_s, while
+        |tau_drive - tau_load| < F_c). Inputs ``drive_torque`` [N m], ``boom_rate``
+        [beta'] (rad/s); output ``boom_torque``.
         """
 
-        def _construct(self, width: float, size: int = 1, converter=None):
+        def _construct(self, friction: float, smoothing_rate: float = 0.01, converter=None):
             LeafSystem_[T].__init__(self, converter)
-            if not (math.isfinite(width) and width >= 0):
-                raise ValueError(f"dead-zone width must be >= 0; got {width!r}")
-            self.width, self.size = width, size
-            self.u_input = self.DeclareVectorInputPort("u", size)
-            self.y_output = self.DeclareVectorOutputPort("y", size, self.CalcY)
+            if not (math.isfinite(friction) and friction >= 0):
+                raise ValueError(f"friction must be >= 0 N m; got {friction!r}")
+            if not (math.isfinite(smoothing_rate) and smoothing_rate > 0):
+                raise ValueError(f"smoothing_rate must be > 0 rad/s; got {smoothing_rate!r}")
+            self.friction, self.smoothing_rate = friction, smoothing_rate
+            self.drive_torque_input = self.DeclareVectorInputPort("drive_torque", 1)
+            self.boom_rate_input = self.DeclareVectorInputPort("boom_rate", 1)
+            self.boom_torque_output = self.DeclareVectorOutputPort(
+                "boom_torque", 1, self.CalcTorque)
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.width, other.size, converter=converter)
+            Impl._construct(self, other.friction, other.smoothing_rate, converter=converter)
 
-        def CalcY(self, context, output):
-            w = self.width
-            u = self.u_input.Eval(context)
-            output.SetFromVector(np.array([
-                (ui - w if ui > w else (ui + w if ui < -w else 0.0 * ui)) for ui in u]))
+        def CalcTorque(self, context, output):
+            tau = self.drive_torque_input.Eval(context)[0]
+            rate = self.boom_rate_input.Eval(context)[0]
+            output.SetFromVector(
+                np.array([tau - self.friction * np.tanh(rate / self.smoothing_rate)]))
 
     return Impl
 
 
-DeadZone = DeadZone_[None]
+BoomMotorFriction = BoomMotorFriction_[None]

@@ -1,0 +1,115 @@
+"""The scale-model experiment: sensors, platform deck motion, the experiment diagram."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+
+from cranedrake import params
+from cranedrake.carpal_wrist import home_leg_angle, inverse_kinematics
+from cranedrake.diagrams import build_scale_experiment
+from cranedrake.kinematics import pivot_motion
+from cranedrake.rotation import rotation_matrix
+from cranedrake.systems import platform_pose
+from cranedrake.systems.platform_deck import PlatformDeckMotion
+from cranedrake.systems.sensors import BoomMotorFriction, Encoder, SampledTiltSensor
+
+CRANE = params.scale_model()
+WRIST = params.PLATFORM_WRIST
+
+
+def test_tilt_sensor_samples_at_20_per_second_and_differences():
+    builder = DiagramBuilder()
+    src = builder.AddSystem(ConstantVectorSource(np.zeros(3)))
+    tilt = builder.AddSystem(SampledTiltSensor(0.05))
+    builder.Connect(src.get_output_port(), tilt.roll_input)
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    src_ctx = src.GetMyMutableContextFromRoot(ctx)
+    src.get_mutable_source_value(src_ctx).SetFromVector([0.01, 0, 0])
+    sim = Simulator(diagram, ctx)
+    sim.AdvanceTo(0.051)  # samples at 0 and 0.05
+    out = tilt.measured_roll_output.Eval(tilt.GetMyContextFromRoot(sim.get_context()))
+    np.testing.assert_allclose(out, [0.01, 0.0, 0.0])
+    assert tilt.ToAutoDiffXd() is not None
+    with pytest.raises(ValueError, match="sample_period"):
+        SampledTiltSensor(0.0)
+
+
+def test_encoder_quantizes_and_friction_opposes_motion():
+    enc = Encoder(0.01, 0.005)
+    assert enc.quantize(0.0149) == pytest.approx(0.01)
+    assert enc.quantize(-0.016) == pytest.approx(-0.02)
+    assert enc.ToAutoDiffXd() is not None
+    with pytest.raises(ValueError, match="resolution"):
+        Encoder(0.0, 0.005)
+    fr = BoomMotorFriction(2.0)
+    ctx = fr.CreateDefaultContext()
+    fr.drive_torque_input.FixValue(ctx, [10.0])
+    fr.boom_rate_input.FixValue(ctx, [1.0])
+    assert fr.boom_torque_output.Eval(ctx)[0] == pytest.approx(8.0)
+    fr.boom_rate_input.FixValue(ctx, [-1.0])
+    assert fr.boom_torque_output.Eval(ctx)[0] == pytest.approx(12.0)
+    assert fr.ToAutoDiffXd() is not None
+
+
+def test_deck_motion_puts_the_pivot_where_the_platform_does():
+    """The equivalent (roll, heave, sway) reproduce the deck-fixed pivot's position; their
+    rates match finite differences of the pose along a leg trajectory."""
+    deck = PlatformDeckMotion(WRIST, CRANE.boom)
+    R = rotation_matrix(np.radians(1.5), 0.0, 0.0)
+    plunge, d3, _ = platform_pose(0.01, R, WRIST, (0.0, 0.0))
+    legs = inverse_kinematics(d3, plunge, WRIST)
+    alpha, heave, sway = deck.planar_pose(legs)
+    assert alpha == pytest.approx(np.radians(1.5), rel=1e-9)
+    b = CRANE.boom
+    x, y = pivot_motion((alpha, 0, 0), (heave, 0, 0), b.pivot_distance, b.pivot_angle,
+                        (sway, 0, 0))[0:2]
+    # Rigid rotation by alpha about G plus the heave, with the wrist's parasitic sway.
+    assert y == pytest.approx(b.pivot_distance * np.sin(b.pivot_angle + alpha) + heave)
+    assert abs(sway) < 1e-3 and abs(heave - 0.01) < 1e-3
+    # Rates: along a(t) = a0 + v t, compare with a finite difference of the pose.
+    v = np.array([0.02, -0.01, 0.015])
+    motion = deck.deck_motion(np.concatenate([legs, v, np.zeros(3)]))
+    h = 1e-6
+    fd = (deck.planar_pose(legs + v * h) - deck.planar_pose(legs - v * h)) / (2 * h)
+    np.testing.assert_allclose(motion[[1, 4, 7]], fd, rtol=1e-5, atol=1e-10)
+
+
+def test_experiment_at_rest_stays_at_rest():
+    handles = build_scale_experiment(CRANE, params.ShipMotion(), params.SCALE_CONTROL,
+                                     params.Sensors.ideal())
+    run = handles.simulate(2.0, integrator="runge_kutta2", max_step=1e-3)
+    assert np.max(np.abs(run.theta)) < 1e-9
+    assert np.max(np.abs(run.beta - CRANE.boom.luff_angle)) < 1e-9
+
+
+def test_rk2_matches_rk3_with_ideal_sensors():
+    motion = params.scale_model_resonant_motion()
+    h = build_scale_experiment(CRANE, motion, params.SCALE_CONTROL, params.Sensors.ideal())
+    rk2 = h.simulate(4.0, integrator="runge_kutta2", max_step=1e-3)
+    rk3 = h.simulate(4.0, accuracy=1e-7)
+    n = min(rk2.t.size, rk3.t.size)
+    assert np.max(np.abs(rk2.theta[:n] - rk3.theta[:n])) < 0.02 * np.max(np.abs(rk3.theta))
+
+
+def test_a_swing_into_the_boom_stops_the_run_and_says_when():
+    """A 60 deg boom and a 0.5 rad release inboard: the cargo meets the boom line."""
+    steep = params.scale_model(luff_angle=np.radians(60))
+    handles = build_scale_experiment(steep, params.ShipMotion(), None, params.Sensors.ideal())
+    run = handles.simulate(5.0, theta0=-0.5, integrator="runge_kutta2", max_step=1e-3)
+    assert run.strike_time is not None and run.strike_time < 1.0
+    assert run.t[-1] <= run.strike_time + 0.01
+
+
+def test_sensor_and_servo_parameters_are_validated():
+    with pytest.raises(ValueError, match="tilt_sample_rate"):
+        params.Sensors(tilt_sample_rate=0.0)
+    with pytest.raises(ValueError, match="friction"):
+        params.Sensors(friction=-1.0)
+    with pytest.raises(ValueError, match="torque_per_volt"):
+        params.BoomServo(torque_per_volt=0.0)
+    with pytest.raises(ValueError, match="control_period"):
+        build_scale_experiment(CRANE, params.ShipMotion(), params.DelayedFeedback(0.5, 0.55, 0.011),
+                               params.Sensors())
