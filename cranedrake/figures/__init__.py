@@ -29,6 +29,11 @@ FIGURES = {
 }
 
 
+#: Rough cost in seconds of each entry, so that the pool starts the longest first.
+COST = {"sensor_study": 100, "fig6_4": 45, "fig6_6": 45, "fig6_5": 20, "fig6_7": 15,
+        "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 10}
+
+
 def _run_one(name: str, out: str) -> list[FigureResult]:
     """A module's ``run`` returns one FigureResult or a list of them (one per thesis figure)."""
     result = import_module(FIGURES[name]).run(out)
@@ -46,11 +51,10 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
     out_path = Path(out)
     out_path.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    results: dict[str, FigureResult] = {}
+    by_entry: dict[str, list[FigureResult]] = {}
 
     def collect(name, figure_results):
-        for result in figure_results:
-            results[result.name] = result
+        by_entry[name] = figure_results
         echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
 
     if jobs == 1 or len(names) == 1:
@@ -58,9 +62,12 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
             collect(name, _run_one(name, str(out_path)))
     else:
         with ProcessPoolExecutor(max_workers=min(jobs, len(names))) as pool:
-            futures = {name: pool.submit(_run_one, name, str(out_path)) for name in names}
-            for name in names:
+            futures = {name: pool.submit(_run_one, name, str(out_path))
+                       for name in sorted(names, key=lambda n: -COST.get(n, 1))}
+            for name in sorted(names, key=lambda n: -COST.get(n, 1)):
                 collect(name, futures[name].result())
+    # In the order of FIGURES, whatever order they finished in.
+    results = {r.name: r for name in names for r in by_entry[name]}
     write_summary(out_path, results)
     return results
 

@@ -20,10 +20,12 @@ def run(out="results", points: int = 40) -> FigureResult:
     result = FigureResult("fig2_3", "Carpal-wrist workspace: reachable tilt vs plunge ratio", None)
     ratios = np.linspace(0.05, 0.99, points)
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    arrays = {"plunge_ratio": ratios}
     for rb in (0.667, PLATFORM_WRIST.base_ratio):
         wrist = CarpalWrist(PLATFORM_WRIST.leg_length, rb, PLATFORM_WRIST.home_plunge_ratio)
         tilt = np.degrees([max_tilt(wrist, r) for r in ratios])
         ax.plot(ratios, tilt, label=f"R_b = {rb}")
+        arrays[f"max_tilt_deg_Rb_{rb}"] = tilt
         home = np.degrees(max_tilt(wrist, PLATFORM_WRIST.home_plunge_ratio))
         result.rows.append(Row(f"max_tilt_at_home_plunge_deg_Rb_{rb}", float(home), "deg",
                                note=f"R_d = {PLATFORM_WRIST.home_plunge_ratio}"))
@@ -35,6 +37,8 @@ def run(out="results", points: int = 40) -> FigureResult:
     ax.legend()
     ax.set_title("Fig 2.3: Carpal-wrist workspace (dotted: the platform's home plunge)")
     save_figure(fig, out, "fig2_3", result)
+    np.savez_compressed(out / "fig2_3.npz", **arrays)
+    result.files.append("fig2_3.npz")
     return result
 
 

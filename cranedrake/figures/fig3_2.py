@@ -59,10 +59,13 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     result = FigureResult("fig3_2", "Euler angles: perturbation solution vs integration", horizon)
     fig, axes = plt.subplots(3, 2, figsize=(10, 7), sharex=True)
     worst = 0.0
+    arrays = {}
     for col, (case, (f1, f2)) in enumerate(CASES.items()):
         t, numeric = integrate_body_rates(A1, f1, A2, f2, horizon)
         analytic = np.array(euler_angles_perturbation(t, A1, 2 * np.pi * f1, A2, 2 * np.pi * f2))
         errors = np.max(np.abs(numeric - analytic), axis=1)
+        arrays.update({f"{case}.t": t, f"{case}.integrated": numeric,
+                       f"{case}.perturbation": analytic})
         for row, (name, err) in enumerate(zip(("phi", "theta", "psi"), errors)):
             ax = axes[row, col]
             ax.plot(t, np.degrees(numeric[row]), lw=1.0, label="integrated eq 3.8")
@@ -79,6 +82,8 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
                               note="largest |perturbation - integrated| over both cases"))
     fig.suptitle("Fig 3.2: Euler angles for sinusoidal roll and pitch rates (A1 = 5, A2 = 2.5 deg)")
     save_figure(fig, out, "fig3_2", result)
+    np.savez_compressed(out / "fig3_2.npz", **arrays)
+    result.files.append("fig3_2.npz")
     return result
 
 

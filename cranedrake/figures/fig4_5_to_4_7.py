@@ -70,6 +70,11 @@ def damping_ratio(poles) -> float:
     return float(np.min(-poles.real / np.abs(poles)))
 
 
+def _save(out, stem, result, **arrays):
+    np.savez_compressed(out / f"{stem}.npz", **arrays)
+    result.files.append(f"{stem}.npz")
+
+
 def run(out="results") -> list[FigureResult]:
     out = output_dir(out)
     drive = PLATFORM_DRIVE
@@ -83,8 +88,10 @@ def run(out="results") -> list[FigureResult]:
     # Fig 4.5
     r45 = FigureResult("fig4_5", "root loci for a = 1000, 500, 250", None)
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    loci = {"kd": kd_values}
     for ax, a in zip(axes, (1000.0, 500.0, 250.0)):
         roots = locus(a)
+        loci[f"poles_a{a:g}"] = roots
         ax.plot(roots.real, roots.imag, "k.", ms=1)
         ol = np.roots([m.resistance * m.inertia, m.torque_constant * m.back_emf_constant, 0])
         ax.plot(ol.real, ol.imag, "x", ms=8)
@@ -99,6 +106,7 @@ def run(out="results") -> list[FigureResult]:
     axes[0].set_ylabel("Im s [rad/s]")
     fig.suptitle("Fig 4.5: root loci of one platform axis under PD control (x poles, o zero)")
     save_figure(fig, out, "fig4_5", r45)
+    _save(out, "fig4_5", r45, **loci)
 
     # Fig 4.6
     a = drive.kp / drive.kd
@@ -138,6 +146,8 @@ def run(out="results") -> list[FigureResult]:
     ax.legend()
     ax.set_title(f"Fig 4.6: root locus, a = {a:g} (dotted: +-45 deg)")
     save_figure(fig, out, "fig4_6", r46)
+    _save(out, "fig4_6", r46, kd=kd_values, poles=roots, chosen=chosen, drake=drake_poles,
+          with_inductance=with_l)
 
     # Fig 4.7
     kl = drive.kd * drive.amplifier_gain * m.torque_constant
@@ -171,6 +181,8 @@ def run(out="results") -> list[FigureResult]:
     ax.legend()
     ax.set_title("Fig 4.7: step response, K_P = 1.95, K_D = 0.00244")
     save_figure(fig, out, "fig4_7", r47)
+    _save(out, "fig4_7", r47, t=t, eq_4_20=y, drake_t=data.sample_times(),
+          drake=data.data()[0])
     return [r45, r46, r47]
 
 
