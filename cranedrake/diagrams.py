@@ -93,11 +93,13 @@ class CraneDiagram:
         return context
 
     def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
-                 accuracy: float = 1e-7, integrator: str = "runge_kutta3") -> "CraneRun":
+                 accuracy: float = 1e-7, integrator: str = "runge_kutta3",
+                 progress=None) -> "CraneRun":
         """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds.
 
         ``integrator`` is a Drake integrator scheme name (error-controlled at ``accuracy``,
         steps at most T/20). The delay line's samples bound the step in a controlled run.
+        ``progress(t, horizon)``, if given, is called as the run advances.
         """
         if not (np.isfinite(horizon) and horizon > 0):
             raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
@@ -106,9 +108,23 @@ class CraneDiagram:
         scheme = ResetIntegratorFromFlags(simulator, integrator, self.crane.cargo.period / 20)
         scheme.set_target_accuracy(accuracy)
         simulator.Initialize()
-        simulator.AdvanceTo(horizon)
+        advance(simulator, horizon, progress)
         return CraneRun.from_logs(self, simulator.get_context(), horizon,
                                   scheme.get_num_steps_taken())
+
+
+def advance(simulator: Simulator, horizon: float, progress=None, chunks: int = 50) -> None:
+    """``simulator.AdvanceTo(horizon)``, in ``chunks`` steps calling ``progress(t, horizon)``
+    after each when a callback is given. Stops early if a monitor ended the run."""
+    if progress is None:
+        simulator.AdvanceTo(horizon)
+        return
+    start = simulator.get_context().get_time()
+    for i in range(1, chunks + 1):
+        status = simulator.AdvanceTo(start + (horizon - start) * i / chunks)
+        progress(simulator.get_context().get_time(), horizon)
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            break
 
 
 @dataclass
@@ -120,6 +136,7 @@ class CraneRun:
     theta: np.ndarray  # cable angle [rad]
     theta_dot: np.ndarray
     beta: np.ndarray  # boom angle relative to the deck [rad]
+    beta_dot: np.ndarray
     roll: np.ndarray
     heave: np.ndarray
     tip: np.ndarray  # (6, n): x, y, x', y', x'', y''
@@ -137,6 +154,7 @@ class CraneRun:
         return cls(horizon=horizon, t=t, theta=cable.data()[0].copy(),
                    theta_dot=cable.data()[1].copy(),
                    beta=log(handles.boom_log).data()[0].copy(),
+                   beta_dot=log(handles.boom_log).data()[1].copy(),
                    roll=log(handles.roll_log).data()[0].copy(),
                    heave=log(handles.heave_log).data()[0].copy(),
                    tip=log(handles.tip_log).data().copy(),
@@ -146,7 +164,7 @@ class CraneRun:
 
     def as_arrays(self) -> dict:
         out = {"t": self.t, "theta": self.theta, "theta_dot": self.theta_dot, "beta": self.beta,
-               "roll": self.roll, "heave": self.heave, "tip_x": self.tip[0], "tip_y": self.tip[1]}
+               "beta_dot": self.beta_dot, "roll": self.roll, "heave": self.heave, "tip_x": self.tip[0], "tip_y": self.tip[1]}
         if self.torque is not None:
             out["torque"] = self.torque
         return out
@@ -442,7 +460,7 @@ class ExperimentDiagram:
 
     def simulate(self, horizon: float, theta0: float = 0.0, accuracy: float = 1e-6,
                  stop_on_strike: bool = True, integrator: str = "runge_kutta3",
-                 max_step: float = 1e-3) -> ExperimentRun:
+                 max_step: float = 1e-3, progress=None) -> ExperimentRun:
         """Run; stops cleanly (and says when) if the cargo would strike the boom.
 
         ``integrator`` is a Drake scheme name; with a fixed-step scheme (``runge_kutta2``)
@@ -474,7 +492,7 @@ class ExperimentDiagram:
 
         if stop_on_strike:
             simulator.set_monitor(monitor)
-        simulator.AdvanceTo(horizon)
+        advance(simulator, horizon, progress)
         arrays = {}
         for name, logger in self.logs.items():
             log = logger.FindLog(simulator.get_context())

@@ -271,7 +271,8 @@ TACS_BOOM_MASS = 12_000.0
 BOOM_POLE_OVER_OMEGA0 = 5.0
 
 
-def _crane(boom: Boom, cargo: Cargo, pole_over_omega0: float) -> Crane:
+def design_crane(boom: Boom, cargo: Cargo, pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0) -> Crane:
+    """A crane whose boom PID puts its three poles at -pole_over_omega0 w0 (``PidGains.triple_pole``)."""
     probe = Crane(boom, cargo, PidGains(0.0, 0.0, 0.0))
     gains = PidGains.triple_pole(probe.effective_boom_inertia,
                                  pole_over_omega0 * cargo.natural_frequency)
@@ -290,7 +291,7 @@ def tacs1(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
     boom = Boom.from_offsets(TACS_CRANE2_OUTBOARD, pivot_height, length=TACS_BOOM_LENGTH,
                              luff_angle=luff_angle, mass=boom_mass)
     cargo = Cargo(cable_length=TACS_CABLE_LENGTH, damping=0.0, mass=TACS_CARGO_MASS)
-    return _crane(boom, cargo, pole_over_omega0)
+    return design_crane(boom, cargo, pole_over_omega0)
 
 
 def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
@@ -305,7 +306,7 @@ def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
     boom = Boom(pivot_distance=b.pivot_distance / SCALE, pivot_angle=b.pivot_angle,
                 length=b.length / SCALE, luff_angle=b.luff_angle, mass=b.mass / SCALE**3)
     cargo = Cargo(cable_length=ft(3.33), damping=0.01, mass=lb(3.0))  # 3.33 ft, 0.01 1/s, 3.0 lb
-    return _crane(boom, cargo, pole_over_omega0)
+    return design_crane(boom, cargo, pole_over_omega0)
 
 
 def tacs1_resonant_motion(crane: Crane, detuning: float = 0.0) -> ShipMotion:
@@ -329,7 +330,7 @@ TACS_CONTROL = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.01)
 SCALE_CONTROL = DelayedFeedback(gain=0.5, delay=0.55, sample_period=0.005)
 
 __all__ = [
-    "Boom", "Cargo", "Crane", "DelayedFeedback", "Harmonic", "PidGains", "ShipMotion",
+    "Boom", "Cargo", "Crane", "design_crane", "DelayedFeedback", "Harmonic", "PidGains", "ShipMotion",
     "SCALE", "SCALE_CONTROL", "TACS_CONTROL", "require", "replace", "scale_model",
     "scale_model_resonant_motion", "tacs1", "tacs1_resonant_motion",
 ]

@@ -95,12 +95,15 @@ def test_rk2_matches_rk3_with_ideal_sensors():
 
 
 def test_a_swing_into_the_boom_stops_the_run_and_says_when():
-    """A 60 deg boom and a 0.5 rad release inboard: the cargo meets the boom line."""
+    """A 60 deg boom, the cargo released 0.6 rad outboard: it swings back inboard and meets
+    the boom line (at theta = -(90 - 60) deg less the clearance) within half a period."""
     steep = params.scale_model(luff_angle=np.radians(60))
     handles = build_scale_experiment(steep, params.ShipMotion(), None, params.Sensors.ideal())
-    run = handles.simulate(5.0, theta0=-0.5, integrator="runge_kutta2", max_step=1e-3)
-    assert run.strike_time is not None and run.strike_time < 1.0
+    run = handles.simulate(5.0, theta0=0.6, integrator="runge_kutta2", max_step=1e-3)
+    half_period = steep.cargo.period / 2
+    assert run.strike_time is not None and 0.5 * half_period < run.strike_time < half_period
     assert run.t[-1] <= run.strike_time + 0.01
+    assert run.theta[-1] < -0.3
 
 
 def test_sensor_and_servo_parameters_are_validated():
