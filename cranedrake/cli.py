@@ -23,6 +23,95 @@ def _reproduce(args) -> int:
     return 0
 
 
+class Progress:
+    """A one-line progress display on a terminal's stderr, shown once a run has taken 2 s."""
+
+    def __init__(self, label: str, delay: float = 2.0):
+        self.label, self.delay = label, delay
+        self.start = time.perf_counter()
+        self.shown = False
+        self.enabled = sys.stderr.isatty()
+
+    def __call__(self, t: float, horizon: float) -> None:
+        if not self.enabled or time.perf_counter() - self.start < self.delay:
+            return
+        self.shown = True
+        pct = 100.0 * t / horizon
+        print(f"\r  {self.label}: {pct:5.1f} % (t = {t:.1f} of {horizon:g} s)", end="",
+              file=sys.stderr, flush=True)
+
+    def close(self):
+        if self.shown:
+            print(file=sys.stderr)
+
+
+def _simulate(args) -> int:
+    from .scenario import load_scenario
+    from .simulate import run_scenario
+
+    scenario = load_scenario(args.scenario)
+    print(f"cranedrake simulate: {scenario.name} ({scenario.horizon:g} s) -> {args.out}/",
+          flush=True)
+    progress = Progress(scenario.name)
+    try:
+        summary = run_scenario(scenario, args.out, progress=progress,
+                               echo=lambda m: (progress.close(), print(m, flush=True)))
+    finally:
+        progress.close()
+    for key, value in summary.items():
+        print(f"  {key:36s} {value:.6g}")
+    print(f"wrote {args.out}/{scenario.name}.csv, .npz, .png and _summary.json")
+    return 0
+
+
+def _stability(args) -> int:
+    import numpy as np
+
+    from . import stability
+
+    w0 = stability.omega0_from_length(args.length, args.gravity)
+    period = 2 * np.pi / w0
+    print(f"pendulum: l = {args.length:g} m, mu = {args.damping:g} 1/s, w0 = {w0:.5g} rad/s, "
+          f"T = {period:.5g} s")
+    if (args.gain is None) != (args.delay is None):
+        raise ValueError("give both --gain and --delay, or neither (for the chart)")
+    if args.gain is not None:
+        roots = stability.characteristic_roots(args.gain, args.delay, w0, args.damping)
+        right = roots[0]
+        print(f"k = {args.gain:g}, tau = {args.delay:g} s (tau/T = {args.delay / period:.4f}):")
+        print(f"  rightmost root  {right.real:+.6g} {right.imag:+.6g}i 1/s; damping "
+              f"{-right.real:.6g} 1/s, damping ratio {-right.real / abs(right):.4g}"
+              + ("  (UNSTABLE)" if right.real > 0 else ""))
+        for r in roots[1:args.roots]:
+            print(f"  next root       {r.real:+.6g} {r.imag:+.6g}i 1/s")
+        tau_best, damp_best = stability.best_delay(args.gain, w0, args.damping)
+        print(f"  best delay for this k: tau = {tau_best:.5g} s (tau/T = {tau_best / period:.4f}),"
+              f" damping {damp_best:.5g} 1/s")
+        return 0
+    from .figures._common import output_dir, plt
+
+    out = output_dir(args.out)
+    k = np.linspace(0.0, 0.95, 120)
+    tau = np.linspace(0.01, 2.0, 160) * period
+    dmap = stability.damping_map(k, tau, w0, args.damping)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    cs = ax.contourf(tau / period, k, np.where(dmap.damping > 0, dmap.damping, np.nan), 12,
+                     cmap="Greys")
+    ax.contourf(tau / period, k, (dmap.damping < 0).astype(float), levels=[0.5, 1.5],
+                colors=["#e8a0a0"])
+    fig.colorbar(cs, ax=ax, label="damping -Re(s) [1/s]")
+    ax.set_xlabel("tau / T")
+    ax.set_ylabel("gain k")
+    ax.set_title(f"l = {args.length:g} m, mu = {args.damping:g} 1/s (red: unstable)")
+    path = out / "stability_chart.png"
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    first = stability.first_instability_delay(0.05, w0, args.damping, 2 * period)
+    print(f"  k = 0.05 first loses stability at tau = {first:.5g} s (tau/T = {first / period:.4f})")
+    print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cranedrake",
@@ -36,6 +125,26 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--only", default="", help="comma-separated figure names, e.g. fig6_5")
     rep.add_argument("--jobs", type=int, default=2, help="worker processes (default: 2)")
     rep.set_defaults(func=_reproduce)
+    sim = sub.add_parser("simulate", help="run a scenario file (see scenarios/)",
+                         description="Run a YAML scenario: writes CSV, NPZ, a figure and a "
+                                     "summary (peak and RMS cable angle, reduction against "
+                                     "the same scenario uncontrolled, boom travel and rate).")
+    sim.add_argument("scenario", help="the scenario file, e.g. scenarios/tacs_fig6_5_controlled.yaml")
+    sim.add_argument("--out", default="results", help="output folder (default: results/)")
+    sim.set_defaults(func=_simulate)
+    stab = sub.add_parser("stability", help="stability chart, or the roots at one (k, tau)",
+                          description="Linear stability of the delayed-feedback loop (eq 5.6): "
+                                      "with --gain and --delay, the rightmost roots and the "
+                                      "damping; otherwise the chart over (k, tau / T).")
+    stab.add_argument("--length", type=float, required=True, help="cable length l [m]")
+    stab.add_argument("--damping", type=float, default=0.0, help="mu [1/s] (default 0)")
+    stab.add_argument("--gravity", type=float, default=9.81456,
+                      help="g [m/s^2] (default: the thesis's 32.2 ft/s^2)")
+    stab.add_argument("--gain", type=float, help="feedback gain k, |k| < 1")
+    stab.add_argument("--delay", type=float, help="delay tau [s]")
+    stab.add_argument("--roots", type=int, default=4, help="roots to list (default 4)")
+    stab.add_argument("--out", default="results", help="output folder for the chart")
+    stab.set_defaults(func=_stability)
     return parser
 
 
@@ -44,8 +153,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, TypeError, OSError) as exc:
-        print(f"cranedrake: error: {exc}", file=sys.stderr)
+    except (ValueError, TypeError, OSError, RuntimeError) as exc:
+        # A user's mistake (a bad scenario, an out-of-range value, an unreachable target, a
+        # pose outside the workspace) ends in one line, not a traceback.
+        message = " ".join(str(exc).split())
+        print(f"cranedrake: error: {message}", file=sys.stderr)
         return 2
 
 

@@ -1,0 +1,97 @@
+"""Scenario files: every example loads and runs on a short horizon; malformed files give one
+named error; the `simulate` and `stability` commands."""
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from cranedrake.cli import main
+from cranedrake.scenario import ScenarioError, load_scenario, parse_scenario
+from cranedrake.simulate import run_scenario
+
+SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
+BASE = {"name": "t", "crane": {"preset": "scale_model"},
+        "sea": {"roll": {"amplitude_deg": 1.0, "frequency_hz": 0.5}},
+        "controller": {"type": "delayed_feedback", "gain": 0.5, "delay_s": 0.55,
+                       "sample_period_s": 0.005}, "horizon_s": 10}
+
+
+def test_there_is_an_example_per_thesis_case():
+    names = {p.stem for p in SCENARIOS}
+    assert {"tacs_fig6_3_resonant", "tacs_fig6_3_detuned", "tacs_fig6_5_controlled",
+            "tacs_fig6_7_release", "scale_fig6_7_release", "scale_fig6_4_platform",
+            "scale_fig6_6_platform"} <= names
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
+def test_example_loads_and_runs_on_a_short_horizon(path, tmp_path):
+    from dataclasses import replace
+
+    scenario = load_scenario(path)
+    short = replace(scenario, horizon=min(scenario.horizon, 2.0 if scenario.platform else 20.0))
+    summary = run_scenario(short, tmp_path, echo=lambda m: None)
+    assert summary["peak_cable_angle_rad"] >= 0
+    assert (tmp_path / f"{scenario.name}.csv").exists()
+    assert (tmp_path / f"{scenario.name}.png").exists()
+    saved = json.loads((tmp_path / f"{scenario.name}_summary.json").read_text())
+    assert saved["horizon_s"] == pytest.approx(short.horizon, rel=1e-3)
+    if scenario.feedback is not None:
+        assert "peak_reduction_pct" in saved
+
+
+def _with(**changes):
+    data = yaml.safe_load(yaml.safe_dump(BASE))
+    for dotted, value in changes.items():
+        node = data
+        *parents, last = dotted.split(".")
+        for key in parents:
+            node = node[key]
+        if value is KeyError:
+            del node[last]
+        else:
+            node[last] = value
+    return data
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"horizon_s": KeyError}, r"^horizon_s: missing"),
+    ({"horizon_s": "long"}, r"^horizon_s: expected a horizon"),
+    ({"horizon_s": -5}, r"^horizon_s: -5 is out of range"),
+    ({"colour": "red"}, r"^colour: unknown key; allowed here:"),
+    ({"crane.preset": "liebherr"}, r"^crane.preset: expected one of tacs1 \| scale_model"),
+    ({"crane.cable_length_m": 0}, r"^crane.cable_length_m: 0 is out of range; allowed: a cable"),
+    ({"crane.boom_length": 3}, r"^crane.boom_length: unknown key"),
+    ({"controller.gain": 1.2}, r"^controller.gain: 1.2 is out of range; allowed: a gain k with \|k\| < 1"),
+    ({"controller.delay_s": 0.553}, r"^controller: delay tau must be a whole number"),
+    ({"sea.roll.frequency_hz": True}, r"^sea.roll.frequency_hz: expected a frequency"),
+    ({"sea.roll": [1, 2]}, r"^sea.roll: must be a mapping"),
+    ({"boom": "fixed"}, r"^boom: fixed cannot follow a controller"),
+    ({"sensors": {"friction_Nm": 1}}, r"^sensors: only used with platform: true"),
+])
+def test_malformed_scenarios_name_the_field(changes, message):
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario(_with(**changes))
+
+
+def test_bad_yaml_and_cli_errors_are_one_line(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\ncrane: [1, 2\n")
+    with pytest.raises(ScenarioError, match="not valid YAML at line"):
+        load_scenario(bad)
+    assert main(["simulate", str(bad), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("cranedrake: error:") and err.count("\n") == 1
+    assert main(["stability", "--length", "0"]) == 2
+    assert "cable length l must be > 0" in capsys.readouterr().err
+
+
+def test_stability_command(tmp_path, capsys):
+    assert main(["stability", "--length", "1.015", "--damping", "0.01", "--gain", "0.5",
+                 "--delay", "0.55"]) == 0
+    out = capsys.readouterr().out
+    assert "rightmost root  -0.6086" in out and "best delay" in out
+    assert main(["stability", "--length", "1.015", "--damping", "0.01", "--out",
+                 str(tmp_path)]) == 0
+    assert (tmp_path / "stability_chart.png").exists()
