@@ -18,7 +18,7 @@ def _reproduce(args) -> int:
                         echo=lambda msg: print(msg, flush=True))
     for result in results.values():
         result.print()
-    print(f"wrote {args.out}/summary.md and {args.out}/summary.json "
+    print(f"wrote {args.out}/summary.md, {args.out}/summary.json and {args.out}/report.html "
           f"in {time.perf_counter() - start:.1f} s")
     return 0
 

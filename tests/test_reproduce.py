@@ -95,3 +95,48 @@ def test_ci_runs_the_readme_test_command():
     commands = [line for line in readme[:6] if line.startswith("python3 -m venv")]
     assert len(commands) == 2 and "cranedrake reproduce" in commands[0]
     assert commands[1] in (ROOT / ".ci" / "run").read_text().splitlines()
+
+
+def _chromium():
+    import shutil
+
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def _open_in_chromium(url: str, tmp_path) -> tuple[str, list[str]]:
+    """Load a page in headless Chromium; returns (its DOM, its console errors)."""
+    chromium = _chromium()
+    proc = subprocess.run(
+        [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+         "--no-first-run", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", f"--user-data-dir={tmp_path}", "--enable-logging=stderr", "--v=0",
+         "--virtual-time-budget=5000", "--dump-dom", url],
+        capture_output=True, text=True, timeout=120)
+    console = [line for line in proc.stderr.splitlines() if ":CONSOLE" in line]
+    benign = ("GL Driver Message", "software WebGL has been deprecated")
+    errors = [line for line in console
+              if any(w in line for w in ("Uncaught", "Error", "Failed", "not defined"))
+              and not any(b in line for b in benign)]
+    return proc.stdout, errors
+
+
+@pytest.mark.skipif(_chromium() is None,
+                    reason="headless Chromium is not installed (.ci/run installs Debian's "
+                           "chromium when it can); the report and animations are not opened")
+def test_report_and_animations_load_in_headless_chromium(reproduced, tmp_path):
+    out, _ = reproduced
+    report = out / "report.html"
+    dom, errors = _open_in_chromium(report.as_uri(), tmp_path / "report")
+    assert errors == []
+    assert "cranedrake: the thesis reproduced" in dom
+    for figure in ("fig5_3.png", "fig6_5.png", "fig6_6.png", "diagram_crane"):
+        assert figure in dom
+    for name in ("animation_tacs_controlled.html", "animation_tacs_uncontrolled.html"):
+        assert name in dom
+        page, errors = _open_in_chromium((out / name).as_uri(), tmp_path / name)
+        assert errors == []
+        assert "<canvas" in page  # three.js drew the scene

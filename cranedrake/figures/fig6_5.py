@@ -18,7 +18,8 @@ from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs,
 HORIZON = 600.0  # s, about 57 pendulum periods
 
 
-def run(out="results", horizon: float = HORIZON) -> FigureResult:
+def run(out="results", horizon: float = HORIZON, animate: bool = True) -> FigureResult:
+    """Also saves the 3D animations of both runs (``report.crane_animation``) if ``animate``."""
     out = output_dir(out)
     crane = params.tacs1()
     motion = params.tacs1_resonant_motion(crane)
@@ -61,6 +62,13 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     fig.suptitle("Fig 6.5: T-ACS crane at the resonant frequencies")
     save_figure(fig, out, "fig6_5", result)
     save_runs(out, "fig6_5", runs, result)
+    if animate:
+        from ..report import crane_animation
+
+        for name in ("uncontrolled", "controlled"):
+            path = crane_animation(runs[name], crane, out / f"animation_tacs_{name}.html",
+                                   title=f"T-ACS crane, {name} (Fig 6.5)")
+            result.files.append(path.name)
     return result
 
 
