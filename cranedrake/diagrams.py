@@ -75,9 +75,7 @@ class CraneDiagram:
         if self.feedback is not None and self.delay is None:  # open loop: fix the input
             self.diagram.get_input_port().FixValue(context, [theta0, 0.0, 0.0])
         if self.delay is not None:
-            delay_context = self.delay.GetMyMutableContextFromRoot(context)
-            steps = self.feedback.delay_steps + 1  # DiscreteTimeDelay holds N + 1 samples
-            delay_context.SetDiscreteState(0, np.tile([theta0, 0.0, 0.0], steps))
+            _fill_delay_line(context, self.delay, self.feedback, theta0)
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         if self.drive is BoomDrive.PID:
             self.plant.set_state(plant_context, 0.0, theta0, 0.0, theta_dot0)
@@ -111,6 +109,21 @@ class CraneDiagram:
         advance(simulator, horizon, progress)
         return CraneRun.from_logs(self, simulator.get_context(), horizon,
                                   scheme.get_num_steps_taken())
+
+
+def _fill_delay_line(context, delay, feedback, theta0):
+    """The constant history theta = theta0, theta' = theta'' = 0 in a DiscreteTimeDelay,
+    which holds N + 1 samples."""
+    delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
+        0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1))
+
+
+def _set_platform_home(context, reference, motors, home_leg_angle, reduction):
+    """The platform at rest at home: the leg reference's history and the motors' state."""
+    home = np.full(3, home_leg_angle)
+    reference.set_initial_position(reference.GetMyMutableContextFromRoot(context), home)
+    motors.GetMyMutableContextFromRoot(context).SetContinuousState(
+        np.concatenate([reduction * home, np.zeros(3)]))
 
 
 def advance(simulator: Simulator, horizon: float, progress=None, chunks: int = 50) -> None:
@@ -284,11 +297,8 @@ class PlatformDiagram:
         if not (np.isfinite(horizon) and horizon > 0):
             raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
         context = self.diagram.CreateDefaultContext()
-        home = np.full(3, self.home_leg_angle)
-        self.reference.set_initial_position(
-            self.reference.GetMyMutableContextFromRoot(context), home)
-        self.motors.GetMyMutableContextFromRoot(context).SetContinuousState(
-            np.concatenate([self.reduction * home, np.zeros(3)]))
+        _set_platform_home(context, self.reference, self.motors, self.home_leg_angle,
+                           self.reduction)
         simulator = Simulator(self.diagram, context)
         simulator.get_mutable_integrator().set_target_accuracy(accuracy)
         simulator.AdvanceTo(horizon)
@@ -429,15 +439,10 @@ class ExperimentDiagram:
         """Platform at home, boom at rest at its reference, the delay line filled with
         theta0, the PID's integrator at the command that holds the boom."""
         context = self.diagram.CreateDefaultContext()
-        home = np.full(3, self.home_leg_angle)
-        self.reference.set_initial_position(
-            self.reference.GetMyMutableContextFromRoot(context), home)
-        self.motors.GetMyMutableContextFromRoot(context).SetContinuousState(
-            np.concatenate([self.reduction * home, np.zeros(3)]))
+        _set_platform_home(context, self.reference, self.motors, self.home_leg_angle,
+                           self.reduction)
         if self.delay is not None:
-            steps = self.feedback.delay_steps + 1
-            self.delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
-                0, np.tile([theta0, 0.0, 0.0], steps))
+            _fill_delay_line(context, self.delay, self.feedback, theta0)
         beta0 = self.crane.boom.luff_angle
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         self.plant.set_state(plant_context, beta0, theta0)
