@@ -547,7 +547,7 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
     ``clearance``: the cargo strikes the boom when its centre comes this close to the boom's
     centre line (default 2 in of cargo half-height + 1 in of boom half-width).
     """
-    from pydrake.systems.primitives import Adder, Demultiplexer, Gain, Multiplexer
+    from pydrake.systems.primitives import Adder, Gain, Multiplexer
 
     from .params import PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, PidGains, Sensors
     from .systems.platform_deck import LegStates, PlatformDeckMotion

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .diagrams import BoomDrive, build_crane_diagram, build_scale_experiment
+from .diagrams import build_crane_diagram, build_scale_experiment
 from .metrics import peak, reduction_pct
 from .scenario import Scenario
 

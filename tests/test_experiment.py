@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import ConstantVectorSource
 
 from cranedrake import params
-from cranedrake.carpal_wrist import home_leg_angle, inverse_kinematics
+from cranedrake.carpal_wrist import inverse_kinematics
 from cranedrake.diagrams import build_scale_experiment
 from cranedrake.kinematics import pivot_motion
 from cranedrake.rotation import rotation_matrix

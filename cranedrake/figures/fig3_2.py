@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
 from ..euler_perturbation import euler_angles_perturbation
 from ..systems import EulerRateIntegrator
