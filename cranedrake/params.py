@@ -18,7 +18,7 @@ are marked ``ASSUMPTION`` below.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 from .units import THESIS_GRAVITY, deg, ft, inch, lb
 
@@ -331,7 +331,7 @@ SCALE_CONTROL = DelayedFeedback(gain=0.5, delay=0.55, sample_period=0.005)
 
 __all__ = [
     "Boom", "Cargo", "Crane", "design_crane", "DelayedFeedback", "Harmonic", "PidGains", "ShipMotion",
-    "SCALE", "SCALE_CONTROL", "TACS_CONTROL", "require", "replace", "scale_model",
+    "SCALE", "SCALE_CONTROL", "TACS_CONTROL", "require", "scale_model",
     "scale_model_resonant_motion", "tacs1", "tacs1_resonant_motion",
 ]
 
