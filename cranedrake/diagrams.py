@@ -118,12 +118,19 @@ def _fill_delay_line(context, delay, feedback, theta0):
         0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1))
 
 
-def _set_platform_home(context, reference, motors, home_leg_angle, reduction):
-    """The platform at rest at home: the leg reference's history and the motors' state."""
+def _set_platform_home(diagram, context, reference, motors, home_leg_angle, reduction):
+    """The platform at rest at home: the leg reference's history, the motors' state, and
+    (when present) the motor encoders' readings and the gearheads' backlash state."""
     home = np.full(3, home_leg_angle)
     reference.set_initial_position(reference.GetMyMutableContextFromRoot(context), home)
     motors.GetMyMutableContextFromRoot(context).SetContinuousState(
         np.concatenate([reduction * home, np.zeros(3)]))
+    for system in diagram.GetSystems():
+        if system.get_name() == "motor_encoders":
+            q = [system.quantize(reduction * a) for a in home]
+            system.GetMyMutableContextFromRoot(context).SetDiscreteState(np.concatenate([q, q]))
+        elif system.get_name() == "gearhead_backlash":
+            system.GetMyMutableContextFromRoot(context).SetDiscreteState(home)
 
 
 def advance(simulator: Simulator, horizon: float, progress=None, chunks: int = 50) -> None:
@@ -297,8 +304,8 @@ class PlatformDiagram:
         if not (np.isfinite(horizon) and horizon > 0):
             raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
         context = self.diagram.CreateDefaultContext()
-        _set_platform_home(context, self.reference, self.motors, self.home_leg_angle,
-                           self.reduction)
+        _set_platform_home(self.diagram, context, self.reference, self.motors,
+                           self.home_leg_angle, self.reduction)
         simulator = Simulator(self.diagram, context)
         simulator.get_mutable_integrator().set_target_accuracy(accuracy)
         simulator.AdvanceTo(horizon)
@@ -335,9 +342,9 @@ def build_platform_diagram(motion: ShipMotion, wrist=None, drive=None, cg_offset
         raise ValueError(f"log_period must be > 0 s; got {log_period!r}")
     builder = DiagramBuilder()
     p = _add_platform(builder, motion, wrist, drive, cg_offset, control_period)
-    euler, ik, pose, gear, fk, pd = p["euler"], p["ik"], p["pose"], p["gear"], p["fk"], p["pd"]
+    euler, ik, pose, fk, pd = p["euler"], p["ik"], p["pose"], p["fk"], p["pd"]
     ports = {"euler_angles": euler.euler_angles_output, "desired_legs": ik.leg_angles_output,
-             "actual_legs": gear.get_output_port(), "desired_normal": pose.deck_normal_output,
+             "actual_legs": p["legs"], "desired_normal": pose.deck_normal_output,
              "desired_plunge": pose.plunge_output, "achieved_normal": fk.deck_normal_output,
              "achieved_plunge": fk.plunge_output, "parasitic": pose.parasitic_output,
              "voltage": pd.get_output_port_control()}
@@ -386,16 +393,36 @@ def _add_platform(builder, motion, wrist, drive, cg_offset, control_period) -> d
     amp = builder.AddNamedSystem("amplifiers", make_amplifier(drive))
     motors = builder.AddNamedSystem("motors", make_motors(drive.motor))
     builder.Connect(to_motor.get_output_port(), pd.get_input_port_desired_state())
-    builder.Connect(motors.get_output_port(), pd.get_input_port_estimated_state())
+    if drive.encoder_resolution is None:
+        builder.Connect(motors.get_output_port(), pd.get_input_port_estimated_state())
+    else:  # the PD sees quantized motor angles and their differenced rates
+        from .systems.sensors import Encoder
+
+        angles = builder.AddNamedSystem("motor_angles", MatrixGain(np.eye(3, 6)))
+        builder.Connect(motors.get_output_port(), angles.get_input_port())
+        encoders = builder.AddNamedSystem("motor_encoders", Encoder(
+            drive.encoder_resolution, control_period, 3))
+        builder.Connect(angles.get_output_port(), encoders.angle_input)
+        measured = builder.AddNamedSystem("measured_motor_state", MatrixGain(np.eye(6, 9)))
+        builder.Connect(encoders.measured_output, measured.get_input_port())
+        builder.Connect(measured.get_output_port(), pd.get_input_port_estimated_state())
     builder.Connect(pd.get_output_port_control(), amp.get_input_port())
     builder.Connect(amp.get_output_port(), motors.get_input_port())
     gear = builder.AddNamedSystem(
         "gearheads", MatrixGain(np.hstack([np.eye(3) / drive.reduction, np.zeros((3, 3))])))
     builder.Connect(motors.get_output_port(), gear.get_input_port())
+    legs = gear.get_output_port()
+    if drive.backlash > 0:
+        from .systems.sensors import Backlash
+
+        lash = builder.AddNamedSystem("gearhead_backlash",
+                                      Backlash(drive.backlash, control_period, 3))
+        builder.Connect(legs, lash.u_input)
+        legs = lash.y_output
     fk = builder.AddNamedSystem("wrist_fk", WristForwardKinematics(wrist))
-    builder.Connect(gear.get_output_port(), fk.leg_angles_input)
-    return dict(ship=ship, euler=euler, pose=pose, ik=ik, reference=reference, pd=pd, amplifiers=amp,
-                motors=motors, gear=gear, fk=fk, home=home_leg_angle(wrist))
+    builder.Connect(legs, fk.leg_angles_input)
+    return dict(ship=ship, euler=euler, pose=pose, ik=ik, reference=reference, pd=pd,
+                amplifiers=amp, motors=motors, legs=legs, fk=fk, home=home_leg_angle(wrist))
 
 
 # ---------------------------------------------------------------------------------------
@@ -439,8 +466,8 @@ class ExperimentDiagram:
         """Platform at home, boom at rest at its reference, the delay line filled with
         theta0, the PID's integrator at the command that holds the boom."""
         context = self.diagram.CreateDefaultContext()
-        _set_platform_home(context, self.reference, self.motors, self.home_leg_angle,
-                           self.reduction)
+        _set_platform_home(self.diagram, context, self.reference, self.motors,
+                           self.home_leg_angle, self.reduction)
         if self.delay is not None:
             _fill_delay_line(context, self.delay, self.feedback, theta0)
         beta0 = self.crane.boom.luff_angle

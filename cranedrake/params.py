@@ -405,8 +405,18 @@ class LegDrive:
     linkage_ratio: float = 1.0
     kp: float = 1.95
     kd: float = 0.00244
+    #: Optional non-idealities (section 2.4), off by default: the motor encoders' resolution
+    #: [rad of motor shaft] (the thesis's 0.09 deg: ``PLATFORM_ENCODER``) and the gearheads'
+    #: backlash [rad of leg] (0.17 deg: ``PLATFORM_BACKLASH``).
+    encoder_resolution: float | None = None
+    backlash: float = 0.0
 
     def __post_init__(self):
+        if self.encoder_resolution is not None:
+            require(_finite(self.encoder_resolution) and self.encoder_resolution > 0,
+                    "encoder_resolution", "> 0 rad, or None", self.encoder_resolution)
+        require(_finite(self.backlash) and self.backlash >= 0, "backlash", ">= 0 rad",
+                self.backlash)
         for name in ("amplifier_gain", "gear_ratio", "linkage_ratio"):
             v = getattr(self, name)
             require(_finite(v) and v > 0, name, "> 0", v)
@@ -420,6 +430,8 @@ class LegDrive:
 
 
 PLATFORM_DRIVE = LegDrive()
+PLATFORM_ENCODER = deg(0.09)  # 1000-line encoders, section 2.4
+PLATFORM_BACKLASH = deg(0.17)  # Bayside PG-142-100 backlash, section 2.4
 
 
 # ---------------------------------------------------------------------------------------

@@ -116,3 +116,44 @@ def test_sensor_and_servo_parameters_are_validated():
     with pytest.raises(ValueError, match="control_period"):
         build_scale_experiment(CRANE, params.ShipMotion(), params.DelayedFeedback(0.5, 0.55, 0.011),
                                params.Sensors())
+
+
+def test_backlash_follows_only_past_the_gap():
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from cranedrake.systems.sensors import Backlash
+
+    builder = DiagramBuilder()
+    src = builder.AddSystem(ConstantVectorSource(np.zeros(1)))
+    lash = builder.AddSystem(Backlash(0.1, 0.001))
+    builder.Connect(src.get_output_port(), lash.u_input)
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    src_ctx = src.GetMyMutableContextFromRoot(ctx)
+    sim = Simulator(diagram, ctx)
+    for x, expected in ((0.04, 0.0), (0.2, 0.15), (0.17, 0.15), (0.0, 0.05)):
+        src.get_mutable_source_value(src_ctx).SetFromVector([x])
+        sim.AdvanceTo(sim.get_context().get_time() + 0.0015)
+        y = lash.y_output.Eval(lash.GetMyContextFromRoot(sim.get_context()))[0]
+        assert y == pytest.approx(expected), x
+    assert lash.ToAutoDiffXd() is not None
+
+
+def test_platform_with_encoders_and_backlash():
+    """At rest the legs stay home; under the Fig 4.9 motion the backlash adds at most its
+    half-width to the tracking error (the encoders' 0.0009 deg at the leg hardly matter)."""
+    from dataclasses import replace
+
+    from cranedrake.diagrams import build_platform_diagram
+    from cranedrake.figures.fig4_9 import MOTION
+
+    drive = replace(params.PLATFORM_DRIVE, encoder_resolution=params.PLATFORM_ENCODER,
+                    backlash=params.PLATFORM_BACKLASH)
+    rest = build_platform_diagram(params.ShipMotion(), drive=drive).simulate(0.3)
+    np.testing.assert_allclose(rest["actual_legs"], np.arcsin(0.875), atol=1e-12)
+    ideal = build_platform_diagram(MOTION).simulate(2.0)
+    real = build_platform_diagram(MOTION, drive=drive).simulate(2.0)
+    e_ideal = np.max(np.abs(ideal["actual_legs"] - ideal["desired_legs"]))
+    e_real = np.max(np.abs(real["actual_legs"] - real["desired_legs"]))
+    assert e_real <= e_ideal + params.PLATFORM_BACKLASH / 2 + 1e-3
+    assert e_real != e_ideal

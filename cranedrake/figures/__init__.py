@@ -31,7 +31,7 @@ FIGURES = {
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
 COST = {"sensor_study": 100, "fig6_4": 45, "fig6_6": 45, "fig6_5": 20, "fig6_7": 15,
-        "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 10}
+        "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 
 
 def _run_one(name: str, out: str) -> list[FigureResult]:

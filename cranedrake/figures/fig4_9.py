@@ -6,7 +6,8 @@ crane on the platform. The full diagram (``diagrams.build_platform_diagram``): i
 pose, IK, three PD-amplifier-motor-gearhead loops, forward kinematics of the actual legs.
 Reports the tracking error per leg, the achieved deck pose against the asked one (normal,
 plunge), the heading (twist) error the wrist's symmetry leaves, and the parasitic surge and
-sway of eq 3.41.
+sway of eq 3.41; then the tracking and pose errors again with the optional non-idealities of
+section 2.4 (encoder resolution, gearhead backlash).
 """
 
 from __future__ import annotations
@@ -15,7 +16,10 @@ import numpy as np
 
 from ..carpal_wrist import home_leg_angle, midjoints, twist_error
 from ..diagrams import build_platform_diagram
-from ..params import PLATFORM_WRIST, Harmonic, ShipMotion
+from dataclasses import replace
+
+from ..params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
+                      Harmonic, ShipMotion)
 from ..rotation import rotation_matrix
 from ..units import deg, inch
 from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
@@ -38,6 +42,12 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     normal_err = float(np.max(np.arccos(cosang)))
     plunge_err = float(np.max(np.abs(logs["achieved_plunge"] - logs["desired_plunge"])))
     twist = max(abs(twist_error(rotation_matrix(*e))) for e in logs["euler_angles"].T)
+    # The same with the encoders' 0.09 deg and the gearheads' 0.17 deg backlash (section 2.4).
+    real = replace(PLATFORM_DRIVE, encoder_resolution=PLATFORM_ENCODER, backlash=PLATFORM_BACKLASH)
+    real_logs = build_platform_diagram(MOTION, wrist, real, cg_offset=cg).simulate(horizon)
+    real_err = np.max(np.abs(real_logs["actual_legs"] - real_logs["desired_legs"]))
+    real_cos = np.clip(np.sum(real_logs["achieved_normal"] * real_logs["desired_normal"], axis=0),
+                       -1, 1)
     result = FigureResult("fig4_9", "platform tracking: actual vs desired leg angles", horizon)
     result.rows = [Row("max_tracking_error_rad", float(per_leg.max()), "rad",
                        note="largest over the three legs")]
@@ -52,6 +62,10 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
         Row("max_parasitic_surge_m", float(np.max(np.abs(logs["parasitic"][0]))), "m"),
         Row("max_parasitic_sway_m", float(np.max(np.abs(logs["parasitic"][1]))), "m"),
         Row("max_amplifier_input_V", float(np.max(np.abs(logs["voltage"]))), "V"),
+        Row("max_tracking_error_encoder_backlash_rad", float(real_err), "rad",
+            note="0.09 deg encoders, 0.17 deg backlash"),
+        Row("max_deck_normal_error_encoder_backlash_rad", float(np.max(np.arccos(real_cos))),
+            "rad"),
     ]
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     for i, ax in enumerate(axes):

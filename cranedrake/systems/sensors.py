@@ -64,40 +64,46 @@ SampledTiltSensor = SampledTiltSensor_[None]
 @TemplateSystem.define("Encoder_", T_list=SCALARS)
 def Encoder_(T):
     class Impl(LeafSystem_[T]):
-        """An optical encoder read every ``sample_period``: the angle quantized to
+        """Optical encoders read every ``sample_period``: each angle quantized to
         ``resolution`` (e.g. 2 pi / 4000 for a 1000-line encoder read in quadrature).
 
-        Input ``angle`` [rad]; output ``measured`` [q_k, (q_k - q_{k-1}) / T_s, 0]. The
+        Input ``angle`` [n angles, rad]; output ``measured`` [q (n), (q_k - q_{k-1}) / T_s (n),
+        0 (n)]: the readings, their rates by backward difference, no acceleration. The
         quantization is piecewise constant, so its derivative (AutoDiffXd) is zero.
         """
 
-        def _construct(self, resolution: float, sample_period: float, converter=None):
+        def _construct(self, resolution: float, sample_period: float, size: int = 1,
+                       converter=None):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(resolution) and resolution > 0):
                 raise ValueError(f"encoder resolution must be > 0 rad; got {resolution!r}")
             _check_period(sample_period)
-            self.resolution = resolution
-            self.sample_period = sample_period
-            self.angle_input = self.DeclareVectorInputPort("angle", 1)
-            self.DeclareDiscreteState(2)
+            self.resolution, self.sample_period, self.size = resolution, sample_period, size
+            self.angle_input = self.DeclareVectorInputPort("angle", size)
+            self.DeclareDiscreteState(2 * size)  # [q_k, q_{k-1}]
             self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self.Sample)
             self.measured_output = self.DeclareVectorOutputPort(
-                "measured", 3, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()})
+                "measured", 3 * size, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()})
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.resolution, other.sample_period, converter=converter)
+            Impl._construct(self, other.resolution, other.sample_period, other.size,
+                            converter=converter)
 
         def quantize(self, angle):
             return self.resolution * round(_value(angle) / self.resolution)
 
         def Sample(self, context, discrete_state):
             old = context.get_discrete_state_vector().CopyToVector()
-            q = self.quantize(self.angle_input.Eval(context)[0])
-            discrete_state.get_mutable_vector().SetFromVector(np.array([q + 0.0 * old[0], old[0]]))
+            n = self.size
+            q = [self.quantize(a) + 0.0 * old[0] for a in self.angle_input.Eval(context)]
+            discrete_state.get_mutable_vector().SetFromVector(np.concatenate([q, old[:n]]))
 
         def CalcMeasured(self, context, output):
-            q, q_prev = context.get_discrete_state_vector().CopyToVector()
-            output.SetFromVector(np.array([q, (q - q_prev) / self.sample_period, 0.0 * q]))
+            x = context.get_discrete_state_vector().CopyToVector()
+            n = self.size
+            q, q_prev = x[:n], x[n:]
+            output.SetFromVector(np.concatenate([q, (q - q_prev) / self.sample_period,
+                                                 0.0 * q]))
 
     return Impl
 
@@ -144,3 +150,45 @@ def BoomMotorFriction_(T):
 
 
 BoomMotorFriction = BoomMotorFriction_[None]
+
+
+@TemplateSystem.define("Backlash_", T_list=SCALARS)
+def Backlash_(T):
+    class Impl(LeafSystem_[T]):
+        """Gearhead backlash (the platform's 0.17 deg, section 2.4), sampled every
+        ``sample_period``: the output follows the input only once the gap of ``width`` is
+        taken up, y <- x - w/2 if x - y > w/2, x + w/2 if x - y < -w/2, else y.
+
+        Input ``u`` (n), output ``y`` (n); discrete state y.
+        """
+
+        def _construct(self, width: float, sample_period: float, size: int = 1,
+                       converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            if not (math.isfinite(width) and width >= 0):
+                raise ValueError(f"backlash width must be >= 0 rad; got {width!r}")
+            _check_period(sample_period)
+            self.width, self.sample_period, self.size = width, sample_period, size
+            self.u_input = self.DeclareVectorInputPort("u", size)
+            self.DeclareDiscreteState(size)
+            self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self.Update)
+            self.y_output = self.DeclareVectorOutputPort(
+                "y", size, lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()),
+                prerequisites_of_calc={self.xd_ticket()})
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.width, other.sample_period, other.size,
+                            converter=converter)
+
+        def Update(self, context, discrete_state):
+            half = 0.5 * self.width
+            y = context.get_discrete_state_vector().CopyToVector()
+            x = self.u_input.Eval(context)
+            new = [xi - half if xi - yi > half else (xi + half if xi - yi < -half else yi)
+                   for xi, yi in zip(x, y)]
+            discrete_state.get_mutable_vector().SetFromVector(np.array(new))
+
+    return Impl
+
+
+Backlash = Backlash_[None]
