@@ -1,4 +1,10 @@
-"""The one builder of the planar crane diagram, and a simulation helper.
+"""The diagram builders, one per scenario family, and their simulation helpers:
+
+* ``build_crane_diagram``: the planar crane on a ship (Figs 5.x cross-checks, 6.3, 6.5, 6.7);
+* ``build_platform_diagram``: the ship-motion platform (Fig 4.9);
+* ``build_scale_experiment``: the scale crane on the platform with its sensors (Figs 6.4, 6.6).
+
+The crane diagram:
 
     ship ──roll, heave──► boom tip kinematics / boom-cargo plant ──cable──► DiscreteTimeDelay(tau)
                                     ▲                                             │
