@@ -82,18 +82,12 @@ class CraneDiagram:
             self.diagram.get_input_port().FixValue(context, [theta0, 0.0, 0.0])
         if self.delay is not None:
             _fill_delay_line(context, self.delay, self.feedback, theta0)
-        plant_context = self.plant.GetMyMutableContextFromRoot(context)
         if self.drive is BoomDrive.PID:
-            self.plant.set_state(plant_context, 0.0, theta0, 0.0, theta_dot0)
-            beta, beta_dot = self.boom_reference.Eval(
-                self.boom_reference.get_system().GetMyContextFromRoot(context))[0:2]
-            self.plant.set_state(plant_context, beta, theta0, beta_dot, theta_dot0)
-            if self.crane.pid.ki > 0:
-                pid_context = self.pid.GetMyMutableContextFromRoot(context)
-                pid_context.get_mutable_continuous_state_vector().SetFromVector(
-                    [holding_torque(beta, theta0, self.crane) / self.crane.pid.ki])
+            _start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
+                                     self.crane, self.crane.pid.ki, theta0, theta_dot0)
         else:
-            self.plant.set_cable_state(plant_context, theta0, theta_dot0)
+            self.plant.set_cable_state(self.plant.GetMyMutableContextFromRoot(context), theta0,
+                                       theta_dot0)
         return context
 
     def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
@@ -124,6 +118,49 @@ def _fill_delay_line(context, delay, feedback, theta0):
         0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1))
 
 
+def _start_boom_on_reference(context, plant, reference, pid, crane, ki, theta0,
+                             theta_dot0=0.0, torque_per_unit=1.0):
+    """Put the coupled plant's boom at its reference angle and rate, the cable at (theta0,
+    theta_dot0), and the PID's integrator at the command that holds the boom still
+    (``holding_torque`` / ``torque_per_unit``, e.g. N m per volt of a servo). Returns beta."""
+    beta, beta_dot = reference.Eval(reference.get_system().GetMyContextFromRoot(context))[0:2]
+    plant.set_state(plant.GetMyMutableContextFromRoot(context), beta, theta0, beta_dot,
+                    theta_dot0)
+    if ki > 0:
+        command = holding_torque(beta, theta0, crane) / torque_per_unit
+        pid.GetMyMutableContextFromRoot(context).SetContinuousState([command / ki])
+    return beta
+
+
+def _add_boom_reference(builder, crane, feedback, roll_port, x0=None, close_loop=True):
+    """The boom's reference [beta, beta', beta'']: the delayed-feedback law behind its delay
+    line (whose input the caller connects to the cable signal), or, without a law, the
+    constant nominal angle. Returns (law, delay, reference port)."""
+    if feedback is None:
+        hold = builder.AddNamedSystem("boom_reference", ConstantVectorSource(
+            np.array([crane.boom.luff_angle, 0.0, 0.0])))
+        return None, None, hold.get_output_port()
+    law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
+    delay = None
+    if close_loop:
+        delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
+        builder.Connect(delay.get_output_port(), law.delayed_cable_input)
+    else:
+        builder.ExportInput(law.delayed_cable_input, "delayed_cable")
+    builder.Connect(roll_port, law.roll_input)
+    return law, delay, law.boom_reference_output
+
+
+def _add_boom_pid(builder, gains, reference, estimated_state):
+    """Drake's PidController on [beta, beta'] of the reference against ``estimated_state``."""
+    pid = builder.AddNamedSystem("boom_pid", make_boom_pid(gains))
+    select = builder.AddNamedSystem("reference_angle_and_rate", MatrixGain(np.eye(2, 3)))
+    builder.Connect(reference, select.get_input_port())
+    builder.Connect(select.get_output_port(), pid.get_input_port_desired_state())
+    builder.Connect(estimated_state, pid.get_input_port_estimated_state())
+    return pid
+
+
 def _set_platform_home(diagram, context, reference, motors, home_leg_angle, reduction):
     """The platform at rest at home: the leg reference's history, the motors' state, and
     (when present) the motor encoders' readings and the gearheads' backlash state."""
@@ -137,6 +174,16 @@ def _set_platform_home(diagram, context, reference, motors, home_leg_angle, redu
             system.GetMyMutableContextFromRoot(context).SetDiscreteState(np.concatenate([q, q]))
         elif system.get_name() == "gearhead_backlash":
             system.GetMyMutableContextFromRoot(context).SetDiscreteState(home)
+
+
+def _collect_logs(logs: dict, context) -> dict:
+    """{"t": sample times, name: data} of loggers that share one publish period."""
+    out = {}
+    for name, logger in logs.items():
+        log = logger.FindLog(context)
+        out["t"] = log.sample_times().copy()
+        out[name] = log.data().copy()
+    return out
 
 
 def advance(simulator: Simulator, horizon: float, progress=None, chunks: int = 50) -> None:
@@ -190,7 +237,8 @@ class CraneRun:
 
     def as_arrays(self) -> dict:
         out = {"t": self.t, "theta": self.theta, "theta_dot": self.theta_dot, "beta": self.beta,
-               "beta_dot": self.beta_dot, "roll": self.roll, "heave": self.heave, "tip_x": self.tip[0], "tip_y": self.tip[1]}
+               "beta_dot": self.beta_dot, "roll": self.roll, "heave": self.heave,
+               "tip_x": self.tip[0], "tip_y": self.tip[1]}
         if self.torque is not None:
             out["torque"] = self.torque
         return out
@@ -225,33 +273,16 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
     builder = DiagramBuilder()
     ship = builder.AddNamedSystem("ship_motion", ShipMotionSource(motion))
 
-    law = delay = pid = torque_log = None
-    if feedback is not None:
-        law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
-        if close_loop:
-            delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
-            builder.Connect(delay.get_output_port(), law.delayed_cable_input)
-        else:
-            builder.ExportInput(law.delayed_cable_input, "delayed_cable")
-        builder.Connect(ship.roll_output, law.roll_input)
-        reference = law.boom_reference_output
-    else:
-        beta0 = crane.boom.luff_angle
-        hold = builder.AddNamedSystem("boom_reference",
-                                      ConstantVectorSource(np.array([beta0, 0.0, 0.0])))
-        reference = hold.get_output_port()
+    pid = torque_log = None
+    law, delay, reference = _add_boom_reference(builder, crane, feedback, ship.roll_output, x0,
+                                                close_loop)
 
     if drive is BoomDrive.PID:
         plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane))
         builder.Connect(ship.roll_output, plant.roll_input)
         builder.Connect(ship.heave_output, plant.heave_input)
         builder.Connect(ship.sway_output, plant.sway_input)
-        pid = builder.AddNamedSystem("boom_pid", make_boom_pid(crane.pid))
-        select = builder.AddNamedSystem("reference_angle_and_rate",
-                                        MatrixGain(np.eye(2, 3)))
-        builder.Connect(reference, select.get_input_port())
-        builder.Connect(select.get_output_port(), pid.get_input_port_desired_state())
-        builder.Connect(plant.boom_state_output, pid.get_input_port_estimated_state())
+        pid = _add_boom_pid(builder, crane.pid, reference, plant.boom_state_output)
         builder.Connect(pid.get_output_port_control(), plant.torque_input)
         tip_port = plant.tip_output
         boom_port = plant.boom_state_output
@@ -315,12 +346,7 @@ class PlatformDiagram:
         simulator = Simulator(self.diagram, context)
         simulator.get_mutable_integrator().set_target_accuracy(accuracy)
         simulator.AdvanceTo(horizon)
-        out = {}
-        for name, logger in self.logs.items():
-            log = logger.FindLog(simulator.get_context())
-            out["t"] = log.sample_times()
-            out[name] = log.data().copy()
-        return out
+        return _collect_logs(self.logs, simulator.get_context())
 
 
 def build_platform_diagram(motion: ShipMotion, wrist=None, drive=None, cg_offset=(0.0, 0.0),
@@ -469,20 +495,16 @@ class ExperimentDiagram:
     pid_gains: object  # the boom PID's gains in volts
 
     def initial_context(self, theta0: float = 0.0) -> Context:
-        """Platform at home, boom at rest at its reference, the delay line filled with
-        theta0, the PID's integrator at the command that holds the boom."""
+        """Platform at home, the boom at its reference angle and rate, the delay line filled
+        with theta0, the PID's integrator at the command that holds the boom."""
         context = self.diagram.CreateDefaultContext()
         _set_platform_home(self.diagram, context, self.reference, self.motors,
                            self.home_leg_angle, self.reduction)
         if self.delay is not None:
             _fill_delay_line(context, self.delay, self.feedback, theta0)
-        beta0 = self.crane.boom.luff_angle
-        plant_context = self.plant.GetMyMutableContextFromRoot(context)
-        self.plant.set_state(plant_context, beta0, theta0)
-        if self.feedback is not None:
-            law_ctx = self.boom_reference.get_system().GetMyContextFromRoot(context)
-            beta0 = self.boom_reference.Eval(law_ctx)[0]
-            self.plant.set_state(plant_context, beta0, theta0)
+        beta0 = _start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
+                                         self.crane, self.pid_gains.ki, theta0,
+                                         torque_per_unit=self.servo.torque_per_volt)
         for system in self.diagram.GetSystems():  # sampled sensors start on the true values
             if system.get_name() == "boom_encoder":
                 q = system.quantize(beta0)
@@ -490,10 +512,6 @@ class ExperimentDiagram:
             elif system.get_name() == "cable_encoder":
                 q = system.quantize(theta0 - beta0)
                 system.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
-        command = holding_torque(beta0, theta0, self.crane) / self.servo.torque_per_volt
-        ki = self.pid_gains.ki
-        if ki > 0:
-            self.pid.GetMyMutableContextFromRoot(context).SetContinuousState([command / ki])
         return context
 
     def simulate(self, horizon: float, theta0: float = 0.0, accuracy: float = 1e-6,
@@ -513,13 +531,16 @@ class ExperimentDiagram:
         if integrator not in ("runge_kutta2", "semi_explicit_euler"):  # fixed-step schemes
             scheme.set_target_accuracy(accuracy)
         strike = {"t": None}
-        swing = np.arctan2(self.clearance, 2 * self.crane.cargo.cable_length)
+        length = self.crane.cargo.cable_length
 
         def monitor(root_context):
             plant_ctx = self.plant.GetMyContextFromRoot(root_context)
-            theta = plant_ctx.get_continuous_state_vector()[1]
-            if abs(theta) < np.pi / 2 - self.crane.boom.luff_angle - swing:
-                return EventStatus.Succeeded()  # the cable is well clear of the boom line
+            beta, theta = plant_ctx.get_continuous_state_vector().CopyToVector()[0:2]
+            gamma = self.plant.roll_input.Eval(plant_ctx)[0] + beta
+            # The cargo's distance to the boom's line through the tip, l |cos(theta - gamma)|,
+            # bounds its distance to the boom from below: past the clearance, nothing to do.
+            if length * abs(np.cos(theta - gamma)) >= self.clearance:
+                return EventStatus.Succeeded()
             gap = boom_clearance(self.plant, plant_ctx)
             if gap < self.clearance:
                 strike["t"] = root_context.get_time()
@@ -531,11 +552,7 @@ class ExperimentDiagram:
         if stop_on_strike:
             simulator.set_monitor(monitor)
         advance(simulator, horizon, progress)
-        arrays = {}
-        for name, logger in self.logs.items():
-            log = logger.FindLog(simulator.get_context())
-            arrays["t"] = log.sample_times().copy()
-            arrays[name] = log.data().copy()
+        arrays = _collect_logs(self.logs, simulator.get_context())
         return ExperimentRun(t=arrays["t"], theta=arrays["cable"][0], beta=arrays["boom"][0],
                              roll=arrays["deck_roll"][0], horizon=horizon,
                              strike_time=strike["t"], arrays=arrays)
@@ -646,27 +663,14 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
         cable_meas = rebuild.get_output_port()
 
     # Boom reference and PID (in volts).
-    delay = None
-    if feedback is not None:
-        law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback))
-        delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
+    law, delay, reference = _add_boom_reference(builder, crane, feedback, roll_meas)
+    if delay is not None:
         builder.Connect(cable_meas, delay.get_input_port())
-        builder.Connect(delay.get_output_port(), law.delayed_cable_input)
-        builder.Connect(roll_meas, law.roll_input)
-        reference = law.boom_reference_output
-    else:
-        hold = builder.AddNamedSystem("boom_reference", ConstantVectorSource(
-            np.array([crane.boom.luff_angle, 0.0, 0.0])))
-        reference = hold.get_output_port()
     g = servo.torque_per_volt
     volts = PidGains(crane.pid.kp / g, crane.pid.ki / g, crane.pid.kd / g)
-    pid = builder.AddNamedSystem("boom_pid", make_boom_pid(volts))
-    select = builder.AddNamedSystem("reference_angle_and_rate", MatrixGain(np.eye(2, 3)))
-    builder.Connect(reference, select.get_input_port())
-    builder.Connect(select.get_output_port(), pid.get_input_port_desired_state())
     measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
     builder.Connect(boom_meas, measured2.get_input_port())
-    builder.Connect(measured2.get_output_port(), pid.get_input_port_estimated_state())
+    pid = _add_boom_pid(builder, volts, reference, measured2.get_output_port())
     motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
     builder.Connect(pid.get_output_port_control(), motor.get_input_port())
     friction = builder.AddNamedSystem("boom_motor_friction", BoomMotorFriction(sensors.friction))

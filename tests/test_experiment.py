@@ -157,3 +157,24 @@ def test_platform_with_encoders_and_backlash():
     e_real = np.max(np.abs(real["actual_legs"] - real["desired_legs"]))
     assert e_real <= e_ideal + params.PLATFORM_BACKLASH / 2 + 1e-3
     assert e_real != e_ideal
+
+
+def test_strike_prefilter_is_a_lower_bound_of_the_clearance():
+    """The monitor skips the clearance computation while l |cos(theta - gamma)| (the distance
+    to the boom's line) exceeds the clearance: that must never exceed the true distance."""
+    from cranedrake.diagrams import boom_clearance
+    from cranedrake.systems import BoomCargoPlant
+
+    plant = BoomCargoPlant(CRANE)
+    ctx = plant.CreateDefaultContext()
+    rng = np.random.default_rng(5)
+    l = CRANE.cargo.cable_length
+    for _ in range(200):
+        roll = np.array([rng.uniform(-0.05, 0.05), 0.0, 0.0])
+        plant.roll_input.FixValue(ctx, roll)
+        plant.heave_input.FixValue(ctx, [rng.uniform(-0.02, 0.02), 0, 0])
+        plant.sway_input.FixValue(ctx, np.zeros(3))
+        plant.torque_input.FixValue(ctx, [0.0])
+        beta, theta = rng.uniform(0.3, 1.3), rng.uniform(-1.5, 1.5)
+        plant.set_state(ctx, beta, theta)
+        assert boom_clearance(plant, ctx) >= l * abs(np.cos(theta - roll[0] - beta)) - 1e-12
