@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq, minimize_scalar
 
 #: |s tau| up to RESOLVED * nodes counts as resolved by the collocation.
 RESOLVED = 0.8
@@ -301,29 +302,11 @@ def best_delay(k: float, omega0: float, mu: float, tau_max: float | None = None,
     i = int(np.argmax(damping))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, samples - 1)]
 
-    def f(t):
-        return rightmost_root(k, t, omega0, mu).real
-
-    # Golden-section search between the neighbours of the best sample (the damping is
-    # continuous in tau; it may have a kink where two roots swap places, which the search
-    # tolerates).
-    g = (math.sqrt(5) - 1) / 2
-    a, b = lo, hi
-    c, d = b - g * (b - a), a + g * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(60):
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - g * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + g * (b - a)
-            fd = f(d)
-        if b - a < 1e-10 * tau_max:
-            break
-    tau_best = 0.5 * (a + b)
-    return tau_best, -f(tau_best)
+    # Refine between the neighbours of the best sample with bounded Brent (the damping is
+    # continuous in tau; it may have a kink where two roots swap places, which it tolerates).
+    found = minimize_scalar(lambda t: rightmost_root(k, t, omega0, mu).real, bounds=(lo, hi),
+                            method="bounded", options={"xatol": 1e-10 * tau_max})
+    return float(found.x), -float(found.fun)
 
 
 @dataclass
@@ -347,10 +330,11 @@ def stability_boundaries(omega0: float, mu: float, tau_max: float, k_max: float 
     tau_max = float(_check_delay(tau_max))
     if not 0 < k_max < 1:
         raise ValueError(f"k_max must be in (0, 1); got {k_max!r}")
-    # |Z(w)| <= k_max only for w above about w0 / sqrt(1 + k_max); the branches with tau <=
-    # tau_max need w >= (pi - small) / tau_max at most... take w up to where m = 1 leaves.
-    w_lo = omega0 / math.sqrt(1.0 + k_max) * 0.999
-    w_hi = max(10 * omega0, 2 * np.pi * 40 / tau_max)
+    # |Z(w)| <= k_max holds only between w0 / sqrt(1 + k_max) and w0 / sqrt(1 - k_max)
+    # (exactly for mu = 0, where Z = w0^2 / w^2 - 1; damping narrows the band), so that range,
+    # with a margin, holds every branch.
+    w_lo = omega0 / math.sqrt(1.0 + k_max) * 0.99
+    w_hi = omega0 / math.sqrt(1.0 - k_max) * 1.01
     w = np.geomspace(w_lo, w_hi, points)
     z = -1.0 + omega0 * omega0 / (w * w - 2j * mu * w)
     branches: list[Branch] = []
@@ -388,18 +372,13 @@ def first_instability_delay(k: float, omega0: float, mu: float, tau_max: float) 
                 continue
             f = diff[i] / (diff[i] - diff[i + 1])
             crossings.append(br.tau[i] + f * (br.tau[i + 1] - br.tau[i]))
+    def sigma(tau):
+        return rightmost_root(k, tau, omega0, mu).real
+
     for tau_c in sorted(crossings):
-        # Refine on the real part of the rightmost root, then check it turns positive.
-        eps = 1e-6 * tau_c
-        below, above = rightmost_root(k, tau_c - eps * 100, omega0, mu).real, \
-            rightmost_root(k, tau_c + eps * 100, omega0, mu).real
-        if below < 0 < above:
-            a, b = tau_c - eps * 100, tau_c + eps * 100
-            for _ in range(60):
-                mid = 0.5 * (a + b)
-                if rightmost_root(k, mid, omega0, mu).real < 0:
-                    a = mid
-                else:
-                    b = mid
-            return 0.5 * (a + b)
+        # The crossing loses stability if the rightmost root moves right through it; refine
+        # the crossing on that root's real part.
+        a, b = tau_c * (1 - 1e-4), tau_c * (1 + 1e-4)
+        if sigma(a) < 0 < sigma(b):
+            return float(brentq(sigma, a, b, xtol=1e-12 * tau_c))
     raise ValueError(f"the loop with k = {k} stays stable for tau in (0, {tau_max}]")
