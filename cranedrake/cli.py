@@ -89,17 +89,13 @@ def _stability(args) -> int:
               f" damping {damp_best:.5g} 1/s")
         return 0
     from .figures._common import output_dir, plt
+    from .figures._stability_cases import damping_grid, draw_damping, shade_unstable
 
     out = output_dir(args.out)
-    k = np.linspace(0.0, 0.95, 120)
-    tau = np.linspace(0.01, 2.0, 160) * period
-    dmap = stability.damping_map(k, tau, w0, args.damping)
+    k, tau_T, dmap = damping_grid(w0, args.damping, 2.0, 0.95, 160)
     fig, ax = plt.subplots(figsize=(7, 5))
-    cs = ax.contourf(tau / period, k, np.where(dmap.damping > 0, dmap.damping, np.nan), 12,
-                     cmap="Greys")
-    ax.contourf(tau / period, k, (dmap.damping < 0).astype(float), levels=[0.5, 1.5],
-                colors=["#e8a0a0"])
-    fig.colorbar(cs, ax=ax, label="damping -Re(s) [1/s]")
+    draw_damping(fig, ax, k, tau_T, dmap)
+    shade_unstable(ax, k, tau_T, dmap, color="#e8a0a0")
     ax.set_xlabel("tau / T")
     ax.set_ylabel("gain k")
     ax.set_title(f"l = {args.length:g} m, mu = {args.damping:g} 1/s (red: unstable)")

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import stability
 from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
-from ._stability_cases import CASES
+from ._stability_cases import CASES, damping_grid, shade_unstable
 
 TAU_OVER_T_MAX = 2.0
 K_MAX = 0.95
@@ -26,11 +26,8 @@ def run(out="results", grid: int = 160) -> FigureResult:
     arrays = {}
     for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
         w0, mu, T = cargo.natural_frequency, cargo.damping, cargo.period
-        k = np.linspace(0.0, K_MAX, grid)
-        tau_T = np.linspace(TAU_OVER_T_MAX / grid, TAU_OVER_T_MAX, grid)
-        dmap = stability.damping_map(k, tau_T * T, w0, mu)
-        unstable = dmap.damping < 0
-        ax.contourf(tau_T, k, unstable.astype(float), levels=[0.5, 1.5], colors=["0.75"])
+        k, tau_T, dmap = damping_grid(w0, mu, TAU_OVER_T_MAX, K_MAX, grid)
+        shade_unstable(ax, k, tau_T, dmap)
         for br in stability.stability_boundaries(w0, mu, TAU_OVER_T_MAX * T, k_max=K_MAX):
             keep = br.k >= 0
             ax.plot(br.tau[keep] / T, br.k[keep], "k", lw=0.8)

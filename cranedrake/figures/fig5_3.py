@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import stability
 from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
-from ._stability_cases import CASES
+from ._stability_cases import CASES, damping_grid, draw_damping
 
 TAU_OVER_T_MAX = 1.0
 K_MAX = 0.95
@@ -23,15 +23,10 @@ def run(out="results", grid: int = 200) -> FigureResult:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     arrays = {}
     for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
-        w0, mu, T = cargo.natural_frequency, cargo.damping, cargo.period
-        k = np.linspace(0.0, K_MAX, grid)
-        tau_T = np.linspace(TAU_OVER_T_MAX / grid, TAU_OVER_T_MAX, grid)
-        dmap = stability.damping_map(k, tau_T * T, w0, mu)
+        k, tau_T, dmap = damping_grid(cargo.natural_frequency, cargo.damping, TAU_OVER_T_MAX,
+                                      K_MAX, grid)
         damping = dmap.damping
-        levels = np.linspace(0, np.nanmax(damping), 12)
-        cs = ax.contourf(tau_T, k, np.where(damping > 0, damping, np.nan), levels=levels,
-                         cmap="Greys")
-        fig.colorbar(cs, ax=ax, label="damping -Re(s) [1/s]")
+        draw_damping(fig, ax, k, tau_T, dmap)
         ax.contour(tau_T, k, damping, levels=[0.0], colors="r", linewidths=0.8)
         ax.set_xlabel("tau / T")
         ax.set_title(label)
