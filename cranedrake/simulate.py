@@ -80,23 +80,13 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
 
 
 def _plot(scenario, series, reference, path):
-    import matplotlib
+    from types import SimpleNamespace
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from .figures._common import plot_cable_and_boom, plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    if reference is not None:
-        axes[0].plot(reference["t"], reference["theta"], "--", lw=0.8, label="uncontrolled")
-    axes[0].plot(series["t"], series["theta"], lw=1.0,
-                 label="controlled" if scenario.feedback else "uncontrolled")
-    axes[0].set_ylabel("cable angle theta [rad]")
-    axes[0].legend(loc="upper right")
-    axes[1].plot(series["t"], series["beta"], lw=0.8)
-    axes[1].set_ylabel("boom angle beta [rad]")
-    axes[1].set_xlabel("time [s]")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"{scenario.name} ({scenario.source})")
+    label = "controlled" if scenario.feedback else "uncontrolled"
+    fig = plot_cable_and_boom(SimpleNamespace(**series),
+                              None if reference is None else SimpleNamespace(**reference),
+                              f"{scenario.name} ({scenario.source})", label)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -3,11 +3,11 @@ ship-motion platform with its sensors. Usage: python diagrams/scale_model.py [--
 
 import argparse
 
-from cranedrake.figures import fig6_4, fig6_6, sensor_study
+from cranedrake.figures import scale_experiment
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="results", help="output folder (default: results/)")
     out = parser.parse_args().out
-    for module in (fig6_4, fig6_6, sensor_study):
-        module.run(out).print()
+    for result in scale_experiment.run(out):
+        result.print()

@@ -31,8 +31,10 @@ def test_error_is_of_the_neglected_order(f1, f2):
     assert ratios[2] == pytest.approx(16.0, rel=0.25)  # psi
     eps = max(A1, A2)
     horizon_cycles = 6.0 * 2 * np.pi * max(f1, f2)  # secular terms grow with W t
-    assert np.all(full[:2] < 10 * eps**5 * horizon_cycles**2)
-    assert full[2] < 10 * eps**4 * horizon_cycles
+    # The first neglected terms, eps^5 (phi, theta) and eps^4 (psi), grown at most linearly
+    # by the secular terms over the horizon.
+    assert np.all(full[:2] < eps**5 * horizon_cycles)
+    assert full[2] < eps**4 * horizon_cycles
 
 
 def test_printed_eq_3_31_coefficients_are_wrong():

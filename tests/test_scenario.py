@@ -32,7 +32,8 @@ def test_example_loads_and_runs_on_a_short_horizon(path, tmp_path):
     scenario = load_scenario(path)
     short = replace(scenario, horizon=min(scenario.horizon, 2.0 if scenario.platform else 20.0))
     summary = run_scenario(short, tmp_path, echo=lambda m: None)
-    assert summary["peak_cable_angle_rad"] >= 0
+    # Every example is forced or released: the cargo swings.
+    assert summary["peak_cable_angle_rad"] > 0
     assert (tmp_path / f"{scenario.name}.csv").exists()
     assert (tmp_path / f"{scenario.name}.png").exists()
     saved = json.loads((tmp_path / f"{scenario.name}_summary.json").read_text())

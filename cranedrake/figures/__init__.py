@@ -23,14 +23,12 @@ FIGURES = {
     "fig6_3": "cranedrake.figures.fig6_3",
     "fig6_5": "cranedrake.figures.fig6_5",
     "fig6_7": "cranedrake.figures.fig6_7",
-    "fig6_4": "cranedrake.figures.fig6_4",
-    "fig6_6": "cranedrake.figures.fig6_6",
-    "sensor_study": "cranedrake.figures.sensor_study",
+    "scale_experiment": "cranedrake.figures.scale_experiment",  # Figs 6.4, 6.6, sensor study
 }
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"sensor_study": 100, "fig6_4": 45, "fig6_6": 45, "fig6_5": 20, "fig6_7": 15,
+COST = {"scale_experiment": 120, "fig6_5": 20, "fig6_7": 15,
         "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 
 

@@ -62,6 +62,28 @@ def save_figure(fig, out: Path, stem: str, result: FigureResult) -> None:
     result.files.append(path.name)
 
 
+def plot_cable_and_boom(controlled, uncontrolled=None, title: str = "",
+                        controlled_label: str = "controlled"):
+    """Two panels: the cable angle (the uncontrolled run dashed, if given) and the boom angle
+    relative to the deck. Runs are anything with ``t``, ``theta`` and ``beta``; returns the
+    figure."""
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    if uncontrolled is not None:
+        axes[0].plot(uncontrolled.t, uncontrolled.theta, "--", lw=0.8, label="uncontrolled")
+    axes[0].plot(controlled.t, controlled.theta, lw=1.0, label=controlled_label)
+    axes[0].set_ylabel("cable angle theta [rad]")
+    axes[0].legend(loc="upper left")
+    axes[0].set_title("(a) cable angle")
+    axes[1].plot(controlled.t, controlled.beta, lw=0.8)
+    axes[1].set_ylabel("boom angle beta [rad]")
+    axes[1].set_title(f"(b) boom angle relative to the deck, {controlled_label}")
+    axes[1].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(title)
+    return fig
+
+
 def save_runs(out: Path, stem: str, runs: dict, result: FigureResult) -> None:
     """Each run's time series as ``<stem>_<run>.csv``, and all of them in ``<stem>.npz``."""
     arrays = {}
@@ -103,4 +125,4 @@ def script_main(run, doc: str):
     return main
 
 
-__all__ = ["script_main", "FigureResult", "Row", "output_dir", "plt", "save_figure", "save_runs"]
+__all__ = ["plot_cable_and_boom", "script_main", "FigureResult", "Row", "output_dir", "plt", "save_figure", "save_runs"]

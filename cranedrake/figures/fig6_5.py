@@ -13,7 +13,8 @@ from __future__ import annotations
 from .. import params
 from ..diagrams import BoomDrive, build_crane_diagram
 from ..metrics import peak, peak_to_peak, reduction_pct
-from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
+from ._common import (FigureResult, Row, output_dir, plot_cable_and_boom, save_figure, save_runs,
+                      script_main)
 
 HORIZON = 600.0  # s, about 57 pendulum periods
 
@@ -46,20 +47,8 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
         Row("peak_boom_torque_MNm", peak(ctl.torque - ctl.torque[0]) / 1e6, "MN m",
             note="largest change from the holding torque"),
     ]
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    axes[0].plot(runs["uncontrolled"].t, runs["uncontrolled"].theta, "--", lw=0.8,
-                 label="uncontrolled")
-    axes[0].plot(ctl.t, ctl.theta, lw=1.0, label="controlled")
-    axes[0].set_ylabel("cable angle theta [rad]")
-    axes[0].legend(loc="upper left")
-    axes[0].set_title("(a) cable angle")
-    axes[1].plot(ctl.t, ctl.beta, lw=0.8)
-    axes[1].set_ylabel("boom angle beta [rad]")
-    axes[1].set_title("(b) boom angle relative to the ship, controlled")
-    axes[1].set_xlabel("time [s]")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    fig.suptitle("Fig 6.5: T-ACS crane at the resonant frequencies")
+    fig = plot_cable_and_boom(ctl, runs["uncontrolled"],
+                              "Fig 6.5: T-ACS crane at the resonant frequencies")
     save_figure(fig, out, "fig6_5", result)
     save_runs(out, "fig6_5", runs, result)
     if animate:
