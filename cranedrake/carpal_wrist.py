@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .params import CarpalWrist
+from ._scalar import value_of as _value
 
 AZIMUTHS = np.radians([0.0, 120.0, 240.0])
 
@@ -74,17 +75,10 @@ def inverse_kinematics(deck_normal, plunge, wrist: CarpalWrist):
             raise OutsideWorkspace(
                 f"deck pose outside the workspace: leg {i + 1} cannot reach the midplane "
                 f"(|C / sqrt(A^2 + B^2)| = {abs(_value(ratio)):.4f} > 1) for plunge "
-                f"{_value(plunge):.4g} m and deck tilt {np.degrees(np.arccos(_value(d3z(deck_normal)))):.2f} deg")
+                f"{_value(plunge):.4g} m and deck tilt "
+                f"{np.degrees(np.arccos(_value(deck_normal[2]))):.2f} deg")
         angles.append(np.arctan2(B, A) - np.arccos(ratio))
     return np.array(angles)
-
-
-def d3z(deck_normal):
-    return deck_normal[2]
-
-
-def _value(x) -> float:
-    return float(x.value()) if hasattr(x, "value") else float(x)
 
 
 def midjoints(leg_angles, wrist: CarpalWrist) -> np.ndarray:

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._scalar import value_of as _value
+
 
 STILL = (0.0, 0.0, 0.0)
 
@@ -92,8 +94,3 @@ def luff_for_tip_x(tip_x, roll, d, phi, L):
     beta_d = -ud / s - ad
     beta_dd = -udd / s - u * ud * ud / (s * s * s) - add
     return beta, beta_d, beta_dd
-
-
-def _value(x) -> float:
-    """The float value of a float or an AutoDiffXd."""
-    return float(x.value()) if hasattr(x, "value") else float(x)

@@ -98,8 +98,6 @@ class _Section:
                 raise ScenarioError(f"{self._name(key)}: missing; expected one of {allowed}")
             return default
         v = self.data[key]
-        if v is False and "none" in choices:  # YAML reads a bare `none`-like `no` as false
-            v = "none"
         if not isinstance(v, str) or v not in choices:
             raise ScenarioError(f"{self._name(key)}: expected one of {allowed}; got {v!r}")
         return v

@@ -3,4 +3,6 @@ linearization). Symbolic Expression is left out: the systems branch on values (r
 
 from pydrake.autodiffutils import AutoDiffXd
 
+from .._scalar import value_of  # noqa: F401 (re-exported for the systems)
+
 SCALARS = [float, AutoDiffXd]

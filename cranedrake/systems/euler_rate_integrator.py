@@ -9,7 +9,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ..rotation import euler_rates, rotation_matrix
-from ._scalars import SCALARS
+from ._scalars import SCALARS, value_of
 
 
 class PitchSingularity(RuntimeError):
@@ -46,9 +46,9 @@ def EulerRateIntegrator_(T):
         def DoCalcTimeDerivatives(self, context, derivatives):
             phi, theta, psi = context.get_continuous_state_vector().CopyToVector()
             if abs(theta) > self.pitch_limit:
-                value = float(theta.value()) if hasattr(theta, "value") else float(theta)
                 raise PitchSingularity(
-                    f"pitch {math.degrees(value):.2f} deg at t = {float(_v(context.get_time())):.4g}"
+                    f"pitch {math.degrees(value_of(theta)):.2f} deg at t = "
+                    f"{value_of(context.get_time()):.4g}"
                     f" s exceeds pitch_limit {math.degrees(self.pitch_limit):.1f} deg: the 3-2-1 "
                     "Euler angles are singular at +-90 deg (eq 3.8)")
             p, q, r = self.body_rates_input.Eval(context)
@@ -63,10 +63,6 @@ def EulerRateIntegrator_(T):
             output.SetFromVector(rotation_matrix(phi, theta, psi).reshape(9))
 
     return Impl
-
-
-def _v(x):
-    return x.value() if hasattr(x, "value") else x
 
 
 EulerRateIntegrator = EulerRateIntegrator_[None]

@@ -12,10 +12,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ._scalars import SCALARS
-
-
-def _value(x) -> float:
-    return float(x.value()) if hasattr(x, "value") else float(x)
+from ._scalars import value_of as _value
 
 
 def _check_period(period):
