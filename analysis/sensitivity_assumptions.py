@@ -17,7 +17,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from cranedrake import params
-from cranedrake.diagrams import BoomDrive, build_crane_diagram
+from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.metrics import peak, reduction_pct
 from cranedrake.units import deg, ft
 

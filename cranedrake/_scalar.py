@@ -1,4 +1,13 @@
-"""Scalar helpers shared by the scalar-generic (float / AutoDiffXd) code."""
+"""Scalar types and helpers shared by the scalar-generic code (the one place for them).
+
+``SCALARS``: the scalar types every cranedrake LeafSystem supports, double and AutoDiffXd
+(for ``Linearize``). Symbolic Expression is left out of the systems: they branch on values
+(reach checks, quantizers).
+"""
+
+from pydrake.autodiffutils import AutoDiffXd
+
+SCALARS = [float, AutoDiffXd]
 
 
 def value_of(x) -> float:

@@ -14,11 +14,16 @@ acceleration) triples.
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.containers import namedview
 
 from ._scalar import value_of as _value
 
-
 STILL = (0.0, 0.0, 0.0)
+
+#: Named views (pydrake ``namedview``) of the signals the systems pass around: a motion's
+#: [value, rate, acceleration] and the boom tip's [x, y, x', y', x'', y''].
+Motion = namedview("Motion", ("value", "rate", "acceleration"))
+TipView = namedview("TipView", ("x", "y", "vx", "vy", "ax", "ay"))
 
 
 def pivot_motion(roll, heave, d, phi, sway=STILL):
@@ -55,6 +60,16 @@ def tip_motion(roll, heave, boom, d, phi, L, sway=STILL):
     return (ox + L * c, oy + L * s,
             ovx - L * s * gd, ovy + L * c * gd,
             oax - L * s * gdd - L * c * gd * gd, oay + L * c * gdd - L * s * gd * gd)
+
+
+def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y):
+    """Distance [m] from the cargo's centre to the boom's centre line, the segment from the
+    pivot O to the tip P: |r_G - (r_O + s (r_P - r_O))| with s = clip(((r_G - r_O) . (r_P -
+    r_O)) / |r_P - r_O|^2, 0, 1). Runs on floats and on numpy arrays (a whole run at once)."""
+    sx, sy = tip_x - pivot_x, tip_y - pivot_y
+    s = np.clip(((cargo_x - pivot_x) * sx + (cargo_y - pivot_y) * sy) / (sx * sx + sy * sy),
+                0.0, 1.0)
+    return np.hypot(cargo_x - (pivot_x + s * sx), cargo_y - (pivot_y + s * sy))
 
 
 class UnreachableTipTarget(RuntimeError):

@@ -22,7 +22,7 @@ import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.primitives import Linearize
 
-from .diagrams import BoomDrive, build_crane_diagram
+from .builders import BoomDrive, build_crane_diagram
 from .params import Crane, DelayedFeedback, ShipMotion
 
 

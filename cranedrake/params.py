@@ -18,15 +18,36 @@ are marked ``ASSUMPTION`` below.
 from __future__ import annotations
 
 import math
+import reprlib
 from dataclasses import dataclass, field
 
 from .units import THESIS_GRAVITY, deg, ft, inch, lb
 
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 2, 40, 40
 
-def require(condition: bool, name: str, allowed: str, value) -> None:
-    """Raise ``ValueError`` naming the parameter, its allowed range and the value given."""
+
+def excerpt(value) -> str:
+    """A short repr of ``value`` for messages: nested or long values are cut (``reprlib``),
+    so a hostile value (a YAML alias bomb) is never expanded into a message."""
+    return _REPR.repr(value)
+
+
+class ParameterError(ValueError):
+    """A parameter out of its allowed range. ``field`` is the dataclass field (dotted for a
+    nested one, e.g. ``roll.amplitude``) so that a caller, such as the scenario loader, can
+    name its own key for it."""
+
+    def __init__(self, name: str, allowed: str, value, field: str | None = None):
+        super().__init__(f"{name} must be {allowed}; got {excerpt(value)}")
+        self.field = field if field is not None else name
+
+
+def require(condition: bool, name: str, allowed: str, value, field: str | None = None) -> None:
+    """Raise ``ParameterError`` naming the parameter, its allowed range and the value given;
+    ``field`` is the dataclass field it concerns (default: ``name``)."""
     if not condition:
-        raise ValueError(f"{name} must be {allowed}; got {value!r}")
+        raise ParameterError(name, allowed, value, field)
 
 
 def _finite(x) -> bool:
@@ -55,8 +76,8 @@ class Cargo:
         require(_finite(self.cable_length) and self.cable_length > 0, "cable_length",
                 "a finite length > 0 m", self.cable_length)
         require(_finite(self.damping) and self.damping >= 0, "damping (mu)",
-                "finite and >= 0 1/s", self.damping)
-        require(_finite(self.mass) and self.mass > 0, "cargo mass", "> 0 kg", self.mass)
+                "finite and >= 0 1/s", self.damping, "damping")
+        require(_finite(self.mass) and self.mass > 0, "cargo mass", "> 0 kg", self.mass, "mass")
         require(_finite(self.gravity) and self.gravity > 0, "gravity", "> 0 m/s^2", self.gravity)
 
     @property
@@ -101,8 +122,8 @@ class Boom:
                 "in (-pi, pi) rad", self.pivot_angle)
         require(_finite(self.length) and self.length > 0, "boom length (L)", "> 0 m", self.length)
         require(_finite(self.luff_angle) and 0 < self.luff_angle < math.pi / 2, "luff_angle (beta_0)",
-                "in (0, pi/2) rad", self.luff_angle)
-        require(_finite(self.mass) and self.mass > 0, "boom mass", "> 0 kg", self.mass)
+                "in (0, pi/2) rad", self.luff_angle, "luff_angle")
+        require(_finite(self.mass) and self.mass > 0, "boom mass", "> 0 kg", self.mass, "mass")
         if self.inertia is None:
             object.__setattr__(self, "inertia", self.mass * self.length**2 / 12.0)
         require(_finite(self.inertia) and self.inertia > 0, "boom inertia", "> 0 kg m^2",
@@ -179,10 +200,14 @@ class Harmonic:
     frequency_hz: float = 0.0
     phase: float = 0.0
 
+    #: Wave-induced ship motion lies below about 1 Hz; 10 Hz bounds anything a ship (or the
+    #: platform, whose limit is about 1 Hz, section 2.4) can do.
+    MAX_FREQUENCY_HZ = 10.0
+
     def __post_init__(self):
         require(_finite(self.amplitude), "amplitude", "finite", self.amplitude)
-        require(_finite(self.frequency_hz) and self.frequency_hz >= 0, "frequency_hz",
-                "finite and >= 0 Hz", self.frequency_hz)
+        require(_finite(self.frequency_hz) and 0 <= self.frequency_hz <= self.MAX_FREQUENCY_HZ,
+                "frequency_hz", f"in [0, {self.MAX_FREQUENCY_HZ:g}] Hz", self.frequency_hz)
         require(_finite(self.phase), "phase", "finite", self.phase)
 
     @property
@@ -204,11 +229,20 @@ class ShipMotion:
     heave: Harmonic = field(default_factory=Harmonic)
     sway: Harmonic = field(default_factory=Harmonic)
 
+    #: A ship rolling or pitching 45 deg has capsized or is about to; translations of 50 m
+    #: exceed any sea (the largest waves measured are about 30 m high).
+    MAX_ANGLE = math.pi / 4
+    MAX_TRANSLATION = 50.0
+
     def __post_init__(self):
-        require(abs(self.roll.amplitude) < math.pi / 2, "roll amplitude", "below pi/2 rad",
-                self.roll.amplitude)
-        require(abs(self.pitch.amplitude) < math.pi / 2, "pitch amplitude", "below pi/2 rad",
-                self.pitch.amplitude)
+        for name in ("roll", "pitch"):
+            a = getattr(self, name).amplitude
+            require(abs(a) < self.MAX_ANGLE, f"{name} amplitude", "below pi/4 rad (45 deg)", a,
+                    f"{name}.amplitude")
+        for name in ("heave", "sway"):
+            a = getattr(self, name).amplitude
+            require(abs(a) < self.MAX_TRANSLATION, f"{name} amplitude",
+                    f"below {self.MAX_TRANSLATION:g} m", a, f"{name}.amplitude")
 
 
 @dataclass(frozen=True)
@@ -228,14 +262,15 @@ class DelayedFeedback:
     sample_period: float = 0.01
 
     def __post_init__(self):
-        require(_finite(self.gain) and abs(self.gain) < 1, "gain k", "in (-1, 1)", self.gain)
+        require(_finite(self.gain) and abs(self.gain) < 1, "gain k", "in (-1, 1)", self.gain,
+                "gain")
         require(_finite(self.sample_period) and self.sample_period > 0, "sample_period h",
-                "> 0 s", self.sample_period)
-        require(_finite(self.delay) and self.delay > 0, "delay tau", "> 0 s", self.delay)
+                "> 0 s", self.sample_period, "sample_period")
+        require(_finite(self.delay) and self.delay > 0, "delay tau", "> 0 s", self.delay, "delay")
         steps = self.delay / self.sample_period
         require(abs(steps - round(steps)) < 1e-9 * max(1.0, steps) and round(steps) >= 1,
                 "delay tau", f"a whole number (>= 1) of sample periods h = {self.sample_period} s "
-                f"(e.g. {max(1, round(steps)) * self.sample_period:.6g} s)", self.delay)
+                f"(e.g. {max(1, round(steps)) * self.sample_period:.6g} s)", self.delay, "delay")
 
     @property
     def delay_steps(self) -> int:
@@ -309,17 +344,24 @@ def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
     return design_crane(boom, cargo, pole_over_omega0)
 
 
+def _check_detuning(detuning) -> None:
+    require(_finite(detuning) and -0.9 < detuning < 10, "detuning",
+            "in (-0.9, 10), e.g. 0.15 for +15 %", detuning)
+
+
 def tacs1_resonant_motion(crane: Crane, detuning: float = 0.0) -> ShipMotion:
     """Roll 1 deg at the pendulum's natural frequency, heave 1 ft at twice it (section 6.3).
 
     ``detuning`` scales both frequencies by (1 + detuning); the thesis detunes by 15 %.
     """
+    _check_detuning(detuning)
     f0 = crane.cargo.natural_frequency_hz * (1.0 + detuning)
     return ShipMotion(roll=Harmonic(deg(1.0), f0), heave=Harmonic(ft(1.0), 2 * f0))
 
 
 def scale_model_resonant_motion(detuning: float = 0.0) -> ShipMotion:
     """Roll 1 deg at 0.5 Hz and heave 0.5 in at 1.0 Hz (sections 6.3, 6.4), optionally detuned."""
+    _check_detuning(detuning)
     s = 1.0 + detuning
     return ShipMotion(roll=Harmonic(deg(1.0), 0.5 * s), heave=Harmonic(inch(0.5), 1.0 * s))
 
@@ -330,8 +372,9 @@ TACS_CONTROL = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.01)
 SCALE_CONTROL = DelayedFeedback(gain=0.5, delay=0.55, sample_period=0.005)
 
 __all__ = [
-    "Boom", "Cargo", "Crane", "design_crane", "DelayedFeedback", "Harmonic", "PidGains", "ShipMotion",
-    "SCALE", "SCALE_CONTROL", "TACS_CONTROL", "require", "scale_model",
+    "Boom", "Cargo", "Crane", "design_crane", "DelayedFeedback", "excerpt", "Harmonic",
+    "ParameterError", "PidGains", "ShipMotion", "SCALE", "SCALE_CONTROL", "TACS_CONTROL",
+    "require", "scale_model",
     "scale_model_resonant_motion", "tacs1", "tacs1_resonant_motion",
 ]
 
@@ -464,9 +507,9 @@ class Sensors:
                     "tilt_sample_rate", "> 0 samples/s, or None for an ideal sensor",
                     self.tilt_sample_rate)
         if self.encoder_resolution is not None:
-            require(_finite(self.encoder_resolution) and self.encoder_resolution > 0,
-                    "encoder_resolution", "> 0 rad, or None for ideal encoders",
-                    self.encoder_resolution)
+            require(_finite(self.encoder_resolution) and 0 < self.encoder_resolution <= math.pi / 2,
+                    "encoder_resolution", "in (0, pi/2] rad (at least 4 counts per revolution), "
+                    "or None for ideal encoders", self.encoder_resolution)
         require(_finite(self.friction) and self.friction >= 0, "friction", ">= 0 N m",
                 self.friction)
         require(_finite(self.control_period) and self.control_period > 0, "control_period",

@@ -16,23 +16,22 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+from pydrake.geometry import Box, Rgba, Sphere, StartMeshcat
+from pydrake.math import RigidTransform, RotationMatrix
 
+from . import params
+from .builders import BoomDrive, build_crane_diagram, build_platform_diagram
 from .kinematics import pivot_motion
 
 
 def _ry(angle):
     """Rotation turning x toward z by ``angle`` (counter-clockwise in the crane's plane)."""
-    from pydrake.math import RotationMatrix
-
     return RotationMatrix.MakeYRotation(-angle)
 
 
 def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path:
-    """Save a Meshcat animation of a ``CraneRun`` (the planar crane drawn in 3D: x outboard,
-    z up, y along the ship) as a standalone HTML file; returns its path."""
-    from pydrake.geometry import Box, Rgba, Sphere, StartMeshcat
-    from pydrake.math import RigidTransform
-
+    """Save a Meshcat animation of a crane's ``RunRecord`` (the planar crane drawn in 3D: x
+    outboard, z up, y along the ship) as a standalone HTML file; returns its path."""
     b, c = crane.boom, crane.cargo
     meshcat = StartMeshcat()
     meshcat.Delete()
@@ -62,7 +61,7 @@ def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path
     t = np.arange(0.0, run.t[-1], 1.0 / fps)
     alpha, heave = np.interp(t, run.t, run.roll), np.interp(t, run.t, run.heave)
     beta, theta = np.interp(t, run.t, run.beta), np.interp(t, run.t, run.theta)
-    tip_x, tip_y = np.interp(t, run.t, run.tip[0]), np.interp(t, run.t, run.tip[1])
+    tip_x, tip_y = np.interp(t, run.t, run.tip_x), np.interp(t, run.t, run.tip_y)
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     for k, tk in enumerate(t):
         px, py = pivot_motion((alpha[k], 0, 0), (heave[k], 0, 0), b.pivot_distance,
@@ -101,9 +100,6 @@ def diagram_picture(diagram, out: Path, stem: str) -> str:
 
 
 def _diagrams(out: Path) -> str:
-    from . import params
-    from .diagrams import BoomDrive, build_crane_diagram, build_platform_diagram
-
     crane = params.tacs1()
     ctl = build_crane_diagram(crane, params.tacs1_resonant_motion(crane), params.TACS_CONTROL,
                               BoomDrive.PID).diagram

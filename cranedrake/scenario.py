@@ -1,14 +1,15 @@
 """Scenario files: a user's own ship motion, crane, cable, controller, sensors and horizon, in
-YAML, loaded strictly into the parameter dataclasses.
+YAML, loaded with Drake's ``yaml_load_typed`` onto the dataclass schema below and turned into
+the parameter dataclasses of ``cranedrake.params``.
 
-A missing field, a wrong type, an unknown key or a value out of range raises one
-``ScenarioError`` that names the field (as a dotted path) and what is allowed. Units are in
-the key names (``_m``, ``_deg``, ``_hz``, ``_s``); inside, everything is SI as elsewhere.
+A mistake raises one ``ScenarioError`` that names the file, the field (as a dotted path) and
+what is allowed. Units are in the key names (``_m``, ``_deg``, ``_hz``, ``_s``); inside,
+everything is SI as elsewhere. Every key:
 
     name: my_case                      # required, used for output file names
     crane:
       preset: tacs1                    # tacs1 | scale_model (required)
-      cable_length_m: 27.1             # optional overrides of the preset
+      cable_length_m: 27.1             # optional overrides of the preset (null: the preset's)
       damping_per_s: 0.0
       cargo_mass_kg: 20321
       luff_angle_deg: 30
@@ -27,110 +28,142 @@ the key names (``_m``, ``_deg``, ``_hz``, ``_s``); inside, everything is SI as e
       sample_period_s: 0.01
     boom: pid                          # fixed | ideal | pid (default: pid if controlled)
     platform: false                    # true: the scale model on the ship-motion platform
-    sensors:                           # with platform: true (null: ideal)
-      tilt_sample_rate_hz: 20
+    sensors:                           # with platform: true; a key left out keeps the
+      tilt_sample_rate_hz: 20          #   realistic default (params.Sensors), null is ideal
       encoder_counts_per_rev: 4000
       friction_Nm: 2.0
     horizon_s: 600
     initial_cable_angle_deg: 0
     outputs: {csv: true, npz: true, figures: true}
+
+Where the values come from: the schema only reads the file. Its defaults are the parameter
+dataclasses' own (``params.DelayedFeedback.sample_period``, ``params.Sensors``), a crane's
+values not overridden are its preset's, and every range check is the parameter dataclasses'
+(``params.ParameterError``), reported under the file's key. The YAML is read strictly
+(``cranedrake.yaml_strict``): duplicate keys are errors, numbers are read as YAML 1.2 reads
+them (``027`` is 27, ``1e3`` is 1000, ``1:00`` is not a number), and alias expansion is
+bounded.
+
+The module has no ``from __future__ import annotations``: ``yaml_load_typed`` reads the
+schema's field types at run time.
 """
 
-from __future__ import annotations
-
+import contextlib
+import dataclasses
 import math
-from dataclasses import dataclass
-from pathlib import Path
+import typing
+from dataclasses import dataclass, field, replace
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
 
 from . import params
-from .diagrams import BoomDrive
+from .builders import BoomDrive
+from .params import excerpt, require
 from .units import deg
+from .yaml_strict import StrictYamlError, load_yaml_file
 
 
 class ScenarioError(ValueError):
     """A malformed scenario file; the message names the field and what is allowed."""
 
 
-_REQUIRED = object()
+def _required(allowed: str, choices: tuple[str, ...] | None = None):
+    """A schema field the file must give (``allowed`` says what it may be)."""
+    return field(default=None, metadata={"required": allowed, "choices": choices})
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+def _choice(choices: tuple[str, ...], default=None):
+    return field(default=default, metadata={"choices": choices})
 
 
-class _Section:
-    """One mapping of the file; tracks which keys were read so unknown ones are reported."""
+# ---------------------------------------------------------------------------------------
+# The file's schema (what yaml_load_typed reads into)
+# ---------------------------------------------------------------------------------------
 
-    def __init__(self, data, path: str):
-        if not isinstance(data, dict):
-            raise ScenarioError(f"{path or 'scenario'}: must be a mapping of keys to values; "
-                                f"got {type(data).__name__}")
-        self.data, self.path, self.used = data, path, set()
+PRESETS = {"tacs1": params.tacs1, "scale_model": params.scale_model}
 
-    def _name(self, key):
-        return f"{self.path}.{key}" if self.path else key
 
-    def number(self, key, default=_REQUIRED, check=None, allowed="a number"):
-        self.used.add(key)
-        if key not in self.data or self.data[key] is None and default is not _REQUIRED:
-            if default is _REQUIRED:
-                raise ScenarioError(f"{self._name(key)}: missing; expected {allowed}")
-            return default
-        v = self.data[key]
-        if not _is_number(v):
-            raise ScenarioError(f"{self._name(key)}: expected {allowed}; got {v!r}")
-        if check is not None and not check(v):
-            raise ScenarioError(f"{self._name(key)}: {v!r} is out of range; allowed: {allowed}")
-        return float(v)
+@dataclass
+class CraneSpec:
+    preset: str | None = _required("one of tacs1 | scale_model", tuple(PRESETS))
+    cable_length_m: float | None = None
+    damping_per_s: float | None = None
+    cargo_mass_kg: float | None = None
+    luff_angle_deg: float | None = None
+    boom_mass_kg: float | None = None
+    pid_pole_over_omega0: float | None = None
 
-    def optional_number(self, key, check, allowed):
-        """A number, or null/absent (None)."""
-        self.used.add(key)
-        if self.data.get(key) is None:
-            return None
-        return self.number(key, check=check, allowed=allowed)
 
-    def choice(self, key, choices, default=_REQUIRED):
-        self.used.add(key)
-        allowed = " | ".join(choices)
-        if key not in self.data:
-            if default is _REQUIRED:
-                raise ScenarioError(f"{self._name(key)}: missing; expected one of {allowed}")
-            return default
-        v = self.data[key]
-        if not isinstance(v, str) or v not in choices:
-            raise ScenarioError(f"{self._name(key)}: expected one of {allowed}; got {v!r}")
-        return v
+@dataclass
+class AngleHarmonicSpec:
+    amplitude_deg: float | None = _required("an amplitude [deg]")
+    frequency_hz: float | None = _required("a frequency [Hz]")
+    phase_deg: float = 0.0
 
-    def flag(self, key, default):
-        self.used.add(key)
-        v = self.data.get(key, default)
-        if not isinstance(v, bool):
-            raise ScenarioError(f"{self._name(key)}: expected true or false; got {v!r}")
-        return v
 
-    def text(self, key):
-        self.used.add(key)
-        v = self.data.get(key)
-        if not isinstance(v, str) or not v.strip() or any(c in v for c in "/\\"):
-            raise ScenarioError(f"{self._name(key)}: expected a non-empty name without slashes; "
-                                f"got {v!r}")
-        return v.strip()
+@dataclass
+class LengthHarmonicSpec:
+    amplitude_m: float | None = _required("an amplitude [m]")
+    frequency_hz: float | None = _required("a frequency [Hz]")
+    phase_deg: float = 0.0
 
-    def section(self, key, required=True):
-        self.used.add(key)
-        if key not in self.data or self.data[key] is None:
-            if required:
-                raise ScenarioError(f"{self._name(key)}: missing section")
-            return None
-        return _Section(self.data[key], self._name(key))
 
-    def done(self):
-        unknown = sorted(set(self.data) - self.used, key=str)
-        if unknown:
-            raise ScenarioError(f"{self._name(unknown[0])}: unknown key; allowed here: "
-                                f"{', '.join(sorted(self.used))}")
+@dataclass
+class ResonantSpec:
+    detuning: float = 0.0
 
+
+@dataclass
+class SeaSpec:
+    resonant: ResonantSpec | None = None
+    roll: AngleHarmonicSpec | None = None
+    pitch: AngleHarmonicSpec | None = None
+    heave: LengthHarmonicSpec | None = None
+    sway: LengthHarmonicSpec | None = None
+
+
+@dataclass
+class ControllerSpec:
+    type: str | None = _required("one of none | delayed_feedback", ("none", "delayed_feedback"))
+    gain: float | None = None
+    delay_s: float | None = None
+    sample_period_s: float = params.DelayedFeedback.sample_period
+
+
+@dataclass
+class SensorsSpec:
+    tilt_sample_rate_hz: float | None = params.Sensors.tilt_sample_rate
+    encoder_counts_per_rev: float | None = 2 * math.pi / params.Sensors.encoder_resolution
+    friction_Nm: float = params.Sensors.friction
+
+
+@dataclass
+class OutputsSpec:
+    csv: bool = True
+    npz: bool = True
+    figures: bool = True
+
+
+@dataclass
+class ScenarioFile:
+    """The schema of a scenario file (see the module docstring)."""
+
+    name: str | None = _required("a name (a plain file stem)")
+    crane: CraneSpec | None = _required("a crane section")
+    sea: SeaSpec | None = _required("a sea section")
+    controller: ControllerSpec | None = None
+    boom: str | None = _choice(tuple(d.value for d in BoomDrive))
+    platform: bool = False
+    sensors: SensorsSpec | None = None
+    horizon_s: float | None = _required("a horizon [s]")
+    initial_cable_angle_deg: float = 0.0
+    outputs: OutputsSpec = field(default_factory=OutputsSpec)
+
+
+# ---------------------------------------------------------------------------------------
+# What a scenario is, once read
+# ---------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
 class Outputs:
@@ -141,6 +174,15 @@ class Outputs:
 
 @dataclass(frozen=True)
 class Scenario:
+    """One run: the crane, the sea, the controller, the boom drive, the horizon [s] and the
+    released cable angle [rad]."""
+
+    #: A run longer than an hour is an operability study's business, not one scenario's.
+    MAX_HORIZON = 3600.0
+    #: Released past 80 deg the cable would have gone slack on the way (the model's rigid
+    #: cable needs tension).
+    MAX_THETA0 = deg(80.0)
+
     name: str
     crane: params.Crane
     motion: params.ShipMotion
@@ -150,163 +192,228 @@ class Scenario:
     sensors: params.Sensors | None
     horizon: float
     theta0: float
-    outputs: Outputs
+    outputs: Outputs = Outputs()
     source: str = ""
+
+    def __post_init__(self):
+        require(math.isfinite(self.horizon) and 0 < self.horizon <= self.MAX_HORIZON,
+                "horizon", f"in (0, {self.MAX_HORIZON:g}] s", self.horizon)
+        require(math.isfinite(self.theta0) and abs(self.theta0) < self.MAX_THETA0,
+                "initial cable angle", "below 80 deg (1.396 rad)", self.theta0, "theta0")
 
     def uncontrolled(self) -> "Scenario":
         """The same scenario without the controller (the reference for the reduction)."""
-        from dataclasses import replace
-
         boom = BoomDrive.PID if self.platform else BoomDrive.FIXED
         return replace(self, feedback=None, boom=boom)
 
 
-def _positive(v):
-    return v > 0
+# ---------------------------------------------------------------------------------------
+# Loading
+# ---------------------------------------------------------------------------------------
+
+def _join(path: str, key) -> str:
+    return f"{path}.{key}" if path else str(key)
 
 
-def _crane(sec: _Section) -> params.Crane:
-    preset = sec.choice("preset", ("tacs1", "scale_model"))
-    base = params.tacs1() if preset == "tacs1" else params.scale_model()
-    luff = sec.number("luff_angle_deg", math.degrees(base.boom.luff_angle),
-                      lambda v: 0 < v < 90, "a luff angle in (0, 90) deg")
-    pole = sec.number("pid_pole_over_omega0", params.BOOM_POLE_OVER_OMEGA0, _positive,
-                      "a number > 0 (the boom PID's pole over w0)")
-    boom_mass = sec.number("boom_mass_kg", base.boom.mass, _positive, "a mass > 0 kg")
-    length = sec.number("cable_length_m", base.cargo.cable_length, _positive,
-                        "a cable length > 0 m")
-    damping = sec.number("damping_per_s", base.cargo.damping, lambda v: v >= 0,
-                         "a damping mu >= 0 1/s")
-    mass = sec.number("cargo_mass_kg", base.cargo.mass, _positive, "a mass > 0 kg")
-    sec.done()
-    b = base.boom
-    boom = params.Boom(b.pivot_distance, b.pivot_angle, b.length, deg(luff), boom_mass)
-    cargo = params.Cargo(length, damping, mass, base.cargo.gravity)
-    return params.design_crane(boom, cargo, pole)
+def _kind(hint):
+    """(the type inside Optional[...], whether None is allowed)."""
+    args = typing.get_args(hint)
+    if type(None) in args:
+        inner = [a for a in args if a is not type(None)]
+        return inner[0], True
+    return hint, False
 
 
-def _harmonic(sec: _Section | None, unit: str) -> params.Harmonic:
-    if sec is None:
-        return params.Harmonic()
-    if unit == "deg":
-        amp = deg(sec.number("amplitude_deg", check=lambda v: abs(v) < 45,
-                             allowed="an amplitude below 45 deg"))
-    else:
-        amp = sec.number("amplitude_m", check=lambda v: abs(v) < 50,
-                         allowed="an amplitude below 50 m")
-    freq = sec.number("frequency_hz", check=lambda v: 0 <= v <= 10,
-                      allowed="a frequency in [0, 10] Hz")
-    phase = deg(sec.number("phase_deg", 0.0))
-    sec.done()
-    return params.Harmonic(amp, freq, phase)
+_KINDS = {float: "a number", bool: "true or false", str: "a text"}
 
 
-def _sea(sec: _Section, crane: params.Crane, preset: str) -> params.ShipMotion:
-    res = sec.section("resonant", required=False)
-    if res is not None:
-        detuning = res.number("detuning", 0.0, lambda v: -0.9 < v < 10,
-                              "a detuning in (-0.9, 10), e.g. 0.15 for +15 %")
-        res.done()
-        sec.done()
-        if preset == "tacs1":
-            return params.tacs1_resonant_motion(crane, detuning)
-        return params.scale_model_resonant_motion(detuning)
-    motion = params.ShipMotion(roll=_harmonic(sec.section("roll", False), "deg"),
-                               pitch=_harmonic(sec.section("pitch", False), "deg"),
-                               heave=_harmonic(sec.section("heave", False), "m"),
-                               sway=_harmonic(sec.section("sway", False), "m"))
-    sec.done()
-    return motion
+def check_schema(data, schema, path: str = "") -> None:
+    """Check the parsed YAML ``data`` against a schema dataclass before Drake's
+    ``yaml_load_typed`` reads it, so that every message names the dotted field: unknown keys,
+    wrong kinds (a text for a number, a list for a section), missing required fields, choices."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path or 'scenario'}: must be a mapping of keys to values; got "
+                            f"{type(data).__name__} {excerpt(data)}")
+    fields = {f.name: f for f in dataclasses.fields(schema)}
+    hints = typing.get_type_hints(schema)
+    for key in data:
+        if key not in fields:
+            raise ScenarioError(f"{_join(path, key)}: unknown key; allowed here: "
+                                f"{', '.join(fields)}")
+    for name, f in fields.items():
+        where = _join(path, name)
+        kind, nullable = _kind(hints[name])
+        value = data.get(name)
+        if value is None:
+            if f.metadata.get("required"):
+                raise ScenarioError(f"{where}: missing; expected {f.metadata['required']}")
+            if name in data and not nullable:
+                raise ScenarioError(f"{where}: expected {_KINDS.get(kind, 'a section')}; "
+                                    "got null")
+            continue
+        if dataclasses.is_dataclass(kind):
+            check_schema(value, kind, where)
+            continue
+        ok = {float: isinstance(value, (int, float)) and not isinstance(value, bool),
+              bool: isinstance(value, bool), str: isinstance(value, str)}[kind]
+        if not ok:
+            raise ScenarioError(f"{where}: expected {_KINDS[kind]}; got {excerpt(value)}")
+        choices = f.metadata.get("choices")
+        if choices and value not in choices:
+            raise ScenarioError(f"{where}: expected one of {' | '.join(choices)}; got "
+                                f"{excerpt(value)}")
 
 
-def _controller(sec: _Section | None) -> params.DelayedFeedback | None:
-    if sec is None:
-        return None
-    kind = sec.choice("type", ("none", "delayed_feedback"))
-    if kind == "none":
-        sec.done()
-        return None
-    gain = sec.number("gain", check=lambda v: abs(v) < 1, allowed="a gain k with |k| < 1")
-    delay = sec.number("delay_s", check=_positive, allowed="a delay tau > 0 s")
-    period = sec.number("sample_period_s", 0.01, _positive, "a sample period > 0 s")
-    sec.done()
+@contextlib.contextmanager
+def _section(path: str, spec, keys: dict[str, str]):
+    """Report a parameter dataclass's ``ParameterError`` under the file's key: ``keys`` maps
+    the dataclass's field to the key in the section ``spec`` at ``path``."""
     try:
-        return params.DelayedFeedback(gain, delay, period)
-    except ValueError as exc:
-        raise ScenarioError(f"{sec.path}: {exc}") from None
+        yield
+    except params.ParameterError as exc:
+        key = keys.get(exc.field)
+        if key is None:
+            raise ScenarioError(f"{path}: {exc}") from None
+        raise ScenarioError(f"{_join(path, key)} = {excerpt(getattr(spec, key))}: {exc}") from None
 
 
-def _sensors(sec: _Section | None, period: float | None) -> params.Sensors:
-    if sec is None:
-        return params.Sensors(control_period=period or 0.005)
-    rate = sec.optional_number("tilt_sample_rate_hz", _positive, "a rate > 0 Hz, or null")
-    counts = sec.optional_number("encoder_counts_per_rev", lambda v: v >= 4,
-                                 "a count >= 4 per revolution, or null")
-    friction = sec.number("friction_Nm", 2.0, lambda v: v >= 0, "a friction torque >= 0 N m")
-    sec.done()
-    return params.Sensors(tilt_sample_rate=rate,
-                          encoder_resolution=None if counts is None else 2 * math.pi / counts,
-                          friction=friction, control_period=period or 0.005)
+def _crane(spec: CraneSpec) -> params.Crane:
+    base = PRESETS[spec.preset]()
+    b, c = base.boom, base.cargo
+
+    def value(key, preset_value):
+        v = getattr(spec, key)
+        return preset_value if v is None else v
+
+    luff = value("luff_angle_deg", math.degrees(b.luff_angle))
+    with _section("crane", spec, {"luff_angle": "luff_angle_deg", "mass": "boom_mass_kg"}):
+        boom = params.Boom(b.pivot_distance, b.pivot_angle, b.length, deg(luff),
+                           value("boom_mass_kg", b.mass))
+    with _section("crane", spec, {"cable_length": "cable_length_m", "damping": "damping_per_s",
+                                  "mass": "cargo_mass_kg"}):
+        cargo = params.Cargo(value("cable_length_m", c.cable_length),
+                             value("damping_per_s", c.damping), value("cargo_mass_kg", c.mass),
+                             c.gravity)
+    with _section("crane", spec, {"pole": "pid_pole_over_omega0"}):
+        return params.design_crane(boom, cargo, value("pid_pole_over_omega0",
+                                                      params.BOOM_POLE_OVER_OMEGA0))
 
 
-def parse_scenario(data, source: str = "") -> Scenario:
-    """A ``Scenario`` from the parsed YAML (a dict); raises ``ScenarioError``."""
-    top = _Section(data, "")
-    name = top.text("name")
-    crane_sec = top.section("crane")
-    preset = crane_sec.data.get("preset")
-    crane = _crane(crane_sec)
-    motion = _sea(top.section("sea"), crane, preset)
-    feedback = _controller(top.section("controller", required=False))
-    platform = top.flag("platform", False)
-    default_boom = "pid" if (feedback is not None or platform) else "fixed"
-    boom = BoomDrive(top.choice("boom", ("fixed", "ideal", "pid"), default_boom))
+def _motion(spec: SeaSpec, crane: params.Crane, preset: str) -> params.ShipMotion:
+    harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
+    if spec.resonant is not None:
+        given = [n for n, h in harmonics.items() if h is not None]
+        if given:
+            raise ScenarioError(f"sea.{given[0]}: give either sea.resonant or harmonics, not both")
+        with _section("sea.resonant", spec.resonant, {"detuning": "detuning"}):
+            if preset == "tacs1":
+                return params.tacs1_resonant_motion(crane, spec.resonant.detuning)
+            return params.scale_model_resonant_motion(spec.resonant.detuning)
+    motion = {}
+    for name, h in harmonics.items():
+        if h is None:
+            motion[name] = params.Harmonic()
+            continue
+        amp_key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
+        amp = getattr(h, amp_key)
+        with _section(f"sea.{name}", h, {"amplitude": amp_key, "frequency_hz": "frequency_hz",
+                                         "phase": "phase_deg"}):
+            motion[name] = params.Harmonic(deg(amp) if amp_key == "amplitude_deg" else amp,
+                                           h.frequency_hz, deg(h.phase_deg))
+    try:
+        return params.ShipMotion(**motion)
+    except params.ParameterError as exc:
+        name = exc.field.split(".")[0]
+        key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
+        raise ScenarioError(f"sea.{name}.{key} = {excerpt(getattr(harmonics[name], key))}: "
+                            f"{exc}") from None
+
+
+def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
+    if spec is None or spec.type == "none":
+        return None
+    for key in ("gain", "delay_s"):
+        if getattr(spec, key) is None:
+            raise ScenarioError(f"controller.{key}: missing; a delayed_feedback controller "
+                                "needs gain and delay_s")
+    with _section("controller", spec, {"gain": "gain", "delay": "delay_s",
+                                       "sample_period": "sample_period_s"}):
+        return params.DelayedFeedback(spec.gain, spec.delay_s, spec.sample_period_s)
+
+
+def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
+    spec = SensorsSpec() if spec is None else spec
+    counts = spec.encoder_counts_per_rev
+    if counts is not None and not counts > 0:
+        raise ScenarioError(f"sensors.encoder_counts_per_rev = {excerpt(counts)}: must be >= 4 "
+                            "counts per revolution, or null for ideal encoders")
+    with _section("sensors", spec, {"tilt_sample_rate": "tilt_sample_rate_hz",
+                                    "encoder_resolution": "encoder_counts_per_rev",
+                                    "friction": "friction_Nm"}):
+        return params.Sensors(tilt_sample_rate=spec.tilt_sample_rate_hz,
+                              encoder_resolution=None if counts is None else 2 * math.pi / counts,
+                              friction=spec.friction_Nm, control_period=period)
+
+
+def _name(text: str) -> str:
+    name = text.strip()
+    if not name or any(c in name for c in "/\\"):
+        raise ScenarioError(f"name: expected a non-empty name without slashes; got "
+                            f"{excerpt(text)}")
+    return name
+
+
+def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
+    """The ``Scenario`` a loaded ``ScenarioFile`` describes (range checks: the parameter
+    dataclasses')."""
+    name = _name(spec.name)
+    crane = _crane(spec.crane)
+    motion = _motion(spec.sea, crane, spec.crane.preset)
+    feedback = _feedback(spec.controller)
+    default_boom = "pid" if (feedback is not None or spec.platform) else "fixed"
+    boom = BoomDrive(spec.boom or default_boom)
     if feedback is not None and boom is BoomDrive.FIXED:
         raise ScenarioError("boom: fixed cannot follow a controller; choose ideal or pid")
     if feedback is None and boom is BoomDrive.IDEAL:
         raise ScenarioError("boom: ideal needs a controller to follow; choose fixed or pid")
-    if platform and boom is not BoomDrive.PID:
+    if spec.platform and boom is not BoomDrive.PID:
         raise ScenarioError("boom: on the platform the boom is driven by its servo; use pid")
-    sensors_sec = top.section("sensors", required=False)
-    if sensors_sec is not None and not platform:
+    if spec.sensors is not None and not spec.platform:
         raise ScenarioError("sensors: only used with platform: true (the scale experiment)")
-    sensors = (_sensors(sensors_sec, feedback.sample_period if feedback else None)
-               if platform else None)
-    horizon = top.number("horizon_s", check=lambda v: 0 < v <= 3600,
-                         allowed="a horizon in (0, 3600] s")
-    theta0 = deg(top.number("initial_cable_angle_deg", 0.0, lambda v: abs(v) < 80,
-                            "an angle below 80 deg"))
-    out_sec = top.section("outputs", required=False)
-    outputs = Outputs()
-    if out_sec is not None:
-        outputs = Outputs(out_sec.flag("csv", True), out_sec.flag("npz", True),
-                          out_sec.flag("figures", True))
-        out_sec.done()
-    top.done()
-    return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,
-                    platform=platform, sensors=sensors, horizon=horizon, theta0=theta0,
-                    outputs=outputs, source=source)
+    sensors = None
+    if spec.platform:
+        period = feedback.sample_period if feedback else params.Sensors.control_period
+        sensors = _sensors(spec.sensors, period)
+    outputs = Outputs(spec.outputs.csv, spec.outputs.npz, spec.outputs.figures)
+    keys = {"horizon": "horizon_s", "theta0": "initial_cable_angle_deg"}
+    with _section("", spec, keys):
+        return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,
+                        platform=spec.platform, sensors=sensors, horizon=spec.horizon_s,
+                        theta0=deg(spec.initial_cable_angle_deg), outputs=outputs,
+                        source=source)
+
+
+def parse_scenario(data, source: str = "") -> Scenario:
+    """A ``Scenario`` from parsed YAML (a dict); raises ``ScenarioError``.
+
+    ``check_schema`` names the field of any structural mistake; Drake's ``yaml_load_typed``
+    then reads the data onto ``ScenarioFile`` (from the data re-dumped as YAML, so that it
+    reads the values as the strict parser did); ``build_scenario`` checks the ranges."""
+    check_schema(data, ScenarioFile)
+    try:
+        spec = yaml_load_typed(schema=ScenarioFile, data=yaml.safe_dump(data))
+    except (RuntimeError, ValueError, TypeError) as exc:  # check_schema should have said why
+        raise ScenarioError(f"scenario: {exc}") from None
+    return build_scenario(spec, source)
 
 
 def load_scenario(path) -> Scenario:
-    """Read and validate a scenario file; raises ``ScenarioError`` with a one-line message."""
-    import yaml
-
-    path = Path(path)
+    """Read and validate a scenario file; raises ``ScenarioError`` with a one-line message
+    that starts with the file's path."""
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read the scenario file ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ScenarioError(f"{path}: not valid YAML{where}: "
-                            f"{getattr(exc, 'problem', exc)}") from None
-    try:
+        data = load_yaml_file(path)
         return parse_scenario(data, str(path))
-    except ScenarioError as exc:
+    except (ScenarioError, StrictYamlError) as exc:
         raise ScenarioError(f"{path}: {exc}") from None
     except ValueError as exc:  # a parameter dataclass refused a combination
         raise ScenarioError(f"{path}: {exc}") from None

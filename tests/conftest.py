@@ -26,3 +26,33 @@ def simulate_pendulum_on_fixed_tip(cargo, theta0, horizon, accuracy=1e-12, log_p
     data = log.FindLog(sim.get_context())
     out = data.sample_times(), data.data()[0], data.data()[1]
     return (*out, integrator.get_num_steps_taken()) if return_steps else out
+
+
+def fixed_boom_cable_angle(crane, motion, t_eval):
+    """theta(t) of the uncontrolled crane (boom rigid at beta_0 on the rolling, heaving ship)
+    by SciPy's DOP853, written here from the thesis independently of cranedrake's code: the
+    tip of eq 5.12 with the heave, x_p = d cos(phi + a) + L cos(beta_0 + a), y_p = h + d
+    sin(phi + a) + L sin(beta_0 + a), differentiated by hand, in eq 5.3 with mu = 0."""
+    from scipy.integrate import solve_ivp
+
+    b, c = crane.boom, crane.cargo
+    d, phi, L, beta0, l, g = (b.pivot_distance, b.pivot_angle, b.length, b.luff_angle,
+                              c.cable_length, c.gravity)
+    assert c.damping == 0.0
+    A, w, pa = motion.roll.amplitude, motion.roll.omega, motion.roll.phase
+    H, wh, ph = motion.heave.amplitude, motion.heave.omega, motion.heave.phase
+
+    def rhs(t, y):
+        a, ad, add = A * np.sin(w * t + pa), A * w * np.cos(w * t + pa), -A * w**2 * np.sin(w * t + pa)
+        hdd = -H * wh**2 * np.sin(wh * t + ph)
+        xdd = (-d * (np.cos(phi + a) * ad**2 + np.sin(phi + a) * add)
+               - L * (np.cos(beta0 + a) * ad**2 + np.sin(beta0 + a) * add))
+        ydd = (hdd + d * (-np.sin(phi + a) * ad**2 + np.cos(phi + a) * add)
+               + L * (-np.sin(beta0 + a) * ad**2 + np.cos(beta0 + a) * add))
+        th, thd = y
+        return [thd, -(g / l) * np.sin(th) - (xdd * np.cos(th) + ydd * np.sin(th)) / l]
+
+    sol = solve_ivp(rhs, (0.0, t_eval[-1]), [0.0, 0.0], method="DOP853", rtol=1e-11,
+                    atol=1e-13, t_eval=t_eval, max_step=0.5)
+    assert sol.success
+    return sol.y[0]

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import (FixedOffsetFrame, MultibodyForces, PrismaticJoint, RevoluteJoint,
-                                    RotationalInertia, SpatialInertia, UnitInertia)
+from pydrake.multibody.tree import (FixedOffsetFrame, JacobianWrtVariable, MultibodyForces,
+                                    PrismaticJoint, RevoluteJoint, RotationalInertia,
+                                    SpatialInertia, UnitInertia)
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize
@@ -47,12 +48,21 @@ def _mbp_crane(crane):
 
 
 @pytest.mark.parametrize("preset", [params.tacs1, params.scale_model])
-def test_matches_multibody_inverse_dynamics(preset):
+@pytest.mark.parametrize("mu", [0.0, 0.3])
+def test_matches_multibody_inverse_dynamics(preset, mu):
+    """Drake's MultibodyPlant, built independently, with the ship's motion as prescribed
+    joints. With mu > 0 the linear drag of eq 5.2, F = -2 mu m (v_G . n) n (n normal to the
+    cable in the plane), is applied to the cargo as an external force through MBP's own
+    Jacobian and velocities, so the plant's drag terms are checked too."""
     crane = preset()
-    crane = params.Crane(crane.boom, params.Cargo(crane.cargo.cable_length, 0.0,
+    crane = params.Crane(crane.boom, params.Cargo(crane.cargo.cable_length, mu,
                                                   crane.cargo.mass), crane.pid)
     plant, (sway, heave, roll, luff, swing) = _mbp_crane(crane)
     context = plant.CreateDefaultContext()
+    cargo_frame = plant.GetBodyByName("cargo").body_frame()
+    tip_frame = plant.GetFrameByName("tip")
+    l = crane.cargo.cable_length
+    p_cargo = np.array([0.0, 0.0, -l])
     rng = np.random.default_rng(3)
     worst = 0.0
     for _ in range(20):
@@ -79,6 +89,15 @@ def test_matches_multibody_inverse_dynamics(preset):
         plant.SetVelocities(context, vv)
         forces = MultibodyForces(plant)
         plant.CalcForceElementsContribution(context, forces)
+        world = plant.world_frame()
+        J = plant.CalcJacobianTranslationalVelocity(context, JacobianWrtVariable.kV, cargo_frame,
+                                                    p_cargo, world, world)
+        v_g = J @ vv
+        u = (plant.CalcPointsPositions(context, cargo_frame, p_cargo, world)[:, 0]
+             - plant.CalcPointsPositions(context, tip_frame, np.zeros(3), world)[:, 0]) / l
+        n = np.array([-u[2], 0.0, u[0]])  # u = (sin theta, -cos theta) in x-z; n = (cos, sin)
+        drag = -2.0 * mu * crane.cargo.mass * (v_g @ n) * n
+        forces.mutable_generalized_forces()[:] += J.T @ drag
         generalized = plant.CalcInverseDynamics(context, vdot, forces)
         scale = max(abs(tau), 1.0)
         worst = max(worst, abs(generalized[luff.velocity_start()] - tau) / scale,

@@ -56,9 +56,15 @@ def test_twist_error_of_a_tilt_is_zero_and_of_a_yawed_rotation_is_the_yaw():
     # A pure yaw of 5 deg: the deck stays level, the wrist cannot yaw.
     assert cw.twist_error(rotation_matrix(0.0, 0.0, np.radians(5))) == \
         pytest.approx(np.radians(5), rel=1e-12)
-    # Roll and pitch together (3-2-1, zero yaw): a small second-order heading error.
-    err = cw.twist_error(rotation_matrix(np.radians(2), np.radians(1), 0.0))
-    assert 0 < abs(err) < np.radians(2) * np.radians(1)
+    # Roll phi and pitch theta together (3-2-1, zero yaw): the body's rotation is the
+    # quaternion q = q_y(theta) q_x(phi) = (c c, c s_phi, s_theta c, -s_theta s_phi) in half
+    # angles; its twist about the deck normal (swing-twist decomposition q = swing twist) is
+    # 2 atan2(q_z, q_w) = -2 atan(tan(theta/2) tan(phi/2)): second order, sign of -phi theta.
+    for phi, theta in ((2.0, 1.0), (-2.0, 1.0), (10.0, -5.0), (1.0, 2.0)):
+        phi, theta = np.radians(phi), np.radians(theta)
+        expected = -2 * np.arctan(np.tan(theta / 2) * np.tan(phi / 2))
+        assert cw.twist_error(rotation_matrix(phi, theta, 0.0)) == pytest.approx(expected,
+                                                                                  rel=1e-12)
 
 
 def test_outside_the_workspace_raises_naming_the_leg():

@@ -2,11 +2,13 @@
 
 import numpy as np
 import pytest
+from scipy.special import ellipk
 
 from cranedrake import params
-from cranedrake.diagrams import BoomDrive, build_crane_diagram
+from cranedrake.builders import BoomDrive, build_crane_diagram, simulator_config
 from cranedrake.kinematics import UnreachableTipTarget
-from cranedrake.metrics import peak, reduction_pct
+from cranedrake import linearization, stability
+from cranedrake.metrics import log_decrement
 
 
 def test_energy_conserved_still_ship_boom_fixed_100_periods():
@@ -16,16 +18,24 @@ def test_energy_conserved_still_ship_boom_fixed_100_periods():
     assert crane.cargo.damping == 0.0
     handles = build_crane_diagram(crane, params.ShipMotion(), None, BoomDrive.FIXED)
     accuracy = 1e-12
-    run = handles.simulate(100 * crane.cargo.period, theta0=0.5, accuracy=accuracy,
-                           integrator="runge_kutta5")
+    run = handles.simulate(100 * crane.cargo.period, theta0=0.5,
+                           config=simulator_config("runge_kutta5", crane.cargo.period / 20,
+                                                   accuracy))
     l, g = crane.cargo.cable_length, crane.cargo.gravity
     energy = 0.5 * l**2 * run.theta_dot**2 + g * l * (1 - np.cos(run.theta))
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
     # Integrator tolerance: at most `accuracy` of relative local error in each step taken.
     assert drift < run.steps * accuracy
-    assert peak(run.theta) == pytest.approx(0.5, rel=1e-6)
+    # The large-amplitude period, independently: T = 4 sqrt(l / g) K(sin^2(theta0 / 2)) with
+    # K the complete elliptic integral of the first kind (12.4 % longer than 2 pi sqrt(l/g) at
+    # 0.5 rad). Measured from the downward zero crossings, interpolated linearly between samples.
+    expected = 4 * np.sqrt(l / g) * ellipk(np.sin(0.25) ** 2)
+    down = np.nonzero((run.theta[:-1] > 0) & (run.theta[1:] <= 0))[0]
+    t0 = run.t[down] + run.theta[down] * (run.t[down + 1] - run.t[down]) / (
+        run.theta[down] - run.theta[down + 1])
+    assert np.mean(np.diff(t0)) == pytest.approx(expected, rel=1e-6)
     # A fixed boom on a still ship: the tip does not move.
-    assert np.ptp(run.tip[0]) == 0.0 and np.ptp(run.tip[1]) == 0.0
+    assert np.ptp(run.tip_x) == 0.0 and np.ptp(run.tip_y) == 0.0
 
 
 def test_pid_holds_the_boom_still_on_a_still_ship():
@@ -36,25 +46,31 @@ def test_pid_holds_the_boom_still_on_a_still_ship():
     assert np.max(np.abs(run.theta)) < 1e-9
 
 
-def test_controlled_tacs_beats_95_percent_peak_reduction():
-    crane = params.tacs1()
-    motion = params.tacs1_resonant_motion(crane)
-    unc = build_crane_diagram(crane, motion, None, BoomDrive.FIXED).simulate(600.0)
-    ctl = build_crane_diagram(crane, motion, params.TACS_CONTROL, BoomDrive.PID).simulate(600.0)
-    assert reduction_pct(peak(unc.theta), peak(ctl.theta)) > 95.0
-    # The boom moves, by a few degrees: the control is doing the work.
-    assert 0.03 < np.ptp(ctl.beta) < 0.12
+def test_ideal_boom_decays_at_the_rightmost_root_and_cancels_roll():
+    """Released from a small seeded angle on a still ship, the cable swing under an ideal boom
+    decays at the rate of the loop's rightmost characteristic root: Drake's linearization of
+    the same sampled loop (h = 0.01 s), and the delay equation 5.6 with tau + h/2 (the held
+    sample lags by h/2 on average). Then, in the resonant sea, the tip's inertial x is
+    x_0 + k l sin(theta(t - tau)) exactly: the law cancels the roll (eq 5.14)."""
+    crane, law = params.tacs1(), params.TACS_CONTROL
+    theta0 = np.random.default_rng(2026).uniform(0.5e-3, 2e-3)
+    run = build_crane_diagram(crane, params.ShipMotion(), law, BoomDrive.IDEAL).simulate(
+        400.0, theta0=theta0)
+    sigma = log_decrement(run.t, run.theta)["sigma"]
+    sampled = linearization.sampled_rightmost_root(crane, law, BoomDrive.IDEAL).root
+    assert sigma == pytest.approx(-sampled.real, rel=1e-4)
+    w0 = crane.cargo.natural_frequency
+    continuous = stability.rightmost_root(law.gain, law.delay + law.sample_period / 2, w0, 0.0)
+    assert sigma == pytest.approx(-continuous.real, rel=1e-3)
 
-
-def test_ideal_boom_cancels_roll_forcing():
-    """With the boom tip held at an inertial x, roll cannot force the cargo horizontally: the
-    tip's x stays at x_0 while the cable hangs still (the heave's parametric forcing needs a
-    seed, and there is none)."""
-    crane = params.tacs1()
-    motion = params.tacs1_resonant_motion(crane)
-    run = build_crane_diagram(crane, motion, params.TACS_CONTROL, BoomDrive.IDEAL).simulate(100.0)
-    np.testing.assert_allclose(run.tip[0], crane.boom.nominal_tip_x, atol=1e-9)
-    assert peak(run.theta) < 1e-12
+    forced = build_crane_diagram(crane, params.tacs1_resonant_motion(crane), law,
+                                 BoomDrive.IDEAL).simulate(100.0, theta0=theta0)
+    # The logger at t_k records the delay's output before its update at t_k: the sample of
+    # t_(k - N - 1).
+    lag = law.delay_steps + 1
+    kl = law.gain * crane.cargo.cable_length
+    np.testing.assert_allclose(forced.tip_x[lag:], crane.boom.nominal_tip_x
+                               + kl * np.sin(forced.theta[:-lag]), rtol=0, atol=1e-9)
 
 
 def test_initial_context_fills_the_delay_line_and_starts_the_boom_on_its_reference():

@@ -8,7 +8,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from cranedrake import params
 from cranedrake.carpal_wrist import inverse_kinematics
-from cranedrake.diagrams import build_scale_experiment
+from cranedrake.builders import build_scale_experiment, plant_clearance, simulator_config
 from cranedrake.kinematics import pivot_motion
 from cranedrake.rotation import rotation_matrix
 from cranedrake.systems import platform_pose
@@ -80,7 +80,7 @@ def test_deck_motion_puts_the_pivot_where_the_platform_does():
 def test_experiment_at_rest_stays_at_rest():
     handles = build_scale_experiment(CRANE, params.ShipMotion(), params.SCALE_CONTROL,
                                      params.Sensors.ideal())
-    run = handles.simulate(2.0, integrator="runge_kutta2", max_step=1e-3)
+    run = handles.simulate(2.0)
     assert np.max(np.abs(run.theta)) < 1e-9
     assert np.max(np.abs(run.beta - CRANE.boom.luff_angle)) < 1e-9
 
@@ -88,8 +88,8 @@ def test_experiment_at_rest_stays_at_rest():
 def test_rk2_matches_rk3_with_ideal_sensors():
     motion = params.scale_model_resonant_motion()
     h = build_scale_experiment(CRANE, motion, params.SCALE_CONTROL, params.Sensors.ideal())
-    rk2 = h.simulate(4.0, integrator="runge_kutta2", max_step=1e-3)
-    rk3 = h.simulate(4.0, accuracy=1e-7)
+    rk2 = h.simulate(4.0)  # the default: fixed-step RK2 at 1 ms
+    rk3 = h.simulate(4.0, config=simulator_config("runge_kutta3", 1e-3, 1e-7))
     n = min(rk2.t.size, rk3.t.size)
     assert np.max(np.abs(rk2.theta[:n] - rk3.theta[:n])) < 0.02 * np.max(np.abs(rk3.theta))
 
@@ -99,7 +99,7 @@ def test_a_swing_into_the_boom_stops_the_run_and_says_when():
     the boom line (at theta = -(90 - 60) deg less the clearance) within half a period."""
     steep = params.scale_model(luff_angle=np.radians(60))
     handles = build_scale_experiment(steep, params.ShipMotion(), None, params.Sensors.ideal())
-    run = handles.simulate(5.0, theta0=0.6, integrator="runge_kutta2", max_step=1e-3)
+    run = handles.simulate(5.0, theta0=0.6)
     half_period = steep.cargo.period / 2
     assert run.strike_time is not None and 0.5 * half_period < run.strike_time < half_period
     assert run.t[-1] <= run.strike_time + 0.01
@@ -144,7 +144,7 @@ def test_platform_with_encoders_and_backlash():
     half-width to the tracking error (the encoders' 0.0009 deg at the leg hardly matter)."""
     from dataclasses import replace
 
-    from cranedrake.diagrams import build_platform_diagram
+    from cranedrake.builders import build_platform_diagram
     from cranedrake.figures.fig4_9 import MOTION
 
     drive = replace(params.PLATFORM_DRIVE, encoder_resolution=params.PLATFORM_ENCODER,
@@ -162,7 +162,6 @@ def test_platform_with_encoders_and_backlash():
 def test_strike_prefilter_is_a_lower_bound_of_the_clearance():
     """The monitor skips the clearance computation while l |cos(theta - gamma)| (the distance
     to the boom's line) exceeds the clearance: that must never exceed the true distance."""
-    from cranedrake.diagrams import boom_clearance
     from cranedrake.systems import BoomCargoPlant
 
     plant = BoomCargoPlant(CRANE)
@@ -177,4 +176,4 @@ def test_strike_prefilter_is_a_lower_bound_of_the_clearance():
         plant.torque_input.FixValue(ctx, [0.0])
         beta, theta = rng.uniform(0.3, 1.3), rng.uniform(-1.5, 1.5)
         plant.set_state(ctx, beta, theta)
-        assert boom_clearance(plant, ctx) >= l * abs(np.cos(theta - roll[0] - beta)) - 1e-12
+        assert plant_clearance(plant, ctx) >= l * abs(np.cos(theta - roll[0] - beta)) - 1e-12

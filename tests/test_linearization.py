@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from cranedrake import params, stability
-from cranedrake.diagrams import BoomDrive, build_crane_diagram
+from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.linearization import convergence, observed_order
 from cranedrake.metrics import log_decrement
 

@@ -6,9 +6,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+from conftest import fixed_boom_cable_angle
 
+from cranedrake import params
 from cranedrake.cli import main
+from cranedrake.metrics import peak, reduction_pct, settling
+from cranedrake.reference_loop import controlled_crane_rk4
 
 ROOT = Path(__file__).resolve().parents[1]
 SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
@@ -51,22 +56,59 @@ def test_summary_has_every_key_and_horizon(reproduced):
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
 
 
-def test_numbers_land_in_the_expected_ranges(reproduced):
+def test_figures_agree_with_independent_computations(reproduced):
+    """The headline numbers against computations that share no wiring with the diagrams:
+    SciPy's DOP853 on eq 5.3 written out in the test (Fig 6.3 and the uncontrolled run of Fig
+    6.5), the plain RK4 loop of ``cranedrake.reference_loop`` (the controlled runs of Figs 6.5
+    and 6.7), and the closed-form step response of eq 4.20 (Fig 4.7). A 1 % error in a model
+    breaks each of these tolerances."""
     _, s = reproduced
-    assert 60 <= s["fig6_3"]["detuned_reduction_pct"] <= 92
-    assert s["fig6_5"]["peak_reduction_pct"] >= 95
-    assert 0.03 <= s["fig6_5"]["boom_relative_pp_rad"] <= 0.12
-    assert s["fig6_7"]["settle_periods_scale"] <= 8
+    crane = params.tacs1()
+    t = np.arange(0.0, 600.0 + 1e-9, 0.01)
+    resonant = peak(fixed_boom_cable_angle(crane, params.tacs1_resonant_motion(crane), t))
+    detuned = peak(fixed_boom_cable_angle(crane, params.tacs1_resonant_motion(crane, 0.15), t))
+    assert s["fig6_3"]["peak_resonant_rad"] == pytest.approx(resonant, rel=1e-4)
+    assert s["fig6_3"]["peak_detuned_rad"] == pytest.approx(detuned, rel=1e-4)
+    assert s["fig6_3"]["detuned_reduction_pct"] == pytest.approx(reduction_pct(resonant, detuned),
+                                                                 abs=0.01)
+    assert s["fig6_5"]["peak_uncontrolled_rad"] == pytest.approx(resonant, rel=1e-4)
+
+    motion = params.tacs1_resonant_motion(crane)
+    _, theta, beta = controlled_crane_rk4(crane, motion, params.TACS_CONTROL, 600.0)
+    assert s["fig6_5"]["peak_controlled_rad"] == pytest.approx(peak(theta), rel=1e-4)
+    assert s["fig6_5"]["boom_relative_pp_rad"] == pytest.approx(np.ptp(beta), rel=1e-4)
+    assert s["fig6_5"]["peak_reduction_pct"] == pytest.approx(
+        reduction_pct(resonant, peak(theta)), abs=0.01)
+
+    scale = params.scale_model()
+    t7, theta7, _ = controlled_crane_rk4(scale, params.scale_model_resonant_motion(),
+                                         params.SCALE_CONTROL, 60.0, theta0=0.3)
+    expected = settling(t7, theta7, scale.cargo.period)["settle_periods"]
+    # The settling time is read off the sampled envelope: equal within a few samples.
+    assert s["fig6_7"]["settle_periods_scale"] == pytest.approx(
+        expected, abs=3 * params.SCALE_CONTROL.sample_period / scale.cargo.period)
+
+    # Eq 4.20: K (s + a) / (s^2 + 2 sigma s + wn^2) with K a = wn^2; its unit step response is
+    # y = 1 - e^(-sigma t) cos(wd t) + (K - sigma) / wd e^(-sigma t) sin(wd t).
+    drive, m = params.PLATFORM_DRIVE, params.PLATFORM_DRIVE.motor
+    ri = m.resistance * m.inertia
+    gain = drive.kd * drive.amplifier_gain * m.torque_constant / ri
+    sigma = (m.torque_constant * m.back_emf_constant / ri + gain) / 2
+    wn2 = gain * drive.kp / drive.kd
+    wd = np.sqrt(wn2 - sigma**2)
+    tt = np.linspace(0.0, 0.25, 2_000_001)
+    y = 1 - np.exp(-sigma * tt) * (np.cos(wd * tt) - (gain - sigma) / wd * np.sin(wd * tt))
+    assert s["fig4_7"]["overshoot_pct"] == pytest.approx(100 * (y.max() - 1), rel=1e-3)
+
     # Figs 5.2, 5.3: first loss of stability near T/2, best delay near T/4 for k = 0.5.
     assert 0.45 < s["fig5_2"]["first_boundary_tau_over_T"] < 0.55
     assert 0.2 < s["fig5_3"]["best_tau_over_T"] < 0.35
     assert s["fig5_3"]["max_damping_per_s"] > 0
     assert 0.8 < s["linear_crosscheck"]["order_scale"] < 1.2
-    # Chapters 3-4: perturbation error of fourth order; poles near 45 deg; a PD overshoot of
-    # a few percent; the platform tracks within a degree.
+    # Chapters 3-4: perturbation error of fourth order; poles near 45 deg; the platform tracks
+    # within a degree.
     assert s["fig3_2"]["max_error_rad"] < 1e-4
     assert 0.6 < s["fig4_6"]["damping_ratio"] < 0.75
-    assert 0 < s["fig4_7"]["overshoot_pct"] < 10
     assert 0 < s["fig4_9"]["max_tracking_error_rad"] < 0.02
     # Figs 6.4, 6.6: the uncontrolled swing grows large; detuning bounds it; the control
     # holds it small; realistic sensors do worse than ideal ones. fig6_4.strike_time_s is

@@ -9,6 +9,7 @@ from concurrent.futures import ProcessPoolExecutor
 from importlib import import_module
 from pathlib import Path
 
+from ..report import write_report
 from ._common import FigureResult, Row
 
 #: Figure name -> module. Later chapters add theirs here.
@@ -67,8 +68,6 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
     # In the order of FIGURES, whatever order they finished in.
     results = {r.name: r for name in names for r in by_entry[name]}
     write_summary(out_path, results)
-    from ..report import write_report
-
     write_report(out_path, results)
     return results
 

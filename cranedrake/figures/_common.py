@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -84,30 +83,16 @@ def plot_cable_and_boom(controlled, uncontrolled=None, title: str = "",
     return fig
 
 
-def save_runs(out: Path, stem: str, runs: dict, result: FigureResult) -> None:
-    """Each run's time series as ``<stem>_<run>.csv``, and all of them in ``<stem>.npz``."""
+def save_runs(out: Path, stem: str, runs: dict, result: FigureResult, csv: bool = True) -> None:
+    """Each ``RunRecord`` as ``<stem>_<run>.csv`` (if ``csv``), and all of them in
+    ``<stem>.npz`` (keys ``<run>.<signal>``)."""
     arrays = {}
     for name, run in runs.items():
-        cols = run.as_arrays()
-        for key, value in cols.items():
-            arrays[f"{name}.{key}"] = value
-        path = out / f"{stem}_{name}.csv"
-        with open(path, "w", newline="") as f:
-            writer = csv.writer(f)
-            keys = list(cols)
-            writer.writerow([_csv_header(k) for k in keys])
-            writer.writerows(np.column_stack([cols[k] for k in keys]).tolist())
-        result.files.append(path.name)
+        arrays.update(run.arrays(f"{name}."))
+        if csv:
+            result.files.append(run.to_csv(out / f"{stem}_{name}.csv").name)
     np.savez_compressed(out / f"{stem}.npz", **arrays)
     result.files.append(f"{stem}.npz")
-
-
-_UNITS = {"t": "s", "theta": "rad", "theta_dot": "rad/s", "beta": "rad", "roll": "rad",
-          "heave": "m", "tip_x": "m", "tip_y": "m", "torque": "N m"}
-
-
-def _csv_header(key: str) -> str:
-    return f"{key} [{_UNITS[key]}]" if key in _UNITS else key
 
 
 def script_main(run, doc: str):

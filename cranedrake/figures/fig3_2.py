@@ -9,12 +9,13 @@ its corrected coefficients, eq 3.33).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
 
+from ..builders import (AddEulerRateIntegrator, AddLoggers, AddShipMotion, run_simulation,
+                        simulator_config)
 from ..euler_perturbation import euler_angles_perturbation
-from ..systems import EulerRateIntegrator
+from ..params import Harmonic, ShipMotion
+from ..record import Channel, RunRecord
 from ..units import deg
 from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
 
@@ -26,32 +27,18 @@ CASES = {"equal": (0.5, 0.5), "double": (1.0, 0.5)}  # (W1, W2) in Hz
 def integrate_body_rates(a1, f1, a2, f2, horizon, log_period=0.005):
     """Eq 3.8 for p = a1 W1 cos(W1 t), q = a2 W2 cos(W2 t), r = 0, through the LeafSystem.
 
-    The rates come from a small source (a ``ShipMotionSource`` would do too); returns
-    (t, [phi, theta, psi])."""
-    from ..params import Harmonic, ShipMotion
-    from ..systems import ShipMotionSource
-    from pydrake.systems.primitives import Multiplexer, MatrixGain
-
+    The rates are the roll and pitch rates of a ``ShipMotionSource`` with roll a1 sin(W1 t)
+    and pitch a2 sin(W2 t); returns (t, [phi, theta, psi])."""
     builder = DiagramBuilder()
-    ship = builder.AddSystem(ShipMotionSource(ShipMotion(roll=Harmonic(a1, f1),
-                                                         pitch=Harmonic(a2, f2))))
-    mux = builder.AddSystem(Multiplexer([3, 3]))
-    builder.Connect(ship.roll_output, mux.get_input_port(0))
-    builder.Connect(ship.pitch_output, mux.get_input_port(1))
-    pick = np.zeros((3, 6))
-    pick[0, 1] = pick[1, 4] = 1.0
-    rates = builder.AddSystem(MatrixGain(pick))
-    builder.Connect(mux.get_output_port(), rates.get_input_port())
-    integrator = builder.AddSystem(EulerRateIntegrator())
-    builder.Connect(rates.get_output_port(), integrator.body_rates_input)
-    log = LogVectorOutput(integrator.euler_angles_output, builder, log_period)
+    ship = AddShipMotion(builder, ShipMotion(roll=Harmonic(a1, f1), pitch=Harmonic(a2, f2)))
+    euler = AddEulerRateIntegrator(builder, ship)
+    loggers = AddLoggers(builder, {"euler": (euler.euler_angles_output,
+                                             Channel(("euler",), ("rad",)))}, log_period)
     diagram = builder.Build()
-    sim = Simulator(diagram)
-    scheme = ResetIntegratorFromFlags(sim, "runge_kutta5", 0.01)
-    scheme.set_target_accuracy(1e-12)
-    sim.AdvanceTo(horizon)
-    data = log.FindLog(sim.get_context())
-    return data.sample_times(), data.data()
+    simulator = run_simulation(diagram, diagram.CreateDefaultContext(), horizon,
+                               simulator_config("runge_kutta5", 0.01, 1e-12))
+    run = RunRecord.from_loggers(loggers, simulator.get_context(), horizon)
+    return run.t, run.euler
 
 
 def run(out="results", horizon: float = HORIZON) -> FigureResult:

@@ -2,7 +2,7 @@
 
 Roll 2 deg and pitch 1 deg at 0.5 Hz, heave 0.5 in at 1 Hz (as body rates p, q of eq 3.9 and
 the heave), the simulated centre of gravity at the midjoint of leg pair one (section 4.5), no
-crane on the platform. The full diagram (``diagrams.build_platform_diagram``): integrator,
+crane on the platform. The full diagram (``builders.build_platform_diagram``): integrator,
 pose, IK, three PD-amplifier-motor-gearhead loops, forward kinematics of the actual legs.
 Reports the tracking error per leg, the achieved deck pose against the asked one (normal,
 plunge), the heading (twist) error the wrist's symmetry leaves, and the parasitic surge and
@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..carpal_wrist import home_leg_angle, midjoints, twist_error
-from ..diagrams import build_platform_diagram
+from ..builders import build_platform_diagram
 from dataclasses import replace
 
 from ..params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
@@ -78,8 +78,7 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     fig.suptitle("Fig 4.9: platform leg angles, roll 2 deg, pitch 1 deg (0.5 Hz), heave 0.5 in "
                  "(1 Hz)")
     save_figure(fig, out, "fig4_9", result)
-    np.savez_compressed(out / "fig4_9.npz", **logs)
-    result.files.append("fig4_9.npz")
+    result.files.append(logs.to_npz(out / "fig4_9.npz").name)
     return result
 
 

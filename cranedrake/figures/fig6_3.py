@@ -9,7 +9,7 @@ does not say in which direction it detuned, so both are run; +15 % is the headli
 from __future__ import annotations
 
 from .. import params
-from ..diagrams import BoomDrive, build_crane_diagram
+from ..builders import BoomDrive, build_crane_diagram
 from ..metrics import peak, reduction_pct
 from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
 

@@ -11,8 +11,9 @@ boom servo's tracking error.
 from __future__ import annotations
 
 from .. import params
-from ..diagrams import BoomDrive, build_crane_diagram
+from ..builders import BoomDrive, build_crane_diagram
 from ..metrics import peak, peak_to_peak, reduction_pct
+from ..report import crane_animation
 from ._common import (FigureResult, Row, output_dir, plot_cable_and_boom, save_figure, save_runs,
                       script_main)
 
@@ -52,8 +53,6 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
     save_figure(fig, out, "fig6_5", result)
     save_runs(out, "fig6_5", runs, result)
     if animate:
-        from ..report import crane_animation
-
         for name in ("uncontrolled", "controlled"):
             path = crane_animation(runs[name], crane, out / f"animation_tacs_{name}.html",
                                    title=f"T-ACS crane, {name} (Fig 6.5)")

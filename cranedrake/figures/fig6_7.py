@@ -12,7 +12,7 @@ stays within twice its final steady amplitude (``metrics.settling``).
 from __future__ import annotations
 
 from .. import params
-from ..diagrams import BoomDrive, build_crane_diagram
+from ..builders import BoomDrive, build_crane_diagram
 from ..metrics import settling
 from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
 

@@ -11,7 +11,7 @@ all the thesis analyses.
 from __future__ import annotations
 
 from .. import params, stability
-from ..diagrams import BoomDrive
+from ..builders import BoomDrive
 from ..linearization import convergence, observed_order
 from ._common import FigureResult, Row, script_main
 

@@ -6,7 +6,7 @@ Fig 6.4: the uncontrolled scale model, roll 1 deg at 0.5 Hz and heave 0.5 in at 
 pendulum's 0.495 Hz and twice it), boom held by its servo, realistic sensors; then both
 frequencies detuned by 15 %. The thesis stopped the resonant experiment after about 15 s, "the
 cargo about to hit the boom". A run stops when the cargo's centre comes within the clearance
-of the boom (``diagrams``); whether and when it strikes depends on the boom's luff angle,
+of the boom (``builders.StrikeMonitor``); whether and when it strikes depends on the boom's luff angle,
 which the thesis does not give, so the run is repeated with the boom at 60 deg.
 
 Fig 6.6: controlled (k = 0.5, tau = 0.55 s) against uncontrolled, with the experiment's
@@ -23,18 +23,14 @@ from __future__ import annotations
 import numpy as np
 
 from .. import params
-from ..diagrams import build_scale_experiment
+from ..builders import build_scale_experiment
 from ..metrics import peak, peak_to_peak
 from ..units import deg
 from ._common import (FigureResult, Row, output_dir, plot_cable_and_boom, plt, save_figure,
-                      script_main)
+                      save_runs, script_main)
 
 UNCONTROLLED_HORIZON = 40.0  # s
 CONTROLLED_HORIZON = 30.0  # s
-#: Fixed-step RK2 at the platform's 1 ms control period: the sampled sensors and the platform
-#: loop bound the step anyway (``tests/test_experiment.py`` compares it with RK3).
-INTEGRATOR = dict(integrator="runge_kutta2", max_step=1e-3)
-
 REAL = params.Sensors()
 SENSOR_CASES = {
     "ideal": params.Sensors.ideal(),
@@ -52,18 +48,12 @@ def run_experiment(horizon, controlled: bool, sensors=None, detuning: float = 0.
     feedback = params.SCALE_CONTROL if controlled else None
     handles = build_scale_experiment(crane, params.scale_model_resonant_motion(detuning),
                                      feedback, sensors)
-    return handles.simulate(horizon, theta0=theta0, **INTEGRATOR)
+    return handles.simulate(horizon, theta0=theta0)
 
 
 def _first_time_above(run, level):
     above = np.nonzero(np.abs(run.theta) >= level)[0]
     return float(run.t[above[0]]) if above.size else None
-
-
-def _save(out, stem, result, runs):
-    np.savez_compressed(out / f"{stem}.npz", **{f"{n}.{k}": v for n, r in runs.items()
-                                                  for k, v in r.arrays.items()})
-    result.files.append(f"{stem}.npz")
 
 
 def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
@@ -103,7 +93,8 @@ def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
     axes[1].set_xlabel("time [s]")
     fig.suptitle("Fig 6.4: uncontrolled scale model on the platform (realistic sensors)")
     save_figure(fig, out, "fig6_4", r64)
-    _save(out, "fig6_4", r64, {"resonant": resonant, "detuned": detuned, "luff60": steep})
+    save_runs(out, "fig6_4", {"resonant": resonant, "detuned": detuned, "luff60": steep}, r64,
+              csv=False)
 
     # Fig 6.6: the study's realistic run against the resonant run over the same horizon.
     ctl = study["all"]
@@ -121,7 +112,7 @@ def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
                               "Fig 6.6: scale model on the platform, k = 0.5, tau = 0.55 s")
     fig.axes[0].set_xlim(0, controlled_horizon)
     save_figure(fig, out, "fig6_6", r66)
-    _save(out, "fig6_6", r66, {"controlled": ctl, "uncontrolled": resonant})
+    save_runs(out, "fig6_6", {"controlled": ctl, "uncontrolled": resonant}, r66, csv=False)
 
     # Sensor study
     rs = FigureResult("sensor_study", "controlled amplitude: ideal vs realistic sensors",

@@ -1,24 +1,31 @@
-"""One module per modelled element, each a Drake LeafSystem convertible to AutoDiffXd
-(or a factory of Drake primitives)."""
+"""One module per modelled element, each a Drake LeafSystem convertible to AutoDiffXd where it
+can sit in a linearized loop (or a factory of Drake primitives). Every system is exported
+here."""
 
 from .boom_cargo_plant import (BoomCargoPlant, BoomCargoPlant_, boom_cargo_accelerations,
-                               holding_torque)
+                               holding_torque, lagrange_terms)
 from .boom_controller import make_boom_pid
 from .boom_tip import BoomTipKinematics, BoomTipKinematics_
 from .cargo_pendulum import CargoPendulum, CargoPendulum_, cargo_angular_acceleration
-from .delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, make_cable_delay
+from .delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, check_reach, make_cable_delay
 from .euler_rate_integrator import EulerRateIntegrator, EulerRateIntegrator_, PitchSingularity
-from .leg_drive import make_amplifier, make_leg_pd, make_motors
+from .leg_drive import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
+from .platform_deck import LegStates, PlatformDeckMotion, leg_states
 from .platform_pose import PlatformPose, PlatformPose_, platform_pose
-from .ship_motion import ShipMotionSource, ShipMotionSource_
+from .sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder,
+                      Encoder_, SampledTiltSensor, SampledTiltSensor_)
+from .ship_motion import ShipMotionSource, ShipMotionSource_, harmonic_motion
 from .wrist_kinematics import WristForwardKinematics, WristInverseKinematics, WristInverseKinematics_
 
 __all__ = [
-    "BoomCargoPlant", "BoomCargoPlant_", "BoomTipKinematics", "BoomTipKinematics_",
-    "CargoPendulum", "CargoPendulum_", "DelayedFeedbackLaw", "DelayedFeedbackLaw_",
-    "ShipMotionSource", "ShipMotionSource_", "boom_cargo_accelerations",
-    "cargo_angular_acceleration", "holding_torque", "make_boom_pid", "make_cable_delay",
-    "EulerRateIntegrator", "EulerRateIntegrator_", "PitchSingularity", "PlatformPose",
-    "PlatformPose_", "WristForwardKinematics", "WristInverseKinematics",
-    "WristInverseKinematics_", "make_amplifier", "make_leg_pd", "make_motors", "platform_pose",
+    "Backlash", "Backlash_", "BoomCargoPlant", "BoomCargoPlant_", "BoomMotorFriction",
+    "BoomMotorFriction_", "BoomTipKinematics", "BoomTipKinematics_", "CargoPendulum",
+    "CargoPendulum_", "DelayedFeedbackLaw", "DelayedFeedbackLaw_", "Encoder", "Encoder_",
+    "EulerRateIntegrator", "EulerRateIntegrator_", "LegStates", "PitchSingularity",
+    "PlatformDeckMotion", "PlatformPose", "PlatformPose_", "SampledTiltSensor",
+    "SampledTiltSensor_", "ShipMotionSource", "ShipMotionSource_", "WristForwardKinematics",
+    "WristInverseKinematics", "WristInverseKinematics_", "boom_cargo_accelerations",
+    "cargo_angular_acceleration", "check_reach", "harmonic_motion", "closed_loop_polynomial", "holding_torque",
+    "lagrange_terms", "leg_states", "make_amplifier", "make_boom_pid", "make_cable_delay",
+    "make_leg_pd", "make_motors", "platform_pose",
 ]

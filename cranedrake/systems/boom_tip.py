@@ -7,7 +7,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ..kinematics import tip_motion
-from ._scalars import SCALARS
+from .._scalar import SCALARS
 from ..params import Boom
 
 

@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ._scalars import SCALARS
+from .._scalar import SCALARS
 from ..params import Cargo
 
 

@@ -8,7 +8,7 @@ from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ..kinematics import luff_for_tip_x
-from ._scalars import SCALARS
+from .._scalar import SCALARS
 from ..params import Crane, DelayedFeedback
 
 

@@ -9,7 +9,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ..rotation import euler_rates, rotation_matrix
-from ._scalars import SCALARS, value_of
+from .._scalar import SCALARS, value_of
 
 
 class PitchSingularity(RuntimeError):

@@ -7,7 +7,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ..params import CarpalWrist
-from ._scalars import SCALARS
+from .._scalar import SCALARS
 
 
 def platform_pose(heave, rotation, wrist: CarpalWrist, cg_offset):

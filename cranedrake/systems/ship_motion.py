@@ -6,8 +6,15 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ._scalars import SCALARS
+from .._scalar import SCALARS
 from ..params import ShipMotion
+
+
+def harmonic_motion(amplitude, omega, phase, t):
+    """(value, rate, acceleration) of A sin(w t + phase): one regular-sea degree of freedom."""
+    arg = omega * t + phase
+    s, c = np.sin(arg), np.cos(arg)
+    return amplitude * s, amplitude * omega * c, -amplitude * omega * omega * s
 
 
 @TemplateSystem.define("ShipMotionSource_", T_list=SCALARS)
@@ -43,9 +50,7 @@ def ShipMotionSource_(T):
             A, w, ph = harmonic.amplitude, harmonic.omega, harmonic.phase
 
             def CalcHarmonic(context, output):
-                arg = w * context.get_time() + ph
-                s, c = np.sin(arg), np.cos(arg)
-                output.SetFromVector(np.array([A * s, A * w * c, -A * w * w * s]))
+                output.SetFromVector(np.array(harmonic_motion(A, w, ph, context.get_time())))
 
             return CalcHarmonic
 

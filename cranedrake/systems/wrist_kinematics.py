@@ -9,7 +9,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ..carpal_wrist import forward_kinematics, home_leg_angle, inverse_kinematics
 from ..params import CarpalWrist
-from ._scalars import SCALARS
+from .._scalar import SCALARS
 
 
 @TemplateSystem.define("WristInverseKinematics_", T_list=SCALARS)

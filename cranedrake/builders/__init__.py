@@ -1,0 +1,29 @@
+"""The functions that wire diagrams, one module per scenario family, made of the public
+``AddXxx(builder, ...)`` helpers of ``parts`` (which a user can reuse to wire their own):
+
+* ``crane``: ``build_crane_diagram``, the planar crane on a ship (Figs 6.3, 6.5, 6.7);
+* ``platform``: ``AddPlatform`` and ``build_platform_diagram``, the ship-motion platform
+  (Fig 4.9);
+* ``experiment``: ``build_scale_experiment``, the scale crane on the platform with its sensors
+  (Figs 6.4, 6.6).
+
+Every ``simulate`` returns a ``cranedrake.record.RunRecord``.
+"""
+
+from .crane import BoomDrive, CraneDiagram, build_crane_diagram
+from .experiment import EXPERIMENT_CONFIG, ExperimentDiagram, build_scale_experiment
+from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, CARGO, TIP, TORQUE, AddBoomCargoPlant,
+                    AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
+                    StrikeMonitor, fill_delay_line, motion_channel, plant_clearance,
+                    run_simulation, simulator_config, start_boom_on_reference)
+from .platform import (AddEulerRateIntegrator, AddPlatform, Platform, PlatformDiagram,
+                       build_platform_diagram)
+
+__all__ = [
+    "AddBoomCargoPlant", "AddBoomPid", "AddBoomReference", "AddCableDelay", "AddLoggers",
+    "AddEulerRateIntegrator", "AddPlatform", "AddShipMotion", "BOOM_MOTION", "BOOM_STATE", "BoomDrive", "CABLE", "CARGO",
+    "CraneDiagram", "EXPERIMENT_CONFIG", "ExperimentDiagram", "Platform", "PlatformDiagram",
+    "StrikeMonitor", "TIP", "TORQUE", "build_crane_diagram", "build_platform_diagram",
+    "build_scale_experiment", "fill_delay_line", "motion_channel", "plant_clearance",
+    "run_simulation", "simulator_config", "start_boom_on_reference",
+]

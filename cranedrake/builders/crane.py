@@ -1,0 +1,165 @@
+"""The planar crane on a ship (Figs 5.x cross-checks, 6.3, 6.5, 6.7):
+
+    ship ──roll, heave, sway──► boom tip kinematics / boom-cargo plant ──cable──► DiscreteTimeDelay(tau)
+                                    ▲                                                  │
+                                    │                                           delayed_cable
+                       boom angle (FIXED, IDEAL) / torque (PID)                        ▼
+                                    └────────── boom PID ◄── DelayedFeedbackLaw (eqs 5.4, 5.14)
+
+Three boom drives:
+
+* ``BoomDrive.FIXED``: the boom is rigid on the deck at its nominal luff angle (the
+  uncontrolled crane of Figs 6.3-6.5). Plant: ``CargoPendulum`` (eq 5.3) under a
+  ``BoomTipKinematics`` fed a constant boom angle.
+* ``BoomDrive.IDEAL``: the boom follows the law's reference exactly, including its
+  acceleration (the boom tip follows the law, as in the linear analysis of section 5.3).
+* ``BoomDrive.PID``: the coupled ``BoomCargoPlant`` driven by the luff torque of a PID that
+  tracks the reference (section 5.5, Fig 5.5b; the thesis's ch 6 simulations). Without a law,
+  the PID holds the nominal angle.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.analysis import SimulatorConfig
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
+
+from ..params import Crane, DelayedFeedback, ShipMotion
+from ..record import RunRecord
+from ..systems import BoomTipKinematics, CargoPendulum
+from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant, AddBoomPid,
+                    AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion, fill_delay_line,
+                    motion_channel, run_simulation, simulator_config,
+                    start_boom_on_reference)
+
+
+class BoomDrive(enum.Enum):
+    FIXED = "fixed"
+    IDEAL = "ideal"
+    PID = "pid"
+
+
+@dataclass
+class CraneDiagram:
+    """Handles to a built crane diagram (``build_crane_diagram``)."""
+
+    diagram: Diagram
+    crane: Crane
+    motion: ShipMotion
+    feedback: DelayedFeedback | None
+    drive: BoomDrive
+    ship: object  # ShipMotionSource
+    plant: object  # CargoPendulum or BoomCargoPlant
+    law: object | None
+    delay: object | None
+    pid: object | None
+    boom_reference: object  # output port: [beta, beta', beta''] the boom is told to follow
+    loggers: dict  # {key: (VectorLogSink, Channel)}
+
+    def default_config(self) -> SimulatorConfig:
+        """Error-controlled RK3 at 1e-7, steps at most T/20 (the delay line's samples bound
+        the step in a controlled run)."""
+        return simulator_config("runge_kutta3", self.crane.cargo.period / 20, 1e-7)
+
+    def initial_context(self, theta0: float = 0.0, theta_dot0: float = 0.0) -> Context:
+        """A context with the cable at (theta0, theta_dot0) and the boom at its reference.
+
+        The delay line is filled with the constant history theta(t) = theta0, theta' =
+        theta'' = 0 for t < 0 (``fill_delay_line``), and the boom starts where the law (or,
+        without a law, the nominal angle beta_0) puts it. With the PID drive the boom also
+        starts at its reference rate, and the PID's integrator at the torque that holds the
+        boom still, so the run starts without a jump in the reference.
+        """
+        context = self.diagram.CreateDefaultContext()
+        if self.feedback is not None and self.delay is None:  # open loop: fix the input
+            self.diagram.get_input_port().FixValue(context, [theta0, 0.0, 0.0])
+        if self.delay is not None:
+            fill_delay_line(context, self.delay, self.feedback, theta0)
+        if self.drive is BoomDrive.PID:
+            start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
+                                    self.crane, self.crane.pid.ki, theta0, theta_dot0)
+        else:
+            self.plant.set_cable_state(self.plant.GetMyMutableContextFromRoot(context), theta0,
+                                       theta_dot0)
+        return context
+
+    def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
+                 config: SimulatorConfig | None = None, progress=None) -> RunRecord:
+        """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds under
+        Drake's ``config`` (default: ``default_config()``); ``progress(t, horizon)``, if
+        given, is called as the run advances."""
+        config = self.default_config() if config is None else config
+        simulator = run_simulation(self.diagram, self.initial_context(theta0, theta_dot0),
+                                   horizon, config, progress)
+        return RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
+                                      steps=simulator.get_integrator().get_num_steps_taken())
+
+
+def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedback | None = None,
+                        drive: BoomDrive = BoomDrive.PID, log_period: float | None = None,
+                        x0: float | None = None, close_loop: bool = True) -> CraneDiagram:
+    """Wire ship motion, boom, cargo and (optionally) the delayed-feedback controller.
+
+    ``feedback=None`` is the uncontrolled crane; then ``drive`` may be FIXED (rigid boom) or
+    PID (boom held at beta_0 by its servo). With a law, ``drive`` is IDEAL or PID. ``x0`` is
+    the tip's inertial reference (default: the nominal tip position). ``log_period`` defaults
+    to the delay's sample period, or T/200 uncontrolled.
+
+    ``close_loop=False`` (with a law) leaves the delay line out: the diagram is then purely
+    continuous, with the law's input exported as ``delayed_cable`` and the plant's cable
+    signal as ``cable``, ready for ``Linearize`` (``cranedrake.linearization``).
+    """
+    drive = BoomDrive(drive)
+    if not close_loop and feedback is None:
+        raise ValueError("close_loop=False needs a feedback law: it opens the loop at the delay")
+    if feedback is not None and drive is BoomDrive.FIXED:
+        raise ValueError("drive must be BoomDrive.IDEAL or BoomDrive.PID when a feedback law is "
+                         "given; BoomDrive.FIXED is the uncontrolled crane")
+    if log_period is None:
+        log_period = (feedback.sample_period if feedback is not None
+                      else crane.cargo.period / 200.0)
+
+    builder = DiagramBuilder()
+    ship = AddShipMotion(builder, motion)
+    law, reference = AddBoomReference(builder, crane, feedback, ship.roll_output, x0)
+    pid = None
+    channels = {"cable": None, "boom": None}  # the record's column order
+    if drive is BoomDrive.PID:
+        plant = AddBoomCargoPlant(builder, crane, ship)
+        pid = AddBoomPid(builder, crane.pid, reference, plant.boom_state_output)
+        builder.Connect(pid.get_output_port_control(), plant.torque_input)
+        tip_port = plant.tip_output
+        channels["boom"] = (plant.boom_state_output, BOOM_STATE)
+        channels["torque"] = (pid.get_output_port_control(), TORQUE)
+    else:
+        tip = builder.AddNamedSystem("boom_tip", BoomTipKinematics(crane.boom))
+        plant = builder.AddNamedSystem("cargo_pendulum", CargoPendulum(crane.cargo))
+        builder.Connect(ship.roll_output, tip.roll_input)
+        builder.Connect(ship.heave_output, tip.heave_input)
+        builder.Connect(ship.sway_output, tip.sway_input)
+        builder.Connect(reference, tip.boom_input)
+        builder.Connect(tip.tip_output, plant.tip_input)
+        tip_port = tip.tip_output
+        channels["boom"] = (reference, BOOM_MOTION)
+
+    delay = None
+    if law is not None and close_loop:
+        delay = AddCableDelay(builder, feedback, plant.cable_output, law)
+    elif law is not None:
+        builder.ExportInput(law.delayed_cable_input, "delayed_cable")
+        builder.ExportOutput(plant.cable_output, "cable")
+
+    channels["cable"] = (plant.cable_output, CABLE)
+    channels.update(roll=(ship.roll_output, motion_channel("roll", "rad")),
+                    heave=(ship.heave_output, motion_channel("heave", "m")),
+                    sway=(ship.sway_output, motion_channel("sway", "m")),
+                    tip=(tip_port, TIP))
+    loggers = AddLoggers(builder, channels, log_period)
+    diagram = builder.Build()
+    diagram.set_name("crane")
+    return CraneDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
+                        drive=drive, ship=ship, plant=plant, law=law, delay=delay, pid=pid,
+                        boom_reference=reference, loggers=loggers)

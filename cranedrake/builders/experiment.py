@@ -1,0 +1,201 @@
+"""The 1/24 scale crane on the ship-motion platform, with the experiment's sensors (Figs 6.4,
+6.6, the sensor study).
+
+    platform (AddPlatform) -> achieved deck motion (forward kinematics of the motors' legs)
+        -> boom-cargo plant -> sensors (tilt, encoders) -> delay line -> law -> PID (volts)
+        -> servo -> less the motor's friction -> luff torque
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.analysis import SimulatorConfig
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
+from pydrake.systems.primitives import Adder, Gain, MatrixGain, Multiplexer
+
+from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
+                      DelayedFeedback, PidGains, Sensors, ShipMotion)
+from ..record import Channel, RunRecord
+from ..systems import (BoomMotorFriction, Encoder, LegStates, PlatformDeckMotion,
+                       SampledTiltSensor)
+from .parts import (BOOM_STATE, CABLE, CARGO, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
+                    AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
+                    run_simulation, simulator_config, start_boom_on_reference)
+from .platform import AddPlatform, Platform
+
+#: Fixed-step RK2 at the platform's 1 ms control period: the sampled sensors and the platform
+#: loop bound the step anyway (``tests/test_experiment.py`` compares it with RK3).
+EXPERIMENT_CONFIG = simulator_config("runge_kutta2", 1e-3, None)
+
+
+@dataclass
+class ExperimentDiagram:
+    """Handles to the scale experiment (``build_scale_experiment``)."""
+
+    diagram: Diagram
+    crane: Crane
+    feedback: DelayedFeedback | None
+    sensors: Sensors
+    servo: BoomServo
+    platform: Platform
+    plant: object
+    pid: object
+    pid_gains: PidGains  # the boom PID's gains in volts
+    delay: object | None
+    boom_reference: object
+    boom_encoder: object | None
+    cable_encoder: object | None
+    loggers: dict
+    clearance: float
+
+    def initial_context(self, theta0: float = 0.0) -> Context:
+        """Platform at home, the boom at its reference angle and rate, the delay line filled
+        with theta0, the PID's integrator at the command that holds the boom, the sampled
+        encoders on the true values."""
+        context = self.diagram.CreateDefaultContext()
+        self.platform.set_home(context)
+        if self.delay is not None:
+            fill_delay_line(context, self.delay, self.feedback, theta0)
+        beta0 = start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
+                                        self.crane, self.pid_gains.ki, theta0,
+                                        torque_per_unit=self.servo.torque_per_volt)
+        for encoder, angle in ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0)):
+            if encoder is not None:
+                q = encoder.quantize(angle)
+                encoder.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
+        return context
+
+    def simulate(self, horizon: float, theta0: float = 0.0,
+                 config: SimulatorConfig = EXPERIMENT_CONFIG, stop_on_strike: bool = True,
+                 progress=None) -> RunRecord:
+        """Run under Drake's ``config`` (default ``EXPERIMENT_CONFIG``); stops cleanly, and
+        records when, if the cargo comes within ``clearance`` of the boom."""
+        monitor = StrikeMonitor(self.plant, self.clearance) if stop_on_strike else None
+        simulator = run_simulation(self.diagram, self.initial_context(theta0), horizon, config,
+                                   progress, monitor)
+        return RunRecord.from_loggers(
+            self.loggers, simulator.get_context(), horizon,
+            steps=simulator.get_integrator().get_num_steps_taken(),
+            strike_time=None if monitor is None else monitor.strike_time)
+
+
+def build_scale_experiment(crane: Crane, motion: ShipMotion,
+                           feedback: DelayedFeedback | None = None, sensors: Sensors | None = None,
+                           servo: BoomServo = SCALE_SERVO, clearance: float = 0.076,
+                           log_period: float = 0.005,
+                           platform_period: float = 1e-3) -> ExperimentDiagram:
+    """The 1/24 scale crane on the ship-motion platform, with the experiment's sensors.
+
+    Platform (``AddPlatform``, simulated CG on the wrist axis in the initial midplane) -> its
+    achieved deck motion from the forward kinematics of the motors' leg angles
+    (``PlatformDeckMotion``) -> the boom-cargo plant. Boom drive: PID on the measured boom
+    angle, in volts, -> servo (``BoomServo``) -> less the motor's friction -> luff torque. The
+    law (if any) gets the delayed *measured* cable angle and the *measured* roll.
+
+    Sensors (``params.Sensors``; each None/0 is ideal): the tilt sensor samples the deck's
+    roll; the boom-pivot encoder quantizes beta; the boom-tip encoder quantizes the cable's
+    angle relative to the boom, theta - alpha - beta, from which the computer rebuilds theta
+    with the measured alpha and beta. Encoders are read, and their rates differenced, every
+    ``sensors.control_period``. The boom motor's Coulomb friction (``BoomMotorFriction``)
+    acts between the servo and the boom.
+
+    ``clearance``: the cargo strikes the boom when its centre comes this close to the boom's
+    centre line (default 2 in of cargo half-height + 1 in of boom half-width).
+
+    Logged signals: the cable (theta, ...), the boom (beta, beta_dot), the deck's roll, heave
+    and sway with their rates, the measured cable signal and roll, the PID's command [V], the
+    cargo's position.
+    """
+    sensors = Sensors() if sensors is None else sensors
+    wrist, drive = PLATFORM_WRIST, PLATFORM_DRIVE
+    if feedback is not None and abs(feedback.sample_period - sensors.control_period) > 1e-12:
+        raise ValueError(f"the feedback's sample_period ({feedback.sample_period} s) must equal "
+                         f"sensors.control_period ({sensors.control_period} s)")
+    builder = DiagramBuilder()
+    platform = AddPlatform(builder, motion, wrist, drive, (0.0, 0.0), platform_period)
+    legs = builder.AddNamedSystem("leg_states", LegStates(drive.motor, drive.reduction))
+    builder.Connect(platform.motors.get_output_port(), legs.motor_state_input)
+    builder.Connect(platform.amplifiers.get_output_port(), legs.voltage_input)
+    deck = builder.AddNamedSystem("deck_motion",
+                                  PlatformDeckMotion(wrist, crane.boom, platform_period))
+    builder.Connect(legs.legs_output, deck.legs_input)
+    plant = AddBoomCargoPlant(builder, crane, deck)
+
+    # Measured roll.
+    if sensors.tilt_sample_rate is None:
+        roll_meas = deck.roll_output
+    else:
+        tilt = builder.AddNamedSystem("tilt_sensor",
+                                      SampledTiltSensor(1.0 / sensors.tilt_sample_rate))
+        builder.Connect(deck.roll_output, tilt.roll_input)
+        roll_meas = tilt.measured_roll_output
+    # Measured boom angle [beta, beta', 0].
+    pad = builder.AddNamedSystem("boom_state_padded", MatrixGain(np.eye(3, 2)))
+    builder.Connect(plant.boom_state_output, pad.get_input_port())
+    boom_enc = tip_enc = None
+    if sensors.encoder_resolution is None:
+        boom_meas = pad.get_output_port()
+        cable_meas = plant.cable_output
+    else:
+        pick_beta = builder.AddNamedSystem("beta", MatrixGain(np.array([[1.0, 0.0]])))
+        builder.Connect(plant.boom_state_output, pick_beta.get_input_port())
+        boom_enc = builder.AddNamedSystem("boom_encoder", Encoder(sensors.encoder_resolution,
+                                                                  sensors.control_period))
+        builder.Connect(pick_beta.get_output_port(), boom_enc.angle_input)
+        boom_meas = boom_enc.measured_output
+        # The tip encoder: theta relative to the boom, theta - alpha - beta.
+        mux = builder.AddNamedSystem("cable_roll_boom", Multiplexer([3, 3, 3]))
+        builder.Connect(plant.cable_output, mux.get_input_port(0))
+        builder.Connect(deck.roll_output, mux.get_input_port(1))
+        builder.Connect(pad.get_output_port(), mux.get_input_port(2))
+        rel = np.zeros((1, 9))
+        rel[0, 0], rel[0, 3], rel[0, 6] = 1.0, -1.0, -1.0
+        relative = builder.AddNamedSystem("cable_relative_to_boom", MatrixGain(rel))
+        builder.Connect(mux.get_output_port(), relative.get_input_port())
+        tip_enc = builder.AddNamedSystem("cable_encoder", Encoder(sensors.encoder_resolution,
+                                                                  sensors.control_period))
+        builder.Connect(relative.get_output_port(), tip_enc.angle_input)
+        rebuild = builder.AddNamedSystem("cable_rebuilt", Adder(3, 3))
+        builder.Connect(tip_enc.measured_output, rebuild.get_input_port(0))
+        builder.Connect(roll_meas, rebuild.get_input_port(1))
+        builder.Connect(boom_meas, rebuild.get_input_port(2))
+        cable_meas = rebuild.get_output_port()
+
+    # Boom reference and PID (in volts).
+    law, reference = AddBoomReference(builder, crane, feedback, roll_meas)
+    delay = None if law is None else AddCableDelay(builder, feedback, cable_meas, law)
+    g = servo.torque_per_volt
+    volts = PidGains(crane.pid.kp / g, crane.pid.ki / g, crane.pid.kd / g)
+    measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
+    builder.Connect(boom_meas, measured2.get_input_port())
+    pid = AddBoomPid(builder, volts, reference, measured2.get_output_port())
+    motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
+    builder.Connect(pid.get_output_port_control(), motor.get_input_port())
+    friction = builder.AddNamedSystem("boom_motor_friction", BoomMotorFriction(sensors.friction))
+    builder.Connect(motor.get_output_port(), friction.drive_torque_input)
+    rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))
+    builder.Connect(plant.boom_state_output, rate.get_input_port())
+    builder.Connect(rate.get_output_port(), friction.boom_rate_input)
+    builder.Connect(friction.boom_torque_output, plant.torque_input)
+
+    measured = Channel(tuple(f"measured_{n}" for n in CABLE.names), CABLE.units)
+    channels = {
+        "cable": (plant.cable_output, CABLE), "boom": (plant.boom_state_output, BOOM_STATE),
+        "roll": (deck.roll_output, motion_channel("roll", "rad")),
+        "heave": (deck.heave_output, motion_channel("heave", "m")),
+        "sway": (deck.sway_output, motion_channel("sway", "m")),
+        "measured_cable": (cable_meas, measured),
+        "measured_roll": (roll_meas, motion_channel("measured_roll", "rad")),
+        "command": (pid.get_output_port_control(), Channel(("command",), ("V",))),
+        "cargo": (plant.cargo_position_output, CARGO),
+    }
+    loggers = AddLoggers(builder, channels, log_period)
+    diagram = builder.Build()
+    diagram.set_name("scale_experiment")
+    return ExperimentDiagram(
+        diagram=diagram, crane=crane, feedback=feedback, sensors=sensors, servo=servo,
+        platform=platform, plant=plant, pid=pid, pid_gains=volts, delay=delay,
+        boom_reference=reference, boom_encoder=boom_enc, cable_encoder=tip_enc,
+        loggers=loggers, clearance=clearance)

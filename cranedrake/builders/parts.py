@@ -1,0 +1,221 @@
+"""The parts every crane diagram is made of, as public ``AddXxx(builder, ...)`` helpers (in the
+style of RussTedrake/manipulation's ``station.py``): each adds one element or sub-loop to a
+``DiagramBuilder``, names it, and returns the system (or port) a caller wires next. The
+builders in this package are made of them; a user can wire their own diagram from the same
+parts:
+
+    builder = DiagramBuilder()
+    ship = AddShipMotion(builder, motion)
+    plant = AddBoomCargoPlant(builder, crane, ship)
+    law, reference = AddBoomReference(builder, crane, feedback, ship.roll_output)
+    AddCableDelay(builder, feedback, plant.cable_output, law)
+    pid = AddBoomPid(builder, crane.pid, reference, plant.boom_state_output)
+    builder.Connect(pid.get_output_port_control(), plant.torque_input)
+    loggers = AddLoggers(builder, {"cable": (plant.cable_output, CABLE)}, 0.01)
+
+Also here: what starting and running such a diagram needs (the delay line's history, the boom
+on its reference, Drake's ``SimulatorConfig``, progress, the cargo-strike monitor).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
+
+from ..kinematics import Motion, TipView, boom_clearance, pivot_motion
+from ..params import Crane, DelayedFeedback, PidGains, ShipMotion
+from ..record import Channel
+from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, ShipMotionSource, holding_torque,
+                       make_boom_pid, make_cable_delay)
+
+
+def motion_channel(name: str, unit: str) -> Channel:
+    """[value, rate, acceleration] of one motion, e.g. roll [rad, rad/s, rad/s^2]."""
+    return Channel((name, f"{name}_rate", f"{name}_acceleration"),
+                   (unit, f"{unit}/s", f"{unit}/s^2"))
+
+
+#: The channels of the crane's signals (names and units of each port's elements).
+CABLE = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
+BOOM_STATE = Channel(("beta", "beta_dot"), ("rad", "rad/s"))
+BOOM_MOTION = Channel(("beta", "beta_dot", "beta_ddot"), ("rad", "rad/s", "rad/s^2"))
+TIP = Channel(tuple(f"tip_{f}" for f in TipView.get_fields()),
+              ("m", "m", "m/s", "m/s", "m/s^2", "m/s^2"))
+CARGO = Channel(("cargo_x", "cargo_y"), ("m", "m"))
+TORQUE = Channel(("torque",), ("N m",))
+
+
+def AddShipMotion(builder: DiagramBuilder, motion: ShipMotion,
+                  name: str = "ship_motion") -> ShipMotionSource:
+    """The ship's prescribed motion; outputs ``roll``, ``pitch``, ``heave``, ``sway``."""
+    return builder.AddNamedSystem(name, ShipMotionSource(motion))
+
+
+def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship) -> BoomCargoPlant:
+    """The coupled boom-cargo plant, its ``roll``, ``heave`` and ``sway`` inputs connected to
+    ``ship`` (anything with ``roll_output``, ``heave_output`` and ``sway_output``: the ship
+    source or the platform's deck). Its ``boom_torque`` input is left to the caller."""
+    plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane))
+    builder.Connect(ship.roll_output, plant.roll_input)
+    builder.Connect(ship.heave_output, plant.heave_input)
+    builder.Connect(ship.sway_output, plant.sway_input)
+    return plant
+
+
+def AddBoomReference(builder: DiagramBuilder, crane: Crane, feedback: DelayedFeedback | None,
+                     roll_port, x0: float | None = None):
+    """The boom's reference [beta, beta', beta'']: the delayed-feedback law (eqs 5.4, 5.14) fed
+    by ``roll_port``, or, without a law, the constant nominal angle beta_0.
+
+    Returns ``(law, reference_port)``; ``law`` is None without feedback. The law's
+    ``delayed_cable`` input is left to the caller (``AddCableDelay``, or exported to open the
+    loop for linearization)."""
+    if feedback is None:
+        hold = builder.AddNamedSystem("boom_reference", ConstantVectorSource(
+            np.array([crane.boom.luff_angle, 0.0, 0.0])))
+        return None, hold.get_output_port()
+    law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
+    builder.Connect(roll_port, law.roll_input)
+    return law, law.boom_reference_output
+
+
+def AddCableDelay(builder: DiagramBuilder, feedback: DelayedFeedback, cable_port, law):
+    """Drake's ``DiscreteTimeDelay`` of tau = ``feedback.delay`` from ``cable_port``
+    [theta, theta', theta''] (true or measured) to the law's ``delayed_cable`` input."""
+    delay = builder.AddNamedSystem("cable_delay", make_cable_delay(feedback))
+    builder.Connect(cable_port, delay.get_input_port())
+    builder.Connect(delay.get_output_port(), law.delayed_cable_input)
+    return delay
+
+
+def AddBoomPid(builder: DiagramBuilder, gains: PidGains, reference_port, estimated_state_port):
+    """Drake's ``PidController`` on [beta, beta'] of ``reference_port`` (a [beta, beta',
+    beta''] signal) against ``estimated_state_port`` [beta, beta']. Its ``control`` output (a
+    torque, or a command in whatever unit the gains are in) is left to the caller."""
+    pid = builder.AddNamedSystem("boom_pid", make_boom_pid(gains))
+    select = builder.AddNamedSystem("reference_angle_and_rate", MatrixGain(np.eye(2, 3)))
+    builder.Connect(reference_port, select.get_input_port())
+    builder.Connect(select.get_output_port(), pid.get_input_port_desired_state())
+    builder.Connect(estimated_state_port, pid.get_input_port_estimated_state())
+    return pid
+
+
+def AddLoggers(builder: DiagramBuilder, channels: dict, period: float) -> dict:
+    """A ``LogVectorOutput`` every ``period`` seconds for each ``{key: (port, Channel)}``;
+    returns ``{key: (logger, Channel)}`` for ``RunRecord.from_loggers``."""
+    if not (np.isfinite(period) and period > 0):
+        raise ValueError(f"log_period must be a finite time > 0 s; got {period!r}")
+    loggers = {}
+    for key, (port, channel) in channels.items():
+        logger = LogVectorOutput(port, builder, period)
+        logger.set_name(f"{key}_log")
+        loggers[key] = (logger, channel)
+    return loggers
+
+
+# ---------------------------------------------------------------------------------------
+# Starting and running a diagram
+# ---------------------------------------------------------------------------------------
+
+def fill_delay_line(context, delay, feedback: DelayedFeedback, theta0: float) -> None:
+    """The constant history theta = theta0, theta' = theta'' = 0 in a ``DiscreteTimeDelay``,
+    which holds N + 1 samples (ASSUMPTION: a released cargo was held at theta0 long enough
+    for the controller to settle to it)."""
+    delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
+        0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1))
+
+
+def start_boom_on_reference(context, plant, reference_port, pid, crane: Crane, ki: float,
+                            theta0: float, theta_dot0: float = 0.0,
+                            torque_per_unit: float = 1.0) -> float:
+    """Put the coupled plant's boom at its reference angle and rate, the cable at (theta0,
+    theta_dot0), and the PID's integrator at the command that holds the boom still
+    (``holding_torque`` / ``torque_per_unit``, e.g. N m per volt of a servo). Returns beta."""
+    ref = Motion(reference_port.Eval(
+        reference_port.get_system().GetMyContextFromRoot(context)))
+    plant.set_state(plant.GetMyMutableContextFromRoot(context), ref.value, theta0, ref.rate,
+                    theta_dot0)
+    if ki > 0:
+        command = holding_torque(ref.value, theta0, crane) / torque_per_unit
+        pid.GetMyMutableContextFromRoot(context).SetContinuousState([command / ki])
+    return ref.value
+
+
+def simulator_config(scheme: str = "runge_kutta3", max_step: float = 0.1,
+                     accuracy: float | None = 1e-7) -> SimulatorConfig:
+    """Drake's ``SimulatorConfig``: an error-controlled ``scheme`` at ``accuracy``, steps at
+    most ``max_step``; ``accuracy=None`` is fixed steps of ``max_step``."""
+    if accuracy is None:
+        return SimulatorConfig(integration_scheme=scheme, max_step_size=max_step,
+                               use_error_control=False)
+    return SimulatorConfig(integration_scheme=scheme, max_step_size=max_step,
+                           accuracy=accuracy, use_error_control=True)
+
+
+@dataclass
+class StrikeMonitor:
+    """A simulator monitor that stops the run when the cargo's centre comes within
+    ``clearance`` [m] of the boom's centre line (pivot to tip) of a ``BoomCargoPlant``.
+
+    The distance to the boom's *line* through the tip, l |cos(theta - gamma)|, bounds the
+    distance to the boom from below: while it exceeds the clearance nothing else is computed.
+    After the run, ``strike_time`` [s] is the time of the strike, or None.
+    """
+
+    plant: object
+    clearance: float
+    strike_time: float | None = field(default=None, init=False)
+
+    def __call__(self, root_context):
+        plant_ctx = self.plant.GetMyContextFromRoot(root_context)
+        beta, theta = plant_ctx.get_continuous_state_vector().CopyToVector()[0:2]
+        gamma = self.plant.roll_input.Eval(plant_ctx)[0] + beta
+        if self.plant.crane.cargo.cable_length * abs(np.cos(theta - gamma)) >= self.clearance:
+            return EventStatus.Succeeded()
+        gap = plant_clearance(self.plant, plant_ctx)
+        if gap < self.clearance:
+            self.strike_time = root_context.get_time()
+            return EventStatus.ReachedTermination(
+                self.plant, f"cargo within {gap:.3f} m of the boom at t = {self.strike_time:.2f} s")
+        return EventStatus.Succeeded()
+
+
+def plant_clearance(plant, plant_context) -> float:
+    """Distance [m] from the cargo's centre to the boom's centre line (pivot to tip) in a
+    ``BoomCargoPlant``'s context (``kinematics.boom_clearance``)."""
+    b = plant.crane.boom
+    pivot = pivot_motion(plant.roll_input.Eval(plant_context),
+                         plant.heave_input.Eval(plant_context), b.pivot_distance,
+                         b.pivot_angle, plant.sway_input.Eval(plant_context))[0:2]
+    tip = TipView(plant.tip_output.Eval(plant_context))
+    cargo = plant.cargo_position_output.Eval(plant_context)
+    return float(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip.x, tip.y))
+
+
+def run_simulation(diagram, context, horizon: float, config: SimulatorConfig, progress=None,
+                   monitor=None, chunks: int = 50) -> Simulator:
+    """Simulate ``diagram`` from ``context`` to ``horizon`` under ``config``
+    (``ApplySimulatorConfig``), with an optional ``monitor`` (which may end the run), calling
+    ``progress(t, horizon)`` ``chunks`` times along the way when given. Returns the
+    simulator."""
+    if not (np.isfinite(horizon) and horizon > 0):
+        raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
+    simulator = Simulator(diagram, context)
+    ApplySimulatorConfig(config, simulator)
+    if monitor is not None:
+        simulator.set_monitor(monitor)
+    simulator.Initialize()
+    if progress is None:
+        simulator.AdvanceTo(horizon)
+        return simulator
+    start = simulator.get_context().get_time()
+    for i in range(1, chunks + 1):
+        status = simulator.AdvanceTo(start + (horizon - start) * i / chunks)
+        progress(simulator.get_context().get_time(), horizon)
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            break
+    return simulator
