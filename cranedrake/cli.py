@@ -6,11 +6,14 @@ import argparse
 import sys
 import time
 
+from .outputs import output_folder, save_png
+
 
 def _reproduce(args) -> int:
     from .figures import FIGURES, reproduce
 
-    only = [s for s in args.only.split(",") if s] if args.only else None
+    only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    output_folder(args.out)
     start = time.perf_counter()
     print(f"cranedrake reproduce: {', '.join(only or FIGURES)} -> {args.out}/ "
           f"({args.jobs} process{'es' if args.jobs > 1 else ''})", flush=True)
@@ -50,17 +53,23 @@ def _simulate(args) -> int:
     from .simulate import run_scenario
 
     scenario = load_scenario(args.scenario)
-    print(f"cranedrake simulate: {scenario.name} ({scenario.horizon:g} s) -> {args.out}/",
+    out = output_folder(args.out)  # checked before the run, not after it
+    print(f"cranedrake simulate: {scenario.name} ({scenario.horizon:g} s) -> {out}/",
           flush=True)
     progress = Progress(scenario.name)
     try:
-        summary = run_scenario(scenario, args.out, progress=progress,
+        summary = run_scenario(scenario, out, progress=progress,
                                echo=lambda m: (progress.close(), print(m, flush=True)))
     finally:
         progress.close()
+    files = summary.pop("files")
     for key, value in summary.items():
-        print(f"  {key:36s} {value:.6g}")
-    print(f"wrote {args.out}/{scenario.name}.csv, .npz, .png and _summary.json")
+        shown = f"{value:.6g}" if isinstance(value, float) else str(value)
+        print(f"  {key:36s} {shown}")
+    if "strike_time_s" in summary:
+        print(f"  the cargo struck the boom at t = {summary['strike_time_s']:.3f} s: the run "
+              "stopped there")
+    print(f"wrote {', '.join(str(out / f) for f in files)}")
     return 0
 
 
@@ -84,6 +93,9 @@ def _stability(args) -> int:
               + ("  (UNSTABLE)" if right.real > 0 else ""))
         for r in roots[1:args.roots]:
             print(f"  next root       {r.real:+.6g} {r.imag:+.6g}i 1/s")
+        if args.gain == 0:
+            print("  k = 0: no feedback, so the delay does not matter (no best delay)")
+            return 0
         tau_best, damp_best = stability.best_delay(args.gain, w0, args.damping)
         print(f"  best delay for this k: tau = {tau_best:.5g} s (tau/T = {tau_best / period:.4f}),"
               f" damping {damp_best:.5g} 1/s")
@@ -99,8 +111,7 @@ def _stability(args) -> int:
     ax.set_xlabel("tau / T")
     ax.set_ylabel("gain k")
     ax.set_title(f"l = {args.length:g} m, mu = {args.damping:g} 1/s (red: unstable)")
-    path = out / "stability_chart.png"
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    path = save_png(out / "stability_chart.png", fig)
     plt.close(fig)
     first = stability.first_instability_delay(0.05, w0, args.damping, 2 * period)
     print(f"  k = 0.05 first loses stability at tau = {first:.5g} s (tau/T = {first / period:.4f})")
@@ -149,6 +160,10 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        # Every writer stages or renames, so nothing half-written is left behind.
+        print("cranedrake: interrupted; no results were changed", file=sys.stderr)
+        return 130
     except (ValueError, TypeError, OSError, RuntimeError) as exc:
         # A user's mistake (a bad scenario, an out-of-range value, an unreachable target, a
         # pose outside the workspace) ends in one line, not a traceback.

@@ -62,6 +62,18 @@ def tip_motion(roll, heave, boom, d, phi, L, sway=STILL):
             oax - L * s * gdd - L * c * gd * gd, oay + L * c * gdd - L * s * gd * gd)
 
 
+def cargo_position(tip_x, tip_y, theta, l):
+    """Eq 5.1: r_G = r_P + l (sin theta, -cos theta). Returns (x_G, y_G)."""
+    return tip_x + l * np.sin(theta), tip_y - l * np.cos(theta)
+
+
+def boom_line_side(theta, gamma):
+    """cos(theta - gamma): > 0 while the cargo hangs below the boom's line (gamma = alpha +
+    beta, the boom's angle from the horizontal); it changes sign where the cargo crosses the
+    line (l cos(theta - gamma) is the cargo's distance below it)."""
+    return np.cos(theta - gamma)
+
+
 def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y):
     """Distance [m] from the cargo's centre to the boom's centre line, the segment from the
     pivot O to the tip P: |r_G - (r_O + s (r_P - r_O))| with s = clip(((r_G - r_O) . (r_P -
@@ -76,6 +88,40 @@ class UnreachableTipTarget(RuntimeError):
     """The delayed-feedback law asked for a tip position the boom cannot reach."""
 
 
+def reach_ratio(tip_x, roll, d, phi, L):
+    """u = (x_p - d cos(phi + alpha)) / L of eq 5.13: the boom reaches x_p iff |u| < 1."""
+    return (tip_x - d * np.cos(phi + roll)) / L
+
+
+def check_tip_reach(tip_x, roll, d, phi, L) -> None:
+    """Raise ``UnreachableTipTarget`` (naming the target and the reach) unless the boom can
+    put its tip at inertial x = ``tip_x`` at roll ``roll`` (values, floats or AutoDiffXd).
+    The LeafSystem checks every target; array code flags the NaN that ``luff_for_tip_x``
+    returns instead."""
+    if not (-1.0 < reach_ratio(tip_x, roll, d, phi, L) < 1.0):
+        lo = d * np.cos(phi + roll) - L
+        hi = d * np.cos(phi + roll) + L
+        raise UnreachableTipTarget(
+            f"tip target x_p = {_value(tip_x):.6g} m is beyond the boom's reach: at roll "
+            f"{_value(roll):.4g} rad the tip can reach x in ({_value(lo):.6g}, {_value(hi):.6g}) m "
+            f"(boom length L = {_value(L):.6g} m). Reduce the gain k or the hoist length l, "
+            "or move x_0.")
+
+
+def feedback_tip_target(delayed_cable, x0, kl):
+    """Eq 5.4, x_p = x_0 + k l sin(theta(t - tau)), with its rate and acceleration, from the
+    delayed (theta, theta', theta''); ``kl`` = k l. Returns (x_p, x_p', x_p'')."""
+    th, thd, thdd = delayed_cable
+    s, c = np.sin(th), np.cos(th)
+    return x0 + kl * s, kl * c * thd, kl * (c * thdd - s * thd * thd)
+
+
+def feedback_boom_reference(delayed_cable, roll, x0, kl, d, phi, L):
+    """Eq 5.14: the boom angle (with rate and acceleration) that puts the tip at the target of
+    eq 5.4, ``luff_for_tip_x(feedback_tip_target(...))``. Returns (beta, beta', beta'')."""
+    return luff_for_tip_x(feedback_tip_target(delayed_cable, x0, kl), roll, d, phi, L)
+
+
 def luff_for_tip_x(tip_x, roll, d, phi, L):
     """Boom angle relative to the deck that puts the tip at inertial x, with its derivatives.
 
@@ -87,21 +133,14 @@ def luff_for_tip_x(tip_x, roll, d, phi, L):
         beta_dot  = -u_dot / s - alpha_dot
         beta_ddot = -u_ddot / s - u u_dot^2 / s^3 - alpha_ddot
 
-    Raises ``UnreachableTipTarget`` (naming the target and the reach) when |u| >= 1.
+    A pure function (no checks, so that it runs on arrays and compiled): out of reach (|u| >=
+    1) it returns NaN on floats; callers that must refuse call ``check_tip_reach`` first.
     Returns (beta, beta_dot, beta_ddot).
     """
     x, xd, xdd = tip_x
     a, ad, add = roll
     c, s_ = np.cos(phi + a), np.sin(phi + a)
-    u = (x - d * c) / L
-    if not (-1.0 < u < 1.0):
-        lo = d * c - L
-        hi = d * c + L
-        raise UnreachableTipTarget(
-            f"tip target x_p = {_value(x):.6g} m is beyond the boom's reach: at roll "
-            f"{_value(a):.4g} rad the tip can reach x in ({_value(lo):.6g}, {_value(hi):.6g}) m "
-            f"(boom length L = {_value(L):.6g} m). Reduce the gain k or the hoist length l, "
-            "or move x_0.")
+    u = reach_ratio(x, a, d, phi, L)
     ud = (xd + d * s_ * ad) / L
     udd = (xdd + d * c * ad * ad + d * s_ * add) / L
     s = np.sqrt(1.0 - u * u)

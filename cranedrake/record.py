@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .metrics import peak
+from .outputs import save_npz, write_text
 
 
 @dataclass(frozen=True)
@@ -125,9 +126,8 @@ class RunRecord:
         return buffer.getvalue()
 
     def to_csv(self, path) -> Path:
-        path = Path(path)
-        path.write_text(self.csv_text())
-        return path
+        """Write the CSV atomically (``outputs.atomic_write``)."""
+        return write_text(path, self.csv_text())
 
     def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
         """``{prefix + name: array}`` of ``t`` and every signal, for ``np.savez``."""
@@ -136,9 +136,8 @@ class RunRecord:
         return out
 
     def to_npz(self, path) -> Path:
-        path = Path(path)
-        np.savez_compressed(path, **self.arrays())
-        return path
+        """Write the NPZ atomically (``outputs.atomic_write``)."""
+        return save_npz(path, self.arrays())
 
     def summary(self) -> dict:
         """Statistics of a crane run: peak and RMS cable angle, the boom's travel and peak

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kinematics import luff_for_tip_x
+from .kinematics import UnreachableTipTarget, feedback_boom_reference
 from .params import Crane, DelayedFeedback, ShipMotion
 from .systems import boom_cargo_accelerations, harmonic_motion, holding_torque
 
@@ -33,10 +33,8 @@ def controlled_crane_rk4(crane: Crane, motion: ShipMotion, law: DelayedFeedback,
         return [harmonic_motion(m.amplitude, m.omega, m.phase, t) for m in dofs]
 
     def reference(delayed, roll):
-        th, thd, thdd = delayed
-        s, c = np.sin(th), np.cos(th)
-        return luff_for_tip_x((x0 + kl * s, kl * c * thd, kl * (c * thdd - s * thd * thd)), roll,
-                              b.pivot_distance, b.pivot_angle, b.length)
+        return feedback_boom_reference(delayed, roll, x0, kl, b.pivot_distance, b.pivot_angle,
+                                       b.length)
 
     def f(t, x, delayed):
         roll, heave, sway = ship(t)
@@ -67,4 +65,7 @@ def controlled_crane_rk4(crane: Crane, motion: ShipMotion, law: DelayedFeedback,
         k4, _ = f(t + h, x + h * k3, delayed)
         x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         theta[k + 1], beta[k + 1] = x[1], x[0]
+    if not np.all(np.isfinite(theta)):  # luff_for_tip_x gave NaN: a target out of reach
+        raise UnreachableTipTarget(f"the law asked for a tip position beyond the boom's reach "
+                                   f"at t = {np.argmin(np.isfinite(theta)) * h:.3f} s")
     return np.arange(steps + 1) * h, theta, beta

@@ -22,6 +22,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from . import params
 from .builders import BoomDrive, build_crane_diagram, build_platform_diagram
 from .kinematics import pivot_motion
+from .outputs import write_text
 
 
 def _ry(angle):
@@ -73,24 +74,23 @@ def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path
                              tk)
     meshcat.StopRecording()
     meshcat.PublishRecording()
-    path = Path(path)
     page = meshcat.StaticHtml()
     if title:
         page = page.replace("<title>MeshCat</title>", f"<title>{html.escape(title)}</title>", 1)
-    path.write_text(page)
-    return path
+    return write_text(path, page)
 
 
 def diagram_picture(diagram, out: Path, stem: str) -> str:
     """HTML for a diagram's picture: an SVG rendered by ``dot`` if it is installed, else the
     Graphviz source."""
     source = diagram.GetGraphvizString(max_depth=1)
-    (out / f"{stem}.dot").write_text(source)
+    write_text(out / f"{stem}.dot", source)
     dot = shutil.which("dot")
     if dot:
         try:
-            subprocess.run([dot, "-Tsvg", "-o", str(out / f"{stem}.svg")], input=source,
-                           text=True, check=True, capture_output=True, timeout=60)
+            svg = subprocess.run([dot, "-Tsvg"], input=source, text=True, check=True,
+                                 capture_output=True, timeout=60).stdout
+            write_text(out / f"{stem}.svg", svg)
             return f'<img class="diagram" src="{stem}.svg" alt="{stem}">'
         except (subprocess.SubprocessError, OSError):
             pass
@@ -146,6 +146,4 @@ def write_report(out, results: dict) -> Path:
         parts.append("</table>")
     parts.append("<h2>Diagrams</h2>" + _diagrams(out))
     parts.append("</body></html>")
-    path = out / "report.html"
-    path.write_text("\n".join(parts))
-    return path
+    return write_text(out / "report.html", "\n".join(parts))

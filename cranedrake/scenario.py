@@ -59,6 +59,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from . import params
 from .builders import BoomDrive
+from .outputs import check_stem
 from .params import excerpt, require
 from .units import deg
 from .yaml_strict import StrictYamlError, load_yaml_file
@@ -356,11 +357,10 @@ def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
 
 
 def _name(text: str) -> str:
-    name = text.strip()
-    if not name or any(c in name for c in "/\\"):
-        raise ScenarioError(f"name: expected a non-empty name without slashes; got "
-                            f"{excerpt(text)}")
-    return name
+    try:
+        return check_stem(text.strip())
+    except ValueError as exc:
+        raise ScenarioError(f"name: {exc}") from None
 
 
 def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:

@@ -1,21 +1,26 @@
-"""Run a scenario file: the time series (CSV, NPZ), a figure and a short summary."""
+"""Run a scenario file: the time series (CSV, NPZ), a figure and a short summary.
+
+The run's files (``<name>.csv``, ``<name>.npz``, ``<name>.png``, ``<name>_summary.json``) are
+written into a staging folder and moved into the output folder together when the run is done
+(``outputs.staged``): an interrupted or failed run leaves the previous files as they were, and
+a file the scenario no longer asks for (``outputs: {csv: false}``) is removed with the rest of
+the old set, so that old and new never mix.
+"""
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
-
-import numpy as np
 
 from .builders import build_crane_diagram, build_scale_experiment
 from .figures._common import plot_cable_and_boom, plt
 from .metrics import peak, reduction_pct
+from .outputs import save_npz, save_png, staged, write_text
 from .record import RunRecord
 from .scenario import Scenario
 
 
 def run_once(scenario: Scenario, progress=None) -> RunRecord:
-    """Simulate a scenario; returns its ``RunRecord``."""
+    """Simulate a scenario; returns its ``RunRecord`` (which stops at a strike)."""
     if scenario.platform:
         handles = build_scale_experiment(scenario.crane, scenario.motion, scenario.feedback,
                                          scenario.sensors)
@@ -27,40 +32,55 @@ def run_once(scenario: Scenario, progress=None) -> RunRecord:
 
 def summarize(run: RunRecord, reference: RunRecord | None) -> dict:
     """The run's statistics (``RunRecord.summary``) and, against the uncontrolled
-    ``reference``, its peak and the reduction."""
+    ``reference``, its peak and the reduction (null, with a note, when the uncontrolled cargo
+    does not swing: a calm sea, a release test)."""
     summary = run.summary()
     if reference is not None:
-        summary["uncontrolled_peak_cable_angle_rad"] = peak(reference.theta)
-        summary["peak_reduction_pct"] = reduction_pct(peak(reference.theta), peak(run.theta))
+        ref_peak = peak(reference.theta)
+        summary["uncontrolled_peak_cable_angle_rad"] = ref_peak
+        summary["uncontrolled_min_boom_clearance_m"] = reference.events["min_boom_clearance_m"]
+        if reference.strike_time is not None:
+            summary["uncontrolled_strike_time_s"] = float(reference.strike_time)
+        if ref_peak > 0:
+            summary["peak_reduction_pct"] = reduction_pct(ref_peak, peak(run.theta))
+        else:
+            summary["peak_reduction_pct"] = None
+            summary["peak_reduction_note"] = ("the uncontrolled cargo does not swing: no "
+                                              "reduction to report")
     return summary
+
+
+def files_of(name: str) -> tuple[str, ...]:
+    """The names of a scenario run's set of files."""
+    return (f"{name}.csv", f"{name}.npz", f"{name}.png", f"{name}_summary.json")
 
 
 def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -> dict:
     """Run the scenario (and, if controlled, the same scenario uncontrolled for the
-    reduction); write ``<name>.csv``, ``<name>.npz``, ``<name>.png`` and
-    ``<name>_summary.json`` into ``out``. Returns the summary."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    reduction); write its set of files into ``out`` together (see the module docstring).
+    Returns the summary; ``summary["files"]`` lists the files written."""
     series = run_once(scenario, progress)
     reference = None
     if scenario.feedback is not None:
         echo(f"{scenario.name}: the same scenario uncontrolled, for the reduction")
         reference = run_once(scenario.uncontrolled(), progress)
     summary = summarize(series, reference)
-    stem = out / scenario.name
-    if scenario.outputs.csv:
-        series.to_csv(f"{stem}.csv")
-    if scenario.outputs.npz:
-        extra = {} if reference is None else reference.arrays("uncontrolled.")
-        np.savez_compressed(f"{stem}.npz", **series.arrays(), **extra)
-    if scenario.outputs.figures:
-        _plot(scenario, series, reference, f"{stem}.png")
-    Path(f"{stem}_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    with staged(out, replaces=files_of(scenario.name)) as stage:
+        stem = stage.path / scenario.name
+        if scenario.outputs.csv:
+            series.to_csv(f"{stem}.csv")
+        if scenario.outputs.npz:
+            extra = {} if reference is None else reference.arrays("uncontrolled.")
+            save_npz(f"{stem}.npz", {**series.arrays(), **extra})
+        if scenario.outputs.figures:
+            _plot(scenario, series, reference, f"{stem}.png")
+        write_text(f"{stem}_summary.json", json.dumps(summary, indent=2) + "\n")
+    summary["files"] = stage.committed
     return summary
 
 
 def _plot(scenario, series, reference, path):
     label = "controlled" if scenario.feedback else "uncontrolled"
     fig = plot_cable_and_boom(series, reference, f"{scenario.name} ({scenario.source})", label)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    save_png(path, fig, dpi=110)
     plt.close(fig)

@@ -37,6 +37,10 @@ from scipy.optimize import brentq, minimize_scalar
 RESOLVED = 0.8
 #: Candidates per grid point that ``damping_map`` polishes (the rightmost ones).
 POLISHED = 4
+#: The longest delay the spectral method takes, in pendulum periods: its matrices grow with
+#: tau / T (about 24 nodes per period), and a delay of many periods is of no use as a damper
+#: (the charts of Figs 5.2, 5.3 end at 2 T). At 50 T the matrices are about 1200 x 1200.
+MAX_DELAY_PERIODS = 50.0
 
 
 # ---------------------------------------------------------------------------------------
@@ -62,12 +66,19 @@ def _check_gain(k):
     return k
 
 
-def _check_delay(tau):
+def _check_delay(tau, omega0=None):
     tau = np.asarray(tau, dtype=float)
     if tau.size == 0:
         raise ValueError("tau must hold at least one delay")
     if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
         raise ValueError(f"delay tau must be > 0 s; got {tau[~(tau > 0)].ravel()[:3].tolist()}")
+    if omega0 is not None:
+        limit = MAX_DELAY_PERIODS * 2 * np.pi / omega0
+        if np.any(tau > limit):
+            raise ValueError(
+                f"delay tau must be at most {MAX_DELAY_PERIODS:g} pendulum periods ({limit:.6g} s "
+                f"here); got {tau[tau > limit].ravel()[:3].tolist()} s. The spectral method's "
+                "matrices grow with tau / T; raise stability.MAX_DELAY_PERIODS to go further")
     return tau
 
 
@@ -188,12 +199,17 @@ def characteristic_roots(k: float, tau: float, omega0: float, mu: float,
                          nodes: int | None = None) -> np.ndarray:
     """Every characteristic root with Im s >= 0 that ``nodes`` Chebyshev nodes resolve
     (|s tau| < 0.8 nodes; default: twice ``nodes_for(tau)``, at least 32), polished by Newton,
-    sorted by decreasing real part."""
+    sorted by decreasing real part. ``nodes`` below ``nodes_for(tau)`` is refused: so few
+    cannot resolve the pendulum branch and the neutral chain's first roots, and the rightmost
+    root they give may be the wrong one."""
     _check_plant(omega0, mu)
     k = float(_check_gain(k))
-    tau = float(_check_delay(tau))
+    tau = float(_check_delay(tau, omega0))
     if nodes is None:
         nodes = max(32, 2 * nodes_for(tau, omega0))
+    elif not (isinstance(nodes, (int, np.integer)) and nodes >= nodes_for(tau, omega0)):
+        raise ValueError(f"nodes must be an integer >= {nodes_for(tau, omega0)} to resolve the "
+                         f"roots at tau = {tau:.6g} s (|s tau| up to about 3 pi); got {nodes!r}")
     if k == 0.0:
         return np.sort_complex(np.roots([1.0, 2.0 * mu, omega0 * omega0]))[::-1][:1]
     cand = _candidates(k, tau, omega0, mu, nodes)
@@ -259,7 +275,7 @@ def damping_map(k_values, tau_values, omega0: float, mu: float, chunk: int = 200
     in groups, each with the nodes its largest delay needs (``nodes_for``)."""
     _check_plant(omega0, mu)
     k = _check_gain(np.atleast_1d(k_values)).ravel()
-    tau = _check_delay(np.atleast_1d(tau_values)).ravel()
+    tau = _check_delay(np.atleast_1d(tau_values), omega0).ravel()
     root = np.empty((k.size, tau.size), dtype=complex)
     order = np.argsort(tau)
     per_group = max(1, chunk // k.size)
@@ -296,7 +312,7 @@ def best_delay(k: float, omega0: float, mu: float, tau_max: float | None = None,
     k = float(_check_gain(k))
     if k == 0.0:
         raise ValueError("gain k must be non-zero for the delay to matter")
-    tau_max = 2 * np.pi / omega0 if tau_max is None else float(_check_delay(tau_max))
+    tau_max = 2 * np.pi / omega0 if tau_max is None else float(_check_delay(tau_max, omega0))
     grid = np.linspace(tau_max / samples, tau_max, samples)
     damping = damping_map([k], grid, omega0, mu).damping[0]
     i = int(np.argmax(damping))
@@ -356,29 +372,47 @@ def stability_boundaries(omega0: float, mu: float, tau_max: float, k_max: float 
     return branches
 
 
-def first_instability_delay(k: float, omega0: float, mu: float, tau_max: float) -> float:
-    """The smallest tau in (0, tau_max] at which the loop with gain k loses stability.
+def first_instability_delay(k: float, omega0: float, mu: float, tau_max: float,
+                            samples: int = 2000) -> float:
+    """The smallest tau in (0, tau_max] at which the loop with gain k is unstable (its
+    rightmost root has Re s > 0), so that it agrees with ``rightmost_root`` everywhere.
 
-    Found on the transition curves (where Delta has a root on the imaginary axis) and checked
-    by the rightmost root just past it. Raises ``ValueError`` if the loop stays stable.
+    The rightmost root's real part is evaluated on a grid of ``samples`` delays together with
+    the delays where a transition curve (eqs 5.10, 5.11) crosses k (so that no unstable
+    window between grid points is missed), and the first sign change is refined by Brent's
+    method. Returns 0.0 when the loop is unstable for every small delay (k < 0 with damping
+    mu = 0, for instance: the delayed acceleration then acts as negative damping). Raises
+    ``ValueError`` if the loop stays stable on (0, tau_max].
     """
+    _check_plant(omega0, mu)
     k = float(_check_gain(k))
+    tau_max = float(_check_delay(tau_max, omega0))
+    if k == 0.0:
+        if mu > 0:
+            raise ValueError(f"the loop with k = 0 stays stable for tau in (0, {tau_max}]")
+        raise ValueError("with k = 0 and mu = 0 the pendulum is marginally stable for every tau")
     crossings = []
-    for br in stability_boundaries(omega0, mu, tau_max, k_max=min(0.999, abs(k) + 0.5)):
+    k_max = min(0.5 * (1.0 + abs(k)), abs(k) + 0.5)
+    for br in stability_boundaries(omega0, mu, tau_max, k_max=k_max):
         diff = br.k - k
         idx = np.nonzero(np.sign(diff[:-1]) * np.sign(diff[1:]) <= 0)[0]
         for i in idx:
-            if diff[i] == diff[i + 1]:
-                continue
-            f = diff[i] / (diff[i] - diff[i + 1])
-            crossings.append(br.tau[i] + f * (br.tau[i + 1] - br.tau[i]))
-    def sigma(tau):
+            if diff[i] != diff[i + 1]:
+                f = diff[i] / (diff[i] - diff[i + 1])
+                crossings.append(br.tau[i] + f * (br.tau[i + 1] - br.tau[i]))
+    tiny = tau_max / (100.0 * samples)
+    grid = np.unique(np.concatenate([
+        [tiny], np.linspace(tau_max / samples, tau_max, samples),
+        [c * (1 + e) for c in crossings for e in (-1e-6, 1e-6) if tiny < c * (1 + e) <= tau_max]]))
+    sigma = -damping_map([k], grid, omega0, mu).damping[0]
+    unstable = np.nonzero(sigma > 0)[0]
+    if unstable.size == 0:
+        raise ValueError(f"the loop with k = {k} stays stable for tau in (0, {tau_max}]")
+    first = unstable[0]
+    if first == 0:
+        return 0.0
+
+    def real_part(tau):
         return rightmost_root(k, tau, omega0, mu).real
 
-    for tau_c in sorted(crossings):
-        # The crossing loses stability if the rightmost root moves right through it; refine
-        # the crossing on that root's real part.
-        a, b = tau_c * (1 - 1e-4), tau_c * (1 + 1e-4)
-        if sigma(a) < 0 < sigma(b):
-            return float(brentq(sigma, a, b, xtol=1e-12 * tau_c))
-    raise ValueError(f"the loop with k = {k} stays stable for tau in (0, {tau_max}]")
+    return float(brentq(real_part, grid[first - 1], grid[first], xtol=1e-12 * grid[first]))

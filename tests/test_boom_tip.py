@@ -47,7 +47,8 @@ def test_luff_for_tip_x_inverts_eq_5_12_with_its_derivatives():
     np.testing.assert_allclose(luff_for_tip_x(tip_x, roll, d, phi, L), boom, rtol=1e-9, atol=1e-12)
 
 
-def test_system_matches_function_and_converts_to_autodiff():
+def test_wiring_system_passes_ports_to_tip_motion_and_converts_to_autodiff():
+    """A wiring test: the system hands its ports to the function it wraps."""
     system = BoomTipKinematics(BOOM)
     ctx = system.CreateDefaultContext()
     roll, heave, boom = _trajectory(0.8)

@@ -98,7 +98,8 @@ def test_ik_system_and_autodiff_jacobian():
     np.testing.assert_allclose([leg.derivatives()[0] for leg in legs], fd, rtol=1e-6)
 
 
-def test_fk_system_matches_the_function():
+def test_wiring_fk_system_passes_ports_to_the_function():
+    """A wiring test: the system around ``forward_kinematics_midplane``."""
     fk = WristForwardKinematics(WRIST)
     legs = cw.inverse_kinematics(_normal(np.radians(12), 2.0), WRIST.home_plunge, WRIST)
     ctx = fk.CreateDefaultContext()

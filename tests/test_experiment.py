@@ -8,8 +8,9 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from cranedrake import params
 from cranedrake.carpal_wrist import inverse_kinematics
-from cranedrake.builders import build_scale_experiment, plant_clearance, simulator_config
-from cranedrake.kinematics import pivot_motion
+from cranedrake.builders import build_scale_experiment, simulator_config
+from cranedrake.kinematics import (boom_clearance, boom_line_side, cargo_position, pivot_motion,
+                                   tip_motion)
 from cranedrake.rotation import rotation_matrix
 from cranedrake.systems import platform_pose
 from cranedrake.systems.platform_deck import PlatformDeckMotion
@@ -160,20 +161,17 @@ def test_platform_with_encoders_and_backlash():
 
 
 def test_strike_prefilter_is_a_lower_bound_of_the_clearance():
-    """The monitor skips the clearance computation while l |cos(theta - gamma)| (the distance
-    to the boom's line) exceeds the clearance: that must never exceed the true distance."""
-    from cranedrake.systems import BoomCargoPlant
-
-    plant = BoomCargoPlant(CRANE)
-    ctx = plant.CreateDefaultContext()
+    """The strike monitor skips the clearance computation while l cos(theta - gamma) (the
+    cargo's distance below the boom's line) exceeds the clearance: that must never exceed
+    the true distance to the boom segment."""
     rng = np.random.default_rng(5)
-    l = CRANE.cargo.cable_length
+    b, l = CRANE.boom, CRANE.cargo.cable_length
     for _ in range(200):
-        roll = np.array([rng.uniform(-0.05, 0.05), 0.0, 0.0])
-        plant.roll_input.FixValue(ctx, roll)
-        plant.heave_input.FixValue(ctx, [rng.uniform(-0.02, 0.02), 0, 0])
-        plant.sway_input.FixValue(ctx, np.zeros(3))
-        plant.torque_input.FixValue(ctx, [0.0])
+        roll = (rng.uniform(-0.05, 0.05), 0.0, 0.0)
+        heave = (rng.uniform(-0.02, 0.02), 0.0, 0.0)
         beta, theta = rng.uniform(0.3, 1.3), rng.uniform(-1.5, 1.5)
-        plant.set_state(ctx, beta, theta)
-        assert plant_clearance(plant, ctx) >= l * abs(np.cos(theta - roll[0] - beta)) - 1e-12
+        pivot = pivot_motion(roll, heave, b.pivot_distance, b.pivot_angle)
+        tip = tip_motion(roll, heave, (beta, 0, 0), b.pivot_distance, b.pivot_angle, b.length)
+        cargo = cargo_position(tip[0], tip[1], theta, l)
+        gap = boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip[0], tip[1])
+        assert gap >= l * abs(boom_line_side(theta, roll[0] + beta)) - 1e-12

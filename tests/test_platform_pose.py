@@ -43,7 +43,8 @@ def test_rotation_about_the_cg_moves_the_deck_origin_as_a_rigid_body():
     np.testing.assert_allclose(parasitic, h * d3[:2] / (1 + d3[2]), rtol=1e-12)
 
 
-def test_system_outputs_and_autodiff():
+def test_wiring_system_passes_ports_to_platform_pose_and_autodiff():
+    """A wiring test of the system around ``platform_pose`` (checked above), and AutoDiff."""
     pose = PlatformPose(WRIST, (0.02, 0.03))
     ctx = pose.CreateDefaultContext()
     R = rotation_matrix(0.03, -0.02, 0.01)

@@ -23,17 +23,16 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
 from ..params import Crane, DelayedFeedback, ShipMotion
 from ..record import RunRecord
 from ..systems import BoomTipKinematics, CargoPendulum
-from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant, AddBoomPid,
-                    AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion, fill_delay_line,
-                    motion_channel, run_simulation, simulator_config,
-                    start_boom_on_reference)
+from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, CARGO, TIP, TORQUE, AddBoomCargoPlant,
+                    AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
+                    StrikeMonitor, fill_delay_line, min_boom_clearance, motion_channel,
+                    run_simulation, simulator_config, start_boom_on_reference)
 
 
 class BoomDrive(enum.Enum):
@@ -57,6 +56,8 @@ class CraneDiagram:
     delay: object | None
     pid: object | None
     boom_reference: object  # output port: [beta, beta', beta''] the boom is told to follow
+    boom_angle: object  # output port whose first element is the boom's angle beta
+    tip_port: object  # output port: the tip's [x, y, x', y', x'', y'']
     loggers: dict  # {key: (VectorLogSink, Channel)}
 
     def default_config(self) -> SimulatorConfig:
@@ -86,16 +87,32 @@ class CraneDiagram:
                                        theta_dot0)
         return context
 
+    def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor:
+        """The monitor that ends a run when the cargo strikes the boom (``StrikeMonitor``)."""
+        return StrikeMonitor(self.crane, self.ship, self.plant.cable_output, self.boom_angle,
+                             self.tip_port, self.plant.cargo_position_output, clearance)
+
     def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
-                 config: SimulatorConfig | None = None, progress=None) -> RunRecord:
+                 config: SimulatorConfig | None = None, progress=None,
+                 clearance: float = 0.0) -> RunRecord:
         """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds under
         Drake's ``config`` (default: ``default_config()``); ``progress(t, horizon)``, if
-        given, is called as the run advances."""
+        given, is called as the run advances.
+
+        The run stops if the cargo strikes the boom (crosses its line, or comes within
+        ``clearance`` [m] of it; a start already there is refused): the record's
+        ``strike_time`` says when. ``events["min_boom_clearance_m"]`` is the smallest distance
+        from the cargo's centre to the boom's centre line over the run's samples."""
         config = self.default_config() if config is None else config
-        simulator = run_simulation(self.diagram, self.initial_context(theta0, theta_dot0),
-                                   horizon, config, progress)
-        return RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
-                                      steps=simulator.get_integrator().get_num_steps_taken())
+        context = self.initial_context(theta0, theta_dot0)
+        monitor = self.strike_monitor(clearance)
+        monitor.check_start(context)
+        simulator = run_simulation(self.diagram, context, horizon, config, progress, monitor)
+        run = RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
+                                     steps=simulator.get_integrator().get_num_steps_taken(),
+                                     strike_time=monitor.strike_time)
+        run.events["min_boom_clearance_m"] = min_boom_clearance(run, self.crane)
+        return run
 
 
 def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedback | None = None,
@@ -153,6 +170,7 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
         builder.ExportOutput(plant.cable_output, "cable")
 
     channels["cable"] = (plant.cable_output, CABLE)
+    channels["cargo"] = (plant.cargo_position_output, CARGO)
     channels.update(roll=(ship.roll_output, motion_channel("roll", "rad")),
                     heave=(ship.heave_output, motion_channel("heave", "m")),
                     sway=(ship.sway_output, motion_channel("sway", "m")),
@@ -162,4 +180,5 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
     diagram.set_name("crane")
     return CraneDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
                         drive=drive, ship=ship, plant=plant, law=law, delay=delay, pid=pid,
-                        boom_reference=reference, loggers=loggers)
+                        boom_reference=reference, boom_angle=channels["boom"][0],
+                        tip_port=tip_port, loggers=loggers)

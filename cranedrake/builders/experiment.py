@@ -20,9 +20,10 @@ from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Cr
 from ..record import Channel, RunRecord
 from ..systems import (BoomMotorFriction, Encoder, LegStates, PlatformDeckMotion,
                        SampledTiltSensor)
-from .parts import (BOOM_STATE, CABLE, CARGO, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
-                    AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
-                    run_simulation, simulator_config, start_boom_on_reference)
+from .parts import (BOOM_STATE, CABLE, CARGO, TIP, AddBoomCargoPlant, AddBoomPid,
+                    AddBoomReference, AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line,
+                    min_boom_clearance, motion_channel, run_simulation, simulator_config,
+                    start_boom_on_reference)
 from .platform import AddPlatform, Platform
 
 #: Fixed-step RK2 at the platform's 1 ms control period: the sampled sensors and the platform
@@ -40,6 +41,7 @@ class ExperimentDiagram:
     sensors: Sensors
     servo: BoomServo
     platform: Platform
+    deck: object  # PlatformDeckMotion: the deck's roll, heave and sway
     plant: object
     pid: object
     pid_gains: PidGains  # the boom PID's gains in volts
@@ -68,17 +70,22 @@ class ExperimentDiagram:
         return context
 
     def simulate(self, horizon: float, theta0: float = 0.0,
-                 config: SimulatorConfig = EXPERIMENT_CONFIG, stop_on_strike: bool = True,
-                 progress=None) -> RunRecord:
+                 config: SimulatorConfig = EXPERIMENT_CONFIG, progress=None) -> RunRecord:
         """Run under Drake's ``config`` (default ``EXPERIMENT_CONFIG``); stops cleanly, and
-        records when, if the cargo comes within ``clearance`` of the boom."""
-        monitor = StrikeMonitor(self.plant, self.clearance) if stop_on_strike else None
-        simulator = run_simulation(self.diagram, self.initial_context(theta0), horizon, config,
-                                   progress, monitor)
-        return RunRecord.from_loggers(
-            self.loggers, simulator.get_context(), horizon,
-            steps=simulator.get_integrator().get_num_steps_taken(),
-            strike_time=None if monitor is None else monitor.strike_time)
+        records when (``strike_time``), if the cargo comes within ``clearance`` of the boom or
+        crosses its line (``StrikeMonitor``; a start already there is refused).
+        ``events["min_boom_clearance_m"]``: the cargo's closest approach to the boom."""
+        p = self.plant
+        monitor = StrikeMonitor(self.crane, self.deck, p.cable_output, p.boom_state_output,
+                                p.tip_output, p.cargo_position_output, self.clearance)
+        context = self.initial_context(theta0)
+        monitor.check_start(context)
+        simulator = run_simulation(self.diagram, context, horizon, config, progress, monitor)
+        run = RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
+                                     steps=simulator.get_integrator().get_num_steps_taken(),
+                                     strike_time=monitor.strike_time)
+        run.events["min_boom_clearance_m"] = min_boom_clearance(run, self.crane)
+        return run
 
 
 def build_scale_experiment(crane: Crane, motion: ShipMotion,
@@ -190,12 +197,13 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
         "measured_roll": (roll_meas, motion_channel("measured_roll", "rad")),
         "command": (pid.get_output_port_control(), Channel(("command",), ("V",))),
         "cargo": (plant.cargo_position_output, CARGO),
+        "tip": (plant.tip_output, TIP),
     }
     loggers = AddLoggers(builder, channels, log_period)
     diagram = builder.Build()
     diagram.set_name("scale_experiment")
     return ExperimentDiagram(
         diagram=diagram, crane=crane, feedback=feedback, sensors=sensors, servo=servo,
-        platform=platform, plant=plant, pid=pid, pid_gains=volts, delay=delay,
+        platform=platform, deck=deck, plant=plant, pid=pid, pid_gains=volts, delay=delay,
         boom_reference=reference, boom_encoder=boom_enc, cable_encoder=tip_enc,
         loggers=loggers, clearance=clearance)

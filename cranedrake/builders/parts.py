@@ -26,7 +26,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
 
-from ..kinematics import Motion, TipView, boom_clearance, pivot_motion
+from ..kinematics import Motion, TipView, boom_clearance, boom_line_side, pivot_motion
 from ..params import Crane, DelayedFeedback, PidGains, ShipMotion
 from ..record import Channel
 from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, ShipMotionSource, holding_torque,
@@ -156,44 +156,90 @@ def simulator_config(scheme: str = "runge_kutta3", max_step: float = 0.1,
                            accuracy=accuracy, use_error_control=True)
 
 
+def _eval(port, root_context):
+    return port.Eval(port.get_system().GetMyContextFromRoot(root_context))
+
+
 @dataclass
 class StrikeMonitor:
-    """A simulator monitor that stops the run when the cargo's centre comes within
-    ``clearance`` [m] of the boom's centre line (pivot to tip) of a ``BoomCargoPlant``.
+    """A simulator monitor that stops the run when the cargo strikes the boom: when its
+    centre crosses the boom's line (the cargo hanging from the tip can reach the line only by
+    swinging onto the boom, or over the tip), or comes within ``clearance`` [m] of the boom's
+    centre line from pivot to tip.
 
-    The distance to the boom's *line* through the tip, l |cos(theta - gamma)|, bounds the
-    distance to the boom from below: while it exceeds the clearance nothing else is computed.
-    After the run, ``strike_time`` [s] is the time of the strike, or None.
+    ``ship`` has the ``roll_output``, ``heave_output`` and ``sway_output`` that move the pivot
+    (the ship source, or the platform's deck); ``cable``, ``boom``, ``tip`` and ``cargo`` are
+    the ports of theta, of beta (relative to the deck), of the tip's motion and of the cargo's
+    position. The side of the line, cos(theta - gamma) (``kinematics.boom_line_side``), is
+    cheap; the distance to the boom is only computed when the line is within the clearance.
+    After the run ``strike_time`` [s] is the strike's time (interpolated between the steps
+    around a crossing), or None.
     """
 
-    plant: object
-    clearance: float
+    crane: Crane
+    ship: object
+    cable: object
+    boom: object
+    tip: object
+    cargo: object
+    clearance: float = 0.0
     strike_time: float | None = field(default=None, init=False)
+    _last: tuple | None = field(default=None, init=False, repr=False)
+
+    def side(self, root_context) -> float:
+        theta = _eval(self.cable, root_context)[0]
+        gamma = _eval(self.ship.roll_output, root_context)[0] + _eval(self.boom, root_context)[0]
+        return float(boom_line_side(theta, gamma))
+
+    def gap(self, root_context) -> float:
+        """Distance [m] from the cargo's centre to the boom's centre line (pivot to tip)."""
+        b = self.crane.boom
+        pivot = pivot_motion(_eval(self.ship.roll_output, root_context),
+                             _eval(self.ship.heave_output, root_context), b.pivot_distance,
+                             b.pivot_angle, _eval(self.ship.sway_output, root_context))
+        tip = TipView(_eval(self.tip, root_context))
+        cargo = _eval(self.cargo, root_context)
+        return float(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip.x, tip.y))
+
+    def check_start(self, root_context) -> None:
+        """Refuse a start with the cargo on or above the boom's line, or within the
+        clearance of the boom."""
+        side = self.side(root_context)
+        if side <= 0 or self.gap(root_context) <= self.clearance:
+            theta = _eval(self.cable, root_context)[0]
+            gamma = (_eval(self.ship.roll_output, root_context)[0]
+                     + _eval(self.boom, root_context)[0])
+            raise ValueError(
+                f"initial cable angle theta0 = {theta:.6g} rad puts the cargo on, above or "
+                f"within {self.clearance:g} m of the boom (the boom at {gamma:.6g} rad from the "
+                f"horizontal): a hanging cargo needs theta0 in ({gamma - np.pi / 2:.6g}, "
+                f"{gamma + np.pi / 2:.6g}) rad, clear of the boom")
 
     def __call__(self, root_context):
-        plant_ctx = self.plant.GetMyContextFromRoot(root_context)
-        beta, theta = plant_ctx.get_continuous_state_vector().CopyToVector()[0:2]
-        gamma = self.plant.roll_input.Eval(plant_ctx)[0] + beta
-        if self.plant.crane.cargo.cable_length * abs(np.cos(theta - gamma)) >= self.clearance:
+        t = root_context.get_time()
+        side = self.side(root_context)
+        last, self._last = self._last, (t, side)
+        struck = side <= 0
+        if not struck and self.crane.cargo.cable_length * side < self.clearance:
+            struck = self.gap(root_context) < self.clearance
+        if not struck:
             return EventStatus.Succeeded()
-        gap = plant_clearance(self.plant, plant_ctx)
-        if gap < self.clearance:
-            self.strike_time = root_context.get_time()
-            return EventStatus.ReachedTermination(
-                self.plant, f"cargo within {gap:.3f} m of the boom at t = {self.strike_time:.2f} s")
-        return EventStatus.Succeeded()
+        if side <= 0 and last is not None and last[1] > 0:  # between the two steps
+            t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
+        self.strike_time = t
+        return EventStatus.ReachedTermination(
+            self.cable.get_system(), f"the cargo struck the boom at t = {t:.3f} s")
 
 
-def plant_clearance(plant, plant_context) -> float:
-    """Distance [m] from the cargo's centre to the boom's centre line (pivot to tip) in a
-    ``BoomCargoPlant``'s context (``kinematics.boom_clearance``)."""
-    b = plant.crane.boom
-    pivot = pivot_motion(plant.roll_input.Eval(plant_context),
-                         plant.heave_input.Eval(plant_context), b.pivot_distance,
-                         b.pivot_angle, plant.sway_input.Eval(plant_context))[0:2]
-    tip = TipView(plant.tip_output.Eval(plant_context))
-    cargo = plant.cargo_position_output.Eval(plant_context)
-    return float(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip.x, tip.y))
+def min_boom_clearance(run, crane: Crane) -> float:
+    """The smallest distance [m] from the cargo's centre to the boom's centre line over a
+    run's samples (its record has the cargo's position, the tip and the ship's motion)."""
+    b = crane.boom
+    pivot = pivot_motion((run.roll, run.roll_rate, run.roll_acceleration),
+                         (run.heave, run.heave_rate, run.heave_acceleration), b.pivot_distance,
+                         b.pivot_angle, (run.sway, run.sway_rate, run.sway_acceleration))
+    return float(np.min(boom_clearance(run.cargo_x, run.cargo_y, pivot[0], pivot[1],
+                                       run.tip_x, run.tip_y)))
 
 
 def run_simulation(diagram, context, horizon: float, config: SimulatorConfig, progress=None,

@@ -79,6 +79,20 @@ def AddEulerRateIntegrator(builder: DiagramBuilder, ship) -> EulerRateIntegrator
     return euler
 
 
+def simulate_euler_angles(motion: ShipMotion, horizon: float, log_period: float = 0.005,
+                          config: SimulatorConfig | None = None) -> RunRecord:
+    """Eq 3.8 integrated for the body rates of ``motion`` (``AddEulerRateIntegrator``), by
+    default by error-controlled RK5 at 1e-12: a record with ``euler`` = [phi, theta, psi]."""
+    config = simulator_config("runge_kutta5", 0.01, 1e-12) if config is None else config
+    builder = DiagramBuilder()
+    euler = AddEulerRateIntegrator(builder, AddShipMotion(builder, motion))
+    loggers = AddLoggers(builder, {"euler": (euler.euler_angles_output,
+                                             Channel(("euler",), ("rad",)))}, log_period)
+    diagram = builder.Build()
+    simulator = run_simulation(diagram, diagram.CreateDefaultContext(), horizon, config)
+    return RunRecord.from_loggers(loggers, simulator.get_context(), horizon)
+
+
 def AddPlatform(builder: DiagramBuilder, motion: ShipMotion, wrist: CarpalWrist = PLATFORM_WRIST,
                 drive: LegDrive = PLATFORM_DRIVE, cg_offset=(0.0, 0.0),
                 control_period: float = 1e-3) -> Platform:

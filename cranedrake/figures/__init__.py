@@ -9,6 +9,7 @@ from concurrent.futures import ProcessPoolExecutor
 from importlib import import_module
 from pathlib import Path
 
+from ..outputs import staged, write_text
 from ..report import write_report
 from ._common import FigureResult, Row
 
@@ -41,14 +42,14 @@ def _run_one(name: str, out: str) -> list[FigureResult]:
 
 def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, FigureResult]:
     """Run the figures (all, or those named in ``only``) into ``out``; write the summaries."""
-    names = list(FIGURES) if not only else list(only)
+    names = list(FIGURES) if only is None else list(only)
+    if not names:
+        raise ValueError(f"no figure named; choose from {', '.join(FIGURES)}")
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure(s) {', '.join(unknown)}; choose from {', '.join(FIGURES)}")
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1; got {jobs}")
-    out_path = Path(out)
-    out_path.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     by_entry: dict[str, list[FigureResult]] = {}
 
@@ -56,25 +57,32 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
         by_entry[name] = figure_results
         echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
 
-    if jobs == 1 or len(names) == 1:
-        for name in names:
-            collect(name, _run_one(name, str(out_path)))
-    else:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(names))) as pool:
-            futures = {name: pool.submit(_run_one, name, str(out_path))
-                       for name in sorted(names, key=lambda n: -COST.get(n, 1))}
-            for name in sorted(names, key=lambda n: -COST.get(n, 1)):
-                collect(name, futures[name].result())
-    # In the order of FIGURES, whatever order they finished in.
-    results = {r.name: r for name in names for r in by_entry[name]}
-    write_summary(out_path, results)
-    write_report(out_path, results)
+    # Everything is written into a staging folder and moved into ``out`` together at the end:
+    # an interrupted or failed run leaves the previous results as they were.
+    with staged(out) as stage:
+        if jobs == 1 or len(names) == 1:
+            for name in names:
+                collect(name, _run_one(name, str(stage.path)))
+        else:
+            with ProcessPoolExecutor(max_workers=min(jobs, len(names))) as pool:
+                try:
+                    futures = {name: pool.submit(_run_one, name, str(stage.path))
+                               for name in sorted(names, key=lambda n: -COST.get(n, 1))}
+                    for name in sorted(names, key=lambda n: -COST.get(n, 1)):
+                        collect(name, futures[name].result())
+                except BaseException:
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    raise
+        # In the order of FIGURES, whatever order they finished in.
+        results = {r.name: r for name in names for r in by_entry[name]}
+        write_summary(stage.path, results)
+        write_report(stage.path, results)
     return results
 
 
 def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
     summary = {name: result.values() for name, result in results.items()}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=False) + "\n")
+    write_text(out / "summary.json", json.dumps(summary, indent=2, sort_keys=False) + "\n")
     lines = ["# cranedrake reproduce: computed against the thesis", "",
              "| figure | quantity | thesis | computed | unit | note |",
              "|---|---|---|---|---|---|"]
@@ -87,7 +95,7 @@ def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
             lines.append(f"| {name} | horizon_s | | {result.horizon_s:g} | s | simulated horizon |")
     lines += ["", "Files: " + ", ".join(f for r in results.values() for f in r.files if
                                           f.endswith(".png")), ""]
-    (out / "summary.md").write_text("\n".join(lines))
+    write_text(out / "summary.md", "\n".join(lines))
 
 
 __all__ = ["FIGURES", "FigureResult", "Row", "reproduce", "write_summary"]

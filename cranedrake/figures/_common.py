@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import argparse
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
+# Titles and labels are literal text: a name like "x$^$" must not be parsed as mathtext.
+matplotlib.rcParams["text.parse_math"] = False
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from ..outputs import output_folder, save_npz, save_png, staged  # noqa: E402
 
 
 @dataclass
@@ -49,38 +52,59 @@ class FigureResult:
 
 
 def output_dir(out) -> Path:
-    path = Path(out)
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+    return output_folder(out)
 
 
-def save_figure(fig, out: Path, stem: str, result: FigureResult) -> None:
-    path = out / f"{stem}.png"
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+def save_figure(fig, out: Path, stem: str, result: FigureResult, arrays: dict | None = None) -> None:
+    """``<stem>.png`` (and, with ``arrays``, the figure's data as ``<stem>.npz``)."""
+    path = save_png(out / f"{stem}.png", fig)
     plt.close(fig)
     result.files.append(path.name)
+    if arrays is not None:
+        save_arrays(out, stem, result, arrays)
 
 
 def plot_cable_and_boom(controlled, uncontrolled=None, title: str = "",
                         controlled_label: str = "controlled"):
-    """Two panels: the cable angle (the uncontrolled run dashed, if given) and the boom angle
-    relative to the deck. Runs are anything with ``t``, ``theta`` and ``beta``; returns the
-    figure."""
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    """The cable angle (the uncontrolled run dashed, if given), then, when the uncontrolled run
+    is given, the controlled cable angle alone on its own scale (beside the uncontrolled swing
+    it would be invisible), then the boom angle relative to the deck. Runs are anything with
+    ``t``, ``theta`` and ``beta``; returns the figure."""
+    rows = 3 if uncontrolled is not None else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.6 * rows + 0.8), sharex=True)
     if uncontrolled is not None:
         axes[0].plot(uncontrolled.t, uncontrolled.theta, "--", lw=0.8, label="uncontrolled")
     axes[0].plot(controlled.t, controlled.theta, lw=1.0, label=controlled_label)
-    axes[0].set_ylabel("cable angle theta [rad]")
+    axes[0].set_ylabel("theta [rad]")
     axes[0].legend(loc="upper left")
     axes[0].set_title("(a) cable angle")
-    axes[1].plot(controlled.t, controlled.beta, lw=0.8)
-    axes[1].set_ylabel("boom angle beta [rad]")
-    axes[1].set_title(f"(b) boom angle relative to the deck, {controlled_label}")
-    axes[1].set_xlabel("time [s]")
+    if uncontrolled is not None:
+        axes[1].plot(controlled.t, controlled.theta, lw=0.8, color="C1")
+        axes[1].set_ylabel("theta [rad]")
+        axes[1].set_title(f"(a') cable angle, {controlled_label}, on its own scale")
+    axes[-1].plot(controlled.t, controlled.beta, lw=0.8)
+    axes[-1].set_ylabel("beta [rad]")
+    axes[-1].set_title(f"({'c' if uncontrolled is not None else 'b'}) boom angle relative to "
+                       f"the deck, {controlled_label}")
+    axes[-1].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle(title)
     return fig
+
+
+def save_arrays(out: Path, stem: str, result: FigureResult, arrays: dict) -> None:
+    """A figure's data as ``<stem>.npz``, listed among its files."""
+    result.files.append(save_npz(out / f"{stem}.npz", arrays).name)
+
+
+def finish_time_panels(fig, axes, ylabel: str, title: str) -> None:
+    """Stacked time-history panels: each labelled and gridded, time on the last, a title."""
+    for ax in axes:
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(title)
 
 
 def save_runs(out: Path, stem: str, runs: dict, result: FigureResult, csv: bool = True) -> None:
@@ -91,23 +115,21 @@ def save_runs(out: Path, stem: str, runs: dict, result: FigureResult, csv: bool 
         arrays.update(run.arrays(f"{name}."))
         if csv:
             result.files.append(run.to_csv(out / f"{stem}_{name}.csv").name)
-    np.savez_compressed(out / f"{stem}.npz", **arrays)
-    result.files.append(f"{stem}.npz")
+    save_arrays(out, stem, result, arrays)
 
 
 def script_main(run, doc: str):
     """A command-line entry point for one figure: ``--out DIR``, then print its numbers."""
 
     def main(argv=None) -> None:
-        import argparse
-
         parser = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
         parser.add_argument("--out", default="results", help="output folder (default: results/)")
-        results = run(parser.parse_args(argv).out)
+        with staged(parser.parse_args(argv).out) as stage:  # the figure's files together
+            results = run(stage.path)
         for result in results if isinstance(results, list) else [results]:
             result.print()
 
     return main
 
 
-__all__ = ["plot_cable_and_boom", "script_main", "FigureResult", "Row", "output_dir", "plt", "save_figure", "save_runs"]
+__all__ = ["finish_time_panels", "save_arrays", "plot_cable_and_boom", "script_main", "FigureResult", "Row", "output_dir", "plt", "save_figure", "save_runs"]

@@ -5,8 +5,10 @@ chart drawing that Figs 5.2, 5.3 and ``cranedrake stability`` share."""
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from .. import params, stability
+from ._common import plt
 
 CASES = {
     "scale": ("scale model: l = 3.33 ft, mu = 0.01 1/s", params.scale_model().cargo),
@@ -22,14 +24,35 @@ def damping_grid(omega0: float, mu: float, tau_over_T_max: float, k_max: float, 
     return k, tau_T, stability.damping_map(k, tau_T * period, omega0, mu)
 
 
+def stability_charts(tau_over_T_max: float, k_max: float, grid: int):
+    """One chart per crane of ``CASES``, side by side, with each one's damping grid.
+
+    Returns (figure, [(axes, name, cargo, k, tau / T, DampingMap)], arrays for the NPZ)."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    cases, arrays = [], {}
+    for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
+        k, tau_T, dmap = damping_grid(cargo.natural_frequency, cargo.damping, tau_over_T_max,
+                                      k_max, grid)
+        ax.set_xlabel("tau / T")
+        ax.set_title(label)
+        arrays[f"{name}.k"], arrays[f"{name}.tau_over_T"] = k, tau_T
+        arrays[f"{name}.damping"], arrays[f"{name}.damping_ratio"] = (dmap.damping,
+                                                                      dmap.damping_ratio)
+        cases.append((ax, name, cargo, k, tau_T, dmap))
+    axes[0].set_ylabel("gain k")
+    return fig, cases, arrays
+
+
 def shade_unstable(ax, k, tau_T, dmap, color="0.75") -> None:
     """Fill where the rightmost root has a positive real part."""
     ax.contourf(tau_T, k, (dmap.damping < 0).astype(float), levels=[0.5, 1.5], colors=[color])
 
 
 def draw_damping(fig, ax, k, tau_T, dmap, levels: int = 12) -> None:
-    """Grey contours of -Re(s) where stable (darker: more damped), with a colour bar."""
+    """Grey contours of -Re(s) where stable (darker: more damped), with a colour bar whose
+    levels are round numbers (matplotlib's ``MaxNLocator``: 0.1, 0.2, ... not 0.0775, ...)."""
     damping = dmap.damping
-    cs = ax.contourf(tau_T, k, np.where(damping > 0, damping, np.nan),
-                     levels=np.linspace(0, np.nanmax(damping), levels), cmap="Greys")
+    stable = np.where(damping > 0, damping, np.nan)
+    bounds = MaxNLocator(nbins=levels, steps=[1, 2, 2.5, 5, 10]).tick_values(0.0, np.nanmax(stable))
+    cs = ax.contourf(tau_T, k, stable, levels=bounds[bounds >= 0], cmap="Greys")
     fig.colorbar(cs, ax=ax, label="damping -Re(s) [1/s]")

@@ -36,9 +36,7 @@ def run(out="results", points: int = 40) -> FigureResult:
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title("Fig 2.3: Carpal-wrist workspace (dotted: the platform's home plunge)")
-    save_figure(fig, out, "fig2_3", result)
-    np.savez_compressed(out / "fig2_3.npz", **arrays)
-    result.files.append("fig2_3.npz")
+    save_figure(fig, out, "fig2_3", result, arrays)
     return result
 
 

@@ -9,13 +9,10 @@ its corrected coefficients, eq 3.33).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
 
-from ..builders import (AddEulerRateIntegrator, AddLoggers, AddShipMotion, run_simulation,
-                        simulator_config)
+from ..builders import simulate_euler_angles
 from ..euler_perturbation import euler_angles_perturbation
 from ..params import Harmonic, ShipMotion
-from ..record import Channel, RunRecord
 from ..units import deg
 from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
 
@@ -27,17 +24,10 @@ CASES = {"equal": (0.5, 0.5), "double": (1.0, 0.5)}  # (W1, W2) in Hz
 def integrate_body_rates(a1, f1, a2, f2, horizon, log_period=0.005):
     """Eq 3.8 for p = a1 W1 cos(W1 t), q = a2 W2 cos(W2 t), r = 0, through the LeafSystem.
 
-    The rates are the roll and pitch rates of a ``ShipMotionSource`` with roll a1 sin(W1 t)
-    and pitch a2 sin(W2 t); returns (t, [phi, theta, psi])."""
-    builder = DiagramBuilder()
-    ship = AddShipMotion(builder, ShipMotion(roll=Harmonic(a1, f1), pitch=Harmonic(a2, f2)))
-    euler = AddEulerRateIntegrator(builder, ship)
-    loggers = AddLoggers(builder, {"euler": (euler.euler_angles_output,
-                                             Channel(("euler",), ("rad",)))}, log_period)
-    diagram = builder.Build()
-    simulator = run_simulation(diagram, diagram.CreateDefaultContext(), horizon,
-                               simulator_config("runge_kutta5", 0.01, 1e-12))
-    run = RunRecord.from_loggers(loggers, simulator.get_context(), horizon)
+    The rates are the roll and pitch rates of a ship motion with roll a1 sin(W1 t) and pitch
+    a2 sin(W2 t) (``builders.simulate_euler_angles``); returns (t, [phi, theta, psi])."""
+    run = simulate_euler_angles(ShipMotion(roll=Harmonic(a1, f1), pitch=Harmonic(a2, f2)),
+                                horizon, log_period)
     return run.t, run.euler
 
 
@@ -68,9 +58,7 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     result.rows.insert(0, Row("max_error_rad", worst, "rad",
                               note="largest |perturbation - integrated| over both cases"))
     fig.suptitle("Fig 3.2: Euler angles for sinusoidal roll and pitch rates (A1 = 5, A2 = 2.5 deg)")
-    save_figure(fig, out, "fig3_2", result)
-    np.savez_compressed(out / "fig3_2.npz", **arrays)
-    result.files.append("fig3_2.npz")
+    save_figure(fig, out, "fig3_2", result, arrays)
     return result
 
 

@@ -21,7 +21,7 @@ from scipy import signal
 from ..params import PLATFORM_DRIVE, LegDrive
 from ..systems import make_amplifier, make_leg_pd, make_motors
 from ..systems.leg_drive import closed_loop_polynomial
-from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from ._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
 
 def single_axis_loop(drive: LegDrive, step: float | None = None):
@@ -70,11 +70,6 @@ def damping_ratio(poles) -> float:
     return float(np.min(-poles.real / np.abs(poles)))
 
 
-def _save(out, stem, result, **arrays):
-    np.savez_compressed(out / f"{stem}.npz", **arrays)
-    result.files.append(f"{stem}.npz")
-
-
 def run(out="results") -> list[FigureResult]:
     out = output_dir(out)
     drive = PLATFORM_DRIVE
@@ -106,7 +101,7 @@ def run(out="results") -> list[FigureResult]:
     axes[0].set_ylabel("Im s [rad/s]")
     fig.suptitle("Fig 4.5: root loci of one platform axis under PD control (x poles, o zero)")
     save_figure(fig, out, "fig4_5", r45)
-    _save(out, "fig4_5", r45, **loci)
+    save_arrays(out, "fig4_5", r45, dict(**loci))
 
     # Fig 4.6
     a = drive.kp / drive.kd
@@ -146,8 +141,8 @@ def run(out="results") -> list[FigureResult]:
     ax.legend()
     ax.set_title(f"Fig 4.6: root locus, a = {a:g} (dotted: +-45 deg)")
     save_figure(fig, out, "fig4_6", r46)
-    _save(out, "fig4_6", r46, kd=kd_values, poles=roots, chosen=chosen, drake=drake_poles,
-          with_inductance=with_l)
+    save_arrays(out, "fig4_6", r46, dict(kd=kd_values, poles=roots, chosen=chosen,
+                                         drake=drake_poles, with_inductance=with_l))
 
     # Fig 4.7
     kl = drive.kd * drive.amplifier_gain * m.torque_constant
@@ -181,8 +176,8 @@ def run(out="results") -> list[FigureResult]:
     ax.legend()
     ax.set_title("Fig 4.7: step response, K_P = 1.95, K_D = 0.00244")
     save_figure(fig, out, "fig4_7", r47)
-    _save(out, "fig4_7", r47, t=t, eq_4_20=y, drake_t=data.sample_times(),
-          drake=data.data()[0])
+    save_arrays(out, "fig4_7", r47, dict(t=t, eq_4_20=y, drake_t=data.sample_times(),
+                                         drake=data.data()[0]))
     return [r45, r46, r47]
 
 

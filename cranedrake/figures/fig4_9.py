@@ -6,7 +6,10 @@ crane on the platform. The full diagram (``builders.build_platform_diagram``): i
 pose, IK, three PD-amplifier-motor-gearhead loops, forward kinematics of the actual legs.
 Reports the tracking error per leg, the achieved deck pose against the asked one (normal,
 plunge), the heading (twist) error the wrist's symmetry leaves, and the parasitic surge and
-sway of eq 3.41; then the tracking and pose errors again with the optional non-idealities of
+sway of eq 3.41. The twist of the thesis's motion is round-off: in-phase roll and pitch rates
+of one frequency are a rotation about a fixed horizontal axis, which has none; so the twist is
+also reported for the same rates a quarter period apart (a coning motion, whose yaw drifts,
+eq 3.24), the motion that shows what the wrist's missing yaw costs. Then then the tracking and pose errors again with the optional non-idealities of
 section 2.4 (encoder resolution, gearhead backlash).
 """
 
@@ -14,10 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..carpal_wrist import home_leg_angle, midjoints, twist_error
-from ..builders import build_platform_diagram
 from dataclasses import replace
 
+from ..builders import build_platform_diagram, simulate_euler_angles
+from ..carpal_wrist import home_leg_angle, midjoints, twist_error
 from ..params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
                       Harmonic, ShipMotion)
 from ..rotation import rotation_matrix
@@ -27,6 +30,14 @@ from ._common import FigureResult, Row, output_dir, plt, save_figure, script_mai
 HORIZON = 10.0  # s: five roll periods
 MOTION = ShipMotion(roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5),
                     heave=Harmonic(inch(0.5), 1.0))
+#: The same rates with the pitch a quarter period behind the roll.
+CONING = ShipMotion(roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5, -np.pi / 2),
+                    heave=Harmonic(inch(0.5), 1.0))
+
+
+def max_twist(euler_angles) -> float:
+    """The largest |heading error| the wrist leaves over a history of [phi, theta, psi]."""
+    return max(abs(twist_error(rotation_matrix(*e))) for e in np.asarray(euler_angles).T)
 
 
 def run(out="results", horizon: float = HORIZON) -> FigureResult:
@@ -41,7 +52,9 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     cosang = np.clip(np.sum(logs["achieved_normal"] * logs["desired_normal"], axis=0), -1, 1)
     normal_err = float(np.max(np.arccos(cosang)))
     plunge_err = float(np.max(np.abs(logs["achieved_plunge"] - logs["desired_plunge"])))
-    twist = max(abs(twist_error(rotation_matrix(*e))) for e in logs["euler_angles"].T)
+    twist = max_twist(logs["euler_angles"])
+    coning = simulate_euler_angles(CONING, horizon, 0.01)
+    coning_twist = max_twist(coning.euler)
     # The same with the encoders' 0.09 deg and the gearheads' 0.17 deg backlash (section 2.4).
     real = replace(PLATFORM_DRIVE, encoder_resolution=PLATFORM_ENCODER, backlash=PLATFORM_BACKLASH)
     real_logs = build_platform_diagram(MOTION, wrist, real, cg_offset=cg).simulate(horizon)
@@ -58,7 +71,11 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
         Row("max_deck_normal_error_rad", normal_err, "rad", note="achieved vs asked"),
         Row("max_plunge_error_m", plunge_err, "m", note="achieved vs asked"),
         Row("max_heading_error_rad", float(twist), "rad",
-            note="the wrist's twist vs the 3-2-1 rotation"),
+            note="the wrist's twist vs the 3-2-1 rotation: none for in-phase rates"),
+        Row("max_heading_error_coning_rad", float(coning_twist), "rad",
+            note="the same rates, pitch a quarter period behind"),
+        Row("final_yaw_coning_rad", float(coning.euler[2][-1]), "rad",
+            note="the coning motion's yaw drift after the horizon"),
         Row("max_parasitic_surge_m", float(np.max(np.abs(logs["parasitic"][0]))), "m"),
         Row("max_parasitic_sway_m", float(np.max(np.abs(logs["parasitic"][1]))), "m"),
         Row("max_amplifier_input_V", float(np.max(np.abs(logs["voltage"]))), "V"),

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import stability
-from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
-from ._stability_cases import CASES, damping_grid, shade_unstable
+from ._common import FigureResult, Row, output_dir, save_figure, script_main
+from ._stability_cases import shade_unstable, stability_charts
 
 TAU_OVER_T_MAX = 2.0
 K_MAX = 0.95
@@ -22,32 +22,23 @@ K_MAX = 0.95
 def run(out="results", grid: int = 160) -> FigureResult:
     out = output_dir(out)
     result = FigureResult("fig5_2", "linear stability chart (k, tau / T)", None)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
-    arrays = {}
-    for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
+    fig, cases, arrays = stability_charts(TAU_OVER_T_MAX, K_MAX, grid)
+    for ax, name, cargo, k, tau_T, dmap in cases:
         w0, mu, T = cargo.natural_frequency, cargo.damping, cargo.period
-        k, tau_T, dmap = damping_grid(w0, mu, TAU_OVER_T_MAX, K_MAX, grid)
         shade_unstable(ax, k, tau_T, dmap)
         for br in stability.stability_boundaries(w0, mu, TAU_OVER_T_MAX * T, k_max=K_MAX):
             keep = br.k >= 0
             ax.plot(br.tau[keep] / T, br.k[keep], "k", lw=0.8)
         ax.set_xlim(0, TAU_OVER_T_MAX)
         ax.set_ylim(0, K_MAX)
-        ax.set_xlabel("tau / T")
-        ax.set_title(label)
         first = stability.first_instability_delay(0.05, w0, mu, TAU_OVER_T_MAX * T) / T
         key = "first_boundary_tau_over_T" if name == "scale" else "first_boundary_tau_over_T_tacs"
         result.rows.append(Row(key, first, "tau/T", note=f"{name}, k = 0.05; thesis: near 1/2"))
-        arrays[f"{name}.k"], arrays[f"{name}.tau_over_T"] = k, tau_T
-        arrays[f"{name}.damping"] = dmap.damping
     closed = np.sqrt(1 - 0.05) / 2
     result.rows.append(Row("first_boundary_closed_form_mu0", closed, "tau/T",
                            note="pi sqrt(1 - k) / w0 for mu = 0, k = 0.05"))
-    axes[0].set_ylabel("gain k")
     fig.suptitle("Fig 5.2: linear stability (shaded: unstable)")
-    save_figure(fig, out, "fig5_2", result)
-    np.savez_compressed(out / "fig5_2.npz", **arrays)
-    result.files.append("fig5_2.npz")
+    save_figure(fig, out, "fig5_2", result, arrays)
     return result
 
 

@@ -7,32 +7,22 @@ advises choosing tau after k) and that damping.
 
 from __future__ import annotations
 
-import numpy as np
 
 from .. import stability
-from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
-from ._stability_cases import CASES, damping_grid, draw_damping
+from ._common import FigureResult, Row, output_dir, save_figure, script_main
+from ._stability_cases import CASES, draw_damping, stability_charts
 
 TAU_OVER_T_MAX = 1.0
 K_MAX = 0.95
 
 
 def run(out="results", grid: int = 200) -> FigureResult:
-    out = output_dir(out)
+    fig, cases, arrays = stability_charts(TAU_OVER_T_MAX, K_MAX, grid)
     result = FigureResult("fig5_3", "damping of the rightmost root over (k, tau / T)", None)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
-    arrays = {}
-    for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
-        k, tau_T, dmap = damping_grid(cargo.natural_frequency, cargo.damping, TAU_OVER_T_MAX,
-                                      K_MAX, grid)
-        damping = dmap.damping
+    out = output_dir(out)
+    for ax, _, _, k, tau_T, dmap in cases:
         draw_damping(fig, ax, k, tau_T, dmap)
-        ax.contour(tau_T, k, damping, levels=[0.0], colors="r", linewidths=0.8)
-        ax.set_xlabel("tau / T")
-        ax.set_title(label)
-        arrays[f"{name}.k"], arrays[f"{name}.tau_over_T"] = k, tau_T
-        arrays[f"{name}.damping"], arrays[f"{name}.damping_ratio"] = damping, dmap.damping_ratio
-    axes[0].set_ylabel("gain k")
+        ax.contour(tau_T, k, dmap.damping, levels=[0.0], colors="r", linewidths=0.8)
     scale = CASES["scale"][1]
     w0, mu, T = scale.natural_frequency, scale.damping, scale.period
     tau_best, damp_best = stability.best_delay(0.5, w0, mu, tau_max=TAU_OVER_T_MAX * T)
@@ -49,9 +39,7 @@ def run(out="results", grid: int = 200) -> FigureResult:
             note="T-ACS, k = 0.05, tau = 2.5 s"),
     ]
     fig.suptitle("Fig 5.3: damping of the delayed-feedback loop (red: stability boundary)")
-    save_figure(fig, out, "fig5_3", result)
-    np.savez_compressed(out / "fig5_3.npz", **arrays)
-    result.files.append("fig5_3.npz")
+    save_figure(fig, out, "fig5_3", result, arrays)
     return result
 
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 from .. import params
 from ..builders import BoomDrive, build_crane_diagram
 from ..metrics import peak, reduction_pct
-from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
+from ._common import (FigureResult, Row, finish_time_panels, output_dir, plt, save_figure,
+                      save_runs, script_main)
 
 HORIZON = 600.0  # s, about 57 pendulum periods
 DETUNING = 0.15
@@ -44,11 +45,8 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
         axes[1].plot(runs[name].t, runs[name].theta, lw=0.8, label=label)
     axes[1].set_title("(b) excitation detuned by 15 %")
     axes[1].legend(loc="upper right")
-    for ax in axes:
-        ax.set_ylabel("cable angle theta [rad]")
-        ax.grid(alpha=0.3)
-    axes[1].set_xlabel("time [s]")
-    fig.suptitle("Fig 6.3: uncontrolled T-ACS crane (boom fixed, no damping)")
+    finish_time_panels(fig, axes, "cable angle theta [rad]",
+                       "Fig 6.3: uncontrolled T-ACS crane (boom fixed, no damping)")
     save_figure(fig, out, "fig6_3", result)
     save_runs(out, "fig6_3", runs, result)
     return result

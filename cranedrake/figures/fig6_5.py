@@ -5,19 +5,30 @@ tau = 2.5 s; the boom driven by its PID toward the law's reference (section 6.4)
 uncontrolled crane has its boom fixed on the deck. The thesis reports a peak reduction of
 98.8 % and a boom peak-to-peak of 0.06 rad relative to the ship. The run with an ideal boom
 (one that follows the law exactly) is shown too: it separates the law's effect from the
-boom servo's tracking error.
+boom servo's tracking error. Started at theta = 0 an ideal boom would keep the cable exactly
+still (theta = 0 solves the equations when the tip is held), so the ideal-boom runs start from
+1e-3 rad: on a still ship the swing decays at the rate of the loop's rightmost characteristic
+root; in the resonant sea the heave at twice the pendulum's frequency pumps it
+parametrically and it decays more slowly. The boom's motion is split into the part that
+cancels the roll and the rest.
 """
 
 from __future__ import annotations
 
+import numpy as np
+
 from .. import params
 from ..builders import BoomDrive, build_crane_diagram
-from ..metrics import peak, peak_to_peak, reduction_pct
+from ..kinematics import luff_for_tip_x
+from ..linearization import sampled_rightmost_root
+from ..metrics import log_decrement, peak, peak_to_peak, reduction_pct
+from ..params import ShipMotion
 from ..report import crane_animation
 from ._common import (FigureResult, Row, output_dir, plot_cable_and_boom, save_figure, save_runs,
                       script_main)
 
 HORIZON = 600.0  # s, about 57 pendulum periods
+SEED = 1e-3  # rad: the ideal-boom runs start here (theta = 0 would be an exact solution)
 
 
 def run(out="results", horizon: float = HORIZON, animate: bool = True) -> FigureResult:
@@ -26,16 +37,25 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
     crane = params.tacs1()
     motion = params.tacs1_resonant_motion(crane)
     law = params.TACS_CONTROL
+    ideal = build_crane_diagram(crane, motion, law, BoomDrive.IDEAL)
     runs = {
         "uncontrolled": build_crane_diagram(crane, motion, None, BoomDrive.FIXED,
                                             log_period=law.sample_period).simulate(horizon),
         "controlled": build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(horizon),
-        "controlled_ideal_boom": build_crane_diagram(crane, motion, law,
-                                                     BoomDrive.IDEAL).simulate(horizon),
+        "controlled_ideal_boom": ideal.simulate(horizon, theta0=SEED),
+        "ideal_boom_still_ship": build_crane_diagram(crane, ShipMotion(), law, BoomDrive.IDEAL)
+        .simulate(horizon, theta0=SEED),
     }
     p_unc = peak(runs["uncontrolled"].theta)
     p_con = peak(runs["controlled"].theta)
     ctl = runs["controlled"]
+    root = sampled_rightmost_root(crane, law, BoomDrive.IDEAL).root
+    # The boom's motion in two parts: what cancels the roll (eq 5.14 with theta(t - tau) = 0)
+    # and the rest (the feedback of the cable angle, and the servo's tracking error).
+    b = crane.boom
+    roll_part = luff_for_tip_x((b.nominal_tip_x, 0.0, 0.0),
+                               (ctl.roll, ctl.roll_rate, ctl.roll_acceleration),
+                               b.pivot_distance, b.pivot_angle, b.length)[0]
     result = FigureResult("fig6_5", "controlled (k = 0.05, tau = 2.5 s) vs uncontrolled T-ACS",
                           horizon)
     result.rows = [
@@ -43,8 +63,21 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
         Row("peak_controlled_rad", p_con, "rad", note="boom on its PID"),
         Row("peak_reduction_pct", reduction_pct(p_unc, p_con), "%", thesis=98.8),
         Row("boom_relative_pp_rad", peak_to_peak(ctl.t, ctl.beta), "rad", thesis=0.06),
-        Row("peak_controlled_ideal_boom_rad", peak(runs["controlled_ideal_boom"].theta), "rad",
-            note="boom follows the law exactly"),
+        Row("boom_roll_compensation_pp_rad", float(np.ptp(roll_part)), "rad",
+            note="the part of the boom's motion that cancels the roll (eq 5.14, theta = 0)"),
+        Row("boom_feedback_pp_rad", float(np.ptp(ctl.beta - roll_part)), "rad",
+            note="the rest: cable-angle feedback and servo tracking error"),
+        Row("ideal_boom_seeded_final_rad", peak(runs["controlled_ideal_boom"].theta[
+            runs["controlled_ideal_boom"].t >= horizon - 60]), "rad",
+            note=f"boom follows the law exactly, released from {SEED} rad: last 60 s"),
+        Row("ideal_boom_decay_per_s", log_decrement(runs["controlled_ideal_boom"].t,
+                                                    runs["controlled_ideal_boom"].theta)["sigma"],
+            "1/s", note="measured, in this sea: the heave at 2 f0 pumps it (parametric)"),
+        Row("ideal_boom_decay_still_ship_per_s", log_decrement(
+            runs["ideal_boom_still_ship"].t, runs["ideal_boom_still_ship"].theta)["sigma"],
+            "1/s", note="measured, on a still ship"),
+        Row("rightmost_root_decay_per_s", -root.real, "1/s",
+            note="-Re s of the sampled loop (Drake linearization)"),
         Row("peak_boom_torque_MNm", peak(ctl.torque - ctl.torque[0]) / 1e6, "MN m",
             note="largest change from the holding torque"),
     ]

@@ -26,8 +26,8 @@ from .. import params
 from ..builders import build_scale_experiment
 from ..metrics import peak, peak_to_peak
 from ..units import deg
-from ._common import (FigureResult, Row, output_dir, plot_cable_and_boom, plt, save_figure,
-                      save_runs, script_main)
+from ._common import (FigureResult, Row, finish_time_panels, output_dir, plot_cable_and_boom,
+                      plt, save_figure, save_runs, script_main)
 
 UNCONTROLLED_HORIZON = 40.0  # s
 CONTROLLED_HORIZON = 30.0  # s
@@ -87,11 +87,8 @@ def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
     axes[0].set_title("(a) at the resonant frequencies (dotted: the cargo strikes the boom)")
     axes[1].plot(detuned.t, detuned.theta, lw=0.8)
     axes[1].set_title("(b) detuned by 15 %")
-    for ax in axes:
-        ax.set_ylabel("cable angle theta [rad]")
-        ax.grid(alpha=0.3)
-    axes[1].set_xlabel("time [s]")
-    fig.suptitle("Fig 6.4: uncontrolled scale model on the platform (realistic sensors)")
+    finish_time_panels(fig, axes, "cable angle theta [rad]",
+                       "Fig 6.4: uncontrolled scale model on the platform (realistic sensors)")
     save_figure(fig, out, "fig6_4", r64)
     save_runs(out, "fig6_4", {"resonant": resonant, "detuned": detuned, "luff60": steep}, r64,
               csv=False)

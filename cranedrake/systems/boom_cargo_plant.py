@@ -8,7 +8,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..kinematics import STILL, pivot_motion, tip_motion
+from ..kinematics import STILL, cargo_position, pivot_motion, tip_motion
 from .._scalar import SCALARS
 from ..params import Crane
 
@@ -158,8 +158,8 @@ def BoomCargoPlant_(T):
         def CalcCargoPosition(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
             px, py = self._tip(context, x, False)[0:2]
-            l = self.crane.cargo.cable_length
-            output.SetFromVector(np.array([px + l * np.sin(x[1]), py - l * np.cos(x[1])]))
+            output.SetFromVector(np.array(cargo_position(px, py, x[1],
+                                                         self.crane.cargo.cable_length)))
 
         def set_state(self, context, beta, theta, beta_dot=0.0, theta_dot=0.0):
             """Set [beta, theta, beta', theta'] in this system's context."""

@@ -7,6 +7,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._scalar import SCALARS
+from ..kinematics import cargo_position
 from ..params import Cargo
 
 
@@ -70,8 +71,8 @@ def CargoPendulum_(T):
         def CalcCargoPosition(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
             tip = self.tip_input.Eval(context)
-            l = self.cargo.cable_length
-            output.SetFromVector(np.array([tip[0] + l * np.sin(x[0]), tip[1] - l * np.cos(x[0])]))
+            output.SetFromVector(np.array(cargo_position(tip[0], tip[1], x[0],
+                                                         self.cargo.cable_length)))
 
         def set_cable_state(self, context, theta, theta_dot=0.0):
             """Set the initial cable angle [rad] and rate [rad/s] in this system's context."""

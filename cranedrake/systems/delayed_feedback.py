@@ -7,7 +7,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..kinematics import luff_for_tip_x
+from ..kinematics import (check_tip_reach, feedback_boom_reference, feedback_tip_target,
+                          reach_ratio)
 from .._scalar import SCALARS
 from ..params import Crane, DelayedFeedback
 
@@ -28,12 +29,13 @@ def check_reach(crane: Crane, x0: float) -> None:
     on a level ship, d cos(phi) - L < x_0 < d cos(phi) + L.
 
     Whether x_0 + k l sin(theta) stays in reach depends on how far the cable swings; the law
-    checks every target it computes during a run (``kinematics.luff_for_tip_x``).
+    checks every target it computes during a run (``kinematics.check_tip_reach``).
     """
     b = crane.boom
     xo = b.pivot_distance * np.cos(b.pivot_angle)
     lo, hi = xo - b.length, xo + b.length
-    if not (np.isfinite(x0) and lo < x0 < hi):
+    if not (np.isfinite(x0)
+            and -1 < reach_ratio(x0, 0.0, b.pivot_distance, b.pivot_angle, b.length) < 1):
         raise ValueError(
             f"tip reference x_0 must lie within the boom's reach ({lo:.6g}, {hi:.6g}) m "
             f"(pivot at x = {xo:.6g} m, boom length {b.length:.6g} m); got {x0!r}")
@@ -51,7 +53,7 @@ def DelayedFeedbackLaw_(T):
 
         so the boom also cancels the tip motion that roll would cause. The rate and the
         acceleration of the reference follow from the delayed (theta, theta', theta'') and the
-        roll (alpha, alpha', alpha'') by the chain rule (``kinematics.luff_for_tip_x``).
+        roll (alpha, alpha', alpha'') by the chain rule (``kinematics.feedback_boom_reference``).
 
         Input ports: ``delayed_cable`` [theta, theta', theta''](t - tau) (from
         ``make_cable_delay``), ``roll`` [alpha, alpha', alpha''].
@@ -80,13 +82,14 @@ def DelayedFeedbackLaw_(T):
             Impl._construct(self, other.crane, other.feedback, other.x0, converter=converter)
 
         def CalcBoomReference(self, context, output):
-            th, thd, thdd = self.delayed_cable_input.Eval(context)
+            delayed = self.delayed_cable_input.Eval(context)
+            roll = self.roll_input.Eval(context)
             kl = self.feedback.gain * self.crane.cargo.cable_length
-            s, c = np.sin(th), np.cos(th)
-            tip_x = (self.x0 + kl * s, kl * c * thd, kl * (c * thdd - s * thd * thd))  # eq 5.4
             b = self.crane.boom
-            output.SetFromVector(np.array(luff_for_tip_x(
-                tip_x, self.roll_input.Eval(context), b.pivot_distance, b.pivot_angle, b.length)))
+            check_tip_reach(feedback_tip_target(delayed, self.x0, kl)[0], roll[0],
+                            b.pivot_distance, b.pivot_angle, b.length)
+            output.SetFromVector(np.array(feedback_boom_reference(
+                delayed, roll, self.x0, kl, b.pivot_distance, b.pivot_angle, b.length)))
 
     return Impl
 

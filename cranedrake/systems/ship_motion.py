@@ -1,4 +1,4 @@
-"""Sinusoidal ship motion: roll, pitch and heave with their rates and accelerations."""
+"""Sinusoidal ship motion: roll, pitch, heave and sway, each with its rate and acceleration."""
 
 from __future__ import annotations
 

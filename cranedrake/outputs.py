@@ -1,0 +1,147 @@
+"""Writing results safely: every file atomically, a run's set of files together, names checked.
+
+* ``atomic_write(path, write)``: the content goes to a temporary file in the same folder, which
+  then replaces ``path`` by a rename. An interrupted write leaves the old file whole; a symlink
+  at ``path`` is replaced by the new file, never written through.
+* ``staged(out)``: a context manager giving a staging folder inside ``out``; every file of the
+  run is written there, and on success moved into ``out`` together (with SIGINT held off while
+  the renames run). On an error or an interrupt the staging folder is removed and ``out`` is
+  as it was. ``replaces`` names the files of the set that a run may no longer produce (a CSV
+  switched off): they are removed in the same commit, so that old and new never mix.
+* ``check_stem(name)``: a run's name must be a plain file stem.
+* ``output_folder(out)``: the output folder, refusing an empty path.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import signal
+import tempfile
+import threading
+from pathlib import Path
+
+import numpy as np
+
+#: Longest run name: file systems allow 255 bytes, and the name gets suffixes.
+MAX_STEM = 100
+
+
+def check_stem(name) -> str:
+    """``name`` if it is a plain file stem: not empty, not ``.`` or ``..``, no path separator,
+    no NUL or other control character, at most ``MAX_STEM`` characters; else ``ValueError``."""
+    if not isinstance(name, str):
+        raise ValueError(f"name must be a text; got {type(name).__name__}")
+    problems = []
+    if not name.strip() or name in (".", ".."):
+        problems.append("it is empty or a dot")
+    if any(c in name for c in "/\\"):
+        problems.append("it holds a path separator")
+    if any(ord(c) < 32 or ord(c) == 127 for c in name):
+        problems.append("it holds a control character")
+    if len(name) > MAX_STEM:
+        problems.append(f"it is {len(name)} characters long")
+    if name != name.strip():
+        problems.append("it starts or ends with a space")
+    if problems:
+        shown = name[:40].encode("unicode_escape").decode()
+        raise ValueError(f"name must be a plain file stem (letters, digits, '-', '_', '.', at "
+                         f"most {MAX_STEM} characters, no '/', no control characters); "
+                         f"'{shown}' is not: {', '.join(problems)}")
+    return name
+
+
+def output_folder(out) -> Path:
+    """The output folder (created if missing); an empty path is refused."""
+    if out is None or str(out).strip() == "":
+        raise ValueError("the output folder must be a non-empty path (e.g. results)")
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"the output folder {path} exists and is not a folder")
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def atomic_write(path, write, mode: str = "wb") -> Path:
+    """Write ``path`` by ``write(file)`` into a temporary file beside it, then rename."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode) as f:
+            write(f)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_text(path, text: str) -> Path:
+    """``path`` with ``text``, atomically."""
+    return atomic_write(path, lambda f: f.write(text), "w")
+
+
+def save_npz(path, arrays: dict) -> Path:
+    """``np.savez_compressed`` of ``arrays`` into ``path`` (name kept as given), atomically."""
+    return atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
+
+
+def save_png(path, fig, dpi: int = 120) -> Path:
+    """A matplotlib figure as PNG at ``path``, atomically."""
+    return atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=dpi,
+                                                    bbox_inches="tight"))
+
+
+@contextlib.contextmanager
+def sigint_held():
+    """Hold SIGINT (delivered when the block ends) while a commit's renames run."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+class staged:
+    """``with staged(out, replaces) as stage:`` write the run's files into ``stage.path`` (a
+    folder inside ``out``); when the block ends without an error they are moved into ``out``
+    together, and ``stage.committed`` lists their names. ``replaces``: names in ``out`` that
+    belong to this run's set of files; those not written this time are removed by the same
+    commit. On an error or an interrupt nothing in ``out`` changes."""
+
+    def __init__(self, out, replaces=()):
+        self.out = output_folder(out)
+        self.replaces = tuple(replaces)
+        self.committed: list[str] = []
+        self.path: Path | None = None
+
+    def __enter__(self) -> "staged":
+        self.path = Path(tempfile.mkdtemp(prefix=".staging-", dir=self.out))
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        try:
+            if exc_type is None:
+                self._commit()
+        finally:
+            shutil.rmtree(self.path, ignore_errors=True)
+        return False
+
+    def _commit(self) -> None:
+        names = sorted(p.name for p in self.path.iterdir())
+        with sigint_held():
+            for name in names:
+                target = self.out / name
+                if target.is_dir() and not target.is_symlink():
+                    shutil.rmtree(target)
+                os.replace(self.path / name, target)
+            for name in set(self.replaces) - set(names):
+                stale = self.out / name
+                if stale.is_symlink() or stale.is_file():
+                    stale.unlink()
+        self.committed = names

@@ -1,0 +1,30 @@
+"""Parameters of the cranes, the ship motion, the controllers, the platform and the experiment,
+with the thesis presets: one module each, every name re-exported here (``params.tacs1()``,
+``params.Sensors``, ...).
+
+All values are SI; ranges are checked in each dataclass's ``__post_init__`` and refused with a
+``ParameterError`` that names the parameter, the allowed range and the value given.
+"""
+
+from ._checks import ParameterError, excerpt, require
+from .crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
+from .experiment import SCALE_SERVO, BoomServo, Sensors
+from .motion import Harmonic, ShipMotion
+from .platform import (BALDOR, PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER,
+                       PLATFORM_WRIST, CarpalWrist, DcMotor, LegDrive)
+from .presets import (BOOM_POLE_OVER_OMEGA0, SCALE, SCALE_CONTROL, TACS_BOOM_LENGTH,
+                      TACS_BOOM_MASS, TACS_CABLE_LENGTH, TACS_CARGO_MASS, TACS_CONTROL,
+                      TACS_CRANE2_OUTBOARD, TACS_KG, TACS_LUFF_ANGLE, TACS_PIVOT_ABOVE_SLEW_RING,
+                      TACS_SLEW_RING_ABOVE_KEEL, design_crane, scale_model,
+                      scale_model_resonant_motion, tacs1, tacs1_resonant_motion)
+
+__all__ = [
+    "BALDOR", "BOOM_POLE_OVER_OMEGA0", "Boom", "BoomServo", "Cargo", "CarpalWrist", "Crane",
+    "DcMotor", "DelayedFeedback", "Harmonic", "LegDrive", "PLATFORM_BACKLASH", "PLATFORM_DRIVE",
+    "PLATFORM_ENCODER", "PLATFORM_WRIST", "ParameterError", "PidGains", "SCALE",
+    "SCALE_CONTROL", "SCALE_SERVO", "Sensors", "ShipMotion", "TACS_BOOM_LENGTH",
+    "TACS_BOOM_MASS", "TACS_CABLE_LENGTH", "TACS_CARGO_MASS", "TACS_CONTROL",
+    "TACS_CRANE2_OUTBOARD", "TACS_KG", "TACS_LUFF_ANGLE", "TACS_PIVOT_ABOVE_SLEW_RING",
+    "TACS_SLEW_RING_ABOVE_KEEL", "design_crane", "excerpt", "require", "scale_model",
+    "scale_model_resonant_motion", "tacs1", "tacs1_resonant_motion",
+]

@@ -1,0 +1,70 @@
+"""The scale-model experiment (sections 6.2-6.4, ch 7): its sensors and the boom's servo."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ._checks import finite as _finite
+from ._checks import require
+
+@dataclass(frozen=True)
+class Sensors:
+    """The experiment's sensors and boom-motor friction; None (or 0) makes each ideal.
+
+    tilt_sample_rate: the tilt sensor's samples per second (thesis: 20); the law then uses the
+        sampled roll, its rate by backward difference, no acceleration.
+    encoder_resolution: quantum of the boom-pivot and boom-tip encoders [rad]. ASSUMPTION:
+        1000-line encoders read in quadrature, as on the platform's motors: 2 pi / 4000.
+    friction: the boom motor's Coulomb friction, felt at the boom [N m]: the dead zone the
+        thesis reports. ASSUMPTION: 2 N m, about 9 % of the torque that holds the boom up
+        (the thesis calls it "significant").
+    control_period: the computer's loop period [s], at which the encoders are read and the
+        delay line is fed. ASSUMPTION: 5 ms.
+    """
+
+    tilt_sample_rate: float | None = 20.0
+    encoder_resolution: float | None = 2 * math.pi / 4000
+    friction: float = 2.0
+    control_period: float = 0.005
+
+    def __post_init__(self):
+        if self.tilt_sample_rate is not None:
+            require(_finite(self.tilt_sample_rate) and self.tilt_sample_rate > 0,
+                    "tilt_sample_rate", "> 0 samples/s, or None for an ideal sensor",
+                    self.tilt_sample_rate)
+        if self.encoder_resolution is not None:
+            require(_finite(self.encoder_resolution) and 0 < self.encoder_resolution <= math.pi / 2,
+                    "encoder_resolution", "in (0, pi/2] rad (at least 4 counts per revolution), "
+                    "or None for ideal encoders", self.encoder_resolution)
+        require(_finite(self.friction) and self.friction >= 0, "friction", ">= 0 N m",
+                self.friction)
+        require(_finite(self.control_period) and self.control_period > 0, "control_period",
+                "> 0 s", self.control_period)
+
+    @classmethod
+    def ideal(cls, control_period: float = 0.005) -> "Sensors":
+        return cls(tilt_sample_rate=None, encoder_resolution=None, friction=0.0,
+                   control_period=control_period)
+
+
+@dataclass(frozen=True)
+class BoomServo:
+    """The scale model's boom drive: a brushless DC servo with its amplifier, winding a cable
+    that runs over pulleys to the boom tip (section 6.2).
+
+    torque_per_volt: boom torque per volt of command [N m/V] = K_a K_t n L / r.
+    ASSUMPTION (the thesis gives none of these): current amplifier K_a = 1 A/V, torque constant
+    K_t = 0.05 N m/A, drum radius r = 1 cm, a 2:1 purchase n = 2, and the cable pulling near
+    the boom's tip, L = 0.4 m of moment arm: 4 N m/V at the boom.
+    """
+
+    torque_per_volt: float = 1.0 * 0.05 * 2.0 * 0.4 / 0.01
+
+    def __post_init__(self):
+        require(_finite(self.torque_per_volt) and self.torque_per_volt > 0, "torque_per_volt",
+                "> 0 N m/V", self.torque_per_volt)
+
+
+SCALE_SERVO = BoomServo()
+
