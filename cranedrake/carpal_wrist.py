@@ -29,8 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .params import CarpalWrist
 from ._scalar import value_of as _value
+from .params import CarpalWrist
 
 AZIMUTHS = np.radians([0.0, 120.0, 240.0])
 

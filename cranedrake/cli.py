@@ -10,12 +10,13 @@ from .outputs import output_folder, save_png
 
 
 def _reproduce(args) -> int:
-    from .figures import FIGURES, reproduce
+    from .figures import reproduce, select
 
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    names = select(only)
     output_folder(args.out)
     start = time.perf_counter()
-    print(f"cranedrake reproduce: {', '.join(only or FIGURES)} -> {args.out}/ "
+    print(f"cranedrake reproduce: {', '.join(names)} -> {args.out}/ "
           f"({args.jobs} process{'es' if args.jobs > 1 else ''})", flush=True)
     results = reproduce(args.out, only=only, jobs=args.jobs,
                         echo=lambda msg: print(msg, flush=True))

@@ -3,8 +3,15 @@
 
 import warnings
 
-from .builders import (BoomDrive, CraneDiagram, ExperimentDiagram, PlatformDiagram,  # noqa: F401
-                       build_crane_diagram, build_platform_diagram, build_scale_experiment)
+from .builders import (  # noqa: F401
+                       BoomDrive,
+                       CraneDiagram,
+                       ExperimentDiagram,
+                       PlatformDiagram,
+                       build_crane_diagram,
+                       build_platform_diagram,
+                       build_scale_experiment,
+)
 
 warnings.warn("cranedrake.diagrams is deprecated; import from cranedrake.builders",
               DeprecationWarning, stacklevel=2)

@@ -27,6 +27,10 @@ import numpy as np
 #: Longest run name: file systems allow 255 bytes, and the name gets suffixes.
 MAX_STEM = 100
 
+# Temporary files are created 0600; results get the mode a plain open() would give them.
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
+
 
 def check_stem(name) -> str:
     """``name`` if it is a plain file stem: not empty, not ``.`` or ``..``, no path separator,
@@ -70,6 +74,7 @@ def atomic_write(path, write, mode: str = "wb") -> Path:
     try:
         with os.fdopen(fd, mode) as f:
             write(f)
+        os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

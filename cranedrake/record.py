@@ -146,7 +146,8 @@ class RunRecord:
                "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta ** 2))),
                "boom_travel_rad": float(np.ptp(self.beta)),
                "boom_peak_rate_rad_s": peak(self.beta_dot),
-               "horizon_s": float(self.horizon)}
+               "horizon_s": float(self.horizon),
+               "simulated_to_s": float(self.t[-1])}
         if self.strike_time is not None:
             out["strike_time_s"] = float(self.strike_time)
         out.update(self.events)

@@ -66,7 +66,7 @@ def test_autodiff_linearization_of_the_law():
 def test_delay_line_lags_by_tau_to_tau_plus_h():
     feedback = params.DelayedFeedback(gain=0.1, delay=0.05, sample_period=0.01)
     builder = DiagramBuilder()
-    ship = builder.AddSystem(ShipMotionSource(params.ShipMotion(roll=params.Harmonic(0.5, 1.0))))
+    ship = builder.AddSystem(ShipMotionSource(params.ShipMotion(roll=params.Harmonic(0.2, 1.0))))
     delay = builder.AddSystem(make_cable_delay(feedback))
     builder.Connect(ship.roll_output, delay.get_input_port())
     log = LogVectorOutput(delay.get_output_port(), builder, 0.001)
@@ -79,7 +79,7 @@ def test_delay_line_lags_by_tau_to_tau_plus_h():
     # Off the sample instants, the output is the input of the last sample instant, tau earlier.
     mask = (t > 0.1) & (np.abs(t / 0.01 - np.round(t / 0.01)) > 0.05)
     t_k = np.floor(t[mask] / 0.01 + 1e-9) * 0.01
-    np.testing.assert_allclose(y[mask], 0.5 * np.sin(w * (t_k - feedback.delay)), atol=1e-12)
+    np.testing.assert_allclose(y[mask], 0.2 * np.sin(w * (t_k - feedback.delay)), atol=1e-12)
 
 
 def test_bad_gain_delay_and_reach_are_refused_with_named_parameters():

@@ -62,7 +62,7 @@ def _with(**changes):
     ({"horizon_s": -5}, r"^horizon_s = -5.0: horizon must be in \(0, 3600\] s"),
     ({"colour": "red"}, r"^colour: unknown key; allowed here:"),
     ({"crane.preset": "liebherr"}, r"^crane.preset: expected one of tacs1 \| scale_model"),
-    ({"crane.cable_length_m": 0}, r"^crane.cable_length_m = 0.0: cable_length must be a finite"),
+    ({"crane.cable_length_m": 0}, r"^crane.cable_length_m = 0.0: cable_length must be a length in"),
     ({"crane.boom_length": 3}, r"^crane.boom_length: unknown key"),
     ({"controller.gain": 1.2}, r"^controller.gain = 1.2: gain k must be in \(-1, 1\)"),
     ({"controller.delay_s": 0.553}, r"^controller.delay_s = 0.553: delay tau must be a whole number"),

@@ -23,6 +23,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
@@ -31,8 +32,8 @@ from ..record import RunRecord
 from ..systems import BoomTipKinematics, CargoPendulum
 from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, CARGO, TIP, TORQUE, AddBoomCargoPlant,
                     AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
-                    StrikeMonitor, fill_delay_line, min_boom_clearance, motion_channel,
-                    run_simulation, simulator_config, start_boom_on_reference)
+                    StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
+                    simulator_config, start_boom_on_reference)
 
 
 class BoomDrive(enum.Enum):
@@ -58,6 +59,7 @@ class CraneDiagram:
     boom_reference: object  # output port: [beta, beta', beta''] the boom is told to follow
     boom_angle: object  # output port whose first element is the boom's angle beta
     tip_port: object  # output port: the tip's [x, y, x', y', x'', y'']
+    finest_period: float  # the shortest of the delay's sample period and the log period
     loggers: dict  # {key: (VectorLogSink, Channel)}
 
     def default_config(self) -> SimulatorConfig:
@@ -104,15 +106,9 @@ class CraneDiagram:
         ``strike_time`` says when. ``events["min_boom_clearance_m"]`` is the smallest distance
         from the cargo's centre to the boom's centre line over the run's samples."""
         config = self.default_config() if config is None else config
-        context = self.initial_context(theta0, theta_dot0)
-        monitor = self.strike_monitor(clearance)
-        monitor.check_start(context)
-        simulator = run_simulation(self.diagram, context, horizon, config, progress, monitor)
-        run = RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
-                                     steps=simulator.get_integrator().get_num_steps_taken(),
-                                     strike_time=monitor.strike_time)
-        run.events["min_boom_clearance_m"] = min_boom_clearance(run, self.crane)
-        return run
+        return simulate_crane(self.diagram, self.initial_context(theta0, theta_dot0), horizon,
+                              config, self.loggers, self.strike_monitor(clearance),
+                              self.finest_period, progress)
 
 
 def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedback | None = None,
@@ -181,4 +177,6 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
     return CraneDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
                         drive=drive, ship=ship, plant=plant, law=law, delay=delay, pid=pid,
                         boom_reference=reference, boom_angle=channels["boom"][0],
-                        tip_port=tip_port, loggers=loggers)
+                        tip_port=tip_port, loggers=loggers,
+                        finest_period=min(log_period, feedback.sample_period if feedback
+                                          else np.inf))

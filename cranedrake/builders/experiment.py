@@ -18,12 +18,10 @@ from pydrake.systems.primitives import Adder, Gain, MatrixGain, Multiplexer
 from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
                       DelayedFeedback, PidGains, Sensors, ShipMotion)
 from ..record import Channel, RunRecord
-from ..systems import (BoomMotorFriction, Encoder, LegStates, PlatformDeckMotion,
-                       SampledTiltSensor)
-from .parts import (BOOM_STATE, CABLE, CARGO, TIP, AddBoomCargoPlant, AddBoomPid,
-                    AddBoomReference, AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line,
-                    min_boom_clearance, motion_channel, run_simulation, simulator_config,
-                    start_boom_on_reference)
+from ..systems import BoomMotorFriction, Encoder, LegStates, PlatformDeckMotion, SampledTiltSensor
+from .parts import (BOOM_STATE, CABLE, CARGO, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
+                    AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
+                    simulate_crane, simulator_config, start_boom_on_reference)
 from .platform import AddPlatform, Platform
 
 #: Fixed-step RK2 at the platform's 1 ms control period: the sampled sensors and the platform
@@ -51,6 +49,7 @@ class ExperimentDiagram:
     cable_encoder: object | None
     loggers: dict
     clearance: float
+    finest_period: float  # the shortest sampling period: platform, computer, tilt, loggers
 
     def initial_context(self, theta0: float = 0.0) -> Context:
         """Platform at home, the boom at its reference angle and rate, the delay line filled
@@ -78,14 +77,8 @@ class ExperimentDiagram:
         p = self.plant
         monitor = StrikeMonitor(self.crane, self.deck, p.cable_output, p.boom_state_output,
                                 p.tip_output, p.cargo_position_output, self.clearance)
-        context = self.initial_context(theta0)
-        monitor.check_start(context)
-        simulator = run_simulation(self.diagram, context, horizon, config, progress, monitor)
-        run = RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
-                                     steps=simulator.get_integrator().get_num_steps_taken(),
-                                     strike_time=monitor.strike_time)
-        run.events["min_boom_clearance_m"] = min_boom_clearance(run, self.crane)
-        return run
+        return simulate_crane(self.diagram, self.initial_context(theta0), horizon, config,
+                              self.loggers, monitor, self.finest_period, progress)
 
 
 def build_scale_experiment(crane: Crane, motion: ShipMotion,
@@ -206,4 +199,6 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
         diagram=diagram, crane=crane, feedback=feedback, sensors=sensors, servo=servo,
         platform=platform, deck=deck, plant=plant, pid=pid, pid_gains=volts, delay=delay,
         boom_reference=reference, boom_encoder=boom_enc, cable_encoder=tip_enc,
-        loggers=loggers, clearance=clearance)
+        loggers=loggers, clearance=clearance,
+        finest_period=min(platform_period, sensors.control_period, log_period,
+                          1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate else np.inf))

@@ -19,6 +19,7 @@ on its reference, Drake's ``SimulatorConfig``, progress, the cargo-strike monito
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,7 +29,7 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Ma
 
 from ..kinematics import Motion, TipView, boom_clearance, boom_line_side, pivot_motion
 from ..params import Crane, DelayedFeedback, PidGains, ShipMotion
-from ..record import Channel
+from ..record import Channel, RunRecord
 from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, ShipMotionSource, holding_torque,
                        make_boom_pid, make_cable_delay)
 
@@ -231,6 +232,21 @@ class StrikeMonitor:
             self.cable.get_system(), f"the cargo struck the boom at t = {t:.3f} s")
 
 
+def simulate_crane(diagram, context, horizon: float, config: SimulatorConfig, loggers: dict,
+                   monitor: StrikeMonitor, finest_period: float, progress=None) -> RunRecord:
+    """Run a crane diagram from ``context`` (refusing a start on or above the boom's line),
+    stopping at a strike; its ``RunRecord`` carries the strike time and, in ``events``, the
+    smallest cargo-to-boom distance (``min_boom_clearance_m``)."""
+    monitor.check_start(context)
+    simulator = run_simulation(diagram, context, horizon, config, progress, monitor,
+                               finest_period=finest_period)
+    run = RunRecord.from_loggers(loggers, simulator.get_context(), horizon,
+                                 steps=simulator.get_integrator().get_num_steps_taken(),
+                                 strike_time=monitor.strike_time)
+    run.events["min_boom_clearance_m"] = min_boom_clearance(run, monitor.crane)
+    return run
+
+
 def min_boom_clearance(run, crane: Crane) -> float:
     """The smallest distance [m] from the cargo's centre to the boom's centre line over a
     run's samples (its record has the cargo's position, the tip and the ship's motion)."""
@@ -242,14 +258,42 @@ def min_boom_clearance(run, crane: Crane) -> float:
                                        run.tip_x, run.tip_y)))
 
 
+#: The most integrator steps a run may take before it is refused (about five minutes of the
+#: Python systems' work); the environment variable CRANEDRAKE_MAX_STEPS raises it.
+DEFAULT_MAX_STEPS = 5_000_000
+
+
+def max_steps() -> int:
+    """The step limit: ``CRANEDRAKE_MAX_STEPS`` if set, else ``DEFAULT_MAX_STEPS``."""
+    text = os.environ.get("CRANEDRAKE_MAX_STEPS", "")
+    try:
+        return int(float(text)) if text.strip() else DEFAULT_MAX_STEPS
+    except ValueError:
+        raise ValueError(f"CRANEDRAKE_MAX_STEPS must be a number of steps; got {text!r}") from None
+
+
+def check_work(horizon: float, step: float) -> None:
+    """Refuse, before it starts, a run that would take more than ``max_steps()`` steps of at
+    most ``step`` seconds (the integrator's largest step, or the finest sampling)."""
+    steps = horizon / step
+    if steps > max_steps():
+        raise ValueError(
+            f"the run would take about {steps:.3g} integrator steps ({horizon:g} s at steps of "
+            f"at most {step:.3g} s), over the limit of {max_steps():.3g}: shorten the horizon, "
+            "coarsen the sampling, or set CRANEDRAKE_MAX_STEPS to raise the limit")
+
+
 def run_simulation(diagram, context, horizon: float, config: SimulatorConfig, progress=None,
-                   monitor=None, chunks: int = 50) -> Simulator:
+                   monitor=None, chunks: int = 50, finest_period: float = np.inf) -> Simulator:
     """Simulate ``diagram`` from ``context`` to ``horizon`` under ``config``
     (``ApplySimulatorConfig``), with an optional ``monitor`` (which may end the run), calling
-    ``progress(t, horizon)`` ``chunks`` times along the way when given. Returns the
-    simulator."""
+    ``progress(t, horizon)`` ``chunks`` times along the way when given. ``finest_period``: the
+    shortest period of the diagram's sampled parts and loggers, which bounds the steps; with
+    the config's largest step it gives the work checked by ``check_work`` before the run.
+    Returns the simulator."""
     if not (np.isfinite(horizon) and horizon > 0):
         raise ValueError(f"horizon must be a finite time > 0 s; got {horizon!r}")
+    check_work(horizon, min(config.max_step_size, finest_period))
     simulator = Simulator(diagram, context)
     ApplySimulatorConfig(config, simulator)
     if monitor is not None:

@@ -21,9 +21,8 @@ from pydrake.systems.primitives import (MatrixGain, Multiplexer,
 from ..carpal_wrist import home_leg_angle
 from ..params import PLATFORM_DRIVE, PLATFORM_WRIST, CarpalWrist, LegDrive, ShipMotion
 from ..record import Channel, RunRecord
-from ..systems import (Backlash, Encoder, EulerRateIntegrator, PlatformPose,
-                       WristForwardKinematics, WristInverseKinematics, make_amplifier,
-                       make_leg_pd, make_motors)
+from ..systems import (Backlash, Encoder, EulerRateIntegrator, PlatformPose, WristForwardKinematics,
+                       WristInverseKinematics, make_amplifier, make_leg_pd, make_motors)
 from .parts import AddLoggers, AddShipMotion, run_simulation, simulator_config
 
 
@@ -168,13 +167,15 @@ class PlatformDiagram:
     wrist: CarpalWrist
     platform: Platform
     loggers: dict
+    finest_period: float
 
     def simulate(self, horizon: float, config: SimulatorConfig | None = None) -> RunRecord:
         """Run from the home pose (default: error-controlled RK3 at 1e-6, steps <= 0.1 s)."""
         config = simulator_config("runge_kutta3", 0.1, 1e-6) if config is None else config
         context = self.diagram.CreateDefaultContext()
         self.platform.set_home(context)
-        simulator = run_simulation(self.diagram, context, horizon, config)
+        simulator = run_simulation(self.diagram, context, horizon, config,
+                                   finest_period=self.finest_period)
         return RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
                                       steps=simulator.get_integrator().get_num_steps_taken())
 
@@ -207,4 +208,5 @@ def build_platform_diagram(motion: ShipMotion, wrist: CarpalWrist = PLATFORM_WRI
     loggers = AddLoggers(builder, channels, log_period)
     diagram = builder.Build()
     diagram.set_name("platform")
-    return PlatformDiagram(diagram=diagram, wrist=wrist, platform=p, loggers=loggers)
+    return PlatformDiagram(diagram=diagram, wrist=wrist, platform=p, loggers=loggers,
+                           finest_period=min(control_period, log_period))

@@ -40,14 +40,20 @@ def _run_one(name: str, out: str) -> list[FigureResult]:
     return result if isinstance(result, list) else [result]
 
 
-def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, FigureResult]:
-    """Run the figures (all, or those named in ``only``) into ``out``; write the summaries."""
+def select(only=None) -> list[str]:
+    """The figures to run: all for ``None``, else those named (an empty list is an error)."""
     names = list(FIGURES) if only is None else list(only)
     if not names:
         raise ValueError(f"no figure named; choose from {', '.join(FIGURES)}")
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure(s) {', '.join(unknown)}; choose from {', '.join(FIGURES)}")
+    return names
+
+
+def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, FigureResult]:
+    """Run the figures (all, or those named in ``only``) into ``out``; write the summaries."""
+    names = select(only)
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1; got {jobs}")
     start = time.perf_counter()
@@ -98,4 +104,4 @@ def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
     write_text(out / "summary.md", "\n".join(lines))
 
 
-__all__ = ["FIGURES", "FigureResult", "Row", "reproduce", "write_summary"]
+__all__ = ["FIGURES", "FigureResult", "Row", "reproduce", "select", "write_summary"]

@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 # Titles and labels are literal text: a name like "x$^$" must not be parsed as mathtext.
 matplotlib.rcParams["text.parse_math"] = False
 import matplotlib.pyplot as plt  # noqa: E402
+
 from ..outputs import output_folder, save_npz, save_png, staged  # noqa: E402
 
 

@@ -13,14 +13,13 @@ poles with the armature inductance L = 4.6 mH kept.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize, LogVectorOutput
 from scipy import signal
 
+from ..builders import run_simulation, simulator_config
 from ..params import PLATFORM_DRIVE, LegDrive
-from ..systems import make_amplifier, make_leg_pd, make_motors
-from ..systems.leg_drive import closed_loop_polynomial
+from ..systems import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
 from ._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
 
@@ -151,9 +150,8 @@ def run(out="results") -> list[FigureResult]:
     t, y = signal.step(tf, T=t)
     thesis_step = step_metrics(t, y)
     diagram, log = single_axis_loop(drive, step=1.0)
-    sim = Simulator(diagram)
-    sim.get_mutable_integrator().set_target_accuracy(1e-9)
-    sim.AdvanceTo(0.25)
+    sim = run_simulation(diagram, diagram.CreateDefaultContext(), 0.25,
+                         simulator_config("runge_kutta3", 0.1, 1e-9))
     data = log.FindLog(sim.get_context())
     drake_step = step_metrics(data.sample_times(), data.data()[0])
     r47 = FigureResult("fig4_7", "closed-loop step response, K_P = 1.95, K_D = 0.00244", 0.25)

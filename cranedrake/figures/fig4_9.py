@@ -15,14 +15,14 @@ section 2.4 (encoder resolution, gearhead backlash).
 
 from __future__ import annotations
 
-import numpy as np
-
 from dataclasses import replace
+
+import numpy as np
 
 from ..builders import build_platform_diagram, simulate_euler_angles
 from ..carpal_wrist import home_leg_angle, midjoints, twist_error
-from ..params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
-                      Harmonic, ShipMotion)
+from ..params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST, Harmonic,
+                      ShipMotion)
 from ..rotation import rotation_matrix
 from ..units import deg, inch
 from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main

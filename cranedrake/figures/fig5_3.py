@@ -7,7 +7,6 @@ advises choosing tau after k) and that damping.
 
 from __future__ import annotations
 
-
 from .. import stability
 from ._common import FigureResult, Row, output_dir, save_figure, script_main
 from ._stability_cases import CASES, draw_damping, stability_charts

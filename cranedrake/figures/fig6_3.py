@@ -33,6 +33,8 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     result = FigureResult("fig6_3", "uncontrolled T-ACS, resonant and detuned excitation", horizon)
     result.rows = [
         Row("peak_resonant_rad", p_res, "rad", note="roll 1 deg at f0, heave 1 ft at 2 f0"),
+        Row("min_boom_clearance_resonant_m", runs["resonant"].events["min_boom_clearance_m"],
+            "m", note="cargo centre to boom centre line; an 8 ft container is 1.22 m half-high"),
         Row("peak_detuned_rad", p_up, "rad", note="both frequencies +15 %"),
         Row("detuned_reduction_pct", reduction_pct(p_res, p_up), "%", thesis=80.0),
         Row("peak_detuned_below_rad", p_dn, "rad", note="both frequencies -15 %"),

@@ -60,6 +60,9 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
                           horizon)
     result.rows = [
         Row("peak_uncontrolled_rad", p_unc, "rad"),
+        Row("min_boom_clearance_uncontrolled_m", runs["uncontrolled"].events[
+            "min_boom_clearance_m"], "m", note="cargo centre to boom centre line"),
+        Row("min_boom_clearance_controlled_m", ctl.events["min_boom_clearance_m"], "m"),
         Row("peak_controlled_rad", p_con, "rad", note="boom on its PID"),
         Row("peak_reduction_pct", reduction_pct(p_unc, p_con), "%", thesis=98.8),
         Row("boom_relative_pp_rad", peak_to_peak(ctl.t, ctl.beta), "rad", thesis=0.06),

@@ -26,8 +26,8 @@ from .. import params
 from ..builders import build_scale_experiment
 from ..metrics import peak, peak_to_peak
 from ..units import deg
-from ._common import (FigureResult, Row, finish_time_panels, output_dir, plot_cable_and_boom,
-                      plt, save_figure, save_runs, script_main)
+from ._common import (FigureResult, Row, finish_time_panels, output_dir, plot_cable_and_boom, plt,
+                      save_figure, save_runs, script_main)
 
 UNCONTROLLED_HORIZON = 40.0  # s
 CONTROLLED_HORIZON = 30.0  # s

@@ -10,13 +10,13 @@ from ._checks import ParameterError, excerpt, require
 from .crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
 from .experiment import SCALE_SERVO, BoomServo, Sensors
 from .motion import Harmonic, ShipMotion
-from .platform import (BALDOR, PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER,
-                       PLATFORM_WRIST, CarpalWrist, DcMotor, LegDrive)
-from .presets import (BOOM_POLE_OVER_OMEGA0, SCALE, SCALE_CONTROL, TACS_BOOM_LENGTH,
-                      TACS_BOOM_MASS, TACS_CABLE_LENGTH, TACS_CARGO_MASS, TACS_CONTROL,
-                      TACS_CRANE2_OUTBOARD, TACS_KG, TACS_LUFF_ANGLE, TACS_PIVOT_ABOVE_SLEW_RING,
-                      TACS_SLEW_RING_ABOVE_KEEL, design_crane, scale_model,
-                      scale_model_resonant_motion, tacs1, tacs1_resonant_motion)
+from .platform import (BALDOR, PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
+                       CarpalWrist, DcMotor, LegDrive)
+from .presets import (BOOM_POLE_OVER_OMEGA0, MAX_POLE_OVER_OMEGA0, SCALE, SCALE_CONTROL,
+                      TACS_BOOM_LENGTH, TACS_BOOM_MASS, TACS_CABLE_LENGTH, TACS_CARGO_MASS,
+                      TACS_CONTROL, TACS_CRANE2_OUTBOARD, TACS_KG, TACS_LUFF_ANGLE,
+                      TACS_PIVOT_ABOVE_SLEW_RING, TACS_SLEW_RING_ABOVE_KEEL, design_crane,
+                      scale_model, scale_model_resonant_motion, tacs1, tacs1_resonant_motion)
 
 __all__ = [
     "BALDOR", "BOOM_POLE_OVER_OMEGA0", "Boom", "BoomServo", "Cargo", "CarpalWrist", "Crane",
@@ -25,6 +25,6 @@ __all__ = [
     "SCALE_CONTROL", "SCALE_SERVO", "Sensors", "ShipMotion", "TACS_BOOM_LENGTH",
     "TACS_BOOM_MASS", "TACS_CABLE_LENGTH", "TACS_CARGO_MASS", "TACS_CONTROL",
     "TACS_CRANE2_OUTBOARD", "TACS_KG", "TACS_LUFF_ANGLE", "TACS_PIVOT_ABOVE_SLEW_RING",
-    "TACS_SLEW_RING_ABOVE_KEEL", "design_crane", "excerpt", "require", "scale_model",
+    "TACS_SLEW_RING_ABOVE_KEEL", "MAX_POLE_OVER_OMEGA0", "design_crane", "excerpt", "require", "scale_model",
     "scale_model_resonant_motion", "tacs1", "tacs1_resonant_motion",
 ]

@@ -18,15 +18,21 @@ from ..units import THESIS_GRAVITY
 from ._checks import finite as _finite
 from ._checks import require
 
+
 @dataclass(frozen=True)
 class Cargo:
     """The hoisted load as a planar pendulum (thesis section 5.1, Fig 5.1).
 
-    cable_length: l, boom tip to the load's centre of gravity [m] (> 0).
+    cable_length: l, boom tip to the load's centre of gravity [m], in [MIN_CABLE_LENGTH,
+        MAX_CABLE_LENGTH]: from a 5 cm laboratory pendulum (T = 0.45 s) to a 1 km hoist
+        (T = 63 s); beyond, the model's rigid, massless cable is no model of the cable.
     damping: mu [1/s], with 2 mu = C_D / m, the linear drag of eq 5.2 (>= 0).
     mass: m [kg] (> 0). Only the coupled boom-cargo plant needs it.
     gravity: g [m/s^2] (> 0). The presets use the thesis's 32.2 ft/s^2.
     """
+
+    MIN_CABLE_LENGTH = 0.05
+    MAX_CABLE_LENGTH = 1000.0
 
     cable_length: float
     damping: float
@@ -34,8 +40,11 @@ class Cargo:
     gravity: float = THESIS_GRAVITY
 
     def __post_init__(self):
-        require(_finite(self.cable_length) and self.cable_length > 0, "cable_length",
-                "a finite length > 0 m", self.cable_length)
+        require(_finite(self.cable_length)
+                and self.MIN_CABLE_LENGTH <= self.cable_length <= self.MAX_CABLE_LENGTH,
+                "cable_length", f"a length in [{self.MIN_CABLE_LENGTH:g}, "
+                f"{self.MAX_CABLE_LENGTH:g}] m (a 5 cm laboratory pendulum to a 1 km hoist)",
+                self.cable_length)
         require(_finite(self.damping) and self.damping >= 0, "damping (mu)",
                 "finite and >= 0 1/s", self.damping, "damping")
         require(_finite(self.mass) and self.mass > 0, "cargo mass", "> 0 kg", self.mass, "mass")
@@ -165,6 +174,10 @@ class DelayedFeedback:
         angle by tau to tau + h (tau + h/2 on average).
     """
 
+    MIN_SAMPLE_PERIOD = 1e-4
+    MAX_SAMPLE_PERIOD = 1.0
+    MAX_DELAY_SAMPLES = 100_000
+
     gain: float
     delay: float
     sample_period: float = 0.01
@@ -172,10 +185,17 @@ class DelayedFeedback:
     def __post_init__(self):
         require(_finite(self.gain) and abs(self.gain) < 1, "gain k", "in (-1, 1)", self.gain,
                 "gain")
-        require(_finite(self.sample_period) and self.sample_period > 0, "sample_period h",
-                "> 0 s", self.sample_period, "sample_period")
+        require(_finite(self.sample_period)
+                and self.MIN_SAMPLE_PERIOD <= self.sample_period <= self.MAX_SAMPLE_PERIOD,
+                "sample_period h", f"in [{self.MIN_SAMPLE_PERIOD:g}, {self.MAX_SAMPLE_PERIOD:g}] s "
+                "(a controller computer loops at 0.1 ms to 1 s)",
+                self.sample_period, "sample_period")
         require(_finite(self.delay) and self.delay > 0, "delay tau", "> 0 s", self.delay, "delay")
         steps = self.delay / self.sample_period
+        require(steps <= self.MAX_DELAY_SAMPLES, "delay tau", f"at most {self.MAX_DELAY_SAMPLES} "
+                f"sample periods h = {self.sample_period} s (the delay line holds them all and "
+                f"shifts them every period); for longer delays sample more coarsely", self.delay,
+                "delay")
         require(abs(steps - round(steps)) < 1e-9 * max(1.0, steps) and round(steps) >= 1,
                 "delay tau", f"a whole number (>= 1) of sample periods h = {self.sample_period} s "
                 f"(e.g. {max(1, round(steps)) * self.sample_period:.6g} s)", self.delay, "delay")

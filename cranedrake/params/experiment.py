@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from ._checks import finite as _finite
 from ._checks import require
 
+
 @dataclass(frozen=True)
 class Sensors:
     """The experiment's sensors and boom-motor friction; None (or 0) makes each ideal.
@@ -30,17 +31,18 @@ class Sensors:
 
     def __post_init__(self):
         if self.tilt_sample_rate is not None:
-            require(_finite(self.tilt_sample_rate) and self.tilt_sample_rate > 0,
-                    "tilt_sample_rate", "> 0 samples/s, or None for an ideal sensor",
-                    self.tilt_sample_rate)
+            require(_finite(self.tilt_sample_rate) and 0 < self.tilt_sample_rate <= 1e4,
+                    "tilt_sample_rate", "> 0 samples/s and at most 10 kHz (a tilt sensor's "
+                    "output), or None for an ideal sensor", self.tilt_sample_rate)
         if self.encoder_resolution is not None:
             require(_finite(self.encoder_resolution) and 0 < self.encoder_resolution <= math.pi / 2,
                     "encoder_resolution", "in (0, pi/2] rad (at least 4 counts per revolution), "
                     "or None for ideal encoders", self.encoder_resolution)
         require(_finite(self.friction) and self.friction >= 0, "friction", ">= 0 N m",
                 self.friction)
-        require(_finite(self.control_period) and self.control_period > 0, "control_period",
-                "> 0 s", self.control_period)
+        require(_finite(self.control_period) and 1e-4 <= self.control_period <= 1.0,
+                "control_period", "> 0 s, in [1e-4, 1] s (a computer's loop)",
+                self.control_period)
 
     @classmethod
     def ideal(cls, control_period: float = 0.005) -> "Sensors":

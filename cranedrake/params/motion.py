@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from ._checks import finite as _finite
 from ._checks import require
 
+
 @dataclass(frozen=True)
 class Harmonic:
     """A sinusoid A sin(2 pi f t + phase): amplitude [rad or m], frequency [Hz], phase [rad]."""
@@ -49,14 +50,30 @@ class ShipMotion:
     #: exceed any sea (the largest waves measured are about 30 m high).
     MAX_ANGLE = math.pi / 4
     MAX_TRANSLATION = 50.0
+    #: A heave or sway accelerating at more than g (A w^2 > g) would throw the ship out of the
+    #: water, and the cargo's cable would go slack (the model's rigid cable needs tension).
+    MAX_ACCELERATION = 9.81
+    #: ASSUMPTION: angular accelerations up to 10 rad/s^2 cover ship roll (~0.1 rad/s^2) and
+    #: the platform's fastest motion (5 deg at 1 Hz, section 2.4: 3.4 rad/s^2), Froude-scaled
+    #: ship motion at 1/24 included.
+    MAX_ANGULAR_ACCELERATION = 10.0
 
     def __post_init__(self):
         for name in ("roll", "pitch"):
-            a = getattr(self, name).amplitude
-            require(abs(a) < self.MAX_ANGLE, f"{name} amplitude", "below pi/4 rad (45 deg)", a,
+            h = getattr(self, name)
+            require(abs(h.amplitude) < self.MAX_ANGLE, f"{name} amplitude",
+                    "below pi/4 rad (45 deg)", h.amplitude, f"{name}.amplitude")
+            require(abs(h.amplitude) * h.omega**2 <= self.MAX_ANGULAR_ACCELERATION,
+                    f"{name} amplitude", f"at most {self.MAX_ANGULAR_ACCELERATION:g} rad/s^2 of "
+                    f"angular acceleration A (2 pi f)^2 at {h.frequency_hz:g} Hz (here "
+                    f"{abs(h.amplitude) * h.omega**2:.4g} rad/s^2)", h.amplitude,
                     f"{name}.amplitude")
         for name in ("heave", "sway"):
-            a = getattr(self, name).amplitude
-            require(abs(a) < self.MAX_TRANSLATION, f"{name} amplitude",
-                    f"below {self.MAX_TRANSLATION:g} m", a, f"{name}.amplitude")
+            h = getattr(self, name)
+            require(abs(h.amplitude) < self.MAX_TRANSLATION, f"{name} amplitude",
+                    f"below {self.MAX_TRANSLATION:g} m", h.amplitude, f"{name}.amplitude")
+            require(abs(h.amplitude) * h.omega**2 < self.MAX_ACCELERATION, f"{name} amplitude",
+                    f"such that the acceleration A (2 pi f)^2 stays below g = 9.81 m/s^2 at "
+                    f"{h.frequency_hz:g} Hz (here {abs(h.amplitude) * h.omega**2:.4g} m/s^2)",
+                    h.amplitude, f"{name}.amplitude")
 

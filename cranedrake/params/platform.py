@@ -9,6 +9,7 @@ from ..units import deg, inch
 from ._checks import finite as _finite
 from ._checks import require
 
+
 @dataclass(frozen=True)
 class CarpalWrist:
     """Carpal-wrist geometry (section 2.2): leg length, base-to-leg ratio R_b, home plunge

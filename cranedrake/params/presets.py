@@ -38,8 +38,16 @@ TACS_BOOM_MASS = 12_000.0
 BOOM_POLE_OVER_OMEGA0 = 5.0
 
 
+#: ASSUMPTION: a luffing drive at most 100 times faster than the pendulum. Faster poles are
+#: beyond a crane's hydraulics, and make the loop so stiff that an explicit integrator crawls.
+MAX_POLE_OVER_OMEGA0 = 100.0
+
+
 def design_crane(boom: Boom, cargo: Cargo, pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0) -> Crane:
     """A crane whose boom PID puts its three poles at -pole_over_omega0 w0 (``PidGains.triple_pole``)."""
+    require(_finite(pole_over_omega0) and 0 < pole_over_omega0 <= MAX_POLE_OVER_OMEGA0,
+            "pole_over_omega0", f"in (0, {MAX_POLE_OVER_OMEGA0:g}] (the boom PID's pole over w0)",
+            pole_over_omega0, "pole")
     probe = Crane(boom, cargo, PidGains(0.0, 0.0, 0.0))
     gains = PidGains.triple_pole(probe.effective_boom_inertia,
                                  pole_over_omega0 * cargo.natural_frequency)

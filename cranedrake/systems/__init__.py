@@ -12,10 +12,11 @@ from .euler_rate_integrator import EulerRateIntegrator, EulerRateIntegrator_, Pi
 from .leg_drive import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
 from .platform_deck import LegStates, PlatformDeckMotion, leg_states
 from .platform_pose import PlatformPose, PlatformPose_, platform_pose
-from .sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder,
-                      Encoder_, SampledTiltSensor, SampledTiltSensor_)
+from .sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder, Encoder_,
+                      SampledTiltSensor, SampledTiltSensor_)
 from .ship_motion import ShipMotionSource, ShipMotionSource_, harmonic_motion
-from .wrist_kinematics import WristForwardKinematics, WristInverseKinematics, WristInverseKinematics_
+from .wrist_kinematics import (WristForwardKinematics, WristInverseKinematics,
+                               WristInverseKinematics_)
 
 __all__ = [
     "Backlash", "Backlash_", "BoomCargoPlant", "BoomCargoPlant_", "BoomMotorFriction",

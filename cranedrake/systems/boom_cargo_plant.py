@@ -8,8 +8,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..kinematics import STILL, cargo_position, pivot_motion, tip_motion
 from .._scalar import SCALARS
+from ..kinematics import STILL, cargo_position, pivot_motion, tip_motion
 from ..params import Crane
 
 

@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..kinematics import tip_motion
 from .._scalar import SCALARS
+from ..kinematics import tip_motion
 from ..params import Boom
 
 

@@ -7,9 +7,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..kinematics import (check_tip_reach, feedback_boom_reference, feedback_tip_target,
-                          reach_ratio)
 from .._scalar import SCALARS
+from ..kinematics import check_tip_reach, feedback_boom_reference, feedback_tip_target, reach_ratio
 from ..params import Crane, DelayedFeedback
 
 

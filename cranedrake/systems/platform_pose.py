@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..params import CarpalWrist
 from .._scalar import SCALARS
+from ..params import CarpalWrist
 
 
 def platform_pose(heave, rotation, wrist: CarpalWrist, cg_offset):

@@ -7,9 +7,9 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .._scalar import SCALARS
 from ..carpal_wrist import forward_kinematics, home_leg_angle, inverse_kinematics
 from ..params import CarpalWrist
-from .._scalar import SCALARS
 
 
 @TemplateSystem.define("WristInverseKinematics_", T_list=SCALARS)
