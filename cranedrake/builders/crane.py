@@ -30,7 +30,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from ..params import Crane, DelayedFeedback, ShipMotion
 from ..record import RunRecord
 from ..systems import BoomTipKinematics, CargoPendulum
-from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, CARGO, TIP, TORQUE, AddBoomCargoPlant,
+from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant,
                     AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
                     StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
                     simulator_config, start_boom_on_reference)
@@ -91,7 +91,7 @@ class CraneDiagram:
 
     def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor:
         """The monitor that ends a run when the cargo strikes the boom (``StrikeMonitor``)."""
-        return StrikeMonitor(self.crane, self.ship, self.plant.cable_output, self.boom_angle,
+        return StrikeMonitor(self.crane, self.ship, self.plant, self.boom_angle,
                              self.tip_port, self.plant.cargo_position_output, clearance)
 
     def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
@@ -166,7 +166,6 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
         builder.ExportOutput(plant.cable_output, "cable")
 
     channels["cable"] = (plant.cable_output, CABLE)
-    channels["cargo"] = (plant.cargo_position_output, CARGO)
     channels.update(roll=(ship.roll_output, motion_channel("roll", "rad")),
                     heave=(ship.heave_output, motion_channel("heave", "m")),
                     sway=(ship.sway_output, motion_channel("sway", "m")),

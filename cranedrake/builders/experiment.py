@@ -75,7 +75,7 @@ class ExperimentDiagram:
         crosses its line (``StrikeMonitor``; a start already there is refused).
         ``events["min_boom_clearance_m"]``: the cargo's closest approach to the boom."""
         p = self.plant
-        monitor = StrikeMonitor(self.crane, self.deck, p.cable_output, p.boom_state_output,
+        monitor = StrikeMonitor(self.crane, self.deck, p, p.boom_state_output,
                                 p.tip_output, p.cargo_position_output, self.clearance)
         return simulate_crane(self.diagram, self.initial_context(theta0), horizon, config,
                               self.loggers, monitor, self.finest_period, progress)

@@ -27,7 +27,8 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
 
-from ..kinematics import Motion, TipView, boom_clearance, boom_line_side, pivot_motion
+from ..kinematics import (Motion, TipView, boom_clearance, boom_line_side, cargo_position,
+                          pivot_motion)
 from ..params import Crane, DelayedFeedback, PidGains, ShipMotion
 from ..record import Channel, RunRecord
 from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, ShipMotionSource, holding_torque,
@@ -169,9 +170,10 @@ class StrikeMonitor:
     centre line from pivot to tip.
 
     ``ship`` has the ``roll_output``, ``heave_output`` and ``sway_output`` that move the pivot
-    (the ship source, or the platform's deck); ``cable``, ``boom``, ``tip`` and ``cargo`` are
-    the ports of theta, of beta (relative to the deck), of the tip's motion and of the cargo's
-    position. The side of the line, cos(theta - gamma) (``kinematics.boom_line_side``), is
+    (the ship source, or the platform's deck); ``plant`` is the cargo's system (a
+    ``CargoPendulum`` or ``BoomCargoPlant``: theta is read from its state); ``boom``, ``tip``
+    and ``cargo`` are the ports of beta (relative to the deck), of the tip's motion and of the
+    cargo's position. The side of the line, cos(theta - gamma) (``kinematics.boom_line_side``), is
     cheap; the distance to the boom is only computed when the line is within the clearance.
     After the run ``strike_time`` [s] is the strike's time (interpolated between the steps
     around a crossing), or None.
@@ -179,7 +181,7 @@ class StrikeMonitor:
 
     crane: Crane
     ship: object
-    cable: object
+    plant: object
     boom: object
     tip: object
     cargo: object
@@ -187,8 +189,11 @@ class StrikeMonitor:
     strike_time: float | None = field(default=None, init=False)
     _last: tuple | None = field(default=None, init=False, repr=False)
 
+    def _theta(self, root_context) -> float:
+        return self.plant.cable_angle(self.plant.GetMyContextFromRoot(root_context))
+
     def side(self, root_context) -> float:
-        theta = _eval(self.cable, root_context)[0]
+        theta = self._theta(root_context)
         gamma = _eval(self.ship.roll_output, root_context)[0] + _eval(self.boom, root_context)[0]
         return float(boom_line_side(theta, gamma))
 
@@ -207,7 +212,7 @@ class StrikeMonitor:
         clearance of the boom."""
         side = self.side(root_context)
         if side <= 0 or self.gap(root_context) <= self.clearance:
-            theta = _eval(self.cable, root_context)[0]
+            theta = self._theta(root_context)
             gamma = (_eval(self.ship.roll_output, root_context)[0]
                      + _eval(self.boom, root_context)[0])
             raise ValueError(
@@ -229,7 +234,7 @@ class StrikeMonitor:
             t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
         self.strike_time = t
         return EventStatus.ReachedTermination(
-            self.cable.get_system(), f"the cargo struck the boom at t = {t:.3f} s")
+            self.plant, f"the cargo struck the boom at t = {t:.3f} s")
 
 
 def simulate_crane(diagram, context, horizon: float, config: SimulatorConfig, loggers: dict,
@@ -249,13 +254,14 @@ def simulate_crane(diagram, context, horizon: float, config: SimulatorConfig, lo
 
 def min_boom_clearance(run, crane: Crane) -> float:
     """The smallest distance [m] from the cargo's centre to the boom's centre line over a
-    run's samples (its record has the cargo's position, the tip and the ship's motion)."""
+    run's samples (from its record's cable angle, tip and ship motion, eq 5.1)."""
     b = crane.boom
     pivot = pivot_motion((run.roll, run.roll_rate, run.roll_acceleration),
                          (run.heave, run.heave_rate, run.heave_acceleration), b.pivot_distance,
                          b.pivot_angle, (run.sway, run.sway_rate, run.sway_acceleration))
-    return float(np.min(boom_clearance(run.cargo_x, run.cargo_y, pivot[0], pivot[1],
-                                       run.tip_x, run.tip_y)))
+    cargo = cargo_position(run.tip_x, run.tip_y, run.theta, crane.cargo.cable_length)
+    return float(np.min(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], run.tip_x,
+                                       run.tip_y)))
 
 
 #: The most integrator steps a run may take before it is refused (about five minutes of the

@@ -161,6 +161,10 @@ def BoomCargoPlant_(T):
             output.SetFromVector(np.array(cargo_position(px, py, x[1],
                                                          self.crane.cargo.cable_length)))
 
+        def cable_angle(self, context):
+            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+            return context.get_continuous_state_vector()[1]
+
         def set_state(self, context, beta, theta, beta_dot=0.0, theta_dot=0.0):
             """Set [beta, theta, beta', theta'] in this system's context."""
             context.get_mutable_continuous_state_vector().SetFromVector(

@@ -74,6 +74,10 @@ def CargoPendulum_(T):
             output.SetFromVector(np.array(cargo_position(tip[0], tip[1], x[0],
                                                          self.cargo.cable_length)))
 
+        def cable_angle(self, context):
+            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+            return context.get_continuous_state_vector()[0]
+
         def set_cable_state(self, context, theta, theta_dot=0.0):
             """Set the initial cable angle [rad] and rate [rad/s] in this system's context."""
             context.get_mutable_continuous_state_vector().SetFromVector(
