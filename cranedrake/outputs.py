@@ -33,13 +33,13 @@ os.umask(_UMASK)
 
 
 def check_stem(name) -> str:
-    """``name`` if it is a plain file stem: not empty, not ``.`` or ``..``, no path separator,
+    """``name`` if it is a plain file stem: not empty, no leading dot, no path separator,
     no NUL or other control character, at most ``MAX_STEM`` characters; else ``ValueError``."""
     if not isinstance(name, str):
         raise ValueError(f"name must be a text; got {type(name).__name__}")
     problems = []
-    if not name.strip() or name in (".", ".."):
-        problems.append("it is empty or a dot")
+    if not name.strip() or name.startswith("."):
+        problems.append("it is empty or starts with a dot")
     if any(c in name for c in "/\\"):
         problems.append("it holds a path separator")
     if any(ord(c) < 32 or ord(c) == 127 for c in name):
@@ -50,8 +50,9 @@ def check_stem(name) -> str:
         problems.append("it starts or ends with a space")
     if problems:
         shown = name[:40].encode("unicode_escape").decode()
-        raise ValueError(f"name must be a plain file stem (letters, digits, '-', '_', '.', at "
-                         f"most {MAX_STEM} characters, no '/', no control characters); "
+        raise ValueError(f"name must be a plain file stem (such as letters, digits, '-', '_', "
+                         f"'.'; not starting with a dot; at most {MAX_STEM} characters; no '/' "
+                         f"or control characters); "
                          f"'{shown}' is not: {', '.join(problems)}")
     return name
 

@@ -230,7 +230,7 @@ def test_a_failed_write_leaves_the_old_set_and_csv_false_removes_the_stale_csv(t
     assert sorted(summary["files"]) == ["t.npz", "t.png", "t_summary.json"]
 
 
-@pytest.mark.parametrize("name", [".", "..", "a/b", "..\\x", "a\x00b", "tab\there", "x" * 101, ""])
+@pytest.mark.parametrize("name", [".", "..", ".hidden", "a/b", "..\\x", "a\x00b", "tab\there", "x" * 101, ""])
 def test_names_must_be_plain_file_stems_before_anything_runs(name):
     with pytest.raises(ScenarioError, match="name must be a plain file stem"):
         parse_scenario(_with(name=name))
