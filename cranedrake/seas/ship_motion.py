@@ -1,0 +1,127 @@
+"""Six-degree-of-freedom ship motion from a realised sea and the ship's RAOs, at a point of the
+ship, and as a Drake source made of C++ primitives.
+
+A ``MotionComponents`` is the motion as a sum of sinusoids: per degree of freedom d and
+component i the complex amplitude c[d, i] and the encounter frequency w_e,i,
+
+    q_d(t) = Re sum_i c[d, i] e^{i w_e,i t},  q_d' = Re sum i w_e c e^{...},  q_d'' = Re sum -w_e^2 c e^{...}.
+
+``ship_motion`` builds it from wave components and an ``RaoTable`` at a point of the ship
+(``rao.at_point``: the pedestal, or the crane's station on the centreline); ``from_harmonics``
+builds the thesis's sinusoidal sea as the same thing (the special case).
+
+The planar crane of the thesis reads the motion in its own plane: x outboard, y up, roll alpha
+positive lifting the boom's side. For a crane reaching over the starboard side
+(``planar_crane_motion``), outboard is the ship's +y (starboard), up is -z, and alpha = -roll
+(MSS roll is positive starboard down); its ``heave`` and ``sway`` are the vertical and outboard
+motion of the ship's centre line at the crane's station, which the crane model moves the pivot
+from (``kinematics.pivot_motion``). Pitch and yaw enter through the transfer to that station.
+
+``AddShipMotionComponents`` puts a ``MotionComponents`` in a diagram: one Drake ``Sine`` with 2n
+channels (the cosine and sine of each component, unit amplitude) gives values, rates and
+accelerations; a ``MatrixGain`` maps them to the [value, rate, acceleration] of each degree of
+freedom, and a ``Demultiplexer`` gives one port per degree of freedom, named as the ship source's
+(``roll``, ``pitch``, ``heave``, ``sway``, plus ``surge`` and ``yaw``), so that a crane plant can
+be wired to it as to ``ShipMotionSource``. All primitives: the source runs in C++ and converts to
+AutoDiffXd.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer, Sine
+
+from ..params import ShipMotion
+from .rao import DOFS, RaoTable, at_point
+from .waves import WaveComponents
+
+
+
+@dataclass(frozen=True)
+class MotionComponents:
+    """Motion as a sum of sinusoids (module docstring): complex amplitudes ``c`` (6, n) in the
+    order of ``DOFS`` and encounter frequencies ``omega`` (n,) [rad/s]."""
+
+    c: np.ndarray
+    omega: np.ndarray
+
+    def evaluate(self, t) -> np.ndarray:
+        """(6, 3, len(t)): value, rate and acceleration of each degree of freedom."""
+        t = np.asarray(t, dtype=float)
+        e = np.exp(1j * np.multiply.outer(self.omega, t))  # (n, m)
+        v = self.c @ e
+        r = (self.c * (1j * self.omega)) @ e
+        a = (self.c * (-self.omega**2)) @ e
+        return np.stack([v.real, r.real, a.real], axis=1)
+
+    def spectrum_variance(self) -> np.ndarray:
+        """The variance of each degree of freedom, sum |c|^2 / 2 (6,)."""
+        return 0.5 * np.sum(np.abs(self.c) ** 2, axis=1)
+
+
+def ship_motion(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0),
+                speed: float = 0.0) -> MotionComponents:
+    """The ship's motion at ``point`` (x, y, z from the centre of gravity, ship axes [m]) in
+    the realised sea: c[d, i] = RAO_d(w_i, beta_i) at the point x a_i e^{i phi_i}, at the
+    encounter frequencies (the RAO is read at the wave frequency, as tabulated)."""
+    rao = at_point(table.at(waves.omega, waves.heading), point)
+    c = rao * (waves.amplitude * np.exp(1j * waves.phase))
+    return MotionComponents(c=c, omega=waves.encounter(speed))
+
+
+def planar_crane_motion(motion: MotionComponents) -> MotionComponents:
+    """The crane-plane motion of a crane over the starboard side (module docstring):
+    surge, sway = outboard (+y), heave = up (-z), roll alpha = -roll, pitch, yaw as they are."""
+    sign = np.array([1.0, 1.0, -1.0, -1.0, 1.0, 1.0])[:, None]
+    return MotionComponents(c=motion.c * sign, omega=motion.omega)
+
+
+def from_harmonics(motion: ShipMotion) -> MotionComponents:
+    """The thesis's sinusoidal sea (``params.ShipMotion``, already in the crane's convention)
+    as motion components: A sin(w t + phase) = Re{-i A e^{i phase} e^{i w t}}."""
+    dofs = {"sway": motion.sway, "heave": motion.heave, "roll": motion.roll,
+            "pitch": motion.pitch}
+    omega = np.array([h.omega for h in dofs.values()])
+    c = np.zeros((6, len(dofs)), dtype=complex)
+    for i, (name, h) in enumerate(dofs.items()):
+        c[DOFS.index(name), i] = -1j * h.amplitude * np.exp(1j * h.phase)
+    return MotionComponents(c=c, omega=omega)
+
+
+@dataclass
+class ShipMotionPorts:
+    """The output ports of ``AddShipMotionComponents``, named as ``ShipMotionSource``'s."""
+
+    surge_output: object
+    sway_output: object
+    heave_output: object
+    roll_output: object
+    pitch_output: object
+    yaw_output: object
+
+
+def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
+                            name: str = "ship_motion") -> ShipMotionPorts:
+    """The motion as Drake primitives (module docstring); returns the six ports."""
+    n = motion.omega.size
+    freqs = np.concatenate([motion.omega, motion.omega])
+    phases = np.concatenate([np.full(n, np.pi / 2), np.zeros(n)])  # cos, then sin
+    sine = builder.AddNamedSystem(f"{name}_sines", Sine(np.ones(2 * n), freqs, phases, True))
+    # Re{c e^{i w t}} = Re(c) cos(w t) - Im(c) sin(w t), for values and (by Sine's own
+    # derivative outputs) rates and accelerations alike.
+    mix = np.hstack([motion.c.real, -motion.c.imag])  # (6, 2n)
+    stacked = builder.AddNamedSystem(f"{name}_derivatives", Multiplexer([2 * n] * 3))
+    for k in range(3):
+        builder.Connect(sine.get_output_port(k), stacked.get_input_port(k))
+    gain = np.zeros((18, 6 * n))
+    for d in range(6):
+        for k in range(3):  # value, rate, acceleration
+            gain[3 * d + k, 2 * n * k:2 * n * (k + 1)] = mix[d]
+    dofs = builder.AddNamedSystem(f"{name}_dofs", MatrixGain(gain))
+    builder.Connect(stacked.get_output_port(0), dofs.get_input_port())
+    split = builder.AddNamedSystem(name, Demultiplexer([3] * 6))
+    builder.Connect(dofs.get_output_port(), split.get_input_port())
+    return ShipMotionPorts(*(split.get_output_port(d) for d in range(6)))
