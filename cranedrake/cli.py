@@ -65,8 +65,9 @@ def _simulate(args) -> int:
         progress.close()
     files = summary.pop("files")
     for key, value in summary.items():
-        shown = f"{value:.6g}" if isinstance(value, float) else str(value)
-        print(f"  {key:36s} {shown}")
+        for sub, v in (value.items() if isinstance(value, dict) else [(None, value)]):
+            shown = f"{v:.6g}" if isinstance(v, float) else str(v)
+            print(f"  {key if sub is None else f'{key}.{sub}':36s} {shown}")
     if "strike_time_s" in summary:
         print(f"  the cargo struck the boom at t = {summary['strike_time_s']:.3f} s: the run "
               "stopped there")

@@ -140,9 +140,11 @@ class RunRecord:
         return save_npz(path, self.arrays())
 
     def summary(self) -> dict:
-        """Statistics of a crane run: peak and RMS cable angle, the boom's travel and peak
-        rate, the horizon, and the strike time when the cargo struck the boom."""
+        """Statistics of a crane run: peak, significant (2 sigma) and RMS cable angle, the
+        boom's travel and peak rate, the horizon, and the strike time when the cargo struck
+        the boom."""
         out = {"peak_cable_angle_rad": peak(self.theta),
+               "significant_cable_angle_rad": float(2.0 * np.std(self.theta)),
                "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta ** 2))),
                "boom_travel_rad": float(np.ptp(self.beta)),
                "boom_peak_rate_rad_s": peak(self.beta_dot),

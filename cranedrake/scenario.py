@@ -53,11 +53,14 @@ import dataclasses
 import math
 import typing
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from . import params
+from . import seas
+from .seas.ship_motion import crane_motion
 from .builders import BoomDrive
 from .outputs import check_stem
 from .params import excerpt, require
@@ -122,6 +125,28 @@ class SeaSpec:
     pitch: AngleHarmonicSpec | None = None
     heave: LengthHarmonicSpec | None = None
     sway: LengthHarmonicSpec | None = None
+    # A sea state (seas.SeaState; its defaults are the dataclass's):
+    spectrum: str | None = _choice(seas.spectra.SPECTRA)
+    hs_m: float | None = None
+    tp_s: float | None = None
+    gamma: float = seas.SeaState.gamma
+    heading_deg: float = math.degrees(seas.SeaState.heading)
+    spreading: float | None = None
+    seed: int = seas.SeaState.seed
+    components: int = seas.SeaState.components
+    # Or a measured record (seas.measured), relative to the scenario file's folder:
+    motion_file: str | None = None
+
+
+@dataclass
+class ShipSpec:
+    """The ship in a sea state: its RAOs (built-in, or a CSV file relative to the scenario's
+    folder), the crane's pedestal [x, y, z] from the centre of gravity in the ship's axes [m]
+    (default: the preset's, T-ACS crane 2) and the ship's speed [m/s]."""
+
+    rao: str = "tacs1_proxy"
+    crane_position_m: list[float] | None = None
+    speed_m_s: float = 0.0
 
 
 @dataclass
@@ -153,6 +178,7 @@ class ScenarioFile:
     name: str | None = _required("a name (a plain file stem)")
     crane: CraneSpec | None = _required("a crane section")
     sea: SeaSpec | None = _required("a sea section")
+    ship: ShipSpec | None = None
     controller: ControllerSpec | None = None
     boom: str | None = _choice(tuple(d.value for d in BoomDrive))
     platform: bool = False
@@ -186,7 +212,7 @@ class Scenario:
 
     name: str
     crane: params.Crane
-    motion: params.ShipMotion
+    motion: object  # params.ShipMotion, seas.MotionComponents or seas.MeasuredMotion
     feedback: params.DelayedFeedback | None
     boom: BoomDrive
     platform: bool
@@ -225,7 +251,12 @@ def _kind(hint):
     return hint, False
 
 
-_KINDS = {float: "a number", bool: "true or false", str: "a text"}
+_KINDS = {float: "a number", int: "a whole number", bool: "true or false", str: "a text",
+          list: "a list of numbers"}
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
 def check_schema(data, schema, path: str = "") -> None:
@@ -255,8 +286,10 @@ def check_schema(data, schema, path: str = "") -> None:
         if dataclasses.is_dataclass(kind):
             check_schema(value, kind, where)
             continue
-        ok = {float: isinstance(value, (int, float)) and not isinstance(value, bool),
-              bool: isinstance(value, bool), str: isinstance(value, str)}[kind]
+        kind = typing.get_origin(kind) or kind
+        ok = {float: _is_number(value), int: isinstance(value, int) and not isinstance(value, bool),
+              bool: isinstance(value, bool), str: isinstance(value, str),
+              list: isinstance(value, list) and all(_is_number(v) for v in value)}[kind]
         if not ok:
             raise ScenarioError(f"{where}: expected {_KINDS[kind]}; got {excerpt(value)}")
         choices = f.metadata.get("choices")
@@ -300,8 +333,64 @@ def _crane(spec: CraneSpec) -> params.Crane:
                                                       params.BOOM_POLE_OVER_OMEGA0))
 
 
-def _motion(spec: SeaSpec, crane: params.Crane, preset: str) -> params.ShipMotion:
+def _sea_state(spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset: str,
+               folder: Path):
+    """A realised sea state at the crane (``seas.ship_motion.crane_motion``)."""
+    for key in ("hs_m", "tp_s"):
+        if getattr(spec, key) is None:
+            raise ScenarioError(f"sea.{key}: missing; a sea state needs hs_m and tp_s")
+    with _section("sea", spec, {"hs": "hs_m", "tp": "tp_s", "gamma": "gamma",
+                                "heading": "heading_deg", "spreading": "spreading",
+                                "seed": "seed", "components": "components",
+                                "spectrum": "spectrum"}):
+        sea = seas.SeaState(hs=spec.hs_m, tp=spec.tp_s, spectrum=spec.spectrum or "jonswap",
+                            gamma=spec.gamma, heading=math.radians(spec.heading_deg),
+                            spreading=spec.spreading, seed=spec.seed,
+                            components=spec.components)
+    ship = ShipSpec() if ship is None else ship
+    position = ship.crane_position_m
+    if position is None:
+        position = params.TACS_CRANE2_POSITION
+        if preset == "scale_model":
+            position = tuple(p / params.SCALE for p in position)
+    elif len(position) != 3:
+        raise ScenarioError(f"ship.crane_position_m: expected [x, y, z] in metres; got "
+                            f"{excerpt(position)}")
+    try:
+        if ship.rao in ("s175", "tacs1_proxy"):
+            table = seas.builtin(ship.rao, ship.speed_m_s)
+        else:
+            table = seas.from_csv(folder / ship.rao)
+    except params.ParameterError as exc:
+        raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
+    except ValueError as exc:
+        raise ScenarioError(f"ship.rao: {exc}") from None
+    with _section("ship", ship, {"speed": "speed_m_s"}):
+        return crane_motion(sea, table, position, ship.speed_m_s)
+
+
+def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | None = None,
+            folder: Path = Path(".")):
+    """The ship's motion: the thesis's sinusoids (``params.ShipMotion``), a realised sea state
+    at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``)."""
     harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
+    spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
+    kinds = [name for name, given in (("resonant", spec.resonant is not None),
+                                       ("harmonics", any(h is not None for h in harmonics.values())),
+                                       ("a sea state", spectral),
+                                       ("motion_file", spec.motion_file is not None)) if given]
+    if len(kinds) > 1:
+        raise ScenarioError(f"sea: give one of resonant, harmonics, a sea state (spectrum, "
+                            f"hs_m, tp_s, ...) or motion_file; got {' and '.join(kinds)}")
+    if ship is not None and not spectral:
+        raise ScenarioError("ship: only used with a sea state (sea: {hs_m, tp_s, ...})")
+    if spectral:
+        return _sea_state(spec, ship, crane, preset, folder)
+    if spec.motion_file is not None:
+        try:
+            return seas.measured.load_motion_csv(folder / spec.motion_file)
+        except ValueError as exc:
+            raise ScenarioError(f"sea.motion_file: {exc}") from None
     if spec.resonant is not None:
         given = [n for n, h in harmonics.items() if h is not None]
         if given:
@@ -368,7 +457,8 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     dataclasses')."""
     name = _name(spec.name)
     crane = _crane(spec.crane)
-    motion = _motion(spec.sea, crane, spec.crane.preset)
+    folder = Path(source).parent if source else Path(".")
+    motion = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
     feedback = _feedback(spec.controller)
     default_boom = "pid" if (feedback is not None or spec.platform) else "fixed"
     boom = BoomDrive(spec.boom or default_boom)
@@ -385,6 +475,9 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         period = feedback.sample_period if feedback else params.Sensors.control_period
         sensors = _sensors(spec.sensors, period)
     outputs = Outputs(spec.outputs.csv, spec.outputs.npz, spec.outputs.figures)
+    if isinstance(motion, seas.MeasuredMotion) and spec.horizon_s > motion.duration:
+        raise ScenarioError(f"horizon_s = {excerpt(spec.horizon_s)}: longer than the motion "
+                            f"file's record ({motion.duration:g} s)")
     keys = {"horizon": "horizon_s", "theta0": "initial_cable_angle_deg"}
     with _section("", spec, keys):
         return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,

@@ -11,12 +11,15 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 from .builders import build_crane_diagram, build_scale_experiment
 from .figures._common import plot_cable_and_boom, plt
 from .metrics import peak, reduction_pct
 from .outputs import save_npz, save_png, staged, write_text
 from .record import RunRecord
 from .scenario import Scenario
+from .seas.ship_motion import MotionComponents, significant
 
 
 def run_once(scenario: Scenario, progress=None) -> RunRecord:
@@ -38,6 +41,7 @@ def summarize(run: RunRecord, reference: RunRecord | None) -> dict:
     if reference is not None:
         ref_peak = peak(reference.theta)
         summary["uncontrolled_peak_cable_angle_rad"] = ref_peak
+        summary["uncontrolled_significant_cable_angle_rad"] = float(2.0 * np.std(reference.theta))
         summary["uncontrolled_min_boom_clearance_m"] = reference.events["min_boom_clearance_m"]
         if reference.strike_time is not None:
             summary["uncontrolled_strike_time_s"] = float(reference.strike_time)
@@ -65,6 +69,8 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
         echo(f"{scenario.name}: the same scenario uncontrolled, for the reduction")
         reference = run_once(scenario.uncontrolled(), progress)
     summary = summarize(series, reference)
+    if isinstance(scenario.motion, MotionComponents):  # a sea state: the motion at the crane
+        summary["ship_motion_significant"] = significant(scenario.motion)
     with staged(out, replaces=files_of(scenario.name)) as stage:
         stem = stage.path / scenario.name
         if scenario.outputs.csv:

@@ -115,5 +115,5 @@ def test_whole_diagram_converts_to_autodiff(drive, controlled):
     feedback = params.SCALE_CONTROL if controlled else None
     handles = build_crane_diagram(crane, params.scale_model_resonant_motion(), feedback, drive)
     assert handles.diagram.ToAutoDiffXd() is not None
-    assert handles.diagram.GetSubsystemByName("ship_motion") is handles.ship
+    assert handles.diagram.GetSubsystemByName("ship_motion") is handles.ship.roll_output.get_system()
     assert handles.diagram.HasSubsystemNamed("cable_delay") == controlled

@@ -17,7 +17,7 @@ from cranedrake.reference_loop import controlled_crane_rk4
 
 ROOT = Path(__file__).resolve().parents[1]
 SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
-             "sensor_study")
+             "sensor_study", "seas")
 REQUIRED = {
     "fig2_3": ["max_tilt_at_home_plunge_deg_Rb_0.667"],
     "fig3_2": ["max_error_rad"],
@@ -34,6 +34,9 @@ REQUIRED = {
     "fig6_4": ["peak_resonant_rad", "peak_detuned_rad"],
     "fig6_6": ["peak_controlled_rad", "boom_pp_rad"],
     "sensor_study": ["steady_amplitude_ideal_rad", "steady_amplitude_all_rad"],
+    "seas": ["hs_recovered_rel_err", "tacs_proxy_roll_period_s",
+             "sway_rao_consistency_median_rel_err", "linear_vs_nonlinear_rel_diff",
+             "ss4_significant_swing_uncontrolled_deg", "ss4_significant_swing_controlled_deg"],
 }
 
 
@@ -121,6 +124,12 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert study["steady_amplitude_all_rad"] > study["steady_amplitude_ideal_rad"]
     # The T-ACS gains damp slowly (linear damping ratio ~0.026): many more periods.
     assert s["fig6_7"]["settle_periods_tacs"] > s["fig6_7"]["settle_periods_scale"]
+    # Beyond the thesis (issue 11's checks): the sea, the ship and the linear companion.
+    seas = s["seas"]
+    assert seas["hs_recovered_rel_err"] < 0.02
+    assert seas["tacs_proxy_roll_period_s"] == pytest.approx(9.4, abs=0.1)
+    assert seas["sway_rao_consistency_median_rel_err"] < 0.01
+    assert seas["linear_vs_nonlinear_rel_diff"] < 0.10
 
 
 def test_cli_usage_errors_are_one_line(tmp_path, capsys):

@@ -12,7 +12,8 @@ from scipy.integrate import quad
 from scipy.signal import welch
 
 from cranedrake import params
-from cranedrake.seas import (AddShipMotionComponents, SeaState, at_point, encounter_frequency,
+from cranedrake.seas import (AddMeasuredMotion, AddShipMotionComponents, SeaState,
+                             load_motion_csv, at_point, encounter_frequency,
                              from_csv, from_harmonics, jonswap, pierson_moskowitz, realise, s175,
                              ship_motion, spreading, tacs1_proxy)
 from cranedrake.seas.rao import DOFS, s175_hydrodynamics
@@ -201,3 +202,70 @@ def test_primitive_source_equals_the_sinusoidal_source_and_the_sum():
     expected = irregular.evaluate(data[4].sample_times())[DOFS.index("heave")]
     np.testing.assert_allclose(data[4].data(), expected, atol=1e-12)
     assert diagram.ToAutoDiffXd() is not None
+
+
+def test_measured_motion_plays_back_smoothly_with_derivatives(tmp_path):
+    t = np.arange(0.0, 60.0, 0.1)
+    roll = 2.0 * np.sin(0.6 * t)  # deg, ship axes: starboard down
+    path = tmp_path / "m.csv"
+    path.write_text("# axes: ship\nt [s],roll [deg],heave [cm]\n" + "".join(
+        f"{a:.3f},{b:.9f},{c:.9f}\n" for a, b, c in zip(t, roll, 50 * np.cos(0.3 * t))))
+    motion = load_motion_csv(path)
+    builder = DiagramBuilder()
+    ports = AddMeasuredMotion(builder, motion)
+    logs = [LogVectorOutput(p, builder, 0.05) for p in (ports.roll_output, ports.heave_output)]
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(50.0)
+    roll_log = logs[0].FindLog(simulator.get_context())
+    tt, r = roll_log.sample_times(), roll_log.data()
+    inside = (tt > 5) & (tt < 45)
+    a = np.radians(2.0)
+    # In the crane's convention (alpha = -roll), with its rate and acceleration.
+    np.testing.assert_allclose(r[0, inside], -a * np.sin(0.6 * tt[inside]), atol=1e-6)
+    np.testing.assert_allclose(r[1, inside], -a * 0.6 * np.cos(0.6 * tt[inside]), atol=1e-5)
+    np.testing.assert_allclose(r[2, inside], a * 0.36 * np.sin(0.6 * tt[inside]), atol=5e-4)
+    heave = logs[1].FindLog(simulator.get_context()).data()
+    np.testing.assert_allclose(heave[0, inside], -0.5 * np.cos(0.3 * tt[inside]), atol=1e-6)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("t [s],roll [deg]\n0,0\n1,0\n", "axes: ship' or '# axes: crane' missing"),
+    ("# axes: ship\nt [s],roll\n0,0\n", "column 2 'roll' needs a unit"),
+    ("# axes: ship\nt [s],roll [m]\n0,0\n", "unit 'm' for roll"),
+    ("# axes: ship\nt [s],wobble [m]\n0,0\n", "unknown column 'wobble'"),
+    ("# axes: ship\nt [s],roll [deg]\n0,0\n1,0\n0.5,0\n2,0\n3,0\n", "line 5: time 0.5 s does not"),
+    ("# axes: ship\nt [s],roll [deg]\n0,0\n1,nan\n2,0\n3,0\n", "line 4: NaN"),
+    ("# axes: ship\nt [s],roll [deg]\n0,0\n1,0\n2,0\n30,0\n31,0\n", "line 6: a gap of 28 s"),
+])
+def test_measured_motion_errors_name_the_line(tmp_path, text, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        load_motion_csv(path)
+
+
+def test_sea_state_scenarios_load_and_refuse_mixtures(tmp_path):
+    from cranedrake.scenario import ScenarioError, parse_scenario
+
+    base = {"name": "s", "crane": {"preset": "tacs1"}, "horizon_s": 30,
+            "sea": {"hs_m": 1.88, "tp_s": 8.8, "heading_deg": 90, "seed": 2}}
+    scenario = parse_scenario(base)
+    assert scenario.motion.c.shape == (6, SS4.components)
+    assert parse_scenario(dict(base, ship={"rao": "s175", "speed_m_s": 5.0})).motion.c.shape[1] \
+        == SS4.components
+    for sea, message in (({"hs_m": 1.0}, "sea.tp_s: missing"),
+                         ({"hs_m": 1.0, "tp_s": 8.0, "resonant": {}}, "give one of resonant"),
+                         ({"hs_m": 40.0, "tp_s": 8.0}, r"sea.hs_m = 40.0: hs must be"),
+                         ({"hs_m": 1.0, "tp_s": 8.0, "components": 2.5},
+                          "sea.components: expected a whole number"),
+                         ({"hs_m": 1.0, "tp_s": 8.0, "spectrum": "bretschneider"},
+                          "sea.spectrum: expected one of jonswap")):
+        with pytest.raises(ScenarioError, match=message):
+            parse_scenario(dict(base, sea=sea))
+    with pytest.raises(ScenarioError, match="ship: only used with a sea state"):
+        parse_scenario(dict(base, sea={"resonant": {}}, ship={"rao": "s175"}))
+    with pytest.raises(ScenarioError, match="ship.speed_m_s = 30.0"):
+        parse_scenario(dict(base, ship={"rao": "s175", "speed_m_s": 30.0}))
+    with pytest.raises(ScenarioError, match=r"ship.crane_position_m: expected \[x, y, z\]"):
+        parse_scenario(dict(base, ship={"crane_position_m": [1.0, 2.0]}))

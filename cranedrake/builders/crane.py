@@ -51,7 +51,7 @@ class CraneDiagram:
     motion: ShipMotion
     feedback: DelayedFeedback | None
     drive: BoomDrive
-    ship: object  # ShipMotionSource
+    ship: object  # ShipMotionPorts (builders.AddShipMotion)
     plant: object  # CargoPendulum or BoomCargoPlant
     law: object | None
     delay: object | None

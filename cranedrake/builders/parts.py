@@ -31,8 +31,11 @@ from ..kinematics import (Motion, TipView, boom_clearance, boom_line_side, cargo
                           pivot_motion)
 from ..params import Crane, DelayedFeedback, PidGains, ShipMotion
 from ..record import Channel, RunRecord
-from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, ShipMotionSource, holding_torque,
-                       make_boom_pid, make_cable_delay)
+from ..seas.measured import AddMeasuredMotion, MeasuredMotion
+from ..seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
+                                from_harmonics)
+from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, holding_torque, make_boom_pid,
+                       make_cable_delay)
 
 
 def motion_channel(name: str, unit: str) -> Channel:
@@ -51,10 +54,21 @@ CARGO = Channel(("cargo_x", "cargo_y"), ("m", "m"))
 TORQUE = Channel(("torque",), ("N m",))
 
 
-def AddShipMotion(builder: DiagramBuilder, motion: ShipMotion,
-                  name: str = "ship_motion") -> ShipMotionSource:
-    """The ship's prescribed motion; outputs ``roll``, ``pitch``, ``heave``, ``sway``."""
-    return builder.AddNamedSystem(name, ShipMotionSource(motion))
+def AddShipMotion(builder: DiagramBuilder, motion, name: str = "ship_motion") -> ShipMotionPorts:
+    """The ship's prescribed motion, in Drake primitives: the thesis's sinusoids (a
+    ``params.ShipMotion``, as its special case of a sum of sinusoids), a realised sea at the
+    crane (``seas.MotionComponents``), or a measured record (``seas.MeasuredMotion``). Returns
+    the ports ``roll_output``, ``pitch_output``, ``heave_output``, ``sway_output``,
+    ``surge_output`` and ``yaw_output``, each [value, rate, acceleration] in the crane's
+    convention."""
+    if isinstance(motion, ShipMotion):
+        motion = from_harmonics(motion)
+    if isinstance(motion, MotionComponents):
+        return AddShipMotionComponents(builder, motion, name)
+    if isinstance(motion, MeasuredMotion):
+        return AddMeasuredMotion(builder, motion, name)
+    raise TypeError(f"motion must be a ShipMotion, MotionComponents or MeasuredMotion; got "
+                    f"{type(motion).__name__}")
 
 
 def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship) -> BoomCargoPlant:

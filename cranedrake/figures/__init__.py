@@ -26,11 +26,12 @@ FIGURES = {
     "fig6_5": "cranedrake.figures.fig6_5",
     "fig6_7": "cranedrake.figures.fig6_7",
     "scale_experiment": "cranedrake.figures.scale_experiment",  # Figs 6.4, 6.6, sensor study
+    "seas": "cranedrake.figures.seas_ss4",  # beyond the thesis: sea state 4 on tacs1_proxy
 }
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"scale_experiment": 120, "fig6_5": 20, "fig6_7": 15,
+COST = {"scale_experiment": 120, "seas": 80, "fig6_5": 20, "fig6_7": 15,
         "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 
 

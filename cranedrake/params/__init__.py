@@ -12,14 +12,15 @@ from .experiment import SCALE_SERVO, BoomServo, Sensors
 from .motion import Harmonic, ShipMotion
 from .platform import (BALDOR, PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
                        CarpalWrist, DcMotor, LegDrive)
-from .presets import (BOOM_POLE_OVER_OMEGA0, MAX_POLE_OVER_OMEGA0, SCALE, SCALE_CONTROL,
+from .presets import (BOOM_POLE_OVER_OMEGA0, MAX_POLE_OVER_OMEGA0, REAL_SEA_CARGO_DAMPING,
+                      SCALE, SCALE_CONTROL, TACS_CRANE2_POSITION,
                       TACS_BOOM_LENGTH, TACS_BOOM_MASS, TACS_CABLE_LENGTH, TACS_CARGO_MASS,
                       TACS_CONTROL, TACS_CRANE2_OUTBOARD, TACS_KG, TACS_LUFF_ANGLE,
                       TACS_PIVOT_ABOVE_SLEW_RING, TACS_SLEW_RING_ABOVE_KEEL, design_crane,
                       scale_model, scale_model_resonant_motion, tacs1, tacs1_resonant_motion)
 
 __all__ = [
-    "BALDOR", "BOOM_POLE_OVER_OMEGA0", "Boom", "BoomServo", "Cargo", "CarpalWrist", "Crane",
+    "BALDOR", "BOOM_POLE_OVER_OMEGA0", "REAL_SEA_CARGO_DAMPING", "TACS_CRANE2_POSITION", "Boom", "BoomServo", "Cargo", "CarpalWrist", "Crane",
     "DcMotor", "DelayedFeedback", "Harmonic", "LegDrive", "PLATFORM_BACKLASH", "PLATFORM_DRIVE",
     "PLATFORM_ENCODER", "PLATFORM_WRIST", "ParameterError", "PidGains", "SCALE",
     "SCALE_CONTROL", "SCALE_SERVO", "Sensors", "ShipMotion", "TACS_BOOM_LENGTH",

@@ -106,6 +106,17 @@ def scale_model_resonant_motion(detuning: float = 0.0) -> ShipMotion:
     return ShipMotion(roll=Harmonic(deg(1.0), 0.5 * s), heave=Harmonic(inch(0.5), 1.0 * s))
 
 
+#: The pedestal of crane 2 in the ship's axes from the centre of gravity (x forward, y
+#: starboard, z down) [m]: 59.5 ft forward of midships, 27.17 ft to starboard, the bottom of the
+#: slew ring 69.83 ft above the keel, the CG 21.81 ft above it (Table 6.1). ASSUMPTION: the CG
+#: lies at midships (the thesis gives its height only).
+TACS_CRANE2_POSITION = (ft(59.5), TACS_CRANE2_OUTBOARD, -(TACS_SLEW_RING_ABOVE_KEEL - TACS_KG))
+#: ASSUMPTION: the cargo's linear drag in a real sea, mu [1/s]. The thesis's T-ACS model has
+#: none; air drag on a 20 ft container swinging at ~1.5 m/s gives about 5e-4 1/s. With none,
+#: the linear response to a continuous spectrum is unbounded at the pendulum's frequency, so
+#: the studies of real seas name the value they use and show how much it matters.
+REAL_SEA_CARGO_DAMPING = 1e-3
+
 #: Fig 6.5: k = 0.05, tau = 2.5 s on the T-ACS.
 TACS_CONTROL = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.01)
 #: Figs 6.6, 6.7: k = 0.5, tau = 0.55 s on the scale model.

@@ -3,6 +3,8 @@ frequency (``waves``), ship RAOs (``rao``: the built-in ``s175`` and ``tacs1_pro
 tables, the rigid-body transfer to a point), and the ship's motion at the crane as a sum of
 sinusoids and as a Drake source of C++ primitives (``ship_motion``)."""
 
+from . import linear, measured
+from .measured import AddMeasuredMotion, MeasuredMotion, load_motion_csv
 from .rao import DOFS, RaoTable, at_point, builtin, from_csv, s175, tacs1_proxy
 from .ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
                           from_harmonics, planar_crane_motion, ship_motion)
@@ -10,7 +12,8 @@ from .spectra import jonswap, pierson_moskowitz, spreading
 from .waves import SeaState, WaveComponents, encounter_frequency, harmonic_components, realise
 
 __all__ = [
-    "AddShipMotionComponents", "DOFS", "MotionComponents", "RaoTable", "SeaState",
+    "AddMeasuredMotion", "AddShipMotionComponents", "DOFS", "MeasuredMotion", "linear",
+    "load_motion_csv", "measured", "MotionComponents", "RaoTable", "SeaState",
     "ShipMotionPorts", "WaveComponents", "at_point", "builtin", "encounter_frequency",
     "from_csv", "from_harmonics", "harmonic_components", "jonswap", "pierson_moskowitz",
     "planar_crane_motion", "realise", "s175", "ship_motion", "spreading", "tacs1_proxy",

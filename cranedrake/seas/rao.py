@@ -171,17 +171,17 @@ class Hydrodynamics:
 
 
 def s175_hydrodynamics(speed: float = 0.0, roll_viscous: str = "ikeda") -> Hydrodynamics:
-    """The S175's coefficients at ``speed``; the damping B is the potential damping plus the
-    viscous damping of the file, with the roll's viscous part its Ikeda-type B44 (``ikeda``)
-    or none (``none``)."""
+    """The S175's coefficients at ``speed``; the damping B is the potential damping, with the
+    roll's viscous part the file's Ikeda-type B44 (``ikeda``) or none (``none``). (The file's
+    separate ``viscous_damping`` matrix is not part of ShipX's motion solution: with it the
+    sway RAO is reproduced to 0.9 %, without it to 0.18 %.)"""
     d = _s175_data()
     k, f = _speed_weights(d["speeds_m_s"], speed)
 
     def at_speed(a):
         return (1 - f) * a[..., k] + f * a[..., k + 1]
 
-    damping = at_speed(d["potential_damping"]) + d["viscous_damping"]
-    damping[3, 3] = at_speed(d["potential_damping"])[3, 3]
+    damping = at_speed(d["potential_damping"]).copy()
     if roll_viscous == "ikeda":
         damping[3, 3] = damping[3, 3] + at_speed(d["roll_viscous_damping_b44"])
     force = at_speed(d["force_rao_amp"] * np.exp(1j * d["force_rao_phase_rad"]))

@@ -36,7 +36,7 @@ from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer, S
 
 from ..params import ShipMotion
 from .rao import DOFS, RaoTable, at_point
-from .waves import WaveComponents
+from .waves import WaveComponents, realise
 
 
 
@@ -125,3 +125,17 @@ def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
     split = builder.AddNamedSystem(name, Demultiplexer([3] * 6))
     builder.Connect(dofs.get_output_port(), split.get_input_port())
     return ShipMotionPorts(*(split.get_output_port(d) for d in range(6)))
+
+
+def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0) -> MotionComponents:
+    """The planar crane's motion in a realised sea (``waves.realise(sea)``): the ship's motion
+    at the crane's station on the centre line, (x, 0, 0) with x = ``crane_position[0]``, in the
+    crane's plane (``planar_crane_motion``). The crane preset's pivot offsets (d, phi) then place the
+    pedestal across and above, as the thesis's model does (Fig 5.4)."""
+    return planar_crane_motion(ship_motion(realise(sea), table, (crane_position[0], 0.0, 0.0),
+                                           speed))
+
+
+def significant(motion: MotionComponents) -> dict:
+    """Significant amplitudes (2 sigma) of each degree of freedom of a motion, by name."""
+    return {name: float(2.0 * np.sqrt(v)) for name, v in zip(DOFS, motion.spectrum_variance())}
