@@ -15,7 +15,7 @@ from cranedrake import params
 from cranedrake.seas import (AddMeasuredMotion, AddShipMotionComponents, SeaState,
                              load_motion_csv, at_point, encounter_frequency,
                              from_csv, from_harmonics, jonswap, pierson_moskowitz, realise, s175,
-                             ship_motion, spreading, tacs1_proxy)
+                             motion_at_point, spreading, tacs1_proxy)
 from cranedrake.seas.rao import DOFS, s175_hydrodynamics
 from cranedrake.systems import ShipMotionSource
 
@@ -138,7 +138,7 @@ def test_transfer_to_a_point_and_the_motion_spectrum_there():
     # Heave at the crane's pedestal: the record's variance against int |RAO|^2 S dw.
     table, pedestal = tacs1_proxy(), (18.1, 8.3, -18.6)
     waves = realise(SeaState(hs=1.88, tp=8.8, components=400))
-    motion = ship_motion(waves, table, pedestal)
+    motion = motion_at_point(waves, table, pedestal)
     t = np.arange(0.0, 30000.0, 0.5)
     heave = motion.evaluate(t)[DOFS.index("heave"), 0]
     w = np.linspace(*SS4.frequency_band(), 4000)
@@ -188,7 +188,7 @@ def test_primitive_source_equals_the_sinusoidal_source_and_the_sum():
     builder = DiagramBuilder()
     ports = AddShipMotionComponents(builder, from_harmonics(thesis))
     source = builder.AddSystem(ShipMotionSource(thesis))
-    irregular = ship_motion(realise(SS4), tacs1_proxy(), (18.1, 8.3, -18.6))
+    irregular = motion_at_point(realise(SS4), tacs1_proxy(), (18.1, 8.3, -18.6))
     waves = AddShipMotionComponents(builder, irregular, "irregular")
     logs = [LogVectorOutput(p, builder, 0.25) for p in
             (ports.roll_output, ports.heave_output, source.roll_output, source.heave_output,

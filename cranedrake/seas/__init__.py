@@ -7,7 +7,7 @@ from . import linear, measured
 from .measured import AddMeasuredMotion, MeasuredMotion, load_motion_csv
 from .rao import DOFS, RaoTable, at_point, builtin, from_csv, s175, tacs1_proxy
 from .ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
-                          from_harmonics, planar_crane_motion, ship_motion)
+                          from_harmonics, motion_at_point, planar_crane_motion)
 from .spectra import jonswap, pierson_moskowitz, spreading
 from .waves import SeaState, WaveComponents, encounter_frequency, harmonic_components, realise
 
@@ -16,5 +16,5 @@ __all__ = [
     "load_motion_csv", "measured", "MotionComponents", "RaoTable", "SeaState",
     "ShipMotionPorts", "WaveComponents", "at_point", "builtin", "encounter_frequency",
     "from_csv", "from_harmonics", "harmonic_components", "jonswap", "pierson_moskowitz",
-    "planar_crane_motion", "realise", "s175", "ship_motion", "spreading", "tacs1_proxy",
+    "motion_at_point", "planar_crane_motion", "realise", "s175", "spreading", "tacs1_proxy",
 ]

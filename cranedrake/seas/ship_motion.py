@@ -6,7 +6,7 @@ component i the complex amplitude c[d, i] and the encounter frequency w_e,i,
 
     q_d(t) = Re sum_i c[d, i] e^{i w_e,i t},  q_d' = Re sum i w_e c e^{...},  q_d'' = Re sum -w_e^2 c e^{...}.
 
-``ship_motion`` builds it from wave components and an ``RaoTable`` at a point of the ship
+``motion_at_point`` builds it from wave components and an ``RaoTable`` at a point of the ship
 (``rao.at_point``: the pedestal, or the crane's station on the centreline); ``from_harmonics``
 builds the thesis's sinusoidal sea as the same thing (the special case).
 
@@ -62,7 +62,7 @@ class MotionComponents:
         return 0.5 * np.sum(np.abs(self.c) ** 2, axis=1)
 
 
-def ship_motion(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0),
+def motion_at_point(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0),
                 speed: float = 0.0) -> MotionComponents:
     """The ship's motion at ``point`` (x, y, z from the centre of gravity, ship axes [m]) in
     the realised sea: c[d, i] = RAO_d(w_i, beta_i) at the point x a_i e^{i phi_i}, at the
@@ -130,10 +130,10 @@ def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
 def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0) -> MotionComponents:
     """The planar crane's motion in a realised sea (``waves.realise(sea)``): the ship's motion
     at the crane's station on the centre line, (x, 0, 0) with x = ``crane_position[0]``, in the
-    crane's plane (``planar_crane_motion``). The crane preset's pivot offsets (d, phi) then place the
-    pedestal across and above, as the thesis's model does (Fig 5.4)."""
-    return planar_crane_motion(ship_motion(realise(sea), table, (crane_position[0], 0.0, 0.0),
-                                           speed))
+    crane's plane (``planar_crane_motion``). The crane preset's pivot offsets (d, phi) then
+    place the pedestal across and above, as the thesis's model does (Fig 5.4)."""
+    station = (crane_position[0], 0.0, 0.0)
+    return planar_crane_motion(motion_at_point(realise(sea), table, station, speed))
 
 
 def significant(motion: MotionComponents) -> dict:
