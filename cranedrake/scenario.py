@@ -364,7 +364,8 @@ def _sea_state(spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset
     except params.ParameterError as exc:
         raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
     except ValueError as exc:
-        raise ScenarioError(f"ship.rao: {exc}") from None
+        raise ScenarioError(f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
+                            f"the scenario's folder); {exc}") from None
     with _section("ship", ship, {"speed": "speed_m_s"}):
         return crane_motion(sea, table, position, ship.speed_m_s)
 
@@ -392,9 +393,6 @@ def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | No
         except ValueError as exc:
             raise ScenarioError(f"sea.motion_file: {exc}") from None
     if spec.resonant is not None:
-        given = [n for n, h in harmonics.items() if h is not None]
-        if given:
-            raise ScenarioError(f"sea.{given[0]}: give either sea.resonant or harmonics, not both")
         with _section("sea.resonant", spec.resonant, {"detuning": "detuning"}):
             if preset == "tacs1":
                 return params.tacs1_resonant_motion(crane, spec.resonant.detuning)
