@@ -15,12 +15,27 @@ everything is SI as elsewhere. Every key:
       luff_angle_deg: 30
       boom_mass_kg: 12000
       pid_pole_over_omega0: 5
-    sea:                               # either `resonant` or explicit harmonics
+    sea:                               # one of: `resonant`, harmonics, a sea state, a record
       resonant: {detuning: 0.0}        # roll 1 deg at f0, heave (1 ft T-ACS, 0.5 in model) at 2 f0
       roll:  {amplitude_deg: 1.0, frequency_hz: 0.096, phase_deg: 0}
       pitch: {amplitude_deg: 0.0, frequency_hz: 0.0}
       heave: {amplitude_m: 0.3048, frequency_hz: 0.19}
       sway:  {amplitude_m: 0.0, frequency_hz: 0.0}
+      # a sea state (cranedrake.seas.SeaState):
+      spectrum: jonswap                # jonswap | pierson_moskowitz
+      hs_m: 1.88                       # significant wave height
+      tp_s: 8.8                        # peak period
+      gamma: 3.3                       # JONSWAP peak enhancement
+      heading_deg: 90                  # MSS: 0 following, 90 toward starboard (from port), 180 head
+      spreading: null                  # cos-2s exponent s; null: long-crested
+      seed: 0                          # the same seed gives the same sea
+      components: 200
+      # or a measured record (format in cranedrake/seas/measured.py), relative to this file:
+      motion_file: record.csv
+    ship:                              # with a sea state only
+      rao: tacs1_proxy                 # tacs1_proxy | s175 | a CSV table (seas.rao.from_csv)
+      crane_position_m: [18.14, 8.28, -14.64]   # pedestal from the CG, ship axes (default: T-ACS crane 2)
+      speed_m_s: 0
     controller:
       type: delayed_feedback           # none | delayed_feedback
       gain: 0.05                       # k, |k| < 1
