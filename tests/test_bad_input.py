@@ -199,7 +199,9 @@ def test_sigint_during_a_run_exits_130_in_one_line_and_changes_nothing(tmp_path)
     proc = subprocess.Popen([sys.executable, "-m", "cranedrake.cli", "simulate", str(scenario),
                              "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
-    time.sleep(8.0)  # well into the simulation
+    banner = proc.stdout.readline()  # printed once the scenario is loaded, before the run
+    assert banner.startswith("cranedrake simulate: t")
+    time.sleep(3.0)  # into the simulation
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130

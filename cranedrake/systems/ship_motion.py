@@ -1,4 +1,9 @@
-"""Sinusoidal ship motion: roll, pitch, heave and sway, each with its rate and acceleration."""
+"""Sinusoidal ship motion: roll, pitch, heave and sway, each with its rate and acceleration.
+
+The diagrams build their ship source from Drake primitives (``seas.AddShipMotionComponents``,
+of which the sinusoidal sea is a special case); this LeafSystem stays as the reference that
+source is tested against, and ``harmonic_motion`` as the one formula of a harmonic degree of
+freedom for code outside a diagram (``reference_loop``)."""
 
 from __future__ import annotations
 
