@@ -180,6 +180,15 @@ def test_user_csv_round_trip_and_errors(tmp_path):
     bad.write_text(header + "".join(rows[:3]) + "0.5,90,sway,nan,0\n")
     with pytest.raises(ValueError, match="line 11: values must be finite"):
         from_csv(bad)
+    one = "".join(f"0.5,{h},{d},1,0\n" for h in (0, 360) for d in DOFS)
+    one += "".join(f"0.6,{h},{d},1,0\n" for h in (0, 360) for d in DOFS)
+    bad.write_text(header + one)
+    with pytest.raises(ValueError, match="two headings are the same direction"):
+        from_csv(bad)
+    single = "".join(f"0.5,90,{d},1,0\n" for d in DOFS)
+    bad.write_text(header + single)
+    with pytest.raises(ValueError, match="at least 2 strictly increasing frequencies"):
+        from_csv(bad)
 
 
 def test_primitive_source_equals_the_sinusoidal_source_and_the_sum():

@@ -59,7 +59,11 @@ class RaoTable:
     def __post_init__(self):
         require(self.rao.shape == (6, self.omega.size, self.heading.size), "rao",
                 f"of shape (6, {self.omega.size}, {self.heading.size})", self.rao.shape)
-        require(np.all(np.diff(self.omega) > 0), "omega", "strictly increasing", "table")
+        require(self.omega.size >= 2 and np.all(np.diff(self.omega) > 0), "omega",
+                "at least 2 strictly increasing frequencies", self.omega)
+        require(self.heading.size >= 1 and np.all(np.diff(self.heading) > 0)
+                and self.heading[-1] - self.heading[0] < 2 * np.pi, "heading",
+                "strictly increasing headings within one turn", self.heading)
         require(np.all(np.isfinite(self.rao)), "rao", "finite", "NaN in the table")
 
     def at(self, omega, heading) -> np.ndarray:
@@ -328,6 +332,9 @@ def from_csv(path, name: str | None = None) -> RaoTable:
                          f"{DOFS[d]}) is missing ({len(missing)} missing in all): give every "
                          "dof at every frequency and heading")
     heads = np.mod(heads * to_rad_h, 2 * np.pi)
+    if np.unique(np.round(heads, 12)).size != heads.size:
+        raise ValueError(f"{path}: two headings are the same direction (e.g. 0 and 360 deg): "
+                         "give each direction once")
     order = np.argsort(heads)
     return RaoTable(name or path.stem, freqs * scale_f, heads[order], rao[:, :, order],
                     source=str(path))
