@@ -180,7 +180,9 @@ class SensorsSpec:
 
 
 @dataclass
-class OutputsSpec:
+class Outputs:
+    """Which of a run's files to write (the file's ``outputs`` section, and the scenario's)."""
+
     csv: bool = True
     npz: bool = True
     figures: bool = True
@@ -200,19 +202,12 @@ class ScenarioFile:
     sensors: SensorsSpec | None = None
     horizon_s: float | None = _required("a horizon [s]")
     initial_cable_angle_deg: float = 0.0
-    outputs: OutputsSpec = field(default_factory=OutputsSpec)
+    outputs: Outputs = field(default_factory=Outputs)
 
 
 # ---------------------------------------------------------------------------------------
 # What a scenario is, once read
 # ---------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class Outputs:
-    csv: bool = True
-    npz: bool = True
-    figures: bool = True
-
 
 @dataclass(frozen=True)
 class Scenario:
@@ -234,7 +229,7 @@ class Scenario:
     sensors: params.Sensors | None
     horizon: float
     theta0: float
-    outputs: Outputs = Outputs()
+    outputs: Outputs = field(default_factory=Outputs)
     source: str = ""
 
     def __post_init__(self):
@@ -391,10 +386,10 @@ def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | No
     at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``)."""
     harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
     spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
-    kinds = [name for name, given in (("resonant", spec.resonant is not None),
-                                       ("harmonics", any(h is not None for h in harmonics.values())),
-                                       ("a sea state", spectral),
-                                       ("motion_file", spec.motion_file is not None)) if given]
+    given = {"resonant": spec.resonant is not None,
+             "harmonics": any(h is not None for h in harmonics.values()),
+             "a sea state": spectral, "motion_file": spec.motion_file is not None}
+    kinds = [name for name, present in given.items() if present]
     if len(kinds) > 1:
         raise ScenarioError(f"sea: give one of resonant, harmonics, a sea state (spectrum, "
                             f"hs_m, tp_s, ...) or motion_file; got {' and '.join(kinds)}")
@@ -487,7 +482,6 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     if spec.platform:
         period = feedback.sample_period if feedback else params.Sensors.control_period
         sensors = _sensors(spec.sensors, period)
-    outputs = Outputs(spec.outputs.csv, spec.outputs.npz, spec.outputs.figures)
     if isinstance(motion, seas.MeasuredMotion) and spec.horizon_s > motion.duration:
         raise ScenarioError(f"horizon_s = {excerpt(spec.horizon_s)}: longer than the motion "
                             f"file's record ({motion.duration:g} s)")
@@ -495,7 +489,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     with _section("", spec, keys):
         return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,
                         platform=spec.platform, sensors=sensors, horizon=spec.horizon_s,
-                        theta0=deg(spec.initial_cable_angle_deg), outputs=outputs,
+                        theta0=deg(spec.initial_cable_angle_deg), outputs=spec.outputs,
                         source=source)
 
 

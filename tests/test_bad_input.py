@@ -83,20 +83,24 @@ def test_every_run_reports_its_smallest_clearance_to_the_boom():
     assert run.strike_time is None
 
 
-def test_a_calm_sea_a_short_horizon_and_a_long_cable_run_and_report(tmp_path):
-    for changes in ({"sea": {}}, {"horizon_s": 0.001},
-                    {"crane.cable_length_m": 900.0, "sea": {"roll": {"amplitude_deg": 1.0,
-                                                                     "frequency_hz": 0.0166}},
-                     "horizon_s": 30}):
-        data = _with(controller={"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5},
-                     **changes)
-        summary = run_scenario(parse_scenario(data), tmp_path, echo=lambda m: None)
-        assert (tmp_path / "t_summary.json").exists() and (tmp_path / "t.csv").exists()
-        if summary["uncontrolled_peak_cable_angle_rad"] == 0:
-            assert summary["peak_reduction_pct"] is None
-            assert "does not swing" in summary["peak_reduction_note"]
-        else:
-            assert 0 < summary["peak_reduction_pct"] < 100
+@pytest.mark.parametrize("changes, swings", [
+    ({"sea": {}}, False),  # calm: theta = 0 solves it exactly
+    ({"horizon_s": 0.001}, False),  # one logged sample, before anything moves
+    ({"crane.cable_length_m": 900.0, "horizon_s": 30,
+      "sea": {"roll": {"amplitude_deg": 1.0, "frequency_hz": 0.0166}}}, True),
+])
+def test_a_calm_sea_a_short_horizon_and_a_long_cable_run_and_report(tmp_path, changes, swings):
+    data = _with(controller={"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5},
+                 **changes)
+    summary = run_scenario(parse_scenario(data), tmp_path, echo=lambda m: None)
+    assert sorted(summary["files"]) == ["t.csv", "t.npz", "t.png", "t_summary.json"]
+    if swings:
+        assert summary["uncontrolled_peak_cable_angle_rad"] > 0
+        assert 0 < summary["peak_reduction_pct"] < 100
+    else:
+        assert summary["uncontrolled_peak_cable_angle_rad"] == 0
+        assert summary["peak_reduction_pct"] is None
+        assert "does not swing" in summary["peak_reduction_note"]
 
 
 # ---------------------------------------------------------------------------------------

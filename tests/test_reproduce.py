@@ -101,7 +101,7 @@ def test_figures_agree_with_independent_computations(reproduced):
     wd = np.sqrt(wn2 - sigma**2)
     tt = np.linspace(0.0, 0.25, 2_000_001)
     y = 1 - np.exp(-sigma * tt) * (np.cos(wd * tt) - (gain - sigma) / wd * np.sin(wd * tt))
-    assert s["fig4_7"]["overshoot_pct"] == pytest.approx(100 * (y.max() - 1), rel=1e-3)
+    assert s["fig4_7"]["overshoot_pct"] == pytest.approx(100 * (y.max() - 1), rel=1e-4)
 
     # Figs 5.2, 5.3: first loss of stability near T/2, best delay near T/4 for k = 0.5.
     assert 0.45 < s["fig5_2"]["first_boundary_tau_over_T"] < 0.55

@@ -135,16 +135,20 @@ def test_transfer_to_a_point_and_the_motion_spectrum_there():
     moved = at_point(rao, (0.0, 8.0, -10.0))
     assert moved[DOFS.index("heave"), 0] == pytest.approx(0.08)  # 8 m to starboard goes down
     assert moved[DOFS.index("sway"), 0] == pytest.approx(0.1)  # 10 m up swings to starboard
-    # Heave at the crane's pedestal: the record's variance against int |RAO|^2 S dw.
+    # Heave at the crane's pedestal. Two errors, checked apart: a 30000 s record's variance
+    # against its components' sum |c|^2 / 2 (cross terms average out: 1 %), and that sum
+    # against int |RAO|^2 S dw (the 400 random frequencies sample the integral: 3 %).
     table, pedestal = tacs1_proxy(), (18.1, 8.3, -18.6)
     waves = realise(SeaState(hs=1.88, tp=8.8, components=400))
     motion = motion_at_point(waves, table, pedestal)
     t = np.arange(0.0, 30000.0, 0.5)
     heave = motion.evaluate(t)[DOFS.index("heave"), 0]
+    components = motion.spectrum_variance()[DOFS.index("heave")]
+    assert heave.var() == pytest.approx(components, rel=0.01)
     w = np.linspace(*SS4.frequency_band(), 4000)
     h = at_point(table.at(w, np.full_like(w, np.pi / 2)), pedestal)[DOFS.index("heave")]
     expected = np.trapezoid(np.abs(h) ** 2 * SS4.density(w), w)
-    assert heave.var() == pytest.approx(expected, rel=0.05)
+    assert components == pytest.approx(expected, rel=0.03)
 
 
 def test_user_csv_round_trip_and_errors(tmp_path):

@@ -12,18 +12,19 @@ Every ``simulate`` returns a ``cranedrake.record.RunRecord``.
 
 from .crane import BoomDrive, CraneDiagram, build_crane_diagram
 from .experiment import EXPERIMENT_CONFIG, ExperimentDiagram, build_scale_experiment
-from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, CARGO, TIP, TORQUE, AddBoomCargoPlant,
-                    AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
+from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant, AddBoomPid,
+                    AddBoomReference, AddBoomTipKinematics, AddCableDelay, AddLoggers, AddShipMotion,
                     StrikeMonitor, fill_delay_line, min_boom_clearance, motion_channel,
                     run_simulation, simulator_config, start_boom_on_reference)
 from .platform import (AddEulerRateIntegrator, AddPlatform, Platform, PlatformDiagram,
                        build_platform_diagram, simulate_euler_angles)
 
 __all__ = [
-    "AddBoomCargoPlant", "AddBoomPid", "AddBoomReference", "AddCableDelay", "AddLoggers",
-    "AddEulerRateIntegrator", "AddPlatform", "AddShipMotion", "BOOM_MOTION", "BOOM_STATE", "BoomDrive", "CABLE", "CARGO",
-    "CraneDiagram", "EXPERIMENT_CONFIG", "ExperimentDiagram", "Platform", "PlatformDiagram",
-    "StrikeMonitor", "TIP", "TORQUE", "build_crane_diagram", "build_platform_diagram",
-    "build_scale_experiment", "fill_delay_line", "min_boom_clearance", "motion_channel",
+    "AddBoomCargoPlant", "AddBoomPid", "AddBoomReference", "AddBoomTipKinematics",
+    "AddCableDelay", "AddEulerRateIntegrator", "AddLoggers", "AddPlatform", "AddShipMotion",
+    "BOOM_MOTION", "BOOM_STATE", "BoomDrive", "build_crane_diagram", "build_platform_diagram",
+    "build_scale_experiment", "CABLE", "CraneDiagram", "EXPERIMENT_CONFIG", "ExperimentDiagram",
+    "fill_delay_line", "min_boom_clearance", "motion_channel", "Platform", "PlatformDiagram",
     "run_simulation", "simulate_euler_angles", "simulator_config", "start_boom_on_reference",
+    "StrikeMonitor", "TIP", "TORQUE",
 ]

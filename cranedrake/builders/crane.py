@@ -27,10 +27,11 @@ import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
-from ..params import Crane, DelayedFeedback, ShipMotion
+from ..params import Crane, DelayedFeedback
 from ..record import RunRecord
-from ..systems import BoomTipKinematics, CargoPendulum
+from ..systems import CargoPendulum
 from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant,
+                    AddBoomTipKinematics,
                     AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
                     StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
                     simulator_config, start_boom_on_reference)
@@ -48,7 +49,7 @@ class CraneDiagram:
 
     diagram: Diagram
     crane: Crane
-    motion: ShipMotion
+    motion: object  # params.ShipMotion, seas.MotionComponents or seas.MeasuredMotion
     feedback: DelayedFeedback | None
     drive: BoomDrive
     ship: object  # ShipMotionPorts (builders.AddShipMotion)
@@ -111,10 +112,13 @@ class CraneDiagram:
                               self.finest_period, progress)
 
 
-def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedback | None = None,
+def build_crane_diagram(crane: Crane, motion, feedback: DelayedFeedback | None = None,
                         drive: BoomDrive = BoomDrive.PID, log_period: float | None = None,
                         x0: float | None = None, close_loop: bool = True) -> CraneDiagram:
     """Wire ship motion, boom, cargo and (optionally) the delayed-feedback controller.
+
+    ``motion``: anything ``AddShipMotion`` takes (the thesis's sinusoids, a realised sea, a
+    measured record).
 
     ``feedback=None`` is the uncontrolled crane; then ``drive`` may be FIXED (rigid boom) or
     PID (boom held at beta_0 by its servo). With a law, ``drive`` is IDEAL or PID. ``x0`` is
@@ -148,12 +152,8 @@ def build_crane_diagram(crane: Crane, motion: ShipMotion, feedback: DelayedFeedb
         channels["boom"] = (plant.boom_state_output, BOOM_STATE)
         channels["torque"] = (pid.get_output_port_control(), TORQUE)
     else:
-        tip = builder.AddNamedSystem("boom_tip", BoomTipKinematics(crane.boom))
+        tip = AddBoomTipKinematics(builder, crane.boom, ship, reference)
         plant = builder.AddNamedSystem("cargo_pendulum", CargoPendulum(crane.cargo))
-        builder.Connect(ship.roll_output, tip.roll_input)
-        builder.Connect(ship.heave_output, tip.heave_input)
-        builder.Connect(ship.sway_output, tip.sway_input)
-        builder.Connect(reference, tip.boom_input)
         builder.Connect(tip.tip_output, plant.tip_input)
         tip_port = tip.tip_output
         channels["boom"] = (reference, BOOM_MOTION)

@@ -16,10 +16,10 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, Gain, MatrixGain, Multiplexer
 
 from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
-                      DelayedFeedback, PidGains, Sensors, ShipMotion)
+                      DelayedFeedback, PidGains, Sensors)
 from ..record import Channel, RunRecord
 from ..systems import BoomMotorFriction, Encoder, LegStates, PlatformDeckMotion, SampledTiltSensor
-from .parts import (BOOM_STATE, CABLE, CARGO, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
+from .parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
                     AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
                     simulate_crane, simulator_config, start_boom_on_reference)
 from .platform import AddPlatform, Platform
@@ -81,7 +81,7 @@ class ExperimentDiagram:
                               self.loggers, monitor, self.finest_period, progress)
 
 
-def build_scale_experiment(crane: Crane, motion: ShipMotion,
+def build_scale_experiment(crane: Crane, motion,
                            feedback: DelayedFeedback | None = None, sensors: Sensors | None = None,
                            servo: BoomServo = SCALE_SERVO, clearance: float = 0.076,
                            log_period: float = 0.005,
@@ -106,7 +106,7 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
 
     Logged signals: the cable (theta, ...), the boom (beta, beta_dot), the deck's roll, heave
     and sway with their rates, the measured cable signal and roll, the PID's command [V], the
-    cargo's position.
+    tip's motion (the cargo's position follows from it and theta, ``kinematics.cargo_position``).
     """
     sensors = Sensors() if sensors is None else sensors
     wrist, drive = PLATFORM_WRIST, PLATFORM_DRIVE
@@ -189,7 +189,6 @@ def build_scale_experiment(crane: Crane, motion: ShipMotion,
         "measured_cable": (cable_meas, measured),
         "measured_roll": (roll_meas, motion_channel("measured_roll", "rad")),
         "command": (pid.get_output_port_control(), Channel(("command",), ("V",))),
-        "cargo": (plant.cargo_position_output, CARGO),
         "tip": (plant.tip_output, TIP),
     }
     loggers = AddLoggers(builder, channels, log_period)

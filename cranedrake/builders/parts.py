@@ -29,13 +29,13 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Ma
 
 from ..kinematics import (Motion, TipView, boom_clearance, boom_line_side, cargo_position,
                           pivot_motion)
-from ..params import Crane, DelayedFeedback, PidGains, ShipMotion
+from ..params import Boom, Crane, DelayedFeedback, PidGains, ShipMotion
 from ..record import Channel, RunRecord
 from ..seas.measured import AddMeasuredMotion, MeasuredMotion
 from ..seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
                                 from_harmonics)
-from ..systems import (BoomCargoPlant, DelayedFeedbackLaw, holding_torque, make_boom_pid,
-                       make_cable_delay)
+from ..systems import (BoomCargoPlant, BoomTipKinematics, DelayedFeedbackLaw, holding_torque,
+                       make_boom_pid, make_cable_delay)
 
 
 def motion_channel(name: str, unit: str) -> Channel:
@@ -50,7 +50,6 @@ BOOM_STATE = Channel(("beta", "beta_dot"), ("rad", "rad/s"))
 BOOM_MOTION = Channel(("beta", "beta_dot", "beta_ddot"), ("rad", "rad/s", "rad/s^2"))
 TIP = Channel(tuple(f"tip_{f}" for f in TipView.get_fields()),
               ("m", "m", "m/s", "m/s", "m/s^2", "m/s^2"))
-CARGO = Channel(("cargo_x", "cargo_y"), ("m", "m"))
 TORQUE = Channel(("torque",), ("N m",))
 
 
@@ -80,6 +79,18 @@ def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship) -> BoomCargoP
     builder.Connect(ship.heave_output, plant.heave_input)
     builder.Connect(ship.sway_output, plant.sway_input)
     return plant
+
+
+def AddBoomTipKinematics(builder: DiagramBuilder, boom: Boom, ship,
+                         boom_port) -> BoomTipKinematics:
+    """The tip of a boom that moves exactly as ``boom_port`` [beta, beta', beta''] says (fixed
+    or ideally servoed), on the ship ``ship`` (as ``AddBoomCargoPlant``'s)."""
+    tip = builder.AddNamedSystem("boom_tip", BoomTipKinematics(boom))
+    builder.Connect(ship.roll_output, tip.roll_input)
+    builder.Connect(ship.heave_output, tip.heave_input)
+    builder.Connect(ship.sway_output, tip.sway_input)
+    builder.Connect(boom_port, tip.boom_input)
+    return tip
 
 
 def AddBoomReference(builder: DiagramBuilder, crane: Crane, feedback: DelayedFeedback | None,

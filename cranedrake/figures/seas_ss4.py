@@ -120,10 +120,8 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     fig, axes = plt.subplots(3, 1, figsize=(9, 9))
     w = np.linspace(*SS4.frequency_band(), 2000)
     rao = at_point(table.at(w, np.full_like(w, SS4.heading)), (position[0], 0.0, 0.0))
-    height = crane.boom.pivot_distance * math.sin(crane.boom.pivot_angle) + \
-        crane.boom.length * math.sin(crane.boom.luff_angle)
     axes[0].plot(w, np.abs(rao[DOFS.index("sway")]) ** 2 * SS4.density(w), label="sway [m^2 s]")
-    axes[0].plot(w, (height * np.abs(rao[DOFS.index("roll")])) ** 2 * SS4.density(w),
+    axes[0].plot(w, (crane.boom.nominal_tip_height * np.abs(rao[DOFS.index("roll")])) ** 2 * SS4.density(w),
                  label="roll x tip height [m^2 s]")
     axes[0].axvline(crane.cargo.natural_frequency, color="k", ls=":", lw=0.8)
     axes[0].set_xlim(0.3, 1.6)

@@ -20,12 +20,13 @@ from .presets import (BOOM_POLE_OVER_OMEGA0, MAX_POLE_OVER_OMEGA0, REAL_SEA_CARG
                       scale_model, scale_model_resonant_motion, tacs1, tacs1_resonant_motion)
 
 __all__ = [
-    "BALDOR", "BOOM_POLE_OVER_OMEGA0", "REAL_SEA_CARGO_DAMPING", "TACS_CRANE2_POSITION", "Boom", "BoomServo", "Cargo", "CarpalWrist", "Crane",
-    "DcMotor", "DelayedFeedback", "Harmonic", "LegDrive", "PLATFORM_BACKLASH", "PLATFORM_DRIVE",
-    "PLATFORM_ENCODER", "PLATFORM_WRIST", "ParameterError", "PidGains", "SCALE",
-    "SCALE_CONTROL", "SCALE_SERVO", "Sensors", "ShipMotion", "TACS_BOOM_LENGTH",
-    "TACS_BOOM_MASS", "TACS_CABLE_LENGTH", "TACS_CARGO_MASS", "TACS_CONTROL",
-    "TACS_CRANE2_OUTBOARD", "TACS_KG", "TACS_LUFF_ANGLE", "TACS_PIVOT_ABOVE_SLEW_RING",
-    "TACS_SLEW_RING_ABOVE_KEEL", "MAX_POLE_OVER_OMEGA0", "design_crane", "excerpt", "require", "scale_model",
-    "scale_model_resonant_motion", "tacs1", "tacs1_resonant_motion",
+    "BALDOR", "Boom", "BOOM_POLE_OVER_OMEGA0", "BoomServo", "Cargo", "CarpalWrist", "Crane",
+    "DcMotor", "DelayedFeedback", "design_crane", "excerpt", "Harmonic", "LegDrive",
+    "MAX_POLE_OVER_OMEGA0", "ParameterError", "PidGains", "PLATFORM_BACKLASH", "PLATFORM_DRIVE",
+    "PLATFORM_ENCODER", "PLATFORM_WRIST", "REAL_SEA_CARGO_DAMPING", "require", "SCALE",
+    "SCALE_CONTROL", "scale_model", "scale_model_resonant_motion", "SCALE_SERVO", "Sensors",
+    "ShipMotion", "tacs1", "tacs1_resonant_motion", "TACS_BOOM_LENGTH", "TACS_BOOM_MASS",
+    "TACS_CABLE_LENGTH", "TACS_CARGO_MASS", "TACS_CONTROL", "TACS_CRANE2_OUTBOARD",
+    "TACS_CRANE2_POSITION", "TACS_KG", "TACS_LUFF_ANGLE", "TACS_PIVOT_ABOVE_SLEW_RING",
+    "TACS_SLEW_RING_ABOVE_KEEL",
 ]

@@ -116,6 +116,13 @@ class Boom:
         return (self.pivot_distance * math.cos(self.pivot_angle)
                 + self.length * math.cos(self.luff_angle))
 
+    @property
+    def nominal_tip_height(self) -> float:
+        """H: the tip's height above the centre of gravity at the nominal luff angle on a
+        level ship (eq 5.12's vertical twin) [m]; -H is d x_p / d alpha at alpha = 0."""
+        return (self.pivot_distance * math.sin(self.pivot_angle)
+                + self.length * math.sin(self.luff_angle))
+
 
 @dataclass(frozen=True)
 class PidGains:

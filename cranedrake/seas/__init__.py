@@ -9,12 +9,12 @@ from .rao import DOFS, RaoTable, at_point, builtin, from_csv, s175, tacs1_proxy
 from .ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
                           from_harmonics, motion_at_point, planar_crane_motion)
 from .spectra import jonswap, pierson_moskowitz, spreading
-from .waves import SeaState, WaveComponents, encounter_frequency, harmonic_components, realise
+from .waves import SeaState, WaveComponents, encounter_frequency, realise
 
 __all__ = [
-    "AddMeasuredMotion", "AddShipMotionComponents", "DOFS", "MeasuredMotion", "linear",
-    "load_motion_csv", "measured", "MotionComponents", "RaoTable", "SeaState",
-    "ShipMotionPorts", "WaveComponents", "at_point", "builtin", "encounter_frequency",
-    "from_csv", "from_harmonics", "harmonic_components", "jonswap", "pierson_moskowitz",
-    "motion_at_point", "planar_crane_motion", "realise", "s175", "spreading", "tacs1_proxy",
+    "AddMeasuredMotion", "AddShipMotionComponents", "at_point", "builtin", "DOFS",
+    "encounter_frequency", "from_csv", "from_harmonics", "jonswap", "linear", "load_motion_csv",
+    "measured", "MeasuredMotion", "motion_at_point", "MotionComponents", "pierson_moskowitz",
+    "planar_crane_motion", "RaoTable", "realise", "s175", "SeaState", "ShipMotionPorts",
+    "spreading", "tacs1_proxy", "WaveComponents",
 ]

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..params import Crane, DelayedFeedback
 from .rao import DOFS, at_point
-from .ship_motion import MotionComponents
+from .ship_motion import MotionComponents, to_crane_plane
 from .spectra import spreading
 from .waves import encounter_frequency
 
@@ -40,9 +40,8 @@ def swing_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None)
     w0, mu, l = c.natural_frequency, c.damping, c.cable_length
     p = s * s + 2 * mu * s
     if feedback is None:
-        height = b.pivot_distance * np.sin(b.pivot_angle) + b.length * np.sin(b.luff_angle)
         h_sway = -p / (l * (p + w0 * w0))
-        return h_sway, -height * h_sway
+        return h_sway, -b.nominal_tip_height * h_sway
     tau = feedback.delay + feedback.sample_period / 2
     delta = p * (1 + feedback.gain * np.exp(-s * tau)) + w0 * w0
     return -p / (l * delta), np.zeros_like(s)
@@ -81,8 +80,8 @@ def significant_swing_spectral(sea, table, crane_position, crane: Crane,
     total = 0.0
     station = (crane_position[0], 0.0, 0.0)
     for head, weight in zip(heads, weights):
-        rao = at_point(table.at(w, np.full_like(w, head)), station)
-        sway, roll = rao[DOFS.index("sway")], -rao[DOFS.index("roll")]  # the crane's plane
+        rao = to_crane_plane(at_point(table.at(w, np.full_like(w, head)), station))
+        sway, roll = rao[DOFS.index("sway")], rao[DOFS.index("roll")]
         h_sway, h_roll = swing_transfer(encounter_frequency(w, head, speed), crane, feedback)
         total += weight * np.trapezoid(np.abs(h_sway * sway + h_roll * roll) ** 2
                                        * sea.density(w), w)

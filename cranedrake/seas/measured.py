@@ -38,7 +38,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from ..yaml_strict import MAX_FILE_BYTES
 from .rao import DOFS
-from .ship_motion import ShipMotionPorts
+from .ship_motion import ShipMotionPorts, to_crane_plane
 
 #: A time step more than this many times the median step is a gap in the record.
 MAX_GAP = 5.0
@@ -133,7 +133,7 @@ def load_motion_csv(path) -> MeasuredMotion:
         if dof != "t":
             values[DOFS.index(dof)] = data[:, k] * _UNITS[unit]
     if axes == "ship":  # to the crane's plane over the starboard side
-        values *= np.array([1.0, 1.0, -1.0, -1.0, 1.0, 1.0])[:, None]
+        values = to_crane_plane(values)
     return MeasuredMotion(t=t - t[0], values=values, source=str(path))
 
 

@@ -4,7 +4,8 @@ ship, and as a Drake source made of C++ primitives.
 A ``MotionComponents`` is the motion as a sum of sinusoids: per degree of freedom d and
 component i the complex amplitude c[d, i] and the encounter frequency w_e,i,
 
-    q_d(t) = Re sum_i c[d, i] e^{i w_e,i t},  q_d' = Re sum i w_e c e^{...},  q_d'' = Re sum -w_e^2 c e^{...}.
+    q_d(t) = Re sum_i c[d, i] e^{i w_e,i t},
+    q_d'(t) = Re sum_i i w_e,i c[d, i] e^{...},  q_d''(t) = Re sum_i -w_e,i^2 c[d, i] e^{...}.
 
 ``motion_at_point`` builds it from wave components and an ``RaoTable`` at a point of the ship
 (``rao.at_point``: the pedestal, or the crane's station on the centreline); ``from_harmonics``
@@ -72,11 +73,21 @@ def motion_at_point(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0
     return MotionComponents(c=c, omega=waves.encounter(speed))
 
 
+#: Ship axes (MSS) to the plane of a crane over the starboard side, per degree of freedom:
+#: surge and sway (outboard = +y) as they are, heave up = -z, roll alpha = -roll (MSS roll is
+#: positive starboard down), pitch and yaw as they are.
+CRANE_PLANE_SIGNS = np.array([1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+
+
+def to_crane_plane(values):
+    """Values (6, ...) in the ship's axes, in the crane's plane (``CRANE_PLANE_SIGNS``)."""
+    values = np.asarray(values)
+    return values * CRANE_PLANE_SIGNS.reshape((6,) + (1,) * (values.ndim - 1))
+
+
 def planar_crane_motion(motion: MotionComponents) -> MotionComponents:
-    """The crane-plane motion of a crane over the starboard side (module docstring):
-    surge, sway = outboard (+y), heave = up (-z), roll alpha = -roll, pitch, yaw as they are."""
-    sign = np.array([1.0, 1.0, -1.0, -1.0, 1.0, 1.0])[:, None]
-    return MotionComponents(c=motion.c * sign, omega=motion.omega)
+    """The crane-plane motion of a crane over the starboard side (module docstring)."""
+    return MotionComponents(c=to_crane_plane(motion.c), omega=motion.omega)
 
 
 def from_harmonics(motion: ShipMotion) -> MotionComponents:

@@ -83,7 +83,8 @@ def spreading(relative_direction, s: float | None):
         raise ValueError("a long-crested sea (s = None) has no spreading function")
     require(math.isfinite(s) and s > 0, "spreading s", "> 0 (or None: long-crested)", s)
     b = np.asarray(relative_direction, dtype=float)
-    log_g = (2 * s - 1) * math.log(2.0) + 2 * gammaln(s + 1) - math.log(math.pi) - gammaln(2 * s + 1)
+    log_g = ((2 * s - 1) * math.log(2.0) + 2 * gammaln(s + 1) - math.log(math.pi)
+             - gammaln(2 * s + 1))
     c = np.abs(np.cos(b / 2))
     with np.errstate(divide="ignore"):
         d = np.exp(log_g + 2 * s * np.log(c))

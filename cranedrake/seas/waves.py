@@ -132,10 +132,3 @@ def realise(sea: SeaState) -> WaveComponents:
     return WaveComponents(omega=omega, amplitude=amplitude, phase=phase, heading=heading,
                           bin_width=dw, sea=sea)
 
-
-def harmonic_components(omega, amplitude, phase, heading=math.pi / 2) -> WaveComponents:
-    """A regular sea (one or more sinusoids) as wave components: the special case."""
-    omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    return WaveComponents(omega=omega, amplitude=np.broadcast_to(amplitude, omega.shape) * 1.0,
-                          phase=np.broadcast_to(phase, omega.shape) * 1.0,
-                          heading=np.broadcast_to(heading, omega.shape) * 1.0, bin_width=0.0)

@@ -8,7 +8,7 @@ from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._scalar import SCALARS
-from ..kinematics import check_tip_reach, feedback_boom_reference, feedback_tip_target, reach_ratio
+from ..kinematics import check_tip_reach, feedback_tip_target, luff_for_tip_x, reach_ratio
 from ..params import Crane, DelayedFeedback
 
 
@@ -52,7 +52,7 @@ def DelayedFeedbackLaw_(T):
 
         so the boom also cancels the tip motion that roll would cause. The rate and the
         acceleration of the reference follow from the delayed (theta, theta', theta'') and the
-        roll (alpha, alpha', alpha'') by the chain rule (``kinematics.feedback_boom_reference``).
+        roll (alpha, alpha', alpha'') by the chain rule (``kinematics.luff_for_tip_x``).
 
         Input ports: ``delayed_cable`` [theta, theta', theta''](t - tau) (from
         ``make_cable_delay``), ``roll`` [alpha, alpha', alpha''].
@@ -85,10 +85,10 @@ def DelayedFeedbackLaw_(T):
             roll = self.roll_input.Eval(context)
             kl = self.feedback.gain * self.crane.cargo.cable_length
             b = self.crane.boom
-            check_tip_reach(feedback_tip_target(delayed, self.x0, kl)[0], roll[0],
-                            b.pivot_distance, b.pivot_angle, b.length)
-            output.SetFromVector(np.array(feedback_boom_reference(
-                delayed, roll, self.x0, kl, b.pivot_distance, b.pivot_angle, b.length)))
+            tip_x = feedback_tip_target(delayed, self.x0, kl)  # eq 5.4
+            check_tip_reach(tip_x[0], roll[0], b.pivot_distance, b.pivot_angle, b.length)
+            output.SetFromVector(np.array(luff_for_tip_x(  # eq 5.14
+                tip_x, roll, b.pivot_distance, b.pivot_angle, b.length)))
 
     return Impl
 
