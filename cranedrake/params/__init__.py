@@ -30,3 +30,8 @@ __all__ = [
     "TACS_CRANE2_POSITION", "TACS_KG", "TACS_LUFF_ANGLE", "TACS_PIVOT_ABOVE_SLEW_RING",
     "TACS_SLEW_RING_ABOVE_KEEL",
 ]
+from .crane3d import (ActuatorLimits, Crane3d, Slew, SwingFeedback, scale_model_3d, slewing,
+                      tacs1_3d)
+
+__all__ += ["ActuatorLimits", "Crane3d", "Slew", "SwingFeedback", "scale_model_3d", "slewing",
+            "tacs1_3d"]

@@ -7,6 +7,8 @@ from .boom_cargo_plant import (BoomCargoPlant, BoomCargoPlant_, boom_cargo_accel
 from .boom_controller import make_boom_pid
 from .boom_tip import BoomTipKinematics, BoomTipKinematics_
 from .cargo_pendulum import CargoPendulum, CargoPendulum_, cargo_angular_acceleration
+from .crane3d_plant import (Crane3dPlant, Crane3dPlant_, crane3d_accelerations, crane3d_terms,
+                            effective_inertias, holding_torques_3d)
 from .delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, check_reach, make_cable_delay
 from .euler_rate_integrator import EulerRateIntegrator, EulerRateIntegrator_, PitchSingularity
 from .leg_drive import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
@@ -15,13 +17,15 @@ from .platform_pose import PlatformPose, PlatformPose_, platform_pose
 from .sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder, Encoder_,
                       SampledTiltSensor, SampledTiltSensor_)
 from .ship_motion import ShipMotionSource, ShipMotionSource_, harmonic_motion
+from .swing_feedback3d import SwingFeedbackLaw3d, SwingFeedbackLaw3d_
 from .wrist_kinematics import (WristForwardKinematics, WristInverseKinematics,
                                WristInverseKinematics_)
 
 __all__ = [
     "Backlash", "Backlash_", "BoomCargoPlant", "BoomCargoPlant_", "BoomMotorFriction",
     "BoomMotorFriction_", "BoomTipKinematics", "BoomTipKinematics_", "CargoPendulum",
-    "CargoPendulum_", "DelayedFeedbackLaw", "DelayedFeedbackLaw_", "Encoder", "Encoder_",
+    "CargoPendulum_", "Crane3dPlant", "Crane3dPlant_", "SwingFeedbackLaw3d", "SwingFeedbackLaw3d_",
+    "crane3d_accelerations", "crane3d_terms", "effective_inertias", "holding_torques_3d", "DelayedFeedbackLaw", "DelayedFeedbackLaw_", "Encoder", "Encoder_",
     "EulerRateIntegrator", "EulerRateIntegrator_", "LegStates", "PitchSingularity",
     "PlatformDeckMotion", "PlatformPose", "PlatformPose_", "SampledTiltSensor",
     "SampledTiltSensor_", "ShipMotionSource", "ShipMotionSource_", "WristForwardKinematics",

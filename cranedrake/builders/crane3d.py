@@ -1,0 +1,415 @@
+"""The slewing crane on a ship moving in six degrees of freedom:
+
+    ship ──6 DOF──► Crane3dPlant (slew, luff, spherical cargo, hoist l(t)) ──cable, cable_out_of_plane──►
+      │               ▲ slew torque  ▲ luff torque                              DiscreteTimeDelay(tau), (tau_s)
+      │        Saturation      Saturation                                                │
+      │          slew PID        luff PID  ◄── rate limiters ◄── SwingFeedbackLaw3d ◄────┘
+      └───────────────────────────────────────────────────────────────────► (eqs 5.4, 5.12-5.14 in 3-D)
+    operator: TrajectorySources of S-curves for the slew heading, the luff angle and the hoist
+
+Without a law the drives follow the operator's commands (the uncontrolled crane: the boom is held
+on the deck at the commanded slew and luff by its servos). The limits (``params.ActuatorLimits``)
+are Drake primitives: a rate limiter (r' = sat(x' + K (x - r), +-w_max), an ``Integrator`` and a
+``Saturation``) between each reference and its PID, and a ``Saturation`` on each PID's torque.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.analysis import SimulatorConfig
+from pydrake.systems.controllers import PidController
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, EventStatus
+from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, DiscreteTimeDelay,
+                                        Integrator, MatrixGain, Multiplexer, Saturation)
+
+from ..kinematics3d import (Y, BoomFrame, CableFrame, ShipFrame, add, dot, pivot_offset, scale,
+                            sub, swing_heading)
+from ..operator import AddOperatorProfile, Move, check_moves
+from ..params import Cargo, PidGains
+from ..params._checks import require
+from ..params.crane3d import Crane3d, SwingFeedback
+from ..record import Channel, RunRecord
+from ..systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
+from ..systems.swing_feedback3d import SwingFeedbackLaw3d
+from .parts import AddLoggers, AddShipMotion, motion_channel, run_simulation, simulator_config
+
+CABLE_IN = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
+CABLE_OUT = Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2"))
+SLEW = Channel(("sigma", "sigma_dot"), ("rad", "rad/s"))
+LUFF = Channel(("beta", "beta_dot"), ("rad", "rad/s"))
+REFERENCES = Channel(("sigma_ref", "sigma_ref_dot", "sigma_ref_ddot", "beta_ref", "beta_ref_dot",
+                      "beta_ref_ddot"), ("rad", "rad/s", "rad/s^2") * 2)
+TIP3 = Channel(("tip_x", "tip_y", "tip_z", "tip_vx", "tip_vy", "tip_vz"), ("m",) * 3 + ("m/s",) * 3)
+CARGO3 = Channel(("cargo_x", "cargo_y", "cargo_z"), ("m",) * 3)
+HOIST = Channel(("l", "l_dot", "l_ddot"), ("m", "m/s", "m/s^2"))
+DEMANDS = {axis: Channel((f"{axis}_rate_demand", f"{axis}_torque_demand"), ("rad/s", "N m"))
+           for axis in ("slew", "luff")}
+
+
+@dataclass(frozen=True)
+class OperatorCommands:
+    """The operator's moves, each a tuple of ``operator.Move`` on its axis: ``slew`` to a
+    heading [rad, from outboard, positive toward the bow], ``luff`` to a radius [m, the tip's
+    horizontal distance from the slew axis on a level ship], ``hoist`` to a cable length [m]."""
+
+    slew: tuple = ()
+    luff: tuple = ()
+    hoist: tuple = ()
+
+    def __post_init__(self):
+        for name in ("slew", "luff", "hoist"):
+            moves = tuple(getattr(self, name))
+            object.__setattr__(self, name, moves)
+            for m in moves:
+                require(isinstance(m, Move), f"operator {name} move", "an operator.Move", m, name)
+            check_moves(moves, name)
+        for m in self.slew:
+            require(-math.pi < m.target <= math.pi, "operator slew target", "in (-pi, pi] rad",
+                    m.target, "slew")
+        for m in self.hoist:
+            require(Cargo.MIN_CABLE_LENGTH <= m.target <= Cargo.MAX_CABLE_LENGTH,
+                    "operator hoist target", f"a cable length in [{Cargo.MIN_CABLE_LENGTH:g}, "
+                    f"{Cargo.MAX_CABLE_LENGTH:g}] m", m.target, "hoist")
+
+    def luff_moves(self, boom_length: float) -> tuple:
+        """The luff moves as luff angles, beta = acos(radius / L) (level ship)."""
+        out = []
+        for m in self.luff:
+            require(0 < m.target < boom_length, "operator luff target (radius)",
+                    f"in (0, {boom_length:.6g}) m (the boom's length)", m.target, "luff")
+            out.append(Move(m.start, m.duration, math.acos(m.target / boom_length)))
+        return tuple(out)
+
+    @property
+    def end(self) -> float:
+        """When the last move ends [s] (0 without moves)."""
+        return max([m.end for axis in (self.slew, self.luff, self.hoist) for m in axis],
+                   default=0.0)
+
+
+@dataclass
+class DrivePorts:
+    """One drive's parts (``AddDrive``)."""
+
+    pid: object
+    limiter: object | None  # the rate limiter's Integrator (state: the limited reference)
+    demand: object  # output port [rate demand, torque demand] (before the saturations)
+
+
+def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: float,
+             torque_limit: float, rate_gain: float, reference_port, state_port,
+             torque_port) -> DrivePorts:
+    """A servo: ``reference_port`` [x, x', x''] through a rate limiter (when ``rate_limit`` is
+    finite: r' = sat(x' + rate_gain (x - r), +-rate_limit), so that r = x while the limit is
+    not reached), a Drake ``PidController`` on [r, r'] against ``state_port`` [x, x'], and a
+    ``Saturation`` of +-``torque_limit`` into ``torque_port``."""
+    if math.isfinite(rate_limit):
+        mix = builder.AddNamedSystem(f"{name}_limiter_input", Multiplexer([3, 1]))
+        demand = builder.AddNamedSystem(f"{name}_rate_demand", MatrixGain(
+            np.array([[rate_gain, 1.0, 0.0, -rate_gain]])))
+        clip = builder.AddNamedSystem(f"{name}_rate_limit", Saturation([-rate_limit],
+                                                                        [rate_limit]))
+        limiter = builder.AddNamedSystem(f"{name}_limited_reference", Integrator(1))
+        desired = builder.AddNamedSystem(f"{name}_desired_state", Multiplexer([1, 1]))
+        builder.Connect(reference_port, mix.get_input_port(0))
+        builder.Connect(limiter.get_output_port(), mix.get_input_port(1))
+        builder.Connect(mix.get_output_port(), demand.get_input_port())
+        builder.Connect(demand.get_output_port(), clip.get_input_port())
+        builder.Connect(clip.get_output_port(), limiter.get_input_port())
+        builder.Connect(limiter.get_output_port(), desired.get_input_port(0))
+        builder.Connect(clip.get_output_port(), desired.get_input_port(1))
+        desired_port, rate_port = desired.get_output_port(), demand.get_output_port()
+    else:
+        limiter = None
+        select = builder.AddNamedSystem(f"{name}_desired_state", MatrixGain(np.eye(2, 3)))
+        builder.Connect(reference_port, select.get_input_port())
+        rate = builder.AddNamedSystem(f"{name}_rate_demand", MatrixGain(np.array([[0., 1., 0.]])))
+        builder.Connect(reference_port, rate.get_input_port())
+        desired_port, rate_port = select.get_output_port(), rate.get_output_port()
+    pid = builder.AddNamedSystem(f"{name}_pid", PidController(
+        kp=np.array([gains.kp]), ki=np.array([gains.ki]), kd=np.array([gains.kd])))
+    builder.Connect(desired_port, pid.get_input_port_desired_state())
+    builder.Connect(state_port, pid.get_input_port_estimated_state())
+    torque = pid.get_output_port_control()
+    if math.isfinite(torque_limit):
+        clip = builder.AddNamedSystem(f"{name}_torque_limit", Saturation([-torque_limit],
+                                                                          [torque_limit]))
+        builder.Connect(torque, clip.get_input_port())
+        torque = clip.get_output_port()
+    builder.Connect(torque, torque_port)
+    demands = builder.AddNamedSystem(f"{name}_demands", Multiplexer([1, 1]))
+    builder.Connect(rate_port, demands.get_input_port(0))
+    builder.Connect(pid.get_output_port_control(), demands.get_input_port(1))
+    return DrivePorts(pid=pid, limiter=limiter, demand=demands.get_output_port())
+
+
+@dataclass
+class StrikeMonitor3d:
+    """Stops the run when the cargo strikes the boom, in three dimensions: when it rises through
+    the plane of the boom and its horizontal normal (side = -u . n_up <= 0, n_up the boom's
+    upward normal in its vertical plane: the planar monitor's cos(theta - gamma), which it
+    reduces to), or comes within ``clearance`` [m] of the boom's centre line (pivot to tip).
+    ``strike_time`` [s] after the run, or None."""
+
+    crane: Crane3d
+    plant: object
+    ship_ports: list
+    hoist_port: object
+    clearance: float = 0.0
+    strike_time: float | None = field(default=None, init=False)
+    _last: tuple | None = field(default=None, init=False, repr=False)
+
+    def geometry(self, root_context):
+        """(side, distance [m] from the cargo's centre to the boom's centre line)."""
+        motion = [p.Eval(p.get_system().GetMyContextFromRoot(root_context))
+                  for p in self.ship_ports]
+        surge, sway, heave, roll, pitch, yaw = motion
+        l = self.hoist_port.Eval(self.hoist_port.get_system().GetMyContextFromRoot(
+            root_context))[0]
+        x = self.plant.GetMyContextFromRoot(root_context).get_continuous_state_vector() \
+            .CopyToVector()
+        ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+        b = self.crane.crane.boom
+        pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))
+        frame = BoomFrame(ship, (x[0], 0.0), (x[1], 0.0))
+        e = frame.e
+        n_up = sub(Y, scale(dot(Y, e), e))
+        u = CableFrame((x[2], x[3], 0.0, 0.0), swing_heading((x[0], 0.0, 0.0), yaw)).u
+        side = -dot(u, n_up) / math.sqrt(dot(n_up, n_up))
+        tip = add(pivot[0], scale(b.length, e))
+        cargo = add(tip, scale(l, u))
+        return float(side), float(segment_distance(cargo, pivot[0], tip))
+
+    def check_start(self, root_context) -> None:
+        side, gap = self.geometry(root_context)
+        if side <= 0 or gap <= self.clearance:
+            raise ValueError(
+                f"the initial cable angles put the cargo on, above or within {self.clearance:g} "
+                "m of the boom: a hanging cargo needs the cable below the boom "
+                f"(side {side:.3g} > 0, distance {gap:.3g} m)")
+
+    def __call__(self, root_context):
+        t = root_context.get_time()
+        side, gap = self.geometry(root_context)
+        last, self._last = self._last, (t, side)
+        if side > 0 and gap > self.clearance:
+            return EventStatus.Succeeded()
+        if side <= 0 and last is not None and last[1] > 0:
+            t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
+        self.strike_time = t
+        return EventStatus.ReachedTermination(self.plant,
+                                              f"the cargo struck the boom at t = {t:.3f} s")
+
+
+def segment_distance(point, a, b):
+    """Distance from ``point`` to the segment from ``a`` to ``b`` (3-tuples or arrays of them)."""
+    ab, ap = sub(b, a), sub(point, a)
+    s = np.clip(dot(ap, ab) / dot(ab, ab), 0.0, 1.0)
+    return np.sqrt(dot(sub(ap, scale(s, ab)), sub(ap, scale(s, ab))))
+
+
+@dataclass
+class Crane3dDiagram:
+    """Handles to a built 3-D crane diagram (``build_crane3d_diagram``)."""
+
+    diagram: Diagram
+    crane: Crane3d
+    motion: object
+    feedback: SwingFeedback | None
+    operator: OperatorCommands
+    ship: object
+    plant: object
+    law: object | None
+    delays: dict  # {"luff": DiscreteTimeDelay, "slew": ...} for the planes with a law
+    drives: dict  # {"slew": DrivePorts, "luff": DrivePorts}
+    references: object  # output port [sigma, sigma', sigma'', beta, beta', beta'']
+    hoist: object  # output port [l, l', l'']
+    finest_period: float
+    loggers: dict
+
+    def default_config(self) -> SimulatorConfig:
+        """Error-controlled RK3 at 1e-7, steps at most T/20 (as the planar crane's)."""
+        return simulator_config("runge_kutta3", self.crane.cargo.period / 20, 1e-7)
+
+    def initial_context(self, theta0: float = 0.0, phi0: float = 0.0) -> Context:
+        """The cable at (theta0, phi0) at rest, the delay lines filled with that constant
+        history (as ``parts.fill_delay_line``), the boom on its references at their rates, the
+        rate limiters at the references, and the PIDs' integrators at the torques that hold
+        the boom still (``holding_torques_3d``)."""
+        context = self.diagram.CreateDefaultContext()
+        for plane, delay in self.delays.items():
+            law = getattr(self.feedback, plane)
+            start = theta0 if plane == "luff" else phi0
+            delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
+                0, np.tile([start, 0.0, 0.0], law.delay_steps + 1))
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        # The references depend on the cable's delayed history only, not the plant's state.
+        refs = self.references.Eval(self.references.get_system().GetMyContextFromRoot(context))
+        self.plant.set_state(plant_context, (refs[0], refs[3], theta0, phi0),
+                             (refs[1], refs[4], 0.0, 0.0))
+        l0 = self.hoist.Eval(self.hoist.get_system().GetMyContextFromRoot(context))[0]
+        holding = holding_torques_3d(self.crane, refs[0], refs[3], l0)
+        for axis, index, torque in (("slew", 0, holding[0]), ("luff", 3, holding[1])):
+            drive = self.drives[axis]
+            if drive.limiter is not None:
+                drive.limiter.GetMyMutableContextFromRoot(context).SetContinuousState(
+                    [refs[index]])
+            ki = (self.crane.slew.pid if axis == "slew" else self.crane.crane.pid).ki
+            if ki > 0:
+                drive.pid.GetMyMutableContextFromRoot(context).SetContinuousState(
+                    [float(torque) / ki])
+        return context
+
+    def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor3d:
+        return StrikeMonitor3d(self.crane, self.plant, self.ship_ports, self.hoist, clearance)
+
+    @property
+    def ship_ports(self):
+        return [getattr(self.ship, f"{n}_output") for n in SHIP_PORTS]
+
+    def simulate(self, horizon: float, theta0: float = 0.0, phi0: float = 0.0,
+                 config: SimulatorConfig | None = None, progress=None,
+                 clearance: float = 0.0) -> RunRecord:
+        """Simulate from ``initial_context(theta0, phi0)``; stops at a strike. The record's
+        events give the smallest cargo-to-boom distance and, per drive, the time [s] its rate
+        and its torque were at their limits (``saturation_times``)."""
+        config = self.default_config() if config is None else config
+        context = self.initial_context(theta0, phi0)
+        monitor = self.strike_monitor(clearance)
+        monitor.check_start(context)
+        simulator = run_simulation(self.diagram, context, horizon, config, progress, monitor,
+                                   finest_period=self.finest_period)
+        run = RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
+                                     steps=simulator.get_integrator().get_num_steps_taken(),
+                                     strike_time=monitor.strike_time)
+        run.events.update(saturation_times(run, self.crane))
+        run.events["min_boom_clearance_m"] = min_boom_clearance_3d(run, self.crane)
+        return run
+
+
+def saturation_times(run: RunRecord, crane: Crane3d) -> dict:
+    """Per drive, how long [s] the rate demand and the torque demand exceeded their limits
+    (the logged samples over the limit, times the log period)."""
+    dt = float(np.median(np.diff(run.t))) if run.t.size > 1 else 0.0
+    lim = crane.limits
+    out = {}
+    for axis in ("slew", "luff"):
+        for kind, limit in (("rate", getattr(lim, f"{axis}_rate")),
+                            ("torque", getattr(lim, f"{axis}_torque"))):
+            demand = run[f"{axis}_{kind}_demand"]
+            out[f"{axis}_{kind}_saturated_s"] = float(np.count_nonzero(np.abs(demand) > limit)
+                                                      * dt)
+    return out
+
+
+def min_boom_clearance_3d(run: RunRecord, crane: Crane3d) -> float:
+    """The smallest distance [m] from the cargo's centre to the boom's centre line over the
+    run's samples (from the logged tip, cargo and ship motion)."""
+    b = crane.crane.boom
+    motion = {n: (run[n], run[f"{n}_rate"], run[f"{n}_acceleration"]) for n in SHIP_PORTS}
+    ship = ShipFrame(motion["roll"], motion["pitch"], motion["yaw"], motion["surge"],
+                     motion["sway"], motion["heave"])
+    pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))[0]
+    d = segment_distance((run.cargo_x, run.cargo_y, run.cargo_z), pivot,
+                         (run.tip_x, run.tip_y, run.tip_z))
+    return float(np.min(d))
+
+
+def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None = None,
+                          operator: OperatorCommands | None = None,
+                          log_period: float | None = None, close_loop: bool = True,
+                          rate_limiter_gain: float | None = None) -> Crane3dDiagram:
+    """Wire ship motion, operator, the 3-D crane and (optionally) the two delayed-feedback
+    laws (module docstring).
+
+    ``motion``: anything ``AddShipMotion`` takes. ``feedback=None`` is the uncontrolled crane.
+    ``log_period`` defaults to the laws' sample period, or T/200 uncontrolled.
+    ``close_loop=False`` (with a law) leaves the delay lines out and exports the law's
+    ``delayed_cable`` / ``delayed_out_of_plane`` inputs and the plant's ``cable`` /
+    ``cable_out_of_plane`` outputs, for ``Linearize``. ``rate_limiter_gain`` K [1/s] (default
+    5 w0) pulls a rate-limited reference back onto its target after the limit.
+    """
+    if not isinstance(crane, Crane3d):
+        raise TypeError(f"crane must be a params.Crane3d; got {type(crane).__name__}")
+    operator = OperatorCommands() if operator is None else operator
+    if not close_loop and feedback is None:
+        raise ValueError("close_loop=False needs a feedback law: it opens the loop at the delays")
+    cargo, boom = crane.crane.cargo, crane.crane.boom
+    if log_period is None:
+        log_period = feedback.sample_period if feedback is not None else cargo.period / 200.0
+    gain = 5.0 * cargo.natural_frequency if rate_limiter_gain is None else rate_limiter_gain
+
+    builder = DiagramBuilder()
+    ship = AddShipMotion(builder, motion)
+    slew_cmd = AddOperatorProfile(builder, "operator_slew", crane.slew_angle, operator.slew)
+    luff_cmd = AddOperatorProfile(builder, "operator_luff", boom.luff_angle,
+                                  operator.luff_moves(boom.length))
+    hoist = AddOperatorProfile(builder, "hoist", cargo.cable_length, operator.hoist)
+    plant = builder.AddNamedSystem("crane3d_plant", Crane3dPlant(crane))
+    for name in SHIP_PORTS:
+        builder.Connect(getattr(ship, f"{name}_output"), plant.GetInputPort(name))
+    builder.Connect(hoist, plant.hoist_input)
+
+    law, delays = None, {}
+    if feedback is None:
+        refs = builder.AddNamedSystem("operator_references", Multiplexer([3, 3]))
+        builder.Connect(slew_cmd, refs.get_input_port(0))
+        builder.Connect(luff_cmd, refs.get_input_port(1))
+        references = refs.get_output_port()
+    else:
+        law = builder.AddNamedSystem("swing_feedback_law", SwingFeedbackLaw3d(crane, feedback))
+        for name in SHIP_PORTS:
+            builder.Connect(getattr(ship, f"{name}_output"), law.GetInputPort(name))
+        builder.Connect(hoist, law.hoist_input)
+        builder.Connect(slew_cmd, law.slew_command_input)
+        builder.Connect(luff_cmd, law.luff_command_input)
+        planes = (("luff", plant.cable_output, law.delayed_cable_input, "cable"),
+                  ("slew", plant.cable_out_of_plane_output, law.delayed_out_of_plane_input,
+                   "cable_out_of_plane"))
+        for plane, signal, delayed, export in planes:
+            fb = getattr(feedback, plane)
+            if fb is None:
+                zero = builder.AddNamedSystem(f"{plane}_unused", ConstantVectorSource(np.zeros(3)))
+                builder.Connect(zero.get_output_port(), delayed)
+            elif close_loop:
+                delays[plane] = builder.AddNamedSystem(f"{plane}_delay", DiscreteTimeDelay(
+                    fb.sample_period, fb.delay_steps, 3))
+                builder.Connect(signal, delays[plane].get_input_port())
+                builder.Connect(delays[plane].get_output_port(), delayed)
+            else:
+                builder.ExportInput(delayed, f"delayed_{export}" if plane == "slew"
+                                    else "delayed_cable")
+                builder.ExportOutput(signal, export)
+        references = law.references_output
+    split = builder.AddNamedSystem("references", Demultiplexer([3, 3]))
+    builder.Connect(references, split.get_input_port())
+    lim = crane.limits
+    drives = {
+        "slew": AddDrive(builder, "slew", crane.slew.pid, lim.slew_rate, lim.slew_torque, gain,
+                         split.get_output_port(0), plant.slew_state_output,
+                         plant.slew_torque_input),
+        "luff": AddDrive(builder, "luff", crane.crane.pid, lim.luff_rate, lim.luff_torque, gain,
+                         split.get_output_port(1), plant.boom_state_output,
+                         plant.luff_torque_input)}
+
+    channels = {"cable": (plant.cable_output, CABLE_IN),
+                "cable_out_of_plane": (plant.cable_out_of_plane_output, CABLE_OUT),
+                "slew": (plant.slew_state_output, SLEW), "luff": (plant.boom_state_output, LUFF),
+                "references": (references, REFERENCES), "hoist": (hoist, HOIST),
+                "tip": (plant.tip_output, TIP3), "cargo": (plant.cargo_position_output, CARGO3)}
+    for axis, drive in drives.items():
+        channels[f"{axis}_demands"] = (drive.demand, DEMANDS[axis])
+    units = {"surge": "m", "sway": "m", "heave": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
+    for name in SHIP_PORTS:
+        channels[name] = (getattr(ship, f"{name}_output"), motion_channel(name, units[name]))
+    loggers = AddLoggers(builder, channels, log_period)
+    diagram = builder.Build()
+    diagram.set_name("crane3d")
+    finest = min([log_period] + [getattr(feedback, p).sample_period for p in delays])
+    return Crane3dDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
+                          operator=operator, ship=ship, plant=plant, law=law, delays=delays,
+                          drives=drives, references=references, hoist=hoist,
+                          finest_period=finest, loggers=loggers)

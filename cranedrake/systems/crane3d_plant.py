@@ -1,0 +1,258 @@
+"""The slewing, luffing crane with a spherical cargo pendulum and a hoist, on a ship moving in six
+degrees of freedom: the three-dimensional twin of ``BoomCargoPlant`` (thesis section 6.1's "full
+nonlinear equations of motion", extended to slew and hoisting as the thesis's conclusions ask).
+
+Geometry and coordinates: ``kinematics3d`` (module docstring). Generalized coordinates
+q = (sigma, beta, theta, phi_c): slew, luff, in-plane and out-of-plane cable angles. The ship's
+motion at the crane's station and the cable length l(t) (the hoist, a stiff winch: ASSUMPTION,
+its dynamics are not modelled) are prescribed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from .._scalar import SCALARS
+from ..kinematics import STILL
+from ..kinematics3d import (Y, BoomFrame, CableFrame, ShipFrame, add, cross, dot, pivot_offset,
+                            scale, sub, swing_heading)
+from ..params.crane3d import Crane3d
+
+
+def solve_spd(m, r):
+    """x with M x = r for a symmetric positive-definite M (a list of rows), by Cholesky
+    without pivoting: plain arithmetic and ``np.sqrt``, so it runs on AutoDiffXd too."""
+    n = len(r)
+    c = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1):
+            s = m[i][j] - sum(c[i][k] * c[j][k] for k in range(j))
+            c[i][j] = np.sqrt(s) if i == j else s / c[j][j]
+    y = [0.0] * n
+    for i in range(n):
+        y[i] = (r[i] - sum(c[i][k] * y[k] for k in range(i))) / c[i][i]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        x[i] = (y[i] - sum(c[k][i] * x[k] for k in range(i + 1, n))) / c[i][i]
+    return x
+
+
+def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, crane: Crane3d):
+    """The mass matrix M (4x4, list of rows) and the bias b (4) of the 3-D crane's equations
+    M q'' = [tau_slew, tau_luff, 0, 0] - b, with q = (sigma, beta, theta, phi_c).
+
+    Lagrange's equations for the rheonomic system, written for each body as the projection of
+    its Newton-Euler equations on the partial velocities (d/dt dT/dq' - dT/dq = sum J^T p' for
+    the bodies' momenta p, the same equations):
+
+    * cargo, a point mass m at G = P + l u: M += m J_G^T J_G, b += J_G^T (m (a_G0 + g y) - F),
+      with the linear drag of eq 5.2 on the velocity across the cable,
+      F = -2 mu m (v_G - (v_G . u) u);
+    * boom, mass m_b at its middle, inertia I_c about the axes across it and I_a about its
+      own: M += m_b J_c^T J_c + J_w^T I J_w, b += J_c^T m_b (a_c0 + g y) + J_w^T (I w'_0 +
+      w x I w);
+    * house, inertia I_s about the slew axis a1: M_ss += I_s, b_s += I_s a1 . w'_ship (its
+      weight and the other inertia terms are carried by the pedestal).
+
+    J are the Jacobians of the positions (and angular velocities) in q, and a_0, w'_0 the
+    accelerations with q'' = 0 (kinematics3d). ``ship`` is the ``ShipFrame``, ``yaw`` its yaw
+    triple (for the swing plane's heading), ``hoist`` (l, l', l'').
+    """
+    boom, cargo = crane.crane.boom, crane.crane.cargo
+    L, m_b, i_c = boom.length, boom.mass, boom.inertia
+    i_a, i_s = crane.slew.boom_axial_inertia, crane.slew.house_inertia
+    m, mu, g = cargo.mass, cargo.damping, cargo.gravity
+    sigma, beta, theta, phi = q
+    sigma_d, beta_d, theta_d, phi_d = v
+    l, l_d, l_dd = hoist
+
+    pivot = ship.point(pivot_offset(boom.pivot_distance, boom.pivot_angle))
+    frame = BoomFrame(ship, (sigma, sigma_d), (beta, beta_d))
+    _, _, ac0, jc_s, jc_l = frame.point(pivot, 0.5 * L)
+    _, vp, ap0, jp_s, jp_l = frame.point(pivot, L)
+    chi = swing_heading((sigma, sigma_d, 0.0), yaw)
+    cable = CableFrame((theta, phi, theta_d, phi_d), chi)
+    u = cable.u
+    v_g = add(vp, scale(l_d, u), scale(l, cable.u_dot))
+    a_g0 = add(ap0, scale(l_dd, u), scale(2.0 * l_d, cable.u_dot), scale(l, cable.u_ddot0))
+    j_g = (add(jp_s, scale(l, cable.du_sigma)), jp_l, scale(l, cable.du_theta),
+           scale(l, cable.du_phi))
+    v_perp = sub(v_g, scale(dot(v_g, u), u))
+    # m (a_G0 + g y) - F, the cargo's force balance at q'' = 0.
+    f_g = add(scale(m, a_g0), scale(m * g, Y), scale(2.0 * mu * m, v_perp))
+
+    # The boom's rigid-body terms.
+    e, w = frame.e, frame.omega
+
+    def inertia(x):  # I x = I_a (e . x) e + I_c (x - (e . x) e)
+        ex = dot(e, x)
+        return add(scale(i_a * ex, e), scale(i_c, sub(x, scale(ex, e))))
+
+    j_w = (frame.a1, frame.a2)
+    j_c = (jc_s, jc_l)
+    f_c = add(scale(m_b, ac0), scale(m_b * g, Y))
+    torque0 = add(inertia(frame.omega_dot0), cross(w, inertia(w)))
+
+    mass = [[m * dot(j_g[i], j_g[k]) for k in range(4)] for i in range(4)]
+    bias = [dot(j_g[i], f_g) for i in range(4)]
+    for i in range(2):
+        for k in range(2):
+            mass[i][k] = (mass[i][k] + m_b * dot(j_c[i], j_c[k])
+                          + dot(j_w[i], inertia(j_w[k])))
+        bias[i] = bias[i] + dot(j_c[i], f_c) + dot(j_w[i], torque0)
+    mass[0][0] = mass[0][0] + i_s
+    bias[0] = bias[0] + i_s * dot(frame.a1, ship.omega_dot)
+    return mass, bias
+
+
+def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, crane: Crane3d):
+    """(sigma'', beta'', theta'', phi_c'') of the 3-D crane (``crane3d_terms``).
+
+    ``motion`` is the ship's (surge, sway, heave, roll, pitch, yaw) at the crane's station, each
+    a [value, rate, acceleration] triple in the crane's convention; ``hoist`` (l, l', l'').
+    """
+    surge, sway, heave, roll, pitch, yaw = motion
+    ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+    mass, bias = crane3d_terms(q, v, ship, yaw, hoist, crane)
+    return solve_spd(mass, [slew_torque - bias[0], luff_torque - bias[1], -bias[2], -bias[3]])
+
+
+def holding_torques_3d(crane: Crane3d, slew, luff, l=None):
+    """(tau_slew, tau_luff) [N m] that hold the boom still on a still ship with the cargo
+    hanging at rest below the tip: tau = b_boom - M_bc M_cc^-1 b_cargo (the cargo's rows at
+    rest are zero, so tau = b_boom)."""
+    l = crane.crane.cargo.cable_length if l is None else l
+    _, bias = crane3d_terms((slew, luff, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), ShipFrame(STILL), STILL,
+                            (l, 0.0, 0.0), crane)
+    return bias[0], bias[1]
+
+
+def effective_inertias(crane: Crane3d, slew=None, luff=None):
+    """The inertias the slew and luff torques see with the cargo hanging free at rest [kg m^2]:
+    the Schur complements M_bb - M_bc M_cc^-1 M_cb of the mass matrix, per axis (diagonal)."""
+    slew = crane.slew_angle if slew is None else slew
+    luff = crane.crane.boom.luff_angle if luff is None else luff
+    mass, _ = crane3d_terms((slew, luff, 0.0, 0.0), (0.0,) * 4, ShipFrame(STILL), STILL,
+                            (crane.crane.cargo.cable_length, 0.0, 0.0), crane)
+    m = np.array([[float(x) for x in row] for row in mass])
+    schur = m[:2, :2] - m[:2, 2:] @ np.linalg.solve(m[2:, 2:], m[2:, :2])
+    return float(schur[0, 0]), float(schur[1, 1])
+
+
+#: Input ports of the 3-D plant that carry the ship's motion, in ``crane3d_accelerations``'s order.
+SHIP_PORTS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+
+@TemplateSystem.define("Crane3dPlant_", T_list=SCALARS)
+def Crane3dPlant_(T):
+    class Impl(LeafSystem_[T]):
+        """Four-degree-of-freedom slewing crane (``crane3d_accelerations``).
+
+        Input ports: ``surge``, ``sway``, ``heave``, ``roll``, ``pitch``, ``yaw`` (each
+        [value, rate, acceleration], the ship's motion at the crane's station in the crane's
+        convention), ``hoist`` [l, l', l''] (cable length), ``slew_torque`` [tau_s] and
+        ``luff_torque`` [tau_l] (N m, about the slew axis, positive slewing toward the bow,
+        and the luff axis, positive raising the boom).
+        State: [sigma, beta, theta, phi_c, sigma', beta', theta', phi_c'].
+        Output ports: ``slew_state`` [sigma, sigma'], ``boom_state`` [beta, beta'] (for the
+        servos), ``cable`` [theta, theta', theta''] (in-plane, as the planar plant's),
+        ``cable_out_of_plane`` [phi_c, phi_c', phi_c''], ``tip`` [r_P, v_P] (6),
+        ``cargo_position`` [x, y, z].
+        """
+
+        def _construct(self, crane: Crane3d, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            if not isinstance(crane, Crane3d):
+                raise TypeError(f"crane must be a Crane3d; got {type(crane).__name__}")
+            self.crane = crane
+            self.DeclareContinuousState(4, 4, 0)
+            self.ship_inputs = [self.DeclareVectorInputPort(n, 3) for n in SHIP_PORTS]
+            (self.surge_input, self.sway_input, self.heave_input, self.roll_input,
+             self.pitch_input, self.yaw_input) = self.ship_inputs
+            self.hoist_input = self.DeclareVectorInputPort("hoist", 3)
+            self.slew_torque_input = self.DeclareVectorInputPort("slew_torque", 1)
+            self.luff_torque_input = self.DeclareVectorInputPort("luff_torque", 1)
+            state = {self.xc_ticket()}
+            kinematic = state | {p.ticket() for p in self.ship_inputs} | {
+                self.hoist_input.ticket()}
+            self.slew_state_output = self.DeclareVectorOutputPort(
+                "slew_state", 2, self.CalcSlewState, prerequisites_of_calc=state)
+            self.boom_state_output = self.DeclareVectorOutputPort(
+                "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state)
+            self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
+            self.cable_out_of_plane_output = self.DeclareVectorOutputPort(
+                "cable_out_of_plane", 3, self.CalcCableOutOfPlane)
+            self.tip_output = self.DeclareVectorOutputPort(
+                "tip", 6, self.CalcTip, prerequisites_of_calc=kinematic)
+            self.cargo_position_output = self.DeclareVectorOutputPort(
+                "cargo_position", 3, self.CalcCargoPosition, prerequisites_of_calc=kinematic)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.crane, converter=converter)
+
+        def _motion(self, context):
+            return [p.Eval(context) for p in self.ship_inputs]
+
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            x = context.get_continuous_state_vector().CopyToVector()
+            qdd = crane3d_accelerations(
+                x[0:4], x[4:8], self._motion(context), self.hoist_input.Eval(context),
+                self.slew_torque_input.Eval(context)[0], self.luff_torque_input.Eval(context)[0],
+                self.crane)
+            derivatives.get_mutable_vector().SetFromVector(np.concatenate([x[4:8], qdd]))
+
+        def _x(self, context):
+            return context.get_continuous_state_vector().CopyToVector()
+
+        def CalcSlewState(self, context, output):
+            x = self._x(context)
+            output.SetFromVector(np.array([x[0], x[4]]))
+
+        def CalcBoomState(self, context, output):
+            x = self._x(context)
+            output.SetFromVector(np.array([x[1], x[5]]))
+
+        def CalcCable(self, context, output):
+            x, xd = self._x(context), self.EvalTimeDerivatives(context).CopyToVector()
+            output.SetFromVector(np.array([x[2], x[6], xd[6]]))
+
+        def CalcCableOutOfPlane(self, context, output):
+            x, xd = self._x(context), self.EvalTimeDerivatives(context).CopyToVector()
+            output.SetFromVector(np.array([x[3], x[7], xd[7]]))
+
+        def _frames(self, context):
+            x = self._x(context)
+            surge, sway, heave, roll, pitch, yaw = self._motion(context)
+            ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+            b = self.crane.crane.boom
+            pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))
+            frame = BoomFrame(ship, (x[0], x[4]), (x[1], x[5]))
+            return x, yaw, pivot, frame
+
+        def CalcTip(self, context, output):
+            _, _, pivot, frame = self._frames(context)
+            r, v, _, _, _ = frame.point(pivot, self.crane.crane.boom.length)
+            output.SetFromVector(np.array(list(r) + list(v)))
+
+        def CalcCargoPosition(self, context, output):
+            x, yaw, pivot, frame = self._frames(context)
+            r, _, _, _, _ = frame.point(pivot, self.crane.crane.boom.length)
+            chi = swing_heading((x[0], x[4], 0.0), yaw)
+            u = CableFrame((x[2], x[3], x[6], x[7]), chi).u
+            output.SetFromVector(np.array(add(r, scale(self.hoist_input.Eval(context)[0], u))))
+
+        def cable_angle(self, context):
+            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+            return context.get_continuous_state_vector()[2]
+
+        def set_state(self, context, q, v=(0.0, 0.0, 0.0, 0.0)):
+            """Set q = (sigma, beta, theta, phi_c) and their rates in this system's context."""
+            context.get_mutable_continuous_state_vector().SetFromVector(
+                np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)]))
+
+    return Impl
+
+
+Crane3dPlant = Crane3dPlant_[None]
