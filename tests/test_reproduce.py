@@ -17,7 +17,7 @@ from cranedrake.reference_loop import controlled_crane_rk4
 
 ROOT = Path(__file__).resolve().parents[1]
 SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
-             "sensor_study", "seas")
+             "sensor_study", "seas", "crane3d")
 REQUIRED = {
     "fig2_3": ["max_tilt_at_home_plunge_deg_Rb_0.667"],
     "fig3_2": ["max_error_rad"],
@@ -37,6 +37,10 @@ REQUIRED = {
     "seas": ["hs_recovered_rel_err", "tacs_proxy_roll_period_s",
              "sway_rao_consistency_median_rel_err", "linear_vs_nonlinear_rel_diff",
              "ss4_significant_swing_uncontrolled_deg", "ss4_significant_swing_controlled_deg"],
+    "crane3d": ["planar_reduction_max_diff_rad", "mbp_max_rel_err", "inplane_reduction_pct",
+                "outplane_reduction_pct", "slew_residual_swing_uncontrolled_rad",
+                "slew_residual_swing_controlled_rad", "linear_plane_coupling",
+                "slew_crosscheck_max_root_err_per_s"],
 }
 
 
@@ -130,6 +134,19 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert seas["tacs_proxy_roll_period_s"] == pytest.approx(9.4, abs=0.1)
     assert seas["sway_rao_consistency_median_rel_err"] < 0.01
     assert seas["linear_vs_nonlinear_rel_diff"] < 0.10
+    # The 3-D crane (issue 12): reductions, cross-checks, control of both planes.
+    c3 = s["crane3d"]
+    assert c3["planar_reduction_max_diff_rad"] < 1e-9
+    assert c3["mbp_max_rel_err"] < 1e-9
+    assert c3["linear_plane_coupling"] < 1e-12
+    assert c3["slew_crosscheck_max_root_err_per_s"] < 1e-3
+    assert c3["slew_chart_agreement_pct"] > 90
+    assert c3["inplane_reduction_pct"] > 90 and c3["outplane_reduction_pct"] > 90
+    # The luff law alone leaves the out-of-plane swing large.
+    assert c3["resonant_luff_law_outplane_peak_rad"] > 10 * c3[
+        "resonant_luff_and_slew_laws_outplane_peak_rad"]
+    assert c3["slew_final_swing_controlled_rad"] < 0.5 * c3["slew_final_swing_uncontrolled_rad"]
+    assert c3["hoist_peak_swing_after_rad"] < 2 * c3["hoist_peak_swing_before_rad"]
 
 
 def test_cli_usage_errors_are_one_line(tmp_path, capsys):

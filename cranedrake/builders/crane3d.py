@@ -104,8 +104,9 @@ def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: fl
              torque_port) -> DrivePorts:
     """A servo: ``reference_port`` [x, x', x''] through a rate limiter (when ``rate_limit`` is
     finite: r' = sat(x' + rate_gain (x - r), +-rate_limit), so that r = x while the limit is
-    not reached), a Drake ``PidController`` on [r, r'] against ``state_port`` [x, x'], and a
-    ``Saturation`` of +-``torque_limit`` into ``torque_port``."""
+    not reached), a PID on [r, r'] against ``state_port`` [x, x'] into ``torque_port``: Drake's
+    ``PidController`` without a torque limit, else the same PID with a ``Saturation`` of
+    +-``torque_limit`` and anti-windup (``_AddAntiWindupPid``)."""
     if math.isfinite(rate_limit):
         mix = builder.AddNamedSystem(f"{name}_limiter_input", Multiplexer([3, 1]))
         demand = builder.AddNamedSystem(f"{name}_rate_demand", MatrixGain(
@@ -129,21 +130,55 @@ def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: fl
         rate = builder.AddNamedSystem(f"{name}_rate_demand", MatrixGain(np.array([[0., 1., 0.]])))
         builder.Connect(reference_port, rate.get_input_port())
         desired_port, rate_port = select.get_output_port(), rate.get_output_port()
-    pid = builder.AddNamedSystem(f"{name}_pid", PidController(
-        kp=np.array([gains.kp]), ki=np.array([gains.ki]), kd=np.array([gains.kd])))
-    builder.Connect(desired_port, pid.get_input_port_desired_state())
-    builder.Connect(state_port, pid.get_input_port_estimated_state())
-    torque = pid.get_output_port_control()
-    if math.isfinite(torque_limit):
-        clip = builder.AddNamedSystem(f"{name}_torque_limit", Saturation([-torque_limit],
-                                                                          [torque_limit]))
-        builder.Connect(torque, clip.get_input_port())
-        torque = clip.get_output_port()
-    builder.Connect(torque, torque_port)
+    if not math.isfinite(torque_limit):
+        pid = builder.AddNamedSystem(f"{name}_pid", PidController(
+            kp=np.array([gains.kp]), ki=np.array([gains.ki]), kd=np.array([gains.kd])))
+        builder.Connect(desired_port, pid.get_input_port_desired_state())
+        builder.Connect(state_port, pid.get_input_port_estimated_state())
+        demand_port = pid.get_output_port_control()
+        builder.Connect(demand_port, torque_port)
+    else:
+        pid, demand_port = _AddAntiWindupPid(builder, name, gains, torque_limit, desired_port,
+                                             state_port, torque_port)
     demands = builder.AddNamedSystem(f"{name}_demands", Multiplexer([1, 1]))
     builder.Connect(rate_port, demands.get_input_port(0))
-    builder.Connect(pid.get_output_port_control(), demands.get_input_port(1))
+    builder.Connect(demand_port, demands.get_input_port(1))
     return DrivePorts(pid=pid, limiter=limiter, demand=demands.get_output_port())
+
+
+def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port, state_port,
+                      torque_port):
+    """The PID of Drake's ``PidController`` (u = kp e + ki z + kd e', z' = e), with its torque
+    saturated at +-``torque_limit`` and back-calculation anti-windup, z' = e + (u_sat - u) /
+    (ki T_t), T_t = sqrt(T_i T_d) = sqrt(kd / ki) (the usual choice; sqrt(3) / p for the
+    presets' triple pole p), so that the integrator does not wind up while the torque is at
+    its limit. Returns (the integrator, whose state is z as the PidController's, the demand
+    port u)."""
+    both = builder.AddNamedSystem(f"{name}_pid_input", Multiplexer([2, 2]))
+    builder.Connect(desired_port, both.get_input_port(0))
+    builder.Connect(state_port, both.get_input_port(1))
+    integral = builder.AddNamedSystem(f"{name}_pid", Integrator(1))
+    law = builder.AddNamedSystem(f"{name}_pid_law", Multiplexer([4, 1]))
+    builder.Connect(both.get_output_port(), law.get_input_port(0))
+    builder.Connect(integral.get_output_port(), law.get_input_port(1))
+    u = builder.AddNamedSystem(f"{name}_pid_output", MatrixGain(
+        np.array([[gains.kp, gains.kd, -gains.kp, -gains.kd, gains.ki]])))
+    builder.Connect(law.get_output_port(), u.get_input_port())
+    clip = builder.AddNamedSystem(f"{name}_torque_limit", Saturation([-torque_limit],
+                                                                      [torque_limit]))
+    builder.Connect(u.get_output_port(), clip.get_input_port())
+    builder.Connect(clip.get_output_port(), torque_port)
+    # z' = e + (u_sat - u) / (ki T_t), from [r, r', x, x', z], u and u_sat.
+    back = 0.0 if gains.ki == 0 else 1.0 / (gains.ki * math.sqrt(max(gains.kd, 1e-300) / gains.ki))
+    feed = builder.AddNamedSystem(f"{name}_pid_integrand_input", Multiplexer([5, 1, 1]))
+    builder.Connect(law.get_output_port(), feed.get_input_port(0))
+    builder.Connect(u.get_output_port(), feed.get_input_port(1))
+    builder.Connect(clip.get_output_port(), feed.get_input_port(2))
+    integrand = builder.AddNamedSystem(f"{name}_pid_integrand", MatrixGain(
+        np.array([[1.0, 0.0, -1.0, 0.0, 0.0, -back, back]])))
+    builder.Connect(feed.get_output_port(), integrand.get_input_port())
+    builder.Connect(integrand.get_output_port(), integral.get_input_port())
+    return integral, u.get_output_port()
 
 
 @dataclass
@@ -240,6 +275,9 @@ class Crane3dDiagram:
         rate limiters at the references, and the PIDs' integrators at the torques that hold
         the boom still (``holding_torques_3d``)."""
         context = self.diagram.CreateDefaultContext()
+        if self.diagram.HasInputPort("delayed_swing"):  # the loop opened for linearization
+            self.diagram.GetInputPort("delayed_swing").FixValue(
+                context, [theta0, 0.0, 0.0, phi0, 0.0, 0.0])
         for plane, delay in self.delays.items():
             law = getattr(self.feedback, plane)
             start = theta0 if plane == "luff" else phi0
@@ -327,9 +365,9 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
 
     ``motion``: anything ``AddShipMotion`` takes. ``feedback=None`` is the uncontrolled crane.
     ``log_period`` defaults to the laws' sample period, or T/200 uncontrolled.
-    ``close_loop=False`` (with a law) leaves the delay lines out and exports the law's
-    ``delayed_cable`` / ``delayed_out_of_plane`` inputs and the plant's ``cable`` /
-    ``cable_out_of_plane`` outputs, for ``Linearize``. ``rate_limiter_gain`` K [1/s] (default
+    ``close_loop=False`` (with a law) leaves the delay lines out and exports the law's delayed
+    inputs as one port ``delayed_swing`` [theta, theta', theta'', phi_c, phi_c', phi_c''] and
+    the plant's cable signals as ``swing`` (the same), for ``Linearize``. ``rate_limiter_gain`` K [1/s] (default
     5 w0) pulls a rate-limited reference back onto its target after the limit.
     """
     if not isinstance(crane, Crane3d):
@@ -366,23 +404,26 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
         builder.Connect(hoist, law.hoist_input)
         builder.Connect(slew_cmd, law.slew_command_input)
         builder.Connect(luff_cmd, law.luff_command_input)
-        planes = (("luff", plant.cable_output, law.delayed_cable_input, "cable"),
-                  ("slew", plant.cable_out_of_plane_output, law.delayed_out_of_plane_input,
-                   "cable_out_of_plane"))
-        for plane, signal, delayed, export in planes:
+        planes = (("luff", plant.cable_output, law.delayed_cable_input),
+                  ("slew", plant.cable_out_of_plane_output, law.delayed_out_of_plane_input))
+        if not close_loop:  # one input and one output, [in-plane (3), out-of-plane (3)]
+            opened = builder.AddNamedSystem("delayed_swing", Demultiplexer([3, 3]))
+            swing = builder.AddNamedSystem("swing", Multiplexer([3, 3]))
+            builder.ExportInput(opened.get_input_port(), "delayed_swing")
+            builder.ExportOutput(swing.get_output_port(), "swing")
+        for i, (plane, signal, delayed) in enumerate(planes):
             fb = getattr(feedback, plane)
-            if fb is None:
+            if not close_loop:
+                builder.Connect(opened.get_output_port(i), delayed)
+                builder.Connect(signal, swing.get_input_port(i))
+            elif fb is None:
                 zero = builder.AddNamedSystem(f"{plane}_unused", ConstantVectorSource(np.zeros(3)))
                 builder.Connect(zero.get_output_port(), delayed)
-            elif close_loop:
+            else:
                 delays[plane] = builder.AddNamedSystem(f"{plane}_delay", DiscreteTimeDelay(
                     fb.sample_period, fb.delay_steps, 3))
                 builder.Connect(signal, delays[plane].get_input_port())
                 builder.Connect(delays[plane].get_output_port(), delayed)
-            else:
-                builder.ExportInput(delayed, f"delayed_{export}" if plane == "slew"
-                                    else "delayed_cable")
-                builder.ExportOutput(signal, export)
         references = law.references_output
     split = builder.AddNamedSystem("references", Demultiplexer([3, 3]))
     builder.Connect(references, split.get_input_port())

@@ -27,17 +27,23 @@ FIGURES = {
     "fig6_7": "cranedrake.figures.fig6_7",
     "scale_experiment": "cranedrake.figures.scale_experiment",  # Figs 6.4, 6.6, sensor study
     "seas": "cranedrake.figures.seas_ss4",  # beyond the thesis: sea state 4 on tacs1_proxy
+    # Beyond the thesis: the 3-D crane, two entries (they run in parallel) under "crane3d".
+    "crane3d_checks": "cranedrake.figures.crane3d:checks",
+    "crane3d_cases": "cranedrake.figures.crane3d:cases",
 }
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"scale_experiment": 120, "seas": 80, "fig6_5": 20, "fig6_7": 15,
+COST = {"scale_experiment": 120, "crane3d_cases": 110, "seas": 80, "crane3d_checks": 70,
+        "fig6_5": 20, "fig6_7": 15,
         "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 
 
 def _run_one(name: str, out: str) -> list[FigureResult]:
-    """A module's ``run`` returns one FigureResult or a list of them (one per thesis figure)."""
-    result = import_module(FIGURES[name]).run(out)
+    """An entry is a module (its ``run``) or ``module:function``; it returns one FigureResult
+    or a list of them (one per thesis figure)."""
+    module, _, function = FIGURES[name].partition(":")
+    result = getattr(import_module(module), function or "run")(out)
     return result if isinstance(result, list) else [result]
 
 
@@ -81,9 +87,25 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
                     pool.shutdown(wait=False, cancel_futures=True)
                     raise
         # In the order of FIGURES, whatever order they finished in.
-        results = {r.name: r for name in names for r in by_entry[name]}
+        results = merge([r for name in names for r in by_entry[name]])
         write_summary(stage.path, results)
         write_report(stage.path, results)
+    return results
+
+
+def merge(figure_results: list[FigureResult]) -> dict[str, FigureResult]:
+    """By name; entries that report under one name (``crane3d_checks``, ``crane3d_cases``)
+    are merged: rows and files in order, the longer horizon."""
+    results: dict[str, FigureResult] = {}
+    for r in figure_results:
+        if r.name not in results:
+            results[r.name] = r
+            continue
+        into = results[r.name]
+        into.rows += r.rows
+        into.files += r.files
+        if r.horizon_s is not None:
+            into.horizon_s = max(into.horizon_s or 0.0, r.horizon_s)
     return results
 
 

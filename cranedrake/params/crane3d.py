@@ -148,9 +148,12 @@ TACS_SLEW_RATE = 0.10
 TACS_LUFF_RATE = 0.05
 #: ASSUMPTION: the luff drive's torque, 1.5 times the static moment of boom and cargo at the
 #: nominal luff angle (margin to accelerate the boom); the slew drive's, the torque that holds
-#: boom and cargo slewed across a 5 deg heel (the heel at which ship cranes are usually rated).
+#: boom and cargo slewed across a 5 deg heel (the heel at which ship cranes are usually rated)
+#: plus the torque that accelerates the slewing inertia at 0.2 rad/s^2. A weaker slew drive
+#: lets a swinging cargo drag the boom past its rate limit (the limit is on the command).
 LUFF_TORQUE_OVER_STATIC = 1.5
 SLEW_RATING_HEEL = math.radians(5.0)
+SLEW_RATING_ACCELERATION = 0.2
 
 
 def static_luff_moment(crane: Crane) -> float:
@@ -186,7 +189,8 @@ def slewing(crane: Crane, house_inertia: float, slew_angle: float = 0.0,
         limits = ActuatorLimits(
             luff_rate=TACS_LUFF_RATE, slew_rate=TACS_SLEW_RATE,
             luff_torque=LUFF_TORQUE_OVER_STATIC * static_luff_moment(crane),
-            slew_torque=(b.mass * rho / 2 + c.mass * rho) * c.gravity * math.sin(SLEW_RATING_HEEL))
+            slew_torque=(b.mass * rho / 2 + c.mass * rho) * c.gravity * math.sin(SLEW_RATING_HEEL)
+            + slew_inertia(crane, house_inertia, boom_axial_inertia) * SLEW_RATING_ACCELERATION)
     return Crane3d(crane, Slew(house_inertia, gains, boom_axial_inertia), limits, slew_angle)
 
 

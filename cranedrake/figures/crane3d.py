@@ -1,0 +1,250 @@
+"""Beyond the thesis: the crane in three dimensions (slew and luff, spherical cargo, hoisting).
+
+Two entries of ``reproduce`` (they run in parallel), both reporting under ``crane3d``:
+
+* ``checks``: the 3-D plant against the planar ``BoomCargoPlant`` over Fig 6.5's run (slew
+  fixed, no out-of-plane excitation, constant l; both diagrams on the same fixed RK3 steps of
+  the delay's 0.01 s sample period), and against MultibodyPlant's inverse dynamics; the 3-D
+  loop's linearization (``crane3d_stability``).
+* ``cases``: a resonant sea exciting both planes (roll 1 deg and pitch 1 deg at the pendulum's
+  frequency, a quarter period apart, heave 1 ft at twice it, the boom slewed 45 deg),
+  uncontrolled, with the luff law only, and with both laws; an operator slew of 90 deg in 30 s
+  on a still ship, with and without control; a hoist from 89 ft to 45 ft in 60 s during
+  control in Fig 6.5's sea.
+
+The 3-D cases run the controller at 20 samples/s (h = 0.05 s, tau = 2.5 s = 50 samples, the
+thesis's T-ACS gains k = k_s = 0.05 on both planes), with the actuator limits of
+``params.crane3d``'s presets.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import crane3d_stability, params, stability
+from ..builders import BoomDrive, build_crane_diagram
+from ..builders.crane3d import OperatorCommands, build_crane3d_diagram
+from ..builders.parts import simulator_config
+from ..crane3d_multibody import inverse_dynamics_error
+from ..metrics import peak, reduction_pct
+from ..operator import Move
+from ..params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, SwingFeedback
+from ..seas.ship_motion import MotionComponents
+from ..units import deg, ft
+from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs
+
+#: The 3-D cases' controller: the thesis's T-ACS gains at 20 samples/s.
+LAW_3D = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.05)
+RESONANT_HORIZON = 200.0  # s
+SLEW_START, SLEW_DURATION, SLEW_AFTER = 10.0, 30.0, 100.0  # s
+HOIST_START, HOIST_DURATION, HOIST_HORIZON = 100.0, 60.0, 300.0  # s
+REDUCTION_HORIZON = 600.0  # s, Fig 6.5's run
+
+
+def oblique_resonant_motion(crane) -> ShipMotion:
+    """Roll 1 deg and pitch 1 deg at the pendulum's frequency (pitch a quarter period later),
+    heave 1 ft at twice it."""
+    f0 = crane.cargo.natural_frequency_hz
+    return ShipMotion(roll=Harmonic(deg(1.0), f0), pitch=Harmonic(deg(1.0), f0, math.pi / 2),
+                      heave=Harmonic(ft(1.0), 2 * f0))
+
+
+def still_sea() -> MotionComponents:
+    return MotionComponents(c=np.zeros((6, 1), dtype=complex), omega=np.array([1.0]))
+
+
+def total_swing(run) -> np.ndarray:
+    """The cable's angle from the vertical [rad]: acos(cos theta cos phi_c)."""
+    return np.arccos(np.clip(np.cos(run.theta) * np.cos(run.phi), -1.0, 1.0))
+
+
+def _rms(x) -> float:
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+def checks(out="results") -> FigureResult:
+    out = output_dir(out)
+    result = FigureResult("crane3d", "the crane in three dimensions", REDUCTION_HORIZON)
+    crane3d = params.tacs1_3d(limits=ActuatorLimits())
+    motion = params.tacs1_resonant_motion(crane3d.crane)
+    config = simulator_config("runge_kutta3", params.TACS_CONTROL.sample_period, None)
+    run3 = build_crane3d_diagram(crane3d, motion, SwingFeedback(params.TACS_CONTROL)).simulate(
+        REDUCTION_HORIZON, config=config)
+    run2 = build_crane_diagram(crane3d.crane, motion, params.TACS_CONTROL, BoomDrive.PID) \
+        .simulate(REDUCTION_HORIZON, config=config)
+    mbp = max(inverse_dynamics_error(preset(c, mu), cases=8)
+              for c in (params.tacs1, params.scale_model) for mu in (0.0, 0.3))
+    result.rows += stability_rows(out, result)
+    result.rows += [
+        Row("planar_reduction_max_diff_rad", float(np.max(np.abs(run3.theta - run2.theta))),
+            "rad", note="3-D plant, slew fixed, vs BoomCargoPlant over Fig 6.5's 600 s run"),
+        Row("planar_reduction_max_out_of_plane_rad", float(np.max(np.abs(run3.phi))), "rad"),
+        Row("mbp_max_rel_err", mbp, "", note="vs MultibodyPlant inverse dynamics, 6-DOF ship, "
+            "hoisting, mu 0 and 0.3, T-ACS and scale model"),
+    ]
+    return result
+
+
+#: The slew chart's grid (gains, delays as fractions of the period) and its sample period.
+CHART_GAINS = (-0.5, -0.2, 0.05, 0.2, 0.5)
+CHART_DELAYS_OVER_T = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)
+CHART_SAMPLE_PERIOD = 0.1
+
+
+def stability_rows(out, result) -> list[Row]:
+    """The 3-D loop's linearization: plane coupling, the slew chart (the preset's servo) and its
+    cross-check against eq 5.6 with a stiff slew servo and fine sampling (where the two must
+    meet: the characteristic function is eq 5.6's with (k_s, tau_s + h/2), h/2 the sampled
+    line's mean lag)."""
+    slewed = params.tacs1_3d(slew_angle=deg(45.0))
+    w0, period = slewed.cargo.natural_frequency, slewed.cargo.period
+    linear = crane3d_stability.linearize_open_loop_3d(slewed, SwingFeedback(LAW_3D, LAW_3D))
+    coupling = crane3d_stability.plane_coupling(linear, w0 * np.array([0.3, 1.0, 3.0]))
+    delays = np.array(CHART_DELAYS_OVER_T) * period
+    h = CHART_SAMPLE_PERIOD
+    luff = DelayedFeedback(0.05, round(2.5 / h) * h, h)
+    chart = crane3d_stability.slew_chart(slewed, CHART_GAINS, np.round(delays / h) * h, luff, h)
+    agree = float(np.mean(chart.stable("drake") == chart.stable("eq56")) * 100)
+    stiff = params.slewing(params.tacs1(pole_over_omega0=40.0), params.crane3d.TACS_HOUSE_INERTIA,
+                           deg(45.0), pole_over_omega0=40.0)
+    fine = 0.01
+    check = crane3d_stability.slew_chart(stiff, (-0.3, 0.3), (1.0, 2.5), DelayedFeedback(
+        0.05, 2.5, fine), fine)
+    eq_lag = np.array([[stability.rightmost_root(k, tau + fine / 2, w0, 0.0) for tau in
+                        check.delays] for k in check.gains])
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for label, roots, marker in (("Drake, sampled 3-D loop", chart.drake, "o"),
+                                 ("eq 5.6 with (k_s, tau_s)", chart.eq56, "x")):
+        kk, tt = np.meshgrid(chart.gains, chart.delays / period, indexing="ij")
+        ax.scatter(tt[roots.real < 0], kk[roots.real < 0], marker=marker, color="C2",
+                   label=f"{label}: stable")
+        ax.scatter(tt[roots.real >= 0], kk[roots.real >= 0], marker=marker, color="C3",
+                   label=f"{label}: unstable")
+    ax.set_xlabel("tau_s / T")
+    ax.set_ylabel("slew gain k_s")
+    ax.set_title("Out-of-plane (slew) loop stability, T-ACS boom slewed 45 deg")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    save_figure(fig, out, "crane3d_slew_chart", result, arrays={
+        "gains": chart.gains, "delays": chart.delays, "drake_roots": chart.drake,
+        "eq56_roots": chart.eq56})
+    return [
+        Row("linear_plane_coupling", coupling, "", note="largest |cross| / |direct| transfer of "
+            "the opened 3-D loop, boom slewed 45 deg: the planes decouple"),
+        Row("slew_chart_agreement_pct", agree, "%", note="stable/unstable, Drake's 3-D loop "
+            f"(preset slew servo, h = {h:g} s) vs eq 5.6, {chart.drake.size} points"),
+        Row("slew_chart_max_root_diff_per_s", float(np.max(np.abs(chart.drake - chart.eq56))),
+            "1/s", note="the preset servo's tracking and the sampling move the roots"),
+        Row("slew_crosscheck_max_root_err_per_s", float(np.max(np.abs(check.drake - eq_lag))),
+            "1/s", note="stiff slew servo (poles 40 w0), h = 0.01 s, vs eq 5.6 at tau + h/2"),
+    ]
+
+
+def preset(planar, mu):
+    """A slewing crane from a planar preset with the cargo damping ``mu`` and a boom with
+    inertia about its own axis (1 % of I_c), for the cross-check."""
+    c = planar()
+    c3 = params.slewing(params.Crane(c.boom, params.Cargo(c.cargo.cable_length, mu, c.cargo.mass),
+                                     c.pid), params.crane3d.TACS_HOUSE_INERTIA,
+                        boom_axial_inertia=0.01 * c.boom.inertia)
+    return c3
+
+
+def cases(out="results") -> FigureResult:
+    out = output_dir(out)
+    result = FigureResult("crane3d", "the crane in three dimensions", RESONANT_HORIZON)
+    slewed = params.tacs1_3d(slew_angle=deg(45.0))
+    sea = oblique_resonant_motion(slewed.crane)
+    resonant = {
+        "uncontrolled": build_crane3d_diagram(slewed, sea).simulate(RESONANT_HORIZON),
+        "luff_law": build_crane3d_diagram(slewed, sea, SwingFeedback(LAW_3D)).simulate(
+            RESONANT_HORIZON),
+        "luff_and_slew_laws": build_crane3d_diagram(slewed, sea, SwingFeedback(LAW_3D, LAW_3D))
+        .simulate(RESONANT_HORIZON),
+    }
+    for name, run in resonant.items():
+        result.rows += [
+            Row(f"resonant_{name}_inplane_peak_rad", peak(run.theta), "rad"),
+            Row(f"resonant_{name}_inplane_rms_rad", _rms(run.theta), "rad"),
+            Row(f"resonant_{name}_outplane_peak_rad", peak(run.phi), "rad"),
+            Row(f"resonant_{name}_outplane_rms_rad", _rms(run.phi), "rad"),
+            Row(f"resonant_{name}_strike_time_s", run.strike_time, "s",
+                note="none: no strike in the run"),
+            Row(f"resonant_{name}_slew_torque_saturated_s", run.events["slew_torque_saturated_s"],
+                "s"),
+            Row(f"resonant_{name}_luff_torque_saturated_s", run.events["luff_torque_saturated_s"],
+                "s")]
+    unc, both = resonant["uncontrolled"], resonant["luff_and_slew_laws"]
+    result.rows += [
+        Row("inplane_reduction_pct", reduction_pct(peak(unc.theta), peak(both.theta)), "%",
+            note="peak, luff and slew laws vs uncontrolled (up to the uncontrolled strike)"),
+        Row("outplane_reduction_pct", reduction_pct(peak(unc.phi), peak(both.phi)), "%")]
+
+    crane = params.tacs1_3d()
+    move = OperatorCommands(slew=(Move(SLEW_START, SLEW_DURATION, math.pi / 2),))
+    horizon = SLEW_START + SLEW_DURATION + SLEW_AFTER
+    slews = {name: build_crane3d_diagram(crane, still_sea(), fb, move).simulate(horizon)
+             for name, fb in (("uncontrolled", None),
+                              ("controlled", SwingFeedback(LAW_3D, LAW_3D)))}
+    after = {name: total_swing(run)[run.t >= SLEW_START + SLEW_DURATION]
+             for name, run in slews.items()}
+    last = {name: total_swing(run)[run.t >= horizon - 2 * crane.cargo.period]
+            for name, run in slews.items()}
+    result.rows += [
+        Row("slew_residual_swing_uncontrolled_rad", float(np.max(after["uncontrolled"])), "rad",
+            note=f"largest swing in the {SLEW_AFTER:g} s after a 90 deg slew in 30 s"),
+        Row("slew_residual_swing_controlled_rad", float(np.max(after["controlled"])), "rad"),
+        Row("slew_final_swing_uncontrolled_rad", float(np.max(last["uncontrolled"])), "rad",
+            note="over the last two periods"),
+        Row("slew_final_swing_controlled_rad", float(np.max(last["controlled"])), "rad"),
+        Row("slew_rate_saturated_s", slews["controlled"].events["slew_rate_saturated_s"], "s",
+            note=f"at the slew limit {crane.limits.slew_rate:g} rad/s")]
+
+    hoist = OperatorCommands(hoist=(Move(HOIST_START, HOIST_DURATION, ft(45.0)),))
+    hoisted = build_crane3d_diagram(crane, params.tacs1_resonant_motion(crane.crane),
+                                    SwingFeedback(LAW_3D, LAW_3D), hoist).simulate(HOIST_HORIZON)
+    windows = {"before": hoisted.t < HOIST_START,
+               "during": (hoisted.t >= HOIST_START) & (hoisted.t < HOIST_START + HOIST_DURATION),
+               "after": hoisted.t >= HOIST_START + HOIST_DURATION}
+    result.rows += [Row(f"hoist_peak_swing_{w}_rad", float(np.max(total_swing(hoisted)[m])),
+                        "rad", note="89 ft to 45 ft in 60 s under control" if w == "before" else "")
+                    for w, m in windows.items()]
+
+    fig, axes = plt.subplots(4, 1, figsize=(9, 11))
+    for name, run in resonant.items():
+        axes[0].plot(run.t, run.theta, lw=0.8, label=name)
+        axes[1].plot(run.t, run.phi, lw=0.8, label=name)
+    axes[0].set_ylabel("theta [rad]")
+    axes[1].set_ylabel("phi_c [rad]")
+    axes[0].set_title("(a) in-plane swing, resonant oblique sea, boom slewed 45 deg")
+    axes[1].set_title("(b) out-of-plane swing")
+    axes[0].legend(loc="upper left", fontsize=8)
+    for name, run in slews.items():
+        axes[2].plot(run.t, total_swing(run), lw=0.8, label=name)
+    axes[2].set_title("(c) swing from the vertical, operator slew 90 deg in 30 s")
+    axes[2].set_ylabel("swing [rad]")
+    axes[2].legend(loc="upper right", fontsize=8)
+    axes[3].plot(hoisted.t, hoisted.theta, lw=0.8, label="theta")
+    axes[3].plot(hoisted.t, hoisted.phi, lw=0.8, label="phi_c")
+    twin = axes[3].twinx()
+    twin.plot(hoisted.t, hoisted.l, "k--", lw=0.8)
+    twin.set_ylabel("l [m] (dashed)")
+    axes[3].set_title("(d) hoist 89 ft to 45 ft under control, Fig 6.5's sea")
+    axes[3].set_ylabel("angle [rad]")
+    axes[3].legend(loc="upper left", fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("time [s]")
+    fig.tight_layout()
+    save_figure(fig, out, "crane3d", result)
+    runs = {f"resonant_{k}": v for k, v in resonant.items()}
+    runs.update({f"slew_{k}": v for k, v in slews.items()})
+    runs["hoist"] = hoisted
+    save_runs(out, "crane3d", runs, result, csv=False)
+    return result
+
+
+def run(out="results") -> list[FigureResult]:
+    return [checks(out), cases(out)]
