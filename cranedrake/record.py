@@ -142,7 +142,7 @@ class RunRecord:
     def summary(self) -> dict:
         """Statistics of a crane run: peak, significant (2 sigma) and RMS cable angle, the
         boom's travel and peak rate, the horizon, and the strike time when the cargo struck
-        the boom."""
+        the boom; for the 3-D crane also the out-of-plane angle's and the slew's."""
         out = {"peak_cable_angle_rad": peak(self.theta),
                "significant_cable_angle_rad": float(2.0 * np.std(self.theta)),
                "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta ** 2))),
@@ -150,6 +150,12 @@ class RunRecord:
                "boom_peak_rate_rad_s": peak(self.beta_dot),
                "horizon_s": float(self.horizon),
                "simulated_to_s": float(self.t[-1])}
+        if "phi" in self.signals:  # the crane in three dimensions
+            out.update({"peak_out_of_plane_angle_rad": peak(self.phi),
+                        "significant_out_of_plane_angle_rad": float(2.0 * np.std(self.phi)),
+                        "rms_out_of_plane_angle_rad": float(np.sqrt(np.mean(self.phi ** 2))),
+                        "slew_travel_rad": float(np.ptp(self.sigma)),
+                        "slew_peak_rate_rad_s": peak(self.sigma_dot)})
         if self.strike_time is not None:
             out["strike_time_s"] = float(self.strike_time)
         out.update(self.events)

@@ -49,6 +49,17 @@ everything is SI as elsewhere. Every key:
       friction_Nm: 2.0
     horizon_s: 600
     initial_cable_angle_deg: 0
+    crane3d:                           # optional: the crane in three dimensions (params.Crane3d)
+      slew_angle_deg: 45               # the boom's starting slew from outboard, + toward the bow
+      house_inertia_kg_m2: null        # null: the preset's (ASSUMPTION, params.crane3d)
+      limits: {unlimited: false, luff_rate_rad_s: 0.05, luff_torque_Nm: null,
+               slew_rate_rad_s: 0.10, slew_torque_Nm: null}    # null: the preset's
+      slew_controller: {gain: 0.05, delay_s: 2.5}   # out-of-plane law, at the controller's period
+      operator:                        # S-curve moves (cranedrake.operator)
+        slew:  [{start_s: 10, duration_s: 30, target_deg: 90}]
+        luff:  [{start_s: 50, duration_s: 20, radius_m: 25}]
+        hoist: [{start_s: 80, duration_s: 60, cable_length_m: 13.7}]
+      initial_out_of_plane_angle_deg: 0
     outputs: {csv: true, npz: true, figures: true}
 
 Where the values come from: the schema only reads the file. Its defaults are the parameter
@@ -77,6 +88,8 @@ from . import params
 from . import seas
 from .seas.ship_motion import crane_motion
 from .builders import BoomDrive
+from .builders.crane3d import OperatorCommands
+from .operator import Move
 from .outputs import check_stem
 from .params import excerpt, require
 from .units import deg
@@ -180,6 +193,55 @@ class SensorsSpec:
 
 
 @dataclass
+class MoveSpec:
+    """One operator move: start and duration [s] and the target (its key names the axis's
+    unit: ``target_deg`` for a slew, ``radius_m`` for a luff, ``cable_length_m`` for a hoist)."""
+
+    start_s: float | None = _required("a start time [s]")
+    duration_s: float | None = _required("a duration [s]")
+    target_deg: float | None = None
+    radius_m: float | None = None
+    cable_length_m: float | None = None
+
+
+@dataclass
+class OperatorSpec:
+    slew: list[MoveSpec] = field(default_factory=list)
+    luff: list[MoveSpec] = field(default_factory=list)
+    hoist: list[MoveSpec] = field(default_factory=list)
+
+
+@dataclass
+class LimitsSpec:
+    """Drive limits; null keeps the preset's (``params.crane3d``), a key ``unlimited: true``
+    removes them all."""
+
+    unlimited: bool = False
+    luff_rate_rad_s: float | None = None
+    luff_torque_Nm: float | None = None
+    slew_rate_rad_s: float | None = None
+    slew_torque_Nm: float | None = None
+
+
+@dataclass
+class SlewControllerSpec:
+    gain: float | None = _required("a slew gain k_s, |k_s| < 1")
+    delay_s: float | None = _required("a delay tau_s [s]")
+
+
+@dataclass
+class Crane3dSpec:
+    """The crane in three dimensions (``params.Crane3d``): the preset crane slewing."""
+
+    slew_angle_deg: float = 0.0
+    house_inertia_kg_m2: float | None = None
+    limits: LimitsSpec | None = None
+    slew_controller: SlewControllerSpec | None = None
+    operator: OperatorSpec | None = None
+    initial_out_of_plane_angle_deg: float = 0.0
+
+
+@dataclass
 class Outputs:
     """Which of a run's files to write (the file's ``outputs`` section, and the scenario's)."""
 
@@ -202,6 +264,7 @@ class ScenarioFile:
     sensors: SensorsSpec | None = None
     horizon_s: float | None = _required("a horizon [s]")
     initial_cable_angle_deg: float = 0.0
+    crane3d: Crane3dSpec | None = None
     outputs: Outputs = field(default_factory=Outputs)
 
 
@@ -231,6 +294,11 @@ class Scenario:
     theta0: float
     outputs: Outputs = field(default_factory=Outputs)
     source: str = ""
+    #: The crane in three dimensions (a ``crane3d`` section), its laws, operator and phi_c(0).
+    crane3d: params.Crane3d | None = None
+    swing: params.SwingFeedback | None = None
+    operator: object = None  # builders.crane3d.OperatorCommands
+    phi0: float = 0.0
 
     def __post_init__(self):
         require(math.isfinite(self.horizon) and 0 < self.horizon <= self.MAX_HORIZON,
@@ -240,8 +308,8 @@ class Scenario:
 
     def uncontrolled(self) -> "Scenario":
         """The same scenario without the controller (the reference for the reduction)."""
-        boom = BoomDrive.PID if self.platform else BoomDrive.FIXED
-        return replace(self, feedback=None, boom=boom)
+        boom = BoomDrive.PID if self.platform or self.crane3d else BoomDrive.FIXED
+        return replace(self, feedback=None, boom=boom, swing=None)
 
 
 # ---------------------------------------------------------------------------------------
@@ -295,6 +363,14 @@ def check_schema(data, schema, path: str = "") -> None:
             continue
         if dataclasses.is_dataclass(kind):
             check_schema(value, kind, where)
+            continue
+        item = (typing.get_args(kind) or (None,))[0]
+        if typing.get_origin(kind) is list and dataclasses.is_dataclass(item):  # sections
+            if not isinstance(value, list):
+                raise ScenarioError(f"{where}: expected a list of sections; got "
+                                    f"{excerpt(value)}")
+            for i, entry in enumerate(value):
+                check_schema(entry, item, f"{where}[{i}]")
             continue
         kind = typing.get_origin(kind) or kind
         ok = {float: _is_number(value), int: isinstance(value, int) and not isinstance(value, bool),
@@ -453,6 +529,51 @@ def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
                               friction=spec.friction_Nm, control_period=period)
 
 
+def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
+    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
+    house = (params.crane3d.TACS_HOUSE_INERTIA if spec.house_inertia_kg_m2 is None
+             else spec.house_inertia_kg_m2)
+    with _section("crane3d", spec, {"house_inertia": "house_inertia_kg_m2",
+                                    "slew_angle": "slew_angle_deg"}):
+        slewing = params.slewing(crane, house, deg(spec.slew_angle_deg))
+    limits = slewing.limits
+    if spec.limits is not None:
+        lim = spec.limits
+        keys = {"luff_rate": "luff_rate_rad_s", "luff_torque": "luff_torque_Nm",
+                "slew_rate": "slew_rate_rad_s", "slew_torque": "slew_torque_Nm"}
+        with _section("crane3d.limits", lim, keys):
+            limits = params.ActuatorLimits() if lim.unlimited else params.ActuatorLimits(**{
+                f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
+                for f, k in keys.items()})
+    crane3d = params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
+    slew_law = None
+    if spec.slew_controller is not None:
+        period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period
+        with _section("crane3d.slew_controller", spec.slew_controller,
+                      {"gain": "gain", "delay": "delay_s"}):
+            slew_law = params.DelayedFeedback(spec.slew_controller.gain,
+                                              spec.slew_controller.delay_s, period)
+    swing = None if feedback is None and slew_law is None else params.SwingFeedback(
+        feedback, slew_law)
+    op = spec.operator or OperatorSpec()
+    moves = {}
+    for axis, key, convert in (("slew", "target_deg", deg), ("luff", "radius_m", float),
+                               ("hoist", "cable_length_m", float)):
+        out = []
+        for i, m in enumerate(getattr(op, axis)):
+            where = f"crane3d.operator.{axis}[{i}]"
+            if getattr(m, key) is None:
+                raise ScenarioError(f"{where}.{key}: missing; a {axis} move needs {key}")
+            with _section(where, m, {"start": "start_s", "duration": "duration_s",
+                                     "target": key}):
+                out.append(Move(m.start_s, m.duration_s, convert(getattr(m, key))))
+        moves[axis] = tuple(out)
+    with _section("crane3d.operator", op, {"slew": "slew", "luff": "luff", "hoist": "hoist"}):
+        commands = OperatorCommands(**moves)
+        commands.luff_moves(crane.boom.length)
+    return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg)
+
+
 def _name(text: str) -> str:
     try:
         return check_stem(text.strip())
@@ -468,7 +589,8 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     folder = Path(source).parent if source else Path(".")
     motion = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
     feedback = _feedback(spec.controller)
-    default_boom = "pid" if (feedback is not None or spec.platform) else "fixed"
+    default_boom = ("pid" if (feedback is not None or spec.platform or spec.crane3d is not None)
+                    else "fixed")
     boom = BoomDrive(spec.boom or default_boom)
     if feedback is not None and boom is BoomDrive.FIXED:
         raise ScenarioError("boom: fixed cannot follow a controller; choose ideal or pid")
@@ -476,6 +598,15 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         raise ScenarioError("boom: ideal needs a controller to follow; choose fixed or pid")
     if spec.platform and boom is not BoomDrive.PID:
         raise ScenarioError("boom: on the platform the boom is driven by its servo; use pid")
+    three_d = None
+    if spec.crane3d is not None:
+        if spec.platform:
+            raise ScenarioError("crane3d: the scale experiment's platform carries the planar "
+                                "crane only; remove platform or crane3d")
+        if boom is not BoomDrive.PID:
+            raise ScenarioError("boom: the 3-D crane's boom is always on its servos; use pid "
+                                "(or leave boom out)")
+        three_d = _crane3d(spec.crane3d, crane, feedback)
     if spec.sensors is not None and not spec.platform:
         raise ScenarioError("sensors: only used with platform: true (the scale experiment)")
     sensors = None
@@ -490,7 +621,9 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,
                         platform=spec.platform, sensors=sensors, horizon=spec.horizon_s,
                         theta0=deg(spec.initial_cable_angle_deg), outputs=spec.outputs,
-                        source=source)
+                        source=source, **({} if three_d is None else dict(
+                            crane3d=three_d[0], swing=three_d[1], operator=three_d[2],
+                            phi0=three_d[3])))
 
 
 def parse_scenario(data, source: str = "") -> Scenario:

@@ -14,6 +14,7 @@ import json
 import numpy as np
 
 from .builders import build_crane_diagram, build_scale_experiment
+from .builders.crane3d import build_crane3d_diagram
 from .figures._common import plot_cable_and_boom, plt
 from .metrics import peak, reduction_pct
 from .outputs import save_npz, save_png, staged, write_text
@@ -24,6 +25,11 @@ from .seas.ship_motion import MotionComponents, significant
 
 def run_once(scenario: Scenario, progress=None) -> RunRecord:
     """Simulate a scenario; returns its ``RunRecord`` (which stops at a strike)."""
+    if scenario.crane3d is not None:
+        handles = build_crane3d_diagram(scenario.crane3d, scenario.motion, scenario.swing,
+                                        scenario.operator)
+        return handles.simulate(scenario.horizon, theta0=scenario.theta0, phi0=scenario.phi0,
+                                progress=progress)
     if scenario.platform:
         handles = build_scale_experiment(scenario.crane, scenario.motion, scenario.feedback,
                                          scenario.sensors)
@@ -65,7 +71,7 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
     Returns the summary; ``summary["files"]`` lists the files written."""
     series = run_once(scenario, progress)
     reference = None
-    if scenario.feedback is not None:
+    if scenario.feedback is not None or scenario.swing is not None:
         echo(f"{scenario.name}: the same scenario uncontrolled, for the reduction")
         reference = run_once(scenario.uncontrolled(), progress)
     summary = summarize(series, reference)
@@ -86,7 +92,7 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
 
 
 def _plot(scenario, series, reference, path):
-    label = "controlled" if scenario.feedback else "uncontrolled"
+    label = "controlled" if scenario.feedback or scenario.swing else "uncontrolled"
     fig = plot_cable_and_boom(series, reference, f"{scenario.name} ({scenario.source})", label)
     save_png(path, fig, dpi=110)
     plt.close(fig)

@@ -2,6 +2,7 @@
 named error; the `simulate` and `stability` commands."""
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -96,3 +97,30 @@ def test_stability_command(tmp_path, capsys):
     assert main(["stability", "--length", "1.015", "--damping", "0.01", "--out",
                  str(tmp_path)]) == 0
     assert (tmp_path / "stability_chart.png").exists()
+
+
+def test_3d_scenario_loads_and_runs(tmp_path):
+    """The 3-D example scenario: the crane3d section reaches Crane3d, both laws and the
+    operator; a shortened run reports both planes, and bad 3-D keys name themselves."""
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "tacs_3d_oblique_slew.yaml"
+    scenario = load_scenario(path)
+    assert scenario.crane3d.slew_angle == pytest.approx(math.radians(45))
+    assert scenario.swing.slew.gain == 0.05 and scenario.swing.luff.delay == 2.5
+    assert scenario.operator.slew[0].target == 0.0
+    assert scenario.operator.hoist[0].target == pytest.approx(13.716)
+    data = yaml.safe_load(path.read_text())
+    data["horizon_s"] = 20.0
+    data["outputs"] = {"csv": False, "npz": False, "figures": False}
+    summary = run_scenario(parse_scenario(data, str(path)), tmp_path, echo=lambda *_: None)
+    assert "peak_out_of_plane_angle_rad" in summary and "slew_rate_saturated_s" in summary
+    assert summary["peak_reduction_pct"] is not None
+    for change, match in (({"slew_controller": {"gain": 1.5, "delay_s": 2.5}},
+                           "crane3d.slew_controller.gain"),
+                          ({"limits": {"slew_rate_rad_s": -1.0}}, "crane3d.limits.slew_rate_rad_s"),
+                          ({"operator": {"hoist": [{"start_s": 0, "duration_s": 10}]}},
+                           "cable_length_m: missing"),
+                          ({"slew_angle_deg": 270}, "crane3d.slew_angle_deg")):
+        bad = yaml.safe_load(path.read_text())
+        bad["crane3d"].update(change)
+        with pytest.raises(ScenarioError, match=match.replace("[", r"\[")):
+            parse_scenario(bad, str(path))
