@@ -5,7 +5,8 @@ the pictures of the diagrams (Drake's ``GetGraphvizString``, rendered to SVG whe
 ``dot`` is installed, shown as source otherwise), and links to the animations.
 
 ``crane_animation`` records a crane run (ship, boom, cable and cargo) in Meshcat and saves it
-as one self-contained HTML file (``Meshcat.StaticHtml``).
+as one self-contained HTML file (``Meshcat.StaticHtml``); ``crane3d_animation`` the same for
+the crane in three dimensions.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 from pydrake.geometry import Box, Rgba, Sphere, StartMeshcat
 from pydrake.math import RigidTransform, RotationMatrix
 
-from . import params
+from . import kinematics3d, params
 from .builders import BoomDrive, build_crane_diagram, build_platform_diagram
 from .kinematics import pivot_motion
 from .outputs import write_text
@@ -80,6 +81,83 @@ def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path
     return write_text(path, page)
 
 
+#: The 3-D crane's axes (x outboard, y up, z aft) in Meshcat's (z up): a quarter turn about x.
+_CRANE_TO_MESHCAT = RotationMatrix.MakeXRotation(np.pi / 2)
+
+
+def _pose(rotation: np.ndarray, position) -> RigidTransform:
+    """A pose of the crane's axes in Meshcat's."""
+    m = _CRANE_TO_MESHCAT.matrix()
+    return RigidTransform(RotationMatrix(m @ rotation @ m.T), m @ np.asarray(position))
+
+
+def crane3d_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path:
+    """Save a Meshcat animation of a 3-D crane's ``RunRecord`` (``build_crane3d_diagram``):
+    the ship rolling, pitching, yawing and heaving, the boom slewing and luffing, the cable
+    (its length following the hoist) and the cargo swinging in both planes, over a translucent
+    sea surface at the station's mean height; returns the file's path."""
+    b, c = crane.crane.boom, crane.crane.cargo
+    meshcat = StartMeshcat()
+    meshcat.Delete()
+    beam = 2 * b.pivot_distance * np.cos(b.pivot_angle) + 5.0
+    depth = 0.6 * b.pivot_distance * np.sin(b.pivot_angle)
+    reach = b.length + c.cable_length
+    meshcat.SetObject("sea", Box(6 * reach, 6 * reach, 0.01 * reach), Rgba(0.1, 0.3, 0.6, 0.35))
+    meshcat.SetTransform("sea", RigidTransform([0.0, 0.0, -0.3 * depth]))
+    # Children are placed in their parent's (Meshcat) axes: the hull 4 beams long along y.
+    meshcat.SetObject("ship/hull", Box(beam, 4 * beam, depth), Rgba(0.45, 0.5, 0.6, 1.0))
+    meshcat.SetTransform("ship/hull", RigidTransform([0.0, 0.0, -0.5 * depth]))
+    px0, py0 = b.pivot_distance * np.cos(b.pivot_angle), b.pivot_distance * np.sin(b.pivot_angle)
+    meshcat.SetObject("ship/pedestal", Box(0.1 * b.length, 0.1 * b.length, py0),
+                      Rgba(0.6, 0.6, 0.65, 1.0))
+    meshcat.SetTransform("ship/pedestal", RigidTransform([px0, 0.0, py0 / 2]))
+    meshcat.SetObject("boom/beam", Box(b.length, 0.02 * b.length, 0.02 * b.length),
+                      Rgba(0.9, 0.6, 0.1, 1.0))
+    meshcat.SetTransform("boom/beam", RigidTransform([b.length / 2, 0.0, 0.0]))
+    # The cable as segments (Meshcat's recordings cannot scale): as the hoist shortens it, they
+    # overlap.
+    segments, longest = 12, float(np.max(run.l))
+    for i in range(segments):
+        meshcat.SetObject(f"cable/{i}", Box(0.004 * longest, 0.004 * longest, longest / segments),
+                          Rgba(0.1, 0.1, 0.1, 1.0))
+    size = 0.08 * c.cable_length
+    meshcat.SetObject("cargo", Box(size, 2.5 * size, size), Rgba(0.2, 0.6, 0.3, 1.0))
+    meshcat.SetProperty("/Grid", "visible", False)
+    meshcat.SetProperty("/Cameras/default/rotated/<object>", "far", 50.0 * reach)
+    meshcat.SetCameraPose(np.array([px0 + 1.2 * reach, -1.2 * reach, 0.8 * reach]),
+                          np.array([px0 + 0.4 * b.length, 0.0, 0.0]))
+    t = np.arange(0.0, run.t[-1], 1.0 / fps)
+    sample = {name: np.interp(t, run.t, run[name]) for name in (
+        "roll", "pitch", "yaw", "surge", "sway", "heave", "sigma", "beta", "theta", "phi", "l",
+        "tip_x", "tip_y", "tip_z")}
+    meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
+    for k, tk in enumerate(t):
+        v = {name: x[k] for name, x in sample.items()}
+        ship = kinematics3d.ShipFrame((v["roll"], 0, 0), (v["pitch"], 0, 0), (v["yaw"], 0, 0),
+                                      (v["surge"], 0, 0), (v["sway"], 0, 0), (v["heave"], 0, 0))
+        rotation = np.array(ship.columns).T
+        meshcat.SetTransform("ship", _pose(rotation, ship.r), tk)
+        pivot = ship.point(kinematics3d.pivot_offset(b.pivot_distance, b.pivot_angle))[0]
+        boom = (rotation @ RotationMatrix.MakeYRotation(v["sigma"]).matrix()
+                @ RotationMatrix.MakeZRotation(v["beta"]).matrix())
+        meshcat.SetTransform("boom", _pose(boom, pivot), tk)
+        tip = np.array([v["tip_x"], v["tip_y"], v["tip_z"]])
+        u = np.array(kinematics3d.cable_direction(v["theta"], v["phi"], v["sigma"] - v["yaw"]))
+        along = _CRANE_TO_MESHCAT.matrix() @ u
+        cable = RotationMatrix.MakeFromOneVector(along, 2)
+        for i in range(segments):
+            middle = _CRANE_TO_MESHCAT.matrix() @ (tip + (i + 0.5) / segments * v["l"] * u)
+            meshcat.SetTransform(f"cable/{i}", RigidTransform(cable, middle), tk)
+        meshcat.SetTransform("cargo", RigidTransform(
+            _CRANE_TO_MESHCAT.matrix() @ (tip + v["l"] * u)), tk)
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    page = meshcat.StaticHtml()
+    if title:
+        page = page.replace("<title>MeshCat</title>", f"<title>{html.escape(title)}</title>", 1)
+    return write_text(path, page)
+
+
 def diagram_picture(diagram, out: Path, stem: str) -> str:
     """HTML for a diagram's picture: an SVG rendered by ``dot`` if it is installed, else the
     Graphviz source."""
@@ -123,7 +201,10 @@ def write_report(out, results: dict) -> Path:
              "Data: <a href=\"summary.json\">summary.json</a>, "
              "<a href=\"summary.md\">summary.md</a>.</p>"]
     animations = [p for p in ("animation_tacs_uncontrolled.html",
-                              "animation_tacs_controlled.html") if (out / p).exists()]
+                              "animation_tacs_controlled.html",
+                              "animation_crane3d_uncontrolled.html",
+                              "animation_crane3d_controlled.html",
+                              "animation_crane3d_slew.html") if (out / p).exists()]
     if animations:
         parts.append("<h2>3D animations</h2><ul>" + "".join(
             f"<li><a href=\"{a}\">{a.replace('animation_', '').replace('.html', '')}</a></li>"

@@ -231,3 +231,34 @@ def test_bad_3d_parameters():
         SwingFeedback(None, None)
     with pytest.raises(ParameterError, match="hoist target"):
         OperatorCommands(hoist=(Move(0.0, 1.0, 0.01),))
+
+
+def test_scheduled_delay_line_is_drakes_delay_at_constant_length_and_follows_the_hoist():
+    from pydrake.systems.analysis import Simulator as Sim
+    from pydrake.systems.primitives import DiscreteTimeDelay, LogVectorOutput, Sine
+
+    from cranedrake.systems import ScheduledDelayLine, scheduled_steps
+
+    def run(length, steps=10):
+        builder = DiagramBuilder()
+        source = builder.AddSystem(Sine([1.0] * 3, [1.3] * 3, [0.2] * 3, True))
+        drake = builder.AddSystem(DiscreteTimeDelay(0.05, steps, 3))
+        line = builder.AddSystem(ScheduledDelayLine(0.05, 10, 27.0, 30, 3))
+        hoist = builder.AddSystem(ConstantVectorSource([length, 0.0, 0.0]))
+        builder.Connect(source.get_output_port(0), drake.get_input_port())
+        builder.Connect(source.get_output_port(0), line.signal_input)
+        builder.Connect(hoist.get_output_port(), line.hoist_input)
+        logs = [LogVectorOutput(p, builder, 0.01) for p in (drake.get_output_port(),
+                                                            line.delayed_output)]
+        simulator = Sim(builder.Build())
+        simulator.AdvanceTo(3.0)
+        return [log.FindLog(simulator.get_context()) for log in logs]
+
+    drake, line = run(27.0)
+    assert np.array_equal(drake.data(), line.data())
+    # A quarter of the length, half the period: half the delay, Drake's delay of 5 samples.
+    assert scheduled_steps(27.0 / 4, 27.0, 10, 30) == 5
+    drake5, quarter = run(27.0 / 4, steps=5)
+    late = quarter.sample_times() > 0.6  # after both lines have filled with samples
+    assert np.array_equal(drake5.data()[:, late], quarter.data()[:, late])
+    assert ScheduledDelayLine(0.05, 10, 27.0, 30, 3).ToAutoDiffXd() is not None

@@ -7,7 +7,9 @@
       └───────────────────────────────────────────────────────────────────► (eqs 5.4, 5.12-5.14 in 3-D)
     operator: TrajectorySources of S-curves for the slew heading, the luff angle and the hoist
 
-Without a law the drives follow the operator's commands (the uncontrolled crane: the boom is held
+While the hoist moves, the delay lines are ``ScheduledDelayLine``s, tau(t) = tau sqrt(l(t) / l_0),
+unless ``SwingFeedback.scale_delay_with_period`` is False. Without a law the drives follow the
+operator's commands (the uncontrolled crane: the boom is held
 on the deck at the commanded slew and luff by its servos). The limits (``params.ActuatorLimits``)
 are Drake primitives: a rate limiter (r' = sat(x' + K (x - r), +-w_max), an ``Integrator`` and a
 ``Saturation``) between each reference and its PID, and a ``Saturation`` on each PID's torque.
@@ -33,6 +35,7 @@ from ..params._checks import require
 from ..params.crane3d import Crane3d, SwingFeedback
 from ..record import Channel, RunRecord
 from ..systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
+from ..systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
 from ..systems.swing_feedback3d import SwingFeedbackLaw3d
 from .parts import AddLoggers, AddShipMotion, motion_channel, run_simulation, simulator_config
 
@@ -255,10 +258,11 @@ class Crane3dDiagram:
     motion: object
     feedback: SwingFeedback | None
     operator: OperatorCommands
-    ship: object
+    ship: object  # ShipMotionPorts
     plant: object
     law: object | None
-    delays: dict  # {"luff": DiscreteTimeDelay, "slew": ...} for the planes with a law
+    delays: dict  # {"luff": ..., "slew": ...}: DiscreteTimeDelay, or ScheduledDelayLine when
+    #               the hoist moves and the delays follow the period
     drives: dict  # {"slew": DrivePorts, "luff": DrivePorts}
     references: object  # output port [sigma, sigma', sigma'', beta, beta', beta'']
     hoist: object  # output port [l, l', l'']
@@ -280,9 +284,12 @@ class Crane3dDiagram:
                 context, [theta0, 0.0, 0.0, phi0, 0.0, 0.0])
         for plane, delay in self.delays.items():
             law = getattr(self.feedback, plane)
-            start = theta0 if plane == "luff" else phi0
-            delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
-                0, np.tile([start, 0.0, 0.0], law.delay_steps + 1))
+            start = [theta0 if plane == "luff" else phi0, 0.0, 0.0]
+            if isinstance(delay, DiscreteTimeDelay):
+                delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
+                    0, np.tile(start, law.delay_steps + 1))
+            else:
+                delay.fill(delay.GetMyMutableContextFromRoot(context), start)
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         # The references depend on the cable's delayed history only, not the plant's state.
         refs = self.references.Eval(self.references.get_system().GetMyContextFromRoot(context))
@@ -419,6 +426,15 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
             elif fb is None:
                 zero = builder.AddNamedSystem(f"{plane}_unused", ConstantVectorSource(np.zeros(3)))
                 builder.Connect(zero.get_output_port(), delayed)
+            elif feedback.scale_delay_with_period and operator.hoist:
+                lengths = [cargo.cable_length] + [m.target for m in operator.hoist]
+                most = max(scheduled_steps(x, cargo.cable_length, fb.delay_steps, 10**9)
+                           for x in lengths)
+                delays[plane] = builder.AddNamedSystem(f"{plane}_delay", ScheduledDelayLine(
+                    fb.sample_period, fb.delay_steps, cargo.cable_length, most, 3))
+                builder.Connect(signal, delays[plane].signal_input)
+                builder.Connect(hoist, delays[plane].hoist_input)
+                builder.Connect(delays[plane].delayed_output, delayed)
             else:
                 delays[plane] = builder.AddNamedSystem(f"{plane}_delay", DiscreteTimeDelay(
                     fb.sample_period, fb.delay_steps, 3))

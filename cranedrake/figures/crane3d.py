@@ -32,6 +32,7 @@ from ..metrics import peak, reduction_pct
 from ..operator import Move
 from ..params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, SwingFeedback
 from ..seas.ship_motion import MotionComponents
+from ..report import crane3d_animation
 from ..units import deg, ft
 from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs
 
@@ -152,7 +153,8 @@ def preset(planar, mu):
     return c3
 
 
-def cases(out="results") -> FigureResult:
+def cases(out="results", animate: bool = True) -> FigureResult:
+    """The 3-D cases (module docstring); with ``animate`` also their Meshcat animations."""
     out = output_dir(out)
     result = FigureResult("crane3d", "the crane in three dimensions", RESONANT_HORIZON)
     slewed = params.tacs1_3d(slew_angle=deg(45.0))
@@ -209,8 +211,22 @@ def cases(out="results") -> FigureResult:
                "during": (hoisted.t >= HOIST_START) & (hoisted.t < HOIST_START + HOIST_DURATION),
                "after": hoisted.t >= HOIST_START + HOIST_DURATION}
     result.rows += [Row(f"hoist_peak_swing_{w}_rad", float(np.max(total_swing(hoisted)[m])),
-                        "rad", note="89 ft to 45 ft in 60 s under control" if w == "before" else "")
+                        "rad", note="89 ft to 45 ft in 60 s under control, the delays following "
+                        "the period" if w == "before" else "")
                     for w, m in windows.items()]
+    # What the delay's schedule buys at 45 ft: eq 5.6's rightmost root with tau kept at 2.5 s
+    # and with tau scaled to the shorter period (both planes are the same loop).
+    w45 = math.sqrt(crane.cargo.gravity / ft(45.0))
+    scaled = LAW_3D.delay * math.sqrt(ft(45.0) / crane.cargo.cable_length)
+    result.rows += [
+        Row("hoist_45ft_decay_fixed_delay_per_s",
+            -stability.rightmost_root(LAW_3D.gain, LAW_3D.delay, w45, 0.0).real, "1/s",
+            note=f"eq 5.6 at 45 ft, tau = {LAW_3D.delay:g} s"),
+        Row("hoist_45ft_decay_scaled_delay_per_s",
+            -stability.rightmost_root(LAW_3D.gain, scaled, w45, 0.0).real, "1/s",
+            note=f"tau = {scaled:.3g} s = 2.5 s sqrt(l / l_0)"),
+        Row("hoist_89ft_decay_per_s", -stability.rightmost_root(
+            LAW_3D.gain, LAW_3D.delay, crane.cargo.natural_frequency, 0.0).real, "1/s")]
 
     fig, axes = plt.subplots(4, 1, figsize=(9, 11))
     for name, run in resonant.items():
@@ -243,6 +259,15 @@ def cases(out="results") -> FigureResult:
     runs.update({f"slew_{k}": v for k, v in slews.items()})
     runs["hoist"] = hoisted
     save_runs(out, "crane3d", runs, result, csv=False)
+    if animate:
+        for stem, run, which, title in (
+                ("animation_crane3d_uncontrolled.html", resonant["uncontrolled"], slewed,
+                 "3-D crane, resonant oblique sea, uncontrolled"),
+                ("animation_crane3d_controlled.html", resonant["luff_and_slew_laws"], slewed,
+                 "3-D crane, resonant oblique sea, luff and slew laws"),
+                ("animation_crane3d_slew.html", slews["uncontrolled"], crane,
+                 "3-D crane, operator slew 90 deg in 30 s, uncontrolled")):
+            result.files.append(crane3d_animation(run, which, out / stem, title=title).name)
     return result
 
 

@@ -14,6 +14,7 @@ from .euler_rate_integrator import EulerRateIntegrator, EulerRateIntegrator_, Pi
 from .leg_drive import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
 from .platform_deck import LegStates, PlatformDeckMotion, leg_states
 from .platform_pose import PlatformPose, PlatformPose_, platform_pose
+from .scheduled_delay import ScheduledDelayLine, ScheduledDelayLine_, scheduled_steps
 from .sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder, Encoder_,
                       SampledTiltSensor, SampledTiltSensor_)
 from .ship_motion import ShipMotionSource, ShipMotionSource_, harmonic_motion
@@ -28,7 +29,7 @@ __all__ = [
     "crane3d_accelerations", "crane3d_terms", "effective_inertias", "holding_torques_3d", "DelayedFeedbackLaw", "DelayedFeedbackLaw_", "Encoder", "Encoder_",
     "EulerRateIntegrator", "EulerRateIntegrator_", "LegStates", "PitchSingularity",
     "PlatformDeckMotion", "PlatformPose", "PlatformPose_", "SampledTiltSensor",
-    "SampledTiltSensor_", "ShipMotionSource", "ShipMotionSource_", "WristForwardKinematics",
+    "SampledTiltSensor_", "ScheduledDelayLine", "ScheduledDelayLine_", "scheduled_steps", "ShipMotionSource", "ShipMotionSource_", "WristForwardKinematics",
     "WristInverseKinematics", "WristInverseKinematics_", "boom_cargo_accelerations",
     "cargo_angular_acceleration", "check_reach", "harmonic_motion", "closed_loop_polynomial", "holding_torque",
     "lagrange_terms", "leg_states", "make_amplifier", "make_boom_pid", "make_cable_delay",
