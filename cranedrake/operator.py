@@ -65,7 +65,7 @@ class Move:
 
 def check_moves(moves, name: str) -> None:
     """Moves on one axis must come one after another, without overlapping."""
-    for a, b in zip(moves, moves[1:]):
+    for a, b in zip(moves, moves[1:], strict=False):
         require(b.start >= a.end - 1e-12, f"{name} moves",
                 f"in time order without overlap (a move starting at {b.start:g} s begins "
                 f"before the previous one ends at {a.end:g} s)", b.start, name)

@@ -262,3 +262,23 @@ def test_scheduled_delay_line_is_drakes_delay_at_constant_length_and_follows_the
     late = quarter.sample_times() > 0.6  # after both lines have filled with samples
     assert np.array_equal(drake5.data()[:, late], quarter.data()[:, late])
     assert ScheduledDelayLine(0.05, 10, 27.0, 30, 3).ToAutoDiffXd() is not None
+
+
+def test_out_of_plane_swing_is_mirror_symmetric_at_the_pendulum_frequency():
+    """On a still ship with the boom held by stiff servos (poles at 40 w0), a cargo released
+    out of the plane swings at w0 = sqrt(g / l) (to the amplitude's 1e-4), and the mirrored
+    release gives the mirrored motion. (With the presets' servos at 5 w0 the tip gives way to
+    the cargo's pull: the out-of-plane period is then 1 % longer.)"""
+    c = params.slewing(params.tacs1(pole_over_omega0=40.0), 4.0e5, pole_over_omega0=40.0,
+                       limits=ActuatorLimits())
+    d = build_crane3d_diagram(c, still_sea())
+    plus = d.simulate(4 * c.cargo.period, theta0=0.02, phi0=0.03)
+    minus = d.simulate(4 * c.cargo.period, theta0=0.02, phi0=-0.03)
+    assert np.allclose(plus.phi, -minus.phi, atol=1e-12)
+    assert np.allclose(plus.theta, minus.theta, atol=1e-12)
+    assert np.allclose(plus.sigma, -minus.sigma, atol=1e-12)
+    x, t = plus.phi, plus.t
+    i = np.flatnonzero(np.sign(x[1:]) != np.sign(x[:-1]))
+    crossings = t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
+    period = 2 * np.mean(np.diff(crossings))
+    assert period == pytest.approx(c.cargo.period, rel=2e-4)

@@ -61,6 +61,8 @@ def test_summary_has_every_key_and_horizon(reproduced):
             assert (out / f"{figure}.npz").exists()
     table = (out / "summary.md").read_text()
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
+    assert (out / "animation_crane3d_controlled.html").stat().st_size > 100_000
+    assert (out / "crane3d.png").exists() and (out / "crane3d_slew_chart.png").exists()
 
 
 def test_figures_agree_with_independent_computations(reproduced):

@@ -34,7 +34,7 @@ FIGURES = {
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"scale_experiment": 120, "crane3d_cases": 110, "seas": 80, "crane3d_checks": 70,
+COST = {"scale_experiment": 120, "crane3d_cases": 115, "crane3d_checks": 90, "seas": 80,
         "fig6_5": 20, "fig6_7": 15,
         "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 

@@ -3,7 +3,7 @@
 Two entries of ``reproduce`` (they run in parallel), both reporting under ``crane3d``:
 
 * ``checks``: the 3-D plant against the planar ``BoomCargoPlant`` over Fig 6.5's run (slew
-  fixed, no out-of-plane excitation, constant l; both diagrams on the same fixed RK3 steps of
+  fixed, no out-of-plane excitation, constant l; both diagrams on the same fixed RK2 steps of
   the delay's 0.01 s sample period), and against MultibodyPlant's inverse dynamics; the 3-D
   loop's linearization (``crane3d_stability``).
 * ``cases``: a resonant sea exciting both planes (roll 1 deg and pitch 1 deg at the pendulum's
@@ -40,7 +40,7 @@ from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs
 LAW_3D = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.05)
 RESONANT_HORIZON = 200.0  # s
 SLEW_START, SLEW_DURATION, SLEW_AFTER = 10.0, 30.0, 100.0  # s
-HOIST_START, HOIST_DURATION, HOIST_HORIZON = 100.0, 60.0, 300.0  # s
+HOIST_START, HOIST_DURATION, HOIST_HORIZON = 60.0, 60.0, 240.0  # s
 REDUCTION_HORIZON = 600.0  # s, Fig 6.5's run
 
 
@@ -70,7 +70,9 @@ def checks(out="results") -> FigureResult:
     result = FigureResult("crane3d", "the crane in three dimensions", REDUCTION_HORIZON)
     crane3d = params.tacs1_3d(limits=ActuatorLimits())
     motion = params.tacs1_resonant_motion(crane3d.crane)
-    config = simulator_config("runge_kutta3", params.TACS_CONTROL.sample_period, None)
+    # Both on the same fixed steps (RK2 at the delay's sample period): the comparison is of the
+    # models, not of integrators.
+    config = simulator_config("runge_kutta2", params.TACS_CONTROL.sample_period, None)
     run3 = build_crane3d_diagram(crane3d, motion, SwingFeedback(params.TACS_CONTROL)).simulate(
         REDUCTION_HORIZON, config=config)
     run2 = build_crane_diagram(crane3d.crane, motion, params.TACS_CONTROL, BoomDrive.PID) \
