@@ -23,11 +23,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
+from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
 from . import stability
 from .builders.crane3d import build_crane3d_diagram
-from .seas.ship_motion import MotionComponents
+from .linearization import linearize_opened
+from .seas.ship_motion import calm
 from .params import ActuatorLimits, DelayedFeedback, SwingFeedback
 from .params.crane3d import Crane3d
 
@@ -40,15 +42,35 @@ def linearize_open_loop_3d(crane: Crane3d, feedback: SwingFeedback):
     """The continuous 3-D loop opened at the delay lines, linearized about the hanging
     equilibrium (input ``delayed_swing``, output ``swing``, 6 each). Limits are left out (at
     the equilibrium none is reached). Returns Drake's ``LinearSystem``."""
-    still = MotionComponents(c=np.zeros((6, 1), dtype=complex), omega=np.array([1.0]))
-    handles = build_crane3d_diagram(_unlimited(crane), still, feedback, close_loop=False)
-    diagram = handles.diagram
-    if not diagram.IsDifferentialEquationSystem():
-        raise RuntimeError("the opened 3-D crane loop should be purely continuous")
-    context = handles.initial_context()
-    return Linearize(diagram, context,
-                     input_port_index=diagram.GetInputPort("delayed_swing").get_index(),
-                     output_port_index=diagram.GetOutputPort("swing").get_index())
+    return linearize_opened(build_crane3d_diagram(_unlimited(crane), calm(), feedback,
+                                                  close_loop=False), "delayed_swing", "swing")
+
+
+def held_crane_modes(crane: Crane3d) -> tuple[complex, complex]:
+    """The rightmost in-plane and out-of-plane roots of the uncontrolled crane, its boom held
+    by the servos on a still ship (the whole diagram linearized, no limits): (in-plane,
+    out-of-plane), told apart by their eigenvectors' share in theta and phi_c. A servo with
+    an integral term can feed a slow swing (a positive real part)."""
+    handles = build_crane3d_diagram(_unlimited(crane), calm())
+    linear = Linearize(handles.diagram, handles.initial_context(), InputPortSelection.kNoInput,
+                       OutputPortSelection.kNoOutput)
+    z, vectors = np.linalg.eig(linear.A())
+    index = _plant_state_index(handles)
+    modes = []
+    for coordinate in (2, 3):  # theta, phi_c
+        share = np.abs(vectors[index + coordinate]) + np.abs(vectors[index + 4 + coordinate])
+        pick = [i for i in range(z.size) if share[i] > 0.5 * np.max(share) and z[i].imag > 0]
+        modes.append(complex(max((z[i] for i in pick), key=lambda x: x.real)))
+    return modes[0], modes[1]
+
+
+def _plant_state_index(handles) -> int:
+    """Where the plant's 8 states sit in the diagram's continuous state."""
+    context = handles.diagram.CreateDefaultContext()
+    marker = np.arange(1.0, 9.0) * 1e3
+    handles.plant.GetMyMutableContextFromRoot(context).SetContinuousState(marker)
+    x = context.get_continuous_state_vector().CopyToVector()
+    return int(np.flatnonzero(x == marker[0])[0])
 
 
 def plane_coupling(linear_system, frequencies) -> float:

@@ -26,18 +26,24 @@ from .builders import BoomDrive, build_crane_diagram
 from .params import Crane, DelayedFeedback, ShipMotion
 
 
+def linearize_opened(handles, input_name: str, output_name: str):
+    """Drake's ``Linearize`` of a crane diagram built with ``close_loop=False`` (its handles),
+    about its ``initial_context()`` (the hanging equilibrium on a still ship), from the
+    exported input ``input_name`` to the output ``output_name``."""
+    diagram = handles.diagram
+    if not diagram.IsDifferentialEquationSystem():
+        raise RuntimeError("the opened crane loop should be purely continuous")
+    return Linearize(diagram, handles.initial_context(),
+                     input_port_index=diagram.GetInputPort(input_name).get_index(),
+                     output_port_index=diagram.GetOutputPort(output_name).get_index())
+
+
 def linearize_open_loop(crane: Crane, feedback: DelayedFeedback, drive: BoomDrive):
     """The continuous crane loop opened at the delay, linearized about the hanging
     equilibrium: input the delayed cable signal [theta, theta', theta''], output the cable
     signal. Returns Drake's ``LinearSystem``."""
-    handles = build_crane_diagram(crane, ShipMotion(), feedback, drive, close_loop=False)
-    diagram = handles.diagram
-    if not diagram.IsDifferentialEquationSystem():
-        raise RuntimeError("the opened crane loop should be purely continuous")
-    context = handles.initial_context()
-    return Linearize(diagram, context,
-                     input_port_index=diagram.GetInputPort("delayed_cable").get_index(),
-                     output_port_index=diagram.GetOutputPort("cable").get_index())
+    return linearize_opened(build_crane_diagram(crane, ShipMotion(), feedback, drive,
+                                                close_loop=False), "delayed_cable", "cable")
 
 
 def sampled_loop_matrix(linear_system, feedback: DelayedFeedback) -> np.ndarray:

@@ -73,6 +73,11 @@ def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path
         meshcat.SetTransform("boom", RigidTransform(_ry(alpha[k] + beta[k]), [px, 0.0, py]), tk)
         meshcat.SetTransform("cable", RigidTransform(_ry(theta[k]), [tip_x[k], 0.0, tip_y[k]]),
                              tk)
+    return _save_recording(meshcat, path, title)
+
+
+def _save_recording(meshcat, path, title: str) -> Path:
+    """Stop and publish ``meshcat``'s recording; write it as one standalone HTML page."""
     meshcat.StopRecording()
     meshcat.PublishRecording()
     page = meshcat.StaticHtml()
@@ -150,12 +155,7 @@ def crane3d_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Pa
             meshcat.SetTransform(f"cable/{i}", RigidTransform(cable, middle), tk)
         meshcat.SetTransform("cargo", RigidTransform(
             _CRANE_TO_MESHCAT.matrix() @ (tip + v["l"] * u)), tk)
-    meshcat.StopRecording()
-    meshcat.PublishRecording()
-    page = meshcat.StaticHtml()
-    if title:
-        page = page.replace("<title>MeshCat</title>", f"<title>{html.escape(title)}</title>", 1)
-    return write_text(path, page)
+    return _save_recording(meshcat, path, title)
 
 
 def diagram_picture(diagram, out: Path, stem: str) -> str:

@@ -60,7 +60,7 @@ everything is SI as elsewhere. Every key:
         luff:  [{start_s: 50, duration_s: 20, radius_m: 25}]
         hoist: [{start_s: 80, duration_s: 60, cable_length_m: 13.7}]
       initial_out_of_plane_angle_deg: 0
-    outputs: {csv: true, npz: true, figures: true}
+    outputs: {csv: true, npz: true, figures: true, animation: false}   # animation: Meshcat HTML
 
 Where the values come from: the schema only reads the file. Its defaults are the parameter
 dataclasses' own (``params.DelayedFeedback.sample_period``, ``params.Sensors``), a crane's
@@ -248,6 +248,7 @@ class Outputs:
     csv: bool = True
     npz: bool = True
     figures: bool = True
+    animation: bool = False  # a Meshcat animation, <name>_animation.html (crane runs)
 
 
 @dataclass
@@ -607,6 +608,9 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             raise ScenarioError("boom: the 3-D crane's boom is always on its servos; use pid "
                                 "(or leave boom out)")
         three_d = _crane3d(spec.crane3d, crane, feedback)
+    if spec.outputs.animation and spec.platform:
+        raise ScenarioError("outputs.animation: only for the crane on its ship (platform: "
+                            "false); the scale experiment has no animation")
     if spec.sensors is not None and not spec.platform:
         raise ScenarioError("sensors: only used with platform: true (the scale experiment)")
     sensors = None

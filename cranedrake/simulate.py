@@ -1,6 +1,7 @@
 """Run a scenario file: the time series (CSV, NPZ), a figure and a short summary.
 
-The run's files (``<name>.csv``, ``<name>.npz``, ``<name>.png``, ``<name>_summary.json``) are
+The run's files (``<name>.csv``, ``<name>.npz``, ``<name>.png``, ``<name>_summary.json``, and
+on request ``<name>_animation.html``, a Meshcat animation) are
 written into a staging folder and moved into the output folder together when the run is done
 (``outputs.staged``): an interrupted or failed run leaves the previous files as they were, and
 a file the scenario no longer asks for (``outputs: {csv: false}``) is removed with the rest of
@@ -19,6 +20,7 @@ from .figures._common import plot_cable_and_boom, plt
 from .metrics import peak, reduction_pct
 from .outputs import save_npz, save_png, staged, write_text
 from .record import RunRecord
+from .report import crane3d_animation, crane_animation
 from .scenario import Scenario
 from .seas.ship_motion import MotionComponents, significant
 
@@ -62,7 +64,8 @@ def summarize(run: RunRecord, reference: RunRecord | None) -> dict:
 
 def files_of(name: str) -> tuple[str, ...]:
     """The names of a scenario run's set of files."""
-    return (f"{name}.csv", f"{name}.npz", f"{name}.png", f"{name}_summary.json")
+    return (f"{name}.csv", f"{name}.npz", f"{name}.png", f"{name}_summary.json",
+            f"{name}_animation.html")
 
 
 def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -> dict:
@@ -86,6 +89,12 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
             save_npz(f"{stem}.npz", {**series.arrays(), **extra})
         if scenario.outputs.figures:
             _plot(scenario, series, reference, f"{stem}.png")
+        if scenario.outputs.animation:
+            title = f"{scenario.name} ({scenario.source})"
+            if scenario.crane3d is not None:
+                crane3d_animation(series, scenario.crane3d, f"{stem}_animation.html", title=title)
+            else:
+                crane_animation(series, scenario.crane, f"{stem}_animation.html", title=title)
         write_text(f"{stem}_summary.json", json.dumps(summary, indent=2) + "\n")
     summary["files"] = stage.committed
     return summary
@@ -93,6 +102,34 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
 
 def _plot(scenario, series, reference, path):
     label = "controlled" if scenario.feedback or scenario.swing else "uncontrolled"
-    fig = plot_cable_and_boom(series, reference, f"{scenario.name} ({scenario.source})", label)
+    title = f"{scenario.name} ({scenario.source})"
+    if "phi" in series:
+        fig = plot_crane3d(series, reference, title, label)
+    else:
+        fig = plot_cable_and_boom(series, reference, title, label)
     save_png(path, fig, dpi=110)
     plt.close(fig)
+
+
+def plot_crane3d(run, reference=None, title: str = "", label: str = "controlled"):
+    """A 3-D crane run: the in-plane and out-of-plane swing (the uncontrolled ``reference``
+    dashed, if given), the slew and luff angles, and the cable length."""
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for ax, name, unit in ((axes[0], "theta", "in-plane swing theta [rad]"),
+                           (axes[1], "phi", "out-of-plane swing phi_c [rad]")):
+        if reference is not None:
+            ax.plot(reference.t, reference[name], "--", lw=0.8, label="uncontrolled")
+        ax.plot(run.t, run[name], lw=1.0, label=label)
+        ax.set_ylabel(unit)
+        ax.legend(loc="upper left", fontsize=8)
+    axes[2].plot(run.t, run.sigma, lw=0.9, label="slew sigma")
+    axes[2].plot(run.t, run.beta, lw=0.9, label="luff beta")
+    axes[2].set_ylabel("boom [rad]")
+    axes[2].legend(loc="upper left", fontsize=8)
+    axes[3].plot(run.t, run.l, lw=0.9)
+    axes[3].set_ylabel("cable length l [m]")
+    axes[3].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(title)
+    return fig

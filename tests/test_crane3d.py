@@ -16,7 +16,7 @@ from cranedrake.builders.crane3d import (OperatorCommands, build_crane3d_diagram
                                          segment_distance)
 from cranedrake.builders.parts import simulator_config
 from cranedrake.crane3d_stability import linearize_open_loop_3d, plane_coupling
-from cranedrake.figures.crane3d import still_sea
+from cranedrake.seas.ship_motion import calm
 from cranedrake.kinematics import (UnreachableTipTarget, boom_line_side, feedback_tip_target,
                                    luff_for_tip_x)
 from cranedrake.operator import PEAK_ACCELERATION, PEAK_RATE, Move, profile_trajectory, s_curve
@@ -184,7 +184,7 @@ def test_slew_rate_limit_holds_and_is_reported():
     the limit."""
     c = params.tacs1_3d()
     op = OperatorCommands(slew=(Move(1.0, 10.0, math.pi / 2),))
-    run = build_crane3d_diagram(c, still_sea(), None, op).simulate(30.0)
+    run = build_crane3d_diagram(c, calm(), None, op).simulate(30.0)
     assert np.max(run.sigma_dot) < 1.05 * c.limits.slew_rate
     assert run.events["slew_rate_saturated_s"] > 5.0
     assert run.events["luff_rate_saturated_s"] == 0.0
@@ -193,7 +193,7 @@ def test_slew_rate_limit_holds_and_is_reported():
 
 def test_strike_geometry_reduces_to_planar_and_refuses_a_start_above_the_boom():
     c = params.tacs1_3d()
-    d = build_crane3d_diagram(c, still_sea())
+    d = build_crane3d_diagram(c, calm())
     context = d.initial_context(theta0=0.3)
     monitor = d.strike_monitor()
     side, gap = monitor.geometry(context)
@@ -266,12 +266,13 @@ def test_scheduled_delay_line_is_drakes_delay_at_constant_length_and_follows_the
 
 def test_out_of_plane_swing_is_mirror_symmetric_at_the_pendulum_frequency():
     """On a still ship with the boom held by stiff servos (poles at 40 w0), a cargo released
-    out of the plane swings at w0 = sqrt(g / l) (to the amplitude's 1e-4), and the mirrored
-    release gives the mirrored motion. (With the presets' servos at 5 w0 the tip gives way to
-    the cargo's pull: the out-of-plane period is then 1 % longer.)"""
+    out of the plane swings as a pendulum on a spring: the slew PD's stiffness k_p seen at the
+    tip, k_p / rho^2 (rho = L cos beta), in series with the pendulum's m g / l, gives
+    T sqrt(1 + m g rho^2 / (l k_p)) (0.15 % over T here). The mirrored release gives the
+    mirrored motion."""
     c = params.slewing(params.tacs1(pole_over_omega0=40.0), 4.0e5, pole_over_omega0=40.0,
                        limits=ActuatorLimits())
-    d = build_crane3d_diagram(c, still_sea())
+    d = build_crane3d_diagram(c, calm())
     plus = d.simulate(4 * c.cargo.period, theta0=0.02, phi0=0.03)
     minus = d.simulate(4 * c.cargo.period, theta0=0.02, phi0=-0.03)
     assert np.allclose(plus.phi, -minus.phi, atol=1e-12)
@@ -281,4 +282,28 @@ def test_out_of_plane_swing_is_mirror_symmetric_at_the_pendulum_frequency():
     i = np.flatnonzero(np.sign(x[1:]) != np.sign(x[:-1]))
     crossings = t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
     period = 2 * np.mean(np.diff(crossings))
-    assert period == pytest.approx(c.cargo.period, rel=2e-4)
+    rho = c.boom.length * np.cos(c.boom.luff_angle)
+    m, g, l = c.cargo.mass, c.cargo.gravity, c.cargo.cable_length
+    spring = c.cargo.period * np.sqrt(1 + m * g * rho**2 / (l * c.slew.pid.kp))
+    assert period == pytest.approx(spring, rel=2e-4)
+    assert period > c.cargo.period * (1 + 1e-3)
+
+
+def test_held_boom_modes_pd_slew_is_passive_pid_luff_feeds_slowly():
+    """Uncontrolled, the boom held by its servos: the slew PD's compliance damps the
+    out-of-plane swing; the luff PID's integral feeds the in-plane one, slowly (an e-folding
+    time of more than half an hour). A PID on the slew (poles at 5 w0) would feed the
+    out-of-plane swing 16 times faster than the luff's."""
+    from cranedrake.crane3d_stability import held_crane_modes
+
+    c = params.tacs1_3d()
+    w0 = c.cargo.natural_frequency
+    inplane, outplane = held_crane_modes(c)
+    assert outplane.real < -1e-3
+    assert 0 < inplane.real < 1.0 / 1800.0
+    assert inplane.imag == pytest.approx(w0, rel=0.01)
+    pid_slew = params.Crane3d(c.crane, params.Slew(c.slew.house_inertia, params.PidGains.triple_pole(
+        slew_inertia(c.crane, c.slew.house_inertia), 5 * w0)), c.limits)
+    assert held_crane_modes(pid_slew)[1].real > 10 * inplane.real
+    gains = params.PidGains.double_pole_pd(2.0, 3.0)
+    assert np.allclose(np.roots([2.0, gains.kd, gains.kp]), [-3.0, -3.0])

@@ -110,9 +110,13 @@ def test_3d_scenario_loads_and_runs(tmp_path):
     assert scenario.operator.hoist[0].target == pytest.approx(13.716)
     data = yaml.safe_load(path.read_text())
     data["horizon_s"] = 20.0
-    data["outputs"] = {"csv": False, "npz": False, "figures": False}
+    data["outputs"] = {"csv": False, "npz": False, "figures": True, "animation": True}
     summary = run_scenario(parse_scenario(data, str(path)), tmp_path, echo=lambda *_: None)
     assert "peak_out_of_plane_angle_rad" in summary and "slew_rate_saturated_s" in summary
+    assert sorted(summary["files"]) == ["tacs_3d_oblique_slew.png",
+                                        "tacs_3d_oblique_slew_animation.html",
+                                        "tacs_3d_oblique_slew_summary.json"]
+    assert (tmp_path / "tacs_3d_oblique_slew_animation.html").stat().st_size > 100_000
     assert summary["peak_reduction_pct"] is not None
     for change, match in (({"slew_controller": {"gain": 1.5, "delay_s": 2.5}},
                            "crane3d.slew_controller.gain"),

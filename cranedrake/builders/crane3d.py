@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.controllers import PidController
-from pydrake.systems.framework import Context, Diagram, DiagramBuilder, EventStatus
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, DiscreteTimeDelay,
                                         Integrator, MatrixGain, Multiplexer, Saturation)
 
@@ -37,7 +37,8 @@ from ..record import Channel, RunRecord
 from ..systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
 from ..systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
 from ..systems.swing_feedback3d import SwingFeedbackLaw3d
-from .parts import AddLoggers, AddShipMotion, motion_channel, run_simulation, simulator_config
+from .parts import (AddLoggers, AddShipMotion, fill_delay_line, motion_channel, run_simulation,
+                    simulator_config, strike_status)
 
 CABLE_IN = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
 CABLE_OUT = Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2"))
@@ -233,13 +234,7 @@ class StrikeMonitor3d:
         t = root_context.get_time()
         side, gap = self.geometry(root_context)
         last, self._last = self._last, (t, side)
-        if side > 0 and gap > self.clearance:
-            return EventStatus.Succeeded()
-        if side <= 0 and last is not None and last[1] > 0:
-            t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
-        self.strike_time = t
-        return EventStatus.ReachedTermination(self.plant,
-                                              f"the cargo struck the boom at t = {t:.3f} s")
+        return strike_status(self, t, side, last, side <= 0 or gap <= self.clearance)
 
 
 def segment_distance(point, a, b):
@@ -284,12 +279,11 @@ class Crane3dDiagram:
                 context, [theta0, 0.0, 0.0, phi0, 0.0, 0.0])
         for plane, delay in self.delays.items():
             law = getattr(self.feedback, plane)
-            start = [theta0 if plane == "luff" else phi0, 0.0, 0.0]
+            start = theta0 if plane == "luff" else phi0
             if isinstance(delay, DiscreteTimeDelay):
-                delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
-                    0, np.tile(start, law.delay_steps + 1))
+                fill_delay_line(context, delay, law, start)
             else:
-                delay.fill(delay.GetMyMutableContextFromRoot(context), start)
+                delay.fill(delay.GetMyMutableContextFromRoot(context), [start, 0.0, 0.0])
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         # The references depend on the cable's delayed history only, not the plant's state.
         refs = self.references.Eval(self.references.get_system().GetMyContextFromRoot(context))

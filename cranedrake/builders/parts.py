@@ -253,13 +253,20 @@ class StrikeMonitor:
         struck = side <= 0
         if not struck and self.crane.cargo.cable_length * side < self.clearance:
             struck = self.gap(root_context) < self.clearance
-        if not struck:
-            return EventStatus.Succeeded()
-        if side <= 0 and last is not None and last[1] > 0:  # between the two steps
-            t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
-        self.strike_time = t
-        return EventStatus.ReachedTermination(
-            self.plant, f"the cargo struck the boom at t = {t:.3f} s")
+        return strike_status(self, t, side, last, struck)
+
+
+def strike_status(monitor, t: float, side: float, last, struck: bool):
+    """A strike monitor's verdict at time ``t``: go on, or stop with the strike's time in
+    ``monitor.strike_time`` (interpolated between the steps around a crossing of the boom's
+    line, from the side ``last`` = (t, side) of the previous step)."""
+    if not struck:
+        return EventStatus.Succeeded()
+    if side <= 0 and last is not None and last[1] > 0:  # between the two steps
+        t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
+    monitor.strike_time = t
+    return EventStatus.ReachedTermination(monitor.plant,
+                                          f"the cargo struck the boom at t = {t:.3f} s")
 
 
 def simulate_crane(diagram, context, horizon: float, config: SimulatorConfig, loggers: dict,

@@ -31,7 +31,7 @@ from ..crane3d_multibody import inverse_dynamics_error
 from ..metrics import peak, reduction_pct
 from ..operator import Move
 from ..params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, SwingFeedback
-from ..seas.ship_motion import MotionComponents
+from ..seas.ship_motion import calm
 from ..report import crane3d_animation
 from ..units import deg, ft
 from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs
@@ -50,10 +50,6 @@ def oblique_resonant_motion(crane) -> ShipMotion:
     f0 = crane.cargo.natural_frequency_hz
     return ShipMotion(roll=Harmonic(deg(1.0), f0), pitch=Harmonic(deg(1.0), f0, math.pi / 2),
                       heave=Harmonic(ft(1.0), 2 * f0))
-
-
-def still_sea() -> MotionComponents:
-    return MotionComponents(c=np.zeros((6, 1), dtype=complex), omega=np.array([1.0]))
 
 
 def total_swing(run) -> np.ndarray:
@@ -133,7 +129,12 @@ def stability_rows(out, result) -> list[Row]:
     save_figure(fig, out, "crane3d_slew_chart", result, arrays={
         "gains": chart.gains, "delays": chart.delays, "drake_roots": chart.drake,
         "eq56_roots": chart.eq56})
+    held_in, held_out = crane3d_stability.held_crane_modes(slewed)
     return [
+        Row("held_boom_inplane_growth_per_s", held_in.real, "1/s", note="uncontrolled, boom held "
+            "by its servos, linearized: the luff PID's integral feeds the in-plane swing"),
+        Row("held_boom_outplane_growth_per_s", held_out.real, "1/s",
+            note="the slew PD's compliance damps the out-of-plane swing"),
         Row("linear_plane_coupling", coupling, "", note="largest |cross| / |direct| transfer of "
             "the opened 3-D loop, boom slewed 45 deg: the planes decouple"),
         Row("slew_chart_agreement_pct", agree, "%", note="stable/unstable, Drake's 3-D loop "
@@ -189,7 +190,7 @@ def cases(out="results", animate: bool = True) -> FigureResult:
     crane = params.tacs1_3d()
     move = OperatorCommands(slew=(Move(SLEW_START, SLEW_DURATION, math.pi / 2),))
     horizon = SLEW_START + SLEW_DURATION + SLEW_AFTER
-    slews = {name: build_crane3d_diagram(crane, still_sea(), fb, move).simulate(horizon)
+    slews = {name: build_crane3d_diagram(crane, calm(), fb, move).simulate(horizon)
              for name, fb in (("uncontrolled", None),
                               ("controlled", SwingFeedback(LAW_3D, LAW_3D)))}
     after = {name: total_swing(run)[run.t >= SLEW_START + SLEW_DURATION]

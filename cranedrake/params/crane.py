@@ -149,6 +149,16 @@ class PidGains:
         require(_finite(pole) and pole > 0, "pole", "> 0 rad/s", pole)
         return cls(kp=3 * inertia * pole**2, ki=inertia * pole**3, kd=3 * inertia * pole)
 
+    @classmethod
+    def double_pole_pd(cls, inertia: float, pole: float) -> "PidGains":
+        """A PD (ki = 0) with both closed-loop poles of I s^2 + kd s + kp at s = -pole:
+        kp = I pole^2, kd = 2 I pole. Without an integral a held axis is passive: its
+        compliance (a spring and a damper) takes energy from a swinging load, never gives it
+        (a PID's integral term feeds a slow swing: ``crane3d_stability``)."""
+        require(_finite(inertia) and inertia > 0, "inertia", "> 0 kg m^2", inertia)
+        require(_finite(pole) and pole > 0, "pole", "> 0 rad/s", pole)
+        return cls(kp=inertia * pole**2, ki=0.0, kd=2 * inertia * pole)
+
 
 @dataclass(frozen=True)
 class Crane:

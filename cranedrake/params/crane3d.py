@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from ._checks import finite as _finite
 from ._checks import require
 from .crane import Crane, DelayedFeedback, PidGains
-from .presets import BOOM_POLE_OVER_OMEGA0, SCALE, scale_model, tacs1
+from .presets import MAX_POLE_OVER_OMEGA0, SCALE, scale_model, tacs1
 
 
 @dataclass(frozen=True)
@@ -142,6 +142,12 @@ class SwingFeedback:
 #: pedestal crane's house (machinery and counterweight, ~40 t at ~3 m) gives about 4e5 kg m^2,
 #: a tenth of the boom's about the same axis.
 TACS_HOUSE_INERTIA = 4.0e5
+#: ASSUMPTION: the slew servo, a PD with both poles at 10 w0 (``PidGains.double_pole_pd``): a
+#: slewing drive holds its house like a stiff spring and damper (a hydraulic motor behind
+#: brake valves). A PID holding the slew, as the luff's, feeds the out-of-plane swing through
+#: its integral term (+0.008 1/s at 5 w0, linearized); the PD at 10 w0 damps it at 0.0025 1/s
+#: instead, and leaves a static error of 0.005 rad at the 5 deg rating heel.
+SLEW_POLE_OVER_OMEGA0 = 10.0
 #: ASSUMPTION: drive rates. Ship cranes of this class slew at about 1 rpm and luff from minimum
 #: to maximum radius in 20-40 s: 0.10 rad/s slewing, 0.05 rad/s luffing.
 TACS_SLEW_RATE = 0.10
@@ -174,15 +180,17 @@ def slew_inertia(crane: Crane, house_inertia: float, boom_axial_inertia: float =
 
 
 def slewing(crane: Crane, house_inertia: float, slew_angle: float = 0.0,
-            pole_over_omega0: float | None = None, limits: ActuatorLimits | None = None,
+            pole_over_omega0: float = SLEW_POLE_OVER_OMEGA0, limits: ActuatorLimits | None = None,
             boom_axial_inertia: float = 0.0) -> Crane3d:
-    """A ``Crane3d`` from a planar crane: the slew PID's three poles at -pole_over_omega0 w0
-    on ``slew_inertia`` (the luff PID's rule, ``PidGains.triple_pole``; default: the same
-    multiple as the luff PID's), and by default the limits of the rules above (rates of the
-    T-ACS preset, torques from the crane's own moments)."""
-    pole = (BOOM_POLE_OVER_OMEGA0 if pole_over_omega0 is None else pole_over_omega0) \
-        * crane.cargo.natural_frequency
-    gains = PidGains.triple_pole(slew_inertia(crane, house_inertia, boom_axial_inertia), pole)
+    """A ``Crane3d`` from a planar crane: the slew servo a PD with both poles at
+    -pole_over_omega0 w0 on ``slew_inertia`` (``PidGains.double_pole_pd``), and by default the
+    limits of the rules above (rates of the T-ACS preset, torques from the crane's own
+    moments)."""
+    require(_finite(pole_over_omega0) and 0 < pole_over_omega0 <= MAX_POLE_OVER_OMEGA0,
+            "slew pole_over_omega0", f"in (0, {MAX_POLE_OVER_OMEGA0:g}]", pole_over_omega0,
+            "pole")
+    pole = pole_over_omega0 * crane.cargo.natural_frequency
+    gains = PidGains.double_pole_pd(slew_inertia(crane, house_inertia, boom_axial_inertia), pole)
     if limits is None:
         b, c = crane.boom, crane.cargo
         rho = b.length * math.cos(b.luff_angle)

@@ -63,6 +63,11 @@ class MotionComponents:
         return 0.5 * np.sum(np.abs(self.c) ** 2, axis=1)
 
 
+def calm() -> MotionComponents:
+    """No motion at all (a still ship), as a ``MotionComponents``."""
+    return MotionComponents(c=np.zeros((6, 1), dtype=complex), omega=np.array([1.0]))
+
+
 def motion_at_point(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0),
                 speed: float = 0.0) -> MotionComponents:
     """The ship's motion at ``point`` (x, y, z from the centre of gravity, ship axes [m]) in
