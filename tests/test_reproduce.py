@@ -141,6 +141,7 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert c3["planar_reduction_max_diff_rad"] < 1e-9
     assert c3["mbp_max_rel_err"] < 1e-9
     assert c3["linear_plane_coupling"] < 1e-12
+    assert c3["held_boom_outplane_growth_per_s"] < 0 < c3["held_boom_inplane_growth_per_s"]
     assert c3["slew_crosscheck_max_root_err_per_s"] < 1e-3
     assert c3["slew_chart_agreement_pct"] > 90
     assert c3["inplane_reduction_pct"] > 90 and c3["outplane_reduction_pct"] > 90

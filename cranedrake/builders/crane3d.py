@@ -27,8 +27,8 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, DiscreteTimeDelay,
                                         Integrator, MatrixGain, Multiplexer, Saturation)
 
-from ..kinematics3d import (Y, BoomFrame, CableFrame, ShipFrame, add, dot, pivot_offset, scale,
-                            sub, swing_heading)
+from ..kinematics3d import (Y, ShipFrame, add, boom_axes, cable_direction, dot, pivot_offset,
+                            scale, sub)
 from ..operator import AddOperatorProfile, Move, check_moves
 from ..params import Cargo, PidGains
 from ..params._checks import require
@@ -213,10 +213,9 @@ class StrikeMonitor3d:
         ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
         b = self.crane.crane.boom
         pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))
-        frame = BoomFrame(ship, (x[0], 0.0), (x[1], 0.0))
-        e = frame.e
+        e = boom_axes(ship, x[0], x[1])[0]
         n_up = sub(Y, scale(dot(Y, e), e))
-        u = CableFrame((x[2], x[3], 0.0, 0.0), swing_heading((x[0], 0.0, 0.0), yaw)).u
+        u = cable_direction(x[2], x[3], x[0] - yaw[0])
         side = -dot(u, n_up) / math.sqrt(dot(n_up, n_up))
         tip = add(pivot[0], scale(b.length, e))
         cargo = add(tip, scale(l, u))

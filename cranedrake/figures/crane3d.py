@@ -93,10 +93,10 @@ CHART_SAMPLE_PERIOD = 0.1
 
 
 def stability_rows(out, result) -> list[Row]:
-    """The 3-D loop's linearization: plane coupling, the slew chart (the preset's servo) and its
-    cross-check against eq 5.6 with a stiff slew servo and fine sampling (where the two must
-    meet: the characteristic function is eq 5.6's with (k_s, tau_s + h/2), h/2 the sampled
-    line's mean lag)."""
+    """The 3-D loop's linearization: the held boom's modes, plane coupling, the slew chart (the
+    preset's servo) and its cross-check against eq 5.6 with stiff servos and fine sampling
+    (where the two must meet: the characteristic function is eq 5.6's with (k_s, tau_s + h/2),
+    h/2 the sampled line's mean lag; the servo's compliance is what remains, ~ 1 / pole^2)."""
     slewed = params.tacs1_3d(slew_angle=deg(45.0))
     w0, period = slewed.cargo.natural_frequency, slewed.cargo.period
     linear = crane3d_stability.linearize_open_loop_3d(slewed, SwingFeedback(LAW_3D, LAW_3D))
@@ -106,13 +106,16 @@ def stability_rows(out, result) -> list[Row]:
     luff = DelayedFeedback(0.05, round(2.5 / h) * h, h)
     chart = crane3d_stability.slew_chart(slewed, CHART_GAINS, np.round(delays / h) * h, luff, h)
     agree = float(np.mean(chart.stable("drake") == chart.stable("eq56")) * 100)
-    stiff = params.slewing(params.tacs1(pole_over_omega0=40.0), params.crane3d.TACS_HOUSE_INERTIA,
-                           deg(45.0), pole_over_omega0=40.0)
     fine = 0.01
-    check = crane3d_stability.slew_chart(stiff, (-0.3, 0.3), (1.0, 2.5), DelayedFeedback(
-        0.05, 2.5, fine), fine)
-    eq_lag = np.array([[stability.rightmost_root(k, tau + fine / 2, w0, 0.0) for tau in
-                        check.delays] for k in check.gains])
+    errors = {}
+    for pole in (40.0, 100.0):  # the servos' poles over w0: the tip nearer the law's
+        stiff = params.slewing(params.tacs1(pole_over_omega0=pole),
+                               params.crane3d.TACS_HOUSE_INERTIA, deg(45.0), pole_over_omega0=pole)
+        check = crane3d_stability.slew_chart(stiff, (-0.3, 0.3), (1.0, 2.5), DelayedFeedback(
+            0.05, 2.5, fine), fine)
+        eq_lag = np.array([[stability.rightmost_root(k, tau + fine / 2, w0, 0.0) for tau in
+                            check.delays] for k in check.gains])
+        errors[pole] = float(np.max(np.abs(check.drake - eq_lag)))
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for label, roots, marker in (("Drake, sampled 3-D loop", chart.drake, "o"),
                                  ("eq 5.6 with (k_s, tau_s)", chart.eq56, "x")):
@@ -141,8 +144,10 @@ def stability_rows(out, result) -> list[Row]:
             f"(preset slew servo, h = {h:g} s) vs eq 5.6, {chart.drake.size} points"),
         Row("slew_chart_max_root_diff_per_s", float(np.max(np.abs(chart.drake - chart.eq56))),
             "1/s", note="the preset servo's tracking and the sampling move the roots"),
-        Row("slew_crosscheck_max_root_err_per_s", float(np.max(np.abs(check.drake - eq_lag))),
-            "1/s", note="stiff slew servo (poles 40 w0), h = 0.01 s, vs eq 5.6 at tau + h/2"),
+        Row("slew_crosscheck_max_root_err_per_s", errors[100.0], "1/s",
+            note="servos with poles at 100 w0, h = 0.01 s, vs eq 5.6 at tau + h/2"),
+        Row("slew_crosscheck_root_err_40w0_per_s", errors[40.0], "1/s",
+            note="at 40 w0: the PD's compliance, ~ 1 / pole^2, is what is left"),
     ]
 
 
