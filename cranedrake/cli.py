@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 
+from .interrupt import interrupt_at_steps
 from .outputs import output_folder, save_png
 
 
@@ -161,7 +162,8 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return args.func(args)
+        with interrupt_at_steps():
+            return args.func(args)
     except KeyboardInterrupt:
         # Every writer stages or renames, so nothing half-written is left behind.
         print("cranedrake: interrupted; no results were changed", file=sys.stderr)

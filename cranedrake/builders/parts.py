@@ -27,6 +27,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
 
+from ..interrupt import INTERRUPTED, simulating
 from ..kinematics import (Motion, TipView, boom_clearance, boom_line_side, cargo_position,
                           pivot_motion)
 from ..params import Boom, Crane, DelayedFeedback, PidGains, ShipMotion
@@ -321,6 +322,17 @@ def check_work(horizon: float, step: float) -> None:
             "coarsen the sampling, or set CRANEDRAKE_MAX_STEPS to raise the limit")
 
 
+def _watching(monitor):
+    """The simulator's monitor: ``monitor`` (if any), after a check for ``INTERRUPTED``."""
+
+    def watch(context):
+        if INTERRUPTED.is_set():
+            return EventStatus.ReachedTermination(None, "interrupted")
+        return EventStatus.Succeeded() if monitor is None else monitor(context)
+
+    return watch
+
+
 def run_simulation(diagram, context, horizon: float, config: SimulatorConfig, progress=None,
                    monitor=None, chunks: int = 50, finest_period: float = np.inf) -> Simulator:
     """Simulate ``diagram`` from ``context`` to ``horizon`` under ``config``
@@ -334,16 +346,15 @@ def run_simulation(diagram, context, horizon: float, config: SimulatorConfig, pr
     check_work(horizon, min(config.max_step_size, finest_period))
     simulator = Simulator(diagram, context)
     ApplySimulatorConfig(config, simulator)
-    if monitor is not None:
-        simulator.set_monitor(monitor)
+    simulator.set_monitor(_watching(monitor))
     simulator.Initialize()
-    if progress is None:
-        simulator.AdvanceTo(horizon)
-        return simulator
     start = simulator.get_context().get_time()
-    for i in range(1, chunks + 1):
-        status = simulator.AdvanceTo(start + (horizon - start) * i / chunks)
-        progress(simulator.get_context().get_time(), horizon)
+    pieces = 1 if progress is None else chunks
+    for i in range(1, pieces + 1):
+        with simulating():  # Ctrl-C: stop at the next step, raise KeyboardInterrupt here
+            status = simulator.AdvanceTo(start + (horizon - start) * i / pieces)
+        if progress is not None:
+            progress(simulator.get_context().get_time(), horizon)
         if status.reason() == status.ReturnReason.kReachedTerminationCondition:
             break
     return simulator
