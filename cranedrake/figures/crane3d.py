@@ -34,7 +34,7 @@ from ..params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, Swin
 from ..seas.ship_motion import calm
 from ..report import crane3d_animation
 from ..units import deg, ft
-from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs
+from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
 
 #: The 3-D cases' controller: the thesis's T-ACS gains at 20 samples/s.
 LAW_3D = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.05)
@@ -281,3 +281,6 @@ def cases(out="results", animate: bool = True) -> FigureResult:
 
 def run(out="results") -> list[FigureResult]:
     return [checks(out), cases(out)]
+
+
+main = script_main(run, __doc__)
