@@ -28,6 +28,7 @@ def controlled_crane_rk4(crane: Crane, motion: ShipMotion, law: DelayedFeedback,
     x0 = b.nominal_tip_x
     kp, ki, kd = crane.pid.kp, crane.pid.ki, crane.pid.kd
     dofs = (motion.roll, motion.heave, motion.sway)
+    numbers = crane.numbers
 
     def ship(t):
         return [harmonic_motion(m.amplitude, m.omega, m.phase, t) for m in dofs]
@@ -40,7 +41,7 @@ def controlled_crane_rk4(crane: Crane, motion: ShipMotion, law: DelayedFeedback,
         roll, heave, sway = ship(t)
         beta_r, beta_r_dot, _ = reference(delayed, roll)
         torque = kp * (beta_r - x[0]) + ki * x[4] + kd * (beta_r_dot - x[2])
-        bdd, tdd = boom_cargo_accelerations(x[0:2], x[2:4], roll, heave, torque, crane, sway)
+        bdd, tdd = boom_cargo_accelerations(x[0:2], x[2:4], roll, heave, torque, numbers, sway)
         return np.array([x[2], x[3], bdd, tdd, beta_r - x[0]]), tdd
 
     steps = int(round(horizon / h))

@@ -73,7 +73,7 @@ def test_matches_multibody_inverse_dynamics(preset, mu):
         beta_d, theta_d = rng.uniform(-0.5, 0.5, 2)
         tau = rng.uniform(-1, 1) * holding_torque(beta, 0.0, crane) * 2
         beta_dd, theta_dd = boom_cargo_accelerations((beta, theta), (beta_d, theta_d), r, h, tau,
-                                                     crane, sw)
+                                                     crane.numbers, sw)
         # MBP coordinates: the swing joint angle is relative to the boom.
         q = {sway: sw[0], heave: h[0], roll: r[0], luff: beta, swing: theta - r[0] - beta}
         v = {sway: sw[1], heave: h[1], roll: r[1], luff: beta_d, swing: theta_d - r[1] - beta_d}
@@ -111,10 +111,12 @@ def test_cargo_row_is_eq_5_3_with_drag():
     for _ in range(10):
         r, h = rng.uniform(-0.2, 0.2, 3), rng.uniform(-0.1, 0.1, 3)
         q, v = (rng.uniform(0.3, 1.0), rng.uniform(-0.8, 0.8)), rng.uniform(-1, 1, 2)
-        beta_dd, theta_dd = boom_cargo_accelerations(q, v, r, h, 3.0, crane)
+        beta_dd, theta_dd = boom_cargo_accelerations(q, v, r, h, 3.0, crane.numbers)
         b = crane.boom
         tip = tip_motion(r, h, (q[0], v[0], beta_dd), b.pivot_distance, b.pivot_angle, b.length)
-        expected = cargo_angular_acceleration(q[1], v[1], tip[2:4], tip[4:6], crane.cargo)
+        c = crane.cargo
+        expected = cargo_angular_acceleration(q[1], v[1], tip[2:4], tip[4:6], c.cable_length,
+                                              c.damping, c.gravity)
         assert theta_dd == pytest.approx(expected, rel=1e-12, abs=1e-12)
 
 
@@ -162,7 +164,7 @@ def test_holding_torque_keeps_boom_still():
     crane = params.tacs1()
     tau = holding_torque(crane.boom.luff_angle, 0.0, crane)
     beta_dd, theta_dd = boom_cargo_accelerations((crane.boom.luff_angle, 0.0), (0, 0), (0, 0, 0),
-                                                 (0, 0, 0), tau, crane)
+                                                 (0, 0, 0), tau, crane.numbers)
     # beta'' = 0 to round-off: relative to tau / I_eff, the acceleration a 1 N m error makes.
     assert abs(beta_dd) * crane.effective_boom_inertia / tau < 1e-13
     assert abs(theta_dd) < 1e-13
@@ -189,7 +191,7 @@ def test_autodiff_linearization_matches_finite_differences():
                     equilibrium_check_tolerance=np.inf)
 
     def f(x, u):
-        bdd, tdd = boom_cargo_accelerations(x[0:2], x[2:4], roll, heave, u[0], crane)
+        bdd, tdd = boom_cargo_accelerations(x[0:2], x[2:4], roll, heave, u[0], crane.numbers)
         return np.array([x[2], x[3], bdd, tdd])
 
     eps = 1e-6

@@ -10,6 +10,10 @@ from cranedrake.systems import CargoPendulum, cargo_angular_acceleration
 from conftest import simulate_pendulum_on_fixed_tip
 
 
+def _lmg(cargo):
+    return cargo.cable_length, cargo.damping, cargo.gravity
+
+
 def test_small_amplitude_period_is_2pi_sqrt_l_over_g():
     cargo = params.scale_model().cargo
     undamped = params.Cargo(cargo.cable_length, 0.0, cargo.mass)
@@ -36,15 +40,15 @@ def test_tip_acceleration_forces_the_pendulum_like_gravity_tilted():
     cargo = params.Cargo(cable_length=2.0, damping=0.0, mass=1.0)
     a = 1.3
     theta_eq = np.arctan2(-a, cargo.gravity)
-    assert cargo_angular_acceleration(theta_eq, 0.0, (0.0, 0.0), (a, 0.0), cargo) == \
+    assert cargo_angular_acceleration(theta_eq, 0.0, (0.0, 0.0), (a, 0.0), *_lmg(cargo)) == \
         pytest.approx(0.0, abs=1e-14)
     # Vertical tip acceleration scales gravity: (g + a_y) sin(theta) / l.
     th = 0.2
-    assert cargo_angular_acceleration(th, 0.0, (0.0, 0.0), (0.0, a), cargo) == \
+    assert cargo_angular_acceleration(th, 0.0, (0.0, 0.0), (0.0, a), *_lmg(cargo)) == \
         pytest.approx(-(cargo.gravity + a) * np.sin(th) / cargo.cable_length, rel=1e-14)
     # Drag acts on the cargo's velocity normal to the cable, including the tip's.
     cd = params.Cargo(cable_length=2.0, damping=0.1, mass=1.0)
-    assert cargo_angular_acceleration(0.0, 0.0, (0.5, 0.0), (0.0, 0.0), cd) == \
+    assert cargo_angular_acceleration(0.0, 0.0, (0.5, 0.0), (0.0, 0.0), *_lmg(cd)) == \
         pytest.approx(-2 * 0.1 * 0.5 / 2.0, rel=1e-14)
 
 

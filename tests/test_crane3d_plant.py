@@ -44,8 +44,8 @@ def test_planar_plant_is_the_special_case():
         beta, theta = rng.uniform(0.2, 1.2), rng.uniform(-1, 1)
         beta_d, theta_d = rng.uniform(-0.5, 0.5, 2)
         tau = rng.uniform(-1, 1) * 1e7
-        planar = boom_cargo_accelerations((beta, theta), (beta_d, theta_d), roll, heave, tau, c,
-                                          sway)
+        planar = boom_cargo_accelerations((beta, theta), (beta_d, theta_d), roll, heave, tau,
+                                          c.numbers, sway)
         full = crane3d_accelerations((0.0, beta, theta, 0.0), (0.0, beta_d, theta_d, 0.0),
                                      (STILL, sway, heave, roll, STILL, STILL),
                                      (c.cargo.cable_length, 0.0, 0.0), 0.0, tau, crane)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..units import THESIS_GRAVITY
 from ._checks import finite as _finite
@@ -160,6 +161,25 @@ class PidGains:
         return cls(kp=inertia * pole**2, ki=0.0, kd=2 * inertia * pole)
 
 
+class PlanarNumbers(NamedTuple):
+    """The planar crane's parameters as plain floats, for the physics functions, which run
+    unchanged on floats, AutoDiffXd, numpy arrays over lanes and compiled by numba (a dataclass
+    cannot enter a compiled function; a NamedTuple of floats can). ``Crane.numbers``.
+
+    d, phi, L: pivot distance and angle, boom length; m_b, I_O: boom mass and inertia about the
+    pivot; m, l, mu, g: cargo mass, cable length, damping, gravity (SI)."""
+
+    d: float
+    phi: float
+    L: float
+    m_b: float
+    I_O: float
+    m: float
+    l: float
+    mu: float
+    g: float
+
+
 @dataclass(frozen=True)
 class Crane:
     """A ship-mounted crane: boom, cargo and the boom's PID."""
@@ -167,6 +187,13 @@ class Crane:
     boom: Boom
     cargo: Cargo
     pid: PidGains
+
+    @property
+    def numbers(self) -> PlanarNumbers:
+        """The parameters the physics functions take (``PlanarNumbers``)."""
+        b, c = self.boom, self.cargo
+        return PlanarNumbers(b.pivot_distance, b.pivot_angle, b.length, b.mass,
+                             b.inertia_about_pivot, c.mass, c.cable_length, c.damping, c.gravity)
 
     @property
     def effective_boom_inertia(self) -> float:

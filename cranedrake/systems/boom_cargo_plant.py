@@ -11,9 +11,10 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from .._scalar import SCALARS
 from ..kinematics import STILL, cargo_position, pivot_motion, tip_motion
 from ..params import Crane
+from ..params.crane import PlanarNumbers
 
 
-def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane, sway=STILL):
+def boom_cargo_accelerations(q, v, roll, heave, torque, p: PlanarNumbers, sway=STILL):
     """(beta'', theta'') of the boom-cargo plant, from Lagrange's equations.
 
     Generalized coordinates q = (beta, theta): the boom angle relative to the deck and the
@@ -43,24 +44,23 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, crane: Crane, sway=STILL
 
     a_G0 being the cargo's acceleration with q'' = 0. The second row is eq 5.3 multiplied by
     m l^2. The 2x2 system is solved by Cramer's rule (det = m l^2 (I_O + m L^2 cos^2(theta -
-    gamma)) > 0), so the function runs on AutoDiffXd too.
+    gamma)) > 0), so the function runs on AutoDiffXd too. ``p`` is ``Crane.numbers`` (plain
+    floats: the function also runs on numpy lanes and compiled, ``cranedrake.batch``).
     """
-    m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, crane, sway)
+    m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, p, sway)
     r1 = torque - b_beta
     r2 = -b_theta
     det = m11 * m22 - m12 * m12
     return (r1 * m22 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
 
 
-def lagrange_terms(q, v, roll, heave, crane: Crane, sway=STILL):
+def lagrange_terms(q, v, roll, heave, p: PlanarNumbers, sway=STILL):
     """The mass matrix entries and the bias terms of ``boom_cargo_accelerations``.
 
     Returns (M11, M12, M22, b_beta, b_theta).
     """
-    boom, cargo = crane.boom, crane.cargo
-    d, phi, L = boom.pivot_distance, boom.pivot_angle, boom.length
-    m_b, I_O = boom.mass, boom.inertia_about_pivot
-    m, l, mu, g = cargo.mass, cargo.cable_length, cargo.damping, cargo.gravity
+    d, phi, L, m_b, I_O = p.d, p.phi, p.L, p.m_b, p.I_O
+    m, l, mu, g = p.m, p.l, p.mu, p.g
     beta, theta = q
     beta_d, theta_d = v
 
@@ -102,6 +102,7 @@ def BoomCargoPlant_(T):
             if not isinstance(crane, Crane):
                 raise TypeError(f"crane must be a Crane; got {type(crane).__name__}")
             self.crane = crane
+            self.numbers = crane.numbers
             self.DeclareContinuousState(2, 2, 0)
             self.roll_input = self.DeclareVectorInputPort("roll", 3)
             self.heave_input = self.DeclareVectorInputPort("heave", 3)
@@ -125,7 +126,7 @@ def BoomCargoPlant_(T):
         def _accelerations(self, context, x):
             return boom_cargo_accelerations(
                 x[0:2], x[2:4], self.roll_input.Eval(context), self.heave_input.Eval(context),
-                self.torque_input.Eval(context)[0], self.crane, self.sway_input.Eval(context))
+                self.torque_input.Eval(context)[0], self.numbers, self.sway_input.Eval(context))
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
@@ -179,7 +180,7 @@ def holding_torque(beta, theta, crane: Crane):
     From the first row of M q'' = [tau, 0] - b with beta'' = 0: tau = b_beta - M12 b_theta / M22.
     """
     _, m12, m22, b_beta, b_theta = lagrange_terms((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
-                                                  (0.0, 0.0, 0.0), crane)
+                                                  (0.0, 0.0, 0.0), crane.numbers)
     return b_beta - m12 * b_theta / m22
 
 

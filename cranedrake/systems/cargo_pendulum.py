@@ -11,16 +11,16 @@ from ..kinematics import cargo_position
 from ..params import Cargo
 
 
-def cargo_angular_acceleration(theta, theta_dot, tip_velocity, tip_acceleration, cargo: Cargo):
+def cargo_angular_acceleration(theta, theta_dot, tip_velocity, tip_acceleration, l, mu, g):
     """theta_ddot from eq 5.3, the full nonlinear cable-angle equation.
 
         theta'' + 2 mu [theta' + xi' cos(theta) + eta' sin(theta)] + (g/l) sin(theta)
                 + xi'' cos(theta) + eta'' sin(theta) = 0,
 
     with xi = x_p / l, eta = y_p / l the boom-tip coordinates scaled by the cable length and
-    theta measured from the downward vertical, positive toward +x.
+    theta measured from the downward vertical, positive toward +x; l, mu, g: the cargo's cable
+    length, damping and gravity (plain values, so that it also runs compiled).
     """
-    l, mu, g = cargo.cable_length, cargo.damping, cargo.gravity
     c, s = np.cos(theta), np.sin(theta)
     vx, vy = tip_velocity
     ax, ay = tip_acceleration
@@ -55,7 +55,9 @@ def CargoPendulum_(T):
 
         def _theta_ddot(self, context, x):
             tip = self.tip_input.Eval(context)
-            return cargo_angular_acceleration(x[0], x[1], tip[2:4], tip[4:6], self.cargo)
+            c = self.cargo
+            return cargo_angular_acceleration(x[0], x[1], tip[2:4], tip[4:6], c.cable_length,
+                                              c.damping, c.gravity)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
