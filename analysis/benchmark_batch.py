@@ -1,0 +1,77 @@
+"""Benchmark of the batch engine (cranedrake.batch) against the Drake diagram and a plain
+Python loop of the same work, in the same run (not a test: wall times vary with the machine).
+
+Fig 6.5's controlled T-ACS run, 600 s at h = 0.01 s, one lane:
+  * the Drake diagram of Python LeafSystems under Drake's RK3 at fixed steps of h (the batch
+    engine's exact twin);
+  * the plain Python loop (cranedrake.reference_loop, RK4);
+  * the batch kernel interpreted (the same functions, no compiler);
+  * the batch kernel compiled by numba (after a first call that compiles or loads the cache).
+Then throughput: N lanes of 600 s in an irregular sea (sea state 4 on the T-ACS proxy, 80
+components), the compiled kernel over both cores.
+
+Usage: python analysis/benchmark_batch.py [--lanes N] [--components M]
+"""
+
+import argparse
+import time
+
+import numpy as np
+
+from cranedrake import params, seas
+from cranedrake.batch import Lane, run_batch
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.builders.parts import simulator_config
+from cranedrake.reference_loop import controlled_crane_rk4
+
+
+def timed(label, f, repeat=1):
+    best = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        out = f()
+        best = min(best, time.perf_counter() - start)
+    print(f"  {label:46s} {best:9.4f} s")
+    return best, out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--lanes", type=int, default=1000)
+    parser.add_argument("--components", type=int, default=80)
+    args = parser.parse_args()
+    crane, law = params.tacs1(), params.TACS_CONTROL
+    motion = params.tacs1_resonant_motion(crane)
+    horizon = 600.0
+    lane = Lane(crane, motion, law)
+    print("One 600 s controlled T-ACS lane (Fig 6.5), h = 0.01 s:")
+    run_batch([lane], 1.0)  # compile, or load the cached kernel
+    t_diagram, _ = timed("Drake diagram (Python LeafSystems, RK3)", lambda: build_crane_diagram(
+        crane, motion, law, BoomDrive.PID).simulate(horizon, config=simulator_config(
+            "runge_kutta3", law.sample_period, None)))
+    t_loop, _ = timed("plain Python loop (reference_loop, RK4)",
+                      lambda: controlled_crane_rk4(crane, motion, law, horizon))
+    t_interp, _ = timed("batch kernel, interpreted", lambda: run_batch([lane], horizon,
+                                                                      compiled=False))
+    t_comp, _ = timed("batch kernel, numba", lambda: run_batch([lane], horizon), repeat=5)
+    print(f"  ratios to the compiled lane: diagram {t_diagram / t_comp:.0f}x, plain loop "
+          f"{t_loop / t_comp:.0f}x, interpreted kernel {t_interp / t_comp:.0f}x")
+
+    sea = seas.SeaState(hs=1.88, tp=8.8, heading=np.pi / 2, components=args.components)
+    table = seas.rao.tacs1_proxy()
+    motions = [seas.ship_motion.crane_motion(seas.SeaState(
+        hs=sea.hs, tp=sea.tp, heading=sea.heading, components=sea.components, seed=s), table,
+        params.TACS_CRANE2_POSITION) for s in range(16)]
+    lanes = [Lane(crane, motions[i % len(motions)], law) for i in range(args.lanes)]
+    run_batch(lanes[:2], 1.0)
+    t_many, result = timed(f"{args.lanes} irregular lanes x 600 s, numba, 2 cores",
+                           lambda: run_batch(lanes, horizon))
+    t_one, _ = timed("one irregular lane x 600 s, numba", lambda: run_batch(lanes[:1], horizon),
+                     repeat=3)
+    print(f"  {args.lanes / t_many:.0f} lanes/s; 10,000 lanes would take "
+          f"{10_000 / args.lanes * t_many / 60:.1f} min; "
+          f"unreachable lanes: {int(result.unreachable.sum())}")
+
+
+if __name__ == "__main__":
+    main()

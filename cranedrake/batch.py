@@ -1,0 +1,357 @@
+"""The batch engine: many runs of the planar crane at once, on the same physics functions as the
+Drake diagram, compiled by numba over lanes (numpy lanes where numba is absent).
+
+Each lane is one scenario (``Lane``): a crane preset with its own cable, the ship's motion at
+the crane as a sum of sinusoids (``seas.MotionComponents``: a realised sea state, or the
+thesis's harmonics), the controller (``DelayedFeedback``, or None for the uncontrolled crane
+with its boom fixed on the deck, as in Figs 6.3-6.5), and the released cable angle. All lanes
+share the sample period h and the horizon.
+
+Every lane is stepped exactly as ``build_crane_diagram`` with ``BoomDrive.PID`` (or
+``BoomDrive.FIXED``) steps under Drake's RK3 at fixed steps of h (``simulator_config(
+"runge_kutta3", h, None)``; Drake's SimulatorConfig has no RK4 scheme, and its RK3, Kutta's
+third-order method, is what the diagrams use):
+
+* at each sample instant t_k, Drake's ``DiscreteTimeDelay`` update: the cable signal
+  [theta, theta', theta''] is sampled (theta'' with the delayed value held since t_{k-1}) and
+  the sample of t_{k-N} is released and held for the step;
+* the law (eqs 5.4, 5.14, ``kinematics.feedback_boom_reference``), the PID (Drake's
+  ``PidController``: u = kp e + ki z + kd e', z' = e) and the plant
+  (``systems.boom_cargo_accelerations``; eq 5.3, ``cargo_angular_acceleration``, for a fixed
+  boom) are the diagram's functions, registered with numba (``register_jitable``) so that the
+  compiled kernel calls them, not a copy;
+* the start is the diagram's ``initial_context``: the delay line filled with theta0, the boom
+  on its reference, the PID's integrator at the holding torque.
+
+The ship's motion is evaluated by recurrence, not by sin calls: each component's phasor
+e^{i w t} is advanced by e^{i w h / 2} per half step (RK3's stages sit at t, t + h/2, t + h).
+
+``run_batch`` returns per-lane statistics (``BatchResult``) and, on request, decimated
+histories. A lane whose law asked for a tip the boom cannot reach gives NaN from then on
+(``luff_for_tip_x``) and is flagged (``unreachable``), not raised: the other lanes go on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kinematics import (feedback_boom_reference, feedback_tip_target, luff_for_tip_x,
+                         pivot_motion, reach_ratio, tip_motion)
+from .params import Crane, DelayedFeedback, ShipMotion
+from .params.crane import PlanarNumbers
+from .params._checks import require
+from .seas.rao import DOFS
+from .seas.ship_motion import MotionComponents, from_harmonics
+from .systems.boom_cargo_plant import boom_cargo_accelerations, holding_torque, lagrange_terms
+from .systems.cargo_pendulum import cargo_angular_acceleration
+
+try:  # numba compiles the kernel; without it the same kernel runs on numpy lanes
+    import numba
+    from numba.extending import register_jitable
+
+    HAVE_NUMBA = True
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    numba = None
+    HAVE_NUMBA = False
+
+#: The physics the kernel calls: registered once with numba, called as they are.
+PHYSICS = (pivot_motion, tip_motion, reach_ratio, luff_for_tip_x, feedback_tip_target,
+           feedback_boom_reference, lagrange_terms, boom_cargo_accelerations,
+           cargo_angular_acceleration)
+if HAVE_NUMBA:
+    for _f in PHYSICS:
+        register_jitable(_f)
+# The degrees of freedom the planar crane reads, in DOFS.
+_ROLL, _HEAVE, _SWAY = DOFS.index("roll"), DOFS.index("heave"), DOFS.index("sway")
+
+
+@dataclass(frozen=True)
+class Lane:
+    """One scenario of a batch (module docstring)."""
+
+    crane: Crane
+    motion: object  # seas.MotionComponents or params.ShipMotion (in the crane's convention)
+    feedback: DelayedFeedback | None = None
+    theta0: float = 0.0
+
+
+@dataclass
+class BatchResult:
+    """Per-lane statistics of a batch (arrays of the lanes' length), and the decimated
+    histories ``t`` (k,) and ``theta``, ``beta`` (lanes, k) when asked for."""
+
+    peak_theta: np.ndarray  # largest |theta| [rad]
+    significant_theta: np.ndarray  # 2 standard deviations of theta over the samples [rad]
+    rms_theta: np.ndarray
+    boom_travel: np.ndarray  # peak-to-peak beta [rad]
+    peak_boom_rate: np.ndarray  # largest |beta'| [rad/s]
+    peak_torque_change: np.ndarray  # largest |tau - tau(0)| [N m]
+    unreachable: np.ndarray  # bool: the law asked for a tip beyond reach (NaN from then on)
+    t: np.ndarray | None = None
+    theta: np.ndarray | None = None
+    beta: np.ndarray | None = None
+
+
+def _ship(c_re, c_im, omega, z_re, z_im, lane):
+    """(roll, heave, sway), each (value, rate, acceleration), from the lane's phasors z:
+    Re(c z), Re(i w c z), Re(-w^2 c z) summed over the components, in one pass (written out
+    per degree of freedom, so that the compiler vectorizes the sums)."""
+    rv = rr = ra = hv = hr = ha = sv = sr = sa = 0.0
+    cr_r, ci_r = c_re[lane, _ROLL], c_im[lane, _ROLL]
+    cr_h, ci_h = c_re[lane, _HEAVE], c_im[lane, _HEAVE]
+    cr_s, ci_s = c_re[lane, _SWAY], c_im[lane, _SWAY]
+    w_lane = omega[lane]
+    for i in range(w_lane.shape[0]):
+        w, zr, zi = w_lane[i], z_re[i], z_im[i]
+        re = cr_r[i] * zr - ci_r[i] * zi
+        im = cr_r[i] * zi + ci_r[i] * zr
+        rv += re
+        rr -= w * im
+        ra -= w * w * re
+        re = cr_h[i] * zr - ci_h[i] * zi
+        im = cr_h[i] * zi + ci_h[i] * zr
+        hv += re
+        hr -= w * im
+        ha -= w * w * re
+        re = cr_s[i] * zr - ci_s[i] * zi
+        im = cr_s[i] * zi + ci_s[i] * zr
+        sv += re
+        sr -= w * im
+        sa -= w * w * re
+    return (rv, rr, ra), (hv, hr, ha), (sv, sr, sa)
+
+
+def _derivatives(x, delayed, roll, heave, sway, p, pid, law, controlled):
+    """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
+    under the fixed boom (law[3] = beta_0)."""
+    if controlled:
+        beta_r, beta_r_dot, _ = feedback_boom_reference(delayed, roll, law[0], law[1], p.d,
+                                                        p.phi, p.L)
+        torque = pid[0] * (beta_r - x[0]) + pid[1] * x[4] + pid[2] * (beta_r_dot - x[2])
+        bdd, tdd = boom_cargo_accelerations((x[0], x[1]), (x[2], x[3]), roll, heave, torque, p,
+                                            sway)
+        return (x[2], x[3], bdd, tdd, beta_r - x[0]), tdd, torque
+    tip = tip_motion(roll, heave, (law[3], 0.0, 0.0), p.d, p.phi, p.L, sway)
+    tdd = cargo_angular_acceleration(x[1], x[3], (tip[2], tip[3]), (tip[4], tip[5]), p.l, p.mu,
+                                     p.g)
+    return (0.0, x[3], 0.0, tdd, 0.0), tdd, 0.0
+
+
+def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
+          omega, x_init, out_stats, out_theta, out_beta):
+    """Step one lane (module docstring) and write its statistics and history."""
+    p = PlanarNumbers(numbers[lane, 0], numbers[lane, 1], numbers[lane, 2], numbers[lane, 3],
+                      numbers[lane, 4], numbers[lane, 5], numbers[lane, 6], numbers[lane, 7],
+                      numbers[lane, 8])
+    n = delay_steps[lane]
+    ctrl = controlled[lane]
+    gains = (pid[lane, 0], pid[lane, 1], pid[lane, 2])
+    lw = (law[lane, 0], law[lane, 1], 0.0, law[lane, 2])
+    ncomp = omega.shape[1]
+    z_re = np.ones(ncomp)
+    z_im = np.zeros(ncomp)
+    half_re = np.empty(ncomp)
+    half_im = np.empty(ncomp)
+    for i in range(ncomp):
+        half_re[i] = math.cos(0.5 * h * omega[lane, i])
+        half_im[i] = math.sin(0.5 * h * omega[lane, i])
+    ring = np.empty((n + 1, 3))
+    for j in range(n + 1):
+        ring[j, 0] = x_init[lane, 1]
+        ring[j, 1] = 0.0
+        ring[j, 2] = 0.0
+    x = np.empty(5)
+    for j in range(5):
+        x[j] = x_init[lane, j]
+    peak = 0.0
+    total = 0.0
+    total_sq = 0.0
+    beta_lo = x[0]
+    beta_hi = x[0]
+    rate_peak = 0.0
+    torque0 = 0.0
+    torque_peak = 0.0
+    first = True
+    count = 0
+    x2 = np.empty(5)
+    zs_re = np.empty((3, ncomp))
+    zs_im = np.empty((3, ncomp))
+    r2, h2, s2 = _ship(c_re, c_im, omega, z_re, z_im, lane)  # at t_0
+    for k in range(steps + 1):
+        # The phasors at t + h/2 and t + h (the motion at t is the last step's at t + h).
+        for i in range(ncomp):
+            re = z_re[i] * half_re[i] - z_im[i] * half_im[i]
+            im = z_re[i] * half_im[i] + z_im[i] * half_re[i]
+            zs_re[1, i] = re
+            zs_im[1, i] = im
+            zs_re[2, i] = re * half_re[i] - im * half_im[i]
+            zs_im[2, i] = re * half_im[i] + im * half_re[i]
+        r0, h0, s0 = r2, h2, s2
+        r1, h1, s1 = _ship(c_re, c_im, omega, zs_re[1], zs_im[1], lane)
+        r2, h2, s2 = _ship(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
+        # The delay line's update at t_k: sample with the value held since t_{k-1}.
+        slot = k % (n + 1)
+        held = (ring[slot, 0], ring[slot, 1], ring[slot, 2])
+        _, tdd_now, torque_now = _derivatives(x, held, r0, h0, s0, p,
+                                              gains, lw, ctrl)
+        ring[slot, 0] = x[1]
+        ring[slot, 1] = x[3]
+        ring[slot, 2] = tdd_now
+        # Statistics and history at the sample instant (before the step, as the logger).
+        th = x[1]
+        if abs(th) > peak or th != th:
+            peak = abs(th) if th == th else np.nan
+        total += th
+        total_sq += th * th
+        count += 1
+        beta_lo = min(beta_lo, x[0])
+        beta_hi = max(beta_hi, x[0])
+        rate_peak = max(rate_peak, abs(x[2]))
+        if first:
+            torque0 = torque_now
+            first = False
+        torque_peak = max(torque_peak, abs(torque_now - torque0))
+        if decimate > 0 and k % decimate == 0:
+            out_theta[lane, k // decimate] = x[1]
+            out_beta[lane, k // decimate] = x[0]
+        if k == steps:
+            break
+        old = (k - n) % (n + 1)
+        delayed = (ring[old, 0], ring[old, 1], ring[old, 2])
+        # Drake's RungeKutta3Integrator (Kutta's third-order method), fixed step h:
+        # k1 = f(t, x), k2 = f(t + h/2, x + h/2 k1), k3 = f(t + h, x - h k1 + 2 h k2),
+        # x <- x + h/6 (k1 + 4 k2 + k3).
+        k1, _, _ = _derivatives(x, delayed, r0, h0, s0, p, gains, lw,
+                                ctrl)
+        for j in range(5):
+            x2[j] = x[j] + 0.5 * h * k1[j]
+        k2, _, _ = _derivatives(x2, delayed, r1, h1, s1, p, gains, lw,
+                                ctrl)
+        for j in range(5):
+            x2[j] = x[j] - h * k1[j] + 2.0 * h * k2[j]
+        k3, _, _ = _derivatives(x2, delayed, r2, h2, s2, p, gains, lw,
+                                ctrl)
+        for j in range(5):
+            x[j] = x[j] + h / 6.0 * (k1[j] + 4.0 * k2[j] + k3[j])
+        for i in range(ncomp):
+            z_re[i] = zs_re[2, i]
+            z_im[i] = zs_im[2, i]
+    mean = total / count
+    out_stats[lane, 0] = peak
+    out_stats[lane, 1] = 2.0 * math.sqrt(max(total_sq / count - mean * mean, 0.0))
+    out_stats[lane, 2] = math.sqrt(total_sq / count)
+    out_stats[lane, 3] = beta_hi - beta_lo
+    out_stats[lane, 4] = rate_peak
+    out_stats[lane, 5] = torque_peak
+
+
+def _all_lanes(steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
+               omega, x_init, out_stats, out_theta, out_beta):
+    for lane in prange(numbers.shape[0]):
+        _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
+              omega, x_init, out_stats, out_theta, out_beta)
+
+
+if HAVE_NUMBA:
+    prange = numba.prange
+    for _f in (_ship, _derivatives, _lane):
+        register_jitable(_f)
+    # Reassociation lets the compiler vectorize the sums over wave components; NaN and inf
+    # keep their meaning (an unreachable lane is detected by its NaN).
+    _compiled = numba.njit(parallel=True, cache=True,
+                           fastmath={"reassoc", "contract", "arcp"})(_all_lanes)
+else:  # pragma: no cover
+    prange = range
+    _compiled = None
+
+
+def kernel(compiled: bool = True):
+    """The lane loop: numba-compiled (parallel over lanes, cached on disk) when numba is there
+    and ``compiled``, else the same functions interpreted (the reference for the compiled
+    one, and the fallback)."""
+    return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
+
+
+def _motion_components(motion) -> MotionComponents:
+    if isinstance(motion, ShipMotion):
+        return from_harmonics(motion)
+    require(isinstance(motion, MotionComponents), "lane motion",
+            "a seas.MotionComponents or params.ShipMotion", motion, "motion")
+    return motion
+
+
+def prepare(lanes) -> dict:
+    """The kernel's arrays for ``lanes`` (module docstring): parameters, motions padded to the
+    longest number of components with zero amplitudes, and the start of each lane as the
+    diagram's ``initial_context`` gives it."""
+    lanes = list(lanes)
+    require(len(lanes) > 0, "lanes", "at least one Lane", lanes, "lanes")
+    periods = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
+    require(len(periods) <= 1, "lanes' sample periods", "one sample period h for every lane "
+            "(the lanes step together)", sorted(periods), "sample_period")
+    motions = [_motion_components(lane.motion) for lane in lanes]
+    ncomp = max(m.omega.size for m in motions)
+    n = len(lanes)
+    c_re, c_im = np.zeros((n, 6, ncomp)), np.zeros((n, 6, ncomp))
+    omega = np.zeros((n, ncomp))
+    numbers, pid, law = np.zeros((n, 9)), np.zeros((n, 3)), np.zeros((n, 3))
+    delay_steps, controlled = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.bool_)
+    x_init = np.zeros((n, 5))
+    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
+        crane, fb = lane.crane, lane.feedback
+        c_re[i, :, :m.omega.size], c_im[i, :, :m.omega.size] = m.c.real, m.c.imag
+        omega[i, :m.omega.size] = m.omega
+        numbers[i] = crane.numbers
+        b = crane.boom
+        law[i, 2] = b.luff_angle
+        if fb is None:
+            x_init[i] = (b.luff_angle, lane.theta0, 0.0, 0.0, 0.0)
+            continue
+        controlled[i], delay_steps[i] = True, fb.delay_steps
+        pid[i] = (crane.pid.kp, crane.pid.ki, crane.pid.kd)
+        law[i, 0], law[i, 1] = b.nominal_tip_x, fb.gain * crane.cargo.cable_length
+        ev = m.evaluate([0.0])[:, :, 0]
+        roll = tuple(ev[_ROLL])
+        with np.errstate(invalid="ignore"):  # out of reach: NaN, flagged after the run
+            beta, beta_dot, _ = feedback_boom_reference((lane.theta0, 0.0, 0.0), roll, law[i, 0],
+                                                        law[i, 1], b.pivot_distance,
+                                                        b.pivot_angle, b.length)
+            z = (holding_torque(beta, lane.theta0, crane) / crane.pid.ki if crane.pid.ki > 0
+                 else 0.0)
+        x_init[i] = (beta, lane.theta0, beta_dot, 0.0, z)
+    h = periods.pop() if periods else None
+    return dict(numbers=numbers, pid=pid, law=law, delay_steps=delay_steps,
+                controlled=controlled, c_re=c_re, c_im=c_im, omega=omega, x_init=x_init, h=h)
+
+
+def run_batch(lanes, horizon: float, sample_period: float | None = None,
+              history_every: int = 0, compiled: bool = True) -> BatchResult:
+    """Run every lane for ``horizon`` seconds (module docstring). ``sample_period``: h for a
+    batch without controllers (default: the controllers' h). ``history_every`` > 0 keeps
+    theta and beta every that many samples. ``compiled=False`` runs the same kernel
+    interpreted."""
+    arrays = prepare(lanes)
+    h = arrays.pop("h") if sample_period is None else float(sample_period)
+    if h is None:
+        raise ValueError("sample_period: give h for a batch without controllers")
+    steps = int(round(horizon / h))
+    require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
+            f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
+    n = arrays["numbers"].shape[0]
+    stats = np.zeros((n, 6))
+    k = steps // history_every + 1 if history_every > 0 else 1
+    theta, beta = np.zeros((n, k)), np.zeros((n, k))
+    kernel(compiled)(steps, h, int(history_every), arrays["numbers"], arrays["pid"],
+                     arrays["law"], arrays["delay_steps"], arrays["controlled"], arrays["c_re"],
+                     arrays["c_im"], arrays["omega"], arrays["x_init"], stats, theta, beta)
+    result = BatchResult(peak_theta=stats[:, 0], significant_theta=stats[:, 1],
+                         rms_theta=stats[:, 2], boom_travel=stats[:, 3],
+                         peak_boom_rate=stats[:, 4], peak_torque_change=stats[:, 5],
+                         unreachable=~np.isfinite(stats[:, 0]))
+    if history_every > 0:
+        result.t = np.arange(k) * history_every * h
+        result.theta, result.beta = theta, beta
+    return result
