@@ -38,8 +38,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import (feedback_boom_reference, feedback_tip_target, luff_for_tip_x,
-                         pivot_motion, reach_ratio, tip_motion)
+from .kinematics import (boom_clearance, boom_line_side, cargo_position, feedback_boom_reference,
+                         feedback_tip_target, luff_for_tip_x, pivot_motion, reach_ratio,
+                         tip_from_pivot, tip_motion)
 from .params import Crane, DelayedFeedback, ShipMotion
 from .params.crane import PlanarNumbers
 from .params._checks import require
@@ -58,7 +59,8 @@ except ImportError:  # pragma: no cover - exercised where numba is absent
     HAVE_NUMBA = False
 
 #: The physics the kernel calls: registered once with numba, called as they are.
-PHYSICS = (pivot_motion, tip_motion, reach_ratio, luff_for_tip_x, feedback_tip_target,
+PHYSICS = (pivot_motion, tip_from_pivot, tip_motion, cargo_position, boom_line_side,
+           boom_clearance, reach_ratio, luff_for_tip_x, feedback_tip_target,
            feedback_boom_reference, lagrange_terms, boom_cargo_accelerations,
            cargo_angular_acceleration)
 if HAVE_NUMBA:
@@ -89,6 +91,8 @@ class BatchResult:
     boom_travel: np.ndarray  # peak-to-peak beta [rad]
     peak_boom_rate: np.ndarray  # largest |beta'| [rad/s]
     peak_torque_change: np.ndarray  # largest |tau - tau(0)| [N m]
+    min_boom_clearance: np.ndarray  # smallest cargo-centre-to-boom distance [m]
+    strike_time: np.ndarray  # when the cargo struck the boom [s] (the lane stopped), else NaN
     unreachable: np.ndarray  # bool: the law asked for a tip beyond reach (NaN from then on)
     t: np.ndarray | None = None
     theta: np.ndarray | None = None
@@ -174,6 +178,9 @@ def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, 
     rate_peak = 0.0
     torque0 = 0.0
     torque_peak = 0.0
+    clearance = np.inf
+    strike = np.nan
+    last_side = 1.0
     first = True
     count = 0
     x2 = np.empty(5)
@@ -217,6 +224,17 @@ def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, 
         if decimate > 0 and k % decimate == 0:
             out_theta[lane, k // decimate] = x[1]
             out_beta[lane, k // decimate] = x[0]
+        # The strike monitor (builders.StrikeMonitor): the cargo through the boom's line ends
+        # the run, at the time interpolated between the samples around the crossing.
+        pivot = pivot_motion(r0, h0, p.d, p.phi, s0)
+        tip = tip_from_pivot(pivot, r0, (x[0], x[2], 0.0), p.L)
+        gx, gy = cargo_position(tip[0], tip[1], x[1], p.l)
+        clearance = min(clearance, boom_clearance(gx, gy, pivot[0], pivot[1], tip[0], tip[1]))
+        side = boom_line_side(x[1], r0[0] + x[0])
+        if side <= 0.0:
+            strike = (k - 1 + last_side / (last_side - side)) * h if k > 0 else 0.0
+            break
+        last_side = side
         if k == steps:
             break
         old = (k - n) % (n + 1)
@@ -246,6 +264,8 @@ def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, 
     out_stats[lane, 3] = beta_hi - beta_lo
     out_stats[lane, 4] = rate_peak
     out_stats[lane, 5] = torque_peak
+    out_stats[lane, 6] = clearance
+    out_stats[lane, 7] = strike
 
 
 def _all_lanes(steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
@@ -341,15 +361,16 @@ def run_batch(lanes, horizon: float, sample_period: float | None = None,
     require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
             f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
     n = arrays["numbers"].shape[0]
-    stats = np.zeros((n, 6))
+    stats = np.zeros((n, 8))
     k = steps // history_every + 1 if history_every > 0 else 1
-    theta, beta = np.zeros((n, k)), np.zeros((n, k))
+    theta, beta = np.full((n, k), np.nan), np.full((n, k), np.nan)  # NaN after a strike
     kernel(compiled)(steps, h, int(history_every), arrays["numbers"], arrays["pid"],
                      arrays["law"], arrays["delay_steps"], arrays["controlled"], arrays["c_re"],
                      arrays["c_im"], arrays["omega"], arrays["x_init"], stats, theta, beta)
     result = BatchResult(peak_theta=stats[:, 0], significant_theta=stats[:, 1],
                          rms_theta=stats[:, 2], boom_travel=stats[:, 3],
                          peak_boom_rate=stats[:, 4], peak_torque_change=stats[:, 5],
+                         min_boom_clearance=stats[:, 6], strike_time=stats[:, 7],
                          unreachable=~np.isfinite(stats[:, 0]))
     if history_every > 0:
         result.t = np.arange(k) * history_every * h

@@ -52,7 +52,13 @@ def tip_motion(roll, heave, boom, d, phi, L, sway=STILL):
     ``boom`` is (beta, beta_dot, beta_ddot); ``sway`` as in ``pivot_motion``.
     Returns (x, y, vx, vy, ax, ay).
     """
-    ox, oy, ovx, ovy, oax, oay = pivot_motion(roll, heave, d, phi, sway)
+    return tip_from_pivot(pivot_motion(roll, heave, d, phi, sway), roll, boom, L)
+
+
+def tip_from_pivot(pivot, roll, boom, L):
+    """``tip_motion`` from the pivot's motion ``pivot`` (``pivot_motion``'s six values), for a
+    caller that needs both (the plant): the pivot is then computed once."""
+    ox, oy, ovx, ovy, oax, oay = pivot
     g = roll[0] + boom[0]
     gd = roll[1] + boom[1]
     gdd = roll[2] + boom[2]
@@ -77,10 +83,11 @@ def boom_line_side(theta, gamma):
 def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y):
     """Distance [m] from the cargo's centre to the boom's centre line, the segment from the
     pivot O to the tip P: |r_G - (r_O + s (r_P - r_O))| with s = clip(((r_G - r_O) . (r_P -
-    r_O)) / |r_P - r_O|^2, 0, 1). Runs on floats and on numpy arrays (a whole run at once)."""
+    r_O)) / |r_P - r_O|^2, 0, 1). Runs on floats, on numpy arrays (a whole run at once) and
+    compiled (``np.clip`` would not: numba has it for arrays only)."""
     sx, sy = tip_x - pivot_x, tip_y - pivot_y
-    s = np.clip(((cargo_x - pivot_x) * sx + (cargo_y - pivot_y) * sy) / (sx * sx + sy * sy),
-                0.0, 1.0)
+    s = np.minimum(np.maximum(((cargo_x - pivot_x) * sx + (cargo_y - pivot_y) * sy)
+                              / (sx * sx + sy * sy), 0.0), 1.0)
     return np.hypot(cargo_x - (pivot_x + s * sx), cargo_y - (pivot_y + s * sy))
 
 

@@ -116,3 +116,26 @@ def test_the_kernel_calls_the_diagrams_functions():
 
     for f in (feedback_boom_reference, boom_cargo_accelerations, cargo_angular_acceleration):
         assert f in PHYSICS
+
+
+def test_strike_time_and_clearance_are_the_diagrams():
+    """The T-ACS boom at 40 deg, the cable released at 60 deg on a still ship: the free
+    pendulum swings back through the boom's line; the lane stops there, at the diagram's
+    strike time. A hanging lane's smallest cargo-to-boom distance is the diagram's."""
+    base = params.tacs1(luff_angle=math.radians(40.0))
+    still = seas.ship_motion.calm()
+    released = Lane(base, still, None, theta0=math.radians(60.0))
+    swinging = Lane(base, params.tacs1_resonant_motion(base), params.DelayedFeedback(
+        0.05, 2.5, H), theta0=0.02)
+    result = run_batch([released, swinging], 60.0, sample_period=H, history_every=1)
+    config = simulator_config("runge_kutta3", H, None)
+    strike = build_crane_diagram(base, still, None, BoomDrive.FIXED, log_period=H).simulate(
+        60.0, theta0=released.theta0, config=config)
+    assert strike.strike_time is not None
+    assert result.strike_time[0] == pytest.approx(strike.strike_time, abs=1e-9)
+    assert np.isnan(result.strike_time[1])
+    run = build_crane_diagram(base, swinging.motion, swinging.feedback, BoomDrive.PID,
+                              log_period=H).simulate(60.0, theta0=0.02, config=config)
+    assert result.min_boom_clearance[1] == pytest.approx(run.events["min_boom_clearance_m"],
+                                                         rel=1e-9)
+    assert np.isnan(result.theta[0, -1])  # the struck lane's history ends at the strike

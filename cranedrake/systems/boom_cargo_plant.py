@@ -9,7 +9,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._scalar import SCALARS
-from ..kinematics import STILL, cargo_position, pivot_motion, tip_motion
+from ..kinematics import STILL, cargo_position, pivot_motion, tip_from_pivot, tip_motion
 from ..params import Crane
 from ..params.crane import PlanarNumbers
 
@@ -64,8 +64,9 @@ def lagrange_terms(q, v, roll, heave, p: PlanarNumbers, sway=STILL):
     beta, theta = q
     beta_d, theta_d = v
 
-    _, _, _, _, aox, aoy = pivot_motion(roll, heave, d, phi, sway)
-    _, _, pvx, pvy, pax, pay = tip_motion(roll, heave, (beta, beta_d, 0.0), d, phi, L, sway)
+    pivot = pivot_motion(roll, heave, d, phi, sway)
+    aox, aoy = pivot[4], pivot[5]
+    _, _, pvx, pvy, pax, pay = tip_from_pivot(pivot, roll, (beta, beta_d, 0.0), L)
     gamma = roll[0] + beta
     ngx, ngy = -np.sin(gamma), np.cos(gamma)
     st, ct = np.sin(theta), np.cos(theta)
