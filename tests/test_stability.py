@@ -126,3 +126,23 @@ def test_bad_input_is_refused_with_named_parameters():
         stability.damping_map([0.5, -1.2], [1.0], W0, MU)
     with pytest.raises(ValueError, match="delay tau must be > 0"):
         stability.rightmost_root(0.5, 0.0, W0, MU)
+
+
+@pytest.mark.parametrize("preset", [params.scale_model, params.tacs1])
+def test_continuation_map_equals_the_spectral_map(preset):
+    """``damping_map`` (continuation in tau) gives the spectral method's rightmost root at
+    every point of a grid (both signs of k, delays to two periods), and at random points."""
+    cargo = preset().cargo
+    w0, mu, T = cargo.natural_frequency, cargo.damping, cargo.period
+    k = np.linspace(-0.95, 0.95, 41)
+    tau = np.linspace(0.01, 2.0, 90) * T
+    fast = stability.damping_map(k, tau, w0, mu)
+    full = stability.damping_map_spectral(k, tau, w0, mu)
+    assert np.max(np.abs(fast.root - full.root) / np.abs(full.root)) < 1e-10
+    rng = np.random.default_rng(5)
+    k_random, tau_random = rng.uniform(-0.9, 0.9, 5), rng.uniform(0.02, 1.5, 30) * T
+    fast = stability.damping_map(k_random, tau_random, w0, mu)  # unsorted delays
+    for i, kk in enumerate(k_random):
+        for j in range(0, tau_random.size, 6):
+            assert fast.root[i, j] == pytest.approx(
+                stability.rightmost_root(kk, tau_random[j], w0, mu), rel=1e-10)
