@@ -179,15 +179,6 @@ class BoomFrame:
                 cross(self.a1, arm), cross(self.a2, arm))
 
 
-def boom_tip_3d(ship: ShipFrame, slew, luff, d, phi, L):
-    """The tip P of eq 5.12 in three dimensions: (r_P, v_P, a_P) with ``slew`` and ``luff``
-    (value, rate, acceleration) triples of sigma and beta, and the pivot O (r, v, a)."""
-    pivot = ship.point(pivot_offset(d, phi))
-    boom = BoomFrame(ship, slew, luff)
-    r, v, a0, j_s, j_l = boom.point(pivot, L)
-    return r, v, add(a0, scale(slew[2], j_s), scale(luff[2], j_l)), pivot
-
-
 # ---------------------------------------------------------------------------------------
 # The cargo
 # ---------------------------------------------------------------------------------------
@@ -197,13 +188,6 @@ def cable_direction(theta, out_of_plane, chi=0.0):
     st, ct = np.sin(theta), np.cos(theta)
     sp, cp = np.sin(out_of_plane), np.cos(out_of_plane)
     return rot_y(chi, (st * cp, -ct * cp, sp))
-
-
-def swing_angles(u, chi=0.0):
-    """The in-plane and out-of-plane angles (theta, phi_c) of a cable direction ``u`` (any
-    length) in the vertical plane at heading ``chi``: the inverse of ``cable_direction``."""
-    w = rot_y(-chi, u)
-    return np.arctan2(w[0], -w[1]), np.arctan2(w[2], np.sqrt(w[0] * w[0] + w[1] * w[1]))
 
 
 class CableFrame:
@@ -241,11 +225,6 @@ class CableFrame:
         self.du_sigma = y_u
         self.du_theta = rot_y(c, u_t)
         self.du_phi = rot_y(c, u_p)
-
-
-def cargo_position_3d(tip, theta, out_of_plane, l, chi=0.0):
-    """Eq 5.1 in three dimensions: r_G = r_P + l u. ``tip`` is r_P."""
-    return add(tip, scale(l, cable_direction(theta, out_of_plane, chi)))
 
 
 def swing_heading(slew, yaw):

@@ -142,7 +142,7 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert c3["mbp_max_rel_err"] < 1e-9
     assert c3["linear_plane_coupling"] < 1e-12
     assert c3["held_boom_outplane_growth_per_s"] < 0 < c3["held_boom_inplane_growth_per_s"]
-    assert c3["slew_crosscheck_max_root_err_per_s"] < 1e-3
+    assert c3["slew_crosscheck_max_root_err_per_s"] < 5e-4  # the servos' compliance, 1 / pole^2
     assert c3["slew_chart_agreement_pct"] > 90
     assert c3["inplane_reduction_pct"] > 90 and c3["outplane_reduction_pct"] > 90
     # The luff law alone leaves the out-of-plane swing large.

@@ -38,11 +38,6 @@ class ActuatorLimits:
             require(isinstance(v, (int, float)) and not math.isnan(v) and v > 0,
                     f"actuator limit {name}", f"> 0 {unit} (inf for no limit)", v, name)
 
-    @property
-    def unlimited(self) -> bool:
-        return all(math.isinf(getattr(self, n)) for n in
-                   ("luff_rate", "luff_torque", "slew_rate", "slew_torque"))
-
 
 @dataclass(frozen=True)
 class Slew:
@@ -95,10 +90,6 @@ class Crane3d:
     @property
     def cargo(self):
         return self.crane.cargo
-
-    def with_cargo(self, cargo) -> Crane3d:
-        return Crane3d(Crane(self.crane.boom, cargo, self.crane.pid), self.slew, self.limits,
-                       self.slew_angle)
 
 
 @dataclass(frozen=True)
