@@ -4,8 +4,7 @@ Python loop of the same work, in the same run (not a test: wall times vary with 
 Fig 6.5's controlled T-ACS run, 600 s at h = 0.01 s, one lane:
   * the Drake diagram of Python LeafSystems under Drake's RK3 at fixed steps of h (the batch
     engine's exact twin);
-  * the plain Python loop (cranedrake.reference_loop, RK4);
-  * the batch kernel interpreted (the same functions, no compiler);
+  * the plain Python loop (cranedrake.reference_loop: the kernel interpreted, one lane);
   * the batch kernel compiled by numba (after a first call that compiles or loads the cache).
 Then throughput: N lanes of 600 s in an irregular sea (sea state 4 on the T-ACS proxy, 80
 components), the compiled kernel over both cores.
@@ -22,7 +21,7 @@ from cranedrake import params, seas
 from cranedrake.batch import Lane, run_batch
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
-from cranedrake.reference_loop import controlled_crane_rk4
+from cranedrake.reference_loop import controlled_crane
 
 
 def timed(label, f, repeat=1):
@@ -49,13 +48,11 @@ def main():
     t_diagram, _ = timed("Drake diagram (Python LeafSystems, RK3)", lambda: build_crane_diagram(
         crane, motion, law, BoomDrive.PID).simulate(horizon, config=simulator_config(
             "runge_kutta3", law.sample_period, None)))
-    t_loop, _ = timed("plain Python loop (reference_loop, RK4)",
-                      lambda: controlled_crane_rk4(crane, motion, law, horizon))
-    t_interp, _ = timed("batch kernel, interpreted", lambda: run_batch([lane], horizon,
-                                                                      compiled=False))
+    t_loop, _ = timed("plain Python loop (reference_loop: the kernel interpreted)",
+                      lambda: controlled_crane(crane, motion, law, horizon))
     t_comp, _ = timed("batch kernel, numba", lambda: run_batch([lane], horizon), repeat=5)
     print(f"  ratios to the compiled lane: diagram {t_diagram / t_comp:.0f}x, plain loop "
-          f"{t_loop / t_comp:.0f}x, interpreted kernel {t_interp / t_comp:.0f}x")
+          f"{t_loop / t_comp:.0f}x")
 
     sea = seas.SeaState(hs=1.88, tp=8.8, heading=np.pi / 2, components=args.components)
     table = seas.rao.tacs1_proxy()

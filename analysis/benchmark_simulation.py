@@ -1,11 +1,12 @@
 """Benchmark: the 600 s controlled T-ACS run (Fig 6.5) through the Drake diagram, against a
-plain numpy RK4 loop with a history buffer computing the same equations, in the same process.
+plain Python loop computing the same equations, in the same process.
 
     python analysis/benchmark_simulation.py [--horizon 600] [--repeats 3]
 
-The plain loop (``cranedrake.reference_loop``) steps the boom-cargo state, the PID integrator
-and the delay line exactly as the diagram does: RK4 with step h (the delay's sample period), a
-ring buffer for the delay line. It calls the same scalar functions as the LeafSystems; what
+The plain loop (``cranedrake.reference_loop``, the batch engine's kernel interpreted) steps the
+boom-cargo state, the PID integrator and the delay line as the diagram does: Drake's RK3 at
+steps of h (the delay's sample period), a ring buffer for the delay line. It calls the same
+scalar functions as the LeafSystems; what
 differs is the framework: Drake's diagram, ports, caching and error-controlled RK3 against a
 bare loop. Prints both wall times, their ratio and
 the largest difference between the two cable-angle histories. Not a test: no timing is
@@ -21,7 +22,7 @@ import numpy as np
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.reference_loop import controlled_crane_rk4
+from cranedrake.reference_loop import controlled_crane
 
 
 def main(argv=None) -> None:
@@ -43,14 +44,14 @@ def main(argv=None) -> None:
 
     handles = build_crane_diagram(crane, motion, law, BoomDrive.PID)
     t_drake, run = best(lambda: handles.simulate(args.horizon))
-    t_plain, (t_p, theta_p, _) = best(lambda: controlled_crane_rk4(crane, motion, law,
+    t_plain, (t_p, theta_p, _) = best(lambda: controlled_crane(crane, motion, law,
                                                                    args.horizon))
     theta_d = np.interp(t_p, run.t, run.theta)
     diff = np.max(np.abs(theta_d - theta_p))
     print(f"controlled T-ACS, {args.horizon:g} s simulated, best of {args.repeats}")
     print(f"  Drake diagram (RK3, accuracy 1e-7): {t_drake:8.3f} s wall, "
           f"{run.steps} steps")
-    print(f"  plain numpy RK4 + ring buffer:      {t_plain:8.3f} s wall, "
+    print(f"  plain Python loop (reference_loop):  {t_plain:8.3f} s wall, "
           f"{len(t_p) - 1} steps")
     print(f"  ratio Drake / plain:                {t_drake / t_plain:8.2f}")
     print(f"  largest |theta_drake - theta_plain|: {diff:.3g} rad "

@@ -80,15 +80,19 @@ def boom_line_side(theta, gamma):
     return np.cos(theta - gamma)
 
 
-def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y):
+def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y, cargo_z=0.0, pivot_z=0.0,
+                   tip_z=0.0):
     """Distance [m] from the cargo's centre to the boom's centre line, the segment from the
     pivot O to the tip P: |r_G - (r_O + s (r_P - r_O))| with s = clip(((r_G - r_O) . (r_P -
-    r_O)) / |r_P - r_O|^2, 0, 1). Runs on floats, on numpy arrays (a whole run at once) and
-    compiled (``np.clip`` would not: numba has it for arrays only)."""
-    sx, sy = tip_x - pivot_x, tip_y - pivot_y
-    s = np.minimum(np.maximum(((cargo_x - pivot_x) * sx + (cargo_y - pivot_y) * sy)
-                              / (sx * sx + sy * sy), 0.0), 1.0)
-    return np.hypot(cargo_x - (pivot_x + s * sx), cargo_y - (pivot_y + s * sy))
+    r_O)) / |r_P - r_O|^2, 0, 1); the z coordinates for the 3-D crane. Runs on floats, on
+    numpy arrays (a whole run at once) and compiled (``np.clip`` would not: numba has it for
+    arrays only)."""
+    sx, sy, sz = tip_x - pivot_x, tip_y - pivot_y, tip_z - pivot_z
+    gx, gy, gz = cargo_x - pivot_x, cargo_y - pivot_y, cargo_z - pivot_z
+    s = np.minimum(np.maximum((gx * sx + gy * sy + gz * sz) / (sx * sx + sy * sy + sz * sz),
+                              0.0), 1.0)
+    dx, dy, dz = gx - s * sx, gy - s * sy, gz - s * sz
+    return np.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 class UnreachableTipTarget(RuntimeError):

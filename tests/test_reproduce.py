@@ -13,7 +13,7 @@ from conftest import fixed_boom_cable_angle
 from cranedrake import params
 from cranedrake.cli import main
 from cranedrake.metrics import peak, reduction_pct, settling
-from cranedrake.reference_loop import controlled_crane_rk4
+from cranedrake.reference_loop import controlled_crane
 
 ROOT = Path(__file__).resolve().parents[1]
 SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
@@ -68,7 +68,7 @@ def test_summary_has_every_key_and_horizon(reproduced):
 def test_figures_agree_with_independent_computations(reproduced):
     """The headline numbers against computations that share no wiring with the diagrams:
     SciPy's DOP853 on eq 5.3 written out in the test (Fig 6.3 and the uncontrolled run of Fig
-    6.5), the plain RK4 loop of ``cranedrake.reference_loop`` (the controlled runs of Figs 6.5
+    6.5), the plain loop of ``cranedrake.reference_loop`` (no Drake) (the controlled runs of Figs 6.5
     and 6.7), and the closed-form step response of eq 4.20 (Fig 4.7). A 1 % error in a model
     breaks each of these tolerances."""
     _, s = reproduced
@@ -83,14 +83,14 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert s["fig6_5"]["peak_uncontrolled_rad"] == pytest.approx(resonant, rel=1e-4)
 
     motion = params.tacs1_resonant_motion(crane)
-    _, theta, beta = controlled_crane_rk4(crane, motion, params.TACS_CONTROL, 600.0)
+    _, theta, beta = controlled_crane(crane, motion, params.TACS_CONTROL, 600.0)
     assert s["fig6_5"]["peak_controlled_rad"] == pytest.approx(peak(theta), rel=1e-4)
     assert s["fig6_5"]["boom_relative_pp_rad"] == pytest.approx(np.ptp(beta), rel=1e-4)
     assert s["fig6_5"]["peak_reduction_pct"] == pytest.approx(
         reduction_pct(resonant, peak(theta)), abs=0.01)
 
     scale = params.scale_model()
-    t7, theta7, _ = controlled_crane_rk4(scale, params.scale_model_resonant_motion(),
+    t7, theta7, _ = controlled_crane(scale, params.scale_model_resonant_motion(),
                                          params.SCALE_CONTROL, 60.0, theta0=0.3)
     expected = settling(t7, theta7, scale.cargo.period)["settle_periods"]
     # The settling time is read off the sampled envelope: equal within a few samples.

@@ -27,6 +27,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, DiscreteTimeDelay,
                                         Integrator, MatrixGain, Multiplexer, Saturation)
 
+from ..kinematics import boom_clearance
 from ..kinematics3d import (Y, ShipFrame, add, boom_axes, cable_direction, dot, pivot_offset,
                             scale, sub)
 from ..operator import AddOperatorProfile, Move, check_moves
@@ -237,10 +238,9 @@ class StrikeMonitor3d:
 
 
 def segment_distance(point, a, b):
-    """Distance from ``point`` to the segment from ``a`` to ``b`` (3-tuples or arrays of them)."""
-    ab, ap = sub(b, a), sub(point, a)
-    s = np.clip(dot(ap, ab) / dot(ab, ab), 0.0, 1.0)
-    return np.sqrt(dot(sub(ap, scale(s, ab)), sub(ap, scale(s, ab))))
+    """Distance from ``point`` to the segment from ``a`` to ``b`` (3-tuples, or 3-tuples of
+    arrays): ``kinematics.boom_clearance`` in three dimensions."""
+    return boom_clearance(point[0], point[1], a[0], a[1], b[0], b[1], point[2], a[2], b[2])
 
 
 @dataclass

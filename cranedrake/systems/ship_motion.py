@@ -3,7 +3,7 @@
 The diagrams build their ship source from Drake primitives (``seas.AddShipMotionComponents``,
 of which the sinusoidal sea is a special case); this LeafSystem stays as the reference that
 source is tested against, and ``harmonic_motion`` as the one formula of a harmonic degree of
-freedom for code outside a diagram (``reference_loop``)."""
+freedom for code outside a diagram."""
 
 from __future__ import annotations
 
