@@ -9,15 +9,19 @@ Fig 6.5's controlled T-ACS run, 600 s at h = 0.01 s, one lane:
 Then throughput: N lanes of 600 s in an irregular sea (sea state 4 on the T-ACS proxy, 80
 components), the compiled kernel over both cores.
 
-Usage: python analysis/benchmark_batch.py [--lanes N] [--components M]
+The same lanes then run as a study (cranedrake.study: chunks written to a folder) in-process
+and on a Dask LocalCluster of two one-thread workers, to show what chunking and Dask cost.
+
+Usage: python analysis/benchmark_batch.py [--lanes N] [--components M] [--no-study]
 """
 
 import argparse
+import tempfile
 import time
 
 import numpy as np
 
-from cranedrake import params, seas
+from cranedrake import params, seas, study
 from cranedrake.batch import Lane, run_batch
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
@@ -38,6 +42,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--lanes", type=int, default=1000)
     parser.add_argument("--components", type=int, default=80)
+    parser.add_argument("--no-study", action="store_true", help="skip the study timings")
     args = parser.parse_args()
     crane, law = params.tacs1(), params.TACS_CONTROL
     motion = params.tacs1_resonant_motion(crane)
@@ -68,6 +73,16 @@ def main():
     print(f"  {args.lanes / t_many:.0f} lanes/s; 10,000 lanes would take "
           f"{10_000 / args.lanes * t_many / 60:.1f} min; "
           f"unreachable lanes: {int(result.unreachable.sum())}")
+    if args.no_study:
+        return
+    source = study.LaneList(lanes)
+    for label, scheduler in (("in-process", None), ("LocalCluster, 2 workers", "local")):
+        with tempfile.TemporaryDirectory() as folder:
+            t_study, run = timed(f"study, {label}, chunks of 250",
+                                 lambda: study.run_study(source, folder, horizon, chunk_size=250,
+                                                         scheduler=scheduler))
+        same = np.array_equal(run.result.statistics(), result.statistics(), equal_nan=True)
+        print(f"    {t_study / t_many:.2f}x the single batch; bit-identical to it: {same}")
 
 
 if __name__ == "__main__":

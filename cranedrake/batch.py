@@ -80,6 +80,11 @@ class Lane:
     theta0: float = 0.0
 
 
+#: The per-lane statistics the kernel writes, in its column order.
+STATISTICS = ("peak_theta", "significant_theta", "rms_theta", "boom_travel", "peak_boom_rate",
+              "peak_torque_change", "min_boom_clearance", "strike_time")
+
+
 @dataclass
 class BatchResult:
     """Per-lane statistics of a batch (arrays of the lanes' length), and the decimated
@@ -97,6 +102,16 @@ class BatchResult:
     t: np.ndarray | None = None
     theta: np.ndarray | None = None
     beta: np.ndarray | None = None
+
+    @classmethod
+    def from_statistics(cls, stats: np.ndarray) -> "BatchResult":
+        """From the kernel's (lanes, len(STATISTICS)) array, columns in ``STATISTICS``."""
+        return cls(**{name: stats[:, j] for j, name in enumerate(STATISTICS)},
+                   unreachable=~np.isfinite(stats[:, 0]))
+
+    def statistics(self) -> np.ndarray:
+        """The (lanes, len(STATISTICS)) array ``from_statistics`` reads."""
+        return np.stack([getattr(self, name) for name in STATISTICS], axis=1)
 
 
 def _ship(c_re, c_im, omega, z_re, z_im, lane):
@@ -144,7 +159,7 @@ def _derivatives(x, delayed, roll, heave, sway, p, pid, law, controlled):
     return (0.0, x[3], 0.0, tdd, 0.0), tdd, 0.0
 
 
-def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
+def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
           omega, x_init, out_stats, out_theta, out_beta):
     """Step one lane (module docstring) and write its statistics and history."""
     p = PlanarNumbers(numbers[lane, 0], numbers[lane, 1], numbers[lane, 2], numbers[lane, 3],
@@ -207,20 +222,25 @@ def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, 
         ring[slot, 0] = x[1]
         ring[slot, 1] = x[3]
         ring[slot, 2] = tdd_now
-        # Statistics and history at the sample instant (before the step, as the logger).
-        th = x[1]
-        if abs(th) > peak or th != th:
-            peak = abs(th) if th == th else np.nan
-        total += th
-        total_sq += th * th
-        count += 1
-        beta_lo = min(beta_lo, x[0])
-        beta_hi = max(beta_hi, x[0])
-        rate_peak = max(rate_peak, abs(x[2]))
-        if first:
+        # Statistics (from sample k_from on) and history at the sample instant (before the
+        # step, as the logger).
+        if k == 0:
             torque0 = torque_now
-            first = False
-        torque_peak = max(torque_peak, abs(torque_now - torque0))
+        if k >= k_from:
+            th = x[1]
+            if abs(th) > peak or th != th:
+                peak = abs(th) if th == th else np.nan
+            total += th
+            total_sq += th * th
+            count += 1
+            if first:
+                beta_lo = x[0]
+                beta_hi = x[0]
+                first = False
+            beta_lo = min(beta_lo, x[0])
+            beta_hi = max(beta_hi, x[0])
+            rate_peak = max(rate_peak, abs(x[2]))
+            torque_peak = max(torque_peak, abs(torque_now - torque0))
         if decimate > 0 and k % decimate == 0:
             out_theta[lane, k // decimate] = x[1]
             out_beta[lane, k // decimate] = x[0]
@@ -257,6 +277,9 @@ def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, 
         for i in range(ncomp):
             z_re[i] = zs_re[2, i]
             z_im[i] = zs_im[2, i]
+    if count == 0:  # struck before the statistics began
+        peak = total = total_sq = 0.0
+        count = 1
     mean = total / count
     out_stats[lane, 0] = peak
     out_stats[lane, 1] = 2.0 * math.sqrt(max(total_sq / count - mean * mean, 0.0))
@@ -268,10 +291,10 @@ def _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, 
     out_stats[lane, 7] = strike
 
 
-def _all_lanes(steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
-               omega, x_init, out_stats, out_theta, out_beta):
+def _all_lanes(steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re,
+               c_im, omega, x_init, out_stats, out_theta, out_beta):
     for lane in prange(numbers.shape[0]):
-        _lane(lane, steps, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
+        _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
               omega, x_init, out_stats, out_theta, out_beta)
 
 
@@ -303,17 +326,19 @@ def _motion_components(motion) -> MotionComponents:
     return motion
 
 
-def prepare(lanes) -> dict:
-    """The kernel's arrays for ``lanes`` (module docstring): parameters, motions padded to the
-    longest number of components with zero amplitudes, and the start of each lane as the
-    diagram's ``initial_context`` gives it."""
+def prepare(lanes, components: int = 0) -> dict:
+    """The kernel's arrays for ``lanes`` (module docstring): parameters, motions padded with
+    zero amplitudes to the longest number of components (or to ``components`` if more: a
+    lane's result is bit-identical in any batch padded to the same count, since the compiled
+    sums over components are vectorized), and the start of each lane as the diagram's
+    ``initial_context`` gives it."""
     lanes = list(lanes)
     require(len(lanes) > 0, "lanes", "at least one Lane", lanes, "lanes")
     periods = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
     require(len(periods) <= 1, "lanes' sample periods", "one sample period h for every lane "
             "(the lanes step together)", sorted(periods), "sample_period")
     motions = [_motion_components(lane.motion) for lane in lanes]
-    ncomp = max(m.omega.size for m in motions)
+    ncomp = max(max(m.omega.size for m in motions), int(components))
     n = len(lanes)
     c_re, c_im = np.zeros((n, 6, ncomp)), np.zeros((n, 6, ncomp))
     omega = np.zeros((n, ncomp))
@@ -348,30 +373,41 @@ def prepare(lanes) -> dict:
 
 
 def run_batch(lanes, horizon: float, sample_period: float | None = None,
-              history_every: int = 0, compiled: bool = True) -> BatchResult:
+              history_every: int = 0, compiled: bool = True, components: int = 0,
+              statistics_from: float = 0.0) -> BatchResult:
     """Run every lane for ``horizon`` seconds (module docstring). ``sample_period``: h for a
     batch without controllers (default: the controllers' h). ``history_every`` > 0 keeps
     theta and beta every that many samples. ``compiled=False`` runs the same kernel
-    interpreted."""
-    arrays = prepare(lanes)
+    interpreted. ``components``: pad every lane's motion to at least this many (``prepare``).
+    ``statistics_from`` [s]: the swing, boom and torque statistics count the samples from
+    then on (a warm-up before); the clearance and the strike count from the start. The
+    torque's change is from its value at t = 0 (the holding torque)."""
+    require(isinstance(history_every, int) and history_every >= 0, "history_every",
+            "a whole number >= 0 (0: no histories)", history_every, "history_every")
+    arrays = prepare(lanes, components)
     h = arrays.pop("h") if sample_period is None else float(sample_period)
     if h is None:
         raise ValueError("sample_period: give h for a batch without controllers")
+    require(math.isfinite(h) and h > 0, "sample_period", "> 0 [s]", h, "sample_period")
+    if sample_period is not None:
+        fb_h = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
+        require(fb_h <= {h}, "sample_period", f"the controllers' sample period {sorted(fb_h)}",
+                h, "sample_period")
     steps = int(round(horizon / h))
     require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
             f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
+    k_from = int(round(statistics_from / h))
+    require(0 <= k_from <= steps and abs(k_from * h - statistics_from) < 1e-9 * max(1.0, horizon),
+            "statistics_from", f"a whole number of sample periods h = {h:g} s in [0, horizon]",
+            statistics_from, "statistics_from")
     n = arrays["numbers"].shape[0]
-    stats = np.zeros((n, 8))
+    stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1
     theta, beta = np.full((n, k), np.nan), np.full((n, k), np.nan)  # NaN after a strike
-    kernel(compiled)(steps, h, int(history_every), arrays["numbers"], arrays["pid"],
+    kernel(compiled)(steps, k_from, h, int(history_every), arrays["numbers"], arrays["pid"],
                      arrays["law"], arrays["delay_steps"], arrays["controlled"], arrays["c_re"],
                      arrays["c_im"], arrays["omega"], arrays["x_init"], stats, theta, beta)
-    result = BatchResult(peak_theta=stats[:, 0], significant_theta=stats[:, 1],
-                         rms_theta=stats[:, 2], boom_travel=stats[:, 3],
-                         peak_boom_rate=stats[:, 4], peak_torque_change=stats[:, 5],
-                         min_boom_clearance=stats[:, 6], strike_time=stats[:, 7],
-                         unreachable=~np.isfinite(stats[:, 0]))
+    result = BatchResult.from_statistics(stats)
     if history_every > 0:
         result.t = np.arange(k) * history_every * h
         result.theta, result.beta = theta, beta

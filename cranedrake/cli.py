@@ -122,6 +122,42 @@ def _stability(args) -> int:
     return 0
 
 
+def _operability(args) -> int:
+    import shutil
+
+    from .operability import run_operability
+    from .operability_report import headline, write_outputs
+    from .outputs import staged
+    from .study import StudyProgress
+    from .study_file import load_study
+
+    study = load_study(args.study)  # every check before any run
+    out = output_folder(args.out)
+    chunks = out / f"{study.name}.chunks"
+    if args.fresh and chunks.exists():
+        shutil.rmtree(chunks)
+    where = args.scheduler or "in-process"
+    print(f"cranedrake operability: {study.name} -> {out}/{study.name}/ ({where}; finished "
+          f"runs kept in {chunks}/, so an interrupted study resumes)", flush=True)
+    progress = StudyProgress(study.name)
+    try:
+        result = run_operability(study, chunks, scheduler=args.scheduler, workers=args.workers,
+                                 chunk_size=args.chunk_size, progress=progress,
+                                 echo=lambda m: print(f"  {m}", flush=True))
+    finally:
+        progress.close()
+    with staged(out, replaces=(study.name,)) as stage:
+        folder = stage.path / study.name
+        folder.mkdir()
+        write_outputs(result, folder)
+    print(f"  {len(result.run.computed)} chunks run now, {len(result.run.resumed)} found done; "
+          f"study {result.wall_s:.1f} s")
+    for key, value in headline(result).items():
+        print(f"  operability.{key:36s} {value:.6g}")
+    print(f"wrote {out / study.name}/operability.html and its CSV, PNG and summary.json")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cranedrake",
@@ -155,6 +191,24 @@ def build_parser() -> argparse.ArgumentParser:
     stab.add_argument("--roots", type=int, default=4, help="roots to list (default 4)")
     stab.add_argument("--out", default="results", help="output folder for the chart")
     stab.set_defaults(func=_stability)
+    ops = sub.add_parser("operability", help="which seas the crane can work in (a study file)",
+                         description="Run an operability study (see studies/): every sea state "
+                                     "of its grid, seeds and controllers through the batch "
+                                     "engine; write the limiting Hs, percent operability, the "
+                                     "gain schedule and an HTML report.")
+    ops.add_argument("study", help="the study file, e.g. studies/tacs_operability.yaml")
+    ops.add_argument("--out", default="results", help="output folder (default: results/)")
+    ops.add_argument("--scheduler", default=None,
+                     help="run on Dask: 'local' (a LocalCluster of --workers processes) or a "
+                          "scheduler address such as tcp://host:8786 (default: in this "
+                          "process, on every core)")
+    ops.add_argument("--workers", type=int, default=2,
+                     help="LocalCluster processes with --scheduler local (default: 2)")
+    ops.add_argument("--chunk-size", type=int, default=64,
+                     help="runs per chunk, the unit of resumption (default: 64)")
+    ops.add_argument("--fresh", action="store_true",
+                     help="discard the finished runs of an earlier attempt and start again")
+    ops.set_defaults(func=_operability)
     return parser
 
 

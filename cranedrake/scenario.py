@@ -435,6 +435,14 @@ def _sea_state(spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset
                             spreading=spec.spreading, seed=spec.seed,
                             components=spec.components)
     ship = ShipSpec() if ship is None else ship
+    table, position = ship_table(ship, preset, folder)
+    with _section("ship", ship, {"speed": "speed_m_s"}):
+        return crane_motion(sea, table, position, ship.speed_m_s)
+
+
+def ship_table(ship: ShipSpec, preset: str, folder: Path):
+    """(the RAO table, the crane's pedestal position) of a ``ship`` section (the default
+    position: the preset's, T-ACS crane 2, scaled for the scale model)."""
     position = ship.crane_position_m
     if position is None:
         position = params.TACS_CRANE2_POSITION
@@ -452,9 +460,8 @@ def _sea_state(spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset
         raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
     except ValueError as exc:
         raise ScenarioError(f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
-                            f"the scenario's folder); {exc}") from None
-    with _section("ship", ship, {"speed": "speed_m_s"}):
-        return crane_motion(sea, table, position, ship.speed_m_s)
+                            f"the file's folder); {exc}") from None
+    return table, tuple(position)
 
 
 def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | None = None,

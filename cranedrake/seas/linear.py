@@ -23,11 +23,15 @@ of |theta_i|^2 / 2: the significant amplitude is twice its square root.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
+from ..kinematics import luff_for_tip_x
 from ..params import Crane, DelayedFeedback
 from .rao import DOFS, at_point
-from .ship_motion import MotionComponents, to_crane_plane
+from .ship_motion import STARBOARD, MotionComponents, to_crane_plane
 from .spectra import spreading
 from .waves import encounter_frequency
 
@@ -61,14 +65,23 @@ def significant_swing(motion: MotionComponents, crane: Crane,
     return float(2.0 * np.sqrt(0.5 * np.sum(np.abs(theta) ** 2)))
 
 
-def significant_swing_spectral(sea, table, crane_position, crane: Crane,
-                               feedback: DelayedFeedback | None = None, speed: float = 0.0,
-                               points: int = 40_000, directions: int = 181) -> float:
-    """The linear significant swing from the spectrum itself, 2 sqrt(int int |H_sway R_sway +
-    H_roll R_roll|^2 S(w) D(b) dw db), with the RAOs R at the crane's station in the crane's
-    plane and H at the encounter frequency. The frequency grid (``points``) resolves the
-    pendulum's resonance however lightly damped, which a realisation's components cannot: a
-    realisation's estimate scatters about this one from seed to seed."""
+@dataclass(frozen=True)
+class SpectralInputs:
+    """What the spectral estimate needs of the sea and the ship, apart from the crane's loop:
+    the frequency grid ``w`` [rad/s], per direction its weight, encounter frequencies and the
+    crane-plane sway and roll RAOs at the crane's station, and S(w) (``spectral_inputs``)."""
+
+    w: np.ndarray
+    weights: np.ndarray  # (directions,)
+    encounter: np.ndarray  # (directions, points)
+    sway: np.ndarray  # (directions, points)
+    roll: np.ndarray
+    density: np.ndarray  # (points,)
+
+
+def spectral_inputs(sea, table, crane_position, speed: float = 0.0, points: int = 40_000,
+                    directions: int = 181, slew: float = STARBOARD) -> SpectralInputs:
+    """The sea's and ship's part of ``significant_swing_spectral`` (reused over controllers)."""
     lo, hi = sea.frequency_band()
     w = np.linspace(lo, hi, points)
     if sea.spreading is None:
@@ -77,12 +90,93 @@ def significant_swing_spectral(sea, table, crane_position, crane: Crane,
         rel = np.linspace(-np.pi, np.pi, directions)
         weights = spreading(rel, sea.spreading) * (rel[1] - rel[0])
         heads = sea.heading + rel
-    total = 0.0
     station = (crane_position[0], 0.0, 0.0)
-    for head, weight in zip(heads, weights):
-        rao = to_crane_plane(at_point(table.at(w, np.full_like(w, head)), station))
-        sway, roll = rao[DOFS.index("sway")], rao[DOFS.index("roll")]
-        h_sway, h_roll = swing_transfer(encounter_frequency(w, head, speed), crane, feedback)
-        total += weight * np.trapezoid(np.abs(h_sway * sway + h_roll * roll) ** 2
-                                       * sea.density(w), w)
+    sway, roll, enc = [], [], []
+    for head in heads:
+        rao = to_crane_plane(at_point(table.at(w, np.full_like(w, head)), station), slew)
+        sway.append(rao[DOFS.index("sway")])
+        roll.append(rao[DOFS.index("roll")])
+        enc.append(encounter_frequency(w, head, speed))
+    return SpectralInputs(w=w, weights=weights, encounter=np.array(enc), sway=np.array(sway),
+                          roll=np.array(roll), density=sea.density(w))
+
+
+def _spectral_significant(inputs: SpectralInputs, transfer) -> float:
+    total = 0.0
+    for i, weight in enumerate(inputs.weights):
+        h_sway, h_roll = transfer(inputs.encounter[i])
+        total += weight * np.trapezoid(np.abs(h_sway * inputs.sway[i] + h_roll * inputs.roll[i])
+                                       ** 2 * inputs.density, inputs.w)
     return float(2.0 * np.sqrt(total))
+
+
+def significant_from_inputs(inputs: SpectralInputs, crane: Crane,
+                            feedback: DelayedFeedback | None = None) -> float:
+    """2 sqrt(int int |H_sway R_sway + H_roll R_roll|^2 S(w) D(b) dw db) on ``inputs``."""
+    return _spectral_significant(inputs, lambda w: swing_transfer(w, crane, feedback))
+
+
+def boom_rate_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None):
+    """(B_sway, B_roll): the luff rate beta' per unit sway [rad/s per m] and per unit roll
+    [rad/s per rad] at ``omega``, the boom ideal. Eq 5.14's rate is linear in the rates of its
+    inputs, beta' = g_x x_p' + g_a alpha' at the nominal pose, so ``luff_for_tip_x`` itself
+    gives g_x and g_a; x_p' = i w k l e^{-i w tau} theta (eq 5.4 through the delay line, which
+    carries theta'). Uncontrolled, the boom is fixed: zero."""
+    s = 1j * np.asarray(omega, dtype=float)
+    if feedback is None:
+        return np.zeros_like(s), np.zeros_like(s)
+    b = crane.boom
+    x0 = b.nominal_tip_x
+
+    def rate(xd, ad):
+        return luff_for_tip_x((x0, xd, 0.0), (0.0, ad, 0.0), b.pivot_distance, b.pivot_angle,
+                              b.length)[1]
+
+    g_x, g_a = rate(1.0, 0.0), rate(0.0, 1.0)
+    h_sway, _ = swing_transfer(omega, crane, feedback)
+    tau = feedback.delay + feedback.sample_period / 2
+    kl = feedback.gain * crane.cargo.cable_length
+    return g_x * kl * s * np.exp(-s * tau) * h_sway, g_a * s
+
+
+def boom_rate_from_inputs(inputs: SpectralInputs, crane: Crane,
+                          feedback: DelayedFeedback | None = None) -> float:
+    """The linear significant luff rate (2 sigma of beta') on ``inputs`` [rad/s]."""
+    return _spectral_significant(inputs, lambda w: boom_rate_transfer(w, crane, feedback))
+
+
+def significant_swing_spectral(sea, table, crane_position, crane: Crane,
+                               feedback: DelayedFeedback | None = None, speed: float = 0.0,
+                               points: int = 40_000, directions: int = 181,
+                               slew: float = STARBOARD) -> float:
+    """The linear significant swing from the spectrum itself, 2 sqrt(int int |H_sway R_sway +
+    H_roll R_roll|^2 S(w) D(b) dw db), with the RAOs R at the crane's station in the crane's
+    plane (slewed to ``slew``) and H at the encounter frequency. The frequency grid
+    (``points``) resolves the pendulum's resonance however lightly damped, which a
+    realisation's components cannot: a realisation's estimate scatters about this one from
+    seed to seed. Stationary: the swing of a run long against 1 / mu."""
+    return significant_from_inputs(spectral_inputs(sea, table, crane_position, speed, points,
+                                                   directions, slew), crane, feedback)
+
+
+def linear_swing_history(motion: MotionComponents, crane: Crane, t,
+                         feedback: DelayedFeedback | None = None) -> np.ndarray:
+    """theta(t) of the linear model for this very realisation (the nonlinear run's twin):
+    the steady response Re sum_i a_i e^{i w_i t} (``linear_swing``) and, uncontrolled, the
+    free oscillation that starts the pendulum at rest, theta(0) = theta'(0) = 0, as the
+    nonlinear runs start: e^{-mu t} (A cos w_d t + B sin w_d t), A = -theta_p(0),
+    B = (mu A - theta_p'(0)) / w_d, w_d = sqrt(w0^2 - mu^2). The controlled loop's own
+    transient (a delay equation's, damped at the rate of eq 5.6's rightmost root) is left out:
+    compare after it has died away."""
+    t = np.asarray(t, dtype=float)
+    a = linear_swing(motion, crane, feedback)
+    e = np.exp(1j * np.multiply.outer(t, motion.omega))  # (len t, n)
+    theta = (e @ a).real
+    if feedback is None:
+        c = crane.cargo
+        mu, w0 = c.damping, c.natural_frequency
+        wd = math.sqrt(w0 * w0 - mu * mu)
+        big_a = -float(np.sum(a).real)
+        big_b = (mu * big_a - float(np.sum(1j * motion.omega * a).real)) / wd
+        theta = theta + np.exp(-mu * t) * (big_a * np.cos(wd * t) + big_b * np.sin(wd * t))
+    return theta

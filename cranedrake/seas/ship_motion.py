@@ -14,7 +14,8 @@ builds the thesis's sinusoidal sea as the same thing (the special case).
 The planar crane of the thesis reads the motion in its own plane: x outboard, y up, roll alpha
 positive lifting the boom's side. For a crane reaching over the starboard side
 (``planar_crane_motion``), outboard is the ship's +y (starboard), up is -z, and alpha = -roll
-(MSS roll is positive starboard down); its ``heave`` and ``sway`` are the vertical and outboard
+(MSS roll is positive starboard down); slewed to another angle, outboard and alpha mix surge
+with sway and pitch with roll (``crane_plane_matrix``). Its ``heave`` and ``sway`` are the vertical and outboard
 motion of the ship's centre line at the crane's station, which the crane model moves the pivot
 from (``kinematics.pivot_motion``). Pitch and yaw enter through the transfer to that station.
 
@@ -29,13 +30,14 @@ AutoDiffXd.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer, Sine
 
-from ..params import ShipMotion
+from ..params import ShipMotion, require
 from .rao import DOFS, RaoTable, at_point
 from .waves import WaveComponents, realise
 
@@ -78,21 +80,49 @@ def motion_at_point(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0
     return MotionComponents(c=c, omega=waves.encounter(speed))
 
 
-#: Ship axes (MSS) to the plane of a crane over the starboard side, per degree of freedom:
-#: surge and sway (outboard = +y) as they are, heave up = -z, roll alpha = -roll (MSS roll is
-#: positive starboard down), pitch and yaw as they are.
-CRANE_PLANE_SIGNS = np.array([1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+#: The slew of a crane reaching over the starboard side: its boom's horizontal direction,
+#: measured from the bow toward starboard [rad].
+STARBOARD = math.pi / 2
 
 
-def to_crane_plane(values):
-    """Values (6, ...) in the ship's axes, in the crane's plane (``CRANE_PLANE_SIGNS``)."""
+def crane_plane_matrix(slew: float = STARBOARD) -> np.ndarray:
+    """The 6x6 map from the ship's degrees of freedom (MSS axes: x forward, y starboard,
+    z down; ``DOFS``) to those of a planar crane whose boom points along b = (cos slew,
+    sin slew, 0), to first order in the angles:
+
+    * ``sway`` (outboard, along b) = cos(slew) surge + sin(slew) sway;
+    * ``surge`` (horizontal, across the crane's plane) = sin(slew) surge - cos(slew) sway;
+    * ``heave`` (up) = -heave;
+    * ``roll`` alpha (the deck's tilt in the crane's plane, positive lifting the boom's side):
+      a deck point r b rises by r (cos(slew) pitch - sin(slew) roll) (MSS roll is positive
+      starboard down, pitch positive bow up), so alpha = cos(slew) pitch - sin(slew) roll;
+    * ``pitch`` (the tilt across the plane) = sin(slew) pitch + cos(slew) roll; yaw as it is.
+
+    Over the starboard side (slew = pi/2): sway, surge, -heave, -roll, pitch, yaw."""
+    require(math.isfinite(slew), "slew", "finite [rad], from the bow toward starboard", slew)
+    c, s = math.cos(slew), math.sin(slew)
+    m = np.zeros((6, 6))
+    i = {name: DOFS.index(name) for name in DOFS}
+    m[i["sway"], i["surge"]], m[i["sway"], i["sway"]] = c, s
+    m[i["surge"], i["surge"]], m[i["surge"], i["sway"]] = s, -c
+    m[i["heave"], i["heave"]] = -1.0
+    m[i["roll"], i["pitch"]], m[i["roll"], i["roll"]] = c, -s
+    m[i["pitch"], i["pitch"]], m[i["pitch"], i["roll"]] = s, c
+    m[i["yaw"], i["yaw"]] = 1.0
+    return m
+
+
+def to_crane_plane(values, slew: float = STARBOARD):
+    """Values (6, ...) in the ship's axes, in the plane of a crane slewed to ``slew``
+    (``crane_plane_matrix``)."""
     values = np.asarray(values)
-    return values * CRANE_PLANE_SIGNS.reshape((6,) + (1,) * (values.ndim - 1))
+    return np.tensordot(crane_plane_matrix(slew), values, axes=(1, 0))
 
 
-def planar_crane_motion(motion: MotionComponents) -> MotionComponents:
-    """The crane-plane motion of a crane over the starboard side (module docstring)."""
-    return MotionComponents(c=to_crane_plane(motion.c), omega=motion.omega)
+def planar_crane_motion(motion: MotionComponents, slew: float = STARBOARD) -> MotionComponents:
+    """The crane-plane motion of a crane slewed to ``slew`` (default: over the starboard side;
+    module docstring)."""
+    return MotionComponents(c=to_crane_plane(motion.c, slew), omega=motion.omega)
 
 
 def from_harmonics(motion: ShipMotion) -> MotionComponents:
@@ -143,13 +173,15 @@ def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
     return ShipMotionPorts(*(split.get_output_port(d) for d in range(6)))
 
 
-def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0) -> MotionComponents:
+def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0,
+                 slew: float = STARBOARD) -> MotionComponents:
     """The planar crane's motion in a realised sea (``waves.realise(sea)``): the ship's motion
     at the crane's station on the centre line, (x, 0, 0) with x = ``crane_position[0]``, in the
-    crane's plane (``planar_crane_motion``). The crane preset's pivot offsets (d, phi) then
-    place the pedestal across and above, as the thesis's model does (Fig 5.4)."""
+    plane of the crane slewed to ``slew`` (``planar_crane_motion``). The crane preset's pivot
+    offsets (d, phi) then place the pedestal across and above, as the thesis's model does
+    (Fig 5.4)."""
     station = (crane_position[0], 0.0, 0.0)
-    return planar_crane_motion(motion_at_point(realise(sea), table, station, speed))
+    return planar_crane_motion(motion_at_point(realise(sea), table, station, speed), slew)
 
 
 def significant(motion: MotionComponents) -> dict:
