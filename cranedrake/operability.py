@@ -521,8 +521,9 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     controlled = np.array([c.kind != "none" for c in study.controllers])
     sig = np.where(unreachable, np.nan, col["significant_theta"])
     sig_mean = np.nanmean(np.where(unreachable.all(axis=3, keepdims=True), 0.0, sig), axis=3)
-    sig_spread = (np.nanstd(sig, axis=3, ddof=1) if study.seeds > 1
-                  else np.zeros_like(sig_mean))
+    finite = np.isfinite(sig).sum(axis=3)
+    deviation = np.where(np.isfinite(sig), sig - sig_mean[:, :, :, None, :], 0.0)
+    sig_spread = np.sqrt(np.sum(deviation**2, axis=3) / np.maximum(finite - 1, 1))
     peak = np.where(unreachable, np.nan, col["peak_theta"])
     with np.errstate(all="ignore"):
         peak_mean = np.nanmean(peak, axis=3)

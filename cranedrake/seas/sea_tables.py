@@ -39,7 +39,6 @@ import numpy as np
 from ..params import require
 from ..units import ft
 from ..yaml_strict import MAX_FILE_BYTES
-from .spectra import moment, pierson_moskowitz
 
 #: How far from 100 % a table's occurrences may sum (published tables are rounded) [%].
 SUM_TOLERANCE_PCT = 0.5
@@ -176,12 +175,11 @@ def from_csv(path) -> SeaStateTable:
 
 
 def pm_tp_over_tz() -> float:
-    """T_p / T_z of the Pierson-Moskowitz spectrum, from its moments (module docstring)."""
-    tp = 10.0
-    w = np.linspace(0.05, 60.0, 400_001)
-    s = pierson_moskowitz(w, 1.0, tp)
-    tz = 2 * math.pi * math.sqrt(moment(w, s, 0) / moment(w, s, 2))
-    return tp / tz
+    """T_p / T_z of the Pierson-Moskowitz spectrum S ~ w^-5 exp(-5/4 (w_p / w)^4): its
+    moments are m_n = B^((n - 4) / 4) Gamma((4 - n) / 4) / 4 with B = 5/4 w_p^4, so
+    T_z = 2 pi sqrt(m0 / m2) = T_p (5 pi / 4)^(-1/4) and T_p / T_z = (5 pi / 4)^(1/4) = 1.4077
+    (tested against the moments of ``spectra.pierson_moskowitz``)."""
+    return (5.0 * math.pi / 4.0) ** 0.25
 
 
 #: Thesis Table 1.1 (Pierson-Moskowitz): sea state, significant height [ft] (low, high),

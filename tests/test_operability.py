@@ -1,0 +1,343 @@
+"""The operability study: sea-state tables, the crane's plane at a slew, the linear companion
+against the batch engine, criteria and limiting Hs, the gain design, recovery, an end-to-end
+study with its report, and the study file's checks."""
+
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from cranedrake import batch, cli, operability as op, params, seas
+from cranedrake.operability_report import headline, steepness_limit_hs, write_outputs
+from cranedrake.seas import linear, sea_tables
+from cranedrake.seas.ship_motion import crane_plane_matrix, to_crane_plane
+from cranedrake.study_file import StudyFileError, load_study, parse_study
+
+# -- sea-state tables --------------------------------------------------------------------------
+
+
+def test_pm_tp_over_tz_is_that_of_the_spectrum_s_moments():
+    """The closed form against the moments of the implemented spectrum, integrated far into
+    its w^-3 tail (m2's) with the tail beyond added in closed form."""
+    tp, w_max = 10.0, 200.0
+    w = np.linspace(0.05, w_max, 2_000_001)
+    s = seas.pierson_moskowitz(w, 1.0, tp)
+    m0 = seas.spectra.moment(w, s, 0)
+    m2 = seas.spectra.moment(w, s, 2) + s[-1] * w_max**5 / (2 * w_max**2)  # A w^-3 beyond
+    tz = 2 * math.pi * math.sqrt(m0 / m2)
+    assert sea_tables.pm_tp_over_tz() == pytest.approx(tp / tz, rel=1e-6)
+    assert sea_tables.pm_tp_over_tz() == pytest.approx(1.4077, abs=1e-4)
+
+
+def test_north_atlantic_and_the_thesis_table():
+    na = sea_tables.north_atlantic()
+    assert na.kind == "bins" and na.occurrence_pct.sum() == pytest.approx(99.8)
+    # Workable up to 1.5 m: SS2 whole, SS3 whole, 0.25 / 1.25 of SS4.
+    lim = np.full(len(na.labels), 1.5)
+    assert na.percent_operable(lim) == pytest.approx(7.2 + 22.4 + 28.7 * 0.25 / 1.25)
+    assert na.percent_operable(np.zeros(7)) == 0.0
+    t11 = sea_tables.thesis_table_1_1()
+    assert t11.occurrence_pct is None
+    i3 = t11.labels.index("3")
+    assert (t11.hs_min[i3], t11.hs_max[i3]) == pytest.approx((3.5 * 0.3048, 5.0 * 0.3048))
+    assert t11.tp[i3] == pytest.approx(4.0 * sea_tables.pm_tp_over_tz())
+    with pytest.raises(ValueError, match="occurrences must be given"):
+        t11.percent_operable(np.ones(6))
+
+
+def test_scatter_tables_and_their_checks(tmp_path):
+    good = tmp_path / "scatter.csv"
+    good.write_text("# a scatter diagram\nhs_m,tp_s,probability_pct\n1,8,60\n2,9,30\n3,10,10\n")
+    t = sea_tables.from_csv(good)
+    assert t.kind == "scatter"
+    assert t.percent_operable([1.5, 2.0, 2.9]) == pytest.approx(90.0)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("hs_m,tp_s,probability_pct\n1,8,60\n2,9,30\n")
+    with pytest.raises(ValueError, match="summing to 100 %.*90.000"):
+        sea_tables.from_csv(bad)
+    missing = tmp_path / "missing.csv"
+    missing.write_text("hs,tp\n1,8\n")
+    with pytest.raises(ValueError, match="missing column"):
+        sea_tables.from_csv(missing)
+    text = tmp_path / "text.csv"
+    text.write_text("hs_m,tp_s,probability_pct\n1,eight,100\n")
+    with pytest.raises(ValueError, match="row 2, column tp_s"):
+        sea_tables.from_csv(text)
+
+
+def test_steepness_bound():
+    """T_z >= 8.9 sqrt(Hs / g) at its limit."""
+    tp = np.array([6.0, 10.0])
+    hs = steepness_limit_hs(tp)
+    assert tp / sea_tables.pm_tp_over_tz() == pytest.approx(8.9 * np.sqrt(hs / 9.81))
+
+
+# -- the crane's plane at a slew ---------------------------------------------------------------
+
+
+def test_crane_plane_at_any_slew():
+    starboard = crane_plane_matrix()
+    assert np.allclose(starboard, np.diag([1.0, 1.0, -1.0, -1.0, 1.0, 1.0]))
+    bow = crane_plane_matrix(0.0)
+    i = {n: seas.DOFS.index(n) for n in seas.DOFS}
+    e = np.eye(6)
+    assert np.allclose(bow @ e[i["pitch"]], e[i["roll"]])  # bow up lifts a boom over the bow
+    assert np.allclose(bow @ e[i["surge"]], e[i["sway"]])  # surge is outboard
+    port = crane_plane_matrix(-math.pi / 2)
+    assert np.allclose(port @ e[i["roll"]], e[i["roll"]])  # starboard down lifts the port boom
+    m = crane_plane_matrix(0.7)
+    assert np.allclose(m @ m.T, np.eye(6))  # rotations within (surge, sway) and (roll, pitch)
+    values = np.arange(12.0).reshape(6, 2)
+    assert np.allclose(to_crane_plane(values, 0.7), m @ values)
+
+
+# -- the linear companion against the batch engine ---------------------------------------------
+
+
+def _harmonic_lane(feedback, omega_ratio=0.9, roll_deg=0.05, sway_m=0.02):
+    crane = params.tacs1()
+    crane = params.design_crane(crane.boom, params.Cargo(crane.cargo.cable_length, 0.01,
+                                                         crane.cargo.mass))
+    f = omega_ratio * crane.cargo.natural_frequency_hz
+    motion = seas.from_harmonics(params.ShipMotion(
+        roll=params.Harmonic(math.radians(roll_deg), f, 0.3),
+        sway=params.Harmonic(sway_m, f, 1.1)))
+    return crane, motion
+
+
+@pytest.mark.parametrize("controlled", [False, True])
+def test_linear_swing_history_is_the_small_sea_limit_of_the_batch_engine(controlled):
+    """A small harmonic sea: the batch engine's theta(t) against the linear model's history of
+    the same motion (uncontrolled from rest, with its free oscillation; controlled after its
+    transient)."""
+    h = 0.05
+    fb = params.DelayedFeedback(0.1, 2.5, h) if controlled else None
+    crane, motion = _harmonic_lane(fb)
+    horizon = 400.0
+    res = batch.run_batch([batch.Lane(crane, motion, fb)], horizon, sample_period=h,
+                          history_every=1)
+    keep = res.t >= (200.0 if controlled else 0.0)
+    lin = linear.linear_swing_history(motion, crane, res.t[keep], fb)
+    nl = res.theta[0][keep]
+    assert np.max(np.abs(nl)) > 1e-4
+    assert np.max(np.abs(nl - lin)) < 0.03 * np.max(np.abs(nl))
+
+
+def test_boom_rate_transfer_matches_the_batch_engine():
+    """The linear luff rate (eq 5.14's rates through luff_for_tip_x) against the PID-driven
+    boom's peak rate in the steady state of a small harmonic sea."""
+    h = 0.01
+    fb = params.DelayedFeedback(0.1, 2.5, h)
+    crane, motion = _harmonic_lane(fb)
+    res = batch.run_batch([batch.Lane(crane, motion, fb)], 500.0, statistics_from=300.0)
+    w = motion.omega
+    b_sway, b_roll = linear.boom_rate_transfer(w, crane, fb)
+    i = {n: seas.DOFS.index(n) for n in seas.DOFS}
+    rate = b_sway * motion.c[i["sway"]] + b_roll * motion.c[i["roll"]]
+    t = np.linspace(300.0, 500.0, 20001)
+    predicted = np.max(np.abs((np.exp(1j * np.multiply.outer(t, w)) @ rate).real))
+    assert res.peak_boom_rate[0] == pytest.approx(predicted, rel=0.05)
+
+
+def test_a_realisation_scales_with_hs_exactly():
+    table = seas.tacs1_proxy()
+    unit = seas.ship_motion.crane_motion(seas.SeaState(hs=1.0, tp=9.0, seed=4), table,
+                                         params.TACS_CRANE2_POSITION)
+    big = seas.ship_motion.crane_motion(seas.SeaState(hs=2.5, tp=9.0, seed=4), table,
+                                        params.TACS_CRANE2_POSITION)
+    assert np.array_equal(unit.omega, big.omega)
+    assert np.allclose(big.c, 2.5 * unit.c, rtol=1e-12, atol=0)
+
+
+# -- criteria and limiting Hs ------------------------------------------------------------------
+
+
+def test_limiting_hs_is_the_last_hs_before_the_first_failure():
+    hs = (0.5, 1.0, 1.5, 2.0)
+    lim, top = op.limiting_hs(hs, np.array([[1, 1, 0, 1], [0, 1, 1, 1], [1, 1, 1, 1]], bool))
+    assert list(lim) == [1.0, 0.0, 2.0] and list(top) == [False, False, True]
+
+
+SMALL = """
+name: small
+crane: {preset: tacs1, damping_per_s: 0.001}
+grid:
+  hs_step_m: 0.5
+  hs_max_m: 1.0
+  tp_s: {from_s: 7.5, to_s: 10, step_s: 2.5}
+  headings_deg: [90]
+  components: 60
+duration_s: 120
+warmup_s: 200
+seeds: 2
+sample_period_s: 0.05
+controllers:
+  - {name: uncontrolled, type: none}
+  - {name: thesis, type: delayed_feedback, gain: 0.05, delay_s: 2.5}
+  - {name: designed, type: designed}
+design: {gains: [0.1, 0.2, 0.3], delay_fractions: [0.15, 0.25, 0.35]}
+criteria:
+  significant_swing_deg: [2, 5]
+  luff_rate_rad_s: 0.05
+"""
+
+
+@pytest.fixture(scope="module")
+def small_study():
+    import yaml
+
+    return parse_study(yaml.safe_load(SMALL), "")
+
+
+@pytest.fixture(scope="module")
+def small_result(small_study, tmp_path_factory):
+    return op.run_operability(small_study, tmp_path_factory.mktemp("small") / "chunks",
+                              chunk_size=5)
+
+
+def test_criteria_name_what_governs(small_study):
+    st = small_study
+    stats = np.zeros((int(np.prod(st.shape)), len(batch.STATISTICS)))
+    stats[:, batch.STATISTICS.index("strike_time")] = np.nan
+    sig = batch.STATISTICS.index("significant_theta")
+    stats[:, sig] = math.radians(3.0)  # over 2 deg, under 5
+    view = stats.reshape(st.shape + (-1,))
+    view[1, 0, 0, 0, 1, batch.STATISTICS.index("strike_time")] = 50.0  # thesis, one seed struck
+    view[2, 0, 1, 1, 0, batch.STATISTICS.index("peak_theta")] = np.nan  # designed: unreachable
+    view[2, 0, 0, :, 1, batch.STATISTICS.index("peak_boom_rate")] = 0.08  # over 0.05 rad/s
+    ev = op.evaluate(st, stats)
+    assert ev.governing[0, 0, 0, 0, 0] == "significant swing" and not ev.workable[0, 0, 0, 0, 0]
+    assert ev.workable[1, 0, 0, 0, 0]
+    assert ev.governing[1, 1, 0, 0, 1] == "strike" and ev.strikes[1, 0, 0, 1] == 1
+    assert ev.governing[1, 2, 0, 1, 0] == "reach"
+    assert ev.governing[1, 2, 0, 0, 1] == "luff rate"
+    assert ev.limiting_hs[1, 1, 0, 0] == 0.5 and ev.limiting_hs[1, 0, 0, 0] == 1.0
+    assert ev.at_top[1, 0, 0, 0]
+    assert ev.mpm[0, 0, 0, 0] == pytest.approx(
+        0.5 * math.radians(3.0) * math.sqrt(2 * math.log(120.0 / st.crane.cargo.period)))
+
+
+def test_the_designed_gains_meet_the_margin_and_beat_the_search(small_study, small_result):
+    sch = small_result.schedule
+    st = small_study
+    assert np.all((sch.gain == 0) | (sch.damping_ratio >= st.design.min_damping_ratio))
+    # Every feasible candidate's linear limit is at most the chosen one.
+    assert np.all(np.nan_to_num(sch.tradeoff, nan=-1) <= sch.limiting_hs + 1e-12)
+
+
+def test_small_study_end_to_end(small_study, small_result, tmp_path):
+    r, st = small_result, small_study
+    ev = r.evaluation
+    assert ev.sig_mean.shape == (3, 1, 2, 2)
+    assert np.all((ev.percent >= 0) & (ev.percent <= 100))
+    # A stricter limit never allows more.
+    assert np.all(ev.limiting_hs[0] <= ev.limiting_hs[1])
+    # The linear companion on the same realisations at the smallest Hs: within 10 %.
+    assert np.max(r.linear_vs_nonlinear()) < 0.10
+    keys = headline(r)
+    for key in ("pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg",
+                "limiting_hs_tp10_uncontrolled_m", "limiting_hs_tp10_designed_m",
+                "linear_vs_nonlinear_rel_diff", "study_wall_s", "runs"):
+        assert key in keys
+    assert keys["runs"] == 24
+    files = write_outputs(r, tmp_path)
+    assert {"operability.html", "cells.csv", "limiting_hs.csv", "operability.csv",
+            "gain_schedule.csv", "recovery.csv", "summary.json"} <= set(files)
+    assert json.loads((tmp_path / "summary.json").read_text())["operability"]["runs"] == 24
+    cells = (tmp_path / "cells.csv").read_text().splitlines()
+    assert len(cells) == 1 + 3 * 1 * 2 * 2
+
+
+def test_recovery_from_a_release(small_study):
+    crane = small_study.crane
+    fb = params.DelayedFeedback(0.05, 2.5, 0.05)
+    near = op.near_boundary(crane, fb)
+    assert near.gain == fb.gain and near.delay > fb.delay
+    nominal = op._decay(crane, fb.gain, fb.delay, 0.05)
+    assert 0.05 * nominal < op._decay(crane, near.gain, near.delay, 0.05) < 0.2 * nominal
+    rec = op.recovery(crane, [("thesis", fb)], angles=np.array([0.1, 0.3]))
+    assert rec[0].largest_return == 0.3 and "every release" in rec[0].failure
+
+
+def test_the_cli_runs_a_study_and_resumes_it(tmp_path, capsys):
+    study = tmp_path / "tiny.yaml"
+    study.write_text(SMALL.replace("name: small", "name: tiny").replace(
+        "seeds: 2", "seeds: 1"))
+    assert cli.main(["operability", str(study), "--out", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / "tiny" / "operability.html").exists()
+    assert "12 runs of 320 s" in capsys.readouterr().out
+    assert cli.main(["operability", str(study), "--out", str(tmp_path / "out")]) == 0
+    assert "0 chunks run now" in capsys.readouterr().out  # every chunk found done
+
+
+# -- the study file's checks -------------------------------------------------------------------
+
+
+def _parse(**changes):
+    import yaml
+
+    data = yaml.safe_load(SMALL)
+    for key, value in changes.items():
+        target = data
+        *path, last = key.split(".")
+        for p in path:
+            target = target[p]
+        if value is None:
+            del target[last]
+        else:
+            target[last] = value
+    return parse_study(data, "")
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("grid.headings_deg", [], "grid.headings_deg: must be a non-empty list"),
+    ("grid.headings_deg", [135, 90], "strictly increasing"),
+    ("grid.tp_s", {"from_s": 10, "to_s": 9}, "to_s .* must be >= from_s"),
+    ("grid.tp_s", {"from_s": 40, "to_s": 41}, "peak period in \\[1, 30\\]"),
+    ("grid.hs_max_m", 0.1, "grid.hs_max_m.*>= the step"),
+    ("criteria.significant_swing_deg", None, "significant_swing_deg: missing"),
+    ("criteria.significant_swing", [5], "unknown key"),
+    ("criteria.significant_swing_deg", ["5 deg"], "expected a list of numbers"),
+    ("criteria.significant_swing_deg", [5, 2], "increasing"),
+    ("controllers", [], "at least one"),
+    ("duration_s", 100.01, "duration_s.*whole number of sample periods"),
+    ("seeds", 0, "seeds.*>= 1"),
+    ("sea_states", "thesis_table_1_1", "gives no occurrences"),
+    ("sea_states", "nowhere.csv", "sea_states: expected"),
+])
+def test_bad_study_files_name_the_key(key, value, message):
+    with pytest.raises(StudyFileError, match=message):
+        _parse(**{key: value})
+
+
+def test_bad_controllers_and_tables(tmp_path, small_study):
+    with pytest.raises(StudyFileError, match="needs gain and delay_s"):
+        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1}])
+    with pytest.raises(StudyFileError, match="delay tau must be a whole number"):
+        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1,
+                             "delay_s": 2.52}])
+    with pytest.raises(StudyFileError, match="gain k must be in \\(-1, 1\\)"):
+        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 1.0,
+                             "delay_s": 2.5}])
+    bad = tmp_path / "table.csv"
+    bad.write_text("hs_m,tp_s,probability_pct\n1,9,50\n")
+    study = tmp_path / "s.yaml"
+    study.write_text(SMALL + "sea_states: table.csv\n")
+    with pytest.raises(StudyFileError, match="summing to 100 %"):
+        load_study(study)
+    # A table's sea states at periods the grid does not cover, within its Hs: refused.
+    with pytest.raises(ValueError, match="grid.tp must be covering the periods"):
+        replace(small_study, grid=replace(small_study.grid, tp=(11.0, 12.0)))
+    # Waves longer than the RAO table knows.
+    rao = small_study.rao
+    n = int(np.searchsorted(rao.omega, 0.6))  # no waves longer than 10.5 s
+    short = seas.RaoTable("short", rao.omega[n:], rao.heading, rao.rao[:, n:, :])
+    with pytest.raises(ValueError, match="grid.tp must be within the RAO table short's freq"):
+        replace(small_study, rao=short)
+    # A heading outside a table that does not go round.
+    half = seas.RaoTable("half", rao.omega, rao.heading[:19], rao.rao[:, :, :19])
+    with pytest.raises(ValueError, match="grid.headings must be within the RAO table half"):
+        replace(small_study, rao=half, grid=replace(small_study.grid,
+                                                    headings=(math.radians(270),)))
