@@ -1,7 +1,8 @@
 # The default operability study: the T-ACS crane 2 (Table 6.1) with its 89 ft hoist, the boom
 # slewed over the starboard side, on the T-ACS proxy ship (S175 RAOs with the roll tuned to
 # T-ACS's 9.4 s), in beam and bow-quartering seas, against the North Atlantic's sea states.
-#   cranedrake operability studies/tacs_operability.yaml
+#   cranedrake operability studies/tacs_operability.yaml   (studies/ is cranedrake/data/studies,
+#   package data: cranedrake reproduce runs this study on a reduced grid)
 name: tacs_operability
 ship:
   rao: tacs1_proxy
