@@ -35,6 +35,8 @@ e_t = R_y(chi) z. Both vanish at the hanging position and the coordinates are re
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from .kinematics import STILL
@@ -44,10 +46,16 @@ from .kinematics import STILL
 # ---------------------------------------------------------------------------------------
 
 
-def add(a, b, *more):
+def add(a, b, c=None, d=None, e=None):
+    """a + b (+ c + d + e), summed left to right (optional terms, not *args, so that numba
+    compiles it: its dead-branch pruning drops the absent ones)."""
     x, y, z = a[0] + b[0], a[1] + b[1], a[2] + b[2]
-    for w in more:
-        x, y, z = x + w[0], y + w[1], z + w[2]
+    if c is not None:
+        x, y, z = x + c[0], y + c[1], z + c[2]
+    if d is not None:
+        x, y, z = x + d[0], y + d[1], z + d[2]
+    if e is not None:
+        x, y, z = x + e[0], y + e[1], z + e[2]
     return (x, y, z)
 
 
@@ -89,49 +97,67 @@ X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
 # The ship
 # ---------------------------------------------------------------------------------------
 
-class ShipFrame:
-    """The ship's attitude and station motion at one instant (module docstring).
+class ShipFrame(NamedTuple):
+    """The ship's attitude and station motion at one instant (``ship_frame``): angles alpha,
+    pitch and psi = -yaw, the angular velocity ``omega`` and acceleration ``omega_dot`` (crane
+    axes), R's ``columns``, and the station's motion ``r``, ``v``, ``a``. A NamedTuple of
+    tuples with free functions (``rotate``, ``ship_point``), so that it is built and read
+    inside the compiled batch kernel too."""
 
-    ``roll`` (alpha), ``pitch``, ``yaw``, ``surge``, ``sway``, ``heave``: [value, rate,
-    acceleration] triples in the crane's convention (``seas.to_crane_plane``). Holds the angular
-    velocity ``omega`` and acceleration ``omega_dot`` of the ship (crane axes, from the Euler
-    rates by the chain rule) and the station's motion ``r``, ``v``, ``a``.
-    """
+    alpha: object
+    pitch: object
+    psi: object
+    omega: tuple
+    omega_dot: tuple
+    columns: tuple
+    r: tuple
+    v: tuple
+    a: tuple
 
-    __slots__ = ("a", "alpha", "columns", "omega", "omega_dot", "pitch", "psi", "r", "v")
 
-    def __init__(self, roll, pitch=STILL, yaw=STILL, surge=STILL, sway=STILL, heave=STILL):
-        self.alpha, self.pitch = roll[0], pitch[0]
-        self.psi = -yaw[0]  # about +y (up)
-        psi_d, psi_dd = -yaw[1], -yaw[2]
-        e2 = rot_y(self.psi, X)  # the pitch axis after the yaw
-        e3 = rot_y(self.psi, rot_x(self.pitch, Z))  # the roll axis after yaw and pitch
-        w12 = add(scale(psi_d, Y), scale(pitch[1], e2))
-        self.omega = add(w12, scale(roll[1], e3))
-        self.omega_dot = add(scale(psi_dd, Y), scale(pitch[2], e2),
-                             scale(pitch[1], cross(scale(psi_d, Y), e2)),
-                             scale(roll[2], e3), scale(roll[1], cross(w12, e3)))
-        self.columns = tuple(rot_y(self.psi, rot_x(self.pitch, rot_z(self.alpha, e)))
-                             for e in (X, Y, Z))
-        self.r = (sway[0], heave[0], -surge[0])
-        self.v = (sway[1], heave[1], -surge[1])
-        self.a = (sway[2], heave[2], -surge[2])
+def ship_frame(roll, pitch, yaw, surge, sway, heave) -> ShipFrame:
+    """The ``ShipFrame`` of the module docstring. ``roll`` (alpha), ``pitch``, ``yaw``,
+    ``surge``, ``sway``, ``heave``: [value, rate, acceleration] triples in the crane's
+    convention (``seas.to_crane_plane``); omega and omega_dot from the Euler rates by the chain
+    rule."""
+    psi = -yaw[0]  # about +y (up)
+    psi_d, psi_dd = -yaw[1], -yaw[2]
+    e2 = rot_y(psi, X)  # the pitch axis after the yaw
+    e3 = rot_y(psi, rot_x(pitch[0], Z))  # the roll axis after yaw and pitch
+    w12 = add(scale(psi_d, Y), scale(pitch[1], e2))
+    omega = add(w12, scale(roll[1], e3))
+    omega_dot = add(scale(psi_dd, Y), scale(pitch[2], e2),
+                    scale(pitch[1], cross(scale(psi_d, Y), e2)), scale(roll[2], e3),
+                    scale(roll[1], cross(w12, e3)))
+    columns = (rot_y(psi, rot_x(pitch[0], rot_z(roll[0], X))),
+               rot_y(psi, rot_x(pitch[0], rot_z(roll[0], Y))),
+               rot_y(psi, rot_x(pitch[0], rot_z(roll[0], Z))))
+    return ShipFrame(roll[0], pitch[0], psi, omega, omega_dot, columns,
+                     (sway[0], heave[0], -surge[0]), (sway[1], heave[1], -surge[1]),
+                     (sway[2], heave[2], -surge[2]))
 
-    def rotate(self, v):
-        """R v: a vector of the ship's axes in the crane's (inertial) axes."""
-        cx, cy, cz = self.columns
-        return (cx[0] * v[0] + cy[0] * v[1] + cz[0] * v[2],
-                cx[1] * v[0] + cy[1] * v[1] + cz[1] * v[2],
-                cx[2] * v[0] + cy[2] * v[1] + cz[2] * v[2])
 
-    def point(self, offset):
-        """Position, velocity and acceleration of the ship's point at ``offset`` from S (ship
-        axes): r = r_S + R o, v = v_S + w x R o, a = a_S + w' x R o + w x (w x R o)."""
-        ro = self.rotate(offset)
-        w = self.omega
-        wro = cross(w, ro)
-        return (add(self.r, ro), add(self.v, wro),
-                add(self.a, cross(self.omega_dot, ro), cross(w, wro)))
+def level_ship() -> ShipFrame:
+    """The ship at rest, level."""
+    return ship_frame(STILL, STILL, STILL, STILL, STILL, STILL)
+
+
+def rotate(ship: ShipFrame, v):
+    """R v: a vector of the ship's axes in the crane's (inertial) axes."""
+    cx, cy, cz = ship.columns
+    return (cx[0] * v[0] + cy[0] * v[1] + cz[0] * v[2],
+            cx[1] * v[0] + cy[1] * v[1] + cz[1] * v[2],
+            cx[2] * v[0] + cy[2] * v[1] + cz[2] * v[2])
+
+
+def ship_point(ship: ShipFrame, offset):
+    """Position, velocity and acceleration of the ship's point at ``offset`` from S (ship
+    axes): r = r_S + R o, v = v_S + w x R o, a = a_S + w' x R o + w x (w x R o)."""
+    ro = rotate(ship, offset)
+    w = ship.omega
+    wro = cross(w, ro)
+    return (add(ship.r, ro), add(ship.v, wro),
+            add(ship.a, cross(ship.omega_dot, ro), cross(w, wro)))
 
 
 def pivot_offset(d, phi):
@@ -148,35 +174,42 @@ def boom_axes(ship: ShipFrame, sigma, beta):
     R R_y(sigma) z, in the crane's axes."""
     cb, sb = np.cos(beta), np.sin(beta)
     cs, ss = np.cos(sigma), np.sin(sigma)
-    return ship.rotate((cb * cs, sb, -cb * ss)), ship.columns[1], ship.rotate((ss, 0.0, cs))
+    return rotate(ship, (cb * cs, sb, -cb * ss)), ship.columns[1], rotate(ship, (ss, 0.0, cs))
 
 
-class BoomFrame:
-    """The boom at one instant: its direction ``e`` (unit, pivot to tip), slew axis ``a1``, luff
-    axis ``a2``, angular velocity ``omega`` and its acceleration at sigma'' = beta'' = 0,
-    ``omega_dot0`` (crane axes). ``slew`` and ``luff``: (value, rate) of sigma and beta."""
+class BoomFrame(NamedTuple):
+    """The boom at one instant (``boom_frame``): its direction ``e`` (unit, pivot to tip), slew
+    axis ``a1``, luff axis ``a2``, angular velocity ``omega`` and its acceleration at sigma''
+    = beta'' = 0, ``omega_dot0`` (crane axes)."""
 
-    __slots__ = ("e", "a1", "a2", "omega", "omega_dot0")
+    e: tuple
+    a1: tuple
+    a2: tuple
+    omega: tuple
+    omega_dot0: tuple
 
-    def __init__(self, ship: ShipFrame, slew, luff):
-        sigma_d, beta_d = slew[1], luff[1]
-        self.e, self.a1, self.a2 = boom_axes(ship, slew[0], luff[0])
-        ws = ship.omega
-        w_house = add(ws, scale(sigma_d, self.a1))
-        self.omega = add(w_house, scale(beta_d, self.a2))
-        self.omega_dot0 = add(ship.omega_dot, scale(sigma_d, cross(ws, self.a1)),
-                              scale(beta_d, cross(w_house, self.a2)))
 
-    def point(self, pivot, distance):
-        """Motion of the boom's point ``distance`` from the pivot along it, with sigma'' =
-        beta'' = 0, and its two Jacobian columns: (r, v, a0, dr/dsigma, dr/dbeta).
-        ``pivot`` is (r_O, v_O, a_O)."""
-        arm = scale(distance, self.e)
-        w = self.omega
-        warm = cross(w, arm)
-        return (add(pivot[0], arm), add(pivot[1], warm),
-                add(pivot[2], cross(self.omega_dot0, arm), cross(w, warm)),
-                cross(self.a1, arm), cross(self.a2, arm))
+def boom_frame(ship: ShipFrame, slew, luff) -> BoomFrame:
+    """The ``BoomFrame``; ``slew`` and ``luff``: (value, rate) of sigma and beta."""
+    sigma_d, beta_d = slew[1], luff[1]
+    e, a1, a2 = boom_axes(ship, slew[0], luff[0])
+    ws = ship.omega
+    w_house = add(ws, scale(sigma_d, a1))
+    return BoomFrame(e, a1, a2, add(w_house, scale(beta_d, a2)),
+                     add(ship.omega_dot, scale(sigma_d, cross(ws, a1)),
+                         scale(beta_d, cross(w_house, a2))))
+
+
+def boom_point(frame: BoomFrame, pivot, distance):
+    """Motion of the boom's point ``distance`` from the pivot along it, with sigma'' =
+    beta'' = 0, and its two Jacobian columns: (r, v, a0, dr/dsigma, dr/dbeta). ``pivot`` is
+    (r_O, v_O, a_O)."""
+    arm = scale(distance, frame.e)
+    w = frame.omega
+    warm = cross(w, arm)
+    return (add(pivot[0], arm), add(pivot[1], warm),
+            add(pivot[2], cross(frame.omega_dot0, arm), cross(w, warm)),
+            cross(frame.a1, arm), cross(frame.a2, arm))
 
 
 # ---------------------------------------------------------------------------------------
@@ -190,41 +223,43 @@ def cable_direction(theta, out_of_plane, chi=0.0):
     return rot_y(chi, (st * cp, -ct * cp, sp))
 
 
-class CableFrame:
-    """The cable at one instant: direction ``u``, its rate ``u_dot``, its acceleration at
-    sigma'' = theta'' = phi_c'' = 0 ``u_ddot0``, and the Jacobian columns of u with respect to
-    (sigma, theta, phi_c): ``du_sigma``, ``du_theta``, ``du_phi``.
+class CableFrame(NamedTuple):
+    """The cable at one instant (``cable_frame``): direction ``u``, its rate ``u_dot``, its
+    acceleration at sigma'' = theta'' = phi_c'' = 0 ``u_ddot0``, and the Jacobian columns of u
+    with respect to (sigma, theta, phi_c): ``du_sigma``, ``du_theta``, ``du_phi``."""
 
-    ``swing`` is (theta, phi_c, theta', phi_c'); ``chi`` (value, rate, acceleration at sigma''
-    = 0) the swing plane's heading. With u0 the direction at chi = 0,
+    u: tuple
+    u_dot: tuple
+    u_ddot0: tuple
+    du_sigma: tuple
+    du_theta: tuple
+    du_phi: tuple
+
+
+def cable_frame(swing, chi) -> CableFrame:
+    """The ``CableFrame``. ``swing`` is (theta, phi_c, theta', phi_c'); ``chi`` (value, rate,
+    acceleration at sigma'' = 0) the swing plane's heading. With u0 the direction at chi = 0,
     u' = chi' y x u + R_y(chi) u0' and
-    u'' = chi'' y x u + chi' y x u' + chi' y x R_y(chi) u0' + R_y(chi) u0''.
-    """
-
-    __slots__ = ("u", "u_dot", "u_ddot0", "du_sigma", "du_theta", "du_phi")
-
-    def __init__(self, swing, chi):
-        theta, phi, theta_d, phi_d = swing
-        st, ct = np.sin(theta), np.cos(theta)
-        sp, cp = np.sin(phi), np.cos(phi)
-        u0 = (st * cp, -ct * cp, sp)
-        u_t = (ct * cp, st * cp, 0.0)
-        u_p = (-st * sp, ct * sp, cp)
-        u_tt = (-st * cp, ct * cp, 0.0)
-        u_tp = (-ct * sp, -st * sp, 0.0)
-        c = chi[0]
-        u0d = add(scale(theta_d, u_t), scale(phi_d, u_p))
-        u0dd = add(scale(theta_d * theta_d, u_tt), scale(2.0 * theta_d * phi_d, u_tp),
-                   scale(-phi_d * phi_d, u0))
-        self.u = rot_y(c, u0)
-        ru0d = rot_y(c, u0d)
-        y_u = cross(Y, self.u)
-        self.u_dot = add(scale(chi[1], y_u), ru0d)
-        self.u_ddot0 = add(scale(chi[2], y_u), scale(chi[1], cross(Y, self.u_dot)),
-                           scale(chi[1], cross(Y, ru0d)), rot_y(c, u0dd))
-        self.du_sigma = y_u
-        self.du_theta = rot_y(c, u_t)
-        self.du_phi = rot_y(c, u_p)
+    u'' = chi'' y x u + chi' y x u' + chi' y x R_y(chi) u0' + R_y(chi) u0''."""
+    theta, phi, theta_d, phi_d = swing
+    st, ct = np.sin(theta), np.cos(theta)
+    sp, cp = np.sin(phi), np.cos(phi)
+    u0 = (st * cp, -ct * cp, sp)
+    u_t = (ct * cp, st * cp, 0.0)
+    u_p = (-st * sp, ct * sp, cp)
+    u_tt = (-st * cp, ct * cp, 0.0)
+    u_tp = (-ct * sp, -st * sp, 0.0)
+    c = chi[0]
+    u0d = add(scale(theta_d, u_t), scale(phi_d, u_p))
+    u0dd = add(scale(theta_d * theta_d, u_tt), scale(2.0 * theta_d * phi_d, u_tp),
+               scale(-phi_d * phi_d, u0))
+    u = rot_y(c, u0)
+    ru0d = rot_y(c, u0d)
+    y_u = cross(Y, u)
+    u_dot = add(scale(chi[1], y_u), ru0d)
+    u_ddot0 = add(scale(chi[2], y_u), scale(chi[1], cross(Y, u_dot)),
+                  scale(chi[1], cross(Y, ru0d)), rot_y(c, u0dd))
+    return CableFrame(u, u_dot, u_ddot0, y_u, rot_y(c, u_t), rot_y(c, u_p))
 
 
 def swing_heading(slew, yaw):
@@ -298,7 +333,7 @@ def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, 
     ch, chd, chdd = heading
     rho, tan = targets
     c, s = np.cos(ch), np.sin(ch)
-    pivot = ship.point(pivot_offset(d, phi))
+    pivot = ship_point(ship, pivot_offset(d, phi))
     sigma, beta = command[0][0], command[1][0]
 
     def project(vx, vz):  # (e_r . v, e_t . v)
@@ -323,7 +358,7 @@ def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, 
             sigma = sigma - f_t / ts
 
     r, (rs, ts), (rl, tl) = jacobians(sigma, beta)
-    _, v0, _, _, _ = BoomFrame(ship, (sigma, 0.0), (beta, 0.0)).point(pivot, L)
+    _, v0, _, _, _ = boom_point(boom_frame(ship, (sigma, 0.0), (beta, 0.0)), pivot, L)
     dr, dt = project(r[0] - cx, r[2] - cz)
     f_r, f_t = dr - rho[0], dt - tan[0]
     miss = (np.sqrt(f_r * f_r + f_t * f_t) if slew_free and luff_free
@@ -342,8 +377,8 @@ def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, 
     pr, pt = project(v0[0] - cxd, v0[2] - czd)  # e . (v_P - c') with the drives still
     sigma_d, beta_d = solve(rho[1] + chd * dt - pr, tan[1] - chd * dr - pt,
                             command[0][1], command[1][1])
-    frame = BoomFrame(ship, (sigma, sigma_d), (beta, beta_d))
-    _, v, a0, _, _ = frame.point(pivot, L)
+    frame = boom_frame(ship, (sigma, sigma_d), (beta, beta_d))
+    _, v, a0, _, _ = boom_point(frame, pivot, L)
     vr, vt = project(v[0] - cxd, v[2] - czd)  # e . d'
     ar, at = project(a0[0] - cxdd, a0[2] - czdd)
     sigma_dd, beta_dd = solve(

@@ -138,11 +138,12 @@ def crane3d_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Pa
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     for k, tk in enumerate(t):
         v = {name: x[k] for name, x in sample.items()}
-        ship = kinematics3d.ShipFrame((v["roll"], 0, 0), (v["pitch"], 0, 0), (v["yaw"], 0, 0),
+        ship = kinematics3d.ship_frame((v["roll"], 0, 0), (v["pitch"], 0, 0), (v["yaw"], 0, 0),
                                       (v["surge"], 0, 0), (v["sway"], 0, 0), (v["heave"], 0, 0))
         rotation = np.array(ship.columns).T
         meshcat.SetTransform("ship", _pose(rotation, ship.r), tk)
-        pivot = ship.point(kinematics3d.pivot_offset(b.pivot_distance, b.pivot_angle))[0]
+        pivot = kinematics3d.ship_point(ship, kinematics3d.pivot_offset(b.pivot_distance,
+                                                                        b.pivot_angle))[0]
         boom = (rotation @ RotationMatrix.MakeYRotation(v["sigma"]).matrix()
                 @ RotationMatrix.MakeZRotation(v["beta"]).matrix())
         meshcat.SetTransform("boom", _pose(boom, pivot), tk)

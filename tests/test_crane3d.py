@@ -37,7 +37,7 @@ def test_luff_reference_is_eq_5_14_on_a_rolling_ship():
     for _ in range(10):
         roll, sway, heave = (tuple(rng.uniform(-1, 1, 3) * s) for s in (0.05, 0.5, 1.0))
         cable = tuple(rng.uniform(-1, 1, 3) * 0.2)
-        ship = k3.ShipFrame(roll, sway=sway, heave=heave)
+        ship = k3.ship_frame(roll, STILL, STILL, STILL, sway, heave)
         kl = 0.3 * c.cargo.cable_length
         luff_c = (b.luff_angle, 0.0, 0.0)
         targets = k3.swing_targets(cable, STILL, luff_c, kl, 0.0, b.length)
@@ -61,7 +61,7 @@ def test_reference_rates_are_time_derivatives(free):
         return (offset + a * np.sin(w * t), a * w * np.cos(w * t), -a * w * w * np.sin(w * t))
 
     def reference(t):
-        ship = k3.ShipFrame(trig(0.03, 1.0, t), trig(0.02, 1.3, t), trig(0.01, 0.7, t),
+        ship = k3.ship_frame(trig(0.03, 1.0, t), trig(0.02, 1.3, t), trig(0.01, 0.7, t),
                             trig(0.2, 1.0, t), trig(0.3, 0.5, t), trig(0.5, 2.0, t))
         heading, luff_c = trig(0.2, 0.3, t, 0.7), trig(0.1, 0.4, t, 0.6)
         targets = k3.swing_targets(trig(0.1, 0.6, t), trig(0.08, 0.6, t), luff_c, 1.3, 2.0,
@@ -115,12 +115,12 @@ def test_energy_conserved_free_crane_on_still_ship():
 
     def energy():
         x = context.get_continuous_state_vector().CopyToVector()
-        mass, _ = crane3d_terms(x[:4], x[4:], k3.ShipFrame(STILL), STILL,
+        mass, _ = crane3d_terms(x[:4], x[4:], k3.level_ship(), STILL,
                                 (c.cargo.cable_length, 0.0, 0.0), c)
         kinetic = 0.5 * x[4:] @ np.array(mass, dtype=float) @ x[4:]
         b = c.boom
         pivot = k3.pivot_offset(b.pivot_distance, b.pivot_angle)
-        e = k3.boom_axes(k3.ShipFrame(STILL), x[0], x[1])[0]
+        e = k3.boom_axes(k3.level_ship(), x[0], x[1])[0]
         y_c = pivot[1] + 0.5 * b.length * e[1]
         y_g = pivot[1] + b.length * e[1] + c.cargo.cable_length * k3.cable_direction(
             x[2], x[3], x[0])[1]

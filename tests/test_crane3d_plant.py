@@ -7,7 +7,8 @@ from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff
 
 from cranedrake import params
 from cranedrake.crane3d_multibody import inverse_dynamics_error, random_case, symbolic_cargo_motion
-from cranedrake.kinematics3d import BoomFrame, CableFrame, ShipFrame, add, pivot_offset, scale
+from cranedrake.kinematics3d import (add, boom_frame, boom_point, cable_frame, pivot_offset,
+                                     scale, ship_frame, ship_point)
 from cranedrake.params.crane3d import Crane3d, Slew
 from cranedrake.systems import boom_cargo_accelerations
 from cranedrake.systems.crane3d_plant import Crane3dPlant, crane3d_accelerations
@@ -69,15 +70,16 @@ def test_rates_and_accelerations_match_symbolic_differentiation():
         a_all = [m[2] for m in motion] + list(qdd) + [hoist[2]]
         with np.errstate(invalid="ignore"):
             v_ref, a_ref, r_ref = symbolic_cargo_motion(crane, q_all, v_all, a_all)
-        ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
-        pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))
-        frame = BoomFrame(ship, (q[0], v[0]), (q[1], v[1]))
-        r, vp, ap0, j_s, j_l = frame.point(pivot, b.length)
+        ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
+        pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))
+        frame = boom_frame(ship, (q[0], v[0]), (q[1], v[1]))
+        r, vp, ap0, j_s, j_l = boom_point(frame, pivot, b.length)
         chi = (q[0] - yaw[0], v[0] - yaw[1], -yaw[2])
-        cable = CableFrame((q[2], q[3], v[2], v[3]), chi)
+        cable = cable_frame((q[2], q[3], v[2], v[3]), chi)
         l, l_d, l_dd = hoist
         v_g = add(vp, scale(l_d, cable.u), scale(l, cable.u_dot))
-        a_g = add(ap0, scale(l_dd, cable.u), scale(2 * l_d, cable.u_dot), scale(l, cable.u_ddot0),
+        a_g = add(add(ap0, scale(l_dd, cable.u), scale(2 * l_d, cable.u_dot),
+                      scale(l, cable.u_ddot0)),
                   scale(qdd[0], add(j_s, scale(l, cable.du_sigma))), scale(qdd[1], j_l),
                   scale(qdd[2] * l, cable.du_theta), scale(qdd[3] * l, cable.du_phi))
         assert np.allclose(add(r, scale(l, cable.u)), r_ref, atol=1e-12)

@@ -228,7 +228,7 @@ def test_the_designed_gains_meet_the_margin_and_beat_the_search(small_study, sma
 
 
 def test_small_study_end_to_end(small_study, small_result, tmp_path):
-    r, st = small_result, small_study
+    r = small_result
     ev = r.evaluation
     assert ev.sig_mean.shape == (3, 1, 2, 2)
     assert np.all((ev.percent >= 0) & (ev.percent <= 100))

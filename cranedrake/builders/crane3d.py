@@ -28,8 +28,8 @@ from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, Dis
                                         Integrator, MatrixGain, Multiplexer, Saturation)
 
 from ..kinematics import boom_clearance
-from ..kinematics3d import (Y, ShipFrame, add, boom_axes, cable_direction, dot, pivot_offset,
-                            scale, sub)
+from ..kinematics3d import (Y, add, boom_axes, cable_direction, dot, pivot_offset, scale,
+                            ship_frame, ship_point, sub)
 from ..operator import AddOperatorProfile, Move, check_moves
 from ..params import Cargo, PidGains
 from ..params._checks import require
@@ -211,9 +211,9 @@ class StrikeMonitor3d:
             root_context))[0]
         x = self.plant.GetMyContextFromRoot(root_context).get_continuous_state_vector() \
             .CopyToVector()
-        ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+        ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
         b = self.crane.crane.boom
-        pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))
+        pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))
         e = boom_axes(ship, x[0], x[1])[0]
         n_up = sub(Y, scale(dot(Y, e), e))
         u = cable_direction(x[2], x[3], x[0] - yaw[0])
@@ -348,9 +348,9 @@ def min_boom_clearance_3d(run: RunRecord, crane: Crane3d) -> float:
     run's samples (from the logged tip, cargo and ship motion)."""
     b = crane.crane.boom
     motion = {n: (run[n], run[f"{n}_rate"], run[f"{n}_acceleration"]) for n in SHIP_PORTS}
-    ship = ShipFrame(motion["roll"], motion["pitch"], motion["yaw"], motion["surge"],
+    ship = ship_frame(motion["roll"], motion["pitch"], motion["yaw"], motion["surge"],
                      motion["sway"], motion["heave"])
-    pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))[0]
+    pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))[0]
     d = segment_distance((run.cargo_x, run.cargo_y, run.cargo_z), pivot,
                          (run.tip_x, run.tip_y, run.tip_z))
     return float(np.min(d))

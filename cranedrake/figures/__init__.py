@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import multiprocessing
 import time
 from concurrent.futures import ProcessPoolExecutor
 from importlib import import_module
@@ -79,7 +80,10 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
             for name in names:
                 collect(name, _run_one(name, str(stage.path)))
         else:
-            with ProcessPoolExecutor(max_workers=min(jobs, len(names))) as pool:
+            # Workers from a fork server, not forked from this process: a process that has
+            # run the batch kernel (numba's GNU OpenMP threads) cannot be forked safely.
+            with ProcessPoolExecutor(max_workers=min(jobs, len(names)),
+                                     mp_context=multiprocessing.get_context("forkserver")) as pool:
                 try:
                     futures = {name: pool.submit(_run_one, name, str(stage.path))
                                for name in sorted(names, key=lambda n: -COST.get(n, 1))}

@@ -16,8 +16,9 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._scalar import SCALARS
 from ..kinematics import STILL
-from ..kinematics3d import (Y, BoomFrame, CableFrame, ShipFrame, add, cross, dot, pivot_offset,
-                            scale, sub, swing_heading)
+from ..kinematics3d import (Y, ShipFrame, add, boom_frame, boom_point, cable_frame, cross, dot,
+                            level_ship, pivot_offset, scale, ship_frame, ship_point, sub,
+                            swing_heading)
 from ..params.crane3d import Crane3d
 
 
@@ -68,12 +69,12 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, crane: Crane3d):
     sigma_d, beta_d, theta_d, phi_d = v
     l, l_d, l_dd = hoist
 
-    pivot = ship.point(pivot_offset(boom.pivot_distance, boom.pivot_angle))
-    frame = BoomFrame(ship, (sigma, sigma_d), (beta, beta_d))
-    _, _, ac0, jc_s, jc_l = frame.point(pivot, 0.5 * L)
-    _, vp, ap0, jp_s, jp_l = frame.point(pivot, L)
+    pivot = ship_point(ship, pivot_offset(boom.pivot_distance, boom.pivot_angle))
+    frame = boom_frame(ship, (sigma, sigma_d), (beta, beta_d))
+    _, _, ac0, jc_s, jc_l = boom_point(frame, pivot, 0.5 * L)
+    _, vp, ap0, jp_s, jp_l = boom_point(frame, pivot, L)
     chi = swing_heading((sigma, sigma_d, 0.0), yaw)
-    cable = CableFrame((theta, phi, theta_d, phi_d), chi)
+    cable = cable_frame((theta, phi, theta_d, phi_d), chi)
     u = cable.u
     v_g = add(vp, scale(l_d, u), scale(l, cable.u_dot))
     a_g0 = add(ap0, scale(l_dd, u), scale(2.0 * l_d, cable.u_dot), scale(l, cable.u_ddot0))
@@ -114,7 +115,7 @@ def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, crane: 
     a [value, rate, acceleration] triple in the crane's convention; ``hoist`` (l, l', l'').
     """
     surge, sway, heave, roll, pitch, yaw = motion
-    ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+    ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
     mass, bias = crane3d_terms(q, v, ship, yaw, hoist, crane)
     return solve_spd(mass, [slew_torque - bias[0], luff_torque - bias[1], -bias[2], -bias[3]])
 
@@ -124,7 +125,7 @@ def holding_torques_3d(crane: Crane3d, slew, luff, l=None):
     hanging at rest below the tip: tau = b_boom - M_bc M_cc^-1 b_cargo (the cargo's rows at
     rest are zero, so tau = b_boom)."""
     l = crane.crane.cargo.cable_length if l is None else l
-    _, bias = crane3d_terms((slew, luff, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), ShipFrame(STILL), STILL,
+    _, bias = crane3d_terms((slew, luff, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), level_ship(), STILL,
                             (l, 0.0, 0.0), crane)
     return bias[0], bias[1]
 
@@ -134,7 +135,7 @@ def effective_inertias(crane: Crane3d, slew=None, luff=None):
     the Schur complements M_bb - M_bc M_cc^-1 M_cb of the mass matrix, per axis (diagonal)."""
     slew = crane.slew_angle if slew is None else slew
     luff = crane.crane.boom.luff_angle if luff is None else luff
-    mass, _ = crane3d_terms((slew, luff, 0.0, 0.0), (0.0,) * 4, ShipFrame(STILL), STILL,
+    mass, _ = crane3d_terms((slew, luff, 0.0, 0.0), (0.0,) * 4, level_ship(), STILL,
                             (crane.crane.cargo.cable_length, 0.0, 0.0), crane)
     m = np.array([[float(x) for x in row] for row in mass])
     schur = m[:2, :2] - m[:2, 2:] @ np.linalg.solve(m[2:, 2:], m[2:, :2])
@@ -225,22 +226,22 @@ def Crane3dPlant_(T):
         def _frames(self, context):
             x = self._x(context)
             surge, sway, heave, roll, pitch, yaw = self._motion(context)
-            ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+            ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
             b = self.crane.crane.boom
-            pivot = ship.point(pivot_offset(b.pivot_distance, b.pivot_angle))
-            frame = BoomFrame(ship, (x[0], x[4]), (x[1], x[5]))
+            pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))
+            frame = boom_frame(ship, (x[0], x[4]), (x[1], x[5]))
             return x, yaw, pivot, frame
 
         def CalcTip(self, context, output):
             _, _, pivot, frame = self._frames(context)
-            r, v, _, _, _ = frame.point(pivot, self.crane.crane.boom.length)
+            r, v, _, _, _ = boom_point(frame, pivot, self.crane.crane.boom.length)
             output.SetFromVector(np.array(list(r) + list(v)))
 
         def CalcCargoPosition(self, context, output):
             x, yaw, pivot, frame = self._frames(context)
-            r, _, _, _, _ = frame.point(pivot, self.crane.crane.boom.length)
+            r, _, _, _, _ = boom_point(frame, pivot, self.crane.crane.boom.length)
             chi = swing_heading((x[0], x[4], 0.0), yaw)
-            u = CableFrame((x[2], x[3], x[6], x[7]), chi).u
+            u = cable_frame((x[2], x[3], x[6], x[7]), chi).u
             output.SetFromVector(np.array(add(r, scale(self.hoist_input.Eval(context)[0], u))))
 
         def cable_angle(self, context):

@@ -10,7 +10,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from .._scalar import SCALARS
 from .._scalar import value_of as _value
 from ..kinematics import UnreachableTipTarget
-from ..kinematics3d import ShipFrame, boom_reference_3d, swing_centre, swing_targets
+from ..kinematics3d import boom_reference_3d, ship_frame, swing_centre, swing_targets
 from ..params.crane3d import Crane3d, SwingFeedback
 from .crane3d_plant import SHIP_PORTS
 
@@ -67,7 +67,7 @@ def SwingFeedbackLaw3d_(T):
 
         def CalcReferences(self, context, output):
             surge, sway, heave, roll, pitch, yaw = [p.Eval(context) for p in self.ship_inputs]
-            ship = ShipFrame(roll, pitch, yaw, surge, sway, heave)
+            ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
             l = self.hoist_input.Eval(context)[0]
             b = self.crane.crane.boom
             slew_c = self.slew_command_input.Eval(context)
