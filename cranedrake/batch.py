@@ -114,6 +114,44 @@ class BatchResult:
         return np.stack([getattr(self, name) for name in STATISTICS], axis=1)
 
 
+def _dof(c_re, c_im, omega, z_re, z_im, lane, d):
+    """Degree of freedom ``d``'s (value, rate, acceleration) from the lane's phasors z:
+    Re(c z), Re(i w c z), Re(-w^2 c z) summed over the components."""
+    v = r = a = 0.0
+    cr, ci = c_re[lane, d], c_im[lane, d]
+    w_lane = omega[lane]
+    for i in range(w_lane.shape[0]):
+        w, zr, zi = w_lane[i], z_re[i], z_im[i]
+        re = cr[i] * zr - ci[i] * zi
+        im = cr[i] * zi + ci[i] * zr
+        v += re
+        r -= w * im
+        a -= w * w * re
+    return (v, r, a)
+
+
+def _phasors(omega, lane, h):
+    """The lane's phasors at t = 0 and their turn over half a step, e^{i w h / 2}."""
+    ncomp = omega.shape[1]
+    z_re, z_im = np.ones(ncomp), np.zeros(ncomp)
+    half_re, half_im = np.empty(ncomp), np.empty(ncomp)
+    for i in range(ncomp):
+        half_re[i] = math.cos(0.5 * h * omega[lane, i])
+        half_im[i] = math.sin(0.5 * h * omega[lane, i])
+    return z_re, z_im, half_re, half_im
+
+
+def _advance(z_re, z_im, half_re, half_im, zs_re, zs_im):
+    """The phasors at t + h/2 (row 1 of zs) and t + h (row 2) from those at t."""
+    for i in range(z_re.shape[0]):
+        re = z_re[i] * half_re[i] - z_im[i] * half_im[i]
+        im = z_re[i] * half_im[i] + z_im[i] * half_re[i]
+        zs_re[1, i] = re
+        zs_im[1, i] = im
+        zs_re[2, i] = re * half_re[i] - im * half_im[i]
+        zs_im[2, i] = re * half_im[i] + im * half_re[i]
+
+
 def _ship(c_re, c_im, omega, z_re, z_im, lane):
     """(roll, heave, sway), each (value, rate, acceleration), from the lane's phasors z:
     Re(c z), Re(i w c z), Re(-w^2 c z) summed over the components, in one pass (written out
@@ -170,13 +208,7 @@ def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, cont
     gains = (pid[lane, 0], pid[lane, 1], pid[lane, 2])
     lw = (law[lane, 0], law[lane, 1], 0.0, law[lane, 2])
     ncomp = omega.shape[1]
-    z_re = np.ones(ncomp)
-    z_im = np.zeros(ncomp)
-    half_re = np.empty(ncomp)
-    half_im = np.empty(ncomp)
-    for i in range(ncomp):
-        half_re[i] = math.cos(0.5 * h * omega[lane, i])
-        half_im[i] = math.sin(0.5 * h * omega[lane, i])
+    z_re, z_im, half_re, half_im = _phasors(omega, lane, h)
     ring = np.empty((n + 1, 3))
     for j in range(n + 1):
         ring[j, 0] = x_init[lane, 1]
@@ -204,13 +236,7 @@ def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, cont
     r2, h2, s2 = _ship(c_re, c_im, omega, z_re, z_im, lane)  # at t_0
     for k in range(steps + 1):
         # The phasors at t + h/2 and t + h (the motion at t is the last step's at t + h).
-        for i in range(ncomp):
-            re = z_re[i] * half_re[i] - z_im[i] * half_im[i]
-            im = z_re[i] * half_im[i] + z_im[i] * half_re[i]
-            zs_re[1, i] = re
-            zs_im[1, i] = im
-            zs_re[2, i] = re * half_re[i] - im * half_im[i]
-            zs_im[2, i] = re * half_im[i] + im * half_re[i]
+        _advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
         r0, h0, s0 = r2, h2, s2
         r1, h1, s1 = _ship(c_re, c_im, omega, zs_re[1], zs_im[1], lane)
         r2, h2, s2 = _ship(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
@@ -300,7 +326,7 @@ def _all_lanes(steps, k_from, h, decimate, numbers, pid, law, delay_steps, contr
 
 if HAVE_NUMBA:
     prange = numba.prange
-    for _f in (_ship, _derivatives, _lane):
+    for _f in (_dof, _phasors, _advance, _ship, _derivatives, _lane):
         register_jitable(_f)
     # Reassociation lets the compiler vectorize the sums over wave components; NaN and inf
     # keep their meaning (an unreachable lane is detected by its NaN).
@@ -372,6 +398,18 @@ def prepare(lanes, components: int = 0) -> dict:
                 controlled=controlled, c_re=c_re, c_im=c_im, omega=omega, x_init=x_init, h=h)
 
 
+def check_steps(h: float, horizon: float, statistics_from: float) -> tuple:
+    """(steps, k_from): the horizon and the statistics' start as whole numbers of steps h."""
+    steps = int(round(horizon / h))
+    require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
+            f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
+    k_from = int(round(statistics_from / h))
+    require(0 <= k_from <= steps and abs(k_from * h - statistics_from) < 1e-9 * max(1.0, horizon),
+            "statistics_from", f"a whole number of sample periods h = {h:g} s in [0, horizon]",
+            statistics_from, "statistics_from")
+    return steps, k_from
+
+
 def run_batch(lanes, horizon: float, sample_period: float | None = None,
               history_every: int = 0, compiled: bool = True, components: int = 0,
               statistics_from: float = 0.0) -> BatchResult:
@@ -393,13 +431,7 @@ def run_batch(lanes, horizon: float, sample_period: float | None = None,
         fb_h = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
         require(fb_h <= {h}, "sample_period", f"the controllers' sample period {sorted(fb_h)}",
                 h, "sample_period")
-    steps = int(round(horizon / h))
-    require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
-            f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
-    k_from = int(round(statistics_from / h))
-    require(0 <= k_from <= steps and abs(k_from * h - statistics_from) < 1e-9 * max(1.0, horizon),
-            "statistics_from", f"a whole number of sample periods h = {h:g} s in [0, horizon]",
-            statistics_from, "statistics_from")
+    steps, k_from = check_steps(h, horizon, statistics_from)
     n = arrays["numbers"].shape[0]
     stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1

@@ -119,7 +119,7 @@ def inverse_dynamics_error(crane: Crane3d, cases: int = 12, seed: int = 11) -> f
     worst = 0.0
     for _ in range(cases):
         motion, q, v, hoist, (tau_s, tau_l) = random_case(rng, crane)
-        qdd = crane3d_accelerations(q, v, motion, hoist, tau_s, tau_l, crane)
+        qdd = crane3d_accelerations(q, v, motion, hoist, tau_s, tau_l, crane.numbers)
         surge, sway, heave, roll, pitch, yaw = motion
         q_all = [m[0] for m in motion] + list(q) + [hoist[0]]
         v_all = [m[1] for m in motion] + list(v) + [hoist[1]]

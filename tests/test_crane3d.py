@@ -116,7 +116,7 @@ def test_energy_conserved_free_crane_on_still_ship():
     def energy():
         x = context.get_continuous_state_vector().CopyToVector()
         mass, _ = crane3d_terms(x[:4], x[4:], k3.level_ship(), STILL,
-                                (c.cargo.cable_length, 0.0, 0.0), c)
+                                (c.cargo.cable_length, 0.0, 0.0), c.numbers)
         kinetic = 0.5 * x[4:] @ np.array(mass, dtype=float) @ x[4:]
         b = c.boom
         pivot = k3.pivot_offset(b.pivot_distance, b.pivot_angle)

@@ -49,7 +49,7 @@ def test_planar_plant_is_the_special_case():
                                           c.numbers, sway)
         full = crane3d_accelerations((0.0, beta, theta, 0.0), (0.0, beta_d, theta_d, 0.0),
                                      (STILL, sway, heave, roll, STILL, STILL),
-                                     (c.cargo.cable_length, 0.0, 0.0), 0.0, tau, crane)
+                                     (c.cargo.cable_length, 0.0, 0.0), 0.0, tau, crane.numbers)
         assert full[1] == pytest.approx(planar[0], rel=1e-13, abs=1e-13)
         assert full[2] == pytest.approx(planar[1], rel=1e-13, abs=1e-13)
         assert full[0] == 0.0 and full[3] == 0.0

@@ -151,6 +151,14 @@ def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: fl
     return DrivePorts(pid=pid, limiter=limiter, demand=demands.get_output_port())
 
 
+def anti_windup_gain(gains: PidGains) -> float:
+    """The back-calculation gain 1 / (ki T_t), T_t = sqrt(kd / ki), of ``_AddAntiWindupPid``
+    (0 without an integral term)."""
+    if gains.ki == 0:
+        return 0.0
+    return 1.0 / (gains.ki * math.sqrt(max(gains.kd, 1e-300) / gains.ki))
+
+
 def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port, state_port,
                       torque_port):
     """The PID of Drake's ``PidController`` (u = kp e + ki z + kd e', z' = e), with its torque
@@ -174,7 +182,7 @@ def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port
     builder.Connect(u.get_output_port(), clip.get_input_port())
     builder.Connect(clip.get_output_port(), torque_port)
     # z' = e + (u_sat - u) / (ki T_t), from [r, r', x, x', z], u and u_sat.
-    back = 0.0 if gains.ki == 0 else 1.0 / (gains.ki * math.sqrt(max(gains.kd, 1e-300) / gains.ki))
+    back = anti_windup_gain(gains)
     feed = builder.AddNamedSystem(f"{name}_pid_integrand_input", Multiplexer([5, 1, 1]))
     builder.Connect(law.get_output_port(), feed.get_input_port(0))
     builder.Connect(u.get_output_port(), feed.get_input_port(1))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ._checks import finite as _finite
 from ._checks import require
@@ -62,6 +63,25 @@ class Slew:
         require(isinstance(self.pid, PidGains), "slew pid", "a PidGains", self.pid, "pid")
 
 
+class Crane3dNumbers(NamedTuple):
+    """The 3-D crane's parameters as plain floats for its physics functions
+    (``systems.crane3d_plant``), which also run compiled (``cranedrake.batch``): pivot distance
+    d and angle phi, boom length L, boom mass m_b, its inertias about its middle across (i_c)
+    and along (i_a) it, the house's about the slew axis (i_s), cargo mass m, damping mu and
+    gravity g (SI). ``Crane3d.numbers``."""
+
+    d: float
+    phi: float
+    L: float
+    m_b: float
+    i_c: float
+    i_a: float
+    i_s: float
+    m: float
+    mu: float
+    g: float
+
+
 @dataclass(frozen=True)
 class Crane3d:
     """A slewing, luffing crane with a spherical cargo pendulum (``systems.Crane3dPlant``).
@@ -82,6 +102,14 @@ class Crane3d:
         require(isinstance(self.crane, Crane), "crane", "a params.Crane", self.crane, "crane")
         require(_finite(self.slew_angle) and -math.pi < self.slew_angle <= math.pi,
                 "slew_angle", "in (-pi, pi] rad", self.slew_angle)
+
+    @property
+    def numbers(self) -> Crane3dNumbers:
+        """The parameters the physics functions take (``Crane3dNumbers``)."""
+        b, c = self.crane.boom, self.crane.cargo
+        return Crane3dNumbers(b.pivot_distance, b.pivot_angle, b.length, b.mass, b.inertia,
+                              self.slew.boom_axial_inertia, self.slew.house_inertia, c.mass,
+                              c.damping, c.gravity)
 
     @property
     def boom(self):

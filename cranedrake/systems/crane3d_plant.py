@@ -19,28 +19,37 @@ from ..kinematics import STILL
 from ..kinematics3d import (Y, ShipFrame, add, boom_frame, boom_point, cable_frame, cross, dot,
                             level_ship, pivot_offset, scale, ship_frame, ship_point, sub,
                             swing_heading)
-from ..params.crane3d import Crane3d
+from ..params.crane3d import Crane3d, Crane3dNumbers
 
 
 def solve_spd(m, r):
     """x with M x = r for a symmetric positive-definite M (a list of rows), by Cholesky
-    without pivoting: plain arithmetic and ``np.sqrt``, so it runs on AutoDiffXd too."""
+    without pivoting: plain arithmetic and ``np.sqrt`` in plain loops, so it runs on
+    AutoDiffXd and compiled (numba) too."""
     n = len(r)
-    c = [[0.0] * n for _ in range(n)]
+    c = [[m[0][0] * 0.0 for _ in range(n)] for _ in range(n)]
     for i in range(n):
         for j in range(i + 1):
-            s = m[i][j] - sum(c[i][k] * c[j][k] for k in range(j))
+            s = m[i][j]
+            for k in range(j):
+                s = s - c[i][k] * c[j][k]
             c[i][j] = np.sqrt(s) if i == j else s / c[j][j]
-    y = [0.0] * n
+    y = [r[0] * 0.0 for _ in range(n)]
     for i in range(n):
-        y[i] = (r[i] - sum(c[i][k] * y[k] for k in range(i))) / c[i][i]
-    x = [0.0] * n
-    for i in reversed(range(n)):
-        x[i] = (y[i] - sum(c[k][i] * x[k] for k in range(i + 1, n))) / c[i][i]
+        s = r[i]
+        for k in range(i):
+            s = s - c[i][k] * y[k]
+        y[i] = s / c[i][i]
+    x = [r[0] * 0.0 for _ in range(n)]
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s = s - c[k][i] * x[k]
+        x[i] = s / c[i][i]
     return x
 
 
-def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, crane: Crane3d):
+def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     """The mass matrix M (4x4, list of rows) and the bias b (4) of the 3-D crane's equations
     M q'' = [tau_slew, tau_luff, 0, 0] - b, with q = (sigma, beta, theta, phi_c).
 
@@ -59,17 +68,16 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, crane: Crane3d):
 
     J are the Jacobians of the positions (and angular velocities) in q, and a_0, w'_0 the
     accelerations with q'' = 0 (kinematics3d). ``ship`` is the ``ShipFrame``, ``yaw`` its yaw
-    triple (for the swing plane's heading), ``hoist`` (l, l', l'').
+    triple (for the swing plane's heading), ``hoist`` (l, l', l''), ``p`` the crane's
+    ``Crane3d.numbers`` (plain floats: the function also runs compiled, ``cranedrake.batch``).
     """
-    boom, cargo = crane.crane.boom, crane.crane.cargo
-    L, m_b, i_c = boom.length, boom.mass, boom.inertia
-    i_a, i_s = crane.slew.boom_axial_inertia, crane.slew.house_inertia
-    m, mu, g = cargo.mass, cargo.damping, cargo.gravity
+    L, m_b, i_c, i_a, i_s = p.L, p.m_b, p.i_c, p.i_a, p.i_s
+    m, mu, g = p.m, p.mu, p.g
     sigma, beta, theta, phi = q
     sigma_d, beta_d, theta_d, phi_d = v
     l, l_d, l_dd = hoist
 
-    pivot = ship_point(ship, pivot_offset(boom.pivot_distance, boom.pivot_angle))
+    pivot = ship_point(ship, pivot_offset(p.d, p.phi))
     frame = boom_frame(ship, (sigma, sigma_d), (beta, beta_d))
     _, _, ac0, jc_s, jc_l = boom_point(frame, pivot, 0.5 * L)
     _, vp, ap0, jp_s, jp_l = boom_point(frame, pivot, L)
@@ -108,15 +116,16 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, crane: Crane3d):
     return mass, bias
 
 
-def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, crane: Crane3d):
+def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, p: Crane3dNumbers):
     """(sigma'', beta'', theta'', phi_c'') of the 3-D crane (``crane3d_terms``).
 
     ``motion`` is the ship's (surge, sway, heave, roll, pitch, yaw) at the crane's station, each
-    a [value, rate, acceleration] triple in the crane's convention; ``hoist`` (l, l', l'').
+    a [value, rate, acceleration] triple in the crane's convention; ``hoist`` (l, l', l'');
+    ``p`` the crane's ``Crane3d.numbers``.
     """
     surge, sway, heave, roll, pitch, yaw = motion
     ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
-    mass, bias = crane3d_terms(q, v, ship, yaw, hoist, crane)
+    mass, bias = crane3d_terms(q, v, ship, yaw, hoist, p)
     return solve_spd(mass, [slew_torque - bias[0], luff_torque - bias[1], -bias[2], -bias[3]])
 
 
@@ -126,7 +135,7 @@ def holding_torques_3d(crane: Crane3d, slew, luff, l=None):
     rest are zero, so tau = b_boom)."""
     l = crane.crane.cargo.cable_length if l is None else l
     _, bias = crane3d_terms((slew, luff, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), level_ship(), STILL,
-                            (l, 0.0, 0.0), crane)
+                            (l, 0.0, 0.0), crane.numbers)
     return bias[0], bias[1]
 
 
@@ -136,7 +145,7 @@ def effective_inertias(crane: Crane3d, slew=None, luff=None):
     slew = crane.slew_angle if slew is None else slew
     luff = crane.crane.boom.luff_angle if luff is None else luff
     mass, _ = crane3d_terms((slew, luff, 0.0, 0.0), (0.0,) * 4, level_ship(), STILL,
-                            (crane.crane.cargo.cable_length, 0.0, 0.0), crane)
+                            (crane.crane.cargo.cable_length, 0.0, 0.0), crane.numbers)
     m = np.array([[float(x) for x in row] for row in mass])
     schur = m[:2, :2] - m[:2, 2:] @ np.linalg.solve(m[2:, 2:], m[2:, :2])
     return float(schur[0, 0]), float(schur[1, 1])
@@ -168,6 +177,7 @@ def Crane3dPlant_(T):
             if not isinstance(crane, Crane3d):
                 raise TypeError(f"crane must be a Crane3d; got {type(crane).__name__}")
             self.crane = crane
+            self.numbers = crane.numbers
             self.DeclareContinuousState(4, 4, 0)
             self.ship_inputs = [self.DeclareVectorInputPort(n, 3) for n in SHIP_PORTS]
             (self.surge_input, self.sway_input, self.heave_input, self.roll_input,
@@ -201,7 +211,7 @@ def Crane3dPlant_(T):
             qdd = crane3d_accelerations(
                 x[0:4], x[4:8], self._motion(context), self.hoist_input.Eval(context),
                 self.slew_torque_input.Eval(context)[0], self.luff_torque_input.Eval(context)[0],
-                self.crane)
+                self.numbers)
             derivatives.get_mutable_vector().SetFromVector(np.concatenate([x[4:8], qdd]))
 
         def _x(self, context):
