@@ -2,7 +2,8 @@
 chunk written atomically to the study's folder, an interrupted study resumed where it stopped.
 
 A study is a ``LaneSource``: its length, ``lanes(start, stop)`` (the ``batch.Lane`` objects of
-that range, built where the chunk runs: a Dask worker builds its own lanes, and its own
+that range, or ``batch3d.Lane3d`` for the crane in three dimensions, with ``statistics`` then
+naming ``batch3d.STATISTICS``; built where the chunk runs: a Dask worker builds its own lanes, and its own
 compiled kernel, from plain data; Drake objects are never pickled), a ``fingerprint`` that
 names its content, and ``components``, the number of motion components every lane is padded
 to (``batch.prepare``: the same padding makes a lane's result bit-identical in any chunk).
@@ -40,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import batch
+from . import batch, batch3d
 from .outputs import output_folder, save_npz, write_text
 from .params._checks import require
 
@@ -69,8 +70,10 @@ class LaneList:
 
     def __post_init__(self):
         object.__setattr__(self, "items", tuple(self.items))
-        require(len(self.items) > 0 and all(isinstance(x, batch.Lane) for x in self.items),
-                "lanes", "a non-empty sequence of batch.Lane", type(self.items).__name__)
+        kinds = {type(x) for x in self.items}
+        require(len(self.items) > 0 and kinds <= {batch.Lane, batch3d.Lane3d} and len(kinds) == 1,
+                "lanes", "a non-empty sequence of batch.Lane, or of batch3d.Lane3d",
+                type(self.items).__name__)
 
     def __len__(self) -> int:
         return len(self.items)
@@ -81,6 +84,12 @@ class LaneList:
     @property
     def components(self) -> int:
         return max(batch._motion_components(x.motion).omega.size for x in self.items)
+
+    @property
+    def statistics(self) -> tuple:
+        """The statistics' names: ``batch.STATISTICS``, or ``batch3d.STATISTICS``."""
+        return batch3d.STATISTICS if isinstance(self.items[0], batch3d.Lane3d) \
+            else batch.STATISTICS
 
     def fingerprint(self) -> str:
         return hashlib.sha256(pickle.dumps(self.items, protocol=4)).hexdigest()
@@ -143,17 +152,19 @@ def _threads_here() -> None:
 
 def run_chunk(source, start: int, stop: int, horizon: float, sample_period, components: int,
               statistics_from: float = 0.0, compiled: bool = True) -> np.ndarray:
-    """The statistics (stop - start, len(batch.STATISTICS)) of lanes [start, stop) of
+    """The statistics (stop - start, len(source.statistics)) of lanes [start, stop) of
     ``source``: the task a worker runs."""
     _threads_here()
-    result = batch.run_batch(source.lanes(start, stop), horizon, sample_period,
-                             components=components, compiled=compiled,
-                             statistics_from=statistics_from)
+    lanes = source.lanes(start, stop)
+    run = batch3d.run_batch3d if isinstance(lanes[0], batch3d.Lane3d) else batch.run_batch
+    result = run(lanes, horizon, sample_period, components=components, compiled=compiled,
+                 statistics_from=statistics_from)
     return result.statistics()
 
 
 def _plan(source, horizon, sample_period, chunk_size, statistics_from) -> dict:
     return {"version": VERSION, "fingerprint": source.fingerprint(), "lanes": len(source),
+            "statistics": list(getattr(source, "statistics", batch.STATISTICS)),
             "chunk_size": int(chunk_size), "horizon": float(horizon),
             "statistics_from": float(statistics_from),
             "sample_period": None if sample_period is None else float(sample_period),
@@ -184,10 +195,10 @@ def _open_folder(folder: Path, plan: dict) -> None:
     write_text(manifest, json.dumps(plan, indent=1, sort_keys=True) + "\n")
 
 
-def _load_chunk(path: Path, start: int, stop: int) -> np.ndarray:
+def _load_chunk(path: Path, start: int, stop: int, columns: int) -> np.ndarray:
     with np.load(path) as f:
         stats, lanes = f["stats"], f["lanes"]
-    if tuple(lanes) != (start, stop) or stats.shape != (stop - start, len(batch.STATISTICS)):
+    if tuple(lanes) != (start, stop) or stats.shape != (stop - start, columns):
         raise ValueError(f"{path}: holds lanes {tuple(lanes)}, expected ({start}, {stop}); the "
                          "folder is damaged: delete it to start again")
     return stats
@@ -231,12 +242,13 @@ def run_study(source, folder, horizon: float, sample_period: float | None = None
     plan = _plan(source, horizon, sample_period, chunk_size, statistics_from)
     _open_folder(folder, plan)
     bounds = [(i, a, min(a + chunk_size, n)) for i, a in enumerate(range(0, n, chunk_size))]
-    stats = np.full((n, len(batch.STATISTICS)), np.nan)
+    names = tuple(getattr(source, "statistics", batch.STATISTICS))
+    stats = np.full((n, len(names)), np.nan)
     done, todo = [], []
     for i, a, b in bounds:
         path = _chunk_path(folder, i)
         if path.exists():
-            stats[a:b] = _load_chunk(path, a, b)
+            stats[a:b] = _load_chunk(path, a, b, len(names))
             done.append(i)
         else:
             todo.append((i, a, b))
@@ -277,5 +289,7 @@ def run_study(source, folder, horizon: float, sample_period: float | None = None
                 client.close()
                 if cluster is not None:
                     cluster.close()
-    return StudyResult(batch.BatchResult.from_statistics(stats), computed=computed,
+    result = (batch.BatchResult.from_statistics(stats) if names == batch.STATISTICS
+              else batch3d.Batch3dResult(stats=stats, unreachable=~np.isfinite(stats[:, 0])))
+    return StudyResult(result, computed=computed,
                        resumed=done, wall_s=time.perf_counter() - start_time)

@@ -119,3 +119,17 @@ def test_bad_study_arguments_name_the_parameter(tmp_path, lanes):
         study.run_study(source, tmp_path / "s", 10.0, scheduler="nowhere")
     with pytest.raises(ValueError, match="lanes must be a non-empty sequence"):
         study.LaneList([])
+
+
+def test_a_study_of_3d_lanes_equals_its_batch(tmp_path):
+    from cranedrake import params
+    from cranedrake.batch3d import Lane3d, STATISTICS, run_batch3d
+
+    crane = params.tacs1_3d(slew_angle=0.3)
+    law = params.SwingFeedback(params.DelayedFeedback(0.1, 2.5, 0.05),
+                               params.DelayedFeedback(0.05, 2.5, 0.05))
+    lanes = [Lane3d(crane, params.tacs1_resonant_motion(crane.crane), law if i % 2 else None,
+                    theta0=0.01 * i) for i in range(4)]
+    run = study.run_study(study.LaneList(lanes), tmp_path, 30.0, chunk_size=3)
+    assert run.result.stats.shape == (4, len(STATISTICS))
+    assert _same(run.result, run_batch3d(lanes, 30.0, components=4))
