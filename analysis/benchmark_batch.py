@@ -23,6 +23,9 @@ import numpy as np
 
 from cranedrake import params, seas, study
 from cranedrake.batch import Lane, run_batch
+from cranedrake.batch3d import Lane3d, run_batch3d
+from cranedrake.builders.crane3d import build_crane3d_diagram
+from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
 from cranedrake.reference_loop import controlled_crane
@@ -73,6 +76,7 @@ def main():
     print(f"  {args.lanes / t_many:.0f} lanes/s; 10,000 lanes would take "
           f"{10_000 / args.lanes * t_many / 60:.1f} min; "
           f"unreachable lanes: {int(result.unreachable.sum())}")
+    three_d(args)
     if args.no_study:
         return
     source = study.LaneList(lanes)
@@ -83,6 +87,31 @@ def main():
                                                          scheduler=scheduler))
         same = np.array_equal(run.result.statistics(), result.statistics(), equal_nan=True)
         print(f"    {t_study / t_many:.2f}x the single batch; bit-identical to it: {same}")
+
+
+def three_d(args):
+    """The crane in three dimensions: one 600 s lane with both laws (Fig 6.5's sea, slewed
+    0.4 rad), the 3-D diagram against the compiled lane, and N/10 irregular lanes."""
+    crane = params.tacs1_3d(slew_angle=0.4)
+    law = params.SwingFeedback(params.TACS_CONTROL, params.TACS_CONTROL)
+    motion = params.tacs1_resonant_motion(crane.crane)
+    lane = Lane3d(crane, motion, law)
+    print("One 600 s controlled 3-D T-ACS lane (slew and luff laws), h = 0.01 s:")
+    run_batch3d([lane], 1.0)
+    t_diagram, _ = timed("Drake 3-D diagram (RK3 at fixed steps)", lambda: build_crane3d_diagram(
+        crane, motion, law).simulate(600.0, config=simulator_config("runge_kutta3", 0.01,
+                                                                     None)))
+    t_comp, _ = timed("3-D batch kernel, numba", lambda: run_batch3d([lane], 600.0), repeat=3)
+    print(f"  ratio: diagram {t_diagram / t_comp:.0f}x the compiled lane")
+    n = max(2, args.lanes // 10)
+    table = seas.rao.tacs1_proxy()
+    motions = [planar_crane_motion(motion_at_point(realise(seas.SeaState(
+        hs=1.88, tp=8.8, heading=np.radians(120), components=args.components, seed=s)), table,
+        (params.TACS_CRANE2_POSITION[0], 0.0, 0.0))) for s in range(8)]
+    lanes = [Lane3d(crane, motions[i % 8], law) for i in range(n)]
+    t_many, _ = timed(f"{n} irregular 3-D lanes x 600 s, numba, 2 cores",
+                      lambda: run_batch3d(lanes, 600.0))
+    print(f"  {n / t_many:.1f} lanes/s")
 
 
 if __name__ == "__main__":

@@ -60,8 +60,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import batch, stability
+from . import batch, batch3d, stability
 from .params import Crane, DelayedFeedback, require
+from .params.crane3d import Crane3d, SwingFeedback
 from .seas import linear
 from .seas.rao import RaoTable
 from .seas.sea_tables import SeaStateTable
@@ -69,6 +70,7 @@ from .seas.ship_motion import STARBOARD, MotionComponents, calm, crane_motion
 from .seas.waves import SeaState
 from .study import run_study
 from .systems.boom_cargo_plant import holding_torque
+from .systems.crane3d_plant import holding_torques_3d
 
 #: Frequency points of the stationary spectral estimates (the uncontrolled resonance with
 #: mu = 1e-3 1/s converges to 1e-4 relative on them).
@@ -86,6 +88,8 @@ class Controller:
     kind: str
     gain: float | None = None
     delay: float | None = None
+    slew_gain: float | None = None  # the 3-D crane's slew law k_s (None: the slew held)
+    slew_delay: float | None = None
 
     def __post_init__(self):
         require(self.kind in KINDS, f"controller {self.name}: type", " | ".join(KINDS),
@@ -94,6 +98,9 @@ class Controller:
             require(self.gain is not None and self.delay is not None,
                     f"controller {self.name}", "given a gain and a delay_s",
                     (self.gain, self.delay))
+        require((self.slew_gain is None) == (self.slew_delay is None),
+                f"controller {self.name}", "given both slew_gain and slew_delay_s, or neither",
+                (self.slew_gain, self.slew_delay))
 
 
 @dataclass(frozen=True)
@@ -223,6 +230,7 @@ class OperabilityStudy:
     sample_period: float = 0.01
     design: Design = field(default_factory=Design)
     scale_table: SeaStateTable | None = None  # sea states to name in the report
+    crane3d: Crane3d | None = None  # the crane in three dimensions (None: planar)
 
     def __post_init__(self):
         object.__setattr__(self, "controllers", tuple(self.controllers))
@@ -242,6 +250,10 @@ class OperabilityStudy:
         for c in self.controllers:
             if c.kind == "delayed_feedback":
                 DelayedFeedback(c.gain, c.delay, h)  # named errors for k, tau
+            if c.slew_gain is not None:
+                require(self.crane3d is not None, f"controller {c.name}: slew_gain",
+                        "given only for the crane in three dimensions (model: 3d)", c.slew_gain)
+                DelayedFeedback(c.slew_gain, c.slew_delay, h)
         self._check_against_rao()
         self._check_sea_table()
 
@@ -304,9 +316,13 @@ class OperabilityStudy:
         return float(holding_torque(self.crane.boom.luff_angle, 0.0, self.crane))
 
     def unit_motion(self, heading: int, tp: int, seed: int) -> MotionComponents:
-        """The crane-plane motion of the realisation at Hs = 1 m (module docstring)."""
+        """The motion of the realisation at Hs = 1 m at the crane's station (module
+        docstring): in the plane of the slewed crane, or for the 3-D crane in the frame of a
+        crane over the starboard side, the crane slewed in it (``crane3d.slew_angle``)."""
         g = self.grid
         sea = g.sea(1.0, g.tp[tp], g.headings[heading], seed)
+        if self.crane3d is not None:
+            return crane_motion(sea, self.rao, self.crane_position, self.speed, STARBOARD)
         return crane_motion(sea, self.rao, self.crane_position, self.speed, self.slew)
 
     def fingerprint(self) -> str:
@@ -335,6 +351,10 @@ class OperabilityLanes:
     def components(self) -> int:
         return self.study.grid.components
 
+    @property
+    def statistics(self) -> tuple:
+        return batch3d.STATISTICS if self.study.crane3d is not None else batch.STATISTICS
+
     def fingerprint(self) -> str:
         return hashlib.sha256(pickle.dumps((self.study, self.feedbacks), protocol=4)).hexdigest()
 
@@ -354,7 +374,11 @@ class OperabilityLanes:
             unit = self._unit(int(j), int(i), int(s))
             hs = st.grid.hs[k]
             motion = MotionComponents(c=unit.c * hs, omega=unit.omega)
-            out.append(batch.Lane(st.crane, motion, self.feedbacks[c][j][i]))
+            fb = self.feedbacks[c][j][i]
+            if st.crane3d is None:
+                out.append(batch.Lane(st.crane, motion, fb))
+            else:
+                out.append(batch3d.Lane3d(st.crane3d, motion, fb))
         return out
 
 
@@ -454,14 +478,23 @@ def feedback_table(study: OperabilityStudy, schedule: GainSchedule | None):
             row = []
             for i in range(len(g.tp)):
                 if ctrl.kind == "none":
-                    row.append(None)
+                    luff = None
                 elif ctrl.kind == "delayed_feedback":
-                    row.append(DelayedFeedback(ctrl.gain, ctrl.delay, h))
+                    luff = DelayedFeedback(ctrl.gain, ctrl.delay, h)
                 elif schedule.gain[j, i] == 0.0:  # the design switched the controller off
-                    row.append(None)
+                    luff = None
                 else:
-                    row.append(DelayedFeedback(float(schedule.gain[j, i]),
-                                               float(schedule.delay[j, i]), h))
+                    luff = DelayedFeedback(float(schedule.gain[j, i]),
+                                           float(schedule.delay[j, i]), h)
+                if study.crane3d is None:
+                    row.append(luff)
+                    continue
+                slew = (None if ctrl.slew_gain is None
+                        else DelayedFeedback(ctrl.slew_gain, ctrl.slew_delay, h))
+                if ctrl.kind == "designed" and slew is None:
+                    slew = luff  # eq 5.6 holds for the out-of-plane swing as for the in-plane
+                row.append(None if luff is None and slew is None
+                           else SwingFeedback(luff, slew))
             rows.append(row)
         table.append(rows)
     return table
@@ -491,7 +524,8 @@ class Evaluation:
     percent: np.ndarray  # (T, C, J): percent operability over the sea-state table
 
 
-CRITERIA = ("significant swing", "largest swing", "excursion", "luff rate", "luff torque")
+CRITERIA = ("significant swing", "largest swing", "excursion", "luff rate", "luff torque",
+            "slew rate", "slew torque")
 
 
 def most_probable_maximum(significant, duration: float, period: float):
@@ -510,27 +544,71 @@ def limiting_hs(hs, workable) -> tuple:
     return lim, count == hs.size
 
 
+def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
+    """Per lane (``OperabilityStudy.shape``) what the criteria read: the swing (planar: theta;
+    3-D: the swing vector, sqrt(theta^2 + phi_c^2), its significant value from both planes'
+    variances and its peak bounded by both planes' peaks), and per drive its utilisation
+    of the rate and torque limits. For the 3-D crane the limits are its drives' (a demand
+    beyond a limit saturates: the utilisation is then 1 + the fraction of the window spent
+    there, so that any saturation fails the cell); for the planar crane the luff rate and
+    torque against the criteria, the boom fixed (on its brake, no torque) when uncontrolled."""
+    names = batch3d.STATISTICS if study.crane3d is not None else batch.STATISTICS
+    s = np.asarray(stats).reshape(study.shape + (len(names),))
+    col = {name: s[..., j] for j, name in enumerate(names)}
+    out = {"unreachable": ~np.isfinite(col["peak_theta"]),
+           "struck": np.isfinite(col["strike_time"]), "theta_sig": col["significant_theta"]}
+    controlled = np.array([c.kind != "none" for c in study.controllers])[:, None, None, None,
+                                                                          None]
+    zero = np.zeros(study.shape)
+    if study.crane3d is None:
+        out["sig"], out["peak"] = col["significant_theta"], col["peak_theta"]
+        rate = np.nan_to_num(col["peak_boom_rate"], nan=np.inf)
+        torque = abs(study.static_torque) + np.nan_to_num(col["peak_torque_change"],
+                                                          nan=np.inf)
+        cr = study.criteria
+        out["rate"] = np.where(controlled, rate, 0.0)
+        out["torque"] = np.where(controlled, torque, 0.0)
+        out["u_luff_rate"] = zero if cr.luff_rate is None else out["rate"] / cr.luff_rate
+        out["u_luff_torque"] = out["torque"] / study.torque_limit
+        out["u_slew_rate"] = out["u_slew_torque"] = zero
+        return out
+    out["sig"] = np.hypot(col["significant_theta"], col["significant_phi"])
+    out["peak"] = np.hypot(col["peak_theta"], col["peak_phi"])
+    lim = study.crane3d.limits
+    static = holding_torques_3d(study.crane3d, study.crane3d.slew_angle,
+                                study.crane.boom.luff_angle)
+    for axis, i in (("luff", 1), ("slew", 0)):
+        rate = np.nan_to_num(col[f"peak_{axis}_rate"], nan=np.inf)
+        torque = abs(float(static[i])) + np.nan_to_num(col[f"peak_{axis}_torque_change"],
+                                                       nan=np.inf)
+        for kind, value in (("rate", rate), ("torque", torque)):
+            limit = getattr(lim, f"{axis}_{kind}")
+            saturated = col[f"{axis}_{kind}_saturated_s"]
+            u = np.where(saturated > 0, 1.0 + saturated / study.duration, value / limit)
+            out[f"u_{axis}_{kind}"] = np.nan_to_num(u, nan=np.inf)
+        if axis == "luff":
+            out["rate"], out["torque"] = rate, torque
+    return out
+
+
 def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     """Cells, criteria, limiting Hs and percent operability from the lanes' statistics
-    (``batch.STATISTICS`` columns, the lanes in ``OperabilityStudy.shape`` order)."""
+    (``batch.STATISTICS`` or ``batch3d.STATISTICS`` columns, the lanes in
+    ``OperabilityStudy.shape`` order; ``_measures``)."""
     cr, g = study.criteria, study.grid
-    s = np.asarray(stats).reshape(study.shape + (len(batch.STATISTICS),))
-    col = {name: s[..., j] for j, name in enumerate(batch.STATISTICS)}
-    unreachable = ~np.isfinite(col["peak_theta"])
-    struck = np.isfinite(col["strike_time"])
-    controlled = np.array([c.kind != "none" for c in study.controllers])
-    sig = np.where(unreachable, np.nan, col["significant_theta"])
+    m = _measures(study, stats)
+    unreachable, struck = m["unreachable"], m["struck"]
+    sig = np.where(unreachable, np.nan, m["sig"])
     sig_mean = np.nanmean(np.where(unreachable.all(axis=3, keepdims=True), 0.0, sig), axis=3)
     finite = np.isfinite(sig).sum(axis=3)
     deviation = np.where(np.isfinite(sig), sig - sig_mean[:, :, :, None, :], 0.0)
     sig_spread = np.sqrt(np.sum(deviation**2, axis=3) / np.maximum(finite - 1, 1))
-    peak = np.where(unreachable, np.nan, col["peak_theta"])
+    peak = np.where(unreachable, np.nan, m["peak"])
     with np.errstate(all="ignore"):
         peak_mean = np.nanmean(peak, axis=3)
         peak_max = np.nanmax(peak, axis=3)
-    rate_max = np.max(np.nan_to_num(col["peak_boom_rate"], nan=np.inf), axis=3)
-    torque = abs(study.static_torque) + np.nan_to_num(col["peak_torque_change"], nan=np.inf)
-    torque_max = np.where(controlled[:, None, None, None], np.max(torque, axis=3), 0.0)
+    rate_max = np.max(m["rate"], axis=3)
+    torque_max = np.max(m["torque"], axis=3)
     mpm = most_probable_maximum(sig_mean, study.duration, study.crane.cargo.period)
     excursion = study.crane.cargo.cable_length * np.sin(np.minimum(mpm, math.pi / 2))
     strikes = struck.sum(axis=3)
@@ -539,9 +617,9 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     def ratio(value, limit):
         return np.zeros_like(sig_mean) if limit is None else value / limit
 
-    fixed = [ratio(mpm, cr.max_swing), ratio(excursion, cr.max_excursion),
-             ratio(np.where(controlled[:, None, None, None], rate_max, 0.0), cr.luff_rate),
-             ratio(torque_max, study.torque_limit)]
+    fixed = [ratio(mpm, cr.max_swing), ratio(excursion, cr.max_excursion)] + [
+        np.max(m[f"u_{name}"], axis=3) for name in ("luff_rate", "luff_torque", "slew_rate",
+                                                     "slew_torque")]
     util, workable, governing = [], [], []
     for t in cr.significant_swing:
         u = np.stack([sig_mean / t] + fixed)  # (criteria, C, J, I, K)
@@ -581,15 +659,25 @@ class LinearCompanion:
 
 def linear_companion(study: OperabilityStudy, feedbacks, inputs, lanes: OperabilityLanes,
                      every: float = 0.2) -> LinearCompanion:
+    """The companion of the module docstring; for the 3-D crane its in-plane swing, the
+    linear model in the plane the boom is slewed to, under the luff law."""
     shape = study.shape
     spectral = np.zeros(shape[:3])
     same = np.zeros(shape[:4])
     t = np.arange(study.warmup, study.horizon + 1e-9, every)
+    g = study.grid
     for c, j, i in np.ndindex(*shape[:3]):
         fb = feedbacks[c][j][i]
+        if isinstance(fb, SwingFeedback):
+            fb = fb.luff
         spectral[c, j, i] = linear.significant_from_inputs(inputs[j][i], study.crane, fb)
         for s in range(study.seeds):
-            theta = linear.linear_swing_history(lanes._unit(j, i, s), study.crane, t, fb)
+            if study.crane3d is None:
+                motion = lanes._unit(j, i, s)
+            else:
+                motion = crane_motion(g.sea(1.0, g.tp[i], g.headings[j], s), study.rao,
+                                      study.crane_position, study.speed, study.slew)
+            theta = linear.linear_swing_history(motion, study.crane, t, fb)
             same[c, j, i, s] = 2.0 * np.std(theta)
     return LinearCompanion(spectral=spectral, same_realisation=same)
 
@@ -683,6 +771,11 @@ class OperabilityResult:
     run: object  # cranedrake.study.StudyResult
     wall_s: float = 0.0
 
+    def column(self, name: str) -> np.ndarray:
+        """One statistic of every lane, shaped (controllers, headings, Tp, seeds, Hs)."""
+        names = batch3d.STATISTICS if self.study.crane3d is not None else batch.STATISTICS
+        return self.stats.reshape(self.study.shape + (-1,))[..., names.index(name)]
+
     def controller_index(self, kind: str, name: str | None = None):
         for c, ctrl in enumerate(self.study.controllers):
             if ctrl.kind == kind and (name is None or ctrl.name == name):
@@ -699,9 +792,7 @@ class OperabilityResult:
         """|nonlinear - linear| / linear of each realisation's significant swing at the
         smallest Hs (C, J, I, S)."""
         hs0 = self.study.grid.hs[0]
-        nl = self.stats.reshape(self.study.shape + (-1,))[..., 0,
-                                                          batch.STATISTICS.index(
-                                                              "significant_theta")]
+        nl = self.column("significant_theta")[..., 0]
         lin = self.companion.same_realisation * hs0
         return np.abs(nl - lin) / lin
 

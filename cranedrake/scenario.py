@@ -77,6 +77,7 @@ schema's field types at run time.
 import contextlib
 import dataclasses
 import math
+import types
 import typing
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -537,23 +538,33 @@ def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
                               friction=spec.friction_Nm, control_period=period)
 
 
-def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
-    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
-    house = (params.crane3d.TACS_HOUSE_INERTIA if spec.house_inertia_kg_m2 is None
-             else spec.house_inertia_kg_m2)
-    with _section("crane3d", spec, {"house_inertia": "house_inertia_kg_m2",
-                                    "slew_angle": "slew_angle_deg"}):
-        slewing = params.slewing(crane, house, deg(spec.slew_angle_deg))
+def build_crane3d(crane: params.Crane, house_inertia, slew_angle: float, limits_spec,
+                  where: str) -> params.Crane3d:
+    """The ``Crane3d`` of a planar crane slewed to ``slew_angle`` [rad], with its house's
+    inertia (None: the T-ACS preset's) and the limits of a ``LimitsSpec`` (None keys: the
+    preset's); errors name the keys under ``where``."""
+    house = params.crane3d.TACS_HOUSE_INERTIA if house_inertia is None else house_inertia
+    given = types.SimpleNamespace(house_inertia_kg_m2=house_inertia,
+                                  slew_angle_deg=math.degrees(slew_angle))
+    with _section(where, given, {"house_inertia": "house_inertia_kg_m2",
+                                 "slew_angle": "slew_angle_deg"}):
+        slewing = params.slewing(crane, house, slew_angle)
     limits = slewing.limits
-    if spec.limits is not None:
-        lim = spec.limits
+    if limits_spec is not None:
+        lim = limits_spec
         keys = {"luff_rate": "luff_rate_rad_s", "luff_torque": "luff_torque_Nm",
                 "slew_rate": "slew_rate_rad_s", "slew_torque": "slew_torque_Nm"}
-        with _section("crane3d.limits", lim, keys):
+        with _section(f"{where}.limits", lim, keys):
             limits = params.ActuatorLimits() if lim.unlimited else params.ActuatorLimits(**{
                 f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
                 for f, k in keys.items()})
-    crane3d = params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
+    return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
+
+
+def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
+    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
+    crane3d = build_crane3d(crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg),
+                            spec.limits, "crane3d")
     slew_law = None
     if spec.slew_controller is not None:
         period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period

@@ -60,8 +60,8 @@ from pydrake.common.yaml import yaml_load_typed
 
 from . import operability
 from .params import ParameterError, excerpt
-from .scenario import (CraneSpec, ScenarioError, ShipSpec, _crane, _name, _required,
-                       check_schema, ship_table)
+from .scenario import (CraneSpec, LimitsSpec, ScenarioError, ShipSpec, _crane, _name,
+                       _required, build_crane3d, check_schema, ship_table)
 from .seas import sea_tables
 from .seas.spectra import SPECTRA
 from .yaml_strict import StrictYamlError, load_yaml_file
@@ -97,6 +97,17 @@ class ControllerEntry:
         "required": "one of none | delayed_feedback | designed", "choices": operability.KINDS})
     gain: float | None = None
     delay_s: float | None = None
+    slew_gain: float | None = None
+    slew_delay_s: float | None = None
+
+
+@dataclass
+class StudyCrane3dSpec:
+    """The crane in three dimensions (``model: 3d``): the house's inertia (null: the
+    preset's, ASSUMPTION) and the drives' limits (null keys: the preset's)."""
+
+    house_inertia_kg_m2: float | None = None
+    limits: LimitsSpec | None = None
 
 
 @dataclass
@@ -127,6 +138,8 @@ class StudyFile:
     controllers: list[ControllerEntry] | None = _required("a list of controllers")
     criteria: CriteriaSpec | None = _required("a criteria section")
     ship: ShipSpec | None = None
+    model: str = field(default="planar", metadata={"choices": ("planar", "3d")})
+    crane3d: StudyCrane3dSpec | None = None
     slew_deg: float = 90.0
     duration_s: float = 600.0
     warmup_s: float = 100.0
@@ -212,8 +225,11 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         if c.type != "delayed_feedback" and (c.gain is not None or c.delay_s is not None):
             raise StudyFileError(f"{where}: gain and delay_s belong to type delayed_feedback "
                                  f"(this one is {c.type})")
+        if spec.model != "3d" and (c.slew_gain is not None or c.slew_delay_s is not None):
+            raise StudyFileError(f"{where}: slew_gain and slew_delay_s are for the crane in "
+                                 "three dimensions (model: 3d)")
         controllers.append(_keyed(where, lambda c=c: operability.Controller(
-            c.name, c.type, c.gain, c.delay_s)))
+            c.name, c.type, c.gain, c.delay_s, c.slew_gain, c.slew_delay_s)))
     if not controllers:
         raise StudyFileError("controllers: at least one controller")
     d = spec.design or DesignSpec()
@@ -225,6 +241,24 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         min_damping_ratio=d.min_damping_ratio))
     if not math.isfinite(spec.slew_deg):
         raise StudyFileError(f"slew_deg: must be finite; got {excerpt(spec.slew_deg)}")
+    crane3d = None
+    if spec.model == "3d":
+        # The 3-D crane's slew is from outboard toward the bow; slew_deg from the bow toward
+        # starboard, the crane reaching over the starboard side at 90.
+        sigma = math.remainder(math.radians(90.0 - spec.slew_deg), 2 * math.pi)
+        if sigma == -math.pi:
+            sigma = math.pi
+        c3 = spec.crane3d or StudyCrane3dSpec()
+        limits = c3.limits or LimitsSpec()
+        cr = spec.criteria
+        if cr.luff_rate_rad_s is not None or cr.luff_torque_Nm is not None:
+            # One meaning for the limit: the luff drive's (it saturates there).
+            limits = LimitsSpec(limits.unlimited, cr.luff_rate_rad_s or limits.luff_rate_rad_s,
+                                cr.luff_torque_Nm or limits.luff_torque_Nm,
+                                limits.slew_rate_rad_s, limits.slew_torque_Nm)
+        crane3d = build_crane3d(crane, c3.house_inertia_kg_m2, sigma, limits, "crane3d")
+    elif spec.crane3d is not None:
+        raise StudyFileError("crane3d: only with model: 3d")
     keys = {"seeds": "seeds", "duration_s": "duration_s", "warmup_s": "warmup_s",
             "sample_period h": "sample_period_s", "sample_period": "sample_period_s"}
     try:
@@ -234,7 +268,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
             sea_table=_sea_table(spec.sea_states, folder), speed=ship.speed_m_s,
             slew=math.radians(spec.slew_deg), duration=spec.duration_s, warmup=spec.warmup_s,
             seeds=spec.seeds, sample_period=spec.sample_period_s, design=design,
-            scale_table=sea_tables.thesis_table_1_1())
+            scale_table=sea_tables.thesis_table_1_1(), crane3d=crane3d)
     except ParameterError as exc:
         key = keys.get(exc.field, exc.field)
         raise StudyFileError(f"{key}: {exc}") from None

@@ -341,3 +341,45 @@ def test_bad_controllers_and_tables(tmp_path, small_study):
     with pytest.raises(ValueError, match="grid.headings must be within the RAO table half"):
         replace(small_study, rao=half, grid=replace(small_study.grid,
                                                     headings=(math.radians(270),)))
+
+
+# -- the crane in three dimensions -------------------------------------------------------------
+
+SMALL_3D = SMALL.replace("name: small", "name: small3d\nmodel: 3d\nslew_deg: 70").replace(
+    "  - {name: designed, type: designed}",
+    "  - {name: both, type: delayed_feedback, gain: 0.2, delay_s: 2.5, slew_gain: 0.2,"
+    " slew_delay_s: 2.5}\n  - {name: designed, type: designed}")
+
+
+def test_a_3d_study_runs_the_slewing_crane(tmp_path):
+    import yaml
+
+    from cranedrake.batch3d import Lane3d
+
+    study = parse_study(yaml.safe_load(SMALL_3D), "")
+    assert study.crane3d is not None
+    assert study.crane3d.slew_angle == pytest.approx(math.radians(20.0))  # 20 deg toward the bow
+    assert study.crane3d.limits.luff_rate == 0.05  # the criterion is the drive's limit
+    result = op.run_operability(study, tmp_path / "chunks", chunk_size=7)
+    lanes = op.OperabilityLanes(study, op.feedback_table(study, result.schedule))
+    lane = lanes.lanes(0, 1)[0]
+    assert isinstance(lane, Lane3d) and lane.feedback is None
+    both = lanes.lanes(2 * 8, 2 * 8 + 1)[0]  # the third controller's first lane
+    assert both.feedback.slew.gain == 0.2 and both.feedback.luff.gain == 0.2
+    ev = result.evaluation
+    assert ev.sig_mean.shape == (4, 1, 2, 2)
+    # The swing vector's significant value holds both planes'.
+    sig_t = result.column("significant_theta").mean(axis=3)
+    assert np.all(ev.sig_mean >= sig_t - 1e-15)
+    assert np.all(np.isin(ev.governing, list(op.CRITERIA) + ["strike", "reach"]))
+    (tmp_path / "out").mkdir()
+    files = write_outputs(result, tmp_path / "out")
+    assert "operability.html" in files
+
+
+def test_slew_gains_need_the_3d_crane():
+    with pytest.raises(StudyFileError, match="slew_gain and slew_delay_s are for the crane"):
+        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1,
+                             "delay_s": 2.5, "slew_gain": 0.1, "slew_delay_s": 2.5}])
+    with pytest.raises(StudyFileError, match="crane3d: only with model: 3d"):
+        _parse(crane3d={"house_inertia_kg_m2": 1e6})
