@@ -14,6 +14,10 @@ key:
       preset: tacs1
       cable_length_m: 27.13
       damping_per_s: 0.001
+    model: planar                      # planar | 3d (the slewing crane, cranedrake.batch3d)
+    crane3d:                           # with model: 3d only
+      house_inertia_kg_m2: null        # null: the T-ACS preset's (ASSUMPTION, params.crane3d)
+      limits: {slew_rate_rad_s: 0.1}   # the drives' limits (null keys: the preset's)
     slew_deg: 90                       # the boom's slew from the bow toward starboard (90: over
                                        #   the starboard side); the planar crane in that plane
     grid:
@@ -34,6 +38,8 @@ key:
       - {name: uncontrolled, type: none}
       - {name: thesis, type: delayed_feedback, gain: 0.05, delay_s: 2.5}
       - {name: designed, type: designed}    # the gain schedule of design:
+      # model: 3d also takes slew_gain and slew_delay_s (the out-of-plane law; the designed
+      # controller uses its schedule on both planes)
     design:                            # optional (operability.Design)
       gains: [0.02, 0.04, ...]         # the k searched
       delay_fractions: [0.05, ...]     # the tau / T searched
@@ -42,8 +48,8 @@ key:
       significant_swing_deg: [2, 5]    # required: one operability figure per threshold
       max_swing_deg: null              # most probable maximum over the duration
       max_excursion_m: null            # cargo from under the tip, l sin(MPM)
-      luff_rate_rad_s: 0.05            # the luff drive's rate limit
-      luff_torque_Nm: null             # null: 1.5 x the boom's static moment
+      luff_rate_rad_s: 0.05            # the luff drive's rate limit (3d: its limit, where it
+      luff_torque_Nm: null             #   saturates); null: 1.5 x the boom's static moment
       no_strike: true
     sea_states: north_atlantic         # north_atlantic | a CSV (seas.sea_tables.from_csv),
                                        #   relative to this file
