@@ -39,7 +39,7 @@ import numpy as np
 
 from . import kinematics3d as k3
 from .batch import (HAVE_NUMBA, _advance, _dof, _motion_components, _phasors, check_steps, numba,
-                    prange)
+                    prange, sample_period_of)
 from .kinematics import boom_clearance
 from .params._checks import require
 from .params.crane3d import Crane3d, Crane3dNumbers, SwingFeedback
@@ -393,13 +393,8 @@ def run_batch3d(lanes, horizon: float, sample_period: float | None = None,
                 statistics_from: float = 0.0) -> Batch3dResult:
     """Run every 3-D lane for ``horizon`` seconds (module docstring; the arguments as
     ``batch.run_batch``'s)."""
-    require(isinstance(history_every, int) and history_every >= 0, "history_every",
-            "a whole number >= 0 (0: no histories)", history_every, "history_every")
     arrays = prepare(lanes, components)
-    h = arrays.pop("h") if sample_period is None else float(sample_period)
-    if h is None:
-        raise ValueError("sample_period: give h for a batch without controllers")
-    require(math.isfinite(h) and h > 0, "sample_period", "> 0 [s]", h, "sample_period")
+    h = sample_period_of(arrays, sample_period, history_every)
     steps, k_from = check_steps(h, horizon, statistics_from)
     n = len(arrays["hoists"])
     stats = np.zeros((n, len(STATISTICS)))

@@ -41,7 +41,8 @@ everything is SI as elsewhere. Every key:
       gain: 0.05                       # k, |k| < 1
       delay_s: 2.5                     # tau, a whole number of sample periods
       sample_period_s: 0.01
-    boom: pid                          # fixed | ideal | pid (default: pid if controlled)
+    boom: pid                          # fixed | ideal | pid | computed_torque (eq 5.15;
+                                       #   default: pid if controlled)
     platform: false                    # true: the scale model on the ship-motion platform
     sensors:                           # with platform: true; a key left out keeps the
       tilt_sample_rate_hz: 20          #   realistic default (params.Sensors), null is ideal

@@ -16,6 +16,8 @@ Three boom drives:
 * ``BoomDrive.PID``: the coupled ``BoomCargoPlant`` driven by the luff torque of a PID that
   tracks the reference (section 5.5, Fig 5.5b; the thesis's ch 6 simulations). Without a law,
   the PID holds the nominal angle.
+* ``BoomDrive.COMPUTED_TORQUE``: the same plant driven by the torque computed from its own
+  dynamics (eq 5.15, Fig 5.5a; ``systems.ComputedTorqueDrive``) on ideal sensors.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from ..params import Crane, DelayedFeedback
 from ..record import RunRecord
 from ..systems import CargoPendulum
 from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant,
-                    AddBoomTipKinematics,
+                    AddBoomTipKinematics, AddComputedTorqueDrive,
                     AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
                     StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
                     simulator_config, start_boom_on_reference)
@@ -41,6 +43,7 @@ class BoomDrive(enum.Enum):
     FIXED = "fixed"
     IDEAL = "ideal"
     PID = "pid"
+    COMPUTED_TORQUE = "computed_torque"
 
 
 @dataclass
@@ -85,6 +88,9 @@ class CraneDiagram:
         if self.drive is BoomDrive.PID:
             start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
                                     self.crane, self.crane.pid.ki, theta0, theta_dot0)
+        elif self.drive is BoomDrive.COMPUTED_TORQUE:  # no integrator to preload
+            start_boom_on_reference(context, self.plant, self.boom_reference, None,
+                                    self.crane, 0.0, theta0, theta_dot0)
         else:
             self.plant.set_cable_state(self.plant.GetMyMutableContextFromRoot(context), theta0,
                                        theta_dot0)
@@ -151,6 +157,12 @@ def build_crane_diagram(crane: Crane, motion, feedback: DelayedFeedback | None =
         tip_port = plant.tip_output
         channels["boom"] = (plant.boom_state_output, BOOM_STATE)
         channels["torque"] = (pid.get_output_port_control(), TORQUE)
+    elif drive is BoomDrive.COMPUTED_TORQUE:
+        plant = AddBoomCargoPlant(builder, crane, ship)
+        torque = AddComputedTorqueDrive(builder, crane, reference, plant, ship)
+        tip_port = plant.tip_output
+        channels["boom"] = (plant.boom_state_output, BOOM_STATE)
+        channels["torque"] = (torque, TORQUE)
     else:
         tip = AddBoomTipKinematics(builder, crane.boom, ship, reference)
         plant = builder.AddNamedSystem("cargo_pendulum", CargoPendulum(crane.cargo))

@@ -35,8 +35,8 @@ from ..record import Channel, RunRecord
 from ..seas.measured import AddMeasuredMotion, MeasuredMotion
 from ..seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
                                 from_harmonics)
-from ..systems import (BoomCargoPlant, BoomTipKinematics, DelayedFeedbackLaw, holding_torque,
-                       make_boom_pid, make_cable_delay)
+from ..systems import (BoomCargoPlant, BoomTipKinematics, ComputedTorqueDrive,
+                       DelayedFeedbackLaw, holding_torque, make_boom_pid, make_cable_delay)
 
 
 def motion_channel(name: str, unit: str) -> Channel:
@@ -118,6 +118,24 @@ def AddCableDelay(builder: DiagramBuilder, feedback: DelayedFeedback, cable_port
     builder.Connect(cable_port, delay.get_input_port())
     builder.Connect(delay.get_output_port(), law.delayed_cable_input)
     return delay
+
+
+def AddComputedTorqueDrive(builder: DiagramBuilder, crane: Crane, reference_port, plant,
+                           ship, pole_over_omega0: float | None = None):
+    """The computed-torque luff drive (eq 5.15, ``systems.ComputedTorqueDrive``) on
+    ``reference_port`` [beta, beta', beta''], reading the ``plant``'s boom and cable states
+    and the ``ship``'s roll, heave and sway, its torque into the plant; returns the torque
+    port."""
+    kwargs = {} if pole_over_omega0 is None else {"pole_over_omega0": pole_over_omega0}
+    drive = builder.AddNamedSystem("computed_torque_drive", ComputedTorqueDrive(crane, **kwargs))
+    builder.Connect(reference_port, drive.reference_input)
+    builder.Connect(plant.boom_state_output, drive.boom_state_input)
+    builder.Connect(plant.cable_state_output, drive.cable_state_input)
+    builder.Connect(ship.roll_output, drive.roll_input)
+    builder.Connect(ship.heave_output, drive.heave_input)
+    builder.Connect(ship.sway_output, drive.sway_input)
+    builder.Connect(drive.torque_output, plant.torque_input)
+    return drive.torque_output
 
 
 def AddBoomPid(builder: DiagramBuilder, gains: PidGains, reference_port, estimated_state_port):

@@ -7,6 +7,9 @@ from .boom_cargo_plant import (BoomCargoPlant, BoomCargoPlant_, boom_cargo_accel
 from .boom_controller import make_boom_pid
 from .boom_tip import BoomTipKinematics, BoomTipKinematics_
 from .cargo_pendulum import CargoPendulum, CargoPendulum_, cargo_angular_acceleration
+from .computed_torque import ComputedTorqueDrive, ComputedTorqueDrive_, computed_torque
+from .friction import (BoomHoldingTorque, BoomHoldingTorque_, StickSlipFriction,
+                       StickSlipFriction_, holding_torque_now, karnopp_friction)
 from .crane3d_plant import (Crane3dPlant, Crane3dPlant_, crane3d_accelerations, crane3d_terms,
                             effective_inertias, holding_torques_3d)
 from .delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, check_reach, make_cable_delay
@@ -25,7 +28,10 @@ from .wrist_kinematics import (WristForwardKinematics, WristInverseKinematics,
 __all__ = [
     "Backlash", "Backlash_", "BoomCargoPlant", "BoomCargoPlant_", "BoomMotorFriction",
     "BoomMotorFriction_", "BoomTipKinematics", "BoomTipKinematics_", "CargoPendulum",
-    "CargoPendulum_", "Crane3dPlant", "Crane3dPlant_", "SwingFeedbackLaw3d", "SwingFeedbackLaw3d_",
+    "BoomHoldingTorque", "BoomHoldingTorque_", "StickSlipFriction", "StickSlipFriction_",
+    "holding_torque_now", "karnopp_friction",
+    "CargoPendulum_", "ComputedTorqueDrive", "ComputedTorqueDrive_", "computed_torque",
+    "Crane3dPlant", "Crane3dPlant_", "SwingFeedbackLaw3d", "SwingFeedbackLaw3d_",
     "crane3d_accelerations", "crane3d_terms", "effective_inertias", "holding_torques_3d", "DelayedFeedbackLaw", "DelayedFeedbackLaw_", "Encoder", "Encoder_",
     "EulerRateIntegrator", "EulerRateIntegrator_", "LegStates", "PitchSingularity",
     "PlatformDeckMotion", "PlatformPose", "PlatformPose_", "SampledTiltSensor",

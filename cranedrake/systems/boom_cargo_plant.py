@@ -94,8 +94,9 @@ def BoomCargoPlant_(T):
         [s, s', s''], ``boom_torque`` [tau] (N m, about the pivot, positive raising the boom).
         State: [beta, theta, beta', theta'].
         Output ports: ``boom_state`` [beta, beta'] (for the boom PID), ``cable``
-        [theta, theta', theta''], ``tip`` [x, y, x', y', x'', y''],
-        ``cargo_position`` [x_G, y_G].
+        [theta, theta', theta''], ``cable_state`` [theta, theta'] (from the state alone, for
+        a drive that reads the cable without an algebraic loop), ``tip`` [x, y, x', y', x'',
+        y''], ``cargo_position`` [x_G, y_G].
         """
 
         def _construct(self, crane: Crane, converter=None):
@@ -117,6 +118,8 @@ def BoomCargoPlant_(T):
             self.boom_state_output = self.DeclareVectorOutputPort(
                 "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state)
             self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
+            self.cable_state_output = self.DeclareVectorOutputPort(
+                "cable_state", 2, self.CalcCableState, prerequisites_of_calc=state)
             self.tip_output = self.DeclareVectorOutputPort("tip", 6, self.CalcTip)
             self.cargo_position_output = self.DeclareVectorOutputPort(
                 "cargo_position", 2, self.CalcCargoPosition, prerequisites_of_calc=ship)
@@ -138,6 +141,10 @@ def BoomCargoPlant_(T):
         def CalcBoomState(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
             output.SetFromVector(np.array([x[0], x[2]]))
+
+        def CalcCableState(self, context, output):
+            x = context.get_continuous_state_vector().CopyToVector()
+            output.SetFromVector(np.array([x[1], x[3]]))
 
         def CalcCable(self, context, output):
             # The accelerations come from Drake's cached time derivatives.
