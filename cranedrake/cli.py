@@ -144,6 +144,11 @@ def _operability(args) -> int:
         result = run_operability(study, chunks, scheduler=args.scheduler, workers=args.workers,
                                  chunk_size=args.chunk_size, progress=progress,
                                  echo=lambda m: print(f"  {m}", flush=True))
+    except KeyboardInterrupt:
+        progress.close()
+        print(f"  the finished runs are kept in {chunks}/: the same command resumes from them",
+              file=sys.stderr, flush=True)
+        raise
     finally:
         progress.close()
     with staged(out, replaces=(study.name,)) as stage:

@@ -274,8 +274,8 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
              "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;",
              "padding:2px 8px;text-align:right}img{max-width:100%}</style></head><body>",
              f"<h1>Operability: {esc(st.name)}</h1>",
-             f"<p>{esc(st.crane.describe() if hasattr(st.crane, 'describe') else '')}"
-             f"Crane: cable {st.crane.cargo.cable_length:.4g} m (pendulum period "
+             f"<p>Crane ({'in three dimensions' if st.crane3d is not None else 'planar'}): "
+             f"cable {st.crane.cargo.cable_length:.4g} m (pendulum period "
              f"{st.crane.cargo.period:.3g} s), damping {st.crane.cargo.damping:g} 1/s, boom "
              f"slewed {_deg(st.slew):g} deg from the bow; ship RAOs {esc(st.rao.name)}; "
              f"{np.prod(st.shape)} runs of {st.horizon:g} s (statistics over the last "

@@ -1,13 +1,13 @@
 """Studies of thousands of lanes: split into chunks, run in-process or on Dask, each finished
 chunk written atomically to the study's folder, an interrupted study resumed where it stopped.
 
-A study is a ``LaneSource``: its length, ``lanes(start, stop)`` (the ``batch.Lane`` objects of
-that range, or ``batch3d.Lane3d`` for the crane in three dimensions, with ``statistics`` then
-naming ``batch3d.STATISTICS``; built where the chunk runs: a Dask worker builds its own lanes, and its own
-compiled kernel, from plain data; Drake objects are never pickled), a ``fingerprint`` that
-names its content, and ``components``, the number of motion components every lane is padded
+A study is a ``LaneSource``: its length; ``lanes(start, stop)``, the ``batch.Lane`` objects of
+that range (or ``batch3d.Lane3d``, the crane in three dimensions, with ``statistics`` naming
+``batch3d.STATISTICS``), built where the chunk runs: a Dask worker builds its own lanes, and its
+own compiled kernel, from plain data (Drake objects are never pickled); a ``fingerprint`` that
+names its content; and ``components``, the number of motion components every lane is padded
 to (``batch.prepare``: the same padding makes a lane's result bit-identical in any chunk).
-``LaneList`` is the simplest one, a list of lanes; ``operability.OperabilityGrid`` builds its
+``LaneList`` is the simplest one, a list of lanes; ``operability.OperabilityLanes`` builds its
 lanes from sea states.
 
 ``run_study`` runs the chunks not yet in the folder:
