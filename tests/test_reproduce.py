@@ -41,6 +41,9 @@ REQUIRED = {
                 "outplane_reduction_pct", "slew_residual_swing_uncontrolled_rad",
                 "slew_residual_swing_controlled_rad", "linear_plane_coupling",
                 "slew_crosscheck_max_root_err_per_s"],
+    "operability": ["pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg",
+                    "limiting_hs_tp10_uncontrolled_m", "limiting_hs_tp10_designed_m",
+                    "linear_vs_nonlinear_rel_diff", "study_wall_s"],
 }
 
 
@@ -211,3 +214,14 @@ def test_report_and_animations_load_in_headless_chromium(reproduced, tmp_path):
         page, errors = _open_in_chromium((out / name).as_uri(), tmp_path / name)
         assert errors == []
         assert "<canvas" in page  # three.js drew the scene
+
+
+def test_the_operability_entry_writes_the_study_s_report(reproduced):
+    out, summary = reproduced
+    ops = summary["operability"]
+    assert (out / "operability" / "operability.html").stat().st_size > 1000
+    assert (out / "operability" / "limiting_hs_curves_5deg.png").stat().st_size > 10_000
+    for key in ("pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg"):
+        assert 0.0 <= ops[key] <= 100.0
+    assert ops["runs"] == 864
+    assert ops["linear_vs_nonlinear_rel_diff"] < 0.10  # the bound at small Hs
