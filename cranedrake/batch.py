@@ -1,5 +1,5 @@
 """The batch engine: many runs of the planar crane at once, on the same physics functions as the
-Drake diagram, compiled by numba over lanes (numpy lanes where numba is absent).
+Drake diagram, compiled by numba over lanes (the same kernel interpreted where numba is absent).
 
 Each lane is one scenario (``Lane``): a crane preset with its own cable, the ship's motion at
 the crane as a sum of sinusoids (``seas.MotionComponents``: a realised sea state, or the
@@ -49,7 +49,7 @@ from .seas.ship_motion import MotionComponents, from_harmonics
 from .systems.boom_cargo_plant import boom_cargo_accelerations, holding_torque, lagrange_terms
 from .systems.cargo_pendulum import cargo_angular_acceleration
 
-try:  # numba compiles the kernel; without it the same kernel runs on numpy lanes
+try:  # numba compiles the kernel; without it the same kernel runs interpreted
     import numba
     from numba.extending import register_jitable
 
@@ -321,8 +321,8 @@ def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, cont
 def _all_lanes(steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re,
                c_im, omega, x_init, out_stats, out_theta, out_beta):
     for lane in prange(numbers.shape[0]):
-        _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
-              omega, x_init, out_stats, out_theta, out_beta)
+        _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled,
+              c_re, c_im, omega, x_init, out_stats, out_theta, out_beta)
 
 
 if HAVE_NUMBA:

@@ -15,9 +15,9 @@ The planar crane of the thesis reads the motion in its own plane: x outboard, y 
 positive lifting the boom's side. For a crane reaching over the starboard side
 (``planar_crane_motion``), outboard is the ship's +y (starboard), up is -z, and alpha = -roll
 (MSS roll is positive starboard down); slewed to another angle, outboard and alpha mix surge
-with sway and pitch with roll (``crane_plane_matrix``). Its ``heave`` and ``sway`` are the vertical and outboard
-motion of the ship's centre line at the crane's station, which the crane model moves the pivot
-from (``kinematics.pivot_motion``). Pitch and yaw enter through the transfer to that station.
+with sway and pitch with roll (``crane_plane_matrix``). Its ``heave`` and ``sway`` are the
+vertical and outboard motion of the ship's centre line at the crane's station, which the crane
+model moves the pivot from (``kinematics.pivot_motion``). Pitch and yaw enter through the transfer to that station.
 
 ``AddShipMotionComponents`` puts a ``MotionComponents`` in a diagram: one Drake ``Sine`` with 2n
 channels (the cosine and sine of each component, unit amplitude) gives values, rates and
