@@ -47,7 +47,11 @@ everything is SI as elsewhere. Every key:
     sensors:                           # with platform: true; a key left out keeps the
       tilt_sample_rate_hz: 20          #   realistic default (params.Sensors), null is ideal
       encoder_counts_per_rev: 4000
-      friction_Nm: 2.0
+      friction_Nm: 2.0                 # sliding (Coulomb) friction of the boom motor
+      breakaway_Nm: null               # >= friction_Nm: stick-slip (Karnopp); null: smoothed
+      tilt_lag_s: null                 # the tilt sensor's first-order filter; null: none
+      tilt_noise_deg: null             # its Gaussian noise per reading; null: none
+      noise_seed: 0
     horizon_s: 600
     initial_cable_angle_deg: 0
     crane3d:                           # optional: the crane in three dimensions (params.Crane3d)
@@ -192,6 +196,10 @@ class SensorsSpec:
     tilt_sample_rate_hz: float | None = params.Sensors.tilt_sample_rate
     encoder_counts_per_rev: float | None = 2 * math.pi / params.Sensors.encoder_resolution
     friction_Nm: float = params.Sensors.friction
+    tilt_lag_s: float | None = None
+    tilt_noise_deg: float | None = None
+    noise_seed: int = 0
+    breakaway_Nm: float | None = None
 
 
 @dataclass
@@ -533,10 +541,15 @@ def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
                             "counts per revolution, or null for ideal encoders")
     with _section("sensors", spec, {"tilt_sample_rate": "tilt_sample_rate_hz",
                                     "encoder_resolution": "encoder_counts_per_rev",
-                                    "friction": "friction_Nm"}):
+                                    "friction": "friction_Nm", "tilt_lag": "tilt_lag_s",
+                                    "tilt_noise": "tilt_noise_deg", "noise_seed": "noise_seed",
+                                    "breakaway": "breakaway_Nm"}):
+        noise = None if spec.tilt_noise_deg is None else math.radians(spec.tilt_noise_deg)
         return params.Sensors(tilt_sample_rate=spec.tilt_sample_rate_hz,
                               encoder_resolution=None if counts is None else 2 * math.pi / counts,
-                              friction=spec.friction_Nm, control_period=period)
+                              friction=spec.friction_Nm, control_period=period,
+                              tilt_lag=spec.tilt_lag_s, tilt_noise=noise,
+                              noise_seed=spec.noise_seed, breakaway=spec.breakaway_Nm)
 
 
 def build_crane3d(crane: params.Crane, house_inertia, slew_angle: float, limits_spec,

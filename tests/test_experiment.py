@@ -5,6 +5,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
+from scipy.signal import lsim
 
 from cranedrake import params
 from cranedrake.carpal_wrist import inverse_kinematics
@@ -12,6 +13,7 @@ from cranedrake.builders import build_scale_experiment, simulator_config
 from cranedrake.kinematics import (boom_clearance, boom_line_side, cargo_position, pivot_motion,
                                    tip_motion)
 from cranedrake.rotation import rotation_matrix
+from cranedrake.scenario import ScenarioError, parse_scenario
 from cranedrake.systems import platform_pose
 from cranedrake.systems.platform_deck import PlatformDeckMotion
 from cranedrake.systems.sensors import BoomMotorFriction, Encoder, SampledTiltSensor
@@ -175,3 +177,58 @@ def test_strike_prefilter_is_a_lower_bound_of_the_clearance():
         cargo = cargo_position(tip[0], tip[1], theta, l)
         gap = boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip[0], tip[1])
         assert gap >= l * abs(boom_line_side(theta, roll[0] + beta)) - 1e-12
+
+
+def _experiment_run(sensors, horizon=5.0):
+    crane = params.scale_model()
+    motion = params.scale_model_resonant_motion()
+    return build_scale_experiment(crane, motion, params.SCALE_CONTROL, sensors).simulate(horizon)
+
+
+def test_the_tilt_sensor_s_lag_is_a_first_order_filter():
+    """The measured roll (ideal sampling) is the deck's roll through tau y' + y = u, checked
+    against SciPy's integration of the same filter on the logged deck roll."""
+    tau = 0.1
+    run = _experiment_run(params.Sensors(tilt_sample_rate=None, encoder_resolution=None,
+                                         friction=0.0, tilt_lag=tau))
+    _, filtered, _ = lsim(([1.0], [tau, 1.0]), run.roll, run.t)
+    late = run.t > 1.0
+    assert np.max(np.abs(run.measured_roll[late] - filtered[late])) < 2e-3 * np.max(
+        np.abs(run.roll))
+
+
+def test_the_tilt_sensor_s_noise_is_seeded_and_of_its_size():
+    base = dict(tilt_sample_rate=None, encoder_resolution=None, friction=0.0, tilt_noise=1e-3)
+    a = _experiment_run(params.Sensors(noise_seed=1, **base), 2.0)
+    b = _experiment_run(params.Sensors(noise_seed=1, **base), 2.0)
+    c = _experiment_run(params.Sensors(noise_seed=2, **base), 2.0)
+    assert np.array_equal(a.measured_roll, b.measured_roll)
+    assert not np.array_equal(a.measured_roll, c.measured_roll)
+    assert np.std(a.measured_roll - a.roll) == pytest.approx(1e-3, rel=0.15)
+
+
+def test_a_boom_held_by_stiction_does_not_move():
+    """Stick-slip friction whose breakaway no servo torque reaches holds the boom where it
+    started; at the breakaway of the sliding level it moves as with the smoothed friction."""
+    stuck = _experiment_run(params.Sensors(friction=2.0, breakaway=1e4), 3.0)
+    assert np.ptp(stuck.beta) < 1e-6
+    slipping = _experiment_run(params.Sensors(friction=2.0, breakaway=2.0), 3.0)
+    assert np.ptp(slipping.beta) > 1e-3
+    with pytest.raises(ValueError, match="breakaway must be >= the sliding friction"):
+        params.Sensors(friction=2.0, breakaway=1.0)
+
+
+def test_a_scenario_file_sets_the_sensor_model():
+    data = {"name": "x", "crane": {"preset": "scale_model"}, "sea": {"resonant": {}},
+            "controller": {"type": "delayed_feedback", "gain": 0.5, "delay_s": 0.55,
+                           "sample_period_s": 0.005},
+            "platform": True, "horizon_s": 5,
+            "sensors": {"tilt_lag_s": 0.05, "tilt_noise_deg": 0.05, "breakaway_Nm": 3.0,
+                        "noise_seed": 4}}
+    s = parse_scenario(data).sensors
+    assert (s.tilt_lag, s.breakaway, s.noise_seed) == (0.05, 3.0, 4)
+    assert s.tilt_noise == pytest.approx(np.radians(0.05))
+    with pytest.raises(ScenarioError, match="sensors.breakaway_Nm = 1.0: breakaway must be"):
+        parse_scenario(dict(data, sensors={"breakaway_Nm": 1.0}))
+    with pytest.raises(ScenarioError, match="sensors.tilt_lag_s = -1.0: tilt_lag must be"):
+        parse_scenario(dict(data, sensors={"tilt_lag_s": -1.0}))

@@ -13,17 +13,23 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, Gain, MatrixGain, Multiplexer
+from pydrake.common import RandomDistribution, RandomGenerator
+from pydrake.systems.primitives import (Adder, FirstOrderLowPassFilter, Gain, MatrixGain,
+                                        Multiplexer, RandomSource)
 
 from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
                       DelayedFeedback, PidGains, Sensors)
 from ..record import Channel, RunRecord
-from ..systems import BoomMotorFriction, Encoder, LegStates, PlatformDeckMotion, SampledTiltSensor
+from ..systems import (BoomHoldingTorque, BoomMotorFriction, Encoder, LegStates,
+                       PlatformDeckMotion, SampledTiltSensor, StickSlipFriction)
 from .parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
                     AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
                     simulate_crane, simulator_config, start_boom_on_reference)
 from .platform import AddPlatform, Platform
 
+#: The boom rates taken as stuck by the stick-slip friction [rad/s] (ASSUMPTION: well below
+#: the controlled boom's rates, ~1e-2 rad/s, above the integrator's round-off).
+STICK_BAND = 1e-4
 #: Fixed-step RK2 at the platform's 1 ms control period: the sampled sensors and the platform
 #: loop bound the step anyway (``tests/test_experiment.py`` compares it with RK3).
 EXPERIMENT_CONFIG = simulator_config("runge_kutta2", 1e-3, None)
@@ -56,6 +62,8 @@ class ExperimentDiagram:
         with theta0, the PID's integrator at the command that holds the boom, the sampled
         encoders on the true values."""
         context = self.diagram.CreateDefaultContext()
+        if self.sensors.tilt_noise is not None:  # the seeded noise (only random element)
+            self.diagram.SetRandomContext(context, RandomGenerator(self.sensors.noise_seed))
         self.platform.set_home(context)
         if self.delay is not None:
             fill_delay_line(context, self.delay, self.feedback, theta0)
@@ -123,13 +131,32 @@ def build_scale_experiment(crane: Crane, motion,
     builder.Connect(legs.legs_output, deck.legs_input)
     plant = AddBoomCargoPlant(builder, crane, deck)
 
-    # Measured roll.
+    # Measured roll: the deck's, through the sensor's lag, plus its noise, sampled.
+    roll_seen = deck.roll_output
+    if sensors.tilt_lag is not None:
+        lag = builder.AddNamedSystem("tilt_lag",
+                                     FirstOrderLowPassFilter(sensors.tilt_lag, 3))
+        builder.Connect(roll_seen, lag.get_input_port())
+        roll_seen = lag.get_output_port()
+    if sensors.tilt_noise is not None:
+        period = (1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate
+                  else sensors.control_period)
+        noise = builder.AddNamedSystem("tilt_noise", RandomSource(
+            RandomDistribution.kGaussian, 1, period))
+        scaled = builder.AddNamedSystem("tilt_noise_level",
+                                        MatrixGain(np.array([[sensors.tilt_noise], [0.0],
+                                                             [0.0]])))
+        noisy = builder.AddNamedSystem("tilt_with_noise", Adder(2, 3))
+        builder.Connect(noise.get_output_port(), scaled.get_input_port())
+        builder.Connect(roll_seen, noisy.get_input_port(0))
+        builder.Connect(scaled.get_output_port(), noisy.get_input_port(1))
+        roll_seen = noisy.get_output_port()
     if sensors.tilt_sample_rate is None:
-        roll_meas = deck.roll_output
+        roll_meas = roll_seen
     else:
         tilt = builder.AddNamedSystem("tilt_sensor",
                                       SampledTiltSensor(1.0 / sensors.tilt_sample_rate))
-        builder.Connect(deck.roll_output, tilt.roll_input)
+        builder.Connect(roll_seen, tilt.roll_input)
         roll_meas = tilt.measured_roll_output
     # Measured boom angle [beta, beta', 0].
     pad = builder.AddNamedSystem("boom_state_padded", MatrixGain(np.eye(3, 2)))
@@ -173,12 +200,26 @@ def build_scale_experiment(crane: Crane, motion,
     pid = AddBoomPid(builder, volts, reference, measured2.get_output_port())
     motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
     builder.Connect(pid.get_output_port_control(), motor.get_input_port())
-    friction = builder.AddNamedSystem("boom_motor_friction", BoomMotorFriction(sensors.friction))
-    builder.Connect(motor.get_output_port(), friction.drive_torque_input)
     rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))
     builder.Connect(plant.boom_state_output, rate.get_input_port())
-    builder.Connect(rate.get_output_port(), friction.boom_rate_input)
-    builder.Connect(friction.boom_torque_output, plant.torque_input)
+    if sensors.breakaway is None:
+        friction = builder.AddNamedSystem("boom_motor_friction",
+                                          BoomMotorFriction(sensors.friction))
+        builder.Connect(motor.get_output_port(), friction.drive_torque_input)
+        builder.Connect(rate.get_output_port(), friction.boom_rate_input)
+        builder.Connect(friction.boom_torque_output, plant.torque_input)
+    else:  # sticks and slips: the holding torque from the plant's own dynamics
+        friction = builder.AddNamedSystem("boom_motor_friction", StickSlipFriction(
+            sensors.breakaway, sensors.friction, 0.0, STICK_BAND))
+        holding = builder.AddNamedSystem("boom_holding_torque", BoomHoldingTorque(crane))
+        builder.Connect(plant.boom_state_output, holding.boom_state_input)
+        builder.Connect(plant.cable_state_output, holding.cable_state_input)
+        for name in ("roll", "heave", "sway"):
+            builder.Connect(getattr(deck, f"{name}_output"), holding.GetInputPort(name))
+        builder.Connect(motor.get_output_port(), friction.drive_input)
+        builder.Connect(holding.holding_output, friction.holding_input)
+        builder.Connect(rate.get_output_port(), friction.rate_input)
+        builder.Connect(friction.net_output, plant.torque_input)
 
     measured = Channel(tuple(f"measured_{n}" for n in CABLE.names), CABLE.units)
     channels = {

@@ -22,12 +22,24 @@ class Sensors:
         (the thesis calls it "significant").
     control_period: the computer's loop period [s], at which the encoders are read and the
         delay line is fed. ASSUMPTION: 5 ms.
+    tilt_lag: the tilt sensor's internal filtering, a first-order lag [s] before its readings
+        (None: none). Inclinometers filter their pendulum or MEMS signal; the thesis gives no
+        figure, so the default is none and a study varies it.
+    tilt_noise: the tilt sensor's measurement noise, Gaussian, standard deviation [rad] per
+        reading (None: none); ``noise_seed`` seeds it (the same seed, the same run).
+    breakaway: None keeps the smoothed Coulomb friction (``BoomMotorFriction``); a value
+        >= ``friction`` [N m] makes it stick and slip (``StickSlipFriction``: Karnopp, stuck
+        below ``breakaway``, sliding at ``friction``).
     """
 
     tilt_sample_rate: float | None = 20.0
     encoder_resolution: float | None = 2 * math.pi / 4000
     friction: float = 2.0
     control_period: float = 0.005
+    tilt_lag: float | None = None
+    tilt_noise: float | None = None
+    noise_seed: int = 0
+    breakaway: float | None = None
 
     def __post_init__(self):
         if self.tilt_sample_rate is not None:
@@ -43,11 +55,24 @@ class Sensors:
         require(_finite(self.control_period) and 1e-4 <= self.control_period <= 1.0,
                 "control_period", "> 0 s, in [1e-4, 1] s (a computer's loop)",
                 self.control_period)
+        if self.tilt_lag is not None:
+            require(_finite(self.tilt_lag) and 0 < self.tilt_lag <= 10.0, "tilt_lag",
+                    "in (0, 10] s, or None for no filtering", self.tilt_lag)
+        if self.tilt_noise is not None:
+            require(_finite(self.tilt_noise) and 0 < self.tilt_noise <= 0.1, "tilt_noise",
+                    "in (0, 0.1] rad, or None for no noise", self.tilt_noise)
+        require(isinstance(self.noise_seed, int) and self.noise_seed >= 0, "noise_seed",
+                "a whole number >= 0", self.noise_seed)
+        if self.breakaway is not None:
+            require(_finite(self.breakaway) and self.breakaway >= self.friction, "breakaway",
+                    f">= the sliding friction {self.friction:g} N m, or None for the smoothed "
+                    "Coulomb model", self.breakaway)
 
     @classmethod
     def ideal(cls, control_period: float = 0.005) -> "Sensors":
         return cls(tilt_sample_rate=None, encoder_resolution=None, friction=0.0,
-                   control_period=control_period)
+                   control_period=control_period, tilt_lag=None, tilt_noise=None,
+                   breakaway=None)
 
 
 @dataclass(frozen=True)
