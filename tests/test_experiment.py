@@ -14,7 +14,7 @@ from cranedrake.kinematics import (boom_clearance, boom_line_side, cargo_positio
                                    tip_motion)
 from cranedrake.rotation import rotation_matrix
 from cranedrake.scenario import ScenarioError, parse_scenario
-from cranedrake.systems import platform_pose
+from cranedrake.systems import holding_torque, platform_pose
 from cranedrake.systems.platform_deck import PlatformDeckMotion
 from cranedrake.systems.sensors import BoomMotorFriction, Encoder, SampledTiltSensor
 
@@ -232,3 +232,27 @@ def test_a_scenario_file_sets_the_sensor_model():
         parse_scenario(dict(data, sensors={"breakaway_Nm": 1.0}))
     with pytest.raises(ScenarioError, match="sensors.tilt_lag_s = -1.0: tilt_lag must be"):
         parse_scenario(dict(data, sensors={"tilt_lag_s": -1.0}))
+
+
+def test_the_servo_model_holds_a_still_boom_and_follows_the_law():
+    """The full servo (held command, 50 Hz torque lag, pull-only cable with a peak torque,
+    the rotor's inertia, stick-slip) starts at the holding torque, so a still platform stays
+    exactly still on exact sensors (quantized encoders make any such loop jitter by about a
+    quantum); on Fig 6.6's sea with the realistic sensors it still controls the swing."""
+    crane = params.scale_model()
+    servo = params.BoomServo(bandwidth_hz=50.0, max_torque=60.0, pull_only=True,
+                             reflected_inertia=0.064)
+    exact = params.Sensors(tilt_sample_rate=None, encoder_resolution=None, command_hold=True,
+                           breakaway=3.0)
+    assert holding_torque(crane.boom.luff_angle, 0.0, crane) > 0  # the cable is taut
+    still = build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
+                                   servo).simulate(2.0)
+    assert np.ptp(still.beta) < 1e-9 and np.max(np.abs(still.theta)) < 1e-9
+    sensors = params.Sensors(command_hold=True, breakaway=3.0)
+    run = build_scale_experiment(crane, params.scale_model_resonant_motion(),
+                                 params.SCALE_CONTROL, sensors, servo).simulate(10.0)
+    assert 1e-3 < np.max(np.abs(run.theta)) < 0.1
+    with pytest.raises(ValueError, match="bandwidth_hz must be in"):
+        params.BoomServo(bandwidth_hz=0.0)
+    with pytest.raises(ValueError, match="reflected_inertia must be >= 0"):
+        params.BoomServo(reflected_inertia=-1.0)

@@ -15,13 +15,13 @@ from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.common import RandomDistribution, RandomGenerator
 from pydrake.systems.primitives import (Adder, FirstOrderLowPassFilter, Gain, MatrixGain,
-                                        Multiplexer, RandomSource)
+                                        Multiplexer, RandomSource, Saturation, ZeroOrderHold)
 
 from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
                       DelayedFeedback, PidGains, Sensors)
 from ..record import Channel, RunRecord
 from ..systems import (BoomHoldingTorque, BoomMotorFriction, Encoder, LegStates,
-                       PlatformDeckMotion, SampledTiltSensor, StickSlipFriction)
+                       PlatformDeckMotion, SampledTiltSensor, StickSlipFriction, holding_torque)
 from .parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
                     AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
                     simulate_crane, simulator_config, start_boom_on_reference)
@@ -56,6 +56,8 @@ class ExperimentDiagram:
     loggers: dict
     clearance: float
     finest_period: float  # the shortest sampling period: platform, computer, tilt, loggers
+    command_hold: object | None = None  # ZeroOrderHold of the PID's command (volts)
+    servo_lag: object | None = None  # the servo's FirstOrderLowPassFilter (torque)
 
     def initial_context(self, theta0: float = 0.0) -> Context:
         """Platform at home, the boom at its reference angle and rate, the delay line filled
@@ -70,6 +72,14 @@ class ExperimentDiagram:
         beta0 = start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
                                         self.crane, self.pid_gains.ki, theta0,
                                         torque_per_unit=self.servo.torque_per_volt)
+        # The held command and the servo's lag start at the torque that holds the boom.
+        torque = float(holding_torque(beta0, theta0, self.crane))
+        if self.command_hold is not None:
+            self.command_hold.GetMyMutableContextFromRoot(context).SetDiscreteState(
+                [torque / self.servo.torque_per_volt])
+        if self.servo_lag is not None:
+            self.servo_lag.set_initial_output_value(
+                self.servo_lag.GetMyMutableContextFromRoot(context), [torque])
         for encoder, angle in ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0)):
             if encoder is not None:
                 q = encoder.quantize(angle)
@@ -99,8 +109,11 @@ def build_scale_experiment(crane: Crane, motion,
     Platform (``AddPlatform``, simulated CG on the wrist axis in the initial midplane) -> its
     achieved deck motion from the forward kinematics of the motors' leg angles
     (``PlatformDeckMotion``) -> the boom-cargo plant. Boom drive: PID on the measured boom
-    angle, in volts, -> servo (``BoomServo``) -> less the motor's friction -> luff torque. The
-    law (if any) gets the delayed *measured* cable angle and the *measured* roll.
+    angle, in volts (held once a loop with ``sensors.command_hold``), -> servo (``BoomServo``:
+    its gain, its torque lag, its torque range, the cable pulling only; its rotor's inertia is
+    added to the boom's) -> plus the motor's friction (smoothed, or stick-slip with
+    ``sensors.breakaway``) -> luff torque. The law (if any) gets the delayed *measured* cable
+    angle and the *measured* roll.
 
     Sensors (``params.Sensors``; each None/0 is ideal): the tilt sensor samples the deck's
     roll; the boom-pivot encoder quantizes beta; the boom-tip encoder quantizes the cable's
@@ -129,7 +142,7 @@ def build_scale_experiment(crane: Crane, motion,
     deck = builder.AddNamedSystem("deck_motion",
                                   PlatformDeckMotion(wrist, crane.boom, platform_period))
     builder.Connect(legs.legs_output, deck.legs_input)
-    plant = AddBoomCargoPlant(builder, crane, deck)
+    plant = AddBoomCargoPlant(builder, crane, deck, servo.reflected_inertia)
 
     # Measured roll: the deck's, through the sensor's lag, plus its noise, sampled.
     roll_seen = deck.roll_output
@@ -198,25 +211,44 @@ def build_scale_experiment(crane: Crane, motion,
     measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
     builder.Connect(boom_meas, measured2.get_input_port())
     pid = AddBoomPid(builder, volts, reference, measured2.get_output_port())
+    command = pid.get_output_port_control()
+    hold = lag = None
+    if sensors.command_hold:  # the computer's analog output, written once a loop
+        hold = builder.AddNamedSystem("command_hold", ZeroOrderHold(sensors.control_period, 1))
+        builder.Connect(command, hold.get_input_port())
+        command = hold.get_output_port()
     motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
-    builder.Connect(pid.get_output_port_control(), motor.get_input_port())
+    builder.Connect(command, motor.get_input_port())
+    drive = motor.get_output_port()
+    if servo.bandwidth_hz is not None:
+        lag = builder.AddNamedSystem("servo_lag", FirstOrderLowPassFilter(
+            1.0 / (2 * np.pi * servo.bandwidth_hz), 1))
+        builder.Connect(drive, lag.get_input_port())
+        drive = lag.get_output_port()
+    if servo.pull_only or servo.max_torque is not None:
+        top = np.inf if servo.max_torque is None else servo.max_torque
+        clip = builder.AddNamedSystem("servo_torque_range", Saturation(
+            [0.0 if servo.pull_only else -top], [top]))
+        builder.Connect(drive, clip.get_input_port())
+        drive = clip.get_output_port()
     rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))
     builder.Connect(plant.boom_state_output, rate.get_input_port())
     if sensors.breakaway is None:
         friction = builder.AddNamedSystem("boom_motor_friction",
                                           BoomMotorFriction(sensors.friction))
-        builder.Connect(motor.get_output_port(), friction.drive_torque_input)
+        builder.Connect(drive, friction.drive_torque_input)
         builder.Connect(rate.get_output_port(), friction.boom_rate_input)
         builder.Connect(friction.boom_torque_output, plant.torque_input)
     else:  # sticks and slips: the holding torque from the plant's own dynamics
         friction = builder.AddNamedSystem("boom_motor_friction", StickSlipFriction(
             sensors.breakaway, sensors.friction, 0.0, STICK_BAND))
-        holding = builder.AddNamedSystem("boom_holding_torque", BoomHoldingTorque(crane))
+        holding = builder.AddNamedSystem("boom_holding_torque",
+                                         BoomHoldingTorque(crane, servo.reflected_inertia))
         builder.Connect(plant.boom_state_output, holding.boom_state_input)
         builder.Connect(plant.cable_state_output, holding.cable_state_input)
         for name in ("roll", "heave", "sway"):
             builder.Connect(getattr(deck, f"{name}_output"), holding.GetInputPort(name))
-        builder.Connect(motor.get_output_port(), friction.drive_input)
+        builder.Connect(drive, friction.drive_input)
         builder.Connect(holding.holding_output, friction.holding_input)
         builder.Connect(rate.get_output_port(), friction.rate_input)
         builder.Connect(friction.net_output, plant.torque_input)
@@ -239,6 +271,6 @@ def build_scale_experiment(crane: Crane, motion,
         diagram=diagram, crane=crane, feedback=feedback, sensors=sensors, servo=servo,
         platform=platform, deck=deck, plant=plant, pid=pid, pid_gains=volts, delay=delay,
         boom_reference=reference, boom_encoder=boom_enc, cable_encoder=tip_enc,
-        loggers=loggers, clearance=clearance,
+        loggers=loggers, clearance=clearance, command_hold=hold, servo_lag=lag,
         finest_period=min(platform_period, sensors.control_period, log_period,
                           1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate else np.inf))

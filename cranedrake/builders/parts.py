@@ -71,11 +71,13 @@ def AddShipMotion(builder: DiagramBuilder, motion, name: str = "ship_motion") ->
                     f"{type(motion).__name__}")
 
 
-def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship) -> BoomCargoPlant:
+def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship,
+                      reflected_inertia: float = 0.0) -> BoomCargoPlant:
     """The coupled boom-cargo plant, its ``roll``, ``heave`` and ``sway`` inputs connected to
     ``ship`` (anything with ``roll_output``, ``heave_output`` and ``sway_output``: the ship
-    source or the platform's deck). Its ``boom_torque`` input is left to the caller."""
-    plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane))
+    source or the platform's deck). Its ``boom_torque`` input is left to the caller.
+    ``reflected_inertia``: a drive's inertia at the boom (``BoomCargoPlant``)."""
+    plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane, reflected_inertia))
     builder.Connect(ship.roll_output, plant.roll_input)
     builder.Connect(ship.heave_output, plant.heave_input)
     builder.Connect(ship.sway_output, plant.sway_input)

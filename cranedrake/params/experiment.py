@@ -30,6 +30,8 @@ class Sensors:
     breakaway: None keeps the smoothed Coulomb friction (``BoomMotorFriction``); a value
         >= ``friction`` [N m] makes it stick and slip (``StickSlipFriction``: Karnopp, stuck
         below ``breakaway``, sliding at ``friction``).
+    command_hold: the computer writes the PID's command to its analog output once a loop and
+        it is held (a zero-order hold at ``control_period``); False: continuous.
     """
 
     tilt_sample_rate: float | None = 20.0
@@ -40,6 +42,7 @@ class Sensors:
     tilt_noise: float | None = None
     noise_seed: int = 0
     breakaway: float | None = None
+    command_hold: bool = False
 
     def __post_init__(self):
         if self.tilt_sample_rate is not None:
@@ -63,6 +66,8 @@ class Sensors:
                     "in (0, 0.1] rad, or None for no noise", self.tilt_noise)
         require(isinstance(self.noise_seed, int) and self.noise_seed >= 0, "noise_seed",
                 "a whole number >= 0", self.noise_seed)
+        require(isinstance(self.command_hold, bool), "command_hold", "true or false",
+                self.command_hold)
         if self.breakaway is not None:
             require(_finite(self.breakaway) and self.breakaway >= self.friction, "breakaway",
                     f">= the sliding friction {self.friction:g} N m, or None for the smoothed "
@@ -84,13 +89,38 @@ class BoomServo:
     ASSUMPTION (the thesis gives none of these): current amplifier K_a = 1 A/V, torque constant
     K_t = 0.05 N m/A, drum radius r = 1 cm, a 2:1 purchase n = 2, and the cable pulling near
     the boom's tip, L = 0.4 m of moment arm: 4 N m/V at the boom.
+    bandwidth_hz: the amplifier's and motor's torque loop, a first-order lag [Hz] (None:
+        ideal). A brushless servo amplifier's current loop closes at 0.1-2 kHz; with the
+        cable's stretch and the pulleys the torque at the boom is slower (ASSUMPTION).
+    max_torque: the largest torque the drive gives at the boom [N m] (None: no limit), the
+        amplifier's peak current through K_t n L / r.
+    pull_only: the cable can only pull (raise the boom); the boom's weight keeps it taut, so
+        the torque is clipped at 0 from below.
+    reflected_inertia: the motor's rotor inertia seen at the boom, J_m (n L / r)^2 [kg m^2],
+        added to the boom's (its coupling to the deck's roll, O(r / (n L)) of it, is left
+        out). A small brushless motor's rotor, 1e-5 kg m^2 through the 80:1 drive, is
+        0.064 kg m^2, a tenth of the scale boom's 0.66 kg m^2 (ASSUMPTION).
     """
 
     torque_per_volt: float = 1.0 * 0.05 * 2.0 * 0.4 / 0.01
+    bandwidth_hz: float | None = None
+    max_torque: float | None = None
+    pull_only: bool = False
+    reflected_inertia: float = 0.0
 
     def __post_init__(self):
         require(_finite(self.torque_per_volt) and self.torque_per_volt > 0, "torque_per_volt",
                 "> 0 N m/V", self.torque_per_volt)
+        if self.bandwidth_hz is not None:
+            require(_finite(self.bandwidth_hz) and 0.1 <= self.bandwidth_hz <= 1e4,
+                    "bandwidth_hz", "in [0.1, 1e4] Hz, or None for an ideal drive",
+                    self.bandwidth_hz)
+        if self.max_torque is not None:
+            require(_finite(self.max_torque) and self.max_torque > 0, "max_torque",
+                    "> 0 N m, or None for no limit", self.max_torque)
+        require(isinstance(self.pull_only, bool), "pull_only", "true or false", self.pull_only)
+        require(_finite(self.reflected_inertia) and self.reflected_inertia >= 0,
+                "reflected_inertia", ">= 0 kg m^2", self.reflected_inertia)
 
 
 SCALE_SERVO = BoomServo()

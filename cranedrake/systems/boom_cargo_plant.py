@@ -92,6 +92,8 @@ def BoomCargoPlant_(T):
 
         Input ports: ``roll`` [alpha, alpha', alpha''], ``heave`` [h, h', h''], ``sway``
         [s, s', s''], ``boom_torque`` [tau] (N m, about the pivot, positive raising the boom).
+        ``reflected_inertia`` [kg m^2]: a drive's inertia added to the boom's
+        (``with_reflected_inertia``).
         State: [beta, theta, beta', theta'].
         Output ports: ``boom_state`` [beta, beta'] (for the boom PID), ``cable``
         [theta, theta', theta''], ``cable_state`` [theta, theta'] (from the state alone, for
@@ -99,12 +101,15 @@ def BoomCargoPlant_(T):
         y''], ``cargo_position`` [x_G, y_G].
         """
 
-        def _construct(self, crane: Crane, converter=None):
+        def _construct(self, crane: Crane, reflected_inertia: float = 0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
             if not isinstance(crane, Crane):
                 raise TypeError(f"crane must be a Crane; got {type(crane).__name__}")
-            self.crane = crane
-            self.numbers = crane.numbers
+            if not (np.isfinite(reflected_inertia) and reflected_inertia >= 0):
+                raise ValueError(f"reflected_inertia must be >= 0 kg m^2; got "
+                                 f"{reflected_inertia!r}")
+            self.crane, self.reflected_inertia = crane, float(reflected_inertia)
+            self.numbers = with_reflected_inertia(crane.numbers, reflected_inertia)
             self.DeclareContinuousState(2, 2, 0)
             self.roll_input = self.DeclareVectorInputPort("roll", 3)
             self.heave_input = self.DeclareVectorInputPort("heave", 3)
@@ -125,7 +130,7 @@ def BoomCargoPlant_(T):
                 "cargo_position", 2, self.CalcCargoPosition, prerequisites_of_calc=ship)
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.crane, converter=converter)
+            Impl._construct(self, other.crane, other.reflected_inertia, converter=converter)
 
         def _accelerations(self, context, x):
             return boom_cargo_accelerations(
@@ -180,6 +185,12 @@ def BoomCargoPlant_(T):
                 np.array([beta, theta, beta_dot, theta_dot]))
 
     return Impl
+
+
+def with_reflected_inertia(p: PlanarNumbers, inertia: float) -> PlanarNumbers:
+    """The plant's numbers with a drive's inertia (a motor's rotor seen through its reduction)
+    added to the boom's about the pivot."""
+    return p._replace(I_O=p.I_O + inertia) if inertia else p
 
 
 def holding_torque(beta, theta, crane: Crane):

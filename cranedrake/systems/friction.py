@@ -31,6 +31,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._scalar import SCALARS
 from ..params import Crane, require
+from .boom_cargo_plant import with_reflected_inertia
 from .computed_torque import computed_torque
 
 
@@ -91,13 +92,14 @@ StickSlipFriction = StickSlipFriction_[None]
 def BoomHoldingTorque_(T):
     class Impl(LeafSystem_[T]):
         """The torque that holds the boom-cargo plant's boom still now
-        (``holding_torque_now``): inputs ``boom_state`` [beta, beta'], ``cable_state``
+        (``holding_torque_now``; ``reflected_inertia`` as the plant's): inputs ``boom_state`` [beta, beta'], ``cable_state``
         [theta, theta'], ``roll``, ``heave``, ``sway``; output ``holding`` [N m]."""
 
-        def _construct(self, crane: Crane, converter=None):
+        def _construct(self, crane: Crane, reflected_inertia: float = 0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
             require(isinstance(crane, Crane), "crane", "a params.Crane", crane, "crane")
-            self.crane, self.numbers = crane, crane.numbers
+            self.crane, self.reflected_inertia = crane, float(reflected_inertia)
+            self.numbers = with_reflected_inertia(crane.numbers, reflected_inertia)
             self.boom_state_input = self.DeclareVectorInputPort("boom_state", 2)
             self.cable_state_input = self.DeclareVectorInputPort("cable_state", 2)
             self.roll_input = self.DeclareVectorInputPort("roll", 3)
@@ -106,7 +108,7 @@ def BoomHoldingTorque_(T):
             self.holding_output = self.DeclareVectorOutputPort("holding", 1, self.CalcHolding)
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.crane, converter=converter)
+            Impl._construct(self, other.crane, other.reflected_inertia, converter=converter)
 
         def CalcHolding(self, context, output):
             boom = self.boom_state_input.Eval(context)
