@@ -629,8 +629,9 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         raise ScenarioError("boom: fixed cannot follow a controller; choose ideal or pid")
     if feedback is None and boom is BoomDrive.IDEAL:
         raise ScenarioError("boom: ideal needs a controller to follow; choose fixed or pid")
-    if spec.platform and boom is not BoomDrive.PID:
-        raise ScenarioError("boom: on the platform the boom is driven by its servo; use pid")
+    if spec.platform and boom not in (BoomDrive.PID, BoomDrive.COMPUTED_TORQUE):
+        raise ScenarioError("boom: on the platform the boom is driven by its servo; use pid or "
+                            "computed_torque")
     three_d = None
     if spec.crane3d is not None:
         if spec.platform:

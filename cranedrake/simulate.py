@@ -34,7 +34,7 @@ def run_once(scenario: Scenario, progress=None) -> RunRecord:
                                 progress=progress)
     if scenario.platform:
         handles = build_scale_experiment(scenario.crane, scenario.motion, scenario.feedback,
-                                         scenario.sensors)
+                                         scenario.sensors, drive=scenario.boom.value)
         return handles.simulate(scenario.horizon, theta0=scenario.theta0, progress=progress)
     handles = build_crane_diagram(scenario.crane, scenario.motion, scenario.feedback,
                                   scenario.boom)

@@ -86,6 +86,10 @@ def test_a_scenario_chooses_it():
             "boom": "computed_torque", "horizon_s": 10}
     scenario = parse_scenario(data)
     assert scenario.boom is BoomDrive.COMPUTED_TORQUE
+    assert parse_scenario(dict(data, platform=True, crane={"preset": "scale_model"},
+                               controller=dict(data["controller"], gain=0.5, delay_s=0.55,
+                                               sample_period_s=0.005))).boom \
+        is BoomDrive.COMPUTED_TORQUE
     with pytest.raises(ValueError, match="boom: on the platform"):
-        parse_scenario(dict(data, platform=True))
+        parse_scenario(dict(data, platform=True, boom="ideal"))
     assert math.isfinite(scenario.horizon)

@@ -256,3 +256,21 @@ def test_the_servo_model_holds_a_still_boom_and_follows_the_law():
         params.BoomServo(bandwidth_hz=0.0)
     with pytest.raises(ValueError, match="reflected_inertia must be >= 0"):
         params.BoomServo(reflected_inertia=-1.0)
+
+
+def test_the_computed_torque_drive_on_the_experiment_s_sensors():
+    """Eq 5.15 on what the computer measures (the encoders, the tilt sensor; no heave or sway
+    sensor) holds a still boom on exact sensors, and controls Fig 6.6's swing on the
+    realistic ones."""
+    crane = params.scale_model()
+    exact = params.Sensors(tilt_sample_rate=None, encoder_resolution=None, friction=0.0)
+    still = build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
+                                   drive="computed_torque").simulate(1.0)
+    assert np.ptp(still.beta) < 1e-9
+    run = build_scale_experiment(crane, params.scale_model_resonant_motion(),
+                                 params.SCALE_CONTROL, params.Sensors(),
+                                 drive="computed_torque").simulate(5.0)
+    assert 1e-4 < np.max(np.abs(run.theta)) < 0.1
+    with pytest.raises(ValueError, match="drive must be pid or computed_torque"):
+        build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
+                               drive="magic")

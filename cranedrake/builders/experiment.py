@@ -14,14 +14,16 @@ import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.common import RandomDistribution, RandomGenerator
-from pydrake.systems.primitives import (Adder, FirstOrderLowPassFilter, Gain, MatrixGain,
-                                        Multiplexer, RandomSource, Saturation, ZeroOrderHold)
+from pydrake.systems.primitives import (Adder, ConstantVectorSource, FirstOrderLowPassFilter,
+                                        Gain, MatrixGain, Multiplexer, RandomSource, Saturation,
+                                        ZeroOrderHold)
 
 from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
                       DelayedFeedback, PidGains, Sensors)
 from ..record import Channel, RunRecord
-from ..systems import (BoomHoldingTorque, BoomMotorFriction, Encoder, LegStates,
-                       PlatformDeckMotion, SampledTiltSensor, StickSlipFriction, holding_torque)
+from ..systems import (BoomHoldingTorque, BoomMotorFriction, ComputedTorqueDrive, Encoder,
+                       LegStates, PlatformDeckMotion, SampledTiltSensor, StickSlipFriction,
+                       holding_torque)
 from .parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
                     AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
                     simulate_crane, simulator_config, start_boom_on_reference)
@@ -47,7 +49,7 @@ class ExperimentDiagram:
     platform: Platform
     deck: object  # PlatformDeckMotion: the deck's roll, heave and sway
     plant: object
-    pid: object
+    pid: object | None  # the boom PID (None with the computed-torque drive)
     pid_gains: PidGains  # the boom PID's gains in volts
     delay: object | None
     boom_reference: object
@@ -69,8 +71,9 @@ class ExperimentDiagram:
         self.platform.set_home(context)
         if self.delay is not None:
             fill_delay_line(context, self.delay, self.feedback, theta0)
+        ki = self.pid_gains.ki if self.pid is not None else 0.0  # computed torque: no integral
         beta0 = start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
-                                        self.crane, self.pid_gains.ki, theta0,
+                                        self.crane, ki, theta0,
                                         torque_per_unit=self.servo.torque_per_volt)
         # The held command and the servo's lag start at the torque that holds the boom.
         torque = float(holding_torque(beta0, theta0, self.crane))
@@ -102,8 +105,8 @@ class ExperimentDiagram:
 def build_scale_experiment(crane: Crane, motion,
                            feedback: DelayedFeedback | None = None, sensors: Sensors | None = None,
                            servo: BoomServo = SCALE_SERVO, clearance: float = 0.076,
-                           log_period: float = 0.005,
-                           platform_period: float = 1e-3) -> ExperimentDiagram:
+                           log_period: float = 0.005, platform_period: float = 1e-3,
+                           drive: str = "pid") -> ExperimentDiagram:
     """The 1/24 scale crane on the ship-motion platform, with the experiment's sensors.
 
     Platform (``AddPlatform``, simulated CG on the wrist axis in the initial midplane) -> its
@@ -130,13 +133,16 @@ def build_scale_experiment(crane: Crane, motion,
     tip's motion (the cargo's position follows from it and theta, ``kinematics.cargo_position``).
     """
     sensors = Sensors() if sensors is None else sensors
-    wrist, drive = PLATFORM_WRIST, PLATFORM_DRIVE
+    if drive not in ("pid", "computed_torque"):
+        raise ValueError(f"drive must be pid or computed_torque; got {drive!r}")
+    wrist, platform_drive = PLATFORM_WRIST, PLATFORM_DRIVE
     if feedback is not None and abs(feedback.sample_period - sensors.control_period) > 1e-12:
         raise ValueError(f"the feedback's sample_period ({feedback.sample_period} s) must equal "
                          f"sensors.control_period ({sensors.control_period} s)")
     builder = DiagramBuilder()
-    platform = AddPlatform(builder, motion, wrist, drive, (0.0, 0.0), platform_period)
-    legs = builder.AddNamedSystem("leg_states", LegStates(drive.motor, drive.reduction))
+    platform = AddPlatform(builder, motion, wrist, platform_drive, (0.0, 0.0), platform_period)
+    legs = builder.AddNamedSystem("leg_states", LegStates(platform_drive.motor,
+                                                           platform_drive.reduction))
     builder.Connect(platform.motors.get_output_port(), legs.motor_state_input)
     builder.Connect(platform.amplifiers.get_output_port(), legs.voltage_input)
     deck = builder.AddNamedSystem("deck_motion",
@@ -210,8 +216,27 @@ def build_scale_experiment(crane: Crane, motion,
     volts = PidGains(crane.pid.kp / g, crane.pid.ki / g, crane.pid.kd / g)
     measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
     builder.Connect(boom_meas, measured2.get_input_port())
-    pid = AddBoomPid(builder, volts, reference, measured2.get_output_port())
-    command = pid.get_output_port_control()
+    pid = ct = None
+    if drive == "pid":
+        pid = AddBoomPid(builder, volts, reference, measured2.get_output_port())
+        command = pid.get_output_port_control()
+    else:  # eq 5.15 on what the computer measures: no heave or sway sensor (zeros)
+        ct = builder.AddNamedSystem("computed_torque_drive", ComputedTorqueDrive(crane))
+        cable2 = builder.AddNamedSystem("measured_cable_angle_and_rate",
+                                        MatrixGain(np.eye(2, 3)))
+        builder.Connect(cable_meas, cable2.get_input_port())
+        unmeasured = builder.AddNamedSystem("unmeasured_heave_and_sway",
+                                            ConstantVectorSource(np.zeros(3)))
+        builder.Connect(reference, ct.reference_input)
+        builder.Connect(measured2.get_output_port(), ct.boom_state_input)
+        builder.Connect(cable2.get_output_port(), ct.cable_state_input)
+        builder.Connect(roll_meas, ct.roll_input)
+        builder.Connect(unmeasured.get_output_port(), ct.heave_input)
+        builder.Connect(unmeasured.get_output_port(), ct.sway_input)
+        to_volts = builder.AddNamedSystem("torque_to_volts", Gain(1.0 / g, 1))
+        builder.Connect(ct.torque_output, to_volts.get_input_port())
+        command = to_volts.get_output_port()
+    command_port = command
     hold = lag = None
     if sensors.command_hold:  # the computer's analog output, written once a loop
         hold = builder.AddNamedSystem("command_hold", ZeroOrderHold(sensors.control_period, 1))
@@ -219,24 +244,24 @@ def build_scale_experiment(crane: Crane, motion,
         command = hold.get_output_port()
     motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
     builder.Connect(command, motor.get_input_port())
-    drive = motor.get_output_port()
+    torque_port = motor.get_output_port()
     if servo.bandwidth_hz is not None:
         lag = builder.AddNamedSystem("servo_lag", FirstOrderLowPassFilter(
             1.0 / (2 * np.pi * servo.bandwidth_hz), 1))
-        builder.Connect(drive, lag.get_input_port())
-        drive = lag.get_output_port()
+        builder.Connect(torque_port, lag.get_input_port())
+        torque_port = lag.get_output_port()
     if servo.pull_only or servo.max_torque is not None:
         top = np.inf if servo.max_torque is None else servo.max_torque
         clip = builder.AddNamedSystem("servo_torque_range", Saturation(
             [0.0 if servo.pull_only else -top], [top]))
-        builder.Connect(drive, clip.get_input_port())
-        drive = clip.get_output_port()
+        builder.Connect(torque_port, clip.get_input_port())
+        torque_port = clip.get_output_port()
     rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))
     builder.Connect(plant.boom_state_output, rate.get_input_port())
     if sensors.breakaway is None:
         friction = builder.AddNamedSystem("boom_motor_friction",
                                           BoomMotorFriction(sensors.friction))
-        builder.Connect(drive, friction.drive_torque_input)
+        builder.Connect(torque_port, friction.drive_torque_input)
         builder.Connect(rate.get_output_port(), friction.boom_rate_input)
         builder.Connect(friction.boom_torque_output, plant.torque_input)
     else:  # sticks and slips: the holding torque from the plant's own dynamics
@@ -248,7 +273,7 @@ def build_scale_experiment(crane: Crane, motion,
         builder.Connect(plant.cable_state_output, holding.cable_state_input)
         for name in ("roll", "heave", "sway"):
             builder.Connect(getattr(deck, f"{name}_output"), holding.GetInputPort(name))
-        builder.Connect(drive, friction.drive_input)
+        builder.Connect(torque_port, friction.drive_input)
         builder.Connect(holding.holding_output, friction.holding_input)
         builder.Connect(rate.get_output_port(), friction.rate_input)
         builder.Connect(friction.net_output, plant.torque_input)
@@ -261,7 +286,7 @@ def build_scale_experiment(crane: Crane, motion,
         "sway": (deck.sway_output, motion_channel("sway", "m")),
         "measured_cable": (cable_meas, measured),
         "measured_roll": (roll_meas, motion_channel("measured_roll", "rad")),
-        "command": (pid.get_output_port_control(), Channel(("command",), ("V",))),
+        "command": (command_port, Channel(("command",), ("V",))),
         "tip": (plant.tip_output, TIP),
     }
     loggers = AddLoggers(builder, channels, log_period)
