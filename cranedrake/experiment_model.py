@@ -38,6 +38,7 @@ import numpy as np
 
 from . import params
 from .builders import build_scale_experiment
+from .kinematics import UnreachableTipTarget
 from .metrics import peak, peak_to_peak
 
 #: The experiment's numbers (Fig 6.6, section 6.4).
@@ -83,22 +84,37 @@ NOMINAL = Unknowns()
 RANGES = {"friction": (0.5, 4.0), "breakaway_ratio": (1.0, 2.0), "servo_pole": (2.0, 8.0),
           "servo_bandwidth_hz": (5.0, 100.0), "tilt_lag": (0.0, 0.3),
           "tilt_noise_deg": (0.0, 0.1)}
+#: The calibrated model, read off the calibration map (analysis/calibrate_experiment.py, 4 x 4
+#: per pair, 2026-12-15). Friction, sliding 0.5-4 N m and breakaway 1-2 times it, moves the
+#: peak by less than 0.003 rad: it does not explain the experiment. Two corners reproduce
+#: both numbers within 30 %: the tilt sensor's lag and noise at the top of their ranges
+#: (0.3 s, 0.1 deg: peak 0.080 rad, boom 0.140 rad peak-to-peak), or a stiff servo (8 w0)
+#: whose torque lags at 37 Hz, near its own stability limit (0.093, 0.156 rad; at 5 Hz it
+#: loses the swing). The first is what the thesis's conclusions describe (the 20 samples/s
+#: tilt sensor, "low resolution and noise"), so it is the calibration.
+CALIBRATED = replace(NOMINAL, tilt_lag=0.3, tilt_noise_deg=0.1)
 #: The pairs mapped by default.
 PAIRS = (("friction", "breakaway_ratio"), ("tilt_lag", "tilt_noise_deg"),
          ("servo_pole", "servo_bandwidth_hz"))
 
 
-def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None, drive=None) -> dict:
-    """Fig 6.6's controlled run on the model: the peak swing, the boom's peak-to-peak over the
-    run and over its second half."""
+def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None,
+            drive: str = "pid") -> dict:
+    """Fig 6.6's controlled run on the model (its sensors, or ``sensors``; the boom on its
+    PID, or ``drive="computed_torque"``): the peak swing, the boom's peak-to-peak over the run
+    and over its second half."""
     sensors = unknowns.sensors() if sensors is None else sensors
     handles = build_scale_experiment(unknowns.crane(), params.scale_model_resonant_motion(),
-                                     params.SCALE_CONTROL, sensors, unknowns.servo())
+                                     params.SCALE_CONTROL, sensors, unknowns.servo(),
+                                     drive=drive)
     run = handles.simulate(horizon)
-    late = run.t >= horizon / 2
-    return {"peak_rad": peak(run.theta), "steady_rad": peak(run.theta[late]),
+    late = run.t >= horizon / 2  # empty if the cargo struck the boom before
+    steady = late.sum() > 1
+    return {"peak_rad": peak(run.theta),
+            "steady_rad": peak(run.theta[late]) if steady else math.nan,
             "boom_pp_rad": peak_to_peak(run.t, run.beta),
-            "boom_pp_steady_rad": peak_to_peak(run.t[late], run.beta[late]),
+            "boom_pp_steady_rad": (peak_to_peak(run.t[late], run.beta[late]) if steady
+                                   else math.nan),
             "strike_time_s": run.strike_time}
 
 
@@ -106,13 +122,20 @@ def reproduces(result: dict, steady: bool = False) -> bool:
     """Both of Fig 6.6's numbers within ``TOLERANCE`` (boom peak-to-peak over the whole run,
     or over the steady state)."""
     pp = result["boom_pp_steady_rad" if steady else "boom_pp_rad"]
-    return (abs(result["peak_rad"] / TARGET_PEAK - 1) <= TOLERANCE
+    return bool(abs(result["peak_rad"] / TARGET_PEAK - 1) <= TOLERANCE
             and abs(pp / TARGET_BOOM_PP - 1) <= TOLERANCE)
 
 
 def _case(args):
+    """One case of the map; a case whose law asks for a tip beyond the boom's reach (the swing
+    grew until eq 5.4 could not be met) is an outcome too: NaN, with ``unreachable``."""
     unknowns, horizon = args
-    return asdict(unknowns), outcome(unknowns, horizon)
+    try:  # a strike ends the run early: its outcome says when (strike_time_s)
+        result = dict(outcome(unknowns, horizon), unreachable=False)
+    except UnreachableTipTarget:
+        result = {"peak_rad": math.nan, "steady_rad": math.nan, "boom_pp_rad": math.nan,
+                  "boom_pp_steady_rad": math.nan, "strike_time_s": None, "unreachable": True}
+    return asdict(unknowns), result
 
 
 def grid(name: str, points: int) -> np.ndarray:
