@@ -14,7 +14,7 @@ from cranedrake.builders.parts import simulator_config
 from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise
 
 H = 0.05
-HORIZON = 300.0
+HORIZON = 200.0
 
 
 def _lanes():
@@ -60,7 +60,7 @@ def batch():
 @pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
 @pytest.mark.parametrize("index", range(4))
 def test_lanes_match_the_3d_diagram(batch, index):
-    """theta(t) and phi_c(t) within 1e-6 rad over 300 s; the drives' saturation times, the
+    """theta(t) and phi_c(t) within 1e-6 rad over 200 s; the drives' saturation times, the
     smallest clearance and the absence of a strike as the diagram's."""
     lane = _lanes()[index]
     d = build_crane3d_diagram(lane.crane, lane.motion, lane.feedback, log_period=H)

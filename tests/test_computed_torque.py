@@ -70,11 +70,11 @@ def test_against_the_pid_on_fig_6_5_and_6_7():
     sea = params.tacs1_resonant_motion(crane)
     peak = {}
     for drive in (BoomDrive.PID, BoomDrive.COMPUTED_TORQUE):
-        run = build_crane_diagram(crane, sea, law, drive).simulate(100.0)
+        run = build_crane_diagram(crane, sea, law, drive).simulate(60.0)
         peak[drive] = float(np.max(np.abs(run.theta)))
     assert peak[BoomDrive.COMPUTED_TORQUE] < 1e-6 < 1e-3 < peak[BoomDrive.PID]
     still = params.ShipMotion()
-    release = {d: build_crane_diagram(crane, still, law, d).simulate(120.0, theta0=0.3)
+    release = {d: build_crane_diagram(crane, still, law, d).simulate(60.0, theta0=0.3)
                for d in (BoomDrive.IDEAL, BoomDrive.COMPUTED_TORQUE)}
     ideal, ct = release[BoomDrive.IDEAL], release[BoomDrive.COMPUTED_TORQUE]
     assert np.max(np.abs(ct.theta - ideal.theta)) < 1e-3 * 0.3

@@ -222,14 +222,18 @@ def build_scale_experiment(crane: Crane, motion,
         command = pid.get_output_port_control()
     else:  # eq 5.15 on what the computer measures: no heave or sway sensor (zeros)
         ct = builder.AddNamedSystem("computed_torque_drive", ComputedTorqueDrive(crane))
-        cable2 = builder.AddNamedSystem("measured_cable_angle_and_rate",
-                                        MatrixGain(np.eye(2, 3)))
-        builder.Connect(cable_meas, cable2.get_input_port())
+        if sensors.encoder_resolution is None:  # exact: the state (no loop through theta'')
+            cable2_port = plant.cable_state_output
+        else:
+            cable2 = builder.AddNamedSystem("measured_cable_angle_and_rate",
+                                            MatrixGain(np.eye(2, 3)))
+            builder.Connect(cable_meas, cable2.get_input_port())
+            cable2_port = cable2.get_output_port()
         unmeasured = builder.AddNamedSystem("unmeasured_heave_and_sway",
                                             ConstantVectorSource(np.zeros(3)))
         builder.Connect(reference, ct.reference_input)
         builder.Connect(measured2.get_output_port(), ct.boom_state_input)
-        builder.Connect(cable2.get_output_port(), ct.cable_state_input)
+        builder.Connect(cable2_port, ct.cable_state_input)
         builder.Connect(roll_meas, ct.roll_input)
         builder.Connect(unmeasured.get_output_port(), ct.heave_input)
         builder.Connect(unmeasured.get_output_port(), ct.sway_input)

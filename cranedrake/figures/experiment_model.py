@@ -22,7 +22,7 @@ from ..experiment_model import CALIBRATED, TARGET_BOOM_PP, TARGET_PEAK, outcome
 from ..metrics import peak
 from ._common import FigureResult, Row, output_dir, script_main
 
-STUDY_HORIZON = 15.0  # s: the improvements compared on a shorter run
+STUDY_HORIZON = 10.0  # s: the improvements compared on a shorter run
 
 
 def improvements() -> dict:
