@@ -77,7 +77,7 @@ def test_against_the_pid_on_fig_6_5_and_6_7():
     release = {d: build_crane_diagram(crane, still, law, d).simulate(60.0, theta0=0.3)
                for d in (BoomDrive.IDEAL, BoomDrive.COMPUTED_TORQUE)}
     ideal, ct = release[BoomDrive.IDEAL], release[BoomDrive.COMPUTED_TORQUE]
-    assert np.max(np.abs(ct.theta - ideal.theta)) < 1e-3 * 0.3
+    assert np.max(np.abs(ct.theta - ideal.theta)) < 1e-4  # measured 4.3e-5 rad (60 s)
 
 
 def test_a_scenario_chooses_it():

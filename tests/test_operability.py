@@ -138,7 +138,8 @@ def test_boom_rate_transfer_matches_the_batch_engine():
     rate = b_sway * motion.c[i["sway"]] + b_roll * motion.c[i["roll"]]
     t = np.linspace(300.0, 500.0, 20001)
     predicted = np.max(np.abs((np.exp(1j * np.multiply.outer(t, w)) @ rate).real))
-    assert res.peak_boom_rate[0] == pytest.approx(predicted, rel=0.05)
+    # Measured 0.6 %: the PID's tracking (the linear model's boom is ideal).
+    assert res.peak_boom_rate[0] == pytest.approx(predicted, rel=0.02)
 
 
 def test_a_realisation_scales_with_hs_exactly():
