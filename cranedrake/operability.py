@@ -311,6 +311,12 @@ class OperabilityStudy:
         return self.warmup + self.duration
 
     @property
+    def statistics(self) -> tuple:
+        """The lanes' statistics' names: ``batch3d.STATISTICS`` for the 3-D crane, else
+        ``batch.STATISTICS``."""
+        return batch3d.STATISTICS if self.crane3d is not None else batch.STATISTICS
+
+    @property
     def torque_limit(self) -> float:
         if self.criteria.luff_torque is not None:
             return self.criteria.luff_torque
@@ -358,7 +364,7 @@ class OperabilityLanes:
 
     @property
     def statistics(self) -> tuple:
-        return batch3d.STATISTICS if self.study.crane3d is not None else batch.STATISTICS
+        return self.study.statistics
 
     def fingerprint(self) -> str:
         return hashlib.sha256(pickle.dumps((self.study, self.feedbacks), protocol=4)).hexdigest()
@@ -557,7 +563,7 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
     beyond a limit saturates: the utilisation is then 1 + the fraction of the window spent
     there, so that any saturation fails the cell); for the planar crane the luff rate and
     torque against the criteria, the boom fixed (on its brake, no torque) when uncontrolled."""
-    names = batch3d.STATISTICS if study.crane3d is not None else batch.STATISTICS
+    names = study.statistics
     s = np.asarray(stats).reshape(study.shape + (len(names),))
     col = {name: s[..., j] for j, name in enumerate(names)}
     out = {"unreachable": ~np.isfinite(col["peak_theta"]),
@@ -778,7 +784,7 @@ class OperabilityResult:
 
     def column(self, name: str) -> np.ndarray:
         """One statistic of every lane, shaped (controllers, headings, Tp, seeds, Hs)."""
-        names = batch3d.STATISTICS if self.study.crane3d is not None else batch.STATISTICS
+        names = self.study.statistics
         return self.stats.reshape(self.study.shape + (-1,))[..., names.index(name)]
 
     def controller_index(self, kind: str, name: str | None = None):

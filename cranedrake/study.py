@@ -97,10 +97,11 @@ class LaneList:
 
 @dataclass
 class StudyResult:
-    """A finished study: the lanes' statistics (``batch.BatchResult``, in lane order), the
-    chunks computed by this call and those found already done in the folder."""
+    """A finished study: the lanes' statistics (``batch.BatchResult``, or
+    ``batch3d.Batch3dResult`` for 3-D lanes, in lane order), the chunks computed by this call
+    and those found already done in the folder."""
 
-    result: batch.BatchResult
+    result: object
     computed: list = field(default_factory=list)
     resumed: list = field(default_factory=list)
     wall_s: float = 0.0

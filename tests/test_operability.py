@@ -8,8 +8,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+import yaml
 
 from cranedrake import batch, cli, operability as op, params, seas
+from cranedrake.batch3d import Lane3d
 from cranedrake.operability_report import headline, steepness_limit_hs, write_outputs
 from cranedrake.seas import linear, sea_tables
 from cranedrake.seas.ship_motion import crane_plane_matrix, to_crane_plane
@@ -187,8 +189,6 @@ criteria:
 
 @pytest.fixture(scope="module")
 def small_study():
-    import yaml
-
     return parse_study(yaml.safe_load(SMALL), "")
 
 
@@ -277,8 +277,6 @@ def test_the_cli_runs_a_study_and_resumes_it(tmp_path, capsys):
 
 
 def _parse(**changes):
-    import yaml
-
     data = yaml.safe_load(SMALL)
     for key, value in changes.items():
         target = data
@@ -353,10 +351,6 @@ SMALL_3D = SMALL.replace("name: small", "name: small3d\nmodel: 3d\nslew_deg: 70"
 
 
 def test_a_3d_study_runs_the_slewing_crane(tmp_path):
-    import yaml
-
-    from cranedrake.batch3d import Lane3d
-
     study = parse_study(yaml.safe_load(SMALL_3D), "")
     assert study.crane3d is not None
     assert study.crane3d.slew_angle == pytest.approx(math.radians(20.0))  # 20 deg toward the bow

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cranedrake import batch, study
+from cranedrake import batch, params, study
+from cranedrake.batch3d import STATISTICS, Lane3d, run_batch3d
 from test_batch import _random_lanes
 
 HORIZON = 120.0
@@ -122,9 +123,6 @@ def test_bad_study_arguments_name_the_parameter(tmp_path, lanes):
 
 
 def test_a_study_of_3d_lanes_equals_its_batch(tmp_path):
-    from cranedrake import params
-    from cranedrake.batch3d import Lane3d, STATISTICS, run_batch3d
-
     crane = params.tacs1_3d(slew_angle=0.3)
     law = params.SwingFeedback(params.DelayedFeedback(0.1, 2.5, 0.05),
                                params.DelayedFeedback(0.05, 2.5, 0.05))
