@@ -18,7 +18,7 @@ from pydrake.systems.primitives import (Adder, ConstantVectorSource, FirstOrderL
                                         Gain, MatrixGain, Multiplexer, RandomSource, Saturation,
                                         ZeroOrderHold)
 
-from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, BoomServo, Crane,
+from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, Boom, BoomServo, Crane,
                       DelayedFeedback, PidGains, Sensors)
 from ..record import Channel, RunRecord
 from ..systems import (BoomHoldingTorque, BoomMotorFriction, ComputedTorqueDrive, Encoder,
@@ -102,6 +102,32 @@ class ExperimentDiagram:
                               self.loggers, monitor, self.finest_period, progress)
 
 
+def make_tilt_noise(sensors: Sensors) -> RandomSource:
+    """The tilt sensor's noise source: unit Gaussian samples, one a reading (every tilt
+    sample, or every loop for an unsampled sensor), seeded through the diagram's
+    ``SetRandomContext`` (``ExperimentDiagram.initial_context``)."""
+    period = (1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate
+              else sensors.control_period)
+    return RandomSource(RandomDistribution.kGaussian, 1, period)
+
+
+def AddPlatformDeck(builder: DiagramBuilder, motion, boom: Boom,
+                    platform_period: float = 1e-3) -> tuple:
+    """The ship-motion platform (``AddPlatform``: the thesis's wrist and drive, the simulated
+    CG on the wrist's axis in the initial midplane) playing ``motion``, and the deck motion a
+    crane with ``boom`` sees on it (``PlatformDeckMotion``, from the forward kinematics of
+    the motors' leg angles, every ``platform_period``). Nothing on the deck acts back on the
+    platform. Returns ``(platform, deck)``."""
+    wrist, drive = PLATFORM_WRIST, PLATFORM_DRIVE
+    platform = AddPlatform(builder, motion, wrist, drive, (0.0, 0.0), platform_period)
+    legs = builder.AddNamedSystem("leg_states", LegStates(drive.motor, drive.reduction))
+    builder.Connect(platform.motors.get_output_port(), legs.motor_state_input)
+    builder.Connect(platform.amplifiers.get_output_port(), legs.voltage_input)
+    deck = builder.AddNamedSystem("deck_motion", PlatformDeckMotion(wrist, boom, platform_period))
+    builder.Connect(legs.legs_output, deck.legs_input)
+    return platform, deck
+
+
 def build_scale_experiment(crane: Crane, motion,
                            feedback: DelayedFeedback | None = None, sensors: Sensors | None = None,
                            servo: BoomServo = SCALE_SERVO, clearance: float = 0.076,
@@ -135,19 +161,11 @@ def build_scale_experiment(crane: Crane, motion,
     sensors = Sensors() if sensors is None else sensors
     if drive not in ("pid", "computed_torque"):
         raise ValueError(f"drive must be pid or computed_torque; got {drive!r}")
-    wrist, platform_drive = PLATFORM_WRIST, PLATFORM_DRIVE
     if feedback is not None and abs(feedback.sample_period - sensors.control_period) > 1e-12:
         raise ValueError(f"the feedback's sample_period ({feedback.sample_period} s) must equal "
                          f"sensors.control_period ({sensors.control_period} s)")
     builder = DiagramBuilder()
-    platform = AddPlatform(builder, motion, wrist, platform_drive, (0.0, 0.0), platform_period)
-    legs = builder.AddNamedSystem("leg_states", LegStates(platform_drive.motor,
-                                                           platform_drive.reduction))
-    builder.Connect(platform.motors.get_output_port(), legs.motor_state_input)
-    builder.Connect(platform.amplifiers.get_output_port(), legs.voltage_input)
-    deck = builder.AddNamedSystem("deck_motion",
-                                  PlatformDeckMotion(wrist, crane.boom, platform_period))
-    builder.Connect(legs.legs_output, deck.legs_input)
+    platform, deck = AddPlatformDeck(builder, motion, crane.boom, platform_period)
     plant = AddBoomCargoPlant(builder, crane, deck, servo.reflected_inertia)
 
     # Measured roll: the deck's, through the sensor's lag, plus its noise, sampled.
@@ -158,10 +176,7 @@ def build_scale_experiment(crane: Crane, motion,
         builder.Connect(roll_seen, lag.get_input_port())
         roll_seen = lag.get_output_port()
     if sensors.tilt_noise is not None:
-        period = (1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate
-                  else sensors.control_period)
-        noise = builder.AddNamedSystem("tilt_noise", RandomSource(
-            RandomDistribution.kGaussian, 1, period))
+        noise = builder.AddNamedSystem("tilt_noise", make_tilt_noise(sensors))
         scaled = builder.AddNamedSystem("tilt_noise_level",
                                         MatrixGain(np.array([[sensors.tilt_noise], [0.0],
                                                              [0.0]])))

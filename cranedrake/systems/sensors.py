@@ -20,6 +20,16 @@ def _check_period(period):
         raise ValueError(f"sample_period must be > 0 s; got {period!r}")
 
 
+def quantize(angle, resolution):
+    """An encoder's reading of ``angle``: the nearest multiple of ``resolution``."""
+    return resolution * math.floor(angle / resolution + 0.5)
+
+
+def sampled_rate(reading, previous, period):
+    """The rate a sampled sensor reports: the backward difference of its last two readings."""
+    return (reading - previous) / period
+
+
 @TemplateSystem.define("SampledTiltSensor_", T_list=SCALARS)
 def SampledTiltSensor_(T):
     class Impl(LeafSystem_[T]):
@@ -50,7 +60,8 @@ def SampledTiltSensor_(T):
 
         def CalcMeasured(self, context, output):
             a, a_prev = context.get_discrete_state_vector().CopyToVector()
-            output.SetFromVector(np.array([a, (a - a_prev) / self.sample_period, 0.0 * a]))
+            output.SetFromVector(np.array([a, sampled_rate(a, a_prev, self.sample_period),
+                                           0.0 * a]))
 
     return Impl
 
@@ -87,7 +98,7 @@ def Encoder_(T):
                             converter=converter)
 
         def quantize(self, angle):
-            return self.resolution * round(_value(angle) / self.resolution)
+            return quantize(float(_value(angle)), self.resolution)
 
         def Sample(self, context, discrete_state):
             old = context.get_discrete_state_vector().CopyToVector()
@@ -99,7 +110,7 @@ def Encoder_(T):
             x = context.get_discrete_state_vector().CopyToVector()
             n = self.size
             q, q_prev = x[:n], x[n:]
-            output.SetFromVector(np.concatenate([q, (q - q_prev) / self.sample_period,
+            output.SetFromVector(np.concatenate([q, sampled_rate(q, q_prev, self.sample_period),
                                                  0.0 * q]))
 
     return Impl
