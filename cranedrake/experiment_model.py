@@ -24,22 +24,28 @@ slips. Its unknowns (``Unknowns``), each within a range the hardware allows (``R
 (``NOMINAL``): a map of the outcome, not a fit to one number. "Peak-to-peak" of the boom is
 given over the whole run and over its second half (the steady state): the thesis does not
 say which it measured.
+
+The runs are the experiment's lanes (``batch_experiment``: the diagram's own functions,
+compiled; 0.01 s a run against the diagram's 17 s), so every case is run on ``SEEDS`` noise
+realisations and its outcome is their mean, with the spread beside it. The spread is real: the
+tilt sensor's noise is a random process, and this quantized, stick-slip loop is sensitive even
+to round-off (a 1e-15 rad change of the start moves the 30 s peak by +-2.5 %; sixteen noise
+seeds of the calibrated model give 0.076 +- 0.012 rad). One run of the experiment is one draw.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from . import params
+from .batch_experiment import STATISTICS, ExperimentLane, run_experiment_lanes
 from .builders import build_scale_experiment
-from .kinematics import UnreachableTipTarget
 from .metrics import peak, peak_to_peak
+from .params import require
 
 #: The experiment's numbers (Fig 6.6, section 6.4).
 TARGET_PEAK = 0.10  # rad, "bounded at approximately 0.10 rad"
@@ -84,25 +90,42 @@ NOMINAL = Unknowns()
 RANGES = {"friction": (0.5, 4.0), "breakaway_ratio": (1.0, 2.0), "servo_pole": (2.0, 8.0),
           "servo_bandwidth_hz": (5.0, 100.0), "tilt_lag": (0.0, 0.3),
           "tilt_noise_deg": (0.0, 0.1)}
-#: The calibrated model, read off the calibration map (analysis/calibrate_experiment.py, 4 x 4
-#: per pair, 2026-12-15). Friction, sliding 0.5-4 N m and breakaway 1-2 times it, moves the
-#: peak by less than 0.003 rad: it does not explain the experiment. Two corners reproduce
-#: both numbers within 30 %: the tilt sensor's lag and noise at the top of their ranges
-#: (0.3 s, 0.1 deg: peak 0.080 rad, boom 0.140 rad peak-to-peak), or a stiff servo (8 w0)
-#: whose torque lags at 37 Hz, near its own stability limit (0.093, 0.156 rad; at 5 Hz it
-#: loses the swing). The first is what the thesis's conclusions describe (the 20 samples/s
-#: tilt sensor, "low resolution and noise"), so it is the calibration.
+#: The calibrated model, read off the calibration map (``analysis/calibrate_experiment.py
+#: --all-pairs``: every pair of the six unknowns at 9 x 9, each case the mean of 8 noise
+#: seeds, 2026-12-15; the reproduce entry draws six of the pairs at 7 x 7). Two families of
+#: cases reproduce both numbers within 30 %:
+#:
+#: * the tilt sensor's noise at the top of its range (0.1 deg a reading), with a sluggish
+#:   sensor (lag 0.1-0.3 s), the nominal servo and any breakaway, or a smaller friction
+#:   (0.5-1.8 N m: friction damps the noise-driven motion). Peak 0.07-0.09 rad, boom
+#:   0.15-0.17 rad peak-to-peak, the seeds' spread 0.01-0.04 rad;
+#: * a stiff servo (7-8 w0) with the nominal 30-40 Hz torque lag, at the nominal noise: its
+#:   own loop at the edge of stability, a limit cycle. Boom 0.16-0.21 rad peak-to-peak, above
+#:   the experiment's, the seeds' spread up to the peak itself (0.11 +- 0.08 rad); stiffer, or
+#:   with a slower torque, it loses the swing.
+#:
+#: Friction alone, at the nominal noise, moves the peak by under 0.003 rad: ruled out. The
+#: calibration is the first family at the lag's top (0.082 +- 0.012 rad, 0.149 rad): the
+#: thesis designed the servo "similar to" the platform's by root locus, not at its stability
+#: limit, and its conclusions name the 20 samples/s tilt sensor and "low resolution and noise".
+#: The peak stays 18 % short of 0.10 rad, the spread over seeds the size of that gap.
 CALIBRATED = replace(NOMINAL, tilt_lag=0.3, tilt_noise_deg=0.1)
-#: The pairs mapped by default.
+#: The pairs mapped by default: each kind of unknown with its own kind (the friction's two
+#: levels, the tilt sensor's lag and noise, the servo's stiffness and bandwidth), and the
+#: mixed pairs that show whether the sensor and the servo explanations combine.
 PAIRS = (("friction", "breakaway_ratio"), ("tilt_lag", "tilt_noise_deg"),
-         ("servo_pole", "servo_bandwidth_hz"))
+         ("servo_pole", "servo_bandwidth_hz"), ("tilt_noise_deg", "servo_pole"),
+         ("tilt_lag", "servo_bandwidth_hz"), ("friction", "tilt_noise_deg"))
+#: Every pair of the six unknowns (``analysis/calibrate_experiment.py --all-pairs``).
+ALL_PAIRS = tuple(itertools.combinations(RANGES, 2))
 
 
 def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None,
             drive: str = "pid") -> dict:
-    """Fig 6.6's controlled run on the model (its sensors, or ``sensors``; the boom on its
-    PID, or ``drive="computed_torque"``): the peak swing, the boom's peak-to-peak over the run
-    and over its second half."""
+    """One run of Fig 6.6's controlled case on the experiment diagram itself (its sensors, or
+    ``sensors``; the boom on its PID, or ``drive="computed_torque"``): the peak swing, the
+    boom's peak-to-peak over the run and over its second half. ``outcomes`` runs many, on
+    the lanes."""
     sensors = unknowns.sensors() if sensors is None else sensors
     handles = build_scale_experiment(unknowns.crane(), params.scale_model_resonant_motion(),
                                      params.SCALE_CONTROL, sensors, unknowns.servo(),
@@ -118,24 +141,67 @@ def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None,
             "strike_time_s": run.strike_time}
 
 
+#: Noise realisations per case (seeds 0 ... SEEDS - 1); the standard error of a mean peak is
+#: then about 0.012 / sqrt(8) = 0.004 rad (module docstring).
+SEEDS = 8
+
+
+@dataclass(frozen=True)
+class Case:
+    """One case of a study: the unknowns, the sensors (None: the unknowns' own) and the
+    boom drive."""
+
+    unknowns: Unknowns = NOMINAL
+    sensors: params.Sensors | None = None
+    drive: str = "pid"
+
+    def lanes(self, seeds: int) -> list:
+        sensors = self.unknowns.sensors() if self.sensors is None else self.sensors
+        u = self.unknowns
+        return [ExperimentLane(u.crane(), replace(sensors, noise_seed=seed), u.servo(),
+                               params.SCALE_CONTROL, self.drive) for seed in range(seeds)]
+
+
+def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
+    """Each case's outcome over ``seeds`` noise realisations: the means of ``outcome``'s
+    numbers and of the RMS swing (over the seeds that neither struck the boom nor asked for a
+    tip beyond reach), ``<name>_sd`` their standard deviations, ``strikes`` and
+    ``unreachable`` how many seeds did. Cases with the same sampling rates run as one batch.
+    """
+    cases = [c if isinstance(c, Case) else Case(c) for c in cases]
+    require(isinstance(seeds, int) and seeds >= 1, "seeds", "a whole number >= 1", seeds,
+            "seeds")
+    motion = params.scale_model_resonant_motion()
+    groups: dict = {}
+    for i, case in enumerate(cases):
+        s = case.lanes(1)[0].sensors
+        groups.setdefault((s.control_period, s.tilt_sample_rate), []).append(i)
+    out = [None] * len(cases)
+    for members in groups.values():
+        lanes = [lane for i in members for lane in cases[i].lanes(seeds)]
+        batch = run_experiment_lanes(lanes, motion, horizon)
+        for j, i in enumerate(members):
+            stats = batch.stats[j * seeds:(j + 1) * seeds]
+            good = np.isfinite(stats[:, 0]) & ~np.isfinite(stats[:, 4])
+            res = {}
+            for k, name in enumerate(STATISTICS):
+                if name == "strike_time_s":
+                    continue
+                column = stats[good, k]
+                res[name] = float(np.mean(column)) if column.size else math.nan
+                res[f"{name}_sd"] = float(np.std(column)) if column.size else math.nan
+            res["strikes"] = int(np.sum(np.isfinite(stats[:, 4])))
+            res["unreachable"] = int(np.sum(~np.isfinite(stats[:, 0])))
+            out[i] = res
+    return out
+
+
 def reproduces(result: dict, steady: bool = False) -> bool:
     """Both of Fig 6.6's numbers within ``TOLERANCE`` (boom peak-to-peak over the whole run,
     or over the steady state)."""
     pp = result["boom_pp_steady_rad" if steady else "boom_pp_rad"]
     return bool(abs(result["peak_rad"] / TARGET_PEAK - 1) <= TOLERANCE
-            and abs(pp / TARGET_BOOM_PP - 1) <= TOLERANCE)
-
-
-def _case(args):
-    """One case of the map; a case whose law asks for a tip beyond the boom's reach (the swing
-    grew until eq 5.4 could not be met) is an outcome too: NaN, with ``unreachable``."""
-    unknowns, horizon = args
-    try:  # a strike ends the run early: its outcome says when (strike_time_s)
-        result = dict(outcome(unknowns, horizon), unreachable=False)
-    except UnreachableTipTarget:
-        result = {"peak_rad": math.nan, "steady_rad": math.nan, "boom_pp_rad": math.nan,
-                  "boom_pp_steady_rad": math.nan, "strike_time_s": None, "unreachable": True}
-    return asdict(unknowns), result
+                and abs(pp / TARGET_BOOM_PP - 1) <= TOLERANCE)
 
 
 def grid(name: str, points: int) -> np.ndarray:
@@ -143,19 +209,21 @@ def grid(name: str, points: int) -> np.ndarray:
     return np.linspace(lo, hi, points)
 
 
-def calibration_map(pairs=PAIRS, points: int = 4, base: Unknowns = NOMINAL,
-                    horizon: float = HORIZON, jobs: int = 2, progress=None) -> list:
-    """Every case of each pair's ``points`` x ``points`` grid (the others at ``base``): a list
-    of (unknowns as a dict, outcome), run on ``jobs`` processes."""
+def map_cases(pairs=PAIRS, points: int = 7, base: Unknowns = NOMINAL) -> list:
+    """The unknowns of each pair's ``points`` x ``points`` grid (the others at ``base``), pair
+    by pair, the first of the pair varying slowest."""
     cases = []
     for a, b in pairs:
+        require(a in RANGES and b in RANGES and a != b, "pair", f"two of {sorted(RANGES)}",
+                (a, b), "pairs")
         for va, vb in itertools.product(grid(a, points), grid(b, points)):
             cases.append(replace(base, **{a: float(va), b: float(vb)}))
-    out = []
-    ctx = multiprocessing.get_context("forkserver")
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-        for i, item in enumerate(pool.map(_case, [(c, horizon) for c in cases])):
-            out.append(item)
-            if progress is not None:
-                progress(i + 1, len(cases))
-    return out
+    return cases
+
+
+def calibration_map(pairs=PAIRS, points: int = 7, base: Unknowns = NOMINAL,
+                    horizon: float = HORIZON, seeds: int = SEEDS) -> list:
+    """Every case of ``map_cases``: a list of (unknowns as a dict, ``outcomes``' result)."""
+    cases = map_cases(pairs, points, base)
+    return [(asdict(u), r) for u, r in zip(cases, outcomes(cases, horizon, seeds),
+                                            strict=True)]

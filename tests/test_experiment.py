@@ -2,14 +2,15 @@
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 from scipy.signal import lsim
 
 from cranedrake import params
 from cranedrake.carpal_wrist import inverse_kinematics
-from cranedrake.builders import build_scale_experiment, simulator_config
+from cranedrake.experiment_model import CALIBRATED
+from cranedrake.builders import EXPERIMENT_CONFIG, build_scale_experiment, simulator_config
 from cranedrake.kinematics import (boom_clearance, boom_line_side, cargo_position, pivot_motion,
                                    tip_motion)
 from cranedrake.rotation import rotation_matrix
@@ -274,3 +275,41 @@ def test_the_computed_torque_drive_on_the_experiment_s_sensors():
     with pytest.raises(ValueError, match="drive must be pid or computed_torque"):
         build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
                                drive="magic")
+
+
+def test_the_computer_s_pid_is_discrete_at_its_loop():
+    """With the computer's held command, everything the PID reads (the law's reference from
+    the delay line and the sampled tilt sensor, the encoders) is held between loops, so its
+    integral advances by exactly T e_k each loop of T = 5 ms, and its command is computed and
+    held once a loop: the continuous integrator is the computer's discrete sum (a forward
+    rectangle), to round-off."""
+    handles = build_scale_experiment(CALIBRATED.crane(), params.scale_model_resonant_motion(),
+                                     params.SCALE_CONTROL, CALIBRATED.sensors(),
+                                     CALIBRATED.servo())
+    sim = Simulator(handles.diagram, handles.initial_context())
+    ApplySimulatorConfig(EXPERIMENT_CONFIG, sim)
+    sim.Initialize()
+    pid, T = handles.pid, handles.sensors.control_period
+    pid_context = pid.GetMyContextFromRoot(sim.get_context())
+
+    def integral():
+        return pid_context.get_continuous_state_vector().GetAtIndex(0)
+
+    def error():
+        desired = pid.get_input_port_desired_state().Eval(pid_context)
+        measured = pid.get_input_port_estimated_state().Eval(pid_context)
+        return desired[0] - measured[0]
+
+    steps = []
+    for k in range(1, 41):  # 0.2 s: the reference moves with the law and the noisy tilt
+        z0 = integral()
+        sim.AdvanceTo(k * T - 4e-3)  # inside the loop: this loop's held error
+        e, z_mid = error(), integral()
+        sim.AdvanceTo(k * T - 2e-3)
+        assert error() == e  # held within the loop
+        sim.AdvanceTo(k * T)
+        steps.append((integral() - z0, T * e, z_mid - z0))
+    change, expected, partial = np.array(steps).T
+    assert np.ptp(expected) > 0  # the error changes from loop to loop
+    np.testing.assert_allclose(change, expected, rtol=0, atol=1e-17)
+    np.testing.assert_allclose(partial, expected / 5, rtol=0, atol=1e-17)

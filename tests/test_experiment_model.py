@@ -1,12 +1,15 @@
-"""The experiment model's calibration machinery (the runs themselves: test_experiment.py and
-the reproduce entry)."""
+"""The experiment model's calibration machinery (the runs themselves: test_experiment.py,
+test_batch_experiment.py and the reproduce entry)."""
 
 import math
+from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from cranedrake import experiment_model as em
-from cranedrake.kinematics import UnreachableTipTarget
+from cranedrake import params
+from cranedrake.batch_experiment import run_experiment_lanes
 
 
 def test_reproduces_means_both_numbers_within_the_tolerance():
@@ -16,21 +19,40 @@ def test_reproduces_means_both_numbers_within_the_tolerance():
     assert not em.reproduces(dict(good, peak_rad=math.nan))
 
 
-def test_a_case_beyond_reach_is_an_outcome_not_a_crash(monkeypatch):
-    def unreachable(*args, **kwargs):
-        raise UnreachableTipTarget("beyond reach")
-
-    monkeypatch.setattr(em, "outcome", unreachable)
-    unknowns, result = em._case((em.NOMINAL, 1.0))
-    assert unknowns == em.NOMINAL.__dict__ and result["unreachable"]
-    assert math.isnan(result["peak_rad"])
-
-
 def test_every_unknown_has_a_range_that_holds_its_nominal_value():
     for name, (lo, hi) in em.RANGES.items():
         assert lo < hi and lo <= getattr(em.NOMINAL, name) <= hi, name
     for a, b in em.PAIRS:
         assert a in em.RANGES and b in em.RANGES
+    assert len(em.ALL_PAIRS) == 15
     sensors = em.Unknowns(tilt_lag=0.0, tilt_noise_deg=0.0).sensors()
     assert sensors.tilt_lag is None and sensors.tilt_noise is None
     assert em.NOMINAL.sensors().breakaway == pytest.approx(2.0 * 1.3)
+
+
+def test_map_cases_walk_each_pair_s_grid_the_others_at_their_base():
+    cases = em.map_cases((("friction", "tilt_lag"),), points=3)
+    assert len(cases) == 9
+    assert [c.friction for c in cases[:3]] == [0.5] * 3
+    assert [c.tilt_lag for c in cases[:3]] == pytest.approx([0.0, 0.15, 0.3])
+    assert {c.servo_pole for c in cases} == {em.NOMINAL.servo_pole}
+    with pytest.raises(params.ParameterError, match="pair"):
+        em.map_cases((("friction", "friction"),))
+
+
+def test_outcomes_are_the_means_and_spreads_over_the_seeds():
+    """A case's outcome is the mean and standard deviation over its seeds of the lanes' own
+    numbers; a noise-free case has no spread; cases with another tilt rate run apart."""
+    noisy = em.Case(em.CALIBRATED)
+    quiet = em.Case(replace(em.CALIBRATED, tilt_noise_deg=0.0))
+    fast = em.Case(em.CALIBRATED, em.CALIBRATED.sensors(tilt_sample_rate=100.0))
+    got = em.outcomes([noisy, quiet, fast], horizon=2.0, seeds=3)
+    lanes = run_experiment_lanes(noisy.lanes(3), params.scale_model_resonant_motion(), 2.0)
+    peaks = lanes.stats[:, 0]
+    assert len(set(peaks)) == 3  # three noise realisations
+    assert got[0]["peak_rad"] == pytest.approx(np.mean(peaks), rel=1e-12)
+    assert got[0]["peak_rad_sd"] == pytest.approx(np.std(peaks), rel=1e-12)
+    assert got[1]["peak_rad_sd"] == 0.0 and got[1]["strikes"] == got[1]["unreachable"] == 0
+    assert got[2]["peak_rad"] != got[0]["peak_rad"]
+    with pytest.raises(params.ParameterError, match="seeds"):
+        em.outcomes([noisy], seeds=0)

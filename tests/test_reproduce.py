@@ -41,11 +41,13 @@ REQUIRED = {
                 "outplane_reduction_pct", "slew_residual_swing_uncontrolled_rad",
                 "slew_residual_swing_controlled_rad", "linear_plane_coupling",
                 "slew_crosscheck_max_root_err_per_s"],
-    "experiment_model": ["peak_controlled_rad", "boom_pp_rad", "boom_pp_steady_rad",
+    "experiment_model": ["peak_controlled_rad", "peak_controlled_sd_rad", "boom_pp_rad",
+                         "boom_pp_steady_rad", "map_cases", "map_reproducing_cases",
                          "study_faster_tilt_sensor_peak_rad", "study_better_motor_peak_rad",
                          "study_finer_encoders_peak_rad"],
     "computed_torque": ["tacs_peak_reduction_pct", "tacs_peak_reduction_pct_pid",
-                        "scale_noisy_peak_rad", "scale_noisy_peak_rad_pid"],
+                        "scale_noisy_peak_rad", "scale_noisy_peak_rad_pid",
+                        "sensor_sweep_better_fraction"],
     "operability": ["pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg",
                     "limiting_hs_tp10_uncontrolled_m", "limiting_hs_tp10_designed_m",
                     "linear_vs_nonlinear_rel_diff", "study_wall_s"],
@@ -71,6 +73,9 @@ def test_summary_has_every_key_and_horizon(reproduced):
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
     assert (out / "animation_crane3d_controlled.html").stat().st_size > 100_000
     assert (out / "crane3d.png").exists() and (out / "crane3d_slew_chart.png").exists()
+    report = (out / "report.html").read_text()
+    for picture in ("experiment_calibration_map.png", "computed_torque_sensor_quality.png"):
+        assert (out / picture).stat().st_size > 10_000 and f'src="{picture}"' in report
 
 
 def test_figures_agree_with_independent_computations(reproduced):

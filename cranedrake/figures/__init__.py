@@ -39,7 +39,7 @@ FIGURES = {
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"scale_experiment": 120, "experiment_model": 100, "operability": 60, "crane3d_cases": 115, "crane3d_checks": 90, "seas": 80,
+COST = {"scale_experiment": 120, "experiment_model": 80, "operability": 60, "crane3d_cases": 115, "crane3d_checks": 90, "seas": 80,
         "fig6_5": 20, "fig6_7": 15,
         "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 
