@@ -25,6 +25,7 @@ heading (``twist_error``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,6 +34,7 @@ from ._scalar import value_of as _value
 from .params import CarpalWrist
 
 AZIMUTHS = np.radians([0.0, 120.0, 240.0])
+_COS, _SIN = tuple(np.cos(AZIMUTHS)), tuple(np.sin(AZIMUTHS))
 
 
 class OutsideWorkspace(ValueError):
@@ -82,10 +84,15 @@ def inverse_kinematics(deck_normal, plunge, wrist: CarpalWrist):
 
 
 def midjoints(leg_angles, wrist: CarpalWrist) -> np.ndarray:
-    """The three midjoints (rows) in B for basal leg angles."""
-    P, e = basal_geometry(wrist)
-    a = np.asarray(leg_angles, dtype=float)
-    return P + wrist.leg_length * (np.cos(a)[:, None] * e + np.sin(a)[:, None] * np.array([0, 0, 1.0]))
+    """The three midjoints (rows) in B for basal leg angles: b e_i + l (cos a_i e_i +
+    sin a_i b3)."""
+    b, length = wrist.base_length, wrist.leg_length
+    rows = []
+    for i in range(3):
+        a = float(leg_angles[i])
+        r = b + length * math.cos(a)
+        rows.append((r * _COS[i], r * _SIN[i], length * math.sin(a)))
+    return np.array(rows)
 
 
 @dataclass
@@ -103,22 +110,34 @@ class DeckPose:
 
 
 def deck_rotation(deck_normal) -> np.ndarray:
-    """The deck's axes (columns) that the mirror symmetry gives for a deck normal."""
+    """The deck's axes (columns) that the mirror symmetry gives for a deck normal:
+    (I - 2 n n^T) diag(1, 1, -1), n the midplane's normal (floats; written out, since the
+    platform's deck motion calls it three times a millisecond)."""
     n = midplane_normal(np.asarray(deck_normal, dtype=float))
-    return (np.eye(3) - 2.0 * np.outer(n, n)) @ np.diag([1.0, 1.0, -1.0])
+    n0, n1, n2 = float(n[0]), float(n[1]), float(n[2])
+    return np.array([[1.0 - 2.0 * n0 * n0, -2.0 * n0 * n1, 2.0 * n0 * n2],
+                     [-2.0 * n1 * n0, 1.0 - 2.0 * n1 * n1, 2.0 * n1 * n2],
+                     [-2.0 * n2 * n0, -2.0 * n2 * n1, -(1.0 - 2.0 * n2 * n2)]])
 
 
 def forward_kinematics_midplane(leg_angles, wrist: CarpalWrist) -> DeckPose:
-    """Closed-form forward kinematics: the midplane through the three midjoints."""
+    """Closed-form forward kinematics: the midplane through the three midjoints (those of
+    ``midjoints``), its normal n (upward), the deck's normal d3 = 2 n n_z - b3 and plunge
+    p = m_1 . n / n_z (floats, written out: the platform's deck motion calls it three times a
+    millisecond)."""
     m = midjoints(leg_angles, wrist)
-    n = np.cross(m[1] - m[0], m[2] - m[0])
-    n /= np.linalg.norm(n)
-    if n[2] < 0:
-        n = -n
-    d3 = 2.0 * n * n[2] - np.array([0.0, 0.0, 1.0])
-    plunge = float(m[0] @ n / n[2])
-    return DeckPose(rotation=deck_rotation(d3), origin=plunge * (np.array([0, 0, 1.0]) + d3),
-                    plunge=plunge, distal_leg_angles=np.asarray(leg_angles, float).copy())
+    ux, uy, uz = m[1, 0] - m[0, 0], m[1, 1] - m[0, 1], m[1, 2] - m[0, 2]
+    vx, vy, vz = m[2, 0] - m[0, 0], m[2, 1] - m[0, 1], m[2, 2] - m[0, 2]
+    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx  # (m2 - m1) x (m3 - m1)
+    size = math.sqrt(nx * nx + ny * ny + nz * nz)
+    if nz < 0:
+        size = -size
+    nx, ny, nz = nx / size, ny / size, nz / size
+    d3 = (2.0 * nx * nz, 2.0 * ny * nz, 2.0 * nz * nz - 1.0)
+    plunge = float((m[0, 0] * nx + m[0, 1] * ny + m[0, 2] * nz) / nz)
+    return DeckPose(rotation=deck_rotation(d3),
+                    origin=np.array([plunge * d3[0], plunge * d3[1], plunge * (1.0 + d3[2])]),
+                    plunge=plunge, distal_leg_angles=np.array(leg_angles, dtype=float))
 
 
 def _rotvec_to_matrix(v):

@@ -31,7 +31,7 @@ from ..experiment_model import (CALIBRATED, PAIRS, TARGET_BOOM_PP, TARGET_PEAK,
 from ..metrics import peak
 from ._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
-MAP_POINTS = 9  # per unknown and pair
+MAP_POINTS = 7  # per unknown and pair
 #: The sensor-quality sweep for computed torque: the tilt sensor's noise [deg] and lag [s].
 SWEEP_NOISE_DEG = np.linspace(0.0, 0.1, 6)
 SWEEP_LAG = np.array([0.0, 0.1, 0.2, 0.3])
