@@ -29,8 +29,9 @@ The runs are the experiment's lanes (``batch_experiment``: the diagram's own fun
 compiled; 0.01 s a run against the diagram's 17 s), so every case is run on ``SEEDS`` noise
 realisations and its outcome is their mean, with the spread beside it. The spread is real: the
 tilt sensor's noise is a random process, and this quantized, stick-slip loop is sensitive even
-to round-off (a 1e-15 rad change of the start moves the 30 s peak by +-2.5 %; sixteen noise
-seeds of the calibrated model give 0.076 +- 0.012 rad). One run of the experiment is one draw.
+to round-off (measured on the calibrated model: starts 1e-15 to 1e-10 rad apart give 30 s
+peaks of 0.068-0.085 rad; sixteen noise seeds give 0.078 +- 0.015 rad,
+``analysis/benchmark_experiment_lanes.py``). One run of the experiment is one draw.
 """
 
 from __future__ import annotations
@@ -97,18 +98,18 @@ RANGES = {"friction": (0.5, 4.0), "breakaway_ratio": (1.0, 2.0), "servo_pole": (
 #:
 #: * the tilt sensor's noise at the top of its range (0.1 deg a reading), with a sluggish
 #:   sensor (lag 0.1-0.3 s), the nominal servo and any breakaway, or a smaller friction
-#:   (0.5-1.8 N m: friction damps the noise-driven motion). Peak 0.07-0.09 rad, boom
-#:   0.15-0.17 rad peak-to-peak, the seeds' spread 0.01-0.04 rad;
-#: * a stiff servo (7-8 w0) with the nominal 30-40 Hz torque lag, at the nominal noise: its
-#:   own loop at the edge of stability, a limit cycle. Boom 0.16-0.21 rad peak-to-peak, above
-#:   the experiment's, the seeds' spread up to the peak itself (0.11 +- 0.08 rad); stiffer, or
+#:   (0.5-1.8 N m: friction damps the noise-driven motion). Peak 0.07-0.12 rad, boom
+#:   0.15-0.22 rad peak-to-peak, the seeds' spread 0.01-0.04 rad;
+#: * a stiff servo (6.5-8 w0) with the nominal 17-40 Hz torque lag, at the nominal noise:
+#:   its own loop at the edge of stability. Boom 0.15-0.25 rad peak-to-peak, mostly above the
+#:   experiment's, the seeds' spread up to the peak itself (0.087 +- 0.093 rad); stiffer, or
 #:   with a slower torque, it loses the swing.
 #:
 #: Friction alone, at the nominal noise, moves the peak by under 0.003 rad: ruled out. The
-#: calibration is the first family at the lag's top (0.082 +- 0.012 rad, 0.149 rad): the
+#: calibration is the first family at the lag's top (0.080 +- 0.007 rad, 0.149 rad): the
 #: thesis designed the servo "similar to" the platform's by root locus, not at its stability
 #: limit, and its conclusions name the 20 samples/s tilt sensor and "low resolution and noise".
-#: The peak stays 18 % short of 0.10 rad, the spread over seeds the size of that gap.
+#: The peak stays 20 % short of 0.10 rad; single seeds reach it (0.06-0.12 rad).
 CALIBRATED = replace(NOMINAL, tilt_lag=0.3, tilt_noise_deg=0.1)
 #: The pairs mapped by default: each kind of unknown with its own kind (the friction's two
 #: levels, the tilt sensor's lag and noise, the servo's stiffness and bandwidth), and the
