@@ -56,3 +56,9 @@ def fixed_boom_cable_angle(crane, motion, t_eval):
                     atol=1e-13, t_eval=t_eval, max_step=0.5)
     assert sol.success
     return sol.y[0]
+
+
+def pytest_collection_modifyitems(config, items):
+    """The end-to-end reproduce first: with the suite on two workers (pyproject's addopts),
+    its five minutes then run beside every other file instead of after them."""
+    items.sort(key=lambda item: item.nodeid.split("::")[0] != "tests/test_reproduce.py")
