@@ -41,8 +41,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from .batch import HAVE_NUMBA, check_steps
-from . import params
-from .builders.experiment import (EXPERIMENT_CONFIG, STICK_BAND, AddPlatformDeck,
+from .builders.experiment import (CLEARANCE, EXPERIMENT_CONFIG, STICK_BAND, AddPlatformDeck,
                                   build_scale_experiment)
 from .kinematics import (boom_clearance, boom_line_side, cargo_position,
                          feedback_boom_reference, pivot_motion, tip_motion)
@@ -127,23 +126,24 @@ def deck_record(motion, horizon: float, crane: Crane, periods=()) -> np.ndarray:
 _NOISES: dict = {}
 
 
-def noise_record(lane: ExperimentLane, horizon: float) -> np.ndarray:
+def noise_record(lane: ExperimentLane, motion, horizon: float) -> np.ndarray:
     """The tilt sensor's unit noise at each of its readings from 0 to ``horizon``, as the
     lane's experiment diagram, seeded with ``sensors.noise_seed``, reads it (zeros without
     noise). Its ``RandomSource`` starts from the seeded diagram's own state (the diagram
     hands out its generator's draws to its systems in order), and draws in an unrestricted
     update, which Drake applies before the discrete ones: the reading at m T sees the sample
-    drawn then. Kept per seed and rate in this process."""
+    drawn then. Kept in this process per seed and rate, per motion and whether the sensor lags
+    (what comes before the noise source in the diagram)."""
     s = lane.sensors
     period = 1.0 / s.tilt_sample_rate
     readings = int(math.floor(horizon / period + 1e-9)) + 1
     if s.tilt_noise is None:
         return np.zeros(readings)
-    key = (s.noise_seed, s.tilt_sample_rate)
+    key = (s.noise_seed, s.tilt_sample_rate, motion, s.tilt_lag is None)
     if key in _NOISES and _NOISES[key].size >= readings:
         return _NOISES[key][:readings]
-    handles = build_scale_experiment(lane.crane, params.scale_model_resonant_motion(),
-                                     lane.feedback, s, lane.servo, drive=lane.drive)
+    handles = build_scale_experiment(lane.crane, motion, lane.feedback, s, lane.servo,
+                                     drive=lane.drive)
     source = handles.diagram.GetSubsystemByName("tilt_noise")
     context = source.CreateDefaultContext()
     context.SetStateAndParametersFrom(source.GetMyContextFromRoot(handles.initial_context()))
@@ -162,8 +162,8 @@ def noise_record(lane: ExperimentLane, horizon: float) -> np.ndarray:
  _COULOMB, _BAND, _RESOLUTION, _TILT_LAG, _TILT_NOISE, _CLEARANCE, _CONTROL_PERIOD,
  _TILT_PERIOD, _BETA0, _BETA_DOT0, _Z0, _HOLD0, _TORQUE0, _QB0, _QC0, _THETA0) = range(28)
 _PARAMETERS = 28
-# Integer columns: the delay line's N, the loop's and the tilt sensor's steps, the drive.
-_N, _LOOP_STEPS, _TILT_STEPS, _COMPUTED_TORQUE = range(4)
+# Integer columns: the delay line's N, the drive (1: computed torque).
+_N, _COMPUTED_TORQUE = range(2)
 
 
 def _numbers(a, lane):
@@ -428,7 +428,7 @@ def prepare(lanes) -> dict:
     require(len(lanes) > 0, "lanes", "at least one ExperimentLane", lanes, "lanes")
     n = len(lanes)
     plant, ct = np.zeros((n, 9)), np.zeros((n, 9))
-    par, ints = np.zeros((n, _PARAMETERS)), np.zeros((n, 4), dtype=np.int64)
+    par, ints = np.zeros((n, _PARAMETERS)), np.zeros((n, 2), dtype=np.int64)
     for i, lane in enumerate(lanes):
         _check_lane(lane, i)
         crane, s, servo, fb = lane.crane, lane.sensors, lane.servo, lane.feedback
@@ -465,14 +465,8 @@ def prepare(lanes) -> dict:
         row[_Z0] = 0.0 if lane.drive == "computed_torque" else (torque / g) / row[_KI]
         row[_QB0] = quantize(beta0, s.encoder_resolution)
         row[_QC0] = quantize(lane.theta0 - beta0, s.encoder_resolution)
-        ints[i] = (fb.delay_steps, int(round(s.control_period / STEP)),
-                   int(round(1.0 / s.tilt_sample_rate / STEP)), lane.drive == "computed_torque")
+        ints[i] = (fb.delay_steps, lane.drive == "computed_torque")
     return dict(plant=plant, ct=ct, par=par, ints=ints)
-
-
-#: The cargo strikes the boom within this of its centre line [m] (``build_scale_experiment``'s
-#: default clearance: 2 in of cargo half-height + 1 in of boom half-width).
-CLEARANCE = 0.076
 
 
 @dataclass
@@ -513,7 +507,7 @@ def run_experiment_lanes(lanes, motion, horizon: float, history_every: int = 0,
     require(len(periods) == 1, "lanes' sensors", "one loop period and one tilt sample rate "
             "(the lanes share the platform's record)", sorted(periods), "sensors")
     deck = deck_record(motion, horizon, lanes[0].crane, (*periods.pop(), LOG_PERIOD))
-    noises = [noise_record(lane, horizon) for lane in lanes]
+    noises = [noise_record(lane, motion, horizon) for lane in lanes]
     width = max(len(v) for v in noises)
     noise = np.zeros((len(lanes), width))
     for i, v in enumerate(noises):

@@ -26,7 +26,7 @@ given over the whole run and over its second half (the steady state): the thesis
 say which it measured.
 
 The runs are the experiment's lanes (``batch_experiment``: the diagram's own functions,
-compiled; 0.01 s a run against the diagram's 17 s), so every case is run on ``SEEDS`` noise
+compiled; 0.006 s a run against the diagram's 13 s), so every case is run on ``SEEDS`` noise
 realisations and its outcome is their mean, with the spread beside it. The spread is real: the
 tilt sensor's noise is a random process, and this quantized, stick-slip loop is sensitive even
 to round-off (measured on the calibrated model: starts 1e-15 to 1e-10 rad apart give 30 s
@@ -143,7 +143,7 @@ def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None,
 
 
 #: Noise realisations per case (seeds 0 ... SEEDS - 1); the standard error of a mean peak is
-#: then about 0.012 / sqrt(8) = 0.004 rad (module docstring).
+#: then about 0.015 / sqrt(8) = 0.005 rad on the calibrated model (module docstring).
 SEEDS = 8
 
 
@@ -183,7 +183,8 @@ def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
         batch = run_experiment_lanes(lanes, motion, horizon)
         for j, i in enumerate(members):
             stats = batch.stats[j * seeds:(j + 1) * seeds]
-            good = np.isfinite(stats[:, 0]) & ~np.isfinite(stats[:, 4])
+            struck = np.isfinite(stats[:, STATISTICS.index("strike_time_s")])
+            good = np.isfinite(stats[:, 0]) & ~struck
             res = {}
             for k, name in enumerate(STATISTICS):
                 if name == "strike_time_s":
@@ -191,7 +192,7 @@ def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
                 column = stats[good, k]
                 res[name] = float(np.mean(column)) if column.size else math.nan
                 res[f"{name}_sd"] = float(np.std(column)) if column.size else math.nan
-            res["strikes"] = int(np.sum(np.isfinite(stats[:, 4])))
+            res["strikes"] = int(np.sum(struck))
             res["unreachable"] = int(np.sum(~np.isfinite(stats[:, 0])))
             out[i] = res
     return out

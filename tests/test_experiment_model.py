@@ -56,3 +56,17 @@ def test_outcomes_are_the_means_and_spreads_over_the_seeds():
     assert got[2]["peak_rad"] != got[0]["peak_rad"]
     with pytest.raises(params.ParameterError, match="seeds"):
         em.outcomes([noisy], seeds=0)
+
+
+def test_one_case_on_the_diagram_is_the_lane_s():
+    """``outcome`` (the experiment diagram itself) and the case's first seed on the
+    interpreted lane give the same numbers (the lanes are the diagram bit for bit)."""
+    case = em.Case(em.CALIBRATED)
+    lane = run_experiment_lanes(case.lanes(1), params.scale_model_resonant_motion(), 2.0,
+                                compiled=False).outcome(0)
+    diagram = em.outcome(em.CALIBRATED, 2.0)
+    for key, value in diagram.items():
+        if value is None:
+            assert lane[key] is None, key
+        else:
+            assert lane[key] == pytest.approx(value, abs=1e-15), key

@@ -47,7 +47,7 @@ REQUIRED = {
                          "study_finer_encoders_peak_rad"],
     "computed_torque": ["tacs_peak_reduction_pct", "tacs_peak_reduction_pct_pid",
                         "scale_noisy_peak_rad", "scale_noisy_peak_rad_pid",
-                        "sensor_sweep_better_fraction"],
+                        "sensor_sweep_better_fraction", "sensor_sweep_better_from_noise_deg"],
     "operability": ["pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg",
                     "limiting_hs_tp10_uncontrolled_m", "limiting_hs_tp10_designed_m",
                     "linear_vs_nonlinear_rel_diff", "study_wall_s"],

@@ -35,6 +35,9 @@ STICK_BAND = 1e-4
 #: Fixed-step RK2 at the platform's 1 ms control period: the sampled sensors and the platform
 #: loop bound the step anyway (``tests/test_experiment.py`` compares it with RK3).
 EXPERIMENT_CONFIG = simulator_config("runge_kutta2", 1e-3, None)
+#: The cargo strikes the boom when its centre comes this close to the boom's centre line [m]:
+#: 2 in of cargo half-height + 1 in of boom half-width.
+CLEARANCE = 0.076
 
 
 @dataclass
@@ -130,7 +133,7 @@ def AddPlatformDeck(builder: DiagramBuilder, motion, boom: Boom,
 
 def build_scale_experiment(crane: Crane, motion,
                            feedback: DelayedFeedback | None = None, sensors: Sensors | None = None,
-                           servo: BoomServo = SCALE_SERVO, clearance: float = 0.076,
+                           servo: BoomServo = SCALE_SERVO, clearance: float = CLEARANCE,
                            log_period: float = 0.005, platform_period: float = 1e-3,
                            drive: str = "pid") -> ExperimentDiagram:
     """The 1/24 scale crane on the ship-motion platform, with the experiment's sensors.
@@ -152,7 +155,7 @@ def build_scale_experiment(crane: Crane, motion,
     acts between the servo and the boom.
 
     ``clearance``: the cargo strikes the boom when its centre comes this close to the boom's
-    centre line (default 2 in of cargo half-height + 1 in of boom half-width).
+    centre line (default ``CLEARANCE``).
 
     Logged signals: the cable (theta, ...), the boom (beta, beta_dot), the deck's roll, heave
     and sway with their rates, the measured cable signal and roll, the PID's command [V], the

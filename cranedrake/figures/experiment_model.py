@@ -139,7 +139,8 @@ def run(out="results") -> FigureResult:
     cases = calibration_map(PAIRS, MAP_POINTS)
     save_figure(map_figure(cases, PAIRS, MAP_POINTS), out, "experiment_calibration_map", fr,
                 map_arrays(cases))
-    friction = [r["peak_rad"] for u, r in cases[:MAP_POINTS * MAP_POINTS]]
+    block = PAIRS.index(("friction", "breakaway_ratio")) * MAP_POINTS * MAP_POINTS
+    friction = [r["peak_rad"] for _, r in cases[block:block + MAP_POINTS * MAP_POINTS]]
     fr.rows += [
         Row("map_cases", float(len(cases)), "", note=f"{len(PAIRS)} pairs of {MAP_POINTS} x "
             f"{MAP_POINTS}, each the mean of its noise seeds"),
@@ -187,13 +188,17 @@ def run(out="results") -> FigureResult:
                  "ct_peak_rad": ct})
     lag_row = int(np.argmin(np.abs(SWEEP_LAG - CALIBRATED.tilt_lag)))
     better = ct[lag_row] < pid[lag_row]
+    # The noise from which on (every noisier sensor too) computed torque is better.
+    worse = np.flatnonzero(~better)
+    start = 0 if worse.size == 0 else worse[-1] + 1
     noisy_ct = got[-1]
     fr.rows += [
         Row("sweep_ct_better_fraction", float(np.mean(ct < pid)), "",
             note="of the tilt noise x lag grid where computed torque's mean peak is lower"),
-        Row("sweep_ct_better_max_noise_deg",
-            float(SWEEP_NOISE_DEG[better].max()) if better.any() else None, "deg",
-            note=f"largest noise at which it is, at the calibrated lag {CALIBRATED.tilt_lag} s"),
+        Row("sweep_ct_better_from_noise_deg",
+            float(SWEEP_NOISE_DEG[start]) if start < SWEEP_NOISE_DEG.size else None, "deg",
+            note="the tilt noise from which on computed torque is better, at the calibrated "
+            f"lag {CALIBRATED.tilt_lag} s (None: nowhere on the grid)"),
     ]
     # Fig 6.5's T-ACS run on ideal sensors, both drives.
     crane, law = params.tacs1(), params.TACS_CONTROL
@@ -219,7 +224,7 @@ def computed_torque_rows(result: FigureResult) -> FigureResult:
             "ct_scale_noisy_peak_rad": "scale_noisy_peak_rad",
             "pid_scale_noisy_peak_rad": "scale_noisy_peak_rad_pid",
             "sweep_ct_better_fraction": "sensor_sweep_better_fraction",
-            "sweep_ct_better_max_noise_deg": "sensor_sweep_better_max_noise_deg"}
+            "sweep_ct_better_from_noise_deg": "sensor_sweep_better_from_noise_deg"}
     out = FigureResult("computed_torque", "the computed-torque boom drive (eq 5.15)", None)
     out.rows = [Row(keys[r.key], r.computed, r.unit, r.thesis, r.note) for r in result.rows
                 if r.key in keys]
