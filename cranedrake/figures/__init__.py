@@ -24,7 +24,7 @@ FIGURES = {
     "fig4_5_to_4_7": "cranedrake.figures.fig4_5_to_4_7",
     "fig4_9": "cranedrake.figures.fig4_9",
     "fig6_3": "cranedrake.figures.fig6_3",
-    "fig6_5": "cranedrake.figures.fig6_5",
+    "fig6_5": "cranedrake.figures.fig6_5:entries",
     "fig6_7": "cranedrake.figures.fig6_7",
     "scale_experiment": "cranedrake.figures.scale_experiment",  # Figs 6.4, 6.6, sensor study
     "seas": "cranedrake.figures.seas_ss4",  # beyond the thesis: sea state 4 on tacs1_proxy
@@ -39,8 +39,8 @@ FIGURES = {
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"scale_experiment": 120, "experiment_model": 80, "operability": 60, "crane3d_cases": 115, "crane3d_checks": 90, "seas": 80,
-        "fig6_5": 20, "fig6_7": 15,
+COST = {"scale_experiment": 120, "experiment_model": 60, "operability": 60, "crane3d_cases": 115, "crane3d_checks": 90, "seas": 80,
+        "fig6_5": 40, "fig6_7": 15,
         "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
 
 

@@ -12,9 +12,9 @@ tilt sensor's noise, run on the experiment's lanes (``batch_experiment``), with 
 * Fig 6.6's sensor study re-run on it: which single improvement helps the experiment most, a
   faster tilt sensor (100 samples/s, a fifth of the lag), a better motor (a quarter of the
   friction, no breakaway above it) or finer encoders (ten times the counts).
-* The computed-torque drive: Fig 6.5's T-ACS run on ideal sensors (the peak reduction beside
-  the PID's); the scale model on the calibrated sensors beside the PID; and how good the tilt
-  sensor must be for it to beat the PID (its noise and lag swept, the encoders as calibrated).
+* The computed-torque drive (on Fig 6.5's T-ACS run with ideal sensors: ``figures.fig6_5``):
+  the scale model on the calibrated sensors beside the PID, and how good the tilt sensor must
+  be for it to beat the PID (its noise and lag swept, the encoders as calibrated).
 """
 
 from __future__ import annotations
@@ -24,11 +24,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .. import params
-from ..builders import BoomDrive, build_crane_diagram
 from ..experiment_model import (CALIBRATED, PAIRS, TARGET_BOOM_PP, TARGET_PEAK,
                                 TOLERANCE, Case, calibration_map, grid, outcomes, reproduces)
-from ..metrics import peak
 from ._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
 MAP_POINTS = 7  # per unknown and pair
@@ -200,16 +197,7 @@ def run(out="results") -> FigureResult:
             note="the tilt noise from which on computed torque is better, at the calibrated "
             f"lag {CALIBRATED.tilt_lag} s (None: nowhere on the grid)"),
     ]
-    # Fig 6.5's T-ACS run on ideal sensors, both drives.
-    crane, law = params.tacs1(), params.TACS_CONTROL
-    sea = params.tacs1_resonant_motion(crane)
-    unc = peak(build_crane_diagram(crane, sea, None, BoomDrive.FIXED).simulate(600.0).theta)
-    reduction = {d: 100.0 * (1 - peak(build_crane_diagram(crane, sea, law, d).simulate(
-        600.0).theta) / unc) for d in (BoomDrive.PID, BoomDrive.COMPUTED_TORQUE)}
     fr.rows += [
-        Row("ct_tacs_peak_reduction_pct", reduction[BoomDrive.COMPUTED_TORQUE], "%",
-            note="Fig 6.5's 600 s, ideal sensors"),
-        Row("pid_tacs_peak_reduction_pct", reduction[BoomDrive.PID], "%", thesis=98.8),
         Row("ct_scale_noisy_peak_rad", noisy_ct["peak_rad"], "rad",
             note="computed torque on the calibrated model's sensors, mean of the seeds"),
         Row("pid_scale_noisy_peak_rad", cal["peak_rad"], "rad", note="the PID there"),
@@ -218,10 +206,9 @@ def run(out="results") -> FigureResult:
 
 
 def computed_torque_rows(result: FigureResult) -> FigureResult:
-    """The computed-torque rows under their own summary key ``computed_torque``."""
-    keys = {"ct_tacs_peak_reduction_pct": "tacs_peak_reduction_pct",
-            "pid_tacs_peak_reduction_pct": "tacs_peak_reduction_pct_pid",
-            "ct_scale_noisy_peak_rad": "scale_noisy_peak_rad",
+    """The computed-torque rows under their own summary key ``computed_torque`` (merged with
+    the T-ACS rows of ``figures.fig6_5``)."""
+    keys = {"ct_scale_noisy_peak_rad": "scale_noisy_peak_rad",
             "pid_scale_noisy_peak_rad": "scale_noisy_peak_rad_pid",
             "sweep_ct_better_fraction": "sensor_sweep_better_fraction",
             "sweep_ct_better_from_noise_deg": "sensor_sweep_better_from_noise_deg"}

@@ -11,6 +11,10 @@ still (theta = 0 solves the equations when the tip is held), so the ideal-boom r
 root; in the resonant sea the heave at twice the pendulum's frequency pumps it
 parametrically and it decays more slowly. The boom's motion is split into the part that
 cancels the roll and the rest.
+
+The same run with the thesis's other boom drive, computed torque (eq 5.15,
+``BoomDrive.COMPUTED_TORQUE``), on the same ideal sensors, is reported under
+``computed_torque`` (``entries``) beside the PID's.
 """
 
 from __future__ import annotations
@@ -45,6 +49,8 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
         "controlled_ideal_boom": ideal.simulate(horizon, theta0=SEED),
         "ideal_boom_still_ship": build_crane_diagram(crane, ShipMotion(), law, BoomDrive.IDEAL)
         .simulate(horizon, theta0=SEED),
+        "controlled_computed_torque": build_crane_diagram(
+            crane, motion, law, BoomDrive.COMPUTED_TORQUE).simulate(horizon),
     }
     p_unc = peak(runs["uncontrolled"].theta)
     p_con = peak(runs["controlled"].theta)
@@ -83,6 +89,9 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
             note="-Re s of the sampled loop (Drake linearization)"),
         Row("peak_boom_torque_MNm", peak(ctl.torque - ctl.torque[0]) / 1e6, "MN m",
             note="largest change from the holding torque"),
+        Row("ct_peak_reduction_pct", reduction_pct(
+            p_unc, peak(runs["controlled_computed_torque"].theta)), "%",
+            note="the boom on computed torque (eq 5.15), ideal sensors"),
     ]
     fig = plot_cable_and_boom(ctl, runs["uncontrolled"],
                               "Fig 6.5: T-ACS crane at the resonant frequencies")
@@ -96,4 +105,19 @@ def run(out="results", horizon: float = HORIZON, animate: bool = True) -> Figure
     return result
 
 
-main = script_main(run, __doc__)
+def entries(out="results") -> list:
+    """The reproduce entry: ``fig6_5``, and the computed-torque drive's peak reduction on this
+    run beside the PID's under ``computed_torque`` (merged with the scale model's rows of
+    ``figures.experiment_model``)."""
+    result = run(out)
+    rows = {r.key: r for r in result.rows}
+    ct = FigureResult("computed_torque", "the computed-torque boom drive (eq 5.15)", None)
+    ct.rows = [Row("tacs_peak_reduction_pct", rows["ct_peak_reduction_pct"].computed, "%",
+                   note="Fig 6.5's 600 s, ideal sensors"),
+               Row("tacs_peak_reduction_pct_pid", rows["peak_reduction_pct"].computed, "%",
+                   thesis=98.8, note="the PID there (fig6_5.peak_reduction_pct)")]
+    result.rows = [r for r in result.rows if r.key != "ct_peak_reduction_pct"]
+    return [result, ct]
+
+
+main = script_main(entries, __doc__)
