@@ -196,8 +196,6 @@ def run(out="results") -> FigureResult:
             float(SWEEP_NOISE_DEG[start]) if start < SWEEP_NOISE_DEG.size else None, "deg",
             note="the tilt noise from which on computed torque is better, at the calibrated "
             f"lag {CALIBRATED.tilt_lag} s (None: nowhere on the grid)"),
-    ]
-    fr.rows += [
         Row("ct_scale_noisy_peak_rad", noisy_ct["peak_rad"], "rad",
             note="computed torque on the calibrated model's sensors, mean of the seeds"),
         Row("pid_scale_noisy_peak_rad", cal["peak_rad"], "rad", note="the PID there"),
