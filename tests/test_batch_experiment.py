@@ -46,7 +46,7 @@ def test_interpreted_lanes_are_the_diagram_bit_for_bit(case):
 def test_compiled_equals_interpreted_until_libm_parts_ways_with_numpy():
     """numba's arccos is the C library's, numpy's its own: they differ in the last bit for
     about one argument in ten, and this quantized, noisy, stick-slip loop amplifies that
-    (measured: the compiled lane leaves the interpreted one by 1e-12 rad after 5 s, by 0.01
+    (measured: the compiled lane leaves the interpreted one by 1e-12 rad after 4.9 s, by 0.017
     rad at 30 s, as the diagram leaves itself for a 1e-15 rad change of theta0). Over 2 s
     they agree to 1e-12; the statistics are the history's."""
     lanes = [_lane(CALIBRATED), _lane(NOMINAL, "computed_torque"),
