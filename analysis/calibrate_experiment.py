@@ -8,7 +8,7 @@ reproduce both of the experiment's numbers and which are ruled out.
 The reproduce entry ``experiment_model`` draws the default map (six pairs, 7 x 7, 8 seeds);
 this script draws any, finer or over every pair of the six unknowns. It runs on the
 experiment's lanes (``cranedrake.batch_experiment``): about 11 s for the platform's record,
-then ~0.005 s a run on two cores (every pair at 9 x 9 with 8 seeds: 9720 runs, about a minute).
+then ~0.005 s a run on two cores (every pair at 9 x 9 with 8 seeds: 9720 runs, 51 s).
 
 Writes <out>/calibration_map.csv, .npz and .png (atomically), and prints the cases that
 reproduce Fig 6.6.

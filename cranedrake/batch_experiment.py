@@ -261,6 +261,7 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
     last_side = 1.0
     unreachable = False
     t = 0.0
+    e = 0.0  # the PID's error (none for computed torque)
     t_deck = t_loop = t_tilt = t_log = 0.0  # the next events' times
     while True:
         if t == t_log:  # the logger's sample (its publish, after the step)
@@ -306,6 +307,7 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
         # The updates due now, each reading the values held before them (the noise's
         # unrestricted update first: the tilt reading sees its new sample).
         r0 = (deck[decks, 0], deck[decks, 1], deck[decks, 2])
+        held_change = t == t_loop or t == t_tilt  # what the PID's error reads changes
         if t == t_loop:
             roll_m = (a, sampled_rate(a, a_prev, tilt_period), 0.0)
             qb_rate = sampled_rate(qb, qb_prev, loop_period)
@@ -341,12 +343,13 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
         if t == t_deck:
             decks += 1
             t_deck = _next_time(t, h)
-        # The held values until the next event, and the PID's error (constant meanwhile).
-        slot = (loops - 1 - n) % (n + 1)
-        roll_m = (a, sampled_rate(a, a_prev, tilt_period), 0.0)
-        ref = feedback_boom_reference((ring[slot, 0], ring[slot, 1], ring[slot, 2]), roll_m,
-                                      q[_X0], q[_KL], p.d, p.phi, p.L)
-        e = 0.0 if use_ct else ref[0] - qb
+        # The PID's error, constant until the loop or the tilt sensor reads again.
+        if held_change and not use_ct:
+            slot = (loops - 1 - n) % (n + 1)
+            roll_m = (a, sampled_rate(a, a_prev, tilt_period), 0.0)
+            ref = feedback_boom_reference((ring[slot, 0], ring[slot, 1], ring[slot, 2]),
+                                          roll_m, q[_X0], q[_KL], p.d, p.phi, p.L)
+            e = ref[0] - qb
         r1 = (deck[decks, 0], deck[decks, 1], deck[decks, 2])
         h1 = (deck[decks, 3], deck[decks, 4], deck[decks, 5])
         s1 = (deck[decks, 6], deck[decks, 7], deck[decks, 8])

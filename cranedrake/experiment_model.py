@@ -26,7 +26,7 @@ given over the whole run and over its second half (the steady state): the thesis
 say which it measured.
 
 The runs are the experiment's lanes (``batch_experiment``: the diagram's own functions,
-compiled; 0.006 s a run against the diagram's 13 s), so every case is run on ``SEEDS`` noise
+compiled; 0.005 s a run against the diagram's 13 s), so every case is run on ``SEEDS`` noise
 realisations and its outcome is their mean, with the spread beside it. The spread is real: the
 tilt sensor's noise is a random process, and this quantized, stick-slip loop is sensitive even
 to round-off (measured on the calibrated model: starts 1e-15 to 1e-10 rad apart give 30 s
