@@ -50,7 +50,7 @@ from .params._checks import require
 from .params.crane import PlanarNumbers
 from .systems.boom_cargo_plant import (boom_cargo_accelerations, holding_torque,
                                        with_reflected_inertia)
-from .systems.computed_torque import POLE_OVER_OMEGA0, computed_torque
+from .systems.computed_torque import computed_torque, computed_torque_gains
 from .systems.friction import holding_torque_now, karnopp_friction
 from .systems.sensors import quantize, sampled_rate
 
@@ -441,14 +441,12 @@ def prepare(lanes) -> dict:
         g = servo.torque_per_volt
         row = par[i]
         row[_X0], row[_KL] = b.nominal_tip_x, fb.gain * crane.cargo.cable_length
-        row[_KP], row[_KI], row[_KD] = crane.pid.kp / g, crane.pid.ki / g, crane.pid.kd / g
+        volts = servo.in_volts(crane.pid)
+        row[_KP], row[_KI], row[_KD] = volts.kp, volts.ki, volts.kd
         row[_G] = g
-        w_c = POLE_OVER_OMEGA0 * crane.cargo.natural_frequency
-        row[_CT_KP], row[_CT_KD] = w_c * w_c, 2.0 * w_c
-        row[_SERVO_TAU] = (0.0 if servo.bandwidth_hz is None
-                           else 1.0 / (2 * np.pi * servo.bandwidth_hz))
-        top = np.inf if servo.max_torque is None else servo.max_torque
-        row[_TORQUE_LO], row[_TORQUE_HI] = (0.0 if servo.pull_only else -top), top
+        row[_CT_KP], row[_CT_KD] = computed_torque_gains(crane)
+        row[_SERVO_TAU] = 0.0 if servo.time_constant is None else servo.time_constant
+        row[_TORQUE_LO], row[_TORQUE_HI] = servo.torque_range
         row[_BREAKAWAY], row[_COULOMB], row[_BAND] = s.breakaway, s.friction, STICK_BAND
         row[_RESOLUTION] = s.encoder_resolution
         row[_TILT_LAG] = 0.0 if s.tilt_lag is None else s.tilt_lag

@@ -96,8 +96,10 @@ def test_the_deck_record_is_the_experiment_diagram_s_deck():
     run = _diagram(lane, 0.3)
     # The logger's roll at t_k is the deck's before that instant's update.
     np.testing.assert_array_equal(run.signals["roll"], deck[::5, 0])
-    assert np.max(np.abs(deck[:, 0])) == pytest.approx(math.radians(1.0) * math.sin(
-        2 * math.pi * 0.5 * 0.3), rel=0.3)
+    # The platform follows its commanded 1 deg roll at 0.5 Hz from home to within a tenth of
+    # the amplitude (measured: 0.0014 rad over the first 0.3 s, its start-up lag).
+    commanded = math.radians(1.0) * np.sin(2 * math.pi * 0.5 * np.arange(301) * be.STEP)
+    assert np.max(np.abs(deck[:, 0] - commanded)) < 0.1 * math.radians(1.0)
 
 
 def test_bad_lanes_are_refused_naming_the_parameter():

@@ -231,7 +231,7 @@ def build_scale_experiment(crane: Crane, motion,
     law, reference = AddBoomReference(builder, crane, feedback, roll_meas)
     delay = None if law is None else AddCableDelay(builder, feedback, cable_meas, law)
     g = servo.torque_per_volt
-    volts = PidGains(crane.pid.kp / g, crane.pid.ki / g, crane.pid.kd / g)
+    volts = servo.in_volts(crane.pid)
     measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))
     builder.Connect(boom_meas, measured2.get_input_port())
     pid = ct = None
@@ -267,15 +267,14 @@ def build_scale_experiment(crane: Crane, motion,
     motor = builder.AddNamedSystem("boom_servo", Gain(g, 1))
     builder.Connect(command, motor.get_input_port())
     torque_port = motor.get_output_port()
-    if servo.bandwidth_hz is not None:
+    if servo.time_constant is not None:
         lag = builder.AddNamedSystem("servo_lag", FirstOrderLowPassFilter(
-            1.0 / (2 * np.pi * servo.bandwidth_hz), 1))
+            servo.time_constant, 1))
         builder.Connect(torque_port, lag.get_input_port())
         torque_port = lag.get_output_port()
     if servo.pull_only or servo.max_torque is not None:
-        top = np.inf if servo.max_torque is None else servo.max_torque
-        clip = builder.AddNamedSystem("servo_torque_range", Saturation(
-            [0.0 if servo.pull_only else -top], [top]))
+        low, high = servo.torque_range
+        clip = builder.AddNamedSystem("servo_torque_range", Saturation([low], [high]))
         builder.Connect(torque_port, clip.get_input_port())
         torque_port = clip.get_output_port()
     rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))

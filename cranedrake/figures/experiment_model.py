@@ -95,7 +95,7 @@ def map_figure(cases: list, pairs, points: int, columns: int = 6):
 def map_arrays(cases: list) -> dict:
     """The map as arrays: each unknown's value and each outcome's, a case a row."""
     names = list(cases[0][0])
-    keys = [k for k in cases[0][1]]
+    keys = list(cases[0][1])
     out = {name: np.array([u[name] for u, _ in cases]) for name in names}
     out.update({k: np.array([r[k] for _, r in cases], dtype=float) for k in keys})
     out["reproduces"] = np.array([reproduces(r) for _, r in cases])
@@ -149,7 +149,11 @@ def run(out="results") -> FigureResult:
         Row("map_friction_span_rad", float(np.nanmax(friction) - np.nanmin(friction)), "rad",
             note="the peak's range over friction x breakaway at the nominal noise"),
     ]
-    cal = outcomes([CALIBRATED])[0]
+    # Fig 6.6's sensor study on the calibrated model (its first case: as calibrated).
+    study_cases = improvements()
+    study = dict(zip(study_cases, outcomes([Case(CALIBRATED, s) for s in study_cases.values()]),
+                     strict=True))
+    cal = study["as_calibrated"]
     fr.rows += [
         Row("peak_controlled_rad", cal["peak_rad"], "rad", thesis=TARGET_PEAK,
             note="calibrated model, Fig 6.6's 30 s, mean of the seeds"),
@@ -163,9 +167,6 @@ def run(out="results") -> FigureResult:
     for name, value in CALIBRATED.__dict__.items():
         fr.rows.append(Row(f"calibrated_{name}", float(value), "", note="experiment_model."
                            "CALIBRATED (the calibration map)"))
-    # Fig 6.6's sensor study on the calibrated model.
-    study = dict(zip(improvements(), outcomes([Case(CALIBRATED, s) for s in
-                                               improvements().values()]), strict=True))
     for name, res in study.items():
         fr.rows.append(Row(f"study_{name}_peak_rad", res["peak_rad"], "rad",
                            note=f"mean of the seeds, sd {res['peak_rad_sd']:.3f}"))
@@ -175,7 +176,7 @@ def run(out="results") -> FigureResult:
     sweep = [replace(CALIBRATED, tilt_lag=float(lag), tilt_noise_deg=float(noise))
              for lag in SWEEP_LAG for noise in SWEEP_NOISE_DEG]
     got = outcomes([Case(u, None, drive) for drive in ("pid", "computed_torque")
-                    for u in sweep] + [Case(CALIBRATED, None, "computed_torque")])
+                    for u in sweep])
     shape = (SWEEP_LAG.size, SWEEP_NOISE_DEG.size)
     pid = np.array([r["peak_rad"] for r in got[:len(sweep)]]).reshape(shape)
     ct = np.array([r["peak_rad"] for r in got[len(sweep):2 * len(sweep)]]).reshape(shape)
@@ -188,7 +189,7 @@ def run(out="results") -> FigureResult:
     # The noise from which on (every noisier sensor too) computed torque is better.
     worse = np.flatnonzero(~better)
     start = 0 if worse.size == 0 else worse[-1] + 1
-    noisy_ct = got[-1]
+    noisy_ct = got[len(sweep) + sweep.index(CALIBRATED)]  # the grid holds the calibration
     fr.rows += [
         Row("sweep_ct_better_fraction", float(np.mean(ct < pid)), "",
             note="of the tilt noise x lag grid where computed torque's mean peak is lower"),

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from ._checks import finite as _finite
 from ._checks import require
+from .crane import PidGains
 
 
 @dataclass(frozen=True)
@@ -121,6 +122,24 @@ class BoomServo:
         require(isinstance(self.pull_only, bool), "pull_only", "true or false", self.pull_only)
         require(_finite(self.reflected_inertia) and self.reflected_inertia >= 0,
                 "reflected_inertia", ">= 0 kg m^2", self.reflected_inertia)
+
+    @property
+    def time_constant(self) -> float | None:
+        """The torque lag's time constant 1 / (2 pi bandwidth) [s] (None: ideal)."""
+        return None if self.bandwidth_hz is None else 1.0 / (2 * math.pi * self.bandwidth_hz)
+
+    @property
+    def torque_range(self) -> tuple[float, float]:
+        """(lowest, highest) torque at the boom [N m]: 0 from below if the cable only pulls,
+        +-``max_torque`` (or unbounded) otherwise."""
+        top = math.inf if self.max_torque is None else self.max_torque
+        return (0.0 if self.pull_only else -top), top
+
+    def in_volts(self, gains: PidGains) -> PidGains:
+        """A boom PID's torque gains as gains on the command in volts (divided by
+        ``torque_per_volt``)."""
+        g = self.torque_per_volt
+        return PidGains(gains.kp / g, gains.ki / g, gains.kd / g)
 
 
 SCALE_SERVO = BoomServo()

@@ -39,6 +39,12 @@ from .boom_cargo_plant import lagrange_terms
 POLE_OVER_OMEGA0 = 5.0
 
 
+def computed_torque_gains(crane: Crane, pole_over_omega0: float = POLE_OVER_OMEGA0) -> tuple:
+    """(k_p, k_d) = (w_c^2, 2 w_c), w_c = ``pole_over_omega0`` w0 (module docstring)."""
+    w_c = pole_over_omega0 * crane.cargo.natural_frequency
+    return w_c * w_c, 2.0 * w_c
+
+
 def computed_torque(q, v, reference, roll, heave, sway, p: PlanarNumbers, k_p, k_d):
     """The luff torque of the module docstring [N m]. ``q``, ``v``: (beta, theta) and their
     rates (measured); ``reference``: (beta_r, beta_r', beta_r''); ``roll``, ``heave``,
@@ -66,8 +72,7 @@ def ComputedTorqueDrive_(T):
                     "pole_over_omega0", "in (0, 100]", pole_over_omega0)
             self.crane, self.pole_over_omega0 = crane, float(pole_over_omega0)
             self.numbers = crane.numbers
-            w_c = pole_over_omega0 * crane.cargo.natural_frequency
-            self.k_p, self.k_d = w_c * w_c, 2.0 * w_c
+            self.k_p, self.k_d = computed_torque_gains(crane, pole_over_omega0)
             self.reference_input = self.DeclareVectorInputPort("boom_reference", 3)
             self.boom_state_input = self.DeclareVectorInputPort("boom_state", 2)
             self.cable_state_input = self.DeclareVectorInputPort("cable_state", 2)
