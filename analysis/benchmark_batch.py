@@ -1,15 +1,15 @@
-"""Benchmark of the batch engine (cranedrake.batch) against the Drake diagram and a plain
+"""Benchmark of the batch engine (cranedrake.lanes.planar) against the Drake diagram and a plain
 Python loop of the same work, in the same run (not a test: wall times vary with the machine).
 
 Fig 6.5's controlled T-ACS run, 600 s at h = 0.01 s, one lane:
   * the Drake diagram of Python LeafSystems under Drake's RK3 at fixed steps of h (the batch
     engine's exact twin);
-  * the plain Python loop (cranedrake.reference_loop: the kernel interpreted, one lane);
+  * the plain Python loop (cranedrake.lanes.reference_loop: the kernel interpreted, one lane);
   * the batch kernel compiled by numba (after a first call that compiles or loads the cache).
 Then throughput: N lanes of 600 s in an irregular sea (sea state 4 on the T-ACS proxy, 80
 components), the compiled kernel over both cores.
 
-The same lanes then run as a study (cranedrake.study: chunks written to a folder) in-process
+The same lanes then run as a study (cranedrake.lanes.study: chunks written to a folder) in-process
 and on a Dask LocalCluster of two one-thread workers, to show what chunking and Dask cost.
 
 Usage: python analysis/benchmark_batch.py [--lanes N] [--components M] [--no-study]
@@ -21,14 +21,15 @@ import time
 
 import numpy as np
 
-from cranedrake import params, seas, study
-from cranedrake.batch import Lane, run_batch
-from cranedrake.batch3d import Lane3d, run_batch3d
+from cranedrake import params, seas
+from cranedrake.lanes import study
+from cranedrake.lanes.planar import Lane, run_batch
+from cranedrake.lanes.crane3d import Lane3d, run_batch3d
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
-from cranedrake.reference_loop import controlled_crane
+from cranedrake.lanes.reference_loop import controlled_crane
 
 
 def timed(label, f, repeat=1):

@@ -1,4 +1,4 @@
-"""Benchmark and agreement of the scale experiment's lanes (``cranedrake.batch_experiment``)
+"""Benchmark and agreement of the scale experiment's lanes (``cranedrake.lanes.experiment``)
 against the experiment diagram they copy, on the calibrated model (Fig 6.6's 30 s run).
 
 Prints, from one run on this machine:
@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 
-from cranedrake import batch_experiment as be
+from cranedrake.lanes import experiment as be
 from cranedrake import params
 from cranedrake.builders import build_scale_experiment
-from cranedrake.experiment_model import CALIBRATED
+from cranedrake.calibration.experiment import CALIBRATED
 
 
 def _lane(theta0=0.0, seed=0):

@@ -3,7 +3,7 @@ plain Python loop computing the same equations, in the same process.
 
     python analysis/benchmark_simulation.py [--horizon 600] [--repeats 3]
 
-The plain loop (``cranedrake.reference_loop``, the batch engine's kernel interpreted) steps the
+The plain loop (``cranedrake.lanes.reference_loop``, the batch engine's kernel interpreted) steps the
 boom-cargo state, the PID integrator and the delay line as the diagram does: Drake's RK3 at
 steps of h (the delay's sample period), a ring buffer for the delay line. It calls the same
 scalar functions as the LeafSystems; what
@@ -22,7 +22,7 @@ import numpy as np
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.reference_loop import controlled_crane
+from cranedrake.lanes.reference_loop import controlled_crane
 
 
 def main(argv=None) -> None:

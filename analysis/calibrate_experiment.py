@@ -2,12 +2,12 @@
 its outcome (the controlled peak swing and the boom's peak-to-peak, over the run and its
 second half, each the mean of the noise seeds, with their spread) over pairs of the unknowns
 the thesis does not give, each within the range the hardware allows
-(``cranedrake.experiment_model``). Not a fit to one number: the map shows which combinations
+(``cranedrake.calibration.experiment``). Not a fit to one number: the map shows which combinations
 reproduce both of the experiment's numbers and which are ruled out.
 
 The reproduce entry ``experiment_model`` draws the default map (six pairs, 7 x 7, 8 seeds);
 this script draws any, finer or over every pair of the six unknowns. It runs on the
-experiment's lanes (``cranedrake.batch_experiment``): about 11 s for the platform's record,
+experiment's lanes (``cranedrake.lanes.experiment``): about 11 s for the platform's record,
 then ~0.005 s a run on two cores (every pair at 9 x 9 with 8 seeds: 9720 runs, 51 s).
 
 Writes <out>/calibration_map.csv, .npz and .png (atomically), and prints the cases that
@@ -22,10 +22,10 @@ import csv
 import io
 import time
 
-from cranedrake import experiment_model as em
+from cranedrake.calibration import experiment as em
 from cranedrake.figures._common import plt
 from cranedrake.figures.experiment_model import map_arrays, map_figure
-from cranedrake.outputs import output_folder, save_npz, save_png, write_text
+from cranedrake.files.outputs import output_folder, save_npz, save_png, write_text
 
 
 def main(argv=None):

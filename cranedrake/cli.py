@@ -6,12 +6,12 @@ import argparse
 import sys
 import time
 
-from .interrupt import interrupt_at_steps
-from .outputs import output_folder, save_png
+from cranedrake.files.interrupt import interrupt_at_steps
+from cranedrake.files.outputs import output_folder, save_png
 
 
 def _reproduce(args) -> int:
-    from .figures import reproduce, select
+    from cranedrake.figures import reproduce, select
 
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
     names = select(only)
@@ -51,8 +51,8 @@ class Progress:
 
 
 def _simulate(args) -> int:
-    from .scenario import load_scenario
-    from .simulate import run_scenario
+    from cranedrake.files.scenario import load_scenario
+    from cranedrake.files.simulate import run_scenario
 
     scenario = load_scenario(args.scenario)
     out = output_folder(args.out)  # checked before the run, not after it
@@ -79,7 +79,7 @@ def _simulate(args) -> int:
 def _stability(args) -> int:
     import numpy as np
 
-    from . import stability
+    from cranedrake import stability
 
     w0 = stability.omega0_from_length(args.length, args.gravity)
     period = 2 * np.pi / w0
@@ -103,8 +103,8 @@ def _stability(args) -> int:
         print(f"  best delay for this k: tau = {tau_best:.5g} s (tau/T = {tau_best / period:.4f}),"
               f" damping {damp_best:.5g} 1/s")
         return 0
-    from .figures._common import output_dir, plt
-    from .figures._stability_cases import damping_grid, draw_damping, shade_unstable
+    from cranedrake.figures._common import output_dir, plt
+    from cranedrake.figures._stability_cases import damping_grid, draw_damping, shade_unstable
 
     out = output_dir(args.out)
     k, tau_T, dmap = damping_grid(w0, args.damping, 2.0, 0.95, 160)
@@ -125,11 +125,11 @@ def _stability(args) -> int:
 def _operability(args) -> int:
     import shutil
 
-    from .operability import run_operability
-    from .operability_report import headline, write_outputs
-    from .outputs import staged
-    from .study import StudyProgress
-    from .study_file import load_study
+    from cranedrake.operability import run_operability
+    from cranedrake.operability.report import headline, write_outputs
+    from cranedrake.files.outputs import staged
+    from cranedrake.lanes.study import StudyProgress
+    from cranedrake.operability.file import load_study
 
     study = load_study(args.study)  # every check before any run
     out = output_folder(args.out)

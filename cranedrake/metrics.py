@@ -1,6 +1,15 @@
-"""Measures of a cable-angle history: peak, reduction, peak-to-peak, envelope, settling."""
+"""Measures of a history: peak, the significant amplitude, reduction, peak-to-peak, envelope,
+settling, log decrement.
+
+**The significant amplitude is 2 sigma**, one definition with three entry points: from the
+samples (``significant``), from the running sums a compiled lane keeps (``significant_from_sums``,
+registered with numba), and from a variance (``significant_from_variance``: a spectrum's m0, the
+linear companion's sum over components).
+"""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -21,6 +30,28 @@ def peak(x) -> float:
     if x.size == 0:
         raise ValueError("peak of an empty series")
     return float(np.max(np.abs(x)))
+
+
+def significant(x) -> float:
+    """The significant amplitude of a sampled history, 2 sigma: twice its standard deviation
+    about its mean (``np.std``, two-pass)."""
+    x = np.asarray(x, dtype=float)
+    if x.size == 0:
+        raise ValueError("significant amplitude of an empty series")
+    return float(2.0 * np.std(x))
+
+
+def significant_from_sums(total, total_sq, count):
+    """The significant amplitude, 2 sigma, from a history's running sums: its sum, its sum of
+    squares and its count (the lanes' statistics; plain arithmetic, compiled by numba)."""
+    mean = total / count
+    return 2.0 * math.sqrt(max(total_sq / count - mean * mean, 0.0))
+
+
+def significant_from_variance(variance):
+    """The significant amplitude, 2 sigma, of a zero-mean process of the given variance (a
+    spectrum's m0 or the linear companion's sum of |H|^2 S dw); arrays too."""
+    return 2.0 * np.sqrt(variance)
 
 
 def reduction_pct(reference: float, reduced: float) -> float:

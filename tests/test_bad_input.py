@@ -18,9 +18,9 @@ from cranedrake import params, stability
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import check_work
 from cranedrake.cli import main
-from cranedrake.outputs import check_stem
-from cranedrake.scenario import ScenarioError, load_scenario, parse_scenario
-from cranedrake.simulate import run_scenario
+from cranedrake.files.outputs import check_stem
+from cranedrake.files.scenario import ScenarioError, load_scenario, parse_scenario
+from cranedrake.files.simulate import run_scenario
 
 BASE = {"name": "t", "crane": {"preset": "tacs1"}, "sea": {"resonant": {"detuning": 0.0}},
         "horizon_s": 20}
@@ -220,7 +220,7 @@ def test_a_failed_write_leaves_the_old_set_and_csv_false_removes_the_stale_csv(t
     scenario = parse_scenario(_with(horizon_s=5))
     run_scenario(scenario, tmp_path, echo=lambda m: None)
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
-    import cranedrake.simulate as sim
+    import cranedrake.files.simulate as sim
 
     def broken(*args, **kwargs):
         raise OSError("disk full")

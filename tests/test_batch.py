@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cranedrake import params, seas
-from cranedrake.batch import HAVE_NUMBA, Lane, PHYSICS, run_batch
+from cranedrake.lanes.planar import HAVE_NUMBA, Lane, PHYSICS, run_batch
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
 
@@ -111,7 +111,7 @@ def test_bad_batches_are_refused():
 
 def test_the_kernel_calls_the_diagrams_functions():
     """Physics once: the functions the kernel is compiled from are the LeafSystems' own."""
-    from cranedrake.kinematics import feedback_boom_reference
+    from cranedrake.physics.kinematics import feedback_boom_reference
     from cranedrake.systems import boom_cargo_accelerations, cargo_angular_acceleration
 
     for f in (feedback_boom_reference, boom_cargo_accelerations, cargo_angular_acceleration):

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from cranedrake import params, seas
-from cranedrake.batch import HAVE_NUMBA
-from cranedrake.batch3d import STATISTICS, Lane3d, run_batch3d
+from cranedrake.lanes.planar import HAVE_NUMBA
+from cranedrake.lanes.crane3d import STATISTICS, Lane3d, run_batch3d
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.builders.parts import simulator_config
 from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise

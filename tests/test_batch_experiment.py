@@ -6,12 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from cranedrake import batch_experiment as be
+from cranedrake.lanes import experiment as be
 from cranedrake import params
-from cranedrake.batch import HAVE_NUMBA
+from cranedrake.lanes.planar import HAVE_NUMBA
 from cranedrake.builders import build_scale_experiment
-from cranedrake.experiment_model import CALIBRATED, NOMINAL
-from cranedrake.kinematics import UnreachableTipTarget
+from cranedrake.calibration.experiment import CALIBRATED, NOMINAL
+from cranedrake.physics.kinematics import UnreachableTipTarget
 
 MOTION = params.scale_model_resonant_motion()
 

@@ -12,7 +12,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize
 
 from cranedrake import params
-from cranedrake.kinematics import tip_motion
+from cranedrake.physics.kinematics import tip_motion
 from cranedrake.systems import (BoomCargoPlant, boom_cargo_accelerations,
                                 cargo_angular_acceleration, holding_torque)
 

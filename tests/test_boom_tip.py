@@ -5,7 +5,7 @@ import pytest
 from pydrake.autodiffutils import AutoDiffXd
 
 from cranedrake import params
-from cranedrake.kinematics import luff_for_tip_x, tip_motion
+from cranedrake.physics.kinematics import luff_for_tip_x, tip_motion
 from cranedrake.systems import BoomTipKinematics
 
 BOOM = params.tacs1().boom

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff
 
-from cranedrake import carpal_wrist as cw
+from cranedrake.physics import carpal_wrist as cw
 from cranedrake import params
-from cranedrake.rotation import rotation_matrix
+from cranedrake.physics.rotation import rotation_matrix
 from cranedrake.systems import WristForwardKinematics, WristInverseKinematics
 
 WRIST = params.PLATFORM_WRIST

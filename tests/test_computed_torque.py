@@ -8,7 +8,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.scenario import parse_scenario
+from cranedrake.files.scenario import parse_scenario
 from cranedrake.systems import (BoomCargoPlant, ComputedTorqueDrive, boom_cargo_accelerations,
                                 computed_torque, holding_torque)
 

@@ -9,17 +9,17 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from cranedrake import kinematics3d as k3
+from cranedrake.physics import kinematics3d as k3
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.crane3d import (OperatorCommands, build_crane3d_diagram,
                                          segment_distance)
 from cranedrake.builders.parts import simulator_config
-from cranedrake.crane3d_stability import linearize_open_loop_3d, plane_coupling
+from cranedrake.stability.crane3d import linearize_open_loop_3d, plane_coupling
 from cranedrake.seas.ship_motion import calm
-from cranedrake.kinematics import (UnreachableTipTarget, boom_line_side, feedback_tip_target,
+from cranedrake.physics.kinematics import (UnreachableTipTarget, boom_line_side, feedback_tip_target,
                                    luff_for_tip_x)
-from cranedrake.operator import PEAK_ACCELERATION, PEAK_RATE, Move, profile_trajectory, s_curve
+from cranedrake.builders.operator import PEAK_ACCELERATION, PEAK_RATE, Move, profile_trajectory, s_curve
 from cranedrake.params import ActuatorLimits, DelayedFeedback, ParameterError, SwingFeedback
 from cranedrake.params.crane3d import slew_inertia, static_luff_moment
 from cranedrake.systems import (Crane3dPlant, SwingFeedbackLaw3d, crane3d_terms,
@@ -294,7 +294,7 @@ def test_held_boom_modes_pd_slew_is_passive_pid_luff_feeds_slowly():
     out-of-plane swing; the luff PID's integral feeds the in-plane one, slowly (an e-folding
     time of more than half an hour). A PID on the slew (poles at 5 w0) would feed the
     out-of-plane swing 16 times faster than the luff's."""
-    from cranedrake.crane3d_stability import held_crane_modes
+    from cranedrake.stability.crane3d import held_crane_modes
 
     c = params.tacs1_3d()
     w0 = c.cargo.natural_frequency

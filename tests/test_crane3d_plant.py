@@ -6,8 +6,8 @@ import pytest
 from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff
 
 from cranedrake import params
-from cranedrake.crane3d_multibody import inverse_dynamics_error, random_case, symbolic_cargo_motion
-from cranedrake.kinematics3d import (add, boom_frame, boom_point, cable_frame, pivot_offset,
+from cranedrake.builders.crane3d_multibody import inverse_dynamics_error, random_case, symbolic_cargo_motion
+from cranedrake.physics.kinematics3d import (add, boom_frame, boom_point, cable_frame, pivot_offset,
                                      scale, ship_frame, ship_point)
 from cranedrake.params.crane3d import Crane3d, Slew
 from cranedrake.systems import boom_cargo_accelerations

@@ -7,7 +7,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, Linearize
 
 from cranedrake import params
-from cranedrake.kinematics import UnreachableTipTarget, tip_motion
+from cranedrake.physics.kinematics import UnreachableTipTarget, tip_motion
 from cranedrake.systems import DelayedFeedbackLaw, ShipMotionSource, make_cable_delay
 
 CRANE = params.tacs1()

@@ -6,8 +6,9 @@ from scipy.special import ellipk
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram, simulator_config
-from cranedrake.kinematics import UnreachableTipTarget
-from cranedrake import linearization, stability
+from cranedrake.physics.kinematics import UnreachableTipTarget
+from cranedrake import stability
+from cranedrake.stability import linearization
 from cranedrake.metrics import log_decrement
 
 

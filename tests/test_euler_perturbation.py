@@ -4,7 +4,7 @@ scale as the neglected order."""
 import numpy as np
 import pytest
 
-from cranedrake.euler_perturbation import (PRINTED_EQ_3_31_SIN3_COEFFICIENTS,
+from cranedrake.physics.euler_perturbation import (PRINTED_EQ_3_31_SIN3_COEFFICIENTS,
                                            euler_angles_perturbation)
 from cranedrake.figures.fig3_2 import integrate_body_rates
 

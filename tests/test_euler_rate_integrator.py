@@ -7,7 +7,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize
 from scipy.integrate import solve_ivp
 
-from cranedrake.rotation import body_rates, euler_rates, rotation_matrix
+from cranedrake.physics.rotation import body_rates, euler_rates, rotation_matrix
 from cranedrake.systems import EulerRateIntegrator, PitchSingularity
 
 

@@ -8,13 +8,13 @@ from pydrake.systems.primitives import ConstantVectorSource
 from scipy.signal import lsim
 
 from cranedrake import params
-from cranedrake.carpal_wrist import inverse_kinematics
-from cranedrake.experiment_model import CALIBRATED
+from cranedrake.physics.carpal_wrist import inverse_kinematics
+from cranedrake.calibration.experiment import CALIBRATED
 from cranedrake.builders import EXPERIMENT_CONFIG, build_scale_experiment, simulator_config
-from cranedrake.kinematics import (boom_clearance, boom_line_side, cargo_position, pivot_motion,
+from cranedrake.physics.kinematics import (boom_clearance, boom_line_side, cargo_position, pivot_motion,
                                    tip_motion)
-from cranedrake.rotation import rotation_matrix
-from cranedrake.scenario import ScenarioError, parse_scenario
+from cranedrake.physics.rotation import rotation_matrix
+from cranedrake.files.scenario import ScenarioError, parse_scenario
 from cranedrake.systems import holding_torque, platform_pose
 from cranedrake.systems.platform_deck import PlatformDeckMotion
 from cranedrake.systems.sensors import BoomMotorFriction, Encoder, SampledTiltSensor

@@ -7,9 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from cranedrake import experiment_model as em
+from cranedrake.calibration import experiment as em
 from cranedrake import params
-from cranedrake.batch_experiment import run_experiment_lanes
+from cranedrake.lanes.experiment import run_experiment_lanes
 
 
 def test_reproduces_means_both_numbers_within_the_tolerance():

@@ -6,7 +6,7 @@ import pytest
 
 from cranedrake import params, stability
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.linearization import convergence, observed_order
+from cranedrake.stability.linearization import convergence, observed_order
 from cranedrake.metrics import log_decrement
 
 CRANE = params.scale_model()

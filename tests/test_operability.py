@@ -10,12 +10,14 @@ import numpy as np
 import pytest
 import yaml
 
-from cranedrake import batch, cli, operability as op, params, seas
-from cranedrake.batch3d import Lane3d
-from cranedrake.operability_report import headline, steepness_limit_hs, write_outputs
+from cranedrake import cli, operability as op, params, seas
+from cranedrake.operability import releases as recovery_module
+from cranedrake.lanes import planar as batch
+from cranedrake.lanes.crane3d import Lane3d
+from cranedrake.operability.report import headline, steepness_limit_hs, write_outputs
 from cranedrake.seas import linear, sea_tables
 from cranedrake.seas.ship_motion import crane_plane_matrix, to_crane_plane
-from cranedrake.study_file import StudyFileError, load_study, parse_study
+from cranedrake.operability.file import StudyFileError, load_study, parse_study
 
 # -- sea-state tables --------------------------------------------------------------------------
 
@@ -256,8 +258,8 @@ def test_recovery_from_a_release(small_study):
     fb = params.DelayedFeedback(0.05, 2.5, 0.05)
     near = op.near_boundary(crane, fb)
     assert near.gain == fb.gain and near.delay > fb.delay
-    nominal = op._decay(crane, fb.gain, fb.delay, 0.05)
-    assert 0.05 * nominal < op._decay(crane, near.gain, near.delay, 0.05) < 0.2 * nominal
+    nominal = recovery_module._decay(crane, fb.gain, fb.delay, 0.05)
+    assert 0.05 * nominal < recovery_module._decay(crane, near.gain, near.delay, 0.05) < 0.2 * nominal
     rec = op.recovery(crane, [("thesis", fb)], angles=np.array([0.1, 0.3]))
     assert rec[0].largest_return == 0.3 and "every release" in rec[0].failure
 

@@ -9,7 +9,7 @@ from cranedrake.builders import (CABLE, AddBoomCargoPlant, AddBoomPid, AddBoomRe
                                  AddCableDelay, AddLoggers, AddShipMotion, BoomDrive,
                                  build_crane_diagram, fill_delay_line, run_simulation,
                                  simulator_config, start_boom_on_reference)
-from cranedrake.record import RunRecord
+from cranedrake.files.record import RunRecord
 
 
 def test_a_user_wired_crane_matches_the_builder_bit_for_bit():

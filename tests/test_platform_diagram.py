@@ -3,7 +3,7 @@
 import numpy as np
 
 from cranedrake import params
-from cranedrake.carpal_wrist import home_leg_angle
+from cranedrake.physics.carpal_wrist import home_leg_angle
 from cranedrake.builders import build_platform_diagram
 from cranedrake.figures.fig4_9 import MOTION
 

@@ -5,7 +5,7 @@ import pytest
 from pydrake.systems.primitives import Linearize
 
 from cranedrake import params
-from cranedrake.rotation import rotation_matrix
+from cranedrake.physics.rotation import rotation_matrix
 from cranedrake.systems import PlatformPose, platform_pose
 
 WRIST = params.PLATFORM_WRIST

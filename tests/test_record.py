@@ -5,7 +5,7 @@ import pytest
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram, build_platform_diagram
-from cranedrake.record import Channel, RunRecord
+from cranedrake.files.record import Channel, RunRecord
 
 
 def _record():

@@ -13,7 +13,7 @@ from conftest import fixed_boom_cable_angle
 from cranedrake import params
 from cranedrake.cli import main
 from cranedrake.metrics import peak, reduction_pct, settling
-from cranedrake.reference_loop import controlled_crane
+from cranedrake.lanes.reference_loop import controlled_crane
 
 ROOT = Path(__file__).resolve().parents[1]
 SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
@@ -81,7 +81,7 @@ def test_summary_has_every_key_and_horizon(reproduced):
 def test_figures_agree_with_independent_computations(reproduced):
     """The headline numbers against computations that share no wiring with the diagrams:
     SciPy's DOP853 on eq 5.3 written out in the test (Fig 6.3 and the uncontrolled run of Fig
-    6.5), the plain loop of ``cranedrake.reference_loop`` (no Drake) (the controlled runs of Figs 6.5
+    6.5), the plain loop of ``cranedrake.lanes.reference_loop`` (no Drake) (the controlled runs of Figs 6.5
     and 6.7), and the closed-form step response of eq 4.20 (Fig 4.7). A 1 % error in a model
     breaks each of these tolerances."""
     _, s = reproduced

@@ -9,8 +9,8 @@ import pytest
 import yaml
 
 from cranedrake.cli import main
-from cranedrake.scenario import ScenarioError, load_scenario, parse_scenario
-from cranedrake.simulate import run_scenario
+from cranedrake.files.scenario import ScenarioError, load_scenario, parse_scenario
+from cranedrake.files.simulate import run_scenario
 
 SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
 BASE = {"name": "t", "crane": {"preset": "scale_model"},

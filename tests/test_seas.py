@@ -259,7 +259,7 @@ def test_measured_motion_errors_name_the_line(tmp_path, text, message):
 
 
 def test_sea_state_scenarios_load_and_refuse_mixtures(tmp_path):
-    from cranedrake.scenario import ScenarioError, parse_scenario
+    from cranedrake.files.scenario import ScenarioError, parse_scenario
 
     base = {"name": "s", "crane": {"preset": "tacs1"}, "horizon_s": 30,
             "sea": {"hs_m": 1.88, "tp_s": 8.8, "heading_deg": 90, "seed": 2}}

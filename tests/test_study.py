@@ -10,8 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cranedrake import batch, params, study
-from cranedrake.batch3d import STATISTICS, Lane3d, run_batch3d
+from cranedrake import params
+from cranedrake.lanes import planar as batch
+from cranedrake.lanes import study
+from cranedrake.lanes.crane3d import STATISTICS, Lane3d, run_batch3d
 from test_batch import _random_lanes
 
 HORIZON = 120.0

@@ -7,16 +7,16 @@
 * ``experiment``: ``build_scale_experiment``, the scale crane on the platform with its sensors
   (Figs 6.4, 6.6).
 
-Every ``simulate`` returns a ``cranedrake.record.RunRecord``.
+Every ``simulate`` returns a ``cranedrake.files.record.RunRecord``.
 """
 
-from .crane import BoomDrive, CraneDiagram, build_crane_diagram
-from .experiment import EXPERIMENT_CONFIG, ExperimentDiagram, build_scale_experiment
-from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant, AddBoomPid,
+from cranedrake.builders.crane import BoomDrive, CraneDiagram, build_crane_diagram
+from cranedrake.builders.experiment import EXPERIMENT_CONFIG, ExperimentDiagram, build_scale_experiment
+from cranedrake.builders.parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant, AddBoomPid,
                     AddBoomReference, AddBoomTipKinematics, AddCableDelay, AddLoggers, AddShipMotion,
-                    StrikeMonitor, fill_delay_line, min_boom_clearance, motion_channel,
+                    PlanarStrikeGeometry, StrikeMonitor, fill_delay_line, min_boom_clearance, motion_channel,
                     run_simulation, simulator_config, start_boom_on_reference)
-from .platform import (AddEulerRateIntegrator, AddPlatform, Platform, PlatformDiagram,
+from cranedrake.builders.platform import (AddEulerRateIntegrator, AddPlatform, Platform, PlatformDiagram,
                        build_platform_diagram, simulate_euler_angles)
 
 __all__ = [
@@ -26,5 +26,5 @@ __all__ = [
     "build_scale_experiment", "CABLE", "CraneDiagram", "EXPERIMENT_CONFIG", "ExperimentDiagram",
     "fill_delay_line", "min_boom_clearance", "motion_channel", "Platform", "PlatformDiagram",
     "run_simulation", "simulate_euler_angles", "simulator_config", "start_boom_on_reference",
-    "StrikeMonitor", "TIP", "TORQUE",
+    "PlanarStrikeGeometry", "StrikeMonitor", "TIP", "TORQUE",
 ]

@@ -29,13 +29,13 @@ import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
-from ..params import Crane, DelayedFeedback
-from ..record import RunRecord
-from ..systems import CargoPendulum
-from .parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant,
+from cranedrake.params import Crane, DelayedFeedback
+from cranedrake.files.record import RunRecord
+from cranedrake.systems import CargoPendulum
+from cranedrake.builders.parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant,
                     AddBoomTipKinematics, AddComputedTorqueDrive,
                     AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
-                    StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
+                    PlanarStrikeGeometry, StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
                     simulator_config, start_boom_on_reference)
 
 
@@ -98,8 +98,9 @@ class CraneDiagram:
 
     def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor:
         """The monitor that ends a run when the cargo strikes the boom (``StrikeMonitor``)."""
-        return StrikeMonitor(self.crane, self.ship, self.plant, self.boom_angle,
-                             self.tip_port, self.plant.cargo_position_output, clearance)
+        geometry = PlanarStrikeGeometry(self.crane, self.ship, self.plant, self.boom_angle,
+                                        self.tip_port, self.plant.cargo_position_output)
+        return StrikeMonitor(self.crane, geometry, self.plant, clearance)
 
     def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
                  config: SimulatorConfig | None = None, progress=None,
@@ -133,7 +134,7 @@ def build_crane_diagram(crane: Crane, motion, feedback: DelayedFeedback | None =
 
     ``close_loop=False`` (with a law) leaves the delay line out: the diagram is then purely
     continuous, with the law's input exported as ``delayed_cable`` and the plant's cable
-    signal as ``cable``, ready for ``Linearize`` (``cranedrake.linearization``).
+    signal as ``cable``, ready for ``Linearize`` (``cranedrake.stability.linearization``).
     """
     drive = BoomDrive(drive)
     if not close_loop and feedback is None:

@@ -18,7 +18,7 @@ are Drake primitives: a rate limiter (r' = sat(x' + K (x - r), +-w_max), an ``In
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
@@ -27,19 +27,18 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, DiscreteTimeDelay,
                                         Integrator, MatrixGain, Multiplexer, Saturation)
 
-from ..kinematics import boom_clearance
-from ..kinematics3d import (Y, add, boom_axes, cable_direction, dot, pivot_offset, scale,
-                            ship_frame, ship_point, sub)
-from ..operator import AddOperatorProfile, Move, check_moves
-from ..params import Cargo, PidGains
-from ..params._checks import require
-from ..params.crane3d import Crane3d, SwingFeedback
-from ..record import Channel, RunRecord
-from ..systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
-from ..systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
-from ..systems.swing_feedback3d import SwingFeedbackLaw3d
-from .parts import (AddLoggers, AddShipMotion, fill_delay_line, motion_channel, run_simulation,
-                    simulator_config, strike_status)
+from cranedrake.physics.kinematics import boom_clearance
+from cranedrake.physics.kinematics3d import (pivot_offset, ship_frame, ship_point, strike_geometry)
+from cranedrake.builders.operator import AddOperatorProfile, Move, check_moves
+from cranedrake.params import Cargo, PidGains
+from cranedrake.params._checks import require
+from cranedrake.params.crane3d import Crane3d, SwingFeedback
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
+from cranedrake.systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
+from cranedrake.systems.swing_feedback3d import SwingFeedbackLaw3d
+from cranedrake.builders.parts import (AddLoggers, AddShipMotion, fill_delay_line, motion_channel, run_simulation,
+                    simulator_config, StrikeMonitor)
 
 CABLE_IN = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
 CABLE_OUT = Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2"))
@@ -195,54 +194,33 @@ def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port
 
 
 @dataclass
-class StrikeMonitor3d:
-    """Stops the run when the cargo strikes the boom, in three dimensions: when it rises through
-    the plane of the boom and its horizontal normal (side = -u . n_up <= 0, n_up the boom's
-    upward normal in its vertical plane: the planar monitor's cos(theta - gamma), which it
-    reduces to), or comes within ``clearance`` [m] of the boom's centre line (pivot to tip).
-    ``strike_time`` [s] after the run, or None."""
+class Crane3dStrikeGeometry:
+    """Where the 3-D crane's cargo is against its boom (a ``StrikeMonitor``'s geometry):
+    ``kinematics3d.strike_geometry`` on the plant's state, the ship's motion and the hoist."""
 
     crane: Crane3d
     plant: object
     ship_ports: list
     hoist_port: object
-    clearance: float = 0.0
-    strike_time: float | None = field(default=None, init=False)
-    _last: tuple | None = field(default=None, init=False, repr=False)
 
-    def geometry(self, root_context):
+    def __call__(self, root_context, clearance: float = 0.0, at_start: bool = False):
         """(side, distance [m] from the cargo's centre to the boom's centre line)."""
         motion = [p.Eval(p.get_system().GetMyContextFromRoot(root_context))
                   for p in self.ship_ports]
-        surge, sway, heave, roll, pitch, yaw = motion
         l = self.hoist_port.Eval(self.hoist_port.get_system().GetMyContextFromRoot(
             root_context))[0]
         x = self.plant.GetMyContextFromRoot(root_context).get_continuous_state_vector() \
             .CopyToVector()
-        ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
         b = self.crane.crane.boom
-        pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))
-        e = boom_axes(ship, x[0], x[1])[0]
-        n_up = sub(Y, scale(dot(Y, e), e))
-        u = cable_direction(x[2], x[3], x[0] - yaw[0])
-        side = -dot(u, n_up) / math.sqrt(dot(n_up, n_up))
-        tip = add(pivot[0], scale(b.length, e))
-        cargo = add(tip, scale(l, u))
-        return float(side), float(segment_distance(cargo, pivot[0], tip))
+        side, gap = strike_geometry(x[0], x[1], x[2], x[3], motion, l, b.pivot_distance,
+                                    b.pivot_angle, b.length)
+        return float(side), float(gap)
 
-    def check_start(self, root_context) -> None:
-        side, gap = self.geometry(root_context)
-        if side <= 0 or gap <= self.clearance:
-            raise ValueError(
-                f"the initial cable angles put the cargo on, above or within {self.clearance:g} "
+    def start_error(self, root_context, clearance: float) -> str:
+        side, gap = self(root_context)
+        return (f"the initial cable angles put the cargo on, above or within {clearance:g} "
                 "m of the boom: a hanging cargo needs the cable below the boom "
                 f"(side {side:.3g} > 0, distance {gap:.3g} m)")
-
-    def __call__(self, root_context):
-        t = root_context.get_time()
-        side, gap = self.geometry(root_context)
-        last, self._last = self._last, (t, side)
-        return strike_status(self, t, side, last, side <= 0 or gap <= self.clearance)
 
 
 def segment_distance(point, a, b):
@@ -309,8 +287,10 @@ class Crane3dDiagram:
                     [float(torque) / ki])
         return context
 
-    def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor3d:
-        return StrikeMonitor3d(self.crane, self.plant, self.ship_ports, self.hoist, clearance)
+    def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor:
+        """The monitor that ends a run when the cargo strikes the boom (``StrikeMonitor``)."""
+        geometry = Crane3dStrikeGeometry(self.crane, self.plant, self.ship_ports, self.hoist)
+        return StrikeMonitor(self.crane, geometry, self.plant, clearance)
 
     @property
     def ship_ports(self):

@@ -18,16 +18,16 @@ from pydrake.systems.primitives import (Adder, ConstantVectorSource, FirstOrderL
                                         Gain, MatrixGain, Multiplexer, RandomSource, Saturation,
                                         ZeroOrderHold)
 
-from ..params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, Boom, BoomServo, Crane,
+from cranedrake.params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, Boom, BoomServo, Crane,
                       DelayedFeedback, PidGains, Sensors)
-from ..record import Channel, RunRecord
-from ..systems import (BoomHoldingTorque, BoomMotorFriction, ComputedTorqueDrive, Encoder,
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.systems import (BoomHoldingTorque, BoomMotorFriction, ComputedTorqueDrive, Encoder,
                        LegStates, PlatformDeckMotion, SampledTiltSensor, StickSlipFriction,
                        holding_torque)
-from .parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
-                    AddCableDelay, AddLoggers, StrikeMonitor, fill_delay_line, motion_channel,
+from cranedrake.builders.parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
+                    AddCableDelay, AddLoggers, PlanarStrikeGeometry, StrikeMonitor, fill_delay_line, motion_channel,
                     simulate_crane, simulator_config, start_boom_on_reference)
-from .platform import AddPlatform, Platform
+from cranedrake.builders.platform import AddPlatform, Platform
 
 #: The boom rates taken as stuck by the stick-slip friction [rad/s] (ASSUMPTION: well below
 #: the controlled boom's rates, ~1e-2 rad/s, above the integrator's round-off).
@@ -99,8 +99,9 @@ class ExperimentDiagram:
         crosses its line (``StrikeMonitor``; a start already there is refused).
         ``events["min_boom_clearance_m"]``: the cargo's closest approach to the boom."""
         p = self.plant
-        monitor = StrikeMonitor(self.crane, self.deck, p, p.boom_state_output,
-                                p.tip_output, p.cargo_position_output, self.clearance)
+        geometry = PlanarStrikeGeometry(self.crane, self.deck, p, p.boom_state_output,
+                                        p.tip_output, p.cargo_position_output)
+        monitor = StrikeMonitor(self.crane, geometry, p, self.clearance)
         return simulate_crane(self.diagram, self.initial_context(theta0), horizon, config,
                               self.loggers, monitor, self.finest_period, progress)
 

@@ -27,15 +27,15 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
 
-from ..interrupt import INTERRUPTED, simulating
-from ..kinematics import (Motion, TipView, boom_clearance, boom_line_side, cargo_position,
+from cranedrake.files.interrupt import INTERRUPTED, simulating
+from cranedrake.physics.kinematics import (crossing_time, Motion, TipView, boom_clearance, boom_line_side, cargo_position,
                           pivot_motion)
-from ..params import Boom, Crane, DelayedFeedback, PidGains, ShipMotion
-from ..record import Channel, RunRecord
-from ..seas.measured import AddMeasuredMotion, MeasuredMotion
-from ..seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
+from cranedrake.params import Boom, Crane, DelayedFeedback, PidGains, ShipMotion
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.seas.measured import AddMeasuredMotion, MeasuredMotion
+from cranedrake.seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
                                 from_harmonics)
-from ..systems import (BoomCargoPlant, BoomTipKinematics, ComputedTorqueDrive,
+from cranedrake.systems import (BoomCargoPlant, BoomTipKinematics, ComputedTorqueDrive,
                        DelayedFeedbackLaw, holding_torque, make_boom_pid, make_cable_delay)
 
 
@@ -209,21 +209,16 @@ def _eval(port, root_context):
 
 
 @dataclass
-class StrikeMonitor:
-    """A simulator monitor that stops the run when the cargo strikes the boom: when its
-    centre crosses the boom's line (the cargo hanging from the tip can reach the line only by
-    swinging onto the boom, or over the tip), or comes within ``clearance`` [m] of the boom's
-    centre line from pivot to tip.
+class PlanarStrikeGeometry:
+    """Where the planar crane's cargo is against its boom (a ``StrikeMonitor``'s geometry).
 
     ``ship`` has the ``roll_output``, ``heave_output`` and ``sway_output`` that move the pivot
     (the ship source, or the platform's deck); ``plant`` is the cargo's system (a
     ``CargoPendulum`` or ``BoomCargoPlant``: theta is read from its state); ``boom``, ``tip``
     and ``cargo`` are the ports of beta (relative to the deck), of the tip's motion and of the
-    cargo's position. The side of the line, cos(theta - gamma) (``kinematics.boom_line_side``), is
-    cheap; the distance to the boom is only computed when the line is within the clearance.
-    After the run ``strike_time`` [s] is the strike's time (interpolated between the steps
-    around a crossing), or None.
-    """
+    cargo's position. The side of the line, cos(theta - gamma) (``kinematics.boom_line_side``),
+    is cheap; the distance to the boom is only computed when the line is within the clearance
+    (l cos(theta - gamma) is the cargo's distance below it)."""
 
     crane: Crane
     ship: object
@@ -231,50 +226,65 @@ class StrikeMonitor:
     boom: object
     tip: object
     cargo: object
-    clearance: float = 0.0
-    strike_time: float | None = field(default=None, init=False)
-    _last: tuple | None = field(default=None, init=False, repr=False)
 
     def _theta(self, root_context) -> float:
         return self.plant.cable_angle(self.plant.GetMyContextFromRoot(root_context))
 
-    def side(self, root_context) -> float:
-        theta = self._theta(root_context)
-        gamma = _eval(self.ship.roll_output, root_context)[0] + _eval(self.boom, root_context)[0]
-        return float(boom_line_side(theta, gamma))
+    def _gamma(self, root_context) -> float:
+        return _eval(self.ship.roll_output, root_context)[0] + _eval(self.boom, root_context)[0]
 
-    def gap(self, root_context) -> float:
-        """Distance [m] from the cargo's centre to the boom's centre line (pivot to tip)."""
+    def __call__(self, root_context, clearance: float, at_start: bool = False):
+        """(side, distance [m] from the cargo's centre to the boom's centre line, or inf when
+        the line is farther than ``clearance``)."""
+        side = float(boom_line_side(self._theta(root_context), self._gamma(root_context)))
+        if not (at_start or self.crane.cargo.cable_length * side < clearance):
+            return side, np.inf
         b = self.crane.boom
         pivot = pivot_motion(_eval(self.ship.roll_output, root_context),
                              _eval(self.ship.heave_output, root_context), b.pivot_distance,
                              b.pivot_angle, _eval(self.ship.sway_output, root_context))
         tip = TipView(_eval(self.tip, root_context))
         cargo = _eval(self.cargo, root_context)
-        return float(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip.x, tip.y))
+        return side, float(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip.x, tip.y))
+
+    def start_error(self, root_context, clearance: float) -> str:
+        theta, gamma = self._theta(root_context), self._gamma(root_context)
+        return (f"initial cable angle theta0 = {theta:.6g} rad puts the cargo on, above or "
+                f"within {clearance:g} m of the boom (the boom at {gamma:.6g} rad from the "
+                f"horizontal): a hanging cargo needs theta0 in ({gamma - np.pi / 2:.6g}, "
+                f"{gamma + np.pi / 2:.6g}) rad, clear of the boom")
+
+
+@dataclass
+class StrikeMonitor:
+    """A simulator monitor that stops the run when the cargo strikes the boom, for every crane:
+    when its centre crosses the boom's line (planar; in 3-D the plane of the boom and its
+    horizontal normal: the cargo hanging from the tip can reach it only by swinging onto the
+    boom, or over the tip), or comes within ``clearance`` [m] of the boom's centre line from
+    pivot to tip. ``geometry(root_context, clearance, at_start)`` gives (side, distance):
+    ``PlanarStrikeGeometry``, or ``builders.crane3d.Crane3dStrikeGeometry``. After the run
+    ``strike_time`` [s] is the strike's time (interpolated between the steps around a
+    crossing, ``kinematics.crossing_time``), or None."""
+
+    crane: object
+    geometry: object
+    plant: object
+    clearance: float = 0.0
+    strike_time: float | None = field(default=None, init=False)
+    _last: tuple | None = field(default=None, init=False, repr=False)
 
     def check_start(self, root_context) -> None:
         """Refuse a start with the cargo on or above the boom's line, or within the
         clearance of the boom."""
-        side = self.side(root_context)
-        if side <= 0 or self.gap(root_context) <= self.clearance:
-            theta = self._theta(root_context)
-            gamma = (_eval(self.ship.roll_output, root_context)[0]
-                     + _eval(self.boom, root_context)[0])
-            raise ValueError(
-                f"initial cable angle theta0 = {theta:.6g} rad puts the cargo on, above or "
-                f"within {self.clearance:g} m of the boom (the boom at {gamma:.6g} rad from the "
-                f"horizontal): a hanging cargo needs theta0 in ({gamma - np.pi / 2:.6g}, "
-                f"{gamma + np.pi / 2:.6g}) rad, clear of the boom")
+        side, gap = self.geometry(root_context, self.clearance, at_start=True)
+        if side <= 0 or gap <= self.clearance:
+            raise ValueError(self.geometry.start_error(root_context, self.clearance))
 
     def __call__(self, root_context):
         t = root_context.get_time()
-        side = self.side(root_context)
+        side, gap = self.geometry(root_context, self.clearance)
         last, self._last = self._last, (t, side)
-        struck = side <= 0
-        if not struck and self.crane.cargo.cable_length * side < self.clearance:
-            struck = self.gap(root_context) < self.clearance
-        return strike_status(self, t, side, last, struck)
+        return strike_status(self, t, side, last, side <= 0 or gap < self.clearance)
 
 
 def strike_status(monitor, t: float, side: float, last, struck: bool):
@@ -284,7 +294,7 @@ def strike_status(monitor, t: float, side: float, last, struck: bool):
     if not struck:
         return EventStatus.Succeeded()
     if side <= 0 and last is not None and last[1] > 0:  # between the two steps
-        t = last[0] + (t - last[0]) * last[1] / (last[1] - side)
+        t = crossing_time(last[0], t, last[1], side)
     monitor.strike_time = t
     return EventStatus.ReachedTermination(monitor.plant,
                                           f"the cargo struck the boom at t = {t:.3f} s")

@@ -18,12 +18,12 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (MatrixGain, Multiplexer,
                                         StateInterpolatorWithDiscreteDerivative)
 
-from ..carpal_wrist import home_leg_angle
-from ..params import PLATFORM_DRIVE, PLATFORM_WRIST, CarpalWrist, LegDrive, ShipMotion
-from ..record import Channel, RunRecord
-from ..systems import (Backlash, Encoder, EulerRateIntegrator, PlatformPose, WristForwardKinematics,
+from cranedrake.physics.carpal_wrist import home_leg_angle
+from cranedrake.params import PLATFORM_DRIVE, PLATFORM_WRIST, CarpalWrist, LegDrive, ShipMotion
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.systems import (Backlash, Encoder, EulerRateIntegrator, PlatformPose, WristForwardKinematics,
                        WristInverseKinematics, make_amplifier, make_leg_pd, make_motors)
-from .parts import AddLoggers, AddShipMotion, run_simulation, simulator_config
+from cranedrake.builders.parts import AddLoggers, AddShipMotion, run_simulation, simulator_config
 
 
 @dataclass

@@ -10,9 +10,9 @@ from concurrent.futures import ProcessPoolExecutor
 from importlib import import_module
 from pathlib import Path
 
-from ..outputs import staged, write_text
-from ..report import write_report
-from ._common import FigureResult, Row
+from cranedrake.files.outputs import staged, write_text
+from cranedrake.files.report import write_report
+from cranedrake.figures._common import FigureResult, Row
 
 #: Figure name -> module. Later chapters add theirs here.
 FIGURES = {

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 matplotlib.rcParams["text.parse_math"] = False
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ..outputs import output_folder, save_npz, save_png, staged  # noqa: E402
+from cranedrake.files.outputs import output_folder, save_npz, save_png, staged  # noqa: E402
 
 
 @dataclass

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from .. import params, stability
-from ._common import plt
+from cranedrake import params, stability
+from cranedrake.figures._common import plt
 
 CASES = {
     "scale": ("scale model: l = 3.33 ft, mu = 0.01 1/s", params.scale_model().cargo),

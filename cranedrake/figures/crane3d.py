@@ -23,18 +23,19 @@ import math
 
 import numpy as np
 
-from .. import crane3d_stability, params, stability
-from ..builders import BoomDrive, build_crane_diagram
-from ..builders.crane3d import OperatorCommands, build_crane3d_diagram
-from ..builders.parts import simulator_config
-from ..crane3d_multibody import inverse_dynamics_error
-from ..metrics import peak, reduction_pct
-from ..operator import Move
-from ..params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, SwingFeedback
-from ..seas.ship_motion import calm
-from ..report import crane3d_animation
-from ..units import deg, ft
-from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
+from cranedrake import params, stability
+from cranedrake.stability import crane3d as crane3d_stability
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.builders.crane3d import OperatorCommands, build_crane3d_diagram
+from cranedrake.builders.parts import simulator_config
+from cranedrake.builders.crane3d_multibody import inverse_dynamics_error
+from cranedrake.metrics import peak, reduction_pct
+from cranedrake.builders.operator import Move
+from cranedrake.params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, SwingFeedback
+from cranedrake.seas.ship_motion import calm
+from cranedrake.files.report import crane3d_animation
+from cranedrake.units import deg, ft
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
 
 #: The 3-D cases' controller: the thesis's T-ACS gains at 20 samples/s.
 LAW_3D = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.05)

@@ -1,5 +1,5 @@
 """Beyond the thesis: the model that predicts the scale-model experiment, and the computed-
-torque drive (``cranedrake.experiment_model``, ``systems.ComputedTorqueDrive``).
+torque drive (``cranedrake.calibration.experiment``, ``systems.ComputedTorqueDrive``).
 
 Every scale-model number here is a mean over ``experiment_model.SEEDS`` realisations of the
 tilt sensor's noise, run on the experiment's lanes (``batch_experiment``), with its spread.
@@ -24,9 +24,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..experiment_model import (CALIBRATED, PAIRS, TARGET_BOOM_PP, TARGET_PEAK,
+from cranedrake.calibration.experiment import (CALIBRATED, PAIRS, TARGET_BOOM_PP, TARGET_PEAK,
                                 TOLERANCE, Case, calibration_map, grid, outcomes, reproduces)
-from ._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
 MAP_POINTS = 7  # per unknown and pair
 #: The sensor-quality sweep for computed torque: the tilt sensor's noise [deg] and lag [s].

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..carpal_wrist import max_tilt
-from ..params import PLATFORM_WRIST, CarpalWrist
-from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from cranedrake.physics.carpal_wrist import max_tilt
+from cranedrake.params import PLATFORM_WRIST, CarpalWrist
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
 
 
 def run(out="results", points: int = 40) -> FigureResult:

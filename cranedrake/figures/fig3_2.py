@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..builders import simulate_euler_angles
-from ..euler_perturbation import euler_angles_perturbation
-from ..params import Harmonic, ShipMotion
-from ..units import deg
-from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from cranedrake.builders import simulate_euler_angles
+from cranedrake.physics.euler_perturbation import euler_angles_perturbation
+from cranedrake.params import Harmonic, ShipMotion
+from cranedrake.units import deg
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
 
 HORIZON = 10.0  # s
 A1, A2 = deg(5.0), deg(2.5)

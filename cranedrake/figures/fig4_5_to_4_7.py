@@ -17,10 +17,10 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize, LogVectorOutput
 from scipy import signal
 
-from ..builders import run_simulation, simulator_config
-from ..params import PLATFORM_DRIVE, LegDrive
-from ..systems import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
-from ._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
+from cranedrake.builders import run_simulation, simulator_config
+from cranedrake.params import PLATFORM_DRIVE, LegDrive
+from cranedrake.systems import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
 
 def single_axis_loop(drive: LegDrive, step: float | None = None):

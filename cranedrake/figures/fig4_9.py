@@ -19,13 +19,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..builders import build_platform_diagram, simulate_euler_angles
-from ..carpal_wrist import home_leg_angle, midjoints, twist_error
-from ..params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST, Harmonic,
+from cranedrake.builders import build_platform_diagram, simulate_euler_angles
+from cranedrake.physics.carpal_wrist import home_leg_angle, midjoints, twist_error
+from cranedrake.params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST, Harmonic,
                       ShipMotion)
-from ..rotation import rotation_matrix
-from ..units import deg, inch
-from ._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from cranedrake.physics.rotation import rotation_matrix
+from cranedrake.units import deg, inch
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
 
 HORIZON = 10.0  # s: five roll periods
 MOTION = ShipMotion(roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5),

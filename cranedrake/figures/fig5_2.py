@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import stability
-from ._common import FigureResult, Row, output_dir, save_figure, script_main
-from ._stability_cases import shade_unstable, stability_charts
+from cranedrake import stability
+from cranedrake.figures._common import FigureResult, Row, output_dir, save_figure, script_main
+from cranedrake.figures._stability_cases import shade_unstable, stability_charts
 
 TAU_OVER_T_MAX = 2.0
 K_MAX = 0.95

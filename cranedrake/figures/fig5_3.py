@@ -7,9 +7,9 @@ advises choosing tau after k) and that damping.
 
 from __future__ import annotations
 
-from .. import stability
-from ._common import FigureResult, Row, output_dir, save_figure, script_main
-from ._stability_cases import CASES, draw_damping, stability_charts
+from cranedrake import stability
+from cranedrake.figures._common import FigureResult, Row, output_dir, save_figure, script_main
+from cranedrake.figures._stability_cases import CASES, draw_damping, stability_charts
 
 TAU_OVER_T_MAX = 1.0
 K_MAX = 0.95

@@ -8,10 +8,10 @@ does not say in which direction it detuned, so both are run; +15 % is the headli
 
 from __future__ import annotations
 
-from .. import params
-from ..builders import BoomDrive, build_crane_diagram
-from ..metrics import peak, reduction_pct
-from ._common import (FigureResult, Row, finish_time_panels, output_dir, plt, save_figure,
+from cranedrake import params
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.metrics import peak, reduction_pct
+from cranedrake.figures._common import (FigureResult, Row, finish_time_panels, output_dir, plt, save_figure,
                       save_runs, script_main)
 
 HORIZON = 600.0  # s, about 57 pendulum periods

@@ -21,14 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import params
-from ..builders import BoomDrive, build_crane_diagram
-from ..kinematics import luff_for_tip_x
-from ..linearization import sampled_rightmost_root
-from ..metrics import log_decrement, peak, peak_to_peak, reduction_pct
-from ..params import ShipMotion
-from ..report import crane_animation
-from ._common import (FigureResult, Row, output_dir, plot_cable_and_boom, save_figure, save_runs,
+from cranedrake import params
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.physics.kinematics import luff_for_tip_x
+from cranedrake.stability.linearization import sampled_rightmost_root
+from cranedrake.metrics import log_decrement, peak, peak_to_peak, reduction_pct
+from cranedrake.params import ShipMotion
+from cranedrake.files.report import crane_animation
+from cranedrake.figures._common import (FigureResult, Row, output_dir, plot_cable_and_boom, save_figure, save_runs,
                       script_main)
 
 HORIZON = 600.0  # s, about 57 pendulum periods

@@ -11,10 +11,10 @@ stays within twice its final steady amplitude (``metrics.settling``).
 
 from __future__ import annotations
 
-from .. import params
-from ..builders import BoomDrive, build_crane_diagram
-from ..metrics import settling
-from ._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
+from cranedrake import params
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.metrics import settling
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
 
 THETA0 = 0.3  # rad (17 deg): the released cable angle
 HORIZON_TACS = 600.0  # s, 57 periods of 10.4 s

@@ -1,7 +1,7 @@
 """Drake's linearization of the crane loop against the characteristic equation.
 
 The crane diagram opened at its delay line, linearized by Drake, discretized at h = tau / N
-and closed with the delay as a shift register (``cranedrake.linearization``): its rightmost
+and closed with the delay as a shift register (``cranedrake.stability.linearization``): its rightmost
 root converges to ``stability.rightmost_root`` as h shrinks; the observed order is printed.
 Then the same with the boom on its PID (the full loop of Figs 6.5, 6.7): how far the boom's
 finite tracking bandwidth moves the rightmost root from the ideal-boom prediction, which is
@@ -10,10 +10,10 @@ all the thesis analyses.
 
 from __future__ import annotations
 
-from .. import params, stability
-from ..builders import BoomDrive
-from ..linearization import convergence, observed_order
-from ._common import FigureResult, Row, script_main
+from cranedrake import params, stability
+from cranedrake.builders import BoomDrive
+from cranedrake.stability.linearization import convergence, observed_order
+from cranedrake.figures._common import FigureResult, Row, script_main
 
 STEPS = (50, 100, 200)
 

@@ -16,10 +16,10 @@ import tempfile
 from dataclasses import replace
 from importlib import resources
 
-from ..operability import hs_steps, run_operability
-from ..operability_report import headline, write_outputs
-from ..study_file import load_study
-from ._common import FigureResult, Row, output_dir, script_main
+from cranedrake.operability import hs_steps, run_operability
+from cranedrake.operability.report import headline, write_outputs
+from cranedrake.operability.file import load_study
+from cranedrake.figures._common import FigureResult, Row, output_dir, script_main
 
 #: The reduced grid of reproduce (module docstring).
 HS_STEP, TP_STEP, SEEDS = 0.5, 2.0, 2

@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import params
-from ..builders import build_scale_experiment
-from ..metrics import peak, peak_to_peak
-from ..units import deg
-from ._common import (FigureResult, Row, finish_time_panels, output_dir, plot_cable_and_boom, plt,
+from cranedrake import params
+from cranedrake.builders import build_scale_experiment
+from cranedrake.metrics import peak, peak_to_peak
+from cranedrake.units import deg
+from cranedrake.figures._common import (FigureResult, Row, finish_time_panels, output_dir, plot_cable_and_boom, plt,
                       save_figure, save_runs, script_main)
 
 UNCONTROLLED_HORIZON = 40.0  # s

@@ -22,13 +22,13 @@ import math
 
 import numpy as np
 
-from .. import params
-from ..builders import BoomDrive, build_crane_diagram
-from ..seas import SeaState, realise, s175, tacs1_proxy
-from ..seas.linear import significant_swing, significant_swing_spectral
-from ..seas.rao import DOFS, at_point, s175_hydrodynamics
-from ..seas.ship_motion import crane_motion, significant
-from ._common import FigureResult, Row, finish_time_panels, output_dir, plt, save_figure, script_main
+from cranedrake import params
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.seas import SeaState, realise, s175, tacs1_proxy
+from cranedrake.seas.linear import significant_swing, significant_swing_spectral
+from cranedrake.seas.rao import DOFS, at_point, s175_hydrodynamics
+from cranedrake.seas.ship_motion import crane_motion, significant
+from cranedrake.figures._common import FigureResult, Row, finish_time_panels, output_dir, plt, save_figure, script_main
 
 HORIZON = 1200.0  # s: 115 pendulum periods
 TRANSIENT = 300.0  # s left out of the statistics (the runs start at rest)

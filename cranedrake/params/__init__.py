@@ -6,13 +6,13 @@ All values are SI; ranges are checked in each dataclass's ``__post_init__`` and 
 ``ParameterError`` that names the parameter, the allowed range and the value given.
 """
 
-from ._checks import ParameterError, excerpt, require
-from .crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
-from .experiment import SCALE_SERVO, BoomServo, Sensors
-from .motion import Harmonic, ShipMotion
-from .platform import (BALDOR, PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
+from cranedrake.params._checks import ParameterError, excerpt, require
+from cranedrake.params.crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
+from cranedrake.params.experiment import SCALE_SERVO, BoomServo, Sensors
+from cranedrake.params.motion import Harmonic, ShipMotion
+from cranedrake.params.platform import (BALDOR, PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST,
                        CarpalWrist, DcMotor, LegDrive)
-from .presets import (BOOM_POLE_OVER_OMEGA0, MAX_POLE_OVER_OMEGA0, REAL_SEA_CARGO_DAMPING,
+from cranedrake.params.presets import (BOOM_POLE_OVER_OMEGA0, MAX_POLE_OVER_OMEGA0, REAL_SEA_CARGO_DAMPING,
                       SCALE, SCALE_CONTROL, TACS_CRANE2_POSITION,
                       TACS_BOOM_LENGTH, TACS_BOOM_MASS, TACS_CABLE_LENGTH, TACS_CARGO_MASS,
                       TACS_CONTROL, TACS_CRANE2_OUTBOARD, TACS_KG, TACS_LUFF_ANGLE,
@@ -30,7 +30,7 @@ __all__ = [
     "TACS_CRANE2_POSITION", "TACS_KG", "TACS_LUFF_ANGLE", "TACS_PIVOT_ABOVE_SLEW_RING",
     "TACS_SLEW_RING_ABOVE_KEEL",
 ]
-from .crane3d import (ActuatorLimits, Crane3d, Slew, SwingFeedback, scale_model_3d, slewing,
+from cranedrake.params.crane3d import (ActuatorLimits, Crane3d, Slew, SwingFeedback, scale_model_3d, slewing,
                       tacs1_3d)
 
 __all__ += ["ActuatorLimits", "Crane3d", "Slew", "SwingFeedback", "scale_model_3d", "slewing",

@@ -15,9 +15,9 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..units import THESIS_GRAVITY
-from ._checks import finite as _finite
-from ._checks import require
+from cranedrake.units import THESIS_GRAVITY
+from cranedrake.params._checks import finite as _finite
+from cranedrake.params._checks import require
 
 
 @dataclass(frozen=True)

@@ -11,10 +11,10 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ._checks import finite as _finite
-from ._checks import require
-from .crane import Crane, DelayedFeedback, PidGains
-from .presets import MAX_POLE_OVER_OMEGA0, SCALE, scale_model, tacs1
+from cranedrake.params._checks import finite as _finite
+from cranedrake.params._checks import require
+from cranedrake.params.crane import Crane, DelayedFeedback, PidGains
+from cranedrake.params.presets import MAX_POLE_OVER_OMEGA0, SCALE, scale_model, tacs1
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ class Slew:
 
 class Crane3dNumbers(NamedTuple):
     """The 3-D crane's parameters as plain floats for its physics functions
-    (``systems.crane3d_plant``), which also run compiled (``cranedrake.batch``): pivot distance
+    (``systems.crane3d_plant``), which also run compiled (``cranedrake.lanes.planar``): pivot distance
     d and angle phi, boom length L, boom mass m_b, its inertias about its middle across (i_c)
     and along (i_a) it, the house's about the slew axis (i_s), cargo mass m, damping mu and
     gravity g (SI). ``Crane3d.numbers``."""

@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ._checks import finite as _finite
-from ._checks import require
-from .crane import PidGains
+from cranedrake.params._checks import finite as _finite
+from cranedrake.params._checks import require
+from cranedrake.params.crane import PidGains
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ._checks import finite as _finite
-from ._checks import require
+from cranedrake.params._checks import finite as _finite
+from cranedrake.params._checks import require
 
 
 @dataclass(frozen=True)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..units import deg, inch
-from ._checks import finite as _finite
-from ._checks import require
+from cranedrake.units import deg, inch
+from cranedrake.params._checks import finite as _finite
+from cranedrake.params._checks import require
 
 
 @dataclass(frozen=True)

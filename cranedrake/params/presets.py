@@ -8,11 +8,11 @@ are parameters with documented default assumptions, marked ``ASSUMPTION``.
 
 from __future__ import annotations
 
-from ..units import deg, ft, inch, lb
-from ._checks import finite as _finite
-from ._checks import require
-from .crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
-from .motion import Harmonic, ShipMotion
+from cranedrake.units import deg, ft, inch, lb
+from cranedrake.params._checks import finite as _finite
+from cranedrake.params._checks import require
+from cranedrake.params.crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
+from cranedrake.params.motion import Harmonic, ShipMotion
 
 #: Scale of the model crane, section 6.2 ("1/24.175 scale model of a T-ACS 1 crane").
 SCALE = 24.175

@@ -3,13 +3,13 @@ frequency (``waves``), ship RAOs (``rao``: the built-in ``s175`` and ``tacs1_pro
 tables, the rigid-body transfer to a point), and the ship's motion at the crane as a sum of
 sinusoids and as a Drake source of C++ primitives (``ship_motion``)."""
 
-from . import linear, measured
-from .measured import AddMeasuredMotion, MeasuredMotion, load_motion_csv
-from .rao import DOFS, RaoTable, at_point, builtin, from_csv, s175, tacs1_proxy
-from .ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
+from cranedrake.seas import linear, measured
+from cranedrake.seas.measured import AddMeasuredMotion, MeasuredMotion, load_motion_csv
+from cranedrake.seas.rao import DOFS, RaoTable, at_point, builtin, from_csv, s175, tacs1_proxy
+from cranedrake.seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
                           from_harmonics, motion_at_point, planar_crane_motion)
-from .spectra import jonswap, pierson_moskowitz, spreading
-from .waves import SeaState, WaveComponents, encounter_frequency, realise
+from cranedrake.seas.spectra import jonswap, pierson_moskowitz, spreading
+from cranedrake.seas.waves import SeaState, WaveComponents, encounter_frequency, realise
 
 __all__ = [
     "AddMeasuredMotion", "AddShipMotionComponents", "at_point", "builtin", "DOFS",

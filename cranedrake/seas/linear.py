@@ -28,12 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..kinematics import luff_for_tip_x
-from ..params import Crane, DelayedFeedback
-from .rao import DOFS, at_point
-from .ship_motion import STARBOARD, MotionComponents, to_crane_plane
-from .spectra import spreading
-from .waves import encounter_frequency
+from cranedrake.physics.kinematics import luff_for_tip_x
+from cranedrake.params import Crane, DelayedFeedback
+from cranedrake.seas.rao import DOFS, at_point
+from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, to_crane_plane
+from cranedrake.seas.spectra import spreading
+from cranedrake.seas.waves import encounter_frequency
 
 
 def swing_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None):

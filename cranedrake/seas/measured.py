@@ -36,9 +36,9 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from ..yaml_strict import MAX_FILE_BYTES
-from .rao import DOFS
-from .ship_motion import ShipMotionPorts, to_crane_plane
+from cranedrake.files.yaml_strict import MAX_FILE_BYTES
+from cranedrake.seas.rao import DOFS
+from cranedrake.seas.ship_motion import ShipMotionPorts, to_crane_plane
 
 #: A time step more than this many times the median step is a gap in the record.
 MAX_GAP = 5.0

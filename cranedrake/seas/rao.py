@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..params import require
-from ..yaml_strict import MAX_FILE_BYTES
+from cranedrake.params import require
+from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 #: ASSUMPTION: the T-ACS proxy's viscous roll damping, as a ratio of critical (bilge keels;

@@ -36,9 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..params import require
-from ..units import ft
-from ..yaml_strict import MAX_FILE_BYTES
+from cranedrake.params import require
+from cranedrake.units import ft
+from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 
 #: How far from 100 % a table's occurrences may sum (published tables are rounded) [%].
 SUM_TOLERANCE_PCT = 0.5

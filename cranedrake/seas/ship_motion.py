@@ -37,9 +37,9 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer, Sine
 
-from ..params import ShipMotion, require
-from .rao import DOFS, RaoTable, at_point
-from .waves import WaveComponents, realise
+from cranedrake.params import ShipMotion, require
+from cranedrake.seas.rao import DOFS, RaoTable, at_point
+from cranedrake.seas.waves import WaveComponents, realise
 
 
 

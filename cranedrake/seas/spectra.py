@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.special import gammaln
 
-from ..params import require
+from cranedrake.params import require
 
 SPECTRA = ("jonswap", "pierson_moskowitz")
 

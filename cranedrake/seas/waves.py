@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..params import require
-from . import spectra
+from cranedrake.params import require
+from cranedrake.seas import spectra
 
 #: Gravity of the deep-water dispersion w^2 = g k [m/s^2]: the RAO data's 9.81 (the thesis's
 #: 32.2 ft/s^2 differs by 0.05 %).

@@ -2,27 +2,27 @@
 can sit in a linearized loop (or a factory of Drake primitives). Every system is exported
 here."""
 
-from .boom_cargo_plant import (BoomCargoPlant, BoomCargoPlant_, boom_cargo_accelerations,
+from cranedrake.systems.boom_cargo_plant import (BoomCargoPlant, BoomCargoPlant_, boom_cargo_accelerations,
                                holding_torque, lagrange_terms)
-from .boom_controller import make_boom_pid
-from .boom_tip import BoomTipKinematics, BoomTipKinematics_
-from .cargo_pendulum import CargoPendulum, CargoPendulum_, cargo_angular_acceleration
-from .computed_torque import ComputedTorqueDrive, ComputedTorqueDrive_, computed_torque
-from .friction import (BoomHoldingTorque, BoomHoldingTorque_, StickSlipFriction,
+from cranedrake.systems.boom_controller import make_boom_pid
+from cranedrake.systems.boom_tip import BoomTipKinematics, BoomTipKinematics_
+from cranedrake.systems.cargo_pendulum import CargoPendulum, CargoPendulum_, cargo_angular_acceleration
+from cranedrake.systems.computed_torque import ComputedTorqueDrive, ComputedTorqueDrive_, computed_torque
+from cranedrake.systems.friction import (BoomHoldingTorque, BoomHoldingTorque_, StickSlipFriction,
                        StickSlipFriction_, holding_torque_now, karnopp_friction)
-from .crane3d_plant import (Crane3dPlant, Crane3dPlant_, crane3d_accelerations, crane3d_terms,
+from cranedrake.systems.crane3d_plant import (Crane3dPlant, Crane3dPlant_, crane3d_accelerations, crane3d_terms,
                             effective_inertias, holding_torques_3d)
-from .delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, check_reach, make_cable_delay
-from .euler_rate_integrator import EulerRateIntegrator, EulerRateIntegrator_, PitchSingularity
-from .leg_drive import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
-from .platform_deck import LegStates, PlatformDeckMotion, leg_states
-from .platform_pose import PlatformPose, PlatformPose_, platform_pose
-from .scheduled_delay import ScheduledDelayLine, ScheduledDelayLine_, scheduled_steps
-from .sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder, Encoder_,
+from cranedrake.systems.delayed_feedback import DelayedFeedbackLaw, DelayedFeedbackLaw_, check_reach, make_cable_delay
+from cranedrake.systems.euler_rate_integrator import EulerRateIntegrator, EulerRateIntegrator_, PitchSingularity
+from cranedrake.systems.leg_drive import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
+from cranedrake.systems.platform_deck import LegStates, PlatformDeckMotion, leg_states
+from cranedrake.systems.platform_pose import PlatformPose, PlatformPose_, platform_pose
+from cranedrake.systems.scheduled_delay import ScheduledDelayLine, ScheduledDelayLine_, scheduled_steps
+from cranedrake.systems.sensors import (Backlash, Backlash_, BoomMotorFriction, BoomMotorFriction_, Encoder, Encoder_,
                       SampledTiltSensor, SampledTiltSensor_)
-from .ship_motion import ShipMotionSource, ShipMotionSource_, harmonic_motion
-from .swing_feedback3d import SwingFeedbackLaw3d, SwingFeedbackLaw3d_
-from .wrist_kinematics import (WristForwardKinematics, WristInverseKinematics,
+from cranedrake.systems.ship_motion import ShipMotionSource, ShipMotionSource_, harmonic_motion
+from cranedrake.systems.swing_feedback3d import SwingFeedbackLaw3d, SwingFeedbackLaw3d_
+from cranedrake.systems.wrist_kinematics import (WristForwardKinematics, WristInverseKinematics,
                                WristInverseKinematics_)
 
 __all__ = [

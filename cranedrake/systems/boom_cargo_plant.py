@@ -8,10 +8,10 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..kinematics import STILL, cargo_position, pivot_motion, tip_from_pivot, tip_motion
-from ..params import Crane
-from ..params.crane import PlanarNumbers
+from cranedrake._scalar import SCALARS
+from cranedrake.physics.kinematics import STILL, cargo_position, pivot_motion, tip_from_pivot, tip_motion
+from cranedrake.params import Crane
+from cranedrake.params.crane import PlanarNumbers
 
 
 def boom_cargo_accelerations(q, v, roll, heave, torque, p: PlanarNumbers, sway=STILL):
@@ -45,7 +45,7 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, p: PlanarNumbers, sway=S
     a_G0 being the cargo's acceleration with q'' = 0. The second row is eq 5.3 multiplied by
     m l^2. The 2x2 system is solved by Cramer's rule (det = m l^2 (I_O + m L^2 cos^2(theta -
     gamma)) > 0), so the function runs on AutoDiffXd too. ``p`` is ``Crane.numbers`` (plain
-    floats: the function also runs on numpy lanes and compiled, ``cranedrake.batch``).
+    floats: the function also runs on numpy lanes and compiled, ``cranedrake.lanes.planar``).
     """
     m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, p, sway)
     r1 = torque - b_beta

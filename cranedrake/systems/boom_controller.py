@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.controllers import PidController
 
-from ..params import PidGains
+from cranedrake.params import PidGains
 
 
 def make_boom_pid(gains: PidGains) -> PidController:

@@ -6,9 +6,9 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..kinematics import tip_motion
-from ..params import Boom
+from cranedrake._scalar import SCALARS
+from cranedrake.physics.kinematics import tip_motion
+from cranedrake.params import Boom
 
 
 @TemplateSystem.define("BoomTipKinematics_", T_list=SCALARS)

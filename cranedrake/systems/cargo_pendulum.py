@@ -6,9 +6,9 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..kinematics import cargo_position
-from ..params import Cargo
+from cranedrake._scalar import SCALARS
+from cranedrake.physics.kinematics import cargo_position
+from cranedrake.params import Cargo
 
 
 def cargo_angular_acceleration(theta, theta_dot, tip_velocity, tip_acceleration, l, mu, g):

@@ -30,10 +30,10 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..params import Crane, require
-from ..params.crane import PlanarNumbers
-from .boom_cargo_plant import lagrange_terms
+from cranedrake._scalar import SCALARS
+from cranedrake.params import Crane, require
+from cranedrake.params.crane import PlanarNumbers
+from cranedrake.systems.boom_cargo_plant import lagrange_terms
 
 #: ASSUMPTION: the feedback term's bandwidth, in units of w0 (the PID's triple pole).
 POLE_OVER_OMEGA0 = 5.0

@@ -14,12 +14,12 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..kinematics import STILL
-from ..kinematics3d import (Y, ShipFrame, add, boom_frame, boom_point, cable_frame, cross, dot,
+from cranedrake._scalar import SCALARS
+from cranedrake.physics.kinematics import STILL
+from cranedrake.physics.kinematics3d import (Y, ShipFrame, add, boom_frame, boom_point, cable_frame, cross, dot,
                             level_ship, pivot_offset, scale, ship_frame, ship_point, sub,
                             swing_heading)
-from ..params.crane3d import Crane3d, Crane3dNumbers
+from cranedrake.params.crane3d import Crane3d, Crane3dNumbers
 
 
 def solve_spd(m, r):
@@ -69,7 +69,7 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     J are the Jacobians of the positions (and angular velocities) in q, and a_0, w'_0 the
     accelerations with q'' = 0 (kinematics3d). ``ship`` is the ``ShipFrame``, ``yaw`` its yaw
     triple (for the swing plane's heading), ``hoist`` (l, l', l''), ``p`` the crane's
-    ``Crane3d.numbers`` (plain floats: the function also runs compiled, ``cranedrake.batch``).
+    ``Crane3d.numbers`` (plain floats: the function also runs compiled, ``cranedrake.lanes.planar``).
     """
     L, m_b, i_c, i_a, i_s = p.L, p.m_b, p.i_c, p.i_a, p.i_s
     m, mu, g = p.m, p.mu, p.g

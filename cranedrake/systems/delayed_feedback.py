@@ -7,9 +7,9 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..kinematics import check_tip_reach, feedback_tip_target, luff_for_tip_x, reach_ratio
-from ..params import Crane, DelayedFeedback
+from cranedrake._scalar import SCALARS
+from cranedrake.physics.kinematics import check_tip_reach, feedback_tip_target, luff_for_tip_x, reach_ratio
+from cranedrake.params import Crane, DelayedFeedback
 
 
 def make_cable_delay(feedback: DelayedFeedback) -> DiscreteTimeDelay:

@@ -8,8 +8,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS, value_of
-from ..rotation import euler_rates, rotation_matrix
+from cranedrake._scalar import SCALARS, value_of
+from cranedrake.physics.rotation import euler_rates, rotation_matrix
 
 
 class PitchSingularity(RuntimeError):

@@ -29,10 +29,10 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..params import Crane, require
-from .boom_cargo_plant import with_reflected_inertia
-from .computed_torque import computed_torque
+from cranedrake._scalar import SCALARS
+from cranedrake.params import Crane, require
+from cranedrake.systems.boom_cargo_plant import with_reflected_inertia
+from cranedrake.systems.computed_torque import computed_torque
 
 
 def karnopp_friction(rate, drive, holding, breakaway, coulomb, viscous, band):

@@ -7,7 +7,7 @@ import numpy as np
 from pydrake.systems.controllers import PidController
 from pydrake.systems.primitives import Gain, LinearSystem
 
-from ..params import DcMotor, LegDrive
+from cranedrake.params import DcMotor, LegDrive
 
 
 def motor_matrices(motor: DcMotor, n: int = 1):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from ..carpal_wrist import forward_kinematics_midplane
-from ..params import Boom, CarpalWrist, DcMotor
+from cranedrake.physics.carpal_wrist import forward_kinematics_midplane
+from cranedrake.params import Boom, CarpalWrist, DcMotor
 
 
 def leg_states(motor_state, voltage, motor: DcMotor, reduction: float):

@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..params import CarpalWrist
+from cranedrake._scalar import SCALARS
+from cranedrake.params import CarpalWrist
 
 
 def platform_pose(heave, rotation, wrist: CarpalWrist, cg_offset):

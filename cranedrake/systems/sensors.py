@@ -11,8 +11,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from .._scalar import value_of as _value
+from cranedrake._scalar import SCALARS
+from cranedrake._scalar import value_of as _value
 
 
 def _check_period(period):

@@ -11,8 +11,8 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..params import ShipMotion
+from cranedrake._scalar import SCALARS
+from cranedrake.params import ShipMotion
 
 
 def harmonic_motion(amplitude, omega, phase, t):

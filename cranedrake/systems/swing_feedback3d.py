@@ -7,12 +7,12 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from .._scalar import value_of as _value
-from ..kinematics import UnreachableTipTarget
-from ..kinematics3d import boom_reference_3d, ship_frame, swing_centre, swing_targets
-from ..params.crane3d import Crane3d, SwingFeedback
-from .crane3d_plant import SHIP_PORTS
+from cranedrake._scalar import SCALARS
+from cranedrake._scalar import value_of as _value
+from cranedrake.physics.kinematics import UnreachableTipTarget
+from cranedrake.physics.kinematics3d import boom_reference_3d, ship_frame, swing_centre, swing_targets
+from cranedrake.params.crane3d import Crane3d, SwingFeedback
+from cranedrake.systems.crane3d_plant import SHIP_PORTS
 
 #: The largest tip miss [m, per metre of boom] a solved reference may leave.
 MISS_TOLERANCE = 1e-7

@@ -1,5 +1,5 @@
 """The Carpal wrist's inverse kinematics (closed form) and forward kinematics (numerical
-closure) as systems; the functions are in ``cranedrake.carpal_wrist``."""
+closure) as systems; the functions are in ``cranedrake.physics.carpal_wrist``."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import SCALARS
-from ..carpal_wrist import forward_kinematics, home_leg_angle, inverse_kinematics
-from ..params import CarpalWrist
+from cranedrake._scalar import SCALARS
+from cranedrake.physics.carpal_wrist import forward_kinematics, home_leg_angle, inverse_kinematics
+from cranedrake.params import CarpalWrist
 
 
 @TemplateSystem.define("WristInverseKinematics_", T_list=SCALARS)

@@ -1,0 +1,162 @@
+"""One record type for every simulation result: crane, platform and scale experiment.
+
+A ``RunRecord`` holds named signals on one time base, each with its unit, plus what the run
+reported about itself (the horizon asked, the integrator steps, a strike). Signals are read
+as attributes (``run.theta``) or by name (``run["theta"]``); a vector signal (e.g. the three
+leg angles) is a (k, n) array, a scalar signal an (n,) array.
+
+``to_csv`` and ``to_npz`` write the whole record; ``summary`` gives the statistics every
+crane run reports.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from cranedrake.metrics import peak
+from cranedrake.files.outputs import save_npz, write_text
+
+
+@dataclass(frozen=True)
+class Channel:
+    """What one logger records: the names and units of its port's elements.
+
+    ``names`` has one entry per element of the port, or a single name for the whole vector
+    (then the record keeps it as one (k, n) signal, e.g. ``actual_legs``)."""
+
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+
+    def __post_init__(self):
+        if len(self.names) != len(self.units):
+            raise ValueError(f"a channel needs one unit per name; got {self.names} and "
+                             f"{self.units}")
+
+
+@dataclass
+class RunRecord:
+    """Signals of one simulation on the time base ``t`` [s] (SI units, radians)."""
+
+    t: np.ndarray
+    signals: dict[str, np.ndarray]
+    units: dict[str, str]
+    horizon: float
+    steps: int = 0  # integrator steps taken
+    strike_time: float | None = None  # when the cargo struck the boom (the run stopped there)
+    events: dict = field(default_factory=dict)  # other facts the run reports (named, SI)
+
+    def __post_init__(self):
+        n = np.shape(self.t)[0]
+        for name, data in self.signals.items():
+            if np.shape(data)[-1] != n:
+                raise ValueError(f"signal {name!r} has {np.shape(data)[-1]} samples; the time "
+                                 f"base has {n}")
+            if name not in self.units:
+                raise ValueError(f"signal {name!r} has no unit")
+
+    @classmethod
+    def from_loggers(cls, loggers: dict, context, horizon: float, **kwargs) -> "RunRecord":
+        """The record of the loggers ``{key: (VectorLogSink, Channel)}`` in a finished
+        simulation's ``context`` (they must share one publish period)."""
+        t = None
+        signals, units = {}, {}
+        for logger, channel in loggers.values():
+            log = logger.FindLog(context)
+            times, data = log.sample_times(), log.data()
+            if t is None:
+                t = times.copy()
+            elif times.shape != t.shape:
+                raise ValueError("loggers of one record must share their publish period")
+            if len(channel.names) == 1 and data.shape[0] > 1:
+                signals[channel.names[0]] = data.copy()
+                units[channel.names[0]] = channel.units[0]
+                continue
+            if data.shape[0] != len(channel.names):
+                raise ValueError(f"channel {channel.names} names {len(channel.names)} elements; "
+                                 f"its port has {data.shape[0]}")
+            for row, name, unit in zip(data, channel.names, channel.units):
+                signals[name] = row.copy()
+                units[name] = unit
+        return cls(t=t, signals=signals, units=units, horizon=float(horizon), **kwargs)
+
+    def __getattr__(self, name):
+        signals = self.__dict__.get("signals")
+        if signals is not None and name in signals:
+            return signals[name]
+        raise AttributeError(f"{type(self).__name__} has no signal or attribute {name!r}")
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.t if name == "t" else self.signals[name]
+
+    def __contains__(self, name: str) -> bool:
+        return name == "t" or name in self.signals
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every signal as 1-D columns (``t`` first; a vector signal ``x`` as ``x_1`` ...)."""
+        out = {"t": self.t}
+        for name, data in self.signals.items():
+            if np.ndim(data) == 1:
+                out[name] = data
+            else:
+                for i, row in enumerate(data):
+                    out[f"{name}_{i + 1}"] = row
+        return out
+
+    def column_units(self) -> dict[str, str]:
+        units = {"t": "s"}
+        for name, data in self.signals.items():
+            if np.ndim(data) == 1:
+                units[name] = self.units[name]
+            else:
+                units.update({f"{name}_{i + 1}": self.units[name] for i in range(len(data))})
+        return units
+
+    def csv_text(self) -> str:
+        """The record as CSV: a header ``name [unit]``, one row per sample."""
+        cols, units = self.columns(), self.column_units()
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow([f"{k} [{units[k]}]" for k in cols])
+        writer.writerows(np.column_stack(list(cols.values())).tolist())
+        return buffer.getvalue()
+
+    def to_csv(self, path) -> Path:
+        """Write the CSV atomically (``outputs.atomic_write``)."""
+        return write_text(path, self.csv_text())
+
+    def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
+        """``{prefix + name: array}`` of ``t`` and every signal, for ``np.savez``."""
+        out = {f"{prefix}t": self.t}
+        out.update({f"{prefix}{k}": v for k, v in self.signals.items()})
+        return out
+
+    def to_npz(self, path) -> Path:
+        """Write the NPZ atomically (``outputs.atomic_write``)."""
+        return save_npz(path, self.arrays())
+
+    def summary(self) -> dict:
+        """Statistics of a crane run: peak, significant (2 sigma) and RMS cable angle, the
+        boom's travel and peak rate, the horizon, and the strike time when the cargo struck
+        the boom; for the 3-D crane also the out-of-plane angle's and the slew's."""
+        out = {"peak_cable_angle_rad": peak(self.theta),
+               "significant_cable_angle_rad": float(2.0 * np.std(self.theta)),
+               "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta ** 2))),
+               "boom_travel_rad": float(np.ptp(self.beta)),
+               "boom_peak_rate_rad_s": peak(self.beta_dot),
+               "horizon_s": float(self.horizon),
+               "simulated_to_s": float(self.t[-1])}
+        if "phi" in self.signals:  # the crane in three dimensions
+            out.update({"peak_out_of_plane_angle_rad": peak(self.phi),
+                        "significant_out_of_plane_angle_rad": float(2.0 * np.std(self.phi)),
+                        "rms_out_of_plane_angle_rad": float(np.sqrt(np.mean(self.phi ** 2))),
+                        "slew_travel_rad": float(np.ptp(self.sigma)),
+                        "slew_peak_rate_rad_s": peak(self.sigma_dot)})
+        if self.strike_time is not None:
+            out["strike_time_s"] = float(self.strike_time)
+        out.update(self.events)
+        return out

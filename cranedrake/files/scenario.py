@@ -1,0 +1,428 @@
+"""Scenario files: a user's own ship motion, crane, cable, controller, sensors and horizon, in
+YAML, loaded with Drake's ``yaml_load_typed`` onto the dataclass schema below and turned into
+the parameter dataclasses of ``cranedrake.params``.
+
+A mistake raises one ``ScenarioError`` that names the file, the field (as a dotted path) and
+what is allowed. Units are in the key names (``_m``, ``_deg``, ``_hz``, ``_s``); inside,
+everything is SI as elsewhere. Every key:
+
+    name: my_case                      # required, used for output file names
+    crane:
+      preset: tacs1                    # tacs1 | scale_model (required)
+      cable_length_m: 27.1             # optional overrides of the preset (null: the preset's)
+      damping_per_s: 0.0
+      cargo_mass_kg: 20321
+      luff_angle_deg: 30
+      boom_mass_kg: 12000
+      pid_pole_over_omega0: 5
+    sea:                               # one of: `resonant`, harmonics, a sea state, a record
+      resonant: {detuning: 0.0}        # roll 1 deg at f0, heave (1 ft T-ACS, 0.5 in model) at 2 f0
+      roll:  {amplitude_deg: 1.0, frequency_hz: 0.096, phase_deg: 0}
+      pitch: {amplitude_deg: 0.0, frequency_hz: 0.0}
+      heave: {amplitude_m: 0.3048, frequency_hz: 0.19}
+      sway:  {amplitude_m: 0.0, frequency_hz: 0.0}
+      # a sea state (cranedrake.seas.SeaState):
+      spectrum: jonswap                # jonswap | pierson_moskowitz
+      hs_m: 1.88                       # significant wave height
+      tp_s: 8.8                        # peak period
+      gamma: 3.3                       # JONSWAP peak enhancement
+      heading_deg: 90                  # MSS: 0 following, 90 toward starboard (from port), 180 head
+      spreading: null                  # cos-2s exponent s; null: long-crested
+      seed: 0                          # the same seed gives the same sea
+      components: 200
+      # or a measured record (format in cranedrake/seas/measured.py), relative to this file:
+      motion_file: record.csv
+    ship:                              # with a sea state only
+      rao: tacs1_proxy                 # tacs1_proxy | s175 | a CSV table (seas.rao.from_csv)
+      crane_position_m: [18.14, 8.28, -14.64]   # pedestal from the CG, ship axes (default: T-ACS crane 2)
+      speed_m_s: 0
+    controller:
+      type: delayed_feedback           # none | delayed_feedback
+      gain: 0.05                       # k, |k| < 1
+      delay_s: 2.5                     # tau, a whole number of sample periods
+      sample_period_s: 0.01
+    boom: pid                          # fixed | ideal | pid | computed_torque (eq 5.15;
+                                       #   default: pid if controlled)
+    platform: false                    # true: the scale model on the ship-motion platform
+    sensors:                           # with platform: true; a key left out keeps the
+      tilt_sample_rate_hz: 20          #   realistic default (params.Sensors), null is ideal
+      encoder_counts_per_rev: 4000
+      friction_Nm: 2.0                 # sliding (Coulomb) friction of the boom motor
+      breakaway_Nm: null               # >= friction_Nm: stick-slip (Karnopp); null: smoothed
+      tilt_lag_s: null                 # the tilt sensor's first-order filter; null: none
+      tilt_noise_deg: null             # its Gaussian noise per reading; null: none
+      noise_seed: 0
+    horizon_s: 600
+    initial_cable_angle_deg: 0
+    crane3d:                           # optional: the crane in three dimensions (params.Crane3d)
+      slew_angle_deg: 45               # the boom's starting slew from outboard, + toward the bow
+      house_inertia_kg_m2: null        # null: the preset's (ASSUMPTION, params.crane3d)
+      limits: {unlimited: false, luff_rate_rad_s: 0.05, luff_torque_Nm: null,
+               slew_rate_rad_s: 0.10, slew_torque_Nm: null}    # null: the preset's
+      slew_controller: {gain: 0.05, delay_s: 2.5}   # out-of-plane law, at the controller's period
+      operator:                        # S-curve moves (cranedrake.builders.operator)
+        slew:  [{start_s: 10, duration_s: 30, target_deg: 90}]
+        luff:  [{start_s: 50, duration_s: 20, radius_m: 25}]
+        hoist: [{start_s: 80, duration_s: 60, cable_length_m: 13.7}]
+      initial_out_of_plane_angle_deg: 0
+    outputs: {csv: true, npz: true, figures: true, animation: false}   # animation: Meshcat HTML
+
+Where the values come from: the schema only reads the file. Its defaults are the parameter
+dataclasses' own (``params.DelayedFeedback.sample_period``, ``params.Sensors``), a crane's
+values not overridden are its preset's, and every range check is the parameter dataclasses'
+(``params.ParameterError``), reported under the file's key. The YAML is read strictly
+(``cranedrake.files.yaml_strict``): duplicate keys are errors, numbers are read as YAML 1.2 reads
+them (``027`` is 27, ``1e3`` is 1000, ``1:00`` is not a number), and alias expansion is
+bounded.
+
+The module has no ``from __future__ import annotations``: ``yaml_load_typed`` reads the
+schema's field types at run time.
+"""
+
+import math
+import types
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
+
+from cranedrake import params
+from cranedrake import seas
+from cranedrake.seas.ship_motion import crane_motion
+from cranedrake.builders import BoomDrive
+from cranedrake.builders.crane3d import OperatorCommands
+from cranedrake.builders.operator import Move
+from cranedrake.files.outputs import check_stem
+from cranedrake.params import excerpt, require
+from cranedrake.units import deg
+from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
+
+
+from cranedrake.files.scenario_schema import (ScenarioError, PRESETS, CraneSpec, SeaSpec, ShipSpec, ControllerSpec, SensorsSpec, OperatorSpec, Crane3dSpec, Outputs, ScenarioFile, check_schema, _section)
+
+
+# ---------------------------------------------------------------------------------------
+# What a scenario is, once read
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Scenario:
+    """One run: the crane, the sea, the controller, the boom drive, the horizon [s] and the
+    released cable angle [rad]."""
+
+    #: A run longer than an hour is an operability study's business, not one scenario's.
+    MAX_HORIZON = 3600.0
+    #: Released past 80 deg the cable would have gone slack on the way (the model's rigid
+    #: cable needs tension).
+    MAX_THETA0 = deg(80.0)
+
+    name: str
+    crane: params.Crane
+    motion: object  # params.ShipMotion, seas.MotionComponents or seas.MeasuredMotion
+    feedback: params.DelayedFeedback | None
+    boom: BoomDrive
+    platform: bool
+    sensors: params.Sensors | None
+    horizon: float
+    theta0: float
+    outputs: Outputs = field(default_factory=Outputs)
+    source: str = ""
+    #: The crane in three dimensions (a ``crane3d`` section), its laws, operator and phi_c(0).
+    crane3d: params.Crane3d | None = None
+    swing: params.SwingFeedback | None = None
+    operator: object = None  # builders.crane3d.OperatorCommands
+    phi0: float = 0.0
+
+    def __post_init__(self):
+        require(math.isfinite(self.horizon) and 0 < self.horizon <= self.MAX_HORIZON,
+                "horizon", f"in (0, {self.MAX_HORIZON:g}] s", self.horizon)
+        require(math.isfinite(self.theta0) and abs(self.theta0) < self.MAX_THETA0,
+                "initial cable angle", "below 80 deg (1.396 rad)", self.theta0, "theta0")
+
+    def uncontrolled(self) -> "Scenario":
+        """The same scenario without the controller (the reference for the reduction)."""
+        boom = BoomDrive.PID if self.platform or self.crane3d else BoomDrive.FIXED
+        return replace(self, feedback=None, boom=boom, swing=None)
+
+
+
+def _crane(spec: CraneSpec) -> params.Crane:
+    base = PRESETS[spec.preset]()
+    b, c = base.boom, base.cargo
+
+    def value(key, preset_value):
+        v = getattr(spec, key)
+        return preset_value if v is None else v
+
+    luff = value("luff_angle_deg", math.degrees(b.luff_angle))
+    with _section("crane", spec, {"luff_angle": "luff_angle_deg", "mass": "boom_mass_kg"}):
+        boom = params.Boom(b.pivot_distance, b.pivot_angle, b.length, deg(luff),
+                           value("boom_mass_kg", b.mass))
+    with _section("crane", spec, {"cable_length": "cable_length_m", "damping": "damping_per_s",
+                                  "mass": "cargo_mass_kg"}):
+        cargo = params.Cargo(value("cable_length_m", c.cable_length),
+                             value("damping_per_s", c.damping), value("cargo_mass_kg", c.mass),
+                             c.gravity)
+    with _section("crane", spec, {"pole": "pid_pole_over_omega0"}):
+        return params.design_crane(boom, cargo, value("pid_pole_over_omega0",
+                                                      params.BOOM_POLE_OVER_OMEGA0))
+
+
+def _sea_state(spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset: str,
+               folder: Path):
+    """A realised sea state at the crane (``seas.ship_motion.crane_motion``)."""
+    for key in ("hs_m", "tp_s"):
+        if getattr(spec, key) is None:
+            raise ScenarioError(f"sea.{key}: missing; a sea state needs hs_m and tp_s")
+    with _section("sea", spec, {"hs": "hs_m", "tp": "tp_s", "gamma": "gamma",
+                                "heading": "heading_deg", "spreading": "spreading",
+                                "seed": "seed", "components": "components",
+                                "spectrum": "spectrum"}):
+        sea = seas.SeaState(hs=spec.hs_m, tp=spec.tp_s, spectrum=spec.spectrum or "jonswap",
+                            gamma=spec.gamma, heading=math.radians(spec.heading_deg),
+                            spreading=spec.spreading, seed=spec.seed,
+                            components=spec.components)
+    ship = ShipSpec() if ship is None else ship
+    table, position = ship_table(ship, preset, folder)
+    with _section("ship", ship, {"speed": "speed_m_s"}):
+        return crane_motion(sea, table, position, ship.speed_m_s)
+
+
+def ship_table(ship: ShipSpec, preset: str, folder: Path):
+    """(the RAO table, the crane's pedestal position) of a ``ship`` section (the default
+    position: the preset's, T-ACS crane 2, scaled for the scale model)."""
+    position = ship.crane_position_m
+    if position is None:
+        position = params.TACS_CRANE2_POSITION
+        if preset == "scale_model":
+            position = tuple(p / params.SCALE for p in position)
+    elif len(position) != 3:
+        raise ScenarioError(f"ship.crane_position_m: expected [x, y, z] in metres; got "
+                            f"{excerpt(position)}")
+    try:
+        if ship.rao in ("s175", "tacs1_proxy"):
+            table = seas.builtin(ship.rao, ship.speed_m_s)
+        else:
+            table = seas.from_csv(folder / ship.rao)
+    except params.ParameterError as exc:
+        raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
+    except ValueError as exc:
+        raise ScenarioError(f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
+                            f"the file's folder); {exc}") from None
+    return table, tuple(position)
+
+
+def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | None = None,
+            folder: Path = Path(".")):
+    """The ship's motion: the thesis's sinusoids (``params.ShipMotion``), a realised sea state
+    at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``)."""
+    harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
+    spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
+    given = {"resonant": spec.resonant is not None,
+             "harmonics": any(h is not None for h in harmonics.values()),
+             "a sea state": spectral, "motion_file": spec.motion_file is not None}
+    kinds = [name for name, present in given.items() if present]
+    if len(kinds) > 1:
+        raise ScenarioError(f"sea: give one of resonant, harmonics, a sea state (spectrum, "
+                            f"hs_m, tp_s, ...) or motion_file; got {' and '.join(kinds)}")
+    if ship is not None and not spectral:
+        raise ScenarioError("ship: only used with a sea state (sea: {hs_m, tp_s, ...})")
+    if spectral:
+        return _sea_state(spec, ship, crane, preset, folder)
+    if spec.motion_file is not None:
+        try:
+            return seas.measured.load_motion_csv(folder / spec.motion_file)
+        except ValueError as exc:
+            raise ScenarioError(f"sea.motion_file: {exc}") from None
+    if spec.resonant is not None:
+        with _section("sea.resonant", spec.resonant, {"detuning": "detuning"}):
+            if preset == "tacs1":
+                return params.tacs1_resonant_motion(crane, spec.resonant.detuning)
+            return params.scale_model_resonant_motion(spec.resonant.detuning)
+    motion = {}
+    for name, h in harmonics.items():
+        if h is None:
+            motion[name] = params.Harmonic()
+            continue
+        amp_key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
+        amp = getattr(h, amp_key)
+        with _section(f"sea.{name}", h, {"amplitude": amp_key, "frequency_hz": "frequency_hz",
+                                         "phase": "phase_deg"}):
+            motion[name] = params.Harmonic(deg(amp) if amp_key == "amplitude_deg" else amp,
+                                           h.frequency_hz, deg(h.phase_deg))
+    try:
+        return params.ShipMotion(**motion)
+    except params.ParameterError as exc:
+        name = exc.field.split(".")[0]
+        key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
+        raise ScenarioError(f"sea.{name}.{key} = {excerpt(getattr(harmonics[name], key))}: "
+                            f"{exc}") from None
+
+
+def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
+    if spec is None or spec.type == "none":
+        return None
+    for key in ("gain", "delay_s"):
+        if getattr(spec, key) is None:
+            raise ScenarioError(f"controller.{key}: missing; a delayed_feedback controller "
+                                "needs gain and delay_s")
+    with _section("controller", spec, {"gain": "gain", "delay": "delay_s",
+                                       "sample_period": "sample_period_s"}):
+        return params.DelayedFeedback(spec.gain, spec.delay_s, spec.sample_period_s)
+
+
+def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
+    spec = SensorsSpec() if spec is None else spec
+    counts = spec.encoder_counts_per_rev
+    if counts is not None and not counts > 0:
+        raise ScenarioError(f"sensors.encoder_counts_per_rev = {excerpt(counts)}: must be >= 4 "
+                            "counts per revolution, or null for ideal encoders")
+    with _section("sensors", spec, {"tilt_sample_rate": "tilt_sample_rate_hz",
+                                    "encoder_resolution": "encoder_counts_per_rev",
+                                    "friction": "friction_Nm", "tilt_lag": "tilt_lag_s",
+                                    "tilt_noise": "tilt_noise_deg", "noise_seed": "noise_seed",
+                                    "breakaway": "breakaway_Nm"}):
+        noise = None if spec.tilt_noise_deg is None else math.radians(spec.tilt_noise_deg)
+        return params.Sensors(tilt_sample_rate=spec.tilt_sample_rate_hz,
+                              encoder_resolution=None if counts is None else 2 * math.pi / counts,
+                              friction=spec.friction_Nm, control_period=period,
+                              tilt_lag=spec.tilt_lag_s, tilt_noise=noise,
+                              noise_seed=spec.noise_seed, breakaway=spec.breakaway_Nm)
+
+
+def build_crane3d(crane: params.Crane, house_inertia, slew_angle: float, limits_spec,
+                  where: str) -> params.Crane3d:
+    """The ``Crane3d`` of a planar crane slewed to ``slew_angle`` [rad], with its house's
+    inertia (None: the T-ACS preset's) and the limits of a ``LimitsSpec`` (None keys: the
+    preset's); errors name the keys under ``where``."""
+    house = params.crane3d.TACS_HOUSE_INERTIA if house_inertia is None else house_inertia
+    given = types.SimpleNamespace(house_inertia_kg_m2=house_inertia,
+                                  slew_angle_deg=math.degrees(slew_angle))
+    with _section(where, given, {"house_inertia": "house_inertia_kg_m2",
+                                 "slew_angle": "slew_angle_deg"}):
+        slewing = params.slewing(crane, house, slew_angle)
+    limits = slewing.limits
+    if limits_spec is not None:
+        lim = limits_spec
+        keys = {"luff_rate": "luff_rate_rad_s", "luff_torque": "luff_torque_Nm",
+                "slew_rate": "slew_rate_rad_s", "slew_torque": "slew_torque_Nm"}
+        with _section(f"{where}.limits", lim, keys):
+            limits = params.ActuatorLimits() if lim.unlimited else params.ActuatorLimits(**{
+                f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
+                for f, k in keys.items()})
+    return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
+
+
+def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
+    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
+    crane3d = build_crane3d(crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg),
+                            spec.limits, "crane3d")
+    slew_law = None
+    if spec.slew_controller is not None:
+        period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period
+        with _section("crane3d.slew_controller", spec.slew_controller,
+                      {"gain": "gain", "delay": "delay_s"}):
+            slew_law = params.DelayedFeedback(spec.slew_controller.gain,
+                                              spec.slew_controller.delay_s, period)
+    swing = None if feedback is None and slew_law is None else params.SwingFeedback(
+        feedback, slew_law)
+    op = spec.operator or OperatorSpec()
+    moves = {}
+    for axis, key, convert in (("slew", "target_deg", deg), ("luff", "radius_m", float),
+                               ("hoist", "cable_length_m", float)):
+        out = []
+        for i, m in enumerate(getattr(op, axis)):
+            where = f"crane3d.operator.{axis}[{i}]"
+            if getattr(m, key) is None:
+                raise ScenarioError(f"{where}.{key}: missing; a {axis} move needs {key}")
+            with _section(where, m, {"start": "start_s", "duration": "duration_s",
+                                     "target": key}):
+                out.append(Move(m.start_s, m.duration_s, convert(getattr(m, key))))
+        moves[axis] = tuple(out)
+    with _section("crane3d.operator", op, {"slew": "slew", "luff": "luff", "hoist": "hoist"}):
+        commands = OperatorCommands(**moves)
+        commands.luff_moves(crane.boom.length)
+    return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg)
+
+
+def _name(text: str) -> str:
+    try:
+        return check_stem(text.strip())
+    except ValueError as exc:
+        raise ScenarioError(f"name: {exc}") from None
+
+
+def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
+    """The ``Scenario`` a loaded ``ScenarioFile`` describes (range checks: the parameter
+    dataclasses')."""
+    name = _name(spec.name)
+    crane = _crane(spec.crane)
+    folder = Path(source).parent if source else Path(".")
+    motion = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
+    feedback = _feedback(spec.controller)
+    default_boom = ("pid" if (feedback is not None or spec.platform or spec.crane3d is not None)
+                    else "fixed")
+    boom = BoomDrive(spec.boom or default_boom)
+    if feedback is not None and boom is BoomDrive.FIXED:
+        raise ScenarioError("boom: fixed cannot follow a controller; choose ideal or pid")
+    if feedback is None and boom is BoomDrive.IDEAL:
+        raise ScenarioError("boom: ideal needs a controller to follow; choose fixed or pid")
+    if spec.platform and boom not in (BoomDrive.PID, BoomDrive.COMPUTED_TORQUE):
+        raise ScenarioError("boom: on the platform the boom is driven by its servo; use pid or "
+                            "computed_torque")
+    three_d = None
+    if spec.crane3d is not None:
+        if spec.platform:
+            raise ScenarioError("crane3d: the scale experiment's platform carries the planar "
+                                "crane only; remove platform or crane3d")
+        if boom is not BoomDrive.PID:
+            raise ScenarioError("boom: the 3-D crane's boom is always on its servos; use pid "
+                                "(or leave boom out)")
+        three_d = _crane3d(spec.crane3d, crane, feedback)
+    if spec.outputs.animation and spec.platform:
+        raise ScenarioError("outputs.animation: only for the crane on its ship (platform: "
+                            "false); the scale experiment has no animation")
+    if spec.sensors is not None and not spec.platform:
+        raise ScenarioError("sensors: only used with platform: true (the scale experiment)")
+    sensors = None
+    if spec.platform:
+        period = feedback.sample_period if feedback else params.Sensors.control_period
+        sensors = _sensors(spec.sensors, period)
+    if isinstance(motion, seas.MeasuredMotion) and spec.horizon_s > motion.duration:
+        raise ScenarioError(f"horizon_s = {excerpt(spec.horizon_s)}: longer than the motion "
+                            f"file's record ({motion.duration:g} s)")
+    keys = {"horizon": "horizon_s", "theta0": "initial_cable_angle_deg"}
+    with _section("", spec, keys):
+        return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,
+                        platform=spec.platform, sensors=sensors, horizon=spec.horizon_s,
+                        theta0=deg(spec.initial_cable_angle_deg), outputs=spec.outputs,
+                        source=source, **({} if three_d is None else dict(
+                            crane3d=three_d[0], swing=three_d[1], operator=three_d[2],
+                            phi0=three_d[3])))
+
+
+def parse_scenario(data, source: str = "") -> Scenario:
+    """A ``Scenario`` from parsed YAML (a dict); raises ``ScenarioError``.
+
+    ``check_schema`` names the field of any structural mistake; Drake's ``yaml_load_typed``
+    then reads the data onto ``ScenarioFile`` (from the data re-dumped as YAML, so that it
+    reads the values as the strict parser did); ``build_scenario`` checks the ranges."""
+    check_schema(data, ScenarioFile)
+    try:
+        spec = yaml_load_typed(schema=ScenarioFile, data=yaml.safe_dump(data))
+    except (RuntimeError, ValueError, TypeError) as exc:  # check_schema should have said why
+        raise ScenarioError(f"scenario: {exc}") from None
+    return build_scenario(spec, source)
+
+
+def load_scenario(path) -> Scenario:
+    """Read and validate a scenario file; raises ``ScenarioError`` with a one-line message
+    that starts with the file's path."""
+    try:
+        data = load_yaml_file(path)
+        return parse_scenario(data, str(path))
+    except (ScenarioError, StrictYamlError) as exc:
+        raise ScenarioError(f"{path}: {exc}") from None
+    except ValueError as exc:  # a parameter dataclass refused a combination
+        raise ScenarioError(f"{path}: {exc}") from None

@@ -1,0 +1,282 @@
+"""The scenario file's schema: the dataclasses Drake's ``yaml_load_typed`` reads a scenario
+into (``ScenarioFile`` and its sections), and the strict check of a file's keys and types
+against them (``check_schema``), which names the field and what is allowed. Every key is listed
+in ``cranedrake.files.scenario``'s docstring and in the documentation's scenario reference,
+generated from these dataclasses.
+"""
+
+import contextlib
+import dataclasses
+import math
+import typing
+from dataclasses import dataclass, field
+
+
+from cranedrake import params
+from cranedrake import seas
+from cranedrake.builders import BoomDrive
+from cranedrake.params import excerpt
+
+
+
+class ScenarioError(ValueError):
+    """A malformed scenario file; the message names the field and what is allowed."""
+
+
+def _required(allowed: str, choices: tuple[str, ...] | None = None):
+    """A schema field the file must give (``allowed`` says what it may be)."""
+    return field(default=None, metadata={"required": allowed, "choices": choices})
+
+
+def _choice(choices: tuple[str, ...], default=None):
+    return field(default=default, metadata={"choices": choices})
+
+
+# ---------------------------------------------------------------------------------------
+# The file's schema (what yaml_load_typed reads into)
+# ---------------------------------------------------------------------------------------
+
+PRESETS = {"tacs1": params.tacs1, "scale_model": params.scale_model}
+
+
+@dataclass
+class CraneSpec:
+    preset: str | None = _required("one of tacs1 | scale_model", tuple(PRESETS))
+    cable_length_m: float | None = None
+    damping_per_s: float | None = None
+    cargo_mass_kg: float | None = None
+    luff_angle_deg: float | None = None
+    boom_mass_kg: float | None = None
+    pid_pole_over_omega0: float | None = None
+
+
+@dataclass
+class AngleHarmonicSpec:
+    amplitude_deg: float | None = _required("an amplitude [deg]")
+    frequency_hz: float | None = _required("a frequency [Hz]")
+    phase_deg: float = 0.0
+
+
+@dataclass
+class LengthHarmonicSpec:
+    amplitude_m: float | None = _required("an amplitude [m]")
+    frequency_hz: float | None = _required("a frequency [Hz]")
+    phase_deg: float = 0.0
+
+
+@dataclass
+class ResonantSpec:
+    detuning: float = 0.0
+
+
+@dataclass
+class SeaSpec:
+    resonant: ResonantSpec | None = None
+    roll: AngleHarmonicSpec | None = None
+    pitch: AngleHarmonicSpec | None = None
+    heave: LengthHarmonicSpec | None = None
+    sway: LengthHarmonicSpec | None = None
+    # A sea state (seas.SeaState; its defaults are the dataclass's):
+    spectrum: str | None = _choice(seas.spectra.SPECTRA)
+    hs_m: float | None = None
+    tp_s: float | None = None
+    gamma: float = seas.SeaState.gamma
+    heading_deg: float = math.degrees(seas.SeaState.heading)
+    spreading: float | None = None
+    seed: int = seas.SeaState.seed
+    components: int = seas.SeaState.components
+    # Or a measured record (seas.measured), relative to the scenario file's folder:
+    motion_file: str | None = None
+
+
+@dataclass
+class ShipSpec:
+    """The ship in a sea state: its RAOs (built-in, or a CSV file relative to the scenario's
+    folder), the crane's pedestal [x, y, z] from the centre of gravity in the ship's axes [m]
+    (default: the preset's, T-ACS crane 2) and the ship's speed [m/s]."""
+
+    rao: str = "tacs1_proxy"
+    crane_position_m: list[float] | None = None
+    speed_m_s: float = 0.0
+
+
+@dataclass
+class ControllerSpec:
+    type: str | None = _required("one of none | delayed_feedback", ("none", "delayed_feedback"))
+    gain: float | None = None
+    delay_s: float | None = None
+    sample_period_s: float = params.DelayedFeedback.sample_period
+
+
+@dataclass
+class SensorsSpec:
+    tilt_sample_rate_hz: float | None = params.Sensors.tilt_sample_rate
+    encoder_counts_per_rev: float | None = 2 * math.pi / params.Sensors.encoder_resolution
+    friction_Nm: float = params.Sensors.friction
+    tilt_lag_s: float | None = None
+    tilt_noise_deg: float | None = None
+    noise_seed: int = 0
+    breakaway_Nm: float | None = None
+
+
+@dataclass
+class MoveSpec:
+    """One operator move: start and duration [s] and the target (its key names the axis's
+    unit: ``target_deg`` for a slew, ``radius_m`` for a luff, ``cable_length_m`` for a hoist)."""
+
+    start_s: float | None = _required("a start time [s]")
+    duration_s: float | None = _required("a duration [s]")
+    target_deg: float | None = None
+    radius_m: float | None = None
+    cable_length_m: float | None = None
+
+
+@dataclass
+class OperatorSpec:
+    slew: list[MoveSpec] = field(default_factory=list)
+    luff: list[MoveSpec] = field(default_factory=list)
+    hoist: list[MoveSpec] = field(default_factory=list)
+
+
+@dataclass
+class LimitsSpec:
+    """Drive limits; null keeps the preset's (``params.crane3d``), a key ``unlimited: true``
+    removes them all."""
+
+    unlimited: bool = False
+    luff_rate_rad_s: float | None = None
+    luff_torque_Nm: float | None = None
+    slew_rate_rad_s: float | None = None
+    slew_torque_Nm: float | None = None
+
+
+@dataclass
+class SlewControllerSpec:
+    gain: float | None = _required("a slew gain k_s, |k_s| < 1")
+    delay_s: float | None = _required("a delay tau_s [s]")
+
+
+@dataclass
+class Crane3dSpec:
+    """The crane in three dimensions (``params.Crane3d``): the preset crane slewing."""
+
+    slew_angle_deg: float = 0.0
+    house_inertia_kg_m2: float | None = None
+    limits: LimitsSpec | None = None
+    slew_controller: SlewControllerSpec | None = None
+    operator: OperatorSpec | None = None
+    initial_out_of_plane_angle_deg: float = 0.0
+
+
+@dataclass
+class Outputs:
+    """Which of a run's files to write (the file's ``outputs`` section, and the scenario's)."""
+
+    csv: bool = True
+    npz: bool = True
+    figures: bool = True
+    animation: bool = False  # a Meshcat animation, <name>_animation.html (crane runs)
+
+
+@dataclass
+class ScenarioFile:
+    """The schema of a scenario file (see the module docstring)."""
+
+    name: str | None = _required("a name (a plain file stem)")
+    crane: CraneSpec | None = _required("a crane section")
+    sea: SeaSpec | None = _required("a sea section")
+    ship: ShipSpec | None = None
+    controller: ControllerSpec | None = None
+    boom: str | None = _choice(tuple(d.value for d in BoomDrive))
+    platform: bool = False
+    sensors: SensorsSpec | None = None
+    horizon_s: float | None = _required("a horizon [s]")
+    initial_cable_angle_deg: float = 0.0
+    crane3d: Crane3dSpec | None = None
+    outputs: Outputs = field(default_factory=Outputs)
+
+
+# ---------------------------------------------------------------------------------------
+# Loading
+# ---------------------------------------------------------------------------------------
+
+def _join(path: str, key) -> str:
+    return f"{path}.{key}" if path else str(key)
+
+
+def _kind(hint):
+    """(the type inside Optional[...], whether None is allowed)."""
+    args = typing.get_args(hint)
+    if type(None) in args:
+        inner = [a for a in args if a is not type(None)]
+        return inner[0], True
+    return hint, False
+
+
+_KINDS = {float: "a number", int: "a whole number", bool: "true or false", str: "a text",
+          list: "a list of numbers"}
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def check_schema(data, schema, path: str = "") -> None:
+    """Check the parsed YAML ``data`` against a schema dataclass before Drake's
+    ``yaml_load_typed`` reads it, so that every message names the dotted field: unknown keys,
+    wrong kinds (a text for a number, a list for a section), missing required fields, choices."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path or 'scenario'}: must be a mapping of keys to values; got "
+                            f"{type(data).__name__} {excerpt(data)}")
+    fields = {f.name: f for f in dataclasses.fields(schema)}
+    hints = typing.get_type_hints(schema)
+    for key in data:
+        if key not in fields:
+            raise ScenarioError(f"{_join(path, key)}: unknown key; allowed here: "
+                                f"{', '.join(fields)}")
+    for name, f in fields.items():
+        where = _join(path, name)
+        kind, nullable = _kind(hints[name])
+        value = data.get(name)
+        if value is None:
+            if f.metadata.get("required"):
+                raise ScenarioError(f"{where}: missing; expected {f.metadata['required']}")
+            if name in data and not nullable:
+                raise ScenarioError(f"{where}: expected {_KINDS.get(kind, 'a section')}; "
+                                    "got null")
+            continue
+        if dataclasses.is_dataclass(kind):
+            check_schema(value, kind, where)
+            continue
+        item = (typing.get_args(kind) or (None,))[0]
+        if typing.get_origin(kind) is list and dataclasses.is_dataclass(item):  # sections
+            if not isinstance(value, list):
+                raise ScenarioError(f"{where}: expected a list of sections; got "
+                                    f"{excerpt(value)}")
+            for i, entry in enumerate(value):
+                check_schema(entry, item, f"{where}[{i}]")
+            continue
+        kind = typing.get_origin(kind) or kind
+        ok = {float: _is_number(value), int: isinstance(value, int) and not isinstance(value, bool),
+              bool: isinstance(value, bool), str: isinstance(value, str),
+              list: isinstance(value, list) and all(_is_number(v) for v in value)}[kind]
+        if not ok:
+            raise ScenarioError(f"{where}: expected {_KINDS[kind]}; got {excerpt(value)}")
+        choices = f.metadata.get("choices")
+        if choices and value not in choices:
+            raise ScenarioError(f"{where}: expected one of {' | '.join(choices)}; got "
+                                f"{excerpt(value)}")
+
+
+@contextlib.contextmanager
+def _section(path: str, spec, keys: dict[str, str]):
+    """Report a parameter dataclass's ``ParameterError`` under the file's key: ``keys`` maps
+    the dataclass's field to the key in the section ``spec`` at ``path``."""
+    try:
+        yield
+    except params.ParameterError as exc:
+        key = keys.get(exc.field)
+        if key is None:
+            raise ScenarioError(f"{path}: {exc}") from None
+        raise ScenarioError(f"{_join(path, key)} = {excerpt(getattr(spec, key))}: {exc}") from None
+

@@ -1,0 +1,135 @@
+"""Run a scenario file: the time series (CSV, NPZ), a figure and a short summary.
+
+The run's files (``<name>.csv``, ``<name>.npz``, ``<name>.png``, ``<name>_summary.json``, and
+on request ``<name>_animation.html``, a Meshcat animation) are
+written into a staging folder and moved into the output folder together when the run is done
+(``outputs.staged``): an interrupted or failed run leaves the previous files as they were, and
+a file the scenario no longer asks for (``outputs: {csv: false}``) is removed with the rest of
+the old set, so that old and new never mix.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from cranedrake.builders import build_crane_diagram, build_scale_experiment
+from cranedrake.builders.crane3d import build_crane3d_diagram
+from cranedrake.figures._common import plot_cable_and_boom, plt
+from cranedrake.metrics import peak, reduction_pct
+from cranedrake.files.outputs import save_npz, save_png, staged, write_text
+from cranedrake.files.record import RunRecord
+from cranedrake.files.report import crane3d_animation, crane_animation
+from cranedrake.files.scenario import Scenario
+from cranedrake.seas.ship_motion import MotionComponents, significant
+
+
+def run_once(scenario: Scenario, progress=None) -> RunRecord:
+    """Simulate a scenario; returns its ``RunRecord`` (which stops at a strike)."""
+    if scenario.crane3d is not None:
+        handles = build_crane3d_diagram(scenario.crane3d, scenario.motion, scenario.swing,
+                                        scenario.operator)
+        return handles.simulate(scenario.horizon, theta0=scenario.theta0, phi0=scenario.phi0,
+                                progress=progress)
+    if scenario.platform:
+        handles = build_scale_experiment(scenario.crane, scenario.motion, scenario.feedback,
+                                         scenario.sensors, drive=scenario.boom.value)
+        return handles.simulate(scenario.horizon, theta0=scenario.theta0, progress=progress)
+    handles = build_crane_diagram(scenario.crane, scenario.motion, scenario.feedback,
+                                  scenario.boom)
+    return handles.simulate(scenario.horizon, theta0=scenario.theta0, progress=progress)
+
+
+def summarize(run: RunRecord, reference: RunRecord | None) -> dict:
+    """The run's statistics (``RunRecord.summary``) and, against the uncontrolled
+    ``reference``, its peak and the reduction (null, with a note, when the uncontrolled cargo
+    does not swing: a calm sea, a release test)."""
+    summary = run.summary()
+    if reference is not None:
+        ref_peak = peak(reference.theta)
+        summary["uncontrolled_peak_cable_angle_rad"] = ref_peak
+        summary["uncontrolled_significant_cable_angle_rad"] = float(2.0 * np.std(reference.theta))
+        summary["uncontrolled_min_boom_clearance_m"] = reference.events["min_boom_clearance_m"]
+        if reference.strike_time is not None:
+            summary["uncontrolled_strike_time_s"] = float(reference.strike_time)
+        if ref_peak > 0:
+            summary["peak_reduction_pct"] = reduction_pct(ref_peak, peak(run.theta))
+        else:
+            summary["peak_reduction_pct"] = None
+            summary["peak_reduction_note"] = ("the uncontrolled cargo does not swing: no "
+                                              "reduction to report")
+    return summary
+
+
+def files_of(name: str) -> tuple[str, ...]:
+    """The names of a scenario run's set of files."""
+    return (f"{name}.csv", f"{name}.npz", f"{name}.png", f"{name}_summary.json",
+            f"{name}_animation.html")
+
+
+def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -> dict:
+    """Run the scenario (and, if controlled, the same scenario uncontrolled for the
+    reduction); write its set of files into ``out`` together (see the module docstring).
+    Returns the summary; ``summary["files"]`` lists the files written."""
+    series = run_once(scenario, progress)
+    reference = None
+    if scenario.feedback is not None or scenario.swing is not None:
+        echo(f"{scenario.name}: the same scenario uncontrolled, for the reduction")
+        reference = run_once(scenario.uncontrolled(), progress)
+    summary = summarize(series, reference)
+    if isinstance(scenario.motion, MotionComponents):  # a sea state: the motion at the crane
+        summary["ship_motion_significant"] = significant(scenario.motion)
+    with staged(out, replaces=files_of(scenario.name)) as stage:
+        stem = stage.path / scenario.name
+        if scenario.outputs.csv:
+            series.to_csv(f"{stem}.csv")
+        if scenario.outputs.npz:
+            extra = {} if reference is None else reference.arrays("uncontrolled.")
+            save_npz(f"{stem}.npz", {**series.arrays(), **extra})
+        if scenario.outputs.figures:
+            _plot(scenario, series, reference, f"{stem}.png")
+        if scenario.outputs.animation:
+            title = f"{scenario.name} ({scenario.source})"
+            if scenario.crane3d is not None:
+                crane3d_animation(series, scenario.crane3d, f"{stem}_animation.html", title=title)
+            else:
+                crane_animation(series, scenario.crane, f"{stem}_animation.html", title=title)
+        write_text(f"{stem}_summary.json", json.dumps(summary, indent=2) + "\n")
+    summary["files"] = stage.committed
+    return summary
+
+
+def _plot(scenario, series, reference, path):
+    label = "controlled" if scenario.feedback or scenario.swing else "uncontrolled"
+    title = f"{scenario.name} ({scenario.source})"
+    if "phi" in series:
+        fig = plot_crane3d(series, reference, title, label)
+    else:
+        fig = plot_cable_and_boom(series, reference, title, label)
+    save_png(path, fig, dpi=110)
+    plt.close(fig)
+
+
+def plot_crane3d(run, reference=None, title: str = "", label: str = "controlled"):
+    """A 3-D crane run: the in-plane and out-of-plane swing (the uncontrolled ``reference``
+    dashed, if given), the slew and luff angles, and the cable length."""
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for ax, name, unit in ((axes[0], "theta", "in-plane swing theta [rad]"),
+                           (axes[1], "phi", "out-of-plane swing phi_c [rad]")):
+        if reference is not None:
+            ax.plot(reference.t, reference[name], "--", lw=0.8, label="uncontrolled")
+        ax.plot(run.t, run[name], lw=1.0, label=label)
+        ax.set_ylabel(unit)
+        ax.legend(loc="upper left", fontsize=8)
+    axes[2].plot(run.t, run.sigma, lw=0.9, label="slew sigma")
+    axes[2].plot(run.t, run.beta, lw=0.9, label="luff beta")
+    axes[2].set_ylabel("boom [rad]")
+    axes[2].legend(loc="upper left", fontsize=8)
+    axes[3].plot(run.t, run.l, lw=0.9)
+    axes[3].set_ylabel("cable length l [m]")
+    axes[3].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(title)
+    return fig

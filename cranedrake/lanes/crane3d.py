@@ -1,0 +1,390 @@
+"""The batch engine for the crane in three dimensions: many runs of the slewing, luffing crane
+with its spherical cargo at once, on the 3-D diagram's own physics functions, compiled by numba
+over lanes (``cranedrake.lanes.planar`` is the planar crane's; this module shares its ship-motion
+recurrence and its way of stepping).
+
+A lane (``Lane3d``) is one scenario: a ``params.Crane3d`` (its cable, slew angle, limits and
+servos), the ship's motion at the crane in six degrees of freedom (``seas.MotionComponents``
+in the crane's convention, or the thesis's harmonics), the laws (``params.SwingFeedback``:
+the luff law on the in-plane angle, the slew law on the out-of-plane angle, either None; or
+None for the uncontrolled crane held by its servos at the operator's slew and luff), and the
+released cable angles (theta0, phi0). The operator holds the slew, the luff and the hoist
+(no moves: a batch studies a crane at work at one radius and one cable length).
+
+Every lane is stepped as ``build_crane3d_diagram`` steps under Drake's RK3 at fixed steps of
+the sample period h (``simulator_config("runge_kutta3", h, None)``):
+
+* the two delay lines (Drake's ``DiscreteTimeDelay``) update at each sample instant with the
+  plant's [theta, theta', theta''] and [phi_c, phi_c', phi_c''];
+* the laws (``kinematics3d.swing_targets``, ``boom_reference_3d``), each drive's rate limiter
+  (r' = sat(x' + K (x - r), +-w_max), K = 5 w0), its PID (Drake's ``PidController``, or with a
+  torque limit the saturated PID with back-calculation anti-windup of ``_AddAntiWindupPid``)
+  and the plant (``systems.crane3d_accelerations``) are the diagram's, the functions
+  registered with numba, not copied;
+* the start is ``Crane3dDiagram.initial_context``; the strike check is ``StrikeMonitor3d``'s.
+
+Outputs per lane (``Batch3dResult``): each plane's peak, significant (2 sigma) and RMS swing,
+each drive's travel, rate peak, torque change and the seconds its rate and its torque demand
+spent beyond their limits (as ``builders.crane3d.saturation_times`` counts them), the smallest
+cargo-to-boom distance and the strike time; a lane whose law asked for a tip beyond reach is
+flagged (``unreachable``), NaN from then on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cranedrake.physics import kinematics3d as k3
+from cranedrake.lanes.kinds import LaneKind
+from cranedrake.lanes.stepping import (HAVE_NUMBA, advance, check_steps, commit,
+                                       compile_kernel, delayed_slot, dof, held_slot, jitable,
+                                       phasors, prange, ring, ring_read, ring_write, rk3_stage2,
+                                       rk3_stage3, rk3_update, sample_period_of, saturate,
+                                       motion_components)
+from cranedrake.lanes.stepping import pid as pid_output
+from cranedrake.metrics import significant_from_sums
+from cranedrake.physics.kinematics import boom_clearance, crossing_time
+from cranedrake.params._checks import require
+from cranedrake.params.crane3d import Crane3d, Crane3dNumbers, SwingFeedback
+from cranedrake.seas.rao import DOFS
+from cranedrake.builders.crane3d import anti_windup_gain
+from cranedrake.systems.crane3d_plant import (crane3d_accelerations, crane3d_terms, holding_torques_3d,
+                                    solve_spd)
+from cranedrake.systems.swing_feedback3d import MISS_TOLERANCE
+
+#: The 3-D physics the kernel calls, registered with numba and called as they are.
+PHYSICS = (k3.add, k3.sub, k3.scale, k3.dot, k3.cross, k3.rot_x, k3.rot_y, k3.rot_z,
+           k3.ship_frame, k3.rotate, k3.ship_point, k3.pivot_offset, k3.boom_axes,
+           k3.boom_frame, k3.boom_point, k3.cable_direction, k3.cable_frame, k3.swing_heading,
+           k3.swing_targets, k3.swing_centre, k3.boom_reference_3d, k3.strike_geometry, solve_spd,
+           crane3d_terms, crane3d_accelerations, boom_clearance, crossing_time,
+           significant_from_sums)
+jitable(*PHYSICS)
+
+#: The per-lane statistics, in the kernel's column order.
+STATISTICS = ("peak_theta", "significant_theta", "rms_theta", "peak_phi", "significant_phi",
+              "rms_phi", "luff_travel", "peak_luff_rate", "slew_travel", "peak_slew_rate",
+              "peak_luff_torque_change", "peak_slew_torque_change", "luff_rate_saturated_s",
+              "luff_torque_saturated_s", "slew_rate_saturated_s", "slew_torque_saturated_s",
+              "min_boom_clearance", "strike_time")
+# The ship's degrees of freedom in crane3d_accelerations' order.
+_MOTION = tuple(DOFS.index(n) for n in ("surge", "sway", "heave", "roll", "pitch", "yaw"))
+
+
+@dataclass(frozen=True)
+class Lane3d:
+    """One scenario of a 3-D batch (module docstring)."""
+
+    crane: Crane3d
+    motion: object  # seas.MotionComponents or params.ShipMotion (crane convention)
+    feedback: SwingFeedback | None = None
+    theta0: float = 0.0
+    phi0: float = 0.0
+
+
+@dataclass
+class Batch3dResult:
+    """Per-lane statistics (``STATISTICS``), ``unreachable``, and the decimated histories
+    ``t`` (k,), ``theta``, ``phi``, ``sigma``, ``beta`` (lanes, k) when asked for."""
+
+    stats: np.ndarray
+    unreachable: np.ndarray
+    t: np.ndarray | None = None
+    theta: np.ndarray | None = None
+    phi: np.ndarray | None = None
+    sigma: np.ndarray | None = None
+    beta: np.ndarray | None = None
+
+    def __getattr__(self, name):
+        if name in STATISTICS:
+            return self.stats[:, STATISTICS.index(name)]
+        raise AttributeError(name)
+
+    def statistics(self) -> np.ndarray:
+        return self.stats
+
+    @classmethod
+    def from_statistics(cls, stats: np.ndarray) -> "Batch3dResult":
+        """From the kernel's (lanes, len(STATISTICS)) array."""
+        return cls(stats=stats, unreachable=~np.isfinite(stats[:, 0]))
+
+
+def _drive(ref, x, xd, z, r, gains, rate_limit, torque_limit, gain_k):
+    """One drive (``builders.crane3d.AddDrive``): (torque, z', r', rate demand, torque demand)
+    from the reference (x, x', x''), the axis's state (x, x'), the PID integrator z and the
+    rate limiter's state r."""
+    if rate_limit < math.inf:
+        demand = gain_k * (ref[0] - r) + ref[1]
+        limited = min(max(demand, -rate_limit), rate_limit)
+        d0, d1, r_dot = r, limited, limited
+    else:
+        demand = ref[1]
+        d0, d1, r_dot = ref[0], ref[1], 0.0
+    kp, ki, kd, back = gains
+    u = pid_output(kp, ki, kd, d0 - x, d1 - xd, z)
+    if torque_limit < math.inf:
+        saturated, z_dot = saturate(u, torque_limit, back, d0 - x)
+        return saturated, z_dot, r_dot, demand, u
+    return u, d0 - x, r_dot, demand, u
+
+
+def _derivatives(x, held_in, held_out, motion, hoist, p, law, gains, limits):
+    """(x', theta'', phi_c'', demands, miss) of one lane. ``law``: (controlled, slew free,
+    luff free, k, k_s, sigma_c, beta_c, K); ``gains``: the slew's and the luff's (kp, ki, kd,
+    back); ``limits``: (slew rate, slew torque, luff rate, luff torque)."""
+    controlled, slew_free, luff_free, k, k_s, sigma_c, beta_c, gain_k = law
+    surge, sway, heave, roll, pitch, yaw = motion
+    slew_c, luff_c = (sigma_c, 0.0, 0.0), (beta_c, 0.0, 0.0)
+    miss = 0.0
+    if controlled:
+        ship = k3.ship_frame(roll, pitch, yaw, surge, sway, heave)
+        zero = (0.0, 0.0, 0.0)
+        targets = k3.swing_targets(held_in if luff_free else zero,
+                                   held_out if slew_free else zero, luff_c, k * hoist[0],
+                                   k_s * hoist[0], p.L)
+        slew_ref, luff_ref, miss = k3.boom_reference_3d(
+            ship, k3.swing_centre(ship, p.d, p.phi), slew_c, targets, (slew_c, luff_c),
+            (slew_free, luff_free), p.d, p.phi, p.L, 4)
+    else:
+        slew_ref, luff_ref = slew_c, luff_c
+    ts, zs_dot, rs_dot, rate_s, dem_s = _drive(slew_ref, x[0], x[4], x[8], x[10], gains[0],
+                                               limits[0], limits[1], gain_k)
+    tl, zl_dot, rl_dot, rate_l, dem_l = _drive(luff_ref, x[1], x[5], x[9], x[11], gains[1],
+                                               limits[2], limits[3], gain_k)
+    qdd = crane3d_accelerations((x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), motion,
+                                hoist, ts, tl, p)
+    xd = (x[4], x[5], x[6], x[7], qdd[0], qdd[1], qdd[2], qdd[3], zs_dot, zl_dot, rs_dot,
+          rl_dot)
+    return xd, qdd[2], qdd[3], (rate_s, dem_s, rate_l, dem_l), miss
+
+
+def _motion(c_re, c_im, omega, z_re, z_im, lane):
+    """The ship's (surge, sway, heave, roll, pitch, yaw) triples from the phasors."""
+    return (dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[0]),
+            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[1]),
+            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[2]),
+            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[3]),
+            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[4]),
+            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[5]))
+
+
+
+
+def _lane(lane, steps, k_from, h, decimate, numbers, laws, gains, limits, delays, hoists,
+          c_re, c_im, omega, x_init, out_stats, out_hist):
+    """Step one lane (module docstring) and write its statistics and history."""
+    q = numbers[lane]
+    p = Crane3dNumbers(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9])
+    lw = laws[lane]
+    law = (lw[0] > 0.5, lw[1] > 0.5, lw[2] > 0.5, lw[3], lw[4], lw[5], lw[6], lw[7])
+    g = gains[lane]
+    gn = ((g[0], g[1], g[2], g[3]), (g[4], g[5], g[6], g[7]))
+    lim = (limits[lane, 0], limits[lane, 1], limits[lane, 2], limits[lane, 3])
+    hoist = (hoists[lane], 0.0, 0.0)
+    n_in, n_out = delays[lane, 0], delays[lane, 1]
+    ncomp = omega.shape[1]
+    z_re, z_im, half_re, half_im = phasors(omega, lane, h)
+    zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
+    ring_in, ring_out = ring(n_in, x_init[lane, 2]), ring(n_out, x_init[lane, 3])
+    x = np.empty(12)
+    for j in range(12):
+        x[j] = x_init[lane, j]
+    x2 = np.empty(12)
+    sums = np.zeros(4)  # theta, theta^2, phi, phi^2
+    peak_t = peak_p = 0.0
+    travel = np.zeros(4)  # luff lo, hi, slew lo, hi
+    rate_l = rate_s = tq_l = tq_s = 0.0
+    sat = np.zeros(4)
+    tq0_s = tq0_l = 0.0
+    clearance = np.inf
+    strike = np.nan
+    last_side = 1.0
+    count = 0
+    bad = False
+    m2 = _motion(c_re, c_im, omega, z_re, z_im, lane)
+    for k in range(steps + 1):
+        advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
+        m0 = m2
+        m1 = _motion(c_re, c_im, omega, zs_re[1], zs_im[1], lane)
+        m2 = _motion(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
+        s_in, s_out = held_slot(k, n_in), held_slot(k, n_out)
+        held_in, held_out = ring_read(ring_in, s_in), ring_read(ring_out, s_out)
+        _, tdd, pdd, dem, miss = _derivatives(x, held_in, held_out, m0, hoist, p, law, gn, lim)
+        if law[0] and not (miss <= MISS_TOLERANCE * p.L):
+            bad = True
+        ring_write(ring_in, s_in, x[2], x[6], tdd)
+        ring_write(ring_out, s_out, x[3], x[7], pdd)
+        if k == 0:
+            tq0_s, tq0_l = dem[1], dem[3]
+        if k >= k_from:
+            th, ph = x[2], x[3]
+            peak_t, peak_p = max(peak_t, abs(th)), max(peak_p, abs(ph))
+            sums[0] += th
+            sums[1] += th * th
+            sums[2] += ph
+            sums[3] += ph * ph
+            if count == 0:
+                travel[0] = travel[1] = x[1]
+                travel[2] = travel[3] = x[0]
+            count += 1
+            travel[0], travel[1] = min(travel[0], x[1]), max(travel[1], x[1])
+            travel[2], travel[3] = min(travel[2], x[0]), max(travel[3], x[0])
+            rate_l, rate_s = max(rate_l, abs(x[5])), max(rate_s, abs(x[4]))
+            tq_s = max(tq_s, abs(dem[1] - tq0_s))
+            tq_l = max(tq_l, abs(dem[3] - tq0_l))
+            sat[0] += h if abs(dem[2]) > lim[2] else 0.0
+            sat[1] += h if abs(dem[3]) > lim[3] else 0.0
+            sat[2] += h if abs(dem[0]) > lim[0] else 0.0
+            sat[3] += h if abs(dem[1]) > lim[1] else 0.0
+        if decimate > 0 and k % decimate == 0:
+            i = k // decimate
+            out_hist[0, lane, i], out_hist[1, lane, i] = x[2], x[3]
+            out_hist[2, lane, i], out_hist[3, lane, i] = x[0], x[1]
+        side, gap = k3.strike_geometry(x[0], x[1], x[2], x[3], m0, hoist[0], p.d, p.phi, p.L)
+        clearance = min(clearance, gap)
+        if side <= 0.0:
+            strike = crossing_time((k - 1) * h, k * h, last_side, side) if k > 0 else 0.0
+            break
+        last_side = side
+        if k == steps or bad:
+            break
+        d_in = ring_read(ring_in, delayed_slot(k, n_in))
+        d_out = ring_read(ring_out, delayed_slot(k, n_out))
+        # Drake's RungeKutta3Integrator at a fixed step h (lanes.stepping).
+        k1, _, _, _, _ = _derivatives(x, d_in, d_out, m0, hoist, p, law, gn, lim)
+        rk3_stage2(x, k1, h, x2)
+        k2, _, _, _, _ = _derivatives(x2, d_in, d_out, m1, hoist, p, law, gn, lim)
+        rk3_stage3(x, k1, k2, h, x2)
+        k3_, _, _, _, _ = _derivatives(x2, d_in, d_out, m2, hoist, p, law, gn, lim)
+        rk3_update(x, k1, k2, k3_, h)
+        commit(z_re, z_im, zs_re, zs_im)
+    n = max(count, 1)
+    out = out_stats[lane]
+    if bad:
+        for j in range(out.shape[0]):
+            out[j] = np.nan
+        return
+    out[0], out[3] = peak_t, peak_p
+    out[1] = significant_from_sums(sums[0], sums[1], n)
+    out[2] = math.sqrt(sums[1] / n)
+    out[4] = significant_from_sums(sums[2], sums[3], n)
+    out[5] = math.sqrt(sums[3] / n)
+    out[6], out[7] = travel[1] - travel[0], rate_l
+    out[8], out[9] = travel[3] - travel[2], rate_s
+    out[10], out[11] = tq_l, tq_s
+    out[12], out[13], out[14], out[15] = sat[0], sat[1], sat[2], sat[3]
+    out[16], out[17] = clearance, strike
+
+
+def _all_lanes(steps, k_from, h, decimate, numbers, laws, gains, limits, delays, hoists, c_re,
+               c_im, omega, x_init, out_stats, out_hist):
+    for lane in prange(numbers.shape[0]):
+        _lane(lane, steps, k_from, h, decimate, numbers, laws, gains, limits, delays, hoists,
+              c_re, c_im, omega, x_init, out_stats, out_hist)
+
+
+jitable(_drive, _derivatives, _motion, _lane)
+_compiled = compile_kernel(_all_lanes, fastmath=True)
+
+
+def kernel(compiled: bool = True):
+    """The 3-D lane loop, compiled when numba is there and ``compiled``, else interpreted."""
+    return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
+
+
+def prepare(lanes, components: int = 0) -> dict:
+    """The kernel's arrays for ``lanes`` and each lane's start as
+    ``Crane3dDiagram.initial_context`` makes it (module docstring)."""
+    lanes = list(lanes)
+    require(len(lanes) > 0 and all(isinstance(x, Lane3d) for x in lanes), "lanes",
+            "a non-empty list of Lane3d", type(lanes).__name__, "lanes")
+    periods = set()
+    for lane in lanes:
+        fb = lane.feedback
+        require(fb is None or isinstance(fb, SwingFeedback), "lane feedback",
+                "a params.SwingFeedback or None", fb, "feedback")
+        if fb is not None:
+            periods |= {law.sample_period for law in (fb.luff, fb.slew) if law is not None}
+    require(len(periods) <= 1, "lanes' sample periods", "one sample period h for every lane",
+            sorted(periods), "sample_period")
+    motions = [motion_components(lane.motion) for lane in lanes]
+    ncomp = max(max(m.omega.size for m in motions), int(components))
+    n = len(lanes)
+    arrays = dict(numbers=np.zeros((n, 10)), laws=np.zeros((n, 8)), gains=np.zeros((n, 8)),
+                  limits=np.zeros((n, 4)), delays=np.zeros((n, 2), dtype=np.int64),
+                  hoists=np.zeros(n), c_re=np.zeros((n, 6, ncomp)), c_im=np.zeros((n, 6, ncomp)),
+                  omega=np.zeros((n, ncomp)), x_init=np.zeros((n, 12)))
+    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
+        crane, fb = lane.crane, lane.feedback
+        require(isinstance(crane, Crane3d), "lane crane", "a params.Crane3d", crane, "crane")
+        arrays["c_re"][i, :, :m.omega.size] = m.c.real
+        arrays["c_im"][i, :, :m.omega.size] = m.c.imag
+        arrays["omega"][i, :m.omega.size] = m.omega
+        arrays["numbers"][i] = crane.numbers
+        b, c = crane.crane.boom, crane.crane.cargo
+        arrays["hoists"][i] = c.cable_length
+        lim = crane.limits
+        arrays["limits"][i] = (lim.slew_rate, lim.slew_torque, lim.luff_rate, lim.luff_torque)
+        for j, pid in enumerate((crane.slew.pid, crane.crane.pid)):
+            arrays["gains"][i, 4 * j:4 * j + 4] = (pid.kp, pid.ki, pid.kd, anti_windup_gain(pid))
+        slew_free = fb is not None and fb.slew is not None
+        luff_free = fb is not None and fb.luff is not None
+        arrays["laws"][i] = (fb is not None, slew_free, luff_free,
+                             fb.luff.gain if luff_free else 0.0,
+                             fb.slew.gain if slew_free else 0.0, crane.slew_angle, b.luff_angle,
+                             5.0 * c.natural_frequency)
+        arrays["delays"][i] = (fb.luff.delay_steps if luff_free else 0,
+                               fb.slew.delay_steps if slew_free else 0)
+        slew_c, luff_c = (crane.slew_angle, 0.0, 0.0), (b.luff_angle, 0.0, 0.0)
+        if fb is None:
+            slew_ref, luff_ref = slew_c, luff_c
+        else:
+            ev = m.evaluate([0.0])[:, :, 0]
+            surge, sway, heave, roll, pitch, yaw = (tuple(ev[d]) for d in _MOTION)
+            ship = k3.ship_frame(roll, pitch, yaw, surge, sway, heave)
+            l0 = c.cable_length
+            targets = k3.swing_targets((lane.theta0, 0.0, 0.0), (lane.phi0, 0.0, 0.0), luff_c,
+                                       (fb.luff.gain if luff_free else 0.0) * l0,
+                                       (fb.slew.gain if slew_free else 0.0) * l0, b.length)
+            slew_ref, luff_ref, _ = k3.boom_reference_3d(
+                ship, k3.swing_centre(ship, b.pivot_distance, b.pivot_angle), slew_c, targets,
+                (slew_c, luff_c), (slew_free, luff_free), b.pivot_distance, b.pivot_angle,
+                b.length)
+        holding = holding_torques_3d(crane, slew_ref[0], luff_ref[0], c.cable_length)
+        z = [float(t) / pid.ki if pid.ki > 0 else 0.0
+             for t, pid in zip(holding, (crane.slew.pid, crane.crane.pid), strict=True)]
+        arrays["x_init"][i] = (slew_ref[0], luff_ref[0], lane.theta0, lane.phi0, slew_ref[1],
+                               luff_ref[1], 0.0, 0.0, z[0], z[1], slew_ref[0], luff_ref[0])
+    arrays["h"] = periods.pop() if periods else None
+    return arrays
+
+
+def run_batch3d(lanes, horizon: float, sample_period: float | None = None,
+                history_every: int = 0, compiled: bool = True, components: int = 0,
+                statistics_from: float = 0.0) -> Batch3dResult:
+    """Run every 3-D lane for ``horizon`` seconds (module docstring; the arguments as
+    ``batch.run_batch``'s)."""
+    arrays = prepare(lanes, components)
+    h = sample_period_of(arrays, sample_period, history_every)
+    steps, k_from = check_steps(h, horizon, statistics_from)
+    n = len(arrays["hoists"])
+    stats = np.zeros((n, len(STATISTICS)))
+    k = steps // history_every + 1 if history_every > 0 else 1
+    hist = np.full((4, n, k), np.nan)
+    kernel(compiled)(steps, k_from, h, int(history_every), arrays["numbers"], arrays["laws"],
+                     arrays["gains"], arrays["limits"], arrays["delays"], arrays["hoists"],
+                     arrays["c_re"], arrays["c_im"], arrays["omega"], arrays["x_init"], stats,
+                     hist)
+    result = Batch3dResult.from_statistics(stats)
+    if history_every > 0:
+        result.t = np.arange(k) * history_every * h
+        result.theta, result.phi, result.sigma, result.beta = hist
+    return result
+
+
+#: The 3-D crane's lane kind (``lanes.kinds``): what a study runs.
+CRANE3D = LaneKind("crane3d", Lane3d, STATISTICS, run_batch3d, Batch3dResult.from_statistics)
+Lane3d.KIND = CRANE3D

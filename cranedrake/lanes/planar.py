@@ -1,0 +1,371 @@
+"""The batch engine: many runs of the planar crane at once, on the same physics functions as the
+Drake diagram, compiled by numba over lanes (the same kernel interpreted where numba is absent).
+
+Each lane is one scenario (``Lane``): a crane preset with its own cable, the ship's motion at
+the crane as a sum of sinusoids (``seas.MotionComponents``: a realised sea state, or the
+thesis's harmonics), the controller (``DelayedFeedback``, or None for the uncontrolled crane
+with its boom fixed on the deck, as in Figs 6.3-6.5), and the released cable angle. All lanes
+share the sample period h and the horizon.
+
+Every lane is stepped exactly as ``build_crane_diagram`` with ``BoomDrive.PID`` (or
+``BoomDrive.FIXED``) steps under Drake's RK3 at fixed steps of h (``simulator_config(
+"runge_kutta3", h, None)``; Drake's SimulatorConfig has no RK4 scheme, and its RK3, Kutta's
+third-order method, is what the diagrams use):
+
+* at each sample instant t_k, Drake's ``DiscreteTimeDelay`` update: the cable signal
+  [theta, theta', theta''] is sampled (theta'' with the delayed value held since t_{k-1}) and
+  the sample of t_{k-N} is released and held for the step;
+* the law (eqs 5.4, 5.14, ``kinematics.feedback_boom_reference``), the PID (Drake's
+  ``PidController``: u = kp e + ki z + kd e', z' = e) and the plant
+  (``systems.boom_cargo_accelerations``; eq 5.3, ``cargo_angular_acceleration``, for a fixed
+  boom) are the diagram's functions, registered with numba (``register_jitable``) so that the
+  compiled kernel calls them, not a copy;
+* the start is the diagram's ``initial_context``: the delay line filled with theta0, the boom
+  on its reference, the PID's integrator at the holding torque.
+
+The ship's motion is evaluated by recurrence, not by sin calls: each component's phasor
+e^{i w t} is advanced by e^{i w h / 2} per half step (RK3's stages sit at t, t + h/2, t + h).
+
+``run_batch`` returns per-lane statistics (``BatchResult``) and, on request, decimated
+histories. A lane whose law asked for a tip the boom cannot reach gives NaN from then on
+(``luff_for_tip_x``) and is flagged (``unreachable``), not raised: the other lanes go on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cranedrake.physics.kinematics import (boom_clearance, boom_line_side, cargo_position, crossing_time, feedback_boom_reference,
+                         feedback_tip_target, luff_for_tip_x, pivot_motion, reach_ratio,
+                         tip_from_pivot, tip_motion)
+from cranedrake.lanes.stepping import (HAVE_NUMBA, advance, check_steps, commit,
+                                       compile_kernel, delayed_slot, held_slot, jitable,
+                                       phasors, prange, ring, ring_read, ring_write, rk3_stage2,
+                                       rk3_stage3, rk3_update, sample_period_of,
+                                       motion_components)
+from cranedrake.lanes.kinds import LaneKind
+from cranedrake.lanes.stepping import pid as pid_output
+from cranedrake.metrics import significant_from_sums
+from cranedrake.params import Crane, DelayedFeedback, ShipMotion
+from cranedrake.params.crane import PlanarNumbers
+from cranedrake.params._checks import require
+from cranedrake.seas.rao import DOFS
+from cranedrake.seas.ship_motion import MotionComponents, from_harmonics
+from cranedrake.systems.boom_cargo_plant import boom_cargo_accelerations, holding_torque, lagrange_terms
+from cranedrake.systems.cargo_pendulum import cargo_angular_acceleration
+
+#: The physics the kernel calls: registered once with numba, called as they are.
+PHYSICS = (pivot_motion, tip_from_pivot, tip_motion, cargo_position, boom_line_side,
+           boom_clearance, crossing_time, reach_ratio, luff_for_tip_x, feedback_tip_target,
+           feedback_boom_reference, lagrange_terms, boom_cargo_accelerations,
+           cargo_angular_acceleration, significant_from_sums)
+jitable(*PHYSICS)
+# The degrees of freedom the planar crane reads, in DOFS.
+_ROLL, _HEAVE, _SWAY = DOFS.index("roll"), DOFS.index("heave"), DOFS.index("sway")
+
+
+@dataclass(frozen=True)
+class Lane:
+    """One scenario of a batch (module docstring)."""
+
+    crane: Crane
+    motion: object  # seas.MotionComponents or params.ShipMotion (in the crane's convention)
+    feedback: DelayedFeedback | None = None
+    theta0: float = 0.0
+
+
+#: The per-lane statistics the kernel writes, in its column order.
+STATISTICS = ("peak_theta", "significant_theta", "rms_theta", "boom_travel", "peak_boom_rate",
+              "peak_torque_change", "min_boom_clearance", "strike_time")
+
+
+@dataclass
+class BatchResult:
+    """Per-lane statistics of a batch (arrays of the lanes' length), and the decimated
+    histories ``t`` (k,) and ``theta``, ``beta`` (lanes, k) when asked for."""
+
+    peak_theta: np.ndarray  # largest |theta| [rad]
+    significant_theta: np.ndarray  # 2 standard deviations of theta over the samples [rad]
+    rms_theta: np.ndarray
+    boom_travel: np.ndarray  # peak-to-peak beta [rad]
+    peak_boom_rate: np.ndarray  # largest |beta'| [rad/s]
+    peak_torque_change: np.ndarray  # largest |tau - tau(0)| [N m]
+    min_boom_clearance: np.ndarray  # smallest cargo-centre-to-boom distance [m]
+    strike_time: np.ndarray  # when the cargo struck the boom [s] (the lane stopped), else NaN
+    unreachable: np.ndarray  # bool: the law asked for a tip beyond reach (NaN from then on)
+    t: np.ndarray | None = None
+    theta: np.ndarray | None = None
+    beta: np.ndarray | None = None
+
+    @classmethod
+    def from_statistics(cls, stats: np.ndarray) -> "BatchResult":
+        """From the kernel's (lanes, len(STATISTICS)) array, columns in ``STATISTICS``."""
+        return cls(**{name: stats[:, j] for j, name in enumerate(STATISTICS)},
+                   unreachable=~np.isfinite(stats[:, 0]))
+
+    def statistics(self) -> np.ndarray:
+        """The (lanes, len(STATISTICS)) array ``from_statistics`` reads."""
+        return np.stack([getattr(self, name) for name in STATISTICS], axis=1)
+
+
+
+
+
+
+
+
+def _ship(c_re, c_im, omega, z_re, z_im, lane):
+    """(roll, heave, sway), each (value, rate, acceleration), from the lane's phasors z:
+    Re(c z), Re(i w c z), Re(-w^2 c z) summed over the components, in one pass (written out
+    per degree of freedom, so that the compiler vectorizes the sums: measured 15 % faster
+    than three ``_dof`` calls, 67 against 58 irregular lanes/s)."""
+    rv = rr = ra = hv = hr = ha = sv = sr = sa = 0.0
+    cr_r, ci_r = c_re[lane, _ROLL], c_im[lane, _ROLL]
+    cr_h, ci_h = c_re[lane, _HEAVE], c_im[lane, _HEAVE]
+    cr_s, ci_s = c_re[lane, _SWAY], c_im[lane, _SWAY]
+    w_lane = omega[lane]
+    for i in range(w_lane.shape[0]):
+        w, zr, zi = w_lane[i], z_re[i], z_im[i]
+        re = cr_r[i] * zr - ci_r[i] * zi
+        im = cr_r[i] * zi + ci_r[i] * zr
+        rv += re
+        rr -= w * im
+        ra -= w * w * re
+        re = cr_h[i] * zr - ci_h[i] * zi
+        im = cr_h[i] * zi + ci_h[i] * zr
+        hv += re
+        hr -= w * im
+        ha -= w * w * re
+        re = cr_s[i] * zr - ci_s[i] * zi
+        im = cr_s[i] * zi + ci_s[i] * zr
+        sv += re
+        sr -= w * im
+        sa -= w * w * re
+    return (rv, rr, ra), (hv, hr, ha), (sv, sr, sa)
+
+
+def _derivatives(x, delayed, roll, heave, sway, p, pid, law, controlled):
+    """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
+    under the fixed boom (law[3] = beta_0)."""
+    if controlled:
+        beta_r, beta_r_dot, _ = feedback_boom_reference(delayed, roll, law[0], law[1], p.d,
+                                                        p.phi, p.L)
+        torque = pid_output(pid[0], pid[1], pid[2], beta_r - x[0], beta_r_dot - x[2], x[4])
+        bdd, tdd = boom_cargo_accelerations((x[0], x[1]), (x[2], x[3]), roll, heave, torque, p,
+                                            sway)
+        return (x[2], x[3], bdd, tdd, beta_r - x[0]), tdd, torque
+    tip = tip_motion(roll, heave, (law[3], 0.0, 0.0), p.d, p.phi, p.L, sway)
+    tdd = cargo_angular_acceleration(x[1], x[3], (tip[2], tip[3]), (tip[4], tip[5]), p.l, p.mu,
+                                     p.g)
+    return (0.0, x[3], 0.0, tdd, 0.0), tdd, 0.0
+
+
+def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
+          omega, x_init, out_stats, out_theta, out_beta):
+    """Step one lane (module docstring) and write its statistics and history."""
+    p = PlanarNumbers(numbers[lane, 0], numbers[lane, 1], numbers[lane, 2], numbers[lane, 3],
+                      numbers[lane, 4], numbers[lane, 5], numbers[lane, 6], numbers[lane, 7],
+                      numbers[lane, 8])
+    n = delay_steps[lane]
+    ctrl = controlled[lane]
+    gains = (pid[lane, 0], pid[lane, 1], pid[lane, 2])
+    lw = (law[lane, 0], law[lane, 1], 0.0, law[lane, 2])
+    ncomp = omega.shape[1]
+    z_re, z_im, half_re, half_im = phasors(omega, lane, h)
+    line = ring(n, x_init[lane, 1])
+    x = np.empty(5)
+    for j in range(5):
+        x[j] = x_init[lane, j]
+    peak = 0.0
+    total = 0.0
+    total_sq = 0.0
+    beta_lo = x[0]
+    beta_hi = x[0]
+    rate_peak = 0.0
+    torque0 = 0.0
+    torque_peak = 0.0
+    clearance = np.inf
+    strike = np.nan
+    last_side = 1.0
+    first = True
+    count = 0
+    x2 = np.empty(5)
+    zs_re = np.empty((3, ncomp))
+    zs_im = np.empty((3, ncomp))
+    r2, h2, s2 = _ship(c_re, c_im, omega, z_re, z_im, lane)  # at t_0
+    for k in range(steps + 1):
+        # The phasors at t + h/2 and t + h (the motion at t is the last step's at t + h).
+        advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
+        r0, h0, s0 = r2, h2, s2
+        r1, h1, s1 = _ship(c_re, c_im, omega, zs_re[1], zs_im[1], lane)
+        r2, h2, s2 = _ship(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
+        # The delay line's update at t_k: sample with the value held since t_{k-1}.
+        slot = held_slot(k, n)
+        _, tdd_now, torque_now = _derivatives(x, ring_read(line, slot), r0, h0, s0, p, gains,
+                                              lw, ctrl)
+        ring_write(line, slot, x[1], x[3], tdd_now)
+        # Statistics (from sample k_from on) and history at the sample instant (before the
+        # step, as the logger).
+        if k == 0:
+            torque0 = torque_now
+        if k >= k_from:
+            th = x[1]
+            if abs(th) > peak or th != th:
+                peak = abs(th) if th == th else np.nan
+            total += th
+            total_sq += th * th
+            count += 1
+            if first:
+                beta_lo = x[0]
+                beta_hi = x[0]
+                first = False
+            beta_lo = min(beta_lo, x[0])
+            beta_hi = max(beta_hi, x[0])
+            rate_peak = max(rate_peak, abs(x[2]))
+            torque_peak = max(torque_peak, abs(torque_now - torque0))
+        if decimate > 0 and k % decimate == 0:
+            out_theta[lane, k // decimate] = x[1]
+            out_beta[lane, k // decimate] = x[0]
+        # The strike monitor (builders.StrikeMonitor): the cargo through the boom's line ends
+        # the run, at the time interpolated between the samples around the crossing.
+        pivot = pivot_motion(r0, h0, p.d, p.phi, s0)
+        tip = tip_from_pivot(pivot, r0, (x[0], x[2], 0.0), p.L)
+        gx, gy = cargo_position(tip[0], tip[1], x[1], p.l)
+        clearance = min(clearance, boom_clearance(gx, gy, pivot[0], pivot[1], tip[0], tip[1]))
+        side = boom_line_side(x[1], r0[0] + x[0])
+        if side <= 0.0:
+            strike = crossing_time((k - 1) * h, k * h, last_side, side) if k > 0 else 0.0
+            break
+        last_side = side
+        if k == steps:
+            break
+        delayed = ring_read(line, delayed_slot(k, n))
+        # Drake's RungeKutta3Integrator at a fixed step h (lanes.stepping).
+        k1, _, _ = _derivatives(x, delayed, r0, h0, s0, p, gains, lw, ctrl)
+        rk3_stage2(x, k1, h, x2)
+        k2, _, _ = _derivatives(x2, delayed, r1, h1, s1, p, gains, lw, ctrl)
+        rk3_stage3(x, k1, k2, h, x2)
+        k3, _, _ = _derivatives(x2, delayed, r2, h2, s2, p, gains, lw, ctrl)
+        rk3_update(x, k1, k2, k3, h)
+        commit(z_re, z_im, zs_re, zs_im)
+    if count == 0:  # struck before the statistics began
+        peak = total = total_sq = 0.0
+        count = 1
+    out_stats[lane, 0] = peak
+    out_stats[lane, 1] = significant_from_sums(total, total_sq, count)
+    out_stats[lane, 2] = math.sqrt(total_sq / count)
+    out_stats[lane, 3] = beta_hi - beta_lo
+    out_stats[lane, 4] = rate_peak
+    out_stats[lane, 5] = torque_peak
+    out_stats[lane, 6] = clearance
+    out_stats[lane, 7] = strike
+
+
+def _all_lanes(steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re,
+               c_im, omega, x_init, out_stats, out_theta, out_beta):
+    for lane in prange(numbers.shape[0]):
+        _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled,
+              c_re, c_im, omega, x_init, out_stats, out_theta, out_beta)
+
+
+jitable(_ship, _derivatives, _lane)
+# Reassociation lets the compiler vectorize the sums over wave components.
+_compiled = compile_kernel(_all_lanes, fastmath=True)
+
+
+def kernel(compiled: bool = True):
+    """The lane loop: numba-compiled (parallel over lanes, cached on disk) when numba is there
+    and ``compiled``, else the same functions interpreted (the reference for the compiled
+    one, and the fallback)."""
+    return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
+
+
+
+
+def prepare(lanes, components: int = 0) -> dict:
+    """The kernel's arrays for ``lanes`` (module docstring): parameters, motions padded with
+    zero amplitudes to the longest number of components (or to ``components`` if more: a
+    lane's result is bit-identical in any batch padded to the same count, since the compiled
+    sums over components are vectorized), and the start of each lane as the diagram's
+    ``initial_context`` gives it."""
+    lanes = list(lanes)
+    require(len(lanes) > 0, "lanes", "at least one Lane", lanes, "lanes")
+    periods = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
+    require(len(periods) <= 1, "lanes' sample periods", "one sample period h for every lane "
+            "(the lanes step together)", sorted(periods), "sample_period")
+    motions = [motion_components(lane.motion) for lane in lanes]
+    ncomp = max(max(m.omega.size for m in motions), int(components))
+    n = len(lanes)
+    c_re, c_im = np.zeros((n, 6, ncomp)), np.zeros((n, 6, ncomp))
+    omega = np.zeros((n, ncomp))
+    numbers, pid, law = np.zeros((n, 9)), np.zeros((n, 3)), np.zeros((n, 3))
+    delay_steps, controlled = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.bool_)
+    x_init = np.zeros((n, 5))
+    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
+        crane, fb = lane.crane, lane.feedback
+        c_re[i, :, :m.omega.size], c_im[i, :, :m.omega.size] = m.c.real, m.c.imag
+        omega[i, :m.omega.size] = m.omega
+        numbers[i] = crane.numbers
+        b = crane.boom
+        law[i, 2] = b.luff_angle
+        if fb is None:
+            x_init[i] = (b.luff_angle, lane.theta0, 0.0, 0.0, 0.0)
+            continue
+        controlled[i], delay_steps[i] = True, fb.delay_steps
+        pid[i] = (crane.pid.kp, crane.pid.ki, crane.pid.kd)
+        law[i, 0], law[i, 1] = b.nominal_tip_x, fb.gain * crane.cargo.cable_length
+        ev = m.evaluate([0.0])[:, :, 0]
+        roll = tuple(ev[_ROLL])
+        with np.errstate(invalid="ignore"):  # out of reach: NaN, flagged after the run
+            beta, beta_dot, _ = feedback_boom_reference((lane.theta0, 0.0, 0.0), roll, law[i, 0],
+                                                        law[i, 1], b.pivot_distance,
+                                                        b.pivot_angle, b.length)
+            z = (holding_torque(beta, lane.theta0, crane) / crane.pid.ki if crane.pid.ki > 0
+                 else 0.0)
+        x_init[i] = (beta, lane.theta0, beta_dot, 0.0, z)
+    h = periods.pop() if periods else None
+    return dict(numbers=numbers, pid=pid, law=law, delay_steps=delay_steps,
+                controlled=controlled, c_re=c_re, c_im=c_im, omega=omega, x_init=x_init, h=h)
+
+
+
+
+
+
+def run_batch(lanes, horizon: float, sample_period: float | None = None,
+              history_every: int = 0, compiled: bool = True, components: int = 0,
+              statistics_from: float = 0.0) -> BatchResult:
+    """Run every lane for ``horizon`` seconds (module docstring). ``sample_period``: h for a
+    batch without controllers (default: the controllers' h). ``history_every`` > 0 keeps
+    theta and beta every that many samples. ``compiled=False`` runs the same kernel
+    interpreted. ``components``: pad every lane's motion to at least this many (``prepare``).
+    ``statistics_from`` [s]: the swing, boom and torque statistics count the samples from
+    then on (a warm-up before); the clearance and the strike count from the start. The
+    torque's change is from its value at t = 0 (the holding torque)."""
+    arrays = prepare(lanes, components)
+    h = sample_period_of(arrays, sample_period, history_every)
+    if sample_period is not None:
+        fb_h = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
+        require(fb_h <= {h}, "sample_period", f"the controllers' sample period {sorted(fb_h)}",
+                h, "sample_period")
+    steps, k_from = check_steps(h, horizon, statistics_from)
+    n = arrays["numbers"].shape[0]
+    stats = np.zeros((n, len(STATISTICS)))
+    k = steps // history_every + 1 if history_every > 0 else 1
+    theta, beta = np.full((n, k), np.nan), np.full((n, k), np.nan)  # NaN after a strike
+    kernel(compiled)(steps, k_from, h, int(history_every), arrays["numbers"], arrays["pid"],
+                     arrays["law"], arrays["delay_steps"], arrays["controlled"], arrays["c_re"],
+                     arrays["c_im"], arrays["omega"], arrays["x_init"], stats, theta, beta)
+    result = BatchResult.from_statistics(stats)
+    if history_every > 0:
+        result.t = np.arange(k) * history_every * h
+        result.theta, result.beta = theta, beta
+    return result
+
+
+#: The planar crane's lane kind (``lanes.kinds``): what a study runs.
+PLANAR = LaneKind("planar", Lane, STATISTICS, run_batch, BatchResult.from_statistics)
+Lane.KIND = PLANAR

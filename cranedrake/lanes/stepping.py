@@ -1,0 +1,241 @@
+"""The lanes' stepping, written once for every lane kind (``planar``, ``crane3d``,
+``experiment``): what each lane does between its physics calls, exactly as the Drake diagram
+does it, so that each lane kind is only its state, its derivative function and its
+statistics.
+
+* **Ship motion by phasor recurrence** (``phasors``, ``advance``, ``commit``, ``dof``): each
+  wave component's phasor e^{i w t} turns by e^{i w h / 2} per half step (RK3's stages sit at
+  t, t + h/2, t + h), so the loop makes no sin calls; a degree of freedom's (value, rate,
+  acceleration) is Re(c z), Re(i w c z), Re(-w^2 c z) summed over the components.
+* **Drake's fixed-step integrators**: ``RungeKutta3Integrator`` (Kutta's third-order method:
+  k1 = f(t, x), k2 = f(t + h/2, x + h/2 k1), k3 = f(t + h, x - h k1 + 2 h k2),
+  x <- x + h/6 (k1 + 4 k2 + k3); ``rk3_stage2``, ``rk3_stage3``, ``rk3_update``) and
+  ``RungeKutta2Integrator`` (Heun's method, in Drake's own order of operations:
+  ``rk2_predict``, ``rk2_correct``).
+* **Drake's ``DiscreteTimeDelay``** of N samples as a ring of N + 1 (theta, theta', theta'')
+  rows (``ring``, ``ring_read``, ``ring_write``; ``held_slot`` is the sample written at update
+  k, ``delayed_slot`` the one released): the diagram's delay line holds N + 1 samples.
+* **Drake's ``PidController``** (``pid``: u = kp e + kd e' + ki z, in Drake's order) and the
+  saturated PID with back-calculation anti-windup of ``builders.crane3d`` (``saturate``:
+  z' = e - K_b (u - sat(u))).
+* **The strike check**: the crossing's time between two samples is
+  ``physics.kinematics.crossing_time``, the diagram monitor's own function.
+
+Every function here is plain arithmetic on floats, tuples and numpy arrays, registered with
+numba (``register_jitable``) so that the compiled kernels inline it, and callable as it is
+when the kernels run interpreted (the reference and the fallback).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:  # numba compiles the kernels; without it the same kernels run interpreted
+    import numba
+    from numba.extending import register_jitable
+
+    HAVE_NUMBA = True
+    prange = numba.prange
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    numba = None
+    HAVE_NUMBA = False
+    prange = range
+
+from cranedrake.params._checks import require
+
+# -- the ship's motion --------------------------------------------------------------------
+
+
+def phasors(omega, lane, h):
+    """The lane's phasors at t = 0 and their turn over half a step, e^{i w h / 2}."""
+    ncomp = omega.shape[1]
+    z_re, z_im = np.ones(ncomp), np.zeros(ncomp)
+    half_re, half_im = np.empty(ncomp), np.empty(ncomp)
+    for i in range(ncomp):
+        half_re[i] = math.cos(0.5 * h * omega[lane, i])
+        half_im[i] = math.sin(0.5 * h * omega[lane, i])
+    return z_re, z_im, half_re, half_im
+
+
+def advance(z_re, z_im, half_re, half_im, zs_re, zs_im):
+    """The phasors at t + h/2 (row 1 of zs) and t + h (row 2) from those at t."""
+    for i in range(z_re.shape[0]):
+        re = z_re[i] * half_re[i] - z_im[i] * half_im[i]
+        im = z_re[i] * half_im[i] + z_im[i] * half_re[i]
+        zs_re[1, i] = re
+        zs_im[1, i] = im
+        zs_re[2, i] = re * half_re[i] - im * half_im[i]
+        zs_im[2, i] = re * half_im[i] + im * half_re[i]
+
+
+def commit(z_re, z_im, zs_re, zs_im):
+    """The step is taken: the phasors at t + h become those at t."""
+    for i in range(z_re.shape[0]):
+        z_re[i] = zs_re[2, i]
+        z_im[i] = zs_im[2, i]
+
+
+def dof(c_re, c_im, omega, z_re, z_im, lane, d):
+    """Degree of freedom ``d``'s (value, rate, acceleration) from the lane's phasors z:
+    Re(c z), Re(i w c z), Re(-w^2 c z) summed over the components."""
+    v = r = a = 0.0
+    cr, ci = c_re[lane, d], c_im[lane, d]
+    w_lane = omega[lane]
+    for i in range(w_lane.shape[0]):
+        w, zr, zi = w_lane[i], z_re[i], z_im[i]
+        re = cr[i] * zr - ci[i] * zi
+        im = cr[i] * zi + ci[i] * zr
+        v += re
+        r -= w * im
+        a -= w * w * re
+    return (v, r, a)
+
+
+# -- Drake's fixed-step integrators -------------------------------------------------------
+
+
+def rk3_stage2(x, k1, h, out):
+    """RK3's second stage state: x + h/2 k1."""
+    for j in range(x.shape[0]):
+        out[j] = x[j] + 0.5 * h * k1[j]
+
+
+def rk3_stage3(x, k1, k2, h, out):
+    """RK3's third stage state: x - h k1 + 2 h k2."""
+    for j in range(x.shape[0]):
+        out[j] = x[j] - h * k1[j] + 2.0 * h * k2[j]
+
+
+def rk3_update(x, k1, k2, k3, h):
+    """RK3's step, in place: x + h/6 (k1 + 4 k2 + k3)."""
+    for j in range(x.shape[0]):
+        x[j] = x[j] + h / 6.0 * (k1[j] + 4.0 * k2[j] + k3[j])
+
+
+def rk2_predict(x, k1, dt, out):
+    """Heun's predictor, x + dt k1 (Drake's ``RungeKutta2Integrator``)."""
+    for j in range(x.shape[0]):
+        out[j] = x[j] + k1[j] * dt
+
+
+def rk2_correct(x, predicted, k1, k2, dt):
+    """Heun's corrector, in place, in Drake's order of operations: the predicted state plus
+    dt/2 k2 - dt/2 k1 (= x + dt/2 (k1 + k2))."""
+    for j in range(x.shape[0]):
+        x[j] = predicted[j] + (k2[j] * (dt / 2) + k1[j] * (-dt / 2))
+
+
+# -- Drake's DiscreteTimeDelay ------------------------------------------------------------
+
+
+def ring(n, value):
+    """A delay line of ``n`` samples (n + 1 rows of (x, x', x'')), filled as the diagram's
+    start fills it: (value, 0, 0)."""
+    r = np.empty((n + 1, 3))
+    for j in range(n + 1):
+        r[j, 0] = value
+        r[j, 1] = 0.0
+        r[j, 2] = 0.0
+    return r
+
+
+def held_slot(k, n):
+    """The row that update ``k`` of an ``n``-sample line writes (and reads as held before)."""
+    return k % (n + 1)
+
+
+def delayed_slot(k, n):
+    """The row that update ``k`` of an ``n``-sample line releases: the sample of k - n."""
+    return (k - n) % (n + 1)
+
+
+def ring_read(r, slot):
+    return (r[slot, 0], r[slot, 1], r[slot, 2])
+
+
+def ring_write(r, slot, x, x_dot, x_ddot):
+    r[slot, 0] = x
+    r[slot, 1] = x_dot
+    r[slot, 2] = x_ddot
+
+
+# -- Drake's PidController and its saturated, anti-windup form ----------------------------
+
+
+def pid(kp, ki, kd, e, e_dot, z):
+    """Drake's ``PidController`` output, in its order: kp e + kd e' + ki z."""
+    return kp * e + kd * e_dot + ki * z
+
+
+def saturate(u, limit, back, e):
+    """A torque range +-``limit`` after a PID's output ``u``, with back-calculation anti-windup
+    of gain ``back`` (``builders.crane3d``'s saturated PID): (the saturated output, the
+    integrator's rate z' = e - back u + back sat(u))."""
+    saturated = min(max(u, -limit), limit)
+    return saturated, e - back * u + back * saturated
+
+
+# -- the steps and the kernels ------------------------------------------------------------
+
+FUNCTIONS = (phasors, advance, commit, dof, rk3_stage2, rk3_stage3, rk3_update, rk2_predict,
+             rk2_correct, ring, held_slot, delayed_slot, ring_read, ring_write, pid, saturate)
+if HAVE_NUMBA:
+    for _f in FUNCTIONS:
+        register_jitable(_f)
+
+
+def jitable(*functions) -> None:
+    """Register a lane kind's functions with numba (nothing without it)."""
+    if HAVE_NUMBA:
+        for f in functions:
+            register_jitable(f)
+
+
+def compile_kernel(all_lanes, fastmath=False):
+    """A lane kind's loop over lanes compiled by numba (parallel over lanes, cached on disk),
+    or None without numba. ``fastmath``: the flags that let the compiler vectorise the sums
+    over wave components (reassociation; NaN and inf keep their meaning, so an unreachable
+    lane is still detected by its NaN)."""
+    if not HAVE_NUMBA:  # pragma: no cover
+        return None
+    flags = {"reassoc", "contract", "arcp"} if fastmath else False
+    return numba.njit(parallel=True, cache=True, fastmath=flags)(all_lanes)
+
+
+def motion_components(motion):
+    """A lane's motion as wave components: a ``seas.MotionComponents`` as it is, the thesis's
+    harmonics (``params.ShipMotion``) as their components."""
+    from cranedrake.params import ShipMotion
+    from cranedrake.seas.ship_motion import MotionComponents, from_harmonics
+
+    if isinstance(motion, ShipMotion):
+        return from_harmonics(motion)
+    require(isinstance(motion, MotionComponents), "lane motion",
+            "a seas.MotionComponents or params.ShipMotion", motion, "motion")
+    return motion
+
+
+def sample_period_of(arrays: dict, sample_period, history_every) -> float:
+    """The batch's h: ``sample_period``, or the controllers' (``arrays["h"]``, removed);
+    with ``history_every`` checked."""
+    require(isinstance(history_every, int) and history_every >= 0, "history_every",
+            "a whole number >= 0 (0: no histories)", history_every, "history_every")
+    h = arrays.pop("h") if sample_period is None else float(sample_period)
+    if h is None:
+        raise ValueError("sample_period: give h for a batch without controllers")
+    require(math.isfinite(h) and h > 0, "sample_period", "> 0 [s]", h, "sample_period")
+    return h
+
+
+def check_steps(h: float, horizon: float, statistics_from: float) -> tuple:
+    """(steps, k_from): the horizon and the statistics' start as whole numbers of steps h."""
+    steps = int(round(horizon / h))
+    require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
+            f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
+    k_from = int(round(statistics_from / h))
+    require(0 <= k_from <= steps and abs(k_from * h - statistics_from) < 1e-9 * max(1.0, horizon),
+            "statistics_from", f"a whole number of sample periods h = {h:g} s in [0, horizon]",
+            statistics_from, "statistics_from")
+    return steps, k_from

@@ -1,0 +1,161 @@
+"""The evaluation: per cell the statistics across seeds, each criterion's utilisation, the
+workable cells and the limiting Hs (``evaluate``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cranedrake.systems.crane3d_plant import holding_torques_3d
+from cranedrake.operability.study import OperabilityStudy
+
+
+__all__ = ["Evaluation", "CRITERIA", "most_probable_maximum", "limiting_hs", "evaluate"]
+
+@dataclass
+class Evaluation:
+    """Per cell (controller, heading, Tp, Hs) across seeds, and per threshold t of the
+    significant swing the governing criterion and workability (module docstring)."""
+
+    sig_mean: np.ndarray  # (C, J, I, K) [rad]
+    sig_spread: np.ndarray  # standard deviation over seeds [rad]
+    mpm: np.ndarray  # most probable maximum [rad]
+    peak_mean: np.ndarray
+    peak_max: np.ndarray
+    rate_max: np.ndarray  # [rad/s]
+    torque_max: np.ndarray  # largest |torque| [N m] (0 uncontrolled: the boom on its brake)
+    strikes: np.ndarray  # seeds that struck the boom
+    unreachable: np.ndarray  # seeds whose law asked for a tip beyond reach
+    utilisation: np.ndarray  # (T, criteria, C, J, I, K)
+    workable: np.ndarray  # (T, C, J, I, K) bool
+    governing: np.ndarray  # (T, C, J, I, K) criterion names
+    limiting_hs: np.ndarray  # (T, C, J, I) [m]
+    at_top: np.ndarray  # (T, C, J, I) bool: no cell failed up to the grid's top
+    percent: np.ndarray  # (T, C, J): percent operability over the sea-state table
+
+
+CRITERIA = ("significant swing", "largest swing", "excursion", "luff rate", "luff torque",
+            "slew rate", "slew torque")
+
+
+def most_probable_maximum(significant, duration: float, period: float):
+    """sigma sqrt(2 ln N), sigma = significant / 2, N = duration / period (>= 1 cycle)."""
+    n = max(duration / period, math.e)
+    return 0.5 * np.asarray(significant) * math.sqrt(2.0 * math.log(n))
+
+
+def limiting_hs(hs, workable) -> tuple:
+    """(limiting Hs, at the grid's top) along the last axis of ``workable`` (module
+    docstring)."""
+    hs = np.asarray(hs, dtype=float)
+    ok = np.cumprod(np.asarray(workable, dtype=bool), axis=-1).astype(bool)
+    count = ok.sum(axis=-1)
+    lim = np.where(count > 0, hs[np.maximum(count - 1, 0)], 0.0)
+    return lim, count == hs.size
+
+
+def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
+    """Per lane (``OperabilityStudy.shape``) what the criteria read: the swing (planar: theta;
+    3-D: the swing vector, sqrt(theta^2 + phi_c^2), its significant value from both planes'
+    variances and its peak bounded by both planes' peaks), and per drive its utilisation
+    of the rate and torque limits. For the 3-D crane the limits are its drives' (a demand
+    beyond a limit saturates: the utilisation is then 1 + the fraction of the window spent
+    there, so that any saturation fails the cell); for the planar crane the luff rate and
+    torque against the criteria, the boom fixed (on its brake, no torque) when uncontrolled."""
+    names = study.statistics
+    s = np.asarray(stats).reshape(study.shape + (len(names),))
+    col = {name: s[..., j] for j, name in enumerate(names)}
+    out = {"unreachable": ~np.isfinite(col["peak_theta"]),
+           "struck": np.isfinite(col["strike_time"]), "theta_sig": col["significant_theta"]}
+    controlled = np.array([c.kind != "none" for c in study.controllers])[:, None, None, None,
+                                                                          None]
+    zero = np.zeros(study.shape)
+    if study.crane3d is None:
+        out["sig"], out["peak"] = col["significant_theta"], col["peak_theta"]
+        rate = np.nan_to_num(col["peak_boom_rate"], nan=np.inf)
+        torque = abs(study.static_torque) + np.nan_to_num(col["peak_torque_change"],
+                                                          nan=np.inf)
+        cr = study.criteria
+        out["rate"] = np.where(controlled, rate, 0.0)
+        out["torque"] = np.where(controlled, torque, 0.0)
+        out["u_luff_rate"] = zero if cr.luff_rate is None else out["rate"] / cr.luff_rate
+        out["u_luff_torque"] = out["torque"] / study.torque_limit
+        out["u_slew_rate"] = out["u_slew_torque"] = zero
+        return out
+    out["sig"] = np.hypot(col["significant_theta"], col["significant_phi"])
+    out["peak"] = np.hypot(col["peak_theta"], col["peak_phi"])
+    lim = study.crane3d.limits
+    static = holding_torques_3d(study.crane3d, study.crane3d.slew_angle,
+                                study.crane.boom.luff_angle)
+    for axis, i in (("luff", 1), ("slew", 0)):
+        rate = np.nan_to_num(col[f"peak_{axis}_rate"], nan=np.inf)
+        torque = abs(float(static[i])) + np.nan_to_num(col[f"peak_{axis}_torque_change"],
+                                                       nan=np.inf)
+        for kind, value in (("rate", rate), ("torque", torque)):
+            limit = getattr(lim, f"{axis}_{kind}")
+            saturated = col[f"{axis}_{kind}_saturated_s"]
+            u = np.where(saturated > 0, 1.0 + saturated / study.duration, value / limit)
+            out[f"u_{axis}_{kind}"] = np.nan_to_num(u, nan=np.inf)
+        if axis == "luff":
+            out["rate"], out["torque"] = rate, torque
+    return out
+
+
+def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
+    """Cells, criteria, limiting Hs and percent operability from the lanes' statistics
+    (``batch.STATISTICS`` or ``batch3d.STATISTICS`` columns, the lanes in
+    ``OperabilityStudy.shape`` order; ``_measures``)."""
+    cr, g = study.criteria, study.grid
+    m = _measures(study, stats)
+    unreachable, struck = m["unreachable"], m["struck"]
+    sig = np.where(unreachable, np.nan, m["sig"])
+    sig_mean = np.nanmean(np.where(unreachable.all(axis=3, keepdims=True), 0.0, sig), axis=3)
+    finite = np.isfinite(sig).sum(axis=3)
+    deviation = np.where(np.isfinite(sig), sig - sig_mean[:, :, :, None, :], 0.0)
+    sig_spread = np.sqrt(np.sum(deviation**2, axis=3) / np.maximum(finite - 1, 1))
+    peak = np.where(unreachable, np.nan, m["peak"])
+    with np.errstate(all="ignore"):
+        peak_mean = np.nanmean(peak, axis=3)
+        peak_max = np.nanmax(peak, axis=3)
+    rate_max = np.max(m["rate"], axis=3)
+    torque_max = np.max(m["torque"], axis=3)
+    mpm = most_probable_maximum(sig_mean, study.duration, study.crane.cargo.period)
+    excursion = study.crane.cargo.cable_length * np.sin(np.minimum(mpm, math.pi / 2))
+    strikes = struck.sum(axis=3)
+    unreach = unreachable.sum(axis=3)
+
+    def ratio(value, limit):
+        return np.zeros_like(sig_mean) if limit is None else value / limit
+
+    fixed = [ratio(mpm, cr.max_swing), ratio(excursion, cr.max_excursion)] + [
+        np.max(m[f"u_{name}"], axis=3) for name in ("luff_rate", "luff_torque", "slew_rate",
+                                                     "slew_torque")]
+    util, workable, governing = [], [], []
+    for t in cr.significant_swing:
+        u = np.stack([sig_mean / t] + fixed)  # (criteria, C, J, I, K)
+        name = np.array(CRITERIA)[np.argmax(u, axis=0)]
+        bad_strike = (strikes > 0) if cr.no_strike else np.zeros_like(strikes, dtype=bool)
+        name = np.where(unreach > 0, "reach", np.where(bad_strike, "strike", name))
+        ok = (np.max(u, axis=0) <= 1.0) & ~bad_strike & (unreach == 0)
+        util.append(u)
+        workable.append(ok)
+        governing.append(name)
+    workable = np.array(workable)
+    lim, top = limiting_hs(g.hs, workable)
+    table = study.sea_table
+    percent = np.zeros(lim.shape[:3])
+    for idx in np.ndindex(*lim.shape[:3]):
+        at_tp = np.interp(table.tp, g.tp, lim[idx])
+        percent[idx] = table.percent_operable(at_tp)
+    return Evaluation(sig_mean=sig_mean, sig_spread=sig_spread, mpm=mpm, peak_mean=peak_mean,
+                      peak_max=peak_max, rate_max=rate_max, torque_max=torque_max,
+                      strikes=strikes, unreachable=unreach, utilisation=np.array(util),
+                      workable=workable, governing=np.array(governing), limiting_hs=lim,
+                      at_top=top, percent=percent)
+
+
+# -- the linear companion --------------------------------------------------------------------
+

@@ -1,0 +1,304 @@
+"""Operability study files: the ship, the crane, the sea-state grid, the controllers, the
+criteria and the sea-state table of ``cranedrake operability STUDY.yaml``, read strictly as
+scenario files are (``cranedrake.files.scenario``: the same schema checks, the same ``crane`` and
+``ship`` sections) into an ``operability.OperabilityStudy``. Units are in the key names; a
+mistake stops before any run with one line naming the dotted key and what is allowed. Every
+key:
+
+    name: tacs_operability             # required: the study's folder and file names
+    ship:                              # as in a scenario file
+      rao: tacs1_proxy                 # tacs1_proxy | s175 | a CSV table (seas.rao.from_csv)
+      crane_position_m: null           # [x, y, z] from the CG, ship axes (default: T-ACS crane 2)
+      speed_m_s: 0
+    crane:                             # as in a scenario file: a preset and overrides
+      preset: tacs1
+      cable_length_m: 27.13
+      damping_per_s: 0.001
+    model: planar                      # planar | 3d (the slewing crane, cranedrake.lanes.crane3d)
+    crane3d:                           # with model: 3d only
+      house_inertia_kg_m2: null        # null: the T-ACS preset's (ASSUMPTION, params.crane3d)
+      limits: {slew_rate_rad_s: 0.1}   # the drives' limits (null keys: the preset's)
+    slew_deg: 90                       # the boom's slew from the bow toward starboard (90: over
+                                       #   the starboard side); the planar crane in that plane
+    grid:
+      hs_step_m: 0.25                  # Hs = step, 2 step, ... up to hs_max_m
+      hs_max_m: 4.0                    # required
+      tp_s: {from_s: 5, to_s: 17, step_s: 1}   # required; from_s <= to_s
+      headings_deg: [90, 135]          # required, increasing; MSS: 0 following, 90 beam from
+                                       #   port, 180 head
+      spectrum: jonswap                # jonswap | pierson_moskowitz
+      gamma: 3.3
+      spreading: null                  # cos-2s exponent; null: long-crested
+      components: 200                  # per realisation
+    duration_s: 600                    # each run's statistics window ...
+    warmup_s: 100                      # ... after this long from rest
+    seeds: 3                           # realisations per cell
+    sample_period_s: 0.01              # the controllers' h (and the runs' step)
+    controllers:                       # required, distinct names
+      - {name: uncontrolled, type: none}
+      - {name: thesis, type: delayed_feedback, gain: 0.05, delay_s: 2.5}
+      - {name: designed, type: designed}    # the gain schedule of design:
+      # model: 3d also takes slew_gain and slew_delay_s (the out-of-plane law; the designed
+      # controller uses its schedule on both planes)
+    design:                            # optional (operability.Design)
+      gains: [0.02, 0.04, ...]         # the k searched
+      delay_fractions: [0.05, ...]     # the tau / T searched
+      min_damping_ratio: 0.05          # of eq 5.6's rightmost root
+    criteria:
+      significant_swing_deg: [2, 5]    # required: one operability figure per threshold
+      max_swing_deg: null              # most probable maximum over the duration
+      max_excursion_m: null            # cargo from under the tip, l sin(MPM)
+      luff_rate_rad_s: 0.05            # the luff drive's rate limit (3d: its limit, where it
+      luff_torque_Nm: null             #   saturates); null: 1.5 x the boom's static moment
+      no_strike: true
+    sea_states: north_atlantic         # north_atlantic | a CSV (seas.sea_tables.from_csv),
+                                       #   relative to this file
+
+No ``from __future__ import annotations``: ``yaml_load_typed`` reads the field types.
+"""
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
+
+from cranedrake import operability
+from cranedrake.params import ParameterError, excerpt
+from cranedrake.files.scenario import _crane, _name, build_crane3d, ship_table
+from cranedrake.files.scenario_schema import (CraneSpec, LimitsSpec, ScenarioError, ShipSpec,
+                                              _required, check_schema)
+from cranedrake.seas import sea_tables
+from cranedrake.seas.spectra import SPECTRA
+from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
+
+
+class StudyFileError(ScenarioError):
+    """A malformed study file; the message names the key and what is allowed."""
+
+
+@dataclass
+class TpSpec:
+    from_s: float | None = _required("the first peak period [s]")
+    to_s: float | None = _required("the last peak period [s]")
+    step_s: float = 1.0
+
+
+@dataclass
+class GridSpec:
+    hs_step_m: float = 0.25
+    hs_max_m: float | None = _required("the largest Hs [m]")
+    tp_s: TpSpec | None = _required("a section {from_s, to_s, step_s}")
+    headings_deg: list[float] | None = _required("a list of increasing headings [deg]")
+    spectrum: str = field(default="jonswap", metadata={"choices": SPECTRA})
+    gamma: float = 3.3
+    spreading: float | None = None
+    components: int = 200
+
+
+@dataclass
+class ControllerEntry:
+    name: str | None = _required("a name")
+    type: str | None = field(default=None, metadata={
+        "required": "one of none | delayed_feedback | designed", "choices": operability.KINDS})
+    gain: float | None = None
+    delay_s: float | None = None
+    slew_gain: float | None = None
+    slew_delay_s: float | None = None
+
+
+@dataclass
+class StudyCrane3dSpec:
+    """The crane in three dimensions (``model: 3d``): the house's inertia (null: the
+    preset's, ASSUMPTION) and the drives' limits (null keys: the preset's)."""
+
+    house_inertia_kg_m2: float | None = None
+    limits: LimitsSpec | None = None
+
+
+@dataclass
+class DesignSpec:
+    gains: list[float] | None = None
+    delay_fractions: list[float] | None = None
+    min_damping_ratio: float = operability.Design.min_damping_ratio
+
+
+@dataclass
+class CriteriaSpec:
+    significant_swing_deg: list[float] | None = _required(
+        "a list of significant-swing limits [deg], e.g. [2, 5]")
+    max_swing_deg: float | None = None
+    max_excursion_m: float | None = None
+    luff_rate_rad_s: float | None = None
+    luff_torque_Nm: float | None = None
+    no_strike: bool = True
+
+
+@dataclass
+class StudyFile:
+    """The schema of a study file (module docstring)."""
+
+    name: str | None = _required("a name (a plain file stem)")
+    crane: CraneSpec | None = _required("a crane section")
+    grid: GridSpec | None = _required("a grid section")
+    controllers: list[ControllerEntry] | None = _required("a list of controllers")
+    criteria: CriteriaSpec | None = _required("a criteria section")
+    ship: ShipSpec | None = None
+    model: str = field(default="planar", metadata={"choices": ("planar", "3d")})
+    crane3d: StudyCrane3dSpec | None = None
+    slew_deg: float = 90.0
+    duration_s: float = 600.0
+    warmup_s: float = 100.0
+    seeds: int = 3
+    sample_period_s: float = 0.01
+    design: DesignSpec | None = None
+    sea_states: str = "north_atlantic"
+
+
+def _keyed(key: str, call):
+    """``call()``, a ``ParameterError`` reported under the file's ``key``."""
+    try:
+        return call()
+    except ParameterError as exc:
+        raise StudyFileError(f"{key}: {exc}") from None
+
+
+def _grid(spec: GridSpec) -> operability.Grid:
+    tp = spec.tp_s
+    if not (math.isfinite(tp.step_s) and tp.step_s > 0):
+        raise StudyFileError(f"grid.tp_s.step_s: must be > 0 [s]; got {excerpt(tp.step_s)}")
+    if not tp.to_s >= tp.from_s:
+        raise StudyFileError(f"grid.tp_s: to_s ({tp.to_s:g} s) must be >= from_s "
+                             f"({tp.from_s:g} s)")
+    count = int(math.floor((tp.to_s - tp.from_s) / tp.step_s + 1e-9)) + 1
+    if count > 200:
+        raise StudyFileError(f"grid.tp_s: at most 200 periods; got {count}")
+    tps = tuple(round(tp.from_s + i * tp.step_s, 10) for i in range(count))
+    hs = _keyed("grid", lambda: operability.hs_steps(spec.hs_step_m, spec.hs_max_m))
+    if len(hs) > 400:
+        raise StudyFileError(f"grid.hs_max_m: at most 400 Hs steps; got {len(hs)}")
+    heads = spec.headings_deg
+    if not heads or any(b <= a for a, b in zip(heads, heads[1:])):
+        raise StudyFileError(f"grid.headings_deg: must be a non-empty list of strictly "
+                             f"increasing headings [deg]; got {excerpt(heads)}")
+    try:
+        return operability.Grid(hs=hs, tp=tps, headings=tuple(math.radians(h) for h in heads),
+                                spectrum=spec.spectrum, gamma=spec.gamma,
+                                spreading=spec.spreading, components=spec.components)
+    except ParameterError as exc:
+        key = {"hs": "grid.hs_max_m", "tp": "grid.tp_s", "gamma": "grid.gamma",
+               "spreading": "grid.spreading", "components": "grid.components"}.get(
+                   exc.field, "grid")
+        raise StudyFileError(f"{key}: {exc}") from None
+
+
+def _criteria(spec: CriteriaSpec) -> operability.Criteria:
+    def rad(v):
+        return None if v is None else math.radians(v)
+    sig = spec.significant_swing_deg
+    return _keyed("criteria", lambda: operability.Criteria(
+        significant_swing=tuple(math.radians(v) for v in sig), max_swing=rad(spec.max_swing_deg),
+        max_excursion=spec.max_excursion_m, luff_rate=spec.luff_rate_rad_s,
+        luff_torque=spec.luff_torque_Nm, no_strike=spec.no_strike))
+
+
+def _sea_table(name: str, folder: Path) -> sea_tables.SeaStateTable:
+    if name == "thesis_table_1_1":
+        raise StudyFileError("sea_states: thesis_table_1_1 gives no occurrences, so no percent "
+                             "operability; use north_atlantic or a CSV table (the report "
+                             "names the thesis's sea states anyway)")
+    if name in sea_tables.BUILTIN:
+        return sea_tables.BUILTIN[name]()
+    try:
+        return sea_tables.from_csv(folder / name)
+    except ValueError as exc:
+        raise StudyFileError(f"sea_states: expected north_atlantic or a CSV table (relative to "
+                             f"the study file's folder); {exc}") from None
+
+
+def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStudy:
+    folder = Path(source).parent if source else Path(".")
+    name = _name(spec.name)
+    crane = _crane(spec.crane)
+    ship = ShipSpec() if spec.ship is None else spec.ship
+    table, position = ship_table(ship, spec.crane.preset, folder)
+    grid = _grid(spec.grid)
+    controllers = []
+    for i, c in enumerate(spec.controllers):
+        where = f"controllers[{i}]"
+        if c.type == "delayed_feedback" and (c.gain is None or c.delay_s is None):
+            raise StudyFileError(f"{where}: type delayed_feedback needs gain and delay_s")
+        if c.type != "delayed_feedback" and (c.gain is not None or c.delay_s is not None):
+            raise StudyFileError(f"{where}: gain and delay_s belong to type delayed_feedback "
+                                 f"(this one is {c.type})")
+        if spec.model != "3d" and (c.slew_gain is not None or c.slew_delay_s is not None):
+            raise StudyFileError(f"{where}: slew_gain and slew_delay_s are for the crane in "
+                                 "three dimensions (model: 3d)")
+        controllers.append(_keyed(where, lambda c=c: operability.Controller(
+            c.name, c.type, c.gain, c.delay_s, c.slew_gain, c.slew_delay_s)))
+    if not controllers:
+        raise StudyFileError("controllers: at least one controller")
+    d = spec.design or DesignSpec()
+    defaults = operability.Design()
+    design = _keyed("design", lambda: operability.Design(
+        gains=tuple(d.gains) if d.gains is not None else defaults.gains,
+        delay_fractions=(tuple(d.delay_fractions) if d.delay_fractions is not None
+                         else defaults.delay_fractions),
+        min_damping_ratio=d.min_damping_ratio))
+    if not math.isfinite(spec.slew_deg):
+        raise StudyFileError(f"slew_deg: must be finite; got {excerpt(spec.slew_deg)}")
+    crane3d = None
+    if spec.model == "3d":
+        # The 3-D crane's slew is from outboard toward the bow; slew_deg from the bow toward
+        # starboard, the crane reaching over the starboard side at 90.
+        sigma = math.remainder(math.radians(90.0 - spec.slew_deg), 2 * math.pi)
+        if sigma == -math.pi:
+            sigma = math.pi
+        c3 = spec.crane3d or StudyCrane3dSpec()
+        limits = c3.limits or LimitsSpec()
+        cr = spec.criteria
+        if cr.luff_rate_rad_s is not None or cr.luff_torque_Nm is not None:
+            # One meaning for the limit: the luff drive's (it saturates there).
+            limits = LimitsSpec(limits.unlimited, cr.luff_rate_rad_s or limits.luff_rate_rad_s,
+                                cr.luff_torque_Nm or limits.luff_torque_Nm,
+                                limits.slew_rate_rad_s, limits.slew_torque_Nm)
+        crane3d = build_crane3d(crane, c3.house_inertia_kg_m2, sigma, limits, "crane3d")
+    elif spec.crane3d is not None:
+        raise StudyFileError("crane3d: only with model: 3d")
+    keys = {"seeds": "seeds", "duration_s": "duration_s", "warmup_s": "warmup_s",
+            "sample_period h": "sample_period_s", "sample_period": "sample_period_s"}
+    try:
+        return operability.OperabilityStudy(
+            name=name, crane=crane, rao=table, crane_position=position, grid=grid,
+            controllers=tuple(controllers), criteria=_criteria(spec.criteria),
+            sea_table=_sea_table(spec.sea_states, folder), speed=ship.speed_m_s,
+            slew=math.radians(spec.slew_deg), duration=spec.duration_s, warmup=spec.warmup_s,
+            seeds=spec.seeds, sample_period=spec.sample_period_s, design=design,
+            scale_table=sea_tables.thesis_table_1_1(), crane3d=crane3d)
+    except ParameterError as exc:
+        key = keys.get(exc.field, exc.field)
+        raise StudyFileError(f"{key}: {exc}") from None
+
+
+def parse_study(data, source: str = "") -> operability.OperabilityStudy:
+    """An ``OperabilityStudy`` from parsed YAML (a dict); raises ``StudyFileError``."""
+    try:
+        check_schema(data, StudyFile)
+    except ScenarioError as exc:
+        raise StudyFileError(str(exc).replace("scenario:", "study:", 1)) from None
+    try:
+        spec = yaml_load_typed(schema=StudyFile, data=yaml.safe_dump(data))
+    except (RuntimeError, ValueError, TypeError) as exc:
+        raise StudyFileError(f"study: {exc}") from None
+    return build_study(spec, source)
+
+
+def load_study(path) -> operability.OperabilityStudy:
+    """Read and check a study file; one ``StudyFileError`` line starting with its path."""
+    try:
+        return parse_study(load_yaml_file(path), str(path))
+    except (StudyFileError, StrictYamlError) as exc:
+        raise StudyFileError(f"{path}: {exc}") from None
+    except ValueError as exc:
+        raise StudyFileError(f"{path}: {exc}") from None

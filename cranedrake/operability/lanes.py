@@ -1,0 +1,75 @@
+"""The study's lanes: every (controller, heading, Tp, seed, Hs) as one lane of the batch engine,
+realised once per (heading, Tp, seed) at Hs = 1 m and scaled (``OperabilityLanes``, a
+``cranedrake.lanes.study`` lane source).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import pickle
+
+import numpy as np
+
+from cranedrake.lanes import planar as batch
+from cranedrake.lanes import crane3d as batch3d
+from cranedrake.seas.ship_motion import MotionComponents
+from cranedrake.operability.study import OperabilityStudy
+
+
+__all__ = ["OperabilityLanes"]
+
+class OperabilityLanes:
+    """The study's lanes as a ``cranedrake.lanes.study`` lane source; ``feedbacks[c][j][i]`` is the
+    ``DelayedFeedback`` (or None) of controller c at heading j and Tp i (``feedback_table``).
+    A worker realises each (heading, Tp, seed) once (kept while its chunks need it)."""
+
+    def __init__(self, study: OperabilityStudy, feedbacks):
+        self.study, self.feedbacks = study, feedbacks
+        self._cache: dict = {}
+
+    def __getstate__(self):
+        return {"study": self.study, "feedbacks": self.feedbacks}
+
+    def __setstate__(self, state):
+        self.__init__(state["study"], state["feedbacks"])
+
+    def __len__(self) -> int:
+        return int(np.prod(self.study.shape))
+
+    @property
+    def components(self) -> int:
+        return self.study.grid.components
+
+    @property
+    def statistics(self) -> tuple:
+        return self.study.statistics
+
+    def fingerprint(self) -> str:
+        return hashlib.sha256(pickle.dumps((self.study, self.feedbacks), protocol=4)).hexdigest()
+
+    def _unit(self, j: int, i: int, s: int) -> MotionComponents:
+        key = (j, i, s)
+        if key not in self._cache:
+            if len(self._cache) > 64:
+                self._cache.clear()
+            self._cache[key] = self.study.unit_motion(j, i, s)
+        return self._cache[key]
+
+    def lanes(self, start: int, stop: int) -> list:
+        st = self.study
+        out = []
+        for index in range(start, stop):
+            c, j, i, s, k = np.unravel_index(index, st.shape)
+            unit = self._unit(int(j), int(i), int(s))
+            hs = st.grid.hs[k]
+            motion = MotionComponents(c=unit.c * hs, omega=unit.omega)
+            fb = self.feedbacks[c][j][i]
+            if st.crane3d is None:
+                out.append(batch.Lane(st.crane, motion, fb))
+            else:
+                out.append(batch3d.Lane3d(st.crane3d, motion, fb))
+        return out
+
+
+# -- the gain design -------------------------------------------------------------------------
+

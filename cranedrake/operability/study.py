@@ -1,0 +1,290 @@
+"""The operability study's definition: its controllers, criteria, gain-design settings, sea-state
+grid and the ``OperabilityStudy`` that holds them (the overview is in
+``cranedrake.operability``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import pickle
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cranedrake.lanes import planar as batch
+from cranedrake.lanes import crane3d as batch3d
+from cranedrake.params import Crane, DelayedFeedback, require
+from cranedrake.params.crane3d import Crane3d
+from cranedrake.seas.rao import RaoTable
+from cranedrake.seas.sea_tables import SeaStateTable
+from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, crane_motion
+from cranedrake.seas.waves import SeaState
+from cranedrake.systems.boom_cargo_plant import holding_torque
+
+
+__all__ = ["SPECTRAL_POINTS", "KINDS", "Controller", "Criteria", "TORQUE_LIMIT_OVER_STATIC", "Design", "Grid", "hs_steps", "OperabilityStudy"]
+
+#: Frequency points of the stationary spectral estimates (the uncontrolled resonance with
+#: mu = 1e-3 1/s converges to 1e-4 relative on them).
+SPECTRAL_POINTS = 20_000
+#: The controller kinds of a study.
+KINDS = ("none", "delayed_feedback", "designed")
+
+
+@dataclass(frozen=True)
+class Controller:
+    """One controller of a study: ``none`` (the boom fixed on the deck), ``delayed_feedback``
+    with its gain k and delay tau [s], or ``designed`` (``design_gains``)."""
+
+    name: str
+    kind: str
+    gain: float | None = None
+    delay: float | None = None
+    slew_gain: float | None = None  # the 3-D crane's slew law k_s (None: the slew held)
+    slew_delay: float | None = None
+
+    def __post_init__(self):
+        require(self.kind in KINDS, f"controller {self.name}: type", " | ".join(KINDS),
+                self.kind)
+        if self.kind == "delayed_feedback":
+            require(self.gain is not None and self.delay is not None,
+                    f"controller {self.name}", "given a gain and a delay_s",
+                    (self.gain, self.delay))
+        require((self.slew_gain is None) == (self.slew_delay is None),
+                f"controller {self.name}", "given both slew_gain and slew_delay_s, or neither",
+                (self.slew_gain, self.slew_delay))
+
+
+@dataclass(frozen=True)
+class Criteria:
+    """The limits a workable cell stays within (module docstring); None: not a criterion,
+    except ``luff_torque``, whose None is ``TORQUE_LIMIT_OVER_STATIC`` times the boom's static
+    moment (a drive always has a torque limit). Angles [rad], lengths [m], rates [rad/s],
+    torques [N m]."""
+
+    significant_swing: tuple = (math.radians(2.0), math.radians(5.0))
+    max_swing: float | None = None
+    max_excursion: float | None = None
+    luff_rate: float | None = None
+    luff_torque: float | None = None
+    no_strike: bool = True
+
+    def __post_init__(self):
+        object.__setattr__(self, "significant_swing", tuple(self.significant_swing))
+        require(len(self.significant_swing) >= 1
+                and all(math.isfinite(v) and v > 0 for v in self.significant_swing)
+                and list(self.significant_swing) == sorted(set(self.significant_swing)),
+                "criteria.significant_swing", "one or more increasing angles > 0",
+                self.significant_swing)
+        for name in ("max_swing", "max_excursion", "luff_rate", "luff_torque"):
+            v = getattr(self, name)
+            require(v is None or (math.isfinite(v) and v > 0), f"criteria.{name}",
+                    "> 0 (or null: not a criterion)", v)
+
+
+#: ASSUMPTION (as the 3-D crane's, ``params.crane3d.ActuatorLimits``): the luff drive gives at
+#: most 1.5 times the boom's static moment.
+TORQUE_LIMIT_OVER_STATIC = 1.5
+
+
+@dataclass(frozen=True)
+class Design:
+    """The gain design's search (module docstring): gains k, delays as fractions of the
+    pendulum's period (rounded to whole sample periods), the least damping ratio of the
+    rightmost root, and the frequency points of the candidates' spectral estimates (a loop
+    damped at >= 5 % of critical converges to 1e-6 with 2000; the uncontrolled crane's sharp
+    resonance is resolved on ``SPECTRAL_POINTS``)."""
+
+    gains: tuple = tuple(np.round(np.linspace(0.02, 0.5, 25), 4))
+    delay_fractions: tuple = tuple(np.round(np.linspace(0.05, 0.5, 19), 4))
+    min_damping_ratio: float = 0.05
+    points: int = 2000
+
+    def __post_init__(self):
+        object.__setattr__(self, "gains", tuple(float(g) for g in self.gains))
+        object.__setattr__(self, "delay_fractions",
+                           tuple(float(f) for f in self.delay_fractions))
+        require(len(self.gains) >= 1 and all(0 < abs(g) < 1 for g in self.gains),
+                "design.gains", "one or more gains with 0 < |k| < 1", self.gains)
+        require(len(self.delay_fractions) >= 1 and all(0 < f <= 2 for f in self.delay_fractions),
+                "design.delay_fractions", "one or more tau / T in (0, 2]", self.delay_fractions)
+        require(0 <= self.min_damping_ratio < 1, "design.min_damping_ratio", "in [0, 1)",
+                self.min_damping_ratio)
+        require(isinstance(self.points, int) and self.points >= 200, "design.points",
+                "a whole number >= 200", self.points)
+
+
+def _sorted_grid(values, name: str, unit: str, positive: bool = True) -> tuple:
+    values = tuple(float(v) for v in values)
+    require(len(values) >= 1, name, f"at least one value [{unit}]", values)
+    require(all(math.isfinite(v) and (v > 0 or not positive) for v in values), name,
+            f"finite{' and > 0' if positive else ''} [{unit}]", values)
+    require(all(b > a for a, b in zip(values, values[1:])), name,
+            "strictly increasing (sorted, no repeats)", values)
+    return values
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The sea states of a study: Hs [m], Tp [s] and headings [rad] (MSS: 0 following, pi/2
+    beam from port, pi head), each strictly increasing; the spectrum, JONSWAP's gamma, the
+    spreading exponent (None: long-crested) and the components of each realisation."""
+
+    hs: tuple
+    tp: tuple
+    headings: tuple
+    spectrum: str = "jonswap"
+    gamma: float = 3.3
+    spreading: float | None = None
+    components: int = 200
+
+    def __post_init__(self):
+        object.__setattr__(self, "hs", _sorted_grid(self.hs, "grid.hs", "m"))
+        object.__setattr__(self, "tp", _sorted_grid(self.tp, "grid.tp", "s"))
+        object.__setattr__(self, "headings", _sorted_grid(self.headings, "grid.headings", "rad",
+                                                          positive=False))
+        # Every sea of the grid is a valid SeaState (spectrum, gamma, Hs and Tp ranges).
+        for tp in (self.tp[0], self.tp[-1]):
+            self.sea(self.hs[-1], tp, self.headings[0], 0)
+
+    def sea(self, hs: float, tp: float, heading: float, seed: int) -> SeaState:
+        return SeaState(hs=hs, tp=tp, spectrum=self.spectrum, gamma=self.gamma,
+                        heading=heading, spreading=self.spreading, seed=seed,
+                        components=self.components)
+
+
+def hs_steps(step: float, maximum: float) -> tuple:
+    """step, 2 step, ... up to ``maximum`` [m]."""
+    require(math.isfinite(step) and step > 0, "grid.hs_step_m", "> 0 [m]", step)
+    require(math.isfinite(maximum) and maximum >= step, "grid.hs_max_m",
+            f">= the step {step:g} m", maximum)
+    n = int(math.floor(maximum / step + 1e-9))
+    return tuple(round(step * (i + 1), 10) for i in range(n))
+
+
+@dataclass(frozen=True)
+class OperabilityStudy:
+    """A whole study (module docstring)."""
+
+    name: str
+    crane: Crane
+    rao: RaoTable
+    crane_position: tuple
+    grid: Grid
+    controllers: tuple
+    criteria: Criteria
+    sea_table: SeaStateTable
+    speed: float = 0.0
+    slew: float = STARBOARD
+    duration: float = 600.0
+    warmup: float = 100.0
+    seeds: int = 3
+    sample_period: float = 0.01
+    design: Design = field(default_factory=Design)
+    scale_table: SeaStateTable | None = None  # sea states to name in the report
+    crane3d: Crane3d | None = None  # the crane in three dimensions (None: planar)
+
+    def __post_init__(self):
+        object.__setattr__(self, "controllers", tuple(self.controllers))
+        object.__setattr__(self, "crane_position", tuple(float(v) for v in self.crane_position))
+        require(len(self.controllers) >= 1, "controllers", "at least one", self.controllers)
+        names = [c.name for c in self.controllers]
+        require(len(set(names)) == len(names), "controllers", "with distinct names", names)
+        require(isinstance(self.seeds, int) and self.seeds >= 1, "seeds", "a whole number >= 1",
+                self.seeds)
+        h = self.sample_period
+        DelayedFeedback(0.1, h, h)  # checks h's range
+        for name, v, lo in (("duration_s", self.duration, h), ("warmup_s", self.warmup, 0.0)):
+            steps = v / h
+            require(math.isfinite(v) and v >= lo and abs(steps - round(steps)) < 1e-9 * max(
+                1.0, steps), name, f"a whole number of sample periods h = {h:g} s, >= {lo:g}",
+                v)
+        for c in self.controllers:
+            if c.kind == "delayed_feedback":
+                DelayedFeedback(c.gain, c.delay, h)  # named errors for k, tau
+            if c.slew_gain is not None:
+                require(self.crane3d is not None, f"controller {c.name}: slew_gain",
+                        "given only for the crane in three dimensions (model: 3d)", c.slew_gain)
+                DelayedFeedback(c.slew_gain, c.slew_delay, h)
+        self._check_against_rao()
+        self._check_sea_table()
+
+    def _check_against_rao(self) -> None:
+        """Every sea's waves above the RAO table's lowest frequency (the ship's response there,
+        heave and roll resonance, cannot be guessed) and its peak below the highest (the
+        short waves of a spectrum's tail beyond the table meet a ship that hardly moves; the
+        table's last value is used there); every heading inside the table's headings (or the
+        table goes round the circle)."""
+        w_lo, w_hi = float(self.rao.omega[0]), float(self.rao.omega[-1])
+        g = self.grid
+        for tp in g.tp:
+            lo, _ = g.sea(1.0, tp, g.headings[0], 0).frequency_band()
+            require(lo >= w_lo * (1 - 1e-9) and 2 * math.pi / tp <= w_hi, "grid.tp",
+                    f"within the RAO table {self.rao.name}'s frequencies "
+                    f"{w_lo:.3f}-{w_hi:.3f} rad/s: a Tp of {tp:g} s has its peak at "
+                    f"{2 * math.pi / tp:.3f} rad/s and waves down to {lo:.3f} rad/s", tp)
+        heads = self.rao.heading
+        steps = np.diff(np.append(heads, heads[0] + 2 * np.pi))
+        full = heads.size >= 2 and np.max(steps) <= 2 * np.min(steps) + 1e-9
+        if not full:
+            for head in g.headings:
+                b = (head - heads[0]) % (2 * np.pi) + heads[0]
+                require(b <= heads[-1] + 1e-9, "grid.headings", f"within the RAO table "
+                        f"{self.rao.name}'s headings {math.degrees(heads[0]):g}-"
+                        f"{math.degrees(heads[-1]):g} deg", math.degrees(head))
+
+    def _check_sea_table(self) -> None:
+        t, g = self.sea_table, self.grid
+        require(t.occurrence_pct is not None, f"sea_states {t.name}",
+                "a table with occurrences (for percent operability)", t.name)
+        outside = (t.tp < g.tp[0] - 1e-9) | (t.tp > g.tp[-1] + 1e-9)
+        reachable = t.hs_min < g.hs[-1]
+        bad = np.nonzero(outside & reachable)[0]
+        require(bad.size == 0, "grid.tp", f"covering the periods of the sea states of "
+                f"{t.name} that the Hs grid reaches ({', '.join(t.labels[i] for i in bad)} at "
+                f"Tp {', '.join(f'{t.tp[i]:g}' for i in bad)} s)",
+                f"{g.tp[0]:g}-{g.tp[-1]:g} s")
+
+    # -- sizes and lanes --------------------------------------------------------------------
+
+    @property
+    def shape(self) -> tuple:
+        """(controllers, headings, Tp, seeds, Hs): the lanes' order."""
+        g = self.grid
+        return (len(self.controllers), len(g.headings), len(g.tp), self.seeds, len(g.hs))
+
+    @property
+    def horizon(self) -> float:
+        return self.warmup + self.duration
+
+    @property
+    def statistics(self) -> tuple:
+        """The lanes' statistics' names: ``batch3d.STATISTICS`` for the 3-D crane, else
+        ``batch.STATISTICS``."""
+        return batch3d.STATISTICS if self.crane3d is not None else batch.STATISTICS
+
+    @property
+    def torque_limit(self) -> float:
+        if self.criteria.luff_torque is not None:
+            return self.criteria.luff_torque
+        return TORQUE_LIMIT_OVER_STATIC * abs(self.static_torque)
+
+    @property
+    def static_torque(self) -> float:
+        return float(holding_torque(self.crane.boom.luff_angle, 0.0, self.crane))
+
+    def unit_motion(self, heading: int, tp: int, seed: int) -> MotionComponents:
+        """The motion of the realisation at Hs = 1 m at the crane's station (module
+        docstring): in the plane of the slewed crane, or for the 3-D crane in the frame of a
+        crane over the starboard side, the crane slewed in it (``crane3d.slew_angle``)."""
+        g = self.grid
+        sea = g.sea(1.0, g.tp[tp], g.headings[heading], seed)
+        if self.crane3d is not None:
+            return crane_motion(sea, self.rao, self.crane_position, self.speed, STARBOARD)
+        return crane_motion(sea, self.rao, self.crane_position, self.speed, self.slew)
+
+    def fingerprint(self) -> str:
+        return hashlib.sha256(pickle.dumps(self, protocol=4)).hexdigest()
+
+
