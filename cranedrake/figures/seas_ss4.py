@@ -25,6 +25,7 @@ import numpy as np
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.seas import SeaState, realise, s175, tacs1_proxy
+from cranedrake.metrics import significant as significant_amplitude
 from cranedrake.seas.linear import significant_swing, significant_swing_spectral
 from cranedrake.seas.rao import DOFS, at_point, s175_hydrodynamics
 from cranedrake.seas.ship_motion import crane_motion, significant
@@ -44,7 +45,7 @@ def _crane(mu: float) -> params.Crane:
 
 
 def _significant_swing(run) -> float:
-    return float(2.0 * np.std(run.theta[run.t >= TRANSIENT]))
+    return significant_amplitude(run.theta[run.t >= TRANSIENT])
 
 
 def _checks(table) -> dict:

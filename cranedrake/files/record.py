@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cranedrake.metrics import peak
+from cranedrake.metrics import peak, significant
 from cranedrake.files.outputs import save_npz, write_text
 
 
@@ -144,7 +144,7 @@ class RunRecord:
         boom's travel and peak rate, the horizon, and the strike time when the cargo struck
         the boom; for the 3-D crane also the out-of-plane angle's and the slew's."""
         out = {"peak_cable_angle_rad": peak(self.theta),
-               "significant_cable_angle_rad": float(2.0 * np.std(self.theta)),
+               "significant_cable_angle_rad": significant(self.theta),
                "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta ** 2))),
                "boom_travel_rad": float(np.ptp(self.beta)),
                "boom_peak_rate_rad_s": peak(self.beta_dot),
@@ -152,7 +152,7 @@ class RunRecord:
                "simulated_to_s": float(self.t[-1])}
         if "phi" in self.signals:  # the crane in three dimensions
             out.update({"peak_out_of_plane_angle_rad": peak(self.phi),
-                        "significant_out_of_plane_angle_rad": float(2.0 * np.std(self.phi)),
+                        "significant_out_of_plane_angle_rad": significant(self.phi),
                         "rms_out_of_plane_angle_rad": float(np.sqrt(np.mean(self.phi ** 2))),
                         "slew_travel_rad": float(np.ptp(self.sigma)),
                         "slew_peak_rate_rad_s": peak(self.sigma_dot)})

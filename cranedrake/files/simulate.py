@@ -17,7 +17,7 @@ import numpy as np
 from cranedrake.builders import build_crane_diagram, build_scale_experiment
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.figures._common import plot_cable_and_boom, plt
-from cranedrake.metrics import peak, reduction_pct
+from cranedrake.metrics import peak, reduction_pct, significant
 from cranedrake.files.outputs import save_npz, save_png, staged, write_text
 from cranedrake.files.record import RunRecord
 from cranedrake.files.report import crane3d_animation, crane_animation
@@ -49,7 +49,7 @@ def summarize(run: RunRecord, reference: RunRecord | None) -> dict:
     if reference is not None:
         ref_peak = peak(reference.theta)
         summary["uncontrolled_peak_cable_angle_rad"] = ref_peak
-        summary["uncontrolled_significant_cable_angle_rad"] = float(2.0 * np.std(reference.theta))
+        summary["uncontrolled_significant_cable_angle_rad"] = significant(reference.theta)
         summary["uncontrolled_min_boom_clearance_m"] = reference.events["min_boom_clearance_m"]
         if reference.strike_time is not None:
             summary["uncontrolled_strike_time_s"] = float(reference.strike_time)

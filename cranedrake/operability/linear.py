@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cranedrake.metrics import significant
+
 from cranedrake.params.crane3d import SwingFeedback
 from cranedrake.seas import linear
 from cranedrake.seas.ship_motion import crane_motion
@@ -49,7 +51,7 @@ def linear_companion(study: OperabilityStudy, feedbacks, inputs, lanes: Operabil
                 motion = crane_motion(g.sea(1.0, g.tp[i], g.headings[j], s), study.rao,
                                       study.crane_position, study.speed, study.slew)
             theta = linear.linear_swing_history(motion, study.crane, t, fb)
-            same[c, j, i, s] = 2.0 * np.std(theta)
+            same[c, j, i, s] = significant(theta)
     return LinearCompanion(spectral=spectral, same_realisation=same)
 
 

@@ -28,7 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cranedrake.metrics import significant_from_variance
 from cranedrake.physics.kinematics import luff_for_tip_x
+from cranedrake.stability.delay_equation import characteristic
 from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.seas.rao import DOFS, at_point
 from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, to_crane_plane
@@ -44,11 +46,10 @@ def swing_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None)
     w0, mu, l = c.natural_frequency, c.damping, c.cable_length
     p = s * s + 2 * mu * s
     if feedback is None:
-        h_sway = -p / (l * (p + w0 * w0))
+        h_sway = -p / (l * characteristic(s, 0.0, 0.0, w0, mu))
         return h_sway, -b.nominal_tip_height * h_sway
     tau = feedback.delay + feedback.sample_period / 2
-    delta = p * (1 + feedback.gain * np.exp(-s * tau)) + w0 * w0
-    return -p / (l * delta), np.zeros_like(s)
+    return -p / (l * characteristic(s, feedback.gain, tau, w0, mu)), np.zeros_like(s)
 
 
 def linear_swing(motion: MotionComponents, crane: Crane,
@@ -62,7 +63,7 @@ def significant_swing(motion: MotionComponents, crane: Crane,
                       feedback: DelayedFeedback | None = None) -> float:
     """The linear estimate of the significant swing (2 sigma) [rad]."""
     theta = linear_swing(motion, crane, feedback)
-    return float(2.0 * np.sqrt(0.5 * np.sum(np.abs(theta) ** 2)))
+    return float(significant_from_variance(0.5 * np.sum(np.abs(theta) ** 2)))
 
 
 @dataclass(frozen=True)
@@ -107,7 +108,7 @@ def _spectral_significant(inputs: SpectralInputs, transfer) -> float:
         h_sway, h_roll = transfer(inputs.encounter[i])
         total += weight * np.trapezoid(np.abs(h_sway * inputs.sway[i] + h_roll * inputs.roll[i])
                                        ** 2 * inputs.density, inputs.w)
-    return float(2.0 * np.sqrt(total))
+    return float(significant_from_variance(total))
 
 
 def significant_from_inputs(inputs: SpectralInputs, crane: Crane,

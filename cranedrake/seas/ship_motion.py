@@ -37,6 +37,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer, Sine
 
+from cranedrake.metrics import significant_from_variance
 from cranedrake.params import ShipMotion, require
 from cranedrake.seas.rao import DOFS, RaoTable, at_point
 from cranedrake.seas.waves import WaveComponents, realise
@@ -186,4 +187,5 @@ def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0,
 
 def significant(motion: MotionComponents) -> dict:
     """Significant amplitudes (2 sigma) of each degree of freedom of a motion, by name."""
-    return {name: float(2.0 * np.sqrt(v)) for name, v in zip(DOFS, motion.spectrum_variance())}
+    return {name: float(significant_from_variance(v))
+            for name, v in zip(DOFS, motion.spectrum_variance())}
