@@ -36,16 +36,25 @@ def main(argv=None) -> None:
     t_map = time.perf_counter() - start
     sub_k, sub_tau = k[:: args.grid // 20], tau[:: args.grid // 20]
     start = time.perf_counter()
-    loop = np.array([[stability.rightmost_root(a, b, w0, mu, nodes=stability.nodes_for(b, w0))
-                      for b in sub_tau] for a in sub_k])
+    loop = np.array(
+        [
+            [
+                stability.rightmost_root(a, b, w0, mu, nodes=stability.nodes_for(b, w0))
+                for b in sub_tau
+            ]
+            for a in sub_k
+        ]
+    )
     t_loop = (time.perf_counter() - start) * (k.size * tau.size) / loop.size
     diff = np.max(np.abs(loop - dmap.root[:: args.grid // 20, :: args.grid // 20]))
     threads = os.environ.get("OPENBLAS_NUM_THREADS", "unset")
     print(f"damping map {args.grid} x {args.grid}, scale model (OPENBLAS_NUM_THREADS={threads})")
     print(f"  stability.damping_map (continuation): {t_map:7.3f} s")
-    print(f"  stability.damping_map_spectral:       {t_spectral:7.3f} s "
-          f"({t_spectral / t_map:.1f}x the continuation); largest difference "
-          f"{np.max(np.abs(spectral.root - dmap.root)):.2e}")
+    print(
+        f"  stability.damping_map_spectral:       {t_spectral:7.3f} s "
+        f"({t_spectral / t_map:.1f}x the continuation); largest difference "
+        f"{np.max(np.abs(spectral.root - dmap.root)):.2e}"
+    )
     print(f"  per-point loop (extrapolated):  {t_loop:7.2f} s")
     print(f"  ratio map / loop:               {t_map / t_loop:7.2f}")
     print(f"  largest root difference:        {diff:.2e}")

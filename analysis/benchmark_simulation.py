@@ -3,7 +3,8 @@ plain Python loop computing the same equations, in the same process.
 
     python analysis/benchmark_simulation.py [--horizon 600] [--repeats 3]
 
-The plain loop (``cranedrake.lanes.reference_loop``, the batch engine's kernel interpreted) steps the
+The plain loop (``cranedrake.lanes.reference_loop``, the batch engine's kernel interpreted) steps
+the
 boom-cargo state, the PID integrator and the delay line as the diagram does: Drake's RK3 at
 steps of h (the delay's sample period), a ring buffer for the delay line. It calls the same
 scalar functions as the LeafSystems; what
@@ -44,18 +45,17 @@ def main(argv=None) -> None:
 
     handles = build_crane_diagram(crane, motion, law, BoomDrive.PID)
     t_drake, run = best(lambda: handles.simulate(args.horizon))
-    t_plain, (t_p, theta_p, _) = best(lambda: controlled_crane(crane, motion, law,
-                                                                   args.horizon))
+    t_plain, (t_p, theta_p, _) = best(lambda: controlled_crane(crane, motion, law, args.horizon))
     theta_d = np.interp(t_p, run.t, run.theta)
     diff = np.max(np.abs(theta_d - theta_p))
     print(f"controlled T-ACS, {args.horizon:g} s simulated, best of {args.repeats}")
-    print(f"  Drake diagram (RK3, accuracy 1e-7): {t_drake:8.3f} s wall, "
-          f"{run.steps} steps")
-    print(f"  plain Python loop (reference_loop):  {t_plain:8.3f} s wall, "
-          f"{len(t_p) - 1} steps")
+    print(f"  Drake diagram (RK3, accuracy 1e-7): {t_drake:8.3f} s wall, {run.steps} steps")
+    print(f"  plain Python loop (reference_loop):  {t_plain:8.3f} s wall, {len(t_p) - 1} steps")
     print(f"  ratio Drake / plain:                {t_drake / t_plain:8.2f}")
-    print(f"  largest |theta_drake - theta_plain|: {diff:.3g} rad "
-          f"(peak theta {np.max(np.abs(theta_p)):.3g} rad)")
+    print(
+        f"  largest |theta_drake - theta_plain|: {diff:.3g} rad "
+        f"(peak theta {np.max(np.abs(theta_p)):.3g} rad)"
+    )
 
 
 if __name__ == "__main__":

@@ -32,8 +32,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=9, help="grid points per unknown")
     parser.add_argument("--seeds", type=int, default=em.SEEDS, help="noise seeds per case")
-    parser.add_argument("--all-pairs", action="store_true",
-                        help="every pair of the six unknowns (default: experiment_model.PAIRS)")
+    parser.add_argument(
+        "--all-pairs",
+        action="store_true",
+        help="every pair of the six unknowns (default: experiment_model.PAIRS)",
+    )
     parser.add_argument("--out", default="results/experiment_model")
     args = parser.parse_args(argv)
     out = output_folder(args.out)
@@ -55,8 +58,10 @@ def main(argv=None):
     print("cases that reproduce both (whole-run / steady boom peak-to-peak):")
     for u, r in cases:
         if em.reproduces(r) or em.reproduces(r, steady=True):
-            print(f"  {u}: peak {r['peak_rad']:.3f} +- {r['peak_rad_sd']:.3f}, boom "
-                  f"{r['boom_pp_rad']:.3f} (steady {r['boom_pp_steady_rad']:.3f}) rad")
+            print(
+                f"  {u}: peak {r['peak_rad']:.3f} +- {r['peak_rad_sd']:.3f}, boom "
+                f"{r['boom_pp_rad']:.3f} (steady {r['boom_pp_steady_rad']:.3f}) rad"
+            )
     print(f"wrote {out}/calibration_map.csv, .npz and .png")
 
 

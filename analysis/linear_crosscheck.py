@@ -1,4 +1,5 @@
-"""See cranedrake.figures.linear_crosscheck. Usage: python analysis/linear_crosscheck.py [--out DIR]"""
+"""See cranedrake.figures.linear_crosscheck. Usage: python analysis/linear_crosscheck.py [--out
+DIR]"""
 
 from cranedrake.figures.linear_crosscheck import main
 

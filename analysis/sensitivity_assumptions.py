@@ -52,8 +52,9 @@ def main(argv=None) -> None:
         futures = [pool.submit(evaluate, o, args.horizon) for _, o in VARIANTS]
         rows = [f.result() for f in futures]
     print(f"Fig 6.5 sensitivity, {args.horizon:g} s horizon (thesis: 98.8 %, boom 0.06 rad p-p)")
-    print(f"{'variant':30s} {'unc. peak':>10s} {'ctl. peak':>10s} {'reduction':>10s} "
-          f"{'boom p-p':>9s}")
+    print(
+        f"{'variant':30s} {'unc. peak':>10s} {'ctl. peak':>10s} {'reduction':>10s} {'boom p-p':>9s}"
+    )
     for (name, _), (p_unc, p_ctl, red, pp) in zip(VARIANTS, rows):
         print(f"{name:30s} {p_unc:8.4f} rad {p_ctl:8.5f} rad {red:8.2f} % {pp:7.4f} rad")
 

@@ -17,14 +17,20 @@ def _reproduce(args) -> int:
     names = select(only)
     output_folder(args.out)
     start = time.perf_counter()
-    print(f"cranedrake reproduce: {', '.join(names)} -> {args.out}/ "
-          f"({args.jobs} process{'es' if args.jobs > 1 else ''})", flush=True)
-    results = reproduce(args.out, only=only, jobs=args.jobs,
-                        echo=lambda msg: print(msg, flush=True))
+    print(
+        f"cranedrake reproduce: {', '.join(names)} -> {args.out}/ "
+        f"({args.jobs} process{'es' if args.jobs > 1 else ''})",
+        flush=True,
+    )
+    results = reproduce(
+        args.out, only=only, jobs=args.jobs, echo=lambda msg: print(msg, flush=True)
+    )
     for result in results.values():
         result.print()
-    print(f"wrote {args.out}/summary.md, {args.out}/summary.json and {args.out}/report.html "
-          f"in {time.perf_counter() - start:.1f} s")
+    print(
+        f"wrote {args.out}/summary.md, {args.out}/summary.json and {args.out}/report.html "
+        f"in {time.perf_counter() - start:.1f} s"
+    )
     return 0
 
 
@@ -42,8 +48,12 @@ class Progress:
             return
         self.shown = True
         pct = 100.0 * t / horizon
-        print(f"\r  {self.label}: {pct:5.1f} % (t = {t:.1f} of {horizon:g} s)", end="",
-              file=sys.stderr, flush=True)
+        print(
+            f"\r  {self.label}: {pct:5.1f} % (t = {t:.1f} of {horizon:g} s)",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
 
     def close(self):
         if self.shown:
@@ -56,22 +66,27 @@ def _simulate(args) -> int:
 
     scenario = load_scenario(args.scenario)
     out = output_folder(args.out)  # checked before the run, not after it
-    print(f"cranedrake simulate: {scenario.name} ({scenario.horizon:g} s) -> {out}/",
-          flush=True)
+    print(f"cranedrake simulate: {scenario.name} ({scenario.horizon:g} s) -> {out}/", flush=True)
     progress = Progress(scenario.name)
     try:
-        summary = run_scenario(scenario, out, progress=progress,
-                               echo=lambda m: (progress.close(), print(m, flush=True)))
+        summary = run_scenario(
+            scenario,
+            out,
+            progress=progress,
+            echo=lambda m: (progress.close(), print(m, flush=True)),
+        )
     finally:
         progress.close()
     files = summary.pop("files")
     for key, value in summary.items():
-        for sub, v in (value.items() if isinstance(value, dict) else [(None, value)]):
+        for sub, v in value.items() if isinstance(value, dict) else [(None, value)]:
             shown = f"{v:.6g}" if isinstance(v, float) else str(v)
             print(f"  {key if sub is None else f'{key}.{sub}':36s} {shown}")
     if "strike_time_s" in summary:
-        print(f"  the cargo struck the boom at t = {summary['strike_time_s']:.3f} s: the run "
-              "stopped there")
+        print(
+            f"  the cargo struck the boom at t = {summary['strike_time_s']:.3f} s: the run "
+            "stopped there"
+        )
     print(f"wrote {', '.join(str(out / f) for f in files)}")
     return 0
 
@@ -83,25 +98,31 @@ def _stability(args) -> int:
 
     w0 = stability.omega0_from_length(args.length, args.gravity)
     period = 2 * np.pi / w0
-    print(f"pendulum: l = {args.length:g} m, mu = {args.damping:g} 1/s, w0 = {w0:.5g} rad/s, "
-          f"T = {period:.5g} s")
+    print(
+        f"pendulum: l = {args.length:g} m, mu = {args.damping:g} 1/s, w0 = {w0:.5g} rad/s, "
+        f"T = {period:.5g} s"
+    )
     if (args.gain is None) != (args.delay is None):
         raise ValueError("give both --gain and --delay, or neither (for the chart)")
     if args.gain is not None:
         roots = stability.characteristic_roots(args.gain, args.delay, w0, args.damping)
         right = roots[0]
         print(f"k = {args.gain:g}, tau = {args.delay:g} s (tau/T = {args.delay / period:.4f}):")
-        print(f"  rightmost root  {right.real:+.6g} {right.imag:+.6g}i 1/s; damping "
-              f"{-right.real:.6g} 1/s, damping ratio {-right.real / abs(right):.4g}"
-              + ("  (UNSTABLE)" if right.real > 0 else ""))
-        for r in roots[1:args.roots]:
+        print(
+            f"  rightmost root  {right.real:+.6g} {right.imag:+.6g}i 1/s; damping "
+            f"{-right.real:.6g} 1/s, damping ratio {-right.real / abs(right):.4g}"
+            + ("  (UNSTABLE)" if right.real > 0 else "")
+        )
+        for r in roots[1 : args.roots]:
             print(f"  next root       {r.real:+.6g} {r.imag:+.6g}i 1/s")
         if args.gain == 0:
             print("  k = 0: no feedback, so the delay does not matter (no best delay)")
             return 0
         tau_best, damp_best = stability.best_delay(args.gain, w0, args.damping)
-        print(f"  best delay for this k: tau = {tau_best:.5g} s (tau/T = {tau_best / period:.4f}),"
-              f" damping {damp_best:.5g} 1/s")
+        print(
+            f"  best delay for this k: tau = {tau_best:.5g} s (tau/T = {tau_best / period:.4f}),"
+            f" damping {damp_best:.5g} 1/s"
+        )
         return 0
     from cranedrake.figures._common import output_dir, plt
     from cranedrake.figures._stability_cases import damping_grid, draw_damping, shade_unstable
@@ -125,11 +146,11 @@ def _stability(args) -> int:
 def _operability(args) -> int:
     import shutil
 
-    from cranedrake.operability import run_operability
-    from cranedrake.operability.report import headline, write_outputs
     from cranedrake.files.outputs import staged
     from cranedrake.lanes.study import StudyProgress
+    from cranedrake.operability import run_operability
     from cranedrake.operability.file import load_study
+    from cranedrake.operability.report import headline, write_outputs
 
     study = load_study(args.study)  # every check before any run
     out = output_folder(args.out)
@@ -137,17 +158,29 @@ def _operability(args) -> int:
     if args.fresh and chunks.exists():
         shutil.rmtree(chunks)
     where = args.scheduler or "in-process"
-    print(f"cranedrake operability: {study.name} -> {out}/{study.name}/ ({where}; finished "
-          f"runs kept in {chunks}/, so an interrupted study resumes)", flush=True)
+    print(
+        f"cranedrake operability: {study.name} -> {out}/{study.name}/ ({where}; finished "
+        f"runs kept in {chunks}/, so an interrupted study resumes)",
+        flush=True,
+    )
     progress = StudyProgress(study.name)
     try:
-        result = run_operability(study, chunks, scheduler=args.scheduler, workers=args.workers,
-                                 chunk_size=args.chunk_size, progress=progress,
-                                 echo=lambda m: print(f"  {m}", flush=True))
+        result = run_operability(
+            study,
+            chunks,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            chunk_size=args.chunk_size,
+            progress=progress,
+            echo=lambda m: print(f"  {m}", flush=True),
+        )
     except KeyboardInterrupt:
         progress.close()
-        print(f"  the finished runs are kept in {chunks}/: the same command resumes from them",
-              file=sys.stderr, flush=True)
+        print(
+            f"  the finished runs are kept in {chunks}/: the same command resumes from them",
+            file=sys.stderr,
+            flush=True,
+        )
         raise
     finally:
         progress.close()
@@ -155,8 +188,10 @@ def _operability(args) -> int:
         folder = stage.path / study.name
         folder.mkdir()
         write_outputs(result, folder)
-    print(f"  {len(result.run.computed)} chunks run now, {len(result.run.resumed)} found done; "
-          f"study {result.wall_s:.1f} s")
+    print(
+        f"  {len(result.run.computed)} chunks run now, {len(result.run.resumed)} found done; "
+        f"study {result.wall_s:.1f} s"
+    )
     for key, value in headline(result).items():
         print(f"  operability.{key:36s} {value:.6g}")
     print(f"wrote {out / study.name}/operability.html and its CSV, PNG and summary.json")
@@ -166,53 +201,86 @@ def _operability(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cranedrake",
-        description="Pendulation control of ship-mounted cranes (Drake systems framework).")
+        description="Pendulation control of ship-mounted cranes (Drake systems framework).",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    rep = sub.add_parser("reproduce", help="reproduce the thesis's figures and numbers",
-                         description="Run the thesis's figures; write PNG, CSV/NPZ, "
-                                     "summary.md and summary.json to the output folder.")
+    rep = sub.add_parser(
+        "reproduce",
+        help="reproduce the thesis's figures and numbers",
+        description="Run the thesis's figures; write PNG, CSV/NPZ, "
+        "summary.md and summary.json to the output folder.",
+    )
     rep.add_argument("--out", default="results", help="output folder (default: results/)")
     rep.add_argument("--only", default="", help="comma-separated figure names, e.g. fig6_5")
     rep.add_argument("--jobs", type=int, default=2, help="worker processes (default: 2)")
     rep.set_defaults(func=_reproduce)
-    sim = sub.add_parser("simulate", help="run a scenario file (see scenarios/)",
-                         description="Run a YAML scenario: writes CSV, NPZ, a figure and a "
-                                     "summary (peak and RMS cable angle, reduction against "
-                                     "the same scenario uncontrolled, boom travel and rate).")
-    sim.add_argument("scenario", help="the scenario file, e.g. scenarios/tacs_fig6_5_controlled.yaml")
+    sim = sub.add_parser(
+        "simulate",
+        help="run a scenario file (see scenarios/)",
+        description="Run a YAML scenario: writes CSV, NPZ, a figure and a "
+        "summary (peak and RMS cable angle, reduction against "
+        "the same scenario uncontrolled, boom travel and rate).",
+    )
+    sim.add_argument(
+        "scenario", help="the scenario file, e.g. scenarios/tacs_fig6_5_controlled.yaml"
+    )
     sim.add_argument("--out", default="results", help="output folder (default: results/)")
     sim.set_defaults(func=_simulate)
-    stab = sub.add_parser("stability", help="stability chart, or the roots at one (k, tau)",
-                          description="Linear stability of the delayed-feedback loop (eq 5.6): "
-                                      "with --gain and --delay, the rightmost roots and the "
-                                      "damping; otherwise the chart over (k, tau / T).")
+    stab = sub.add_parser(
+        "stability",
+        help="stability chart, or the roots at one (k, tau)",
+        description="Linear stability of the delayed-feedback loop (eq 5.6): "
+        "with --gain and --delay, the rightmost roots and the "
+        "damping; otherwise the chart over (k, tau / T).",
+    )
     stab.add_argument("--length", type=float, required=True, help="cable length l [m]")
     stab.add_argument("--damping", type=float, default=0.0, help="mu [1/s] (default 0)")
-    stab.add_argument("--gravity", type=float, default=9.81456,
-                      help="g [m/s^2] (default: the thesis's 32.2 ft/s^2)")
+    stab.add_argument(
+        "--gravity",
+        type=float,
+        default=9.81456,
+        help="g [m/s^2] (default: the thesis's 32.2 ft/s^2)",
+    )
     stab.add_argument("--gain", type=float, help="feedback gain k, |k| < 1")
     stab.add_argument("--delay", type=float, help="delay tau [s]")
     stab.add_argument("--roots", type=int, default=4, help="roots to list (default 4)")
     stab.add_argument("--out", default="results", help="output folder for the chart")
     stab.set_defaults(func=_stability)
-    ops = sub.add_parser("operability", help="which seas the crane can work in (a study file)",
-                         description="Run an operability study (see studies/): every sea state "
-                                     "of its grid, seeds and controllers through the batch "
-                                     "engine; write the limiting Hs, percent operability, the "
-                                     "gain schedule and an HTML report.")
+    ops = sub.add_parser(
+        "operability",
+        help="which seas the crane can work in (a study file)",
+        description="Run an operability study (see studies/): every sea state "
+        "of its grid, seeds and controllers through the batch "
+        "engine; write the limiting Hs, percent operability, the "
+        "gain schedule and an HTML report.",
+    )
     ops.add_argument("study", help="the study file, e.g. studies/tacs_operability.yaml")
     ops.add_argument("--out", default="results", help="output folder (default: results/)")
-    ops.add_argument("--scheduler", default=None,
-                     help="run on Dask: 'local' (a LocalCluster of --workers processes) or a "
-                          "scheduler address such as tcp://host:8786 (default: in this "
-                          "process, on every core)")
-    ops.add_argument("--workers", type=int, default=2,
-                     help="LocalCluster processes with --scheduler local (default: 2)")
-    ops.add_argument("--chunk-size", type=int, default=64,
-                     help="runs per chunk, the unit of resumption (default: 64)")
-    ops.add_argument("--fresh", action="store_true",
-                     help="discard the finished runs of an earlier attempt and start again")
+    ops.add_argument(
+        "--scheduler",
+        default=None,
+        help="run on Dask: 'local' (a LocalCluster of --workers processes) or a "
+        "scheduler address such as tcp://host:8786 (default: in this "
+        "process, on every core)",
+    )
+    ops.add_argument(
+        "--workers",
+        type=int,
+        default=2,
+        help="LocalCluster processes with --scheduler local (default: 2)",
+    )
+    ops.add_argument(
+        "--chunk-size",
+        type=int,
+        default=64,
+        help="runs per chunk, the unit of resumption (default: 64)",
+    )
+    ops.add_argument(
+        "--fresh",
+        action="store_true",
+        help="discard the finished runs of an earlier attempt and start again",
+    )
     ops.set_defaults(func=_operability)
     return parser
 

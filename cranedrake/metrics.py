@@ -81,13 +81,21 @@ def envelope(t, x, period: float):
     dt = np.median(np.diff(t))
     w = max(1, int(round(period / dt)))
     if w > t.size:
-        raise ValueError(f"record ({t[-1] - t[0]:.4g} s) is shorter than one period ({period:.4g} s)")
+        raise ValueError(
+            f"record ({t[-1] - t[0]:.4g} s) is shorter than one period ({period:.4g} s)"
+        )
     windows = np.lib.stride_tricks.sliding_window_view(np.abs(x), w)
     return t[: windows.shape[0]], windows.max(axis=1)
 
 
-def settling(t, x, period: float, final_periods: float = 5.0, factor: float = 2.0,
-             floor_fraction: float = 0.01) -> dict:
+def settling(
+    t,
+    x,
+    period: float,
+    final_periods: float = 5.0,
+    factor: float = 2.0,
+    floor_fraction: float = 0.01,
+) -> dict:
     """When the envelope of x comes to stay within ``factor`` times its final steady amplitude.
 
     The final amplitude A_f is max |x| over the last ``final_periods`` periods. The threshold
@@ -100,8 +108,10 @@ def settling(t, x, period: float, final_periods: float = 5.0, factor: float = 2.
     """
     t, x = _series(t, x)
     if t[-1] - t[0] < (final_periods + 1) * period:
-        raise ValueError(f"record ({t[-1] - t[0]:.4g} s) must span more than final_periods + 1 "
-                         f"= {final_periods + 1:g} periods of {period:.4g} s")
+        raise ValueError(
+            f"record ({t[-1] - t[0]:.4g} s) must span more than final_periods + 1 "
+            f"= {final_periods + 1:g} periods of {period:.4g} s"
+        )
     final = peak(x[t >= t[-1] - final_periods * period])
     te, env = envelope(t, x, period)
     threshold = max(factor * final, floor_fraction * env[0])
@@ -113,9 +123,13 @@ def settling(t, x, period: float, final_periods: float = 5.0, factor: float = 2.
     else:
         t_settle = np.inf
     t_settle = float(t_settle - t[0])
-    return {"settle_time_s": t_settle, "settle_periods": t_settle / period,
-            "final_amplitude": final, "threshold": float(threshold),
-            "initial_envelope": float(env[0])}
+    return {
+        "settle_time_s": t_settle,
+        "settle_periods": t_settle / period,
+        "final_amplitude": final,
+        "threshold": float(threshold),
+        "initial_envelope": float(env[0]),
+    }
 
 
 def log_decrement(t, x, period_guess: float | None = None) -> dict:

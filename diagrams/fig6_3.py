@@ -1,4 +1,5 @@
-"""Reproduce thesis Fig 6.3; see cranedrake.figures.fig6_3. Usage: python diagrams/fig6_3.py [--out DIR]"""
+"""Reproduce thesis Fig 6.3; see cranedrake.figures.fig6_3. Usage: python diagrams/fig6_3.py [--out
+DIR]"""
 
 from cranedrake.figures.fig6_3 import main
 

@@ -1,4 +1,5 @@
-"""Reproduce thesis Fig 6.5; see cranedrake.figures.fig6_5. Usage: python diagrams/fig6_5.py [--out DIR]"""
+"""Reproduce thesis Fig 6.5; see cranedrake.figures.fig6_5. Usage: python diagrams/fig6_5.py [--out
+DIR]"""
 
 from cranedrake.figures.fig6_5 import main
 

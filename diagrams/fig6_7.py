@@ -1,4 +1,5 @@
-"""Reproduce thesis Fig 6.7; see cranedrake.figures.fig6_7. Usage: python diagrams/fig6_7.py [--out DIR]"""
+"""Reproduce thesis Fig 6.7; see cranedrake.figures.fig6_7. Usage: python diagrams/fig6_7.py [--out
+DIR]"""
 
 from cranedrake.figures.fig6_7 import main
 

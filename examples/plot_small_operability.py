@@ -18,7 +18,8 @@ import yaml
 from cranedrake.operability import run_operability
 from cranedrake.operability.file import parse_study
 
-study = parse_study(yaml.safe_load("""
+study = parse_study(
+    yaml.safe_load("""
 name: gallery
 crane: {preset: tacs1, damping_per_s: 0.001}
 grid:
@@ -37,12 +38,16 @@ controllers:
 criteria:
   significant_swing_deg: [2, 5]
   luff_rate_rad_s: 0.05
-"""), "gallery")
+"""),
+    "gallery",
+)
 with tempfile.TemporaryDirectory() as folder:
     result = run_operability(study, folder)
 ev = result.evaluation
-print("limiting Hs at 5 deg [m], per Tp:", {c.name: ev.limiting_hs[i, 1, 0].tolist()
-                                           for i, c in enumerate(study.controllers)})
+print(
+    "limiting Hs at 5 deg [m], per Tp:",
+    {c.name: ev.limiting_hs[i, 1, 0].tolist() for i, c in enumerate(study.controllers)},
+)
 
 # %%
 # The mean significant swing per sea state, against the 5 deg criterion.
@@ -50,8 +55,14 @@ sig = np.degrees(result.column("significant_theta").mean(axis=3))  # (C, J, I, H
 fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
 for c, ctrl in enumerate(study.controllers):
     for i, tp in enumerate(study.grid.tp):
-        ax.plot(study.grid.hs, sig[c, 0, i], marker="o", linestyle="-" if i == 0 else "--",
-                color=f"C{c}", label=f"{ctrl.name}, Tp {tp:g} s")
+        ax.plot(
+            study.grid.hs,
+            sig[c, 0, i],
+            marker="o",
+            linestyle="-" if i == 0 else "--",
+            color=f"C{c}",
+            label=f"{ctrl.name}, Tp {tp:g} s",
+        )
 ax.axhline(5.0, color="k", linewidth=0.8)
 ax.set_xlabel("Hs [m]")
 ax.set_ylabel("significant swing [deg]")

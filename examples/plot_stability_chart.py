@@ -20,15 +20,23 @@ k = np.linspace(0.0, 0.6, 25)
 tau_over_T = np.linspace(0.02, 1.5, 40)
 dmap = stability.damping_map(k, tau_over_T * period, omega0, mu)
 best = stability.best_delay(0.05, omega0, mu)
-print(f"T = {period:.2f} s; at k = 0.05 the best delay is {best[0]:.2f} s "
-      f"(tau / T = {best[0] / period:.3f}), damping {best[1]:.4f} 1/s")
+print(
+    f"T = {period:.2f} s; at k = 0.05 the best delay is {best[0]:.2f} s "
+    f"(tau / T = {best[0] / period:.3f}), damping {best[1]:.4f} 1/s"
+)
 
 # %%
 fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
 stable = np.where(dmap.damping > 0, dmap.damping, np.nan)
 c = ax.contourf(tau_over_T, k, stable, levels=12, cmap="Blues")
-ax.contourf(tau_over_T, k, (dmap.damping < 0).astype(float), levels=[0.5, 1.5],
-            colors=["#d62728"], alpha=0.35)
+ax.contourf(
+    tau_over_T,
+    k,
+    (dmap.damping < 0).astype(float),
+    levels=[0.5, 1.5],
+    colors=["#d62728"],
+    alpha=0.35,
+)
 fig.colorbar(c, ax=ax, label="damping -Re(s) [1/s]")
 ax.plot(best[0] / period, 0.05, "k*", markersize=12, label="best tau at k = 0.05")
 ax.set_xlabel("tau / T")

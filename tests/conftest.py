@@ -4,8 +4,9 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 
-def simulate_pendulum_on_fixed_tip(cargo, theta0, horizon, accuracy=1e-12, log_period=None,
-                                   return_steps=False):
+def simulate_pendulum_on_fixed_tip(
+    cargo, theta0, horizon, accuracy=1e-12, log_period=None, return_steps=False
+):
     """A CargoPendulum under a still boom tip, integrated by error-controlled RK5.
 
     Returns (t, theta, theta_dot), and the number of integrator steps if ``return_steps``."""
@@ -20,8 +21,9 @@ def simulate_pendulum_on_fixed_tip(cargo, theta0, horizon, accuracy=1e-12, log_p
     sim = Simulator(diagram)
     integrator = ResetIntegratorFromFlags(sim, "runge_kutta5", cargo.period / 10)
     integrator.set_target_accuracy(accuracy)
-    pendulum.set_cable_state(pendulum.GetMyMutableContextFromRoot(sim.get_mutable_context()),
-                             theta0)
+    pendulum.set_cable_state(
+        pendulum.GetMyMutableContextFromRoot(sim.get_mutable_context()), theta0
+    )
     sim.AdvanceTo(horizon)
     data = log.FindLog(sim.get_context())
     out = data.sample_times(), data.data()[0], data.data()[1]
@@ -36,24 +38,46 @@ def fixed_boom_cable_angle(crane, motion, t_eval):
     from scipy.integrate import solve_ivp
 
     b, c = crane.boom, crane.cargo
-    d, phi, L, beta0, l, g = (b.pivot_distance, b.pivot_angle, b.length, b.luff_angle,
-                              c.cable_length, c.gravity)
+    d, phi, L, beta0, l, g = (
+        b.pivot_distance,
+        b.pivot_angle,
+        b.length,
+        b.luff_angle,
+        c.cable_length,
+        c.gravity,
+    )
     assert c.damping == 0.0
     A, w, pa = motion.roll.amplitude, motion.roll.omega, motion.roll.phase
     H, wh, ph = motion.heave.amplitude, motion.heave.omega, motion.heave.phase
 
     def rhs(t, y):
-        a, ad, add = A * np.sin(w * t + pa), A * w * np.cos(w * t + pa), -A * w**2 * np.sin(w * t + pa)
+        a, ad, add = (
+            A * np.sin(w * t + pa),
+            A * w * np.cos(w * t + pa),
+            -A * w**2 * np.sin(w * t + pa),
+        )
         hdd = -H * wh**2 * np.sin(wh * t + ph)
-        xdd = (-d * (np.cos(phi + a) * ad**2 + np.sin(phi + a) * add)
-               - L * (np.cos(beta0 + a) * ad**2 + np.sin(beta0 + a) * add))
-        ydd = (hdd + d * (-np.sin(phi + a) * ad**2 + np.cos(phi + a) * add)
-               + L * (-np.sin(beta0 + a) * ad**2 + np.cos(beta0 + a) * add))
+        xdd = -d * (np.cos(phi + a) * ad**2 + np.sin(phi + a) * add) - L * (
+            np.cos(beta0 + a) * ad**2 + np.sin(beta0 + a) * add
+        )
+        ydd = (
+            hdd
+            + d * (-np.sin(phi + a) * ad**2 + np.cos(phi + a) * add)
+            + L * (-np.sin(beta0 + a) * ad**2 + np.cos(beta0 + a) * add)
+        )
         th, thd = y
         return [thd, -(g / l) * np.sin(th) - (xdd * np.cos(th) + ydd * np.sin(th)) / l]
 
-    sol = solve_ivp(rhs, (0.0, t_eval[-1]), [0.0, 0.0], method="DOP853", rtol=1e-11,
-                    atol=1e-13, t_eval=t_eval, max_step=0.5)
+    sol = solve_ivp(
+        rhs,
+        (0.0, t_eval[-1]),
+        [0.0, 0.0],
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-13,
+        t_eval=t_eval,
+        max_step=0.5,
+    )
     assert sol.success
     return sol.y[0]
 

@@ -22,8 +22,12 @@ from cranedrake.files.outputs import check_stem
 from cranedrake.files.scenario import ScenarioError, load_scenario, parse_scenario
 from cranedrake.files.simulate import run_scenario
 
-BASE = {"name": "t", "crane": {"preset": "tacs1"}, "sea": {"resonant": {"detuning": 0.0}},
-        "horizon_s": 20}
+BASE = {
+    "name": "t",
+    "crane": {"preset": "tacs1"},
+    "sea": {"resonant": {"detuning": 0.0}},
+    "horizon_s": 20,
+}
 
 
 def _with(**changes):
@@ -47,26 +51,43 @@ def _write(tmp_path, data, name="case.yaml") -> Path:
 # Physics outcomes that went unreported
 # ---------------------------------------------------------------------------------------
 
+
 def test_a_strike_on_the_tacs_crane_stops_the_run_at_the_time_the_pendulum_gives():
     """Boom at 40 deg, cable released at 60 deg, calm sea: the free pendulum swings back and
     crosses the boom's line at theta = 40 - 90 = -50 deg. Independently, the time to get there
     is the integral of d theta / theta' with theta'^2 = 2 (g/l)(cos theta - cos theta0)."""
     base = params.tacs1()
-    crane = params.design_crane(params.Boom(base.boom.pivot_distance, base.boom.pivot_angle,
-                                            base.boom.length, np.radians(40), base.boom.mass),
-                                base.cargo)
+    crane = params.design_crane(
+        params.Boom(
+            base.boom.pivot_distance,
+            base.boom.pivot_angle,
+            base.boom.length,
+            np.radians(40),
+            base.boom.mass,
+        ),
+        base.cargo,
+    )
     run = build_crane_diagram(crane, params.ShipMotion(), None, BoomDrive.FIXED).simulate(
-        20.0, theta0=np.radians(60))
+        20.0, theta0=np.radians(60)
+    )
     g_l = crane.cargo.gravity / crane.cargo.cable_length
-    expected, _ = quad(lambda th: 1 / np.sqrt(2 * g_l * (np.cos(th) - np.cos(np.radians(60)))),
-                       np.radians(-50), np.radians(60))
+    expected, _ = quad(
+        lambda th: 1 / np.sqrt(2 * g_l * (np.cos(th) - np.cos(np.radians(60)))),
+        np.radians(-50),
+        np.radians(60),
+    )
     assert run.strike_time == pytest.approx(expected, abs=2e-3)  # interpolated between steps
     assert run.t[-1] <= run.strike_time + 0.1  # the run stopped there
     assert run.summary()["strike_time_s"] == run.strike_time
     # A start already beyond the boom line is refused, naming the allowed range.
-    with pytest.raises(ValueError, match=r"theta0 = -0.959931 rad puts the cargo on, above .* needs theta0 in \(-0.872665, 2.26893\) rad"):
+    with pytest.raises(
+        ValueError,
+        match=r"theta0 = -0.959931 rad puts the cargo on, above .* "
+        r"needs theta0 in \(-0.872665, 2.26893\) rad",
+    ):
         build_crane_diagram(crane, params.ShipMotion(), None, BoomDrive.FIXED).simulate(
-            5.0, theta0=np.radians(-55))
+            5.0, theta0=np.radians(-55)
+        )
 
 
 def test_every_run_reports_its_smallest_clearance_to_the_boom():
@@ -75,23 +96,33 @@ def test_every_run_reports_its_smallest_clearance_to_the_boom():
     the boom, l sin(A + gamma) < L from the tip)."""
     crane, amplitude = params.tacs1(), 0.5
     run = build_crane_diagram(crane, params.ShipMotion(), None, BoomDrive.FIXED).simulate(
-        30.0, theta0=amplitude)
+        30.0, theta0=amplitude
+    )
     gamma, l = crane.boom.luff_angle, crane.cargo.cable_length
     assert l * np.sin(amplitude + gamma) < crane.boom.length
-    assert run.events["min_boom_clearance_m"] == pytest.approx(l * np.cos(amplitude + gamma),
-                                                               rel=1e-4)
+    assert run.events["min_boom_clearance_m"] == pytest.approx(
+        l * np.cos(amplitude + gamma), rel=1e-4
+    )
     assert run.strike_time is None
 
 
-@pytest.mark.parametrize("changes, swings", [
-    ({"sea": {}}, False),  # calm: theta = 0 solves it exactly
-    ({"horizon_s": 0.001}, False),  # one logged sample, before anything moves
-    ({"crane.cable_length_m": 900.0, "horizon_s": 30,
-      "sea": {"roll": {"amplitude_deg": 1.0, "frequency_hz": 0.0166}}}, True),
-])
+@pytest.mark.parametrize(
+    "changes, swings",
+    [
+        ({"sea": {}}, False),  # calm: theta = 0 solves it exactly
+        ({"horizon_s": 0.001}, False),  # one logged sample, before anything moves
+        (
+            {
+                "crane.cable_length_m": 900.0,
+                "horizon_s": 30,
+                "sea": {"roll": {"amplitude_deg": 1.0, "frequency_hz": 0.0166}},
+            },
+            True,
+        ),
+    ],
+)
 def test_a_calm_sea_a_short_horizon_and_a_long_cable_run_and_report(tmp_path, changes, swings):
-    data = _with(controller={"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5},
-                 **changes)
+    data = _with(controller={"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5}, **changes)
     summary = run_scenario(parse_scenario(data), tmp_path, echo=lambda m: None)
     assert sorted(summary["files"]) == ["t.csv", "t.npz", "t.png", "t_summary.json"]
     if swings:
@@ -107,24 +138,55 @@ def test_a_calm_sea_a_short_horizon_and_a_long_cable_run_and_report(tmp_path, ch
 # Inputs that exhaust the machine or hang
 # ---------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("changes, message", [
-    ({"controller": {"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5,
-                     "sample_period_s": 1e-5}},
-     r"controller.sample_period_s = 1e-05: sample_period h must be in \[0.0001, 1\] s"),
-    ({"crane.cable_length_m": 1e-6}, r"crane.cable_length_m = 1e-06: cable_length must be a "
-                                     r"length in \[0.05, 1000\] m"),
-    ({"crane.pid_pole_over_omega0": 1e6}, r"crane.pid_pole_over_omega0 = 1000000.0: "
-                                          r"pole_over_omega0 must be in \(0, 100\]"),
-    ({"crane.preset": "scale_model", "platform": True, "sensors": {"tilt_sample_rate_hz": 1e9}},
-     r"sensors.tilt_sample_rate_hz = 1000000000.0: tilt_sample_rate must be .* at most 10 kHz"),
-    ({"sea": {"heave": {"amplitude_m": 49.0, "frequency_hz": 10.0}}},
-     r"sea.heave.amplitude_m = 49.0: .* below g = 9.81 m/s\^2 at 10 Hz"),
-    ({"sea": {"roll": {"amplitude_deg": 40.0, "frequency_hz": 5.0}}},
-     r"sea.roll.amplitude_deg = 40.0: roll amplitude must be at most 10 rad/s\^2"),
-    ({"controller": {"type": "delayed_feedback", "gain": 0.05, "delay_s": 1e7}},
-     r"controller.delay_s = 10000000.0: delay tau must be at most 100000 sample periods"),
-    ({"horizon_s": 1e9}, r"horizon_s = 1000000000.0: horizon must be in \(0, 3600\] s"),
-])
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        (
+            {
+                "controller": {
+                    "type": "delayed_feedback",
+                    "gain": 0.05,
+                    "delay_s": 2.5,
+                    "sample_period_s": 1e-5,
+                }
+            },
+            r"controller.sample_period_s = 1e-05: sample_period h must be in \[0.0001, 1\] s",
+        ),
+        (
+            {"crane.cable_length_m": 1e-6},
+            r"crane.cable_length_m = 1e-06: cable_length must be a "
+            r"length in \[0.05, 1000\] m",
+        ),
+        (
+            {"crane.pid_pole_over_omega0": 1e6},
+            r"crane.pid_pole_over_omega0 = 1000000.0: "
+            r"pole_over_omega0 must be in \(0, 100\]",
+        ),
+        (
+            {
+                "crane.preset": "scale_model",
+                "platform": True,
+                "sensors": {"tilt_sample_rate_hz": 1e9},
+            },
+            r"sensors.tilt_sample_rate_hz = 1000000000.0: "
+            r"tilt_sample_rate must be .* at most 10 kHz",
+        ),
+        (
+            {"sea": {"heave": {"amplitude_m": 49.0, "frequency_hz": 10.0}}},
+            r"sea.heave.amplitude_m = 49.0: .* below g = 9.81 m/s\^2 at 10 Hz",
+        ),
+        (
+            {"sea": {"roll": {"amplitude_deg": 40.0, "frequency_hz": 5.0}}},
+            r"sea.roll.amplitude_deg = 40.0: roll amplitude must be at most 10 rad/s\^2",
+        ),
+        (
+            {"controller": {"type": "delayed_feedback", "gain": 0.05, "delay_s": 1e7}},
+            r"controller.delay_s = 10000000.0: delay tau must be at most 100000 sample periods",
+        ),
+        ({"horizon_s": 1e9}, r"horizon_s = 1000000000.0: horizon must be in \(0, 3600\] s"),
+    ],
+)
 def test_values_the_machine_cannot_do_are_refused_with_a_physical_bound(changes, message):
     start = time.perf_counter()
     with pytest.raises(ScenarioError, match=message):
@@ -138,8 +200,9 @@ def test_the_work_of_a_run_is_estimated_before_it_starts(monkeypatch):
     monkeypatch.setenv("CRANEDRAKE_MAX_STEPS", "1e7")
     check_work(600.0, 1e-4)  # the user raised the limit
     crane = params.tacs1()
-    handles = build_crane_diagram(crane, params.ShipMotion(), params.TACS_CONTROL,
-                                  BoomDrive.IDEAL, log_period=1e-4)
+    handles = build_crane_diagram(
+        crane, params.ShipMotion(), params.TACS_CONTROL, BoomDrive.IDEAL, log_period=1e-4
+    )
     monkeypatch.setenv("CRANEDRAKE_MAX_STEPS", "1000")
     with pytest.raises(ValueError, match="over the limit of 1e\\+03"):
         handles.simulate(600.0)
@@ -156,9 +219,13 @@ def test_stability_refuses_delays_beyond_its_reach_and_too_few_nodes():
             stability.rightmost_root(0.5, 0.55, 2 * np.pi / 2.02, 0.01, nodes=nodes)
 
 
-BILLION_LAUGHS = 'a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]\n' + "".join(
-    f"{c}: &{c} [" + ",".join([f"*{p}"] * 9) + "]\n"
-    for p, c in zip("abcdefgh", "bcdefghi")) + "name: *i\n"
+BILLION_LAUGHS = (
+    'a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]\n'
+    + "".join(
+        f"{c}: &{c} [" + ",".join([f"*{p}"] * 9) + "]\n" for p, c in zip("abcdefgh", "bcdefghi")
+    )
+    + "name: *i\n"
+)
 
 
 def test_an_alias_bomb_is_refused_at_once_with_a_short_message(tmp_path):
@@ -168,8 +235,9 @@ def test_an_alias_bomb_is_refused_at_once_with_a_short_message(tmp_path):
         load_scenario(path)
     assert time.perf_counter() - start < 2.0 and len(str(err.value)) < 300
     # A bad value is shown as a short excerpt, never expanded.
-    nested = _write(tmp_path, "x: &x [1, 2, 3]\ny: &y [*x, *x, *x]\nname: [*y, *y, *y]\n",
-                    "nested.yaml")
+    nested = _write(
+        tmp_path, "x: &x [1, 2, 3]\ny: &y [*x, *x, *x]\nname: [*y, *y, *y]\n", "nested.yaml"
+    )
     with pytest.raises(ScenarioError) as err:
         load_scenario(nested)
     assert len(str(err.value)) < 300
@@ -192,17 +260,25 @@ def test_fifos_devices_and_huge_files_are_not_read(tmp_path):
 # Output that could be lost or land in the wrong place
 # ---------------------------------------------------------------------------------------
 
+
 def test_sigint_during_a_run_exits_130_in_one_line_and_changes_nothing(tmp_path):
-    scenario = _write(tmp_path, _with(controller={"type": "delayed_feedback", "gain": 0.05,
-                                                  "delay_s": 2.5}, horizon_s=3600))
+    scenario = _write(
+        tmp_path,
+        _with(
+            controller={"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5}, horizon_s=3600
+        ),
+    )
     out = tmp_path / "out"
     out.mkdir()
     old = {"t.csv": "old csv\n", "t_summary.json": "{}\n"}
     for name, text in old.items():
         (out / name).write_text(text)
-    proc = subprocess.Popen([sys.executable, "-m", "cranedrake.cli", "simulate", str(scenario),
-                             "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cranedrake.cli", "simulate", str(scenario), "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     banner = proc.stdout.readline()  # printed once the scenario is loaded, before the run
     assert banner.startswith("cranedrake simulate: t")
     time.sleep(3.0)  # into the simulation
@@ -215,8 +291,9 @@ def test_sigint_during_a_run_exits_130_in_one_line_and_changes_nothing(tmp_path)
         assert (out / name).read_text() == text
 
 
-def test_a_failed_write_leaves_the_old_set_and_csv_false_removes_the_stale_csv(tmp_path,
-                                                                               monkeypatch):
+def test_a_failed_write_leaves_the_old_set_and_csv_false_removes_the_stale_csv(
+    tmp_path, monkeypatch
+):
     scenario = parse_scenario(_with(horizon_s=5))
     run_scenario(scenario, tmp_path, echo=lambda m: None)
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
@@ -236,15 +313,18 @@ def test_a_failed_write_leaves_the_old_set_and_csv_false_removes_the_stale_csv(t
     assert sorted(summary["files"]) == ["t.npz", "t.png", "t_summary.json"]
 
 
-@pytest.mark.parametrize("name", [".", "..", ".hidden", "a/b", "..\\x", "a\x00b", "tab\there", "x" * 101, ""])
+@pytest.mark.parametrize(
+    "name", [".", "..", ".hidden", "a/b", "..\\x", "a\x00b", "tab\there", "x" * 101, ""]
+)
 def test_names_must_be_plain_file_stems_before_anything_runs(name):
     with pytest.raises(ScenarioError, match="name must be a plain file stem"):
         parse_scenario(_with(name=name))
 
 
 def test_names_are_literal_in_plots_and_output_paths_are_checked(tmp_path, capsys):
-    summary = run_scenario(parse_scenario(_with(name="x$^$", horizon_s=5)), tmp_path,
-                           echo=lambda m: None)
+    summary = run_scenario(
+        parse_scenario(_with(name="x$^$", horizon_s=5)), tmp_path, echo=lambda m: None
+    )
     assert (tmp_path / "x$^$.png").stat().st_size > 1000 and "x$^$.png" in summary["files"]
     scenario = _write(tmp_path, _with(horizon_s=5))
     assert main(["simulate", str(scenario), "--out", ""]) == 2
@@ -272,8 +352,19 @@ def test_check_stem_accepts_ordinary_names():
 # Wrong answers
 # ---------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("k, mu", [(0.05, 0.01), (0.5, 0.01), (0.999, 0.01), (-0.5, 0.01),
-                                   (-0.5, 0.0), (0.9, 0.0), (-0.05, 0.01)])
+
+@pytest.mark.parametrize(
+    "k, mu",
+    [
+        (0.05, 0.01),
+        (0.5, 0.01),
+        (0.999, 0.01),
+        (-0.5, 0.01),
+        (-0.5, 0.0),
+        (0.9, 0.0),
+        (-0.05, 0.01),
+    ],
+)
 def test_first_instability_delay_agrees_with_the_rightmost_root_on_a_fine_scan(k, mu):
     w0 = params.scale_model().cargo.natural_frequency
     T = 2 * np.pi / w0
@@ -300,22 +391,29 @@ def test_cli_edge_cases_answer_consistently(tmp_path, capsys):
     assert "no feedback" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("text, replaces, outcome", [
-    ("name: t\nname: u\n", "name", "duplicate key 'name' at line 2 (first at line 1)"),
-    ("crane: {preset: tacs1, preset: scale_model}\n", "crane",
-     "duplicate key 'preset' at line 1 (first at line 1)"),
-    ("horizon_s: 1:00\n", "horizon_s", "horizon_s: expected a number; got '1:00'"),
-])
+@pytest.mark.parametrize(
+    "text, replaces, outcome",
+    [
+        ("name: t\nname: u\n", "name", "duplicate key 'name' at line 2 (first at line 1)"),
+        (
+            "crane: {preset: tacs1, preset: scale_model}\n",
+            "crane",
+            "duplicate key 'preset' at line 1 (first at line 1)",
+        ),
+        ("horizon_s: 1:00\n", "horizon_s", "horizon_s: expected a number; got '1:00'"),
+    ],
+)
 def test_yaml_quirks_are_errors(tmp_path, text, replaces, outcome):
-    path = _write(tmp_path, text + yaml.safe_dump({k: v for k, v in BASE.items()
-                                                   if k != replaces}))
+    path = _write(tmp_path, text + yaml.safe_dump({k: v for k, v in BASE.items() if k != replaces}))
     with pytest.raises(ScenarioError, match=outcome.replace("(", r"\(").replace(")", r"\)")):
         load_scenario(path)
 
 
 def test_numbers_are_read_as_a_user_means_them(tmp_path):
-    text = ("name: t\ncrane: {preset: tacs1, luff_angle_deg: 027, boom_mass_kg: 1.2e4}\n"
-            "sea: {resonant: {detuning: 0}}\nhorizon_s: 1e2\n")
+    text = (
+        "name: t\ncrane: {preset: tacs1, luff_angle_deg: 027, boom_mass_kg: 1.2e4}\n"
+        "sea: {resonant: {detuning: 0}}\nhorizon_s: 1e2\n"
+    )
     scenario = load_scenario(_write(tmp_path, text))
     assert scenario.crane.boom.luff_angle == pytest.approx(np.radians(27))  # not octal 23
     assert scenario.crane.boom.mass == 12_000.0 and scenario.horizon == 100.0

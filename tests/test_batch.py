@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from cranedrake import params, seas
-from cranedrake.lanes.planar import HAVE_NUMBA, Lane, PHYSICS, run_batch
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
+from cranedrake.lanes.planar import HAVE_NUMBA, PHYSICS, Lane, run_batch
 
 H = 0.05  # s: the lanes' sample period (tau a whole number of them)
 
@@ -23,22 +23,31 @@ def _random_lanes(count: int, seed: int):
     for i in range(count):
         preset = params.tacs1 if i % 2 == 0 else params.scale_model
         base = preset()
-        cargo = params.Cargo(base.cargo.cable_length * rng.uniform(0.7, 1.3),
-                             rng.uniform(0.0, 0.02), base.cargo.mass)
+        cargo = params.Cargo(
+            base.cargo.cable_length * rng.uniform(0.7, 1.3), rng.uniform(0.0, 0.02), base.cargo.mass
+        )
         crane = params.design_crane(base.boom, cargo)
         f0 = cargo.natural_frequency_hz
         if i % 3 == 2 and preset is params.tacs1:
-            sea = seas.SeaState(hs=rng.uniform(0.5, 1.5), tp=rng.uniform(7.0, 11.0),
-                                heading=math.radians(rng.uniform(60, 120)), seed=int(seed + i),
-                                components=80)
+            sea = seas.SeaState(
+                hs=rng.uniform(0.5, 1.5),
+                tp=rng.uniform(7.0, 11.0),
+                heading=math.radians(rng.uniform(60, 120)),
+                seed=int(seed + i),
+                components=80,
+            )
             motion = seas.ship_motion.crane_motion(sea, table, params.TACS_CRANE2_POSITION)
         else:
             scale = 1.0 if preset is params.tacs1 else 1.0 / params.SCALE
             motion = params.ShipMotion(
-                roll=params.Harmonic(math.radians(rng.uniform(0.3, 1.5)),
-                                     f0 * rng.uniform(0.8, 1.2), rng.uniform(0, 6)),
+                roll=params.Harmonic(
+                    math.radians(rng.uniform(0.3, 1.5)),
+                    f0 * rng.uniform(0.8, 1.2),
+                    rng.uniform(0, 6),
+                ),
                 heave=params.Harmonic(0.3 * scale * rng.uniform(0.2, 1.0), 2 * f0, 0.3),
-                sway=params.Harmonic(0.2 * scale * rng.uniform(0.0, 1.0), f0 * 0.9, 1.0))
+                sway=params.Harmonic(0.2 * scale * rng.uniform(0.0, 1.0), f0 * 0.9, 1.0),
+            )
         feedback = None
         if i % 4 != 3:
             tau = round(rng.uniform(0.15, 0.35) * cargo.period / H) * H
@@ -50,8 +59,9 @@ def _random_lanes(count: int, seed: int):
 def _diagram_theta(lane: Lane, horizon: float) -> np.ndarray:
     drive = BoomDrive.PID if lane.feedback is not None else BoomDrive.FIXED
     handles = build_crane_diagram(lane.crane, lane.motion, lane.feedback, drive, log_period=H)
-    run = handles.simulate(horizon, theta0=lane.theta0,
-                           config=simulator_config("runge_kutta3", H, None))
+    run = handles.simulate(
+        horizon, theta0=lane.theta0, config=simulator_config("runge_kutta3", H, None)
+    )
     return run.theta
 
 
@@ -99,8 +109,13 @@ def test_bad_batches_are_refused():
     crane = params.tacs1()
     motion = params.tacs1_resonant_motion(crane)
     with pytest.raises(params.ParameterError, match="one sample period"):
-        run_batch([Lane(crane, motion, params.DelayedFeedback(0.05, 2.5, 0.05)),
-                   Lane(crane, motion, params.DelayedFeedback(0.05, 2.5, 0.01))], 10.0)
+        run_batch(
+            [
+                Lane(crane, motion, params.DelayedFeedback(0.05, 2.5, 0.05)),
+                Lane(crane, motion, params.DelayedFeedback(0.05, 2.5, 0.01)),
+            ],
+            10.0,
+        )
     with pytest.raises(params.ParameterError, match="whole number"):
         run_batch([Lane(crane, motion, params.DelayedFeedback(0.05, 2.5, 0.05))], 10.01)
     with pytest.raises(ValueError, match="sample_period"):
@@ -125,17 +140,21 @@ def test_strike_time_and_clearance_are_the_diagrams():
     base = params.tacs1(luff_angle=math.radians(40.0))
     still = seas.ship_motion.calm()
     released = Lane(base, still, None, theta0=math.radians(60.0))
-    swinging = Lane(base, params.tacs1_resonant_motion(base), params.DelayedFeedback(
-        0.05, 2.5, H), theta0=0.02)
+    swinging = Lane(
+        base, params.tacs1_resonant_motion(base), params.DelayedFeedback(0.05, 2.5, H), theta0=0.02
+    )
     result = run_batch([released, swinging], 60.0, sample_period=H, history_every=1)
     config = simulator_config("runge_kutta3", H, None)
     strike = build_crane_diagram(base, still, None, BoomDrive.FIXED, log_period=H).simulate(
-        60.0, theta0=released.theta0, config=config)
+        60.0, theta0=released.theta0, config=config
+    )
     assert strike.strike_time is not None
     assert result.strike_time[0] == pytest.approx(strike.strike_time, abs=1e-9)
     assert np.isnan(result.strike_time[1])
-    run = build_crane_diagram(base, swinging.motion, swinging.feedback, BoomDrive.PID,
-                              log_period=H).simulate(60.0, theta0=0.02, config=config)
-    assert result.min_boom_clearance[1] == pytest.approx(run.events["min_boom_clearance_m"],
-                                                         rel=1e-9)
+    run = build_crane_diagram(
+        base, swinging.motion, swinging.feedback, BoomDrive.PID, log_period=H
+    ).simulate(60.0, theta0=0.02, config=config)
+    assert result.min_boom_clearance[1] == pytest.approx(
+        run.events["min_boom_clearance_m"], rel=1e-9
+    )
     assert np.isnan(result.theta[0, -1])  # the struck lane's history ends at the strike

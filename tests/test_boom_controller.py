@@ -32,9 +32,13 @@ def test_pid_is_drakes_and_converts_to_autodiff():
     ctx.get_mutable_continuous_state_vector().SetFromVector([0.4])
     u = pid.get_output_port_control().Eval(ctx)[0]
     assert u == pytest.approx(2.0 * 0.2 + 0.5 * 0.4 + 0.3 * (-0.3))
-    lin = Linearize(pid, ctx, input_port_index=pid.get_input_port_desired_state().get_index(),
-                    output_port_index=pid.get_output_port_control().get_index(),
-                    equilibrium_check_tolerance=np.inf)
+    lin = Linearize(
+        pid,
+        ctx,
+        input_port_index=pid.get_input_port_desired_state().get_index(),
+        output_port_index=pid.get_output_port_control().get_index(),
+        equilibrium_check_tolerance=np.inf,
+    )
     np.testing.assert_allclose(lin.D(), [[2.0, 0.3]])
 
 

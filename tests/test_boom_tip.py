@@ -24,14 +24,17 @@ def test_tip_position_is_eq_5_12_and_derivatives_are_consistent():
     t, dt = 2.3, 1e-5
     roll, heave, boom = _trajectory(t)
     tip = tip_motion(roll, heave, boom, d, phi, L)
-    assert tip[0] == pytest.approx(d * np.cos(phi + roll[0]) + L * np.cos(boom[0] + roll[0]),
-                                   rel=1e-14)  # eq 5.12
-    assert tip[1] == pytest.approx(heave[0] + d * np.sin(phi + roll[0])
-                                   + L * np.sin(boom[0] + roll[0]), rel=1e-14)
+    assert tip[0] == pytest.approx(
+        d * np.cos(phi + roll[0]) + L * np.cos(boom[0] + roll[0]), rel=1e-14
+    )  # eq 5.12
+    assert tip[1] == pytest.approx(
+        heave[0] + d * np.sin(phi + roll[0]) + L * np.sin(boom[0] + roll[0]), rel=1e-14
+    )
     lo = np.array(tip_motion(*_trajectory(t - dt), d, phi, L))
     hi = np.array(tip_motion(*_trajectory(t + dt), d, phi, L))
-    np.testing.assert_allclose((hi[:4] - lo[:4]) / (2 * dt), np.array(tip)[2:], rtol=1e-7,
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        (hi[:4] - lo[:4]) / (2 * dt), np.array(tip)[2:], rtol=1e-7, atol=1e-9
+    )
 
 
 def test_luff_for_tip_x_inverts_eq_5_12_with_its_derivatives():
@@ -56,17 +59,22 @@ def test_wiring_system_passes_ports_to_tip_motion_and_converts_to_autodiff():
     system.heave_input.FixValue(ctx, heave)
     system.sway_input.FixValue(ctx, np.zeros(3))
     system.boom_input.FixValue(ctx, boom)
-    np.testing.assert_allclose(system.tip_output.Eval(ctx),
-                               tip_motion(roll, heave, boom, BOOM.pivot_distance,
-                                          BOOM.pivot_angle, BOOM.length), rtol=1e-15)
+    np.testing.assert_allclose(
+        system.tip_output.Eval(ctx),
+        tip_motion(roll, heave, boom, BOOM.pivot_distance, BOOM.pivot_angle, BOOM.length),
+        rtol=1e-15,
+    )
     ad = system.ToAutoDiffXd()
     ctx_ad = ad.CreateDefaultContext()
     x = AutoDiffXd(boom[0], np.array([1.0]))
     ad.GetInputPort("roll").FixValue(ctx_ad, np.array([AutoDiffXd(v) for v in roll]))
     ad.GetInputPort("heave").FixValue(ctx_ad, np.array([AutoDiffXd(v) for v in heave]))
     ad.GetInputPort("sway").FixValue(ctx_ad, np.array([AutoDiffXd(0.0)] * 3))
-    ad.GetInputPort("boom").FixValue(ctx_ad, np.array([x, AutoDiffXd(boom[1]), AutoDiffXd(boom[2])]))
+    ad.GetInputPort("boom").FixValue(
+        ctx_ad, np.array([x, AutoDiffXd(boom[1]), AutoDiffXd(boom[2])])
+    )
     tip_x = ad.GetOutputPort("tip").Eval(ctx_ad)[0]
     # d x_p / d beta = -L sin(alpha + beta)
-    assert tip_x.derivatives()[0] == pytest.approx(-BOOM.length * np.sin(roll[0] + boom[0]),
-                                                   rel=1e-14)
+    assert tip_x.derivatives()[0] == pytest.approx(
+        -BOOM.length * np.sin(roll[0] + boom[0]), rel=1e-14
+    )

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff
 
-from cranedrake.physics import carpal_wrist as cw
 from cranedrake import params
+from cranedrake.physics import carpal_wrist as cw
 from cranedrake.physics.rotation import rotation_matrix
 from cranedrake.systems import WristForwardKinematics, WristInverseKinematics
 
@@ -14,8 +14,7 @@ WRIST = params.PLATFORM_WRIST
 
 
 def _normal(tilt, azimuth):
-    return np.array([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth),
-                     np.cos(tilt)])
+    return np.array([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth), np.cos(tilt)])
 
 
 def test_platform_dimensions_and_home_pose():
@@ -38,12 +37,12 @@ def test_round_trip_over_random_poses_up_to_20_deg():
         np.testing.assert_allclose(numeric.normal, d3, atol=1e-11)
         assert numeric.plunge == pytest.approx(plunge, rel=1e-11)
         np.testing.assert_allclose(numeric.rotation, closed.rotation, atol=1e-11)
-        np.testing.assert_allclose(numeric.origin, plunge * (np.array([0, 0, 1]) + d3),
-                                   atol=1e-12)
+        np.testing.assert_allclose(numeric.origin, plunge * (np.array([0, 0, 1]) + d3), atol=1e-12)
         # The numerical closure finds the mirror-symmetric assembly: distal legs = basal legs.
         np.testing.assert_allclose(numeric.distal_leg_angles, legs, atol=1e-10)
-        np.testing.assert_allclose(cw.inverse_kinematics(numeric.normal, numeric.plunge, WRIST),
-                                   legs, atol=1e-10)
+        np.testing.assert_allclose(
+            cw.inverse_kinematics(numeric.normal, numeric.plunge, WRIST), legs, atol=1e-10
+        )
 
 
 def test_twist_error_of_a_tilt_is_zero_and_of_a_yawed_rotation_is_the_yaw():
@@ -54,8 +53,9 @@ def test_twist_error_of_a_tilt_is_zero_and_of_a_yawed_rotation_is_the_yaw():
     body_axes = np.eye(3) + np.sin(ang) * K + (1 - np.cos(ang)) * K @ K  # columns in B
     assert abs(cw.twist_error(body_axes.T)) < 1e-14
     # A pure yaw of 5 deg: the deck stays level, the wrist cannot yaw.
-    assert cw.twist_error(rotation_matrix(0.0, 0.0, np.radians(5))) == \
-        pytest.approx(np.radians(5), rel=1e-12)
+    assert cw.twist_error(rotation_matrix(0.0, 0.0, np.radians(5))) == pytest.approx(
+        np.radians(5), rel=1e-12
+    )
     # Roll phi and pitch theta together (3-2-1, zero yaw): the body's rotation is the
     # quaternion q = q_y(theta) q_x(phi) = (c c, c s_phi, s_theta c, -s_theta s_phi) in half
     # angles; its twist about the deck normal (swing-twist decomposition q = swing twist) is
@@ -63,8 +63,9 @@ def test_twist_error_of_a_tilt_is_zero_and_of_a_yawed_rotation_is_the_yaw():
     for phi, theta in ((2.0, 1.0), (-2.0, 1.0), (10.0, -5.0), (1.0, 2.0)):
         phi, theta = np.radians(phi), np.radians(theta)
         expected = -2 * np.arctan(np.tan(theta / 2) * np.tan(phi / 2))
-        assert cw.twist_error(rotation_matrix(phi, theta, 0.0)) == pytest.approx(expected,
-                                                                                  rel=1e-12)
+        assert cw.twist_error(rotation_matrix(phi, theta, 0.0)) == pytest.approx(
+            expected, rel=1e-12
+        )
 
 
 def test_outside_the_workspace_raises_naming_the_leg():
@@ -84,8 +85,9 @@ def test_ik_system_and_autodiff_jacobian():
     ctx = ik.CreateDefaultContext()
     ik.deck_normal_input.FixValue(ctx, d3)
     ik.plunge_input.FixValue(ctx, [plunge])
-    np.testing.assert_allclose(ik.leg_angles_output.Eval(ctx),
-                               cw.inverse_kinematics(d3, plunge, WRIST), rtol=1e-15)
+    np.testing.assert_allclose(
+        ik.leg_angles_output.Eval(ctx), cw.inverse_kinematics(d3, plunge, WRIST), rtol=1e-15
+    )
     ad = ik.ToAutoDiffXd()
     ctx_ad = ad.CreateDefaultContext()
     x = InitializeAutoDiff(np.array([plunge]))
@@ -93,8 +95,9 @@ def test_ik_system_and_autodiff_jacobian():
     ad.GetInputPort("plunge").FixValue(ctx_ad, x[:, 0])
     legs = ad.GetOutputPort("leg_angles").Eval(ctx_ad)
     h = 1e-7
-    fd = (cw.inverse_kinematics(d3, plunge + h, WRIST)
-          - cw.inverse_kinematics(d3, plunge - h, WRIST)) / (2 * h)
+    fd = (
+        cw.inverse_kinematics(d3, plunge + h, WRIST) - cw.inverse_kinematics(d3, plunge - h, WRIST)
+    ) / (2 * h)
     np.testing.assert_allclose([leg.derivatives()[0] for leg in legs], fd, rtol=1e-6)
 
 

@@ -9,8 +9,13 @@ from pydrake.systems.framework import DiagramBuilder
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.files.scenario import parse_scenario
-from cranedrake.systems import (BoomCargoPlant, ComputedTorqueDrive, boom_cargo_accelerations,
-                                computed_torque, holding_torque)
+from cranedrake.systems import (
+    BoomCargoPlant,
+    ComputedTorqueDrive,
+    boom_cargo_accelerations,
+    computed_torque,
+    holding_torque,
+)
 
 
 def test_the_torque_gives_the_commanded_acceleration_exactly():
@@ -34,8 +39,9 @@ def test_at_rest_it_is_the_holding_torque():
     crane = params.tacs1()
     beta, theta = crane.boom.luff_angle, 0.1
     still = (0.0, 0.0, 0.0)
-    tau = computed_torque((beta, theta), (0.0, 0.0), (beta, 0.0, 0.0), still, still, still,
-                          crane.numbers, 1.0, 2.0)
+    tau = computed_torque(
+        (beta, theta), (0.0, 0.0), (beta, 0.0, 0.0), still, still, still, crane.numbers, 1.0, 2.0
+    )
     assert tau == pytest.approx(holding_torque(beta, theta, crane), rel=1e-12)
 
 
@@ -46,9 +52,14 @@ def test_the_system_converts_to_autodiff_and_names_its_ports():
     assert ad.num_input_ports() == 6
     assert drive.GetOutputPort("boom_torque").size() == 1
     context = drive.CreateDefaultContext()
-    for name, value in (("boom_reference", [0.5, 0.0, 0.0]), ("boom_state", [0.5, 0.0]),
-                        ("cable_state", [0.0, 0.0]), ("roll", [0.0] * 3), ("heave", [0.0] * 3),
-                        ("sway", [0.0] * 3)):
+    for name, value in (
+        ("boom_reference", [0.5, 0.0, 0.0]),
+        ("boom_state", [0.5, 0.0]),
+        ("cable_state", [0.0, 0.0]),
+        ("roll", [0.0] * 3),
+        ("heave", [0.0] * 3),
+        ("sway", [0.0] * 3),
+    ):
         drive.GetInputPort(name).FixValue(context, value)
     assert drive.torque_output.Eval(context)[0] == pytest.approx(holding_torque(0.5, 0.0, crane))
     with pytest.raises(ValueError, match="pole_over_omega0 must be in"):
@@ -74,22 +85,36 @@ def test_against_the_pid_on_fig_6_5_and_6_7():
         peak[drive] = float(np.max(np.abs(run.theta)))
     assert peak[BoomDrive.COMPUTED_TORQUE] < 1e-6 < 1e-3 < peak[BoomDrive.PID]
     still = params.ShipMotion()
-    release = {d: build_crane_diagram(crane, still, law, d).simulate(60.0, theta0=0.3)
-               for d in (BoomDrive.IDEAL, BoomDrive.COMPUTED_TORQUE)}
+    release = {
+        d: build_crane_diagram(crane, still, law, d).simulate(60.0, theta0=0.3)
+        for d in (BoomDrive.IDEAL, BoomDrive.COMPUTED_TORQUE)
+    }
     ideal, ct = release[BoomDrive.IDEAL], release[BoomDrive.COMPUTED_TORQUE]
     assert np.max(np.abs(ct.theta - ideal.theta)) < 1e-4  # measured 4.3e-5 rad (60 s)
 
 
 def test_a_scenario_chooses_it():
-    data = {"name": "ct", "crane": {"preset": "tacs1"}, "sea": {"resonant": {}},
-            "controller": {"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5},
-            "boom": "computed_torque", "horizon_s": 10}
+    data = {
+        "name": "ct",
+        "crane": {"preset": "tacs1"},
+        "sea": {"resonant": {}},
+        "controller": {"type": "delayed_feedback", "gain": 0.05, "delay_s": 2.5},
+        "boom": "computed_torque",
+        "horizon_s": 10,
+    }
     scenario = parse_scenario(data)
     assert scenario.boom is BoomDrive.COMPUTED_TORQUE
-    assert parse_scenario(dict(data, platform=True, crane={"preset": "scale_model"},
-                               controller=dict(data["controller"], gain=0.5, delay_s=0.55,
-                                               sample_period_s=0.005))).boom \
+    assert (
+        parse_scenario(
+            dict(
+                data,
+                platform=True,
+                crane={"preset": "scale_model"},
+                controller=dict(data["controller"], gain=0.5, delay_s=0.55, sample_period_s=0.005),
+            )
+        ).boom
         is BoomDrive.COMPUTED_TORQUE
+    )
     with pytest.raises(ValueError, match="boom: on the platform"):
         parse_scenario(dict(data, platform=True, boom="ideal"))
     assert math.isfinite(scenario.horizon)

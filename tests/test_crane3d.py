@@ -9,21 +9,35 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from cranedrake.physics import kinematics3d as k3
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.builders.crane3d import (OperatorCommands, build_crane3d_diagram,
-                                         segment_distance)
+from cranedrake.builders.crane3d import OperatorCommands, build_crane3d_diagram, segment_distance
+from cranedrake.builders.operator import (
+    PEAK_ACCELERATION,
+    PEAK_RATE,
+    Move,
+    profile_trajectory,
+    s_curve,
+)
 from cranedrake.builders.parts import simulator_config
-from cranedrake.stability.crane3d import linearize_open_loop_3d, plane_coupling
-from cranedrake.seas.ship_motion import calm
-from cranedrake.physics.kinematics import (UnreachableTipTarget, boom_line_side, feedback_tip_target,
-                                   luff_for_tip_x)
-from cranedrake.builders.operator import PEAK_ACCELERATION, PEAK_RATE, Move, profile_trajectory, s_curve
 from cranedrake.params import ActuatorLimits, DelayedFeedback, ParameterError, SwingFeedback
 from cranedrake.params.crane3d import slew_inertia, static_luff_moment
-from cranedrake.systems import (Crane3dPlant, SwingFeedbackLaw3d, crane3d_terms,
-                                effective_inertias, holding_torques_3d)
+from cranedrake.physics import kinematics3d as k3
+from cranedrake.physics.kinematics import (
+    UnreachableTipTarget,
+    boom_line_side,
+    feedback_tip_target,
+    luff_for_tip_x,
+)
+from cranedrake.seas.ship_motion import calm
+from cranedrake.stability.crane3d import linearize_open_loop_3d, plane_coupling
+from cranedrake.systems import (
+    Crane3dPlant,
+    SwingFeedbackLaw3d,
+    crane3d_terms,
+    effective_inertias,
+    holding_torques_3d,
+)
 from cranedrake.units import deg
 
 STILL = (0.0, 0.0, 0.0)
@@ -42,10 +56,23 @@ def test_luff_reference_is_eq_5_14_on_a_rolling_ship():
         luff_c = (b.luff_angle, 0.0, 0.0)
         targets = k3.swing_targets(cable, STILL, luff_c, kl, 0.0, b.length)
         slew, luff, miss = k3.boom_reference_3d(
-            ship, k3.swing_centre(ship, b.pivot_distance, b.pivot_angle), STILL, targets,
-            (STILL, luff_c), (False, True), b.pivot_distance, b.pivot_angle, b.length)
-        ref = luff_for_tip_x(feedback_tip_target(cable, b.nominal_tip_x, kl), roll,
-                             b.pivot_distance, b.pivot_angle, b.length)
+            ship,
+            k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
+            STILL,
+            targets,
+            (STILL, luff_c),
+            (False, True),
+            b.pivot_distance,
+            b.pivot_angle,
+            b.length,
+        )
+        ref = luff_for_tip_x(
+            feedback_tip_target(cable, b.nominal_tip_x, kl),
+            roll,
+            b.pivot_distance,
+            b.pivot_angle,
+            b.length,
+        )
         assert np.allclose(luff, ref, rtol=0, atol=1e-12)
         assert slew == STILL and miss < 1e-9
 
@@ -61,14 +88,29 @@ def test_reference_rates_are_time_derivatives(free):
         return (offset + a * np.sin(w * t), a * w * np.cos(w * t), -a * w * w * np.sin(w * t))
 
     def reference(t):
-        ship = k3.ship_frame(trig(0.03, 1.0, t), trig(0.02, 1.3, t), trig(0.01, 0.7, t),
-                            trig(0.2, 1.0, t), trig(0.3, 0.5, t), trig(0.5, 2.0, t))
+        ship = k3.ship_frame(
+            trig(0.03, 1.0, t),
+            trig(0.02, 1.3, t),
+            trig(0.01, 0.7, t),
+            trig(0.2, 1.0, t),
+            trig(0.3, 0.5, t),
+            trig(0.5, 2.0, t),
+        )
         heading, luff_c = trig(0.2, 0.3, t, 0.7), trig(0.1, 0.4, t, 0.6)
-        targets = k3.swing_targets(trig(0.1, 0.6, t), trig(0.08, 0.6, t), luff_c, 1.3, 2.0,
-                                   b.length)
-        return k3.boom_reference_3d(ship, k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
-                                    heading, targets, (heading, luff_c), free, b.pivot_distance,
-                                    b.pivot_angle, b.length)
+        targets = k3.swing_targets(
+            trig(0.1, 0.6, t), trig(0.08, 0.6, t), luff_c, 1.3, 2.0, b.length
+        )
+        return k3.boom_reference_3d(
+            ship,
+            k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
+            heading,
+            targets,
+            (heading, luff_c),
+            free,
+            b.pivot_distance,
+            b.pivot_angle,
+            b.length,
+        )
 
     t, h = 1.3, 1e-4
     (s0, b0, miss), (sp, bp, _), (sm, bm, _) = reference(t), reference(t + h), reference(t - h)
@@ -85,9 +127,11 @@ def test_planar_reduction_closed_loop():
     motion = params.tacs1_resonant_motion(c3.crane)
     config = simulator_config("runge_kutta3", 0.01, None)
     run3 = build_crane3d_diagram(c3, motion, SwingFeedback(params.TACS_CONTROL)).simulate(
-        40.0, config=config)
+        40.0, config=config
+    )
     run2 = build_crane_diagram(c3.crane, motion, params.TACS_CONTROL, BoomDrive.PID).simulate(
-        40.0, config=config)
+        40.0, config=config
+    )
     assert np.max(np.abs(run3.theta)) > 1e-3
     assert np.max(np.abs(run3.theta - run2.theta)) < 1e-9
     assert np.max(np.abs(run3.beta - run2.beta)) < 1e-9
@@ -101,8 +145,9 @@ def test_energy_conserved_free_crane_on_still_ship():
     builder = DiagramBuilder()
     plant = builder.AddSystem(Crane3dPlant(c))
     for port in plant.ship_inputs:
-        builder.Connect(builder.AddSystem(ConstantVectorSource(np.zeros(3))).get_output_port(),
-                        port)
+        builder.Connect(
+            builder.AddSystem(ConstantVectorSource(np.zeros(3))).get_output_port(), port
+        )
     hoist = builder.AddSystem(ConstantVectorSource([c.cargo.cable_length, 0.0, 0.0]))
     builder.Connect(hoist.get_output_port(), plant.hoist_input)
     for port in (plant.slew_torque_input, plant.luff_torque_input):
@@ -115,15 +160,19 @@ def test_energy_conserved_free_crane_on_still_ship():
 
     def energy():
         x = context.get_continuous_state_vector().CopyToVector()
-        mass, _ = crane3d_terms(x[:4], x[4:], k3.level_ship(), STILL,
-                                (c.cargo.cable_length, 0.0, 0.0), c.numbers)
+        mass, _ = crane3d_terms(
+            x[:4], x[4:], k3.level_ship(), STILL, (c.cargo.cable_length, 0.0, 0.0), c.numbers
+        )
         kinetic = 0.5 * x[4:] @ np.array(mass, dtype=float) @ x[4:]
         b = c.boom
         pivot = k3.pivot_offset(b.pivot_distance, b.pivot_angle)
         e = k3.boom_axes(k3.level_ship(), x[0], x[1])[0]
         y_c = pivot[1] + 0.5 * b.length * e[1]
-        y_g = pivot[1] + b.length * e[1] + c.cargo.cable_length * k3.cable_direction(
-            x[2], x[3], x[0])[1]
+        y_g = (
+            pivot[1]
+            + b.length * e[1]
+            + c.cargo.cable_length * k3.cable_direction(x[2], x[3], x[0])[1]
+        )
         return kinetic + c.cargo.gravity * (b.mass * y_c + c.cargo.mass * y_g)
 
     e0 = energy()
@@ -151,8 +200,7 @@ def test_systems_convert_to_autodiff_and_planes_decouple():
     w0 = c.cargo.natural_frequency
     assert plane_coupling(linear, [0.5 * w0, w0, 2 * w0]) < 1e-12
     # The out-of-plane input does reach the out-of-plane output.
-    g = linear.C() @ np.linalg.solve(1j * w0 * np.eye(linear.A().shape[0]) - linear.A(),
-                                     linear.B())
+    g = linear.C() @ np.linalg.solve(1j * w0 * np.eye(linear.A().shape[0]) - linear.A(), linear.B())
     assert abs(g[3, 3]) > 1e-3
 
 
@@ -166,10 +214,12 @@ def test_s_curve_profile():
         assert rate.value(t)[0, 0] == pytest.approx(r, abs=1e-8)
         assert accel.value(t)[0, 0] == pytest.approx(a, abs=1e-7)
     ts = np.linspace(1.0, 5.0, 4001)
-    assert max(s_curve(t, 1.0, 4.0, 0.0, 1.0)[1] for t in ts) == pytest.approx(PEAK_RATE / 4,
-                                                                                 rel=1e-6)
+    assert max(s_curve(t, 1.0, 4.0, 0.0, 1.0)[1] for t in ts) == pytest.approx(
+        PEAK_RATE / 4, rel=1e-6
+    )
     assert max(s_curve(t, 1.0, 4.0, 0.0, 1.0)[2] for t in ts) == pytest.approx(
-        PEAK_ACCELERATION / 16, rel=1e-4)
+        PEAK_ACCELERATION / 16, rel=1e-4
+    )
     with pytest.raises(ParameterError, match="without overlap"):
         OperatorCommands(slew=(Move(0.0, 10.0, 1.0), Move(5.0, 1.0, 0.0)))
     with pytest.raises(ParameterError, match="radius"):
@@ -248,8 +298,10 @@ def test_scheduled_delay_line_is_drakes_delay_at_constant_length_and_follows_the
         builder.Connect(source.get_output_port(0), drake.get_input_port())
         builder.Connect(source.get_output_port(0), line.signal_input)
         builder.Connect(hoist.get_output_port(), line.hoist_input)
-        logs = [LogVectorOutput(p, builder, 0.01) for p in (drake.get_output_port(),
-                                                            line.delayed_output)]
+        logs = [
+            LogVectorOutput(p, builder, 0.01)
+            for p in (drake.get_output_port(), line.delayed_output)
+        ]
         simulator = Sim(builder.Build())
         simulator.AdvanceTo(3.0)
         return [log.FindLog(simulator.get_context()) for log in logs]
@@ -270,8 +322,9 @@ def test_out_of_plane_swing_is_mirror_symmetric_at_the_pendulum_frequency():
     tip, k_p / rho^2 (rho = L cos beta), in series with the pendulum's m g / l, gives
     T sqrt(1 + m g rho^2 / (l k_p)) (0.15 % over T here). The mirrored release gives the
     mirrored motion."""
-    c = params.slewing(params.tacs1(pole_over_omega0=40.0), 4.0e5, pole_over_omega0=40.0,
-                       limits=ActuatorLimits())
+    c = params.slewing(
+        params.tacs1(pole_over_omega0=40.0), 4.0e5, pole_over_omega0=40.0, limits=ActuatorLimits()
+    )
     d = build_crane3d_diagram(c, calm())
     plus = d.simulate(4 * c.cargo.period, theta0=0.02, phi0=0.03)
     minus = d.simulate(4 * c.cargo.period, theta0=0.02, phi0=-0.03)
@@ -302,8 +355,14 @@ def test_held_boom_modes_pd_slew_is_passive_pid_luff_feeds_slowly():
     assert outplane.real < -1e-3
     assert 0 < inplane.real < 1.0 / 1800.0
     assert inplane.imag == pytest.approx(w0, rel=0.01)
-    pid_slew = params.Crane3d(c.crane, params.Slew(c.slew.house_inertia, params.PidGains.triple_pole(
-        slew_inertia(c.crane, c.slew.house_inertia), 5 * w0)), c.limits)
+    pid_slew = params.Crane3d(
+        c.crane,
+        params.Slew(
+            c.slew.house_inertia,
+            params.PidGains.triple_pole(slew_inertia(c.crane, c.slew.house_inertia), 5 * w0),
+        ),
+        c.limits,
+    )
     assert held_crane_modes(pid_slew)[1].real > 10 * inplane.real
     gains = params.PidGains.double_pole_pd(2.0, 3.0)
     assert np.allclose(np.roots([2.0, gains.kd, gains.kp]), [-3.0, -3.0])

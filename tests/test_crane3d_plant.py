@@ -6,10 +6,22 @@ import pytest
 from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff
 
 from cranedrake import params
-from cranedrake.builders.crane3d_multibody import inverse_dynamics_error, random_case, symbolic_cargo_motion
-from cranedrake.physics.kinematics3d import (add, boom_frame, boom_point, cable_frame, pivot_offset,
-                                     scale, ship_frame, ship_point)
+from cranedrake.builders.crane3d_multibody import (
+    inverse_dynamics_error,
+    random_case,
+    symbolic_cargo_motion,
+)
 from cranedrake.params.crane3d import Crane3d, Slew
+from cranedrake.physics.kinematics3d import (
+    add,
+    boom_frame,
+    boom_point,
+    cable_frame,
+    pivot_offset,
+    scale,
+    ship_frame,
+    ship_point,
+)
 from cranedrake.systems import boom_cargo_accelerations
 from cranedrake.systems.crane3d_plant import Crane3dPlant, crane3d_accelerations
 
@@ -45,11 +57,18 @@ def test_planar_plant_is_the_special_case():
         beta, theta = rng.uniform(0.2, 1.2), rng.uniform(-1, 1)
         beta_d, theta_d = rng.uniform(-0.5, 0.5, 2)
         tau = rng.uniform(-1, 1) * 1e7
-        planar = boom_cargo_accelerations((beta, theta), (beta_d, theta_d), roll, heave, tau,
-                                          c.numbers, sway)
-        full = crane3d_accelerations((0.0, beta, theta, 0.0), (0.0, beta_d, theta_d, 0.0),
-                                     (STILL, sway, heave, roll, STILL, STILL),
-                                     (c.cargo.cable_length, 0.0, 0.0), 0.0, tau, crane.numbers)
+        planar = boom_cargo_accelerations(
+            (beta, theta), (beta_d, theta_d), roll, heave, tau, c.numbers, sway
+        )
+        full = crane3d_accelerations(
+            (0.0, beta, theta, 0.0),
+            (0.0, beta_d, theta_d, 0.0),
+            (STILL, sway, heave, roll, STILL, STILL),
+            (c.cargo.cable_length, 0.0, 0.0),
+            0.0,
+            tau,
+            crane.numbers,
+        )
         assert full[1] == pytest.approx(planar[0], rel=1e-13, abs=1e-13)
         assert full[2] == pytest.approx(planar[1], rel=1e-13, abs=1e-13)
         assert full[0] == 0.0 and full[3] == 0.0
@@ -78,10 +97,13 @@ def test_rates_and_accelerations_match_symbolic_differentiation():
         cable = cable_frame((q[2], q[3], v[2], v[3]), chi)
         l, l_d, l_dd = hoist
         v_g = add(vp, scale(l_d, cable.u), scale(l, cable.u_dot))
-        a_g = add(add(ap0, scale(l_dd, cable.u), scale(2 * l_d, cable.u_dot),
-                      scale(l, cable.u_ddot0)),
-                  scale(qdd[0], add(j_s, scale(l, cable.du_sigma))), scale(qdd[1], j_l),
-                  scale(qdd[2] * l, cable.du_theta), scale(qdd[3] * l, cable.du_phi))
+        a_g = add(
+            add(ap0, scale(l_dd, cable.u), scale(2 * l_d, cable.u_dot), scale(l, cable.u_ddot0)),
+            scale(qdd[0], add(j_s, scale(l, cable.du_sigma))),
+            scale(qdd[1], j_l),
+            scale(qdd[2] * l, cable.du_theta),
+            scale(qdd[3] * l, cable.du_phi),
+        )
         assert np.allclose(add(r, scale(l, cable.u)), r_ref, atol=1e-12)
         assert np.allclose(v_g, v_ref, atol=1e-12)
         assert np.allclose(a_g, a_ref, atol=1e-11)
@@ -96,7 +118,10 @@ def test_autodiff_derivatives_match_finite_differences():
     rng = np.random.default_rng(2)
     x0 = np.concatenate([[0.5, 0.6, 0.1, -0.05], rng.uniform(-0.1, 0.1, 4)])
     inputs = [rng.uniform(-1, 1, 3) * 0.05 for _ in range(6)] + [
-        np.array([crane.cargo.cable_length, 0.2, 0.01]), np.array([1e5]), np.array([8e6])]
+        np.array([crane.cargo.cable_length, 0.2, 0.01]),
+        np.array([1e5]),
+        np.array([8e6]),
+    ]
 
     def derivatives(system, x, scalar):
         context = system.CreateDefaultContext()
@@ -105,10 +130,18 @@ def test_autodiff_derivatives_match_finite_differences():
             system.get_input_port(port).FixValue(context, value.astype(scalar))
         return system.EvalTimeDerivatives(context).CopyToVector()
 
-    jac = np.array([[d.derivatives()[j] for j in range(8)] for d in derivatives(
-        ad, InitializeAutoDiff(x0).ravel(), AutoDiffXd)])
+    jac = np.array(
+        [
+            [d.derivatives()[j] for j in range(8)]
+            for d in derivatives(ad, InitializeAutoDiff(x0).ravel(), AutoDiffXd)
+        ]
+    )
     eps = 1e-6
-    numeric = np.column_stack([(derivatives(plant, x0 + eps * e, float)
-                                - derivatives(plant, x0 - eps * e, float)) / (2 * eps)
-                               for e in np.eye(8)])
+    numeric = np.column_stack(
+        [
+            (derivatives(plant, x0 + eps * e, float) - derivatives(plant, x0 - eps * e, float))
+            / (2 * eps)
+            for e in np.eye(8)
+        ]
+    )
     assert np.allclose(jac, numeric, rtol=1e-5, atol=1e-6)

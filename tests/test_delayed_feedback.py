@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Linearize
+from pydrake.systems.primitives import Linearize, LogVectorOutput
 
 from cranedrake import params
 from cranedrake.physics.kinematics import UnreachableTipTarget, tip_motion
@@ -26,8 +26,17 @@ def test_reference_is_eq_5_14():
     b, l, k = CRANE.boom, CRANE.cargo.cable_length, LAW.gain
     theta_d, alpha = 0.2, 0.015
     beta = _law_output(law, [theta_d, 0.0, 0.0], [alpha, 0.0, 0.0])[0]
-    expected = np.arccos((b.nominal_tip_x + k * l * np.sin(theta_d)
-                          - b.pivot_distance * np.cos(b.pivot_angle + alpha)) / b.length) - alpha
+    expected = (
+        np.arccos(
+            (
+                b.nominal_tip_x
+                + k * l * np.sin(theta_d)
+                - b.pivot_distance * np.cos(b.pivot_angle + alpha)
+            )
+            / b.length
+        )
+        - alpha
+    )
     assert beta == pytest.approx(expected, rel=1e-14)
     # Zero delayed angle on a level ship: the nominal luff angle.
     assert _law_output(law, [0, 0, 0], [0, 0, 0])[0] == pytest.approx(b.luff_angle, rel=1e-14)
@@ -45,8 +54,14 @@ def test_reference_puts_the_tip_at_the_inertial_target_with_its_derivatives():
     th, thd, thdd = cable
     np.testing.assert_allclose(
         [tip[0], tip[2], tip[4]],
-        [b.nominal_tip_x + kl * np.sin(th), kl * np.cos(th) * thd,
-         kl * (np.cos(th) * thdd - np.sin(th) * thd**2)], rtol=1e-12, atol=1e-12)
+        [
+            b.nominal_tip_x + kl * np.sin(th),
+            kl * np.cos(th) * thd,
+            kl * (np.cos(th) * thdd - np.sin(th) * thd**2),
+        ],
+        rtol=1e-12,
+        atol=1e-12,
+    )
 
 
 def test_autodiff_linearization_of_the_law():
@@ -55,12 +70,17 @@ def test_autodiff_linearization_of_the_law():
     ctx = law.CreateDefaultContext()
     law.delayed_cable_input.FixValue(ctx, np.zeros(3))
     law.roll_input.FixValue(ctx, np.zeros(3))
-    lin = Linearize(law, ctx, input_port_index=law.delayed_cable_input.get_index(),
-                    output_port_index=law.boom_reference_output.get_index())
+    lin = Linearize(
+        law,
+        ctx,
+        input_port_index=law.delayed_cable_input.get_index(),
+        output_port_index=law.boom_reference_output.get_index(),
+    )
     # d beta / d theta_d = -k l / (L sin beta_0) at the nominal pose.
     b = CRANE.boom
-    assert lin.D()[0, 0] == pytest.approx(-LAW.gain * CRANE.cargo.cable_length
-                                          / (b.length * np.sin(b.luff_angle)), rel=1e-12)
+    assert lin.D()[0, 0] == pytest.approx(
+        -LAW.gain * CRANE.cargo.cable_length / (b.length * np.sin(b.luff_angle)), rel=1e-12
+    )
 
 
 def test_delay_line_lags_by_tau_to_tau_plus_h():

@@ -4,9 +4,11 @@ scale as the neglected order."""
 import numpy as np
 import pytest
 
-from cranedrake.physics.euler_perturbation import (PRINTED_EQ_3_31_SIN3_COEFFICIENTS,
-                                           euler_angles_perturbation)
 from cranedrake.figures.fig3_2 import integrate_body_rates
+from cranedrake.physics.euler_perturbation import (
+    PRINTED_EQ_3_31_SIN3_COEFFICIENTS,
+    euler_angles_perturbation,
+)
 
 A1, A2 = np.radians(5.0), np.radians(2.5)
 
@@ -18,8 +20,11 @@ def _errors(f1, f2, scale, horizon=6.0):
     return np.max(np.abs(numeric - analytic), axis=1)
 
 
-@pytest.mark.parametrize("f1, f2", [(0.25, 0.5), (0.5, 0.5), (1.0, 0.5), (0.37, 0.5)],
-                         ids=["eq3.29_half", "eq3.31_equal", "eq3.33_double", "eq3.35_general"])
+@pytest.mark.parametrize(
+    "f1, f2",
+    [(0.25, 0.5), (0.5, 0.5), (1.0, 0.5), (0.37, 0.5)],
+    ids=["eq3.29_half", "eq3.31_equal", "eq3.33_double", "eq3.35_general"],
+)
 def test_error_is_of_the_neglected_order(f1, f2):
     """Neglected: eps^5 in phi and theta, eps^4 in psi. Halving both amplitudes must shrink the
     errors by 2^5 and 2^4 (within 25 %: the next order's share), and the errors at the
@@ -44,10 +49,12 @@ def test_printed_eq_3_31_coefficients_are_wrong():
     w = 2 * np.pi * f
     t, numeric = integrate_body_rates(A1, f, A2, f, 6.0)
     phi, theta, _ = euler_angles_perturbation(t, A1, w, A2, w)
-    printed_theta = theta + (PRINTED_EQ_3_31_SIN3_COEFFICIENTS["theta"] - 1 / 24) * \
-        A1**2 * A2 * np.sin(3 * w * t)
-    printed_phi = phi + (PRINTED_EQ_3_31_SIN3_COEFFICIENTS["phi"] + 1 / 12) * \
-        A1 * A2**2 * np.sin(3 * w * t)
+    printed_theta = theta + (
+        PRINTED_EQ_3_31_SIN3_COEFFICIENTS["theta"] - 1 / 24
+    ) * A1**2 * A2 * np.sin(3 * w * t)
+    printed_phi = phi + (PRINTED_EQ_3_31_SIN3_COEFFICIENTS["phi"] + 1 / 12) * A1 * A2**2 * np.sin(
+        3 * w * t
+    )
     assert np.max(np.abs(printed_theta - numeric[1])) > 1e3 * np.max(np.abs(theta - numeric[1]))
     assert np.max(np.abs(printed_phi - numeric[0])) > 1e2 * np.max(np.abs(phi - numeric[0]))
 

@@ -27,8 +27,9 @@ def test_eq_3_8_inverts_eq_3_7():
     for _ in range(20):
         angles = rng.uniform(-1, 1, 3)
         rates = rng.uniform(-2, 2, 3)
-        np.testing.assert_allclose(body_rates(*angles, *euler_rates(*angles, *rates)), rates,
-                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(
+            body_rates(*angles, *euler_rates(*angles, *rates)), rates, rtol=1e-12, atol=1e-12
+        )
 
 
 def test_euler_rates_match_the_angular_velocity_of_the_rotation():
@@ -60,11 +61,13 @@ def _integrate(rates, horizon, x0=(0.0, 0.0, 0.0)):
 def test_integrator_matches_solve_ivp_and_outputs_the_rotation():
     rates = [0.2, -0.1, 0.05]
     integrator, ctx = _integrate(rates, 3.0)
-    ref = solve_ivp(lambda t, x: euler_rates(*x, *rates), (0, 3.0), [0, 0, 0], rtol=1e-12,
-                    atol=1e-14).y[:, -1]
+    ref = solve_ivp(
+        lambda t, x: euler_rates(*x, *rates), (0, 3.0), [0, 0, 0], rtol=1e-12, atol=1e-14
+    ).y[:, -1]
     np.testing.assert_allclose(integrator.euler_angles_output.Eval(ctx), ref, atol=1e-8)
-    np.testing.assert_allclose(integrator.rotation_output.Eval(ctx).reshape(3, 3),
-                               rotation_matrix(*ref), atol=1e-8)
+    np.testing.assert_allclose(
+        integrator.rotation_output.Eval(ctx).reshape(3, 3), rotation_matrix(*ref), atol=1e-8
+    )
 
 
 def test_pure_roll_rate_integrates_to_roll():

@@ -8,13 +8,18 @@ from pydrake.systems.primitives import ConstantVectorSource
 from scipy.signal import lsim
 
 from cranedrake import params
-from cranedrake.physics.carpal_wrist import inverse_kinematics
-from cranedrake.calibration.experiment import CALIBRATED
 from cranedrake.builders import EXPERIMENT_CONFIG, build_scale_experiment, simulator_config
-from cranedrake.physics.kinematics import (boom_clearance, boom_line_side, cargo_position, pivot_motion,
-                                   tip_motion)
-from cranedrake.physics.rotation import rotation_matrix
+from cranedrake.calibration.experiment import CALIBRATED
 from cranedrake.files.scenario import ScenarioError, parse_scenario
+from cranedrake.physics.carpal_wrist import inverse_kinematics
+from cranedrake.physics.kinematics import (
+    boom_clearance,
+    boom_line_side,
+    cargo_position,
+    pivot_motion,
+    tip_motion,
+)
+from cranedrake.physics.rotation import rotation_matrix
 from cranedrake.systems import holding_torque, platform_pose
 from cranedrake.systems.platform_deck import PlatformDeckMotion
 from cranedrake.systems.sensors import BoomMotorFriction, Encoder, SampledTiltSensor
@@ -68,8 +73,9 @@ def test_deck_motion_puts_the_pivot_where_the_platform_does():
     alpha, heave, sway = deck.planar_pose(legs)
     assert alpha == pytest.approx(np.radians(1.5), rel=1e-9)
     b = CRANE.boom
-    x, y = pivot_motion((alpha, 0, 0), (heave, 0, 0), b.pivot_distance, b.pivot_angle,
-                        (sway, 0, 0))[0:2]
+    x, y = pivot_motion(
+        (alpha, 0, 0), (heave, 0, 0), b.pivot_distance, b.pivot_angle, (sway, 0, 0)
+    )[0:2]
     # Rigid rotation by alpha about G plus the heave, with the wrist's parasitic sway.
     assert y == pytest.approx(b.pivot_distance * np.sin(b.pivot_angle + alpha) + heave)
     assert abs(sway) < 1e-3 and abs(heave - 0.01) < 1e-3
@@ -82,8 +88,9 @@ def test_deck_motion_puts_the_pivot_where_the_platform_does():
 
 
 def test_experiment_at_rest_stays_at_rest():
-    handles = build_scale_experiment(CRANE, params.ShipMotion(), params.SCALE_CONTROL,
-                                     params.Sensors.ideal())
+    handles = build_scale_experiment(
+        CRANE, params.ShipMotion(), params.SCALE_CONTROL, params.Sensors.ideal()
+    )
     run = handles.simulate(2.0)
     assert np.max(np.abs(run.theta)) < 1e-9
     assert np.max(np.abs(run.beta - CRANE.boom.luff_angle)) < 1e-9
@@ -118,8 +125,9 @@ def test_sensor_and_servo_parameters_are_validated():
     with pytest.raises(ValueError, match="torque_per_volt"):
         params.BoomServo(torque_per_volt=0.0)
     with pytest.raises(ValueError, match="control_period"):
-        build_scale_experiment(CRANE, params.ShipMotion(), params.DelayedFeedback(0.5, 0.55, 0.011),
-                               params.Sensors())
+        build_scale_experiment(
+            CRANE, params.ShipMotion(), params.DelayedFeedback(0.5, 0.55, 0.011), params.Sensors()
+        )
 
 
 def test_backlash_follows_only_past_the_gap():
@@ -151,8 +159,11 @@ def test_platform_with_encoders_and_backlash():
     from cranedrake.builders import build_platform_diagram
     from cranedrake.figures.fig4_9 import MOTION
 
-    drive = replace(params.PLATFORM_DRIVE, encoder_resolution=params.PLATFORM_ENCODER,
-                    backlash=params.PLATFORM_BACKLASH)
+    drive = replace(
+        params.PLATFORM_DRIVE,
+        encoder_resolution=params.PLATFORM_ENCODER,
+        backlash=params.PLATFORM_BACKLASH,
+    )
     rest = build_platform_diagram(params.ShipMotion(), drive=drive).simulate(0.3)
     np.testing.assert_allclose(rest["actual_legs"], np.arcsin(0.875), atol=1e-12)
     ideal = build_platform_diagram(MOTION).simulate(2.0)
@@ -190,12 +201,14 @@ def test_the_tilt_sensor_s_lag_is_a_first_order_filter():
     """The measured roll (ideal sampling) is the deck's roll through tau y' + y = u, checked
     against SciPy's integration of the same filter on the logged deck roll."""
     tau = 0.1
-    run = _experiment_run(params.Sensors(tilt_sample_rate=None, encoder_resolution=None,
-                                         friction=0.0, tilt_lag=tau))
+    run = _experiment_run(
+        params.Sensors(tilt_sample_rate=None, encoder_resolution=None, friction=0.0, tilt_lag=tau)
+    )
     _, filtered, _ = lsim(([1.0], [tau, 1.0]), run.roll, run.t)
     late = run.t > 1.0
     assert np.max(np.abs(run.measured_roll[late] - filtered[late])) < 2e-3 * np.max(
-        np.abs(run.roll))
+        np.abs(run.roll)
+    )
 
 
 def test_the_tilt_sensor_s_noise_is_seeded_and_of_its_size():
@@ -220,12 +233,25 @@ def test_a_boom_held_by_stiction_does_not_move():
 
 
 def test_a_scenario_file_sets_the_sensor_model():
-    data = {"name": "x", "crane": {"preset": "scale_model"}, "sea": {"resonant": {}},
-            "controller": {"type": "delayed_feedback", "gain": 0.5, "delay_s": 0.55,
-                           "sample_period_s": 0.005},
-            "platform": True, "horizon_s": 5,
-            "sensors": {"tilt_lag_s": 0.05, "tilt_noise_deg": 0.05, "breakaway_Nm": 3.0,
-                        "noise_seed": 4}}
+    data = {
+        "name": "x",
+        "crane": {"preset": "scale_model"},
+        "sea": {"resonant": {}},
+        "controller": {
+            "type": "delayed_feedback",
+            "gain": 0.5,
+            "delay_s": 0.55,
+            "sample_period_s": 0.005,
+        },
+        "platform": True,
+        "horizon_s": 5,
+        "sensors": {
+            "tilt_lag_s": 0.05,
+            "tilt_noise_deg": 0.05,
+            "breakaway_Nm": 3.0,
+            "noise_seed": 4,
+        },
+    }
     s = parse_scenario(data).sensors
     assert (s.tilt_lag, s.breakaway, s.noise_seed) == (0.05, 3.0, 4)
     assert s.tilt_noise == pytest.approx(np.radians(0.05))
@@ -241,17 +267,21 @@ def test_the_servo_model_holds_a_still_boom_and_follows_the_law():
     exactly still on exact sensors (quantized encoders make any such loop jitter by about a
     quantum); on Fig 6.6's sea with the realistic sensors it still controls the swing."""
     crane = params.scale_model()
-    servo = params.BoomServo(bandwidth_hz=50.0, max_torque=60.0, pull_only=True,
-                             reflected_inertia=0.064)
-    exact = params.Sensors(tilt_sample_rate=None, encoder_resolution=None, command_hold=True,
-                           breakaway=3.0)
+    servo = params.BoomServo(
+        bandwidth_hz=50.0, max_torque=60.0, pull_only=True, reflected_inertia=0.064
+    )
+    exact = params.Sensors(
+        tilt_sample_rate=None, encoder_resolution=None, command_hold=True, breakaway=3.0
+    )
     assert holding_torque(crane.boom.luff_angle, 0.0, crane) > 0  # the cable is taut
-    still = build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
-                                   servo).simulate(2.0)
+    still = build_scale_experiment(
+        crane, params.ShipMotion(), params.SCALE_CONTROL, exact, servo
+    ).simulate(2.0)
     assert np.ptp(still.beta) < 1e-9 and np.max(np.abs(still.theta)) < 1e-9
     sensors = params.Sensors(command_hold=True, breakaway=3.0)
-    run = build_scale_experiment(crane, params.scale_model_resonant_motion(),
-                                 params.SCALE_CONTROL, sensors, servo).simulate(10.0)
+    run = build_scale_experiment(
+        crane, params.scale_model_resonant_motion(), params.SCALE_CONTROL, sensors, servo
+    ).simulate(10.0)
     assert 1e-3 < np.max(np.abs(run.theta)) < 0.1
     with pytest.raises(ValueError, match="bandwidth_hz must be in"):
         params.BoomServo(bandwidth_hz=0.0)
@@ -265,16 +295,22 @@ def test_the_computed_torque_drive_on_the_experiment_s_sensors():
     realistic ones."""
     crane = params.scale_model()
     exact = params.Sensors(tilt_sample_rate=None, encoder_resolution=None, friction=0.0)
-    still = build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
-                                   drive="computed_torque").simulate(1.0)
+    still = build_scale_experiment(
+        crane, params.ShipMotion(), params.SCALE_CONTROL, exact, drive="computed_torque"
+    ).simulate(1.0)
     assert np.ptp(still.beta) < 1e-9
-    run = build_scale_experiment(crane, params.scale_model_resonant_motion(),
-                                 params.SCALE_CONTROL, params.Sensors(),
-                                 drive="computed_torque").simulate(5.0)
+    run = build_scale_experiment(
+        crane,
+        params.scale_model_resonant_motion(),
+        params.SCALE_CONTROL,
+        params.Sensors(),
+        drive="computed_torque",
+    ).simulate(5.0)
     assert 1e-4 < np.max(np.abs(run.theta)) < 0.1
     with pytest.raises(ValueError, match="drive must be pid or computed_torque"):
-        build_scale_experiment(crane, params.ShipMotion(), params.SCALE_CONTROL, exact,
-                               drive="magic")
+        build_scale_experiment(
+            crane, params.ShipMotion(), params.SCALE_CONTROL, exact, drive="magic"
+        )
 
 
 def test_the_computer_s_pid_is_discrete_at_its_loop():
@@ -283,9 +319,13 @@ def test_the_computer_s_pid_is_discrete_at_its_loop():
     integral advances by exactly T e_k each loop of T = 5 ms, and its command is computed and
     held once a loop: the continuous integrator is the computer's discrete sum (a forward
     rectangle), to round-off."""
-    handles = build_scale_experiment(CALIBRATED.crane(), params.scale_model_resonant_motion(),
-                                     params.SCALE_CONTROL, CALIBRATED.sensors(),
-                                     CALIBRATED.servo())
+    handles = build_scale_experiment(
+        CALIBRATED.crane(),
+        params.scale_model_resonant_motion(),
+        params.SCALE_CONTROL,
+        CALIBRATED.sensors(),
+        CALIBRATED.servo(),
+    )
     sim = Simulator(handles.diagram, handles.initial_context())
     ApplySimulatorConfig(EXPERIMENT_CONFIG, sim)
     sim.Initialize()

@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from cranedrake.calibration import experiment as em
 from cranedrake import params
+from cranedrake.calibration import experiment as em
 from cranedrake.lanes.experiment import run_experiment_lanes
 
 
@@ -62,8 +62,9 @@ def test_one_case_on_the_diagram_is_the_lane_s():
     """``outcome`` (the experiment diagram itself) and the case's first seed on the
     interpreted lane give the same numbers (the lanes are the diagram bit for bit)."""
     case = em.Case(em.CALIBRATED)
-    lane = run_experiment_lanes(case.lanes(1), params.scale_model_resonant_motion(), 2.0,
-                                compiled=False).outcome(0)
+    lane = run_experiment_lanes(
+        case.lanes(1), params.scale_model_resonant_motion(), 2.0, compiled=False
+    ).outcome(0)
     diagram = em.outcome(em.CALIBRATED, 2.0)
     for key, value in diagram.items():
         if value is None:

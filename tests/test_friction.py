@@ -10,8 +10,13 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, Integr
 
 from cranedrake import params
 from cranedrake.builders.parts import simulator_config
-from cranedrake.systems import (BoomHoldingTorque, StickSlipFriction, boom_cargo_accelerations,
-                                holding_torque, holding_torque_now)
+from cranedrake.systems import (
+    BoomHoldingTorque,
+    StickSlipFriction,
+    boom_cargo_accelerations,
+    holding_torque,
+    holding_torque_now,
+)
 
 G = 9.81
 
@@ -80,15 +85,19 @@ def test_the_boom_s_holding_torque_is_the_plant_s_and_stops_it():
     p = crane.numbers
     rng = np.random.default_rng(1)
     for _ in range(10):
-        q, v = (0.5 + rng.uniform(-0.2, 0.2), rng.uniform(-0.3, 0.3)), tuple(rng.uniform(-0.2,
-                                                                                       0.2, 2))
+        q, v = (
+            (0.5 + rng.uniform(-0.2, 0.2), rng.uniform(-0.3, 0.3)),
+            tuple(rng.uniform(-0.2, 0.2, 2)),
+        )
         roll, heave, sway = (tuple(rng.uniform(-1, 1, 3) * s) for s in (0.02, 0.3, 0.2))
         tau = holding_torque_now(q, v, roll, heave, sway, p)
         assert boom_cargo_accelerations(q, v, roll, heave, tau, p, sway)[0] == pytest.approx(
-            0.0, abs=1e-9)
+            0.0, abs=1e-9
+        )
     still = (0.0, 0.0, 0.0)
     assert holding_torque_now((0.5, 0.1), (0.0, 0.0), still, still, still, p) == pytest.approx(
-        holding_torque(0.5, 0.1, crane), rel=1e-12)
+        holding_torque(0.5, 0.1, crane), rel=1e-12
+    )
     system = BoomHoldingTorque(crane)
     assert system.ToAutoDiffXd().num_input_ports() == 5
     assert StickSlipFriction(2.0, 1.0).ToAutoDiffXd().num_output_ports() == 1

@@ -6,8 +6,8 @@ import pytest
 
 from cranedrake import params, stability
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.stability.linearization import convergence, observed_order
 from cranedrake.metrics import log_decrement
+from cranedrake.stability.linearization import convergence, observed_order
 
 CRANE = params.scale_model()
 W0, MU, T = CRANE.cargo.natural_frequency, CRANE.cargo.damping, CRANE.cargo.period
@@ -28,8 +28,10 @@ def test_faster_boom_servo_approaches_the_ideal_boom():
     """The PID boom moves the rightmost root; a faster servo moves it less."""
     k, tau, n = 0.5, 0.55, 100
     ideal = convergence(CRANE, k, tau, (n,))[0].root
-    shifts = [abs(convergence(params.scale_model(pole), k, tau, (n,), BoomDrive.PID)[0].root
-                  - ideal) for pole in (5.0, 20.0)]
+    shifts = [
+        abs(convergence(params.scale_model(pole), k, tau, (n,), BoomDrive.PID)[0].root - ideal)
+        for pole in (5.0, 20.0)
+    ]
     assert shifts[1] < shifts[0]
     assert shifts[0] < 0.2 * abs(ideal.real)
 

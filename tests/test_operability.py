@@ -10,14 +10,15 @@ import numpy as np
 import pytest
 import yaml
 
-from cranedrake import cli, operability as op, params, seas
-from cranedrake.operability import releases as recovery_module
+from cranedrake import cli, params, seas
+from cranedrake import operability as op
 from cranedrake.lanes import planar as batch
 from cranedrake.lanes.crane3d import Lane3d
+from cranedrake.operability import releases as recovery_module
+from cranedrake.operability.file import StudyFileError, load_study, parse_study
 from cranedrake.operability.report import headline, steepness_limit_hs, write_outputs
 from cranedrake.seas import linear, sea_tables
 from cranedrake.seas.ship_motion import crane_plane_matrix, to_crane_plane
-from cranedrake.operability.file import StudyFileError, load_study, parse_study
 
 # -- sea-state tables --------------------------------------------------------------------------
 
@@ -102,12 +103,16 @@ def test_crane_plane_at_any_slew():
 
 def _harmonic_lane(feedback, omega_ratio=0.9, roll_deg=0.05, sway_m=0.02):
     crane = params.tacs1()
-    crane = params.design_crane(crane.boom, params.Cargo(crane.cargo.cable_length, 0.01,
-                                                         crane.cargo.mass))
+    crane = params.design_crane(
+        crane.boom, params.Cargo(crane.cargo.cable_length, 0.01, crane.cargo.mass)
+    )
     f = omega_ratio * crane.cargo.natural_frequency_hz
-    motion = seas.from_harmonics(params.ShipMotion(
-        roll=params.Harmonic(math.radians(roll_deg), f, 0.3),
-        sway=params.Harmonic(sway_m, f, 1.1)))
+    motion = seas.from_harmonics(
+        params.ShipMotion(
+            roll=params.Harmonic(math.radians(roll_deg), f, 0.3),
+            sway=params.Harmonic(sway_m, f, 1.1),
+        )
+    )
     return crane, motion
 
 
@@ -120,8 +125,9 @@ def test_linear_swing_history_is_the_small_sea_limit_of_the_batch_engine(control
     fb = params.DelayedFeedback(0.1, 2.5, h) if controlled else None
     crane, motion = _harmonic_lane(fb)
     horizon = 400.0
-    res = batch.run_batch([batch.Lane(crane, motion, fb)], horizon, sample_period=h,
-                          history_every=1)
+    res = batch.run_batch(
+        [batch.Lane(crane, motion, fb)], horizon, sample_period=h, history_every=1
+    )
     keep = res.t >= (200.0 if controlled else 0.0)
     lin = linear.linear_swing_history(motion, crane, res.t[keep], fb)
     nl = res.theta[0][keep]
@@ -148,10 +154,12 @@ def test_boom_rate_transfer_matches_the_batch_engine():
 
 def test_a_realisation_scales_with_hs_exactly():
     table = seas.tacs1_proxy()
-    unit = seas.ship_motion.crane_motion(seas.SeaState(hs=1.0, tp=9.0, seed=4), table,
-                                         params.TACS_CRANE2_POSITION)
-    big = seas.ship_motion.crane_motion(seas.SeaState(hs=2.5, tp=9.0, seed=4), table,
-                                        params.TACS_CRANE2_POSITION)
+    unit = seas.ship_motion.crane_motion(
+        seas.SeaState(hs=1.0, tp=9.0, seed=4), table, params.TACS_CRANE2_POSITION
+    )
+    big = seas.ship_motion.crane_motion(
+        seas.SeaState(hs=2.5, tp=9.0, seed=4), table, params.TACS_CRANE2_POSITION
+    )
     assert np.array_equal(unit.omega, big.omega)
     assert np.allclose(big.c, 2.5 * unit.c, rtol=1e-12, atol=0)
 
@@ -196,8 +204,9 @@ def small_study():
 
 @pytest.fixture(scope="module")
 def small_result(small_study, tmp_path_factory):
-    return op.run_operability(small_study, tmp_path_factory.mktemp("small") / "chunks",
-                              chunk_size=5)
+    return op.run_operability(
+        small_study, tmp_path_factory.mktemp("small") / "chunks", chunk_size=5
+    )
 
 
 def test_criteria_name_what_governs(small_study):
@@ -219,7 +228,8 @@ def test_criteria_name_what_governs(small_study):
     assert ev.limiting_hs[1, 1, 0, 0] == 0.5 and ev.limiting_hs[1, 0, 0, 0] == 1.0
     assert ev.at_top[1, 0, 0, 0]
     assert ev.mpm[0, 0, 0, 0] == pytest.approx(
-        0.5 * math.radians(3.0) * math.sqrt(2 * math.log(120.0 / st.crane.cargo.period)))
+        0.5 * math.radians(3.0) * math.sqrt(2 * math.log(120.0 / st.crane.cargo.period))
+    )
 
 
 def test_the_designed_gains_meet_the_margin_and_beat_the_search(small_study, small_result):
@@ -240,14 +250,28 @@ def test_small_study_end_to_end(small_study, small_result, tmp_path):
     # The linear companion on the same realisations at the smallest Hs: within 10 %.
     assert np.max(r.linear_vs_nonlinear()) < 0.10
     keys = headline(r)
-    for key in ("pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg",
-                "limiting_hs_tp10_uncontrolled_m", "limiting_hs_tp10_designed_m",
-                "linear_vs_nonlinear_rel_diff", "study_wall_s", "runs"):
+    for key in (
+        "pct_uncontrolled_5deg",
+        "pct_thesis_gains_5deg",
+        "pct_designed_5deg",
+        "limiting_hs_tp10_uncontrolled_m",
+        "limiting_hs_tp10_designed_m",
+        "linear_vs_nonlinear_rel_diff",
+        "study_wall_s",
+        "runs",
+    ):
         assert key in keys
     assert keys["runs"] == 24
     files = write_outputs(r, tmp_path)
-    assert {"operability.html", "cells.csv", "limiting_hs.csv", "operability.csv",
-            "gain_schedule.csv", "recovery.csv", "summary.json"} <= set(files)
+    assert {
+        "operability.html",
+        "cells.csv",
+        "limiting_hs.csv",
+        "operability.csv",
+        "gain_schedule.csv",
+        "recovery.csv",
+        "summary.json",
+    } <= set(files)
     assert json.loads((tmp_path / "summary.json").read_text())["operability"]["runs"] == 24
     cells = (tmp_path / "cells.csv").read_text().splitlines()
     assert len(cells) == 1 + 3 * 1 * 2 * 2
@@ -259,15 +283,16 @@ def test_recovery_from_a_release(small_study):
     near = op.near_boundary(crane, fb)
     assert near.gain == fb.gain and near.delay > fb.delay
     nominal = recovery_module._decay(crane, fb.gain, fb.delay, 0.05)
-    assert 0.05 * nominal < recovery_module._decay(crane, near.gain, near.delay, 0.05) < 0.2 * nominal
+    assert (
+        0.05 * nominal < recovery_module._decay(crane, near.gain, near.delay, 0.05) < 0.2 * nominal
+    )
     rec = op.recovery(crane, [("thesis", fb)], angles=np.array([0.1, 0.3]))
     assert rec[0].largest_return == 0.3 and "every release" in rec[0].failure
 
 
 def test_the_cli_runs_a_study_and_resumes_it(tmp_path, capsys):
     study = tmp_path / "tiny.yaml"
-    study.write_text(SMALL.replace("name: small", "name: tiny").replace(
-        "seeds: 2", "seeds: 1"))
+    study.write_text(SMALL.replace("name: small", "name: tiny").replace("seeds: 2", "seeds: 1"))
     assert cli.main(["operability", str(study), "--out", str(tmp_path / "out")]) == 0
     assert (tmp_path / "out" / "tiny" / "operability.html").exists()
     assert "12 runs of 320 s" in capsys.readouterr().out
@@ -292,22 +317,25 @@ def _parse(**changes):
     return parse_study(data, "")
 
 
-@pytest.mark.parametrize("key, value, message", [
-    ("grid.headings_deg", [], "grid.headings_deg: must be a non-empty list"),
-    ("grid.headings_deg", [135, 90], "strictly increasing"),
-    ("grid.tp_s", {"from_s": 10, "to_s": 9}, "to_s .* must be >= from_s"),
-    ("grid.tp_s", {"from_s": 40, "to_s": 41}, "peak period in \\[1, 30\\]"),
-    ("grid.hs_max_m", 0.1, "grid.hs_max_m.*>= the step"),
-    ("criteria.significant_swing_deg", None, "significant_swing_deg: missing"),
-    ("criteria.significant_swing", [5], "unknown key"),
-    ("criteria.significant_swing_deg", ["5 deg"], "expected a list of numbers"),
-    ("criteria.significant_swing_deg", [5, 2], "increasing"),
-    ("controllers", [], "at least one"),
-    ("duration_s", 100.01, "duration_s.*whole number of sample periods"),
-    ("seeds", 0, "seeds.*>= 1"),
-    ("sea_states", "thesis_table_1_1", "gives no occurrences"),
-    ("sea_states", "nowhere.csv", "sea_states: expected"),
-])
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        ("grid.headings_deg", [], "grid.headings_deg: must be a non-empty list"),
+        ("grid.headings_deg", [135, 90], "strictly increasing"),
+        ("grid.tp_s", {"from_s": 10, "to_s": 9}, "to_s .* must be >= from_s"),
+        ("grid.tp_s", {"from_s": 40, "to_s": 41}, "peak period in \\[1, 30\\]"),
+        ("grid.hs_max_m", 0.1, "grid.hs_max_m.*>= the step"),
+        ("criteria.significant_swing_deg", None, "significant_swing_deg: missing"),
+        ("criteria.significant_swing", [5], "unknown key"),
+        ("criteria.significant_swing_deg", ["5 deg"], "expected a list of numbers"),
+        ("criteria.significant_swing_deg", [5, 2], "increasing"),
+        ("controllers", [], "at least one"),
+        ("duration_s", 100.01, "duration_s.*whole number of sample periods"),
+        ("seeds", 0, "seeds.*>= 1"),
+        ("sea_states", "thesis_table_1_1", "gives no occurrences"),
+        ("sea_states", "nowhere.csv", "sea_states: expected"),
+    ],
+)
 def test_bad_study_files_name_the_key(key, value, message):
     with pytest.raises(StudyFileError, match=message):
         _parse(**{key: value})
@@ -317,11 +345,11 @@ def test_bad_controllers_and_tables(tmp_path, small_study):
     with pytest.raises(StudyFileError, match="needs gain and delay_s"):
         _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1}])
     with pytest.raises(StudyFileError, match="delay tau must be a whole number"):
-        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1,
-                             "delay_s": 2.52}])
+        _parse(
+            controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1, "delay_s": 2.52}]
+        )
     with pytest.raises(StudyFileError, match="gain k must be in \\(-1, 1\\)"):
-        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 1.0,
-                             "delay_s": 2.5}])
+        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 1.0, "delay_s": 2.5}])
     bad = tmp_path / "table.csv"
     bad.write_text("hs_m,tp_s,probability_pct\n1,9,50\n")
     study = tmp_path / "s.yaml"
@@ -340,8 +368,9 @@ def test_bad_controllers_and_tables(tmp_path, small_study):
     # A heading outside a table that does not go round.
     half = seas.RaoTable("half", rao.omega, rao.heading[:19], rao.rao[:, :, :19])
     with pytest.raises(ValueError, match="grid.headings must be within the RAO table half"):
-        replace(small_study, rao=half, grid=replace(small_study.grid,
-                                                    headings=(math.radians(270),)))
+        replace(
+            small_study, rao=half, grid=replace(small_study.grid, headings=(math.radians(270),))
+        )
 
 
 # -- the crane in three dimensions -------------------------------------------------------------
@@ -349,7 +378,8 @@ def test_bad_controllers_and_tables(tmp_path, small_study):
 SMALL_3D = SMALL.replace("name: small", "name: small3d\nmodel: 3d\nslew_deg: 70").replace(
     "  - {name: designed, type: designed}",
     "  - {name: both, type: delayed_feedback, gain: 0.2, delay_s: 2.5, slew_gain: 0.2,"
-    " slew_delay_s: 2.5}\n  - {name: designed, type: designed}")
+    " slew_delay_s: 2.5}\n  - {name: designed, type: designed}",
+)
 
 
 def test_a_3d_study_runs_the_slewing_crane(tmp_path):
@@ -376,7 +406,17 @@ def test_a_3d_study_runs_the_slewing_crane(tmp_path):
 
 def test_slew_gains_need_the_3d_crane():
     with pytest.raises(StudyFileError, match="slew_gain and slew_delay_s are for the crane"):
-        _parse(controllers=[{"name": "x", "type": "delayed_feedback", "gain": 0.1,
-                             "delay_s": 2.5, "slew_gain": 0.1, "slew_delay_s": 2.5}])
+        _parse(
+            controllers=[
+                {
+                    "name": "x",
+                    "type": "delayed_feedback",
+                    "gain": 0.1,
+                    "delay_s": 2.5,
+                    "slew_gain": 0.1,
+                    "slew_delay_s": 2.5,
+                }
+            ]
+        )
     with pytest.raises(StudyFileError, match="crane3d: only with model: 3d"):
         _parse(crane3d={"house_inertia_kg_m2": 1e6})

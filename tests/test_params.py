@@ -42,8 +42,9 @@ def test_resonant_motions():
     assert m.heave.amplitude == pytest.approx(0.3048)
     assert m.heave.frequency_hz == pytest.approx(2 * m.roll.frequency_hz)
     assert m.roll.frequency_hz == pytest.approx(crane.cargo.natural_frequency_hz)
-    assert params.tacs1_resonant_motion(crane, 0.15).roll.frequency_hz == \
-        pytest.approx(1.15 * crane.cargo.natural_frequency_hz)
+    assert params.tacs1_resonant_motion(crane, 0.15).roll.frequency_hz == pytest.approx(
+        1.15 * crane.cargo.natural_frequency_hz
+    )
     s = params.scale_model_resonant_motion()
     assert (s.roll.frequency_hz, s.heave.frequency_hz) == (0.5, 1.0)
     assert s.heave.amplitude == pytest.approx(0.5 * 0.0254)
@@ -56,16 +57,19 @@ def test_controls_of_the_thesis():
     assert params.SCALE_CONTROL.delay_steps == 110
 
 
-@pytest.mark.parametrize("kwargs, name", [
-    (dict(length=0.0), "boom length"),
-    (dict(length=-1.0), "boom length"),
-    (dict(luff_angle=0.0), "luff_angle"),
-    (dict(luff_angle=math.pi / 2), "luff_angle"),
-    (dict(mass=0.0), "boom mass"),
-    (dict(inertia=-1.0), "boom inertia"),
-    (dict(pivot_distance=0.0), "pivot_distance"),
-    (dict(length=float("nan")), "boom length"),
-])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(length=0.0), "boom length"),
+        (dict(length=-1.0), "boom length"),
+        (dict(luff_angle=0.0), "luff_angle"),
+        (dict(luff_angle=math.pi / 2), "luff_angle"),
+        (dict(mass=0.0), "boom mass"),
+        (dict(inertia=-1.0), "boom inertia"),
+        (dict(pivot_distance=0.0), "pivot_distance"),
+        (dict(length=float("nan")), "boom length"),
+    ],
+)
 def test_boom_validation_names_the_parameter(kwargs, name):
     base = dict(pivot_distance=10.0, pivot_angle=1.0, length=30.0, luff_angle=0.5, mass=1e4)
     base.update(kwargs)

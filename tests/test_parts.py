@@ -5,10 +5,21 @@ import pytest
 from pydrake.systems.framework import DiagramBuilder
 
 from cranedrake import params
-from cranedrake.builders import (CABLE, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
-                                 AddCableDelay, AddLoggers, AddShipMotion, BoomDrive,
-                                 build_crane_diagram, fill_delay_line, run_simulation,
-                                 simulator_config, start_boom_on_reference)
+from cranedrake.builders import (
+    CABLE,
+    AddBoomCargoPlant,
+    AddBoomPid,
+    AddBoomReference,
+    AddCableDelay,
+    AddLoggers,
+    AddShipMotion,
+    BoomDrive,
+    build_crane_diagram,
+    fill_delay_line,
+    run_simulation,
+    simulator_config,
+    start_boom_on_reference,
+)
 from cranedrake.files.record import RunRecord
 
 
@@ -35,9 +46,17 @@ def test_a_user_wired_crane_matches_the_builder_bit_for_bit():
     assert diagram.GetSubsystemByName("cable_delay") is delay
 
 
-@pytest.mark.parametrize("scheme, accuracy, tolerance", [
-    ("runge_kutta2", None, 5e-6), ("runge_kutta2", 1e-6, 5e-6), ("explicit_euler", None, 2e-3),
-    ("runge_kutta3", 1e-7, 1e-6), ("runge_kutta5", 1e-7, 1e-6), ("radau3", 1e-6, 1e-5)])
+@pytest.mark.parametrize(
+    "scheme, accuracy, tolerance",
+    [
+        ("runge_kutta2", None, 5e-6),
+        ("runge_kutta2", 1e-6, 5e-6),
+        ("explicit_euler", None, 2e-3),
+        ("runge_kutta3", 1e-7, 1e-6),
+        ("runge_kutta5", 1e-7, 1e-6),
+        ("radau3", 1e-6, 1e-5),
+    ],
+)
 def test_every_integration_scheme_runs_the_crane(scheme, accuracy, tolerance):
     """Fixed-step schemes (RK2, Euler) run with or without an accuracy (Drake ignores it for
     a scheme without error estimation), the error-controlled ones at theirs. Against RK3 at
@@ -46,6 +65,7 @@ def test_every_integration_scheme_runs_the_crane(scheme, accuracy, tolerance):
     crane, law = params.tacs1(), params.TACS_CONTROL
     handles = build_crane_diagram(crane, params.tacs1_resonant_motion(crane), law, BoomDrive.PID)
     run = handles.simulate(20.0, theta0=0.01, config=simulator_config(scheme, 0.01, accuracy))
-    reference = handles.simulate(20.0, theta0=0.01,
-                                 config=simulator_config("runge_kutta3", 0.01, None))
+    reference = handles.simulate(
+        20.0, theta0=0.01, config=simulator_config("runge_kutta3", 0.01, None)
+    )
     assert np.max(np.abs(run.theta - reference.theta)) < tolerance

@@ -3,16 +3,17 @@
 import numpy as np
 
 from cranedrake import params
-from cranedrake.physics.carpal_wrist import home_leg_angle
 from cranedrake.builders import build_platform_diagram
 from cranedrake.figures.fig4_9 import MOTION
+from cranedrake.physics.carpal_wrist import home_leg_angle
 
 
 def test_still_sea_keeps_the_legs_home():
     handles = build_platform_diagram(params.ShipMotion())
     logs = handles.simulate(0.5)
-    np.testing.assert_allclose(logs["actual_legs"], home_leg_angle(params.PLATFORM_WRIST),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        logs["actual_legs"], home_leg_angle(params.PLATFORM_WRIST), atol=1e-12
+    )
 
 
 def test_tracks_the_fig_4_9_motion():

@@ -55,6 +55,10 @@ def test_wiring_system_passes_ports_to_platform_pose_and_autodiff():
     np.testing.assert_allclose(pose.deck_normal_output.Eval(ctx), d3)
     np.testing.assert_allclose(pose.parasitic_output.Eval(ctx), par)
     assert pose.ToAutoDiffXd() is not None
-    lin = Linearize(pose, ctx, input_port_index=pose.heave_input.get_index(),
-                    output_port_index=pose.plunge_output.get_index())
+    lin = Linearize(
+        pose,
+        ctx,
+        input_port_index=pose.heave_input.get_index(),
+        output_port_index=pose.plunge_output.get_index(),
+    )
     assert lin.D()[0, 0] == pytest.approx(1.0 / (1.0 + R[2, 2]), rel=1e-12)

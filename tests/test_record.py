@@ -10,11 +10,18 @@ from cranedrake.files.record import Channel, RunRecord
 
 def _record():
     t = np.linspace(0.0, 1.0, 11)
-    return RunRecord(t=t, signals={"theta": np.sin(t), "beta": 0.5 + 0.1 * t,
-                                   "beta_dot": np.full_like(t, 0.1),
-                                   "legs": np.vstack([t, 2 * t, 3 * t])},
-                     units={"theta": "rad", "beta": "rad", "beta_dot": "rad/s", "legs": "rad"},
-                     horizon=1.0, steps=7)
+    return RunRecord(
+        t=t,
+        signals={
+            "theta": np.sin(t),
+            "beta": 0.5 + 0.1 * t,
+            "beta_dot": np.full_like(t, 0.1),
+            "legs": np.vstack([t, 2 * t, 3 * t]),
+        },
+        units={"theta": "rad", "beta": "rad", "beta_dot": "rad/s", "legs": "rad"},
+        horizon=1.0,
+        steps=7,
+    )
 
 
 def test_signals_by_attribute_and_name_and_columns_with_units():
@@ -22,7 +29,7 @@ def test_signals_by_attribute_and_name_and_columns_with_units():
     np.testing.assert_array_equal(run.theta, run["theta"])
     assert "legs" in run and "t" in run and "nope" not in run
     with pytest.raises(AttributeError, match="no signal or attribute 'nope'"):
-        run.nope
+        _ = run.nope
     cols = run.columns()
     assert list(cols) == ["t", "theta", "beta", "beta_dot", "legs_1", "legs_2", "legs_3"]
     assert run.column_units()["legs_3"] == "rad"
@@ -32,7 +39,10 @@ def test_csv_and_npz_round_trip(tmp_path):
     run = _record()
     run.to_csv(tmp_path / "r.csv")
     header, *rows = (tmp_path / "r.csv").read_text().splitlines()
-    assert header == "t [s],theta [rad],beta [rad],beta_dot [rad/s],legs_1 [rad],legs_2 [rad],legs_3 [rad]"
+    assert (
+        header
+        == "t [s],theta [rad],beta [rad],beta_dot [rad/s],legs_1 [rad],legs_2 [rad],legs_3 [rad]"
+    )
     data = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
     np.testing.assert_array_equal(data[:, 1], run.theta)  # repr of floats: exact
     np.testing.assert_array_equal(data[:, 6], run.legs[2])
@@ -64,8 +74,9 @@ def test_inconsistent_records_are_refused():
 
 def test_crane_and_platform_runs_share_the_record_type():
     crane = params.scale_model()
-    run = build_crane_diagram(crane, params.scale_model_resonant_motion(), params.SCALE_CONTROL,
-                              BoomDrive.PID).simulate(1.0)
+    run = build_crane_diagram(
+        crane, params.scale_model_resonant_motion(), params.SCALE_CONTROL, BoomDrive.PID
+    ).simulate(1.0)
     assert isinstance(run, RunRecord)
     assert run.units["theta_ddot"] == "rad/s^2" and run.units["torque"] == "N m"
     assert {"roll_rate", "heave_acceleration", "tip_ay", "sway"} <= set(run.signals)

@@ -12,12 +12,23 @@ from conftest import fixed_boom_cable_angle
 
 from cranedrake import params
 from cranedrake.cli import main
-from cranedrake.metrics import peak, reduction_pct, settling
 from cranedrake.lanes.reference_loop import controlled_crane
+from cranedrake.metrics import peak, reduction_pct, settling
 
 ROOT = Path(__file__).resolve().parents[1]
-SIMULATED = ("fig3_2", "fig4_7", "fig4_9", "fig6_3", "fig6_4", "fig6_5", "fig6_6", "fig6_7",
-             "sensor_study", "seas", "crane3d")
+SIMULATED = (
+    "fig3_2",
+    "fig4_7",
+    "fig4_9",
+    "fig6_3",
+    "fig6_4",
+    "fig6_5",
+    "fig6_6",
+    "fig6_7",
+    "sensor_study",
+    "seas",
+    "crane3d",
+)
 REQUIRED = {
     "fig2_3": ["max_tilt_at_home_plunge_deg_Rb_0.667"],
     "fig3_2": ["max_error_rad"],
@@ -28,29 +39,62 @@ REQUIRED = {
     "fig5_3": ["best_tau_over_T", "max_damping_per_s"],
     "linear_crosscheck": ["order_scale", "pid_shift_real_tacs"],
     "fig6_3": ["peak_resonant_rad", "peak_detuned_rad", "detuned_reduction_pct"],
-    "fig6_5": ["peak_uncontrolled_rad", "peak_controlled_rad", "peak_reduction_pct",
-               "boom_relative_pp_rad"],
+    "fig6_5": [
+        "peak_uncontrolled_rad",
+        "peak_controlled_rad",
+        "peak_reduction_pct",
+        "boom_relative_pp_rad",
+    ],
     "fig6_7": ["settle_periods_tacs", "settle_periods_scale"],
     "fig6_4": ["peak_resonant_rad", "peak_detuned_rad"],
     "fig6_6": ["peak_controlled_rad", "boom_pp_rad"],
     "sensor_study": ["steady_amplitude_ideal_rad", "steady_amplitude_all_rad"],
-    "seas": ["hs_recovered_rel_err", "tacs_proxy_roll_period_s",
-             "sway_rao_consistency_median_rel_err", "linear_vs_nonlinear_rel_diff",
-             "ss4_significant_swing_uncontrolled_deg", "ss4_significant_swing_controlled_deg"],
-    "crane3d": ["planar_reduction_max_diff_rad", "mbp_max_rel_err", "inplane_reduction_pct",
-                "outplane_reduction_pct", "slew_residual_swing_uncontrolled_rad",
-                "slew_residual_swing_controlled_rad", "linear_plane_coupling",
-                "slew_crosscheck_max_root_err_per_s"],
-    "experiment_model": ["peak_controlled_rad", "peak_controlled_sd_rad", "boom_pp_rad",
-                         "boom_pp_steady_rad", "map_cases", "map_reproducing_cases",
-                         "study_faster_tilt_sensor_peak_rad", "study_better_motor_peak_rad",
-                         "study_finer_encoders_peak_rad"],
-    "computed_torque": ["tacs_peak_reduction_pct", "tacs_peak_reduction_pct_pid",
-                        "scale_noisy_peak_rad", "scale_noisy_peak_rad_pid",
-                        "sensor_sweep_better_fraction", "sensor_sweep_better_from_noise_deg"],
-    "operability": ["pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg",
-                    "limiting_hs_tp10_uncontrolled_m", "limiting_hs_tp10_designed_m",
-                    "linear_vs_nonlinear_rel_diff", "study_wall_s"],
+    "seas": [
+        "hs_recovered_rel_err",
+        "tacs_proxy_roll_period_s",
+        "sway_rao_consistency_median_rel_err",
+        "linear_vs_nonlinear_rel_diff",
+        "ss4_significant_swing_uncontrolled_deg",
+        "ss4_significant_swing_controlled_deg",
+    ],
+    "crane3d": [
+        "planar_reduction_max_diff_rad",
+        "mbp_max_rel_err",
+        "inplane_reduction_pct",
+        "outplane_reduction_pct",
+        "slew_residual_swing_uncontrolled_rad",
+        "slew_residual_swing_controlled_rad",
+        "linear_plane_coupling",
+        "slew_crosscheck_max_root_err_per_s",
+    ],
+    "experiment_model": [
+        "peak_controlled_rad",
+        "peak_controlled_sd_rad",
+        "boom_pp_rad",
+        "boom_pp_steady_rad",
+        "map_cases",
+        "map_reproducing_cases",
+        "study_faster_tilt_sensor_peak_rad",
+        "study_better_motor_peak_rad",
+        "study_finer_encoders_peak_rad",
+    ],
+    "computed_torque": [
+        "tacs_peak_reduction_pct",
+        "tacs_peak_reduction_pct_pid",
+        "scale_noisy_peak_rad",
+        "scale_noisy_peak_rad_pid",
+        "sensor_sweep_better_fraction",
+        "sensor_sweep_better_from_noise_deg",
+    ],
+    "operability": [
+        "pct_uncontrolled_5deg",
+        "pct_thesis_gains_5deg",
+        "pct_designed_5deg",
+        "limiting_hs_tp10_uncontrolled_m",
+        "limiting_hs_tp10_designed_m",
+        "linear_vs_nonlinear_rel_diff",
+        "study_wall_s",
+    ],
 }
 
 
@@ -81,7 +125,8 @@ def test_summary_has_every_key_and_horizon(reproduced):
 def test_figures_agree_with_independent_computations(reproduced):
     """The headline numbers against computations that share no wiring with the diagrams:
     SciPy's DOP853 on eq 5.3 written out in the test (Fig 6.3 and the uncontrolled run of Fig
-    6.5), the plain loop of ``cranedrake.lanes.reference_loop`` (no Drake) (the controlled runs of Figs 6.5
+    6.5), the plain loop of ``cranedrake.lanes.reference_loop`` (no Drake) (the controlled runs of
+    Figs 6.5
     and 6.7), and the closed-form step response of eq 4.20 (Fig 4.7). A 1 % error in a model
     breaks each of these tolerances."""
     _, s = reproduced
@@ -91,8 +136,9 @@ def test_figures_agree_with_independent_computations(reproduced):
     detuned = peak(fixed_boom_cable_angle(crane, params.tacs1_resonant_motion(crane, 0.15), t))
     assert s["fig6_3"]["peak_resonant_rad"] == pytest.approx(resonant, rel=1e-4)
     assert s["fig6_3"]["peak_detuned_rad"] == pytest.approx(detuned, rel=1e-4)
-    assert s["fig6_3"]["detuned_reduction_pct"] == pytest.approx(reduction_pct(resonant, detuned),
-                                                                 abs=0.01)
+    assert s["fig6_3"]["detuned_reduction_pct"] == pytest.approx(
+        reduction_pct(resonant, detuned), abs=0.01
+    )
     assert s["fig6_5"]["peak_uncontrolled_rad"] == pytest.approx(resonant, rel=1e-4)
 
     motion = params.tacs1_resonant_motion(crane)
@@ -100,15 +146,18 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert s["fig6_5"]["peak_controlled_rad"] == pytest.approx(peak(theta), rel=1e-4)
     assert s["fig6_5"]["boom_relative_pp_rad"] == pytest.approx(np.ptp(beta), rel=1e-4)
     assert s["fig6_5"]["peak_reduction_pct"] == pytest.approx(
-        reduction_pct(resonant, peak(theta)), abs=0.01)
+        reduction_pct(resonant, peak(theta)), abs=0.01
+    )
 
     scale = params.scale_model()
-    t7, theta7, _ = controlled_crane(scale, params.scale_model_resonant_motion(),
-                                         params.SCALE_CONTROL, 60.0, theta0=0.3)
+    t7, theta7, _ = controlled_crane(
+        scale, params.scale_model_resonant_motion(), params.SCALE_CONTROL, 60.0, theta0=0.3
+    )
     expected = settling(t7, theta7, scale.cargo.period)["settle_periods"]
     # The settling time is read off the sampled envelope: equal within a few samples.
     assert s["fig6_7"]["settle_periods_scale"] == pytest.approx(
-        expected, abs=3 * params.SCALE_CONTROL.sample_period / scale.cargo.period)
+        expected, abs=3 * params.SCALE_CONTROL.sample_period / scale.cargo.period
+    )
 
     # Eq 4.20: K (s + a) / (s^2 + 2 sigma s + wn^2) with K a = wn^2; its unit step response is
     # y = 1 - e^(-sigma t) cos(wd t) + (K - sigma) / wd e^(-sigma t) sin(wd t).
@@ -159,8 +208,10 @@ def test_figures_agree_with_independent_computations(reproduced):
     assert c3["slew_chart_agreement_pct"] > 90
     assert c3["inplane_reduction_pct"] > 90 and c3["outplane_reduction_pct"] > 90
     # The luff law alone leaves the out-of-plane swing large.
-    assert c3["resonant_luff_law_outplane_peak_rad"] > 10 * c3[
-        "resonant_luff_and_slew_laws_outplane_peak_rad"]
+    assert (
+        c3["resonant_luff_law_outplane_peak_rad"]
+        > 10 * c3["resonant_luff_and_slew_laws_outplane_peak_rad"]
+    )
     assert c3["slew_final_swing_controlled_rad"] < 0.5 * c3["slew_final_swing_uncontrolled_rad"]
     assert c3["hoist_peak_swing_after_rad"] < 2 * c3["hoist_peak_swing_before_rad"]
 
@@ -169,8 +220,12 @@ def test_cli_usage_errors_are_one_line(tmp_path, capsys):
     assert main(["reproduce", "--out", str(tmp_path), "--only", "fig9_9"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("cranedrake: error: unknown figure") and err.count("\n") == 1
-    help_text = subprocess.run([sys.executable, "-m", "cranedrake.cli", "reproduce", "--help"],
-                               capture_output=True, text=True, check=True).stdout
+    help_text = subprocess.run(
+        [sys.executable, "-m", "cranedrake.cli", "reproduce", "--help"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert "--out" in help_text
 
 
@@ -195,22 +250,43 @@ def _open_in_chromium(url: str, tmp_path) -> tuple[str, list[str]]:
     """Load a page in headless Chromium; returns (its DOM, its console errors)."""
     chromium = _chromium()
     proc = subprocess.run(
-        [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-         "--no-first-run", "--disable-background-networking", "--disable-component-update",
-         "--disable-sync", f"--user-data-dir={tmp_path}", "--enable-logging=stderr", "--v=0",
-         "--virtual-time-budget=5000", "--dump-dom", url],
-        capture_output=True, text=True, timeout=120)
+        [
+            chromium,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path}",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+            url,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     console = [line for line in proc.stderr.splitlines() if ":CONSOLE" in line]
     benign = ("GL Driver Message", "software WebGL has been deprecated")
-    errors = [line for line in console
-              if any(w in line for w in ("Uncaught", "Error", "Failed", "not defined"))
-              and not any(b in line for b in benign)]
+    errors = [
+        line
+        for line in console
+        if any(w in line for w in ("Uncaught", "Error", "Failed", "not defined"))
+        and not any(b in line for b in benign)
+    ]
     return proc.stdout, errors
 
 
-@pytest.mark.skipif(_chromium() is None,
-                    reason="headless Chromium is not installed (.ci/run installs Debian's "
-                           "chromium when it can); the report and animations are not opened")
+@pytest.mark.skipif(
+    _chromium() is None,
+    reason="headless Chromium is not installed (.ci/run installs Debian's "
+    "chromium when it can); the report and animations are not opened",
+)
 def test_report_and_animations_load_in_headless_chromium(reproduced, tmp_path):
     out, _ = reproduced
     report = out / "report.html"

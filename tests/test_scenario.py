@@ -13,17 +13,31 @@ from cranedrake.files.scenario import ScenarioError, load_scenario, parse_scenar
 from cranedrake.files.simulate import run_scenario
 
 SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
-BASE = {"name": "t", "crane": {"preset": "scale_model"},
-        "sea": {"roll": {"amplitude_deg": 1.0, "frequency_hz": 0.5}},
-        "controller": {"type": "delayed_feedback", "gain": 0.5, "delay_s": 0.55,
-                       "sample_period_s": 0.005}, "horizon_s": 10}
+BASE = {
+    "name": "t",
+    "crane": {"preset": "scale_model"},
+    "sea": {"roll": {"amplitude_deg": 1.0, "frequency_hz": 0.5}},
+    "controller": {
+        "type": "delayed_feedback",
+        "gain": 0.5,
+        "delay_s": 0.55,
+        "sample_period_s": 0.005,
+    },
+    "horizon_s": 10,
+}
 
 
 def test_there_is_an_example_per_thesis_case():
     names = {p.stem for p in SCENARIOS}
-    assert {"tacs_fig6_3_resonant", "tacs_fig6_3_detuned", "tacs_fig6_5_controlled",
-            "tacs_fig6_7_release", "scale_fig6_7_release", "scale_fig6_4_platform",
-            "scale_fig6_6_platform"} <= names
+    assert {
+        "tacs_fig6_3_resonant",
+        "tacs_fig6_3_detuned",
+        "tacs_fig6_5_controlled",
+        "tacs_fig6_7_release",
+        "scale_fig6_7_release",
+        "scale_fig6_4_platform",
+        "scale_fig6_6_platform",
+    } <= names
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
@@ -57,21 +71,30 @@ def _with(**changes):
     return data
 
 
-@pytest.mark.parametrize("changes, message", [
-    ({"horizon_s": KeyError}, r"^horizon_s: missing"),
-    ({"horizon_s": "long"}, r"^horizon_s: expected a number; got 'long'"),
-    ({"horizon_s": -5}, r"^horizon_s = -5.0: horizon must be in \(0, 3600\] s"),
-    ({"colour": "red"}, r"^colour: unknown key; allowed here:"),
-    ({"crane.preset": "liebherr"}, r"^crane.preset: expected one of tacs1 \| scale_model"),
-    ({"crane.cable_length_m": 0}, r"^crane.cable_length_m = 0.0: cable_length must be a length in"),
-    ({"crane.boom_length": 3}, r"^crane.boom_length: unknown key"),
-    ({"controller.gain": 1.2}, r"^controller.gain = 1.2: gain k must be in \(-1, 1\)"),
-    ({"controller.delay_s": 0.553}, r"^controller.delay_s = 0.553: delay tau must be a whole number"),
-    ({"sea.roll.frequency_hz": True}, r"^sea.roll.frequency_hz: expected a number; got True"),
-    ({"sea.roll": [1, 2]}, r"^sea.roll: must be a mapping"),
-    ({"boom": "fixed"}, r"^boom: fixed cannot follow a controller"),
-    ({"sensors": {"friction_Nm": 1}}, r"^sensors: only used with platform: true"),
-])
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"horizon_s": KeyError}, r"^horizon_s: missing"),
+        ({"horizon_s": "long"}, r"^horizon_s: expected a number; got 'long'"),
+        ({"horizon_s": -5}, r"^horizon_s = -5.0: horizon must be in \(0, 3600\] s"),
+        ({"colour": "red"}, r"^colour: unknown key; allowed here:"),
+        ({"crane.preset": "liebherr"}, r"^crane.preset: expected one of tacs1 \| scale_model"),
+        (
+            {"crane.cable_length_m": 0},
+            r"^crane.cable_length_m = 0.0: cable_length must be a length in",
+        ),
+        ({"crane.boom_length": 3}, r"^crane.boom_length: unknown key"),
+        ({"controller.gain": 1.2}, r"^controller.gain = 1.2: gain k must be in \(-1, 1\)"),
+        (
+            {"controller.delay_s": 0.553},
+            r"^controller.delay_s = 0.553: delay tau must be a whole number",
+        ),
+        ({"sea.roll.frequency_hz": True}, r"^sea.roll.frequency_hz: expected a number; got True"),
+        ({"sea.roll": [1, 2]}, r"^sea.roll: must be a mapping"),
+        ({"boom": "fixed"}, r"^boom: fixed cannot follow a controller"),
+        ({"sensors": {"friction_Nm": 1}}, r"^sensors: only used with platform: true"),
+    ],
+)
 def test_malformed_scenarios_name_the_field(changes, message):
     with pytest.raises(ScenarioError, match=message):
         parse_scenario(_with(**changes))
@@ -90,12 +113,27 @@ def test_bad_yaml_and_cli_errors_are_one_line(tmp_path, capsys):
 
 
 def test_stability_command(tmp_path, capsys):
-    assert main(["stability", "--length", "1.015", "--damping", "0.01", "--gain", "0.5",
-                 "--delay", "0.55"]) == 0
+    assert (
+        main(
+            [
+                "stability",
+                "--length",
+                "1.015",
+                "--damping",
+                "0.01",
+                "--gain",
+                "0.5",
+                "--delay",
+                "0.55",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "rightmost root  -0.6086" in out and "best delay" in out
-    assert main(["stability", "--length", "1.015", "--damping", "0.01", "--out",
-                 str(tmp_path)]) == 0
+    assert (
+        main(["stability", "--length", "1.015", "--damping", "0.01", "--out", str(tmp_path)]) == 0
+    )
     assert (tmp_path / "stability_chart.png").exists()
 
 
@@ -113,17 +151,19 @@ def test_3d_scenario_loads_and_runs(tmp_path):
     data["outputs"] = {"csv": False, "npz": False, "figures": True, "animation": True}
     summary = run_scenario(parse_scenario(data, str(path)), tmp_path, echo=lambda *_: None)
     assert "peak_out_of_plane_angle_rad" in summary and "slew_rate_saturated_s" in summary
-    assert sorted(summary["files"]) == ["tacs_3d_oblique_slew.png",
-                                        "tacs_3d_oblique_slew_animation.html",
-                                        "tacs_3d_oblique_slew_summary.json"]
+    assert sorted(summary["files"]) == [
+        "tacs_3d_oblique_slew.png",
+        "tacs_3d_oblique_slew_animation.html",
+        "tacs_3d_oblique_slew_summary.json",
+    ]
     assert (tmp_path / "tacs_3d_oblique_slew_animation.html").stat().st_size > 100_000
     assert summary["peak_reduction_pct"] is not None
-    for change, match in (({"slew_controller": {"gain": 1.5, "delay_s": 2.5}},
-                           "crane3d.slew_controller.gain"),
-                          ({"limits": {"slew_rate_rad_s": -1.0}}, "crane3d.limits.slew_rate_rad_s"),
-                          ({"operator": {"hoist": [{"start_s": 0, "duration_s": 10}]}},
-                           "cable_length_m: missing"),
-                          ({"slew_angle_deg": 270}, "crane3d.slew_angle_deg")):
+    for change, match in (
+        ({"slew_controller": {"gain": 1.5, "delay_s": 2.5}}, "crane3d.slew_controller.gain"),
+        ({"limits": {"slew_rate_rad_s": -1.0}}, "crane3d.limits.slew_rate_rad_s"),
+        ({"operator": {"hoist": [{"start_s": 0, "duration_s": 10}]}}, "cable_length_m: missing"),
+        ({"slew_angle_deg": 270}, "crane3d.slew_angle_deg"),
+    ):
         bad = yaml.safe_load(path.read_text())
         bad["crane3d"].update(change)
         with pytest.raises(ScenarioError, match=match.replace("[", r"\[")):

@@ -12,10 +12,23 @@ from scipy.integrate import quad
 from scipy.signal import welch
 
 from cranedrake import params
-from cranedrake.seas import (AddMeasuredMotion, AddShipMotionComponents, SeaState,
-                             load_motion_csv, at_point, encounter_frequency,
-                             from_csv, from_harmonics, jonswap, pierson_moskowitz, realise, s175,
-                             motion_at_point, spreading, tacs1_proxy)
+from cranedrake.seas import (
+    AddMeasuredMotion,
+    AddShipMotionComponents,
+    SeaState,
+    at_point,
+    encounter_frequency,
+    from_csv,
+    from_harmonics,
+    jonswap,
+    load_motion_csv,
+    motion_at_point,
+    pierson_moskowitz,
+    realise,
+    s175,
+    spreading,
+    tacs1_proxy,
+)
 from cranedrake.seas.rao import DOFS, s175_hydrodynamics
 from cranedrake.systems import ShipMotionSource
 
@@ -24,8 +37,10 @@ SS4 = SeaState(hs=1.88, tp=8.8)  # sea state 4 of the issue: beam seas from port
 
 def _m0(f, hs, tp):
     wp = 2 * np.pi / tp
-    return sum(quad(lambda w: f(w, hs, tp), a, b, limit=200)[0]
-               for a, b in ((0, wp), (wp, 3 * wp), (3 * wp, np.inf)))
+    return sum(
+        quad(lambda w: f(w, hs, tp), a, b, limit=200)[0]
+        for a, b in ((0, wp), (wp, 3 * wp), (3 * wp, np.inf))
+    )
 
 
 def test_spectra_give_exactly_the_asked_significant_height_and_peak():
@@ -34,11 +49,11 @@ def test_spectra_give_exactly_the_asked_significant_height_and_peak():
         assert 4 * math.sqrt(_m0(jonswap, hs, tp)) == pytest.approx(hs, rel=1e-8)
         w = np.linspace(0.2, 3.0, 200001)
         assert w[np.argmax(jonswap(w, hs, tp))] == pytest.approx(2 * np.pi / tp, rel=1e-4)
-        assert w[np.argmax(pierson_moskowitz(w, hs, tp))] == pytest.approx(2 * np.pi / tp,
-                                                                           rel=1e-4)
+        assert w[np.argmax(pierson_moskowitz(w, hs, tp))] == pytest.approx(2 * np.pi / tp, rel=1e-4)
     w = np.linspace(0.1, 3.0, 50)
-    np.testing.assert_allclose(jonswap(w, 2.0, 9.0, gamma=1.0), pierson_moskowitz(w, 2.0, 9.0),
-                               rtol=1e-8)
+    np.testing.assert_allclose(
+        jonswap(w, 2.0, 9.0, gamma=1.0), pierson_moskowitz(w, 2.0, 9.0), rtol=1e-8
+    )
     with pytest.raises(ValueError, match="hs must be"):
         jonswap(w, -1.0, 8.0)
 
@@ -103,10 +118,20 @@ def test_s175_equations_of_motion_pin_the_phase_convention_and_the_beam_side():
         ok = np.abs(table.rao[d, :, j]) > 1e-6
         err = np.abs(solved[d, ok, j] - table.rao[d, ok, j]) / np.abs(table.rao[d, ok, j])
         assert np.median(err) < tol, DOFS[d]
-    flipped = hydro.__class__(hydro.omega, hydro.heading, hydro.mass_matrix, hydro.added_mass,
-                              -hydro.damping, hydro.restoring, hydro.force, hydro.particulars)
+    flipped = hydro.__class__(
+        hydro.omega,
+        hydro.heading,
+        hydro.mass_matrix,
+        hydro.added_mass,
+        -hydro.damping,
+        hydro.restoring,
+        hydro.force,
+        hydro.particulars,
+    )
     sway = DOFS.index("sway")
-    err = np.abs(flipped.solve()[sway, :, j] - table.rao[sway, :, j]) / np.abs(table.rao[sway, :, j])
+    err = np.abs(flipped.solve()[sway, :, j] - table.rao[sway, :, j]) / np.abs(
+        table.rao[sway, :, j]
+    )
     assert np.median(err) > 0.1
     assert table.rao[sway, 0, j] == pytest.approx(-1j, abs=0.02)
     assert table.rao[DOFS.index("heave"), 0, j] == pytest.approx(-1.0, abs=0.01)  # z down
@@ -154,9 +179,11 @@ def test_transfer_to_a_point_and_the_motion_spectrum_there():
 def test_user_csv_round_trip_and_errors(tmp_path):
     table = s175(0.0)
     keep_f, keep_h = table.omega[::6], table.heading[::9]
-    header = ("# frequency_unit: rad/s\n# heading_unit: deg\n# heading_convention: MSS\n"
-              "# angle_unit: rad/m\n# phase_unit: deg\n# phase_convention: +iwt\n"
-              "frequency,heading,dof,amplitude,phase\n")
+    header = (
+        "# frequency_unit: rad/s\n# heading_unit: deg\n# heading_convention: MSS\n"
+        "# angle_unit: rad/m\n# phase_unit: deg\n# phase_convention: +iwt\n"
+        "frequency,heading,dof,amplitude,phase\n"
+    )
     rows = []
     for i, w in enumerate(table.omega):
         if w not in keep_f:
@@ -166,14 +193,19 @@ def test_user_csv_round_trip_and_errors(tmp_path):
                 continue
             for d, name in enumerate(DOFS):
                 r = table.rao[d, i, j]
-                rows.append(f"{float(w)!r},{math.degrees(b)!r},{name},{float(abs(r))!r},"
-                            f"{math.degrees(np.angle(r))!r}\n")
+                rows.append(
+                    f"{float(w)!r},{math.degrees(b)!r},{name},{float(abs(r))!r},"
+                    f"{math.degrees(np.angle(r))!r}\n"
+                )
     path = tmp_path / "ship.csv"
     path.write_text(header + "".join(rows))
     user = from_csv(path)
     np.testing.assert_allclose(user.omega, keep_f)
-    np.testing.assert_allclose(user.at(keep_f, np.full(keep_f.shape, keep_h[1])),
-                               table.at(keep_f, np.full(keep_f.shape, keep_h[1])), atol=1e-12)
+    np.testing.assert_allclose(
+        user.at(keep_f, np.full(keep_f.shape, keep_h[1])),
+        table.at(keep_f, np.full(keep_f.shape, keep_h[1])),
+        atol=1e-12,
+    )
     bad = tmp_path / "bad.csv"
     bad.write_text(header.replace("# phase_unit: deg\n", "") + "".join(rows))
     with pytest.raises(ValueError, match="'# phase_unit:' missing"):
@@ -203,9 +235,16 @@ def test_primitive_source_equals_the_sinusoidal_source_and_the_sum():
     source = builder.AddSystem(ShipMotionSource(thesis))
     irregular = motion_at_point(realise(SS4), tacs1_proxy(), (18.1, 8.3, -18.6))
     waves = AddShipMotionComponents(builder, irregular, "irregular")
-    logs = [LogVectorOutput(p, builder, 0.25) for p in
-            (ports.roll_output, ports.heave_output, source.roll_output, source.heave_output,
-             waves.heave_output)]
+    logs = [
+        LogVectorOutput(p, builder, 0.25)
+        for p in (
+            ports.roll_output,
+            ports.heave_output,
+            source.roll_output,
+            source.heave_output,
+            waves.heave_output,
+        )
+    ]
     diagram = builder.Build()
     simulator = Simulator(diagram)
     simulator.AdvanceTo(60.0)
@@ -221,8 +260,10 @@ def test_measured_motion_plays_back_smoothly_with_derivatives(tmp_path):
     t = np.arange(0.0, 60.0, 0.1)
     roll = 2.0 * np.sin(0.6 * t)  # deg, ship axes: starboard down
     path = tmp_path / "m.csv"
-    path.write_text("# axes: ship\nt [s],roll [deg],heave [cm]\n" + "".join(
-        f"{a:.3f},{b:.9f},{c:.9f}\n" for a, b, c in zip(t, roll, 50 * np.cos(0.3 * t))))
+    path.write_text(
+        "# axes: ship\nt [s],roll [deg],heave [cm]\n"
+        + "".join(f"{a:.3f},{b:.9f},{c:.9f}\n" for a, b, c in zip(t, roll, 50 * np.cos(0.3 * t)))
+    )
     motion = load_motion_csv(path)
     builder = DiagramBuilder()
     ports = AddMeasuredMotion(builder, motion)
@@ -242,15 +283,21 @@ def test_measured_motion_plays_back_smoothly_with_derivatives(tmp_path):
     np.testing.assert_allclose(heave[0, inside], -0.5 * np.cos(0.3 * tt[inside]), atol=1e-6)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("t [s],roll [deg]\n0,0\n1,0\n", "axes: ship' or '# axes: crane' missing"),
-    ("# axes: ship\nt [s],roll\n0,0\n", "column 2 'roll' needs a unit"),
-    ("# axes: ship\nt [s],roll [m]\n0,0\n", "unit 'm' for roll"),
-    ("# axes: ship\nt [s],wobble [m]\n0,0\n", "unknown column 'wobble'"),
-    ("# axes: ship\nt [s],roll [deg]\n0,0\n1,0\n0.5,0\n2,0\n3,0\n", "line 5: time 0.5 s does not"),
-    ("# axes: ship\nt [s],roll [deg]\n0,0\n1,nan\n2,0\n3,0\n", "line 4: NaN"),
-    ("# axes: ship\nt [s],roll [deg]\n0,0\n1,0\n2,0\n30,0\n31,0\n", "line 6: a gap of 28 s"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("t [s],roll [deg]\n0,0\n1,0\n", "axes: ship' or '# axes: crane' missing"),
+        ("# axes: ship\nt [s],roll\n0,0\n", "column 2 'roll' needs a unit"),
+        ("# axes: ship\nt [s],roll [m]\n0,0\n", "unit 'm' for roll"),
+        ("# axes: ship\nt [s],wobble [m]\n0,0\n", "unknown column 'wobble'"),
+        (
+            "# axes: ship\nt [s],roll [deg]\n0,0\n1,0\n0.5,0\n2,0\n3,0\n",
+            "line 5: time 0.5 s does not",
+        ),
+        ("# axes: ship\nt [s],roll [deg]\n0,0\n1,nan\n2,0\n3,0\n", "line 4: NaN"),
+        ("# axes: ship\nt [s],roll [deg]\n0,0\n1,0\n2,0\n30,0\n31,0\n", "line 6: a gap of 28 s"),
+    ],
+)
 def test_measured_motion_errors_name_the_line(tmp_path, text, message):
     path = tmp_path / "bad.csv"
     path.write_text(text)
@@ -261,19 +308,28 @@ def test_measured_motion_errors_name_the_line(tmp_path, text, message):
 def test_sea_state_scenarios_load_and_refuse_mixtures(tmp_path):
     from cranedrake.files.scenario import ScenarioError, parse_scenario
 
-    base = {"name": "s", "crane": {"preset": "tacs1"}, "horizon_s": 30,
-            "sea": {"hs_m": 1.88, "tp_s": 8.8, "heading_deg": 90, "seed": 2}}
+    base = {
+        "name": "s",
+        "crane": {"preset": "tacs1"},
+        "horizon_s": 30,
+        "sea": {"hs_m": 1.88, "tp_s": 8.8, "heading_deg": 90, "seed": 2},
+    }
     scenario = parse_scenario(base)
     assert scenario.motion.c.shape == (6, SS4.components)
-    assert parse_scenario(dict(base, ship={"rao": "s175", "speed_m_s": 5.0})).motion.c.shape[1] \
+    assert (
+        parse_scenario(dict(base, ship={"rao": "s175", "speed_m_s": 5.0})).motion.c.shape[1]
         == SS4.components
-    for sea, message in (({"hs_m": 1.0}, "sea.tp_s: missing"),
-                         ({"hs_m": 1.0, "tp_s": 8.0, "resonant": {}}, "give one of resonant"),
-                         ({"hs_m": 40.0, "tp_s": 8.0}, r"sea.hs_m = 40.0: hs must be"),
-                         ({"hs_m": 1.0, "tp_s": 8.0, "components": 2.5},
-                          "sea.components: expected a whole number"),
-                         ({"hs_m": 1.0, "tp_s": 8.0, "spectrum": "bretschneider"},
-                          "sea.spectrum: expected one of jonswap")):
+    )
+    for sea, message in (
+        ({"hs_m": 1.0}, "sea.tp_s: missing"),
+        ({"hs_m": 1.0, "tp_s": 8.0, "resonant": {}}, "give one of resonant"),
+        ({"hs_m": 40.0, "tp_s": 8.0}, r"sea.hs_m = 40.0: hs must be"),
+        ({"hs_m": 1.0, "tp_s": 8.0, "components": 2.5}, "sea.components: expected a whole number"),
+        (
+            {"hs_m": 1.0, "tp_s": 8.0, "spectrum": "bretschneider"},
+            "sea.spectrum: expected one of jonswap",
+        ),
+    ):
         with pytest.raises(ScenarioError, match=message):
             parse_scenario(dict(base, sea=sea))
     with pytest.raises(ScenarioError, match="ship: only used with a sea state"):

@@ -7,15 +7,19 @@ from pydrake.autodiffutils import AutoDiffXd
 from cranedrake import params
 from cranedrake.systems import ShipMotionSource, ShipMotionSource_
 
-MOTION = params.ShipMotion(roll=params.Harmonic(0.02, 0.1, 0.3),
-                           pitch=params.Harmonic(0.01, 0.2, -1.0),
-                           heave=params.Harmonic(0.3, 0.19, 1.2))
+MOTION = params.ShipMotion(
+    roll=params.Harmonic(0.02, 0.1, 0.3),
+    pitch=params.Harmonic(0.01, 0.2, -1.0),
+    heave=params.Harmonic(0.3, 0.19, 1.2),
+)
 
 
 def _eval(source, t):
     ctx = source.CreateDefaultContext()
     ctx.SetTime(t)
-    return {name: getattr(source, f"{name}_output").Eval(ctx) for name in ("roll", "pitch", "heave")}
+    return {
+        name: getattr(source, f"{name}_output").Eval(ctx) for name in ("roll", "pitch", "heave")
+    }
 
 
 @pytest.mark.parametrize("t", [0.0, 1.7, 12.3])
@@ -25,9 +29,15 @@ def test_outputs_are_the_harmonics_and_their_derivatives(t):
         h = getattr(MOTION, name)
         w = 2 * np.pi * h.frequency_hz
         arg = w * t + h.phase
-        np.testing.assert_allclose(out[name], [h.amplitude * np.sin(arg),
-                                               h.amplitude * w * np.cos(arg),
-                                               -h.amplitude * w * w * np.sin(arg)], rtol=1e-14)
+        np.testing.assert_allclose(
+            out[name],
+            [
+                h.amplitude * np.sin(arg),
+                h.amplitude * w * np.cos(arg),
+                -h.amplitude * w * w * np.sin(arg),
+            ],
+            rtol=1e-14,
+        )
 
 
 def test_rates_are_derivatives_of_values():
@@ -35,8 +45,9 @@ def test_rates_are_derivatives_of_values():
     t, dt = 3.1, 1e-6
     lo, mid, hi = _eval(source, t - dt), _eval(source, t), _eval(source, t + dt)
     for name in ("roll", "pitch", "heave"):
-        np.testing.assert_allclose((hi[name][:2] - lo[name][:2]) / (2 * dt), mid[name][1:],
-                                   rtol=1e-6, atol=1e-12)
+        np.testing.assert_allclose(
+            (hi[name][:2] - lo[name][:2]) / (2 * dt), mid[name][1:], rtol=1e-6, atol=1e-12
+        )
 
 
 def test_autodiff_gives_time_derivative():

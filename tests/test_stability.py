@@ -13,8 +13,9 @@ def _grid_newton_roots(k, tau, omega0, mu):
     """An independent root finder: Newton from a dense grid of starting points."""
     re = np.linspace(-8 / tau, 3.0, 40)
     im = np.linspace(0, 50 / tau, 300)
-    roots, ok = stability.newton_polish((re[:, None] + 1j * im[None, :]).ravel(), k, tau,
-                                        omega0, mu)
+    roots, ok = stability.newton_polish(
+        (re[:, None] + 1j * im[None, :]).ravel(), k, tau, omega0, mu
+    )
     return roots[ok & (roots.imag > -1e-9)]
 
 
@@ -53,8 +54,9 @@ def test_small_gain_damping_is_first_order_in_k(tau_over_T):
     assert errors[1] / errors[0] == pytest.approx(4.0, rel=0.05)
 
 
-@pytest.mark.parametrize("k, tau_over_T", [(0.05, 0.25), (0.5, 0.27), (0.9, 0.3), (-0.6, 0.7),
-                                           (0.3, 1.4), (0.8, 0.05)])
+@pytest.mark.parametrize(
+    "k, tau_over_T", [(0.05, 0.25), (0.5, 0.27), (0.9, 0.3), (-0.6, 0.7), (0.3, 1.4), (0.8, 0.05)]
+)
 def test_roots_satisfy_the_characteristic_equation_and_the_rightmost_is_found(k, tau_over_T):
     tau = tau_over_T * T
     roots = stability.characteristic_roots(k, tau, W0, MU)
@@ -62,8 +64,9 @@ def test_roots_satisfy_the_characteristic_equation_and_the_rightmost_is_found(k,
     assert np.all(stability.characteristic_residual(roots, k, tau, W0, MU) < 1e-10)
     assert np.all(np.diff(roots.real) <= 0)
     grid = _grid_newton_roots(k, tau, W0, MU)
-    assert stability.rightmost_root(k, tau, W0, MU).real == pytest.approx(grid.real.max(),
-                                                                          abs=1e-10)
+    assert stability.rightmost_root(k, tau, W0, MU).real == pytest.approx(
+        grid.real.max(), abs=1e-10
+    )
 
 
 def test_rightmost_root_can_leave_the_primary_branch():
@@ -88,14 +91,14 @@ def test_damping_map_matches_pointwise_roots_and_the_thesis_structure():
     dmap = stability.damping_map(k, tau, W0, MU)
     for i, kk in enumerate(k):
         for j, tt in enumerate(tau):
-            assert dmap.root[i, j] == pytest.approx(stability.rightmost_root(kk, tt, W0, MU),
-                                                    abs=1e-9)
+            assert dmap.root[i, j] == pytest.approx(
+                stability.rightmost_root(kk, tt, W0, MU), abs=1e-9
+            )
     assert dmap.damping.shape == (5, 7)
     # Small k: stable lobe around T/4, unstable beyond T/2.
     assert dmap.damping[1, 1] > 0 and dmap.damping[1, 5] < 0
     # The damping ratio is -Re/|s|.
-    assert dmap.damping_ratio[1, 1] == pytest.approx(
-        -dmap.root[1, 1].real / abs(dmap.root[1, 1]))
+    assert dmap.damping_ratio[1, 1] == pytest.approx(-dmap.root[1, 1].real / abs(dmap.root[1, 1]))
 
 
 def test_best_delay_maximizes_damping():
@@ -145,4 +148,5 @@ def test_continuation_map_equals_the_spectral_map(preset):
     for i, kk in enumerate(k_random):
         for j in range(0, tau_random.size, 6):
             assert fast.root[i, j] == pytest.approx(
-                stability.rightmost_root(kk, tau_random[j], w0, mu), rel=1e-10)
+                stability.rightmost_root(kk, tau_random[j], w0, mu), rel=1e-10
+            )

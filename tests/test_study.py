@@ -9,12 +9,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_batch import _random_lanes
 
 from cranedrake import params
 from cranedrake.lanes import planar as batch
 from cranedrake.lanes import study
 from cranedrake.lanes.crane3d import STATISTICS, Lane3d, run_batch3d
-from test_batch import _random_lanes
 
 HORIZON = 120.0
 
@@ -37,20 +37,29 @@ def _same(a: batch.BatchResult, b: batch.BatchResult) -> bool:
 def test_in_process_study_equals_one_batch_and_its_chunks_are_files(tmp_path, lanes, serial):
     source = study.LaneList(lanes)
     seen = []
-    run = study.run_study(source, tmp_path, HORIZON, chunk_size=5,
-                          progress=lambda done, total, new: seen.append((done, total, new)))
+    run = study.run_study(
+        source,
+        tmp_path,
+        HORIZON,
+        chunk_size=5,
+        progress=lambda done, total, new: seen.append((done, total, new)),
+    )
     assert _same(run.result, serial)
     assert sorted(run.computed) == [0, 1, 2] and run.resumed == []
     assert sorted(p.name for p in tmp_path.glob("chunk-*.npz")) == [
-        "chunk-00000.npz", "chunk-00001.npz", "chunk-00002.npz"]
+        "chunk-00000.npz",
+        "chunk-00001.npz",
+        "chunk-00002.npz",
+    ]
     assert seen[0] == (0, 12, 0) and seen[-1] == (12, 12, 2)
     assert not list(tmp_path.glob(".*.tmp"))  # no temporary file left
 
 
 @pytest.mark.skipif(not study.HAVE_DASK, reason="dask[distributed] is not installed")
 def test_two_worker_local_cluster_is_bit_identical_to_the_serial_run(tmp_path, lanes, serial):
-    run = study.run_study(study.LaneList(lanes), tmp_path, HORIZON, chunk_size=3,
-                          scheduler="local", workers=2)
+    run = study.run_study(
+        study.LaneList(lanes), tmp_path, HORIZON, chunk_size=3, scheduler="local", workers=2
+    )
     assert sorted(run.computed) == [0, 1, 2, 3]
     assert _same(run.result, serial)
 
@@ -73,8 +82,9 @@ class KillsItsWorker(study.LaneList):
 def test_a_worker_killed_mid_study_is_survived(tmp_path, lanes, serial):
     marker = tmp_path / "killed"
     source = KillsItsWorker(tuple(lanes), marker=str(marker))
-    run = study.run_study(source, tmp_path / "study", HORIZON, chunk_size=3,
-                          scheduler="local", workers=2)
+    run = study.run_study(
+        source, tmp_path / "study", HORIZON, chunk_size=3, scheduler="local", workers=2
+    )
     assert marker.exists() and int(marker.read_text()) != os.getpid()  # a worker died
     assert sorted(run.computed) == [0, 1, 2, 3]  # every chunk, each written once
     assert _same(run.result, serial)
@@ -88,8 +98,7 @@ def test_an_interrupted_study_resumes_where_it_stopped(tmp_path, lanes, serial):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        study.run_study(source, tmp_path, HORIZON, chunk_size=2,
-                        progress=stop_after_two_chunks)
+        study.run_study(source, tmp_path, HORIZON, chunk_size=2, progress=stop_after_two_chunks)
     first = sorted(p.name for p in tmp_path.glob("chunk-*.npz"))
     assert first == ["chunk-00000.npz", "chunk-00001.npz"]
     stamps = {name: (tmp_path / name).stat().st_mtime_ns for name in first}
@@ -126,10 +135,18 @@ def test_bad_study_arguments_name_the_parameter(tmp_path, lanes):
 
 def test_a_study_of_3d_lanes_equals_its_batch(tmp_path):
     crane = params.tacs1_3d(slew_angle=0.3)
-    law = params.SwingFeedback(params.DelayedFeedback(0.1, 2.5, 0.05),
-                               params.DelayedFeedback(0.05, 2.5, 0.05))
-    lanes = [Lane3d(crane, params.tacs1_resonant_motion(crane.crane), law if i % 2 else None,
-                    theta0=0.01 * i) for i in range(4)]
+    law = params.SwingFeedback(
+        params.DelayedFeedback(0.1, 2.5, 0.05), params.DelayedFeedback(0.05, 2.5, 0.05)
+    )
+    lanes = [
+        Lane3d(
+            crane,
+            params.tacs1_resonant_motion(crane.crane),
+            law if i % 2 else None,
+            theta0=0.01 * i,
+        )
+        for i in range(4)
+    ]
     run = study.run_study(study.LaneList(lanes), tmp_path, 30.0, chunk_size=3)
     assert run.result.stats.shape == (4, len(STATISTICS))
     assert _same(run.result, run_batch3d(lanes, 30.0, components=4))

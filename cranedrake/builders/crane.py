@@ -29,14 +29,31 @@ import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
-from cranedrake.params import Crane, DelayedFeedback
+from cranedrake.builders.parts import (
+    BOOM_MOTION,
+    BOOM_STATE,
+    CABLE,
+    TIP,
+    TORQUE,
+    AddBoomCargoPlant,
+    AddBoomPid,
+    AddBoomReference,
+    AddBoomTipKinematics,
+    AddCableDelay,
+    AddComputedTorqueDrive,
+    AddLoggers,
+    AddShipMotion,
+    PlanarStrikeGeometry,
+    StrikeMonitor,
+    fill_delay_line,
+    motion_channel,
+    simulate_crane,
+    simulator_config,
+    start_boom_on_reference,
+)
 from cranedrake.files.record import RunRecord
+from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.systems import CargoPendulum
-from cranedrake.builders.parts import (BOOM_MOTION, BOOM_STATE, CABLE, TIP, TORQUE, AddBoomCargoPlant,
-                    AddBoomTipKinematics, AddComputedTorqueDrive,
-                    AddBoomPid, AddBoomReference, AddCableDelay, AddLoggers, AddShipMotion,
-                    PlanarStrikeGeometry, StrikeMonitor, fill_delay_line, motion_channel, simulate_crane,
-                    simulator_config, start_boom_on_reference)
 
 
 class BoomDrive(enum.Enum):
@@ -86,25 +103,47 @@ class CraneDiagram:
         if self.delay is not None:
             fill_delay_line(context, self.delay, self.feedback, theta0)
         if self.drive is BoomDrive.PID:
-            start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
-                                    self.crane, self.crane.pid.ki, theta0, theta_dot0)
+            start_boom_on_reference(
+                context,
+                self.plant,
+                self.boom_reference,
+                self.pid,
+                self.crane,
+                self.crane.pid.ki,
+                theta0,
+                theta_dot0,
+            )
         elif self.drive is BoomDrive.COMPUTED_TORQUE:  # no integrator to preload
-            start_boom_on_reference(context, self.plant, self.boom_reference, None,
-                                    self.crane, 0.0, theta0, theta_dot0)
+            start_boom_on_reference(
+                context, self.plant, self.boom_reference, None, self.crane, 0.0, theta0, theta_dot0
+            )
         else:
-            self.plant.set_cable_state(self.plant.GetMyMutableContextFromRoot(context), theta0,
-                                       theta_dot0)
+            self.plant.set_cable_state(
+                self.plant.GetMyMutableContextFromRoot(context), theta0, theta_dot0
+            )
         return context
 
     def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor:
         """The monitor that ends a run when the cargo strikes the boom (``StrikeMonitor``)."""
-        geometry = PlanarStrikeGeometry(self.crane, self.ship, self.plant, self.boom_angle,
-                                        self.tip_port, self.plant.cargo_position_output)
+        geometry = PlanarStrikeGeometry(
+            self.crane,
+            self.ship,
+            self.plant,
+            self.boom_angle,
+            self.tip_port,
+            self.plant.cargo_position_output,
+        )
         return StrikeMonitor(self.crane, geometry, self.plant, clearance)
 
-    def simulate(self, horizon: float, theta0: float = 0.0, theta_dot0: float = 0.0,
-                 config: SimulatorConfig | None = None, progress=None,
-                 clearance: float = 0.0) -> RunRecord:
+    def simulate(
+        self,
+        horizon: float,
+        theta0: float = 0.0,
+        theta_dot0: float = 0.0,
+        config: SimulatorConfig | None = None,
+        progress=None,
+        clearance: float = 0.0,
+    ) -> RunRecord:
         """Simulate from ``initial_context(theta0, theta_dot0)`` for ``horizon`` seconds under
         Drake's ``config`` (default: ``default_config()``); ``progress(t, horizon)``, if
         given, is called as the run advances.
@@ -114,14 +153,27 @@ class CraneDiagram:
         ``strike_time`` says when. ``events["min_boom_clearance_m"]`` is the smallest distance
         from the cargo's centre to the boom's centre line over the run's samples."""
         config = self.default_config() if config is None else config
-        return simulate_crane(self.diagram, self.initial_context(theta0, theta_dot0), horizon,
-                              config, self.loggers, self.strike_monitor(clearance),
-                              self.finest_period, progress)
+        return simulate_crane(
+            self.diagram,
+            self.initial_context(theta0, theta_dot0),
+            horizon,
+            config,
+            self.loggers,
+            self.strike_monitor(clearance),
+            self.finest_period,
+            progress,
+        )
 
 
-def build_crane_diagram(crane: Crane, motion, feedback: DelayedFeedback | None = None,
-                        drive: BoomDrive = BoomDrive.PID, log_period: float | None = None,
-                        x0: float | None = None, close_loop: bool = True) -> CraneDiagram:
+def build_crane_diagram(
+    crane: Crane,
+    motion,
+    feedback: DelayedFeedback | None = None,
+    drive: BoomDrive = BoomDrive.PID,
+    log_period: float | None = None,
+    x0: float | None = None,
+    close_loop: bool = True,
+) -> CraneDiagram:
     """Wire ship motion, boom, cargo and (optionally) the delayed-feedback controller.
 
     ``motion``: anything ``AddShipMotion`` takes (the thesis's sinusoids, a realised sea, a
@@ -140,11 +192,12 @@ def build_crane_diagram(crane: Crane, motion, feedback: DelayedFeedback | None =
     if not close_loop and feedback is None:
         raise ValueError("close_loop=False needs a feedback law: it opens the loop at the delay")
     if feedback is not None and drive is BoomDrive.FIXED:
-        raise ValueError("drive must be BoomDrive.IDEAL or BoomDrive.PID when a feedback law is "
-                         "given; BoomDrive.FIXED is the uncontrolled crane")
+        raise ValueError(
+            "drive must be BoomDrive.IDEAL or BoomDrive.PID when a feedback law is "
+            "given; BoomDrive.FIXED is the uncontrolled crane"
+        )
     if log_period is None:
-        log_period = (feedback.sample_period if feedback is not None
-                      else crane.cargo.period / 200.0)
+        log_period = feedback.sample_period if feedback is not None else crane.cargo.period / 200.0
 
     builder = DiagramBuilder()
     ship = AddShipMotion(builder, motion)
@@ -179,16 +232,29 @@ def build_crane_diagram(crane: Crane, motion, feedback: DelayedFeedback | None =
         builder.ExportOutput(plant.cable_output, "cable")
 
     channels["cable"] = (plant.cable_output, CABLE)
-    channels.update(roll=(ship.roll_output, motion_channel("roll", "rad")),
-                    heave=(ship.heave_output, motion_channel("heave", "m")),
-                    sway=(ship.sway_output, motion_channel("sway", "m")),
-                    tip=(tip_port, TIP))
+    channels.update(
+        roll=(ship.roll_output, motion_channel("roll", "rad")),
+        heave=(ship.heave_output, motion_channel("heave", "m")),
+        sway=(ship.sway_output, motion_channel("sway", "m")),
+        tip=(tip_port, TIP),
+    )
     loggers = AddLoggers(builder, channels, log_period)
     diagram = builder.Build()
     diagram.set_name("crane")
-    return CraneDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
-                        drive=drive, ship=ship, plant=plant, law=law, delay=delay, pid=pid,
-                        boom_reference=reference, boom_angle=channels["boom"][0],
-                        tip_port=tip_port, loggers=loggers,
-                        finest_period=min(log_period, feedback.sample_period if feedback
-                                          else np.inf))
+    return CraneDiagram(
+        diagram=diagram,
+        crane=crane,
+        motion=motion,
+        feedback=feedback,
+        drive=drive,
+        ship=ship,
+        plant=plant,
+        law=law,
+        delay=delay,
+        pid=pid,
+        boom_reference=reference,
+        boom_angle=channels["boom"][0],
+        tip_port=tip_port,
+        loggers=loggers,
+        finest_period=min(log_period, feedback.sample_period if feedback else np.inf),
+    )

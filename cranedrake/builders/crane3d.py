@@ -24,33 +24,51 @@ import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
-from pydrake.systems.primitives import (ConstantVectorSource, Demultiplexer, DiscreteTimeDelay,
-                                        Integrator, MatrixGain, Multiplexer, Saturation)
+from pydrake.systems.primitives import (
+    ConstantVectorSource,
+    Demultiplexer,
+    DiscreteTimeDelay,
+    Integrator,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+)
 
-from cranedrake.physics.kinematics import boom_clearance
-from cranedrake.physics.kinematics3d import (pivot_offset, ship_frame, ship_point, strike_geometry)
 from cranedrake.builders.operator import AddOperatorProfile, Move, check_moves
+from cranedrake.builders.parts import (
+    AddLoggers,
+    AddShipMotion,
+    StrikeMonitor,
+    fill_delay_line,
+    motion_channel,
+    run_simulation,
+    simulator_config,
+)
+from cranedrake.files.record import Channel, RunRecord
 from cranedrake.params import Cargo, PidGains
 from cranedrake.params._checks import require
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
-from cranedrake.files.record import Channel, RunRecord
+from cranedrake.physics.kinematics import boom_clearance
+from cranedrake.physics.kinematics3d import pivot_offset, ship_frame, ship_point, strike_geometry
 from cranedrake.systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
 from cranedrake.systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
 from cranedrake.systems.swing_feedback3d import SwingFeedbackLaw3d
-from cranedrake.builders.parts import (AddLoggers, AddShipMotion, fill_delay_line, motion_channel, run_simulation,
-                    simulator_config, StrikeMonitor)
 
 CABLE_IN = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
 CABLE_OUT = Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2"))
 SLEW = Channel(("sigma", "sigma_dot"), ("rad", "rad/s"))
 LUFF = Channel(("beta", "beta_dot"), ("rad", "rad/s"))
-REFERENCES = Channel(("sigma_ref", "sigma_ref_dot", "sigma_ref_ddot", "beta_ref", "beta_ref_dot",
-                      "beta_ref_ddot"), ("rad", "rad/s", "rad/s^2") * 2)
+REFERENCES = Channel(
+    ("sigma_ref", "sigma_ref_dot", "sigma_ref_ddot", "beta_ref", "beta_ref_dot", "beta_ref_ddot"),
+    ("rad", "rad/s", "rad/s^2") * 2,
+)
 TIP3 = Channel(("tip_x", "tip_y", "tip_z", "tip_vx", "tip_vy", "tip_vz"), ("m",) * 3 + ("m/s",) * 3)
 CARGO3 = Channel(("cargo_x", "cargo_y", "cargo_z"), ("m",) * 3)
 HOIST = Channel(("l", "l_dot", "l_ddot"), ("m", "m/s", "m/s^2"))
-DEMANDS = {axis: Channel((f"{axis}_rate_demand", f"{axis}_torque_demand"), ("rad/s", "N m"))
-           for axis in ("slew", "luff")}
+DEMANDS = {
+    axis: Channel((f"{axis}_rate_demand", f"{axis}_torque_demand"), ("rad/s", "N m"))
+    for axis in ("slew", "luff")
+}
 
 
 @dataclass(frozen=True)
@@ -71,27 +89,42 @@ class OperatorCommands:
                 require(isinstance(m, Move), f"operator {name} move", "an operator.Move", m, name)
             check_moves(moves, name)
         for m in self.slew:
-            require(-math.pi < m.target <= math.pi, "operator slew target", "in (-pi, pi] rad",
-                    m.target, "slew")
+            require(
+                -math.pi < m.target <= math.pi,
+                "operator slew target",
+                "in (-pi, pi] rad",
+                m.target,
+                "slew",
+            )
         for m in self.hoist:
-            require(Cargo.MIN_CABLE_LENGTH <= m.target <= Cargo.MAX_CABLE_LENGTH,
-                    "operator hoist target", f"a cable length in [{Cargo.MIN_CABLE_LENGTH:g}, "
-                    f"{Cargo.MAX_CABLE_LENGTH:g}] m", m.target, "hoist")
+            require(
+                Cargo.MIN_CABLE_LENGTH <= m.target <= Cargo.MAX_CABLE_LENGTH,
+                "operator hoist target",
+                f"a cable length in [{Cargo.MIN_CABLE_LENGTH:g}, {Cargo.MAX_CABLE_LENGTH:g}] m",
+                m.target,
+                "hoist",
+            )
 
     def luff_moves(self, boom_length: float) -> tuple:
         """The luff moves as luff angles, beta = acos(radius / L) (level ship)."""
         out = []
         for m in self.luff:
-            require(0 < m.target < boom_length, "operator luff target (radius)",
-                    f"in (0, {boom_length:.6g}) m (the boom's length)", m.target, "luff")
+            require(
+                0 < m.target < boom_length,
+                "operator luff target (radius)",
+                f"in (0, {boom_length:.6g}) m (the boom's length)",
+                m.target,
+                "luff",
+            )
             out.append(Move(m.start, m.duration, math.acos(m.target / boom_length)))
         return tuple(out)
 
     @property
     def end(self) -> float:
         """When the last move ends [s] (0 without moves)."""
-        return max([m.end for axis in (self.slew, self.luff, self.hoist) for m in axis],
-                   default=0.0)
+        return max(
+            [m.end for axis in (self.slew, self.luff, self.hoist) for m in axis], default=0.0
+        )
 
 
 @dataclass
@@ -103,9 +136,17 @@ class DrivePorts:
     demand: object  # output port [rate demand, torque demand] (before the saturations)
 
 
-def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: float,
-             torque_limit: float, rate_gain: float, reference_port, state_port,
-             torque_port) -> DrivePorts:
+def AddDrive(
+    builder: DiagramBuilder,
+    name: str,
+    gains: PidGains,
+    rate_limit: float,
+    torque_limit: float,
+    rate_gain: float,
+    reference_port,
+    state_port,
+    torque_port,
+) -> DrivePorts:
     """A servo: ``reference_port`` [x, x', x''] through a rate limiter (when ``rate_limit`` is
     finite: r' = sat(x' + rate_gain (x - r), +-rate_limit), so that r = x while the limit is
     not reached), a PID on [r, r'] against ``state_port`` [x, x'] into ``torque_port``: Drake's
@@ -113,10 +154,10 @@ def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: fl
     +-``torque_limit`` and anti-windup (``_AddAntiWindupPid``)."""
     if math.isfinite(rate_limit):
         mix = builder.AddNamedSystem(f"{name}_limiter_input", Multiplexer([3, 1]))
-        demand = builder.AddNamedSystem(f"{name}_rate_demand", MatrixGain(
-            np.array([[rate_gain, 1.0, 0.0, -rate_gain]])))
-        clip = builder.AddNamedSystem(f"{name}_rate_limit", Saturation([-rate_limit],
-                                                                        [rate_limit]))
+        demand = builder.AddNamedSystem(
+            f"{name}_rate_demand", MatrixGain(np.array([[rate_gain, 1.0, 0.0, -rate_gain]]))
+        )
+        clip = builder.AddNamedSystem(f"{name}_rate_limit", Saturation([-rate_limit], [rate_limit]))
         limiter = builder.AddNamedSystem(f"{name}_limited_reference", Integrator(1))
         desired = builder.AddNamedSystem(f"{name}_desired_state", Multiplexer([1, 1]))
         builder.Connect(reference_port, mix.get_input_port(0))
@@ -131,19 +172,26 @@ def AddDrive(builder: DiagramBuilder, name: str, gains: PidGains, rate_limit: fl
         limiter = None
         select = builder.AddNamedSystem(f"{name}_desired_state", MatrixGain(np.eye(2, 3)))
         builder.Connect(reference_port, select.get_input_port())
-        rate = builder.AddNamedSystem(f"{name}_rate_demand", MatrixGain(np.array([[0., 1., 0.]])))
+        rate = builder.AddNamedSystem(
+            f"{name}_rate_demand", MatrixGain(np.array([[0.0, 1.0, 0.0]]))
+        )
         builder.Connect(reference_port, rate.get_input_port())
         desired_port, rate_port = select.get_output_port(), rate.get_output_port()
     if not math.isfinite(torque_limit):
-        pid = builder.AddNamedSystem(f"{name}_pid", PidController(
-            kp=np.array([gains.kp]), ki=np.array([gains.ki]), kd=np.array([gains.kd])))
+        pid = builder.AddNamedSystem(
+            f"{name}_pid",
+            PidController(
+                kp=np.array([gains.kp]), ki=np.array([gains.ki]), kd=np.array([gains.kd])
+            ),
+        )
         builder.Connect(desired_port, pid.get_input_port_desired_state())
         builder.Connect(state_port, pid.get_input_port_estimated_state())
         demand_port = pid.get_output_port_control()
         builder.Connect(demand_port, torque_port)
     else:
-        pid, demand_port = _AddAntiWindupPid(builder, name, gains, torque_limit, desired_port,
-                                             state_port, torque_port)
+        pid, demand_port = _AddAntiWindupPid(
+            builder, name, gains, torque_limit, desired_port, state_port, torque_port
+        )
     demands = builder.AddNamedSystem(f"{name}_demands", Multiplexer([1, 1]))
     builder.Connect(rate_port, demands.get_input_port(0))
     builder.Connect(demand_port, demands.get_input_port(1))
@@ -158,8 +206,9 @@ def anti_windup_gain(gains: PidGains) -> float:
     return 1.0 / (gains.ki * math.sqrt(max(gains.kd, 1e-300) / gains.ki))
 
 
-def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port, state_port,
-                      torque_port):
+def _AddAntiWindupPid(
+    builder, name, gains: PidGains, torque_limit, desired_port, state_port, torque_port
+):
     """The PID of Drake's ``PidController`` (u = kp e + ki z + kd e', z' = e), with its torque
     saturated at +-``torque_limit`` and back-calculation anti-windup, z' = e + (u_sat - u) /
     (ki T_t), T_t = sqrt(T_i T_d) = sqrt(kd / ki) (the usual choice; sqrt(3) / p for the
@@ -173,11 +222,14 @@ def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port
     law = builder.AddNamedSystem(f"{name}_pid_law", Multiplexer([4, 1]))
     builder.Connect(both.get_output_port(), law.get_input_port(0))
     builder.Connect(integral.get_output_port(), law.get_input_port(1))
-    u = builder.AddNamedSystem(f"{name}_pid_output", MatrixGain(
-        np.array([[gains.kp, gains.kd, -gains.kp, -gains.kd, gains.ki]])))
+    u = builder.AddNamedSystem(
+        f"{name}_pid_output",
+        MatrixGain(np.array([[gains.kp, gains.kd, -gains.kp, -gains.kd, gains.ki]])),
+    )
     builder.Connect(law.get_output_port(), u.get_input_port())
-    clip = builder.AddNamedSystem(f"{name}_torque_limit", Saturation([-torque_limit],
-                                                                      [torque_limit]))
+    clip = builder.AddNamedSystem(
+        f"{name}_torque_limit", Saturation([-torque_limit], [torque_limit])
+    )
     builder.Connect(u.get_output_port(), clip.get_input_port())
     builder.Connect(clip.get_output_port(), torque_port)
     # z' = e + (u_sat - u) / (ki T_t), from [r, r', x, x', z], u and u_sat.
@@ -186,8 +238,9 @@ def _AddAntiWindupPid(builder, name, gains: PidGains, torque_limit, desired_port
     builder.Connect(law.get_output_port(), feed.get_input_port(0))
     builder.Connect(u.get_output_port(), feed.get_input_port(1))
     builder.Connect(clip.get_output_port(), feed.get_input_port(2))
-    integrand = builder.AddNamedSystem(f"{name}_pid_integrand", MatrixGain(
-        np.array([[1.0, 0.0, -1.0, 0.0, 0.0, -back, back]])))
+    integrand = builder.AddNamedSystem(
+        f"{name}_pid_integrand", MatrixGain(np.array([[1.0, 0.0, -1.0, 0.0, 0.0, -back, back]]))
+    )
     builder.Connect(feed.get_output_port(), integrand.get_input_port())
     builder.Connect(integrand.get_output_port(), integral.get_input_port())
     return integral, u.get_output_port()
@@ -205,22 +258,28 @@ class Crane3dStrikeGeometry:
 
     def __call__(self, root_context, clearance: float = 0.0, at_start: bool = False):
         """(side, distance [m] from the cargo's centre to the boom's centre line)."""
-        motion = [p.Eval(p.get_system().GetMyContextFromRoot(root_context))
-                  for p in self.ship_ports]
-        l = self.hoist_port.Eval(self.hoist_port.get_system().GetMyContextFromRoot(
-            root_context))[0]
-        x = self.plant.GetMyContextFromRoot(root_context).get_continuous_state_vector() \
+        motion = [
+            p.Eval(p.get_system().GetMyContextFromRoot(root_context)) for p in self.ship_ports
+        ]
+        l = self.hoist_port.Eval(self.hoist_port.get_system().GetMyContextFromRoot(root_context))[0]
+        x = (
+            self.plant.GetMyContextFromRoot(root_context)
+            .get_continuous_state_vector()
             .CopyToVector()
+        )
         b = self.crane.crane.boom
-        side, gap = strike_geometry(x[0], x[1], x[2], x[3], motion, l, b.pivot_distance,
-                                    b.pivot_angle, b.length)
+        side, gap = strike_geometry(
+            x[0], x[1], x[2], x[3], motion, l, b.pivot_distance, b.pivot_angle, b.length
+        )
         return float(side), float(gap)
 
     def start_error(self, root_context, clearance: float) -> str:
         side, gap = self(root_context)
-        return (f"the initial cable angles put the cargo on, above or within {clearance:g} "
-                "m of the boom: a hanging cargo needs the cable below the boom "
-                f"(side {side:.3g} > 0, distance {gap:.3g} m)")
+        return (
+            f"the initial cable angles put the cargo on, above or within {clearance:g} "
+            "m of the boom: a hanging cargo needs the cable below the boom "
+            f"(side {side:.3g} > 0, distance {gap:.3g} m)"
+        )
 
 
 def segment_distance(point, a, b):
@@ -261,7 +320,8 @@ class Crane3dDiagram:
         context = self.diagram.CreateDefaultContext()
         if self.diagram.HasInputPort("delayed_swing"):  # the loop opened for linearization
             self.diagram.GetInputPort("delayed_swing").FixValue(
-                context, [theta0, 0.0, 0.0, phi0, 0.0, 0.0])
+                context, [theta0, 0.0, 0.0, phi0, 0.0, 0.0]
+            )
         for plane, delay in self.delays.items():
             law = getattr(self.feedback, plane)
             start = theta0 if plane == "luff" else phi0
@@ -272,19 +332,20 @@ class Crane3dDiagram:
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         # The references depend on the cable's delayed history only, not the plant's state.
         refs = self.references.Eval(self.references.get_system().GetMyContextFromRoot(context))
-        self.plant.set_state(plant_context, (refs[0], refs[3], theta0, phi0),
-                             (refs[1], refs[4], 0.0, 0.0))
+        self.plant.set_state(
+            plant_context, (refs[0], refs[3], theta0, phi0), (refs[1], refs[4], 0.0, 0.0)
+        )
         l0 = self.hoist.Eval(self.hoist.get_system().GetMyContextFromRoot(context))[0]
         holding = holding_torques_3d(self.crane, refs[0], refs[3], l0)
         for axis, index, torque in (("slew", 0, holding[0]), ("luff", 3, holding[1])):
             drive = self.drives[axis]
             if drive.limiter is not None:
-                drive.limiter.GetMyMutableContextFromRoot(context).SetContinuousState(
-                    [refs[index]])
+                drive.limiter.GetMyMutableContextFromRoot(context).SetContinuousState([refs[index]])
             ki = (self.crane.slew.pid if axis == "slew" else self.crane.crane.pid).ki
             if ki > 0:
                 drive.pid.GetMyMutableContextFromRoot(context).SetContinuousState(
-                    [float(torque) / ki])
+                    [float(torque) / ki]
+                )
         return context
 
     def strike_monitor(self, clearance: float = 0.0) -> StrikeMonitor:
@@ -296,9 +357,15 @@ class Crane3dDiagram:
     def ship_ports(self):
         return [getattr(self.ship, f"{n}_output") for n in SHIP_PORTS]
 
-    def simulate(self, horizon: float, theta0: float = 0.0, phi0: float = 0.0,
-                 config: SimulatorConfig | None = None, progress=None,
-                 clearance: float = 0.0) -> RunRecord:
+    def simulate(
+        self,
+        horizon: float,
+        theta0: float = 0.0,
+        phi0: float = 0.0,
+        config: SimulatorConfig | None = None,
+        progress=None,
+        clearance: float = 0.0,
+    ) -> RunRecord:
         """Simulate from ``initial_context(theta0, phi0)``; stops at a strike. The record's
         events give the smallest cargo-to-boom distance and, per drive, the time [s] its rate
         and its torque were at their limits (``saturation_times``)."""
@@ -306,11 +373,22 @@ class Crane3dDiagram:
         context = self.initial_context(theta0, phi0)
         monitor = self.strike_monitor(clearance)
         monitor.check_start(context)
-        simulator = run_simulation(self.diagram, context, horizon, config, progress, monitor,
-                                   finest_period=self.finest_period)
-        run = RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
-                                     steps=simulator.get_integrator().get_num_steps_taken(),
-                                     strike_time=monitor.strike_time)
+        simulator = run_simulation(
+            self.diagram,
+            context,
+            horizon,
+            config,
+            progress,
+            monitor,
+            finest_period=self.finest_period,
+        )
+        run = RunRecord.from_loggers(
+            self.loggers,
+            simulator.get_context(),
+            horizon,
+            steps=simulator.get_integrator().get_num_steps_taken(),
+            strike_time=monitor.strike_time,
+        )
         run.events.update(saturation_times(run, self.crane))
         run.events["min_boom_clearance_m"] = min_boom_clearance_3d(run, self.crane)
         return run
@@ -323,11 +401,12 @@ def saturation_times(run: RunRecord, crane: Crane3d) -> dict:
     lim = crane.limits
     out = {}
     for axis in ("slew", "luff"):
-        for kind, limit in (("rate", getattr(lim, f"{axis}_rate")),
-                            ("torque", getattr(lim, f"{axis}_torque"))):
+        for kind, limit in (
+            ("rate", getattr(lim, f"{axis}_rate")),
+            ("torque", getattr(lim, f"{axis}_torque")),
+        ):
             demand = run[f"{axis}_{kind}_demand"]
-            out[f"{axis}_{kind}_saturated_s"] = float(np.count_nonzero(np.abs(demand) > limit)
-                                                      * dt)
+            out[f"{axis}_{kind}_saturated_s"] = float(np.count_nonzero(np.abs(demand) > limit) * dt)
     return out
 
 
@@ -336,18 +415,30 @@ def min_boom_clearance_3d(run: RunRecord, crane: Crane3d) -> float:
     run's samples (from the logged tip, cargo and ship motion)."""
     b = crane.crane.boom
     motion = {n: (run[n], run[f"{n}_rate"], run[f"{n}_acceleration"]) for n in SHIP_PORTS}
-    ship = ship_frame(motion["roll"], motion["pitch"], motion["yaw"], motion["surge"],
-                     motion["sway"], motion["heave"])
+    ship = ship_frame(
+        motion["roll"],
+        motion["pitch"],
+        motion["yaw"],
+        motion["surge"],
+        motion["sway"],
+        motion["heave"],
+    )
     pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))[0]
-    d = segment_distance((run.cargo_x, run.cargo_y, run.cargo_z), pivot,
-                         (run.tip_x, run.tip_y, run.tip_z))
+    d = segment_distance(
+        (run.cargo_x, run.cargo_y, run.cargo_z), pivot, (run.tip_x, run.tip_y, run.tip_z)
+    )
     return float(np.min(d))
 
 
-def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None = None,
-                          operator: OperatorCommands | None = None,
-                          log_period: float | None = None, close_loop: bool = True,
-                          rate_limiter_gain: float | None = None) -> Crane3dDiagram:
+def build_crane3d_diagram(
+    crane: Crane3d,
+    motion,
+    feedback: SwingFeedback | None = None,
+    operator: OperatorCommands | None = None,
+    log_period: float | None = None,
+    close_loop: bool = True,
+    rate_limiter_gain: float | None = None,
+) -> Crane3dDiagram:
     """Wire ship motion, operator, the 3-D crane and (optionally) the two delayed-feedback
     laws (module docstring).
 
@@ -355,7 +446,8 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
     ``log_period`` defaults to the laws' sample period, or T/200 uncontrolled.
     ``close_loop=False`` (with a law) leaves the delay lines out and exports the law's delayed
     inputs as one port ``delayed_swing`` [theta, theta', theta'', phi_c, phi_c', phi_c''] and
-    the plant's cable signals as ``swing`` (the same), for ``Linearize``. ``rate_limiter_gain`` K [1/s] (default
+    the plant's cable signals as ``swing`` (the same), for ``Linearize``. ``rate_limiter_gain``
+    K [1/s] (default
     5 w0) pulls a rate-limited reference back onto its target after the limit.
     """
     if not isinstance(crane, Crane3d):
@@ -371,8 +463,9 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
     builder = DiagramBuilder()
     ship = AddShipMotion(builder, motion)
     slew_cmd = AddOperatorProfile(builder, "operator_slew", crane.slew_angle, operator.slew)
-    luff_cmd = AddOperatorProfile(builder, "operator_luff", boom.luff_angle,
-                                  operator.luff_moves(boom.length))
+    luff_cmd = AddOperatorProfile(
+        builder, "operator_luff", boom.luff_angle, operator.luff_moves(boom.length)
+    )
     hoist = AddOperatorProfile(builder, "hoist", cargo.cable_length, operator.hoist)
     plant = builder.AddNamedSystem("crane3d_plant", Crane3dPlant(crane))
     for name in SHIP_PORTS:
@@ -392,8 +485,10 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
         builder.Connect(hoist, law.hoist_input)
         builder.Connect(slew_cmd, law.slew_command_input)
         builder.Connect(luff_cmd, law.luff_command_input)
-        planes = (("luff", plant.cable_output, law.delayed_cable_input),
-                  ("slew", plant.cable_out_of_plane_output, law.delayed_out_of_plane_input))
+        planes = (
+            ("luff", plant.cable_output, law.delayed_cable_input),
+            ("slew", plant.cable_out_of_plane_output, law.delayed_out_of_plane_input),
+        )
         if not close_loop:  # one input and one output, [in-plane (3), out-of-plane (3)]
             opened = builder.AddNamedSystem("delayed_swing", Demultiplexer([3, 3]))
             swing = builder.AddNamedSystem("swing", Multiplexer([3, 3]))
@@ -409,16 +504,22 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
                 builder.Connect(zero.get_output_port(), delayed)
             elif feedback.scale_delay_with_period and operator.hoist:
                 lengths = [cargo.cable_length] + [m.target for m in operator.hoist]
-                most = max(scheduled_steps(x, cargo.cable_length, fb.delay_steps, 10**9)
-                           for x in lengths)
-                delays[plane] = builder.AddNamedSystem(f"{plane}_delay", ScheduledDelayLine(
-                    fb.sample_period, fb.delay_steps, cargo.cable_length, most, 3))
+                most = max(
+                    scheduled_steps(x, cargo.cable_length, fb.delay_steps, 10**9) for x in lengths
+                )
+                delays[plane] = builder.AddNamedSystem(
+                    f"{plane}_delay",
+                    ScheduledDelayLine(
+                        fb.sample_period, fb.delay_steps, cargo.cable_length, most, 3
+                    ),
+                )
                 builder.Connect(signal, delays[plane].signal_input)
                 builder.Connect(hoist, delays[plane].hoist_input)
                 builder.Connect(delays[plane].delayed_output, delayed)
             else:
-                delays[plane] = builder.AddNamedSystem(f"{plane}_delay", DiscreteTimeDelay(
-                    fb.sample_period, fb.delay_steps, 3))
+                delays[plane] = builder.AddNamedSystem(
+                    f"{plane}_delay", DiscreteTimeDelay(fb.sample_period, fb.delay_steps, 3)
+                )
                 builder.Connect(signal, delays[plane].get_input_port())
                 builder.Connect(delays[plane].get_output_port(), delayed)
         references = law.references_output
@@ -426,18 +527,40 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
     builder.Connect(references, split.get_input_port())
     lim = crane.limits
     drives = {
-        "slew": AddDrive(builder, "slew", crane.slew.pid, lim.slew_rate, lim.slew_torque, gain,
-                         split.get_output_port(0), plant.slew_state_output,
-                         plant.slew_torque_input),
-        "luff": AddDrive(builder, "luff", crane.crane.pid, lim.luff_rate, lim.luff_torque, gain,
-                         split.get_output_port(1), plant.boom_state_output,
-                         plant.luff_torque_input)}
+        "slew": AddDrive(
+            builder,
+            "slew",
+            crane.slew.pid,
+            lim.slew_rate,
+            lim.slew_torque,
+            gain,
+            split.get_output_port(0),
+            plant.slew_state_output,
+            plant.slew_torque_input,
+        ),
+        "luff": AddDrive(
+            builder,
+            "luff",
+            crane.crane.pid,
+            lim.luff_rate,
+            lim.luff_torque,
+            gain,
+            split.get_output_port(1),
+            plant.boom_state_output,
+            plant.luff_torque_input,
+        ),
+    }
 
-    channels = {"cable": (plant.cable_output, CABLE_IN),
-                "cable_out_of_plane": (plant.cable_out_of_plane_output, CABLE_OUT),
-                "slew": (plant.slew_state_output, SLEW), "luff": (plant.boom_state_output, LUFF),
-                "references": (references, REFERENCES), "hoist": (hoist, HOIST),
-                "tip": (plant.tip_output, TIP3), "cargo": (plant.cargo_position_output, CARGO3)}
+    channels = {
+        "cable": (plant.cable_output, CABLE_IN),
+        "cable_out_of_plane": (plant.cable_out_of_plane_output, CABLE_OUT),
+        "slew": (plant.slew_state_output, SLEW),
+        "luff": (plant.boom_state_output, LUFF),
+        "references": (references, REFERENCES),
+        "hoist": (hoist, HOIST),
+        "tip": (plant.tip_output, TIP3),
+        "cargo": (plant.cargo_position_output, CARGO3),
+    }
     for axis, drive in drives.items():
         channels[f"{axis}_demands"] = (drive.demand, DEMANDS[axis])
     units = {"surge": "m", "sway": "m", "heave": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
@@ -447,7 +570,19 @@ def build_crane3d_diagram(crane: Crane3d, motion, feedback: SwingFeedback | None
     diagram = builder.Build()
     diagram.set_name("crane3d")
     finest = min([log_period] + [getattr(feedback, p).sample_period for p in delays])
-    return Crane3dDiagram(diagram=diagram, crane=crane, motion=motion, feedback=feedback,
-                          operator=operator, ship=ship, plant=plant, law=law, delays=delays,
-                          drives=drives, references=references, hoist=hoist,
-                          finest_period=finest, loggers=loggers)
+    return Crane3dDiagram(
+        diagram=diagram,
+        crane=crane,
+        motion=motion,
+        feedback=feedback,
+        operator=operator,
+        ship=ship,
+        plant=plant,
+        law=law,
+        delays=delays,
+        drives=drives,
+        references=references,
+        hoist=hoist,
+        finest_period=finest,
+        loggers=loggers,
+    )

@@ -11,23 +11,62 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.common import RandomDistribution, RandomGenerator
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
-from pydrake.common import RandomDistribution, RandomGenerator
-from pydrake.systems.primitives import (Adder, ConstantVectorSource, FirstOrderLowPassFilter,
-                                        Gain, MatrixGain, Multiplexer, RandomSource, Saturation,
-                                        ZeroOrderHold)
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    FirstOrderLowPassFilter,
+    Gain,
+    MatrixGain,
+    Multiplexer,
+    RandomSource,
+    Saturation,
+    ZeroOrderHold,
+)
 
-from cranedrake.params import (PLATFORM_DRIVE, PLATFORM_WRIST, SCALE_SERVO, Boom, BoomServo, Crane,
-                      DelayedFeedback, PidGains, Sensors)
-from cranedrake.files.record import Channel, RunRecord
-from cranedrake.systems import (BoomHoldingTorque, BoomMotorFriction, ComputedTorqueDrive, Encoder,
-                       LegStates, PlatformDeckMotion, SampledTiltSensor, StickSlipFriction,
-                       holding_torque)
-from cranedrake.builders.parts import (BOOM_STATE, CABLE, TIP, AddBoomCargoPlant, AddBoomPid, AddBoomReference,
-                    AddCableDelay, AddLoggers, PlanarStrikeGeometry, StrikeMonitor, fill_delay_line, motion_channel,
-                    simulate_crane, simulator_config, start_boom_on_reference)
+from cranedrake.builders.parts import (
+    BOOM_STATE,
+    CABLE,
+    TIP,
+    AddBoomCargoPlant,
+    AddBoomPid,
+    AddBoomReference,
+    AddCableDelay,
+    AddLoggers,
+    PlanarStrikeGeometry,
+    StrikeMonitor,
+    fill_delay_line,
+    motion_channel,
+    simulate_crane,
+    simulator_config,
+    start_boom_on_reference,
+)
 from cranedrake.builders.platform import AddPlatform, Platform
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.params import (
+    PLATFORM_DRIVE,
+    PLATFORM_WRIST,
+    SCALE_SERVO,
+    Boom,
+    BoomServo,
+    Crane,
+    DelayedFeedback,
+    PidGains,
+    Sensors,
+)
+from cranedrake.systems import (
+    BoomHoldingTorque,
+    BoomMotorFriction,
+    ComputedTorqueDrive,
+    Encoder,
+    LegStates,
+    PlatformDeckMotion,
+    SampledTiltSensor,
+    StickSlipFriction,
+    holding_torque,
+)
 
 #: The boom rates taken as stuck by the stick-slip friction [rad/s] (ASSUMPTION: well below
 #: the controlled boom's rates, ~1e-2 rad/s, above the integrator's round-off).
@@ -75,48 +114,71 @@ class ExperimentDiagram:
         if self.delay is not None:
             fill_delay_line(context, self.delay, self.feedback, theta0)
         ki = self.pid_gains.ki if self.pid is not None else 0.0  # computed torque: no integral
-        beta0 = start_boom_on_reference(context, self.plant, self.boom_reference, self.pid,
-                                        self.crane, ki, theta0,
-                                        torque_per_unit=self.servo.torque_per_volt)
+        beta0 = start_boom_on_reference(
+            context,
+            self.plant,
+            self.boom_reference,
+            self.pid,
+            self.crane,
+            ki,
+            theta0,
+            torque_per_unit=self.servo.torque_per_volt,
+        )
         # The held command and the servo's lag start at the torque that holds the boom.
         torque = float(holding_torque(beta0, theta0, self.crane))
         if self.command_hold is not None:
             self.command_hold.GetMyMutableContextFromRoot(context).SetDiscreteState(
-                [torque / self.servo.torque_per_volt])
+                [torque / self.servo.torque_per_volt]
+            )
         if self.servo_lag is not None:
             self.servo_lag.set_initial_output_value(
-                self.servo_lag.GetMyMutableContextFromRoot(context), [torque])
+                self.servo_lag.GetMyMutableContextFromRoot(context), [torque]
+            )
         for encoder, angle in ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0)):
             if encoder is not None:
                 q = encoder.quantize(angle)
                 encoder.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
         return context
 
-    def simulate(self, horizon: float, theta0: float = 0.0,
-                 config: SimulatorConfig = EXPERIMENT_CONFIG, progress=None) -> RunRecord:
+    def simulate(
+        self,
+        horizon: float,
+        theta0: float = 0.0,
+        config: SimulatorConfig = EXPERIMENT_CONFIG,
+        progress=None,
+    ) -> RunRecord:
         """Run under Drake's ``config`` (default ``EXPERIMENT_CONFIG``); stops cleanly, and
         records when (``strike_time``), if the cargo comes within ``clearance`` of the boom or
         crosses its line (``StrikeMonitor``; a start already there is refused).
         ``events["min_boom_clearance_m"]``: the cargo's closest approach to the boom."""
         p = self.plant
-        geometry = PlanarStrikeGeometry(self.crane, self.deck, p, p.boom_state_output,
-                                        p.tip_output, p.cargo_position_output)
+        geometry = PlanarStrikeGeometry(
+            self.crane, self.deck, p, p.boom_state_output, p.tip_output, p.cargo_position_output
+        )
         monitor = StrikeMonitor(self.crane, geometry, p, self.clearance)
-        return simulate_crane(self.diagram, self.initial_context(theta0), horizon, config,
-                              self.loggers, monitor, self.finest_period, progress)
+        return simulate_crane(
+            self.diagram,
+            self.initial_context(theta0),
+            horizon,
+            config,
+            self.loggers,
+            monitor,
+            self.finest_period,
+            progress,
+        )
 
 
 def make_tilt_noise(sensors: Sensors) -> RandomSource:
     """The tilt sensor's noise source: unit Gaussian samples, one a reading (every tilt
     sample, or every loop for an unsampled sensor), seeded through the diagram's
     ``SetRandomContext`` (``ExperimentDiagram.initial_context``)."""
-    period = (1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate
-              else sensors.control_period)
+    period = 1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate else sensors.control_period
     return RandomSource(RandomDistribution.kGaussian, 1, period)
 
 
-def AddPlatformDeck(builder: DiagramBuilder, motion, boom: Boom,
-                    platform_period: float = 1e-3) -> tuple:
+def AddPlatformDeck(
+    builder: DiagramBuilder, motion, boom: Boom, platform_period: float = 1e-3
+) -> tuple:
     """The ship-motion platform (``AddPlatform``: the thesis's wrist and drive, the simulated
     CG on the wrist's axis in the initial midplane) playing ``motion``, and the deck motion a
     crane with ``boom`` sees on it (``PlatformDeckMotion``, from the forward kinematics of
@@ -139,15 +201,14 @@ def AddTiltSensor(builder, sensors: Sensors, roll):
     port [alpha, alpha', alpha'']."""
     roll_seen = roll
     if sensors.tilt_lag is not None:
-        lag = builder.AddNamedSystem("tilt_lag",
-                                     FirstOrderLowPassFilter(sensors.tilt_lag, 3))
+        lag = builder.AddNamedSystem("tilt_lag", FirstOrderLowPassFilter(sensors.tilt_lag, 3))
         builder.Connect(roll_seen, lag.get_input_port())
         roll_seen = lag.get_output_port()
     if sensors.tilt_noise is not None:
         noise = builder.AddNamedSystem("tilt_noise", make_tilt_noise(sensors))
-        scaled = builder.AddNamedSystem("tilt_noise_level",
-                                        MatrixGain(np.array([[sensors.tilt_noise], [0.0],
-                                                             [0.0]])))
+        scaled = builder.AddNamedSystem(
+            "tilt_noise_level", MatrixGain(np.array([[sensors.tilt_noise], [0.0], [0.0]]))
+        )
         noisy = builder.AddNamedSystem("tilt_with_noise", Adder(2, 3))
         builder.Connect(noise.get_output_port(), scaled.get_input_port())
         builder.Connect(roll_seen, noisy.get_input_port(0))
@@ -155,8 +216,7 @@ def AddTiltSensor(builder, sensors: Sensors, roll):
         roll_seen = noisy.get_output_port()
     if sensors.tilt_sample_rate is None:
         return roll_seen
-    tilt = builder.AddNamedSystem("tilt_sensor",
-                                  SampledTiltSensor(1.0 / sensors.tilt_sample_rate))
+    tilt = builder.AddNamedSystem("tilt_sensor", SampledTiltSensor(1.0 / sensors.tilt_sample_rate))
     builder.Connect(roll_seen, tilt.roll_input)
     return tilt.measured_roll_output
 
@@ -183,8 +243,9 @@ def AddExperimentEncoders(builder, sensors: Sensors, plant, deck, roll_meas) -> 
         return ExperimentEncoders(pad.get_output_port(), plant.cable_output)
     pick_beta = builder.AddNamedSystem("beta", MatrixGain(np.array([[1.0, 0.0]])))
     builder.Connect(plant.boom_state_output, pick_beta.get_input_port())
-    boom_enc = builder.AddNamedSystem("boom_encoder", Encoder(sensors.encoder_resolution,
-                                                              sensors.control_period))
+    boom_enc = builder.AddNamedSystem(
+        "boom_encoder", Encoder(sensors.encoder_resolution, sensors.control_period)
+    )
     builder.Connect(pick_beta.get_output_port(), boom_enc.angle_input)
     boom_meas = boom_enc.measured_output
     # The tip encoder: theta relative to the boom, theta - alpha - beta.
@@ -196,8 +257,9 @@ def AddExperimentEncoders(builder, sensors: Sensors, plant, deck, roll_meas) -> 
     rel[0, 0], rel[0, 3], rel[0, 6] = 1.0, -1.0, -1.0
     relative = builder.AddNamedSystem("cable_relative_to_boom", MatrixGain(rel))
     builder.Connect(mux.get_output_port(), relative.get_input_port())
-    tip_enc = builder.AddNamedSystem("cable_encoder", Encoder(sensors.encoder_resolution,
-                                                              sensors.control_period))
+    tip_enc = builder.AddNamedSystem(
+        "cable_encoder", Encoder(sensors.encoder_resolution, sensors.control_period)
+    )
     builder.Connect(relative.get_output_port(), tip_enc.angle_input)
     rebuild = builder.AddNamedSystem("cable_rebuilt", Adder(3, 3))
     builder.Connect(tip_enc.measured_output, rebuild.get_input_port(0))
@@ -206,20 +268,29 @@ def AddExperimentEncoders(builder, sensors: Sensors, plant, deck, roll_meas) -> 
     return ExperimentEncoders(boom_meas, rebuild.get_output_port(), boom_enc, tip_enc)
 
 
-def AddComputedTorqueCommand(builder, crane: Crane, servo: BoomServo, sensors: Sensors,
-                             reference, boom_measured, cable_measured, roll_meas, plant):
+def AddComputedTorqueCommand(
+    builder,
+    crane: Crane,
+    servo: BoomServo,
+    sensors: Sensors,
+    reference,
+    boom_measured,
+    cable_measured,
+    roll_meas,
+    plant,
+):
     """Eq 5.15 (``ComputedTorqueDrive``) on what the experiment's computer measures (no heave
     or sway sensor: zeros), in volts. Returns (the drive, its command port [V])."""
     ct = builder.AddNamedSystem("computed_torque_drive", ComputedTorqueDrive(crane))
     if sensors.encoder_resolution is None:  # exact: the state (no loop through theta'')
         cable2_port = plant.cable_state_output
     else:
-        cable2 = builder.AddNamedSystem("measured_cable_angle_and_rate",
-                                        MatrixGain(np.eye(2, 3)))
+        cable2 = builder.AddNamedSystem("measured_cable_angle_and_rate", MatrixGain(np.eye(2, 3)))
         builder.Connect(cable_measured, cable2.get_input_port())
         cable2_port = cable2.get_output_port()
-    unmeasured = builder.AddNamedSystem("unmeasured_heave_and_sway",
-                                        ConstantVectorSource(np.zeros(3)))
+    unmeasured = builder.AddNamedSystem(
+        "unmeasured_heave_and_sway", ConstantVectorSource(np.zeros(3))
+    )
     builder.Connect(reference, ct.reference_input)
     builder.Connect(boom_measured, ct.boom_state_input)
     builder.Connect(cable2_port, ct.cable_state_input)
@@ -244,8 +315,7 @@ def AddBoomServo(builder, sensors: Sensors, servo: BoomServo, command):
     builder.Connect(command, motor.get_input_port())
     torque_port = motor.get_output_port()
     if servo.time_constant is not None:
-        lag = builder.AddNamedSystem("servo_lag", FirstOrderLowPassFilter(
-            servo.time_constant, 1))
+        lag = builder.AddNamedSystem("servo_lag", FirstOrderLowPassFilter(servo.time_constant, 1))
         builder.Connect(torque_port, lag.get_input_port())
         torque_port = lag.get_output_port()
     if servo.pull_only or servo.max_torque is not None:
@@ -256,8 +326,9 @@ def AddBoomServo(builder, sensors: Sensors, servo: BoomServo, command):
     return torque_port, hold, lag
 
 
-def AddBoomMotorFriction(builder, crane: Crane, sensors: Sensors, servo: BoomServo, plant, deck,
-                         drive_torque) -> None:
+def AddBoomMotorFriction(
+    builder, crane: Crane, sensors: Sensors, servo: BoomServo, plant, deck, drive_torque
+) -> None:
     """The boom motor's friction between the servo's torque ``drive_torque`` and the plant's
     luff torque: smoothed Coulomb (``BoomMotorFriction``), or stick-slip with
     ``sensors.breakaway`` (``StickSlipFriction`` against the holding torque from the plant's own
@@ -265,16 +336,20 @@ def AddBoomMotorFriction(builder, crane: Crane, sensors: Sensors, servo: BoomSer
     rate = builder.AddNamedSystem("beta_rate", MatrixGain(np.array([[0.0, 1.0]])))
     builder.Connect(plant.boom_state_output, rate.get_input_port())
     if sensors.breakaway is None:
-        friction = builder.AddNamedSystem("boom_motor_friction",
-                                          BoomMotorFriction(sensors.friction))
+        friction = builder.AddNamedSystem(
+            "boom_motor_friction", BoomMotorFriction(sensors.friction)
+        )
         builder.Connect(drive_torque, friction.drive_torque_input)
         builder.Connect(rate.get_output_port(), friction.boom_rate_input)
         builder.Connect(friction.boom_torque_output, plant.torque_input)
         return
-    friction = builder.AddNamedSystem("boom_motor_friction", StickSlipFriction(
-        sensors.breakaway, sensors.friction, 0.0, STICK_BAND))
-    holding = builder.AddNamedSystem("boom_holding_torque",
-                                     BoomHoldingTorque(crane, servo.reflected_inertia))
+    friction = builder.AddNamedSystem(
+        "boom_motor_friction",
+        StickSlipFriction(sensors.breakaway, sensors.friction, 0.0, STICK_BAND),
+    )
+    holding = builder.AddNamedSystem(
+        "boom_holding_torque", BoomHoldingTorque(crane, servo.reflected_inertia)
+    )
     builder.Connect(plant.boom_state_output, holding.boom_state_input)
     builder.Connect(plant.cable_state_output, holding.cable_state_input)
     for name in ("roll", "heave", "sway"):
@@ -285,11 +360,17 @@ def AddBoomMotorFriction(builder, crane: Crane, sensors: Sensors, servo: BoomSer
     builder.Connect(friction.net_output, plant.torque_input)
 
 
-def build_scale_experiment(crane: Crane, motion,
-                           feedback: DelayedFeedback | None = None, sensors: Sensors | None = None,
-                           servo: BoomServo = SCALE_SERVO, clearance: float = CLEARANCE,
-                           log_period: float = 0.005, platform_period: float = 1e-3,
-                           drive: str = "pid") -> ExperimentDiagram:
+def build_scale_experiment(
+    crane: Crane,
+    motion,
+    feedback: DelayedFeedback | None = None,
+    sensors: Sensors | None = None,
+    servo: BoomServo = SCALE_SERVO,
+    clearance: float = CLEARANCE,
+    log_period: float = 0.005,
+    platform_period: float = 1e-3,
+    drive: str = "pid",
+) -> ExperimentDiagram:
     """The 1/24 scale crane on the ship-motion platform, with the experiment's sensors.
 
     Platform (``AddPlatform``, simulated CG on the wrist axis in the initial midplane) -> its
@@ -319,8 +400,10 @@ def build_scale_experiment(crane: Crane, motion,
     if drive not in ("pid", "computed_torque"):
         raise ValueError(f"drive must be pid or computed_torque; got {drive!r}")
     if feedback is not None and abs(feedback.sample_period - sensors.control_period) > 1e-12:
-        raise ValueError(f"the feedback's sample_period ({feedback.sample_period} s) must equal "
-                         f"sensors.control_period ({sensors.control_period} s)")
+        raise ValueError(
+            f"the feedback's sample_period ({feedback.sample_period} s) must equal "
+            f"sensors.control_period ({sensors.control_period} s)"
+        )
     builder = DiagramBuilder()
     platform, deck = AddPlatformDeck(builder, motion, crane.boom, platform_period)
     plant = AddBoomCargoPlant(builder, crane, deck, servo.reflected_inertia)
@@ -340,15 +423,24 @@ def build_scale_experiment(crane: Crane, motion,
         pid = AddBoomPid(builder, volts, reference, measured2.get_output_port())
         command_port = pid.get_output_port_control()
     else:
-        ct, command_port = AddComputedTorqueCommand(builder, crane, servo, sensors, reference,
-                                                    measured2.get_output_port(), cable_meas,
-                                                    roll_meas, plant)
+        ct, command_port = AddComputedTorqueCommand(
+            builder,
+            crane,
+            servo,
+            sensors,
+            reference,
+            measured2.get_output_port(),
+            cable_meas,
+            roll_meas,
+            plant,
+        )
     torque_port, hold, lag = AddBoomServo(builder, sensors, servo, command_port)
     AddBoomMotorFriction(builder, crane, sensors, servo, plant, deck, torque_port)
 
     measured = Channel(tuple(f"measured_{n}" for n in CABLE.names), CABLE.units)
     channels = {
-        "cable": (plant.cable_output, CABLE), "boom": (plant.boom_state_output, BOOM_STATE),
+        "cable": (plant.cable_output, CABLE),
+        "boom": (plant.boom_state_output, BOOM_STATE),
         "roll": (deck.roll_output, motion_channel("roll", "rad")),
         "heave": (deck.heave_output, motion_channel("heave", "m")),
         "sway": (deck.sway_output, motion_channel("sway", "m")),
@@ -361,10 +453,28 @@ def build_scale_experiment(crane: Crane, motion,
     diagram = builder.Build()
     diagram.set_name("scale_experiment")
     return ExperimentDiagram(
-        diagram=diagram, crane=crane, feedback=feedback, sensors=sensors, servo=servo,
-        platform=platform, deck=deck, plant=plant, pid=pid, pid_gains=volts, delay=delay,
-        boom_reference=reference, boom_encoder=enc.boom_encoder,
+        diagram=diagram,
+        crane=crane,
+        feedback=feedback,
+        sensors=sensors,
+        servo=servo,
+        platform=platform,
+        deck=deck,
+        plant=plant,
+        pid=pid,
+        pid_gains=volts,
+        delay=delay,
+        boom_reference=reference,
+        boom_encoder=enc.boom_encoder,
         cable_encoder=enc.cable_encoder,
-        loggers=loggers, clearance=clearance, command_hold=hold, servo_lag=lag,
-        finest_period=min(platform_period, sensors.control_period, log_period,
-                          1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate else np.inf))
+        loggers=loggers,
+        clearance=clearance,
+        command_hold=hold,
+        servo_lag=lag,
+        finest_period=min(
+            platform_period,
+            sensors.control_period,
+            log_period,
+            1.0 / sensors.tilt_sample_rate if sensors.tilt_sample_rate else np.inf,
+        ),
+    )

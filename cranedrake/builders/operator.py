@@ -37,9 +37,11 @@ def s_curve(t, t0, duration, start, end):
     if s >= 1.0:
         return end, 0.0 * s, 0.0 * s
     span = end - start
-    return (start + span * s**3 * (10.0 - 15.0 * s + 6.0 * s * s),
-            span * 30.0 * s * s * (1.0 - s) ** 2 / duration,
-            span * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / duration**2)
+    return (
+        start + span * s**3 * (10.0 - 15.0 * s + 6.0 * s * s),
+        span * 30.0 * s * s * (1.0 - s) ** 2 / duration,
+        span * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / duration**2,
+    )
 
 
 @dataclass(frozen=True)
@@ -52,10 +54,16 @@ class Move:
     target: float
 
     def __post_init__(self):
-        require(_finite(self.start) and self.start >= 0, "move start", ">= 0 s", self.start,
-                "start")
-        require(_finite(self.duration) and self.duration > 0, "move duration", "> 0 s",
-                self.duration, "duration")
+        require(
+            _finite(self.start) and self.start >= 0, "move start", ">= 0 s", self.start, "start"
+        )
+        require(
+            _finite(self.duration) and self.duration > 0,
+            "move duration",
+            "> 0 s",
+            self.duration,
+            "duration",
+        )
         require(_finite(self.target), "move target", "a finite value", self.target, "target")
 
     @property
@@ -66,9 +74,14 @@ class Move:
 def check_moves(moves, name: str) -> None:
     """Moves on one axis must come one after another, without overlapping."""
     for a, b in zip(moves, moves[1:], strict=False):
-        require(b.start >= a.end - 1e-12, f"{name} moves",
-                f"in time order without overlap (a move starting at {b.start:g} s begins "
-                f"before the previous one ends at {a.end:g} s)", b.start, name)
+        require(
+            b.start >= a.end - 1e-12,
+            f"{name} moves",
+            f"in time order without overlap (a move starting at {b.start:g} s begins "
+            f"before the previous one ends at {a.end:g} s)",
+            b.start,
+            name,
+        )
 
 
 def profile_trajectory(initial: float, moves=()) -> PiecewisePolynomial:
@@ -93,8 +106,11 @@ def profile_trajectory(initial: float, moves=()) -> PiecewisePolynomial:
         times = np.linspace(move.start, move.end, 6)
         samples = [s_curve(ti, move.start, move.duration, value, move.target)[0] for ti in times]
         samples[0], samples[-1] = value, move.target
-        append(PiecewisePolynomial.LagrangeInterpolatingPolynomial(
-            times, np.array(samples).reshape(1, -1)))
+        append(
+            PiecewisePolynomial.LagrangeInterpolatingPolynomial(
+                times, np.array(samples).reshape(1, -1)
+            )
+        )
         value, t = move.target, move.end
     append(PiecewisePolynomial.ZeroOrderHold([t, t + 1e9], np.full((1, 2), value)))
     return traj
@@ -103,6 +119,7 @@ def profile_trajectory(initial: float, moves=()) -> PiecewisePolynomial:
 def AddOperatorProfile(builder: DiagramBuilder, name: str, initial: float, moves=()):
     """A ``TrajectorySource`` of ``profile_trajectory(initial, moves)`` with its first two
     derivatives: the output port gives [value, rate, acceleration]."""
-    source = builder.AddNamedSystem(name, TrajectorySource(
-        profile_trajectory(initial, moves), output_derivative_order=2))
+    source = builder.AddNamedSystem(
+        name, TrajectorySource(profile_trajectory(initial, moves), output_derivative_order=2)
+    )
     return source.get_output_port()

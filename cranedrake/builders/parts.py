@@ -28,29 +28,49 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
 
 from cranedrake.files.interrupt import INTERRUPTED, simulating
-from cranedrake.physics.kinematics import (crossing_time, Motion, TipView, boom_clearance, boom_line_side, cargo_position,
-                          pivot_motion)
-from cranedrake.params import Boom, Crane, DelayedFeedback, PidGains, ShipMotion
 from cranedrake.files.record import Channel, RunRecord
+from cranedrake.params import Boom, Crane, DelayedFeedback, PidGains, ShipMotion
+from cranedrake.physics.kinematics import (
+    Motion,
+    TipView,
+    boom_clearance,
+    boom_line_side,
+    cargo_position,
+    crossing_time,
+    pivot_motion,
+)
 from cranedrake.seas.measured import AddMeasuredMotion, MeasuredMotion
-from cranedrake.seas.ship_motion import (AddShipMotionComponents, MotionComponents, ShipMotionPorts,
-                                from_harmonics)
-from cranedrake.systems import (BoomCargoPlant, BoomTipKinematics, ComputedTorqueDrive,
-                       DelayedFeedbackLaw, holding_torque, make_boom_pid, make_cable_delay)
+from cranedrake.seas.ship_motion import (
+    AddShipMotionComponents,
+    MotionComponents,
+    ShipMotionPorts,
+    from_harmonics,
+)
+from cranedrake.systems import (
+    BoomCargoPlant,
+    BoomTipKinematics,
+    ComputedTorqueDrive,
+    DelayedFeedbackLaw,
+    holding_torque,
+    make_boom_pid,
+    make_cable_delay,
+)
 
 
 def motion_channel(name: str, unit: str) -> Channel:
     """[value, rate, acceleration] of one motion, e.g. roll [rad, rad/s, rad/s^2]."""
-    return Channel((name, f"{name}_rate", f"{name}_acceleration"),
-                   (unit, f"{unit}/s", f"{unit}/s^2"))
+    return Channel(
+        (name, f"{name}_rate", f"{name}_acceleration"), (unit, f"{unit}/s", f"{unit}/s^2")
+    )
 
 
 #: The channels of the crane's signals (names and units of each port's elements).
 CABLE = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
 BOOM_STATE = Channel(("beta", "beta_dot"), ("rad", "rad/s"))
 BOOM_MOTION = Channel(("beta", "beta_dot", "beta_ddot"), ("rad", "rad/s", "rad/s^2"))
-TIP = Channel(tuple(f"tip_{f}" for f in TipView.get_fields()),
-              ("m", "m", "m/s", "m/s", "m/s^2", "m/s^2"))
+TIP = Channel(
+    tuple(f"tip_{f}" for f in TipView.get_fields()), ("m", "m", "m/s", "m/s", "m/s^2", "m/s^2")
+)
 TORQUE = Channel(("torque",), ("N m",))
 
 
@@ -67,12 +87,15 @@ def AddShipMotion(builder: DiagramBuilder, motion, name: str = "ship_motion") ->
         return AddShipMotionComponents(builder, motion, name)
     if isinstance(motion, MeasuredMotion):
         return AddMeasuredMotion(builder, motion, name)
-    raise TypeError(f"motion must be a ShipMotion, MotionComponents or MeasuredMotion; got "
-                    f"{type(motion).__name__}")
+    raise TypeError(
+        f"motion must be a ShipMotion, MotionComponents or MeasuredMotion; got "
+        f"{type(motion).__name__}"
+    )
 
 
-def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship,
-                      reflected_inertia: float = 0.0) -> BoomCargoPlant:
+def AddBoomCargoPlant(
+    builder: DiagramBuilder, crane: Crane, ship, reflected_inertia: float = 0.0
+) -> BoomCargoPlant:
     """The coupled boom-cargo plant, its ``roll``, ``heave`` and ``sway`` inputs connected to
     ``ship`` (anything with ``roll_output``, ``heave_output`` and ``sway_output``: the ship
     source or the platform's deck). Its ``boom_torque`` input is left to the caller.
@@ -84,8 +107,7 @@ def AddBoomCargoPlant(builder: DiagramBuilder, crane: Crane, ship,
     return plant
 
 
-def AddBoomTipKinematics(builder: DiagramBuilder, boom: Boom, ship,
-                         boom_port) -> BoomTipKinematics:
+def AddBoomTipKinematics(builder: DiagramBuilder, boom: Boom, ship, boom_port) -> BoomTipKinematics:
     """The tip of a boom that moves exactly as ``boom_port`` [beta, beta', beta''] says (fixed
     or ideally servoed), on the ship ``ship`` (as ``AddBoomCargoPlant``'s)."""
     tip = builder.AddNamedSystem("boom_tip", BoomTipKinematics(boom))
@@ -96,8 +118,13 @@ def AddBoomTipKinematics(builder: DiagramBuilder, boom: Boom, ship,
     return tip
 
 
-def AddBoomReference(builder: DiagramBuilder, crane: Crane, feedback: DelayedFeedback | None,
-                     roll_port, x0: float | None = None):
+def AddBoomReference(
+    builder: DiagramBuilder,
+    crane: Crane,
+    feedback: DelayedFeedback | None,
+    roll_port,
+    x0: float | None = None,
+):
     """The boom's reference [beta, beta', beta'']: the delayed-feedback law (eqs 5.4, 5.14) fed
     by ``roll_port``, or, without a law, the constant nominal angle beta_0.
 
@@ -105,8 +132,9 @@ def AddBoomReference(builder: DiagramBuilder, crane: Crane, feedback: DelayedFee
     ``delayed_cable`` input is left to the caller (``AddCableDelay``, or exported to open the
     loop for linearization)."""
     if feedback is None:
-        hold = builder.AddNamedSystem("boom_reference", ConstantVectorSource(
-            np.array([crane.boom.luff_angle, 0.0, 0.0])))
+        hold = builder.AddNamedSystem(
+            "boom_reference", ConstantVectorSource(np.array([crane.boom.luff_angle, 0.0, 0.0]))
+        )
         return None, hold.get_output_port()
     law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
     builder.Connect(roll_port, law.roll_input)
@@ -122,8 +150,14 @@ def AddCableDelay(builder: DiagramBuilder, feedback: DelayedFeedback, cable_port
     return delay
 
 
-def AddComputedTorqueDrive(builder: DiagramBuilder, crane: Crane, reference_port, plant,
-                           ship, pole_over_omega0: float | None = None):
+def AddComputedTorqueDrive(
+    builder: DiagramBuilder,
+    crane: Crane,
+    reference_port,
+    plant,
+    ship,
+    pole_over_omega0: float | None = None,
+):
     """The computed-torque luff drive (eq 5.15, ``systems.ComputedTorqueDrive``) on
     ``reference_port`` [beta, beta', beta''], reading the ``plant``'s boom and cable states
     and the ``ship``'s roll, heave and sway, its torque into the plant; returns the torque
@@ -169,39 +203,52 @@ def AddLoggers(builder: DiagramBuilder, channels: dict, period: float) -> dict:
 # Starting and running a diagram
 # ---------------------------------------------------------------------------------------
 
+
 def fill_delay_line(context, delay, feedback: DelayedFeedback, theta0: float) -> None:
     """The constant history theta = theta0, theta' = theta'' = 0 in a ``DiscreteTimeDelay``,
     which holds N + 1 samples (ASSUMPTION: a released cargo was held at theta0 long enough
     for the controller to settle to it)."""
     delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
-        0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1))
+        0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1)
+    )
 
 
-def start_boom_on_reference(context, plant, reference_port, pid, crane: Crane, ki: float,
-                            theta0: float, theta_dot0: float = 0.0,
-                            torque_per_unit: float = 1.0) -> float:
+def start_boom_on_reference(
+    context,
+    plant,
+    reference_port,
+    pid,
+    crane: Crane,
+    ki: float,
+    theta0: float,
+    theta_dot0: float = 0.0,
+    torque_per_unit: float = 1.0,
+) -> float:
     """Put the coupled plant's boom at its reference angle and rate, the cable at (theta0,
     theta_dot0), and the PID's integrator at the command that holds the boom still
     (``holding_torque`` / ``torque_per_unit``, e.g. N m per volt of a servo). Returns beta."""
-    ref = Motion(reference_port.Eval(
-        reference_port.get_system().GetMyContextFromRoot(context)))
-    plant.set_state(plant.GetMyMutableContextFromRoot(context), ref.value, theta0, ref.rate,
-                    theta_dot0)
+    ref = Motion(reference_port.Eval(reference_port.get_system().GetMyContextFromRoot(context)))
+    plant.set_state(
+        plant.GetMyMutableContextFromRoot(context), ref.value, theta0, ref.rate, theta_dot0
+    )
     if ki > 0:
         command = holding_torque(ref.value, theta0, crane) / torque_per_unit
         pid.GetMyMutableContextFromRoot(context).SetContinuousState([command / ki])
     return ref.value
 
 
-def simulator_config(scheme: str = "runge_kutta3", max_step: float = 0.1,
-                     accuracy: float | None = 1e-7) -> SimulatorConfig:
+def simulator_config(
+    scheme: str = "runge_kutta3", max_step: float = 0.1, accuracy: float | None = 1e-7
+) -> SimulatorConfig:
     """Drake's ``SimulatorConfig``: an error-controlled ``scheme`` at ``accuracy``, steps at
     most ``max_step``; ``accuracy=None`` is fixed steps of ``max_step``."""
     if accuracy is None:
-        return SimulatorConfig(integration_scheme=scheme, max_step_size=max_step,
-                               use_error_control=False)
-    return SimulatorConfig(integration_scheme=scheme, max_step_size=max_step,
-                           accuracy=accuracy, use_error_control=True)
+        return SimulatorConfig(
+            integration_scheme=scheme, max_step_size=max_step, use_error_control=False
+        )
+    return SimulatorConfig(
+        integration_scheme=scheme, max_step_size=max_step, accuracy=accuracy, use_error_control=True
+    )
 
 
 def _eval(port, root_context):
@@ -240,19 +287,25 @@ class PlanarStrikeGeometry:
         if not (at_start or self.crane.cargo.cable_length * side < clearance):
             return side, np.inf
         b = self.crane.boom
-        pivot = pivot_motion(_eval(self.ship.roll_output, root_context),
-                             _eval(self.ship.heave_output, root_context), b.pivot_distance,
-                             b.pivot_angle, _eval(self.ship.sway_output, root_context))
+        pivot = pivot_motion(
+            _eval(self.ship.roll_output, root_context),
+            _eval(self.ship.heave_output, root_context),
+            b.pivot_distance,
+            b.pivot_angle,
+            _eval(self.ship.sway_output, root_context),
+        )
         tip = TipView(_eval(self.tip, root_context))
         cargo = _eval(self.cargo, root_context)
         return side, float(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip.x, tip.y))
 
     def start_error(self, root_context, clearance: float) -> str:
         theta, gamma = self._theta(root_context), self._gamma(root_context)
-        return (f"initial cable angle theta0 = {theta:.6g} rad puts the cargo on, above or "
-                f"within {clearance:g} m of the boom (the boom at {gamma:.6g} rad from the "
-                f"horizontal): a hanging cargo needs theta0 in ({gamma - np.pi / 2:.6g}, "
-                f"{gamma + np.pi / 2:.6g}) rad, clear of the boom")
+        return (
+            f"initial cable angle theta0 = {theta:.6g} rad puts the cargo on, above or "
+            f"within {clearance:g} m of the boom (the boom at {gamma:.6g} rad from the "
+            f"horizontal): a hanging cargo needs theta0 in ({gamma - np.pi / 2:.6g}, "
+            f"{gamma + np.pi / 2:.6g}) rad, clear of the boom"
+        )
 
 
 @dataclass
@@ -296,21 +349,35 @@ def strike_status(monitor, t: float, side: float, last, struck: bool):
     if side <= 0 and last is not None and last[1] > 0:  # between the two steps
         t = crossing_time(last[0], t, last[1], side)
     monitor.strike_time = t
-    return EventStatus.ReachedTermination(monitor.plant,
-                                          f"the cargo struck the boom at t = {t:.3f} s")
+    return EventStatus.ReachedTermination(
+        monitor.plant, f"the cargo struck the boom at t = {t:.3f} s"
+    )
 
 
-def simulate_crane(diagram, context, horizon: float, config: SimulatorConfig, loggers: dict,
-                   monitor: StrikeMonitor, finest_period: float, progress=None) -> RunRecord:
+def simulate_crane(
+    diagram,
+    context,
+    horizon: float,
+    config: SimulatorConfig,
+    loggers: dict,
+    monitor: StrikeMonitor,
+    finest_period: float,
+    progress=None,
+) -> RunRecord:
     """Run a crane diagram from ``context`` (refusing a start on or above the boom's line),
     stopping at a strike; its ``RunRecord`` carries the strike time and, in ``events``, the
     smallest cargo-to-boom distance (``min_boom_clearance_m``)."""
     monitor.check_start(context)
-    simulator = run_simulation(diagram, context, horizon, config, progress, monitor,
-                               finest_period=finest_period)
-    run = RunRecord.from_loggers(loggers, simulator.get_context(), horizon,
-                                 steps=simulator.get_integrator().get_num_steps_taken(),
-                                 strike_time=monitor.strike_time)
+    simulator = run_simulation(
+        diagram, context, horizon, config, progress, monitor, finest_period=finest_period
+    )
+    run = RunRecord.from_loggers(
+        loggers,
+        simulator.get_context(),
+        horizon,
+        steps=simulator.get_integrator().get_num_steps_taken(),
+        strike_time=monitor.strike_time,
+    )
     run.events["min_boom_clearance_m"] = min_boom_clearance(run, monitor.crane)
     return run
 
@@ -319,12 +386,17 @@ def min_boom_clearance(run, crane: Crane) -> float:
     """The smallest distance [m] from the cargo's centre to the boom's centre line over a
     run's samples (from its record's cable angle, tip and ship motion, eq 5.1)."""
     b = crane.boom
-    pivot = pivot_motion((run.roll, run.roll_rate, run.roll_acceleration),
-                         (run.heave, run.heave_rate, run.heave_acceleration), b.pivot_distance,
-                         b.pivot_angle, (run.sway, run.sway_rate, run.sway_acceleration))
+    pivot = pivot_motion(
+        (run.roll, run.roll_rate, run.roll_acceleration),
+        (run.heave, run.heave_rate, run.heave_acceleration),
+        b.pivot_distance,
+        b.pivot_angle,
+        (run.sway, run.sway_rate, run.sway_acceleration),
+    )
     cargo = cargo_position(run.tip_x, run.tip_y, run.theta, crane.cargo.cable_length)
-    return float(np.min(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], run.tip_x,
-                                       run.tip_y)))
+    return float(
+        np.min(boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], run.tip_x, run.tip_y))
+    )
 
 
 #: The most integrator steps a run may take before it is refused (about five minutes of the
@@ -349,7 +421,8 @@ def check_work(horizon: float, step: float) -> None:
         raise ValueError(
             f"the run would take about {steps:.3g} integrator steps ({horizon:g} s at steps of "
             f"at most {step:.3g} s), over the limit of {max_steps():.3g}: shorten the horizon, "
-            "coarsen the sampling, or set CRANEDRAKE_MAX_STEPS to raise the limit")
+            "coarsen the sampling, or set CRANEDRAKE_MAX_STEPS to raise the limit"
+        )
 
 
 def _watching(monitor):
@@ -363,8 +436,16 @@ def _watching(monitor):
     return watch
 
 
-def run_simulation(diagram, context, horizon: float, config: SimulatorConfig, progress=None,
-                   monitor=None, chunks: int = 50, finest_period: float = np.inf) -> Simulator:
+def run_simulation(
+    diagram,
+    context,
+    horizon: float,
+    config: SimulatorConfig,
+    progress=None,
+    monitor=None,
+    chunks: int = 50,
+    finest_period: float = np.inf,
+) -> Simulator:
     """Simulate ``diagram`` from ``context`` to ``horizon`` under ``config``
     (``ApplySimulatorConfig``), with an optional ``monitor`` (which may end the run), calling
     ``progress(t, horizon)`` ``chunks`` times along the way when given. ``finest_period``: the

@@ -15,15 +15,27 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import (MatrixGain, Multiplexer,
-                                        StateInterpolatorWithDiscreteDerivative)
+from pydrake.systems.primitives import (
+    MatrixGain,
+    Multiplexer,
+    StateInterpolatorWithDiscreteDerivative,
+)
 
-from cranedrake.physics.carpal_wrist import home_leg_angle
-from cranedrake.params import PLATFORM_DRIVE, PLATFORM_WRIST, CarpalWrist, LegDrive, ShipMotion
-from cranedrake.files.record import Channel, RunRecord
-from cranedrake.systems import (Backlash, Encoder, EulerRateIntegrator, PlatformPose, WristForwardKinematics,
-                       WristInverseKinematics, make_amplifier, make_leg_pd, make_motors)
 from cranedrake.builders.parts import AddLoggers, AddShipMotion, run_simulation, simulator_config
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.params import PLATFORM_DRIVE, PLATFORM_WRIST, CarpalWrist, LegDrive, ShipMotion
+from cranedrake.physics.carpal_wrist import home_leg_angle
+from cranedrake.systems import (
+    Backlash,
+    Encoder,
+    EulerRateIntegrator,
+    PlatformPose,
+    WristForwardKinematics,
+    WristInverseKinematics,
+    make_amplifier,
+    make_leg_pd,
+    make_motors,
+)
 
 
 @dataclass
@@ -50,14 +62,17 @@ class Platform:
         (when present) the motor encoders' readings and the gearheads' backlash state."""
         home = np.full(3, self.home_leg_angle)
         reduction = self.drive.reduction
-        self.reference.set_initial_position(self.reference.GetMyMutableContextFromRoot(context),
-                                            home)
+        self.reference.set_initial_position(
+            self.reference.GetMyMutableContextFromRoot(context), home
+        )
         self.motors.GetMyMutableContextFromRoot(context).SetContinuousState(
-            np.concatenate([reduction * home, np.zeros(3)]))
+            np.concatenate([reduction * home, np.zeros(3)])
+        )
         if self.encoders is not None:
             q = [self.encoders.quantize(reduction * a) for a in home]
             self.encoders.GetMyMutableContextFromRoot(context).SetDiscreteState(
-                np.concatenate([q, q]))
+                np.concatenate([q, q])
+            )
         if self.backlash is not None:
             self.backlash.GetMyMutableContextFromRoot(context).SetDiscreteState(home)
 
@@ -78,23 +93,33 @@ def AddEulerRateIntegrator(builder: DiagramBuilder, ship) -> EulerRateIntegrator
     return euler
 
 
-def simulate_euler_angles(motion: ShipMotion, horizon: float, log_period: float = 0.005,
-                          config: SimulatorConfig | None = None) -> RunRecord:
+def simulate_euler_angles(
+    motion: ShipMotion,
+    horizon: float,
+    log_period: float = 0.005,
+    config: SimulatorConfig | None = None,
+) -> RunRecord:
     """Eq 3.8 integrated for the body rates of ``motion`` (``AddEulerRateIntegrator``), by
     default by error-controlled RK5 at 1e-12: a record with ``euler`` = [phi, theta, psi]."""
     config = simulator_config("runge_kutta5", 0.01, 1e-12) if config is None else config
     builder = DiagramBuilder()
     euler = AddEulerRateIntegrator(builder, AddShipMotion(builder, motion))
-    loggers = AddLoggers(builder, {"euler": (euler.euler_angles_output,
-                                             Channel(("euler",), ("rad",)))}, log_period)
+    loggers = AddLoggers(
+        builder, {"euler": (euler.euler_angles_output, Channel(("euler",), ("rad",)))}, log_period
+    )
     diagram = builder.Build()
     simulator = run_simulation(diagram, diagram.CreateDefaultContext(), horizon, config)
     return RunRecord.from_loggers(loggers, simulator.get_context(), horizon)
 
 
-def AddPlatform(builder: DiagramBuilder, motion: ShipMotion, wrist: CarpalWrist = PLATFORM_WRIST,
-                drive: LegDrive = PLATFORM_DRIVE, cg_offset=(0.0, 0.0),
-                control_period: float = 1e-3) -> Platform:
+def AddPlatform(
+    builder: DiagramBuilder,
+    motion: ShipMotion,
+    wrist: CarpalWrist = PLATFORM_WRIST,
+    drive: LegDrive = PLATFORM_DRIVE,
+    cg_offset=(0.0, 0.0),
+    control_period: float = 1e-3,
+) -> Platform:
     """Add the platform chain to ``builder``.
 
         body rates (p, q, 0) = (roll rate, pitch rate, 0) of ``motion``  (eq 3.9)
@@ -119,10 +144,10 @@ def AddPlatform(builder: DiagramBuilder, motion: ShipMotion, wrist: CarpalWrist 
     builder.Connect(pose.deck_normal_output, ik.deck_normal_input)
     builder.Connect(pose.plunge_output, ik.plunge_input)
     reference = builder.AddNamedSystem(
-        "leg_reference", StateInterpolatorWithDiscreteDerivative(3, control_period, True))
+        "leg_reference", StateInterpolatorWithDiscreteDerivative(3, control_period, True)
+    )
     builder.Connect(ik.leg_angles_output, reference.get_input_port())
-    to_motor = builder.AddNamedSystem("motor_reference",
-                                      MatrixGain(drive.reduction * np.eye(6)))
+    to_motor = builder.AddNamedSystem("motor_reference", MatrixGain(drive.reduction * np.eye(6)))
     builder.Connect(reference.get_output_port(), to_motor.get_input_port())
     pd = builder.AddNamedSystem("leg_pd", make_leg_pd(drive))
     amp = builder.AddNamedSystem("amplifiers", make_amplifier(drive))
@@ -134,8 +159,9 @@ def AddPlatform(builder: DiagramBuilder, motion: ShipMotion, wrist: CarpalWrist 
     else:  # the PD sees quantized motor angles and their differenced rates
         angles = builder.AddNamedSystem("motor_angles", MatrixGain(np.eye(3, 6)))
         builder.Connect(motors.get_output_port(), angles.get_input_port())
-        encoders = builder.AddNamedSystem("motor_encoders", Encoder(
-            drive.encoder_resolution, control_period, 3))
+        encoders = builder.AddNamedSystem(
+            "motor_encoders", Encoder(drive.encoder_resolution, control_period, 3)
+        )
         builder.Connect(angles.get_output_port(), encoders.angle_input)
         measured = builder.AddNamedSystem("measured_motor_state", MatrixGain(np.eye(6, 9)))
         builder.Connect(encoders.measured_output, measured.get_input_port())
@@ -143,20 +169,35 @@ def AddPlatform(builder: DiagramBuilder, motion: ShipMotion, wrist: CarpalWrist 
     builder.Connect(pd.get_output_port_control(), amp.get_input_port())
     builder.Connect(amp.get_output_port(), motors.get_input_port())
     gear = builder.AddNamedSystem(
-        "gearheads", MatrixGain(np.hstack([np.eye(3) / drive.reduction, np.zeros((3, 3))])))
+        "gearheads", MatrixGain(np.hstack([np.eye(3) / drive.reduction, np.zeros((3, 3))]))
+    )
     builder.Connect(motors.get_output_port(), gear.get_input_port())
     legs = gear.get_output_port()
     lash = None
     if drive.backlash > 0:
-        lash = builder.AddNamedSystem("gearhead_backlash",
-                                      Backlash(drive.backlash, control_period, 3))
+        lash = builder.AddNamedSystem(
+            "gearhead_backlash", Backlash(drive.backlash, control_period, 3)
+        )
         builder.Connect(legs, lash.u_input)
         legs = lash.y_output
     fk = builder.AddNamedSystem("wrist_fk", WristForwardKinematics(wrist))
     builder.Connect(legs, fk.leg_angles_input)
-    return Platform(ship=ship, euler=euler, pose=pose, ik=ik, reference=reference, pd=pd,
-                    amplifiers=amp, motors=motors, encoders=encoders, backlash=lash, legs=legs,
-                    fk=fk, drive=drive, home_leg_angle=home_leg_angle(wrist))
+    return Platform(
+        ship=ship,
+        euler=euler,
+        pose=pose,
+        ik=ik,
+        reference=reference,
+        pd=pd,
+        amplifiers=amp,
+        motors=motors,
+        encoders=encoders,
+        backlash=lash,
+        legs=legs,
+        fk=fk,
+        drive=drive,
+        home_leg_angle=home_leg_angle(wrist),
+    )
 
 
 @dataclass
@@ -174,16 +215,25 @@ class PlatformDiagram:
         config = simulator_config("runge_kutta3", 0.1, 1e-6) if config is None else config
         context = self.diagram.CreateDefaultContext()
         self.platform.set_home(context)
-        simulator = run_simulation(self.diagram, context, horizon, config,
-                                   finest_period=self.finest_period)
-        return RunRecord.from_loggers(self.loggers, simulator.get_context(), horizon,
-                                      steps=simulator.get_integrator().get_num_steps_taken())
+        simulator = run_simulation(
+            self.diagram, context, horizon, config, finest_period=self.finest_period
+        )
+        return RunRecord.from_loggers(
+            self.loggers,
+            simulator.get_context(),
+            horizon,
+            steps=simulator.get_integrator().get_num_steps_taken(),
+        )
 
 
-def build_platform_diagram(motion: ShipMotion, wrist: CarpalWrist = PLATFORM_WRIST,
-                           drive: LegDrive = PLATFORM_DRIVE, cg_offset=(0.0, 0.0),
-                           control_period: float = 1e-3,
-                           log_period: float = 0.01) -> PlatformDiagram:
+def build_platform_diagram(
+    motion: ShipMotion,
+    wrist: CarpalWrist = PLATFORM_WRIST,
+    drive: LegDrive = PLATFORM_DRIVE,
+    cg_offset=(0.0, 0.0),
+    control_period: float = 1e-3,
+    log_period: float = 0.01,
+) -> PlatformDiagram:
     """The platform alone (``AddPlatform``), logging every ``log_period`` seconds the signals
     ``euler_angles`` [psi, theta, phi], ``desired_legs``, ``actual_legs``, ``desired_normal``,
     ``desired_plunge``, ``achieved_normal``, ``achieved_plunge``, ``parasitic`` (surge,
@@ -208,5 +258,10 @@ def build_platform_diagram(motion: ShipMotion, wrist: CarpalWrist = PLATFORM_WRI
     loggers = AddLoggers(builder, channels, log_period)
     diagram = builder.Build()
     diagram.set_name("platform")
-    return PlatformDiagram(diagram=diagram, wrist=wrist, platform=p, loggers=loggers,
-                           finest_period=min(control_period, log_period))
+    return PlatformDiagram(
+        diagram=diagram,
+        wrist=wrist,
+        platform=p,
+        loggers=loggers,
+        finest_period=min(control_period, log_period),
+    )

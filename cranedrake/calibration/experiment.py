@@ -43,8 +43,8 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from cranedrake import params
-from cranedrake.lanes.experiment import STATISTICS, ExperimentLane, run_experiment_lanes
 from cranedrake.builders import build_scale_experiment
+from cranedrake.lanes.experiment import STATISTICS, ExperimentLane, run_experiment_lanes
 from cranedrake.metrics import peak, peak_to_peak
 from cranedrake.params import require
 
@@ -69,16 +69,22 @@ class Unknowns:
     tilt_noise_deg: float = 0.03
 
     def sensors(self, **changes) -> params.Sensors:
-        kwargs = dict(friction=self.friction, breakaway=self.friction * self.breakaway_ratio,
-                      tilt_lag=self.tilt_lag if self.tilt_lag > 0 else None,
-                      tilt_noise=(math.radians(self.tilt_noise_deg) if self.tilt_noise_deg > 0
-                                  else None), command_hold=True)
+        kwargs = dict(
+            friction=self.friction,
+            breakaway=self.friction * self.breakaway_ratio,
+            tilt_lag=self.tilt_lag if self.tilt_lag > 0 else None,
+            tilt_noise=(math.radians(self.tilt_noise_deg) if self.tilt_noise_deg > 0 else None),
+            command_hold=True,
+        )
         kwargs.update(changes)
         return params.Sensors(**kwargs)
 
     def servo(self) -> params.BoomServo:
-        return params.BoomServo(bandwidth_hz=self.servo_bandwidth_hz, pull_only=True,
-                                reflected_inertia=REFLECTED_INERTIA)
+        return params.BoomServo(
+            bandwidth_hz=self.servo_bandwidth_hz,
+            pull_only=True,
+            reflected_inertia=REFLECTED_INERTIA,
+        )
 
     def crane(self) -> params.Crane:
         return params.scale_model(pole_over_omega0=self.servo_pole)
@@ -88,9 +94,14 @@ class Unknowns:
 REFLECTED_INERTIA = 0.064
 NOMINAL = Unknowns()
 #: The ranges of the unknowns (module docstring), as (low, high).
-RANGES = {"friction": (0.5, 4.0), "breakaway_ratio": (1.0, 2.0), "servo_pole": (2.0, 8.0),
-          "servo_bandwidth_hz": (5.0, 100.0), "tilt_lag": (0.0, 0.3),
-          "tilt_noise_deg": (0.0, 0.1)}
+RANGES = {
+    "friction": (0.5, 4.0),
+    "breakaway_ratio": (1.0, 2.0),
+    "servo_pole": (2.0, 8.0),
+    "servo_bandwidth_hz": (5.0, 100.0),
+    "tilt_lag": (0.0, 0.3),
+    "tilt_noise_deg": (0.0, 0.1),
+}
 #: The calibrated model, read off the calibration map (``analysis/calibrate_experiment.py
 #: --all-pairs``: every pair of the six unknowns at 9 x 9, each case the mean of 8 noise
 #: seeds, 2026-12-15; the reproduce entry draws six of the pairs at 7 x 7). Two families of
@@ -114,32 +125,42 @@ CALIBRATED = replace(NOMINAL, tilt_lag=0.3, tilt_noise_deg=0.1)
 #: The pairs mapped by default: each kind of unknown with its own kind (the friction's two
 #: levels, the tilt sensor's lag and noise, the servo's stiffness and bandwidth), and the
 #: mixed pairs that show whether the sensor and the servo explanations combine.
-PAIRS = (("friction", "breakaway_ratio"), ("tilt_lag", "tilt_noise_deg"),
-         ("servo_pole", "servo_bandwidth_hz"), ("tilt_noise_deg", "servo_pole"),
-         ("tilt_lag", "servo_bandwidth_hz"), ("friction", "tilt_noise_deg"))
+PAIRS = (
+    ("friction", "breakaway_ratio"),
+    ("tilt_lag", "tilt_noise_deg"),
+    ("servo_pole", "servo_bandwidth_hz"),
+    ("tilt_noise_deg", "servo_pole"),
+    ("tilt_lag", "servo_bandwidth_hz"),
+    ("friction", "tilt_noise_deg"),
+)
 #: Every pair of the six unknowns (``analysis/calibrate_experiment.py --all-pairs``).
 ALL_PAIRS = tuple(itertools.combinations(RANGES, 2))
 
 
-def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None,
-            drive: str = "pid") -> dict:
+def outcome(unknowns: Unknowns, horizon: float = HORIZON, sensors=None, drive: str = "pid") -> dict:
     """One run of Fig 6.6's controlled case on the experiment diagram itself (its sensors, or
     ``sensors``; the boom on its PID, or ``drive="computed_torque"``): the peak swing, the
     boom's peak-to-peak over the run and over its second half. ``outcomes`` runs many, on
     the lanes."""
     sensors = unknowns.sensors() if sensors is None else sensors
-    handles = build_scale_experiment(unknowns.crane(), params.scale_model_resonant_motion(),
-                                     params.SCALE_CONTROL, sensors, unknowns.servo(),
-                                     drive=drive)
+    handles = build_scale_experiment(
+        unknowns.crane(),
+        params.scale_model_resonant_motion(),
+        params.SCALE_CONTROL,
+        sensors,
+        unknowns.servo(),
+        drive=drive,
+    )
     run = handles.simulate(horizon)
     late = run.t >= horizon / 2  # empty if the cargo struck the boom before
     steady = late.sum() > 1
-    return {"peak_rad": peak(run.theta),
-            "steady_rad": peak(run.theta[late]) if steady else math.nan,
-            "boom_pp_rad": peak_to_peak(run.t, run.beta),
-            "boom_pp_steady_rad": (peak_to_peak(run.t[late], run.beta[late]) if steady
-                                   else math.nan),
-            "strike_time_s": run.strike_time}
+    return {
+        "peak_rad": peak(run.theta),
+        "steady_rad": peak(run.theta[late]) if steady else math.nan,
+        "boom_pp_rad": peak_to_peak(run.t, run.beta),
+        "boom_pp_steady_rad": (peak_to_peak(run.t[late], run.beta[late]) if steady else math.nan),
+        "strike_time_s": run.strike_time,
+    }
 
 
 #: Noise realisations per case (seeds 0 ... SEEDS - 1); the standard error of a mean peak is
@@ -159,8 +180,16 @@ class Case:
     def lanes(self, seeds: int) -> list:
         sensors = self.unknowns.sensors() if self.sensors is None else self.sensors
         u = self.unknowns
-        return [ExperimentLane(u.crane(), replace(sensors, noise_seed=seed), u.servo(),
-                               params.SCALE_CONTROL, self.drive) for seed in range(seeds)]
+        return [
+            ExperimentLane(
+                u.crane(),
+                replace(sensors, noise_seed=seed),
+                u.servo(),
+                params.SCALE_CONTROL,
+                self.drive,
+            )
+            for seed in range(seeds)
+        ]
 
 
 def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
@@ -170,8 +199,7 @@ def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
     ``unreachable`` how many seeds did. Cases with the same sampling rates run as one batch.
     """
     cases = [c if isinstance(c, Case) else Case(c) for c in cases]
-    require(isinstance(seeds, int) and seeds >= 1, "seeds", "a whole number >= 1", seeds,
-            "seeds")
+    require(isinstance(seeds, int) and seeds >= 1, "seeds", "a whole number >= 1", seeds, "seeds")
     motion = params.scale_model_resonant_motion()
     groups: dict = {}
     for i, case in enumerate(cases):
@@ -182,7 +210,7 @@ def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
         lanes = [lane for i in members for lane in cases[i].lanes(seeds)]
         batch = run_experiment_lanes(lanes, motion, horizon)
         for j, i in enumerate(members):
-            stats = batch.stats[j * seeds:(j + 1) * seeds]
+            stats = batch.stats[j * seeds : (j + 1) * seeds]
             struck = np.isfinite(stats[:, STATISTICS.index("strike_time_s")])
             good = np.isfinite(stats[:, 0]) & ~struck
             res = {}
@@ -202,8 +230,10 @@ def reproduces(result: dict, steady: bool = False) -> bool:
     """Both of Fig 6.6's numbers within ``TOLERANCE`` (boom peak-to-peak over the whole run,
     or over the steady state)."""
     pp = result["boom_pp_steady_rad" if steady else "boom_pp_rad"]
-    return bool(abs(result["peak_rad"] / TARGET_PEAK - 1) <= TOLERANCE
-                and abs(pp / TARGET_BOOM_PP - 1) <= TOLERANCE)
+    return bool(
+        abs(result["peak_rad"] / TARGET_PEAK - 1) <= TOLERANCE
+        and abs(pp / TARGET_BOOM_PP - 1) <= TOLERANCE
+    )
 
 
 def grid(name: str, points: int) -> np.ndarray:
@@ -216,16 +246,25 @@ def map_cases(pairs=PAIRS, points: int = 7, base: Unknowns = NOMINAL) -> list:
     by pair, the first of the pair varying slowest."""
     cases = []
     for a, b in pairs:
-        require(a in RANGES and b in RANGES and a != b, "pair", f"two of {sorted(RANGES)}",
-                (a, b), "pairs")
+        require(
+            a in RANGES and b in RANGES and a != b,
+            "pair",
+            f"two of {sorted(RANGES)}",
+            (a, b),
+            "pairs",
+        )
         for va, vb in itertools.product(grid(a, points), grid(b, points)):
             cases.append(replace(base, **{a: float(va), b: float(vb)}))
     return cases
 
 
-def calibration_map(pairs=PAIRS, points: int = 7, base: Unknowns = NOMINAL,
-                    horizon: float = HORIZON, seeds: int = SEEDS) -> list:
+def calibration_map(
+    pairs=PAIRS,
+    points: int = 7,
+    base: Unknowns = NOMINAL,
+    horizon: float = HORIZON,
+    seeds: int = SEEDS,
+) -> list:
     """Every case of ``map_cases``: a list of (unknowns as a dict, ``outcomes``' result)."""
     cases = map_cases(pairs, points, base)
-    return [(asdict(u), r) for u, r in zip(cases, outcomes(cases, horizon, seeds),
-                                            strict=True)]
+    return [(asdict(u), r) for u, r in zip(cases, outcomes(cases, horizon, seeds), strict=True)]

@@ -10,9 +10,9 @@ from concurrent.futures import ProcessPoolExecutor
 from importlib import import_module
 from pathlib import Path
 
+from cranedrake.figures._common import FigureResult, Row
 from cranedrake.files.outputs import staged, write_text
 from cranedrake.files.report import write_report
-from cranedrake.figures._common import FigureResult, Row
 
 #: Figure name -> module. Later chapters add theirs here.
 FIGURES = {
@@ -39,9 +39,20 @@ FIGURES = {
 
 
 #: Rough cost in seconds of each entry, so that the pool starts the longest first.
-COST = {"scale_experiment": 120, "experiment_model": 60, "operability": 60, "crane3d_cases": 115, "crane3d_checks": 90, "seas": 80,
-        "fig6_5": 40, "fig6_7": 15,
-        "fig6_3": 10, "fig5_2": 12, "fig5_3": 12, "fig4_9": 30}
+COST = {
+    "scale_experiment": 120,
+    "experiment_model": 60,
+    "operability": 60,
+    "crane3d_cases": 115,
+    "crane3d_checks": 90,
+    "seas": 80,
+    "fig6_5": 40,
+    "fig6_7": 15,
+    "fig6_3": 10,
+    "fig5_2": 12,
+    "fig5_3": 12,
+    "fig4_9": 30,
+}
 
 
 def _run_one(name: str, out: str) -> list[FigureResult]:
@@ -59,7 +70,9 @@ def select(only=None) -> list[str]:
         raise ValueError(f"no figure named; choose from {', '.join(FIGURES)}")
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
-        raise ValueError(f"unknown figure(s) {', '.join(unknown)}; choose from {', '.join(FIGURES)}")
+        raise ValueError(
+            f"unknown figure(s) {', '.join(unknown)}; choose from {', '.join(FIGURES)}"
+        )
     return names
 
 
@@ -84,11 +97,15 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
         else:
             # Workers from a fork server, not forked from this process: a process that has
             # run the batch kernel (numba's GNU OpenMP threads) cannot be forked safely.
-            with ProcessPoolExecutor(max_workers=min(jobs, len(names)),
-                                     mp_context=multiprocessing.get_context("forkserver")) as pool:
+            with ProcessPoolExecutor(
+                max_workers=min(jobs, len(names)),
+                mp_context=multiprocessing.get_context("forkserver"),
+            ) as pool:
                 try:
-                    futures = {name: pool.submit(_run_one, name, str(stage.path))
-                               for name in sorted(names, key=lambda n: -COST.get(n, 1))}
+                    futures = {
+                        name: pool.submit(_run_one, name, str(stage.path))
+                        for name in sorted(names, key=lambda n: -COST.get(n, 1))
+                    }
                     for name in sorted(names, key=lambda n: -COST.get(n, 1)):
                         collect(name, futures[name].result())
                 except BaseException:
@@ -120,9 +137,12 @@ def merge(figure_results: list[FigureResult]) -> dict[str, FigureResult]:
 def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
     summary = {name: result.values() for name, result in results.items()}
     write_text(out / "summary.json", json.dumps(summary, indent=2, sort_keys=False) + "\n")
-    lines = ["# cranedrake reproduce: computed against the thesis", "",
-             "| figure | quantity | thesis | computed | unit | note |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "# cranedrake reproduce: computed against the thesis",
+        "",
+        "| figure | quantity | thesis | computed | unit | note |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, result in results.items():
         for row in result.rows:
             thesis = "" if row.thesis is None else f"{row.thesis:g}"
@@ -130,8 +150,11 @@ def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
             lines.append(f"| {name} | {row.key} | {thesis} | {value} | {row.unit} | {row.note} |")
         if result.horizon_s is not None:
             lines.append(f"| {name} | horizon_s | | {result.horizon_s:g} | s | simulated horizon |")
-    lines += ["", "Files: " + ", ".join(f for r in results.values() for f in r.files if
-                                          f.endswith(".png")), ""]
+    lines += [
+        "",
+        "Files: " + ", ".join(f for r in results.values() for f in r.files if f.endswith(".png")),
+        "",
+    ]
     write_text(out / "summary.md", "\n".join(lines))
 
 

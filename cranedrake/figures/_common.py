@@ -42,8 +42,7 @@ class FigureResult:
         return out
 
     def print(self) -> None:
-        horizon = ("" if self.horizon_s is None
-                   else f" (simulated horizon {self.horizon_s:g} s)")
+        horizon = "" if self.horizon_s is None else f" (simulated horizon {self.horizon_s:g} s)"
         print(f"{self.name}: {self.title}{horizon}")
         for row in self.rows:
             thesis = "" if row.thesis is None else f"   thesis {row.thesis:g}"
@@ -56,7 +55,9 @@ def output_dir(out) -> Path:
     return output_folder(out)
 
 
-def save_figure(fig, out: Path, stem: str, result: FigureResult, arrays: dict | None = None) -> None:
+def save_figure(
+    fig, out: Path, stem: str, result: FigureResult, arrays: dict | None = None
+) -> None:
     """``<stem>.png`` (and, with ``arrays``, the figure's data as ``<stem>.npz``)."""
     path = save_png(out / f"{stem}.png", fig)
     plt.close(fig)
@@ -65,8 +66,9 @@ def save_figure(fig, out: Path, stem: str, result: FigureResult, arrays: dict | 
         save_arrays(out, stem, result, arrays)
 
 
-def plot_cable_and_boom(controlled, uncontrolled=None, title: str = "",
-                        controlled_label: str = "controlled"):
+def plot_cable_and_boom(
+    controlled, uncontrolled=None, title: str = "", controlled_label: str = "controlled"
+):
     """The cable angle (the uncontrolled run dashed, if given), then, when the uncontrolled run
     is given, the controlled cable angle alone on its own scale (beside the uncontrolled swing
     it would be invisible), then the boom angle relative to the deck. Runs are anything with
@@ -85,8 +87,10 @@ def plot_cable_and_boom(controlled, uncontrolled=None, title: str = "",
         axes[1].set_title(f"(a') cable angle, {controlled_label}, on its own scale")
     axes[-1].plot(controlled.t, controlled.beta, lw=0.8)
     axes[-1].set_ylabel("beta [rad]")
-    axes[-1].set_title(f"({'c' if uncontrolled is not None else 'b'}) boom angle relative to "
-                       f"the deck, {controlled_label}")
+    axes[-1].set_title(
+        f"({'c' if uncontrolled is not None else 'b'}) boom angle relative to "
+        f"the deck, {controlled_label}"
+    )
     axes[-1].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
@@ -133,4 +137,15 @@ def script_main(run, doc: str):
     return main
 
 
-__all__ = ["finish_time_panels", "save_arrays", "plot_cable_and_boom", "script_main", "FigureResult", "Row", "output_dir", "plt", "save_figure", "save_runs"]
+__all__ = [
+    "finish_time_panels",
+    "save_arrays",
+    "plot_cable_and_boom",
+    "script_main",
+    "FigureResult",
+    "Row",
+    "output_dir",
+    "plt",
+    "save_figure",
+    "save_runs",
+]

@@ -31,13 +31,16 @@ def stability_charts(tau_over_T_max: float, k_max: float, grid: int):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     cases, arrays = [], {}
     for ax, (name, (label, cargo)) in zip(axes, CASES.items()):
-        k, tau_T, dmap = damping_grid(cargo.natural_frequency, cargo.damping, tau_over_T_max,
-                                      k_max, grid)
+        k, tau_T, dmap = damping_grid(
+            cargo.natural_frequency, cargo.damping, tau_over_T_max, k_max, grid
+        )
         ax.set_xlabel("tau / T")
         ax.set_title(label)
         arrays[f"{name}.k"], arrays[f"{name}.tau_over_T"] = k, tau_T
-        arrays[f"{name}.damping"], arrays[f"{name}.damping_ratio"] = (dmap.damping,
-                                                                      dmap.damping_ratio)
+        arrays[f"{name}.damping"], arrays[f"{name}.damping_ratio"] = (
+            dmap.damping,
+            dmap.damping_ratio,
+        )
         cases.append((ax, name, cargo, k, tau_T, dmap))
     axes[0].set_ylabel("gain k")
     return fig, cases, arrays

@@ -24,18 +24,26 @@ import math
 import numpy as np
 
 from cranedrake import params, stability
-from cranedrake.stability import crane3d as crane3d_stability
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.crane3d import OperatorCommands, build_crane3d_diagram
-from cranedrake.builders.parts import simulator_config
 from cranedrake.builders.crane3d_multibody import inverse_dynamics_error
-from cranedrake.metrics import peak, reduction_pct
 from cranedrake.builders.operator import Move
+from cranedrake.builders.parts import simulator_config
+from cranedrake.figures._common import (
+    FigureResult,
+    Row,
+    output_dir,
+    plt,
+    save_figure,
+    save_runs,
+    script_main,
+)
+from cranedrake.files.report import crane3d_animation
+from cranedrake.metrics import peak, reduction_pct
 from cranedrake.params import ActuatorLimits, DelayedFeedback, Harmonic, ShipMotion, SwingFeedback
 from cranedrake.seas.ship_motion import calm
-from cranedrake.files.report import crane3d_animation
+from cranedrake.stability import crane3d as crane3d_stability
 from cranedrake.units import deg, ft
-from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, save_runs, script_main
 
 #: The 3-D cases' controller: the thesis's T-ACS gains at 20 samples/s.
 LAW_3D = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.05)
@@ -49,8 +57,11 @@ def oblique_resonant_motion(crane) -> ShipMotion:
     """Roll 1 deg and pitch 1 deg at the pendulum's frequency (pitch a quarter period later),
     heave 1 ft at twice it."""
     f0 = crane.cargo.natural_frequency_hz
-    return ShipMotion(roll=Harmonic(deg(1.0), f0), pitch=Harmonic(deg(1.0), f0, math.pi / 2),
-                      heave=Harmonic(ft(1.0), 2 * f0))
+    return ShipMotion(
+        roll=Harmonic(deg(1.0), f0),
+        pitch=Harmonic(deg(1.0), f0, math.pi / 2),
+        heave=Harmonic(ft(1.0), 2 * f0),
+    )
 
 
 def total_swing(run) -> np.ndarray:
@@ -71,18 +82,32 @@ def checks(out="results") -> FigureResult:
     # models, not of integrators.
     config = simulator_config("runge_kutta2", params.TACS_CONTROL.sample_period, None)
     run3 = build_crane3d_diagram(crane3d, motion, SwingFeedback(params.TACS_CONTROL)).simulate(
-        REDUCTION_HORIZON, config=config)
-    run2 = build_crane_diagram(crane3d.crane, motion, params.TACS_CONTROL, BoomDrive.PID) \
-        .simulate(REDUCTION_HORIZON, config=config)
-    mbp = max(inverse_dynamics_error(preset(c, mu), cases=8)
-              for c in (params.tacs1, params.scale_model) for mu in (0.0, 0.3))
+        REDUCTION_HORIZON, config=config
+    )
+    run2 = build_crane_diagram(crane3d.crane, motion, params.TACS_CONTROL, BoomDrive.PID).simulate(
+        REDUCTION_HORIZON, config=config
+    )
+    mbp = max(
+        inverse_dynamics_error(preset(c, mu), cases=8)
+        for c in (params.tacs1, params.scale_model)
+        for mu in (0.0, 0.3)
+    )
     result.rows += stability_rows(out, result)
     result.rows += [
-        Row("planar_reduction_max_diff_rad", float(np.max(np.abs(run3.theta - run2.theta))),
-            "rad", note="3-D plant, slew fixed, vs BoomCargoPlant over Fig 6.5's 600 s run"),
+        Row(
+            "planar_reduction_max_diff_rad",
+            float(np.max(np.abs(run3.theta - run2.theta))),
+            "rad",
+            note="3-D plant, slew fixed, vs BoomCargoPlant over Fig 6.5's 600 s run",
+        ),
         Row("planar_reduction_max_out_of_plane_rad", float(np.max(np.abs(run3.phi))), "rad"),
-        Row("mbp_max_rel_err", mbp, "", note="vs MultibodyPlant inverse dynamics, 6-DOF ship, "
-            "hoisting, mu 0 and 0.3, T-ACS and scale model"),
+        Row(
+            "mbp_max_rel_err",
+            mbp,
+            "",
+            note="vs MultibodyPlant inverse dynamics, 6-DOF ship, "
+            "hoisting, mu 0 and 0.3, T-ACS and scale model",
+        ),
     ]
     return result
 
@@ -110,45 +135,106 @@ def stability_rows(out, result) -> list[Row]:
     fine = 0.01
     errors = {}
     for pole in (40.0, 100.0):  # the servos' poles over w0: the tip nearer the law's
-        stiff = params.slewing(params.tacs1(pole_over_omega0=pole),
-                               params.crane3d.TACS_HOUSE_INERTIA, deg(45.0), pole_over_omega0=pole)
-        check = crane3d_stability.slew_chart(stiff, (-0.3, 0.3), (1.0, 2.5), DelayedFeedback(
-            0.05, 2.5, fine), fine)
-        eq_lag = np.array([[stability.rightmost_root(k, tau + fine / 2, w0, 0.0) for tau in
-                            check.delays] for k in check.gains])
+        stiff = params.slewing(
+            params.tacs1(pole_over_omega0=pole),
+            params.crane3d.TACS_HOUSE_INERTIA,
+            deg(45.0),
+            pole_over_omega0=pole,
+        )
+        check = crane3d_stability.slew_chart(
+            stiff, (-0.3, 0.3), (1.0, 2.5), DelayedFeedback(0.05, 2.5, fine), fine
+        )
+        eq_lag = np.array(
+            [
+                [stability.rightmost_root(k, tau + fine / 2, w0, 0.0) for tau in check.delays]
+                for k in check.gains
+            ]
+        )
         errors[pole] = float(np.max(np.abs(check.drake - eq_lag)))
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for label, roots, marker in (("Drake, sampled 3-D loop", chart.drake, "o"),
-                                 ("eq 5.6 with (k_s, tau_s)", chart.eq56, "x")):
+    for label, roots, marker in (
+        ("Drake, sampled 3-D loop", chart.drake, "o"),
+        ("eq 5.6 with (k_s, tau_s)", chart.eq56, "x"),
+    ):
         kk, tt = np.meshgrid(chart.gains, chart.delays / period, indexing="ij")
-        ax.scatter(tt[roots.real < 0], kk[roots.real < 0], marker=marker, color="C2",
-                   label=f"{label}: stable")
-        ax.scatter(tt[roots.real >= 0], kk[roots.real >= 0], marker=marker, color="C3",
-                   label=f"{label}: unstable")
+        ax.scatter(
+            tt[roots.real < 0],
+            kk[roots.real < 0],
+            marker=marker,
+            color="C2",
+            label=f"{label}: stable",
+        )
+        ax.scatter(
+            tt[roots.real >= 0],
+            kk[roots.real >= 0],
+            marker=marker,
+            color="C3",
+            label=f"{label}: unstable",
+        )
     ax.set_xlabel("tau_s / T")
     ax.set_ylabel("slew gain k_s")
     ax.set_title("Out-of-plane (slew) loop stability, T-ACS boom slewed 45 deg")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    save_figure(fig, out, "crane3d_slew_chart", result, arrays={
-        "gains": chart.gains, "delays": chart.delays, "drake_roots": chart.drake,
-        "eq56_roots": chart.eq56})
+    save_figure(
+        fig,
+        out,
+        "crane3d_slew_chart",
+        result,
+        arrays={
+            "gains": chart.gains,
+            "delays": chart.delays,
+            "drake_roots": chart.drake,
+            "eq56_roots": chart.eq56,
+        },
+    )
     held_in, held_out = crane3d_stability.held_crane_modes(slewed)
     return [
-        Row("held_boom_inplane_growth_per_s", held_in.real, "1/s", note="uncontrolled, boom held "
-            "by its servos, linearized: the luff PID's integral feeds the in-plane swing"),
-        Row("held_boom_outplane_growth_per_s", held_out.real, "1/s",
-            note="the slew PD's compliance damps the out-of-plane swing"),
-        Row("linear_plane_coupling", coupling, "", note="largest |cross| / |direct| transfer of "
-            "the opened 3-D loop, boom slewed 45 deg: the planes decouple"),
-        Row("slew_chart_agreement_pct", agree, "%", note="stable/unstable, Drake's 3-D loop "
-            f"(preset slew servo, h = {h:g} s) vs eq 5.6, {chart.drake.size} points"),
-        Row("slew_chart_max_root_diff_per_s", float(np.max(np.abs(chart.drake - chart.eq56))),
-            "1/s", note="the preset servo's tracking and the sampling move the roots"),
-        Row("slew_crosscheck_max_root_err_per_s", errors[100.0], "1/s",
-            note="servos with poles at 100 w0, h = 0.01 s, vs eq 5.6 at tau + h/2"),
-        Row("slew_crosscheck_root_err_40w0_per_s", errors[40.0], "1/s",
-            note="at 40 w0: the PD's compliance, ~ 1 / pole^2, is what is left"),
+        Row(
+            "held_boom_inplane_growth_per_s",
+            held_in.real,
+            "1/s",
+            note="uncontrolled, boom held "
+            "by its servos, linearized: the luff PID's integral feeds the in-plane swing",
+        ),
+        Row(
+            "held_boom_outplane_growth_per_s",
+            held_out.real,
+            "1/s",
+            note="the slew PD's compliance damps the out-of-plane swing",
+        ),
+        Row(
+            "linear_plane_coupling",
+            coupling,
+            "",
+            note="largest |cross| / |direct| transfer of "
+            "the opened 3-D loop, boom slewed 45 deg: the planes decouple",
+        ),
+        Row(
+            "slew_chart_agreement_pct",
+            agree,
+            "%",
+            note="stable/unstable, Drake's 3-D loop "
+            f"(preset slew servo, h = {h:g} s) vs eq 5.6, {chart.drake.size} points",
+        ),
+        Row(
+            "slew_chart_max_root_diff_per_s",
+            float(np.max(np.abs(chart.drake - chart.eq56))),
+            "1/s",
+            note="the preset servo's tracking and the sampling move the roots",
+        ),
+        Row(
+            "slew_crosscheck_max_root_err_per_s",
+            errors[100.0],
+            "1/s",
+            note="servos with poles at 100 w0, h = 0.01 s, vs eq 5.6 at tau + h/2",
+        ),
+        Row(
+            "slew_crosscheck_root_err_40w0_per_s",
+            errors[40.0],
+            "1/s",
+            note="at 40 w0: the PD's compliance, ~ 1 / pole^2, is what is left",
+        ),
     ]
 
 
@@ -156,9 +242,11 @@ def preset(planar, mu):
     """A slewing crane from a planar preset with the cargo damping ``mu`` and a boom with
     inertia about its own axis (1 % of I_c), for the cross-check."""
     c = planar()
-    c3 = params.slewing(params.Crane(c.boom, params.Cargo(c.cargo.cable_length, mu, c.cargo.mass),
-                                     c.pid), params.crane3d.TACS_HOUSE_INERTIA,
-                        boom_axial_inertia=0.01 * c.boom.inertia)
+    c3 = params.slewing(
+        params.Crane(c.boom, params.Cargo(c.cargo.cable_length, mu, c.cargo.mass), c.pid),
+        params.crane3d.TACS_HOUSE_INERTIA,
+        boom_axial_inertia=0.01 * c.boom.inertia,
+    )
     return c3
 
 
@@ -171,9 +259,11 @@ def cases(out="results", animate: bool = True) -> FigureResult:
     resonant = {
         "uncontrolled": build_crane3d_diagram(slewed, sea).simulate(RESONANT_HORIZON),
         "luff_law": build_crane3d_diagram(slewed, sea, SwingFeedback(LAW_3D)).simulate(
-            RESONANT_HORIZON),
-        "luff_and_slew_laws": build_crane3d_diagram(slewed, sea, SwingFeedback(LAW_3D, LAW_3D))
-        .simulate(RESONANT_HORIZON),
+            RESONANT_HORIZON
+        ),
+        "luff_and_slew_laws": build_crane3d_diagram(
+            slewed, sea, SwingFeedback(LAW_3D, LAW_3D)
+        ).simulate(RESONANT_HORIZON),
     }
     for name, run in resonant.items():
         result.rows += [
@@ -181,61 +271,116 @@ def cases(out="results", animate: bool = True) -> FigureResult:
             Row(f"resonant_{name}_inplane_rms_rad", _rms(run.theta), "rad"),
             Row(f"resonant_{name}_outplane_peak_rad", peak(run.phi), "rad"),
             Row(f"resonant_{name}_outplane_rms_rad", _rms(run.phi), "rad"),
-            Row(f"resonant_{name}_strike_time_s", run.strike_time, "s",
-                note="none: no strike in the run"),
-            Row(f"resonant_{name}_slew_torque_saturated_s", run.events["slew_torque_saturated_s"],
-                "s"),
-            Row(f"resonant_{name}_luff_torque_saturated_s", run.events["luff_torque_saturated_s"],
-                "s")]
+            Row(
+                f"resonant_{name}_strike_time_s",
+                run.strike_time,
+                "s",
+                note="none: no strike in the run",
+            ),
+            Row(
+                f"resonant_{name}_slew_torque_saturated_s",
+                run.events["slew_torque_saturated_s"],
+                "s",
+            ),
+            Row(
+                f"resonant_{name}_luff_torque_saturated_s",
+                run.events["luff_torque_saturated_s"],
+                "s",
+            ),
+        ]
     unc, both = resonant["uncontrolled"], resonant["luff_and_slew_laws"]
     result.rows += [
-        Row("inplane_reduction_pct", reduction_pct(peak(unc.theta), peak(both.theta)), "%",
-            note="peak, luff and slew laws vs uncontrolled (up to the uncontrolled strike)"),
-        Row("outplane_reduction_pct", reduction_pct(peak(unc.phi), peak(both.phi)), "%")]
+        Row(
+            "inplane_reduction_pct",
+            reduction_pct(peak(unc.theta), peak(both.theta)),
+            "%",
+            note="peak, luff and slew laws vs uncontrolled (up to the uncontrolled strike)",
+        ),
+        Row("outplane_reduction_pct", reduction_pct(peak(unc.phi), peak(both.phi)), "%"),
+    ]
 
     crane = params.tacs1_3d()
     move = OperatorCommands(slew=(Move(SLEW_START, SLEW_DURATION, math.pi / 2),))
     horizon = SLEW_START + SLEW_DURATION + SLEW_AFTER
-    slews = {name: build_crane3d_diagram(crane, calm(), fb, move).simulate(horizon)
-             for name, fb in (("uncontrolled", None),
-                              ("controlled", SwingFeedback(LAW_3D, LAW_3D)))}
-    after = {name: total_swing(run)[run.t >= SLEW_START + SLEW_DURATION]
-             for name, run in slews.items()}
-    last = {name: total_swing(run)[run.t >= horizon - 2 * crane.cargo.period]
-            for name, run in slews.items()}
+    slews = {
+        name: build_crane3d_diagram(crane, calm(), fb, move).simulate(horizon)
+        for name, fb in (("uncontrolled", None), ("controlled", SwingFeedback(LAW_3D, LAW_3D)))
+    }
+    after = {
+        name: total_swing(run)[run.t >= SLEW_START + SLEW_DURATION] for name, run in slews.items()
+    }
+    last = {
+        name: total_swing(run)[run.t >= horizon - 2 * crane.cargo.period]
+        for name, run in slews.items()
+    }
     result.rows += [
-        Row("slew_residual_swing_uncontrolled_rad", float(np.max(after["uncontrolled"])), "rad",
-            note=f"largest swing in the {SLEW_AFTER:g} s after a 90 deg slew in 30 s"),
+        Row(
+            "slew_residual_swing_uncontrolled_rad",
+            float(np.max(after["uncontrolled"])),
+            "rad",
+            note=f"largest swing in the {SLEW_AFTER:g} s after a 90 deg slew in 30 s",
+        ),
         Row("slew_residual_swing_controlled_rad", float(np.max(after["controlled"])), "rad"),
-        Row("slew_final_swing_uncontrolled_rad", float(np.max(last["uncontrolled"])), "rad",
-            note="over the last two periods"),
+        Row(
+            "slew_final_swing_uncontrolled_rad",
+            float(np.max(last["uncontrolled"])),
+            "rad",
+            note="over the last two periods",
+        ),
         Row("slew_final_swing_controlled_rad", float(np.max(last["controlled"])), "rad"),
-        Row("slew_rate_saturated_s", slews["controlled"].events["slew_rate_saturated_s"], "s",
-            note=f"at the slew limit {crane.limits.slew_rate:g} rad/s")]
+        Row(
+            "slew_rate_saturated_s",
+            slews["controlled"].events["slew_rate_saturated_s"],
+            "s",
+            note=f"at the slew limit {crane.limits.slew_rate:g} rad/s",
+        ),
+    ]
 
     hoist = OperatorCommands(hoist=(Move(HOIST_START, HOIST_DURATION, ft(45.0)),))
-    hoisted = build_crane3d_diagram(crane, params.tacs1_resonant_motion(crane.crane),
-                                    SwingFeedback(LAW_3D, LAW_3D), hoist).simulate(HOIST_HORIZON)
-    windows = {"before": hoisted.t < HOIST_START,
-               "during": (hoisted.t >= HOIST_START) & (hoisted.t < HOIST_START + HOIST_DURATION),
-               "after": hoisted.t >= HOIST_START + HOIST_DURATION}
-    result.rows += [Row(f"hoist_peak_swing_{w}_rad", float(np.max(total_swing(hoisted)[m])),
-                        "rad", note="89 ft to 45 ft in 60 s under control, the delays following "
-                        "the period" if w == "before" else "")
-                    for w, m in windows.items()]
+    hoisted = build_crane3d_diagram(
+        crane, params.tacs1_resonant_motion(crane.crane), SwingFeedback(LAW_3D, LAW_3D), hoist
+    ).simulate(HOIST_HORIZON)
+    windows = {
+        "before": hoisted.t < HOIST_START,
+        "during": (hoisted.t >= HOIST_START) & (hoisted.t < HOIST_START + HOIST_DURATION),
+        "after": hoisted.t >= HOIST_START + HOIST_DURATION,
+    }
+    result.rows += [
+        Row(
+            f"hoist_peak_swing_{w}_rad",
+            float(np.max(total_swing(hoisted)[m])),
+            "rad",
+            note="89 ft to 45 ft in 60 s under control, the delays following the period"
+            if w == "before"
+            else "",
+        )
+        for w, m in windows.items()
+    ]
     # What the delay's schedule buys at 45 ft: eq 5.6's rightmost root with tau kept at 2.5 s
     # and with tau scaled to the shorter period (both planes are the same loop).
     w45 = math.sqrt(crane.cargo.gravity / ft(45.0))
     scaled = LAW_3D.delay * math.sqrt(ft(45.0) / crane.cargo.cable_length)
     result.rows += [
-        Row("hoist_45ft_decay_fixed_delay_per_s",
-            -stability.rightmost_root(LAW_3D.gain, LAW_3D.delay, w45, 0.0).real, "1/s",
-            note=f"eq 5.6 at 45 ft, tau = {LAW_3D.delay:g} s"),
-        Row("hoist_45ft_decay_scaled_delay_per_s",
-            -stability.rightmost_root(LAW_3D.gain, scaled, w45, 0.0).real, "1/s",
-            note=f"tau = {scaled:.3g} s = 2.5 s sqrt(l / l_0)"),
-        Row("hoist_89ft_decay_per_s", -stability.rightmost_root(
-            LAW_3D.gain, LAW_3D.delay, crane.cargo.natural_frequency, 0.0).real, "1/s")]
+        Row(
+            "hoist_45ft_decay_fixed_delay_per_s",
+            -stability.rightmost_root(LAW_3D.gain, LAW_3D.delay, w45, 0.0).real,
+            "1/s",
+            note=f"eq 5.6 at 45 ft, tau = {LAW_3D.delay:g} s",
+        ),
+        Row(
+            "hoist_45ft_decay_scaled_delay_per_s",
+            -stability.rightmost_root(LAW_3D.gain, scaled, w45, 0.0).real,
+            "1/s",
+            note=f"tau = {scaled:.3g} s = 2.5 s sqrt(l / l_0)",
+        ),
+        Row(
+            "hoist_89ft_decay_per_s",
+            -stability.rightmost_root(
+                LAW_3D.gain, LAW_3D.delay, crane.cargo.natural_frequency, 0.0
+            ).real,
+            "1/s",
+        ),
+    ]
 
     fig, axes = plt.subplots(4, 1, figsize=(9, 11))
     for name, run in resonant.items():
@@ -270,12 +415,25 @@ def cases(out="results", animate: bool = True) -> FigureResult:
     save_runs(out, "crane3d", runs, result, csv=False)
     if animate:
         for stem, run, which, title in (
-                ("animation_crane3d_uncontrolled.html", resonant["uncontrolled"], slewed,
-                 "3-D crane, resonant oblique sea, uncontrolled"),
-                ("animation_crane3d_controlled.html", resonant["luff_and_slew_laws"], slewed,
-                 "3-D crane, resonant oblique sea, luff and slew laws"),
-                ("animation_crane3d_slew.html", slews["uncontrolled"], crane,
-                 "3-D crane, operator slew 90 deg in 30 s, uncontrolled")):
+            (
+                "animation_crane3d_uncontrolled.html",
+                resonant["uncontrolled"],
+                slewed,
+                "3-D crane, resonant oblique sea, uncontrolled",
+            ),
+            (
+                "animation_crane3d_controlled.html",
+                resonant["luff_and_slew_laws"],
+                slewed,
+                "3-D crane, resonant oblique sea, luff and slew laws",
+            ),
+            (
+                "animation_crane3d_slew.html",
+                slews["uncontrolled"],
+                crane,
+                "3-D crane, operator slew 90 deg in 30 s, uncontrolled",
+            ),
+        ):
             result.files.append(crane3d_animation(run, which, out / stem, title=title).name)
     return result
 

@@ -24,9 +24,27 @@ from dataclasses import replace
 
 import numpy as np
 
-from cranedrake.calibration.experiment import (CALIBRATED, PAIRS, TARGET_BOOM_PP, TARGET_PEAK,
-                                TOLERANCE, Case, calibration_map, grid, outcomes, reproduces)
-from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
+from cranedrake.calibration.experiment import (
+    CALIBRATED,
+    PAIRS,
+    TARGET_BOOM_PP,
+    TARGET_PEAK,
+    TOLERANCE,
+    Case,
+    calibration_map,
+    grid,
+    outcomes,
+    reproduces,
+)
+from cranedrake.figures._common import (
+    FigureResult,
+    Row,
+    output_dir,
+    plt,
+    save_arrays,
+    save_figure,
+    script_main,
+)
 
 MAP_POINTS = 7  # per unknown and pair
 #: The sensor-quality sweep for computed torque: the tilt sensor's noise [deg] and lag [s].
@@ -41,10 +59,11 @@ def improvements() -> dict:
     return {
         "as_calibrated": base,
         "faster_tilt_sensor": CALIBRATED.sensors(
-            tilt_sample_rate=100.0,
-            tilt_lag=None if base.tilt_lag is None else base.tilt_lag / 5),
-        "better_motor": CALIBRATED.sensors(friction=CALIBRATED.friction / 4,
-                                           breakaway=CALIBRATED.friction / 4),
+            tilt_sample_rate=100.0, tilt_lag=None if base.tilt_lag is None else base.tilt_lag / 5
+        ),
+        "better_motor": CALIBRATED.sensors(
+            friction=CALIBRATED.friction / 4, breakaway=CALIBRATED.friction / 4
+        ),
         "finer_encoders": CALIBRATED.sensors(encoder_resolution=2 * math.pi / (10 * counts)),
     }
 
@@ -56,24 +75,33 @@ def map_figure(cases: list, pairs, points: int, columns: int = 6):
     peak-to-peak); ``columns`` pairs a row."""
     cols = min(columns, len(pairs))
     bands = -(-len(pairs) // cols)
-    fig, axes = plt.subplots(2 * bands, cols, figsize=(3.9 * cols, 3.6 * 2 * bands),
-                             squeeze=False)
-    for ax in axes.flat[len(pairs) * 2:]:
+    fig, axes = plt.subplots(2 * bands, cols, figsize=(3.9 * cols, 3.6 * 2 * bands), squeeze=False)
+    for ax in axes.flat[len(pairs) * 2 :]:
         ax.set_visible(False)
     for i, (a, b) in enumerate(pairs):
-        block = cases[i * points * points:(i + 1) * points * points]
+        block = cases[i * points * points : (i + 1) * points * points]
         xa, xb = grid(a, points), grid(b, points)
         band, col = divmod(i, cols)
-        for row, (key, target, label) in enumerate((
+        for row, (key, target, label) in enumerate(
+            (
                 ("peak_rad", TARGET_PEAK, "peak swing"),
-                ("boom_pp_rad", TARGET_BOOM_PP, "boom peak-to-peak"))):
+                ("boom_pp_rad", TARGET_BOOM_PP, "boom peak-to-peak"),
+            )
+        ):
             z = np.array([r[key] for _, r in block]).reshape(points, points).T
             ax = axes[2 * band + row][col]
-            im = ax.pcolormesh(xa, xb, z, shading="nearest", cmap="viridis",
-                               vmin=0, vmax=2 * target)
+            im = ax.pcolormesh(
+                xa, xb, z, shading="nearest", cmap="viridis", vmin=0, vmax=2 * target
+            )
             if np.nanmin(z) < target < np.nanmax(z):
-                ax.contour(xa, xb, np.nan_to_num(z, nan=10 * target), levels=[target],
-                           colors="w", linewidths=1.2)
+                ax.contour(
+                    xa,
+                    xb,
+                    np.nan_to_num(z, nan=10 * target),
+                    levels=[target],
+                    colors="w",
+                    linewidths=1.2,
+                )
             for u, r in block:
                 if reproduces(r):
                     ax.plot(u[a], u[b], "o", mfc="none", mec="r", ms=9)
@@ -84,10 +112,13 @@ def map_figure(cases: list, pairs, points: int, columns: int = 6):
             ax.tick_params(labelsize=7)
             ax.set_title(f"{label} [rad]", fontsize=8)
             fig.colorbar(im, ax=ax).ax.tick_params(labelsize=7)
-    fig.suptitle(f"The experiment model over its unknowns (others nominal; mean of the noise "
-                 f"seeds). White: the experiment's {TARGET_PEAK:g} / {TARGET_BOOM_PP:g} rad; "
-                 f"red rings: both within {TOLERANCE:.0%} (dot: the steady peak-to-peak); "
-                 "blank: the swing grew until the law asked for a tip beyond reach", fontsize=9)
+    fig.suptitle(
+        f"The experiment model over its unknowns (others nominal; mean of the noise "
+        f"seeds). White: the experiment's {TARGET_PEAK:g} / {TARGET_BOOM_PP:g} rad; "
+        f"red rings: both within {TOLERANCE:.0%} (dot: the steady peak-to-peak); "
+        "blank: the swing grew until the law asked for a tip beyond reach",
+        fontsize=9,
+    )
     fig.tight_layout()
     return fig
 
@@ -106,14 +137,22 @@ def map_arrays(cases: list) -> dict:
 def _sweep_figure(pid: np.ndarray, ct: np.ndarray):
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
     for ax, z, title in ((axes[0], pid, "PID"), (axes[1], ct, "computed torque")):
-        im = ax.pcolormesh(SWEEP_NOISE_DEG, SWEEP_LAG, z, shading="nearest", cmap="viridis",
-                           vmin=0, vmax=np.nanmax([pid, ct]))
+        im = ax.pcolormesh(
+            SWEEP_NOISE_DEG,
+            SWEEP_LAG,
+            z,
+            shading="nearest",
+            cmap="viridis",
+            vmin=0,
+            vmax=np.nanmax([pid, ct]),
+        )
         ax.set_title(f"{title}: mean peak swing [rad]", fontsize=9)
         fig.colorbar(im, ax=ax)
     diff = ct - pid
     span = np.nanmax(np.abs(diff))
-    im = axes[2].pcolormesh(SWEEP_NOISE_DEG, SWEEP_LAG, diff, shading="nearest",
-                            cmap="RdBu_r", vmin=-span, vmax=span)
+    im = axes[2].pcolormesh(
+        SWEEP_NOISE_DEG, SWEEP_LAG, diff, shading="nearest", cmap="RdBu_r", vmin=-span, vmax=span
+    )
     if np.nanmin(diff) < 0 < np.nanmax(diff):
         axes[2].contour(SWEEP_NOISE_DEG, SWEEP_LAG, diff, levels=[0.0], colors="k")
     axes[2].set_title("computed torque - PID [rad] (blue: computed torque better)", fontsize=9)
@@ -121,69 +160,128 @@ def _sweep_figure(pid: np.ndarray, ct: np.ndarray):
     for ax in axes:
         ax.set_xlabel("tilt sensor noise [deg]")
         ax.set_ylabel("tilt sensor lag [s]")
-    fig.suptitle("How good must the tilt sensor be for computed torque to beat the PID? "
-                 "(scale model, Fig 6.6's run, the calibrated encoders, servo and friction)",
-                 fontsize=9)
+    fig.suptitle(
+        "How good must the tilt sensor be for computed torque to beat the PID? "
+        "(scale model, Fig 6.6's run, the calibrated encoders, servo and friction)",
+        fontsize=9,
+    )
     fig.tight_layout()
     return fig
 
 
 def run(out="results") -> FigureResult:
     out = output_dir(out)
-    fr = FigureResult("experiment_model", "the model that predicts the scale experiment; the "
-                      "computed-torque drive", 30.0)
+    fr = FigureResult(
+        "experiment_model",
+        "the model that predicts the scale experiment; the computed-torque drive",
+        30.0,
+    )
     # The calibration map, and the calibrated model.
     cases = calibration_map(PAIRS, MAP_POINTS)
-    save_figure(map_figure(cases, PAIRS, MAP_POINTS), out, "experiment_calibration_map", fr,
-                map_arrays(cases))
+    save_figure(
+        map_figure(cases, PAIRS, MAP_POINTS),
+        out,
+        "experiment_calibration_map",
+        fr,
+        map_arrays(cases),
+    )
     block = PAIRS.index(("friction", "breakaway_ratio")) * MAP_POINTS * MAP_POINTS
-    friction = [r["peak_rad"] for _, r in cases[block:block + MAP_POINTS * MAP_POINTS]]
+    friction = [r["peak_rad"] for _, r in cases[block : block + MAP_POINTS * MAP_POINTS]]
     fr.rows += [
-        Row("map_cases", float(len(cases)), "", note=f"{len(PAIRS)} pairs of {MAP_POINTS} x "
-            f"{MAP_POINTS}, each the mean of its noise seeds"),
-        Row("map_reproducing_cases", float(sum(reproduces(r) for _, r in cases)), "",
-            note="both numbers within 30 %, whole-run peak-to-peak"),
-        Row("map_reproducing_cases_steady", float(sum(reproduces(r, steady=True)
-                                                      for _, r in cases)), "",
-            note="with the steady peak-to-peak"),
-        Row("map_friction_span_rad", float(np.nanmax(friction) - np.nanmin(friction)), "rad",
-            note="the peak's range over friction x breakaway at the nominal noise"),
+        Row(
+            "map_cases",
+            float(len(cases)),
+            "",
+            note=f"{len(PAIRS)} pairs of {MAP_POINTS} x "
+            f"{MAP_POINTS}, each the mean of its noise seeds",
+        ),
+        Row(
+            "map_reproducing_cases",
+            float(sum(reproduces(r) for _, r in cases)),
+            "",
+            note="both numbers within 30 %, whole-run peak-to-peak",
+        ),
+        Row(
+            "map_reproducing_cases_steady",
+            float(sum(reproduces(r, steady=True) for _, r in cases)),
+            "",
+            note="with the steady peak-to-peak",
+        ),
+        Row(
+            "map_friction_span_rad",
+            float(np.nanmax(friction) - np.nanmin(friction)),
+            "rad",
+            note="the peak's range over friction x breakaway at the nominal noise",
+        ),
     ]
     # Fig 6.6's sensor study on the calibrated model (its first case: as calibrated).
     study_cases = improvements()
-    study = dict(zip(study_cases, outcomes([Case(CALIBRATED, s) for s in study_cases.values()]),
-                     strict=True))
+    study = dict(
+        zip(study_cases, outcomes([Case(CALIBRATED, s) for s in study_cases.values()]), strict=True)
+    )
     cal = study["as_calibrated"]
     fr.rows += [
-        Row("peak_controlled_rad", cal["peak_rad"], "rad", thesis=TARGET_PEAK,
-            note="calibrated model, Fig 6.6's 30 s, mean of the seeds"),
+        Row(
+            "peak_controlled_rad",
+            cal["peak_rad"],
+            "rad",
+            thesis=TARGET_PEAK,
+            note="calibrated model, Fig 6.6's 30 s, mean of the seeds",
+        ),
         Row("peak_controlled_sd_rad", cal["peak_rad_sd"], "rad", note="over the noise seeds"),
-        Row("boom_pp_rad", cal["boom_pp_rad"], "rad", thesis=TARGET_BOOM_PP,
-            note="over the whole run"),
+        Row(
+            "boom_pp_rad",
+            cal["boom_pp_rad"],
+            "rad",
+            thesis=TARGET_BOOM_PP,
+            note="over the whole run",
+        ),
         Row("boom_pp_sd_rad", cal["boom_pp_rad_sd"], "rad", note="over the noise seeds"),
-        Row("boom_pp_steady_rad", cal["boom_pp_steady_rad"], "rad", thesis=TARGET_BOOM_PP,
-            note="over the second half"),
+        Row(
+            "boom_pp_steady_rad",
+            cal["boom_pp_steady_rad"],
+            "rad",
+            thesis=TARGET_BOOM_PP,
+            note="over the second half",
+        ),
     ]
     for name, value in CALIBRATED.__dict__.items():
-        fr.rows.append(Row(f"calibrated_{name}", float(value), "", note="experiment_model."
-                           "CALIBRATED (the calibration map)"))
+        fr.rows.append(
+            Row(
+                f"calibrated_{name}",
+                float(value),
+                "",
+                note="experiment_model.CALIBRATED (the calibration map)",
+            )
+        )
     for name, res in study.items():
-        fr.rows.append(Row(f"study_{name}_peak_rad", res["peak_rad"], "rad",
-                           note=f"mean of the seeds, sd {res['peak_rad_sd']:.3f}"))
+        fr.rows.append(
+            Row(
+                f"study_{name}_peak_rad",
+                res["peak_rad"],
+                "rad",
+                note=f"mean of the seeds, sd {res['peak_rad_sd']:.3f}",
+            )
+        )
     best = min((r["peak_rad"], name) for name, r in study.items() if name != "as_calibrated")
     fr.rows.append(Row("study_best_improvement_peak_rad", best[0], "rad", note=best[1]))
     # Computed torque: how good must the tilt sensor be?
-    sweep = [replace(CALIBRATED, tilt_lag=float(lag), tilt_noise_deg=float(noise))
-             for lag in SWEEP_LAG for noise in SWEEP_NOISE_DEG]
-    got = outcomes([Case(u, None, drive) for drive in ("pid", "computed_torque")
-                    for u in sweep])
+    sweep = [
+        replace(CALIBRATED, tilt_lag=float(lag), tilt_noise_deg=float(noise))
+        for lag in SWEEP_LAG
+        for noise in SWEEP_NOISE_DEG
+    ]
+    got = outcomes([Case(u, None, drive) for drive in ("pid", "computed_torque") for u in sweep])
     shape = (SWEEP_LAG.size, SWEEP_NOISE_DEG.size)
-    pid = np.array([r["peak_rad"] for r in got[:len(sweep)]]).reshape(shape)
-    ct = np.array([r["peak_rad"] for r in got[len(sweep):2 * len(sweep)]]).reshape(shape)
+    pid = np.array([r["peak_rad"] for r in got[: len(sweep)]]).reshape(shape)
+    ct = np.array([r["peak_rad"] for r in got[len(sweep) : 2 * len(sweep)]]).reshape(shape)
     save_figure(_sweep_figure(pid, ct), out, "computed_torque_sensor_quality", fr)
-    save_arrays(out, "computed_torque_sensor_quality", fr,
-                {"noise_deg": SWEEP_NOISE_DEG, "lag_s": SWEEP_LAG, "pid_peak_rad": pid,
-                 "ct_peak_rad": ct})
+    save_arrays(
+        out,
+        "computed_torque_sensor_quality",
+        fr,
+        {"noise_deg": SWEEP_NOISE_DEG, "lag_s": SWEEP_LAG, "pid_peak_rad": pid, "ct_peak_rad": ct},
+    )
     lag_row = int(np.argmin(np.abs(SWEEP_LAG - CALIBRATED.tilt_lag)))
     better = ct[lag_row] < pid[lag_row]
     # The noise from which on (every noisier sensor too) computed torque is better.
@@ -191,14 +289,25 @@ def run(out="results") -> FigureResult:
     start = 0 if worse.size == 0 else worse[-1] + 1
     noisy_ct = got[len(sweep) + sweep.index(CALIBRATED)]  # the grid holds the calibration
     fr.rows += [
-        Row("sweep_ct_better_fraction", float(np.mean(ct < pid)), "",
-            note="of the tilt noise x lag grid where computed torque's mean peak is lower"),
-        Row("sweep_ct_better_from_noise_deg",
-            float(SWEEP_NOISE_DEG[start]) if start < SWEEP_NOISE_DEG.size else None, "deg",
+        Row(
+            "sweep_ct_better_fraction",
+            float(np.mean(ct < pid)),
+            "",
+            note="of the tilt noise x lag grid where computed torque's mean peak is lower",
+        ),
+        Row(
+            "sweep_ct_better_from_noise_deg",
+            float(SWEEP_NOISE_DEG[start]) if start < SWEEP_NOISE_DEG.size else None,
+            "deg",
             note="the tilt noise from which on computed torque is better, at the calibrated "
-            f"lag {CALIBRATED.tilt_lag} s (None: nowhere on the grid)"),
-        Row("ct_scale_noisy_peak_rad", noisy_ct["peak_rad"], "rad",
-            note="computed torque on the calibrated model's sensors, mean of the seeds"),
+            f"lag {CALIBRATED.tilt_lag} s (None: nowhere on the grid)",
+        ),
+        Row(
+            "ct_scale_noisy_peak_rad",
+            noisy_ct["peak_rad"],
+            "rad",
+            note="computed torque on the calibrated model's sensors, mean of the seeds",
+        ),
         Row("pid_scale_noisy_peak_rad", cal["peak_rad"], "rad", note="the PID there"),
     ]
     return fr
@@ -207,13 +316,16 @@ def run(out="results") -> FigureResult:
 def computed_torque_rows(result: FigureResult) -> FigureResult:
     """The computed-torque rows under their own summary key ``computed_torque`` (merged with
     the T-ACS rows of ``figures.fig6_5``)."""
-    keys = {"ct_scale_noisy_peak_rad": "scale_noisy_peak_rad",
-            "pid_scale_noisy_peak_rad": "scale_noisy_peak_rad_pid",
-            "sweep_ct_better_fraction": "sensor_sweep_better_fraction",
-            "sweep_ct_better_from_noise_deg": "sensor_sweep_better_from_noise_deg"}
+    keys = {
+        "ct_scale_noisy_peak_rad": "scale_noisy_peak_rad",
+        "pid_scale_noisy_peak_rad": "scale_noisy_peak_rad_pid",
+        "sweep_ct_better_fraction": "sensor_sweep_better_fraction",
+        "sweep_ct_better_from_noise_deg": "sensor_sweep_better_from_noise_deg",
+    }
     out = FigureResult("computed_torque", "the computed-torque boom drive (eq 5.15)", None)
-    out.rows = [Row(keys[r.key], r.computed, r.unit, r.thesis, r.note) for r in result.rows
-                if r.key in keys]
+    out.rows = [
+        Row(keys[r.key], r.computed, r.unit, r.thesis, r.note) for r in result.rows if r.key in keys
+    ]
     result.rows = [r for r in result.rows if r.key not in keys]
     return out
 

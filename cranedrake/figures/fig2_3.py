@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from cranedrake.physics.carpal_wrist import max_tilt
-from cranedrake.params import PLATFORM_WRIST, CarpalWrist
 from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from cranedrake.params import PLATFORM_WRIST, CarpalWrist
+from cranedrake.physics.carpal_wrist import max_tilt
 
 
 def run(out="results", points: int = 40) -> FigureResult:
@@ -27,8 +27,14 @@ def run(out="results", points: int = 40) -> FigureResult:
         ax.plot(ratios, tilt, label=f"R_b = {rb}")
         arrays[f"max_tilt_deg_Rb_{rb}"] = tilt
         home = np.degrees(max_tilt(wrist, PLATFORM_WRIST.home_plunge_ratio))
-        result.rows.append(Row(f"max_tilt_at_home_plunge_deg_Rb_{rb}", float(home), "deg",
-                               note=f"R_d = {PLATFORM_WRIST.home_plunge_ratio}"))
+        result.rows.append(
+            Row(
+                f"max_tilt_at_home_plunge_deg_Rb_{rb}",
+                float(home),
+                "deg",
+                note=f"R_d = {PLATFORM_WRIST.home_plunge_ratio}",
+            )
+        )
     ax.axvline(PLATFORM_WRIST.home_plunge_ratio, color="k", lw=0.6, ls=":")
     ax.set_xlabel("plunge ratio R_d = p_d / leg length")
     ax.set_ylabel("largest tilt reachable in every direction [deg]")

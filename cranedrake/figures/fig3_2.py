@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from cranedrake.builders import simulate_euler_angles
-from cranedrake.physics.euler_perturbation import euler_angles_perturbation
-from cranedrake.params import Harmonic, ShipMotion
-from cranedrake.units import deg
 from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from cranedrake.params import Harmonic, ShipMotion
+from cranedrake.physics.euler_perturbation import euler_angles_perturbation
+from cranedrake.units import deg
 
 HORIZON = 10.0  # s
 A1, A2 = deg(5.0), deg(2.5)
@@ -26,8 +26,9 @@ def integrate_body_rates(a1, f1, a2, f2, horizon, log_period=0.005):
 
     The rates are the roll and pitch rates of a ship motion with roll a1 sin(W1 t) and pitch
     a2 sin(W2 t) (``builders.simulate_euler_angles``); returns (t, [phi, theta, psi])."""
-    run = simulate_euler_angles(ShipMotion(roll=Harmonic(a1, f1), pitch=Harmonic(a2, f2)),
-                                horizon, log_period)
+    run = simulate_euler_angles(
+        ShipMotion(roll=Harmonic(a1, f1), pitch=Harmonic(a2, f2)), horizon, log_period
+    )
     return run.t, run.euler
 
 
@@ -41,8 +42,9 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
         t, numeric = integrate_body_rates(A1, f1, A2, f2, horizon)
         analytic = np.array(euler_angles_perturbation(t, A1, 2 * np.pi * f1, A2, 2 * np.pi * f2))
         errors = np.max(np.abs(numeric - analytic), axis=1)
-        arrays.update({f"{case}.t": t, f"{case}.integrated": numeric,
-                       f"{case}.perturbation": analytic})
+        arrays.update(
+            {f"{case}.t": t, f"{case}.integrated": numeric, f"{case}.perturbation": analytic}
+        )
         for row, (name, err) in enumerate(zip(("phi", "theta", "psi"), errors)):
             ax = axes[row, col]
             ax.plot(t, np.degrees(numeric[row]), lw=1.0, label="integrated eq 3.8")
@@ -55,8 +57,15 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     axes[0, 0].legend(loc="upper right", fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
-    result.rows.insert(0, Row("max_error_rad", worst, "rad",
-                              note="largest |perturbation - integrated| over both cases"))
+    result.rows.insert(
+        0,
+        Row(
+            "max_error_rad",
+            worst,
+            "rad",
+            note="largest |perturbation - integrated| over both cases",
+        ),
+    )
     fig.suptitle("Fig 3.2: Euler angles for sinusoidal roll and pitch rates (A1 = 5, A2 = 2.5 deg)")
     save_figure(fig, out, "fig3_2", result, arrays)
     return result

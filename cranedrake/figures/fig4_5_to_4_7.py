@@ -18,9 +18,17 @@ from pydrake.systems.primitives import ConstantVectorSource, Linearize, LogVecto
 from scipy import signal
 
 from cranedrake.builders import run_simulation, simulator_config
+from cranedrake.figures._common import (
+    FigureResult,
+    Row,
+    output_dir,
+    plt,
+    save_arrays,
+    save_figure,
+    script_main,
+)
 from cranedrake.params import PLATFORM_DRIVE, LegDrive
 from cranedrake.systems import closed_loop_polynomial, make_amplifier, make_leg_pd, make_motors
-from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_arrays, save_figure, script_main
 
 
 def single_axis_loop(drive: LegDrive, step: float | None = None):
@@ -59,8 +67,11 @@ def step_metrics(t, y, final: float = 1.0) -> dict:
     t90 = t[np.argmax(y >= 0.9)]
     outside = np.nonzero(np.abs(y - 1.0) > 0.02)[0]
     settle = t[outside[-1] + 1] if outside.size and outside[-1] + 1 < t.size else t[0]
-    return {"rise_s": float(t90 - t10), "overshoot_pct": float(100 * max(0.0, y.max() - 1.0)),
-            "settling_s": float(settle)}
+    return {
+        "rise_s": float(t90 - t10),
+        "overshoot_pct": float(100 * max(0.0, y.max() - 1.0)),
+        "settling_s": float(settle),
+    }
 
 
 def damping_ratio(poles) -> float:
@@ -76,8 +87,9 @@ def run(out="results") -> list[FigureResult]:
     kd_values = np.geomspace(1e-6, 0.1, 600)
 
     def locus(a):
-        return np.array([np.roots(closed_loop_polynomial(LegDrive(kp=a * kd, kd=kd)))
-                         for kd in kd_values])
+        return np.array(
+            [np.roots(closed_loop_polynomial(LegDrive(kp=a * kd, kd=kd))) for kd in kd_values]
+        )
 
     # Fig 4.5
     r45 = FigureResult("fig4_5", "root loci for a = 1000, 500, 250", None)
@@ -95,8 +107,14 @@ def run(out="results") -> list[FigureResult]:
         ax.grid(alpha=0.3)
         ax.set_xlim(-1.5 * a, 50)
         zeta_max = np.nanmin(np.where(np.abs(roots.imag) > 0, -roots.real / np.abs(roots), np.nan))
-        r45.rows.append(Row(f"least_damping_ratio_a{a:g}", float(zeta_max), "",
-                            note="smallest zeta along the locus"))
+        r45.rows.append(
+            Row(
+                f"least_damping_ratio_a{a:g}",
+                float(zeta_max),
+                "",
+                note="smallest zeta along the locus",
+            )
+        )
     axes[0].set_ylabel("Im s [rad/s]")
     fig.suptitle("Fig 4.5: root loci of one platform axis under PD control (x poles, o zero)")
     save_figure(fig, out, "fig4_5", r45)
@@ -106,22 +124,45 @@ def run(out="results") -> list[FigureResult]:
     a = drive.kp / drive.kd
     chosen = np.roots(closed_loop_polynomial(drive))
     drake_poles = drake_closed_loop_poles(drive)
-    with_l = np.roots([m.inductance * m.inertia, m.resistance * m.inertia,
-                       m.torque_constant * m.back_emf_constant
-                       + drive.kd * drive.amplifier_gain * m.torque_constant,
-                       drive.kp * drive.amplifier_gain * m.torque_constant])
+    with_l = np.roots(
+        [
+            m.inductance * m.inertia,
+            m.resistance * m.inertia,
+            m.torque_constant * m.back_emf_constant
+            + drive.kd * drive.amplifier_gain * m.torque_constant,
+            drive.kp * drive.amplifier_gain * m.torque_constant,
+        ]
+    )
     pair_l = with_l[np.abs(with_l.imag) > 0]
     r46 = FigureResult("fig4_6", f"root locus for a = {a:g}, K_D = {drive.kd}", None)
     r46.rows = [
-        Row("damping_ratio", damping_ratio(chosen), "", thesis=0.707,
-            note="poles 'approximately +-45 deg'"),
-        Row("pole_angle_deg", float(np.degrees(np.arccos(damping_ratio(chosen)))), "deg",
-            thesis=45.0),
+        Row(
+            "damping_ratio",
+            damping_ratio(chosen),
+            "",
+            thesis=0.707,
+            note="poles 'approximately +-45 deg'",
+        ),
+        Row(
+            "pole_angle_deg",
+            float(np.degrees(np.arccos(damping_ratio(chosen)))),
+            "deg",
+            thesis=45.0,
+        ),
         Row("natural_frequency_rad_s", float(np.abs(chosen[0])), "rad/s"),
-        Row("drake_pole_mismatch", float(np.max(np.abs(np.sort_complex(chosen) - drake_poles))),
-            "1/s", note="Drake Linearize vs the polynomial"),
-        Row("damping_ratio_with_inductance", damping_ratio(pair_l), "",
-            note="L = 4.6 mH kept: third pole at %.0f 1/s" % with_l[np.abs(with_l.imag) == 0][0].real),
+        Row(
+            "drake_pole_mismatch",
+            float(np.max(np.abs(np.sort_complex(chosen) - drake_poles))),
+            "1/s",
+            note="Drake Linearize vs the polynomial",
+        ),
+        Row(
+            "damping_ratio_with_inductance",
+            damping_ratio(pair_l),
+            "",
+            note=f"L = 4.6 mH kept: third pole at "
+            f"{with_l[np.abs(with_l.imag) == 0][0].real:.0f} 1/s",
+        ),
     ]
     fig, ax = plt.subplots(figsize=(6.5, 5))
     roots = locus(a)
@@ -140,8 +181,12 @@ def run(out="results") -> list[FigureResult]:
     ax.legend()
     ax.set_title(f"Fig 4.6: root locus, a = {a:g} (dotted: +-45 deg)")
     save_figure(fig, out, "fig4_6", r46)
-    save_arrays(out, "fig4_6", r46, dict(kd=kd_values, poles=roots, chosen=chosen,
-                                         drake=drake_poles, with_inductance=with_l))
+    save_arrays(
+        out,
+        "fig4_6",
+        r46,
+        dict(kd=kd_values, poles=roots, chosen=chosen, drake=drake_poles, with_inductance=with_l),
+    )
 
     # Fig 4.7
     kl = drive.kd * drive.amplifier_gain * m.torque_constant
@@ -150,8 +195,9 @@ def run(out="results") -> list[FigureResult]:
     t, y = signal.step(tf, T=t)
     thesis_step = step_metrics(t, y)
     diagram, log = single_axis_loop(drive, step=1.0)
-    sim = run_simulation(diagram, diagram.CreateDefaultContext(), 0.25,
-                         simulator_config("runge_kutta3", 0.1, 1e-9))
+    sim = run_simulation(
+        diagram, diagram.CreateDefaultContext(), 0.25, simulator_config("runge_kutta3", 0.1, 1e-9)
+    )
     data = log.FindLog(sim.get_context())
     drake_step = step_metrics(data.sample_times(), data.data()[0])
     r47 = FigureResult("fig4_7", "closed-loop step response, K_P = 1.95, K_D = 0.00244", 0.25)
@@ -159,23 +205,32 @@ def run(out="results") -> list[FigureResult]:
         Row("overshoot_pct", thesis_step["overshoot_pct"], "%", note="eq 4.20"),
         Row("rise_time_s", thesis_step["rise_s"], "s", note="10-90 %, eq 4.20"),
         Row("settling_time_s", thesis_step["settling_s"], "s", note="2 %, eq 4.20"),
-        Row("drake_overshoot_pct", drake_step["overshoot_pct"], "%",
-            note="Drake loop, derivative on the measured rate"),
+        Row(
+            "drake_overshoot_pct",
+            drake_step["overshoot_pct"],
+            "%",
+            note="Drake loop, derivative on the measured rate",
+        ),
         Row("drake_rise_time_s", drake_step["rise_s"], "s"),
         Row("drake_settling_time_s", drake_step["settling_s"], "s"),
     ]
     fig, ax = plt.subplots(figsize=(6.5, 4))
     ax.plot(t * 1e3, y, label="eq 4.20 (PD on the error)")
-    ax.plot(data.sample_times() * 1e3, data.data()[0], "--",
-            label="Drake loop (derivative on the measurement)")
+    ax.plot(
+        data.sample_times() * 1e3,
+        data.data()[0],
+        "--",
+        label="Drake loop (derivative on the measurement)",
+    )
     ax.set_xlabel("time [ms]")
     ax.set_ylabel("motor angle / step")
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title("Fig 4.7: step response, K_P = 1.95, K_D = 0.00244")
     save_figure(fig, out, "fig4_7", r47)
-    save_arrays(out, "fig4_7", r47, dict(t=t, eq_4_20=y, drake_t=data.sample_times(),
-                                         drake=data.data()[0]))
+    save_arrays(
+        out, "fig4_7", r47, dict(t=t, eq_4_20=y, drake_t=data.sample_times(), drake=data.data()[0])
+    )
     return [r45, r46, r47]
 
 

@@ -9,7 +9,8 @@ plunge), the heading (twist) error the wrist's symmetry leaves, and the parasiti
 sway of eq 3.41. The twist of the thesis's motion is round-off: in-phase roll and pitch rates
 of one frequency are a rotation about a fixed horizontal axis, which has none; so the twist is
 also reported for the same rates a quarter period apart (a coning motion, whose yaw drifts,
-eq 3.24), the motion that shows what the wrist's missing yaw costs. Then then the tracking and pose errors again with the optional non-idealities of
+eq 3.24), the motion that shows what the wrist's missing yaw costs. Then then the tracking and pose
+errors again with the optional non-idealities of
 section 2.4 (encoder resolution, gearhead backlash).
 """
 
@@ -20,19 +21,29 @@ from dataclasses import replace
 import numpy as np
 
 from cranedrake.builders import build_platform_diagram, simulate_euler_angles
+from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
+from cranedrake.params import (
+    PLATFORM_BACKLASH,
+    PLATFORM_DRIVE,
+    PLATFORM_ENCODER,
+    PLATFORM_WRIST,
+    Harmonic,
+    ShipMotion,
+)
 from cranedrake.physics.carpal_wrist import home_leg_angle, midjoints, twist_error
-from cranedrake.params import (PLATFORM_BACKLASH, PLATFORM_DRIVE, PLATFORM_ENCODER, PLATFORM_WRIST, Harmonic,
-                      ShipMotion)
 from cranedrake.physics.rotation import rotation_matrix
 from cranedrake.units import deg, inch
-from cranedrake.figures._common import FigureResult, Row, output_dir, plt, save_figure, script_main
 
 HORIZON = 10.0  # s: five roll periods
-MOTION = ShipMotion(roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5),
-                    heave=Harmonic(inch(0.5), 1.0))
+MOTION = ShipMotion(
+    roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5), heave=Harmonic(inch(0.5), 1.0)
+)
 #: The same rates with the pitch a quarter period behind the roll.
-CONING = ShipMotion(roll=Harmonic(deg(2.0), 0.5), pitch=Harmonic(deg(1.0), 0.5, -np.pi / 2),
-                    heave=Harmonic(inch(0.5), 1.0))
+CONING = ShipMotion(
+    roll=Harmonic(deg(2.0), 0.5),
+    pitch=Harmonic(deg(1.0), 0.5, -np.pi / 2),
+    heave=Harmonic(inch(0.5), 1.0),
+)
 
 
 def max_twist(euler_angles) -> float:
@@ -59,30 +70,55 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     real = replace(PLATFORM_DRIVE, encoder_resolution=PLATFORM_ENCODER, backlash=PLATFORM_BACKLASH)
     real_logs = build_platform_diagram(MOTION, wrist, real, cg_offset=cg).simulate(horizon)
     real_err = np.max(np.abs(real_logs["actual_legs"] - real_logs["desired_legs"]))
-    real_cos = np.clip(np.sum(real_logs["achieved_normal"] * real_logs["desired_normal"], axis=0),
-                       -1, 1)
+    real_cos = np.clip(
+        np.sum(real_logs["achieved_normal"] * real_logs["desired_normal"], axis=0), -1, 1
+    )
     result = FigureResult("fig4_9", "platform tracking: actual vs desired leg angles", horizon)
-    result.rows = [Row("max_tracking_error_rad", float(per_leg.max()), "rad",
-                       note="largest over the three legs")]
-    result.rows += [Row(f"max_tracking_error_leg{i + 1}_rad", float(e), "rad")
-                    for i, e in enumerate(per_leg)]
+    result.rows = [
+        Row(
+            "max_tracking_error_rad",
+            float(per_leg.max()),
+            "rad",
+            note="largest over the three legs",
+        )
+    ]
+    result.rows += [
+        Row(f"max_tracking_error_leg{i + 1}_rad", float(e), "rad") for i, e in enumerate(per_leg)
+    ]
     result.rows += [
         Row("rms_tracking_error_rad", float(np.sqrt(np.mean(err**2))), "rad"),
         Row("max_deck_normal_error_rad", normal_err, "rad", note="achieved vs asked"),
         Row("max_plunge_error_m", plunge_err, "m", note="achieved vs asked"),
-        Row("max_heading_error_rad", float(twist), "rad",
-            note="the wrist's twist vs the 3-2-1 rotation: none for in-phase rates"),
-        Row("max_heading_error_coning_rad", float(coning_twist), "rad",
-            note="the same rates, pitch a quarter period behind"),
-        Row("final_yaw_coning_rad", float(coning.euler[2][-1]), "rad",
-            note="the coning motion's yaw drift after the horizon"),
+        Row(
+            "max_heading_error_rad",
+            float(twist),
+            "rad",
+            note="the wrist's twist vs the 3-2-1 rotation: none for in-phase rates",
+        ),
+        Row(
+            "max_heading_error_coning_rad",
+            float(coning_twist),
+            "rad",
+            note="the same rates, pitch a quarter period behind",
+        ),
+        Row(
+            "final_yaw_coning_rad",
+            float(coning.euler[2][-1]),
+            "rad",
+            note="the coning motion's yaw drift after the horizon",
+        ),
         Row("max_parasitic_surge_m", float(np.max(np.abs(logs["parasitic"][0]))), "m"),
         Row("max_parasitic_sway_m", float(np.max(np.abs(logs["parasitic"][1]))), "m"),
         Row("max_amplifier_input_V", float(np.max(np.abs(logs["voltage"]))), "V"),
-        Row("max_tracking_error_encoder_backlash_rad", float(real_err), "rad",
-            note="0.09 deg encoders, 0.17 deg backlash"),
-        Row("max_deck_normal_error_encoder_backlash_rad", float(np.max(np.arccos(real_cos))),
-            "rad"),
+        Row(
+            "max_tracking_error_encoder_backlash_rad",
+            float(real_err),
+            "rad",
+            note="0.09 deg encoders, 0.17 deg backlash",
+        ),
+        Row(
+            "max_deck_normal_error_encoder_backlash_rad", float(np.max(np.arccos(real_cos))), "rad"
+        ),
     ]
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     for i, ax in enumerate(axes):
@@ -92,8 +128,9 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right")
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle("Fig 4.9: platform leg angles, roll 2 deg, pitch 1 deg (0.5 Hz), heave 0.5 in "
-                 "(1 Hz)")
+    fig.suptitle(
+        "Fig 4.9: platform leg angles, roll 2 deg, pitch 1 deg (0.5 Hz), heave 0.5 in (1 Hz)"
+    )
     save_figure(fig, out, "fig4_9", result)
     result.files.append(logs.to_npz(out / "fig4_9.npz").name)
     return result

@@ -35,8 +35,14 @@ def run(out="results", grid: int = 160) -> FigureResult:
         key = "first_boundary_tau_over_T" if name == "scale" else "first_boundary_tau_over_T_tacs"
         result.rows.append(Row(key, first, "tau/T", note=f"{name}, k = 0.05; thesis: near 1/2"))
     closed = np.sqrt(1 - 0.05) / 2
-    result.rows.append(Row("first_boundary_closed_form_mu0", closed, "tau/T",
-                           note="pi sqrt(1 - k) / w0 for mu = 0, k = 0.05"))
+    result.rows.append(
+        Row(
+            "first_boundary_closed_form_mu0",
+            closed,
+            "tau/T",
+            note="pi sqrt(1 - k) / w0 for mu = 0, k = 0.05",
+        )
+    )
     fig.suptitle("Fig 5.2: linear stability (shaded: unstable)")
     save_figure(fig, out, "fig5_2", result, arrays)
     return result

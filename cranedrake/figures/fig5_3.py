@@ -32,10 +32,13 @@ def run(out="results", grid: int = 200) -> FigureResult:
         Row("best_tau_over_T", tau_best / T, "tau/T", note="scale model, k = 0.5"),
         Row("best_tau_s", tau_best, "s", thesis=0.55, note="the thesis's choice for k = 0.5"),
         Row("max_damping_per_s", damp_best, "1/s", note="scale model, k = 0.5"),
-        Row("damping_at_thesis_tau_per_s", -thesis_root.real, "1/s",
-            note="k = 0.5, tau = 0.55 s"),
-        Row("damping_ratio_tacs", -tacs_root.real / abs(tacs_root), "",
-            note="T-ACS, k = 0.05, tau = 2.5 s"),
+        Row("damping_at_thesis_tau_per_s", -thesis_root.real, "1/s", note="k = 0.5, tau = 0.55 s"),
+        Row(
+            "damping_ratio_tacs",
+            -tacs_root.real / abs(tacs_root),
+            "",
+            note="T-ACS, k = 0.05, tau = 2.5 s",
+        ),
     ]
     fig.suptitle("Fig 5.3: damping of the delayed-feedback loop (red: stability boundary)")
     save_figure(fig, out, "fig5_3", result, arrays)

@@ -16,10 +16,10 @@ import tempfile
 from dataclasses import replace
 from importlib import resources
 
-from cranedrake.operability import hs_steps, run_operability
-from cranedrake.operability.report import headline, write_outputs
-from cranedrake.operability.file import load_study
 from cranedrake.figures._common import FigureResult, Row, output_dir, script_main
+from cranedrake.operability import hs_steps, run_operability
+from cranedrake.operability.file import load_study
+from cranedrake.operability.report import headline, write_outputs
 
 #: The reduced grid of reproduce (module docstring).
 HS_STEP, TP_STEP, SEEDS = 0.5, 2.0, 2
@@ -27,8 +27,9 @@ HS_STEP, TP_STEP, SEEDS = 0.5, 2.0, 2
 
 def default_study():
     """The default study, as its file gives it."""
-    with resources.as_file(resources.files("cranedrake.data").joinpath(
-            "studies/tacs_operability.yaml")) as path:
+    with resources.as_file(
+        resources.files("cranedrake.data").joinpath("studies/tacs_operability.yaml")
+    ) as path:
         return load_study(path)
 
 
@@ -43,7 +44,7 @@ def reduced(study):
 
 NOTES = {
     "pct_uncontrolled_5deg": "significant swing <= 5 deg and the other criteria, North "
-                             "Atlantic, mean over beam and bow-quartering seas",
+    "Atlantic, mean over beam and bow-quartering seas",
     "pct_thesis_gains_5deg": "k = 0.05, tau = 2.5 s",
     "pct_designed_5deg": "the gain schedule (linear design, checked here in the time domain)",
     "limiting_hs_tp10_uncontrolled_m": "Tp 10 s, the least over the headings",
@@ -64,19 +65,30 @@ def run(out="results") -> FigureResult:
     folder = out / "operability"
     folder.mkdir(exist_ok=True)
     files = write_outputs(result, folder)
-    fr = FigureResult("operability", "operability of the T-ACS crane in North-Atlantic seas "
-                      "(reduced grid; the full study: cranedrake operability)", study.horizon)
+    fr = FigureResult(
+        "operability",
+        "operability of the T-ACS crane in North-Atlantic seas "
+        "(reduced grid; the full study: cranedrake operability)",
+        study.horizon,
+    )
     for key, value in headline(result).items():
-        fr.rows.append(Row(key, value, UNITS.get(key.split("_")[0], ""), note=NOTES.get(key,
-                                                                                   "")))
+        fr.rows.append(Row(key, value, UNITS.get(key.split("_")[0], ""), note=NOTES.get(key, "")))
     for r in result.recovery:
         slug = r.name.split(" ")[0].rstrip(",")
-        fr.rows.append(Row(f"largest_return_{slug}"
-                           f"{'_near_boundary' if 'boundary' in r.name else ''}_rad",
-                           r.largest_return, "rad", note=f"{r.name}: k = {r.gain:g}, tau = "
-                           f"{r.delay:g} s, decay {r.decay:.3g} 1/s; {r.failure}"))
-    fr.files += [f"operability/{f}" for f in files
-                 if f.startswith("limiting_hs_curves_5") or f == "gain_tradeoff.png"]
+        fr.rows.append(
+            Row(
+                f"largest_return_{slug}{'_near_boundary' if 'boundary' in r.name else ''}_rad",
+                r.largest_return,
+                "rad",
+                note=f"{r.name}: k = {r.gain:g}, tau = "
+                f"{r.delay:g} s, decay {r.decay:.3g} 1/s; {r.failure}",
+            )
+        )
+    fr.files += [
+        f"operability/{f}"
+        for f in files
+        if f.startswith("limiting_hs_curves_5") or f == "gain_tradeoff.png"
+    ]
     fr.files += [f"operability/{f}" for f in files if not f.endswith(".png")]
     return fr
 

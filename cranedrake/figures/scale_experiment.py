@@ -6,7 +6,8 @@ Fig 6.4: the uncontrolled scale model, roll 1 deg at 0.5 Hz and heave 0.5 in at 
 pendulum's 0.495 Hz and twice it), boom held by its servo, realistic sensors; then both
 frequencies detuned by 15 %. The thesis stopped the resonant experiment after about 15 s, "the
 cargo about to hit the boom". A run stops when the cargo's centre comes within the clearance
-of the boom (``builders.StrikeMonitor``); whether and when it strikes depends on the boom's luff angle,
+of the boom (``builders.StrikeMonitor``); whether and when it strikes depends on the boom's luff
+angle,
 which the thesis does not give, so the run is repeated with the boom at 60 deg.
 
 Fig 6.6: controlled (k = 0.5, tau = 0.55 s) against uncontrolled, with the experiment's
@@ -24,10 +25,19 @@ import numpy as np
 
 from cranedrake import params
 from cranedrake.builders import build_scale_experiment
+from cranedrake.figures._common import (
+    FigureResult,
+    Row,
+    finish_time_panels,
+    output_dir,
+    plot_cable_and_boom,
+    plt,
+    save_figure,
+    save_runs,
+    script_main,
+)
 from cranedrake.metrics import peak, peak_to_peak
 from cranedrake.units import deg
-from cranedrake.figures._common import (FigureResult, Row, finish_time_panels, output_dir, plot_cable_and_boom, plt,
-                      save_figure, save_runs, script_main)
 
 UNCONTROLLED_HORIZON = 40.0  # s
 CONTROLLED_HORIZON = 30.0  # s
@@ -41,13 +51,15 @@ SENSOR_CASES = {
 }
 
 
-def run_experiment(horizon, controlled: bool, sensors=None, detuning: float = 0.0,
-                   crane=None, theta0: float = 0.0):
+def run_experiment(
+    horizon, controlled: bool, sensors=None, detuning: float = 0.0, crane=None, theta0: float = 0.0
+):
     crane = params.scale_model() if crane is None else crane
     sensors = REAL if sensors is None else sensors
     feedback = params.SCALE_CONTROL if controlled else None
-    handles = build_scale_experiment(crane, params.scale_model_resonant_motion(detuning),
-                                     feedback, sensors)
+    handles = build_scale_experiment(
+        crane, params.scale_model_resonant_motion(detuning), feedback, sensors
+    )
     return handles.simulate(horizon, theta0=theta0)
 
 
@@ -56,24 +68,39 @@ def _first_time_above(run, level):
     return float(run.t[above[0]]) if above.size else None
 
 
-def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
-        controlled_horizon: float = CONTROLLED_HORIZON) -> list[FigureResult]:
+def run(
+    out="results",
+    uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
+    controlled_horizon: float = CONTROLLED_HORIZON,
+) -> list[FigureResult]:
     out = output_dir(out)
     resonant = run_experiment(uncontrolled_horizon, controlled=False)
     detuned = run_experiment(uncontrolled_horizon, controlled=False, detuning=0.15)
-    steep = run_experiment(uncontrolled_horizon, controlled=False,
-                           crane=params.scale_model(luff_angle=deg(60)))
-    study = {name: run_experiment(controlled_horizon, controlled=True, sensors=s)
-             for name, s in SENSOR_CASES.items()}
+    steep = run_experiment(
+        uncontrolled_horizon, controlled=False, crane=params.scale_model(luff_angle=deg(60))
+    )
+    study = {
+        name: run_experiment(controlled_horizon, controlled=True, sensors=s)
+        for name, s in SENSOR_CASES.items()
+    }
 
     # Fig 6.4
     r64 = FigureResult("fig6_4", "uncontrolled scale model on the platform", uncontrolled_horizon)
     r64.rows = [
-        Row("strike_time_s", resonant.strike_time, "s", thesis=15.0,
-            note="boom at 30 deg; none: no strike within the horizon"),
+        Row(
+            "strike_time_s",
+            resonant.strike_time,
+            "s",
+            thesis=15.0,
+            note="boom at 30 deg; none: no strike within the horizon",
+        ),
         Row("peak_resonant_rad", peak(resonant.theta), "rad"),
-        Row("time_to_0.45_rad_s", _first_time_above(resonant, 0.45), "s",
-            note="the swing the thesis's Fig 6.4a reaches"),
+        Row(
+            "time_to_0.45_rad_s",
+            _first_time_above(resonant, 0.45),
+            "s",
+            note="the swing the thesis's Fig 6.4a reaches",
+        ),
         Row("peak_detuned_rad", peak(detuned.theta), "rad", note="bounded"),
         Row("strike_time_luff60_s", steep.strike_time, "s", note="the same, boom at 60 deg"),
     ]
@@ -87,11 +114,16 @@ def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
     axes[0].set_title("(a) at the resonant frequencies (dotted: the cargo strikes the boom)")
     axes[1].plot(detuned.t, detuned.theta, lw=0.8)
     axes[1].set_title("(b) detuned by 15 %")
-    finish_time_panels(fig, axes, "cable angle theta [rad]",
-                       "Fig 6.4: uncontrolled scale model on the platform (realistic sensors)")
+    finish_time_panels(
+        fig,
+        axes,
+        "cable angle theta [rad]",
+        "Fig 6.4: uncontrolled scale model on the platform (realistic sensors)",
+    )
     save_figure(fig, out, "fig6_4", r64)
-    save_runs(out, "fig6_4", {"resonant": resonant, "detuned": detuned, "luff60": steep}, r64,
-              csv=False)
+    save_runs(
+        out, "fig6_4", {"resonant": resonant, "detuned": detuned, "luff60": steep}, r64, csv=False
+    )
 
     # Fig 6.6: the study's realistic run against the resonant run over the same horizon.
     ctl = study["all"]
@@ -99,25 +131,39 @@ def run(out="results", uncontrolled_horizon: float = UNCONTROLLED_HORIZON,
     unc_window = resonant.t <= controlled_horizon
     r66 = FigureResult("fig6_6", "controlled scale model on the platform", controlled_horizon)
     r66.rows = [
-        Row("peak_controlled_rad", peak(ctl.theta), "rad", thesis=0.10,
-            note="realistic sensors; thesis: experiment"),
+        Row(
+            "peak_controlled_rad",
+            peak(ctl.theta),
+            "rad",
+            thesis=0.10,
+            note="realistic sensors; thesis: experiment",
+        ),
         Row("steady_controlled_rad", peak(ctl.theta[late]), "rad", note="second half"),
         Row("boom_pp_rad", peak_to_peak(ctl.t, ctl.beta), "rad", thesis=0.14),
         Row("peak_uncontrolled_rad", peak(resonant.theta[unc_window]), "rad"),
     ]
-    fig = plot_cable_and_boom(ctl, resonant,
-                              "Fig 6.6: scale model on the platform, k = 0.5, tau = 0.55 s")
+    fig = plot_cable_and_boom(
+        ctl, resonant, "Fig 6.6: scale model on the platform, k = 0.5, tau = 0.55 s"
+    )
     fig.axes[0].set_xlim(0, controlled_horizon)
     save_figure(fig, out, "fig6_6", r66)
     save_runs(out, "fig6_6", {"controlled": ctl, "uncontrolled": resonant}, r66, csv=False)
 
     # Sensor study
-    rs = FigureResult("sensor_study", "controlled amplitude: ideal vs realistic sensors",
-                      controlled_horizon)
+    rs = FigureResult(
+        "sensor_study", "controlled amplitude: ideal vs realistic sensors", controlled_horizon
+    )
     for name, run_ in study.items():
         steady = peak(run_.theta[run_.t >= controlled_horizon / 2])
-        rs.rows.append(Row(f"steady_amplitude_{name}_rad", steady, "rad",
-                           thesis=0.10 if name == "all" else None, note="second half of the run"))
+        rs.rows.append(
+            Row(
+                f"steady_amplitude_{name}_rad",
+                steady,
+                "rad",
+                thesis=0.10 if name == "all" else None,
+                note="second half of the run",
+            )
+        )
     for name, run_ in study.items():
         rs.rows.append(Row(f"boom_pp_{name}_rad", peak_to_peak(run_.t, run_.beta), "rad"))
     fig, ax = plt.subplots(figsize=(9, 4.5))

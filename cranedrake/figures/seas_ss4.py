@@ -24,12 +24,20 @@ import numpy as np
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.seas import SeaState, realise, s175, tacs1_proxy
+from cranedrake.figures._common import (
+    FigureResult,
+    Row,
+    finish_time_panels,
+    output_dir,
+    plt,
+    save_figure,
+    script_main,
+)
 from cranedrake.metrics import significant as significant_amplitude
+from cranedrake.seas import SeaState, realise, s175, tacs1_proxy
 from cranedrake.seas.linear import significant_swing, significant_swing_spectral
 from cranedrake.seas.rao import DOFS, at_point, s175_hydrodynamics
-from cranedrake.seas.ship_motion import crane_motion, significant
-from cranedrake.figures._common import FigureResult, Row, finish_time_panels, output_dir, plt, save_figure, script_main
+from cranedrake.seas.ship_motion import crane_motion, significant_motion
 
 HORIZON = 1200.0  # s: 115 pendulum periods
 TRANSIENT = 300.0  # s left out of the statistics (the runs start at rest)
@@ -40,8 +48,9 @@ DAMPINGS = (5e-4, 1e-3, 1e-2)
 
 def _crane(mu: float) -> params.Crane:
     base = params.tacs1()
-    return params.design_crane(base.boom, params.Cargo(base.cargo.cable_length, mu,
-                                                       base.cargo.mass))
+    return params.design_crane(
+        base.boom, params.Cargo(base.cargo.cable_length, mu, base.cargo.mass)
+    )
 
 
 def _significant_swing(run) -> float:
@@ -58,8 +67,11 @@ def _checks(table) -> dict:
     sway = DOFS.index("sway")
     solved = hydro.solve()[sway, :, js]
     err = np.abs(solved - data.rao[sway, :, js]) / np.abs(data.rao[sway, :, js])
-    return {"hs": hs, "roll_period": 2 * math.pi / table.omega[np.argmax(roll)],
-            "sway_err": float(np.median(err))}
+    return {
+        "hs": hs,
+        "roll_period": 2 * math.pi / table.omega[np.argmax(roll)],
+        "sway_err": float(np.median(err)),
+    }
 
 
 def run(out="results", horizon: float = HORIZON) -> FigureResult:
@@ -76,54 +88,105 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     small_nonlinear = _significant_swing(small_run)
 
     motion = crane_motion(SS4, table, position)
-    runs = {"uncontrolled": build_crane_diagram(crane, motion, None, BoomDrive.FIXED,
-                                                log_period=law.sample_period).simulate(horizon),
-            "controlled": build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(horizon)}
+    runs = {
+        "uncontrolled": build_crane_diagram(
+            crane, motion, None, BoomDrive.FIXED, log_period=law.sample_period
+        ).simulate(horizon),
+        "controlled": build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(horizon),
+    }
     swing = {name: _significant_swing(r) for name, r in runs.items()}
-    spectral = {(mu, ctl): significant_swing_spectral(SS4, table, position, _crane(mu),
-                                                      law if ctl else None)
-                for mu in DAMPINGS for ctl in (False, True)}
-    ship = significant(motion)
+    spectral = {
+        (mu, ctl): significant_swing_spectral(
+            SS4, table, position, _crane(mu), law if ctl else None
+        )
+        for mu in DAMPINGS
+        for ctl in (False, True)
+    }
+    ship = significant_motion(motion)
 
-    result = FigureResult("seas", "beyond the thesis: T-ACS crane, tacs1_proxy, sea state 4",
-                          horizon)
+    result = FigureResult(
+        "seas", "beyond the thesis: T-ACS crane, tacs1_proxy, sea state 4", horizon
+    )
     mu0 = params.REAL_SEA_CARGO_DAMPING
     result.rows = [
-        Row("hs_recovered_rel_err", abs(checks["hs"] / SS4.hs - 1), "",
-            note="4 std of a 40000 s realisation against Hs 1.88 m"),
-        Row("tacs_proxy_roll_period_s", checks["roll_period"], "s", thesis=9.4,
-            note="peak of the proxy's beam-sea roll RAO; the IMO estimate for GM 9.42 ft"),
-        Row("sway_rao_consistency_median_rel_err", checks["sway_err"], "",
-            note="S175 sway RAO solved from its coefficients against the file's"),
-        Row("linear_vs_nonlinear_rel_diff", abs(small_nonlinear / small_linear - 1), "",
-            note="Hs 0.5 m, ideal boom, one realisation: significant swing"),
-        Row("ss4_ship_roll_significant_deg", math.degrees(ship["roll"]), "deg",
-            note="at the crane, 2 sigma"),
+        Row(
+            "hs_recovered_rel_err",
+            abs(checks["hs"] / SS4.hs - 1),
+            "",
+            note="4 std of a 40000 s realisation against Hs 1.88 m",
+        ),
+        Row(
+            "tacs_proxy_roll_period_s",
+            checks["roll_period"],
+            "s",
+            thesis=9.4,
+            note="peak of the proxy's beam-sea roll RAO; the IMO estimate for GM 9.42 ft",
+        ),
+        Row(
+            "sway_rao_consistency_median_rel_err",
+            checks["sway_err"],
+            "",
+            note="S175 sway RAO solved from its coefficients against the file's",
+        ),
+        Row(
+            "linear_vs_nonlinear_rel_diff",
+            abs(small_nonlinear / small_linear - 1),
+            "",
+            note="Hs 0.5 m, ideal boom, one realisation: significant swing",
+        ),
+        Row(
+            "ss4_ship_roll_significant_deg",
+            math.degrees(ship["roll"]),
+            "deg",
+            note="at the crane, 2 sigma",
+        ),
         Row("ss4_ship_sway_significant_m", ship["sway"], "m", note="at the crane's station"),
         Row("ss4_ship_heave_significant_m", ship["heave"], "m", note="at the crane's station"),
-        Row("ss4_significant_swing_uncontrolled_deg", math.degrees(swing["uncontrolled"]), "deg",
-            note=f"nonlinear, one realisation (seed {SS4.seed}), mu = {mu0:g} 1/s"),
-        Row("ss4_significant_swing_controlled_deg", math.degrees(swing["controlled"]), "deg",
-            note="the same, k = 0.05, tau = 2.5 s, boom on its PID"),
-        Row("ss4_peak_swing_uncontrolled_deg", math.degrees(np.max(np.abs(
-            runs["uncontrolled"].theta))), "deg"),
-        Row("ss4_peak_swing_controlled_deg", math.degrees(np.max(np.abs(
-            runs["controlled"].theta))), "deg"),
+        Row(
+            "ss4_significant_swing_uncontrolled_deg",
+            math.degrees(swing["uncontrolled"]),
+            "deg",
+            note=f"nonlinear, one realisation (seed {SS4.seed}), mu = {mu0:g} 1/s",
+        ),
+        Row(
+            "ss4_significant_swing_controlled_deg",
+            math.degrees(swing["controlled"]),
+            "deg",
+            note="the same, k = 0.05, tau = 2.5 s, boom on its PID",
+        ),
+        Row(
+            "ss4_peak_swing_uncontrolled_deg",
+            math.degrees(np.max(np.abs(runs["uncontrolled"].theta))),
+            "deg",
+        ),
+        Row(
+            "ss4_peak_swing_controlled_deg",
+            math.degrees(np.max(np.abs(runs["controlled"].theta))),
+            "deg",
+        ),
         Row("ss4_boom_pp_controlled_rad", float(np.ptp(runs["controlled"].beta)), "rad"),
     ]
     for mu in DAMPINGS:
         for ctl in (False, True):
             label = "controlled" if ctl else "uncontrolled"
-            result.rows.append(Row(f"ss4_linear_{label}_mu_{mu:g}_deg",
-                                   math.degrees(spectral[(mu, ctl)]), "deg",
-                                   note="linear, from the spectrum (expected value)"))
+            result.rows.append(
+                Row(
+                    f"ss4_linear_{label}_mu_{mu:g}_deg",
+                    math.degrees(spectral[(mu, ctl)]),
+                    "deg",
+                    note="linear, from the spectrum (expected value)",
+                )
+            )
 
     fig, axes = plt.subplots(3, 1, figsize=(9, 9))
     w = np.linspace(*SS4.frequency_band(), 2000)
     rao = at_point(table.at(w, np.full_like(w, SS4.heading)), (position[0], 0.0, 0.0))
     axes[0].plot(w, np.abs(rao[DOFS.index("sway")]) ** 2 * SS4.density(w), label="sway [m^2 s]")
-    axes[0].plot(w, (crane.boom.nominal_tip_height * np.abs(rao[DOFS.index("roll")])) ** 2 * SS4.density(w),
-                 label="roll x tip height [m^2 s]")
+    axes[0].plot(
+        w,
+        (crane.boom.nominal_tip_height * np.abs(rao[DOFS.index("roll")])) ** 2 * SS4.density(w),
+        label="roll x tip height [m^2 s]",
+    )
     axes[0].axvline(crane.cargo.natural_frequency, color="k", ls=":", lw=0.8)
     axes[0].set_xlim(0.3, 1.6)
     axes[0].set_xlabel("encounter frequency [rad/s] (dotted: the pendulum's w0)")
@@ -139,13 +202,24 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
         axes[2].plot(r.t, np.degrees(r.theta), lw=0.7, label=name)
     axes[2].set_title("(c) the cable angle [deg]")
     axes[2].legend(loc="upper right")
-    finish_time_panels(fig, axes[1:], "", "Beyond the thesis: T-ACS crane on tacs1_proxy, sea "
-                                          "state 4, beam seas")
+    finish_time_panels(
+        fig, axes[1:], "", "Beyond the thesis: T-ACS crane on tacs1_proxy, sea state 4, beam seas"
+    )
     fig.tight_layout()
-    save_figure(fig, out, "seas_ss4", result, arrays={
-        "t": t, "roll": runs["controlled"].roll, "sway": runs["controlled"].sway,
-        "theta_uncontrolled": runs["uncontrolled"].theta,
-        "theta_controlled": runs["controlled"].theta, "omega": w})
+    save_figure(
+        fig,
+        out,
+        "seas_ss4",
+        result,
+        arrays={
+            "t": t,
+            "roll": runs["controlled"].roll,
+            "sway": runs["controlled"].sway,
+            "theta_uncontrolled": runs["uncontrolled"].theta,
+            "theta_controlled": runs["controlled"].theta,
+            "omega": w,
+        },
+    )
     return result
 
 

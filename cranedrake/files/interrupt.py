@@ -56,5 +56,3 @@ def interrupt_at_steps():
     finally:
         signal.signal(signal.SIGINT, old)
         INTERRUPTED.clear()
-
-

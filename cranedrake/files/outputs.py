@@ -50,10 +50,12 @@ def check_stem(name) -> str:
         problems.append("it starts or ends with a space")
     if problems:
         shown = name[:40].encode("unicode_escape").decode()
-        raise ValueError(f"name must be a plain file stem (such as letters, digits, '-', '_', "
-                         f"'.'; not starting with a dot; at most {MAX_STEM} characters; no '/' "
-                         f"or control characters); "
-                         f"'{shown}' is not: {', '.join(problems)}")
+        raise ValueError(
+            f"name must be a plain file stem (such as letters, digits, '-', '_', "
+            f"'.'; not starting with a dot; at most {MAX_STEM} characters; no '/' "
+            f"or control characters); "
+            f"'{shown}' is not: {', '.join(problems)}"
+        )
     return name
 
 
@@ -96,8 +98,7 @@ def save_npz(path, arrays: dict) -> Path:
 
 def save_png(path, fig, dpi: int = 120) -> Path:
     """A matplotlib figure as PNG at ``path``, atomically."""
-    return atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=dpi,
-                                                    bbox_inches="tight"))
+    return atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=dpi, bbox_inches="tight"))
 
 
 @contextlib.contextmanager
@@ -126,7 +127,7 @@ class staged:
         self.committed: list[str] = []
         self.path: Path | None = None
 
-    def __enter__(self) -> "staged":
+    def __enter__(self) -> staged:
         self.path = Path(tempfile.mkdtemp(prefix=".staging-", dir=self.out))
         return self
 

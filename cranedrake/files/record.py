@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cranedrake.metrics import peak, significant
 from cranedrake.files.outputs import save_npz, write_text
+from cranedrake.metrics import peak, significant
 
 
 @dataclass(frozen=True)
@@ -34,8 +34,9 @@ class Channel:
 
     def __post_init__(self):
         if len(self.names) != len(self.units):
-            raise ValueError(f"a channel needs one unit per name; got {self.names} and "
-                             f"{self.units}")
+            raise ValueError(
+                f"a channel needs one unit per name; got {self.names} and {self.units}"
+            )
 
 
 @dataclass
@@ -54,13 +55,14 @@ class RunRecord:
         n = np.shape(self.t)[0]
         for name, data in self.signals.items():
             if np.shape(data)[-1] != n:
-                raise ValueError(f"signal {name!r} has {np.shape(data)[-1]} samples; the time "
-                                 f"base has {n}")
+                raise ValueError(
+                    f"signal {name!r} has {np.shape(data)[-1]} samples; the time base has {n}"
+                )
             if name not in self.units:
                 raise ValueError(f"signal {name!r} has no unit")
 
     @classmethod
-    def from_loggers(cls, loggers: dict, context, horizon: float, **kwargs) -> "RunRecord":
+    def from_loggers(cls, loggers: dict, context, horizon: float, **kwargs) -> RunRecord:
         """The record of the loggers ``{key: (VectorLogSink, Channel)}`` in a finished
         simulation's ``context`` (they must share one publish period)."""
         t = None
@@ -77,8 +79,10 @@ class RunRecord:
                 units[channel.names[0]] = channel.units[0]
                 continue
             if data.shape[0] != len(channel.names):
-                raise ValueError(f"channel {channel.names} names {len(channel.names)} elements; "
-                                 f"its port has {data.shape[0]}")
+                raise ValueError(
+                    f"channel {channel.names} names {len(channel.names)} elements; "
+                    f"its port has {data.shape[0]}"
+                )
             for row, name, unit in zip(data, channel.names, channel.units):
                 signals[name] = row.copy()
                 units[name] = unit
@@ -143,19 +147,25 @@ class RunRecord:
         """Statistics of a crane run: peak, significant (2 sigma) and RMS cable angle, the
         boom's travel and peak rate, the horizon, and the strike time when the cargo struck
         the boom; for the 3-D crane also the out-of-plane angle's and the slew's."""
-        out = {"peak_cable_angle_rad": peak(self.theta),
-               "significant_cable_angle_rad": significant(self.theta),
-               "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta ** 2))),
-               "boom_travel_rad": float(np.ptp(self.beta)),
-               "boom_peak_rate_rad_s": peak(self.beta_dot),
-               "horizon_s": float(self.horizon),
-               "simulated_to_s": float(self.t[-1])}
+        out = {
+            "peak_cable_angle_rad": peak(self.theta),
+            "significant_cable_angle_rad": significant(self.theta),
+            "rms_cable_angle_rad": float(np.sqrt(np.mean(self.theta**2))),
+            "boom_travel_rad": float(np.ptp(self.beta)),
+            "boom_peak_rate_rad_s": peak(self.beta_dot),
+            "horizon_s": float(self.horizon),
+            "simulated_to_s": float(self.t[-1]),
+        }
         if "phi" in self.signals:  # the crane in three dimensions
-            out.update({"peak_out_of_plane_angle_rad": peak(self.phi),
-                        "significant_out_of_plane_angle_rad": significant(self.phi),
-                        "rms_out_of_plane_angle_rad": float(np.sqrt(np.mean(self.phi ** 2))),
-                        "slew_travel_rad": float(np.ptp(self.sigma)),
-                        "slew_peak_rate_rad_s": peak(self.sigma_dot)})
+            out.update(
+                {
+                    "peak_out_of_plane_angle_rad": peak(self.phi),
+                    "significant_out_of_plane_angle_rad": significant(self.phi),
+                    "rms_out_of_plane_angle_rad": float(np.sqrt(np.mean(self.phi**2))),
+                    "slew_travel_rad": float(np.ptp(self.sigma)),
+                    "slew_peak_rate_rad_s": peak(self.sigma_dot),
+                }
+            )
         if self.strike_time is not None:
             out["strike_time_s"] = float(self.strike_time)
         out.update(self.events)

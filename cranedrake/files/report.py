@@ -21,10 +21,10 @@ from pydrake.geometry import Box, Rgba, Sphere, StartMeshcat
 from pydrake.math import RigidTransform, RotationMatrix
 
 from cranedrake import params
-from cranedrake.physics import kinematics3d
 from cranedrake.builders import BoomDrive, build_crane_diagram, build_platform_diagram
-from cranedrake.physics.kinematics import pivot_motion
 from cranedrake.files.outputs import write_text
+from cranedrake.physics import kinematics3d
+from cranedrake.physics.kinematics import pivot_motion
 
 
 def _ry(angle):
@@ -42,38 +42,45 @@ def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path
     depth = 0.6 * b.pivot_distance * np.sin(b.pivot_angle)
     meshcat.SetObject("ship/hull", Box(beam, 4 * beam, depth), Rgba(0.45, 0.5, 0.6, 1.0))
     meshcat.SetTransform("ship/hull", RigidTransform([0.0, 0.0, -0.5 * depth]))
-    meshcat.SetObject("boom/beam", Box(b.length, 0.02 * b.length, 0.02 * b.length),
-                      Rgba(0.9, 0.6, 0.1, 1.0))
+    meshcat.SetObject(
+        "boom/beam", Box(b.length, 0.02 * b.length, 0.02 * b.length), Rgba(0.9, 0.6, 0.1, 1.0)
+    )
     meshcat.SetTransform("boom/beam", RigidTransform([b.length / 2, 0.0, 0.0]))
-    meshcat.SetObject("cable/line", Box(0.004 * c.cable_length, 0.004 * c.cable_length,
-                                        c.cable_length), Rgba(0.1, 0.1, 0.1, 1.0))
+    meshcat.SetObject(
+        "cable/line",
+        Box(0.004 * c.cable_length, 0.004 * c.cable_length, c.cable_length),
+        Rgba(0.1, 0.1, 0.1, 1.0),
+    )
     meshcat.SetTransform("cable/line", RigidTransform([0.0, 0.0, -c.cable_length / 2]))
     size = 0.08 * c.cable_length
     meshcat.SetObject("cable/cargo", Box(size, 2.5 * size, size), Rgba(0.2, 0.6, 0.3, 1.0))
     meshcat.SetTransform("cable/cargo", RigidTransform([0.0, 0.0, -c.cable_length]))
     meshcat.SetObject("pivot", Sphere(0.02 * b.length), Rgba(0.3, 0.3, 0.3, 1.0))
     px0, py0 = b.pivot_distance * np.cos(b.pivot_angle), b.pivot_distance * np.sin(b.pivot_angle)
-    meshcat.SetObject("ship/pedestal", Box(0.1 * b.length, 0.1 * b.length, py0),
-                      Rgba(0.6, 0.6, 0.65, 1.0))
+    meshcat.SetObject(
+        "ship/pedestal", Box(0.1 * b.length, 0.1 * b.length, py0), Rgba(0.6, 0.6, 0.65, 1.0)
+    )
     meshcat.SetTransform("ship/pedestal", RigidTransform([px0, 0.0, py0 / 2]))
     meshcat.SetProperty("/Grid", "visible", False)
     reach = b.length + c.cable_length
     meshcat.SetProperty("/Cameras/default/rotated/<object>", "far", 50.0 * reach)
-    meshcat.SetCameraPose(np.array([px0 + 0.5 * b.length, -1.6 * reach, py0 + 0.2 * reach]),
-                          np.array([px0 + 0.5 * b.length, 0.0, py0 - 0.2 * reach]))
+    meshcat.SetCameraPose(
+        np.array([px0 + 0.5 * b.length, -1.6 * reach, py0 + 0.2 * reach]),
+        np.array([px0 + 0.5 * b.length, 0.0, py0 - 0.2 * reach]),
+    )
     t = np.arange(0.0, run.t[-1], 1.0 / fps)
     alpha, heave = np.interp(t, run.t, run.roll), np.interp(t, run.t, run.heave)
     beta, theta = np.interp(t, run.t, run.beta), np.interp(t, run.t, run.theta)
     tip_x, tip_y = np.interp(t, run.t, run.tip_x), np.interp(t, run.t, run.tip_y)
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     for k, tk in enumerate(t):
-        px, py = pivot_motion((alpha[k], 0, 0), (heave[k], 0, 0), b.pivot_distance,
-                              b.pivot_angle)[0:2]
+        px, py = pivot_motion((alpha[k], 0, 0), (heave[k], 0, 0), b.pivot_distance, b.pivot_angle)[
+            0:2
+        ]
         meshcat.SetTransform("ship", RigidTransform(_ry(alpha[k]), [0.0, 0.0, heave[k]]), tk)
         meshcat.SetTransform("pivot", RigidTransform([px, 0.0, py]), tk)
         meshcat.SetTransform("boom", RigidTransform(_ry(alpha[k] + beta[k]), [px, 0.0, py]), tk)
-        meshcat.SetTransform("cable", RigidTransform(_ry(theta[k]), [tip_x[k], 0.0, tip_y[k]]),
-                             tk)
+        meshcat.SetTransform("cable", RigidTransform(_ry(theta[k]), [tip_x[k], 0.0, tip_y[k]]), tk)
     return _save_recording(meshcat, path, title)
 
 
@@ -114,39 +121,72 @@ def crane3d_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Pa
     meshcat.SetObject("ship/hull", Box(beam, 4 * beam, depth), Rgba(0.45, 0.5, 0.6, 1.0))
     meshcat.SetTransform("ship/hull", RigidTransform([0.0, 0.0, -0.5 * depth]))
     px0, py0 = b.pivot_distance * np.cos(b.pivot_angle), b.pivot_distance * np.sin(b.pivot_angle)
-    meshcat.SetObject("ship/pedestal", Box(0.1 * b.length, 0.1 * b.length, py0),
-                      Rgba(0.6, 0.6, 0.65, 1.0))
+    meshcat.SetObject(
+        "ship/pedestal", Box(0.1 * b.length, 0.1 * b.length, py0), Rgba(0.6, 0.6, 0.65, 1.0)
+    )
     meshcat.SetTransform("ship/pedestal", RigidTransform([px0, 0.0, py0 / 2]))
-    meshcat.SetObject("boom/beam", Box(b.length, 0.02 * b.length, 0.02 * b.length),
-                      Rgba(0.9, 0.6, 0.1, 1.0))
+    meshcat.SetObject(
+        "boom/beam", Box(b.length, 0.02 * b.length, 0.02 * b.length), Rgba(0.9, 0.6, 0.1, 1.0)
+    )
     meshcat.SetTransform("boom/beam", RigidTransform([b.length / 2, 0.0, 0.0]))
     # The cable as segments (Meshcat's recordings cannot scale): as the hoist shortens it, they
     # overlap.
     segments, longest = 12, float(np.max(run.l))
     for i in range(segments):
-        meshcat.SetObject(f"cable/{i}", Box(0.004 * longest, 0.004 * longest, longest / segments),
-                          Rgba(0.1, 0.1, 0.1, 1.0))
+        meshcat.SetObject(
+            f"cable/{i}",
+            Box(0.004 * longest, 0.004 * longest, longest / segments),
+            Rgba(0.1, 0.1, 0.1, 1.0),
+        )
     size = 0.08 * c.cable_length
     meshcat.SetObject("cargo", Box(size, 2.5 * size, size), Rgba(0.2, 0.6, 0.3, 1.0))
     meshcat.SetProperty("/Grid", "visible", False)
     meshcat.SetProperty("/Cameras/default/rotated/<object>", "far", 50.0 * reach)
-    meshcat.SetCameraPose(np.array([px0 + 1.2 * reach, -1.2 * reach, 0.8 * reach]),
-                          np.array([px0 + 0.4 * b.length, 0.0, 0.0]))
+    meshcat.SetCameraPose(
+        np.array([px0 + 1.2 * reach, -1.2 * reach, 0.8 * reach]),
+        np.array([px0 + 0.4 * b.length, 0.0, 0.0]),
+    )
     t = np.arange(0.0, run.t[-1], 1.0 / fps)
-    sample = {name: np.interp(t, run.t, run[name]) for name in (
-        "roll", "pitch", "yaw", "surge", "sway", "heave", "sigma", "beta", "theta", "phi", "l",
-        "tip_x", "tip_y", "tip_z")}
+    sample = {
+        name: np.interp(t, run.t, run[name])
+        for name in (
+            "roll",
+            "pitch",
+            "yaw",
+            "surge",
+            "sway",
+            "heave",
+            "sigma",
+            "beta",
+            "theta",
+            "phi",
+            "l",
+            "tip_x",
+            "tip_y",
+            "tip_z",
+        )
+    }
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     for k, tk in enumerate(t):
         v = {name: x[k] for name, x in sample.items()}
-        ship = kinematics3d.ship_frame((v["roll"], 0, 0), (v["pitch"], 0, 0), (v["yaw"], 0, 0),
-                                      (v["surge"], 0, 0), (v["sway"], 0, 0), (v["heave"], 0, 0))
+        ship = kinematics3d.ship_frame(
+            (v["roll"], 0, 0),
+            (v["pitch"], 0, 0),
+            (v["yaw"], 0, 0),
+            (v["surge"], 0, 0),
+            (v["sway"], 0, 0),
+            (v["heave"], 0, 0),
+        )
         rotation = np.array(ship.columns).T
         meshcat.SetTransform("ship", _pose(rotation, ship.r), tk)
-        pivot = kinematics3d.ship_point(ship, kinematics3d.pivot_offset(b.pivot_distance,
-                                                                        b.pivot_angle))[0]
-        boom = (rotation @ RotationMatrix.MakeYRotation(v["sigma"]).matrix()
-                @ RotationMatrix.MakeZRotation(v["beta"]).matrix())
+        pivot = kinematics3d.ship_point(
+            ship, kinematics3d.pivot_offset(b.pivot_distance, b.pivot_angle)
+        )[0]
+        boom = (
+            rotation
+            @ RotationMatrix.MakeYRotation(v["sigma"]).matrix()
+            @ RotationMatrix.MakeZRotation(v["beta"]).matrix()
+        )
         meshcat.SetTransform("boom", _pose(boom, pivot), tk)
         tip = np.array([v["tip_x"], v["tip_y"], v["tip_z"]])
         u = np.array(kinematics3d.cable_direction(v["theta"], v["phi"], v["sigma"] - v["yaw"]))
@@ -155,8 +195,9 @@ def crane3d_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Pa
         for i in range(segments):
             middle = _CRANE_TO_MESHCAT.matrix() @ (tip + (i + 0.5) / segments * v["l"] * u)
             meshcat.SetTransform(f"cable/{i}", RigidTransform(cable, middle), tk)
-        meshcat.SetTransform("cargo", RigidTransform(
-            _CRANE_TO_MESHCAT.matrix() @ (tip + v["l"] * u)), tk)
+        meshcat.SetTransform(
+            "cargo", RigidTransform(_CRANE_TO_MESHCAT.matrix() @ (tip + v["l"] * u)), tk
+        )
     return _save_recording(meshcat, path, title)
 
 
@@ -168,64 +209,89 @@ def diagram_picture(diagram, out: Path, stem: str) -> str:
     dot = shutil.which("dot")
     if dot:
         try:
-            svg = subprocess.run([dot, "-Tsvg"], input=source, text=True, check=True,
-                                 capture_output=True, timeout=60).stdout
+            svg = subprocess.run(
+                [dot, "-Tsvg"], input=source, text=True, check=True, capture_output=True, timeout=60
+            ).stdout
             write_text(out / f"{stem}.svg", svg)
             return f'<img class="diagram" src="{stem}.svg" alt="{stem}">'
         except (subprocess.SubprocessError, OSError):
             pass
-    return (f"<p>Graphviz's <code>dot</code> is not installed: the diagram's source "
-            f"(<a href=\"{stem}.dot\">{stem}.dot</a>) follows.</p>"
-            f"<pre>{html.escape(source[:4000])}</pre>")
+    return (
+        f"<p>Graphviz's <code>dot</code> is not installed: the diagram's source "
+        f'(<a href="{stem}.dot">{stem}.dot</a>) follows.</p>'
+        f"<pre>{html.escape(source[:4000])}</pre>"
+    )
 
 
 def _diagrams(out: Path) -> str:
     crane = params.tacs1()
-    ctl = build_crane_diagram(crane, params.tacs1_resonant_motion(crane), params.TACS_CONTROL,
-                              BoomDrive.PID).diagram
+    ctl = build_crane_diagram(
+        crane, params.tacs1_resonant_motion(crane), params.TACS_CONTROL, BoomDrive.PID
+    ).diagram
     platform = build_platform_diagram(params.ShipMotion()).diagram
-    return ("<h3>The controlled crane (Fig 6.5)</h3>" + diagram_picture(ctl, out, "diagram_crane")
-            + "<h3>The ship-motion platform (Fig 4.9)</h3>"
-            + diagram_picture(platform, out, "diagram_platform"))
+    return (
+        "<h3>The controlled crane (Fig 6.5)</h3>"
+        + diagram_picture(ctl, out, "diagram_crane")
+        + "<h3>The ship-motion platform (Fig 4.9)</h3>"
+        + diagram_picture(platform, out, "diagram_platform")
+    )
 
 
 def write_report(out, results: dict) -> Path:
     """``report.html`` in ``out`` for the ``FigureResult``s of a reproduce run."""
     out = Path(out)
-    parts = ["<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">",
-             "<title>cranedrake reproduce</title><style>",
-             "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}",
-             "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;",
-             "padding:2px 8px;text-align:left}img{max-width:100%}img.diagram{border:1px solid",
-             " #ddd}</style></head><body>",
-             "<h1>cranedrake: the thesis reproduced</h1>",
-             "<p>Every figure beside its numbers: computed, and the thesis's where it gives one. "
-             "Data: <a href=\"summary.json\">summary.json</a>, "
-             "<a href=\"summary.md\">summary.md</a>.</p>"]
-    animations = [p for p in ("animation_tacs_uncontrolled.html",
-                              "animation_tacs_controlled.html",
-                              "animation_crane3d_uncontrolled.html",
-                              "animation_crane3d_controlled.html",
-                              "animation_crane3d_slew.html") if (out / p).exists()]
+    parts = [
+        '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">',
+        "<title>cranedrake reproduce</title><style>",
+        "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}",
+        "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;",
+        "padding:2px 8px;text-align:left}img{max-width:100%}img.diagram{border:1px solid",
+        " #ddd}</style></head><body>",
+        "<h1>cranedrake: the thesis reproduced</h1>",
+        "<p>Every figure beside its numbers: computed, and the thesis's where it gives one. "
+        'Data: <a href="summary.json">summary.json</a>, '
+        '<a href="summary.md">summary.md</a>.</p>',
+    ]
+    animations = [
+        p
+        for p in (
+            "animation_tacs_uncontrolled.html",
+            "animation_tacs_controlled.html",
+            "animation_crane3d_uncontrolled.html",
+            "animation_crane3d_controlled.html",
+            "animation_crane3d_slew.html",
+        )
+        if (out / p).exists()
+    ]
     if animations:
-        parts.append("<h2>3D animations</h2><ul>" + "".join(
-            f"<li><a href=\"{a}\">{a.replace('animation_', '').replace('.html', '')}</a></li>"
-            for a in animations) + "</ul>")
+        parts.append(
+            "<h2>3D animations</h2><ul>"
+            + "".join(
+                f'<li><a href="{a}">{a.replace("animation_", "").replace(".html", "")}</a></li>'
+                for a in animations
+            )
+            + "</ul>"
+        )
     for name, result in results.items():
-        parts.append(f"<h2 id=\"{html.escape(name)}\">{html.escape(name)}: "
-                     f"{html.escape(result.title)}</h2>")
+        parts.append(
+            f'<h2 id="{html.escape(name)}">{html.escape(name)}: {html.escape(result.title)}</h2>'
+        )
         if result.horizon_s is not None:
             parts.append(f"<p>Simulated horizon {result.horizon_s:g} s.</p>")
         for f in result.files:
             if f.endswith(".png"):
-                parts.append(f"<img src=\"{html.escape(f)}\" alt=\"{html.escape(f)}\">")
-        parts.append("<table><tr><th>quantity</th><th>computed</th><th>thesis</th>"
-                     "<th>unit</th><th>note</th></tr>")
+                parts.append(f'<img src="{html.escape(f)}" alt="{html.escape(f)}">')
+        parts.append(
+            "<table><tr><th>quantity</th><th>computed</th><th>thesis</th>"
+            "<th>unit</th><th>note</th></tr>"
+        )
         for row in result.rows:
             value = "none" if row.computed is None else f"{row.computed:.5g}"
             thesis = "" if row.thesis is None else f"{row.thesis:g}"
-            parts.append(f"<tr><td>{html.escape(row.key)}</td><td>{value}</td><td>{thesis}</td>"
-                         f"<td>{html.escape(row.unit)}</td><td>{html.escape(row.note)}</td></tr>")
+            parts.append(
+                f"<tr><td>{html.escape(row.key)}</td><td>{value}</td><td>{thesis}</td>"
+                f"<td>{html.escape(row.unit)}</td><td>{html.escape(row.note)}</td></tr>"
+            )
         parts.append("</table>")
     parts.append("<h2>Diagrams</h2>" + _diagrams(out))
     parts.append("</body></html>")

@@ -34,7 +34,8 @@ everything is SI as elsewhere. Every key:
       motion_file: record.csv
     ship:                              # with a sea state only
       rao: tacs1_proxy                 # tacs1_proxy | s175 | a CSV table (seas.rao.from_csv)
-      crane_position_m: [18.14, 8.28, -14.64]   # pedestal from the CG, ship axes (default: T-ACS crane 2)
+      crane_position_m: [18.14, 8.28, -14.64]   # pedestal from the CG, ship axes
+                                       #   (default: T-ACS crane 2)
       speed_m_s: 0
     controller:
       type: delayed_feedback           # none | delayed_feedback
@@ -87,24 +88,35 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from cranedrake import params
-from cranedrake import seas
-from cranedrake.seas.ship_motion import crane_motion
+from cranedrake import params, seas
 from cranedrake.builders import BoomDrive
 from cranedrake.builders.crane3d import OperatorCommands
 from cranedrake.builders.operator import Move
 from cranedrake.files.outputs import check_stem
-from cranedrake.params import excerpt, require
-from cranedrake.units import deg
+from cranedrake.files.scenario_schema import (
+    PRESETS,
+    ControllerSpec,
+    Crane3dSpec,
+    CraneSpec,
+    OperatorSpec,
+    Outputs,
+    ScenarioError,
+    ScenarioFile,
+    SeaSpec,
+    SensorsSpec,
+    ShipSpec,
+    _section,
+    check_schema,
+)
 from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
-
-
-from cranedrake.files.scenario_schema import (ScenarioError, PRESETS, CraneSpec, SeaSpec, ShipSpec, ControllerSpec, SensorsSpec, OperatorSpec, Crane3dSpec, Outputs, ScenarioFile, check_schema, _section)
-
+from cranedrake.params import excerpt, require
+from cranedrake.seas.ship_motion import crane_motion
+from cranedrake.units import deg
 
 # ---------------------------------------------------------------------------------------
 # What a scenario is, once read
 # ---------------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class Scenario:
@@ -135,16 +147,24 @@ class Scenario:
     phi0: float = 0.0
 
     def __post_init__(self):
-        require(math.isfinite(self.horizon) and 0 < self.horizon <= self.MAX_HORIZON,
-                "horizon", f"in (0, {self.MAX_HORIZON:g}] s", self.horizon)
-        require(math.isfinite(self.theta0) and abs(self.theta0) < self.MAX_THETA0,
-                "initial cable angle", "below 80 deg (1.396 rad)", self.theta0, "theta0")
+        require(
+            math.isfinite(self.horizon) and 0 < self.horizon <= self.MAX_HORIZON,
+            "horizon",
+            f"in (0, {self.MAX_HORIZON:g}] s",
+            self.horizon,
+        )
+        require(
+            math.isfinite(self.theta0) and abs(self.theta0) < self.MAX_THETA0,
+            "initial cable angle",
+            "below 80 deg (1.396 rad)",
+            self.theta0,
+            "theta0",
+        )
 
     def uncontrolled(self) -> "Scenario":
         """The same scenario without the controller (the reference for the reduction)."""
         boom = BoomDrive.PID if self.platform or self.crane3d else BoomDrive.FIXED
         return replace(self, feedback=None, boom=boom, swing=None)
-
 
 
 def _crane(spec: CraneSpec) -> params.Crane:
@@ -157,32 +177,57 @@ def _crane(spec: CraneSpec) -> params.Crane:
 
     luff = value("luff_angle_deg", math.degrees(b.luff_angle))
     with _section("crane", spec, {"luff_angle": "luff_angle_deg", "mass": "boom_mass_kg"}):
-        boom = params.Boom(b.pivot_distance, b.pivot_angle, b.length, deg(luff),
-                           value("boom_mass_kg", b.mass))
-    with _section("crane", spec, {"cable_length": "cable_length_m", "damping": "damping_per_s",
-                                  "mass": "cargo_mass_kg"}):
-        cargo = params.Cargo(value("cable_length_m", c.cable_length),
-                             value("damping_per_s", c.damping), value("cargo_mass_kg", c.mass),
-                             c.gravity)
+        boom = params.Boom(
+            b.pivot_distance, b.pivot_angle, b.length, deg(luff), value("boom_mass_kg", b.mass)
+        )
+    with _section(
+        "crane",
+        spec,
+        {"cable_length": "cable_length_m", "damping": "damping_per_s", "mass": "cargo_mass_kg"},
+    ):
+        cargo = params.Cargo(
+            value("cable_length_m", c.cable_length),
+            value("damping_per_s", c.damping),
+            value("cargo_mass_kg", c.mass),
+            c.gravity,
+        )
     with _section("crane", spec, {"pole": "pid_pole_over_omega0"}):
-        return params.design_crane(boom, cargo, value("pid_pole_over_omega0",
-                                                      params.BOOM_POLE_OVER_OMEGA0))
+        return params.design_crane(
+            boom, cargo, value("pid_pole_over_omega0", params.BOOM_POLE_OVER_OMEGA0)
+        )
 
 
-def _sea_state(spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset: str,
-               folder: Path):
+def _sea_state(
+    spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset: str, folder: Path
+):
     """A realised sea state at the crane (``seas.ship_motion.crane_motion``)."""
     for key in ("hs_m", "tp_s"):
         if getattr(spec, key) is None:
             raise ScenarioError(f"sea.{key}: missing; a sea state needs hs_m and tp_s")
-    with _section("sea", spec, {"hs": "hs_m", "tp": "tp_s", "gamma": "gamma",
-                                "heading": "heading_deg", "spreading": "spreading",
-                                "seed": "seed", "components": "components",
-                                "spectrum": "spectrum"}):
-        sea = seas.SeaState(hs=spec.hs_m, tp=spec.tp_s, spectrum=spec.spectrum or "jonswap",
-                            gamma=spec.gamma, heading=math.radians(spec.heading_deg),
-                            spreading=spec.spreading, seed=spec.seed,
-                            components=spec.components)
+    with _section(
+        "sea",
+        spec,
+        {
+            "hs": "hs_m",
+            "tp": "tp_s",
+            "gamma": "gamma",
+            "heading": "heading_deg",
+            "spreading": "spreading",
+            "seed": "seed",
+            "components": "components",
+            "spectrum": "spectrum",
+        },
+    ):
+        sea = seas.SeaState(
+            hs=spec.hs_m,
+            tp=spec.tp_s,
+            spectrum=spec.spectrum or "jonswap",
+            gamma=spec.gamma,
+            heading=math.radians(spec.heading_deg),
+            spreading=spec.spreading,
+            seed=spec.seed,
+            components=spec.components,
+        )
     ship = ShipSpec() if ship is None else ship
     table, position = ship_table(ship, preset, folder)
     with _section("ship", ship, {"speed": "speed_m_s"}):
@@ -198,8 +243,9 @@ def ship_table(ship: ShipSpec, preset: str, folder: Path):
         if preset == "scale_model":
             position = tuple(p / params.SCALE for p in position)
     elif len(position) != 3:
-        raise ScenarioError(f"ship.crane_position_m: expected [x, y, z] in metres; got "
-                            f"{excerpt(position)}")
+        raise ScenarioError(
+            f"ship.crane_position_m: expected [x, y, z] in metres; got {excerpt(position)}"
+        )
     try:
         if ship.rao in ("s175", "tacs1_proxy"):
             table = seas.builtin(ship.rao, ship.speed_m_s)
@@ -208,24 +254,36 @@ def ship_table(ship: ShipSpec, preset: str, folder: Path):
     except params.ParameterError as exc:
         raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
     except ValueError as exc:
-        raise ScenarioError(f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
-                            f"the file's folder); {exc}") from None
+        raise ScenarioError(
+            f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
+            f"the file's folder); {exc}"
+        ) from None
     return table, tuple(position)
 
 
-def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | None = None,
-            folder: Path = Path(".")):
+def _motion(
+    spec: SeaSpec,
+    crane: params.Crane,
+    preset: str,
+    ship: ShipSpec | None = None,
+    folder: Path = Path("."),
+):
     """The ship's motion: the thesis's sinusoids (``params.ShipMotion``), a realised sea state
     at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``)."""
     harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
     spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
-    given = {"resonant": spec.resonant is not None,
-             "harmonics": any(h is not None for h in harmonics.values()),
-             "a sea state": spectral, "motion_file": spec.motion_file is not None}
+    given = {
+        "resonant": spec.resonant is not None,
+        "harmonics": any(h is not None for h in harmonics.values()),
+        "a sea state": spectral,
+        "motion_file": spec.motion_file is not None,
+    }
     kinds = [name for name, present in given.items() if present]
     if len(kinds) > 1:
-        raise ScenarioError(f"sea: give one of resonant, harmonics, a sea state (spectrum, "
-                            f"hs_m, tp_s, ...) or motion_file; got {' and '.join(kinds)}")
+        raise ScenarioError(
+            f"sea: give one of resonant, harmonics, a sea state (spectrum, "
+            f"hs_m, tp_s, ...) or motion_file; got {' and '.join(kinds)}"
+        )
     if ship is not None and not spectral:
         raise ScenarioError("ship: only used with a sea state (sea: {hs_m, tp_s, ...})")
     if spectral:
@@ -247,17 +305,22 @@ def _motion(spec: SeaSpec, crane: params.Crane, preset: str, ship: ShipSpec | No
             continue
         amp_key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
         amp = getattr(h, amp_key)
-        with _section(f"sea.{name}", h, {"amplitude": amp_key, "frequency_hz": "frequency_hz",
-                                         "phase": "phase_deg"}):
-            motion[name] = params.Harmonic(deg(amp) if amp_key == "amplitude_deg" else amp,
-                                           h.frequency_hz, deg(h.phase_deg))
+        with _section(
+            f"sea.{name}",
+            h,
+            {"amplitude": amp_key, "frequency_hz": "frequency_hz", "phase": "phase_deg"},
+        ):
+            motion[name] = params.Harmonic(
+                deg(amp) if amp_key == "amplitude_deg" else amp, h.frequency_hz, deg(h.phase_deg)
+            )
     try:
         return params.ShipMotion(**motion)
     except params.ParameterError as exc:
         name = exc.field.split(".")[0]
         key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
-        raise ScenarioError(f"sea.{name}.{key} = {excerpt(getattr(harmonics[name], key))}: "
-                            f"{exc}") from None
+        raise ScenarioError(
+            f"sea.{name}.{key} = {excerpt(getattr(harmonics[name], key))}: {exc}"
+        ) from None
 
 
 def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
@@ -265,10 +328,12 @@ def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
         return None
     for key in ("gain", "delay_s"):
         if getattr(spec, key) is None:
-            raise ScenarioError(f"controller.{key}: missing; a delayed_feedback controller "
-                                "needs gain and delay_s")
-    with _section("controller", spec, {"gain": "gain", "delay": "delay_s",
-                                       "sample_period": "sample_period_s"}):
+            raise ScenarioError(
+                f"controller.{key}: missing; a delayed_feedback controller needs gain and delay_s"
+            )
+    with _section(
+        "controller", spec, {"gain": "gain", "delay": "delay_s", "sample_period": "sample_period_s"}
+    ):
         return params.DelayedFeedback(spec.gain, spec.delay_s, spec.sample_period_s)
 
 
@@ -276,68 +341,103 @@ def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
     spec = SensorsSpec() if spec is None else spec
     counts = spec.encoder_counts_per_rev
     if counts is not None and not counts > 0:
-        raise ScenarioError(f"sensors.encoder_counts_per_rev = {excerpt(counts)}: must be >= 4 "
-                            "counts per revolution, or null for ideal encoders")
-    with _section("sensors", spec, {"tilt_sample_rate": "tilt_sample_rate_hz",
-                                    "encoder_resolution": "encoder_counts_per_rev",
-                                    "friction": "friction_Nm", "tilt_lag": "tilt_lag_s",
-                                    "tilt_noise": "tilt_noise_deg", "noise_seed": "noise_seed",
-                                    "breakaway": "breakaway_Nm"}):
+        raise ScenarioError(
+            f"sensors.encoder_counts_per_rev = {excerpt(counts)}: must be >= 4 "
+            "counts per revolution, or null for ideal encoders"
+        )
+    with _section(
+        "sensors",
+        spec,
+        {
+            "tilt_sample_rate": "tilt_sample_rate_hz",
+            "encoder_resolution": "encoder_counts_per_rev",
+            "friction": "friction_Nm",
+            "tilt_lag": "tilt_lag_s",
+            "tilt_noise": "tilt_noise_deg",
+            "noise_seed": "noise_seed",
+            "breakaway": "breakaway_Nm",
+        },
+    ):
         noise = None if spec.tilt_noise_deg is None else math.radians(spec.tilt_noise_deg)
-        return params.Sensors(tilt_sample_rate=spec.tilt_sample_rate_hz,
-                              encoder_resolution=None if counts is None else 2 * math.pi / counts,
-                              friction=spec.friction_Nm, control_period=period,
-                              tilt_lag=spec.tilt_lag_s, tilt_noise=noise,
-                              noise_seed=spec.noise_seed, breakaway=spec.breakaway_Nm)
+        return params.Sensors(
+            tilt_sample_rate=spec.tilt_sample_rate_hz,
+            encoder_resolution=None if counts is None else 2 * math.pi / counts,
+            friction=spec.friction_Nm,
+            control_period=period,
+            tilt_lag=spec.tilt_lag_s,
+            tilt_noise=noise,
+            noise_seed=spec.noise_seed,
+            breakaway=spec.breakaway_Nm,
+        )
 
 
-def build_crane3d(crane: params.Crane, house_inertia, slew_angle: float, limits_spec,
-                  where: str) -> params.Crane3d:
+def build_crane3d(
+    crane: params.Crane, house_inertia, slew_angle: float, limits_spec, where: str
+) -> params.Crane3d:
     """The ``Crane3d`` of a planar crane slewed to ``slew_angle`` [rad], with its house's
     inertia (None: the T-ACS preset's) and the limits of a ``LimitsSpec`` (None keys: the
     preset's); errors name the keys under ``where``."""
     house = params.crane3d.TACS_HOUSE_INERTIA if house_inertia is None else house_inertia
-    given = types.SimpleNamespace(house_inertia_kg_m2=house_inertia,
-                                  slew_angle_deg=math.degrees(slew_angle))
-    with _section(where, given, {"house_inertia": "house_inertia_kg_m2",
-                                 "slew_angle": "slew_angle_deg"}):
+    given = types.SimpleNamespace(
+        house_inertia_kg_m2=house_inertia, slew_angle_deg=math.degrees(slew_angle)
+    )
+    with _section(
+        where, given, {"house_inertia": "house_inertia_kg_m2", "slew_angle": "slew_angle_deg"}
+    ):
         slewing = params.slewing(crane, house, slew_angle)
     limits = slewing.limits
     if limits_spec is not None:
         lim = limits_spec
-        keys = {"luff_rate": "luff_rate_rad_s", "luff_torque": "luff_torque_Nm",
-                "slew_rate": "slew_rate_rad_s", "slew_torque": "slew_torque_Nm"}
+        keys = {
+            "luff_rate": "luff_rate_rad_s",
+            "luff_torque": "luff_torque_Nm",
+            "slew_rate": "slew_rate_rad_s",
+            "slew_torque": "slew_torque_Nm",
+        }
         with _section(f"{where}.limits", lim, keys):
-            limits = params.ActuatorLimits() if lim.unlimited else params.ActuatorLimits(**{
-                f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
-                for f, k in keys.items()})
+            limits = (
+                params.ActuatorLimits()
+                if lim.unlimited
+                else params.ActuatorLimits(
+                    **{
+                        f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
+                        for f, k in keys.items()
+                    }
+                )
+            )
     return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
 
 
 def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
     """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
-    crane3d = build_crane3d(crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg),
-                            spec.limits, "crane3d")
+    crane3d = build_crane3d(
+        crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg), spec.limits, "crane3d"
+    )
     slew_law = None
     if spec.slew_controller is not None:
         period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period
-        with _section("crane3d.slew_controller", spec.slew_controller,
-                      {"gain": "gain", "delay": "delay_s"}):
-            slew_law = params.DelayedFeedback(spec.slew_controller.gain,
-                                              spec.slew_controller.delay_s, period)
-    swing = None if feedback is None and slew_law is None else params.SwingFeedback(
-        feedback, slew_law)
+        with _section(
+            "crane3d.slew_controller", spec.slew_controller, {"gain": "gain", "delay": "delay_s"}
+        ):
+            slew_law = params.DelayedFeedback(
+                spec.slew_controller.gain, spec.slew_controller.delay_s, period
+            )
+    swing = (
+        None if feedback is None and slew_law is None else params.SwingFeedback(feedback, slew_law)
+    )
     op = spec.operator or OperatorSpec()
     moves = {}
-    for axis, key, convert in (("slew", "target_deg", deg), ("luff", "radius_m", float),
-                               ("hoist", "cable_length_m", float)):
+    for axis, key, convert in (
+        ("slew", "target_deg", deg),
+        ("luff", "radius_m", float),
+        ("hoist", "cable_length_m", float),
+    ):
         out = []
         for i, m in enumerate(getattr(op, axis)):
             where = f"crane3d.operator.{axis}[{i}]"
             if getattr(m, key) is None:
                 raise ScenarioError(f"{where}.{key}: missing; a {axis} move needs {key}")
-            with _section(where, m, {"start": "start_s", "duration": "duration_s",
-                                     "target": key}):
+            with _section(where, m, {"start": "start_s", "duration": "duration_s", "target": key}):
                 out.append(Move(m.start_s, m.duration_s, convert(getattr(m, key))))
         moves[axis] = tuple(out)
     with _section("crane3d.operator", op, {"slew": "slew", "luff": "luff", "hoist": "hoist"}):
@@ -361,28 +461,35 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     folder = Path(source).parent if source else Path(".")
     motion = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
     feedback = _feedback(spec.controller)
-    default_boom = ("pid" if (feedback is not None or spec.platform or spec.crane3d is not None)
-                    else "fixed")
+    default_boom = (
+        "pid" if (feedback is not None or spec.platform or spec.crane3d is not None) else "fixed"
+    )
     boom = BoomDrive(spec.boom or default_boom)
     if feedback is not None and boom is BoomDrive.FIXED:
         raise ScenarioError("boom: fixed cannot follow a controller; choose ideal or pid")
     if feedback is None and boom is BoomDrive.IDEAL:
         raise ScenarioError("boom: ideal needs a controller to follow; choose fixed or pid")
     if spec.platform and boom not in (BoomDrive.PID, BoomDrive.COMPUTED_TORQUE):
-        raise ScenarioError("boom: on the platform the boom is driven by its servo; use pid or "
-                            "computed_torque")
+        raise ScenarioError(
+            "boom: on the platform the boom is driven by its servo; use pid or computed_torque"
+        )
     three_d = None
     if spec.crane3d is not None:
         if spec.platform:
-            raise ScenarioError("crane3d: the scale experiment's platform carries the planar "
-                                "crane only; remove platform or crane3d")
+            raise ScenarioError(
+                "crane3d: the scale experiment's platform carries the planar "
+                "crane only; remove platform or crane3d"
+            )
         if boom is not BoomDrive.PID:
-            raise ScenarioError("boom: the 3-D crane's boom is always on its servos; use pid "
-                                "(or leave boom out)")
+            raise ScenarioError(
+                "boom: the 3-D crane's boom is always on its servos; use pid (or leave boom out)"
+            )
         three_d = _crane3d(spec.crane3d, crane, feedback)
     if spec.outputs.animation and spec.platform:
-        raise ScenarioError("outputs.animation: only for the crane on its ship (platform: "
-                            "false); the scale experiment has no animation")
+        raise ScenarioError(
+            "outputs.animation: only for the crane on its ship (platform: "
+            "false); the scale experiment has no animation"
+        )
     if spec.sensors is not None and not spec.platform:
         raise ScenarioError("sensors: only used with platform: true (the scale experiment)")
     sensors = None
@@ -390,16 +497,32 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         period = feedback.sample_period if feedback else params.Sensors.control_period
         sensors = _sensors(spec.sensors, period)
     if isinstance(motion, seas.MeasuredMotion) and spec.horizon_s > motion.duration:
-        raise ScenarioError(f"horizon_s = {excerpt(spec.horizon_s)}: longer than the motion "
-                            f"file's record ({motion.duration:g} s)")
+        raise ScenarioError(
+            f"horizon_s = {excerpt(spec.horizon_s)}: longer than the motion "
+            f"file's record ({motion.duration:g} s)"
+        )
     keys = {"horizon": "horizon_s", "theta0": "initial_cable_angle_deg"}
     with _section("", spec, keys):
-        return Scenario(name=name, crane=crane, motion=motion, feedback=feedback, boom=boom,
-                        platform=spec.platform, sensors=sensors, horizon=spec.horizon_s,
-                        theta0=deg(spec.initial_cable_angle_deg), outputs=spec.outputs,
-                        source=source, **({} if three_d is None else dict(
-                            crane3d=three_d[0], swing=three_d[1], operator=three_d[2],
-                            phi0=three_d[3])))
+        return Scenario(
+            name=name,
+            crane=crane,
+            motion=motion,
+            feedback=feedback,
+            boom=boom,
+            platform=spec.platform,
+            sensors=sensors,
+            horizon=spec.horizon_s,
+            theta0=deg(spec.initial_cable_angle_deg),
+            outputs=spec.outputs,
+            source=source,
+            **(
+                {}
+                if three_d is None
+                else dict(
+                    crane3d=three_d[0], swing=three_d[1], operator=three_d[2], phi0=three_d[3]
+                )
+            ),
+        )
 
 
 def parse_scenario(data, source: str = "") -> Scenario:

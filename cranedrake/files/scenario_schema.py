@@ -11,12 +11,9 @@ import math
 import typing
 from dataclasses import dataclass, field
 
-
-from cranedrake import params
-from cranedrake import seas
+from cranedrake import params, seas
 from cranedrake.builders import BoomDrive
 from cranedrake.params import excerpt
-
 
 
 class ScenarioError(ValueError):
@@ -200,6 +197,7 @@ class ScenarioFile:
 # Loading
 # ---------------------------------------------------------------------------------------
 
+
 def _join(path: str, key) -> str:
     return f"{path}.{key}" if path else str(key)
 
@@ -213,8 +211,13 @@ def _kind(hint):
     return hint, False
 
 
-_KINDS = {float: "a number", int: "a whole number", bool: "true or false", str: "a text",
-          list: "a list of numbers"}
+_KINDS = {
+    float: "a number",
+    int: "a whole number",
+    bool: "true or false",
+    str: "a text",
+    list: "a list of numbers",
+}
 
 
 def _is_number(v) -> bool:
@@ -226,14 +229,17 @@ def check_schema(data, schema, path: str = "") -> None:
     ``yaml_load_typed`` reads it, so that every message names the dotted field: unknown keys,
     wrong kinds (a text for a number, a list for a section), missing required fields, choices."""
     if not isinstance(data, dict):
-        raise ScenarioError(f"{path or 'scenario'}: must be a mapping of keys to values; got "
-                            f"{type(data).__name__} {excerpt(data)}")
+        raise ScenarioError(
+            f"{path or 'scenario'}: must be a mapping of keys to values; got "
+            f"{type(data).__name__} {excerpt(data)}"
+        )
     fields = {f.name: f for f in dataclasses.fields(schema)}
     hints = typing.get_type_hints(schema)
     for key in data:
         if key not in fields:
-            raise ScenarioError(f"{_join(path, key)}: unknown key; allowed here: "
-                                f"{', '.join(fields)}")
+            raise ScenarioError(
+                f"{_join(path, key)}: unknown key; allowed here: {', '.join(fields)}"
+            )
     for name, f in fields.items():
         where = _join(path, name)
         kind, nullable = _kind(hints[name])
@@ -242,8 +248,7 @@ def check_schema(data, schema, path: str = "") -> None:
             if f.metadata.get("required"):
                 raise ScenarioError(f"{where}: missing; expected {f.metadata['required']}")
             if name in data and not nullable:
-                raise ScenarioError(f"{where}: expected {_KINDS.get(kind, 'a section')}; "
-                                    "got null")
+                raise ScenarioError(f"{where}: expected {_KINDS.get(kind, 'a section')}; got null")
             continue
         if dataclasses.is_dataclass(kind):
             check_schema(value, kind, where)
@@ -251,21 +256,25 @@ def check_schema(data, schema, path: str = "") -> None:
         item = (typing.get_args(kind) or (None,))[0]
         if typing.get_origin(kind) is list and dataclasses.is_dataclass(item):  # sections
             if not isinstance(value, list):
-                raise ScenarioError(f"{where}: expected a list of sections; got "
-                                    f"{excerpt(value)}")
+                raise ScenarioError(f"{where}: expected a list of sections; got {excerpt(value)}")
             for i, entry in enumerate(value):
                 check_schema(entry, item, f"{where}[{i}]")
             continue
         kind = typing.get_origin(kind) or kind
-        ok = {float: _is_number(value), int: isinstance(value, int) and not isinstance(value, bool),
-              bool: isinstance(value, bool), str: isinstance(value, str),
-              list: isinstance(value, list) and all(_is_number(v) for v in value)}[kind]
+        ok = {
+            float: _is_number(value),
+            int: isinstance(value, int) and not isinstance(value, bool),
+            bool: isinstance(value, bool),
+            str: isinstance(value, str),
+            list: isinstance(value, list) and all(_is_number(v) for v in value),
+        }[kind]
         if not ok:
             raise ScenarioError(f"{where}: expected {_KINDS[kind]}; got {excerpt(value)}")
         choices = f.metadata.get("choices")
         if choices and value not in choices:
-            raise ScenarioError(f"{where}: expected one of {' | '.join(choices)}; got "
-                                f"{excerpt(value)}")
+            raise ScenarioError(
+                f"{where}: expected one of {' | '.join(choices)}; got {excerpt(value)}"
+            )
 
 
 @contextlib.contextmanager
@@ -279,4 +288,3 @@ def _section(path: str, spec, keys: dict[str, str]):
         if key is None:
             raise ScenarioError(f"{path}: {exc}") from None
         raise ScenarioError(f"{_join(path, key)} = {excerpt(getattr(spec, key))}: {exc}") from None
-

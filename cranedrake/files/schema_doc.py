@@ -29,7 +29,8 @@ def _type_name(hint) -> str:
     if dataclasses.is_dataclass(hint):
         return "section"
     return {float: "number", int: "whole number", bool: "true / false", str: "text"}.get(
-        hint, getattr(hint, "__name__", str(hint)))
+        hint, getattr(hint, "__name__", str(hint))
+    )
 
 
 def _default(f: dataclasses.Field) -> str:
@@ -70,8 +71,7 @@ def schema_rows(cls, prefix: str = "") -> list[tuple[str, str, str, str]]:
 
 def schema_markdown(cls, title: str, intro: str = "") -> str:
     """A Markdown page: the title, ``intro``, then one table of every key of ``cls``."""
-    lines = [f"# {title}", "", intro, "",
-             "| key | type | default | allowed |", "|---|---|---|---|"]
+    lines = [f"# {title}", "", intro, "", "| key | type | default | allowed |", "|---|---|---|---|"]
     for path, kind, default, allowed in schema_rows(cls):
         allowed = allowed.replace("|", "\\|")
         lines.append(f"| `{path}` | {kind} | {f'`{default}`' if default else ''} | {allowed} |")

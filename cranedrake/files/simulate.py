@@ -12,32 +12,36 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
-
 from cranedrake.builders import build_crane_diagram, build_scale_experiment
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.figures._common import plot_cable_and_boom, plt
-from cranedrake.metrics import peak, reduction_pct, significant
 from cranedrake.files.outputs import save_npz, save_png, staged, write_text
 from cranedrake.files.record import RunRecord
 from cranedrake.files.report import crane3d_animation, crane_animation
 from cranedrake.files.scenario import Scenario
-from cranedrake.seas.ship_motion import MotionComponents, significant
+from cranedrake.metrics import peak, reduction_pct, significant
+from cranedrake.seas.ship_motion import MotionComponents, significant_motion
 
 
 def run_once(scenario: Scenario, progress=None) -> RunRecord:
     """Simulate a scenario; returns its ``RunRecord`` (which stops at a strike)."""
     if scenario.crane3d is not None:
-        handles = build_crane3d_diagram(scenario.crane3d, scenario.motion, scenario.swing,
-                                        scenario.operator)
-        return handles.simulate(scenario.horizon, theta0=scenario.theta0, phi0=scenario.phi0,
-                                progress=progress)
+        handles = build_crane3d_diagram(
+            scenario.crane3d, scenario.motion, scenario.swing, scenario.operator
+        )
+        return handles.simulate(
+            scenario.horizon, theta0=scenario.theta0, phi0=scenario.phi0, progress=progress
+        )
     if scenario.platform:
-        handles = build_scale_experiment(scenario.crane, scenario.motion, scenario.feedback,
-                                         scenario.sensors, drive=scenario.boom.value)
+        handles = build_scale_experiment(
+            scenario.crane,
+            scenario.motion,
+            scenario.feedback,
+            scenario.sensors,
+            drive=scenario.boom.value,
+        )
         return handles.simulate(scenario.horizon, theta0=scenario.theta0, progress=progress)
-    handles = build_crane_diagram(scenario.crane, scenario.motion, scenario.feedback,
-                                  scenario.boom)
+    handles = build_crane_diagram(scenario.crane, scenario.motion, scenario.feedback, scenario.boom)
     return handles.simulate(scenario.horizon, theta0=scenario.theta0, progress=progress)
 
 
@@ -57,15 +61,21 @@ def summarize(run: RunRecord, reference: RunRecord | None) -> dict:
             summary["peak_reduction_pct"] = reduction_pct(ref_peak, peak(run.theta))
         else:
             summary["peak_reduction_pct"] = None
-            summary["peak_reduction_note"] = ("the uncontrolled cargo does not swing: no "
-                                              "reduction to report")
+            summary["peak_reduction_note"] = (
+                "the uncontrolled cargo does not swing: no reduction to report"
+            )
     return summary
 
 
 def files_of(name: str) -> tuple[str, ...]:
     """The names of a scenario run's set of files."""
-    return (f"{name}.csv", f"{name}.npz", f"{name}.png", f"{name}_summary.json",
-            f"{name}_animation.html")
+    return (
+        f"{name}.csv",
+        f"{name}.npz",
+        f"{name}.png",
+        f"{name}_summary.json",
+        f"{name}_animation.html",
+    )
 
 
 def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -> dict:
@@ -79,7 +89,7 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
         reference = run_once(scenario.uncontrolled(), progress)
     summary = summarize(series, reference)
     if isinstance(scenario.motion, MotionComponents):  # a sea state: the motion at the crane
-        summary["ship_motion_significant"] = significant(scenario.motion)
+        summary["ship_motion_significant"] = significant_motion(scenario.motion)
     with staged(out, replaces=files_of(scenario.name)) as stage:
         stem = stage.path / scenario.name
         if scenario.outputs.csv:
@@ -115,8 +125,10 @@ def plot_crane3d(run, reference=None, title: str = "", label: str = "controlled"
     """A 3-D crane run: the in-plane and out-of-plane swing (the uncontrolled ``reference``
     dashed, if given), the slew and luff angles, and the cable length."""
     fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for ax, name, unit in ((axes[0], "theta", "in-plane swing theta [rad]"),
-                           (axes[1], "phi", "out-of-plane swing phi_c [rad]")):
+    for ax, name, unit in (
+        (axes[0], "theta", "in-plane swing theta [rad]"),
+        (axes[1], "phi", "out-of-plane swing phi_c [rad]"),
+    ):
         if reference is not None:
             ax.plot(reference.t, reference[name], "--", lw=0.8, label="uncontrolled")
         ax.plot(run.t, run[name], lw=1.0, label=label)

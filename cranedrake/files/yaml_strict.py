@@ -37,8 +37,10 @@ class StrictYamlError(ValueError):
 
 
 _INT = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
-_FLOAT = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
-                    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
+_FLOAT = re.compile(
+    r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"
+)
 _INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
 
 
@@ -53,8 +55,9 @@ class StrictLoader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=True)
             line = key_node.start_mark.line + 1
             if key in seen:
-                raise StrictYamlError(f"duplicate key {excerpt(key)} at line {line} (first at "
-                                      f"line {seen[key]})")
+                raise StrictYamlError(
+                    f"duplicate key {excerpt(key)} at line {line} (first at line {seen[key]})"
+                )
             seen[key] = line
         return super().construct_mapping(node, deep=deep)
 
@@ -87,7 +90,8 @@ class StrictLoader(yaml.SafeLoader):
 # YAML 1.2 core numbers instead of 1.1's: drop the inherited int/float resolvers, add ours.
 StrictLoader.yaml_implicit_resolvers = {
     first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
-    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
 StrictLoader.add_implicit_resolver(_INT_TAG, _INT, list("-+0123456789"))
 StrictLoader.add_implicit_resolver(_FLOAT_TAG, _FLOAT, list("-+.0123456789"))
 StrictLoader.add_constructor(_INT_TAG, StrictLoader.construct_yaml_int)
@@ -97,6 +101,7 @@ StrictLoader.add_constructor(_FLOAT_TAG, StrictLoader.construct_yaml_float)
 def _check_expanded_size(root) -> None:
     """Count the nodes of the document with every alias expanded (memoized per node, so the
     count itself costs one visit per distinct node) and refuse past the bound."""
+
     def children(node):
         if isinstance(node, yaml.SequenceNode):
             return node.value
@@ -123,7 +128,8 @@ def _check_expanded_size(root) -> None:
         if sizes[id(node)] > MAX_EXPANDED_NODES:
             raise StrictYamlError(
                 f"the document expands to more than {MAX_EXPANDED_NODES} nodes (aliases "
-                f"reused at line {node.start_mark.line + 1}); refused")
+                f"reused at line {node.start_mark.line + 1}); refused"
+            )
 
 
 def load_yaml_text(text: str):
@@ -135,8 +141,9 @@ def load_yaml_text(text: str):
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise StrictYamlError(f"not valid YAML{where}: {getattr(exc, 'problem', None) or exc}") \
-            from None
+        raise StrictYamlError(
+            f"not valid YAML{where}: {getattr(exc, 'problem', None) or exc}"
+        ) from None
     except RecursionError:
         raise StrictYamlError("the document nests too deeply") from None
 
@@ -151,8 +158,10 @@ def load_yaml_file(path, max_bytes: int = MAX_FILE_BYTES):
     if not stat.S_ISREG(info.st_mode):
         raise StrictYamlError("not a regular file (a directory, FIFO or device is not read)")
     if info.st_size > max_bytes:
-        raise StrictYamlError(f"the file is {info.st_size} bytes; at most {max_bytes} are read "
-                              "(a scenario is a few kB)")
+        raise StrictYamlError(
+            f"the file is {info.st_size} bytes; at most {max_bytes} are read "
+            "(a scenario is a few kB)"
+        )
     try:
         with open(path, "rb") as f:
             raw = f.read(max_bytes + 1)

@@ -37,39 +37,99 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cranedrake.physics import kinematics3d as k3
+from cranedrake.builders.crane3d import anti_windup_gain
 from cranedrake.lanes.kinds import LaneKind
-from cranedrake.lanes.stepping import (HAVE_NUMBA, advance, check_steps, commit,
-                                       compile_kernel, delayed_slot, dof, held_slot, jitable,
-                                       phasors, prange, ring, ring_read, ring_write, rk3_stage2,
-                                       rk3_stage3, rk3_update, sample_period_of, saturate,
-                                       motion_components)
+from cranedrake.lanes.stepping import (
+    HAVE_NUMBA,
+    advance,
+    check_steps,
+    commit,
+    compile_kernel,
+    delayed_slot,
+    dof,
+    held_slot,
+    jitable,
+    motion_components,
+    phasors,
+    prange,
+    ring,
+    ring_read,
+    ring_write,
+    rk3_stage2,
+    rk3_stage3,
+    rk3_update,
+    sample_period_of,
+    saturate,
+)
 from cranedrake.lanes.stepping import pid as pid_output
 from cranedrake.metrics import significant_from_sums
-from cranedrake.physics.kinematics import boom_clearance, crossing_time
 from cranedrake.params._checks import require
 from cranedrake.params.crane3d import Crane3d, Crane3dNumbers, SwingFeedback
+from cranedrake.physics import kinematics3d as k3
+from cranedrake.physics.kinematics import boom_clearance, crossing_time
 from cranedrake.seas.rao import DOFS
-from cranedrake.builders.crane3d import anti_windup_gain
-from cranedrake.systems.crane3d_plant import (crane3d_accelerations, crane3d_terms, holding_torques_3d,
-                                    solve_spd)
+from cranedrake.systems.crane3d_plant import (
+    crane3d_accelerations,
+    crane3d_terms,
+    holding_torques_3d,
+    solve_spd,
+)
 from cranedrake.systems.swing_feedback3d import MISS_TOLERANCE
 
 #: The 3-D physics the kernel calls, registered with numba and called as they are.
-PHYSICS = (k3.add, k3.sub, k3.scale, k3.dot, k3.cross, k3.rot_x, k3.rot_y, k3.rot_z,
-           k3.ship_frame, k3.rotate, k3.ship_point, k3.pivot_offset, k3.boom_axes,
-           k3.boom_frame, k3.boom_point, k3.cable_direction, k3.cable_frame, k3.swing_heading,
-           k3.swing_targets, k3.swing_centre, k3.boom_reference_3d, k3.strike_geometry, solve_spd,
-           crane3d_terms, crane3d_accelerations, boom_clearance, crossing_time,
-           significant_from_sums)
+PHYSICS = (
+    k3.add,
+    k3.sub,
+    k3.scale,
+    k3.dot,
+    k3.cross,
+    k3.rot_x,
+    k3.rot_y,
+    k3.rot_z,
+    k3.ship_frame,
+    k3.rotate,
+    k3.ship_point,
+    k3.pivot_offset,
+    k3.boom_axes,
+    k3.boom_frame,
+    k3.boom_point,
+    k3.cable_direction,
+    k3.cable_frame,
+    k3.swing_heading,
+    k3.swing_targets,
+    k3.swing_centre,
+    k3.boom_reference_3d,
+    k3.strike_geometry,
+    solve_spd,
+    crane3d_terms,
+    crane3d_accelerations,
+    boom_clearance,
+    crossing_time,
+    significant_from_sums,
+)
 jitable(*PHYSICS)
 
 #: The per-lane statistics, in the kernel's column order.
-STATISTICS = ("peak_theta", "significant_theta", "rms_theta", "peak_phi", "significant_phi",
-              "rms_phi", "luff_travel", "peak_luff_rate", "slew_travel", "peak_slew_rate",
-              "peak_luff_torque_change", "peak_slew_torque_change", "luff_rate_saturated_s",
-              "luff_torque_saturated_s", "slew_rate_saturated_s", "slew_torque_saturated_s",
-              "min_boom_clearance", "strike_time")
+STATISTICS = (
+    "peak_theta",
+    "significant_theta",
+    "rms_theta",
+    "peak_phi",
+    "significant_phi",
+    "rms_phi",
+    "luff_travel",
+    "peak_luff_rate",
+    "slew_travel",
+    "peak_slew_rate",
+    "peak_luff_torque_change",
+    "peak_slew_torque_change",
+    "luff_rate_saturated_s",
+    "luff_torque_saturated_s",
+    "slew_rate_saturated_s",
+    "slew_torque_saturated_s",
+    "min_boom_clearance",
+    "strike_time",
+)
 # The ship's degrees of freedom in crane3d_accelerations' order.
 _MOTION = tuple(DOFS.index(n) for n in ("surge", "sway", "heave", "roll", "pitch", "yaw"))
 
@@ -107,7 +167,7 @@ class Batch3dResult:
         return self.stats
 
     @classmethod
-    def from_statistics(cls, stats: np.ndarray) -> "Batch3dResult":
+    def from_statistics(cls, stats: np.ndarray) -> Batch3dResult:
         """From the kernel's (lanes, len(STATISTICS)) array."""
         return cls(stats=stats, unreachable=~np.isfinite(stats[:, 0]))
 
@@ -142,39 +202,72 @@ def _derivatives(x, held_in, held_out, motion, hoist, p, law, gains, limits):
     if controlled:
         ship = k3.ship_frame(roll, pitch, yaw, surge, sway, heave)
         zero = (0.0, 0.0, 0.0)
-        targets = k3.swing_targets(held_in if luff_free else zero,
-                                   held_out if slew_free else zero, luff_c, k * hoist[0],
-                                   k_s * hoist[0], p.L)
+        targets = k3.swing_targets(
+            held_in if luff_free else zero,
+            held_out if slew_free else zero,
+            luff_c,
+            k * hoist[0],
+            k_s * hoist[0],
+            p.L,
+        )
         slew_ref, luff_ref, miss = k3.boom_reference_3d(
-            ship, k3.swing_centre(ship, p.d, p.phi), slew_c, targets, (slew_c, luff_c),
-            (slew_free, luff_free), p.d, p.phi, p.L, 4)
+            ship,
+            k3.swing_centre(ship, p.d, p.phi),
+            slew_c,
+            targets,
+            (slew_c, luff_c),
+            (slew_free, luff_free),
+            p.d,
+            p.phi,
+            p.L,
+            4,
+        )
     else:
         slew_ref, luff_ref = slew_c, luff_c
-    ts, zs_dot, rs_dot, rate_s, dem_s = _drive(slew_ref, x[0], x[4], x[8], x[10], gains[0],
-                                               limits[0], limits[1], gain_k)
-    tl, zl_dot, rl_dot, rate_l, dem_l = _drive(luff_ref, x[1], x[5], x[9], x[11], gains[1],
-                                               limits[2], limits[3], gain_k)
-    qdd = crane3d_accelerations((x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), motion,
-                                hoist, ts, tl, p)
-    xd = (x[4], x[5], x[6], x[7], qdd[0], qdd[1], qdd[2], qdd[3], zs_dot, zl_dot, rs_dot,
-          rl_dot)
+    ts, zs_dot, rs_dot, rate_s, dem_s = _drive(
+        slew_ref, x[0], x[4], x[8], x[10], gains[0], limits[0], limits[1], gain_k
+    )
+    tl, zl_dot, rl_dot, rate_l, dem_l = _drive(
+        luff_ref, x[1], x[5], x[9], x[11], gains[1], limits[2], limits[3], gain_k
+    )
+    qdd = crane3d_accelerations(
+        (x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), motion, hoist, ts, tl, p
+    )
+    xd = (x[4], x[5], x[6], x[7], qdd[0], qdd[1], qdd[2], qdd[3], zs_dot, zl_dot, rs_dot, rl_dot)
     return xd, qdd[2], qdd[3], (rate_s, dem_s, rate_l, dem_l), miss
 
 
 def _motion(c_re, c_im, omega, z_re, z_im, lane):
     """The ship's (surge, sway, heave, roll, pitch, yaw) triples from the phasors."""
-    return (dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[0]),
-            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[1]),
-            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[2]),
-            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[3]),
-            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[4]),
-            dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[5]))
+    return (
+        dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[0]),
+        dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[1]),
+        dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[2]),
+        dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[3]),
+        dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[4]),
+        dof(c_re, c_im, omega, z_re, z_im, lane, _MOTION[5]),
+    )
 
 
-
-
-def _lane(lane, steps, k_from, h, decimate, numbers, laws, gains, limits, delays, hoists,
-          c_re, c_im, omega, x_init, out_stats, out_hist):
+def _lane(
+    lane,
+    steps,
+    k_from,
+    h,
+    decimate,
+    numbers,
+    laws,
+    gains,
+    limits,
+    delays,
+    hoists,
+    c_re,
+    c_im,
+    omega,
+    x_init,
+    out_stats,
+    out_hist,
+):
     """Step one lane (module docstring) and write its statistics and history."""
     q = numbers[lane]
     p = Crane3dNumbers(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9])
@@ -279,11 +372,44 @@ def _lane(lane, steps, k_from, h, decimate, numbers, laws, gains, limits, delays
     out[16], out[17] = clearance, strike
 
 
-def _all_lanes(steps, k_from, h, decimate, numbers, laws, gains, limits, delays, hoists, c_re,
-               c_im, omega, x_init, out_stats, out_hist):
+def _all_lanes(
+    steps,
+    k_from,
+    h,
+    decimate,
+    numbers,
+    laws,
+    gains,
+    limits,
+    delays,
+    hoists,
+    c_re,
+    c_im,
+    omega,
+    x_init,
+    out_stats,
+    out_hist,
+):
     for lane in prange(numbers.shape[0]):
-        _lane(lane, steps, k_from, h, decimate, numbers, laws, gains, limits, delays, hoists,
-              c_re, c_im, omega, x_init, out_stats, out_hist)
+        _lane(
+            lane,
+            steps,
+            k_from,
+            h,
+            decimate,
+            numbers,
+            laws,
+            gains,
+            limits,
+            delays,
+            hoists,
+            c_re,
+            c_im,
+            omega,
+            x_init,
+            out_stats,
+            out_hist,
+        )
 
 
 jitable(_drive, _derivatives, _motion, _lane)
@@ -299,45 +425,76 @@ def prepare(lanes, components: int = 0) -> dict:
     """The kernel's arrays for ``lanes`` and each lane's start as
     ``Crane3dDiagram.initial_context`` makes it (module docstring)."""
     lanes = list(lanes)
-    require(len(lanes) > 0 and all(isinstance(x, Lane3d) for x in lanes), "lanes",
-            "a non-empty list of Lane3d", type(lanes).__name__, "lanes")
+    require(
+        len(lanes) > 0 and all(isinstance(x, Lane3d) for x in lanes),
+        "lanes",
+        "a non-empty list of Lane3d",
+        type(lanes).__name__,
+        "lanes",
+    )
     periods = set()
     for lane in lanes:
         fb = lane.feedback
-        require(fb is None or isinstance(fb, SwingFeedback), "lane feedback",
-                "a params.SwingFeedback or None", fb, "feedback")
+        require(
+            fb is None or isinstance(fb, SwingFeedback),
+            "lane feedback",
+            "a params.SwingFeedback or None",
+            fb,
+            "feedback",
+        )
         if fb is not None:
             periods |= {law.sample_period for law in (fb.luff, fb.slew) if law is not None}
-    require(len(periods) <= 1, "lanes' sample periods", "one sample period h for every lane",
-            sorted(periods), "sample_period")
+    require(
+        len(periods) <= 1,
+        "lanes' sample periods",
+        "one sample period h for every lane",
+        sorted(periods),
+        "sample_period",
+    )
     motions = [motion_components(lane.motion) for lane in lanes]
     ncomp = max(max(m.omega.size for m in motions), int(components))
     n = len(lanes)
-    arrays = dict(numbers=np.zeros((n, 10)), laws=np.zeros((n, 8)), gains=np.zeros((n, 8)),
-                  limits=np.zeros((n, 4)), delays=np.zeros((n, 2), dtype=np.int64),
-                  hoists=np.zeros(n), c_re=np.zeros((n, 6, ncomp)), c_im=np.zeros((n, 6, ncomp)),
-                  omega=np.zeros((n, ncomp)), x_init=np.zeros((n, 12)))
+    arrays = dict(
+        numbers=np.zeros((n, 10)),
+        laws=np.zeros((n, 8)),
+        gains=np.zeros((n, 8)),
+        limits=np.zeros((n, 4)),
+        delays=np.zeros((n, 2), dtype=np.int64),
+        hoists=np.zeros(n),
+        c_re=np.zeros((n, 6, ncomp)),
+        c_im=np.zeros((n, 6, ncomp)),
+        omega=np.zeros((n, ncomp)),
+        x_init=np.zeros((n, 12)),
+    )
     for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
         crane, fb = lane.crane, lane.feedback
         require(isinstance(crane, Crane3d), "lane crane", "a params.Crane3d", crane, "crane")
-        arrays["c_re"][i, :, :m.omega.size] = m.c.real
-        arrays["c_im"][i, :, :m.omega.size] = m.c.imag
-        arrays["omega"][i, :m.omega.size] = m.omega
+        arrays["c_re"][i, :, : m.omega.size] = m.c.real
+        arrays["c_im"][i, :, : m.omega.size] = m.c.imag
+        arrays["omega"][i, : m.omega.size] = m.omega
         arrays["numbers"][i] = crane.numbers
         b, c = crane.crane.boom, crane.crane.cargo
         arrays["hoists"][i] = c.cable_length
         lim = crane.limits
         arrays["limits"][i] = (lim.slew_rate, lim.slew_torque, lim.luff_rate, lim.luff_torque)
         for j, pid in enumerate((crane.slew.pid, crane.crane.pid)):
-            arrays["gains"][i, 4 * j:4 * j + 4] = (pid.kp, pid.ki, pid.kd, anti_windup_gain(pid))
+            arrays["gains"][i, 4 * j : 4 * j + 4] = (pid.kp, pid.ki, pid.kd, anti_windup_gain(pid))
         slew_free = fb is not None and fb.slew is not None
         luff_free = fb is not None and fb.luff is not None
-        arrays["laws"][i] = (fb is not None, slew_free, luff_free,
-                             fb.luff.gain if luff_free else 0.0,
-                             fb.slew.gain if slew_free else 0.0, crane.slew_angle, b.luff_angle,
-                             5.0 * c.natural_frequency)
-        arrays["delays"][i] = (fb.luff.delay_steps if luff_free else 0,
-                               fb.slew.delay_steps if slew_free else 0)
+        arrays["laws"][i] = (
+            fb is not None,
+            slew_free,
+            luff_free,
+            fb.luff.gain if luff_free else 0.0,
+            fb.slew.gain if slew_free else 0.0,
+            crane.slew_angle,
+            b.luff_angle,
+            5.0 * c.natural_frequency,
+        )
+        arrays["delays"][i] = (
+            fb.luff.delay_steps if luff_free else 0,
+            fb.slew.delay_steps if slew_free else 0,
+        )
         slew_c, luff_c = (crane.slew_angle, 0.0, 0.0), (b.luff_angle, 0.0, 0.0)
         if fb is None:
             slew_ref, luff_ref = slew_c, luff_c
@@ -346,25 +503,57 @@ def prepare(lanes, components: int = 0) -> dict:
             surge, sway, heave, roll, pitch, yaw = (tuple(ev[d]) for d in _MOTION)
             ship = k3.ship_frame(roll, pitch, yaw, surge, sway, heave)
             l0 = c.cable_length
-            targets = k3.swing_targets((lane.theta0, 0.0, 0.0), (lane.phi0, 0.0, 0.0), luff_c,
-                                       (fb.luff.gain if luff_free else 0.0) * l0,
-                                       (fb.slew.gain if slew_free else 0.0) * l0, b.length)
+            targets = k3.swing_targets(
+                (lane.theta0, 0.0, 0.0),
+                (lane.phi0, 0.0, 0.0),
+                luff_c,
+                (fb.luff.gain if luff_free else 0.0) * l0,
+                (fb.slew.gain if slew_free else 0.0) * l0,
+                b.length,
+            )
             slew_ref, luff_ref, _ = k3.boom_reference_3d(
-                ship, k3.swing_centre(ship, b.pivot_distance, b.pivot_angle), slew_c, targets,
-                (slew_c, luff_c), (slew_free, luff_free), b.pivot_distance, b.pivot_angle,
-                b.length)
+                ship,
+                k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
+                slew_c,
+                targets,
+                (slew_c, luff_c),
+                (slew_free, luff_free),
+                b.pivot_distance,
+                b.pivot_angle,
+                b.length,
+            )
         holding = holding_torques_3d(crane, slew_ref[0], luff_ref[0], c.cable_length)
-        z = [float(t) / pid.ki if pid.ki > 0 else 0.0
-             for t, pid in zip(holding, (crane.slew.pid, crane.crane.pid), strict=True)]
-        arrays["x_init"][i] = (slew_ref[0], luff_ref[0], lane.theta0, lane.phi0, slew_ref[1],
-                               luff_ref[1], 0.0, 0.0, z[0], z[1], slew_ref[0], luff_ref[0])
+        z = [
+            float(t) / pid.ki if pid.ki > 0 else 0.0
+            for t, pid in zip(holding, (crane.slew.pid, crane.crane.pid), strict=True)
+        ]
+        arrays["x_init"][i] = (
+            slew_ref[0],
+            luff_ref[0],
+            lane.theta0,
+            lane.phi0,
+            slew_ref[1],
+            luff_ref[1],
+            0.0,
+            0.0,
+            z[0],
+            z[1],
+            slew_ref[0],
+            luff_ref[0],
+        )
     arrays["h"] = periods.pop() if periods else None
     return arrays
 
 
-def run_batch3d(lanes, horizon: float, sample_period: float | None = None,
-                history_every: int = 0, compiled: bool = True, components: int = 0,
-                statistics_from: float = 0.0) -> Batch3dResult:
+def run_batch3d(
+    lanes,
+    horizon: float,
+    sample_period: float | None = None,
+    history_every: int = 0,
+    compiled: bool = True,
+    components: int = 0,
+    statistics_from: float = 0.0,
+) -> Batch3dResult:
     """Run every 3-D lane for ``horizon`` seconds (module docstring; the arguments as
     ``batch.run_batch``'s)."""
     arrays = prepare(lanes, components)
@@ -374,10 +563,24 @@ def run_batch3d(lanes, horizon: float, sample_period: float | None = None,
     stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1
     hist = np.full((4, n, k), np.nan)
-    kernel(compiled)(steps, k_from, h, int(history_every), arrays["numbers"], arrays["laws"],
-                     arrays["gains"], arrays["limits"], arrays["delays"], arrays["hoists"],
-                     arrays["c_re"], arrays["c_im"], arrays["omega"], arrays["x_init"], stats,
-                     hist)
+    kernel(compiled)(
+        steps,
+        k_from,
+        h,
+        int(history_every),
+        arrays["numbers"],
+        arrays["laws"],
+        arrays["gains"],
+        arrays["limits"],
+        arrays["delays"],
+        arrays["hoists"],
+        arrays["c_re"],
+        arrays["c_im"],
+        arrays["omega"],
+        arrays["x_init"],
+        stats,
+        hist,
+    )
     result = Batch3dResult.from_statistics(stats)
     if history_every > 0:
         result.t = np.arange(k) * history_every * h

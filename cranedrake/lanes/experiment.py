@@ -40,25 +40,52 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from cranedrake.lanes.stepping import (HAVE_NUMBA, check_steps, compile_kernel, delayed_slot,
-                                       held_slot, jitable, prange, ring, ring_read, ring_write,
-                                       rk2_correct, rk2_predict)
+from cranedrake.builders.experiment import (
+    CLEARANCE,
+    EXPERIMENT_CONFIG,
+    STICK_BAND,
+    AddPlatformDeck,
+    build_scale_experiment,
+)
+from cranedrake.lanes.stepping import (
+    HAVE_NUMBA,
+    check_steps,
+    compile_kernel,
+    delayed_slot,
+    held_slot,
+    jitable,
+    prange,
+    ring,
+    ring_read,
+    ring_write,
+    rk2_correct,
+    rk2_predict,
+)
 from cranedrake.lanes.stepping import pid as pid_output
-from cranedrake.builders.experiment import (CLEARANCE, EXPERIMENT_CONFIG, STICK_BAND, AddPlatformDeck,
-                                  build_scale_experiment)
-from cranedrake.physics.kinematics import (boom_clearance, boom_line_side, cargo_position, crossing_time,
-                         feedback_boom_reference, pivot_motion, tip_motion)
 from cranedrake.params import BoomServo, Crane, DelayedFeedback, Sensors
 from cranedrake.params._checks import require
 from cranedrake.params.crane import PlanarNumbers
-from cranedrake.systems.boom_cargo_plant import (boom_cargo_accelerations, holding_torque,
-                                       with_reflected_inertia)
+from cranedrake.physics.kinematics import (
+    boom_clearance,
+    boom_line_side,
+    cargo_position,
+    crossing_time,
+    feedback_boom_reference,
+    pivot_motion,
+    tip_motion,
+)
+from cranedrake.systems.boom_cargo_plant import (
+    boom_cargo_accelerations,
+    holding_torque,
+    with_reflected_inertia,
+)
 from cranedrake.systems.computed_torque import computed_torque, computed_torque_gains
 from cranedrake.systems.friction import holding_torque_now, karnopp_friction
 from cranedrake.systems.sensors import quantize, sampled_rate
 
-jitable(quantize, sampled_rate, karnopp_friction, holding_torque_now, computed_torque,
-        crossing_time)
+jitable(
+    quantize, sampled_rate, karnopp_friction, holding_torque_now, computed_torque, crossing_time
+)
 
 #: The platform's control period, the lanes' step [s] (``build_scale_experiment``'s default).
 STEP = 1e-3
@@ -80,8 +107,14 @@ class ExperimentLane:
 
 
 #: The per-lane statistics, in the kernel's column order.
-STATISTICS = ("peak_rad", "steady_rad", "boom_pp_rad", "boom_pp_steady_rad", "strike_time_s",
-              "rms_rad")
+STATISTICS = (
+    "peak_rad",
+    "steady_rad",
+    "boom_pp_rad",
+    "boom_pp_steady_rad",
+    "strike_time_s",
+    "rms_rad",
+)
 
 
 _DECKS: dict = {}
@@ -97,7 +130,7 @@ def deck_record(motion, horizon: float, crane: Crane, periods=()) -> np.ndarray:
     key = (motion, crane.boom, tuple(sorted(set(periods))))
     steps = int(round(horizon / STEP))
     if key in _DECKS and _DECKS[key].shape[0] > steps:
-        return _DECKS[key][:steps + 1]
+        return _DECKS[key][: steps + 1]
     builder = DiagramBuilder()
     platform, deck = AddPlatformDeck(builder, motion, crane.boom, STEP)
     diagram = builder.Build()
@@ -112,8 +145,7 @@ def deck_record(motion, horizon: float, crane: Crane, periods=()) -> np.ndarray:
     t, t_end = 0.0, steps * STEP
     nexts = {period: 0.0 for period in (STEP, *periods)}
     while t < t_end:
-        nexts = {period: (_next_time(t, period) if nt <= t else nt)
-                 for period, nt in nexts.items()}
+        nexts = {period: (_next_time(t, period) if nt <= t else nt) for period, nt in nexts.items()}
         t = min(min(nexts.values()), t_end)
         simulator.AdvanceTo(t)
         if t == nexts[STEP]:
@@ -141,8 +173,9 @@ def noise_record(lane: ExperimentLane, motion, horizon: float) -> np.ndarray:
     key = (s.noise_seed, s.tilt_sample_rate, motion, s.tilt_lag is None)
     if key in _NOISES and _NOISES[key].size >= readings:
         return _NOISES[key][:readings]
-    handles = build_scale_experiment(lane.crane, motion, lane.feedback, s, lane.servo,
-                                     drive=lane.drive)
+    handles = build_scale_experiment(
+        lane.crane, motion, lane.feedback, s, lane.servo, drive=lane.drive
+    )
     source = handles.diagram.GetSubsystemByName("tilt_noise")
     context = source.CreateDefaultContext()
     context.SetStateAndParametersFrom(source.GetMyContextFromRoot(handles.initial_context()))
@@ -157,17 +190,53 @@ def noise_record(lane: ExperimentLane, motion, horizon: float) -> np.ndarray:
 
 
 # Columns of the kernel's per-lane parameters.
-(_X0, _KL, _KP, _KI, _KD, _G, _CT_KP, _CT_KD, _SERVO_TAU, _TORQUE_LO, _TORQUE_HI, _BREAKAWAY,
- _COULOMB, _BAND, _RESOLUTION, _TILT_LAG, _TILT_NOISE, _CLEARANCE, _CONTROL_PERIOD,
- _TILT_PERIOD, _BETA0, _BETA_DOT0, _Z0, _HOLD0, _TORQUE0, _QB0, _QC0, _THETA0) = range(28)
+(
+    _X0,
+    _KL,
+    _KP,
+    _KI,
+    _KD,
+    _G,
+    _CT_KP,
+    _CT_KD,
+    _SERVO_TAU,
+    _TORQUE_LO,
+    _TORQUE_HI,
+    _BREAKAWAY,
+    _COULOMB,
+    _BAND,
+    _RESOLUTION,
+    _TILT_LAG,
+    _TILT_NOISE,
+    _CLEARANCE,
+    _CONTROL_PERIOD,
+    _TILT_PERIOD,
+    _BETA0,
+    _BETA_DOT0,
+    _Z0,
+    _HOLD0,
+    _TORQUE0,
+    _QB0,
+    _QC0,
+    _THETA0,
+) = range(28)
 _PARAMETERS = 28
 # Integer columns: the delay line's N, the drive (1: computed torque).
 _N, _COMPUTED_TORQUE = range(2)
 
 
 def _numbers(a, lane):
-    return PlanarNumbers(a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5],
-                         a[lane, 6], a[lane, 7], a[lane, 8])
+    return PlanarNumbers(
+        a[lane, 0],
+        a[lane, 1],
+        a[lane, 2],
+        a[lane, 3],
+        a[lane, 4],
+        a[lane, 5],
+        a[lane, 6],
+        a[lane, 7],
+        a[lane, 8],
+    )
 
 
 def _derivatives(x, hold, e, roll, heave, sway, p, q, out):
@@ -179,8 +248,7 @@ def _derivatives(x, hold, e, roll, heave, sway, p, q, out):
     drive = x[5] if q[_SERVO_TAU] > 0 else command
     drive = min(max(drive, q[_TORQUE_LO]), q[_TORQUE_HI])  # Saturation
     holding = holding_torque_now((x[0], x[1]), (x[2], x[3]), roll, heave, sway, p)
-    net = drive + karnopp_friction(x[2], drive, holding, q[_BREAKAWAY], q[_COULOMB], 0.0,
-                                   q[_BAND])
+    net = drive + karnopp_friction(x[2], drive, holding, q[_BREAKAWAY], q[_COULOMB], 0.0, q[_BAND])
     bdd, tdd = boom_cargo_accelerations((x[0], x[1]), (x[2], x[3]), roll, heave, net, p, sway)
     out[0] = x[2]
     out[1] = x[3]
@@ -210,8 +278,22 @@ def _next_time(t, period):
     return nt
 
 
-def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, ints, out_stats,
-          out_theta, out_beta):
+def _lane(
+    lane,
+    horizon,
+    h,
+    log_period,
+    decimate,
+    deck,
+    noise,
+    plant,
+    ct,
+    par,
+    ints,
+    out_stats,
+    out_theta,
+    out_beta,
+):
     """Step one lane (module docstring) and write its statistics and history. The event
     times are Drake's (k P in floating point, for each period P): where a tilt reading falls
     an ulp off the platform's millisecond, it is taken in that order, with the step between."""
@@ -286,8 +368,7 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
                 pivot = pivot_motion(r0, h0, p.d, p.phi, s0)
                 tip = tip_motion(r0, h0, (x[0], x[2], 0.0), p.d, p.phi, p.L, s0)
                 gx, gy = cargo_position(tip[0], tip[1], x[1], p.l)
-                struck = boom_clearance(gx, gy, pivot[0], pivot[1], tip[0],
-                                        tip[1]) < q[_CLEARANCE]
+                struck = boom_clearance(gx, gy, pivot[0], pivot[1], tip[0], tip[1]) < q[_CLEARANCE]
             if struck:
                 strike = t
                 if side <= 0.0 and last_side > 0.0:
@@ -307,14 +388,24 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
             qc_rate = sampled_rate(qc, qc_prev, loop_period)
             cable_m = ((qc + roll_m[0]) + qb, (qc_rate + roll_m[1]) + qb_rate)
             slot = held_slot(loops, n)
-            ref = feedback_boom_reference(ring_read(line, slot), roll_m, q[_X0], q[_KL], p.d,
-                                          p.phi, p.L)
+            ref = feedback_boom_reference(
+                ring_read(line, slot), roll_m, q[_X0], q[_KL], p.d, p.phi, p.L
+            )
             if ref[0] != ref[0]:  # the law asked for a tip beyond reach
                 unreachable = True
                 break
             if use_ct:
-                tau = computed_torque((qb, cable_m[0]), (qb_rate, cable_m[1]), ref, roll_m,
-                                      still, still, pc, q[_CT_KP], q[_CT_KD])
+                tau = computed_torque(
+                    (qb, cable_m[0]),
+                    (qb_rate, cable_m[1]),
+                    ref,
+                    roll_m,
+                    still,
+                    still,
+                    pc,
+                    q[_CT_KP],
+                    q[_CT_KD],
+                )
                 new_hold = tau * (1.0 / q[_G])
             else:
                 new_hold = pid_output(q[_KP], q[_KI], q[_KD], ref[0] - qb, ref[1] - qb_rate, x[4])
@@ -338,8 +429,9 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
         if held_change and not use_ct:
             slot = delayed_slot(loops - 1, n)
             roll_m = (a, sampled_rate(a, a_prev, tilt_period), 0.0)
-            ref = feedback_boom_reference(ring_read(line, slot), roll_m, q[_X0], q[_KL], p.d,
-                                          p.phi, p.L)
+            ref = feedback_boom_reference(
+                ring_read(line, slot), roll_m, q[_X0], q[_KL], p.d, p.phi, p.L
+            )
             e = ref[0] - qb
         r1 = (deck[decks, 0], deck[decks, 1], deck[decks, 2])
         h1 = (deck[decks, 3], deck[decks, 4], deck[decks, 5])
@@ -360,11 +452,38 @@ def _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, i
     out_stats[lane, 5] = math.sqrt(total_sq / count)
 
 
-def _all_lanes(horizon, h, log_period, decimate, deck, noise, plant, ct, par, ints, out_stats,
-               out_theta, out_beta):
+def _all_lanes(
+    horizon,
+    h,
+    log_period,
+    decimate,
+    deck,
+    noise,
+    plant,
+    ct,
+    par,
+    ints,
+    out_stats,
+    out_theta,
+    out_beta,
+):
     for lane in prange(par.shape[0]):
-        _lane(lane, horizon, h, log_period, decimate, deck, noise, plant, ct, par, ints,
-              out_stats, out_theta, out_beta)
+        _lane(
+            lane,
+            horizon,
+            h,
+            log_period,
+            decimate,
+            deck,
+            noise,
+            plant,
+            ct,
+            par,
+            ints,
+            out_stats,
+            out_theta,
+            out_beta,
+        )
 
 
 jitable(_numbers, _derivatives, _step, _next_time, _lane)
@@ -381,30 +500,67 @@ def _check_lane(lane: ExperimentLane, i: int) -> None:
     s = lane.sensors
     where = f"lane {i}"
     require(isinstance(lane, ExperimentLane), "lanes", "ExperimentLane objects", lane, "lanes")
-    require(lane.drive in ("pid", "computed_torque"), f"{where} drive",
-            "pid or computed_torque", lane.drive, "drive")
-    require(isinstance(lane.feedback, DelayedFeedback), f"{where} feedback",
-            "a DelayedFeedback (the lanes run the controlled experiment)", lane.feedback,
-            "feedback")
-    require(abs(lane.feedback.sample_period - s.control_period) < 1e-12,
-            f"{where} feedback.sample_period", f"sensors.control_period ({s.control_period} s)",
-            lane.feedback.sample_period, "sample_period")
-    require(s.command_hold, f"{where} sensors.command_hold",
-            "true (the experiment's computer holds its command)", s.command_hold,
-            "command_hold")
-    require(s.encoder_resolution is not None, f"{where} sensors.encoder_resolution",
-            "a resolution (the experiment's encoders)", s.encoder_resolution,
-            "encoder_resolution")
-    require(s.tilt_sample_rate is not None, f"{where} sensors.tilt_sample_rate",
-            "a rate (the experiment's sampled tilt sensor)", s.tilt_sample_rate,
-            "tilt_sample_rate")
-    require(s.breakaway is not None, f"{where} sensors.breakaway",
-            "a breakaway torque (the stick-slip friction)", s.breakaway, "breakaway")
-    for name, period in (("control_period", s.control_period),
-                         ("1 / tilt_sample_rate", 1.0 / s.tilt_sample_rate)):
+    require(
+        lane.drive in ("pid", "computed_torque"),
+        f"{where} drive",
+        "pid or computed_torque",
+        lane.drive,
+        "drive",
+    )
+    require(
+        isinstance(lane.feedback, DelayedFeedback),
+        f"{where} feedback",
+        "a DelayedFeedback (the lanes run the controlled experiment)",
+        lane.feedback,
+        "feedback",
+    )
+    require(
+        abs(lane.feedback.sample_period - s.control_period) < 1e-12,
+        f"{where} feedback.sample_period",
+        f"sensors.control_period ({s.control_period} s)",
+        lane.feedback.sample_period,
+        "sample_period",
+    )
+    require(
+        s.command_hold,
+        f"{where} sensors.command_hold",
+        "true (the experiment's computer holds its command)",
+        s.command_hold,
+        "command_hold",
+    )
+    require(
+        s.encoder_resolution is not None,
+        f"{where} sensors.encoder_resolution",
+        "a resolution (the experiment's encoders)",
+        s.encoder_resolution,
+        "encoder_resolution",
+    )
+    require(
+        s.tilt_sample_rate is not None,
+        f"{where} sensors.tilt_sample_rate",
+        "a rate (the experiment's sampled tilt sensor)",
+        s.tilt_sample_rate,
+        "tilt_sample_rate",
+    )
+    require(
+        s.breakaway is not None,
+        f"{where} sensors.breakaway",
+        "a breakaway torque (the stick-slip friction)",
+        s.breakaway,
+        "breakaway",
+    )
+    for name, period in (
+        ("control_period", s.control_period),
+        ("1 / tilt_sample_rate", 1.0 / s.tilt_sample_rate),
+    ):
         steps = int(round(period / STEP))
-        require(steps >= 1 and abs(steps * STEP - period) < 1e-12, f"{where} sensors.{name}",
-                f"a whole number of the platform's {STEP:g} s steps", period, name)
+        require(
+            steps >= 1 and abs(steps * STEP - period) < 1e-12,
+            f"{where} sensors.{name}",
+            f"a whole number of the platform's {STEP:g} s steps",
+            period,
+            name,
+        )
 
 
 def prepare(lanes) -> dict:
@@ -440,11 +596,21 @@ def prepare(lanes) -> dict:
         row[_CONTROL_PERIOD], row[_TILT_PERIOD] = s.control_period, 1.0 / s.tilt_sample_rate
         with np.errstate(invalid="ignore"):  # out of reach: NaN, refused below
             beta0, beta_dot0, _ = feedback_boom_reference(
-                (lane.theta0, 0.0, 0.0), (0.0, 0.0, 0.0), row[_X0], row[_KL],
-                b.pivot_distance, b.pivot_angle, b.length)
-        require(np.isfinite(beta0) and boom_line_side(lane.theta0, beta0) > 0,
-                f"lane {i} theta0", "a hanging cargo clear of the boom, its target within "
-                "reach", lane.theta0, "theta0")
+                (lane.theta0, 0.0, 0.0),
+                (0.0, 0.0, 0.0),
+                row[_X0],
+                row[_KL],
+                b.pivot_distance,
+                b.pivot_angle,
+                b.length,
+            )
+        require(
+            np.isfinite(beta0) and boom_line_side(lane.theta0, beta0) > 0,
+            f"lane {i} theta0",
+            "a hanging cargo clear of the boom, its target within reach",
+            lane.theta0,
+            "theta0",
+        )
         torque = float(holding_torque(beta0, lane.theta0, crane))
         row[_BETA0], row[_BETA_DOT0], row[_THETA0] = beta0, beta_dot0, lane.theta0
         row[_HOLD0], row[_TORQUE0] = torque / g, torque
@@ -470,42 +636,70 @@ class ExperimentBatch:
     def outcome(self, i: int) -> dict:
         """Lane ``i`` as ``experiment_model.outcome`` gives it (a strike time or None)."""
         out = {name: float(self.stats[i, j]) for j, name in enumerate(STATISTICS)}
-        out["strike_time_s"] = (None if not np.isfinite(out["strike_time_s"])
-                                else out["strike_time_s"])
+        out["strike_time_s"] = (
+            None if not np.isfinite(out["strike_time_s"]) else out["strike_time_s"]
+        )
         out["unreachable"] = bool(self.unreachable[i])
         return out
 
 
-def run_experiment_lanes(lanes, motion, horizon: float, history_every: int = 0,
-                         compiled: bool = True) -> ExperimentBatch:
+def run_experiment_lanes(
+    lanes, motion, horizon: float, history_every: int = 0, compiled: bool = True
+) -> ExperimentBatch:
     """Run every lane for ``horizon`` seconds on the platform playing ``motion`` (module
     docstring). ``history_every`` > 0 keeps theta and beta every that many logger samples."""
     lanes = list(lanes)
     arrays = prepare(lanes)
     steps, _ = check_steps(STEP, horizon, 0.0)
-    require(isinstance(history_every, int) and history_every >= 0, "history_every",
-            "a whole number >= 0 (0: no histories)", history_every, "history_every")
+    require(
+        isinstance(history_every, int) and history_every >= 0,
+        "history_every",
+        "a whole number >= 0 (0: no histories)",
+        history_every,
+        "history_every",
+    )
     cranes = {lane.crane.boom for lane in lanes}
-    require(len(cranes) == 1, "lanes' booms", "one boom geometry (one deck motion)",
-            len(cranes), "crane")
-    periods = {(lane.sensors.control_period, 1.0 / lane.sensors.tilt_sample_rate)
-               for lane in lanes}
-    require(len(periods) == 1, "lanes' sensors", "one loop period and one tilt sample rate "
-            "(the lanes share the platform's record)", sorted(periods), "sensors")
+    require(
+        len(cranes) == 1,
+        "lanes' booms",
+        "one boom geometry (one deck motion)",
+        len(cranes),
+        "crane",
+    )
+    periods = {(lane.sensors.control_period, 1.0 / lane.sensors.tilt_sample_rate) for lane in lanes}
+    require(
+        len(periods) == 1,
+        "lanes' sensors",
+        "one loop period and one tilt sample rate (the lanes share the platform's record)",
+        sorted(periods),
+        "sensors",
+    )
     deck = deck_record(motion, horizon, lanes[0].crane, (*periods.pop(), LOG_PERIOD))
     noises = [noise_record(lane, motion, horizon) for lane in lanes]
     width = max(len(v) for v in noises)
     noise = np.zeros((len(lanes), width))
     for i, v in enumerate(noises):
-        noise[i, :len(v)] = v
+        noise[i, : len(v)] = v
     stats = np.zeros((len(lanes), len(STATISTICS)))
     samples = int(round(horizon / LOG_PERIOD)) + 1
     kept = (samples - 1) // history_every + 1 if history_every > 0 else 1
     theta, beta = np.full((len(lanes), kept), np.nan), np.full((len(lanes), kept), np.nan)
     with np.errstate(invalid="ignore"):  # a lane beyond reach: NaN, flagged
-        kernel(compiled)(float(horizon), STEP, LOG_PERIOD, int(history_every), deck, noise,
-                         arrays["plant"], arrays["ct"], arrays["par"], arrays["ints"], stats,
-                         theta, beta)
+        kernel(compiled)(
+            float(horizon),
+            STEP,
+            LOG_PERIOD,
+            int(history_every),
+            deck,
+            noise,
+            arrays["plant"],
+            arrays["ct"],
+            arrays["par"],
+            arrays["ints"],
+            stats,
+            theta,
+            beta,
+        )
     result = ExperimentBatch(stats=stats, unreachable=~np.isfinite(stats[:, 0]))
     if history_every > 0:
         result.t = np.arange(kept) * history_every * LOG_PERIOD

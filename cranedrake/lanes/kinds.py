@@ -5,8 +5,8 @@ instead of testing its type, and a new lane kind needs no change there."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,8 @@ def kind_of(lane) -> LaneKind:
     """The kind of ``lane`` (its class's ``KIND``); a clear error for anything else."""
     kind = getattr(type(lane), "KIND", None)
     if not isinstance(kind, LaneKind):
-        raise TypeError(f"lanes: expected lanes of a lane kind (lanes.planar.Lane, "
-                        f"lanes.crane3d.Lane3d); got {type(lane).__name__}")
+        raise TypeError(
+            f"lanes: expected lanes of a lane kind (lanes.planar.Lane, "
+            f"lanes.crane3d.Lane3d); got {type(lane).__name__}"
+        )
     return kind

@@ -38,30 +38,71 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cranedrake.physics.kinematics import (boom_clearance, boom_line_side, cargo_position, crossing_time, feedback_boom_reference,
-                         feedback_tip_target, luff_for_tip_x, pivot_motion, reach_ratio,
-                         tip_from_pivot, tip_motion)
-from cranedrake.lanes.stepping import (HAVE_NUMBA, advance, check_steps, commit,
-                                       compile_kernel, delayed_slot, held_slot, jitable,
-                                       phasors, prange, ring, ring_read, ring_write, rk3_stage2,
-                                       rk3_stage3, rk3_update, sample_period_of,
-                                       motion_components)
 from cranedrake.lanes.kinds import LaneKind
+from cranedrake.lanes.stepping import (
+    HAVE_NUMBA,
+    advance,
+    check_steps,
+    commit,
+    compile_kernel,
+    delayed_slot,
+    held_slot,
+    jitable,
+    motion_components,
+    phasors,
+    prange,
+    ring,
+    ring_read,
+    ring_write,
+    rk3_stage2,
+    rk3_stage3,
+    rk3_update,
+    sample_period_of,
+)
 from cranedrake.lanes.stepping import pid as pid_output
 from cranedrake.metrics import significant_from_sums
-from cranedrake.params import Crane, DelayedFeedback, ShipMotion
-from cranedrake.params.crane import PlanarNumbers
+from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.params._checks import require
+from cranedrake.params.crane import PlanarNumbers
+from cranedrake.physics.kinematics import (
+    boom_clearance,
+    boom_line_side,
+    cargo_position,
+    crossing_time,
+    feedback_boom_reference,
+    feedback_tip_target,
+    luff_for_tip_x,
+    pivot_motion,
+    reach_ratio,
+    tip_from_pivot,
+    tip_motion,
+)
 from cranedrake.seas.rao import DOFS
-from cranedrake.seas.ship_motion import MotionComponents, from_harmonics
-from cranedrake.systems.boom_cargo_plant import boom_cargo_accelerations, holding_torque, lagrange_terms
+from cranedrake.systems.boom_cargo_plant import (
+    boom_cargo_accelerations,
+    holding_torque,
+    lagrange_terms,
+)
 from cranedrake.systems.cargo_pendulum import cargo_angular_acceleration
 
 #: The physics the kernel calls: registered once with numba, called as they are.
-PHYSICS = (pivot_motion, tip_from_pivot, tip_motion, cargo_position, boom_line_side,
-           boom_clearance, crossing_time, reach_ratio, luff_for_tip_x, feedback_tip_target,
-           feedback_boom_reference, lagrange_terms, boom_cargo_accelerations,
-           cargo_angular_acceleration, significant_from_sums)
+PHYSICS = (
+    pivot_motion,
+    tip_from_pivot,
+    tip_motion,
+    cargo_position,
+    boom_line_side,
+    boom_clearance,
+    crossing_time,
+    reach_ratio,
+    luff_for_tip_x,
+    feedback_tip_target,
+    feedback_boom_reference,
+    lagrange_terms,
+    boom_cargo_accelerations,
+    cargo_angular_acceleration,
+    significant_from_sums,
+)
 jitable(*PHYSICS)
 # The degrees of freedom the planar crane reads, in DOFS.
 _ROLL, _HEAVE, _SWAY = DOFS.index("roll"), DOFS.index("heave"), DOFS.index("sway")
@@ -78,8 +119,16 @@ class Lane:
 
 
 #: The per-lane statistics the kernel writes, in its column order.
-STATISTICS = ("peak_theta", "significant_theta", "rms_theta", "boom_travel", "peak_boom_rate",
-              "peak_torque_change", "min_boom_clearance", "strike_time")
+STATISTICS = (
+    "peak_theta",
+    "significant_theta",
+    "rms_theta",
+    "boom_travel",
+    "peak_boom_rate",
+    "peak_torque_change",
+    "min_boom_clearance",
+    "strike_time",
+)
 
 
 @dataclass
@@ -101,20 +150,16 @@ class BatchResult:
     beta: np.ndarray | None = None
 
     @classmethod
-    def from_statistics(cls, stats: np.ndarray) -> "BatchResult":
+    def from_statistics(cls, stats: np.ndarray) -> BatchResult:
         """From the kernel's (lanes, len(STATISTICS)) array, columns in ``STATISTICS``."""
-        return cls(**{name: stats[:, j] for j, name in enumerate(STATISTICS)},
-                   unreachable=~np.isfinite(stats[:, 0]))
+        return cls(
+            **{name: stats[:, j] for j, name in enumerate(STATISTICS)},
+            unreachable=~np.isfinite(stats[:, 0]),
+        )
 
     def statistics(self) -> np.ndarray:
         """The (lanes, len(STATISTICS)) array ``from_statistics`` reads."""
         return np.stack([getattr(self, name) for name in STATISTICS], axis=1)
-
-
-
-
-
-
 
 
 def _ship(c_re, c_im, omega, z_re, z_im, lane):
@@ -151,24 +196,50 @@ def _derivatives(x, delayed, roll, heave, sway, p, pid, law, controlled):
     """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
     under the fixed boom (law[3] = beta_0)."""
     if controlled:
-        beta_r, beta_r_dot, _ = feedback_boom_reference(delayed, roll, law[0], law[1], p.d,
-                                                        p.phi, p.L)
+        beta_r, beta_r_dot, _ = feedback_boom_reference(
+            delayed, roll, law[0], law[1], p.d, p.phi, p.L
+        )
         torque = pid_output(pid[0], pid[1], pid[2], beta_r - x[0], beta_r_dot - x[2], x[4])
-        bdd, tdd = boom_cargo_accelerations((x[0], x[1]), (x[2], x[3]), roll, heave, torque, p,
-                                            sway)
+        bdd, tdd = boom_cargo_accelerations(
+            (x[0], x[1]), (x[2], x[3]), roll, heave, torque, p, sway
+        )
         return (x[2], x[3], bdd, tdd, beta_r - x[0]), tdd, torque
     tip = tip_motion(roll, heave, (law[3], 0.0, 0.0), p.d, p.phi, p.L, sway)
-    tdd = cargo_angular_acceleration(x[1], x[3], (tip[2], tip[3]), (tip[4], tip[5]), p.l, p.mu,
-                                     p.g)
+    tdd = cargo_angular_acceleration(x[1], x[3], (tip[2], tip[3]), (tip[4], tip[5]), p.l, p.mu, p.g)
     return (0.0, x[3], 0.0, tdd, 0.0), tdd, 0.0
 
 
-def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re, c_im,
-          omega, x_init, out_stats, out_theta, out_beta):
+def _lane(
+    lane,
+    steps,
+    k_from,
+    h,
+    decimate,
+    numbers,
+    pid,
+    law,
+    delay_steps,
+    controlled,
+    c_re,
+    c_im,
+    omega,
+    x_init,
+    out_stats,
+    out_theta,
+    out_beta,
+):
     """Step one lane (module docstring) and write its statistics and history."""
-    p = PlanarNumbers(numbers[lane, 0], numbers[lane, 1], numbers[lane, 2], numbers[lane, 3],
-                      numbers[lane, 4], numbers[lane, 5], numbers[lane, 6], numbers[lane, 7],
-                      numbers[lane, 8])
+    p = PlanarNumbers(
+        numbers[lane, 0],
+        numbers[lane, 1],
+        numbers[lane, 2],
+        numbers[lane, 3],
+        numbers[lane, 4],
+        numbers[lane, 5],
+        numbers[lane, 6],
+        numbers[lane, 7],
+        numbers[lane, 8],
+    )
     n = delay_steps[lane]
     ctrl = controlled[lane]
     gains = (pid[lane, 0], pid[lane, 1], pid[lane, 2])
@@ -204,8 +275,9 @@ def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, cont
         r2, h2, s2 = _ship(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
         # The delay line's update at t_k: sample with the value held since t_{k-1}.
         slot = held_slot(k, n)
-        _, tdd_now, torque_now = _derivatives(x, ring_read(line, slot), r0, h0, s0, p, gains,
-                                              lw, ctrl)
+        _, tdd_now, torque_now = _derivatives(
+            x, ring_read(line, slot), r0, h0, s0, p, gains, lw, ctrl
+        )
         ring_write(line, slot, x[1], x[3], tdd_now)
         # Statistics (from sample k_from on) and history at the sample instant (before the
         # step, as the logger).
@@ -264,11 +336,44 @@ def _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, cont
     out_stats[lane, 7] = strike
 
 
-def _all_lanes(steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled, c_re,
-               c_im, omega, x_init, out_stats, out_theta, out_beta):
+def _all_lanes(
+    steps,
+    k_from,
+    h,
+    decimate,
+    numbers,
+    pid,
+    law,
+    delay_steps,
+    controlled,
+    c_re,
+    c_im,
+    omega,
+    x_init,
+    out_stats,
+    out_theta,
+    out_beta,
+):
     for lane in prange(numbers.shape[0]):
-        _lane(lane, steps, k_from, h, decimate, numbers, pid, law, delay_steps, controlled,
-              c_re, c_im, omega, x_init, out_stats, out_theta, out_beta)
+        _lane(
+            lane,
+            steps,
+            k_from,
+            h,
+            decimate,
+            numbers,
+            pid,
+            law,
+            delay_steps,
+            controlled,
+            c_re,
+            c_im,
+            omega,
+            x_init,
+            out_stats,
+            out_theta,
+            out_beta,
+        )
 
 
 jitable(_ship, _derivatives, _lane)
@@ -283,8 +388,6 @@ def kernel(compiled: bool = True):
     return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
 
 
-
-
 def prepare(lanes, components: int = 0) -> dict:
     """The kernel's arrays for ``lanes`` (module docstring): parameters, motions padded with
     zero amplitudes to the longest number of components (or to ``components`` if more: a
@@ -294,8 +397,13 @@ def prepare(lanes, components: int = 0) -> dict:
     lanes = list(lanes)
     require(len(lanes) > 0, "lanes", "at least one Lane", lanes, "lanes")
     periods = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
-    require(len(periods) <= 1, "lanes' sample periods", "one sample period h for every lane "
-            "(the lanes step together)", sorted(periods), "sample_period")
+    require(
+        len(periods) <= 1,
+        "lanes' sample periods",
+        "one sample period h for every lane (the lanes step together)",
+        sorted(periods),
+        "sample_period",
+    )
     motions = [motion_components(lane.motion) for lane in lanes]
     ncomp = max(max(m.omega.size for m in motions), int(components))
     n = len(lanes)
@@ -306,8 +414,8 @@ def prepare(lanes, components: int = 0) -> dict:
     x_init = np.zeros((n, 5))
     for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
         crane, fb = lane.crane, lane.feedback
-        c_re[i, :, :m.omega.size], c_im[i, :, :m.omega.size] = m.c.real, m.c.imag
-        omega[i, :m.omega.size] = m.omega
+        c_re[i, :, : m.omega.size], c_im[i, :, : m.omega.size] = m.c.real, m.c.imag
+        omega[i, : m.omega.size] = m.omega
         numbers[i] = crane.numbers
         b = crane.boom
         law[i, 2] = b.luff_angle
@@ -320,24 +428,41 @@ def prepare(lanes, components: int = 0) -> dict:
         ev = m.evaluate([0.0])[:, :, 0]
         roll = tuple(ev[_ROLL])
         with np.errstate(invalid="ignore"):  # out of reach: NaN, flagged after the run
-            beta, beta_dot, _ = feedback_boom_reference((lane.theta0, 0.0, 0.0), roll, law[i, 0],
-                                                        law[i, 1], b.pivot_distance,
-                                                        b.pivot_angle, b.length)
-            z = (holding_torque(beta, lane.theta0, crane) / crane.pid.ki if crane.pid.ki > 0
-                 else 0.0)
+            beta, beta_dot, _ = feedback_boom_reference(
+                (lane.theta0, 0.0, 0.0),
+                roll,
+                law[i, 0],
+                law[i, 1],
+                b.pivot_distance,
+                b.pivot_angle,
+                b.length,
+            )
+            z = holding_torque(beta, lane.theta0, crane) / crane.pid.ki if crane.pid.ki > 0 else 0.0
         x_init[i] = (beta, lane.theta0, beta_dot, 0.0, z)
     h = periods.pop() if periods else None
-    return dict(numbers=numbers, pid=pid, law=law, delay_steps=delay_steps,
-                controlled=controlled, c_re=c_re, c_im=c_im, omega=omega, x_init=x_init, h=h)
+    return dict(
+        numbers=numbers,
+        pid=pid,
+        law=law,
+        delay_steps=delay_steps,
+        controlled=controlled,
+        c_re=c_re,
+        c_im=c_im,
+        omega=omega,
+        x_init=x_init,
+        h=h,
+    )
 
 
-
-
-
-
-def run_batch(lanes, horizon: float, sample_period: float | None = None,
-              history_every: int = 0, compiled: bool = True, components: int = 0,
-              statistics_from: float = 0.0) -> BatchResult:
+def run_batch(
+    lanes,
+    horizon: float,
+    sample_period: float | None = None,
+    history_every: int = 0,
+    compiled: bool = True,
+    components: int = 0,
+    statistics_from: float = 0.0,
+) -> BatchResult:
     """Run every lane for ``horizon`` seconds (module docstring). ``sample_period``: h for a
     batch without controllers (default: the controllers' h). ``history_every`` > 0 keeps
     theta and beta every that many samples. ``compiled=False`` runs the same kernel
@@ -349,16 +474,36 @@ def run_batch(lanes, horizon: float, sample_period: float | None = None,
     h = sample_period_of(arrays, sample_period, history_every)
     if sample_period is not None:
         fb_h = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
-        require(fb_h <= {h}, "sample_period", f"the controllers' sample period {sorted(fb_h)}",
-                h, "sample_period")
+        require(
+            fb_h <= {h},
+            "sample_period",
+            f"the controllers' sample period {sorted(fb_h)}",
+            h,
+            "sample_period",
+        )
     steps, k_from = check_steps(h, horizon, statistics_from)
     n = arrays["numbers"].shape[0]
     stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1
     theta, beta = np.full((n, k), np.nan), np.full((n, k), np.nan)  # NaN after a strike
-    kernel(compiled)(steps, k_from, h, int(history_every), arrays["numbers"], arrays["pid"],
-                     arrays["law"], arrays["delay_steps"], arrays["controlled"], arrays["c_re"],
-                     arrays["c_im"], arrays["omega"], arrays["x_init"], stats, theta, beta)
+    kernel(compiled)(
+        steps,
+        k_from,
+        h,
+        int(history_every),
+        arrays["numbers"],
+        arrays["pid"],
+        arrays["law"],
+        arrays["delay_steps"],
+        arrays["controlled"],
+        arrays["c_re"],
+        arrays["c_im"],
+        arrays["omega"],
+        arrays["x_init"],
+        stats,
+        theta,
+        beta,
+    )
     result = BatchResult.from_statistics(stats)
     if history_every > 0:
         result.t = np.arange(k) * history_every * h

@@ -14,10 +14,17 @@ from cranedrake.lanes.planar import Lane, run_batch
 from cranedrake.params import Crane, DelayedFeedback
 
 
-def controlled_crane(crane: Crane, motion, law: DelayedFeedback, horizon: float,
-                     theta0: float = 0.0, compiled: bool = False):
+def controlled_crane(
+    crane: Crane,
+    motion,
+    law: DelayedFeedback,
+    horizon: float,
+    theta0: float = 0.0,
+    compiled: bool = False,
+):
     """The controlled crane for ``horizon`` seconds; returns (t, theta, beta) at the sample
     times (``batch.run_batch`` of one lane; ``compiled=False``: interpreted)."""
-    result = run_batch([Lane(crane, motion, law, theta0)], horizon, history_every=1,
-                       compiled=compiled)
+    result = run_batch(
+        [Lane(crane, motion, law, theta0)], horizon, history_every=1, compiled=compiled
+    )
     return result.t, result.theta[0], result.beta[0]

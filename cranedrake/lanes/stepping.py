@@ -179,8 +179,24 @@ def saturate(u, limit, back, e):
 
 # -- the steps and the kernels ------------------------------------------------------------
 
-FUNCTIONS = (phasors, advance, commit, dof, rk3_stage2, rk3_stage3, rk3_update, rk2_predict,
-             rk2_correct, ring, held_slot, delayed_slot, ring_read, ring_write, pid, saturate)
+FUNCTIONS = (
+    phasors,
+    advance,
+    commit,
+    dof,
+    rk3_stage2,
+    rk3_stage3,
+    rk3_update,
+    rk2_predict,
+    rk2_correct,
+    ring,
+    held_slot,
+    delayed_slot,
+    ring_read,
+    ring_write,
+    pid,
+    saturate,
+)
 if HAVE_NUMBA:
     for _f in FUNCTIONS:
         register_jitable(_f)
@@ -212,16 +228,26 @@ def motion_components(motion):
 
     if isinstance(motion, ShipMotion):
         return from_harmonics(motion)
-    require(isinstance(motion, MotionComponents), "lane motion",
-            "a seas.MotionComponents or params.ShipMotion", motion, "motion")
+    require(
+        isinstance(motion, MotionComponents),
+        "lane motion",
+        "a seas.MotionComponents or params.ShipMotion",
+        motion,
+        "motion",
+    )
     return motion
 
 
 def sample_period_of(arrays: dict, sample_period, history_every) -> float:
     """The batch's h: ``sample_period``, or the controllers' (``arrays["h"]``, removed);
     with ``history_every`` checked."""
-    require(isinstance(history_every, int) and history_every >= 0, "history_every",
-            "a whole number >= 0 (0: no histories)", history_every, "history_every")
+    require(
+        isinstance(history_every, int) and history_every >= 0,
+        "history_every",
+        "a whole number >= 0 (0: no histories)",
+        history_every,
+        "history_every",
+    )
     h = arrays.pop("h") if sample_period is None else float(sample_period)
     if h is None:
         raise ValueError("sample_period: give h for a batch without controllers")
@@ -232,10 +258,19 @@ def sample_period_of(arrays: dict, sample_period, history_every) -> float:
 def check_steps(h: float, horizon: float, statistics_from: float) -> tuple:
     """(steps, k_from): the horizon and the statistics' start as whole numbers of steps h."""
     steps = int(round(horizon / h))
-    require(steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon), "horizon",
-            f"a whole number (>= 1) of sample periods h = {h:g} s", horizon, "horizon")
+    require(
+        steps >= 1 and abs(steps * h - horizon) < 1e-9 * max(1.0, horizon),
+        "horizon",
+        f"a whole number (>= 1) of sample periods h = {h:g} s",
+        horizon,
+        "horizon",
+    )
     k_from = int(round(statistics_from / h))
-    require(0 <= k_from <= steps and abs(k_from * h - statistics_from) < 1e-9 * max(1.0, horizon),
-            "statistics_from", f"a whole number of sample periods h = {h:g} s in [0, horizon]",
-            statistics_from, "statistics_from")
+    require(
+        0 <= k_from <= steps and abs(k_from * h - statistics_from) < 1e-9 * max(1.0, horizon),
+        "statistics_from",
+        f"a whole number of sample periods h = {h:g} s in [0, horizon]",
+        statistics_from,
+        "statistics_from",
+    )
     return steps, k_from

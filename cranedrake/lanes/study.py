@@ -3,7 +3,8 @@ chunk written atomically to the study's folder, an interrupted study resumed whe
 
 A study is a ``LaneSource``: its length; ``lanes(start, stop)``, the lanes of that range (of
 one lane kind, ``lanes.kinds``: ``lanes.planar.Lane``, or ``lanes.crane3d.Lane3d``, the crane
-in three dimensions, with ``statistics`` naming that kind's), built where the chunk runs: a Dask worker builds its own lanes, and its
+in three dimensions, with ``statistics`` naming that kind's), built where the chunk runs: a Dask
+worker builds its own lanes, and its
 own compiled kernel, from plain data (Drake objects are never pickled); a ``fingerprint`` that
 names its content; and ``components``, the number of motion components every lane is padded
 to (``lanes.planar.prepare``: the same padding makes a lane's result bit-identical in any chunk).
@@ -41,11 +42,11 @@ from pathlib import Path
 
 import numpy as np
 
+from cranedrake.files.outputs import output_folder, save_npz, write_text
 from cranedrake.lanes import crane3d as _crane3d  # noqa: F401  (registers its lane kind)
 from cranedrake.lanes import planar as _planar
 from cranedrake.lanes.kinds import kind_by_statistics, kind_of
 from cranedrake.lanes.stepping import motion_components
-from cranedrake.files.outputs import output_folder, save_npz, write_text
 from cranedrake.params._checks import require
 
 try:  # Dask is needed only for a cluster; in-process studies run without it
@@ -73,11 +74,19 @@ class LaneList:
 
     def __post_init__(self):
         object.__setattr__(self, "items", tuple(self.items))
-        require(len(self.items) > 0, "lanes", "a non-empty sequence of lanes of one kind",
-                type(self.items).__name__)
+        require(
+            len(self.items) > 0,
+            "lanes",
+            "a non-empty sequence of lanes of one kind",
+            type(self.items).__name__,
+        )
         kinds = {kind_of(x) for x in self.items}
-        require(len(kinds) == 1, "lanes", "lanes of one kind (planar or 3-D, not both)",
-                sorted(k.name for k in kinds))
+        require(
+            len(kinds) == 1,
+            "lanes",
+            "lanes of one kind (planar or 3-D, not both)",
+            sorted(k.name for k in kinds),
+        )
 
     def __len__(self) -> int:
         return len(self.items)
@@ -132,8 +141,12 @@ class StudyProgress:
         width = 30
         bar = "#" * int(width * done / total)
         eta = f"{left:5.0f} s left" if math.isfinite(left) else "  ? s left"
-        print(f"\r  {self.label} [{bar:<{width}}] {done}/{total} lanes, {rate:6.1f} lanes/s, "
-              f"{eta}", end="", file=self.stream, flush=True)
+        print(
+            f"\r  {self.label} [{bar:<{width}}] {done}/{total} lanes, {rate:6.1f} lanes/s, {eta}",
+            end="",
+            file=self.stream,
+            flush=True,
+        )
         self.shown = True
 
     def close(self):
@@ -154,24 +167,43 @@ def _threads_here() -> None:
     numba.set_num_threads(max(1, min(int(nthreads), numba.config.NUMBA_NUM_THREADS)))
 
 
-def run_chunk(source, start: int, stop: int, horizon: float, sample_period, components: int,
-              statistics_from: float = 0.0, compiled: bool = True) -> np.ndarray:
+def run_chunk(
+    source,
+    start: int,
+    stop: int,
+    horizon: float,
+    sample_period,
+    components: int,
+    statistics_from: float = 0.0,
+    compiled: bool = True,
+) -> np.ndarray:
     """The statistics (stop - start, len(source.statistics)) of lanes [start, stop) of
     ``source``: the task a worker runs."""
     _threads_here()
     lanes = source.lanes(start, stop)
-    result = kind_of(lanes[0]).run(lanes, horizon, sample_period, components=components, compiled=compiled,
-                 statistics_from=statistics_from)
+    result = kind_of(lanes[0]).run(
+        lanes,
+        horizon,
+        sample_period,
+        components=components,
+        compiled=compiled,
+        statistics_from=statistics_from,
+    )
     return result.statistics()
 
 
 def _plan(source, horizon, sample_period, chunk_size, statistics_from) -> dict:
-    return {"version": VERSION, "fingerprint": source.fingerprint(), "lanes": len(source),
-            "statistics": list(getattr(source, "statistics", _planar.STATISTICS)),
-            "chunk_size": int(chunk_size), "horizon": float(horizon),
-            "statistics_from": float(statistics_from),
-            "sample_period": None if sample_period is None else float(sample_period),
-            "components": int(source.components)}
+    return {
+        "version": VERSION,
+        "fingerprint": source.fingerprint(),
+        "lanes": len(source),
+        "statistics": list(getattr(source, "statistics", _planar.STATISTICS)),
+        "chunk_size": int(chunk_size),
+        "horizon": float(horizon),
+        "statistics_from": float(statistics_from),
+        "sample_period": None if sample_period is None else float(sample_period),
+        "components": int(source.components),
+    }
 
 
 def _chunk_path(folder: Path, index: int) -> Path:
@@ -184,17 +216,23 @@ def _open_folder(folder: Path, plan: dict) -> None:
         try:
             found = json.loads(manifest.read_text())
         except (OSError, ValueError) as exc:
-            raise ValueError(f"study folder {folder}: study.json cannot be read ({exc}); "
-                             "delete the folder or choose another") from None
+            raise ValueError(
+                f"study folder {folder}: study.json cannot be read ({exc}); "
+                "delete the folder or choose another"
+            ) from None
         if found != plan:
             differ = sorted(k for k in set(plan) | set(found) if plan.get(k) != found.get(k))
-            raise ValueError(f"study folder {folder} holds a different study (it differs in "
-                             f"{', '.join(differ)}): choose another folder, or delete this one "
-                             "to start again")
+            raise ValueError(
+                f"study folder {folder} holds a different study (it differs in "
+                f"{', '.join(differ)}): choose another folder, or delete this one "
+                "to start again"
+            )
         return
     for stale in folder.glob("chunk-*.npz"):  # chunks without a manifest belong to nobody
-        raise ValueError(f"study folder {folder} has chunk files ({stale.name}) but no "
-                         "study.json: delete them or choose another folder")
+        raise ValueError(
+            f"study folder {folder} has chunk files ({stale.name}) but no "
+            "study.json: delete them or choose another folder"
+        )
     write_text(manifest, json.dumps(plan, indent=1, sort_keys=True) + "\n")
 
 
@@ -202,8 +240,10 @@ def _load_chunk(path: Path, start: int, stop: int, columns: int) -> np.ndarray:
     with np.load(path) as f:
         stats, lanes = f["stats"], f["lanes"]
     if tuple(lanes) != (start, stop) or stats.shape != (stop - start, columns):
-        raise ValueError(f"{path}: holds lanes {tuple(lanes)}, expected ({start}, {stop}); the "
-                         "folder is damaged: delete it to start again")
+        raise ValueError(
+            f"{path}: holds lanes {tuple(lanes)}, expected ({start}, {stop}); the "
+            "folder is damaged: delete it to start again"
+        )
     return stats
 
 
@@ -211,33 +251,58 @@ def _client(scheduler, workers: int):
     """(client, owned): a Dask client for ``scheduler`` (module docstring); ``owned`` when
     this call made it (and must close it and its cluster)."""
     if not HAVE_DASK:
-        raise RuntimeError("scheduler: a Dask cluster needs dask[distributed] installed "
-                           "(pip install 'dask[distributed]'); scheduler=None runs in-process")
+        raise RuntimeError(
+            "scheduler: a Dask cluster needs dask[distributed] installed "
+            "(pip install 'dask[distributed]'); scheduler=None runs in-process"
+        )
     if isinstance(scheduler, distributed.Client):
         return scheduler, False
     if scheduler == "local":
-        require(isinstance(workers, int) and workers >= 1, "workers", "a whole number >= 1",
-                workers)
-        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
-                                           silence_logs=logging.ERROR)
+        require(
+            isinstance(workers, int) and workers >= 1, "workers", "a whole number >= 1", workers
+        )
+        cluster = distributed.LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
         return distributed.Client(cluster), True
-    require(isinstance(scheduler, str) and ":" in scheduler,
-            "scheduler", "None (in-process), 'local' (a LocalCluster), a scheduler address "
-            "such as tcp://host:8786, or a distributed.Client", scheduler)
+    require(
+        isinstance(scheduler, str) and ":" in scheduler,
+        "scheduler",
+        "None (in-process), 'local' (a LocalCluster), a scheduler address "
+        "such as tcp://host:8786, or a distributed.Client",
+        scheduler,
+    )
     return distributed.Client(scheduler, timeout="30s"), True
 
 
-def run_study(source, folder, horizon: float, sample_period: float | None = None,
-              chunk_size: int = 64, scheduler=None, workers: int = 2, progress=None,
-              compiled: bool = True, statistics_from: float = 0.0) -> StudyResult:
+def run_study(
+    source,
+    folder,
+    horizon: float,
+    sample_period: float | None = None,
+    chunk_size: int = 64,
+    scheduler=None,
+    workers: int = 2,
+    progress=None,
+    compiled: bool = True,
+    statistics_from: float = 0.0,
+) -> StudyResult:
     """Run the study ``source`` into ``folder`` (module docstring) and return every lane's
     statistics (``planar.run_batch``'s, with its ``horizon``, ``sample_period`` and
-    ``statistics_from``). ``progress(done_lanes, total_lanes, new_lanes)`` is called as chunks finish
+    ``statistics_from``). ``progress(done_lanes, total_lanes, new_lanes)`` is called as chunks
+    finish
     (``StudyProgress`` draws a bar); raising from it (KeyboardInterrupt) stops the study with
     the finished chunks kept."""
-    require(isinstance(chunk_size, int) and chunk_size >= 1, "chunk_size",
-            "a whole number >= 1 of lanes", chunk_size)
+    require(
+        isinstance(chunk_size, int) and chunk_size >= 1,
+        "chunk_size",
+        "a whole number >= 1 of lanes",
+        chunk_size,
+    )
     start_time = time.perf_counter()
     n = len(source)
     require(n >= 1, "study", "at least one lane", n)
@@ -279,8 +344,15 @@ def run_study(source, folder, horizon: float, sample_period: float | None = None
             remote = client.scatter(source, broadcast=True)
             token = uuid.uuid4().hex[:12]
             for i, a, b in todo:
-                fut = client.submit(run_chunk, remote, a, b, *args, compiled=compiled,
-                                    key=f"cranedrake-chunk-{i}-{token}")
+                fut = client.submit(
+                    run_chunk,
+                    remote,
+                    a,
+                    b,
+                    *args,
+                    compiled=compiled,
+                    key=f"cranedrake-chunk-{i}-{token}",
+                )
                 futures[fut] = (i, a, b)
             for fut in distributed.as_completed(list(futures)):
                 finish(*futures[fut], fut.result())
@@ -293,5 +365,6 @@ def run_study(source, folder, horizon: float, sample_period: float | None = None
                 if cluster is not None:
                     cluster.close()
     result = kind_by_statistics(names).result_from_statistics(stats)
-    return StudyResult(result, computed=computed,
-                       resumed=done, wall_s=time.perf_counter() - start_time)
+    return StudyResult(
+        result, computed=computed, resumed=done, wall_s=time.perf_counter() - start_time
+    )

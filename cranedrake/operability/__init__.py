@@ -23,7 +23,8 @@ The criteria: significant swing at each of the thresholds (one operability figur
 MPM against a largest swing, the cargo's excursion from under the tip l sin(MPM), the luff
 (and, in 3-D, slew) rate's and torque's peaks against the drives' limits (largest over seeds;
 in 3-D any saturation fails), and no strike (any seed). In 3-D the swing is the swing vector's
-(``_measures``). Each gives a utilisation (value / limit); the cell is workable when every one is <= 1
+(``_measures``). Each gives a utilisation (value / limit); the cell is workable when every one is
+<= 1
 and no seed struck the boom or asked for a tip beyond reach; the largest names the
 governing criterion.
 
@@ -55,10 +56,10 @@ until the decay rate is a tenth of the nominal one), the largest theta_0 from wh
 release up to it returns.
 """
 
-from cranedrake.operability.study import *  # noqa: F403
-from cranedrake.operability.lanes import *  # noqa: F403
 from cranedrake.operability.design import *  # noqa: F403
 from cranedrake.operability.evaluation import *  # noqa: F403
+from cranedrake.operability.lanes import *  # noqa: F403
 from cranedrake.operability.linear import *  # noqa: F403
 from cranedrake.operability.releases import *  # noqa: F403
 from cranedrake.operability.run import *  # noqa: F403
+from cranedrake.operability.study import *  # noqa: F403

@@ -10,14 +10,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake import stability
+from cranedrake.operability.evaluation import most_probable_maximum
+from cranedrake.operability.study import SPECTRAL_POINTS, OperabilityStudy
 from cranedrake.params import DelayedFeedback
 from cranedrake.params.crane3d import SwingFeedback
 from cranedrake.seas import linear
-from cranedrake.operability.evaluation import most_probable_maximum
-from cranedrake.operability.study import OperabilityStudy, SPECTRAL_POINTS
 
+__all__ = [
+    "GainSchedule",
+    "spectral_inputs",
+    "linear_limiting_hs",
+    "design_gains",
+    "feedback_table",
+]
 
-__all__ = ["GainSchedule", "spectral_inputs", "linear_limiting_hs", "design_gains", "feedback_table"]
 
 @dataclass
 class GainSchedule:
@@ -42,9 +48,20 @@ class GainSchedule:
 def spectral_inputs(study: OperabilityStudy, points: int) -> list:
     """``seas.linear.spectral_inputs`` per (heading, Tp) at Hs = 1 m."""
     g = study.grid
-    return [[linear.spectral_inputs(g.sea(1.0, tp, head, 0), study.rao, study.crane_position,
-                                    study.speed, points=points, slew=study.slew)
-             for tp in g.tp] for head in g.headings]
+    return [
+        [
+            linear.spectral_inputs(
+                g.sea(1.0, tp, head, 0),
+                study.rao,
+                study.crane_position,
+                study.speed,
+                points=points,
+                slew=study.slew,
+            )
+            for tp in g.tp
+        ]
+        for head in g.headings
+    ]
 
 
 def linear_limiting_hs(study: OperabilityStudy, swing_per_m, rate_per_m, threshold: float):
@@ -59,8 +76,9 @@ def linear_limiting_hs(study: OperabilityStudy, swing_per_m, rate_per_m, thresho
     return lim
 
 
-def design_gains(study: OperabilityStudy, fine=None, threshold: float | None = None
-                 ) -> GainSchedule:
+def design_gains(
+    study: OperabilityStudy, fine=None, threshold: float | None = None
+) -> GainSchedule:
     """The gain schedule (module docstring): at each (heading, Tp), of k = 0 (off) and every
     (k, tau) of the search whose damping ratio meets the margin, the one with the largest
     linear limiting Hs at ``threshold`` (default: the largest significant-swing limit).
@@ -72,14 +90,24 @@ def design_gains(study: OperabilityStudy, fine=None, threshold: float | None = N
     inputs = spectral_inputs(study, d.points)
     delays = np.unique(np.maximum(1, np.round(np.array(d.delay_fractions) * c.period / h)) * h)
     ks = np.array(d.gains)
-    ratio = stability.damping_map(ks, delays + h / 2, c.natural_frequency,
-                                  c.damping).damping_ratio  # (k, tau)
+    ratio = stability.damping_map(
+        ks, delays + h / 2, c.natural_frequency, c.damping
+    ).damping_ratio  # (k, tau)
     shape = (len(g.headings), len(g.tp))
-    off = np.array([[linear.significant_from_inputs(fine[j][i], study.crane, None)
-                     for i in range(shape[1])] for j in range(shape[0])])
-    best = dict(gain=np.zeros(shape), delay=np.zeros(shape), damping_ratio=np.full(shape, np.nan),
-                swing_per_m=off, rate_per_m=np.zeros(shape),
-                limiting_hs=linear_limiting_hs(study, off, 0.0, threshold))
+    off = np.array(
+        [
+            [linear.significant_from_inputs(fine[j][i], study.crane, None) for i in range(shape[1])]
+            for j in range(shape[0])
+        ]
+    )
+    best = dict(
+        gain=np.zeros(shape),
+        delay=np.zeros(shape),
+        damping_ratio=np.full(shape, np.nan),
+        swing_per_m=off,
+        rate_per_m=np.zeros(shape),
+        limiting_hs=linear_limiting_hs(study, off, 0.0, threshold),
+    )
     tradeoff = np.full((ks.size + 1,) + shape, np.nan)
     tradeoff[0] = best["limiting_hs"]
     for a, k in enumerate(ks):
@@ -98,8 +126,9 @@ def design_gains(study: OperabilityStudy, fine=None, threshold: float | None = N
                     best["rate_per_m"][j, i] = rt
                     best["gain"][j, i], best["delay"][j, i] = k, tau
                     best["damping_ratio"][j, i] = ratio[a, b]
-    return GainSchedule(threshold=threshold, candidates_k=np.concatenate([[0.0], ks]),
-                        tradeoff=tradeoff, **best)
+    return GainSchedule(
+        threshold=threshold, candidates_k=np.concatenate([[0.0], ks]), tradeoff=tradeoff, **best
+    )
 
 
 def feedback_table(study: OperabilityStudy, schedule: GainSchedule | None):
@@ -119,21 +148,23 @@ def feedback_table(study: OperabilityStudy, schedule: GainSchedule | None):
                 elif schedule.gain[j, i] == 0.0:  # the design switched the controller off
                     luff = None
                 else:
-                    luff = DelayedFeedback(float(schedule.gain[j, i]),
-                                           float(schedule.delay[j, i]), h)
+                    luff = DelayedFeedback(
+                        float(schedule.gain[j, i]), float(schedule.delay[j, i]), h
+                    )
                 if study.crane3d is None:
                     row.append(luff)
                     continue
-                slew = (None if ctrl.slew_gain is None
-                        else DelayedFeedback(ctrl.slew_gain, ctrl.slew_delay, h))
+                slew = (
+                    None
+                    if ctrl.slew_gain is None
+                    else DelayedFeedback(ctrl.slew_gain, ctrl.slew_delay, h)
+                )
                 if ctrl.kind == "designed" and slew is None:
                     slew = luff  # eq 5.6 holds for the out-of-plane swing as for the in-plane
-                row.append(None if luff is None and slew is None
-                           else SwingFeedback(luff, slew))
+                row.append(None if luff is None and slew is None else SwingFeedback(luff, slew))
             rows.append(row)
         table.append(rows)
     return table
 
 
 # -- evaluation ------------------------------------------------------------------------------
-

@@ -9,11 +9,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cranedrake.systems.crane3d_plant import holding_torques_3d
 from cranedrake.operability.study import OperabilityStudy
-
+from cranedrake.systems.crane3d_plant import holding_torques_3d
 
 __all__ = ["Evaluation", "CRITERIA", "most_probable_maximum", "limiting_hs", "evaluate"]
+
 
 @dataclass
 class Evaluation:
@@ -37,8 +37,15 @@ class Evaluation:
     percent: np.ndarray  # (T, C, J): percent operability over the sea-state table
 
 
-CRITERIA = ("significant swing", "largest swing", "excursion", "luff rate", "luff torque",
-            "slew rate", "slew torque")
+CRITERIA = (
+    "significant swing",
+    "largest swing",
+    "excursion",
+    "luff rate",
+    "luff torque",
+    "slew rate",
+    "slew torque",
+)
 
 
 def most_probable_maximum(significant, duration: float, period: float):
@@ -68,16 +75,17 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
     names = study.statistics
     s = np.asarray(stats).reshape(study.shape + (len(names),))
     col = {name: s[..., j] for j, name in enumerate(names)}
-    out = {"unreachable": ~np.isfinite(col["peak_theta"]),
-           "struck": np.isfinite(col["strike_time"]), "theta_sig": col["significant_theta"]}
-    controlled = np.array([c.kind != "none" for c in study.controllers])[:, None, None, None,
-                                                                          None]
+    out = {
+        "unreachable": ~np.isfinite(col["peak_theta"]),
+        "struck": np.isfinite(col["strike_time"]),
+        "theta_sig": col["significant_theta"],
+    }
+    controlled = np.array([c.kind != "none" for c in study.controllers])[:, None, None, None, None]
     zero = np.zeros(study.shape)
     if study.crane3d is None:
         out["sig"], out["peak"] = col["significant_theta"], col["peak_theta"]
         rate = np.nan_to_num(col["peak_boom_rate"], nan=np.inf)
-        torque = abs(study.static_torque) + np.nan_to_num(col["peak_torque_change"],
-                                                          nan=np.inf)
+        torque = abs(study.static_torque) + np.nan_to_num(col["peak_torque_change"], nan=np.inf)
         cr = study.criteria
         out["rate"] = np.where(controlled, rate, 0.0)
         out["torque"] = np.where(controlled, torque, 0.0)
@@ -88,12 +96,14 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
     out["sig"] = np.hypot(col["significant_theta"], col["significant_phi"])
     out["peak"] = np.hypot(col["peak_theta"], col["peak_phi"])
     lim = study.crane3d.limits
-    static = holding_torques_3d(study.crane3d, study.crane3d.slew_angle,
-                                study.crane.boom.luff_angle)
+    static = holding_torques_3d(
+        study.crane3d, study.crane3d.slew_angle, study.crane.boom.luff_angle
+    )
     for axis, i in (("luff", 1), ("slew", 0)):
         rate = np.nan_to_num(col[f"peak_{axis}_rate"], nan=np.inf)
-        torque = abs(float(static[i])) + np.nan_to_num(col[f"peak_{axis}_torque_change"],
-                                                       nan=np.inf)
+        torque = abs(float(static[i])) + np.nan_to_num(
+            col[f"peak_{axis}_torque_change"], nan=np.inf
+        )
         for kind, value in (("rate", rate), ("torque", torque)):
             limit = getattr(lim, f"{axis}_{kind}")
             saturated = col[f"{axis}_{kind}_saturated_s"]
@@ -131,8 +141,9 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         return np.zeros_like(sig_mean) if limit is None else value / limit
 
     fixed = [ratio(mpm, cr.max_swing), ratio(excursion, cr.max_excursion)] + [
-        np.max(m[f"u_{name}"], axis=3) for name in ("luff_rate", "luff_torque", "slew_rate",
-                                                     "slew_torque")]
+        np.max(m[f"u_{name}"], axis=3)
+        for name in ("luff_rate", "luff_torque", "slew_rate", "slew_torque")
+    ]
     util, workable, governing = [], [], []
     for t in cr.significant_swing:
         u = np.stack([sig_mean / t] + fixed)  # (criteria, C, J, I, K)
@@ -150,12 +161,23 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     for idx in np.ndindex(*lim.shape[:3]):
         at_tp = np.interp(table.tp, g.tp, lim[idx])
         percent[idx] = table.percent_operable(at_tp)
-    return Evaluation(sig_mean=sig_mean, sig_spread=sig_spread, mpm=mpm, peak_mean=peak_mean,
-                      peak_max=peak_max, rate_max=rate_max, torque_max=torque_max,
-                      strikes=strikes, unreachable=unreach, utilisation=np.array(util),
-                      workable=workable, governing=np.array(governing), limiting_hs=lim,
-                      at_top=top, percent=percent)
+    return Evaluation(
+        sig_mean=sig_mean,
+        sig_spread=sig_spread,
+        mpm=mpm,
+        peak_mean=peak_mean,
+        peak_max=peak_max,
+        rate_max=rate_max,
+        torque_max=torque_max,
+        strikes=strikes,
+        unreachable=unreach,
+        utilisation=np.array(util),
+        workable=workable,
+        governing=np.array(governing),
+        limiting_hs=lim,
+        at_top=top,
+        percent=percent,
+    )
 
 
 # -- the linear companion --------------------------------------------------------------------
-

@@ -65,13 +65,19 @@ import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from cranedrake import operability
-from cranedrake.params import ParameterError, excerpt
 from cranedrake.files.scenario import _crane, _name, build_crane3d, ship_table
-from cranedrake.files.scenario_schema import (CraneSpec, LimitsSpec, ScenarioError, ShipSpec,
-                                              _required, check_schema)
+from cranedrake.files.scenario_schema import (
+    CraneSpec,
+    LimitsSpec,
+    ScenarioError,
+    ShipSpec,
+    _required,
+    check_schema,
+)
+from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
+from cranedrake.params import ParameterError, excerpt
 from cranedrake.seas import sea_tables
 from cranedrake.seas.spectra import SPECTRA
-from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
 
 
 class StudyFileError(ScenarioError):
@@ -100,8 +106,13 @@ class GridSpec:
 @dataclass
 class ControllerEntry:
     name: str | None = _required("a name")
-    type: str | None = field(default=None, metadata={
-        "required": "one of none | delayed_feedback | designed", "choices": operability.KINDS})
+    type: str | None = field(
+        default=None,
+        metadata={
+            "required": "one of none | delayed_feedback | designed",
+            "choices": operability.KINDS,
+        },
+    )
     gain: float | None = None
     delay_s: float | None = None
     slew_gain: float | None = None
@@ -127,7 +138,8 @@ class DesignSpec:
 @dataclass
 class CriteriaSpec:
     significant_swing_deg: list[float] | None = _required(
-        "a list of significant-swing limits [deg], e.g. [2, 5]")
+        "a list of significant-swing limits [deg], e.g. [2, 5]"
+    )
     max_swing_deg: float | None = None
     max_excursion_m: float | None = None
     luff_rate_rad_s: float | None = None
@@ -169,8 +181,7 @@ def _grid(spec: GridSpec) -> operability.Grid:
     if not (math.isfinite(tp.step_s) and tp.step_s > 0):
         raise StudyFileError(f"grid.tp_s.step_s: must be > 0 [s]; got {excerpt(tp.step_s)}")
     if not tp.to_s >= tp.from_s:
-        raise StudyFileError(f"grid.tp_s: to_s ({tp.to_s:g} s) must be >= from_s "
-                             f"({tp.from_s:g} s)")
+        raise StudyFileError(f"grid.tp_s: to_s ({tp.to_s:g} s) must be >= from_s ({tp.from_s:g} s)")
     count = int(math.floor((tp.to_s - tp.from_s) / tp.step_s + 1e-9)) + 1
     if count > 200:
         raise StudyFileError(f"grid.tp_s: at most 200 periods; got {count}")
@@ -180,41 +191,65 @@ def _grid(spec: GridSpec) -> operability.Grid:
         raise StudyFileError(f"grid.hs_max_m: at most 400 Hs steps; got {len(hs)}")
     heads = spec.headings_deg
     if not heads or any(b <= a for a, b in zip(heads, heads[1:])):
-        raise StudyFileError(f"grid.headings_deg: must be a non-empty list of strictly "
-                             f"increasing headings [deg]; got {excerpt(heads)}")
+        raise StudyFileError(
+            f"grid.headings_deg: must be a non-empty list of strictly "
+            f"increasing headings [deg]; got {excerpt(heads)}"
+        )
     try:
-        return operability.Grid(hs=hs, tp=tps, headings=tuple(math.radians(h) for h in heads),
-                                spectrum=spec.spectrum, gamma=spec.gamma,
-                                spreading=spec.spreading, components=spec.components)
+        return operability.Grid(
+            hs=hs,
+            tp=tps,
+            headings=tuple(math.radians(h) for h in heads),
+            spectrum=spec.spectrum,
+            gamma=spec.gamma,
+            spreading=spec.spreading,
+            components=spec.components,
+        )
     except ParameterError as exc:
-        key = {"hs": "grid.hs_max_m", "tp": "grid.tp_s", "gamma": "grid.gamma",
-               "spreading": "grid.spreading", "components": "grid.components"}.get(
-                   exc.field, "grid")
+        key = {
+            "hs": "grid.hs_max_m",
+            "tp": "grid.tp_s",
+            "gamma": "grid.gamma",
+            "spreading": "grid.spreading",
+            "components": "grid.components",
+        }.get(exc.field, "grid")
         raise StudyFileError(f"{key}: {exc}") from None
 
 
 def _criteria(spec: CriteriaSpec) -> operability.Criteria:
     def rad(v):
         return None if v is None else math.radians(v)
+
     sig = spec.significant_swing_deg
-    return _keyed("criteria", lambda: operability.Criteria(
-        significant_swing=tuple(math.radians(v) for v in sig), max_swing=rad(spec.max_swing_deg),
-        max_excursion=spec.max_excursion_m, luff_rate=spec.luff_rate_rad_s,
-        luff_torque=spec.luff_torque_Nm, no_strike=spec.no_strike))
+    return _keyed(
+        "criteria",
+        lambda: operability.Criteria(
+            significant_swing=tuple(math.radians(v) for v in sig),
+            max_swing=rad(spec.max_swing_deg),
+            max_excursion=spec.max_excursion_m,
+            luff_rate=spec.luff_rate_rad_s,
+            luff_torque=spec.luff_torque_Nm,
+            no_strike=spec.no_strike,
+        ),
+    )
 
 
 def _sea_table(name: str, folder: Path) -> sea_tables.SeaStateTable:
     if name == "thesis_table_1_1":
-        raise StudyFileError("sea_states: thesis_table_1_1 gives no occurrences, so no percent "
-                             "operability; use north_atlantic or a CSV table (the report "
-                             "names the thesis's sea states anyway)")
+        raise StudyFileError(
+            "sea_states: thesis_table_1_1 gives no occurrences, so no percent "
+            "operability; use north_atlantic or a CSV table (the report "
+            "names the thesis's sea states anyway)"
+        )
     if name in sea_tables.BUILTIN:
         return sea_tables.BUILTIN[name]()
     try:
         return sea_tables.from_csv(folder / name)
     except ValueError as exc:
-        raise StudyFileError(f"sea_states: expected north_atlantic or a CSV table (relative to "
-                             f"the study file's folder); {exc}") from None
+        raise StudyFileError(
+            f"sea_states: expected north_atlantic or a CSV table (relative to "
+            f"the study file's folder); {exc}"
+        ) from None
 
 
 def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStudy:
@@ -230,22 +265,38 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         if c.type == "delayed_feedback" and (c.gain is None or c.delay_s is None):
             raise StudyFileError(f"{where}: type delayed_feedback needs gain and delay_s")
         if c.type != "delayed_feedback" and (c.gain is not None or c.delay_s is not None):
-            raise StudyFileError(f"{where}: gain and delay_s belong to type delayed_feedback "
-                                 f"(this one is {c.type})")
+            raise StudyFileError(
+                f"{where}: gain and delay_s belong to type delayed_feedback (this one is {c.type})"
+            )
         if spec.model != "3d" and (c.slew_gain is not None or c.slew_delay_s is not None):
-            raise StudyFileError(f"{where}: slew_gain and slew_delay_s are for the crane in "
-                                 "three dimensions (model: 3d)")
-        controllers.append(_keyed(where, lambda c=c: operability.Controller(
-            c.name, c.type, c.gain, c.delay_s, c.slew_gain, c.slew_delay_s)))
+            raise StudyFileError(
+                f"{where}: slew_gain and slew_delay_s are for the crane in "
+                "three dimensions (model: 3d)"
+            )
+        controllers.append(
+            _keyed(
+                where,
+                lambda c=c: operability.Controller(
+                    c.name, c.type, c.gain, c.delay_s, c.slew_gain, c.slew_delay_s
+                ),
+            )
+        )
     if not controllers:
         raise StudyFileError("controllers: at least one controller")
     d = spec.design or DesignSpec()
     defaults = operability.Design()
-    design = _keyed("design", lambda: operability.Design(
-        gains=tuple(d.gains) if d.gains is not None else defaults.gains,
-        delay_fractions=(tuple(d.delay_fractions) if d.delay_fractions is not None
-                         else defaults.delay_fractions),
-        min_damping_ratio=d.min_damping_ratio))
+    design = _keyed(
+        "design",
+        lambda: operability.Design(
+            gains=tuple(d.gains) if d.gains is not None else defaults.gains,
+            delay_fractions=(
+                tuple(d.delay_fractions)
+                if d.delay_fractions is not None
+                else defaults.delay_fractions
+            ),
+            min_damping_ratio=d.min_damping_ratio,
+        ),
+    )
     if not math.isfinite(spec.slew_deg):
         raise StudyFileError(f"slew_deg: must be finite; got {excerpt(spec.slew_deg)}")
     crane3d = None
@@ -260,22 +311,43 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         cr = spec.criteria
         if cr.luff_rate_rad_s is not None or cr.luff_torque_Nm is not None:
             # One meaning for the limit: the luff drive's (it saturates there).
-            limits = LimitsSpec(limits.unlimited, cr.luff_rate_rad_s or limits.luff_rate_rad_s,
-                                cr.luff_torque_Nm or limits.luff_torque_Nm,
-                                limits.slew_rate_rad_s, limits.slew_torque_Nm)
+            limits = LimitsSpec(
+                limits.unlimited,
+                cr.luff_rate_rad_s or limits.luff_rate_rad_s,
+                cr.luff_torque_Nm or limits.luff_torque_Nm,
+                limits.slew_rate_rad_s,
+                limits.slew_torque_Nm,
+            )
         crane3d = build_crane3d(crane, c3.house_inertia_kg_m2, sigma, limits, "crane3d")
     elif spec.crane3d is not None:
         raise StudyFileError("crane3d: only with model: 3d")
-    keys = {"seeds": "seeds", "duration_s": "duration_s", "warmup_s": "warmup_s",
-            "sample_period h": "sample_period_s", "sample_period": "sample_period_s"}
+    keys = {
+        "seeds": "seeds",
+        "duration_s": "duration_s",
+        "warmup_s": "warmup_s",
+        "sample_period h": "sample_period_s",
+        "sample_period": "sample_period_s",
+    }
     try:
         return operability.OperabilityStudy(
-            name=name, crane=crane, rao=table, crane_position=position, grid=grid,
-            controllers=tuple(controllers), criteria=_criteria(spec.criteria),
-            sea_table=_sea_table(spec.sea_states, folder), speed=ship.speed_m_s,
-            slew=math.radians(spec.slew_deg), duration=spec.duration_s, warmup=spec.warmup_s,
-            seeds=spec.seeds, sample_period=spec.sample_period_s, design=design,
-            scale_table=sea_tables.thesis_table_1_1(), crane3d=crane3d)
+            name=name,
+            crane=crane,
+            rao=table,
+            crane_position=position,
+            grid=grid,
+            controllers=tuple(controllers),
+            criteria=_criteria(spec.criteria),
+            sea_table=_sea_table(spec.sea_states, folder),
+            speed=ship.speed_m_s,
+            slew=math.radians(spec.slew_deg),
+            duration=spec.duration_s,
+            warmup=spec.warmup_s,
+            seeds=spec.seeds,
+            sample_period=spec.sample_period_s,
+            design=design,
+            scale_table=sea_tables.thesis_table_1_1(),
+            crane3d=crane3d,
+        )
     except ParameterError as exc:
         key = keys.get(exc.field, exc.field)
         raise StudyFileError(f"{key}: {exc}") from None

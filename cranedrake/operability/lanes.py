@@ -10,13 +10,13 @@ import pickle
 
 import numpy as np
 
-from cranedrake.lanes import planar as batch
 from cranedrake.lanes import crane3d as batch3d
-from cranedrake.seas.ship_motion import MotionComponents
+from cranedrake.lanes import planar as batch
 from cranedrake.operability.study import OperabilityStudy
-
+from cranedrake.seas.ship_motion import MotionComponents
 
 __all__ = ["OperabilityLanes"]
+
 
 class OperabilityLanes:
     """The study's lanes as a ``cranedrake.lanes.study`` lane source; ``feedbacks[c][j][i]`` is the
@@ -72,4 +72,3 @@ class OperabilityLanes:
 
 
 # -- the gain design -------------------------------------------------------------------------
-

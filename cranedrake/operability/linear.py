@@ -9,15 +9,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake.metrics import significant
-
+from cranedrake.operability.lanes import OperabilityLanes
+from cranedrake.operability.study import OperabilityStudy
 from cranedrake.params.crane3d import SwingFeedback
 from cranedrake.seas import linear
 from cranedrake.seas.ship_motion import crane_motion
-from cranedrake.operability.study import OperabilityStudy
-from cranedrake.operability.lanes import OperabilityLanes
-
 
 __all__ = ["LinearCompanion", "linear_companion"]
+
 
 @dataclass
 class LinearCompanion:
@@ -30,8 +29,9 @@ class LinearCompanion:
     same_realisation: np.ndarray
 
 
-def linear_companion(study: OperabilityStudy, feedbacks, inputs, lanes: OperabilityLanes,
-                     every: float = 0.2) -> LinearCompanion:
+def linear_companion(
+    study: OperabilityStudy, feedbacks, inputs, lanes: OperabilityLanes, every: float = 0.2
+) -> LinearCompanion:
     """The companion of the module docstring; for the 3-D crane its in-plane swing, the
     linear model in the plane the boom is slewed to, under the luff law."""
     shape = study.shape
@@ -48,12 +48,16 @@ def linear_companion(study: OperabilityStudy, feedbacks, inputs, lanes: Operabil
             if study.crane3d is None:
                 motion = lanes._unit(j, i, s)
             else:
-                motion = crane_motion(g.sea(1.0, g.tp[i], g.headings[j], s), study.rao,
-                                      study.crane_position, study.speed, study.slew)
+                motion = crane_motion(
+                    g.sea(1.0, g.tp[i], g.headings[j], s),
+                    study.rao,
+                    study.crane_position,
+                    study.speed,
+                    study.slew,
+                )
             theta = linear.linear_swing_history(motion, study.crane, t, fb)
             same[c, j, i, s] = significant(theta)
     return LinearCompanion(spectral=spectral, same_realisation=same)
 
 
 # -- recovery from a large swing -------------------------------------------------------------
-

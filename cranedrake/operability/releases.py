@@ -12,13 +12,13 @@ import numpy as np
 
 from cranedrake import stability
 from cranedrake.lanes import planar as batch
+from cranedrake.operability.design import GainSchedule
+from cranedrake.operability.study import OperabilityStudy
 from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.seas.ship_motion import calm
-from cranedrake.operability.study import OperabilityStudy
-from cranedrake.operability.design import GainSchedule
-
 
 __all__ = ["Recovery", "near_boundary", "recovery", "recovery_loops"]
+
 
 @dataclass
 class Recovery:
@@ -45,8 +45,10 @@ def near_boundary(crane: Crane, fb: DelayedFeedback, fraction: float = 0.1) -> D
     c, h = crane.cargo, fb.sample_period
     nominal = _decay(crane, fb.gain, fb.delay, h)
     target = fraction * nominal
-    tau_b = stability.first_instability_delay(fb.gain, c.natural_frequency, c.damping,
-                                              2.0 * c.period) - h / 2
+    tau_b = (
+        stability.first_instability_delay(fb.gain, c.natural_frequency, c.damping, 2.0 * c.period)
+        - h / 2
+    )
     lo, hi = fb.delay, max(tau_b, fb.delay + h)
     while hi - lo > 1.5 * h:  # decay(lo) > target >= decay(hi)
         mid = round(0.5 * (lo + hi) / h) * h
@@ -57,8 +59,9 @@ def near_boundary(crane: Crane, fb: DelayedFeedback, fraction: float = 0.1) -> D
     return DelayedFeedback(fb.gain, round(lo / h) * h, h)
 
 
-def recovery(crane: Crane, loops, angles=None, tail: float = 120.0,
-             settle_decays: float = 6.0) -> list:
+def recovery(
+    crane: Crane, loops, angles=None, tail: float = 120.0, settle_decays: float = 6.0
+) -> list:
     """For each (name, DelayedFeedback) of ``loops``: released in a calm sea from each angle
     of ``angles`` [rad] (default 0.05 to 1.5 rad), does the loop return to rest? Each loop
     runs for ``settle_decays`` e-foldings of its linear decay (at least 600 s) and ``tail``
@@ -85,8 +88,7 @@ def recovery(crane: Crane, loops, angles=None, tail: float = 120.0,
         elif hit[n]:
             why = f"at {angles[n]:g} rad the cargo struck the boom"
         else:
-            why = (f"at {angles[n]:g} rad the swing was still {row[n]:.3g} rad after "
-                   f"{horizon:g} s")
+            why = f"at {angles[n]:g} rad the swing was still {row[n]:.3g} rad after {horizon:g} s"
         out.append(Recovery(name, fb.gain, fb.delay, decay, largest, why))
     return out
 
@@ -106,9 +108,13 @@ def recovery_loops(study: OperabilityStudy, schedule: GainSchedule | None) -> li
         elif ctrl.kind == "designed" and schedule is not None:
             i = int(np.argmin(np.abs(np.array(study.grid.tp) - 10.0)))
             if schedule.gain[0, i] != 0.0:
-                loops.append((f"{ctrl.name} (Tp {study.grid.tp[i]:g} s)", DelayedFeedback(
-                    float(schedule.gain[0, i]), float(schedule.delay[0, i]), h)))
-    loops += [(f"{name}, near its boundary", near_boundary(study.crane, fb))
-              for name, fb in list(loops)]
+                loops.append(
+                    (
+                        f"{ctrl.name} (Tp {study.grid.tp[i]:g} s)",
+                        DelayedFeedback(float(schedule.gain[0, i]), float(schedule.delay[0, i]), h),
+                    )
+                )
+    loops += [
+        (f"{name}, near its boundary", near_boundary(study.crane, fb)) for name, fb in list(loops)
+    ]
     return loops
-

@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from cranedrake.figures._common import plt
-from cranedrake.operability import CRITERIA, OperabilityResult, linear_limiting_hs
 from cranedrake.files.outputs import save_png, write_text
+from cranedrake.operability import CRITERIA, OperabilityResult, linear_limiting_hs
 from cranedrake.seas.sea_tables import pm_tp_over_tz
 from cranedrake.seas.waves import G
 
@@ -49,14 +49,15 @@ def headline(result: OperabilityResult) -> dict:
     t5 = result.threshold_index(5.0)
     i10 = [i for i, tp in enumerate(st.grid.tp) if abs(tp - 10.0) < 1e-9]
     out = {}
-    for key, c in (("uncontrolled", result.controller_index("none")),
-                   ("thesis_gains", result.controller_index("delayed_feedback", "thesis")),
-                   ("designed", result.controller_index("designed"))):
+    for key, c in (
+        ("uncontrolled", result.controller_index("none")),
+        ("thesis_gains", result.controller_index("delayed_feedback", "thesis")),
+        ("designed", result.controller_index("designed")),
+    ):
         if t5 is not None and c is not None:
             out[f"pct_{key}_5deg"] = float(np.mean(ev.percent[t5, c]))
             if i10 and key != "thesis_gains":
-                out[f"limiting_hs_tp10_{key}_m"] = float(np.min(ev.limiting_hs[t5, c, :,
-                                                                               i10[0]]))
+                out[f"limiting_hs_tp10_{key}_m"] = float(np.min(ev.limiting_hs[t5, c, :, i10[0]]))
     rel = result.linear_vs_nonlinear()
     out["linear_vs_nonlinear_rel_diff"] = float(np.median(rel))
     out["linear_vs_nonlinear_rel_diff_max"] = float(np.max(rel))
@@ -81,49 +82,111 @@ def _tables(result: OperabilityResult) -> dict:
     spectral = result.companion.spectral
     cells = []
     for c, j, i, k in np.ndindex(*ev.sig_mean.shape):
-        row = [names[c], heads[j], g.tp[i], g.hs[k], f"{_deg(ev.sig_mean[c, j, i, k]):.4g}",
-               f"{_deg(ev.sig_spread[c, j, i, k]):.4g}", f"{_deg(ev.mpm[c, j, i, k]):.4g}",
-               f"{_deg(ev.peak_mean[c, j, i, k]):.4g}", f"{_deg(ev.peak_max[c, j, i, k]):.4g}",
-               f"{ev.rate_max[c, j, i, k]:.4g}", f"{ev.torque_max[c, j, i, k]:.5g}",
-               int(ev.strikes[c, j, i, k]), int(ev.unreachable[c, j, i, k]),
-               f"{_deg(spectral[c, j, i] * g.hs[k]):.4g}"]
+        row = [
+            names[c],
+            heads[j],
+            g.tp[i],
+            g.hs[k],
+            f"{_deg(ev.sig_mean[c, j, i, k]):.4g}",
+            f"{_deg(ev.sig_spread[c, j, i, k]):.4g}",
+            f"{_deg(ev.mpm[c, j, i, k]):.4g}",
+            f"{_deg(ev.peak_mean[c, j, i, k]):.4g}",
+            f"{_deg(ev.peak_max[c, j, i, k]):.4g}",
+            f"{ev.rate_max[c, j, i, k]:.4g}",
+            f"{ev.torque_max[c, j, i, k]:.5g}",
+            int(ev.strikes[c, j, i, k]),
+            int(ev.unreachable[c, j, i, k]),
+            f"{_deg(spectral[c, j, i] * g.hs[k]):.4g}",
+        ]
         for t in range(len(limits)):
             row += [ev.governing[t, c, j, i, k], bool(ev.workable[t, c, j, i, k])]
         cells.append(row)
-    cell_header = (["controller", "heading_deg", "tp_s", "hs_m", "significant_swing_deg",
-                    "significant_swing_spread_deg", "most_probable_max_deg", "peak_mean_deg",
-                    "peak_max_deg", "luff_rate_max_rad_s", "luff_torque_max_Nm", "strikes",
-                    "unreachable", "linear_significant_swing_deg"]
-                   + [f"{kind}_{lim}deg" for lim in limits for kind in ("governing",
-                                                                         "workable")])
+    cell_header = [
+        "controller",
+        "heading_deg",
+        "tp_s",
+        "hs_m",
+        "significant_swing_deg",
+        "significant_swing_spread_deg",
+        "most_probable_max_deg",
+        "peak_mean_deg",
+        "peak_max_deg",
+        "luff_rate_max_rad_s",
+        "luff_torque_max_Nm",
+        "strikes",
+        "unreachable",
+        "linear_significant_swing_deg",
+    ] + [f"{kind}_{lim}deg" for lim in limits for kind in ("governing", "workable")]
     lim_rows, pct_rows = [], []
     for t, c, j in np.ndindex(*ev.percent.shape):
         pct_rows.append([names[c], limits[t], heads[j], f"{ev.percent[t, c, j]:.2f}"])
         lin = linear_limiting_hs(st, spectral[c, j], 0.0, st.criteria.significant_swing[t])
         for i in range(len(g.tp)):
-            lim_rows.append([names[c], limits[t], heads[j], g.tp[i],
-                             f"{ev.limiting_hs[t, c, j, i]:g}", bool(ev.at_top[t, c, j, i]),
-                             f"{lin[i]:.4g}"])
-    out = {"cells.csv": _csv(cells, cell_header),
-           "limiting_hs.csv": _csv(lim_rows, ["controller", "significant_swing_limit_deg",
-                                              "heading_deg", "tp_s", "limiting_hs_m",
-                                              "at_grid_top", "linear_limiting_hs_m"]),
-           "operability.csv": _csv(pct_rows, ["controller", "significant_swing_limit_deg",
-                                              "heading_deg", "percent_operable"])}
+            lim_rows.append(
+                [
+                    names[c],
+                    limits[t],
+                    heads[j],
+                    g.tp[i],
+                    f"{ev.limiting_hs[t, c, j, i]:g}",
+                    bool(ev.at_top[t, c, j, i]),
+                    f"{lin[i]:.4g}",
+                ]
+            )
+    out = {
+        "cells.csv": _csv(cells, cell_header),
+        "limiting_hs.csv": _csv(
+            lim_rows,
+            [
+                "controller",
+                "significant_swing_limit_deg",
+                "heading_deg",
+                "tp_s",
+                "limiting_hs_m",
+                "at_grid_top",
+                "linear_limiting_hs_m",
+            ],
+        ),
+        "operability.csv": _csv(
+            pct_rows,
+            ["controller", "significant_swing_limit_deg", "heading_deg", "percent_operable"],
+        ),
+    }
     sch = result.schedule
     if sch is not None:
-        rows = [[heads[j], g.tp[i], f"{sch.gain[j, i]:g}", f"{sch.delay[j, i]:g}",
-                 f"{sch.damping_ratio[j, i]:.4g}", f"{_deg(sch.swing_per_m[j, i]):.4g}",
-                 f"{sch.rate_per_m[j, i]:.4g}", f"{sch.limiting_hs[j, i]:.4g}"]
-                for j, i in np.ndindex(*sch.gain.shape)]
-        out["gain_schedule.csv"] = _csv(rows, [
-            "heading_deg", "tp_s", "gain_k", "delay_s", "damping_ratio",
-            "linear_significant_swing_deg_per_m", "linear_significant_luff_rate_per_m",
-            f"linear_limiting_hs_m_at_{_deg(sch.threshold):g}deg"])
-    out["recovery.csv"] = _csv([[r.name, r.gain, r.delay, f"{r.decay:.5g}",
-                                 r.largest_return, r.failure] for r in result.recovery],
-                               ["loop", "gain_k", "delay_s", "decay_per_s",
-                                "largest_return_rad", "next_release"])
+        rows = [
+            [
+                heads[j],
+                g.tp[i],
+                f"{sch.gain[j, i]:g}",
+                f"{sch.delay[j, i]:g}",
+                f"{sch.damping_ratio[j, i]:.4g}",
+                f"{_deg(sch.swing_per_m[j, i]):.4g}",
+                f"{sch.rate_per_m[j, i]:.4g}",
+                f"{sch.limiting_hs[j, i]:.4g}",
+            ]
+            for j, i in np.ndindex(*sch.gain.shape)
+        ]
+        out["gain_schedule.csv"] = _csv(
+            rows,
+            [
+                "heading_deg",
+                "tp_s",
+                "gain_k",
+                "delay_s",
+                "damping_ratio",
+                "linear_significant_swing_deg_per_m",
+                "linear_significant_luff_rate_per_m",
+                f"linear_limiting_hs_m_at_{_deg(sch.threshold):g}deg",
+            ],
+        )
+    out["recovery.csv"] = _csv(
+        [
+            [r.name, r.gain, r.delay, f"{r.decay:.5g}", r.largest_return, r.failure]
+            for r in result.recovery
+        ],
+        ["loop", "gain_k", "delay_s", "decay_per_s", "largest_return_rad", "next_release"],
+    )
     return out
 
 
@@ -134,19 +197,35 @@ def _heatmaps(result: OperabilityResult, t: int):
     vmax = g.hs[-1]
     for c, ax in enumerate(axes[0]):
         data = ev.limiting_hs[t, c]
-        im = ax.imshow(data, origin="lower", aspect="auto", vmin=0, vmax=vmax, cmap="viridis",
-                       extent=(g.tp[0] - 0.5, g.tp[-1] + 0.5, -0.5, len(g.headings) - 0.5))
+        im = ax.imshow(
+            data,
+            origin="lower",
+            aspect="auto",
+            vmin=0,
+            vmax=vmax,
+            cmap="viridis",
+            extent=(g.tp[0] - 0.5, g.tp[-1] + 0.5, -0.5, len(g.headings) - 0.5),
+        )
         ax.set_yticks(range(len(g.headings)), [f"{_deg(h):g}" for h in g.headings])
         ax.set_xlabel("Tp [s]")
         ax.set_title(st.controllers[c].name)
         for j, i in np.ndindex(*data.shape):
             mark = "+" if ev.at_top[t, c, j, i] else ""
-            ax.text(g.tp[i], j, f"{data[j, i]:.2g}{mark}", ha="center", va="center",
-                    fontsize=6, color="w" if data[j, i] < 0.6 * vmax else "k")
+            ax.text(
+                g.tp[i],
+                j,
+                f"{data[j, i]:.2g}{mark}",
+                ha="center",
+                va="center",
+                fontsize=6,
+                color="w" if data[j, i] < 0.6 * vmax else "k",
+            )
     axes[0][0].set_ylabel("heading [deg]")
     fig.colorbar(im, ax=axes[0].tolist(), label="limiting Hs [m]")
-    fig.suptitle(f"Limiting Hs, significant swing <= {_deg(st.criteria.significant_swing[t]):g}"
-                 " deg and the other criteria (+: no cell failed up to the grid's top)")
+    fig.suptitle(
+        f"Limiting Hs, significant swing <= {_deg(st.criteria.significant_swing[t]):g}"
+        " deg and the other criteria (+: no cell failed up to the grid's top)"
+    )
     return fig
 
 
@@ -160,14 +239,23 @@ def _curves(result: OperabilityResult, t: int):
         for n, (lo, hi, label) in enumerate(zip(table.hs_min, table.hs_max, table.labels)):
             if lo < g.hs[-1] * 1.2:
                 ax.axhspan(lo, hi, color="0.9" if n % 2 else "0.82", zorder=0)
-                ax.text(g.tp[-1], min(0.5 * (lo + hi), g.hs[-1] * 1.15), f"SS{label}",
-                        fontsize=7, ha="right", va="center", color="0.4")
-        ax.plot(tp_fine, steepness_limit_hs(tp_fine), "k:", lw=1,
-                label="DNV-RP-H103 steepness bound")
+                ax.text(
+                    g.tp[-1],
+                    min(0.5 * (lo + hi), g.hs[-1] * 1.15),
+                    f"SS{label}",
+                    fontsize=7,
+                    ha="right",
+                    va="center",
+                    color="0.4",
+                )
+        ax.plot(
+            tp_fine, steepness_limit_hs(tp_fine), "k:", lw=1, label="DNV-RP-H103 steepness bound"
+        )
         for c, ctrl in enumerate(st.controllers):
-            line, = ax.plot(g.tp, ev.limiting_hs[t, c, j], "o-", ms=3, label=ctrl.name)
-            lin = linear_limiting_hs(st, result.companion.spectral[c, j], 0.0,
-                                     st.criteria.significant_swing[t])
+            (line,) = ax.plot(g.tp, ev.limiting_hs[t, c, j], "o-", ms=3, label=ctrl.name)
+            lin = linear_limiting_hs(
+                st, result.companion.spectral[c, j], 0.0, st.criteria.significant_swing[t]
+            )
             ax.plot(g.tp, np.minimum(lin, g.hs[-1] * 1.2), "--", lw=0.8, color=line.get_color())
         ax.set_ylim(0, g.hs[-1] * 1.2)
         ax.set_xlabel("Tp [s]")
@@ -175,9 +263,11 @@ def _curves(result: OperabilityResult, t: int):
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("limiting Hs [m]")
     axes[0][-1].legend(fontsize=7, loc="upper left")
-    fig.suptitle(f"Limiting Hs at {_deg(st.criteria.significant_swing[t]):g} deg (solid: the "
-                 "nonlinear runs; dashed: the stationary linear estimate of the swing alone); "
-                 f"bands: {table.name}'s sea states")
+    fig.suptitle(
+        f"Limiting Hs at {_deg(st.criteria.significant_swing[t]):g} deg (solid: the "
+        "nonlinear runs; dashed: the stationary linear estimate of the swing alone); "
+        f"bands: {table.name}'s sea states"
+    )
     return fig
 
 
@@ -186,14 +276,26 @@ def _tradeoff(result: OperabilityResult):
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for tp in (6.0, 10.0):
         i = int(np.argmin(np.abs(np.array(g.tp) - tp)))
-        line, = ax.plot(sch.candidates_k[1:], sch.tradeoff[1:, 0, i], "o-", ms=3,
-                        label=f"Tp {g.tp[i]:g} s, best tau per k")
-        ax.axhline(sch.tradeoff[0, 0, i], ls="--", color=line.get_color(), lw=0.8,
-                   label=f"Tp {g.tp[i]:g} s, uncontrolled")
+        (line,) = ax.plot(
+            sch.candidates_k[1:],
+            sch.tradeoff[1:, 0, i],
+            "o-",
+            ms=3,
+            label=f"Tp {g.tp[i]:g} s, best tau per k",
+        )
+        ax.axhline(
+            sch.tradeoff[0, 0, i],
+            ls="--",
+            color=line.get_color(),
+            lw=0.8,
+            label=f"Tp {g.tp[i]:g} s, uncontrolled",
+        )
     ax.set_xlabel("gain k")
     ax.set_ylabel("linear limiting Hs [m]")
-    ax.set_title(f"Gain design at heading {_deg(g.headings[0]):g} deg, {_deg(sch.threshold):g} "
-                 f"deg (damping ratio >= {st.design.min_damping_ratio:g})")
+    ax.set_title(
+        f"Gain design at heading {_deg(g.headings[0]):g} deg, {_deg(sch.threshold):g} "
+        f"deg (damping ratio >= {st.design.min_damping_ratio:g})"
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     return fig
@@ -212,8 +314,9 @@ def _linear_vs_nonlinear(result: OperabilityResult):
     ax.axhspan(0.9, 1.1, color="0.9", zorder=0)
     ax.set_xlabel("Hs [m]")
     ax.set_ylabel("nonlinear / linear significant swing")
-    ax.set_title(f"Same realisations, heading {_deg(g.headings[0]):g} deg, Tp {g.tp[i]:g} s "
-                 "(band: 10 %)")
+    ax.set_title(
+        f"Same realisations, heading {_deg(g.headings[0]):g} deg, Tp {g.tp[i]:g} s (band: 10 %)"
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     return fig
@@ -257,8 +360,12 @@ def write_outputs(result: OperabilityResult, out) -> list:
         files.append(save_png(out / name, fig).name)
         plt.close(fig)
     summary = headline(result)
-    files.append(write_text(out / "summary.json", json.dumps(
-        {"operability": summary}, indent=1, sort_keys=True) + "\n").name)
+    files.append(
+        write_text(
+            out / "summary.json",
+            json.dumps({"operability": summary}, indent=1, sort_keys=True) + "\n",
+        ).name
+    )
     files.append(_html(result, out, figures, summary).name)
     return files
 
@@ -268,81 +375,115 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
     esc = html.escape
     names = [c.name for c in st.controllers]
     heads = [f"{_deg(h):g}" for h in g.headings]
-    parts = ["<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">",
-             f"<title>operability: {esc(st.name)}</title><style>",
-             "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}",
-             "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;",
-             "padding:2px 8px;text-align:right}img{max-width:100%}</style></head><body>",
-             f"<h1>Operability: {esc(st.name)}</h1>",
-             f"<p>Crane ({'in three dimensions' if st.crane3d is not None else 'planar'}): "
-             f"cable {st.crane.cargo.cable_length:.4g} m (pendulum period "
-             f"{st.crane.cargo.period:.3g} s), damping {st.crane.cargo.damping:g} 1/s, boom "
-             f"slewed {_deg(st.slew):g} deg from the bow; ship RAOs {esc(st.rao.name)}; "
-             f"{np.prod(st.shape)} runs of {st.horizon:g} s (statistics over the last "
-             f"{st.duration:g} s), {st.seeds} seeds per cell, {g.spectrum} (gamma "
-             f"{g.gamma:g}); sea states: {esc(st.sea_table.source or st.sea_table.name)}. "
-             f"Study wall time {result.wall_s:.0f} s. The numbers: "
-             + ", ".join(f"<a href=\"{n}\">{n}</a>" for n in (
-                 "cells.csv", "limiting_hs.csv", "operability.csv", "gain_schedule.csv",
-                 "recovery.csv", "summary.json")) + ".</p>"]
-    parts.append("<h2>Percent operability</h2><p>Over the sea-state table, per heading and "
-                 "averaged over the headings (each equally likely).</p><table><tr><th>"
-                 "controller</th><th>limit</th>" + "".join(f"<th>{h} deg</th>" for h in heads)
-                 + "<th>mean</th></tr>")
+    parts = [
+        '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">',
+        f"<title>operability: {esc(st.name)}</title><style>",
+        "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}",
+        "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;",
+        "padding:2px 8px;text-align:right}img{max-width:100%}</style></head><body>",
+        f"<h1>Operability: {esc(st.name)}</h1>",
+        f"<p>Crane ({'in three dimensions' if st.crane3d is not None else 'planar'}): "
+        f"cable {st.crane.cargo.cable_length:.4g} m (pendulum period "
+        f"{st.crane.cargo.period:.3g} s), damping {st.crane.cargo.damping:g} 1/s, boom "
+        f"slewed {_deg(st.slew):g} deg from the bow; ship RAOs {esc(st.rao.name)}; "
+        f"{np.prod(st.shape)} runs of {st.horizon:g} s (statistics over the last "
+        f"{st.duration:g} s), {st.seeds} seeds per cell, {g.spectrum} (gamma "
+        f"{g.gamma:g}); sea states: {esc(st.sea_table.source or st.sea_table.name)}. "
+        f"Study wall time {result.wall_s:.0f} s. The numbers: "
+        + ", ".join(
+            f'<a href="{n}">{n}</a>'
+            for n in (
+                "cells.csv",
+                "limiting_hs.csv",
+                "operability.csv",
+                "gain_schedule.csv",
+                "recovery.csv",
+                "summary.json",
+            )
+        )
+        + ".</p>",
+    ]
+    parts.append(
+        "<h2>Percent operability</h2><p>Over the sea-state table, per heading and "
+        "averaged over the headings (each equally likely).</p><table><tr><th>"
+        "controller</th><th>limit</th>"
+        + "".join(f"<th>{h} deg</th>" for h in heads)
+        + "<th>mean</th></tr>"
+    )
     for t, lim in enumerate(st.criteria.significant_swing):
         for c, name in enumerate(names):
-            parts.append(f"<tr><td>{esc(name)}</td><td>{_deg(lim):g} deg</td>" + "".join(
-                f"<td>{v:.1f} %</td>" for v in ev.percent[t, c]) +
-                f"<td>{np.mean(ev.percent[t, c]):.1f} %</td></tr>")
+            parts.append(
+                f"<tr><td>{esc(name)}</td><td>{_deg(lim):g} deg</td>"
+                + "".join(f"<td>{v:.1f} %</td>" for v in ev.percent[t, c])
+                + f"<td>{np.mean(ev.percent[t, c]):.1f} %</td></tr>"
+            )
     parts.append("</table>")
     t_last = len(st.criteria.significant_swing) - 1
-    parts.append(f"<p>Highest sea state of the thesis's Table 1.1 (periods read as T_z, "
-                 f"T_p = {pm_tp_over_tz():.3f} T_z) workable at every heading, at "
-                 f"{_deg(st.criteria.significant_swing[t_last]):g} deg: " + "; ".join(
-                     f"{esc(n)}: {esc(s)}" for n, s in _reached_states(result, t_last))
-                 + ".</p>")
+    parts.append(
+        f"<p>Highest sea state of the thesis's Table 1.1 (periods read as T_z, "
+        f"T_p = {pm_tp_over_tz():.3f} T_z) workable at every heading, at "
+        f"{_deg(st.criteria.significant_swing[t_last]):g} deg: "
+        + "; ".join(f"{esc(n)}: {esc(s)}" for n, s in _reached_states(result, t_last))
+        + ".</p>"
+    )
     for name in figures:
-        parts.append(f"<img src=\"{esc(name)}\" alt=\"{esc(name)}\">")
+        parts.append(f'<img src="{esc(name)}" alt="{esc(name)}">')
     gov = {}
     for crit in list(CRITERIA) + ["strike", "reach"]:
         gov[crit] = int(np.sum(ev.governing[t_last][~ev.workable[t_last]] == crit))
-    parts.append("<h2>What governs</h2><p>Failed cells by governing criterion at "
-                 f"{_deg(st.criteria.significant_swing[t_last]):g} deg: " + ", ".join(
-                     f"{k} {v}" for k, v in gov.items() if v) + ".</p>")
+    parts.append(
+        "<h2>What governs</h2><p>Failed cells by governing criterion at "
+        f"{_deg(st.criteria.significant_swing[t_last]):g} deg: "
+        + ", ".join(f"{k} {v}" for k, v in gov.items() if v)
+        + ".</p>"
+    )
     rel = result.linear_vs_nonlinear()
-    parts.append("<h2>Linear and nonlinear</h2><p>On the same realisations over the same "
-                 f"window, at the smallest Hs ({g.hs[0]:g} m): |nonlinear - linear| / linear "
-                 f"of the significant swing is {np.median(rel):.3f} (median), "
-                 f"{np.percentile(rel, 90):.3f} (90th percentile), {np.max(rel):.3f} (largest) "
-                 "over every controller, heading, Tp and seed. The figure shows the ratio "
-                 "as Hs grows: where it leaves the band, nonlinearity (the boom's finite "
-                 "tracking, the cargo's large angles) parts the two.</p>")
+    parts.append(
+        "<h2>Linear and nonlinear</h2><p>On the same realisations over the same "
+        f"window, at the smallest Hs ({g.hs[0]:g} m): |nonlinear - linear| / linear "
+        f"of the significant swing is {np.median(rel):.3f} (median), "
+        f"{np.percentile(rel, 90):.3f} (90th percentile), {np.max(rel):.3f} (largest) "
+        "over every controller, heading, Tp and seed. The figure shows the ratio "
+        "as Hs grows: where it leaves the band, nonlinearity (the boom's finite "
+        "tracking, the cargo's large angles) parts the two.</p>"
+    )
     sch = result.schedule
     if sch is not None:
-        parts.append(f"<h2>Gain schedule</h2><p>At each (heading, Tp) the (k, tau) of the "
-                     f"search with the largest linear limiting Hs at {_deg(sch.threshold):g} "
-                     f"deg and a damping ratio of at least {st.design.min_damping_ratio:g} "
-                     "(k = 0: off). The time-domain runs of <i>designed</i> check it.</p>"
-                     "<table><tr><th>heading</th><th>Tp [s]</th><th>k</th><th>tau [s]</th>"
-                     "<th>damping ratio</th><th>linear limit [m]</th><th>nonlinear limit [m]"
-                     "</th></tr>")
+        parts.append(
+            f"<h2>Gain schedule</h2><p>At each (heading, Tp) the (k, tau) of the "
+            f"search with the largest linear limiting Hs at {_deg(sch.threshold):g} "
+            f"deg and a damping ratio of at least {st.design.min_damping_ratio:g} "
+            "(k = 0: off). The time-domain runs of <i>designed</i> check it.</p>"
+            "<table><tr><th>heading</th><th>Tp [s]</th><th>k</th><th>tau [s]</th>"
+            "<th>damping ratio</th><th>linear limit [m]</th><th>nonlinear limit [m]"
+            "</th></tr>"
+        )
         c_d = result.controller_index("designed")
         for j, i in np.ndindex(*sch.gain.shape):
-            parts.append(f"<tr><td>{heads[j]}</td><td>{g.tp[i]:g}</td><td>{sch.gain[j, i]:g}"
-                         f"</td><td>{sch.delay[j, i]:g}</td><td>{sch.damping_ratio[j, i]:.3f}"
-                         f"</td><td>{sch.limiting_hs[j, i]:.2f}</td><td>"
-                         f"{ev.limiting_hs[-1, c_d, j, i]:g}</td></tr>")
+            parts.append(
+                f"<tr><td>{heads[j]}</td><td>{g.tp[i]:g}</td><td>{sch.gain[j, i]:g}"
+                f"</td><td>{sch.delay[j, i]:g}</td><td>{sch.damping_ratio[j, i]:.3f}"
+                f"</td><td>{sch.limiting_hs[j, i]:.2f}</td><td>"
+                f"{ev.limiting_hs[-1, c_d, j, i]:g}</td></tr>"
+            )
         parts.append("</table>")
-    parts.append("<h2>Recovery from a large swing</h2><p>Released in a calm sea: the largest "
-                 "release angle from which every release up to it returns to rest.</p><table>"
-                 "<tr><th>loop</th><th>k</th><th>tau [s]</th><th>decay [1/s]</th>"
-                 "<th>largest return [rad]</th><th>the next release</th></tr>")
+    parts.append(
+        "<h2>Recovery from a large swing</h2><p>Released in a calm sea: the largest "
+        "release angle from which every release up to it returns to rest.</p><table>"
+        "<tr><th>loop</th><th>k</th><th>tau [s]</th><th>decay [1/s]</th>"
+        "<th>largest return [rad]</th><th>the next release</th></tr>"
+    )
     for r in result.recovery:
-        parts.append(f"<tr><td>{esc(r.name)}</td><td>{r.gain:g}</td><td>{r.delay:g}</td><td>"
-                     f"{r.decay:.4g}</td><td>{r.largest_return:g}</td><td>{esc(r.failure)}"
-                     "</td></tr>")
-    parts.append("</table><h2>Summary</h2><table>" + "".join(
-        f"<tr><td>operability.{esc(k)}</td><td>{v:.4g}</td></tr>" for k, v in summary.items())
-        + "</table></body></html>")
+        parts.append(
+            f"<tr><td>{esc(r.name)}</td><td>{r.gain:g}</td><td>{r.delay:g}</td><td>"
+            f"{r.decay:.4g}</td><td>{r.largest_return:g}</td><td>{esc(r.failure)}"
+            "</td></tr>"
+        )
+    parts.append(
+        "</table><h2>Summary</h2><table>"
+        + "".join(
+            f"<tr><td>operability.{esc(k)}</td><td>{v:.4g}</td></tr>" for k, v in summary.items()
+        )
+        + "</table></body></html>"
+    )
     return write_text(out / "operability.html", "\n".join(parts))
-

@@ -11,15 +11,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake.lanes.study import run_study
-from cranedrake.operability.study import OperabilityStudy, SPECTRAL_POINTS
-from cranedrake.operability.lanes import OperabilityLanes
-from cranedrake.operability.design import GainSchedule, design_gains, feedback_table, spectral_inputs
+from cranedrake.operability.design import (
+    GainSchedule,
+    design_gains,
+    feedback_table,
+    spectral_inputs,
+)
 from cranedrake.operability.evaluation import Evaluation, evaluate
+from cranedrake.operability.lanes import OperabilityLanes
 from cranedrake.operability.linear import LinearCompanion, linear_companion
 from cranedrake.operability.releases import recovery, recovery_loops
-
+from cranedrake.operability.study import SPECTRAL_POINTS, OperabilityStudy
 
 __all__ = ["OperabilityResult", "run_operability"]
+
 
 @dataclass
 class OperabilityResult:
@@ -61,27 +66,48 @@ class OperabilityResult:
         return np.abs(nl - lin) / lin
 
 
-
-def run_operability(study: OperabilityStudy, folder, scheduler=None, workers: int = 2,
-                    chunk_size: int = 64, progress=None, echo=None) -> OperabilityResult:
+def run_operability(
+    study: OperabilityStudy,
+    folder,
+    scheduler=None,
+    workers: int = 2,
+    chunk_size: int = 64,
+    progress=None,
+    echo=None,
+) -> OperabilityResult:
     """Design the gains, run every lane as a resumable study in ``folder``
     (``cranedrake.lanes.study.run_study``), and evaluate (module docstring)."""
     from_start = time.perf_counter()
     say = echo if echo is not None else (lambda message: None)
     fine = spectral_inputs(study, SPECTRAL_POINTS)
-    schedule = (design_gains(study, fine)
-                if any(c.kind == "designed" for c in study.controllers) else None)
+    schedule = (
+        design_gains(study, fine) if any(c.kind == "designed" for c in study.controllers) else None
+    )
     feedbacks = feedback_table(study, schedule)
     lanes = OperabilityLanes(study, feedbacks)
-    say(f"{len(lanes)} runs of {study.horizon:g} s ({study.warmup:g} s warm-up) in "
-        f"{folder}/ ...")
-    run = run_study(lanes, folder, study.horizon, study.sample_period, chunk_size=chunk_size,
-                    scheduler=scheduler, workers=workers, progress=progress,
-                    statistics_from=study.warmup)
+    say(f"{len(lanes)} runs of {study.horizon:g} s ({study.warmup:g} s warm-up) in {folder}/ ...")
+    run = run_study(
+        lanes,
+        folder,
+        study.horizon,
+        study.sample_period,
+        chunk_size=chunk_size,
+        scheduler=scheduler,
+        workers=workers,
+        progress=progress,
+        statistics_from=study.warmup,
+    )
     stats = run.result.statistics()
     evaluation = evaluate(study, stats)
     companion = linear_companion(study, feedbacks, fine, lanes)
     rec = recovery(study.crane, recovery_loops(study, schedule))
-    return OperabilityResult(study=study, evaluation=evaluation, companion=companion,
-                             schedule=schedule, recovery=rec, stats=stats, run=run,
-                             wall_s=time.perf_counter() - from_start)
+    return OperabilityResult(
+        study=study,
+        evaluation=evaluation,
+        companion=companion,
+        schedule=schedule,
+        recovery=rec,
+        stats=stats,
+        run=run,
+        wall_s=time.perf_counter() - from_start,
+    )

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cranedrake.lanes import planar as batch
 from cranedrake.lanes import crane3d as batch3d
+from cranedrake.lanes import planar as batch
 from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.params.crane3d import Crane3d
 from cranedrake.seas.rao import RaoTable
@@ -22,8 +22,17 @@ from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, crane_motio
 from cranedrake.seas.waves import SeaState
 from cranedrake.systems.boom_cargo_plant import holding_torque
 
-
-__all__ = ["SPECTRAL_POINTS", "KINDS", "Controller", "Criteria", "TORQUE_LIMIT_OVER_STATIC", "Design", "Grid", "hs_steps", "OperabilityStudy"]
+__all__ = [
+    "SPECTRAL_POINTS",
+    "KINDS",
+    "Controller",
+    "Criteria",
+    "TORQUE_LIMIT_OVER_STATIC",
+    "Design",
+    "Grid",
+    "hs_steps",
+    "OperabilityStudy",
+]
 
 #: Frequency points of the stationary spectral estimates (the uncontrolled resonance with
 #: mu = 1e-3 1/s converges to 1e-4 relative on them).
@@ -45,15 +54,20 @@ class Controller:
     slew_delay: float | None = None
 
     def __post_init__(self):
-        require(self.kind in KINDS, f"controller {self.name}: type", " | ".join(KINDS),
-                self.kind)
+        require(self.kind in KINDS, f"controller {self.name}: type", " | ".join(KINDS), self.kind)
         if self.kind == "delayed_feedback":
-            require(self.gain is not None and self.delay is not None,
-                    f"controller {self.name}", "given a gain and a delay_s",
-                    (self.gain, self.delay))
-        require((self.slew_gain is None) == (self.slew_delay is None),
-                f"controller {self.name}", "given both slew_gain and slew_delay_s, or neither",
-                (self.slew_gain, self.slew_delay))
+            require(
+                self.gain is not None and self.delay is not None,
+                f"controller {self.name}",
+                "given a gain and a delay_s",
+                (self.gain, self.delay),
+            )
+        require(
+            (self.slew_gain is None) == (self.slew_delay is None),
+            f"controller {self.name}",
+            "given both slew_gain and slew_delay_s, or neither",
+            (self.slew_gain, self.slew_delay),
+        )
 
 
 @dataclass(frozen=True)
@@ -72,15 +86,22 @@ class Criteria:
 
     def __post_init__(self):
         object.__setattr__(self, "significant_swing", tuple(self.significant_swing))
-        require(len(self.significant_swing) >= 1
-                and all(math.isfinite(v) and v > 0 for v in self.significant_swing)
-                and list(self.significant_swing) == sorted(set(self.significant_swing)),
-                "criteria.significant_swing", "one or more increasing angles > 0",
-                self.significant_swing)
+        require(
+            len(self.significant_swing) >= 1
+            and all(math.isfinite(v) and v > 0 for v in self.significant_swing)
+            and list(self.significant_swing) == sorted(set(self.significant_swing)),
+            "criteria.significant_swing",
+            "one or more increasing angles > 0",
+            self.significant_swing,
+        )
         for name in ("max_swing", "max_excursion", "luff_rate", "luff_torque"):
             v = getattr(self, name)
-            require(v is None or (math.isfinite(v) and v > 0), f"criteria.{name}",
-                    "> 0 (or null: not a criterion)", v)
+            require(
+                v is None or (math.isfinite(v) and v > 0),
+                f"criteria.{name}",
+                "> 0 (or null: not a criterion)",
+                v,
+            )
 
 
 #: ASSUMPTION (as the 3-D crane's, ``params.crane3d.ActuatorLimits``): the luff drive gives at
@@ -103,25 +124,48 @@ class Design:
 
     def __post_init__(self):
         object.__setattr__(self, "gains", tuple(float(g) for g in self.gains))
-        object.__setattr__(self, "delay_fractions",
-                           tuple(float(f) for f in self.delay_fractions))
-        require(len(self.gains) >= 1 and all(0 < abs(g) < 1 for g in self.gains),
-                "design.gains", "one or more gains with 0 < |k| < 1", self.gains)
-        require(len(self.delay_fractions) >= 1 and all(0 < f <= 2 for f in self.delay_fractions),
-                "design.delay_fractions", "one or more tau / T in (0, 2]", self.delay_fractions)
-        require(0 <= self.min_damping_ratio < 1, "design.min_damping_ratio", "in [0, 1)",
-                self.min_damping_ratio)
-        require(isinstance(self.points, int) and self.points >= 200, "design.points",
-                "a whole number >= 200", self.points)
+        object.__setattr__(self, "delay_fractions", tuple(float(f) for f in self.delay_fractions))
+        require(
+            len(self.gains) >= 1 and all(0 < abs(g) < 1 for g in self.gains),
+            "design.gains",
+            "one or more gains with 0 < |k| < 1",
+            self.gains,
+        )
+        require(
+            len(self.delay_fractions) >= 1 and all(0 < f <= 2 for f in self.delay_fractions),
+            "design.delay_fractions",
+            "one or more tau / T in (0, 2]",
+            self.delay_fractions,
+        )
+        require(
+            0 <= self.min_damping_ratio < 1,
+            "design.min_damping_ratio",
+            "in [0, 1)",
+            self.min_damping_ratio,
+        )
+        require(
+            isinstance(self.points, int) and self.points >= 200,
+            "design.points",
+            "a whole number >= 200",
+            self.points,
+        )
 
 
 def _sorted_grid(values, name: str, unit: str, positive: bool = True) -> tuple:
     values = tuple(float(v) for v in values)
     require(len(values) >= 1, name, f"at least one value [{unit}]", values)
-    require(all(math.isfinite(v) and (v > 0 or not positive) for v in values), name,
-            f"finite{' and > 0' if positive else ''} [{unit}]", values)
-    require(all(b > a for a, b in zip(values, values[1:])), name,
-            "strictly increasing (sorted, no repeats)", values)
+    require(
+        all(math.isfinite(v) and (v > 0 or not positive) for v in values),
+        name,
+        f"finite{' and > 0' if positive else ''} [{unit}]",
+        values,
+    )
+    require(
+        all(b > a for a, b in zip(values, values[1:])),
+        name,
+        "strictly increasing (sorted, no repeats)",
+        values,
+    )
     return values
 
 
@@ -142,23 +186,35 @@ class Grid:
     def __post_init__(self):
         object.__setattr__(self, "hs", _sorted_grid(self.hs, "grid.hs", "m"))
         object.__setattr__(self, "tp", _sorted_grid(self.tp, "grid.tp", "s"))
-        object.__setattr__(self, "headings", _sorted_grid(self.headings, "grid.headings", "rad",
-                                                          positive=False))
+        object.__setattr__(
+            self, "headings", _sorted_grid(self.headings, "grid.headings", "rad", positive=False)
+        )
         # Every sea of the grid is a valid SeaState (spectrum, gamma, Hs and Tp ranges).
         for tp in (self.tp[0], self.tp[-1]):
             self.sea(self.hs[-1], tp, self.headings[0], 0)
 
     def sea(self, hs: float, tp: float, heading: float, seed: int) -> SeaState:
-        return SeaState(hs=hs, tp=tp, spectrum=self.spectrum, gamma=self.gamma,
-                        heading=heading, spreading=self.spreading, seed=seed,
-                        components=self.components)
+        return SeaState(
+            hs=hs,
+            tp=tp,
+            spectrum=self.spectrum,
+            gamma=self.gamma,
+            heading=heading,
+            spreading=self.spreading,
+            seed=seed,
+            components=self.components,
+        )
 
 
 def hs_steps(step: float, maximum: float) -> tuple:
     """step, 2 step, ... up to ``maximum`` [m]."""
     require(math.isfinite(step) and step > 0, "grid.hs_step_m", "> 0 [m]", step)
-    require(math.isfinite(maximum) and maximum >= step, "grid.hs_max_m",
-            f">= the step {step:g} m", maximum)
+    require(
+        math.isfinite(maximum) and maximum >= step,
+        "grid.hs_max_m",
+        f">= the step {step:g} m",
+        maximum,
+    )
     n = int(math.floor(maximum / step + 1e-9))
     return tuple(round(step * (i + 1), 10) for i in range(n))
 
@@ -191,21 +247,32 @@ class OperabilityStudy:
         require(len(self.controllers) >= 1, "controllers", "at least one", self.controllers)
         names = [c.name for c in self.controllers]
         require(len(set(names)) == len(names), "controllers", "with distinct names", names)
-        require(isinstance(self.seeds, int) and self.seeds >= 1, "seeds", "a whole number >= 1",
-                self.seeds)
+        require(
+            isinstance(self.seeds, int) and self.seeds >= 1,
+            "seeds",
+            "a whole number >= 1",
+            self.seeds,
+        )
         h = self.sample_period
         DelayedFeedback(0.1, h, h)  # checks h's range
         for name, v, lo in (("duration_s", self.duration, h), ("warmup_s", self.warmup, 0.0)):
             steps = v / h
-            require(math.isfinite(v) and v >= lo and abs(steps - round(steps)) < 1e-9 * max(
-                1.0, steps), name, f"a whole number of sample periods h = {h:g} s, >= {lo:g}",
-                v)
+            require(
+                math.isfinite(v) and v >= lo and abs(steps - round(steps)) < 1e-9 * max(1.0, steps),
+                name,
+                f"a whole number of sample periods h = {h:g} s, >= {lo:g}",
+                v,
+            )
         for c in self.controllers:
             if c.kind == "delayed_feedback":
                 DelayedFeedback(c.gain, c.delay, h)  # named errors for k, tau
             if c.slew_gain is not None:
-                require(self.crane3d is not None, f"controller {c.name}: slew_gain",
-                        "given only for the crane in three dimensions (model: 3d)", c.slew_gain)
+                require(
+                    self.crane3d is not None,
+                    f"controller {c.name}: slew_gain",
+                    "given only for the crane in three dimensions (model: 3d)",
+                    c.slew_gain,
+                )
                 DelayedFeedback(c.slew_gain, c.slew_delay, h)
         self._check_against_rao()
         self._check_sea_table()
@@ -220,31 +287,48 @@ class OperabilityStudy:
         g = self.grid
         for tp in g.tp:
             lo, _ = g.sea(1.0, tp, g.headings[0], 0).frequency_band()
-            require(lo >= w_lo * (1 - 1e-9) and 2 * math.pi / tp <= w_hi, "grid.tp",
-                    f"within the RAO table {self.rao.name}'s frequencies "
-                    f"{w_lo:.3f}-{w_hi:.3f} rad/s: a Tp of {tp:g} s has its peak at "
-                    f"{2 * math.pi / tp:.3f} rad/s and waves down to {lo:.3f} rad/s", tp)
+            require(
+                lo >= w_lo * (1 - 1e-9) and 2 * math.pi / tp <= w_hi,
+                "grid.tp",
+                f"within the RAO table {self.rao.name}'s frequencies "
+                f"{w_lo:.3f}-{w_hi:.3f} rad/s: a Tp of {tp:g} s has its peak at "
+                f"{2 * math.pi / tp:.3f} rad/s and waves down to {lo:.3f} rad/s",
+                tp,
+            )
         heads = self.rao.heading
         steps = np.diff(np.append(heads, heads[0] + 2 * np.pi))
         full = heads.size >= 2 and np.max(steps) <= 2 * np.min(steps) + 1e-9
         if not full:
             for head in g.headings:
                 b = (head - heads[0]) % (2 * np.pi) + heads[0]
-                require(b <= heads[-1] + 1e-9, "grid.headings", f"within the RAO table "
-                        f"{self.rao.name}'s headings {math.degrees(heads[0]):g}-"
-                        f"{math.degrees(heads[-1]):g} deg", math.degrees(head))
+                require(
+                    b <= heads[-1] + 1e-9,
+                    "grid.headings",
+                    f"within the RAO table "
+                    f"{self.rao.name}'s headings {math.degrees(heads[0]):g}-"
+                    f"{math.degrees(heads[-1]):g} deg",
+                    math.degrees(head),
+                )
 
     def _check_sea_table(self) -> None:
         t, g = self.sea_table, self.grid
-        require(t.occurrence_pct is not None, f"sea_states {t.name}",
-                "a table with occurrences (for percent operability)", t.name)
+        require(
+            t.occurrence_pct is not None,
+            f"sea_states {t.name}",
+            "a table with occurrences (for percent operability)",
+            t.name,
+        )
         outside = (t.tp < g.tp[0] - 1e-9) | (t.tp > g.tp[-1] + 1e-9)
         reachable = t.hs_min < g.hs[-1]
         bad = np.nonzero(outside & reachable)[0]
-        require(bad.size == 0, "grid.tp", f"covering the periods of the sea states of "
-                f"{t.name} that the Hs grid reaches ({', '.join(t.labels[i] for i in bad)} at "
-                f"Tp {', '.join(f'{t.tp[i]:g}' for i in bad)} s)",
-                f"{g.tp[0]:g}-{g.tp[-1]:g} s")
+        require(
+            bad.size == 0,
+            "grid.tp",
+            f"covering the periods of the sea states of "
+            f"{t.name} that the Hs grid reaches ({', '.join(t.labels[i] for i in bad)} at "
+            f"Tp {', '.join(f'{t.tp[i]:g}' for i in bad)} s)",
+            f"{g.tp[0]:g}-{g.tp[-1]:g} s",
+        )
 
     # -- sizes and lanes --------------------------------------------------------------------
 
@@ -286,5 +370,3 @@ class OperabilityStudy:
 
     def fingerprint(self) -> str:
         return hashlib.sha256(pickle.dumps(self, protocol=4)).hexdigest()
-
-

@@ -15,9 +15,9 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from cranedrake.units import THESIS_GRAVITY
 from cranedrake.params._checks import finite as _finite
 from cranedrake.params._checks import require
+from cranedrake.units import THESIS_GRAVITY
 
 
 @dataclass(frozen=True)
@@ -41,13 +41,21 @@ class Cargo:
     gravity: float = THESIS_GRAVITY
 
     def __post_init__(self):
-        require(_finite(self.cable_length)
-                and self.MIN_CABLE_LENGTH <= self.cable_length <= self.MAX_CABLE_LENGTH,
-                "cable_length", f"a length in [{self.MIN_CABLE_LENGTH:g}, "
-                f"{self.MAX_CABLE_LENGTH:g}] m (a 5 cm laboratory pendulum to a 1 km hoist)",
-                self.cable_length)
-        require(_finite(self.damping) and self.damping >= 0, "damping (mu)",
-                "finite and >= 0 1/s", self.damping, "damping")
+        require(
+            _finite(self.cable_length)
+            and self.MIN_CABLE_LENGTH <= self.cable_length <= self.MAX_CABLE_LENGTH,
+            "cable_length",
+            f"a length in [{self.MIN_CABLE_LENGTH:g}, "
+            f"{self.MAX_CABLE_LENGTH:g}] m (a 5 cm laboratory pendulum to a 1 km hoist)",
+            self.cable_length,
+        )
+        require(
+            _finite(self.damping) and self.damping >= 0,
+            "damping (mu)",
+            "finite and >= 0 1/s",
+            self.damping,
+            "damping",
+        )
         require(_finite(self.mass) and self.mass > 0, "cargo mass", "> 0 kg", self.mass, "mass")
         require(_finite(self.gravity) and self.gravity > 0, "gravity", "> 0 m/s^2", self.gravity)
 
@@ -87,24 +95,41 @@ class Boom:
     inertia: float | None = None
 
     def __post_init__(self):
-        require(_finite(self.pivot_distance) and self.pivot_distance > 0, "pivot_distance (d)",
-                "> 0 m", self.pivot_distance)
-        require(_finite(self.pivot_angle) and abs(self.pivot_angle) < math.pi, "pivot_angle (phi)",
-                "in (-pi, pi) rad", self.pivot_angle)
+        require(
+            _finite(self.pivot_distance) and self.pivot_distance > 0,
+            "pivot_distance (d)",
+            "> 0 m",
+            self.pivot_distance,
+        )
+        require(
+            _finite(self.pivot_angle) and abs(self.pivot_angle) < math.pi,
+            "pivot_angle (phi)",
+            "in (-pi, pi) rad",
+            self.pivot_angle,
+        )
         require(_finite(self.length) and self.length > 0, "boom length (L)", "> 0 m", self.length)
-        require(_finite(self.luff_angle) and 0 < self.luff_angle < math.pi / 2, "luff_angle (beta_0)",
-                "in (0, pi/2) rad", self.luff_angle, "luff_angle")
+        require(
+            _finite(self.luff_angle) and 0 < self.luff_angle < math.pi / 2,
+            "luff_angle (beta_0)",
+            "in (0, pi/2) rad",
+            self.luff_angle,
+            "luff_angle",
+        )
         require(_finite(self.mass) and self.mass > 0, "boom mass", "> 0 kg", self.mass, "mass")
         if self.inertia is None:
             object.__setattr__(self, "inertia", self.mass * self.length**2 / 12.0)
-        require(_finite(self.inertia) and self.inertia > 0, "boom inertia", "> 0 kg m^2",
-                self.inertia)
+        require(
+            _finite(self.inertia) and self.inertia > 0, "boom inertia", "> 0 kg m^2", self.inertia
+        )
 
     @classmethod
-    def from_offsets(cls, outboard: float, height: float, **kwargs) -> "Boom":
+    def from_offsets(cls, outboard: float, height: float, **kwargs) -> Boom:
         """Place the pivot by its outboard and vertical offsets from the ship's CG [m]."""
-        return cls(pivot_distance=math.hypot(outboard, height),
-                   pivot_angle=math.atan2(height, outboard), **kwargs)
+        return cls(
+            pivot_distance=math.hypot(outboard, height),
+            pivot_angle=math.atan2(height, outboard),
+            **kwargs,
+        )
 
     @property
     def inertia_about_pivot(self) -> float:
@@ -114,20 +139,23 @@ class Boom:
     @property
     def nominal_tip_x(self) -> float:
         """x_0: the tip's inertial x at the nominal luff angle on a level ship (eq 5.12) [m]."""
-        return (self.pivot_distance * math.cos(self.pivot_angle)
-                + self.length * math.cos(self.luff_angle))
+        return self.pivot_distance * math.cos(self.pivot_angle) + self.length * math.cos(
+            self.luff_angle
+        )
 
     @property
     def nominal_tip_height(self) -> float:
         """H: the tip's height above the centre of gravity at the nominal luff angle on a
         level ship (eq 5.12's vertical twin) [m]; -H is d x_p / d alpha at alpha = 0."""
-        return (self.pivot_distance * math.sin(self.pivot_angle)
-                + self.length * math.sin(self.luff_angle))
+        return self.pivot_distance * math.sin(self.pivot_angle) + self.length * math.sin(
+            self.luff_angle
+        )
 
 
 @dataclass(frozen=True)
 class PidGains:
-    """Gains of the boom PID, torque = kp e + ki int(e) + kd de/dt [N m/rad, N m/(rad s), N m s/rad]."""
+    """Gains of the boom PID, torque = kp e + ki int(e) + kd de/dt [N m/rad, N m/(rad s), N m
+    s/rad]."""
 
     kp: float
     ki: float
@@ -139,7 +167,7 @@ class PidGains:
             require(_finite(v) and v >= 0, f"boom PID gain {name}", "finite and >= 0", v)
 
     @classmethod
-    def triple_pole(cls, inertia: float, pole: float) -> "PidGains":
+    def triple_pole(cls, inertia: float, pole: float) -> PidGains:
         """Place all three closed-loop poles of I s^3 + kd s^2 + kp s + ki at s = -pole.
 
         For a pure inertia I driven by the PID with the reference rate fed to the derivative
@@ -151,7 +179,7 @@ class PidGains:
         return cls(kp=3 * inertia * pole**2, ki=inertia * pole**3, kd=3 * inertia * pole)
 
     @classmethod
-    def double_pole_pd(cls, inertia: float, pole: float) -> "PidGains":
+    def double_pole_pd(cls, inertia: float, pole: float) -> PidGains:
         """A PD (ki = 0) with both closed-loop poles of I s^2 + kd s + kp at s = -pole:
         kp = I pole^2, kd = 2 I pole. Without an integral a held axis is passive: its
         compliance (a spring and a damper) takes energy from a swinging load, never gives it
@@ -192,8 +220,17 @@ class Crane:
     def numbers(self) -> PlanarNumbers:
         """The parameters the physics functions take (``PlanarNumbers``)."""
         b, c = self.boom, self.cargo
-        return PlanarNumbers(b.pivot_distance, b.pivot_angle, b.length, b.mass,
-                             b.inertia_about_pivot, c.mass, c.cable_length, c.damping, c.gravity)
+        return PlanarNumbers(
+            b.pivot_distance,
+            b.pivot_angle,
+            b.length,
+            b.mass,
+            b.inertia_about_pivot,
+            c.mass,
+            c.cable_length,
+            c.damping,
+            c.gravity,
+        )
 
     @property
     def effective_boom_inertia(self) -> float:
@@ -227,25 +264,39 @@ class DelayedFeedback:
     sample_period: float = 0.01
 
     def __post_init__(self):
-        require(_finite(self.gain) and abs(self.gain) < 1, "gain k", "in (-1, 1)", self.gain,
-                "gain")
-        require(_finite(self.sample_period)
-                and self.MIN_SAMPLE_PERIOD <= self.sample_period <= self.MAX_SAMPLE_PERIOD,
-                "sample_period h", f"in [{self.MIN_SAMPLE_PERIOD:g}, {self.MAX_SAMPLE_PERIOD:g}] s "
-                "(a controller computer loops at 0.1 ms to 1 s)",
-                self.sample_period, "sample_period")
+        require(
+            _finite(self.gain) and abs(self.gain) < 1, "gain k", "in (-1, 1)", self.gain, "gain"
+        )
+        require(
+            _finite(self.sample_period)
+            and self.MIN_SAMPLE_PERIOD <= self.sample_period <= self.MAX_SAMPLE_PERIOD,
+            "sample_period h",
+            f"in [{self.MIN_SAMPLE_PERIOD:g}, {self.MAX_SAMPLE_PERIOD:g}] s "
+            "(a controller computer loops at 0.1 ms to 1 s)",
+            self.sample_period,
+            "sample_period",
+        )
         require(_finite(self.delay) and self.delay > 0, "delay tau", "> 0 s", self.delay, "delay")
         steps = self.delay / self.sample_period
-        require(steps <= self.MAX_DELAY_SAMPLES, "delay tau", f"at most {self.MAX_DELAY_SAMPLES} "
-                f"sample periods h = {self.sample_period} s (the delay line holds them all and "
-                f"shifts them every period); for longer delays sample more coarsely", self.delay,
-                "delay")
-        require(abs(steps - round(steps)) < 1e-9 * max(1.0, steps) and round(steps) >= 1,
-                "delay tau", f"a whole number (>= 1) of sample periods h = {self.sample_period} s "
-                f"(e.g. {max(1, round(steps)) * self.sample_period:.6g} s)", self.delay, "delay")
+        require(
+            steps <= self.MAX_DELAY_SAMPLES,
+            "delay tau",
+            f"at most {self.MAX_DELAY_SAMPLES} "
+            f"sample periods h = {self.sample_period} s (the delay line holds them all and "
+            f"shifts them every period); for longer delays sample more coarsely",
+            self.delay,
+            "delay",
+        )
+        require(
+            abs(steps - round(steps)) < 1e-9 * max(1.0, steps) and round(steps) >= 1,
+            "delay tau",
+            f"a whole number (>= 1) of sample periods h = {self.sample_period} s "
+            f"(e.g. {max(1, round(steps)) * self.sample_period:.6g} s)",
+            self.delay,
+            "delay",
+        )
 
     @property
     def delay_steps(self) -> int:
         """N = tau / h."""
         return int(round(self.delay / self.sample_period))
-

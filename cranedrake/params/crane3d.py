@@ -36,8 +36,13 @@ class ActuatorLimits:
         for name in ("luff_rate", "luff_torque", "slew_rate", "slew_torque"):
             v = getattr(self, name)
             unit = "rad/s" if name.endswith("rate") else "N m"
-            require(isinstance(v, (int, float)) and not math.isnan(v) and v > 0,
-                    f"actuator limit {name}", f"> 0 {unit} (inf for no limit)", v, name)
+            require(
+                isinstance(v, (int, float)) and not math.isnan(v) and v > 0,
+                f"actuator limit {name}",
+                f"> 0 {unit} (inf for no limit)",
+                v,
+                name,
+            )
 
 
 @dataclass(frozen=True)
@@ -56,16 +61,25 @@ class Slew:
     boom_axial_inertia: float = 0.0
 
     def __post_init__(self):
-        require(_finite(self.house_inertia) and self.house_inertia >= 0, "house_inertia",
-                ">= 0 kg m^2", self.house_inertia)
-        require(_finite(self.boom_axial_inertia) and self.boom_axial_inertia >= 0,
-                "boom_axial_inertia", ">= 0 kg m^2", self.boom_axial_inertia)
+        require(
+            _finite(self.house_inertia) and self.house_inertia >= 0,
+            "house_inertia",
+            ">= 0 kg m^2",
+            self.house_inertia,
+        )
+        require(
+            _finite(self.boom_axial_inertia) and self.boom_axial_inertia >= 0,
+            "boom_axial_inertia",
+            ">= 0 kg m^2",
+            self.boom_axial_inertia,
+        )
         require(isinstance(self.pid, PidGains), "slew pid", "a PidGains", self.pid, "pid")
 
 
 class Crane3dNumbers(NamedTuple):
     """The 3-D crane's parameters as plain floats for its physics functions
-    (``systems.crane3d_plant``), which also run compiled (``cranedrake.lanes.planar``): pivot distance
+    (``systems.crane3d_plant``), which also run compiled (``cranedrake.lanes.planar``): pivot
+    distance
     d and angle phi, boom length L, boom mass m_b, its inertias about its middle across (i_c)
     and along (i_a) it, the house's about the slew axis (i_s), cargo mass m, damping mu and
     gravity g (SI). ``Crane3d.numbers``."""
@@ -100,16 +114,29 @@ class Crane3d:
 
     def __post_init__(self):
         require(isinstance(self.crane, Crane), "crane", "a params.Crane", self.crane, "crane")
-        require(_finite(self.slew_angle) and -math.pi < self.slew_angle <= math.pi,
-                "slew_angle", "in (-pi, pi] rad", self.slew_angle)
+        require(
+            _finite(self.slew_angle) and -math.pi < self.slew_angle <= math.pi,
+            "slew_angle",
+            "in (-pi, pi] rad",
+            self.slew_angle,
+        )
 
     @property
     def numbers(self) -> Crane3dNumbers:
         """The parameters the physics functions take (``Crane3dNumbers``)."""
         b, c = self.crane.boom, self.crane.cargo
-        return Crane3dNumbers(b.pivot_distance, b.pivot_angle, b.length, b.mass, b.inertia,
-                              self.slew.boom_axial_inertia, self.slew.house_inertia, c.mass,
-                              c.damping, c.gravity)
+        return Crane3dNumbers(
+            b.pivot_distance,
+            b.pivot_angle,
+            b.length,
+            b.mass,
+            b.inertia,
+            self.slew.boom_axial_inertia,
+            self.slew.house_inertia,
+            c.mass,
+            c.damping,
+            c.gravity,
+        )
 
     @property
     def boom(self):
@@ -139,14 +166,29 @@ class SwingFeedback:
     def __post_init__(self):
         for name in ("luff", "slew"):
             law = getattr(self, name)
-            require(law is None or isinstance(law, DelayedFeedback), f"{name} feedback",
-                    "a DelayedFeedback or None", law, name)
-        require(self.luff is not None or self.slew is not None, "feedback",
-                "at least one of luff and slew (None means the uncontrolled crane)", None, "luff")
+            require(
+                law is None or isinstance(law, DelayedFeedback),
+                f"{name} feedback",
+                "a DelayedFeedback or None",
+                law,
+                name,
+            )
+        require(
+            self.luff is not None or self.slew is not None,
+            "feedback",
+            "at least one of luff and slew (None means the uncontrolled crane)",
+            None,
+            "luff",
+        )
         if self.luff is not None and self.slew is not None:
-            require(self.luff.sample_period == self.slew.sample_period, "slew sample_period",
-                    f"equal to the luff law's, {self.luff.sample_period} s (one controller "
-                    "computer samples both angles)", self.slew.sample_period, "slew")
+            require(
+                self.luff.sample_period == self.slew.sample_period,
+                "slew sample_period",
+                f"equal to the luff law's, {self.luff.sample_period} s (one controller "
+                "computer samples both angles)",
+                self.slew.sample_period,
+                "slew",
+            )
 
     @property
     def sample_period(self) -> float:
@@ -198,26 +240,37 @@ def slew_inertia(crane: Crane, house_inertia: float, boom_axial_inertia: float =
     return house_inertia + b.mass * (rho / 2) ** 2 + b.inertia * cb**2 + boom_axial_inertia * sb**2
 
 
-def slewing(crane: Crane, house_inertia: float, slew_angle: float = 0.0,
-            pole_over_omega0: float = SLEW_POLE_OVER_OMEGA0, limits: ActuatorLimits | None = None,
-            boom_axial_inertia: float = 0.0) -> Crane3d:
+def slewing(
+    crane: Crane,
+    house_inertia: float,
+    slew_angle: float = 0.0,
+    pole_over_omega0: float = SLEW_POLE_OVER_OMEGA0,
+    limits: ActuatorLimits | None = None,
+    boom_axial_inertia: float = 0.0,
+) -> Crane3d:
     """A ``Crane3d`` from a planar crane: the slew servo a PD with both poles at
     -pole_over_omega0 w0 on ``slew_inertia`` (``PidGains.double_pole_pd``), and by default the
     limits of the rules above (rates of the T-ACS preset, torques from the crane's own
     moments)."""
-    require(_finite(pole_over_omega0) and 0 < pole_over_omega0 <= MAX_POLE_OVER_OMEGA0,
-            "slew pole_over_omega0", f"in (0, {MAX_POLE_OVER_OMEGA0:g}]", pole_over_omega0,
-            "pole")
+    require(
+        _finite(pole_over_omega0) and 0 < pole_over_omega0 <= MAX_POLE_OVER_OMEGA0,
+        "slew pole_over_omega0",
+        f"in (0, {MAX_POLE_OVER_OMEGA0:g}]",
+        pole_over_omega0,
+        "pole",
+    )
     pole = pole_over_omega0 * crane.cargo.natural_frequency
     gains = PidGains.double_pole_pd(slew_inertia(crane, house_inertia, boom_axial_inertia), pole)
     if limits is None:
         b, c = crane.boom, crane.cargo
         rho = b.length * math.cos(b.luff_angle)
         limits = ActuatorLimits(
-            luff_rate=TACS_LUFF_RATE, slew_rate=TACS_SLEW_RATE,
+            luff_rate=TACS_LUFF_RATE,
+            slew_rate=TACS_SLEW_RATE,
             luff_torque=LUFF_TORQUE_OVER_STATIC * static_luff_moment(crane),
             slew_torque=(b.mass * rho / 2 + c.mass * rho) * c.gravity * math.sin(SLEW_RATING_HEEL)
-            + slew_inertia(crane, house_inertia, boom_axial_inertia) * SLEW_RATING_ACCELERATION)
+            + slew_inertia(crane, house_inertia, boom_axial_inertia) * SLEW_RATING_ACCELERATION,
+        )
     return Crane3d(crane, Slew(house_inertia, gains, boom_axial_inertia), limits, slew_angle)
 
 
@@ -226,13 +279,18 @@ def tacs1_3d(slew_angle: float = 0.0, limits: ActuatorLimits | None = None, **kw
     return slewing(tacs1(**kwargs), TACS_HOUSE_INERTIA, slew_angle, limits=limits)
 
 
-def scale_model_3d(slew_angle: float = 0.0, limits: ActuatorLimits | None = None,
-                   **kwargs) -> Crane3d:
+def scale_model_3d(
+    slew_angle: float = 0.0, limits: ActuatorLimits | None = None, **kwargs
+) -> Crane3d:
     """The scale model slewing: the house inertia scaled by SCALE^5 (mass ~ SCALE^3, lengths
     ~ SCALE), the rates by sqrt(SCALE) (Froude scaling, times ~ sqrt(SCALE))."""
     crane = scale_model(**kwargs)
     if limits is None:
         probe = slewing(crane, TACS_HOUSE_INERTIA / SCALE**5)
-        limits = ActuatorLimits(TACS_LUFF_RATE * math.sqrt(SCALE), probe.limits.luff_torque,
-                                TACS_SLEW_RATE * math.sqrt(SCALE), probe.limits.slew_torque)
+        limits = ActuatorLimits(
+            TACS_LUFF_RATE * math.sqrt(SCALE),
+            probe.limits.luff_torque,
+            TACS_SLEW_RATE * math.sqrt(SCALE),
+            probe.limits.slew_torque,
+        )
     return slewing(crane, TACS_HOUSE_INERTIA / SCALE**5, slew_angle, limits=limits)

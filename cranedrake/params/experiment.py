@@ -47,38 +47,72 @@ class Sensors:
 
     def __post_init__(self):
         if self.tilt_sample_rate is not None:
-            require(_finite(self.tilt_sample_rate) and 0 < self.tilt_sample_rate <= 1e4,
-                    "tilt_sample_rate", "> 0 samples/s and at most 10 kHz (a tilt sensor's "
-                    "output), or None for an ideal sensor", self.tilt_sample_rate)
+            require(
+                _finite(self.tilt_sample_rate) and 0 < self.tilt_sample_rate <= 1e4,
+                "tilt_sample_rate",
+                "> 0 samples/s and at most 10 kHz (a tilt sensor's "
+                "output), or None for an ideal sensor",
+                self.tilt_sample_rate,
+            )
         if self.encoder_resolution is not None:
-            require(_finite(self.encoder_resolution) and 0 < self.encoder_resolution <= math.pi / 2,
-                    "encoder_resolution", "in (0, pi/2] rad (at least 4 counts per revolution), "
-                    "or None for ideal encoders", self.encoder_resolution)
-        require(_finite(self.friction) and self.friction >= 0, "friction", ">= 0 N m",
-                self.friction)
-        require(_finite(self.control_period) and 1e-4 <= self.control_period <= 1.0,
-                "control_period", "> 0 s, in [1e-4, 1] s (a computer's loop)",
-                self.control_period)
+            require(
+                _finite(self.encoder_resolution) and 0 < self.encoder_resolution <= math.pi / 2,
+                "encoder_resolution",
+                "in (0, pi/2] rad (at least 4 counts per revolution), or None for ideal encoders",
+                self.encoder_resolution,
+            )
+        require(
+            _finite(self.friction) and self.friction >= 0, "friction", ">= 0 N m", self.friction
+        )
+        require(
+            _finite(self.control_period) and 1e-4 <= self.control_period <= 1.0,
+            "control_period",
+            "> 0 s, in [1e-4, 1] s (a computer's loop)",
+            self.control_period,
+        )
         if self.tilt_lag is not None:
-            require(_finite(self.tilt_lag) and 0 < self.tilt_lag <= 10.0, "tilt_lag",
-                    "in (0, 10] s, or None for no filtering", self.tilt_lag)
+            require(
+                _finite(self.tilt_lag) and 0 < self.tilt_lag <= 10.0,
+                "tilt_lag",
+                "in (0, 10] s, or None for no filtering",
+                self.tilt_lag,
+            )
         if self.tilt_noise is not None:
-            require(_finite(self.tilt_noise) and 0 < self.tilt_noise <= 0.1, "tilt_noise",
-                    "in (0, 0.1] rad, or None for no noise", self.tilt_noise)
-        require(isinstance(self.noise_seed, int) and self.noise_seed >= 0, "noise_seed",
-                "a whole number >= 0", self.noise_seed)
-        require(isinstance(self.command_hold, bool), "command_hold", "true or false",
-                self.command_hold)
+            require(
+                _finite(self.tilt_noise) and 0 < self.tilt_noise <= 0.1,
+                "tilt_noise",
+                "in (0, 0.1] rad, or None for no noise",
+                self.tilt_noise,
+            )
+        require(
+            isinstance(self.noise_seed, int) and self.noise_seed >= 0,
+            "noise_seed",
+            "a whole number >= 0",
+            self.noise_seed,
+        )
+        require(
+            isinstance(self.command_hold, bool), "command_hold", "true or false", self.command_hold
+        )
         if self.breakaway is not None:
-            require(_finite(self.breakaway) and self.breakaway >= self.friction, "breakaway",
-                    f">= the sliding friction {self.friction:g} N m, or None for the smoothed "
-                    "Coulomb model", self.breakaway)
+            require(
+                _finite(self.breakaway) and self.breakaway >= self.friction,
+                "breakaway",
+                f">= the sliding friction {self.friction:g} N m, or None for the smoothed "
+                "Coulomb model",
+                self.breakaway,
+            )
 
     @classmethod
-    def ideal(cls, control_period: float = 0.005) -> "Sensors":
-        return cls(tilt_sample_rate=None, encoder_resolution=None, friction=0.0,
-                   control_period=control_period, tilt_lag=None, tilt_noise=None,
-                   breakaway=None)
+    def ideal(cls, control_period: float = 0.005) -> Sensors:
+        return cls(
+            tilt_sample_rate=None,
+            encoder_resolution=None,
+            friction=0.0,
+            control_period=control_period,
+            tilt_lag=None,
+            tilt_noise=None,
+            breakaway=None,
+        )
 
 
 @dataclass(frozen=True)
@@ -110,18 +144,33 @@ class BoomServo:
     reflected_inertia: float = 0.0
 
     def __post_init__(self):
-        require(_finite(self.torque_per_volt) and self.torque_per_volt > 0, "torque_per_volt",
-                "> 0 N m/V", self.torque_per_volt)
+        require(
+            _finite(self.torque_per_volt) and self.torque_per_volt > 0,
+            "torque_per_volt",
+            "> 0 N m/V",
+            self.torque_per_volt,
+        )
         if self.bandwidth_hz is not None:
-            require(_finite(self.bandwidth_hz) and 0.1 <= self.bandwidth_hz <= 1e4,
-                    "bandwidth_hz", "in [0.1, 1e4] Hz, or None for an ideal drive",
-                    self.bandwidth_hz)
+            require(
+                _finite(self.bandwidth_hz) and 0.1 <= self.bandwidth_hz <= 1e4,
+                "bandwidth_hz",
+                "in [0.1, 1e4] Hz, or None for an ideal drive",
+                self.bandwidth_hz,
+            )
         if self.max_torque is not None:
-            require(_finite(self.max_torque) and self.max_torque > 0, "max_torque",
-                    "> 0 N m, or None for no limit", self.max_torque)
+            require(
+                _finite(self.max_torque) and self.max_torque > 0,
+                "max_torque",
+                "> 0 N m, or None for no limit",
+                self.max_torque,
+            )
         require(isinstance(self.pull_only, bool), "pull_only", "true or false", self.pull_only)
-        require(_finite(self.reflected_inertia) and self.reflected_inertia >= 0,
-                "reflected_inertia", ">= 0 kg m^2", self.reflected_inertia)
+        require(
+            _finite(self.reflected_inertia) and self.reflected_inertia >= 0,
+            "reflected_inertia",
+            ">= 0 kg m^2",
+            self.reflected_inertia,
+        )
 
     @property
     def time_constant(self) -> float | None:
@@ -143,4 +192,3 @@ class BoomServo:
 
 
 SCALE_SERVO = BoomServo()
-

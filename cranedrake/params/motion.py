@@ -23,8 +23,12 @@ class Harmonic:
 
     def __post_init__(self):
         require(_finite(self.amplitude), "amplitude", "finite", self.amplitude)
-        require(_finite(self.frequency_hz) and 0 <= self.frequency_hz <= self.MAX_FREQUENCY_HZ,
-                "frequency_hz", f"in [0, {self.MAX_FREQUENCY_HZ:g}] Hz", self.frequency_hz)
+        require(
+            _finite(self.frequency_hz) and 0 <= self.frequency_hz <= self.MAX_FREQUENCY_HZ,
+            "frequency_hz",
+            f"in [0, {self.MAX_FREQUENCY_HZ:g}] Hz",
+            self.frequency_hz,
+        )
         require(_finite(self.phase), "phase", "finite", self.phase)
 
     @property
@@ -61,19 +65,36 @@ class ShipMotion:
     def __post_init__(self):
         for name in ("roll", "pitch"):
             h = getattr(self, name)
-            require(abs(h.amplitude) < self.MAX_ANGLE, f"{name} amplitude",
-                    "below pi/4 rad (45 deg)", h.amplitude, f"{name}.amplitude")
-            require(abs(h.amplitude) * h.omega**2 <= self.MAX_ANGULAR_ACCELERATION,
-                    f"{name} amplitude", f"at most {self.MAX_ANGULAR_ACCELERATION:g} rad/s^2 of "
-                    f"angular acceleration A (2 pi f)^2 at {h.frequency_hz:g} Hz (here "
-                    f"{abs(h.amplitude) * h.omega**2:.4g} rad/s^2)", h.amplitude,
-                    f"{name}.amplitude")
+            require(
+                abs(h.amplitude) < self.MAX_ANGLE,
+                f"{name} amplitude",
+                "below pi/4 rad (45 deg)",
+                h.amplitude,
+                f"{name}.amplitude",
+            )
+            require(
+                abs(h.amplitude) * h.omega**2 <= self.MAX_ANGULAR_ACCELERATION,
+                f"{name} amplitude",
+                f"at most {self.MAX_ANGULAR_ACCELERATION:g} rad/s^2 of "
+                f"angular acceleration A (2 pi f)^2 at {h.frequency_hz:g} Hz (here "
+                f"{abs(h.amplitude) * h.omega**2:.4g} rad/s^2)",
+                h.amplitude,
+                f"{name}.amplitude",
+            )
         for name in ("heave", "sway"):
             h = getattr(self, name)
-            require(abs(h.amplitude) < self.MAX_TRANSLATION, f"{name} amplitude",
-                    f"below {self.MAX_TRANSLATION:g} m", h.amplitude, f"{name}.amplitude")
-            require(abs(h.amplitude) * h.omega**2 < self.MAX_ACCELERATION, f"{name} amplitude",
-                    f"such that the acceleration A (2 pi f)^2 stays below g = 9.81 m/s^2 at "
-                    f"{h.frequency_hz:g} Hz (here {abs(h.amplitude) * h.omega**2:.4g} m/s^2)",
-                    h.amplitude, f"{name}.amplitude")
-
+            require(
+                abs(h.amplitude) < self.MAX_TRANSLATION,
+                f"{name} amplitude",
+                f"below {self.MAX_TRANSLATION:g} m",
+                h.amplitude,
+                f"{name}.amplitude",
+            )
+            require(
+                abs(h.amplitude) * h.omega**2 < self.MAX_ACCELERATION,
+                f"{name} amplitude",
+                f"such that the acceleration A (2 pi f)^2 stays below g = 9.81 m/s^2 at "
+                f"{h.frequency_hz:g} Hz (here {abs(h.amplitude) * h.omega**2:.4g} m/s^2)",
+                h.amplitude,
+                f"{name}.amplitude",
+            )

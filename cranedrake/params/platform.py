@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cranedrake.units import deg, inch
 from cranedrake.params._checks import finite as _finite
 from cranedrake.params._checks import require
+from cranedrake.units import deg, inch
 
 
 @dataclass(frozen=True)
@@ -20,12 +20,21 @@ class CarpalWrist:
     home_plunge_ratio: float
 
     def __post_init__(self):
-        require(_finite(self.leg_length) and self.leg_length > 0, "leg_length", "> 0 m",
-                self.leg_length)
-        require(_finite(self.base_ratio) and 0 < self.base_ratio < 1, "base_ratio (R_b)",
-                "in (0, 1)", self.base_ratio)
-        require(_finite(self.home_plunge_ratio) and 0 < self.home_plunge_ratio < 1,
-                "home_plunge_ratio (R_d)", "in (0, 1)", self.home_plunge_ratio)
+        require(
+            _finite(self.leg_length) and self.leg_length > 0, "leg_length", "> 0 m", self.leg_length
+        )
+        require(
+            _finite(self.base_ratio) and 0 < self.base_ratio < 1,
+            "base_ratio (R_b)",
+            "in (0, 1)",
+            self.base_ratio,
+        )
+        require(
+            _finite(self.home_plunge_ratio) and 0 < self.home_plunge_ratio < 1,
+            "home_plunge_ratio (R_d)",
+            "in (0, 1)",
+            self.home_plunge_ratio,
+        )
 
     @property
     def base_length(self) -> float:
@@ -55,13 +64,22 @@ class DcMotor:
         for name in ("resistance", "torque_constant", "back_emf_constant", "inertia"):
             v = getattr(self, name)
             require(_finite(v) and v > 0, f"motor {name}", "> 0", v)
-        require(_finite(self.inductance) and self.inductance >= 0, "motor inductance", ">= 0 H",
-                self.inductance)
+        require(
+            _finite(self.inductance) and self.inductance >= 0,
+            "motor inductance",
+            ">= 0 H",
+            self.inductance,
+        )
 
 
 #: Baldor MEB-3363 with the gearbox's inertia (section 4.2).
-BALDOR = DcMotor(resistance=1.2, torque_constant=0.381, back_emf_constant=0.381,
-                 inductance=4.6e-3, inertia=16.43e-4)
+BALDOR = DcMotor(
+    resistance=1.2,
+    torque_constant=0.381,
+    back_emf_constant=0.381,
+    inductance=4.6e-3,
+    inertia=16.43e-4,
+)
 
 
 @dataclass(frozen=True)
@@ -83,10 +101,15 @@ class LegDrive:
 
     def __post_init__(self):
         if self.encoder_resolution is not None:
-            require(_finite(self.encoder_resolution) and self.encoder_resolution > 0,
-                    "encoder_resolution", "> 0 rad, or None", self.encoder_resolution)
-        require(_finite(self.backlash) and self.backlash >= 0, "backlash", ">= 0 rad",
-                self.backlash)
+            require(
+                _finite(self.encoder_resolution) and self.encoder_resolution > 0,
+                "encoder_resolution",
+                "> 0 rad, or None",
+                self.encoder_resolution,
+            )
+        require(
+            _finite(self.backlash) and self.backlash >= 0, "backlash", ">= 0 rad", self.backlash
+        )
         for name in ("amplifier_gain", "gear_ratio", "linkage_ratio"):
             v = getattr(self, name)
             require(_finite(v) and v > 0, name, "> 0", v)

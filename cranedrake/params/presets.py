@@ -8,11 +8,11 @@ are parameters with documented default assumptions, marked ``ASSUMPTION``.
 
 from __future__ import annotations
 
-from cranedrake.units import deg, ft, inch, lb
 from cranedrake.params._checks import finite as _finite
 from cranedrake.params._checks import require
 from cranedrake.params.crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
 from cranedrake.params.motion import Harmonic, ShipMotion
+from cranedrake.units import deg, ft, inch, lb
 
 #: Scale of the model crane, section 6.2 ("1/24.175 scale model of a T-ACS 1 crane").
 SCALE = 24.175
@@ -43,34 +43,51 @@ BOOM_POLE_OVER_OMEGA0 = 5.0
 MAX_POLE_OVER_OMEGA0 = 100.0
 
 
-def design_crane(boom: Boom, cargo: Cargo, pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0) -> Crane:
-    """A crane whose boom PID puts its three poles at -pole_over_omega0 w0 (``PidGains.triple_pole``)."""
-    require(_finite(pole_over_omega0) and 0 < pole_over_omega0 <= MAX_POLE_OVER_OMEGA0,
-            "pole_over_omega0", f"in (0, {MAX_POLE_OVER_OMEGA0:g}] (the boom PID's pole over w0)",
-            pole_over_omega0, "pole")
+def design_crane(
+    boom: Boom, cargo: Cargo, pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0
+) -> Crane:
+    """A crane whose boom PID puts its three poles at -pole_over_omega0 w0
+    (``PidGains.triple_pole``)."""
+    require(
+        _finite(pole_over_omega0) and 0 < pole_over_omega0 <= MAX_POLE_OVER_OMEGA0,
+        "pole_over_omega0",
+        f"in (0, {MAX_POLE_OVER_OMEGA0:g}] (the boom PID's pole over w0)",
+        pole_over_omega0,
+        "pole",
+    )
     probe = Crane(boom, cargo, PidGains(0.0, 0.0, 0.0))
-    gains = PidGains.triple_pole(probe.effective_boom_inertia,
-                                 pole_over_omega0 * cargo.natural_frequency)
+    gains = PidGains.triple_pole(
+        probe.effective_boom_inertia, pole_over_omega0 * cargo.natural_frequency
+    )
     return Crane(boom, cargo, gains)
 
 
-def tacs1(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
-          pivot_above_slew_ring: float = TACS_PIVOT_ABOVE_SLEW_RING,
-          luff_angle: float = TACS_LUFF_ANGLE, boom_mass: float = TACS_BOOM_MASS) -> Crane:
+def tacs1(
+    pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
+    pivot_above_slew_ring: float = TACS_PIVOT_ABOVE_SLEW_RING,
+    luff_angle: float = TACS_LUFF_ANGLE,
+    boom_mass: float = TACS_BOOM_MASS,
+) -> Crane:
     """The T-ACS 1 crane 2 of Table 6.1 with an 89 ft hoist (section 6.1): no damping.
 
     The keyword arguments are the values the thesis leaves open (module constants marked
     ASSUMPTION); ``analysis/sensitivity_assumptions.py`` varies them.
     """
     pivot_height = TACS_SLEW_RING_ABOVE_KEEL - TACS_KG + pivot_above_slew_ring
-    boom = Boom.from_offsets(TACS_CRANE2_OUTBOARD, pivot_height, length=TACS_BOOM_LENGTH,
-                             luff_angle=luff_angle, mass=boom_mass)
+    boom = Boom.from_offsets(
+        TACS_CRANE2_OUTBOARD,
+        pivot_height,
+        length=TACS_BOOM_LENGTH,
+        luff_angle=luff_angle,
+        mass=boom_mass,
+    )
     cargo = Cargo(cable_length=TACS_CABLE_LENGTH, damping=0.0, mass=TACS_CARGO_MASS)
     return design_crane(boom, cargo, pole_over_omega0)
 
 
-def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
-                luff_angle: float = TACS_LUFF_ANGLE) -> Crane:
+def scale_model(
+    pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0, luff_angle: float = TACS_LUFF_ANGLE
+) -> Crane:
     """The 1/24.175 scale crane of section 6.2: 3.33 ft cable (0.495 Hz), mu = 0.01 1/s, 3.0 lb.
 
     Geometry is the T-ACS preset divided by the scale; the boom mass is scaled by SCALE^3
@@ -78,15 +95,24 @@ def scale_model(pole_over_omega0: float = BOOM_POLE_OVER_OMEGA0,
     """
     full = tacs1(pole_over_omega0, luff_angle=luff_angle)
     b = full.boom
-    boom = Boom(pivot_distance=b.pivot_distance / SCALE, pivot_angle=b.pivot_angle,
-                length=b.length / SCALE, luff_angle=b.luff_angle, mass=b.mass / SCALE**3)
+    boom = Boom(
+        pivot_distance=b.pivot_distance / SCALE,
+        pivot_angle=b.pivot_angle,
+        length=b.length / SCALE,
+        luff_angle=b.luff_angle,
+        mass=b.mass / SCALE**3,
+    )
     cargo = Cargo(cable_length=ft(3.33), damping=0.01, mass=lb(3.0))  # 3.33 ft, 0.01 1/s, 3.0 lb
     return design_crane(boom, cargo, pole_over_omega0)
 
 
 def _check_detuning(detuning) -> None:
-    require(_finite(detuning) and -0.9 < detuning < 10, "detuning",
-            "in (-0.9, 10), e.g. 0.15 for +15 %", detuning)
+    require(
+        _finite(detuning) and -0.9 < detuning < 10,
+        "detuning",
+        "in (-0.9, 10), e.g. 0.15 for +15 %",
+        detuning,
+    )
 
 
 def tacs1_resonant_motion(crane: Crane, detuning: float = 0.0) -> ShipMotion:

@@ -78,7 +78,8 @@ def inverse_kinematics(deck_normal, plunge, wrist: CarpalWrist):
                 f"deck pose outside the workspace: leg {i + 1} cannot reach the midplane "
                 f"(|C / sqrt(A^2 + B^2)| = {abs(_value(ratio)):.4f} > 1) for plunge "
                 f"{_value(plunge):.4g} m and deck tilt "
-                f"{np.degrees(np.arccos(_value(deck_normal[2]))):.2f} deg")
+                f"{np.degrees(np.arccos(_value(deck_normal[2]))):.2f} deg"
+            )
         angles.append(np.arctan2(B, A) - np.arccos(ratio))
     return np.array(angles)
 
@@ -115,9 +116,13 @@ def deck_rotation(deck_normal) -> np.ndarray:
     platform's deck motion calls it three times a millisecond)."""
     n = midplane_normal(np.asarray(deck_normal, dtype=float))
     n0, n1, n2 = float(n[0]), float(n[1]), float(n[2])
-    return np.array([[1.0 - 2.0 * n0 * n0, -2.0 * n0 * n1, 2.0 * n0 * n2],
-                     [-2.0 * n1 * n0, 1.0 - 2.0 * n1 * n1, 2.0 * n1 * n2],
-                     [-2.0 * n2 * n0, -2.0 * n2 * n1, -(1.0 - 2.0 * n2 * n2)]])
+    return np.array(
+        [
+            [1.0 - 2.0 * n0 * n0, -2.0 * n0 * n1, 2.0 * n0 * n2],
+            [-2.0 * n1 * n0, 1.0 - 2.0 * n1 * n1, 2.0 * n1 * n2],
+            [-2.0 * n2 * n0, -2.0 * n2 * n1, -(1.0 - 2.0 * n2 * n2)],
+        ]
+    )
 
 
 def forward_kinematics_midplane(leg_angles, wrist: CarpalWrist) -> DeckPose:
@@ -135,9 +140,12 @@ def forward_kinematics_midplane(leg_angles, wrist: CarpalWrist) -> DeckPose:
     nx, ny, nz = nx / size, ny / size, nz / size
     d3 = (2.0 * nx * nz, 2.0 * ny * nz, 2.0 * nz * nz - 1.0)
     plunge = float((m[0, 0] * nx + m[0, 1] * ny + m[0, 2] * nz) / nz)
-    return DeckPose(rotation=deck_rotation(d3),
-                    origin=np.array([plunge * d3[0], plunge * d3[1], plunge * (1.0 + d3[2])]),
-                    plunge=plunge, distal_leg_angles=np.array(leg_angles, dtype=float))
+    return DeckPose(
+        rotation=deck_rotation(d3),
+        origin=np.array([plunge * d3[0], plunge * d3[1], plunge * (1.0 + d3[2])]),
+        plunge=plunge,
+        distal_leg_angles=np.array(leg_angles, dtype=float),
+    )
 
 
 def _rotvec_to_matrix(v):
@@ -161,14 +169,16 @@ def closure_residual(unknowns, leg_angles, wrist: CarpalWrist) -> np.ndarray:
     origin = unknowns[3:6]
     distal = unknowns[6:9]
     P, e = basal_geometry(wrist)
-    local = (P + wrist.leg_length * (np.cos(distal)[:, None] * e
-                                     - np.sin(distal)[:, None] * np.array([0, 0, 1.0])))
+    local = P + wrist.leg_length * (
+        np.cos(distal)[:, None] * e - np.sin(distal)[:, None] * np.array([0, 0, 1.0])
+    )
     m_distal = origin + local @ rot.T
     return (midjoints(leg_angles, wrist) - m_distal).ravel()
 
 
-def forward_kinematics(leg_angles, wrist: CarpalWrist, guess: np.ndarray | None = None,
-                       tol: float = 1e-12) -> DeckPose:
+def forward_kinematics(
+    leg_angles, wrist: CarpalWrist, guess: np.ndarray | None = None, tol: float = 1e-12
+) -> DeckPose:
     """Deck pose from the basal leg angles by numerical closure (Newton on
     ``closure_residual``, finite-difference Jacobian), started from the home pose unless a
     ``guess`` of the nine unknowns is given."""
@@ -186,8 +196,10 @@ def forward_kinematics(leg_angles, wrist: CarpalWrist, guess: np.ndarray | None 
         for j in range(9):
             dx = np.zeros(9)
             dx[j] = h
-            J[:, j] = (closure_residual(x + dx, leg_angles, wrist)
-                       - closure_residual(x - dx, leg_angles, wrist)) / (2 * h)
+            J[:, j] = (
+                closure_residual(x + dx, leg_angles, wrist)
+                - closure_residual(x - dx, leg_angles, wrist)
+            ) / (2 * h)
         x = x - np.linalg.solve(J, f)
     else:
         raise RuntimeError(f"forward kinematics did not close for leg angles {leg_angles}")
@@ -207,8 +219,9 @@ def twist_error(rotation_321: np.ndarray) -> float:
     return float(np.arctan2(rel[1, 0], rel[0, 0]))
 
 
-def max_tilt(wrist: CarpalWrist, plunge_ratio: float, azimuths: int = 72,
-             tilt_max: float = np.radians(89.0)) -> float:
+def max_tilt(
+    wrist: CarpalWrist, plunge_ratio: float, azimuths: int = 72, tilt_max: float = np.radians(89.0)
+) -> float:
     """The largest tilt of the deck normal [rad] reachable in every direction at a plunge
     distance of ``plunge_ratio`` leg lengths (bisection on the tilt; 0 if even level is out)."""
     plunge = plunge_ratio * wrist.leg_length

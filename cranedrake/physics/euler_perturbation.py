@@ -50,10 +50,17 @@ def euler_angles_perturbation(t, a1: float, w1: float, a2: float, w2: float):
     if case == "half":  # eq 3.29
         W = w2
         psi = -2 / 3 * A1 * A2 + A1 * A2 * c(W / 2 * t) - 1 / 3 * A1 * A2 * c(3 * W / 2 * t)
-        theta = (A2 * s(W * t) + 1 / 8 * A1**2 * A2 * W * t - 1 / 4 * A1**2 * A2 * s(W * t)
-                 + 1 / 16 * A1**2 * A2 * s(2 * W * t))
-        phi = (A1 * s(W / 2 * t) + 1 / 6 * A1 * A2**2 * s(3 * W / 2 * t)
-               - 1 / 10 * A1 * A2**2 * s(5 * W / 2 * t))
+        theta = (
+            A2 * s(W * t)
+            + 1 / 8 * A1**2 * A2 * W * t
+            - 1 / 4 * A1**2 * A2 * s(W * t)
+            + 1 / 16 * A1**2 * A2 * s(2 * W * t)
+        )
+        phi = (
+            A1 * s(W / 2 * t)
+            + 1 / 6 * A1 * A2**2 * s(3 * W / 2 * t)
+            - 1 / 10 * A1 * A2**2 * s(5 * W / 2 * t)
+        )
     elif case == "equal":  # eq 3.31, corrected sin(3 W t) coefficients
         W = w2
         psi = 1 / 4 * A1 * A2 - 1 / 4 * A1 * A2 * c(2 * W * t)
@@ -62,18 +69,31 @@ def euler_angles_perturbation(t, a1: float, w1: float, a2: float, w2: float):
     elif case == "double":  # eq 3.33
         W = w2
         psi = 2 / 3 * A1 * A2 - 1 / 2 * A1 * A2 * c(W * t) - 1 / 6 * A1 * A2 * c(3 * W * t)
-        theta = (A2 * s(W * t) - 1 / 4 * A1**2 * A2 * s(W * t) + 1 / 24 * A1**2 * A2 * s(3 * W * t)
-                 + 1 / 40 * A1**2 * A2 * s(5 * W * t))
+        theta = (
+            A2 * s(W * t)
+            - 1 / 4 * A1**2 * A2 * s(W * t)
+            + 1 / 24 * A1**2 * A2 * s(3 * W * t)
+            + 1 / 40 * A1**2 * A2 * s(5 * W * t)
+        )
         phi = A1 * s(2 * W * t) + 1 / 4 * A1 * A2**2 * W * t - 1 / 16 * A1 * A2**2 * s(4 * W * t)
     else:  # eq 3.35
         dm, dp = w1 - w2, w1 + w2
-        psi = (A1 * A2 * w1 * w2 / (dm * dp) - A1 * A2 * w2 / (2 * dm) * c(dm * t)
-               - A1 * A2 * w2 / (2 * dp) * c(dp * t))
-        theta = (A2 * s(w2 * t) - 1 / 4 * A1**2 * A2 * s(w2 * t)
-                 + A1**2 * A2 * w2 / (8 * (2 * w1 - w2)) * s((2 * w1 - w2) * t)
-                 + A1**2 * A2 * w2 / (8 * (2 * w1 + w2)) * s((2 * w1 + w2) * t))
-        phi = (A1 * s(w1 * t) + A1 * A2**2 * w2 / (4 * (w1 - 2 * w2)) * s((w1 - 2 * w2) * t)
-               - A1 * A2**2 * w2 / (4 * (w1 + 2 * w2)) * s((w1 + 2 * w2) * t))
+        psi = (
+            A1 * A2 * w1 * w2 / (dm * dp)
+            - A1 * A2 * w2 / (2 * dm) * c(dm * t)
+            - A1 * A2 * w2 / (2 * dp) * c(dp * t)
+        )
+        theta = (
+            A2 * s(w2 * t)
+            - 1 / 4 * A1**2 * A2 * s(w2 * t)
+            + A1**2 * A2 * w2 / (8 * (2 * w1 - w2)) * s((2 * w1 - w2) * t)
+            + A1**2 * A2 * w2 / (8 * (2 * w1 + w2)) * s((2 * w1 + w2) * t)
+        )
+        phi = (
+            A1 * s(w1 * t)
+            + A1 * A2**2 * w2 / (4 * (w1 - 2 * w2)) * s((w1 - 2 * w2) * t)
+            - A1 * A2**2 * w2 / (4 * (w1 + 2 * w2)) * s((w1 + 2 * w2) * t)
+        )
     return phi, theta, psi
 
 

@@ -39,9 +39,14 @@ def pivot_motion(roll, heave, d, phi, sway=STILL):
     h, hd, hdd = heave
     sw, swd, swdd = sway
     c, s = np.cos(phi + a), np.sin(phi + a)
-    return (sw + d * c, h + d * s,
-            swd - d * s * ad, hd + d * c * ad,
-            swdd - d * c * ad * ad - d * s * add, hdd - d * s * ad * ad + d * c * add)
+    return (
+        sw + d * c,
+        h + d * s,
+        swd - d * s * ad,
+        hd + d * c * ad,
+        swdd - d * c * ad * ad - d * s * add,
+        hdd - d * s * ad * ad + d * c * add,
+    )
 
 
 def tip_motion(roll, heave, boom, d, phi, L, sway=STILL):
@@ -63,9 +68,14 @@ def tip_from_pivot(pivot, roll, boom, L):
     gd = roll[1] + boom[1]
     gdd = roll[2] + boom[2]
     c, s = np.cos(g), np.sin(g)
-    return (ox + L * c, oy + L * s,
-            ovx - L * s * gd, ovy + L * c * gd,
-            oax - L * s * gdd - L * c * gd * gd, oay + L * c * gdd - L * s * gd * gd)
+    return (
+        ox + L * c,
+        oy + L * s,
+        ovx - L * s * gd,
+        ovy + L * c * gd,
+        oax - L * s * gdd - L * c * gd * gd,
+        oay + L * c * gdd - L * s * gd * gd,
+    )
 
 
 def cargo_position(tip_x, tip_y, theta, l):
@@ -87,8 +97,9 @@ def crossing_time(t_before, t, side_before, side):
     return t_before + (t - t_before) * side_before / (side_before - side)
 
 
-def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y, cargo_z=0.0, pivot_z=0.0,
-                   tip_z=0.0):
+def boom_clearance(
+    cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y, cargo_z=0.0, pivot_z=0.0, tip_z=0.0
+):
     """Distance [m] from the cargo's centre to the boom's centre line, the segment from the
     pivot O to the tip P: |r_G - (r_O + s (r_P - r_O))| with s = clip(((r_G - r_O) . (r_P -
     r_O)) / |r_P - r_O|^2, 0, 1); the z coordinates for the 3-D crane. Runs on floats, on
@@ -96,8 +107,9 @@ def boom_clearance(cargo_x, cargo_y, pivot_x, pivot_y, tip_x, tip_y, cargo_z=0.0
     arrays only)."""
     sx, sy, sz = tip_x - pivot_x, tip_y - pivot_y, tip_z - pivot_z
     gx, gy, gz = cargo_x - pivot_x, cargo_y - pivot_y, cargo_z - pivot_z
-    s = np.minimum(np.maximum((gx * sx + gy * sy + gz * sz) / (sx * sx + sy * sy + sz * sz),
-                              0.0), 1.0)
+    s = np.minimum(
+        np.maximum((gx * sx + gy * sy + gz * sz) / (sx * sx + sy * sy + sz * sz), 0.0), 1.0
+    )
     dx, dy, dz = gx - s * sx, gy - s * sy, gz - s * sz
     return np.sqrt(dx * dx + dy * dy + dz * dz)
 
@@ -123,7 +135,8 @@ def check_tip_reach(tip_x, roll, d, phi, L) -> None:
             f"tip target x_p = {_value(tip_x):.6g} m is beyond the boom's reach: at roll "
             f"{_value(roll):.4g} rad the tip can reach x in ({_value(lo):.6g}, {_value(hi):.6g}) m "
             f"(boom length L = {_value(L):.6g} m). Reduce the gain k or the hoist length l, "
-            "or move x_0.")
+            "or move x_0."
+        )
 
 
 def feedback_tip_target(delayed_cable, x0, kl):

@@ -97,6 +97,7 @@ X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
 # The ship
 # ---------------------------------------------------------------------------------------
 
+
 class ShipFrame(NamedTuple):
     """The ship's attitude and station motion at one instant (``ship_frame``): angles alpha,
     pitch and psi = -yaw, the angular velocity ``omega`` and acceleration ``omega_dot`` (crane
@@ -126,15 +127,29 @@ def ship_frame(roll, pitch, yaw, surge, sway, heave) -> ShipFrame:
     e3 = rot_y(psi, rot_x(pitch[0], Z))  # the roll axis after yaw and pitch
     w12 = add(scale(psi_d, Y), scale(pitch[1], e2))
     omega = add(w12, scale(roll[1], e3))
-    omega_dot = add(scale(psi_dd, Y), scale(pitch[2], e2),
-                    scale(pitch[1], cross(scale(psi_d, Y), e2)), scale(roll[2], e3),
-                    scale(roll[1], cross(w12, e3)))
-    columns = (rot_y(psi, rot_x(pitch[0], rot_z(roll[0], X))),
-               rot_y(psi, rot_x(pitch[0], rot_z(roll[0], Y))),
-               rot_y(psi, rot_x(pitch[0], rot_z(roll[0], Z))))
-    return ShipFrame(roll[0], pitch[0], psi, omega, omega_dot, columns,
-                     (sway[0], heave[0], -surge[0]), (sway[1], heave[1], -surge[1]),
-                     (sway[2], heave[2], -surge[2]))
+    omega_dot = add(
+        scale(psi_dd, Y),
+        scale(pitch[2], e2),
+        scale(pitch[1], cross(scale(psi_d, Y), e2)),
+        scale(roll[2], e3),
+        scale(roll[1], cross(w12, e3)),
+    )
+    columns = (
+        rot_y(psi, rot_x(pitch[0], rot_z(roll[0], X))),
+        rot_y(psi, rot_x(pitch[0], rot_z(roll[0], Y))),
+        rot_y(psi, rot_x(pitch[0], rot_z(roll[0], Z))),
+    )
+    return ShipFrame(
+        roll[0],
+        pitch[0],
+        psi,
+        omega,
+        omega_dot,
+        columns,
+        (sway[0], heave[0], -surge[0]),
+        (sway[1], heave[1], -surge[1]),
+        (sway[2], heave[2], -surge[2]),
+    )
 
 
 def level_ship() -> ShipFrame:
@@ -145,9 +160,11 @@ def level_ship() -> ShipFrame:
 def rotate(ship: ShipFrame, v):
     """R v: a vector of the ship's axes in the crane's (inertial) axes."""
     cx, cy, cz = ship.columns
-    return (cx[0] * v[0] + cy[0] * v[1] + cz[0] * v[2],
-            cx[1] * v[0] + cy[1] * v[1] + cz[1] * v[2],
-            cx[2] * v[0] + cy[2] * v[1] + cz[2] * v[2])
+    return (
+        cx[0] * v[0] + cy[0] * v[1] + cz[0] * v[2],
+        cx[1] * v[0] + cy[1] * v[1] + cz[1] * v[2],
+        cx[2] * v[0] + cy[2] * v[1] + cz[2] * v[2],
+    )
 
 
 def ship_point(ship: ShipFrame, offset):
@@ -156,8 +173,11 @@ def ship_point(ship: ShipFrame, offset):
     ro = rotate(ship, offset)
     w = ship.omega
     wro = cross(w, ro)
-    return (add(ship.r, ro), add(ship.v, wro),
-            add(ship.a, cross(ship.omega_dot, ro), cross(w, wro)))
+    return (
+        add(ship.r, ro),
+        add(ship.v, wro),
+        add(ship.a, cross(ship.omega_dot, ro), cross(w, wro)),
+    )
 
 
 def pivot_offset(d, phi):
@@ -168,6 +188,7 @@ def pivot_offset(d, phi):
 # ---------------------------------------------------------------------------------------
 # The boom
 # ---------------------------------------------------------------------------------------
+
 
 def boom_axes(ship: ShipFrame, sigma, beta):
     """(e_b, a1, a2): the boom's direction, the slew axis R y and the luff axis
@@ -195,9 +216,13 @@ def boom_frame(ship: ShipFrame, slew, luff) -> BoomFrame:
     e, a1, a2 = boom_axes(ship, slew[0], luff[0])
     ws = ship.omega
     w_house = add(ws, scale(sigma_d, a1))
-    return BoomFrame(e, a1, a2, add(w_house, scale(beta_d, a2)),
-                     add(ship.omega_dot, scale(sigma_d, cross(ws, a1)),
-                         scale(beta_d, cross(w_house, a2))))
+    return BoomFrame(
+        e,
+        a1,
+        a2,
+        add(w_house, scale(beta_d, a2)),
+        add(ship.omega_dot, scale(sigma_d, cross(ws, a1)), scale(beta_d, cross(w_house, a2))),
+    )
 
 
 def boom_point(frame: BoomFrame, pivot, distance):
@@ -207,14 +232,19 @@ def boom_point(frame: BoomFrame, pivot, distance):
     arm = scale(distance, frame.e)
     w = frame.omega
     warm = cross(w, arm)
-    return (add(pivot[0], arm), add(pivot[1], warm),
-            add(pivot[2], cross(frame.omega_dot0, arm), cross(w, warm)),
-            cross(frame.a1, arm), cross(frame.a2, arm))
+    return (
+        add(pivot[0], arm),
+        add(pivot[1], warm),
+        add(pivot[2], cross(frame.omega_dot0, arm), cross(w, warm)),
+        cross(frame.a1, arm),
+        cross(frame.a2, arm),
+    )
 
 
 # ---------------------------------------------------------------------------------------
 # The cargo
 # ---------------------------------------------------------------------------------------
+
 
 def cable_direction(theta, out_of_plane, chi=0.0):
     """u of the module docstring (unit, tip toward cargo)."""
@@ -251,14 +281,21 @@ def cable_frame(swing, chi) -> CableFrame:
     u_tp = (-ct * sp, -st * sp, 0.0)
     c = chi[0]
     u0d = add(scale(theta_d, u_t), scale(phi_d, u_p))
-    u0dd = add(scale(theta_d * theta_d, u_tt), scale(2.0 * theta_d * phi_d, u_tp),
-               scale(-phi_d * phi_d, u0))
+    u0dd = add(
+        scale(theta_d * theta_d, u_tt),
+        scale(2.0 * theta_d * phi_d, u_tp),
+        scale(-phi_d * phi_d, u0),
+    )
     u = rot_y(c, u0)
     ru0d = rot_y(c, u0d)
     y_u = cross(Y, u)
     u_dot = add(scale(chi[1], y_u), ru0d)
-    u_ddot0 = add(scale(chi[2], y_u), scale(chi[1], cross(Y, u_dot)),
-                  scale(chi[1], cross(Y, ru0d)), rot_y(c, u0dd))
+    u_ddot0 = add(
+        scale(chi[2], y_u),
+        scale(chi[1], cross(Y, u_dot)),
+        scale(chi[1], cross(Y, ru0d)),
+        rot_y(c, u0dd),
+    )
     return CableFrame(u, u_dot, u_ddot0, y_u, rot_y(c, u_t), rot_y(c, u_p))
 
 
@@ -270,6 +307,7 @@ def swing_heading(slew, yaw):
 # ---------------------------------------------------------------------------------------
 # Tip targets and the boom angles that reach them (eqs 5.4, 5.13, 5.14 in three dimensions)
 # ---------------------------------------------------------------------------------------
+
 
 def swing_targets(delayed_in, delayed_out, luff_command, k_l, k_s_l, L):
     """Eq 5.4 on both planes: the tip's targets in the operator's swing plane, radial
@@ -284,8 +322,11 @@ def swing_targets(delayed_in, delayed_out, luff_command, k_l, k_s_l, L):
     sr, cr = np.sin(th), np.cos(th)
     sp, cp = np.sin(ph), np.cos(ph)
     sb, cb = np.sin(b), np.cos(b)
-    rho = (L * cb + k_l * sr, -L * sb * bd + k_l * cr * thd,
-           -L * (cb * bd * bd + sb * bdd) + k_l * (cr * thdd - sr * thd * thd))
+    rho = (
+        L * cb + k_l * sr,
+        -L * sb * bd + k_l * cr * thd,
+        -L * (cb * bd * bd + sb * bdd) + k_l * (cr * thdd - sr * thd * thd),
+    )
     tan = (k_s_l * sp, k_s_l * cp * phd, k_s_l * (cp * phdd - sp * phd * phd))
     return rho, tan
 
@@ -297,8 +338,9 @@ def swing_centre(ship: ShipFrame, d, phi):
     return ((ship.r[0] + d * np.cos(phi), ship.v[0], ship.a[0]), (ship.r[2], ship.v[2], ship.a[2]))
 
 
-def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, d, phi, L,
-                      iterations: int = 4):
+def boom_reference_3d(
+    ship: ShipFrame, centre, heading, targets, command, free, d, phi, L, iterations: int = 4
+):
     """The slew and luff references that put the tip on its targets: eqs 5.13-5.14 for a
     slewing boom on a ship that rolls, pitches and yaws.
 
@@ -361,8 +403,13 @@ def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, 
     _, v0, _, _, _ = boom_point(boom_frame(ship, (sigma, 0.0), (beta, 0.0)), pivot, L)
     dr, dt = project(r[0] - cx, r[2] - cz)
     f_r, f_t = dr - rho[0], dt - tan[0]
-    miss = (np.sqrt(f_r * f_r + f_t * f_t) if slew_free and luff_free
-            else np.abs(f_r) if luff_free else np.abs(f_t))
+    miss = (
+        np.sqrt(f_r * f_r + f_t * f_t)
+        if slew_free and luff_free
+        else np.abs(f_r)
+        if luff_free
+        else np.abs(f_t)
+    )
 
     def solve(b_r, b_t, fixed_sigma, fixed_beta):
         """Drive rates (or accelerations) x with (e_r . J) x = b_r, (e_t . J) x = b_t on the
@@ -375,8 +422,9 @@ def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, 
         return (b_t - tl * fixed_beta) / ts, fixed_beta
 
     pr, pt = project(v0[0] - cxd, v0[2] - czd)  # e . (v_P - c') with the drives still
-    sigma_d, beta_d = solve(rho[1] + chd * dt - pr, tan[1] - chd * dr - pt,
-                            command[0][1], command[1][1])
+    sigma_d, beta_d = solve(
+        rho[1] + chd * dt - pr, tan[1] - chd * dr - pt, command[0][1], command[1][1]
+    )
     frame = boom_frame(ship, (sigma, sigma_d), (beta, beta_d))
     _, v, a0, _, _ = boom_point(frame, pivot, L)
     vr, vt = project(v[0] - cxd, v[2] - czd)  # e . d'
@@ -384,7 +432,9 @@ def boom_reference_3d(ship: ShipFrame, centre, heading, targets, command, free, 
     sigma_dd, beta_dd = solve(
         rho[2] + chdd * dt + chd * chd * dr + 2 * chd * vt - ar,
         tan[2] - chdd * dr + chd * chd * dt - 2 * chd * vr - at,
-        command[0][2], command[1][2])
+        command[0][2],
+        command[1][2],
+    )
     return (sigma, sigma_d, sigma_dd), (beta, beta_d, beta_dd), miss
 
 
@@ -405,6 +455,7 @@ def strike_geometry(slew, luff, theta, phi, motion, hoist, d, phi_pivot, L):
     side = -dot(u, n_up) / np.sqrt(dot(n_up, n_up))
     tip = add(pivot, scale(L, e))
     cargo = add(tip, scale(hoist, u))
-    gap = boom_clearance(cargo[0], cargo[1], pivot[0], pivot[1], tip[0], tip[1], cargo[2],
-                         pivot[2], tip[2])
+    gap = boom_clearance(
+        cargo[0], cargo[1], pivot[0], pivot[1], tip[0], tip[1], cargo[2], pivot[2], tip[2]
+    )
     return side, gap

@@ -17,11 +17,13 @@ def rotation_matrix(phi, theta, psi):
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(psi), np.sin(psi)
-    return np.array([
-        [ct * cp, ct * sp, -st],
-        [cp * st * sf - cf * sp, cf * cp + st * sf * sp, ct * sf],
-        [cf * cp * st + sf * sp, -cp * sf + cf * st * sp, ct * cf],
-    ])
+    return np.array(
+        [
+            [ct * cp, ct * sp, -st],
+            [cp * st * sf - cf * sp, cf * cp + st * sf * sp, ct * sf],
+            [cf * cp * st + sf * sp, -cp * sf + cf * st * sp, ct * cf],
+        ]
+    )
 
 
 def euler_rates(phi, theta, psi, p, q, r):
@@ -41,5 +43,8 @@ def body_rates(phi, theta, psi, phi_dot, theta_dot, psi_dot):
     """(p, q, r) from the Euler-angle rates, eq 3.7 (the inverse of ``euler_rates``)."""
     sf, cf = np.sin(phi), np.cos(phi)
     st, ct = np.sin(theta), np.cos(theta)
-    return (phi_dot - psi_dot * st, psi_dot * sf * ct + theta_dot * cf,
-            psi_dot * cf * ct - theta_dot * sf)
+    return (
+        phi_dot - psi_dot * st,
+        psi_dot * sf * ct + theta_dot * cf,
+        psi_dot * cf * ct - theta_dot * sf,
+    )

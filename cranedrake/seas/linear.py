@@ -29,13 +29,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake.metrics import significant_from_variance
-from cranedrake.physics.kinematics import luff_for_tip_x
-from cranedrake.stability.delay_equation import characteristic
 from cranedrake.params import Crane, DelayedFeedback
+from cranedrake.physics.kinematics import luff_for_tip_x
 from cranedrake.seas.rao import DOFS, at_point
 from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, to_crane_plane
 from cranedrake.seas.spectra import spreading
 from cranedrake.seas.waves import encounter_frequency
+from cranedrake.stability.delay_equation import characteristic
 
 
 def swing_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None):
@@ -52,15 +52,17 @@ def swing_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None)
     return -p / (l * characteristic(s, feedback.gain, tau, w0, mu)), np.zeros_like(s)
 
 
-def linear_swing(motion: MotionComponents, crane: Crane,
-                 feedback: DelayedFeedback | None = None) -> np.ndarray:
+def linear_swing(
+    motion: MotionComponents, crane: Crane, feedback: DelayedFeedback | None = None
+) -> np.ndarray:
     """The complex swing amplitude of each component (its theta is Re{a e^{i w_e t}})."""
     h_sway, h_roll = swing_transfer(motion.omega, crane, feedback)
     return h_sway * motion.c[DOFS.index("sway")] + h_roll * motion.c[DOFS.index("roll")]
 
 
-def significant_swing(motion: MotionComponents, crane: Crane,
-                      feedback: DelayedFeedback | None = None) -> float:
+def significant_swing(
+    motion: MotionComponents, crane: Crane, feedback: DelayedFeedback | None = None
+) -> float:
     """The linear estimate of the significant swing (2 sigma) [rad]."""
     theta = linear_swing(motion, crane, feedback)
     return float(significant_from_variance(0.5 * np.sum(np.abs(theta) ** 2)))
@@ -80,8 +82,15 @@ class SpectralInputs:
     density: np.ndarray  # (points,)
 
 
-def spectral_inputs(sea, table, crane_position, speed: float = 0.0, points: int = 40_000,
-                    directions: int = 181, slew: float = STARBOARD) -> SpectralInputs:
+def spectral_inputs(
+    sea,
+    table,
+    crane_position,
+    speed: float = 0.0,
+    points: int = 40_000,
+    directions: int = 181,
+    slew: float = STARBOARD,
+) -> SpectralInputs:
     """The sea's and ship's part of ``significant_swing_spectral`` (reused over controllers)."""
     lo, hi = sea.frequency_band()
     w = np.linspace(lo, hi, points)
@@ -98,21 +107,30 @@ def spectral_inputs(sea, table, crane_position, speed: float = 0.0, points: int 
         sway.append(rao[DOFS.index("sway")])
         roll.append(rao[DOFS.index("roll")])
         enc.append(encounter_frequency(w, head, speed))
-    return SpectralInputs(w=w, weights=weights, encounter=np.array(enc), sway=np.array(sway),
-                          roll=np.array(roll), density=sea.density(w))
+    return SpectralInputs(
+        w=w,
+        weights=weights,
+        encounter=np.array(enc),
+        sway=np.array(sway),
+        roll=np.array(roll),
+        density=sea.density(w),
+    )
 
 
 def _spectral_significant(inputs: SpectralInputs, transfer) -> float:
     total = 0.0
     for i, weight in enumerate(inputs.weights):
         h_sway, h_roll = transfer(inputs.encounter[i])
-        total += weight * np.trapezoid(np.abs(h_sway * inputs.sway[i] + h_roll * inputs.roll[i])
-                                       ** 2 * inputs.density, inputs.w)
+        total += weight * np.trapezoid(
+            np.abs(h_sway * inputs.sway[i] + h_roll * inputs.roll[i]) ** 2 * inputs.density,
+            inputs.w,
+        )
     return float(significant_from_variance(total))
 
 
-def significant_from_inputs(inputs: SpectralInputs, crane: Crane,
-                            feedback: DelayedFeedback | None = None) -> float:
+def significant_from_inputs(
+    inputs: SpectralInputs, crane: Crane, feedback: DelayedFeedback | None = None
+) -> float:
     """2 sqrt(int int |H_sway R_sway + H_roll R_roll|^2 S(w) D(b) dw db) on ``inputs``."""
     return _spectral_significant(inputs, lambda w: swing_transfer(w, crane, feedback))
 
@@ -130,8 +148,9 @@ def boom_rate_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = N
     x0 = b.nominal_tip_x
 
     def rate(xd, ad):
-        return luff_for_tip_x((x0, xd, 0.0), (0.0, ad, 0.0), b.pivot_distance, b.pivot_angle,
-                              b.length)[1]
+        return luff_for_tip_x(
+            (x0, xd, 0.0), (0.0, ad, 0.0), b.pivot_distance, b.pivot_angle, b.length
+        )[1]
 
     g_x, g_a = rate(1.0, 0.0), rate(0.0, 1.0)
     h_sway, _ = swing_transfer(omega, crane, feedback)
@@ -140,28 +159,40 @@ def boom_rate_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = N
     return g_x * kl * s * np.exp(-s * tau) * h_sway, g_a * s
 
 
-def boom_rate_from_inputs(inputs: SpectralInputs, crane: Crane,
-                          feedback: DelayedFeedback | None = None) -> float:
+def boom_rate_from_inputs(
+    inputs: SpectralInputs, crane: Crane, feedback: DelayedFeedback | None = None
+) -> float:
     """The linear significant luff rate (2 sigma of beta') on ``inputs`` [rad/s]."""
     return _spectral_significant(inputs, lambda w: boom_rate_transfer(w, crane, feedback))
 
 
-def significant_swing_spectral(sea, table, crane_position, crane: Crane,
-                               feedback: DelayedFeedback | None = None, speed: float = 0.0,
-                               points: int = 40_000, directions: int = 181,
-                               slew: float = STARBOARD) -> float:
+def significant_swing_spectral(
+    sea,
+    table,
+    crane_position,
+    crane: Crane,
+    feedback: DelayedFeedback | None = None,
+    speed: float = 0.0,
+    points: int = 40_000,
+    directions: int = 181,
+    slew: float = STARBOARD,
+) -> float:
     """The linear significant swing from the spectrum itself, 2 sqrt(int int |H_sway R_sway +
     H_roll R_roll|^2 S(w) D(b) dw db), with the RAOs R at the crane's station in the crane's
     plane (slewed to ``slew``) and H at the encounter frequency. The frequency grid
     (``points``) resolves the pendulum's resonance however lightly damped, which a
     realisation's components cannot: a realisation's estimate scatters about this one from
     seed to seed. Stationary: the swing of a run long against 1 / mu."""
-    return significant_from_inputs(spectral_inputs(sea, table, crane_position, speed, points,
-                                                   directions, slew), crane, feedback)
+    return significant_from_inputs(
+        spectral_inputs(sea, table, crane_position, speed, points, directions, slew),
+        crane,
+        feedback,
+    )
 
 
-def linear_swing_history(motion: MotionComponents, crane: Crane, t,
-                         feedback: DelayedFeedback | None = None) -> np.ndarray:
+def linear_swing_history(
+    motion: MotionComponents, crane: Crane, t, feedback: DelayedFeedback | None = None
+) -> np.ndarray:
     """theta(t) of the linear model for this very realisation (the nonlinear run's twin):
     the steady response Re sum_i a_i e^{i w_i t} (``linear_swing``) and, uncontrolled, the
     free oscillation that starts the pendulum at rest, theta(0) = theta'(0) = 0, as the

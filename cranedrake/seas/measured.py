@@ -77,31 +77,38 @@ def load_motion_csv(path) -> MeasuredMotion:
         if m:
             axes = m.group(1)
     if axes not in ("ship", "crane"):
-        raise ValueError(f"{path}: header '# axes: ship' or '# axes: crane' missing (which "
-                         "axes and signs the motion is in)")
+        raise ValueError(
+            f"{path}: header '# axes: ship' or '# axes: crane' missing (which "
+            "axes and signs the motion is in)"
+        )
     reader = csv.reader(io.StringIO("\n".join(lines[start:])))
     header = next(reader, None) or []
     columns = []
     for k, name in enumerate(header):
         m = re.fullmatch(r"\s*(\w+)\s*\[\s*([\w]+)\s*\]\s*", name)
         if not m:
-            raise ValueError(f"{path}: line {start + 1}: column {k + 1} '{name}' needs a unit in "
-                             "brackets, e.g. 'roll [deg]' or 't [s]'")
+            raise ValueError(
+                f"{path}: line {start + 1}: column {k + 1} '{name}' needs a unit in "
+                "brackets, e.g. 'roll [deg]' or 't [s]'"
+            )
         dof, unit = m.groups()
         if dof == "t":
             if unit != "s":
                 raise ValueError(f"{path}: line {start + 1}: time must be in s; got '{unit}'")
         elif dof not in DOFS:
-            raise ValueError(f"{path}: line {start + 1}: unknown column '{dof}'; allowed: t, "
-                             f"{', '.join(DOFS)}")
+            raise ValueError(
+                f"{path}: line {start + 1}: unknown column '{dof}'; allowed: t, {', '.join(DOFS)}"
+            )
         elif unit not in _UNITS or (unit in ("rad", "deg")) != (dof in _ANGLES):
             kinds = "rad, deg" if dof in _ANGLES else "m, cm, mm, ft"
             raise ValueError(f"{path}: line {start + 1}: unit '{unit}' for {dof}; allowed: {kinds}")
         columns.append((dof, unit))
     names = [c[0] for c in columns]
     if "t" not in names or len(set(names)) != len(names):
-        raise ValueError(f"{path}: line {start + 1}: the columns must include 't' once and each "
-                         "degree of freedom at most once")
+        raise ValueError(
+            f"{path}: line {start + 1}: the columns must include 't' once and each "
+            "degree of freedom at most once"
+        )
     rows = []
     for r, row in enumerate(reader, start=start + 2):
         if not row or all(not c.strip() for c in row):
@@ -122,12 +129,16 @@ def load_motion_csv(path) -> MeasuredMotion:
     steps = np.diff(t)
     bad = np.nonzero(steps <= 0)[0]
     if bad.size:
-        raise ValueError(f"{path}: line {rows[bad[0] + 1][0]}: time {t[bad[0] + 1]:g} s does not "
-                         f"increase (previous {t[bad[0]]:g} s)")
+        raise ValueError(
+            f"{path}: line {rows[bad[0] + 1][0]}: time {t[bad[0] + 1]:g} s does not "
+            f"increase (previous {t[bad[0]]:g} s)"
+        )
     gap = np.nonzero(steps > MAX_GAP * np.median(steps))[0]
     if gap.size:
-        raise ValueError(f"{path}: line {rows[gap[0] + 1][0]}: a gap of {steps[gap[0]]:g} s after "
-                         f"t = {t[gap[0]]:g} s (the median step is {np.median(steps):g} s)")
+        raise ValueError(
+            f"{path}: line {rows[gap[0] + 1][0]}: a gap of {steps[gap[0]]:g} s after "
+            f"t = {t[gap[0]]:g} s (the median step is {np.median(steps):g} s)"
+        )
     values = np.zeros((6, t.size))
     for k, (dof, unit) in enumerate(columns):
         if dof != "t":
@@ -137,13 +148,16 @@ def load_motion_csv(path) -> MeasuredMotion:
     return MeasuredMotion(t=t - t[0], values=values, source=str(path))
 
 
-def AddMeasuredMotion(builder: DiagramBuilder, motion: MeasuredMotion,
-                      name: str = "ship_motion") -> ShipMotionPorts:
+def AddMeasuredMotion(
+    builder: DiagramBuilder, motion: MeasuredMotion, name: str = "ship_motion"
+) -> ShipMotionPorts:
     """Play ``motion`` back through a C2 spline (module docstring)."""
     spline = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(  # not-a-knot ends
-        motion.t, motion.values, False)
-    source = builder.AddNamedSystem(f"{name}_playback",
-                                    TrajectorySource(spline, output_derivative_order=2))
+        motion.t, motion.values, False
+    )
+    source = builder.AddNamedSystem(
+        f"{name}_playback", TrajectorySource(spline, output_derivative_order=2)
+    )
     gain = np.zeros((18, 18))
     for d in range(6):
         for k in range(3):

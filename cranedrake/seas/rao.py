@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cranedrake.params import require
 from cranedrake.files.yaml_strict import MAX_FILE_BYTES
+from cranedrake.params import require
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 #: ASSUMPTION: the T-ACS proxy's viscous roll damping, as a ratio of critical (bilge keels;
@@ -57,13 +57,26 @@ class RaoTable:
     source: str = ""
 
     def __post_init__(self):
-        require(self.rao.shape == (6, self.omega.size, self.heading.size), "rao",
-                f"of shape (6, {self.omega.size}, {self.heading.size})", self.rao.shape)
-        require(self.omega.size >= 2 and np.all(np.diff(self.omega) > 0), "omega",
-                "at least 2 strictly increasing frequencies", self.omega)
-        require(self.heading.size >= 1 and np.all(np.diff(self.heading) > 0)
-                and self.heading[-1] - self.heading[0] < 2 * np.pi, "heading",
-                "strictly increasing headings within one turn", self.heading)
+        require(
+            self.rao.shape == (6, self.omega.size, self.heading.size),
+            "rao",
+            f"of shape (6, {self.omega.size}, {self.heading.size})",
+            self.rao.shape,
+        )
+        require(
+            self.omega.size >= 2 and np.all(np.diff(self.omega) > 0),
+            "omega",
+            "at least 2 strictly increasing frequencies",
+            self.omega,
+        )
+        require(
+            self.heading.size >= 1
+            and np.all(np.diff(self.heading) > 0)
+            and self.heading[-1] - self.heading[0] < 2 * np.pi,
+            "heading",
+            "strictly increasing headings within one turn",
+            self.heading,
+        )
         require(np.all(np.isfinite(self.rao)), "rao", "finite", "NaN in the table")
 
     def at(self, omega, heading) -> np.ndarray:
@@ -78,8 +91,12 @@ class RaoTable:
         b = np.mod(heading.ravel() - self.heading[0], 2 * np.pi) + self.heading[0]
         j = np.clip(np.searchsorted(hs, b) - 1, 0, hs.size - 2)
         fb = (b - hs[j]) / (hs[j + 1] - hs[j])
-        out = ((1 - fw) * (1 - fb) * table[:, i, j] + fw * (1 - fb) * table[:, i + 1, j]
-               + (1 - fw) * fb * table[:, i, j + 1] + fw * fb * table[:, i + 1, j + 1])
+        out = (
+            (1 - fw) * (1 - fb) * table[:, i, j]
+            + fw * (1 - fb) * table[:, i + 1, j]
+            + (1 - fw) * fb * table[:, i, j + 1]
+            + fw * fb * table[:, i + 1, j + 1]
+        )
         return out.reshape((6,) + omega.shape)
 
 
@@ -104,8 +121,12 @@ def _s175_data():
 
 
 def _speed_weights(speeds, speed):
-    require(math.isfinite(speed) and speeds[0] <= speed <= speeds[-1], "speed",
-            f"in [{speeds[0]:g}, {speeds[-1]:.4g}] m/s (the S175 data's speeds)", speed)
+    require(
+        math.isfinite(speed) and speeds[0] <= speed <= speeds[-1],
+        "speed",
+        f"in [{speeds[0]:g}, {speeds[-1]:.4g}] m/s (the S175 data's speeds)",
+        speed,
+    )
     k = int(np.clip(np.searchsorted(speeds, speed) - 1, 0, speeds.size - 2))
     f = (speed - speeds[k]) / (speeds[k + 1] - speeds[k])
     return k, f
@@ -118,8 +139,13 @@ def s175(speed: float = 0.0) -> RaoTable:
     k, f = _speed_weights(d["speeds_m_s"], speed)
     complex_rao = d["motion_rao_amp"] * np.exp(1j * d["motion_rao_phase_rad"])
     rao = (1 - f) * complex_rao[..., k] + f * complex_rao[..., k + 1]
-    return RaoTable("s175", d["freqs_rad_s"].copy(), d["headings_rad"].copy(), rao,
-                    source="MSS s175.mat (ShipX), MIT licence")
+    return RaoTable(
+        "s175",
+        d["freqs_rad_s"].copy(),
+        d["headings_rad"].copy(),
+        rao,
+        source="MSS s175.mat (ShipX), MIT licence",
+    )
 
 
 @dataclass(frozen=True)
@@ -136,29 +162,42 @@ class Hydrodynamics:
     force: np.ndarray
     particulars: dict
 
-    def interpolated(self, omega) -> "Hydrodynamics":
+    def interpolated(self, omega) -> Hydrodynamics:
         """The coefficients at other frequencies (linear, real and imaginary parts apart)."""
         w = np.asarray(omega, dtype=float)
 
         def interp(a):
             flat = a.reshape(-1, a.shape[-1]) if a.ndim == 3 else a
             return np.array([np.interp(w, self.omega, row) for row in flat]).reshape(
-                a.shape[:-1] + (w.size,))
+                a.shape[:-1] + (w.size,)
+            )
 
         force = np.empty((6, w.size, self.heading.size), dtype=complex)
         for d in range(6):
             for h in range(self.heading.size):
-                force[d, :, h] = (np.interp(w, self.omega, self.force[d, :, h].real)
-                                  + 1j * np.interp(w, self.omega, self.force[d, :, h].imag))
-        return Hydrodynamics(w, self.heading, self.mass_matrix, interp(self.added_mass),
-                             interp(self.damping), self.restoring, force, self.particulars)
+                force[d, :, h] = np.interp(
+                    w, self.omega, self.force[d, :, h].real
+                ) + 1j * np.interp(w, self.omega, self.force[d, :, h].imag)
+        return Hydrodynamics(
+            w,
+            self.heading,
+            self.mass_matrix,
+            interp(self.added_mass),
+            interp(self.damping),
+            self.restoring,
+            force,
+            self.particulars,
+        )
 
     def solve(self) -> np.ndarray:
         """RAOs (6, nf, nh) from [-w^2 (M_RB + A) + i w B + C] xi = F at every frequency."""
         out = np.empty((6, self.omega.size, self.heading.size), dtype=complex)
         for i, w in enumerate(self.omega):
-            h = (-w * w * (self.mass_matrix + self.added_mass[:, :, i])
-                 + 1j * w * self.damping[:, :, i] + self.restoring)
+            h = (
+                -w * w * (self.mass_matrix + self.added_mass[:, :, i])
+                + 1j * w * self.damping[:, :, i]
+                + self.restoring
+            )
             out[:, i, :] = np.linalg.solve(h, self.force[:, i, :])
         return out
 
@@ -189,22 +228,41 @@ def s175_hydrodynamics(speed: float = 0.0, roll_viscous: str = "ikeda") -> Hydro
     if roll_viscous == "ikeda":
         damping[3, 3] = damping[3, 3] + at_speed(d["roll_viscous_damping_b44"])
     force = at_speed(d["force_rao_amp"] * np.exp(1j * d["force_rao_phase_rad"]))
-    return Hydrodynamics(d["freqs_rad_s"], d["headings_rad"], d["rigid_body_mass"],
-                         at_speed(d["added_mass"]), damping, at_speed(d["restoring"])[:, :, 0],
-                         force, json.loads(str(d["main_particulars_json"])))
+    return Hydrodynamics(
+        d["freqs_rad_s"],
+        d["headings_rad"],
+        d["rigid_body_mass"],
+        at_speed(d["added_mass"]),
+        damping,
+        at_speed(d["restoring"])[:, :, 0],
+        force,
+        json.loads(str(d["main_particulars_json"])),
+    )
 
 
-def tacs1_proxy(roll_period: float | None = TACS_ROLL_PERIOD, gm: float | None = None,
-                roll_damping_ratio: float = ROLL_DAMPING_RATIO, speed: float = 0.0,
-                frequencies: int = 400) -> RaoTable:
+def tacs1_proxy(
+    roll_period: float | None = TACS_ROLL_PERIOD,
+    gm: float | None = None,
+    roll_damping_ratio: float = ROLL_DAMPING_RATIO,
+    speed: float = 0.0,
+    frequencies: int = 400,
+) -> RaoTable:
     """The T-ACS proxy (module docstring). Give the loading condition either as the
     ``roll_period`` [s] it should have (default 9.4 s) or as its metacentric height ``gm`` [m]
     (then C44 = m g GM); ``roll_damping_ratio`` sets the roll's viscous damping at the roll
     frequency, 2 zeta sqrt(C44 (M44 + A44)); the RAOs are solved on ``frequencies`` points."""
-    require((roll_period is None) != (gm is None), "roll_period / gm",
-            "exactly one of the two (the loading condition)", (roll_period, gm))
-    require(math.isfinite(roll_damping_ratio) and 0 <= roll_damping_ratio < 1,
-            "roll_damping_ratio", "in [0, 1)", roll_damping_ratio)
+    require(
+        (roll_period is None) != (gm is None),
+        "roll_period / gm",
+        "exactly one of the two (the loading condition)",
+        (roll_period, gm),
+    )
+    require(
+        math.isfinite(roll_damping_ratio) and 0 <= roll_damping_ratio < 1,
+        "roll_damping_ratio",
+        "in [0, 1)",
+        roll_damping_ratio,
+    )
     base = s175_hydrodynamics(speed, roll_viscous="none")
     p = base.particulars
     mass, g = float(p["m"]), float(p["g"])
@@ -213,25 +271,51 @@ def tacs1_proxy(roll_period: float | None = TACS_ROLL_PERIOD, gm: float | None =
         require(math.isfinite(gm) and 0.1 <= gm <= 10.0, "gm", "in [0.1, 10] m", gm)
         restoring[3, 3] = mass * g * gm
     else:
-        require(math.isfinite(roll_period) and 3.0 <= roll_period <= 40.0, "roll_period",
-                "in [3, 40] s", roll_period)
+        require(
+            math.isfinite(roll_period) and 3.0 <= roll_period <= 40.0,
+            "roll_period",
+            "in [3, 40] s",
+            roll_period,
+        )
         w = 2 * math.pi / roll_period
-        restoring[3, 3] = w * w * (base.mass_matrix[3, 3]
-                                   + np.interp(w, base.omega, base.added_mass[3, 3]))
-    tuned = Hydrodynamics(base.omega, base.heading, base.mass_matrix, base.added_mass,
-                          base.damping, restoring, base.force, base.particulars)
+        restoring[3, 3] = (
+            w * w * (base.mass_matrix[3, 3] + np.interp(w, base.omega, base.added_mass[3, 3]))
+        )
+    tuned = Hydrodynamics(
+        base.omega,
+        base.heading,
+        base.mass_matrix,
+        base.added_mass,
+        base.damping,
+        restoring,
+        base.force,
+        base.particulars,
+    )
     w_roll = 2 * math.pi / tuned.roll_period()
     inertia = base.mass_matrix[3, 3] + np.interp(w_roll, base.omega, base.added_mass[3, 3])
     damping = base.damping.copy()
     damping[3, 3] += 2 * roll_damping_ratio * math.sqrt(restoring[3, 3] * inertia)
-    tuned = Hydrodynamics(base.omega, base.heading, base.mass_matrix, base.added_mass, damping,
-                          restoring, base.force, base.particulars)
+    tuned = Hydrodynamics(
+        base.omega,
+        base.heading,
+        base.mass_matrix,
+        base.added_mass,
+        damping,
+        restoring,
+        base.force,
+        base.particulars,
+    )
     fine = tuned.interpolated(np.geomspace(base.omega[0], base.omega[-1], frequencies))
     gm_value = restoring[3, 3] / (mass * g)
-    return RaoTable("tacs1_proxy", fine.omega, fine.heading, fine.solve(),
-                    source=f"S175 equations of motion, C44 for GM = {gm_value:.3f} m (roll "
-                           f"period {tuned.roll_period():.3f} s), roll damping ratio "
-                           f"{roll_damping_ratio:g}")
+    return RaoTable(
+        "tacs1_proxy",
+        fine.omega,
+        fine.heading,
+        fine.solve(),
+        source=f"S175 equations of motion, C44 for GM = {gm_value:.3f} m (roll "
+        f"period {tuned.roll_period():.3f} s), roll damping ratio "
+        f"{roll_damping_ratio:g}",
+    )
 
 
 #: The header keys a user's RAO CSV must give, and the values each may take.
@@ -280,17 +364,21 @@ def from_csv(path, name: str | None = None) -> RaoTable:
         break
     for key, allowed in CSV_KEYS.items():
         if key not in header:
-            raise ValueError(f"{path}: header key '# {key}:' missing (one of "
-                             f"{' | '.join(allowed)})")
+            raise ValueError(
+                f"{path}: header key '# {key}:' missing (one of {' | '.join(allowed)})"
+            )
         if header[key] not in allowed:
-            raise ValueError(f"{path}: '# {key}: {header[key]}': expected one of "
-                             f"{' | '.join(allowed)}")
+            raise ValueError(
+                f"{path}: '# {key}: {header[key]}': expected one of {' | '.join(allowed)}"
+            )
     reader = csv.reader(lines[body_start:])
     columns = next(reader, None)
     expected = ["frequency", "heading", "dof", "amplitude", "phase"]
     if [c.strip() for c in (columns or [])] != expected:
-        raise ValueError(f"{path}: line {body_start + 1}: the columns must be "
-                         f"{','.join(expected)}; got {columns}")
+        raise ValueError(
+            f"{path}: line {body_start + 1}: the columns must be "
+            f"{','.join(expected)}; got {columns}"
+        )
     for r, row in enumerate(reader, start=body_start + 2):
         if not row or all(not c.strip() for c in row):
             continue
@@ -299,15 +387,18 @@ def from_csv(path, name: str | None = None) -> RaoTable:
         try:
             freq, head, amp, phase = (float(row[0]), float(row[1]), float(row[3]), float(row[4]))
         except ValueError:
-            raise ValueError(f"{path}: line {r}: frequency, heading, amplitude and phase must "
-                             f"be numbers; got {row}") from None
+            raise ValueError(
+                f"{path}: line {r}: frequency, heading, amplitude and phase must "
+                f"be numbers; got {row}"
+            ) from None
         dof = row[2].strip()
         if dof not in DOFS:
-            raise ValueError(f"{path}: line {r}: dof must be one of {', '.join(DOFS)}; got "
-                             f"{dof!r}")
+            raise ValueError(f"{path}: line {r}: dof must be one of {', '.join(DOFS)}; got {dof!r}")
         if not all(math.isfinite(v) for v in (freq, head, amp, phase)) or amp < 0 or freq <= 0:
-            raise ValueError(f"{path}: line {r}: values must be finite, frequency > 0 and "
-                             f"amplitude >= 0; got {row}")
+            raise ValueError(
+                f"{path}: line {r}: values must be finite, frequency > 0 and "
+                f"amplitude >= 0; got {row}"
+            )
         rows.append((freq, head, DOFS.index(dof), amp, phase, r))
     if not rows:
         raise ValueError(f"{path}: no data rows")
@@ -328,16 +419,21 @@ def from_csv(path, name: str | None = None) -> RaoTable:
     missing = np.argwhere(np.isnan(rao))
     if missing.size:
         d, i, j = missing[0]
-        raise ValueError(f"{path}: the grid point (frequency {freqs[i]:g}, heading {heads[j]:g}, "
-                         f"{DOFS[d]}) is missing ({len(missing)} missing in all): give every "
-                         "dof at every frequency and heading")
+        raise ValueError(
+            f"{path}: the grid point (frequency {freqs[i]:g}, heading {heads[j]:g}, "
+            f"{DOFS[d]}) is missing ({len(missing)} missing in all): give every "
+            "dof at every frequency and heading"
+        )
     heads = np.mod(heads * to_rad_h, 2 * np.pi)
     if np.unique(np.round(heads, 12)).size != heads.size:
-        raise ValueError(f"{path}: two headings are the same direction (e.g. 0 and 360 deg): "
-                         "give each direction once")
+        raise ValueError(
+            f"{path}: two headings are the same direction (e.g. 0 and 360 deg): "
+            "give each direction once"
+        )
     order = np.argsort(heads)
-    return RaoTable(name or path.stem, freqs * scale_f, heads[order], rao[:, :, order],
-                    source=str(path))
+    return RaoTable(
+        name or path.stem, freqs * scale_f, heads[order], rao[:, :, order], source=str(path)
+    )
 
 
 def builtin(name: str, speed: float = 0.0) -> RaoTable:

@@ -36,9 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
+from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 from cranedrake.params import require
 from cranedrake.units import ft
-from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 
 #: How far from 100 % a table's occurrences may sum (published tables are rounded) [%].
 SUM_TOLERANCE_PCT = 0.5
@@ -65,20 +65,35 @@ class SeaStateTable:
         for key in ("hs_min", "hs_max", "tp"):
             a = np.asarray(getattr(self, key), dtype=float)
             object.__setattr__(self, key, a)
-            require(a.shape == (n,) and np.all(np.isfinite(a)), f"{self.name}: {key}",
-                    f"{n} finite numbers", a)
-        require(np.all(self.hs_min >= 0) and np.all(self.hs_max >= self.hs_min),
-                f"{self.name}: Hs bands", "0 <= hs_min <= hs_max [m]", self.hs_min)
+            require(
+                a.shape == (n,) and np.all(np.isfinite(a)),
+                f"{self.name}: {key}",
+                f"{n} finite numbers",
+                a,
+            )
+        require(
+            np.all(self.hs_min >= 0) and np.all(self.hs_max >= self.hs_min),
+            f"{self.name}: Hs bands",
+            "0 <= hs_min <= hs_max [m]",
+            self.hs_min,
+        )
         require(np.all(self.tp > 0), f"{self.name}: periods", "> 0 [s]", self.tp)
         if self.occurrence_pct is not None:
             p = np.asarray(self.occurrence_pct, dtype=float)
             object.__setattr__(self, "occurrence_pct", p)
-            require(p.shape == (n,) and np.all(np.isfinite(p)) and np.all(p >= 0),
-                    f"{self.name}: occurrences", f"{n} numbers >= 0 [%]", p)
+            require(
+                p.shape == (n,) and np.all(np.isfinite(p)) and np.all(p >= 0),
+                f"{self.name}: occurrences",
+                f"{n} numbers >= 0 [%]",
+                p,
+            )
             total = float(p.sum())
-            require(abs(total - 100.0) <= SUM_TOLERANCE_PCT, f"{self.name}: occurrences",
-                    f"summing to 100 % (within {SUM_TOLERANCE_PCT} % for rounding)",
-                    f"a sum of {total:.3f} %")
+            require(
+                abs(total - 100.0) <= SUM_TOLERANCE_PCT,
+                f"{self.name}: occurrences",
+                f"summing to 100 % (within {SUM_TOLERANCE_PCT} % for rounding)",
+                f"a sum of {total:.3f} %",
+            )
 
     def workable_fraction(self, limiting_hs) -> np.ndarray:
         """Per row, the fraction [0, 1] of its occurrence a crane works in, given its limiting
@@ -87,14 +102,21 @@ class SeaStateTable:
         if self.kind == "scatter":
             return (self.hs_max <= lim + 1e-12).astype(float)
         width = self.hs_max - self.hs_min
-        frac = np.where(width > 0, (lim - self.hs_min) / np.where(width > 0, width, 1.0),
-                        (self.hs_max <= lim).astype(float))
+        frac = np.where(
+            width > 0,
+            (lim - self.hs_min) / np.where(width > 0, width, 1.0),
+            (self.hs_max <= lim).astype(float),
+        )
         return np.clip(frac, 0.0, 1.0)  # a fraction of a band: 0 below it, 1 above it
 
     def percent_operable(self, limiting_hs) -> float:
         """The percent of the time workable (``workable_fraction`` weighted by occurrence)."""
-        require(self.occurrence_pct is not None, f"{self.name}: occurrences",
-                "given, for percent operability (this table has none)", None)
+        require(
+            self.occurrence_pct is not None,
+            f"{self.name}: occurrences",
+            "given, for percent operability (this table has none)",
+            None,
+        )
         return float(np.sum(self.workable_fraction(limiting_hs) * self.occurrence_pct))
 
 
@@ -104,8 +126,10 @@ def _rows(text: str, source: str, columns: tuple) -> list[dict]:
     header = tuple(h.strip() for h in (reader.fieldnames or ()))
     missing = [c for c in columns if c not in header]
     if missing:
-        raise ValueError(f"{source}: missing column(s) {', '.join(missing)}; a sea-state "
-                         f"table has the columns {', '.join(columns)}")
+        raise ValueError(
+            f"{source}: missing column(s) {', '.join(missing)}; a sea-state "
+            f"table has the columns {', '.join(columns)}"
+        )
     rows = []
     for i, row in enumerate(reader, start=2):
         out = {}
@@ -114,16 +138,23 @@ def _rows(text: str, source: str, columns: tuple) -> list[dict]:
             try:
                 out[c] = float(value) if c != "sea_state" else value
             except ValueError:
-                raise ValueError(f"{source}: row {i}, column {c}: expected a number; got "
-                                 f"{value!r}") from None
+                raise ValueError(
+                    f"{source}: row {i}, column {c}: expected a number; got {value!r}"
+                ) from None
         rows.append(out)
     if not rows:
         raise ValueError(f"{source}: no rows")
     return rows
 
 
-BIN_COLUMNS = ("sea_state", "hs_min_m", "hs_max_m", "hs_mean_m", "occurrence_pct",
-               "tp_most_probable_s")
+BIN_COLUMNS = (
+    "sea_state",
+    "hs_min_m",
+    "hs_max_m",
+    "hs_mean_m",
+    "occurrence_pct",
+    "tp_most_probable_s",
+)
 SCATTER_COLUMNS = ("hs_m", "tp_s", "probability_pct")
 
 
@@ -140,37 +171,49 @@ def _read(path) -> str:
 
 def bins_from_text(text: str, name: str, source: str = "") -> SeaStateTable:
     rows = _rows(text, source or name, BIN_COLUMNS)
-    return SeaStateTable(name=name, kind="bins", labels=tuple(r["sea_state"] for r in rows),
-                         hs_min=[r["hs_min_m"] for r in rows],
-                         hs_max=[r["hs_max_m"] for r in rows],
-                         tp=[r["tp_most_probable_s"] for r in rows],
-                         occurrence_pct=[r["occurrence_pct"] for r in rows], source=source)
+    return SeaStateTable(
+        name=name,
+        kind="bins",
+        labels=tuple(r["sea_state"] for r in rows),
+        hs_min=[r["hs_min_m"] for r in rows],
+        hs_max=[r["hs_max_m"] for r in rows],
+        tp=[r["tp_most_probable_s"] for r in rows],
+        occurrence_pct=[r["occurrence_pct"] for r in rows],
+        source=source,
+    )
 
 
 def north_atlantic() -> SeaStateTable:
     """The default table: open-ocean North Atlantic, Bales (1983) (package data)."""
-    text = resources.files("cranedrake.data").joinpath(
-        "sea_states_north_atlantic.csv").read_text()
-    return bins_from_text(text, "north_atlantic", "Bales (1983), North Atlantic annual "
-                          "occurrence (cranedrake/data/sea_states_north_atlantic.csv)")
+    text = resources.files("cranedrake.data").joinpath("sea_states_north_atlantic.csv").read_text()
+    return bins_from_text(
+        text,
+        "north_atlantic",
+        "Bales (1983), North Atlantic annual "
+        "occurrence (cranedrake/data/sea_states_north_atlantic.csv)",
+    )
 
 
 def from_csv(path) -> SeaStateTable:
     """A user's table: bins (the package file's columns) or an Hs-Tp scatter diagram
     (``hs_m, tp_s, probability_pct``), told apart by the header."""
     text = _read(path)
-    header = next((line for line in text.splitlines()
-                   if line.strip() and not line.startswith("#")), "")
+    header = next(
+        (line for line in text.splitlines() if line.strip() and not line.startswith("#")), ""
+    )
     names = {h.strip() for h in header.split(",")}
     if "hs_m" in names:
         rows = _rows(text, str(path), SCATTER_COLUMNS)
-        return SeaStateTable(name=Path(path).stem, kind="scatter",
-                             labels=tuple(f"Hs {r['hs_m']:g} m, Tp {r['tp_s']:g} s"
-                                          for r in rows),
-                             hs_min=[r["hs_m"] for r in rows], hs_max=[r["hs_m"] for r in rows],
-                             tp=[r["tp_s"] for r in rows],
-                             occurrence_pct=[r["probability_pct"] for r in rows],
-                             source=str(path))
+        return SeaStateTable(
+            name=Path(path).stem,
+            kind="scatter",
+            labels=tuple(f"Hs {r['hs_m']:g} m, Tp {r['tp_s']:g} s" for r in rows),
+            hs_min=[r["hs_m"] for r in rows],
+            hs_max=[r["hs_m"] for r in rows],
+            tp=[r["tp_s"] for r in rows],
+            occurrence_pct=[r["probability_pct"] for r in rows],
+            source=str(path),
+        )
     return bins_from_text(text, Path(path).stem, str(path))
 
 
@@ -184,9 +227,14 @@ def pm_tp_over_tz() -> float:
 
 #: Thesis Table 1.1 (Pierson-Moskowitz): sea state, significant height [ft] (low, high),
 #: average period [s] (low, high). Sea state 0's "< 0.5 ft" is read as 0-0.5 ft.
-TABLE_1_1 = ((0, (0.0, 0.5), (0.5, 1.0)), (1, (0.5, 1.0), (1.5, 2.0)),
-             (2, (1.5, 3.0), (2.5, 3.5)), (3, (3.5, 5.0), (3.5, 4.5)),
-             (4, (6.0, 7.5), (5.0, 5.5)), (5, (8.0, 12.0), (5.5, 7.0)))
+TABLE_1_1 = (
+    (0, (0.0, 0.5), (0.5, 1.0)),
+    (1, (0.5, 1.0), (1.5, 2.0)),
+    (2, (1.5, 3.0), (2.5, 3.5)),
+    (3, (3.5, 5.0), (3.5, 4.5)),
+    (4, (6.0, 7.5), (5.0, 5.5)),
+    (5, (8.0, 12.0), (5.5, 7.0)),
+)
 
 
 def thesis_table_1_1() -> SeaStateTable:
@@ -194,10 +242,15 @@ def thesis_table_1_1() -> SeaStateTable:
     (module docstring); no occurrences."""
     ratio = pm_tp_over_tz()
     return SeaStateTable(
-        name="thesis_table_1_1", kind="bins", labels=tuple(str(s) for s, _, _ in TABLE_1_1),
-        hs_min=[ft(h[0]) for _, h, _ in TABLE_1_1], hs_max=[ft(h[1]) for _, h, _ in TABLE_1_1],
-        tp=[ratio * 0.5 * (t[0] + t[1]) for _, _, t in TABLE_1_1], occurrence_pct=None,
-        source="thesis Table 1.1 (Pierson-Moskowitz; average period read as T_z)")
+        name="thesis_table_1_1",
+        kind="bins",
+        labels=tuple(str(s) for s, _, _ in TABLE_1_1),
+        hs_min=[ft(h[0]) for _, h, _ in TABLE_1_1],
+        hs_max=[ft(h[1]) for _, h, _ in TABLE_1_1],
+        tp=[ratio * 0.5 * (t[0] + t[1]) for _, _, t in TABLE_1_1],
+        occurrence_pct=None,
+        source="thesis Table 1.1 (Pierson-Moskowitz; average period read as T_z)",
+    )
 
 
 BUILTIN = {"north_atlantic": north_atlantic, "thesis_table_1_1": thesis_table_1_1}

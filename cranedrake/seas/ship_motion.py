@@ -17,7 +17,8 @@ positive lifting the boom's side. For a crane reaching over the starboard side
 (MSS roll is positive starboard down); slewed to another angle, outboard and alpha mix surge
 with sway and pitch with roll (``crane_plane_matrix``). Its ``heave`` and ``sway`` are the
 vertical and outboard motion of the ship's centre line at the crane's station, which the crane
-model moves the pivot from (``kinematics.pivot_motion``). Pitch and yaw enter through the transfer to that station.
+model moves the pivot from (``kinematics.pivot_motion``). Pitch and yaw enter through the transfer
+to that station.
 
 ``AddShipMotionComponents`` puts a ``MotionComponents`` in a diagram: one Drake ``Sine`` with 2n
 channels (the cosine and sine of each component, unit amplitude) gives values, rates and
@@ -43,7 +44,6 @@ from cranedrake.seas.rao import DOFS, RaoTable, at_point
 from cranedrake.seas.waves import WaveComponents, realise
 
 
-
 @dataclass(frozen=True)
 class MotionComponents:
     """Motion as a sum of sinusoids (module docstring): complex amplitudes ``c`` (6, n) in the
@@ -58,7 +58,7 @@ class MotionComponents:
         e = np.exp(1j * np.multiply.outer(self.omega, t))  # (n, m)
         v = self.c @ e
         r = (self.c * (1j * self.omega)) @ e
-        a = (self.c * (-self.omega**2)) @ e
+        a = (self.c * (-(self.omega**2))) @ e
         return np.stack([v.real, r.real, a.real], axis=1)
 
     def spectrum_variance(self) -> np.ndarray:
@@ -71,8 +71,9 @@ def calm() -> MotionComponents:
     return MotionComponents(c=np.zeros((6, 1), dtype=complex), omega=np.array([1.0]))
 
 
-def motion_at_point(waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0),
-                speed: float = 0.0) -> MotionComponents:
+def motion_at_point(
+    waves: WaveComponents, table: RaoTable, point=(0.0, 0.0, 0.0), speed: float = 0.0
+) -> MotionComponents:
     """The ship's motion at ``point`` (x, y, z from the centre of gravity, ship axes [m]) in
     the realised sea: c[d, i] = RAO_d(w_i, beta_i) at the point x a_i e^{i phi_i}, at the
     encounter frequencies (the RAO is read at the wave frequency, as tabulated)."""
@@ -129,8 +130,7 @@ def planar_crane_motion(motion: MotionComponents, slew: float = STARBOARD) -> Mo
 def from_harmonics(motion: ShipMotion) -> MotionComponents:
     """The thesis's sinusoidal sea (``params.ShipMotion``, already in the crane's convention)
     as motion components: A sin(w t + phase) = Re{-i A e^{i phase} e^{i w t}}."""
-    dofs = {"sway": motion.sway, "heave": motion.heave, "roll": motion.roll,
-            "pitch": motion.pitch}
+    dofs = {"sway": motion.sway, "heave": motion.heave, "roll": motion.roll, "pitch": motion.pitch}
     omega = np.array([h.omega for h in dofs.values()])
     c = np.zeros((6, len(dofs)), dtype=complex)
     for i, (name, h) in enumerate(dofs.items()):
@@ -150,8 +150,9 @@ class ShipMotionPorts:
     yaw_output: object
 
 
-def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
-                            name: str = "ship_motion") -> ShipMotionPorts:
+def AddShipMotionComponents(
+    builder: DiagramBuilder, motion: MotionComponents, name: str = "ship_motion"
+) -> ShipMotionPorts:
     """The motion as Drake primitives (module docstring); returns the six ports."""
     n = motion.omega.size
     freqs = np.concatenate([motion.omega, motion.omega])
@@ -166,7 +167,7 @@ def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
     gain = np.zeros((18, 6 * n))
     for d in range(6):
         for k in range(3):  # value, rate, acceleration
-            gain[3 * d + k, 2 * n * k:2 * n * (k + 1)] = mix[d]
+            gain[3 * d + k, 2 * n * k : 2 * n * (k + 1)] = mix[d]
     dofs = builder.AddNamedSystem(f"{name}_dofs", MatrixGain(gain))
     builder.Connect(stacked.get_output_port(0), dofs.get_input_port())
     split = builder.AddNamedSystem(name, Demultiplexer([3] * 6))
@@ -174,8 +175,9 @@ def AddShipMotionComponents(builder: DiagramBuilder, motion: MotionComponents,
     return ShipMotionPorts(*(split.get_output_port(d) for d in range(6)))
 
 
-def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0,
-                 slew: float = STARBOARD) -> MotionComponents:
+def crane_motion(
+    sea, table: RaoTable, crane_position, speed: float = 0.0, slew: float = STARBOARD
+) -> MotionComponents:
     """The planar crane's motion in a realised sea (``waves.realise(sea)``): the ship's motion
     at the crane's station on the centre line, (x, 0, 0) with x = ``crane_position[0]``, in the
     plane of the crane slewed to ``slew`` (``planar_crane_motion``). The crane preset's pivot
@@ -185,7 +187,9 @@ def crane_motion(sea, table: RaoTable, crane_position, speed: float = 0.0,
     return planar_crane_motion(motion_at_point(realise(sea), table, station, speed), slew)
 
 
-def significant(motion: MotionComponents) -> dict:
+def significant_motion(motion: MotionComponents) -> dict:
     """Significant amplitudes (2 sigma) of each degree of freedom of a motion, by name."""
-    return {name: float(significant_from_variance(v))
-            for name, v in zip(DOFS, motion.spectrum_variance())}
+    return {
+        name: float(significant_from_variance(v))
+        for name, v in zip(DOFS, motion.spectrum_variance())
+    }

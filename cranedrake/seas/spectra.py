@@ -49,8 +49,9 @@ def _peak_enhancement(w, wp, gamma, sigma_a, sigma_b):
     return gamma ** np.exp(-((w - wp) ** 2) / (2 * sigma**2 * wp**2))
 
 
-def jonswap(omega, hs: float, tp: float, gamma: float = 3.3, sigma_a: float = 0.07,
-            sigma_b: float = 0.09):
+def jonswap(
+    omega, hs: float, tp: float, gamma: float = 3.3, sigma_a: float = 0.07, sigma_b: float = 0.09
+):
     """The JONSWAP spectrum S(w) [m^2 s/rad], normalised so that 4 sqrt(m0) = hs exactly."""
     _check(hs, tp)
     require(math.isfinite(gamma) and 1.0 <= gamma <= 10.0, "gamma", "in [1, 10]", gamma)
@@ -61,8 +62,11 @@ def jonswap(omega, hs: float, tp: float, gamma: float = 3.3, sigma_a: float = 0.
     def shape(w):
         return pierson_moskowitz(w, hs, tp) * _peak_enhancement(w, wp, gamma, sigma_a, sigma_b)
 
-    m0 = (quad(shape, 0.0, wp, limit=200)[0] + quad(shape, wp, 3 * wp, limit=200)[0]
-          + quad(shape, 3 * wp, np.inf, limit=200)[0])
+    m0 = (
+        quad(shape, 0.0, wp, limit=200)[0]
+        + quad(shape, wp, 3 * wp, limit=200)[0]
+        + quad(shape, 3 * wp, np.inf, limit=200)[0]
+    )
     return shape(np.asarray(omega, dtype=float)) * (hs**2 / 16.0) / m0
 
 
@@ -83,8 +87,9 @@ def spreading(relative_direction, s: float | None):
         raise ValueError("a long-crested sea (s = None) has no spreading function")
     require(math.isfinite(s) and s > 0, "spreading s", "> 0 (or None: long-crested)", s)
     b = np.asarray(relative_direction, dtype=float)
-    log_g = ((2 * s - 1) * math.log(2.0) + 2 * gammaln(s + 1) - math.log(math.pi)
-             - gammaln(2 * s + 1))
+    log_g = (
+        (2 * s - 1) * math.log(2.0) + 2 * gammaln(s + 1) - math.log(math.pi) - gammaln(2 * s + 1)
+    )
     c = np.abs(np.cos(b / 2))
     with np.errstate(divide="ignore"):
         d = np.exp(log_g + 2 * s * np.log(c))

@@ -54,17 +54,27 @@ class SeaState:
     band: tuple[float, float] | None = None
 
     def __post_init__(self):
-        require(self.spectrum in spectra.SPECTRA, "spectrum", " | ".join(spectra.SPECTRA),
-                self.spectrum)
+        require(
+            self.spectrum in spectra.SPECTRA, "spectrum", " | ".join(spectra.SPECTRA), self.spectrum
+        )
         spectra.spectrum(self.spectrum, [1.0], self.hs, self.tp, self.gamma)  # checks hs, tp
         require(math.isfinite(self.heading), "heading", "finite [rad]", self.heading)
         if self.spreading is not None:
-            require(math.isfinite(self.spreading) and 0 < self.spreading <= 1e4, "spreading",
-                    "in (0, 1e4], or None for a long-crested sea", self.spreading)
-        require(isinstance(self.components, int) and 1 <= self.components <= 5000,
-                "components", "a whole number in [1, 5000]", self.components)
-        require(isinstance(self.seed, int) and self.seed >= 0, "seed", "a whole number >= 0",
-                self.seed)
+            require(
+                math.isfinite(self.spreading) and 0 < self.spreading <= 1e4,
+                "spreading",
+                "in (0, 1e4], or None for a long-crested sea",
+                self.spreading,
+            )
+        require(
+            isinstance(self.components, int) and 1 <= self.components <= 5000,
+            "components",
+            "a whole number in [1, 5000]",
+            self.components,
+        )
+        require(
+            isinstance(self.seed, int) and self.seed >= 0, "seed", "a whole number >= 0", self.seed
+        )
         if self.band is not None:
             lo, hi = self.band
             require(0 < lo < hi, "band", "(w_lo, w_hi) with 0 < w_lo < w_hi [rad/s]", self.band)
@@ -129,6 +139,6 @@ def realise(sea: SeaState) -> WaveComponents:
         cdf = np.cumsum(spectra.spreading(grid, sea.spreading))
         cdf /= cdf[-1]
         heading = sea.heading + np.interp(rng.uniform(0.0, 1.0, n), cdf, grid)
-    return WaveComponents(omega=omega, amplitude=amplitude, phase=phase, heading=heading,
-                          bin_width=dw, sea=sea)
-
+    return WaveComponents(
+        omega=omega, amplitude=amplitude, phase=phase, heading=heading, bin_width=dw, sea=sea
+    )

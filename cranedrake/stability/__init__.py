@@ -8,5 +8,8 @@ The delay equation's functions are re-exported here: ``stability.rightmost_root`
 
 from cranedrake.stability.delay_equation import *  # noqa: F403
 from cranedrake.stability.delay_equation import (  # noqa: F401  (private helpers the maps share)
-    _check_delay, _check_gain, _check_plant)
+    _check_delay,
+    _check_gain,
+    _check_plant,
+)
 from cranedrake.stability.maps import *  # noqa: F403

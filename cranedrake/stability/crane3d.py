@@ -28,10 +28,10 @@ from pydrake.systems.primitives import Linearize
 
 from cranedrake import stability
 from cranedrake.builders.crane3d import build_crane3d_diagram
-from cranedrake.stability.linearization import linearize_opened
-from cranedrake.seas.ship_motion import calm
 from cranedrake.params import ActuatorLimits, DelayedFeedback, SwingFeedback
 from cranedrake.params.crane3d import Crane3d
+from cranedrake.seas.ship_motion import calm
+from cranedrake.stability.linearization import linearize_opened
 
 
 def _unlimited(crane: Crane3d) -> Crane3d:
@@ -42,8 +42,11 @@ def linearize_open_loop_3d(crane: Crane3d, feedback: SwingFeedback):
     """The continuous 3-D loop opened at the delay lines, linearized about the hanging
     equilibrium (input ``delayed_swing``, output ``swing``, 6 each). Limits are left out (at
     the equilibrium none is reached). Returns Drake's ``LinearSystem``."""
-    return linearize_opened(build_crane3d_diagram(_unlimited(crane), calm(), feedback,
-                                                  close_loop=False), "delayed_swing", "swing")
+    return linearize_opened(
+        build_crane3d_diagram(_unlimited(crane), calm(), feedback, close_loop=False),
+        "delayed_swing",
+        "swing",
+    )
 
 
 def held_crane_modes(crane: Crane3d) -> tuple[complex, complex]:
@@ -52,8 +55,12 @@ def held_crane_modes(crane: Crane3d) -> tuple[complex, complex]:
     out-of-plane), told apart by their eigenvectors' share in theta and phi_c. A servo with
     an integral term can feed a slow swing (a positive real part)."""
     handles = build_crane3d_diagram(_unlimited(crane), calm())
-    linear = Linearize(handles.diagram, handles.initial_context(), InputPortSelection.kNoInput,
-                       OutputPortSelection.kNoOutput)
+    linear = Linearize(
+        handles.diagram,
+        handles.initial_context(),
+        InputPortSelection.kNoInput,
+        OutputPortSelection.kNoOutput,
+    )
     z, vectors = np.linalg.eig(linear.A())
     index = _plant_state_index(handles)
     modes = []
@@ -101,14 +108,16 @@ def sampled_loop_matrix_3d(linear_system, h: float, steps: tuple[int, int]) -> n
     oldest = [slice(s + 3 * n, s + 3 * n + 3) for s, n in zip(starts, steps)]
     m[:nx, :nx] = ad
     for j in range(2):
-        m[:nx, oldest[j]] = bd[:, 3 * j:3 * j + 3]
+        m[:nx, oldest[j]] = bd[:, 3 * j : 3 * j + 3]
     for i, (s, n) in enumerate(zip(starts, steps)):
         rows = slice(s, s + 3)
-        m[rows, :nx] = c[3 * i:3 * i + 3] @ ad
+        m[rows, :nx] = c[3 * i : 3 * i + 3] @ ad
         for j in range(2):
-            m[rows, oldest[j]] = (c[3 * i:3 * i + 3] @ bd[:, 3 * j:3 * j + 3]
-                                  + d[3 * i:3 * i + 3, 3 * j:3 * j + 3])
-        m[s + 3:s + 3 * (n + 1), s:s + 3 * n] = np.eye(3 * n)
+            m[rows, oldest[j]] = (
+                c[3 * i : 3 * i + 3] @ bd[:, 3 * j : 3 * j + 3]
+                + d[3 * i : 3 * i + 3, 3 * j : 3 * j + 3]
+            )
+        m[s + 3 : s + 3 * (n + 1), s : s + 3 * n] = np.eye(3 * n)
     return m
 
 
@@ -134,8 +143,9 @@ class SlewChart:
         return getattr(self, which).real < 0
 
 
-def slew_chart(crane: Crane3d, gains, delays, luff: DelayedFeedback,
-               sample_period: float = 0.05) -> SlewChart:
+def slew_chart(
+    crane: Crane3d, gains, delays, luff: DelayedFeedback, sample_period: float = 0.05
+) -> SlewChart:
     """Rightmost out-of-plane roots over the slew gains and delays (``SlewChart``). The in-plane
     loop runs with ``luff`` (its roots are separate: the planes decouple); the out-of-plane
     root is the rightmost of the closed loop with the in-plane delay line included, told apart
@@ -147,16 +157,17 @@ def slew_chart(crane: Crane3d, gains, delays, luff: DelayedFeedback,
     n_in = int(round(luff.delay / sample_period))
     for i, k in enumerate(gains):
         slew = DelayedFeedback(k, delays[0], sample_period)
-        linear = linearize_open_loop_3d(crane, SwingFeedback(
-            DelayedFeedback(luff.gain, n_in * sample_period, sample_period), slew))
+        linear = linearize_open_loop_3d(
+            crane,
+            SwingFeedback(DelayedFeedback(luff.gain, n_in * sample_period, sample_period), slew),
+        )
         nx = linear.A().shape[0]
         for j, tau in enumerate(delays):
             n_out = int(round(tau / sample_period))
             m = sampled_loop_matrix_3d(linear, sample_period, (n_in, n_out))
             z, vectors = np.linalg.eig(m)
             out_rows = slice(nx + 3 * (n_in + 1), m.shape[0])
-            share = (np.linalg.norm(vectors[out_rows], axis=0)
-                     / np.linalg.norm(vectors, axis=0))
+            share = np.linalg.norm(vectors[out_rows], axis=0) / np.linalg.norm(vectors, axis=0)
             candidates = np.flatnonzero(share > 0.5)
             big = z[candidates[np.argmax(np.abs(z[candidates]))]]
             drake[i, j] = np.log(big if big.imag >= 0 else big.conjugate()) / sample_period

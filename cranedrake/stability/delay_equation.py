@@ -28,9 +28,24 @@ and tau = (2 pi m - arg(Z / k)) / w for every integer m: all the branches, at on
 from __future__ import annotations
 
 import math
+
 import numpy as np
 
-__all__ = ["RESOLVED", "POLISHED", "MAX_DELAY_PERIODS", "omega0_from_length", "characteristic_and_derivative", "characteristic", "characteristic_derivative", "characteristic_residual", "newton_polish", "generator_matrices", "nodes_for", "characteristic_roots", "rightmost_root"]
+__all__ = [
+    "RESOLVED",
+    "POLISHED",
+    "MAX_DELAY_PERIODS",
+    "omega0_from_length",
+    "characteristic_and_derivative",
+    "characteristic",
+    "characteristic_derivative",
+    "characteristic_residual",
+    "newton_polish",
+    "generator_matrices",
+    "nodes_for",
+    "characteristic_roots",
+    "rightmost_root",
+]
 
 #: |s tau| up to RESOLVED * nodes counts as resolved by the collocation.
 RESOLVED = 0.8
@@ -45,6 +60,7 @@ MAX_DELAY_PERIODS = 50.0
 # ---------------------------------------------------------------------------------------
 # Validation
 # ---------------------------------------------------------------------------------------
+
 
 def _check_plant(omega0, mu):
     if not (np.isfinite(omega0) and omega0 > 0):
@@ -61,7 +77,8 @@ def _check_gain(k):
         bad = k[~(np.abs(k) < 1)]
         raise ValueError(
             f"gain k must be in (-1, 1); got {bad.ravel()[:3].tolist()}: for |k| >= 1 the "
-            "neutral loop is not strongly stable (its root chain reaches Re s = ln|k| / tau >= 0)")
+            "neutral loop is not strongly stable (its root chain reaches Re s = ln|k| / tau >= 0)"
+        )
     return k
 
 
@@ -77,7 +94,8 @@ def _check_delay(tau, omega0=None):
             raise ValueError(
                 f"delay tau must be at most {MAX_DELAY_PERIODS:g} pendulum periods ({limit:.6g} s "
                 f"here); got {tau[tau > limit].ravel()[:3].tolist()} s. The spectral method's "
-                "matrices grow with tau / T; raise stability.MAX_DELAY_PERIODS to go further")
+                "matrices grow with tau / T; raise stability.MAX_DELAY_PERIODS to go further"
+            )
     return tau
 
 
@@ -93,6 +111,7 @@ def omega0_from_length(length: float, gravity: float) -> float:
 # ---------------------------------------------------------------------------------------
 # The characteristic function
 # ---------------------------------------------------------------------------------------
+
 
 def characteristic_and_derivative(s, k, tau, omega0, mu):
     """Delta(s) = (s^2 + 2 mu s)(1 + k e^{-s tau}) + w0^2 (eq 5.6) and d Delta / ds, from one
@@ -143,6 +162,7 @@ def newton_polish(s, k, tau, omega0, mu, iterations: int = 60, tol: float = 1e-1
 # Spectral discretization
 # ---------------------------------------------------------------------------------------
 
+
 def _chebyshev(n: int):
     """Chebyshev points x_j = cos(j pi / n), j = 0..n, and the differentiation matrix
     (Trefethen, Spectral Methods in MATLAB, cheb.m)."""
@@ -173,7 +193,7 @@ def generator_matrices(k, tau, omega0, mu, nodes: int):
     # Derivative rows for theta and theta' (interleaved: index 2 j + c).
     dtheta = (2.0 / tau)[..., None, None] * d  # d/dtheta on [-tau, 0]
     for comp in (0, 1):
-        a[..., 2 + comp::2, comp::2] = dtheta[..., 1:, :]
+        a[..., 2 + comp :: 2, comp::2] = dtheta[..., 1:, :]
     # Splicing row block 0: A0 phi_0 + A1 phi_n.
     a[..., 0, 1] = 1.0
     a[..., 1, 0] = -omega0 * omega0
@@ -197,6 +217,7 @@ def _candidates(k, tau, omega0, mu, nodes):
 # Public API
 # ---------------------------------------------------------------------------------------
 
+
 def nodes_for(tau_max: float, omega0: float) -> int:
     """Chebyshev nodes that resolve the pendulum branch (|s tau| ~ w0 tau, with margin) and
     the neutral chain's first two roots (|s tau| ~ pi, 3 pi) for delays up to ``tau_max``."""
@@ -204,8 +225,9 @@ def nodes_for(tau_max: float, omega0: float) -> int:
     return int(np.ceil(reach / RESOLVED))
 
 
-def characteristic_roots(k: float, tau: float, omega0: float, mu: float,
-                         nodes: int | None = None) -> np.ndarray:
+def characteristic_roots(
+    k: float, tau: float, omega0: float, mu: float, nodes: int | None = None
+) -> np.ndarray:
     """Every characteristic root with Im s >= 0 that ``nodes`` Chebyshev nodes resolve
     (|s tau| < 0.8 nodes; default: twice ``nodes_for(tau)``, at least 32), polished by Newton,
     sorted by decreasing real part. ``nodes`` below ``nodes_for(tau)`` is refused: so few
@@ -217,8 +239,10 @@ def characteristic_roots(k: float, tau: float, omega0: float, mu: float,
     if nodes is None:
         nodes = max(32, 2 * nodes_for(tau, omega0))
     elif not (isinstance(nodes, (int, np.integer)) and nodes >= nodes_for(tau, omega0)):
-        raise ValueError(f"nodes must be an integer >= {nodes_for(tau, omega0)} to resolve the "
-                         f"roots at tau = {tau:.6g} s (|s tau| up to about 3 pi); got {nodes!r}")
+        raise ValueError(
+            f"nodes must be an integer >= {nodes_for(tau, omega0)} to resolve the "
+            f"roots at tau = {tau:.6g} s (|s tau| up to about 3 pi); got {nodes!r}"
+        )
     if k == 0.0:
         return np.sort_complex(np.roots([1.0, 2.0 * mu, omega0 * omega0]))[::-1][:1]
     cand = _candidates(k, tau, omega0, mu, nodes)
@@ -237,8 +261,9 @@ def characteristic_roots(k: float, tau: float, omega0: float, mu: float,
     return np.array(unique, dtype=complex)
 
 
-def rightmost_root(k: float, tau: float, omega0: float, mu: float,
-                   nodes: int | None = None) -> complex:
+def rightmost_root(
+    k: float, tau: float, omega0: float, mu: float, nodes: int | None = None
+) -> complex:
     """The characteristic root with the largest real part, over all roots (Im s >= 0 of a pair).
 
     Not only the branch continued from i w0: at larger k the first roots of the neutral chain
@@ -247,6 +272,7 @@ def rightmost_root(k: float, tau: float, omega0: float, mu: float,
     """
     roots = characteristic_roots(k, tau, omega0, mu, nodes)
     if roots.size == 0:
-        raise RuntimeError(f"no characteristic root resolved at k = {k}, tau = {tau}; "
-                           f"raise nodes (now {nodes})")
+        raise RuntimeError(
+            f"no characteristic root resolved at k = {k}, tau = {tau}; raise nodes (now {nodes})"
+        )
     return complex(roots[0])

@@ -33,17 +33,23 @@ def linearize_opened(handles, input_name: str, output_name: str):
     diagram = handles.diagram
     if not diagram.IsDifferentialEquationSystem():
         raise RuntimeError("the opened crane loop should be purely continuous")
-    return Linearize(diagram, handles.initial_context(),
-                     input_port_index=diagram.GetInputPort(input_name).get_index(),
-                     output_port_index=diagram.GetOutputPort(output_name).get_index())
+    return Linearize(
+        diagram,
+        handles.initial_context(),
+        input_port_index=diagram.GetInputPort(input_name).get_index(),
+        output_port_index=diagram.GetOutputPort(output_name).get_index(),
+    )
 
 
 def linearize_open_loop(crane: Crane, feedback: DelayedFeedback, drive: BoomDrive):
     """The continuous crane loop opened at the delay, linearized about the hanging
     equilibrium: input the delayed cable signal [theta, theta', theta''], output the cable
     signal. Returns Drake's ``LinearSystem``."""
-    return linearize_opened(build_crane_diagram(crane, ShipMotion(), feedback, drive,
-                                                close_loop=False), "delayed_cable", "cable")
+    return linearize_opened(
+        build_crane_diagram(crane, ShipMotion(), feedback, drive, close_loop=False),
+        "delayed_cable",
+        "cable",
+    )
 
 
 def sampled_loop_matrix(linear_system, feedback: DelayedFeedback) -> np.ndarray:
@@ -57,9 +63,9 @@ def sampled_loop_matrix(linear_system, feedback: DelayedFeedback) -> np.ndarray:
     oldest = slice(nx + ny * n, size)
     m[:nx, :nx] = ad
     m[:nx, oldest] = bd
-    m[nx:nx + ny, :nx] = c @ ad
-    m[nx:nx + ny, oldest] = c @ bd + d
-    m[nx + ny:, nx:nx + ny * n] = np.eye(ny * n)
+    m[nx : nx + ny, :nx] = c @ ad
+    m[nx : nx + ny, oldest] = c @ bd + d
+    m[nx + ny :, nx : nx + ny * n] = np.eye(ny * n)
     return m
 
 
@@ -70,23 +76,32 @@ class SampledRoot:
     modulus: float
 
 
-def sampled_rightmost_root(crane: Crane, feedback: DelayedFeedback,
-                           drive: BoomDrive = BoomDrive.IDEAL) -> SampledRoot:
+def sampled_rightmost_root(
+    crane: Crane, feedback: DelayedFeedback, drive: BoomDrive = BoomDrive.IDEAL
+) -> SampledRoot:
     """The rightmost characteristic root of the sampled, linearized crane loop."""
-    z = np.linalg.eigvals(sampled_loop_matrix(linearize_open_loop(crane, feedback, drive),
-                                              feedback))
+    z = np.linalg.eigvals(
+        sampled_loop_matrix(linearize_open_loop(crane, feedback, drive), feedback)
+    )
     big = z[np.argmax(np.abs(z))]
     if big.imag < 0:
         big = big.conjugate()
-    return SampledRoot(feedback.sample_period, complex(np.log(big) / feedback.sample_period),
-                       float(abs(big)))
+    return SampledRoot(
+        feedback.sample_period, complex(np.log(big) / feedback.sample_period), float(abs(big))
+    )
 
 
-def convergence(crane: Crane, gain: float, delay: float, steps=(50, 100, 200),
-                drive: BoomDrive = BoomDrive.IDEAL) -> list[SampledRoot]:
+def convergence(
+    crane: Crane,
+    gain: float,
+    delay: float,
+    steps=(50, 100, 200),
+    drive: BoomDrive = BoomDrive.IDEAL,
+) -> list[SampledRoot]:
     """``sampled_rightmost_root`` at h = tau / N for each N in ``steps``."""
-    return [sampled_rightmost_root(crane, DelayedFeedback(gain, delay, delay / n), drive)
-            for n in steps]
+    return [
+        sampled_rightmost_root(crane, DelayedFeedback(gain, delay, delay / n), drive) for n in steps
+    ]
 
 
 def observed_order(errors) -> float:

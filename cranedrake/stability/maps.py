@@ -12,10 +12,27 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from cranedrake.stability.delay_equation import (nodes_for, POLISHED, _candidates, _check_delay, _check_gain, _check_plant, newton_polish, rightmost_root)
+from cranedrake.stability.delay_equation import (
+    POLISHED,
+    _candidates,
+    _check_delay,
+    _check_gain,
+    _check_plant,
+    newton_polish,
+    nodes_for,
+    rightmost_root,
+)
 
+__all__ = [
+    "DampingMap",
+    "damping_map_spectral",
+    "damping_map",
+    "best_delay",
+    "Branch",
+    "stability_boundaries",
+    "first_instability_delay",
+]
 
-__all__ = ["DampingMap", "damping_map_spectral", "damping_map", "best_delay", "Branch", "stability_boundaries", "first_instability_delay"]
 
 @dataclass
 class DampingMap:
@@ -36,8 +53,9 @@ class DampingMap:
         return -self.root.real / np.abs(self.root)
 
 
-def damping_map_spectral(k_values, tau_values, omega0: float, mu: float,
-                         chunk: int = 2000) -> DampingMap:
+def damping_map_spectral(
+    k_values, tau_values, omega0: float, mu: float, chunk: int = 2000
+) -> DampingMap:
     """The rightmost root over a grid, vectorized: batched eigenvalues of the collocated
     generator at every point, then a batched Newton polish of the rightmost candidates. The
     delays are taken in groups, each with the nodes its largest delay needs (``nodes_for``).
@@ -49,11 +67,12 @@ def damping_map_spectral(k_values, tau_values, omega0: float, mu: float,
     order = np.argsort(tau)
     per_group = max(1, chunk // k.size)
     for g in range(0, tau.size, per_group):
-        cols = order[g:g + per_group]
+        cols = order[g : g + per_group]
         nodes = nodes_for(tau[cols].max(), omega0)
         kk, tt = np.meshgrid(k, tau[cols], indexing="ij")
-        root[:, cols] = _rightmost_batch(kk.ravel(), tt.ravel(), omega0, mu,
-                                         nodes).reshape(kk.shape)
+        root[:, cols] = _rightmost_batch(kk.ravel(), tt.ravel(), omega0, mu, nodes).reshape(
+            kk.shape
+        )
     return DampingMap(k=k, tau=tau, root=root)
 
 
@@ -73,9 +92,17 @@ def _top_distinct(roots, count):
     return np.take_along_axis(roots, order, axis=1)
 
 
-def damping_map(k_values, tau_values, omega0: float, mu: float, tracked: int = 6,
-                reseed: int = 40, chain: int = 3) -> DampingMap:
-    """The rightmost root over a (k, tau) grid (``DampingMap``), by continuation in tau: for every gain at once, the ``tracked``
+def damping_map(
+    k_values,
+    tau_values,
+    omega0: float,
+    mu: float,
+    tracked: int = 6,
+    reseed: int = 40,
+    chain: int = 3,
+) -> DampingMap:
+    """The rightmost root over a (k, tau) grid (``DampingMap``), by continuation in tau: for every
+    gain at once, the ``tracked``
     rightmost roots at one delay are Newton's starting points at the next, together with the
     neutral chain's analytic starts s ~ (ln|k| + i (2m + 1) pi) / tau for k > 0 (2 m pi for
     k < 0), m < ``chain``, which catch a chain root before it becomes rightmost; every
@@ -87,8 +114,10 @@ def damping_map(k_values, tau_values, omega0: float, mu: float, tracked: int = 6
     k = _check_gain(np.atleast_1d(k_values)).ravel()
     tau = _check_delay(np.atleast_1d(tau_values), omega0).ravel()
     if not (int(reseed) >= 1 and int(tracked) >= 1 and int(chain) >= 0):
-        raise ValueError(f"reseed and tracked must be >= 1 and chain >= 0; got {reseed!r}, "
-                         f"{tracked!r}, {chain!r}")
+        raise ValueError(
+            f"reseed and tracked must be >= 1 and chain >= 0; got {reseed!r}, "
+            f"{tracked!r}, {chain!r}"
+        )
     require_int = int(reseed)
     root = np.empty((k.size, tau.size), dtype=complex)
     m = np.arange(chain)
@@ -101,11 +130,17 @@ def damping_map(k_values, tau_values, omega0: float, mu: float, tracked: int = 6
         if j % require_int == 0:
             cand = _candidates(k, np.full(k.shape, t), omega0, mu, nodes_for(t, omega0))
             order = np.argsort(-np.where(np.isfinite(cand), cand.real, -np.inf), axis=1)
-            starts = np.take_along_axis(cand, order[:, :max(tracked, POLISHED)], axis=1)
+            starts = np.take_along_axis(cand, order[:, : max(tracked, POLISHED)], axis=1)
         else:
             starts = np.concatenate([current, (log_k[:, None] + 1j * chain_phase) / t], axis=1)
-        roots, ok = newton_polish(np.where(np.isfinite(starts), starts, 0.0), k[:, None], t,
-                                  omega0, mu, iterations=60 if j % require_int == 0 else 12)
+        roots, ok = newton_polish(
+            np.where(np.isfinite(starts), starts, 0.0),
+            k[:, None],
+            t,
+            omega0,
+            mu,
+            iterations=60 if j % require_int == 0 else 12,
+        )
         current = _top_distinct(np.where(ok & np.isfinite(starts), roots, np.nan), tracked)
         best = current[:, 0]
         for i in np.nonzero(~np.isfinite(best))[0]:  # nothing converged: the full method
@@ -120,8 +155,9 @@ def _rightmost_batch(k, tau, omega0, mu, nodes):
     # digits, so one of these converges to the rightmost root.
     order = np.argsort(-np.where(np.isfinite(cand), cand.real, -np.inf), axis=1)
     cand = np.take_along_axis(cand, order[:, :POLISHED], axis=1)
-    roots, ok = newton_polish(np.where(np.isfinite(cand), cand, 0.0), k[:, None], tau[:, None],
-                              omega0, mu)
+    roots, ok = newton_polish(
+        np.where(np.isfinite(cand), cand, 0.0), k[:, None], tau[:, None], omega0, mu
+    )
     ok &= np.isfinite(cand)
     best = np.argmax(np.where(ok, roots.real, -np.inf), axis=1)
     out = roots[np.arange(roots.shape[0]), best]
@@ -130,8 +166,9 @@ def _rightmost_batch(k, tau, omega0, mu, nodes):
     return np.where(out.imag < 0, out.conj(), out)
 
 
-def best_delay(k: float, omega0: float, mu: float, tau_max: float | None = None,
-               samples: int = 400) -> tuple[float, float]:
+def best_delay(
+    k: float, omega0: float, mu: float, tau_max: float | None = None, samples: int = 400
+) -> tuple[float, float]:
     """The tau in (0, tau_max] that maximizes the damping for the gain k (choose tau after k,
     section 5.3). Default tau_max: one period 2 pi / w0. Returns (tau, damping [1/s])."""
     _check_plant(omega0, mu)
@@ -146,8 +183,12 @@ def best_delay(k: float, omega0: float, mu: float, tau_max: float | None = None,
 
     # Refine between the neighbours of the best sample with bounded Brent (the damping is
     # continuous in tau; it may have a kink where two roots swap places, which it tolerates).
-    found = minimize_scalar(lambda t: rightmost_root(k, t, omega0, mu).real, bounds=(lo, hi),
-                            method="bounded", options={"xatol": 1e-10 * tau_max})
+    found = minimize_scalar(
+        lambda t: rightmost_root(k, t, omega0, mu).real,
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-10 * tau_max},
+    )
     return float(found.x), -float(found.fun)
 
 
@@ -160,8 +201,9 @@ class Branch:
     omega: np.ndarray
 
 
-def stability_boundaries(omega0: float, mu: float, tau_max: float, k_max: float = 0.999,
-                         points: int = 4000) -> list[Branch]:
+def stability_boundaries(
+    omega0: float, mu: float, tau_max: float, k_max: float = 0.999, points: int = 4000
+) -> list[Branch]:
     """Every transition curve of eqs 5.10-5.11 with 0 < tau <= tau_max and |k| <= k_max.
 
     Parametrized by the crossing frequency w: k e^{-i w tau} = Z(w) = -1 + w0^2/(w^2 - 2 i mu w)
@@ -198,8 +240,9 @@ def stability_boundaries(omega0: float, mu: float, tau_max: float, k_max: float 
     return branches
 
 
-def first_instability_delay(k: float, omega0: float, mu: float, tau_max: float,
-                            samples: int = 2000) -> float:
+def first_instability_delay(
+    k: float, omega0: float, mu: float, tau_max: float, samples: int = 2000
+) -> float:
     """The smallest tau in (0, tau_max] at which the loop with gain k is unstable (its
     rightmost root has Re s > 0), so that it agrees with ``rightmost_root`` everywhere.
 
@@ -227,9 +270,20 @@ def first_instability_delay(k: float, omega0: float, mu: float, tau_max: float,
                 f = diff[i] / (diff[i] - diff[i + 1])
                 crossings.append(br.tau[i] + f * (br.tau[i + 1] - br.tau[i]))
     tiny = tau_max / (100.0 * samples)
-    grid = np.unique(np.concatenate([
-        [tiny], np.linspace(tau_max / samples, tau_max, samples),
-        [c * (1 + e) for c in crossings for e in (-1e-6, 1e-6) if tiny < c * (1 + e) <= tau_max]]))
+    grid = np.unique(
+        np.concatenate(
+            [
+                [tiny],
+                np.linspace(tau_max / samples, tau_max, samples),
+                [
+                    c * (1 + e)
+                    for c in crossings
+                    for e in (-1e-6, 1e-6)
+                    if tiny < c * (1 + e) <= tau_max
+                ],
+            ]
+        )
+    )
     sigma = -damping_map([k], grid, omega0, mu).damping[0]
     unstable = np.nonzero(sigma > 0)[0]
     if unstable.size == 0:

@@ -9,9 +9,15 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
-from cranedrake.physics.kinematics import STILL, cargo_position, pivot_motion, tip_from_pivot, tip_motion
 from cranedrake.params import Crane
 from cranedrake.params.crane import PlanarNumbers
+from cranedrake.physics.kinematics import (
+    STILL,
+    cargo_position,
+    pivot_motion,
+    tip_from_pivot,
+    tip_motion,
+)
 
 
 def boom_cargo_accelerations(q, v, roll, heave, torque, p: PlanarNumbers, sway=STILL):
@@ -19,7 +25,8 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, p: PlanarNumbers, sway=S
 
     Generalized coordinates q = (beta, theta): the boom angle relative to the deck and the
     cable angle from the downward vertical. The ship's roll alpha(t), heave h(t) and (zero
-    for the thesis's ship) sway s(t) are prescribed (rheonomic) motions of the pivot O. With gamma = alpha + beta,
+    for the thesis's ship) sway s(t) are prescribed (rheonomic) motions of the pivot O. With gamma
+    = alpha + beta,
     e = (cos gamma, sin gamma), n_g = (-sin gamma, cos gamma), u = (sin theta, -cos theta),
     n = (cos theta, sin theta):
 
@@ -75,9 +82,12 @@ def lagrange_terms(q, v, roll, heave, p: PlanarNumbers, sway=STILL):
     agx, agy = pax - l * theta_d * theta_d * st, pay + l * theta_d * theta_d * ct
     drag = 2.0 * mu * (vgx * ct + vgy * st)  # 2 mu (v_G . n)
 
-    b_beta = (I_O * roll[2] + m_b * (L / 2) * (ngx * aox + ngy * aoy)
-              + m_b * g * (L / 2) * np.cos(gamma)
-              + m * L * (ngx * (agx + drag * ct) + ngy * (agy + g + drag * st)))
+    b_beta = (
+        I_O * roll[2]
+        + m_b * (L / 2) * (ngx * aox + ngy * aoy)
+        + m_b * g * (L / 2) * np.cos(gamma)
+        + m * L * (ngx * (agx + drag * ct) + ngy * (agy + g + drag * st))
+    )
     b_theta = m * l * (ct * agx + st * agy + g * st + drag)
     m11 = I_O + m * L * L
     m12 = m * L * l * np.sin(theta - gamma)
@@ -106,8 +116,9 @@ def BoomCargoPlant_(T):
             if not isinstance(crane, Crane):
                 raise TypeError(f"crane must be a Crane; got {type(crane).__name__}")
             if not (np.isfinite(reflected_inertia) and reflected_inertia >= 0):
-                raise ValueError(f"reflected_inertia must be >= 0 kg m^2; got "
-                                 f"{reflected_inertia!r}")
+                raise ValueError(
+                    f"reflected_inertia must be >= 0 kg m^2; got {reflected_inertia!r}"
+                )
             self.crane, self.reflected_inertia = crane, float(reflected_inertia)
             self.numbers = with_reflected_inertia(crane.numbers, reflected_inertia)
             self.DeclareContinuousState(2, 2, 0)
@@ -118,30 +129,43 @@ def BoomCargoPlant_(T):
             # Feedthrough is declared, so the PID loop through boom_state is not mistaken for
             # an algebraic loop: the boom state depends on the state only.
             state = {self.xc_ticket()}
-            ship = state | {self.roll_input.ticket(), self.heave_input.ticket(),
-                            self.sway_input.ticket()}
+            ship = state | {
+                self.roll_input.ticket(),
+                self.heave_input.ticket(),
+                self.sway_input.ticket(),
+            }
             self.boom_state_output = self.DeclareVectorOutputPort(
-                "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state)
+                "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state
+            )
             self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
             self.cable_state_output = self.DeclareVectorOutputPort(
-                "cable_state", 2, self.CalcCableState, prerequisites_of_calc=state)
+                "cable_state", 2, self.CalcCableState, prerequisites_of_calc=state
+            )
             self.tip_output = self.DeclareVectorOutputPort("tip", 6, self.CalcTip)
             self.cargo_position_output = self.DeclareVectorOutputPort(
-                "cargo_position", 2, self.CalcCargoPosition, prerequisites_of_calc=ship)
+                "cargo_position", 2, self.CalcCargoPosition, prerequisites_of_calc=ship
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.crane, other.reflected_inertia, converter=converter)
 
         def _accelerations(self, context, x):
             return boom_cargo_accelerations(
-                x[0:2], x[2:4], self.roll_input.Eval(context), self.heave_input.Eval(context),
-                self.torque_input.Eval(context)[0], self.numbers, self.sway_input.Eval(context))
+                x[0:2],
+                x[2:4],
+                self.roll_input.Eval(context),
+                self.heave_input.Eval(context),
+                self.torque_input.Eval(context)[0],
+                self.numbers,
+                self.sway_input.Eval(context),
+            )
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
             beta_dd, theta_dd = self._accelerations(context, x)
             derivatives.get_mutable_vector().SetFromVector(
-                np.array([x[2], x[3], beta_dd, theta_dd]))
+                np.array([x[2], x[3], beta_dd, theta_dd])
+            )
 
         def CalcBoomState(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
@@ -159,11 +183,18 @@ def BoomCargoPlant_(T):
 
         def _tip(self, context, x, with_acceleration):
             b = self.crane.boom
-            beta_dd = (self.EvalTimeDerivatives(context).CopyToVector()[2]
-                       if with_acceleration else 0.0)
-            return tip_motion(self.roll_input.Eval(context), self.heave_input.Eval(context),
-                              (x[0], x[2], beta_dd), b.pivot_distance, b.pivot_angle, b.length,
-                              self.sway_input.Eval(context))
+            beta_dd = (
+                self.EvalTimeDerivatives(context).CopyToVector()[2] if with_acceleration else 0.0
+            )
+            return tip_motion(
+                self.roll_input.Eval(context),
+                self.heave_input.Eval(context),
+                (x[0], x[2], beta_dd),
+                b.pivot_distance,
+                b.pivot_angle,
+                b.length,
+                self.sway_input.Eval(context),
+            )
 
         def CalcTip(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
@@ -172,8 +203,9 @@ def BoomCargoPlant_(T):
         def CalcCargoPosition(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
             px, py = self._tip(context, x, False)[0:2]
-            output.SetFromVector(np.array(cargo_position(px, py, x[1],
-                                                         self.crane.cargo.cable_length)))
+            output.SetFromVector(
+                np.array(cargo_position(px, py, x[1], self.crane.cargo.cable_length))
+            )
 
         def cable_angle(self, context):
             """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
@@ -182,7 +214,8 @@ def BoomCargoPlant_(T):
         def set_state(self, context, beta, theta, beta_dot=0.0, theta_dot=0.0):
             """Set [beta, theta, beta', theta'] in this system's context."""
             context.get_mutable_continuous_state_vector().SetFromVector(
-                np.array([beta, theta, beta_dot, theta_dot]))
+                np.array([beta, theta, beta_dot, theta_dot])
+            )
 
     return Impl
 
@@ -198,8 +231,9 @@ def holding_torque(beta, theta, crane: Crane):
 
     From the first row of M q'' = [tau, 0] - b with beta'' = 0: tau = b_beta - M12 b_theta / M22.
     """
-    _, m12, m22, b_beta, b_theta = lagrange_terms((beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0),
-                                                  (0.0, 0.0, 0.0), crane.numbers)
+    _, m12, m22, b_beta, b_theta = lagrange_terms(
+        (beta, theta), (0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), crane.numbers
+    )
     return b_beta - m12 * b_theta / m22
 
 

@@ -9,7 +9,8 @@ from cranedrake.params import PidGains
 
 
 def make_boom_pid(gains: PidGains) -> PidController:
-    """PID on the boom angle: torque = kp (beta_r - beta) + ki int(beta_r - beta) + kd (beta_r' - beta').
+    """PID on the boom angle: torque = kp (beta_r - beta) + ki int(beta_r - beta) + kd (beta_r' -
+    beta').
 
     Input ports ``estimated_state`` [beta, beta'] and ``desired_state`` [beta_r, beta_r'];
     output ``control`` [tau]. The reference rate beta_r' comes from the law, so the
@@ -23,5 +24,4 @@ def make_boom_pid(gains: PidGains) -> PidController:
     enough for a luffing drive. The integral term carries the boom's static load; the
     diagram builder starts it at the holding torque, so the run begins in equilibrium.
     """
-    return PidController(kp=np.array([gains.kp]), ki=np.array([gains.ki]),
-                         kd=np.array([gains.kd]))
+    return PidController(kp=np.array([gains.kp]), ki=np.array([gains.ki]), kd=np.array([gains.kd]))

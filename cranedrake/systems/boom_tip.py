@@ -7,8 +7,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
-from cranedrake.physics.kinematics import tip_motion
 from cranedrake.params import Boom
+from cranedrake.physics.kinematics import tip_motion
 
 
 @TemplateSystem.define("BoomTipKinematics_", T_list=SCALARS)
@@ -38,10 +38,19 @@ def BoomTipKinematics_(T):
 
         def CalcTip(self, context, output):
             b = self.boom
-            output.SetFromVector(np.array(tip_motion(
-                self.roll_input.Eval(context), self.heave_input.Eval(context),
-                self.boom_input.Eval(context), b.pivot_distance, b.pivot_angle, b.length,
-                self.sway_input.Eval(context))))
+            output.SetFromVector(
+                np.array(
+                    tip_motion(
+                        self.roll_input.Eval(context),
+                        self.heave_input.Eval(context),
+                        self.boom_input.Eval(context),
+                        b.pivot_distance,
+                        b.pivot_angle,
+                        b.length,
+                        self.sway_input.Eval(context),
+                    )
+                )
+            )
 
     return Impl
 

@@ -7,8 +7,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
-from cranedrake.physics.kinematics import cargo_position
 from cranedrake.params import Cargo
+from cranedrake.physics.kinematics import cargo_position
 
 
 def cargo_angular_acceleration(theta, theta_dot, tip_velocity, tip_acceleration, l, mu, g):
@@ -24,8 +24,7 @@ def cargo_angular_acceleration(theta, theta_dot, tip_velocity, tip_acceleration,
     c, s = np.cos(theta), np.sin(theta)
     vx, vy = tip_velocity
     ax, ay = tip_acceleration
-    return (-2.0 * mu * (theta_dot + (vx * c + vy * s) / l)
-            - (g / l) * s - (ax * c + ay * s) / l)
+    return -2.0 * mu * (theta_dot + (vx * c + vy * s) / l) - (g / l) * s - (ax * c + ay * s) / l
 
 
 @TemplateSystem.define("CargoPendulum_", T_list=SCALARS)
@@ -48,7 +47,8 @@ def CargoPendulum_(T):
             self.tip_input = self.DeclareVectorInputPort("tip", 6)
             self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
             self.cargo_position_output = self.DeclareVectorOutputPort(
-                "cargo_position", 2, self.CalcCargoPosition)
+                "cargo_position", 2, self.CalcCargoPosition
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.cargo, converter=converter)
@@ -56,25 +56,29 @@ def CargoPendulum_(T):
         def _theta_ddot(self, context, x):
             tip = self.tip_input.Eval(context)
             c = self.cargo
-            return cargo_angular_acceleration(x[0], x[1], tip[2:4], tip[4:6], c.cable_length,
-                                              c.damping, c.gravity)
+            return cargo_angular_acceleration(
+                x[0], x[1], tip[2:4], tip[4:6], c.cable_length, c.damping, c.gravity
+            )
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
             derivatives.get_mutable_vector().SetFromVector(
-                np.array([x[1], self._theta_ddot(context, x)]))
+                np.array([x[1], self._theta_ddot(context, x)])
+            )
 
         def CalcCable(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
             # theta'' from Drake's cached time derivatives.
-            output.SetFromVector(np.array(
-                [x[0], x[1], self.EvalTimeDerivatives(context).CopyToVector()[1]]))
+            output.SetFromVector(
+                np.array([x[0], x[1], self.EvalTimeDerivatives(context).CopyToVector()[1]])
+            )
 
         def CalcCargoPosition(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
             tip = self.tip_input.Eval(context)
-            output.SetFromVector(np.array(cargo_position(tip[0], tip[1], x[0],
-                                                         self.cargo.cable_length)))
+            output.SetFromVector(
+                np.array(cargo_position(tip[0], tip[1], x[0], self.cargo.cable_length))
+            )
 
         def cable_angle(self, context):
             """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
@@ -83,7 +87,8 @@ def CargoPendulum_(T):
         def set_cable_state(self, context, theta, theta_dot=0.0):
             """Set the initial cable angle [rad] and rate [rad/s] in this system's context."""
             context.get_mutable_continuous_state_vector().SetFromVector(
-                np.array([theta, theta_dot]))
+                np.array([theta, theta_dot])
+            )
 
     return Impl
 

@@ -64,12 +64,17 @@ def ComputedTorqueDrive_(T):
         acceleration]. Output port: ``boom_torque`` [tau] (N m).
         """
 
-        def _construct(self, crane: Crane, pole_over_omega0: float = POLE_OVER_OMEGA0,
-                       converter=None):
+        def _construct(
+            self, crane: Crane, pole_over_omega0: float = POLE_OVER_OMEGA0, converter=None
+        ):
             LeafSystem_[T].__init__(self, converter)
             require(isinstance(crane, Crane), "crane", "a params.Crane", crane, "crane")
-            require(np.isfinite(pole_over_omega0) and 0 < pole_over_omega0 <= 100,
-                    "pole_over_omega0", "in (0, 100]", pole_over_omega0)
+            require(
+                np.isfinite(pole_over_omega0) and 0 < pole_over_omega0 <= 100,
+                "pole_over_omega0",
+                "in (0, 100]",
+                pole_over_omega0,
+            )
             self.crane, self.pole_over_omega0 = crane, float(pole_over_omega0)
             self.numbers = crane.numbers
             self.k_p, self.k_d = computed_torque_gains(crane, pole_over_omega0)
@@ -87,11 +92,17 @@ def ComputedTorqueDrive_(T):
         def CalcTorque(self, context, output):
             boom = self.boom_state_input.Eval(context)
             cable = self.cable_state_input.Eval(context)
-            tau = computed_torque((boom[0], cable[0]), (boom[1], cable[1]),
-                                  self.reference_input.Eval(context),
-                                  self.roll_input.Eval(context), self.heave_input.Eval(context),
-                                  self.sway_input.Eval(context), self.numbers, self.k_p,
-                                  self.k_d)
+            tau = computed_torque(
+                (boom[0], cable[0]),
+                (boom[1], cable[1]),
+                self.reference_input.Eval(context),
+                self.roll_input.Eval(context),
+                self.heave_input.Eval(context),
+                self.sway_input.Eval(context),
+                self.numbers,
+                self.k_p,
+                self.k_d,
+            )
             output.SetFromVector(np.array([tau]))
 
     return Impl

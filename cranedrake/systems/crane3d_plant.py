@@ -15,11 +15,25 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
-from cranedrake.physics.kinematics import STILL
-from cranedrake.physics.kinematics3d import (Y, ShipFrame, add, boom_frame, boom_point, cable_frame, cross, dot,
-                            level_ship, pivot_offset, scale, ship_frame, ship_point, sub,
-                            swing_heading)
 from cranedrake.params.crane3d import Crane3d, Crane3dNumbers
+from cranedrake.physics.kinematics import STILL
+from cranedrake.physics.kinematics3d import (
+    ShipFrame,
+    Y,
+    add,
+    boom_frame,
+    boom_point,
+    cable_frame,
+    cross,
+    dot,
+    level_ship,
+    pivot_offset,
+    scale,
+    ship_frame,
+    ship_point,
+    sub,
+    swing_heading,
+)
 
 
 def solve_spd(m, r):
@@ -69,7 +83,8 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     J are the Jacobians of the positions (and angular velocities) in q, and a_0, w'_0 the
     accelerations with q'' = 0 (kinematics3d). ``ship`` is the ``ShipFrame``, ``yaw`` its yaw
     triple (for the swing plane's heading), ``hoist`` (l, l', l''), ``p`` the crane's
-    ``Crane3d.numbers`` (plain floats: the function also runs compiled, ``cranedrake.lanes.planar``).
+    ``Crane3d.numbers`` (plain floats: the function also runs compiled,
+    ``cranedrake.lanes.planar``).
     """
     L, m_b, i_c, i_a, i_s = p.L, p.m_b, p.i_c, p.i_a, p.i_s
     m, mu, g = p.m, p.mu, p.g
@@ -86,8 +101,12 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     u = cable.u
     v_g = add(vp, scale(l_d, u), scale(l, cable.u_dot))
     a_g0 = add(ap0, scale(l_dd, u), scale(2.0 * l_d, cable.u_dot), scale(l, cable.u_ddot0))
-    j_g = (add(jp_s, scale(l, cable.du_sigma)), jp_l, scale(l, cable.du_theta),
-           scale(l, cable.du_phi))
+    j_g = (
+        add(jp_s, scale(l, cable.du_sigma)),
+        jp_l,
+        scale(l, cable.du_theta),
+        scale(l, cable.du_phi),
+    )
     v_perp = sub(v_g, scale(dot(v_g, u), u))
     # m (a_G0 + g y) - F, the cargo's force balance at q'' = 0.
     f_g = add(scale(m, a_g0), scale(m * g, Y), scale(2.0 * mu * m, v_perp))
@@ -108,8 +127,7 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     bias = [dot(j_g[i], f_g) for i in range(4)]
     for i in range(2):
         for k in range(2):
-            mass[i][k] = (mass[i][k] + m_b * dot(j_c[i], j_c[k])
-                          + dot(j_w[i], inertia(j_w[k])))
+            mass[i][k] = mass[i][k] + m_b * dot(j_c[i], j_c[k]) + dot(j_w[i], inertia(j_w[k]))
         bias[i] = bias[i] + dot(j_c[i], f_c) + dot(j_w[i], torque0)
     mass[0][0] = mass[0][0] + i_s
     bias[0] = bias[0] + i_s * dot(frame.a1, ship.omega_dot)
@@ -134,8 +152,14 @@ def holding_torques_3d(crane: Crane3d, slew, luff, l=None):
     hanging at rest below the tip: tau = b_boom - M_bc M_cc^-1 b_cargo (the cargo's rows at
     rest are zero, so tau = b_boom)."""
     l = crane.crane.cargo.cable_length if l is None else l
-    _, bias = crane3d_terms((slew, luff, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), level_ship(), STILL,
-                            (l, 0.0, 0.0), crane.numbers)
+    _, bias = crane3d_terms(
+        (slew, luff, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0),
+        level_ship(),
+        STILL,
+        (l, 0.0, 0.0),
+        crane.numbers,
+    )
     return bias[0], bias[1]
 
 
@@ -144,8 +168,14 @@ def effective_inertias(crane: Crane3d, slew=None, luff=None):
     the Schur complements M_bb - M_bc M_cc^-1 M_cb of the mass matrix, per axis (diagonal)."""
     slew = crane.slew_angle if slew is None else slew
     luff = crane.crane.boom.luff_angle if luff is None else luff
-    mass, _ = crane3d_terms((slew, luff, 0.0, 0.0), (0.0,) * 4, level_ship(), STILL,
-                            (crane.crane.cargo.cable_length, 0.0, 0.0), crane.numbers)
+    mass, _ = crane3d_terms(
+        (slew, luff, 0.0, 0.0),
+        (0.0,) * 4,
+        level_ship(),
+        STILL,
+        (crane.crane.cargo.cable_length, 0.0, 0.0),
+        crane.numbers,
+    )
     m = np.array([[float(x) for x in row] for row in mass])
     schur = m[:2, :2] - m[:2, 2:] @ np.linalg.solve(m[2:, 2:], m[2:, :2])
     return float(schur[0, 0]), float(schur[1, 1])
@@ -180,25 +210,35 @@ def Crane3dPlant_(T):
             self.numbers = crane.numbers
             self.DeclareContinuousState(4, 4, 0)
             self.ship_inputs = [self.DeclareVectorInputPort(n, 3) for n in SHIP_PORTS]
-            (self.surge_input, self.sway_input, self.heave_input, self.roll_input,
-             self.pitch_input, self.yaw_input) = self.ship_inputs
+            (
+                self.surge_input,
+                self.sway_input,
+                self.heave_input,
+                self.roll_input,
+                self.pitch_input,
+                self.yaw_input,
+            ) = self.ship_inputs
             self.hoist_input = self.DeclareVectorInputPort("hoist", 3)
             self.slew_torque_input = self.DeclareVectorInputPort("slew_torque", 1)
             self.luff_torque_input = self.DeclareVectorInputPort("luff_torque", 1)
             state = {self.xc_ticket()}
-            kinematic = state | {p.ticket() for p in self.ship_inputs} | {
-                self.hoist_input.ticket()}
+            kinematic = state | {p.ticket() for p in self.ship_inputs} | {self.hoist_input.ticket()}
             self.slew_state_output = self.DeclareVectorOutputPort(
-                "slew_state", 2, self.CalcSlewState, prerequisites_of_calc=state)
+                "slew_state", 2, self.CalcSlewState, prerequisites_of_calc=state
+            )
             self.boom_state_output = self.DeclareVectorOutputPort(
-                "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state)
+                "boom_state", 2, self.CalcBoomState, prerequisites_of_calc=state
+            )
             self.cable_output = self.DeclareVectorOutputPort("cable", 3, self.CalcCable)
             self.cable_out_of_plane_output = self.DeclareVectorOutputPort(
-                "cable_out_of_plane", 3, self.CalcCableOutOfPlane)
+                "cable_out_of_plane", 3, self.CalcCableOutOfPlane
+            )
             self.tip_output = self.DeclareVectorOutputPort(
-                "tip", 6, self.CalcTip, prerequisites_of_calc=kinematic)
+                "tip", 6, self.CalcTip, prerequisites_of_calc=kinematic
+            )
             self.cargo_position_output = self.DeclareVectorOutputPort(
-                "cargo_position", 3, self.CalcCargoPosition, prerequisites_of_calc=kinematic)
+                "cargo_position", 3, self.CalcCargoPosition, prerequisites_of_calc=kinematic
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.crane, converter=converter)
@@ -209,9 +249,14 @@ def Crane3dPlant_(T):
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
             qdd = crane3d_accelerations(
-                x[0:4], x[4:8], self._motion(context), self.hoist_input.Eval(context),
-                self.slew_torque_input.Eval(context)[0], self.luff_torque_input.Eval(context)[0],
-                self.numbers)
+                x[0:4],
+                x[4:8],
+                self._motion(context),
+                self.hoist_input.Eval(context),
+                self.slew_torque_input.Eval(context)[0],
+                self.luff_torque_input.Eval(context)[0],
+                self.numbers,
+            )
             derivatives.get_mutable_vector().SetFromVector(np.concatenate([x[4:8], qdd]))
 
         def _x(self, context):
@@ -261,7 +306,8 @@ def Crane3dPlant_(T):
         def set_state(self, context, q, v=(0.0, 0.0, 0.0, 0.0)):
             """Set q = (sigma, beta, theta, phi_c) and their rates in this system's context."""
             context.get_mutable_continuous_state_vector().SetFromVector(
-                np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)]))
+                np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)])
+            )
 
     return Impl
 

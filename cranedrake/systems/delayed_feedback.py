@@ -8,8 +8,13 @@ from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
-from cranedrake.physics.kinematics import check_tip_reach, feedback_tip_target, luff_for_tip_x, reach_ratio
 from cranedrake.params import Crane, DelayedFeedback
+from cranedrake.physics.kinematics import (
+    check_tip_reach,
+    feedback_tip_target,
+    luff_for_tip_x,
+    reach_ratio,
+)
 
 
 def make_cable_delay(feedback: DelayedFeedback) -> DiscreteTimeDelay:
@@ -33,11 +38,13 @@ def check_reach(crane: Crane, x0: float) -> None:
     b = crane.boom
     xo = b.pivot_distance * np.cos(b.pivot_angle)
     lo, hi = xo - b.length, xo + b.length
-    if not (np.isfinite(x0)
-            and -1 < reach_ratio(x0, 0.0, b.pivot_distance, b.pivot_angle, b.length) < 1):
+    if not (
+        np.isfinite(x0) and -1 < reach_ratio(x0, 0.0, b.pivot_distance, b.pivot_angle, b.length) < 1
+    ):
         raise ValueError(
             f"tip reference x_0 must lie within the boom's reach ({lo:.6g}, {hi:.6g}) m "
-            f"(pivot at x = {xo:.6g} m, boom length {b.length:.6g} m); got {x0!r}")
+            f"(pivot at x = {xo:.6g} m, boom length {b.length:.6g} m); got {x0!r}"
+        )
 
 
 @TemplateSystem.define("DelayedFeedbackLaw_", T_list=SCALARS)
@@ -63,11 +70,14 @@ def DelayedFeedbackLaw_(T):
         during a simulation whose law asks for a tip position the boom cannot reach.
         """
 
-        def _construct(self, crane: Crane, feedback: DelayedFeedback, x0: float | None = None,
-                       converter=None):
+        def _construct(
+            self, crane: Crane, feedback: DelayedFeedback, x0: float | None = None, converter=None
+        ):
             LeafSystem_[T].__init__(self, converter)
             if not isinstance(feedback, DelayedFeedback):
-                raise TypeError(f"feedback must be a DelayedFeedback; got {type(feedback).__name__}")
+                raise TypeError(
+                    f"feedback must be a DelayedFeedback; got {type(feedback).__name__}"
+                )
             self.crane = crane
             self.feedback = feedback
             self.x0 = crane.boom.nominal_tip_x if x0 is None else float(x0)
@@ -75,7 +85,8 @@ def DelayedFeedbackLaw_(T):
             self.delayed_cable_input = self.DeclareVectorInputPort("delayed_cable", 3)
             self.roll_input = self.DeclareVectorInputPort("roll", 3)
             self.boom_reference_output = self.DeclareVectorOutputPort(
-                "boom_reference", 3, self.CalcBoomReference)
+                "boom_reference", 3, self.CalcBoomReference
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.crane, other.feedback, other.x0, converter=converter)
@@ -87,8 +98,13 @@ def DelayedFeedbackLaw_(T):
             b = self.crane.boom
             tip_x = feedback_tip_target(delayed, self.x0, kl)  # eq 5.4
             check_tip_reach(tip_x[0], roll[0], b.pivot_distance, b.pivot_angle, b.length)
-            output.SetFromVector(np.array(luff_for_tip_x(  # eq 5.14
-                tip_x, roll, b.pivot_distance, b.pivot_angle, b.length)))
+            output.SetFromVector(
+                np.array(
+                    luff_for_tip_x(  # eq 5.14
+                        tip_x, roll, b.pivot_distance, b.pivot_angle, b.length
+                    )
+                )
+            )
 
     return Impl
 

@@ -36,9 +36,11 @@ def EulerRateIntegrator_(T):
             self.body_rates_input = self.DeclareVectorInputPort("body_rates", 3)
             state = {self.xc_ticket()}
             self.euler_angles_output = self.DeclareVectorOutputPort(
-                "euler_angles", 3, self.CalcEulerAngles, prerequisites_of_calc=state)
+                "euler_angles", 3, self.CalcEulerAngles, prerequisites_of_calc=state
+            )
             self.rotation_output = self.DeclareVectorOutputPort(
-                "rotation", 9, self.CalcRotation, prerequisites_of_calc=state)
+                "rotation", 9, self.CalcRotation, prerequisites_of_calc=state
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.pitch_limit, converter=converter)
@@ -50,10 +52,12 @@ def EulerRateIntegrator_(T):
                     f"pitch {math.degrees(value_of(theta)):.2f} deg at t = "
                     f"{value_of(context.get_time()):.4g}"
                     f" s exceeds pitch_limit {math.degrees(self.pitch_limit):.1f} deg: the 3-2-1 "
-                    "Euler angles are singular at +-90 deg (eq 3.8)")
+                    "Euler angles are singular at +-90 deg (eq 3.8)"
+                )
             p, q, r = self.body_rates_input.Eval(context)
             derivatives.get_mutable_vector().SetFromVector(
-                np.array(euler_rates(phi, theta, psi, p, q, r)))
+                np.array(euler_rates(phi, theta, psi, p, q, r))
+            )
 
         def CalcEulerAngles(self, context, output):
             output.SetFromVector(context.get_continuous_state_vector().CopyToVector())

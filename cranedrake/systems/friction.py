@@ -59,12 +59,22 @@ def StickSlipFriction_(T):
         ``holding`` [F_hold], ``rate`` [v]; output ``net`` [F_drive + F_f].
         """
 
-        def _construct(self, breakaway: float, coulomb: float, viscous: float = 0.0,
-                       band: float = 1e-4, converter=None):
+        def _construct(
+            self,
+            breakaway: float,
+            coulomb: float,
+            viscous: float = 0.0,
+            band: float = 1e-4,
+            converter=None,
+        ):
             LeafSystem_[T].__init__(self, converter)
             require(math.isfinite(coulomb) and coulomb >= 0, "coulomb", ">= 0", coulomb)
-            require(math.isfinite(breakaway) and breakaway >= coulomb, "breakaway",
-                    f">= the coulomb level {coulomb:g}", breakaway)
+            require(
+                math.isfinite(breakaway) and breakaway >= coulomb,
+                "breakaway",
+                f">= the coulomb level {coulomb:g}",
+                breakaway,
+            )
             require(math.isfinite(viscous) and viscous >= 0, "viscous", ">= 0", viscous)
             require(math.isfinite(band) and band > 0, "band", "> 0 (a rate)", band)
             self.levels = (float(breakaway), float(coulomb), float(viscous), float(band))
@@ -78,8 +88,12 @@ def StickSlipFriction_(T):
 
         def CalcNet(self, context, output):
             drive = self.drive_input.Eval(context)[0]
-            friction = karnopp_friction(self.rate_input.Eval(context)[0], drive,
-                                        self.holding_input.Eval(context)[0], *self.levels)
+            friction = karnopp_friction(
+                self.rate_input.Eval(context)[0],
+                drive,
+                self.holding_input.Eval(context)[0],
+                *self.levels,
+            )
             output.SetFromVector(np.array([drive + friction]))
 
     return Impl
@@ -92,7 +106,8 @@ StickSlipFriction = StickSlipFriction_[None]
 def BoomHoldingTorque_(T):
     class Impl(LeafSystem_[T]):
         """The torque that holds the boom-cargo plant's boom still now
-        (``holding_torque_now``; ``reflected_inertia`` as the plant's): inputs ``boom_state`` [beta, beta'], ``cable_state``
+        (``holding_torque_now``; ``reflected_inertia`` as the plant's): inputs ``boom_state``
+        [beta, beta'], ``cable_state``
         [theta, theta'], ``roll``, ``heave``, ``sway``; output ``holding`` [N m]."""
 
         def _construct(self, crane: Crane, reflected_inertia: float = 0.0, converter=None):
@@ -113,10 +128,20 @@ def BoomHoldingTorque_(T):
         def CalcHolding(self, context, output):
             boom = self.boom_state_input.Eval(context)
             cable = self.cable_state_input.Eval(context)
-            output.SetFromVector(np.array([holding_torque_now(
-                (boom[0], cable[0]), (boom[1], cable[1]), self.roll_input.Eval(context),
-                self.heave_input.Eval(context), self.sway_input.Eval(context),
-                self.numbers)]))
+            output.SetFromVector(
+                np.array(
+                    [
+                        holding_torque_now(
+                            (boom[0], cable[0]),
+                            (boom[1], cable[1]),
+                            self.roll_input.Eval(context),
+                            self.heave_input.Eval(context),
+                            self.sway_input.Eval(context),
+                            self.numbers,
+                        )
+                    ]
+                )
+            )
 
     return Impl
 

@@ -49,5 +49,6 @@ def closed_loop_polynomial(drive: LegDrive):
     m = drive.motor
     a = drive.kp / drive.kd if drive.kd > 0 else np.inf
     kd_loop = drive.kd * drive.amplifier_gain * m.torque_constant
-    return np.array([m.resistance * m.inertia, m.torque_constant * m.back_emf_constant + kd_loop,
-                     kd_loop * a])
+    return np.array(
+        [m.resistance * m.inertia, m.torque_constant * m.back_emf_constant + kd_loop, kd_loop * a]
+    )

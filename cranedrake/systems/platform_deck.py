@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from cranedrake.physics.carpal_wrist import forward_kinematics_midplane
 from cranedrake.params import Boom, CarpalWrist, DcMotor
+from cranedrake.physics.carpal_wrist import forward_kinematics_midplane
 
 
 def leg_states(motor_state, voltage, motor: DcMotor, reduction: float):
@@ -51,14 +51,23 @@ class PlatformDeckMotion(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.Sample)
         xd = {self.xd_ticket()}
         self.roll_output = self.DeclareVectorOutputPort(
-            "roll", 3, lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[0:3]),
-            prerequisites_of_calc=xd)
+            "roll",
+            3,
+            lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[0:3]),
+            prerequisites_of_calc=xd,
+        )
         self.heave_output = self.DeclareVectorOutputPort(
-            "heave", 3, lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[3:6]),
-            prerequisites_of_calc=xd)
+            "heave",
+            3,
+            lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[3:6]),
+            prerequisites_of_calc=xd,
+        )
         self.sway_output = self.DeclareVectorOutputPort(
-            "sway", 3, lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[6:9]),
-            prerequisites_of_calc=xd)
+            "sway",
+            3,
+            lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[6:9]),
+            prerequisites_of_calc=xd,
+        )
 
     def planar_pose(self, legs) -> np.ndarray:
         """(alpha, heave, sway) of the deck for leg angles."""
@@ -83,7 +92,8 @@ class PlatformDeckMotion(LeafSystem):
 
     def Sample(self, context, discrete_state):
         discrete_state.get_mutable_vector().SetFromVector(
-            self.deck_motion(self.legs_input.Eval(context)))
+            self.deck_motion(self.legs_input.Eval(context))
+        )
 
 
 class LegStates(LeafSystem):
@@ -98,6 +108,14 @@ class LegStates(LeafSystem):
         self.motor_state_input = self.DeclareVectorInputPort("motor_state", 6)
         self.voltage_input = self.DeclareVectorInputPort("voltage", 3)
         self.legs_output = self.DeclareVectorOutputPort(
-            "legs", 9, lambda c, o: o.SetFromVector(leg_states(
-                self.motor_state_input.Eval(c), self.voltage_input.Eval(c), self.motor,
-                self.reduction)))
+            "legs",
+            9,
+            lambda c, o: o.SetFromVector(
+                leg_states(
+                    self.motor_state_input.Eval(c),
+                    self.voltage_input.Eval(c),
+                    self.motor,
+                    self.reduction,
+                )
+            ),
+        )

@@ -55,19 +55,25 @@ def PlatformPose_(T):
             self.heave_input = self.DeclareVectorInputPort("heave", 3)
             self.rotation_input = self.DeclareVectorInputPort("rotation", 9)
             self.plunge_output = self.DeclareVectorOutputPort(
-                "plunge", 1, lambda c, o: o.SetFromVector([self._pose(c)[0]]))
+                "plunge", 1, lambda c, o: o.SetFromVector([self._pose(c)[0]])
+            )
             self.deck_normal_output = self.DeclareVectorOutputPort(
-                "deck_normal", 3, lambda c, o: o.SetFromVector(self._pose(c)[1]))
+                "deck_normal", 3, lambda c, o: o.SetFromVector(self._pose(c)[1])
+            )
             self.parasitic_output = self.DeclareVectorOutputPort(
-                "parasitic_translation", 2,
-                lambda c, o: o.SetFromVector(np.array(self._pose(c)[2])))
+                "parasitic_translation", 2, lambda c, o: o.SetFromVector(np.array(self._pose(c)[2]))
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.wrist, other.cg_offset, converter=converter)
 
         def _pose(self, context):
-            return platform_pose(self.heave_input.Eval(context)[0],
-                                 self.rotation_input.Eval(context), self.wrist, self.cg_offset)
+            return platform_pose(
+                self.heave_input.Eval(context)[0],
+                self.rotation_input.Eval(context),
+                self.wrist,
+                self.cg_offset,
+            )
 
     return Impl
 

@@ -30,41 +30,58 @@ def ScheduledDelayLine_(T):
         Discrete state: the samples, newest first.
         """
 
-        def _construct(self, period: float, steps0: int, l0: float, most: int, size: int = 3,
-                       converter=None):
+        def _construct(
+            self, period: float, steps0: int, l0: float, most: int, size: int = 3, converter=None
+        ):
             LeafSystem_[T].__init__(self, converter)
             if not (steps0 >= 1 and most >= steps0):
                 raise ValueError(f"need 1 <= steps0 <= most; got steps0 = {steps0}, most = {most}")
             self.period, self.steps0, self.l0, self.most, self.size = (
-                period, steps0, l0, most, size)
+                period,
+                steps0,
+                l0,
+                most,
+                size,
+            )
             self.signal_input = self.DeclareVectorInputPort("signal", size)
             self.hoist_input = self.DeclareVectorInputPort("hoist", 3)
             self.state_index = self.DeclareDiscreteState(size * (most + 1))
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._shift)
             self.delayed_output = self.DeclareVectorOutputPort(
-                "delayed", BasicVector_[T](size), self.CalcDelayed,
-                prerequisites_of_calc={self.xd_ticket(), self.hoist_input.ticket()})
+                "delayed",
+                BasicVector_[T](size),
+                self.CalcDelayed,
+                prerequisites_of_calc={self.xd_ticket(), self.hoist_input.ticket()},
+            )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.period, other.steps0, other.l0, other.most, other.size,
-                            converter=converter)
+            Impl._construct(
+                self,
+                other.period,
+                other.steps0,
+                other.l0,
+                other.most,
+                other.size,
+                converter=converter,
+            )
 
         def _shift(self, context, state):
             samples = context.get_discrete_state(self.state_index).CopyToVector()
             fresh = self.signal_input.Eval(context)
             state.get_mutable_vector(self.state_index).SetFromVector(
-                np.concatenate([fresh, samples[:-self.size]]))
+                np.concatenate([fresh, samples[: -self.size]])
+            )
 
         def CalcDelayed(self, context, output):
-            n = scheduled_steps(self.hoist_input.Eval(context)[0], self.l0, self.steps0,
-                                self.most)
+            n = scheduled_steps(self.hoist_input.Eval(context)[0], self.l0, self.steps0, self.most)
             samples = context.get_discrete_state(self.state_index).CopyToVector()
-            output.SetFromVector(samples[self.size * n:self.size * (n + 1)])
+            output.SetFromVector(samples[self.size * n : self.size * (n + 1)])
 
         def fill(self, context, value) -> None:
             """The constant history ``value`` in every sample."""
-            context.SetDiscreteState(self.state_index, np.tile(np.asarray(value, float),
-                                                               self.most + 1))
+            context.SetDiscreteState(
+                self.state_index, np.tile(np.asarray(value, float), self.most + 1)
+            )
 
     return Impl
 

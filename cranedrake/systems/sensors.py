@@ -48,7 +48,8 @@ def SampledTiltSensor_(T):
             self.DeclareDiscreteState(2)  # [alpha_k, alpha_{k-1}]
             self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self.Sample)
             self.measured_roll_output = self.DeclareVectorOutputPort(
-                "measured_roll", 3, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()})
+                "measured_roll", 3, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()}
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.sample_period, converter=converter)
@@ -56,12 +57,14 @@ def SampledTiltSensor_(T):
         def Sample(self, context, discrete_state):
             old = context.get_discrete_state_vector().CopyToVector()
             discrete_state.get_mutable_vector().SetFromVector(
-                np.array([self.roll_input.Eval(context)[0], old[0]]))
+                np.array([self.roll_input.Eval(context)[0], old[0]])
+            )
 
         def CalcMeasured(self, context, output):
             a, a_prev = context.get_discrete_state_vector().CopyToVector()
-            output.SetFromVector(np.array([a, sampled_rate(a, a_prev, self.sample_period),
-                                           0.0 * a]))
+            output.SetFromVector(
+                np.array([a, sampled_rate(a, a_prev, self.sample_period), 0.0 * a])
+            )
 
     return Impl
 
@@ -80,8 +83,9 @@ def Encoder_(T):
         quantization is piecewise constant, so its derivative (AutoDiffXd) is zero.
         """
 
-        def _construct(self, resolution: float, sample_period: float, size: int = 1,
-                       converter=None):
+        def _construct(
+            self, resolution: float, sample_period: float, size: int = 1, converter=None
+        ):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(resolution) and resolution > 0):
                 raise ValueError(f"encoder resolution must be > 0 rad; got {resolution!r}")
@@ -91,11 +95,13 @@ def Encoder_(T):
             self.DeclareDiscreteState(2 * size)  # [q_k, q_{k-1}]
             self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self.Sample)
             self.measured_output = self.DeclareVectorOutputPort(
-                "measured", 3 * size, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()})
+                "measured", 3 * size, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()}
+            )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.resolution, other.sample_period, other.size,
-                            converter=converter)
+            Impl._construct(
+                self, other.resolution, other.sample_period, other.size, converter=converter
+            )
 
         def quantize(self, angle):
             return quantize(float(_value(angle)), self.resolution)
@@ -110,8 +116,9 @@ def Encoder_(T):
             x = context.get_discrete_state_vector().CopyToVector()
             n = self.size
             q, q_prev = x[:n], x[n:]
-            output.SetFromVector(np.concatenate([q, sampled_rate(q, q_prev, self.sample_period),
-                                                 0.0 * q]))
+            output.SetFromVector(
+                np.concatenate([q, sampled_rate(q, q_prev, self.sample_period), 0.0 * q])
+            )
 
     return Impl
 
@@ -143,7 +150,8 @@ def BoomMotorFriction_(T):
             self.drive_torque_input = self.DeclareVectorInputPort("drive_torque", 1)
             self.boom_rate_input = self.DeclareVectorInputPort("boom_rate", 1)
             self.boom_torque_output = self.DeclareVectorOutputPort(
-                "boom_torque", 1, self.CalcTorque)
+                "boom_torque", 1, self.CalcTorque
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.friction, other.smoothing_rate, converter=converter)
@@ -152,7 +160,8 @@ def BoomMotorFriction_(T):
             tau = self.drive_torque_input.Eval(context)[0]
             rate = self.boom_rate_input.Eval(context)[0]
             output.SetFromVector(
-                np.array([tau - self.friction * np.tanh(rate / self.smoothing_rate)]))
+                np.array([tau - self.friction * np.tanh(rate / self.smoothing_rate)])
+            )
 
     return Impl
 
@@ -170,8 +179,7 @@ def Backlash_(T):
         Input ``u`` (n), output ``y`` (n); discrete state y.
         """
 
-        def _construct(self, width: float, sample_period: float, size: int = 1,
-                       converter=None):
+        def _construct(self, width: float, sample_period: float, size: int = 1, converter=None):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(width) and width >= 0):
                 raise ValueError(f"backlash width must be >= 0 rad; got {width!r}")
@@ -181,19 +189,23 @@ def Backlash_(T):
             self.DeclareDiscreteState(size)
             self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self.Update)
             self.y_output = self.DeclareVectorOutputPort(
-                "y", size, lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()),
-                prerequisites_of_calc={self.xd_ticket()})
+                "y",
+                size,
+                lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()),
+                prerequisites_of_calc={self.xd_ticket()},
+            )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.width, other.sample_period, other.size,
-                            converter=converter)
+            Impl._construct(self, other.width, other.sample_period, other.size, converter=converter)
 
         def Update(self, context, discrete_state):
             half = 0.5 * self.width
             y = context.get_discrete_state_vector().CopyToVector()
             x = self.u_input.Eval(context)
-            new = [xi - half if xi - yi > half else (xi + half if xi - yi < -half else yi)
-                   for xi, yi in zip(x, y)]
+            new = [
+                xi - half if xi - yi > half else (xi + half if xi - yi < -half else yi)
+                for xi, yi in zip(x, y)
+            ]
             discrete_state.get_mutable_vector().SetFromVector(np.array(new))
 
     return Impl

@@ -39,13 +39,17 @@ def ShipMotionSource_(T):
             self.motion = motion
             time = {self.time_ticket()}
             self.roll_output = self.DeclareVectorOutputPort(
-                "roll", 3, self._make_calc(motion.roll), prerequisites_of_calc=time)
+                "roll", 3, self._make_calc(motion.roll), prerequisites_of_calc=time
+            )
             self.pitch_output = self.DeclareVectorOutputPort(
-                "pitch", 3, self._make_calc(motion.pitch), prerequisites_of_calc=time)
+                "pitch", 3, self._make_calc(motion.pitch), prerequisites_of_calc=time
+            )
             self.heave_output = self.DeclareVectorOutputPort(
-                "heave", 3, self._make_calc(motion.heave), prerequisites_of_calc=time)
+                "heave", 3, self._make_calc(motion.heave), prerequisites_of_calc=time
+            )
             self.sway_output = self.DeclareVectorOutputPort(
-                "sway", 3, self._make_calc(motion.sway), prerequisites_of_calc=time)
+                "sway", 3, self._make_calc(motion.sway), prerequisites_of_calc=time
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.motion, converter=converter)

@@ -9,9 +9,14 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
 from cranedrake._scalar import value_of as _value
-from cranedrake.physics.kinematics import UnreachableTipTarget
-from cranedrake.physics.kinematics3d import boom_reference_3d, ship_frame, swing_centre, swing_targets
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
+from cranedrake.physics.kinematics import UnreachableTipTarget
+from cranedrake.physics.kinematics3d import (
+    boom_reference_3d,
+    ship_frame,
+    swing_centre,
+    swing_targets,
+)
 from cranedrake.systems.crane3d_plant import SHIP_PORTS
 
 #: The largest tip miss [m, per metre of boom] a solved reference may leave.
@@ -57,10 +62,10 @@ def SwingFeedbackLaw3d_(T):
             self.slew_command_input = self.DeclareVectorInputPort("slew_command", 3)
             self.luff_command_input = self.DeclareVectorInputPort("luff_command", 3)
             self.delayed_cable_input = self.DeclareVectorInputPort("delayed_cable", 3)
-            self.delayed_out_of_plane_input = self.DeclareVectorInputPort(
-                "delayed_out_of_plane", 3)
+            self.delayed_out_of_plane_input = self.DeclareVectorInputPort("delayed_out_of_plane", 3)
             self.references_output = self.DeclareVectorOutputPort(
-                "references", 6, self.CalcReferences)
+                "references", 6, self.CalcReferences
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.crane, other.feedback, converter=converter)
@@ -80,15 +85,24 @@ def SwingFeedbackLaw3d_(T):
             k_s = self.feedback.slew.gain if slew_free else 0.0
             targets = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, b.length)
             slew, luff, miss = boom_reference_3d(
-                ship, swing_centre(ship, b.pivot_distance, b.pivot_angle), slew_c, targets,
-                (slew_c, luff_c), self.free, b.pivot_distance, b.pivot_angle, b.length)
+                ship,
+                swing_centre(ship, b.pivot_distance, b.pivot_angle),
+                slew_c,
+                targets,
+                (slew_c, luff_c),
+                self.free,
+                b.pivot_distance,
+                b.pivot_angle,
+                b.length,
+            )
             if not (_value(miss) <= MISS_TOLERANCE * b.length):
                 raise UnreachableTipTarget(
                     f"the tip target (radius {_value(targets[0][0]):.6g} m, tangential offset "
                     f"{_value(targets[1][0]):.6g} m from the pivot's vertical at heading "
                     f"{_value(slew_c[0]):.4g} rad) is beyond the boom's reach (length "
                     f"{b.length:.6g} m) at t = {context.get_time():.6g} s: reduce the gains or "
-                    "the hoist length, or luff to a smaller radius")
+                    "the hoist length, or luff to a smaller radius"
+                )
             output.SetFromVector(np.array(list(slew) + list(luff)))
 
     return Impl

@@ -8,8 +8,8 @@ from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
-from cranedrake.physics.carpal_wrist import forward_kinematics, home_leg_angle, inverse_kinematics
 from cranedrake.params import CarpalWrist
+from cranedrake.physics.carpal_wrist import forward_kinematics, home_leg_angle, inverse_kinematics
 
 
 @TemplateSystem.define("WristInverseKinematics_", T_list=SCALARS)
@@ -28,15 +28,20 @@ def WristInverseKinematics_(T):
             self.deck_normal_input = self.DeclareVectorInputPort("deck_normal", 3)
             self.plunge_input = self.DeclareVectorInputPort("plunge", 1)
             self.leg_angles_output = self.DeclareVectorOutputPort(
-                "leg_angles", 3, self.CalcLegAngles)
+                "leg_angles", 3, self.CalcLegAngles
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.wrist, converter=converter)
 
         def CalcLegAngles(self, context, output):
-            output.SetFromVector(inverse_kinematics(
-                self.deck_normal_input.Eval(context), self.plunge_input.Eval(context)[0],
-                self.wrist))
+            output.SetFromVector(
+                inverse_kinematics(
+                    self.deck_normal_input.Eval(context),
+                    self.plunge_input.Eval(context)[0],
+                    self.wrist,
+                )
+            )
 
     return Impl
 
@@ -60,16 +65,18 @@ class WristForwardKinematics(LeafSystem):
         self._guess = np.array([0, 0, 0, 0, 0, 2 * wrist.home_plunge, a0, a0, a0], dtype=float)
         self.leg_angles_input = self.DeclareVectorInputPort("leg_angles", 3)
         self.deck_normal_output = self.DeclareVectorOutputPort(
-            "deck_normal", 3, lambda c, o: o.SetFromVector(self._pose(c).normal))
+            "deck_normal", 3, lambda c, o: o.SetFromVector(self._pose(c).normal)
+        )
         self.plunge_output = self.DeclareVectorOutputPort(
-            "plunge", 1, lambda c, o: o.SetFromVector([self._pose(c).plunge]))
+            "plunge", 1, lambda c, o: o.SetFromVector([self._pose(c).plunge])
+        )
         self.deck_origin_output = self.DeclareVectorOutputPort(
-            "deck_origin", 3, lambda c, o: o.SetFromVector(self._pose(c).origin))
+            "deck_origin", 3, lambda c, o: o.SetFromVector(self._pose(c).origin)
+        )
 
     def _pose(self, context):
         pose = forward_kinematics(self.leg_angles_input.Eval(context), self.wrist, self._guess)
-        self._guess = np.concatenate([_rotvec(pose.rotation), pose.origin,
-                                      pose.distal_leg_angles])
+        self._guess = np.concatenate([_rotvec(pose.rotation), pose.origin, pose.distal_leg_angles])
         return pose
 
 

@@ -7,24 +7,28 @@ from pathlib import Path
 
 
 def _write(app) -> None:
-    from cranedrake.files.schema_doc import schema_markdown
     from cranedrake.files.scenario_schema import ScenarioFile
+    from cranedrake.files.schema_doc import schema_markdown
     from cranedrake.operability.file import StudyFile
 
     out = Path(app.srcdir) / "reference"
     out.mkdir(exist_ok=True)
     pages = {
         "scenario_keys.md": schema_markdown(
-            ScenarioFile, "Scenario file keys",
+            ScenarioFile,
+            "Scenario file keys",
             "Every key of a scenario file (`cranedrake simulate FILE.yaml`), generated from "
             "`cranedrake.files.scenario_schema.ScenarioFile`. Units are in the key names "
             "(`_m`, `_deg`, `_hz`, `_s`). A key not listed here is refused, with its path "
-            "named. See [Scenarios](../scenarios.md) for what they mean."),
+            "named. See [Scenarios](../scenarios.md) for what they mean.",
+        ),
         "study_keys.md": schema_markdown(
-            StudyFile, "Study file keys",
+            StudyFile,
+            "Study file keys",
             "Every key of an operability study file (`cranedrake operability FILE.yaml`), "
             "generated from `cranedrake.operability.file.StudyFile`. See "
-            "[Operability](../operability.md) for what they mean."),
+            "[Operability](../operability.md) for what they mean.",
+        ),
     }
     for name, text in pages.items():
         path = out / name
