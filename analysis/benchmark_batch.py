@@ -26,8 +26,10 @@ from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.builders.parts import simulator_config
 from cranedrake.lanes import study
-from cranedrake.lanes.crane3d import Lane3d, run_batch3d
-from cranedrake.lanes.planar import Lane, run_batch
+from cranedrake.lanes.crane3d import run_batch3d
+from cranedrake.lanes.crane3d_inputs import Lane3d
+from cranedrake.lanes.planar import run_batch
+from cranedrake.lanes.planar_inputs import Lane
 from cranedrake.lanes.reference_loop import controlled_crane
 from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise
 

@@ -25,11 +25,12 @@ from cranedrake import params
 from cranedrake.builders import build_scale_experiment
 from cranedrake.calibration.experiment import CALIBRATED
 from cranedrake.lanes import experiment as be
+from cranedrake.lanes import experiment_inputs as bi
 
 
 def _lane(theta0=0.0, seed=0):
     u = CALIBRATED
-    return be.ExperimentLane(
+    return bi.ExperimentLane(
         u.crane(), u.sensors(noise_seed=seed), u.servo(), params.SCALE_CONTROL, theta0=theta0
     )
 
@@ -51,7 +52,7 @@ def main(argv=None):
         ).simulate(horizon)
     )
     _, t_deck = _timed(
-        lambda: be.deck_record(motion, horizon, lane.crane, (0.005, 0.05, be.LOG_PERIOD))
+        lambda: bi.deck_record(motion, horizon, lane.crane, (0.005, 0.05, bi.LOG_PERIOD))
     )
     be.run_experiment_lanes([lane], motion, 1.0)  # compile (or load numba's cache)
     slow, t_slow = _timed(

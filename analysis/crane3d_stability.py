@@ -5,7 +5,7 @@ Usage: python analysis/crane3d_stability.py [--out DIR]"""
 import argparse
 
 from cranedrake.figures._common import FigureResult
-from cranedrake.figures.crane3d import stability_rows
+from cranedrake.figures.crane3d_stability import stability_rows
 from cranedrake.files.outputs import staged
 
 if __name__ == "__main__":

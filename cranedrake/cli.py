@@ -242,7 +242,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=9.81456,
         help="g [m/s^2] (default: the thesis's 32.2 ft/s^2)",
     )
-    stab.add_argument("--gain", type=float, help="feedback gain k, |k| < 1")
+    stab.add_argument("--gain", type=float, help="feedback gain k, -1 < k < 1")
     stab.add_argument("--delay", type=float, help="delay tau [s]")
     stab.add_argument("--roots", type=int, default=4, help="roots to list (default 4)")
     stab.add_argument("--out", default="results", help="output folder for the chart")

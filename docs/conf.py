@@ -16,14 +16,13 @@ copyright = "2026, the cranedrake developers"
 
 extensions = [
     "sphinx.ext.autodoc",
-    "sphinx.ext.autosummary",
-    "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
     "myst_parser",
     "sphinx_gallery.gen_gallery",
     "sphinxarg.ext",
     "schema_reference",
+    "plain_docstrings",
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 myst_enable_extensions = ["dollarmath", "colon_fence"]
@@ -37,16 +36,13 @@ exclude_patterns = [
     "auto_examples/*.md5",
 ]
 
-autosummary_generate = True
 autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
 autodoc_typehints = "none"
 autodoc_mock_imports: list[str] = []
-# Docstrings here are prose with ``literals``, not numpydoc sections.
-napoleon_numpy_docstring = False
-napoleon_google_docstring = False
+# Docstrings here are plain text with ``literals`` (docs/_ext/plain_docstrings.py renders them).
 # Drake's pybind11 types are not in an intersphinx inventory: do not chase them.
 nitpicky = False
-suppress_warnings = ["myst.header", "autosummary.import_cycle"]
+suppress_warnings = ["myst.header"]
 
 sphinx_gallery_conf = {
     "examples_dirs": str(HERE.parent / "examples"),

@@ -8,7 +8,8 @@ import pytest
 from cranedrake import params, seas
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import simulator_config
-from cranedrake.lanes.planar import HAVE_NUMBA, PHYSICS, Lane, run_batch
+from cranedrake.lanes.planar import HAVE_NUMBA, PHYSICS, run_batch
+from cranedrake.lanes.planar_inputs import Lane
 
 H = 0.05  # s: the lanes' sample period (tau a whole number of them)
 

@@ -9,7 +9,8 @@ import pytest
 from cranedrake import params, seas
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.builders.parts import simulator_config
-from cranedrake.lanes.crane3d import STATISTICS, Lane3d, run_batch3d
+from cranedrake.lanes.crane3d import STATISTICS, run_batch3d
+from cranedrake.lanes.crane3d_inputs import Lane3d
 from cranedrake.lanes.planar import HAVE_NUMBA
 from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise
 

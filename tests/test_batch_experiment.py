@@ -10,6 +10,7 @@ from cranedrake import params
 from cranedrake.builders import build_scale_experiment
 from cranedrake.calibration.experiment import CALIBRATED, NOMINAL
 from cranedrake.lanes import experiment as be
+from cranedrake.lanes import experiment_inputs as bi
 from cranedrake.lanes.planar import HAVE_NUMBA
 from cranedrake.physics.kinematics import UnreachableTipTarget
 
@@ -17,7 +18,7 @@ MOTION = params.scale_model_resonant_motion()
 
 
 def _lane(unknowns, drive="pid", feedback=params.SCALE_CONTROL, theta0=0.0, **sensors):
-    return be.ExperimentLane(
+    return bi.ExperimentLane(
         unknowns.crane(), unknowns.sensors(**sensors), unknowns.servo(), feedback, drive, theta0
     )
 
@@ -99,7 +100,7 @@ def test_a_strike_and_a_target_beyond_reach_are_the_diagrams():
 def test_the_deck_record_is_the_experiment_diagram_s_deck():
     """The platform alone, stepped through the experiment's instants, gives the deck motion
     the whole experiment diagram's plant sees (bit for bit: nothing on the deck acts back)."""
-    deck = be.deck_record(MOTION, 0.3, CALIBRATED.crane(), (0.005, 0.05, be.LOG_PERIOD))
+    deck = bi.deck_record(MOTION, 0.3, CALIBRATED.crane(), (0.005, 0.05, bi.LOG_PERIOD))
     assert deck.shape == (301, 9)
     lane = _lane(CALIBRATED)
     run = _diagram(lane, 0.3)
@@ -107,7 +108,7 @@ def test_the_deck_record_is_the_experiment_diagram_s_deck():
     np.testing.assert_array_equal(run.signals["roll"], deck[::5, 0])
     # The platform follows its commanded 1 deg roll at 0.5 Hz from home to within a tenth of
     # the amplitude (measured: 0.0014 rad over the first 0.3 s, its start-up lag).
-    commanded = math.radians(1.0) * np.sin(2 * math.pi * 0.5 * np.arange(301) * be.STEP)
+    commanded = math.radians(1.0) * np.sin(2 * math.pi * 0.5 * np.arange(301) * bi.STEP)
     assert np.max(np.abs(deck[:, 0] - commanded)) < 0.1 * math.radians(1.0)
 
 

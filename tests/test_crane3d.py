@@ -11,7 +11,8 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from cranedrake import params
 from cranedrake.builders import BoomDrive, build_crane_diagram
-from cranedrake.builders.crane3d import OperatorCommands, build_crane3d_diagram, segment_distance
+from cranedrake.builders.crane3d import OperatorCommands, build_crane3d_diagram
+from cranedrake.builders.crane3d_parts import segment_distance
 from cranedrake.builders.operator import (
     PEAK_ACCELERATION,
     PEAK_RATE,
@@ -22,6 +23,7 @@ from cranedrake.builders.operator import (
 from cranedrake.builders.parts import simulator_config
 from cranedrake.params import ActuatorLimits, DelayedFeedback, ParameterError, SwingFeedback
 from cranedrake.params.crane3d import slew_inertia, static_luff_moment
+from cranedrake.physics import frames3d as f3
 from cranedrake.physics import kinematics3d as k3
 from cranedrake.physics.kinematics import (
     UnreachableTipTarget,
@@ -51,7 +53,7 @@ def test_luff_reference_is_eq_5_14_on_a_rolling_ship():
     for _ in range(10):
         roll, sway, heave = (tuple(rng.uniform(-1, 1, 3) * s) for s in (0.05, 0.5, 1.0))
         cable = tuple(rng.uniform(-1, 1, 3) * 0.2)
-        ship = k3.ship_frame(roll, STILL, STILL, STILL, sway, heave)
+        ship = f3.ship_frame(roll, STILL, STILL, STILL, sway, heave)
         kl = 0.3 * c.cargo.cable_length
         luff_c = (b.luff_angle, 0.0, 0.0)
         targets = k3.swing_targets(cable, STILL, luff_c, kl, 0.0, b.length)
@@ -88,7 +90,7 @@ def test_reference_rates_are_time_derivatives(free):
         return (offset + a * np.sin(w * t), a * w * np.cos(w * t), -a * w * w * np.sin(w * t))
 
     def reference(t):
-        ship = k3.ship_frame(
+        ship = f3.ship_frame(
             trig(0.03, 1.0, t),
             trig(0.02, 1.3, t),
             trig(0.01, 0.7, t),
@@ -161,12 +163,12 @@ def test_energy_conserved_free_crane_on_still_ship():
     def energy():
         x = context.get_continuous_state_vector().CopyToVector()
         mass, _ = crane3d_terms(
-            x[:4], x[4:], k3.level_ship(), STILL, (c.cargo.cable_length, 0.0, 0.0), c.numbers
+            x[:4], x[4:], f3.level_ship(), STILL, (c.cargo.cable_length, 0.0, 0.0), c.numbers
         )
         kinetic = 0.5 * x[4:] @ np.array(mass, dtype=float) @ x[4:]
         b = c.boom
         pivot = k3.pivot_offset(b.pivot_distance, b.pivot_angle)
-        e = k3.boom_axes(k3.level_ship(), x[0], x[1])[0]
+        e = k3.boom_axes(f3.level_ship(), x[0], x[1])[0]
         y_c = pivot[1] + 0.5 * b.length * e[1]
         y_g = (
             pivot[1]

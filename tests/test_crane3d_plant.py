@@ -12,16 +12,8 @@ from cranedrake.builders.crane3d_multibody import (
     symbolic_cargo_motion,
 )
 from cranedrake.params.crane3d import Crane3d, Slew
-from cranedrake.physics.kinematics3d import (
-    add,
-    boom_frame,
-    boom_point,
-    cable_frame,
-    pivot_offset,
-    scale,
-    ship_frame,
-    ship_point,
-)
+from cranedrake.physics.frames3d import add, scale, ship_frame, ship_point
+from cranedrake.physics.kinematics3d import boom_frame, boom_point, cable_frame, pivot_offset
 from cranedrake.systems import boom_cargo_accelerations
 from cranedrake.systems.crane3d_plant import Crane3dPlant, crane3d_accelerations
 

@@ -13,10 +13,11 @@ import yaml
 from cranedrake import cli, params, seas
 from cranedrake import operability as op
 from cranedrake.lanes import planar as batch
-from cranedrake.lanes.crane3d import Lane3d
+from cranedrake.lanes.crane3d_inputs import Lane3d
 from cranedrake.operability import releases as recovery_module
+from cranedrake.operability.figures import steepness_limit_hs
 from cranedrake.operability.file import StudyFileError, load_study, parse_study
-from cranedrake.operability.report import headline, steepness_limit_hs, write_outputs
+from cranedrake.operability.report import headline, write_outputs
 from cranedrake.seas import linear, sea_tables
 from cranedrake.seas.ship_motion import crane_plane_matrix, to_crane_plane
 

@@ -14,7 +14,8 @@ from test_batch import _random_lanes
 from cranedrake import params
 from cranedrake.lanes import planar as batch
 from cranedrake.lanes import study
-from cranedrake.lanes.crane3d import STATISTICS, Lane3d, run_batch3d
+from cranedrake.lanes.crane3d import STATISTICS, run_batch3d
+from cranedrake.lanes.crane3d_inputs import Lane3d
 
 HORIZON = 120.0
 

@@ -29,10 +29,7 @@ from cranedrake.builders.parts import (
     AddCableDelay,
     AddLoggers,
     AddShipMotion,
-    PlanarStrikeGeometry,
-    StrikeMonitor,
     fill_delay_line,
-    min_boom_clearance,
     motion_channel,
     run_simulation,
     simulator_config,
@@ -46,6 +43,7 @@ from cranedrake.builders.platform import (
     build_platform_diagram,
     simulate_euler_angles,
 )
+from cranedrake.builders.strike import PlanarStrikeGeometry, StrikeMonitor, min_boom_clearance
 
 __all__ = [
     "AddBoomCargoPlant",

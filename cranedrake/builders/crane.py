@@ -43,14 +43,13 @@ from cranedrake.builders.parts import (
     AddComputedTorqueDrive,
     AddLoggers,
     AddShipMotion,
-    PlanarStrikeGeometry,
-    StrikeMonitor,
     fill_delay_line,
     motion_channel,
     simulate_crane,
     simulator_config,
     start_boom_on_reference,
 )
+from cranedrake.builders.strike import PlanarStrikeGeometry, StrikeMonitor
 from cranedrake.files.record import RunRecord
 from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.systems import CargoPendulum

@@ -28,6 +28,7 @@ from pydrake.multibody.tree import (
 )
 
 from cranedrake.params.crane3d import Crane3d
+from cranedrake.physics import frames3d as f3
 from cranedrake.physics import kinematics3d as k3
 from cranedrake.systems.crane3d_plant import crane3d_accelerations, holding_torques_3d
 
@@ -115,13 +116,13 @@ def symbolic_cargo_motion(crane3d, q_all, v_all, a_all):
     qdd = [symbolic.Variable(n + "_dd") for n in names]
     surge, sway, heave, roll, pitch, yaw, sigma, beta, theta, phi, l = map(symbolic.Expression, q)
     b = crane3d.crane.boom
-    ship = k3.ship_frame(
+    ship = f3.ship_frame(
         (roll, 0, 0), (pitch, 0, 0), (yaw, 0, 0), (surge, 0, 0), (sway, 0, 0), (heave, 0, 0)
     )
-    pivot = k3.ship_point(ship, k3.pivot_offset(b.pivot_distance, b.pivot_angle))[0]
+    pivot = f3.ship_point(ship, k3.pivot_offset(b.pivot_distance, b.pivot_angle))[0]
     e = k3.boom_frame(ship, (sigma, 0), (beta, 0)).e
-    r = k3.add(
-        pivot, k3.scale(b.length, e), k3.scale(l, k3.cable_direction(theta, phi, sigma - yaw))
+    r = f3.add(
+        pivot, f3.scale(b.length, e), f3.scale(l, k3.cable_direction(theta, phi, sigma - yaw))
     )
     r = np.array(r)
     v = symbolic.Jacobian(r, q) @ np.array(qd)

@@ -44,7 +44,8 @@ import numpy as np
 
 from cranedrake import params
 from cranedrake.builders import build_scale_experiment
-from cranedrake.lanes.experiment import STATISTICS, ExperimentLane, run_experiment_lanes
+from cranedrake.lanes.experiment import run_experiment_lanes
+from cranedrake.lanes.experiment_inputs import STATISTICS, ExperimentLane
 from cranedrake.metrics import peak, peak_to_peak
 from cranedrake.params import require
 

@@ -81,7 +81,6 @@ schema's field types at run time.
 """
 
 import math
-import types
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -90,27 +89,22 @@ from pydrake.common.yaml import yaml_load_typed
 
 from cranedrake import params, seas
 from cranedrake.builders import BoomDrive
-from cranedrake.builders.crane3d import OperatorCommands
-from cranedrake.builders.operator import Move
 from cranedrake.files.outputs import check_stem
+from cranedrake.files.scenario_crane3d import _crane3d
+from cranedrake.files.scenario_motion import _motion
 from cranedrake.files.scenario_schema import (
     PRESETS,
     ControllerSpec,
-    Crane3dSpec,
     CraneSpec,
-    OperatorSpec,
     Outputs,
     ScenarioError,
     ScenarioFile,
-    SeaSpec,
     SensorsSpec,
-    ShipSpec,
     _section,
     check_schema,
 )
 from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
 from cranedrake.params import excerpt, require
-from cranedrake.seas.ship_motion import crane_motion
 from cranedrake.units import deg
 
 # ---------------------------------------------------------------------------------------
@@ -197,132 +191,6 @@ def _crane(spec: CraneSpec) -> params.Crane:
         )
 
 
-def _sea_state(
-    spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset: str, folder: Path
-):
-    """A realised sea state at the crane (``seas.ship_motion.crane_motion``)."""
-    for key in ("hs_m", "tp_s"):
-        if getattr(spec, key) is None:
-            raise ScenarioError(f"sea.{key}: missing; a sea state needs hs_m and tp_s")
-    with _section(
-        "sea",
-        spec,
-        {
-            "hs": "hs_m",
-            "tp": "tp_s",
-            "gamma": "gamma",
-            "heading": "heading_deg",
-            "spreading": "spreading",
-            "seed": "seed",
-            "components": "components",
-            "spectrum": "spectrum",
-        },
-    ):
-        sea = seas.SeaState(
-            hs=spec.hs_m,
-            tp=spec.tp_s,
-            spectrum=spec.spectrum or "jonswap",
-            gamma=spec.gamma,
-            heading=math.radians(spec.heading_deg),
-            spreading=spec.spreading,
-            seed=spec.seed,
-            components=spec.components,
-        )
-    ship = ShipSpec() if ship is None else ship
-    table, position = ship_table(ship, preset, folder)
-    with _section("ship", ship, {"speed": "speed_m_s"}):
-        return crane_motion(sea, table, position, ship.speed_m_s)
-
-
-def ship_table(ship: ShipSpec, preset: str, folder: Path):
-    """(the RAO table, the crane's pedestal position) of a ``ship`` section (the default
-    position: the preset's, T-ACS crane 2, scaled for the scale model)."""
-    position = ship.crane_position_m
-    if position is None:
-        position = params.TACS_CRANE2_POSITION
-        if preset == "scale_model":
-            position = tuple(p / params.SCALE for p in position)
-    elif len(position) != 3:
-        raise ScenarioError(
-            f"ship.crane_position_m: expected [x, y, z] in metres; got {excerpt(position)}"
-        )
-    try:
-        if ship.rao in ("s175", "tacs1_proxy"):
-            table = seas.builtin(ship.rao, ship.speed_m_s)
-        else:
-            table = seas.from_csv(folder / ship.rao)
-    except params.ParameterError as exc:
-        raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
-    except ValueError as exc:
-        raise ScenarioError(
-            f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
-            f"the file's folder); {exc}"
-        ) from None
-    return table, tuple(position)
-
-
-def _motion(
-    spec: SeaSpec,
-    crane: params.Crane,
-    preset: str,
-    ship: ShipSpec | None = None,
-    folder: Path = Path("."),
-):
-    """The ship's motion: the thesis's sinusoids (``params.ShipMotion``), a realised sea state
-    at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``)."""
-    harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
-    spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
-    given = {
-        "resonant": spec.resonant is not None,
-        "harmonics": any(h is not None for h in harmonics.values()),
-        "a sea state": spectral,
-        "motion_file": spec.motion_file is not None,
-    }
-    kinds = [name for name, present in given.items() if present]
-    if len(kinds) > 1:
-        raise ScenarioError(
-            f"sea: give one of resonant, harmonics, a sea state (spectrum, "
-            f"hs_m, tp_s, ...) or motion_file; got {' and '.join(kinds)}"
-        )
-    if ship is not None and not spectral:
-        raise ScenarioError("ship: only used with a sea state (sea: {hs_m, tp_s, ...})")
-    if spectral:
-        return _sea_state(spec, ship, crane, preset, folder)
-    if spec.motion_file is not None:
-        try:
-            return seas.measured.load_motion_csv(folder / spec.motion_file)
-        except ValueError as exc:
-            raise ScenarioError(f"sea.motion_file: {exc}") from None
-    if spec.resonant is not None:
-        with _section("sea.resonant", spec.resonant, {"detuning": "detuning"}):
-            if preset == "tacs1":
-                return params.tacs1_resonant_motion(crane, spec.resonant.detuning)
-            return params.scale_model_resonant_motion(spec.resonant.detuning)
-    motion = {}
-    for name, h in harmonics.items():
-        if h is None:
-            motion[name] = params.Harmonic()
-            continue
-        amp_key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
-        amp = getattr(h, amp_key)
-        with _section(
-            f"sea.{name}",
-            h,
-            {"amplitude": amp_key, "frequency_hz": "frequency_hz", "phase": "phase_deg"},
-        ):
-            motion[name] = params.Harmonic(
-                deg(amp) if amp_key == "amplitude_deg" else amp, h.frequency_hz, deg(h.phase_deg)
-            )
-    try:
-        return params.ShipMotion(**motion)
-    except params.ParameterError as exc:
-        name = exc.field.split(".")[0]
-        key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"
-        raise ScenarioError(
-            f"sea.{name}.{key} = {excerpt(getattr(harmonics[name], key))}: {exc}"
-        ) from None
-
-
 def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
     if spec is None or spec.type == "none":
         return None
@@ -369,81 +237,6 @@ def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
             noise_seed=spec.noise_seed,
             breakaway=spec.breakaway_Nm,
         )
-
-
-def build_crane3d(
-    crane: params.Crane, house_inertia, slew_angle: float, limits_spec, where: str
-) -> params.Crane3d:
-    """The ``Crane3d`` of a planar crane slewed to ``slew_angle`` [rad], with its house's
-    inertia (None: the T-ACS preset's) and the limits of a ``LimitsSpec`` (None keys: the
-    preset's); errors name the keys under ``where``."""
-    house = params.crane3d.TACS_HOUSE_INERTIA if house_inertia is None else house_inertia
-    given = types.SimpleNamespace(
-        house_inertia_kg_m2=house_inertia, slew_angle_deg=math.degrees(slew_angle)
-    )
-    with _section(
-        where, given, {"house_inertia": "house_inertia_kg_m2", "slew_angle": "slew_angle_deg"}
-    ):
-        slewing = params.slewing(crane, house, slew_angle)
-    limits = slewing.limits
-    if limits_spec is not None:
-        lim = limits_spec
-        keys = {
-            "luff_rate": "luff_rate_rad_s",
-            "luff_torque": "luff_torque_Nm",
-            "slew_rate": "slew_rate_rad_s",
-            "slew_torque": "slew_torque_Nm",
-        }
-        with _section(f"{where}.limits", lim, keys):
-            limits = (
-                params.ActuatorLimits()
-                if lim.unlimited
-                else params.ActuatorLimits(
-                    **{
-                        f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
-                        for f, k in keys.items()
-                    }
-                )
-            )
-    return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
-
-
-def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
-    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
-    crane3d = build_crane3d(
-        crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg), spec.limits, "crane3d"
-    )
-    slew_law = None
-    if spec.slew_controller is not None:
-        period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period
-        with _section(
-            "crane3d.slew_controller", spec.slew_controller, {"gain": "gain", "delay": "delay_s"}
-        ):
-            slew_law = params.DelayedFeedback(
-                spec.slew_controller.gain, spec.slew_controller.delay_s, period
-            )
-    swing = (
-        None if feedback is None and slew_law is None else params.SwingFeedback(feedback, slew_law)
-    )
-    op = spec.operator or OperatorSpec()
-    moves = {}
-    for axis, key, convert in (
-        ("slew", "target_deg", deg),
-        ("luff", "radius_m", float),
-        ("hoist", "cable_length_m", float),
-    ):
-        out = []
-        for i, m in enumerate(getattr(op, axis)):
-            where = f"crane3d.operator.{axis}[{i}]"
-            if getattr(m, key) is None:
-                raise ScenarioError(f"{where}.{key}: missing; a {axis} move needs {key}")
-            with _section(where, m, {"start": "start_s", "duration": "duration_s", "target": key}):
-                out.append(Move(m.start_s, m.duration_s, convert(getattr(m, key))))
-        moves[axis] = tuple(out)
-    with _section("crane3d.operator", op, {"slew": "slew", "luff": "luff", "hoist": "hoist"}):
-        commands = OperatorCommands(**moves)
-        commands.luff_moves(crane.boom.length)
-    return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg)
 
 
 def _name(text: str) -> str:

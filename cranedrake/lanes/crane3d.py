@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cranedrake.builders.crane3d import anti_windup_gain
+from cranedrake.lanes.crane3d_inputs import _MOTION, Lane3d, prepare
 from cranedrake.lanes.kinds import LaneKind
 from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
@@ -49,7 +49,6 @@ from cranedrake.lanes.stepping import (
     dof,
     held_slot,
     jitable,
-    motion_components,
     phasors,
     prange,
     ring,
@@ -63,32 +62,30 @@ from cranedrake.lanes.stepping import (
 )
 from cranedrake.lanes.stepping import pid as pid_output
 from cranedrake.metrics import significant_from_sums
-from cranedrake.params._checks import require
-from cranedrake.params.crane3d import Crane3d, Crane3dNumbers, SwingFeedback
+from cranedrake.params.crane3d import Crane3dNumbers
+from cranedrake.physics import frames3d as f3
 from cranedrake.physics import kinematics3d as k3
 from cranedrake.physics.kinematics import boom_clearance, crossing_time
-from cranedrake.seas.rao import DOFS
 from cranedrake.systems.crane3d_plant import (
     crane3d_accelerations,
     crane3d_terms,
-    holding_torques_3d,
     solve_spd,
 )
 from cranedrake.systems.swing_feedback3d import MISS_TOLERANCE
 
 #: The 3-D physics the kernel calls, registered with numba and called as they are.
 PHYSICS = (
-    k3.add,
-    k3.sub,
-    k3.scale,
-    k3.dot,
-    k3.cross,
-    k3.rot_x,
-    k3.rot_y,
-    k3.rot_z,
-    k3.ship_frame,
-    k3.rotate,
-    k3.ship_point,
+    f3.add,
+    f3.sub,
+    f3.scale,
+    f3.dot,
+    f3.cross,
+    f3.rot_x,
+    f3.rot_y,
+    f3.rot_z,
+    f3.ship_frame,
+    f3.rotate,
+    f3.ship_point,
     k3.pivot_offset,
     k3.boom_axes,
     k3.boom_frame,
@@ -130,19 +127,6 @@ STATISTICS = (
     "min_boom_clearance",
     "strike_time",
 )
-# The ship's degrees of freedom in crane3d_accelerations' order.
-_MOTION = tuple(DOFS.index(n) for n in ("surge", "sway", "heave", "roll", "pitch", "yaw"))
-
-
-@dataclass(frozen=True)
-class Lane3d:
-    """One scenario of a 3-D batch (module docstring)."""
-
-    crane: Crane3d
-    motion: object  # seas.MotionComponents or params.ShipMotion (crane convention)
-    feedback: SwingFeedback | None = None
-    theta0: float = 0.0
-    phi0: float = 0.0
 
 
 @dataclass
@@ -200,7 +184,7 @@ def _derivatives(x, held_in, held_out, motion, hoist, p, law, gains, limits):
     slew_c, luff_c = (sigma_c, 0.0, 0.0), (beta_c, 0.0, 0.0)
     miss = 0.0
     if controlled:
-        ship = k3.ship_frame(roll, pitch, yaw, surge, sway, heave)
+        ship = f3.ship_frame(roll, pitch, yaw, surge, sway, heave)
         zero = (0.0, 0.0, 0.0)
         targets = k3.swing_targets(
             held_in if luff_free else zero,
@@ -419,130 +403,6 @@ _compiled = compile_kernel(_all_lanes, fastmath=True)
 def kernel(compiled: bool = True):
     """The 3-D lane loop, compiled when numba is there and ``compiled``, else interpreted."""
     return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
-
-
-def prepare(lanes, components: int = 0) -> dict:
-    """The kernel's arrays for ``lanes`` and each lane's start as
-    ``Crane3dDiagram.initial_context`` makes it (module docstring)."""
-    lanes = list(lanes)
-    require(
-        len(lanes) > 0 and all(isinstance(x, Lane3d) for x in lanes),
-        "lanes",
-        "a non-empty list of Lane3d",
-        type(lanes).__name__,
-        "lanes",
-    )
-    periods = set()
-    for lane in lanes:
-        fb = lane.feedback
-        require(
-            fb is None or isinstance(fb, SwingFeedback),
-            "lane feedback",
-            "a params.SwingFeedback or None",
-            fb,
-            "feedback",
-        )
-        if fb is not None:
-            periods |= {law.sample_period for law in (fb.luff, fb.slew) if law is not None}
-    require(
-        len(periods) <= 1,
-        "lanes' sample periods",
-        "one sample period h for every lane",
-        sorted(periods),
-        "sample_period",
-    )
-    motions = [motion_components(lane.motion) for lane in lanes]
-    ncomp = max(max(m.omega.size for m in motions), int(components))
-    n = len(lanes)
-    arrays = dict(
-        numbers=np.zeros((n, 10)),
-        laws=np.zeros((n, 8)),
-        gains=np.zeros((n, 8)),
-        limits=np.zeros((n, 4)),
-        delays=np.zeros((n, 2), dtype=np.int64),
-        hoists=np.zeros(n),
-        c_re=np.zeros((n, 6, ncomp)),
-        c_im=np.zeros((n, 6, ncomp)),
-        omega=np.zeros((n, ncomp)),
-        x_init=np.zeros((n, 12)),
-    )
-    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
-        crane, fb = lane.crane, lane.feedback
-        require(isinstance(crane, Crane3d), "lane crane", "a params.Crane3d", crane, "crane")
-        arrays["c_re"][i, :, : m.omega.size] = m.c.real
-        arrays["c_im"][i, :, : m.omega.size] = m.c.imag
-        arrays["omega"][i, : m.omega.size] = m.omega
-        arrays["numbers"][i] = crane.numbers
-        b, c = crane.crane.boom, crane.crane.cargo
-        arrays["hoists"][i] = c.cable_length
-        lim = crane.limits
-        arrays["limits"][i] = (lim.slew_rate, lim.slew_torque, lim.luff_rate, lim.luff_torque)
-        for j, pid in enumerate((crane.slew.pid, crane.crane.pid)):
-            arrays["gains"][i, 4 * j : 4 * j + 4] = (pid.kp, pid.ki, pid.kd, anti_windup_gain(pid))
-        slew_free = fb is not None and fb.slew is not None
-        luff_free = fb is not None and fb.luff is not None
-        arrays["laws"][i] = (
-            fb is not None,
-            slew_free,
-            luff_free,
-            fb.luff.gain if luff_free else 0.0,
-            fb.slew.gain if slew_free else 0.0,
-            crane.slew_angle,
-            b.luff_angle,
-            5.0 * c.natural_frequency,
-        )
-        arrays["delays"][i] = (
-            fb.luff.delay_steps if luff_free else 0,
-            fb.slew.delay_steps if slew_free else 0,
-        )
-        slew_c, luff_c = (crane.slew_angle, 0.0, 0.0), (b.luff_angle, 0.0, 0.0)
-        if fb is None:
-            slew_ref, luff_ref = slew_c, luff_c
-        else:
-            ev = m.evaluate([0.0])[:, :, 0]
-            surge, sway, heave, roll, pitch, yaw = (tuple(ev[d]) for d in _MOTION)
-            ship = k3.ship_frame(roll, pitch, yaw, surge, sway, heave)
-            l0 = c.cable_length
-            targets = k3.swing_targets(
-                (lane.theta0, 0.0, 0.0),
-                (lane.phi0, 0.0, 0.0),
-                luff_c,
-                (fb.luff.gain if luff_free else 0.0) * l0,
-                (fb.slew.gain if slew_free else 0.0) * l0,
-                b.length,
-            )
-            slew_ref, luff_ref, _ = k3.boom_reference_3d(
-                ship,
-                k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
-                slew_c,
-                targets,
-                (slew_c, luff_c),
-                (slew_free, luff_free),
-                b.pivot_distance,
-                b.pivot_angle,
-                b.length,
-            )
-        holding = holding_torques_3d(crane, slew_ref[0], luff_ref[0], c.cable_length)
-        z = [
-            float(t) / pid.ki if pid.ki > 0 else 0.0
-            for t, pid in zip(holding, (crane.slew.pid, crane.crane.pid), strict=True)
-        ]
-        arrays["x_init"][i] = (
-            slew_ref[0],
-            luff_ref[0],
-            lane.theta0,
-            lane.phi0,
-            slew_ref[1],
-            luff_ref[1],
-            0.0,
-            0.0,
-            z[0],
-            z[1],
-            slew_ref[0],
-            luff_ref[0],
-        )
-    arrays["h"] = periods.pop() if periods else None
-    return arrays
 
 
 def run_batch3d(

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake.lanes.kinds import LaneKind
+from cranedrake.lanes.planar_inputs import _HEAVE, _ROLL, _SWAY, Lane, prepare
 from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
     advance,
@@ -48,7 +49,6 @@ from cranedrake.lanes.stepping import (
     delayed_slot,
     held_slot,
     jitable,
-    motion_components,
     phasors,
     prange,
     ring,
@@ -61,7 +61,6 @@ from cranedrake.lanes.stepping import (
 )
 from cranedrake.lanes.stepping import pid as pid_output
 from cranedrake.metrics import significant_from_sums
-from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.params._checks import require
 from cranedrake.params.crane import PlanarNumbers
 from cranedrake.physics.kinematics import (
@@ -77,10 +76,8 @@ from cranedrake.physics.kinematics import (
     tip_from_pivot,
     tip_motion,
 )
-from cranedrake.seas.rao import DOFS
 from cranedrake.systems.boom_cargo_plant import (
     boom_cargo_accelerations,
-    holding_torque,
     lagrange_terms,
 )
 from cranedrake.systems.cargo_pendulum import cargo_angular_acceleration
@@ -104,18 +101,6 @@ PHYSICS = (
     significant_from_sums,
 )
 jitable(*PHYSICS)
-# The degrees of freedom the planar crane reads, in DOFS.
-_ROLL, _HEAVE, _SWAY = DOFS.index("roll"), DOFS.index("heave"), DOFS.index("sway")
-
-
-@dataclass(frozen=True)
-class Lane:
-    """One scenario of a batch (module docstring)."""
-
-    crane: Crane
-    motion: object  # seas.MotionComponents or params.ShipMotion (in the crane's convention)
-    feedback: DelayedFeedback | None = None
-    theta0: float = 0.0
 
 
 #: The per-lane statistics the kernel writes, in its column order.
@@ -386,72 +371,6 @@ def kernel(compiled: bool = True):
     and ``compiled``, else the same functions interpreted (the reference for the compiled
     one, and the fallback)."""
     return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
-
-
-def prepare(lanes, components: int = 0) -> dict:
-    """The kernel's arrays for ``lanes`` (module docstring): parameters, motions padded with
-    zero amplitudes to the longest number of components (or to ``components`` if more: a
-    lane's result is bit-identical in any batch padded to the same count, since the compiled
-    sums over components are vectorized), and the start of each lane as the diagram's
-    ``initial_context`` gives it."""
-    lanes = list(lanes)
-    require(len(lanes) > 0, "lanes", "at least one Lane", lanes, "lanes")
-    periods = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
-    require(
-        len(periods) <= 1,
-        "lanes' sample periods",
-        "one sample period h for every lane (the lanes step together)",
-        sorted(periods),
-        "sample_period",
-    )
-    motions = [motion_components(lane.motion) for lane in lanes]
-    ncomp = max(max(m.omega.size for m in motions), int(components))
-    n = len(lanes)
-    c_re, c_im = np.zeros((n, 6, ncomp)), np.zeros((n, 6, ncomp))
-    omega = np.zeros((n, ncomp))
-    numbers, pid, law = np.zeros((n, 9)), np.zeros((n, 3)), np.zeros((n, 3))
-    delay_steps, controlled = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.bool_)
-    x_init = np.zeros((n, 5))
-    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
-        crane, fb = lane.crane, lane.feedback
-        c_re[i, :, : m.omega.size], c_im[i, :, : m.omega.size] = m.c.real, m.c.imag
-        omega[i, : m.omega.size] = m.omega
-        numbers[i] = crane.numbers
-        b = crane.boom
-        law[i, 2] = b.luff_angle
-        if fb is None:
-            x_init[i] = (b.luff_angle, lane.theta0, 0.0, 0.0, 0.0)
-            continue
-        controlled[i], delay_steps[i] = True, fb.delay_steps
-        pid[i] = (crane.pid.kp, crane.pid.ki, crane.pid.kd)
-        law[i, 0], law[i, 1] = b.nominal_tip_x, fb.gain * crane.cargo.cable_length
-        ev = m.evaluate([0.0])[:, :, 0]
-        roll = tuple(ev[_ROLL])
-        with np.errstate(invalid="ignore"):  # out of reach: NaN, flagged after the run
-            beta, beta_dot, _ = feedback_boom_reference(
-                (lane.theta0, 0.0, 0.0),
-                roll,
-                law[i, 0],
-                law[i, 1],
-                b.pivot_distance,
-                b.pivot_angle,
-                b.length,
-            )
-            z = holding_torque(beta, lane.theta0, crane) / crane.pid.ki if crane.pid.ki > 0 else 0.0
-        x_init[i] = (beta, lane.theta0, beta_dot, 0.0, z)
-    h = periods.pop() if periods else None
-    return dict(
-        numbers=numbers,
-        pid=pid,
-        law=law,
-        delay_steps=delay_steps,
-        controlled=controlled,
-        c_re=c_re,
-        c_im=c_im,
-        omega=omega,
-        x_init=x_init,
-        h=h,
-    )
 
 
 def run_batch(

@@ -10,7 +10,8 @@ batch engine now holds the one copy of that stepping.
 
 from __future__ import annotations
 
-from cranedrake.lanes.planar import Lane, run_batch
+from cranedrake.lanes.planar import run_batch
+from cranedrake.lanes.planar_inputs import Lane
 from cranedrake.params import Crane, DelayedFeedback
 
 

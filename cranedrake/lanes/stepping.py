@@ -130,6 +130,16 @@ def rk2_correct(x, predicted, k1, k2, dt):
 # -- Drake's DiscreteTimeDelay ------------------------------------------------------------
 
 
+def next_sample_time(t, period):
+    """Drake's next sample time of a periodic event (offset 0) after ``t``
+    (``LeafSystem``'s ``GetNextSampleTime``)."""
+    k = math.ceil(t / period)
+    nt = k * period
+    if nt <= t:
+        nt = (k + 1) * period
+    return nt
+
+
 def ring(n, value):
     """A delay line of ``n`` samples (n + 1 rows of (x, x', x'')), filled as the diagram's
     start fills it: (value, 0, 0)."""
@@ -180,6 +190,7 @@ def saturate(u, limit, back, e):
 # -- the steps and the kernels ------------------------------------------------------------
 
 FUNCTIONS = (
+    next_sample_time,
     phasors,
     advance,
     commit,

@@ -65,7 +65,9 @@ import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from cranedrake import operability
-from cranedrake.files.scenario import _crane, _name, build_crane3d, ship_table
+from cranedrake.files.scenario import _crane, _name
+from cranedrake.files.scenario_crane3d import build_crane3d
+from cranedrake.files.scenario_motion import ship_table
 from cranedrake.files.scenario_schema import (
     CraneSpec,
     LimitsSpec,

@@ -5,7 +5,8 @@ sinusoids and as a Drake source of C++ primitives (``ship_motion``)."""
 
 from cranedrake.seas import linear, measured
 from cranedrake.seas.measured import AddMeasuredMotion, MeasuredMotion, load_motion_csv
-from cranedrake.seas.rao import DOFS, RaoTable, at_point, builtin, from_csv, s175, tacs1_proxy
+from cranedrake.seas.rao import DOFS, RaoTable, at_point, builtin, s175, tacs1_proxy
+from cranedrake.seas.rao_csv import from_csv
 from cranedrake.seas.ship_motion import (
     AddShipMotionComponents,
     MotionComponents,

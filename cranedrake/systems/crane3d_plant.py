@@ -16,22 +16,24 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from cranedrake._scalar import SCALARS
 from cranedrake.params.crane3d import Crane3d, Crane3dNumbers
-from cranedrake.physics.kinematics import STILL
-from cranedrake.physics.kinematics3d import (
+from cranedrake.physics.frames3d import (
     ShipFrame,
-    Y,
     add,
-    boom_frame,
-    boom_point,
-    cable_frame,
     cross,
     dot,
     level_ship,
-    pivot_offset,
     scale,
     ship_frame,
     ship_point,
     sub,
+)
+from cranedrake.physics.kinematics import STILL
+from cranedrake.physics.kinematics3d import (
+    Y,
+    boom_frame,
+    boom_point,
+    cable_frame,
+    pivot_offset,
     swing_heading,
 )
 

@@ -10,13 +10,9 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from cranedrake._scalar import SCALARS
 from cranedrake._scalar import value_of as _value
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
+from cranedrake.physics.frames3d import ship_frame
 from cranedrake.physics.kinematics import UnreachableTipTarget
-from cranedrake.physics.kinematics3d import (
-    boom_reference_3d,
-    ship_frame,
-    swing_centre,
-    swing_targets,
-)
+from cranedrake.physics.kinematics3d import boom_reference_3d, swing_centre, swing_targets
 from cranedrake.systems.crane3d_plant import SHIP_PORTS
 
 #: The largest tip miss [m, per metre of boom] a solved reference may leave.

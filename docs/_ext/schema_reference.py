@@ -31,13 +31,56 @@ def _write(app) -> None:
         ),
     }
     for name, text in pages.items():
-        path = out / name
-        if not path.exists() or path.read_text() != text:  # keep mtimes stable
-            tmp = path.with_suffix(".tmp")
-            tmp.write_text(text)
-            tmp.replace(path)
+        _put(out / name, text)
+
+
+#: The API reference's packages, in the order of the package plan (docs/design_notes.md).
+PACKAGES = ("params", "physics", "systems", "builders", "seas", "stability", "lanes",
+            "operability", "calibration", "files", "figures")
+#: Top-level modules of their own.
+MODULES = ("units", "metrics", "cli")
+
+
+def _api(app) -> None:
+    """One page per package: its docstring, then each module's with its members (the modules,
+    not the package's re-exports, so that each object is documented once)."""
+    import importlib
+    import pkgutil
+
+    out = Path(app.srcdir) / "reference" / "api"
+    out.mkdir(parents=True, exist_ok=True)
+    index = ["# API reference", "",
+             "Generated from the docstrings: each package's modules, each module's classes and "
+             "functions.", "", "```{toctree}", ":maxdepth: 1", ""]
+    for name in PACKAGES:
+        package = importlib.import_module(f"cranedrake.{name}")
+        modules = sorted(m.name for m in pkgutil.iter_modules(package.__path__)
+                         if not m.name.startswith("_"))
+        lines = [f"# cranedrake.{name}", "", "```{eval-rst}",
+                 f".. automodule:: cranedrake.{name}", "   :no-members:", "```", ""]
+        for module in modules:
+            lines += [f"## cranedrake.{name}.{module}", "", "```{eval-rst}",
+                      f".. automodule:: cranedrake.{name}.{module}", "   :members:",
+                      "```", ""]
+        _put(out / f"{name}.md", "\n".join(lines))
+        index.append(name)
+    for name in MODULES:
+        _put(out / f"{name}.md", "\n".join([f"# cranedrake.{name}", "", "```{eval-rst}",
+                                             f".. automodule:: cranedrake.{name}",
+                                             "   :members:", "```", ""]))
+        index.append(name)
+    index.append("```")
+    _put(out / "index.md", "\n".join(index) + "\n")
+
+
+def _put(path: Path, text: str) -> None:
+    if not path.exists() or path.read_text() != text:  # keep mtimes stable
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
 
 
 def setup(app):
     app.connect("builder-inited", _write)
+    app.connect("builder-inited", _api)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,0 +1,93 @@
+"""A scenario's crane in three dimensions (``files.scenario`` builds the rest): the preset crane
+slewing, its drives' limits, its slew law and its operator's moves, from the file's ``crane3d``
+section; ``build_crane3d`` is shared with the study files.
+"""
+
+import math
+import types
+
+from cranedrake import params
+from cranedrake.builders.crane3d import OperatorCommands
+from cranedrake.builders.operator import Move
+from cranedrake.files.scenario_schema import (
+    Crane3dSpec,
+    OperatorSpec,
+    ScenarioError,
+    _section,
+)
+from cranedrake.units import deg
+
+
+def build_crane3d(
+    crane: params.Crane, house_inertia, slew_angle: float, limits_spec, where: str
+) -> params.Crane3d:
+    """The ``Crane3d`` of a planar crane slewed to ``slew_angle`` [rad], with its house's
+    inertia (None: the T-ACS preset's) and the limits of a ``LimitsSpec`` (None keys: the
+    preset's); errors name the keys under ``where``."""
+    house = params.crane3d.TACS_HOUSE_INERTIA if house_inertia is None else house_inertia
+    given = types.SimpleNamespace(
+        house_inertia_kg_m2=house_inertia, slew_angle_deg=math.degrees(slew_angle)
+    )
+    with _section(
+        where, given, {"house_inertia": "house_inertia_kg_m2", "slew_angle": "slew_angle_deg"}
+    ):
+        slewing = params.slewing(crane, house, slew_angle)
+    limits = slewing.limits
+    if limits_spec is not None:
+        lim = limits_spec
+        keys = {
+            "luff_rate": "luff_rate_rad_s",
+            "luff_torque": "luff_torque_Nm",
+            "slew_rate": "slew_rate_rad_s",
+            "slew_torque": "slew_torque_Nm",
+        }
+        with _section(f"{where}.limits", lim, keys):
+            limits = (
+                params.ActuatorLimits()
+                if lim.unlimited
+                else params.ActuatorLimits(
+                    **{
+                        f: getattr(limits, f) if getattr(lim, k) is None else getattr(lim, k)
+                        for f, k in keys.items()
+                    }
+                )
+            )
+    return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
+
+
+def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
+    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
+    crane3d = build_crane3d(
+        crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg), spec.limits, "crane3d"
+    )
+    slew_law = None
+    if spec.slew_controller is not None:
+        period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period
+        with _section(
+            "crane3d.slew_controller", spec.slew_controller, {"gain": "gain", "delay": "delay_s"}
+        ):
+            slew_law = params.DelayedFeedback(
+                spec.slew_controller.gain, spec.slew_controller.delay_s, period
+            )
+    swing = (
+        None if feedback is None and slew_law is None else params.SwingFeedback(feedback, slew_law)
+    )
+    op = spec.operator or OperatorSpec()
+    moves = {}
+    for axis, key, convert in (
+        ("slew", "target_deg", deg),
+        ("luff", "radius_m", float),
+        ("hoist", "cable_length_m", float),
+    ):
+        out = []
+        for i, m in enumerate(getattr(op, axis)):
+            where = f"crane3d.operator.{axis}[{i}]"
+            if getattr(m, key) is None:
+                raise ScenarioError(f"{where}.{key}: missing; a {axis} move needs {key}")
+            with _section(where, m, {"start": "start_s", "duration": "duration_s", "target": key}):
+                out.append(Move(m.start_s, m.duration_s, convert(getattr(m, key))))
+        moves[axis] = tuple(out)
+    with _section("crane3d.operator", op, {"slew": "slew", "luff": "luff", "hoist": "hoist"}):
+        commands = OperatorCommands(**moves)
+        commands.luff_moves(crane.boom.length)
+    return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg)

@@ -1,0 +1,161 @@
+"""What the 3-D lanes start from (``lanes.crane3d`` is their kernel): a lane (``Lane3d``) and the
+kernel's arrays for a batch of them, each lane's start as ``Crane3dDiagram.initial_context``
+makes it (``prepare``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cranedrake.builders.crane3d_parts import anti_windup_gain
+from cranedrake.lanes.stepping import (
+    motion_components,
+)
+from cranedrake.params._checks import require
+from cranedrake.params.crane3d import Crane3d, SwingFeedback
+from cranedrake.physics import frames3d as f3
+from cranedrake.physics import kinematics3d as k3
+from cranedrake.seas.rao import DOFS
+from cranedrake.systems.crane3d_plant import (
+    holding_torques_3d,
+)
+
+# The ship's degrees of freedom in crane3d_accelerations' order.
+_MOTION = tuple(DOFS.index(n) for n in ("surge", "sway", "heave", "roll", "pitch", "yaw"))
+
+
+@dataclass(frozen=True)
+class Lane3d:
+    """One scenario of a 3-D batch (module docstring)."""
+
+    crane: Crane3d
+    motion: object  # seas.MotionComponents or params.ShipMotion (crane convention)
+    feedback: SwingFeedback | None = None
+    theta0: float = 0.0
+    phi0: float = 0.0
+
+
+def prepare(lanes, components: int = 0) -> dict:
+    """The kernel's arrays for ``lanes`` and each lane's start as
+    ``Crane3dDiagram.initial_context`` makes it (module docstring)."""
+    lanes = list(lanes)
+    require(
+        len(lanes) > 0 and all(isinstance(x, Lane3d) for x in lanes),
+        "lanes",
+        "a non-empty list of Lane3d",
+        type(lanes).__name__,
+        "lanes",
+    )
+    periods = set()
+    for lane in lanes:
+        fb = lane.feedback
+        require(
+            fb is None or isinstance(fb, SwingFeedback),
+            "lane feedback",
+            "a params.SwingFeedback or None",
+            fb,
+            "feedback",
+        )
+        if fb is not None:
+            periods |= {law.sample_period for law in (fb.luff, fb.slew) if law is not None}
+    require(
+        len(periods) <= 1,
+        "lanes' sample periods",
+        "one sample period h for every lane",
+        sorted(periods),
+        "sample_period",
+    )
+    motions = [motion_components(lane.motion) for lane in lanes]
+    ncomp = max(max(m.omega.size for m in motions), int(components))
+    n = len(lanes)
+    arrays = dict(
+        numbers=np.zeros((n, 10)),
+        laws=np.zeros((n, 8)),
+        gains=np.zeros((n, 8)),
+        limits=np.zeros((n, 4)),
+        delays=np.zeros((n, 2), dtype=np.int64),
+        hoists=np.zeros(n),
+        c_re=np.zeros((n, 6, ncomp)),
+        c_im=np.zeros((n, 6, ncomp)),
+        omega=np.zeros((n, ncomp)),
+        x_init=np.zeros((n, 12)),
+    )
+    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
+        crane, fb = lane.crane, lane.feedback
+        require(isinstance(crane, Crane3d), "lane crane", "a params.Crane3d", crane, "crane")
+        arrays["c_re"][i, :, : m.omega.size] = m.c.real
+        arrays["c_im"][i, :, : m.omega.size] = m.c.imag
+        arrays["omega"][i, : m.omega.size] = m.omega
+        arrays["numbers"][i] = crane.numbers
+        b, c = crane.crane.boom, crane.crane.cargo
+        arrays["hoists"][i] = c.cable_length
+        lim = crane.limits
+        arrays["limits"][i] = (lim.slew_rate, lim.slew_torque, lim.luff_rate, lim.luff_torque)
+        for j, pid in enumerate((crane.slew.pid, crane.crane.pid)):
+            arrays["gains"][i, 4 * j : 4 * j + 4] = (pid.kp, pid.ki, pid.kd, anti_windup_gain(pid))
+        slew_free = fb is not None and fb.slew is not None
+        luff_free = fb is not None and fb.luff is not None
+        arrays["laws"][i] = (
+            fb is not None,
+            slew_free,
+            luff_free,
+            fb.luff.gain if luff_free else 0.0,
+            fb.slew.gain if slew_free else 0.0,
+            crane.slew_angle,
+            b.luff_angle,
+            5.0 * c.natural_frequency,
+        )
+        arrays["delays"][i] = (
+            fb.luff.delay_steps if luff_free else 0,
+            fb.slew.delay_steps if slew_free else 0,
+        )
+        slew_c, luff_c = (crane.slew_angle, 0.0, 0.0), (b.luff_angle, 0.0, 0.0)
+        if fb is None:
+            slew_ref, luff_ref = slew_c, luff_c
+        else:
+            ev = m.evaluate([0.0])[:, :, 0]
+            surge, sway, heave, roll, pitch, yaw = (tuple(ev[d]) for d in _MOTION)
+            ship = f3.ship_frame(roll, pitch, yaw, surge, sway, heave)
+            l0 = c.cable_length
+            targets = k3.swing_targets(
+                (lane.theta0, 0.0, 0.0),
+                (lane.phi0, 0.0, 0.0),
+                luff_c,
+                (fb.luff.gain if luff_free else 0.0) * l0,
+                (fb.slew.gain if slew_free else 0.0) * l0,
+                b.length,
+            )
+            slew_ref, luff_ref, _ = k3.boom_reference_3d(
+                ship,
+                k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
+                slew_c,
+                targets,
+                (slew_c, luff_c),
+                (slew_free, luff_free),
+                b.pivot_distance,
+                b.pivot_angle,
+                b.length,
+            )
+        holding = holding_torques_3d(crane, slew_ref[0], luff_ref[0], c.cable_length)
+        z = [
+            float(t) / pid.ki if pid.ki > 0 else 0.0
+            for t, pid in zip(holding, (crane.slew.pid, crane.crane.pid), strict=True)
+        ]
+        arrays["x_init"][i] = (
+            slew_ref[0],
+            luff_ref[0],
+            lane.theta0,
+            lane.phi0,
+            slew_ref[1],
+            luff_ref[1],
+            0.0,
+            0.0,
+            z[0],
+            z[1],
+            slew_ref[0],
+            luff_ref[0],
+        )
+    arrays["h"] = periods.pop() if periods else None
+    return arrays

@@ -1,0 +1,160 @@
+"""The operability study's figures (``operability.report`` writes them with its tables and page):
+the limiting Hs over Tp x heading per controller, the limiting-Hs curves with the sea-state
+bands and the steepness bound, the gain design's trade-off, and the nonlinear over linear
+significant swing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cranedrake.figures._common import plt
+from cranedrake.operability import OperabilityResult, linear_limiting_hs
+from cranedrake.seas.sea_tables import pm_tp_over_tz
+from cranedrake.seas.waves import G
+
+
+def _deg(x):
+    return float(np.degrees(x))
+
+
+#: DNV-RP-H103's steepness bound's constant: T_z >= 8.9 sqrt(Hs / g).
+DNV_STEEPNESS = 8.9
+
+
+def steepness_limit_hs(tp) -> np.ndarray:
+    """The largest Hs [m] DNV-RP-H103 allows at the peak period ``tp`` (module docstring)."""
+    tz = np.asarray(tp, dtype=float) / pm_tp_over_tz()
+    return G * (tz / DNV_STEEPNESS) ** 2
+
+
+def _heatmaps(result: OperabilityResult, t: int):
+    st, ev, g = result.study, result.evaluation, result.study.grid
+    n = len(st.controllers)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n + 1, 3.2), squeeze=False)
+    vmax = g.hs[-1]
+    for c, ax in enumerate(axes[0]):
+        data = ev.limiting_hs[t, c]
+        im = ax.imshow(
+            data,
+            origin="lower",
+            aspect="auto",
+            vmin=0,
+            vmax=vmax,
+            cmap="viridis",
+            extent=(g.tp[0] - 0.5, g.tp[-1] + 0.5, -0.5, len(g.headings) - 0.5),
+        )
+        ax.set_yticks(range(len(g.headings)), [f"{_deg(h):g}" for h in g.headings])
+        ax.set_xlabel("Tp [s]")
+        ax.set_title(st.controllers[c].name)
+        for j, i in np.ndindex(*data.shape):
+            mark = "+" if ev.at_top[t, c, j, i] else ""
+            ax.text(
+                g.tp[i],
+                j,
+                f"{data[j, i]:.2g}{mark}",
+                ha="center",
+                va="center",
+                fontsize=6,
+                color="w" if data[j, i] < 0.6 * vmax else "k",
+            )
+    axes[0][0].set_ylabel("heading [deg]")
+    fig.colorbar(im, ax=axes[0].tolist(), label="limiting Hs [m]")
+    fig.suptitle(
+        f"Limiting Hs, significant swing <= {_deg(st.criteria.significant_swing[t]):g}"
+        " deg and the other criteria (+: no cell failed up to the grid's top)"
+    )
+    return fig
+
+
+def _curves(result: OperabilityResult, t: int):
+    st, ev, g = result.study, result.evaluation, result.study.grid
+    nh = len(g.headings)
+    fig, axes = plt.subplots(1, nh, figsize=(5.2 * nh, 4.2), squeeze=False, sharey=True)
+    tp_fine = np.linspace(g.tp[0], g.tp[-1], 200)
+    table = st.sea_table
+    for j, ax in enumerate(axes[0]):
+        for n, (lo, hi, label) in enumerate(zip(table.hs_min, table.hs_max, table.labels)):
+            if lo < g.hs[-1] * 1.2:
+                ax.axhspan(lo, hi, color="0.9" if n % 2 else "0.82", zorder=0)
+                ax.text(
+                    g.tp[-1],
+                    min(0.5 * (lo + hi), g.hs[-1] * 1.15),
+                    f"SS{label}",
+                    fontsize=7,
+                    ha="right",
+                    va="center",
+                    color="0.4",
+                )
+        ax.plot(
+            tp_fine, steepness_limit_hs(tp_fine), "k:", lw=1, label="DNV-RP-H103 steepness bound"
+        )
+        for c, ctrl in enumerate(st.controllers):
+            (line,) = ax.plot(g.tp, ev.limiting_hs[t, c, j], "o-", ms=3, label=ctrl.name)
+            lin = linear_limiting_hs(
+                st, result.companion.spectral[c, j], 0.0, st.criteria.significant_swing[t]
+            )
+            ax.plot(g.tp, np.minimum(lin, g.hs[-1] * 1.2), "--", lw=0.8, color=line.get_color())
+        ax.set_ylim(0, g.hs[-1] * 1.2)
+        ax.set_xlabel("Tp [s]")
+        ax.set_title(f"heading {_deg(g.headings[j]):g} deg")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("limiting Hs [m]")
+    axes[0][-1].legend(fontsize=7, loc="upper left")
+    fig.suptitle(
+        f"Limiting Hs at {_deg(st.criteria.significant_swing[t]):g} deg (solid: the "
+        "nonlinear runs; dashed: the stationary linear estimate of the swing alone); "
+        f"bands: {table.name}'s sea states"
+    )
+    return fig
+
+
+def _tradeoff(result: OperabilityResult):
+    st, sch, g = result.study, result.schedule, result.study.grid
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for tp in (6.0, 10.0):
+        i = int(np.argmin(np.abs(np.array(g.tp) - tp)))
+        (line,) = ax.plot(
+            sch.candidates_k[1:],
+            sch.tradeoff[1:, 0, i],
+            "o-",
+            ms=3,
+            label=f"Tp {g.tp[i]:g} s, best tau per k",
+        )
+        ax.axhline(
+            sch.tradeoff[0, 0, i],
+            ls="--",
+            color=line.get_color(),
+            lw=0.8,
+            label=f"Tp {g.tp[i]:g} s, uncontrolled",
+        )
+    ax.set_xlabel("gain k")
+    ax.set_ylabel("linear limiting Hs [m]")
+    ax.set_title(
+        f"Gain design at heading {_deg(g.headings[0]):g} deg, {_deg(sch.threshold):g} "
+        f"deg (damping ratio >= {st.design.min_damping_ratio:g})"
+    )
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig
+
+
+def _linear_vs_nonlinear(result: OperabilityResult):
+    st, g = result.study, result.study.grid
+    sig = result.column("significant_theta")  # (C, J, I, S, K)
+    lin = result.companion.same_realisation[..., None] * np.array(g.hs)
+    ratio = np.mean(sig / lin, axis=3)  # (C, J, I, K)
+    i = int(np.argmin(np.abs(np.array(g.tp) - 10.0)))
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for c, ctrl in enumerate(st.controllers):
+        ax.plot(g.hs, ratio[c, 0, i], "o-", ms=3, label=ctrl.name)
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.axhspan(0.9, 1.1, color="0.9", zorder=0)
+    ax.set_xlabel("Hs [m]")
+    ax.set_ylabel("nonlinear / linear significant swing")
+    ax.set_title(
+        f"Same realisations, heading {_deg(g.headings[0]):g} deg, Tp {g.tp[i]:g} s (band: 10 %)"
+    )
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig
