@@ -64,3 +64,5 @@ html_theme_options = {
     "navbar_align": "left",
 }
 html_show_sourcelink = False
+# Source pages for cranedrake's own modules only (not for what they import from Drake).
+viewcode_follow_imported_members = False

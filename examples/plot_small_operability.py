@@ -3,7 +3,7 @@ A small operability study
 =========================
 
 Which seas can the T-ACS crane work in, uncontrolled and with the thesis's gains? A study
-small enough to run here: beam seas, two peak periods, Hs up to 1.5 m, two seeds, 200 s
+small enough to run here: beam seas, two peak periods, Hs up to 1 m, two seeds, 200 s
 after a warm-up. The full default study is ``studies/tacs_operability.yaml``
 (``cranedrake operability``).
 """
@@ -24,8 +24,8 @@ name: gallery
 crane: {preset: tacs1, damping_per_s: 0.001}
 grid:
   hs_step_m: 0.25
-  hs_max_m: 1.5
-  tp_s: {from_s: 8, to_s: 10, step_s: 2}
+  hs_max_m: 1.0
+  tp_s: {from_s: 7.5, to_s: 10, step_s: 2.5}
   headings_deg: [90]
   components: 80
 duration_s: 200

@@ -80,7 +80,7 @@ class _Refs(HTMLParser):
                 self.refs.append((tag, a[key]))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _parse(path: Path) -> _Refs:
     parser = _Refs()
     parser.feed(path.read_text(encoding="utf-8", errors="replace"))
@@ -99,13 +99,14 @@ def test_the_site_has_its_pages(site):
 
 def test_every_internal_link_anchor_and_figure_resolves(site):
     broken = []
-    pages = sorted(site.rglob("*.html"))
+    pages = sorted(p for p in site.rglob("*.html") if "_static" not in p.parts)
     assert len(pages) > 30
     for page in pages:
         for tag, ref in _parse(page).refs:
             if not _internal(ref):
                 continue
             target, fragment = urldefrag(ref)
+            target = urlparse(target).path  # without a ?digest= query
             path = (page.parent / unquote(target)).resolve() if target else page
             if path.is_dir():
                 path = path / "index.html"
@@ -117,25 +118,34 @@ def test_every_internal_link_anchor_and_figure_resolves(site):
 
 
 def test_the_gallery_ran_and_drew_its_figures(site):
-    for example in ("plot_scenario_run", "plot_stability_chart", "plot_small_operability",
-                    "plot_crane3d_slew"):
+    for example in (
+        "plot_scenario_run",
+        "plot_stability_chart",
+        "plot_small_operability",
+        "plot_crane3d_slew",
+    ):
         html = (site / "auto_examples" / f"{example}.html").read_text()
-        images = [ref for tag, ref in _parse(site / "auto_examples" / f"{example}.html").refs
-                  if tag == "img" and "sphx_glr_" in ref]
+        images = [
+            ref
+            for tag, ref in _parse(site / "auto_examples" / f"{example}.html").refs
+            if tag == "img" and "sphx_glr_" in ref
+        ]
         assert images, f"{example} drew no figure"
         assert "Out:" in html or "sphx-glr-script-out" in html  # its printed figures
 
 
 def test_the_scenario_reference_lists_every_schema_key(site):
-    from cranedrake.files.schema_doc import schema_rows
     from cranedrake.files.scenario_schema import ScenarioFile
+    from cranedrake.files.schema_doc import schema_rows
     from cranedrake.operability.file import StudyFile
 
     for cls, page in ((ScenarioFile, "scenario_keys"), (StudyFile, "study_keys")):
         html = (site / "reference" / f"{page}.html").read_text()
         for path, *_ in schema_rows(cls):
-            assert f"<code class=\"docutils literal notranslate\"><span class=\"pre\">{path}"\
-                   f"</span></code>" in html, path
+            assert (
+                f'<code class="docutils literal notranslate"><span class="pre">{path}'
+                f"</span></code>" in html
+            ), path
 
 
 def _chromium():
@@ -170,8 +180,11 @@ window.onload = () => setTimeout(next, 0);
 </script></body></html>"""
 
 
-@pytest.mark.skipif(_chromium() is None, reason="headless Chromium is not installed (.ci/run "
-                    "installs Debian's chromium when it can); the site is not opened")
+@pytest.mark.skipif(
+    _chromium() is None,
+    reason="headless Chromium is not installed (.ci/run "
+    "installs Debian's chromium when it can); the site is not opened",
+)
 def test_the_site_loads_in_headless_chromium(site, tmp_path):
     check = _CHECK.replace("PAGES", json.dumps(list(PAGES)))
 
@@ -199,11 +212,27 @@ def test_the_site_loads_in_headless_chromium(site, tmp_path):
     try:
         url = f"http://127.0.0.1:{server.server_address[1]}/__check__.html"
         proc = subprocess.run(
-            [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-             "--no-first-run", "--disable-background-networking", "--disable-component-update",
-             "--disable-sync", f"--user-data-dir={tmp_path}", "--enable-logging=stderr",
-             "--v=0", "--virtual-time-budget=60000", "--dump-dom", url],
-            capture_output=True, text=True, timeout=180)
+            [
+                _chromium(),
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                f"--user-data-dir={tmp_path}",
+                "--enable-logging=stderr",
+                "--v=0",
+                "--virtual-time-budget=60000",
+                "--dump-dom",
+                url,
+            ],
+            capture_output=True,
+            text=True,
+            timeout=180,
+        )
     finally:
         server.shutdown()
         server.server_close()
@@ -212,13 +241,16 @@ def test_the_site_loads_in_headless_chromium(site, tmp_path):
     assert start >= 0 and end > start, proc.stderr[-2000:]
     import html as html_module
 
-    result = json.loads(html_module.unescape(dom[start + len('<pre id="out">'):end]))
+    result = json.loads(html_module.unescape(dom[start + len('<pre id="out">') : end]))
     assert sorted(result) == sorted(PAGES)
     for page, seen in result.items():
         assert seen["title"], page
         assert seen["broken"] == [], page
     assert "cranedrake" in result["index.html"]["title"]
     assert result["auto_examples/plot_stability_chart.html"]["images"] >= 1
-    errors = [line for line in proc.stderr.splitlines()
-              if ":CONSOLE" in line and any(w in line for w in ("Uncaught", "Error"))]
+    errors = [
+        line
+        for line in proc.stderr.splitlines()
+        if ":CONSOLE" in line and any(w in line for w in ("Uncaught", "Error"))
+    ]
     assert errors == []

@@ -1,7 +1,8 @@
 """The batch engine for the crane in three dimensions: many runs of the slewing, luffing crane
 with its spherical cargo at once, on the 3-D diagram's own physics functions, compiled by numba
-over lanes (``cranedrake.lanes.planar`` is the planar crane's; this module shares its ship-motion
-recurrence and its way of stepping).
+over lanes (``cranedrake.lanes.planar`` is the planar crane's; both step through
+``lanes.stepping``: the ship-motion recurrence, Drake's RK3 stages, the delay rings, the PID).
+The lanes' inputs (``Lane3d``, ``prepare``) are in ``lanes.crane3d_inputs``.
 
 A lane (``Lane3d``) is one scenario: a ``params.Crane3d`` (its cable, slew angle, limits and
 servos), the ship's motion at the crane in six degrees of freedom (``seas.MotionComponents``
@@ -18,14 +19,16 @@ the sample period h (``simulator_config("runge_kutta3", h, None)``):
   plant's [theta, theta', theta''] and [phi_c, phi_c', phi_c''];
 * the laws (``kinematics3d.swing_targets``, ``boom_reference_3d``), each drive's rate limiter
   (r' = sat(x' + K (x - r), +-w_max), K = 5 w0), its PID (Drake's ``PidController``, or with a
-  torque limit the saturated PID with back-calculation anti-windup of ``_AddAntiWindupPid``)
-  and the plant (``systems.crane3d_accelerations``) are the diagram's, the functions
-  registered with numba, not copied;
-* the start is ``Crane3dDiagram.initial_context``; the strike check is ``StrikeMonitor3d``'s.
+  torque limit the saturated PID with back-calculation anti-windup of
+  ``builders.crane3d_parts``, ``stepping.saturate``) and the plant
+  (``systems.crane3d_accelerations``) are the diagram's, the functions registered with numba,
+  not copied;
+* the start is ``Crane3dDiagram.initial_context``; the strike check is the diagram monitor's
+  (``kinematics3d.strike_geometry``, ``kinematics.crossing_time``).
 
 Outputs per lane (``Batch3dResult``): each plane's peak, significant (2 sigma) and RMS swing,
 each drive's travel, rate peak, torque change and the seconds its rate and its torque demand
-spent beyond their limits (as ``builders.crane3d.saturation_times`` counts them), the smallest
+spent beyond their limits (as ``builders.crane3d_parts.saturation_times`` counts them), the smallest
 cargo-to-boom distance and the strike time; a lane whose law asked for a tip beyond reach is
 flagged (``unreachable``), NaN from then on.
 """
@@ -415,7 +418,7 @@ def run_batch3d(
     statistics_from: float = 0.0,
 ) -> Batch3dResult:
     """Run every 3-D lane for ``horizon`` seconds (module docstring; the arguments as
-    ``batch.run_batch``'s)."""
+    ``lanes.planar.run_batch``'s)."""
     arrays = prepare(lanes, components)
     h = sample_period_of(arrays, sample_period, history_every)
     steps, k_from = check_steps(h, horizon, statistics_from)

@@ -16,15 +16,16 @@ third-order method, is what the diagrams use):
   [theta, theta', theta''] is sampled (theta'' with the delayed value held since t_{k-1}) and
   the sample of t_{k-N} is released and held for the step;
 * the law (eqs 5.4, 5.14, ``kinematics.feedback_boom_reference``), the PID (Drake's
-  ``PidController``: u = kp e + ki z + kd e', z' = e) and the plant
+  ``PidController``: u = kp e + kd e' + ki z in its order, z' = e) and the plant
   (``systems.boom_cargo_accelerations``; eq 5.3, ``cargo_angular_acceleration``, for a fixed
   boom) are the diagram's functions, registered with numba (``register_jitable``) so that the
   compiled kernel calls them, not a copy;
 * the start is the diagram's ``initial_context``: the delay line filled with theta0, the boom
   on its reference, the PID's integrator at the holding torque.
 
-The ship's motion is evaluated by recurrence, not by sin calls: each component's phasor
-e^{i w t} is advanced by e^{i w h / 2} per half step (RK3's stages sit at t, t + h/2, t + h).
+The stepping itself (the ship's motion by phasor recurrence, no sin calls in the loop; the RK3
+stages; the delay ring; the PID; a strike's crossing time) is ``lanes.stepping``'s, shared with
+the other lane kinds; the lanes' inputs (``Lane``, ``prepare``) are in ``lanes.planar_inputs``.
 
 ``run_batch`` returns per-lane statistics (``BatchResult``) and, on request, decimated
 histories. A lane whose law asked for a tip the boom cannot reach gives NaN from then on

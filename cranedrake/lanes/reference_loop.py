@@ -3,9 +3,11 @@ stepped as the Drake diagram steps (Drake's RK3 at fixed steps of the delay's sa
 the delay line's sample-and-hold, the PID's integrator, the diagram's start), by default
 interpreted: a plain Python loop.
 
-It is the check of the diagram's wiring that shares none of it (the tests compare the two
-runs) and the plain-loop baseline of the benchmarks. It used to be a separate RK4 loop; the
-batch engine now holds the one copy of that stepping.
+It calls the same physics functions as the diagram (eqs 5.3, 5.4, 5.14, the Lagrange plant)
+and none of Drake's wiring: the tests compare the two runs, so it checks the diagram's wiring
+(the ports, the delay line, the PID, the start), not its equations. It is also the plain-loop
+baseline of the benchmarks. Its stepping is ``lanes.stepping``'s, the one copy every lane
+kind uses.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ def controlled_crane(
     compiled: bool = False,
 ):
     """The controlled crane for ``horizon`` seconds; returns (t, theta, beta) at the sample
-    times (``batch.run_batch`` of one lane; ``compiled=False``: interpreted)."""
+    times (``lanes.planar.run_batch`` of one lane; ``compiled=False``: interpreted)."""
     result = run_batch(
         [Lane(crane, motion, law, theta0)], horizon, history_every=1, compiled=compiled
     )

@@ -116,7 +116,7 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
 
 def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     """Cells, criteria, limiting Hs and percent operability from the lanes' statistics
-    (``batch.STATISTICS`` or ``batch3d.STATISTICS`` columns, the lanes in
+    (``lanes.planar.STATISTICS`` or ``lanes.crane3d.STATISTICS`` columns, the lanes in
     ``OperabilityStudy.shape`` order; ``_measures``)."""
     cr, g = study.criteria, study.grid
     m = _measures(study, stats)

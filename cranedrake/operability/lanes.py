@@ -10,8 +10,8 @@ import pickle
 
 import numpy as np
 
-from cranedrake.lanes import crane3d as batch3d
-from cranedrake.lanes import planar as batch
+from cranedrake.lanes import crane3d as lanes3d
+from cranedrake.lanes import planar as lanes2d
 from cranedrake.operability.study import OperabilityStudy
 from cranedrake.seas.ship_motion import MotionComponents
 
@@ -65,9 +65,9 @@ class OperabilityLanes:
             motion = MotionComponents(c=unit.c * hs, omega=unit.omega)
             fb = self.feedbacks[c][j][i]
             if st.crane3d is None:
-                out.append(batch.Lane(st.crane, motion, fb))
+                out.append(lanes2d.Lane(st.crane, motion, fb))
             else:
-                out.append(batch3d.Lane3d(st.crane3d, motion, fb))
+                out.append(lanes3d.Lane3d(st.crane3d, motion, fb))
         return out
 
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake import stability
-from cranedrake.lanes import planar as batch
+from cranedrake.lanes import planar as lanes2d
 from cranedrake.operability.design import GainSchedule
 from cranedrake.operability.study import OperabilityStudy
 from cranedrake.params import Crane, DelayedFeedback, require
@@ -75,8 +75,8 @@ def recovery(
         decay = _decay(crane, fb.gain, fb.delay, h)
         require(decay > 0, f"recovery of {name}", "a stable loop (eq 5.6)", decay)
         horizon = math.ceil((max(600.0, settle_decays / decay) + tail) / h) * h
-        lanes = [batch.Lane(crane, calm(), fb, theta0=float(a)) for a in angles]
-        res = batch.run_batch(lanes, horizon, statistics_from=horizon - tail)
+        lanes = [lanes2d.Lane(crane, calm(), fb, theta0=float(a)) for a in angles]
+        res = lanes2d.run_batch(lanes, horizon, statistics_from=horizon - tail)
         row, hit = res.peak_theta, np.isfinite(res.strike_time)
         returned = np.isfinite(row) & (row < 0.02 * angles) & ~hit
         n = int(np.argmin(returned)) if not returned.all() else angles.size

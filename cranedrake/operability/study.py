@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cranedrake.lanes import crane3d as batch3d
-from cranedrake.lanes import planar as batch
+from cranedrake.lanes import crane3d as lanes3d
+from cranedrake.lanes import planar as lanes2d
 from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.params.crane3d import Crane3d
 from cranedrake.seas.rao import RaoTable
@@ -344,9 +344,9 @@ class OperabilityStudy:
 
     @property
     def statistics(self) -> tuple:
-        """The lanes' statistics' names: ``batch3d.STATISTICS`` for the 3-D crane, else
-        ``batch.STATISTICS``."""
-        return batch3d.STATISTICS if self.crane3d is not None else batch.STATISTICS
+        """The lanes' statistics' names: ``lanes.crane3d.STATISTICS`` for the 3-D crane, else
+        ``lanes.planar.STATISTICS``."""
+        return lanes3d.STATISTICS if self.crane3d is not None else lanes2d.STATISTICS
 
     @property
     def torque_limit(self) -> float:

@@ -70,8 +70,12 @@ def to_rst(lines: list[str]) -> list[str]:
                 out.append("")
             in_list, list_indent = True, len(bullet.group(0))
             base = ind
-            out.append(" " * ind + bullet.group(2).replace("*", "-") + " "
-                       + _escape(line[len(bullet.group(0)):]))
+            out.append(
+                " " * ind
+                + bullet.group(2).replace("*", "-")
+                + " "
+                + _escape(line[len(bullet.group(0)) :])
+            )
             previous_blank = False
             continue
         if in_list and ind >= list_indent - 1 and ind > base:
@@ -96,7 +100,9 @@ def to_rst(lines: list[str]) -> list[str]:
             if not previous_blank:
                 out.append("")
             in_list = False
-        out.append(" " * (ind - base) + _escape(line.strip()) if ind > base else _escape(line.strip()))
+        out.append(
+            " " * (ind - base) + _escape(line.strip()) if ind > base else _escape(line.strip())
+        )
         previous_blank = False
     if in_literal:
         out.append("")

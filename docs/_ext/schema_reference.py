@@ -35,8 +35,19 @@ def _write(app) -> None:
 
 
 #: The API reference's packages, in the order of the package plan (docs/design_notes.md).
-PACKAGES = ("params", "physics", "systems", "builders", "seas", "stability", "lanes",
-            "operability", "calibration", "files", "figures")
+PACKAGES = (
+    "params",
+    "physics",
+    "systems",
+    "builders",
+    "seas",
+    "stability",
+    "lanes",
+    "operability",
+    "calibration",
+    "files",
+    "figures",
+)
 #: Top-level modules of their own.
 MODULES = ("units", "metrics", "cli")
 
@@ -49,25 +60,57 @@ def _api(app) -> None:
 
     out = Path(app.srcdir) / "reference" / "api"
     out.mkdir(parents=True, exist_ok=True)
-    index = ["# API reference", "",
-             "Generated from the docstrings: each package's modules, each module's classes and "
-             "functions.", "", "```{toctree}", ":maxdepth: 1", ""]
+    index = [
+        "# API reference",
+        "",
+        "Generated from the docstrings: each package's modules, each module's classes and "
+        "functions.",
+        "",
+        "```{toctree}",
+        ":maxdepth: 1",
+        "",
+    ]
     for name in PACKAGES:
         package = importlib.import_module(f"cranedrake.{name}")
-        modules = sorted(m.name for m in pkgutil.iter_modules(package.__path__)
-                         if not m.name.startswith("_"))
-        lines = [f"# cranedrake.{name}", "", "```{eval-rst}",
-                 f".. automodule:: cranedrake.{name}", "   :no-members:", "```", ""]
+        modules = sorted(
+            m.name for m in pkgutil.iter_modules(package.__path__) if not m.name.startswith("_")
+        )
+        lines = [
+            f"# cranedrake.{name}",
+            "",
+            "```{eval-rst}",
+            f".. automodule:: cranedrake.{name}",
+            "   :no-members:",
+            "```",
+            "",
+        ]
         for module in modules:
-            lines += [f"## cranedrake.{name}.{module}", "", "```{eval-rst}",
-                      f".. automodule:: cranedrake.{name}.{module}", "   :members:",
-                      "```", ""]
+            lines += [
+                f"## cranedrake.{name}.{module}",
+                "",
+                "```{eval-rst}",
+                f".. automodule:: cranedrake.{name}.{module}",
+                "   :members:",
+                "```",
+                "",
+            ]
         _put(out / f"{name}.md", "\n".join(lines))
         index.append(name)
     for name in MODULES:
-        _put(out / f"{name}.md", "\n".join([f"# cranedrake.{name}", "", "```{eval-rst}",
-                                             f".. automodule:: cranedrake.{name}",
-                                             "   :members:", "```", ""]))
+        _put(
+            out / f"{name}.md",
+            "\n".join(
+                [
+                    f"# cranedrake.{name}",
+                    "",
+                    "```{eval-rst}",
+                    f".. automodule:: cranedrake.{name}",
+                    "   :members:",
+                    "```",
+                    "",
+                ]
+            ),
+        )
         index.append(name)
     index.append("```")
     _put(out / "index.md", "\n".join(index) + "\n")
