@@ -5,6 +5,7 @@ study with its report, and the study file's checks."""
 import json
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -421,3 +422,18 @@ def test_slew_gains_need_the_3d_crane():
         )
     with pytest.raises(StudyFileError, match="crane3d: only with model: 3d"):
         _parse(crane3d={"house_inertia_kg_m2": 1e6})
+
+
+STUDIES = sorted((Path(__file__).resolve().parents[1] / "studies").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", STUDIES, ids=lambda p: p.stem)
+def test_shipped_study_files_load_as_before(path):
+    """Every shipped study file loads after the package's reorganisation (CHANGELOG 0.2.0),
+    with the default study's grid as its file states it."""
+    study = load_study(path)
+    assert study.name == path.stem and study.controllers
+    if path.stem == "tacs_operability":
+        assert [c.name for c in study.controllers] == ["uncontrolled", "thesis", "k0.2", "designed"]
+        assert study.grid.hs[0] == 0.25 and study.grid.hs[-1] == 4.0
+        assert [round(math.degrees(h)) for h in study.grid.headings] == [90, 135]
