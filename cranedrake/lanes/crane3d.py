@@ -70,7 +70,10 @@ from cranedrake.physics import frames3d as f3
 from cranedrake.physics import kinematics3d as k3
 from cranedrake.physics.kinematics import boom_clearance, crossing_time
 from cranedrake.systems.crane3d_plant import (
+    _boom_inertia,
+    accelerations_from_terms,
     crane3d_accelerations,
+    crane3d_accelerations_in,
     crane3d_terms,
     solve_spd,
 )
@@ -100,8 +103,12 @@ PHYSICS = (
     k3.swing_centre,
     k3.boom_reference_3d,
     k3.strike_geometry,
+    k3.strike_geometry_in,
     solve_spd,
+    _boom_inertia,
     crane3d_terms,
+    crane3d_accelerations_in,
+    accelerations_from_terms,
     crane3d_accelerations,
     boom_clearance,
     crossing_time,
@@ -178,16 +185,22 @@ def _drive(ref, x, xd, z, r, gains, rate_limit, torque_limit, gain_k):
     return u, d0 - x, r_dot, demand, u
 
 
-def _derivatives(x, held_in, held_out, motion, hoist, p, law, gains, limits):
-    """(x', theta'', phi_c'', demands, miss) of one lane. ``law``: (controlled, slew free,
-    luff free, k, k_s, sigma_c, beta_c, K); ``gains``: the slew's and the luff's (kp, ki, kd,
-    back); ``limits``: (slew rate, slew torque, luff rate, luff torque)."""
+def _terms(x, ship, yaw, hoist, p):
+    """The plant's (M, b) at the lane's state ``x`` (``crane3d_terms``)."""
+    return crane3d_terms((x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), ship, yaw, hoist, p)
+
+
+def _derivatives(x, held_in, held_out, ship, terms, hoist, p, law, gains, limits):
+    """(x', theta'', phi_c'', demands, miss) of one lane in the ship's frame ``ship`` (built
+    once per stage time, ``frames3d.ship_frame``), with the plant's ``terms`` (M, b) at ``x``
+    (``_terms``: shared by the two evaluations at a sample instant). ``law``:
+    (controlled, slew free, luff free, k, k_s, sigma_c, beta_c, K); ``gains``: the slew's and
+    the luff's (kp, ki, kd, back); ``limits``: (slew rate, slew torque, luff rate, luff
+    torque)."""
     controlled, slew_free, luff_free, k, k_s, sigma_c, beta_c, gain_k = law
-    surge, sway, heave, roll, pitch, yaw = motion
     slew_c, luff_c = (sigma_c, 0.0, 0.0), (beta_c, 0.0, 0.0)
     miss = 0.0
     if controlled:
-        ship = f3.ship_frame(roll, pitch, yaw, surge, sway, heave)
         zero = (0.0, 0.0, 0.0)
         targets = k3.swing_targets(
             held_in if luff_free else zero,
@@ -217,11 +230,15 @@ def _derivatives(x, held_in, held_out, motion, hoist, p, law, gains, limits):
     tl, zl_dot, rl_dot, rate_l, dem_l = _drive(
         luff_ref, x[1], x[5], x[9], x[11], gains[1], limits[2], limits[3], gain_k
     )
-    qdd = crane3d_accelerations(
-        (x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), motion, hoist, ts, tl, p
-    )
+    qdd = accelerations_from_terms(terms, ts, tl)
     xd = (x[4], x[5], x[6], x[7], qdd[0], qdd[1], qdd[2], qdd[3], zs_dot, zl_dot, rs_dot, rl_dot)
     return xd, qdd[2], qdd[3], (rate_s, dem_s, rate_l, dem_l), miss
+
+
+def _frame(motion):
+    """The ship's frame (``frames3d.ship_frame``) of its six motions."""
+    surge, sway, heave, roll, pitch, yaw = motion
+    return f3.ship_frame(roll, pitch, yaw, surge, sway, heave)
 
 
 def _motion(c_re, c_im, omega, z_re, z_im, lane):
@@ -285,14 +302,18 @@ def _lane(
     count = 0
     bad = False
     m2 = _motion(c_re, c_im, omega, z_re, z_im, lane)
+    f2 = _frame(m2)
     for k in range(steps + 1):
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
-        m0 = m2
+        # The motion and the ship's frame at t (the last step's at t + h), t + h/2 and t + h.
+        m0, f0 = m2, f2
         m1 = _motion(c_re, c_im, omega, zs_re[1], zs_im[1], lane)
         m2 = _motion(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
+        f1, f2 = _frame(m1), _frame(m2)
         s_in, s_out = held_slot(k, n_in), held_slot(k, n_out)
         held_in, held_out = ring_read(ring_in, s_in), ring_read(ring_out, s_out)
-        _, tdd, pdd, dem, miss = _derivatives(x, held_in, held_out, m0, hoist, p, law, gn, lim)
+        t0 = _terms(x, f0, m0[5], hoist, p)  # for the update's evaluation and k1 alike
+        _, tdd, pdd, dem, miss = _derivatives(x, held_in, held_out, f0, t0, hoist, p, law, gn, lim)
         if law[0] and not (miss <= MISS_TOLERANCE * p.L):
             bad = True
         ring_write(ring_in, s_in, x[2], x[6], tdd)
@@ -323,7 +344,9 @@ def _lane(
             i = k // decimate
             out_hist[0, lane, i], out_hist[1, lane, i] = x[2], x[3]
             out_hist[2, lane, i], out_hist[3, lane, i] = x[0], x[1]
-        side, gap = k3.strike_geometry(x[0], x[1], x[2], x[3], m0, hoist[0], p.d, p.phi, p.L)
+        side, gap = k3.strike_geometry_in(
+            x[0], x[1], x[2], x[3], f0, m0[5], hoist[0], p.d, p.phi, p.L
+        )
         clearance = min(clearance, gap)
         if side <= 0.0:
             strike = crossing_time((k - 1) * h, k * h, last_side, side) if k > 0 else 0.0
@@ -334,11 +357,15 @@ def _lane(
         d_in = ring_read(ring_in, delayed_slot(k, n_in))
         d_out = ring_read(ring_out, delayed_slot(k, n_out))
         # Drake's RungeKutta3Integrator at a fixed step h (lanes.stepping).
-        k1, _, _, _, _ = _derivatives(x, d_in, d_out, m0, hoist, p, law, gn, lim)
+        k1, _, _, _, _ = _derivatives(x, d_in, d_out, f0, t0, hoist, p, law, gn, lim)
         rk3_stage2(x, k1, h, x2)
-        k2, _, _, _, _ = _derivatives(x2, d_in, d_out, m1, hoist, p, law, gn, lim)
+        k2, _, _, _, _ = _derivatives(
+            x2, d_in, d_out, f1, _terms(x2, f1, m1[5], hoist, p), hoist, p, law, gn, lim
+        )
         rk3_stage3(x, k1, k2, h, x2)
-        k3_, _, _, _, _ = _derivatives(x2, d_in, d_out, m2, hoist, p, law, gn, lim)
+        k3_, _, _, _, _ = _derivatives(
+            x2, d_in, d_out, f2, _terms(x2, f2, m2[5], hoist, p), hoist, p, law, gn, lim
+        )
         rk3_update(x, k1, k2, k3_, h)
         commit(z_re, z_im, zs_re, zs_im)
     n = max(count, 1)
@@ -399,7 +426,7 @@ def _all_lanes(
         )
 
 
-jitable(_drive, _derivatives, _motion, _lane)
+jitable(_drive, _terms, _derivatives, _frame, _motion, _lane)
 _compiled = compile_kernel(_all_lanes, fastmath=True)
 
 

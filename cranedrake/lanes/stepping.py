@@ -220,6 +220,56 @@ def jitable(*functions) -> None:
             register_jitable(f)
 
 
+def _physics_stamp() -> str:
+    """A hash of the sources every kernel calls: the package's physics, systems, lanes,
+    parameters and statistics. numba's cache checks only the kernel's own file, so a change to
+    a physics function elsewhere would leave a stale compiled kernel on disk; with this stamp any
+    change to them recompiles."""
+    import hashlib
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    digest = hashlib.sha256()
+    for folder in ("physics", "systems", "lanes", "params", "builders", "seas"):
+        for path in sorted((root / folder).glob("*.py")):
+            digest.update(path.name.encode())
+            digest.update(path.read_bytes())
+    for name in ("metrics.py", "_scalar.py", "units.py"):
+        digest.update((root / name).read_bytes())
+    return digest.hexdigest()
+
+
+def _install_cache_locators() -> None:
+    """numba's in-tree and user-wide cache locators, stamped with ``_physics_stamp`` for the
+    kernels of ``cranedrake.lanes`` (put first in numba's list; other functions are not
+    touched)."""
+    from numba.core import caching
+
+    stamp = _physics_stamp()
+
+    def stamped(base):
+        class Locator(base):
+            def get_source_stamp(self):
+                return (super().get_source_stamp(), stamp)
+
+            @classmethod
+            def from_function(cls, py_func, py_file):
+                if not getattr(py_func, "__module__", "").startswith("cranedrake.lanes."):
+                    return None
+                return super().from_function(py_func, py_file)
+
+        Locator.__name__ = Locator.__qualname__ = f"CranedrakeStamped{base.__name__}"
+        return Locator
+
+    classes = caching.CacheImpl._locator_classes
+    if not any(c.__name__.startswith("CranedrakeStamped") for c in classes):
+        classes[:0] = [stamped(caching.InTreeCacheLocator), stamped(caching.UserWideCacheLocator)]
+
+
+if HAVE_NUMBA:
+    _install_cache_locators()
+
+
 def compile_kernel(all_lanes, fastmath=False):
     """A lane kind's loop over lanes compiled by numba (parallel over lanes, cached on disk),
     or None without numba. ``fastmath``: the flags that let the compiler vectorise the sums

@@ -332,6 +332,12 @@ def strike_geometry(slew, luff, theta, phi, motion, hoist, d, phi_pivot, L):
     pitch, yaw) triples; ``hoist``: the cable length [m]."""
     surge, sway, heave, roll, pitch, yaw = motion
     ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
+    return strike_geometry_in(slew, luff, theta, phi, ship, yaw, hoist, d, phi_pivot, L)
+
+
+def strike_geometry_in(slew, luff, theta, phi, ship, yaw, hoist, d, phi_pivot, L):
+    """``strike_geometry`` in a ship frame already built (``frames3d.ship_frame``) with its
+    ``yaw`` triple (the lanes build each stage's frame once)."""
     pivot = ship_point(ship, pivot_offset(d, phi_pivot))[0]
     e = boom_axes(ship, slew, luff)[0]
     n_up = sub(Y, scale(dot(Y, e), e))

@@ -39,34 +39,39 @@ from cranedrake.physics.kinematics3d import (
 
 
 def solve_spd(m, r):
-    """x with M x = r for a symmetric positive-definite M (a list of rows), by Cholesky
-    without pivoting: plain arithmetic and ``np.sqrt`` in plain loops, so it runs on
-    AutoDiffXd and compiled (numba) too."""
-    n = len(r)
-    c = [[m[0][0] * 0.0 for _ in range(n)] for _ in range(n)]
-    for i in range(n):
-        for j in range(i + 1):
-            s = m[i][j]
-            for k in range(j):
-                s = s - c[i][k] * c[j][k]
-            c[i][j] = np.sqrt(s) if i == j else s / c[j][j]
-    y = [r[0] * 0.0 for _ in range(n)]
-    for i in range(n):
-        s = r[i]
-        for k in range(i):
-            s = s - c[i][k] * y[k]
-        y[i] = s / c[i][i]
-    x = [r[0] * 0.0 for _ in range(n)]
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for k in range(i + 1, n):
-            s = s - c[k][i] * x[k]
-        x[i] = s / c[i][i]
-    return x
+    """x with M x = r for a symmetric positive-definite 4 x 4 M (a tuple of rows; its lower
+    triangle is read), by Cholesky without pivoting, unrolled: plain arithmetic and ``np.sqrt``
+    on scalars, in the order of the textbook loops (so the same bits as them), so that it runs
+    on AutoDiffXd and compiled (numba) without a heap allocation."""
+    c00 = np.sqrt(m[0][0])
+    c10 = m[1][0] / c00
+    c11 = np.sqrt(m[1][1] - c10 * c10)
+    c20 = m[2][0] / c00
+    c21 = (m[2][1] - c20 * c10) / c11
+    c22 = np.sqrt(m[2][2] - c20 * c20 - c21 * c21)
+    c30 = m[3][0] / c00
+    c31 = (m[3][1] - c30 * c10) / c11
+    c32 = (m[3][2] - c30 * c20 - c31 * c21) / c22
+    c33 = np.sqrt(m[3][3] - c30 * c30 - c31 * c31 - c32 * c32)
+    y0 = r[0] / c00
+    y1 = (r[1] - c10 * y0) / c11
+    y2 = (r[2] - c20 * y0 - c21 * y1) / c22
+    y3 = (r[3] - c30 * y0 - c31 * y1 - c32 * y2) / c33
+    x3 = y3 / c33
+    x2 = (y2 - c32 * x3) / c22
+    x1 = (y1 - c21 * x2 - c31 * x3) / c11
+    x0 = (y0 - c10 * x1 - c20 * x2 - c30 * x3) / c00
+    return (x0, x1, x2, x3)
+
+
+def _boom_inertia(e, i_a, i_c, x):
+    """The boom's inertia tensor applied to ``x``: I_a (e . x) e + I_c (x - (e . x) e)."""
+    ex = dot(e, x)
+    return add(scale(i_a * ex, e), scale(i_c, sub(x, scale(ex, e))))
 
 
 def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
-    """The mass matrix M (4x4, list of rows) and the bias b (4) of the 3-D crane's equations
+    """The mass matrix M (4x4, a tuple of rows) and the bias b (4) of the 3-D crane's equations
     M q'' = [tau_slew, tau_luff, 0, 0] - b, with q = (sigma, beta, theta, phi_c).
 
     Lagrange's equations for the rheonomic system, written for each body as the projection of
@@ -115,24 +120,31 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
 
     # The boom's rigid-body terms.
     e, w = frame.e, frame.omega
-
-    def inertia(x):  # I x = I_a (e . x) e + I_c (x - (e . x) e)
-        ex = dot(e, x)
-        return add(scale(i_a * ex, e), scale(i_c, sub(x, scale(ex, e))))
-
     j_w = (frame.a1, frame.a2)
     j_c = (jc_s, jc_l)
     f_c = add(scale(m_b, ac0), scale(m_b * g, Y))
-    torque0 = add(inertia(frame.omega_dot0), cross(w, inertia(w)))
+    torque0 = add(
+        _boom_inertia(e, i_a, i_c, frame.omega_dot0), cross(w, _boom_inertia(e, i_a, i_c, w))
+    )
+    iw0, iw1 = _boom_inertia(e, i_a, i_c, j_w[0]), _boom_inertia(e, i_a, i_c, j_w[1])
 
-    mass = [[m * dot(j_g[i], j_g[k]) for k in range(4)] for i in range(4)]
-    bias = [dot(j_g[i], f_g) for i in range(4)]
-    for i in range(2):
-        for k in range(2):
-            mass[i][k] = mass[i][k] + m_b * dot(j_c[i], j_c[k]) + dot(j_w[i], inertia(j_w[k]))
-        bias[i] = bias[i] + dot(j_c[i], f_c) + dot(j_w[i], torque0)
-    mass[0][0] = mass[0][0] + i_s
-    bias[0] = bias[0] + i_s * dot(frame.a1, ship.omega_dot)
+    # The lower triangle (the solver's), then mirrored: M is symmetric.
+    m00 = m * dot(j_g[0], j_g[0]) + m_b * dot(j_c[0], j_c[0]) + dot(j_w[0], iw0) + i_s
+    m10 = m * dot(j_g[1], j_g[0]) + m_b * dot(j_c[1], j_c[0]) + dot(j_w[1], iw0)
+    m11 = m * dot(j_g[1], j_g[1]) + m_b * dot(j_c[1], j_c[1]) + dot(j_w[1], iw1)
+    m20, m21, m22 = m * dot(j_g[2], j_g[0]), m * dot(j_g[2], j_g[1]), m * dot(j_g[2], j_g[2])
+    m30, m31 = m * dot(j_g[3], j_g[0]), m * dot(j_g[3], j_g[1])
+    m32, m33 = m * dot(j_g[3], j_g[2]), m * dot(j_g[3], j_g[3])
+    mass = ((m00, m10, m20, m30), (m10, m11, m21, m31), (m20, m21, m22, m32), (m30, m31, m32, m33))
+    bias = (
+        dot(j_g[0], f_g)
+        + dot(j_c[0], f_c)
+        + dot(j_w[0], torque0)
+        + i_s * dot(frame.a1, ship.omega_dot),
+        dot(j_g[1], f_g) + dot(j_c[1], f_c) + dot(j_w[1], torque0),
+        dot(j_g[2], f_g),
+        dot(j_g[3], f_g),
+    )
     return mass, bias
 
 
@@ -145,8 +157,25 @@ def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, p: Cran
     """
     surge, sway, heave, roll, pitch, yaw = motion
     ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
-    mass, bias = crane3d_terms(q, v, ship, yaw, hoist, p)
-    return solve_spd(mass, [slew_torque - bias[0], luff_torque - bias[1], -bias[2], -bias[3]])
+    return crane3d_accelerations_in(q, v, ship, yaw, hoist, slew_torque, luff_torque, p)
+
+
+def crane3d_accelerations_in(
+    q, v, ship: ShipFrame, yaw, hoist, slew_torque, luff_torque, p: Crane3dNumbers
+):
+    """``crane3d_accelerations`` in a ship frame already built (``frames3d.ship_frame``): the
+    lanes build each stage's frame once for the laws and the plant."""
+    return accelerations_from_terms(
+        crane3d_terms(q, v, ship, yaw, hoist, p), slew_torque, luff_torque
+    )
+
+
+def accelerations_from_terms(terms, slew_torque, luff_torque):
+    """q'' from M q'' = [tau_slew, tau_luff, 0, 0] - b, with ``terms`` = (M, b) of
+    ``crane3d_terms`` (the lanes solve twice with one (M, b) at a sample instant: the held and
+    the released law see the same state)."""
+    mass, bias = terms
+    return solve_spd(mass, (slew_torque - bias[0], luff_torque - bias[1], -bias[2], -bias[3]))
 
 
 def holding_torques_3d(crane: Crane3d, slew, luff, l=None):
