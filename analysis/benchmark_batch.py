@@ -1,21 +1,44 @@
-"""Benchmark of the batch engine (cranedrake.lanes.planar) against the Drake diagram and a plain
-Python loop of the same work, in the same run (not a test: wall times vary with the machine).
+"""Benchmark of the batch engine (cranedrake.lanes) against the Drake diagrams of the same work,
+in the same run (not a test: wall times vary with the machine; tests never assert them).
 
-Fig 6.5's controlled T-ACS run, 600 s at h = 0.01 s, one lane:
-  * the Drake diagram of Python LeafSystems under Drake's RK3 at fixed steps of h (the batch
-    engine's exact twin);
-  * the plain Python loop (cranedrake.lanes.reference_loop: the kernel interpreted, one lane);
-  * the batch kernel compiled by numba (after a first call that compiles or loads the cache).
-Then throughput: N lanes of 600 s in an irregular sea (sea state 4 on the T-ACS proxy, 80
-components), the compiled kernel over both cores.
+Rows (600 s of simulated time each, h = 0.01 s), with their ``--json`` keys:
 
-The same lanes then run as a study (cranedrake.lanes.study: chunks written to a folder) in-process
-and on a Dask LocalCluster of two one-thread workers, to show what chunking and Dask cost.
+* ``lane_3d_s``: one 3-D lane, both laws, Fig 6.5's sea with the boom slewed 0.4 rad;
+* ``lane_planar_s``: one planar lane, Fig 6.5's thesis sinusoids;
+* ``lane_planar_irregular_s``: one planar lane in sea state 4 on the T-ACS proxy, 80 components;
+* ``lanes_10k_s``: 10,000 irregular planar lanes on both cores (or ``--lanes N``, scaled to
+  10,000 and reported with its count in ``lanes_count``);
+* ``lanes_3d_per_s``: irregular 3-D lanes per second on both cores;
+* ``diagram_planar_s``, ``diagram_planar_irregular_s`` (sea state 4, 200 components) and
+  ``diagram_3d_s``: the Drake diagrams of Python LeafSystems under Drake's RK3 at fixed steps,
+  the lanes' exact twins;
+* ``loop_planar_s``: the plain Python loop of the planar lane (``lanes.reference_loop``);
+* ``reference_s``: a fixed numpy workload (LU solves and FFTs), measured in the same run, so that
+  ratios to it compare machines.
 
-Usage: python analysis/benchmark_batch.py [--lanes N] [--components M] [--no-study]
+Each row is the best and the median of ``--repeat`` runs (the diagrams once unless asked: they
+take a minute), after a first call that compiles or loads the numba cache.
+
+Profile (one 3-D lane, perf and numba's own timing; the issue 22 measurements):
+
+  per call, compiled (``--profile`` measures them again; 200,000 calls each):
+    ship frame (frames3d.ship_frame)           69 ns   built 2x a step (was 9x)
+    plant terms (crane3d_terms: M, b)          212 ns   3x a step (was 4x)
+    4x4 solve (solve_spd, unrolled)             18 ns   (the list version: about 4.8 us)
+    boom references (boom_reference_3d,
+      Newton, 4 iterations)                    285 ns   4x a step: now the largest part
+    strike geometry                            120 ns   1x a step
+  A 600 s lane at h = 0.01 s (60,000 steps) went 0.62 -> 0.20 s here (3.3 us a step); what
+  is left is mostly the references' Newton iterations and the plant's frames (trig).
+
+Usage: python analysis/benchmark_batch.py [--json FILE] [--lanes N] [--repeat K]
+       [--diagram-repeat K] [--no-diagrams] [--no-study]
 """
 
 import argparse
+import json
+import os
+import statistics
 import tempfile
 import time
 
@@ -25,6 +48,7 @@ from cranedrake import params, seas
 from cranedrake.builders import BoomDrive, build_crane_diagram
 from cranedrake.builders.crane3d import build_crane3d_diagram
 from cranedrake.builders.parts import simulator_config
+from cranedrake.files.outputs import write_text
 from cranedrake.lanes import study
 from cranedrake.lanes.crane3d import run_batch3d
 from cranedrake.lanes.crane3d_inputs import Lane3d
@@ -33,104 +57,115 @@ from cranedrake.lanes.planar_inputs import Lane
 from cranedrake.lanes.reference_loop import controlled_crane
 from cranedrake.seas.ship_motion import motion_at_point, planar_crane_motion, realise
 
+HORIZON = 600.0
+ROWS: dict = {}
 
-def timed(label, f, repeat=1):
-    best = np.inf
+
+def timed(key, label, f, repeat=1):
+    """Run ``f`` ``repeat`` times; record best and median under ``key``; return the output."""
+    times, out = [], None
     for _ in range(repeat):
         start = time.perf_counter()
         out = f()
-        best = min(best, time.perf_counter() - start)
-    print(f"  {label:46s} {best:9.4f} s")
-    return best, out
+        times.append(time.perf_counter() - start)
+    best, median = min(times), statistics.median(times)
+    ROWS[key] = {"best": best, "median": median, "repeats": repeat}
+    print(f"  {label:58s} {best:9.4f} s (median {median:.4f} s, {repeat} runs)")
+    return out
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--lanes", type=int, default=1000)
-    parser.add_argument("--components", type=int, default=80)
-    parser.add_argument("--no-study", action="store_true", help="skip the study timings")
-    args = parser.parse_args()
-    crane, law = params.tacs1(), params.TACS_CONTROL
-    motion = params.tacs1_resonant_motion(crane)
-    horizon = 600.0
-    lane = Lane(crane, motion, law)
-    print("One 600 s controlled T-ACS lane (Fig 6.5), h = 0.01 s:")
-    run_batch([lane], 1.0)  # compile, or load the cached kernel
-    t_diagram, _ = timed(
-        "Drake diagram (Python LeafSystems, RK3)",
-        lambda: build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(
-            horizon, config=simulator_config("runge_kutta3", law.sample_period, None)
-        ),
-    )
-    t_loop, _ = timed(
-        "plain Python loop (reference_loop: the kernel interpreted)",
-        lambda: controlled_crane(crane, motion, law, horizon),
-    )
-    t_comp, _ = timed("batch kernel, numba", lambda: run_batch([lane], horizon), repeat=5)
-    print(
-        f"  ratios to the compiled lane: diagram {t_diagram / t_comp:.0f}x, plain loop "
-        f"{t_loop / t_comp:.0f}x"
-    )
+def reference_work():
+    """A fixed numpy workload: 20 LU solves of 300 x 300 and 20 FFTs of 2^18 points."""
+    rng = np.random.default_rng(0)
+    a, b = rng.standard_normal((300, 300)), rng.standard_normal(300)
+    x = rng.standard_normal(1 << 18)
+    for _ in range(20):
+        np.linalg.solve(a, b)
+        np.fft.rfft(x)
 
-    sea = seas.SeaState(hs=1.88, tp=8.8, heading=np.pi / 2, components=args.components)
+
+def sea_state_motions(count, components, heading=np.pi / 2):
     table = seas.rao.tacs1_proxy()
-    motions = [
+    return [
         seas.ship_motion.crane_motion(
-            seas.SeaState(
-                hs=sea.hs, tp=sea.tp, heading=sea.heading, components=sea.components, seed=s
-            ),
+            seas.SeaState(hs=1.88, tp=8.8, heading=heading, components=components, seed=s),
             table,
             params.TACS_CRANE2_POSITION,
         )
-        for s in range(16)
+        for s in range(count)
     ]
-    lanes = [Lane(crane, motions[i % len(motions)], law) for i in range(args.lanes)]
+
+
+def planar(args):
+    crane, law = params.tacs1(), params.TACS_CONTROL
+    motion = params.tacs1_resonant_motion(crane)
+    lane = Lane(crane, motion, law)
+    print("Planar crane, Fig 6.5's controlled run, 600 s at h = 0.01 s:")
+    run_batch([lane], 1.0)  # compile, or load the cached kernel
+    timed("lane_planar_s", "one lane, compiled", lambda: run_batch([lane], HORIZON), args.repeat)
+    if args.diagrams:
+        timed(
+            "diagram_planar_s",
+            "Drake diagram (Python LeafSystems, RK3 at fixed steps)",
+            lambda: build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(
+                HORIZON, config=simulator_config("runge_kutta3", law.sample_period, None)
+            ),
+            args.diagram_repeat,
+        )
+        timed(
+            "loop_planar_s",
+            "plain Python loop (reference_loop: the kernel interpreted)",
+            lambda: controlled_crane(crane, motion, law, HORIZON),
+            1,
+        )
+    motions = sea_state_motions(16, args.components)
+    lanes = [Lane(crane, motions[i % 16], law) for i in range(args.lanes)]
     run_batch(lanes[:2], 1.0)
-    t_many, result = timed(
-        f"{args.lanes} irregular lanes x 600 s, numba, 2 cores", lambda: run_batch(lanes, horizon)
+    timed(
+        "lane_planar_irregular_s",
+        f"one lane, sea state 4, {args.components} components",
+        lambda: run_batch(lanes[:1], HORIZON),
+        args.repeat,
     )
-    t_one, _ = timed(
-        "one irregular lane x 600 s, numba", lambda: run_batch(lanes[:1], horizon), repeat=3
+    result = timed(
+        "lanes_10k_s",
+        f"{args.lanes} irregular lanes, both cores",
+        lambda: run_batch(lanes, HORIZON),
+        1,
     )
-    print(
-        f"  {args.lanes / t_many:.0f} lanes/s; 10,000 lanes would take "
-        f"{10_000 / args.lanes * t_many / 60:.1f} min; "
-        f"unreachable lanes: {int(result.unreachable.sum())}"
-    )
-    three_d(args)
-    if args.no_study:
-        return
-    source = study.LaneList(lanes)
-    for label, scheduler in (("in-process", None), ("LocalCluster, 2 workers", "local")):
-        with tempfile.TemporaryDirectory() as folder:
-            t_study, run = timed(
-                f"study, {label}, chunks of 250",
-                lambda folder=folder, scheduler=scheduler: study.run_study(
-                    source, folder, horizon, chunk_size=250, scheduler=scheduler
-                ),
-            )
-        same = np.array_equal(run.result.statistics(), result.statistics(), equal_nan=True)
-        print(f"    {t_study / t_many:.2f}x the single batch; bit-identical to it: {same}")
+    ROWS["lanes_count"] = args.lanes
+    for stat in ("best", "median"):
+        ROWS["lanes_10k_s"][stat] *= 10_000 / args.lanes  # scaled to 10,000 lanes
+    if args.diagrams:
+        irregular = sea_state_motions(1, 200)[0]
+        timed(
+            "diagram_planar_irregular_s",
+            "Drake diagram, sea state 4 with 200 components",
+            lambda: build_crane_diagram(crane, irregular, law, BoomDrive.PID).simulate(
+                HORIZON, config=simulator_config("runge_kutta3", law.sample_period, None)
+            ),
+            args.diagram_repeat,
+        )
+    return lanes, result
 
 
 def three_d(args):
-    """The crane in three dimensions: one 600 s lane with both laws (Fig 6.5's sea, slewed
-    0.4 rad), the 3-D diagram against the compiled lane, and N/10 irregular lanes."""
     crane = params.tacs1_3d(slew_angle=0.4)
     law = params.SwingFeedback(params.TACS_CONTROL, params.TACS_CONTROL)
     motion = params.tacs1_resonant_motion(crane.crane)
     lane = Lane3d(crane, motion, law)
-    print("One 600 s controlled 3-D T-ACS lane (slew and luff laws), h = 0.01 s:")
+    print("3-D crane, both laws, Fig 6.5's sea with the boom slewed 0.4 rad, 600 s:")
     run_batch3d([lane], 1.0)
-    t_diagram, _ = timed(
-        "Drake 3-D diagram (RK3 at fixed steps)",
-        lambda: build_crane3d_diagram(crane, motion, law).simulate(
-            600.0, config=simulator_config("runge_kutta3", 0.01, None)
-        ),
-    )
-    t_comp, _ = timed("3-D batch kernel, numba", lambda: run_batch3d([lane], 600.0), repeat=3)
-    print(f"  ratio: diagram {t_diagram / t_comp:.0f}x the compiled lane")
-    n = max(2, args.lanes // 10)
+    timed("lane_3d_s", "one 3-D lane, compiled", lambda: run_batch3d([lane], HORIZON), args.repeat)
+    if args.diagrams:
+        timed(
+            "diagram_3d_s",
+            "Drake 3-D diagram (RK3 at fixed steps)",
+            lambda: build_crane3d_diagram(crane, motion, law).simulate(
+                HORIZON, config=simulator_config("runge_kutta3", 0.01, None)
+            ),
+            args.diagram_repeat,
+        )
     table = seas.rao.tacs1_proxy()
     motions = [
         planar_crane_motion(
@@ -146,11 +181,147 @@ def three_d(args):
         )
         for s in range(8)
     ]
+    n = max(2, args.lanes // 10)
     lanes = [Lane3d(crane, motions[i % 8], law) for i in range(n)]
-    t_many, _ = timed(
-        f"{n} irregular 3-D lanes x 600 s, numba, 2 cores", lambda: run_batch3d(lanes, 600.0)
+    timed(
+        "lanes_3d_s", f"{n} irregular 3-D lanes, both cores", lambda: run_batch3d(lanes, HORIZON), 1
     )
-    print(f"  {n / t_many:.1f} lanes/s")
+    ROWS["lanes_3d_per_s"] = n / ROWS["lanes_3d_s"]["best"]
+
+
+def profile():
+    """The 3-D derivative's parts, compiled, per call (the docstring's table)."""
+    import numba
+
+    from cranedrake.lanes import crane3d as kernel3d
+    from cranedrake.physics import kinematics3d as k3
+    from cranedrake.systems.crane3d_plant import crane3d_terms, solve_spd
+
+    p = params.tacs1_3d(slew_angle=0.4).numbers
+    motion = (
+        (0.01, 0.02, 0.03),
+        (0.1, 0.01, 0.02),
+        (0.2, 0.1, 0.05),
+        (0.02, 0.01, 0.003),
+        (0.01, 0.002, 0.001),
+        (0.005, 0.001, 0.0),
+    )
+    hoist = (27.1, 0.0, 0.0)
+
+    @numba.njit
+    def frames(n, motion):
+        s = 0.0
+        for i in range(n):
+            roll = (motion[3][0] + i * 1e-12, motion[3][1], motion[3][2])
+            f = kernel3d._frame((motion[0], motion[1], motion[2], roll, motion[4], motion[5]))
+            s += f.columns[0][0]
+        return s
+
+    @numba.njit
+    def terms(n, motion, hoist, p):
+        f, s = kernel3d._frame(motion), 0.0
+        for i in range(n):
+            m, b = crane3d_terms(
+                (0.4 + i * 1e-12, 0.5, 0.01, 0.02), (0.0, 0.01, 0.02, 0.01), f, motion[5], hoist, p
+            )
+            s += m[0][0] + b[1]
+        return s
+
+    @numba.njit
+    def solves(n, motion, hoist, p):
+        f = kernel3d._frame(motion)
+        m, b = crane3d_terms(
+            (0.4, 0.5, 0.01, 0.02), (0.0, 0.01, 0.02, 0.01), f, motion[5], hoist, p
+        )
+        s = 0.0
+        for i in range(n):
+            s += solve_spd(m, (b[0] + i * 1e-12, b[1], b[2], b[3]))[0]
+        return s
+
+    @numba.njit
+    def references(n, motion, p):
+        f, s = kernel3d._frame(motion), 0.0
+        slew, luff = (0.4, 0.0, 0.0), (0.5, 0.0, 0.0)
+        for i in range(n):
+            targets = k3.swing_targets(
+                (0.01 + i * 1e-12, 0.0, 0.0), (0.02, 0.0, 0.0), luff, 1.355, 1.355, p.L
+            )
+            a, b, _ = k3.boom_reference_3d(
+                f,
+                k3.swing_centre(f, p.d, p.phi),
+                slew,
+                targets,
+                (slew, luff),
+                (True, True),
+                p.d,
+                p.phi,
+                p.L,
+                4,
+            )
+            s += a[0] + b[0]
+        return s
+
+    out = {}
+    for name, fn, extra in (
+        ("ship_frame_ns", frames, (motion,)),
+        ("crane3d_terms_ns", terms, (motion, hoist, p)),
+        ("solve_spd_ns", solves, (motion, hoist, p)),
+        ("boom_reference_3d_ns", references, (motion, p)),
+    ):
+        fn(10, *extra)
+        n = 200_000
+        start = time.perf_counter()
+        fn(n, *extra)
+        out[name] = (time.perf_counter() - start) / n * 1e9
+        print(f"  {name:28s} {out[name]:8.0f} ns")
+    ROWS["profile_3d"] = out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", default=None, help="write every row to this JSON file")
+    parser.add_argument(
+        "--lanes",
+        type=int,
+        default=1000,
+        help="irregular lanes of the throughput row (scaled to 10,000)",
+    )
+    parser.add_argument("--components", type=int, default=80)
+    parser.add_argument("--repeat", type=int, default=5, help="runs of each lane row")
+    parser.add_argument("--diagram-repeat", type=int, default=1, help="runs of each diagram")
+    parser.add_argument("--no-diagrams", dest="diagrams", action="store_false")
+    parser.add_argument("--no-study", action="store_true", help="skip the study rows")
+    parser.add_argument("--profile", action="store_true", help="the 3-D derivative's parts")
+    args = parser.parse_args()
+    print(f"numba threads: {os.environ.get('NUMBA_NUM_THREADS', 'default')}")
+    timed("reference_s", "reference work (numpy LU solves and FFTs)", reference_work, 5)
+    lanes, result = planar(args)
+    three_d(args)
+    if args.profile:
+        profile()
+    if not args.no_study:
+        source = study.LaneList(lanes)
+        for label, scheduler in (("in-process", None), ("LocalCluster, 2 workers", "local")):
+            with tempfile.TemporaryDirectory() as folder:
+                key = "study_in_process_s" if scheduler is None else "study_local_cluster_s"
+                run = timed(
+                    key,
+                    f"the {args.lanes} lanes as a study, {label}, chunks of 250",
+                    lambda folder=folder, scheduler=scheduler: study.run_study(
+                        source, folder, HORIZON, chunk_size=250, scheduler=scheduler
+                    ),
+                )
+            same = np.array_equal(run.result.statistics(), result.statistics(), equal_nan=True)
+            print(f"    bit-identical to the single batch: {same}")
+    ref = ROWS["reference_s"]["best"]
+    print("In units of the reference work (best):")
+    for key, row in ROWS.items():
+        if isinstance(row, dict) and "best" in row and key != "reference_s":
+            row["over_reference"] = row["best"] / ref
+            print(f"  {key:28s} {row['over_reference']:10.2f}")
+    if args.json:
+        write_text(args.json, json.dumps(ROWS, indent=2) + "\n")
+        print(f"wrote {args.json}")
 
 
 if __name__ == "__main__":

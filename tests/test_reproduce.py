@@ -113,6 +113,11 @@ def test_summary_has_every_key_and_horizon(reproduced):
         if figure.startswith("fig"):
             assert (out / f"{figure}.png").stat().st_size > 10_000
             assert (out / f"{figure}.npz").exists()
+    from cranedrake.figures import FIGURES
+
+    wall = summary["wall_s"]  # each entry's wall time and the total
+    assert set(wall) == set(FIGURES) | {"total"}
+    assert all(v > 0 for v in wall.values()) and wall["total"] >= max(wall.values()) - 1e-6
     table = (out / "summary.md").read_text()
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
     assert (out / "animation_crane3d_controlled.html").stat().st_size > 100_000

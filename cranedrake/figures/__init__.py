@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import multiprocessing
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from importlib import import_module
 from pathlib import Path
 
@@ -55,12 +55,13 @@ COST = {
 }
 
 
-def _run_one(name: str, out: str) -> list[FigureResult]:
+def _run_one(name: str, out: str) -> tuple[list[FigureResult], float]:
     """An entry is a module (its ``run``) or ``module:function``; it returns one FigureResult
-    or a list of them (one per thesis figure)."""
+    or a list of them (one per thesis figure). Returns them with the entry's wall time [s]."""
+    start = time.perf_counter()
     module, _, function = FIGURES[name].partition(":")
     result = getattr(import_module(module), function or "run")(out)
-    return result if isinstance(result, list) else [result]
+    return (result if isinstance(result, list) else [result]), time.perf_counter() - start
 
 
 def select(only=None) -> list[str]:
@@ -83,10 +84,11 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
         raise ValueError(f"jobs must be >= 1; got {jobs}")
     start = time.perf_counter()
     by_entry: dict[str, list[FigureResult]] = {}
+    wall: dict[str, float] = {}
 
-    def collect(name, figure_results):
-        by_entry[name] = figure_results
-        echo(f"[{time.perf_counter() - start:6.1f} s] {name} done")
+    def collect(name, done):
+        by_entry[name], wall[name] = done
+        echo(f"[{time.perf_counter() - start:6.1f} s] {name} done ({wall[name]:.1f} s)")
 
     # Everything is written into a staging folder and moved into ``out`` together at the end:
     # an interrupted or failed run leaves the previous results as they were.
@@ -103,17 +105,19 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
             ) as pool:
                 try:
                     futures = {
-                        name: pool.submit(_run_one, name, str(stage.path))
+                        pool.submit(_run_one, name, str(stage.path)): name
                         for name in sorted(names, key=lambda n: -COST.get(n, 1))
                     }
-                    for name in sorted(names, key=lambda n: -COST.get(n, 1)):
-                        collect(name, futures[name].result())
+                    # Each entry reported as it finishes (the longest were started first).
+                    for future in as_completed(futures):
+                        collect(futures[future], future.result())
                 except BaseException:
                     pool.shutdown(wait=False, cancel_futures=True)
                     raise
         # In the order of FIGURES, whatever order they finished in.
         results = merge([r for name in names for r in by_entry[name]])
-        write_summary(stage.path, results)
+        wall["total"] = time.perf_counter() - start
+        write_summary(stage.path, results, wall)
         write_report(stage.path, results)
     return results
 
@@ -134,8 +138,12 @@ def merge(figure_results: list[FigureResult]) -> dict[str, FigureResult]:
     return results
 
 
-def write_summary(out: Path, results: dict[str, FigureResult]) -> None:
+def write_summary(out: Path, results: dict[str, FigureResult], wall: dict | None = None) -> None:
+    """``summary.json`` (every entry's values, and ``wall_s``: each entry's wall time [s] and
+    the total) and ``summary.md``."""
     summary = {name: result.values() for name, result in results.items()}
+    if wall is not None:
+        summary["wall_s"] = {name: round(seconds, 2) for name, seconds in wall.items()}
     write_text(out / "summary.json", json.dumps(summary, indent=2, sort_keys=False) + "\n")
     lines = [
         "# cranedrake reproduce: computed against the thesis",
