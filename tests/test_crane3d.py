@@ -368,3 +368,52 @@ def test_held_boom_modes_pd_slew_is_passive_pid_luff_feeds_slowly():
     assert held_crane_modes(pid_slew)[1].real > 10 * inplane.real
     gains = params.PidGains.double_pole_pd(2.0, 3.0)
     assert np.allclose(np.roots([2.0, gains.kd, gains.kp]), [-3.0, -3.0])
+
+
+def test_both_free_references_in_closed_form_match_a_root_finder():
+    """With both drives free, ``boom_reference_3d`` puts the boom in closed form (|P - O| = L).
+    SciPy's fsolve on the tip's horizontal position, written here from the boom's axes, finds
+    the same angles on random rolled, pitched, yawed ships, to round-off."""
+    from scipy.optimize import fsolve
+
+    crane = params.tacs1_3d(slew_angle=0.4)
+    b = crane.crane.boom
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        r = rng.normal(size=(6, 3)) * [0.5, 0.1, 0.01]
+        r[3:] *= 0.05  # roll, pitch, yaw of a few degrees
+        ship = f3.ship_frame(*(tuple(r[i]) for i in (3, 4, 5, 0, 1, 2)))
+        centre = k3.swing_centre(ship, b.pivot_distance, b.pivot_angle)
+        slew_c = (0.4 + 0.3 * rng.normal(), 0.0, 0.0)
+        luff_c = (b.luff_angle + 0.1 * rng.normal(), 0.0, 0.0)
+        targets = k3.swing_targets(
+            (0.05 * rng.normal(), 0.0, 0.0),
+            (0.05 * rng.normal(), 0.0, 0.0),
+            luff_c,
+            1.355,
+            1.355,
+            b.length,
+        )
+        slew, luff, miss = k3.boom_reference_3d(
+            ship,
+            centre,
+            slew_c,
+            targets,
+            (slew_c, luff_c),
+            (True, True),
+            b.pivot_distance,
+            b.pivot_angle,
+            b.length,
+        )
+        pivot = f3.ship_point(ship, k3.pivot_offset(b.pivot_distance, b.pivot_angle))[0]
+        c, s = np.cos(slew_c[0]), np.sin(slew_c[0])
+
+        def residual(x, ship=ship, pivot=pivot, centre=centre, targets=targets, c=c, s=s):
+            e = k3.boom_axes(ship, x[0], x[1])[0]
+            px, pz = pivot[0] + b.length * e[0], pivot[2] + b.length * e[2]
+            vx, vz = px - centre[0][0], pz - centre[1][0]
+            return [c * vx - s * vz - targets[0][0], s * vx + c * vz - targets[1][0]]
+
+        root = fsolve(residual, [slew_c[0], luff_c[0]], xtol=1e-12)
+        assert abs(root[0] - slew[0]) < 1e-11 and abs(root[1] - luff[0]) < 1e-11
+        assert miss < 1e-9

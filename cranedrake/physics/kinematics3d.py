@@ -236,8 +236,10 @@ def boom_reference_3d(
 
     vanish for the controlled planes: ``free`` = (slew, luff) says which drives follow a law;
     a drive that does not follows the operator's ``command`` ((sigma_c, ...), (beta_c, ...)),
-    which is also Newton's starting point. The positions come from Newton's method (a fixed
-    number of iterations from the operator's command, so that it runs on AutoDiffXd and arrays;
+    which is also Newton's starting point. With both drives free the positions are in closed
+    form (the boom's direction from the tip's horizontal target and |P - O| = L, on the side of
+    the horizontal the command is on); with one free, from Newton's method (a fixed number of
+    iterations from the operator's command, so that it runs on AutoDiffXd and arrays;
     quadratic convergence from a feedback offset of a few degrees leaves ~1e-16 rad); the rates and
     accelerations from F' = 0 and F'' = 0, with e_r' = -chi_0' e_t and e_t' = chi_0' e_r:
 
@@ -271,17 +273,29 @@ def boom_reference_3d(
         j_s, j_l = cross(a1, arm), cross(a2, arm)
         return add(pivot[0], arm), project(j_s[0], j_s[2]), project(j_l[0], j_l[2])
 
-    for _ in range(iterations):
-        r, (rs, ts), (rl, tl) = jacobians(sigma, beta)
-        dr, dt = project(r[0] - cx, r[2] - cz)
-        f_r, f_t = dr - rho[0], dt - tan[0]
-        if slew_free and luff_free:
-            det = rs * tl - rl * ts
-            sigma, beta = sigma - (tl * f_r - rl * f_t) / det, beta - (-ts * f_r + rs * f_t) / det
-        elif luff_free:
-            beta = beta - f_r / rl
-        else:
-            sigma = sigma - f_t / ts
+    if slew_free and luff_free:
+        # Closed form: the tip's horizontal target T = c + rho* e_r + t* e_t fixes the boom's
+        # direction up to its height, which |P - O| = L gives, on the side of the horizontal
+        # that the operator's command has (the one Newton's method from it would find); the
+        # angles follow from the direction in the ship's axes, e = (cos b cos s, sin b,
+        # -cos b sin s). Out of reach, the square root's argument is negative: NaN.
+        hx = cx + c * rho[0] + s * tan[0] - pivot[0][0]
+        hz = cz - s * rho[0] + c * tan[0] - pivot[0][2]
+        side = boom_axes(ship, sigma, beta)[0][1]
+        hy = side / np.abs(side) * np.sqrt(L * L - hx * hx - hz * hz)
+        e = (hx / L, hy / L, hz / L)
+        cols = ship.columns
+        beta = np.arcsin(dot(cols[1], e))
+        sigma = np.arctan2(-dot(cols[2], e), dot(cols[0], e))
+    else:
+        for _ in range(iterations):
+            r, (rs, ts), (rl, tl) = jacobians(sigma, beta)
+            dr, dt = project(r[0] - cx, r[2] - cz)
+            f_r, f_t = dr - rho[0], dt - tan[0]
+            if luff_free:
+                beta = beta - f_r / rl
+            else:
+                sigma = sigma - f_t / ts
 
     r, (rs, ts), (rl, tl) = jacobians(sigma, beta)
     _, v0, _, _, _ = boom_point(boom_frame(ship, (sigma, 0.0), (beta, 0.0)), pivot, L)
