@@ -1,6 +1,8 @@
 """The batch engine against the Drake diagram it must equal, and against itself interpreted."""
 
 import math
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -159,3 +161,26 @@ def test_strike_time_and_clearance_are_the_diagrams():
         run.events["min_boom_clearance_m"], rel=1e-9
     )
     assert np.isnan(result.theta[0, -1])  # the struck lane's history ends at the strike
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
+def test_compiled_kernels_are_stamped_with_every_physics_source(tmp_path):
+    """numba's disk cache checks only a kernel's own file; the lanes' locators add a hash of
+    every source the kernels call, so that a change to a physics function in another module
+    recompiles them instead of running the stale kernel (measured: it did, before)."""
+    from cranedrake.lanes import crane3d, experiment, planar, stepping
+
+    stamp = stepping._physics_stamp()
+    for module in (planar, crane3d, experiment):
+        locator = module._compiled._cache._impl.locator
+        assert type(locator).__name__.startswith("CranedrakeStamped")
+        assert locator.get_source_stamp()[1] == stamp
+    # The stamp covers the plant's and the kinematics' files, not only the kernels': a copy of
+    # the package has the same stamp, and one changed line in the kinematics changes it.
+    root = Path(stepping.__file__).resolve().parent.parent
+    copy = tmp_path / "cranedrake"
+    shutil.copytree(root, copy, ignore=shutil.ignore_patterns("__pycache__", "data"))
+    assert stepping._physics_stamp(copy) == stamp
+    kinematics = copy / "physics" / "kinematics.py"
+    kinematics.write_text(kinematics.read_text() + "\n# changed\n")
+    assert stepping._physics_stamp(copy) != stamp

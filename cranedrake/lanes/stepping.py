@@ -220,7 +220,7 @@ def jitable(*functions) -> None:
             register_jitable(f)
 
 
-def _physics_stamp() -> str:
+def _physics_stamp(root=None) -> str:
     """A hash of the sources every kernel calls: the package's physics, systems, lanes,
     parameters and statistics. numba's cache checks only the kernel's own file, so a change to
     a physics function elsewhere would leave a stale compiled kernel on disk; with this stamp any
@@ -228,7 +228,7 @@ def _physics_stamp() -> str:
     import hashlib
     from pathlib import Path
 
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parent.parent if root is None else Path(root)
     digest = hashlib.sha256()
     for folder in ("physics", "systems", "lanes", "params", "builders", "seas"):
         for path in sorted((root / folder).glob("*.py")):
