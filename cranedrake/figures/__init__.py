@@ -38,20 +38,22 @@ FIGURES = {
 }
 
 
-#: Rough cost in seconds of each entry, so that the pool starts the longest first.
+#: Each entry's wall time [s] as measured alone on two cores (``summary.json``'s ``wall_s``,
+#: 2026-12-18), so that the pool starts the longest first.
 COST = {
-    "scale_experiment": 120,
-    "experiment_model": 60,
-    "operability": 60,
-    "crane3d_cases": 115,
-    "crane3d_checks": 90,
-    "seas": 80,
-    "fig6_5": 40,
-    "fig6_7": 15,
-    "fig6_3": 10,
-    "fig5_2": 12,
-    "fig5_3": 12,
-    "fig4_9": 30,
+    "scale_experiment": 168,
+    "crane3d_checks": 143,
+    "fig6_5": 133,
+    "crane3d_cases": 113,
+    "operability": 81,
+    "fig4_9": 78,
+    "experiment_model": 70,
+    "seas": 67,
+    "fig6_7": 49,
+    "fig6_3": 38,
+    "fig5_2": 4,
+    "fig4_5_to_4_7": 3,
+    "fig5_3": 2,
 }
 
 

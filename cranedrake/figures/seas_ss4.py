@@ -10,15 +10,22 @@ Reported: the checks of the sea and the ship (the significant height recovered f
 realisation, the proxy's roll period, the S175 data's sway-RAO consistency); the linear
 frequency-domain estimate against the nonlinear diagram at a small sea (Hs 0.5 m, ideal boom,
 the same realisation); and the significant swing (2 sigma) in sea state 4, uncontrolled and
-controlled: from one realisation through the nonlinear diagram, and from the spectrum through
+controlled: from one realisation through the nonlinear model, and from the spectrum through
 the linear model (the expected value, which a single realisation scatters about, since the
 lightly damped pendulum's resonance is narrower than the components' spacing), with the linear
 estimate's dependence on the assumed damping.
+
+The two sea-state-4 runs are the batch engine's (``lanes.planar``: the diagram's own functions
+and stepping, Drake's RK3 at fixed steps of the delay's sample period, tested against the
+diagram to round-off in ``tests/test_batch.py``): this entry reports their numbers, not the
+diagram's wiring, which the other entries show. The small-sea check keeps the diagram (its
+ideal boom is a drive the lanes do not have).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,6 +40,7 @@ from cranedrake.figures._common import (
     save_figure,
     script_main,
 )
+from cranedrake.lanes.planar import Lane, run_batch
 from cranedrake.metrics import significant as significant_amplitude
 from cranedrake.seas import SeaState, realise, s175, tacs1_proxy
 from cranedrake.seas.linear import significant_swing, significant_swing_spectral
@@ -51,6 +59,17 @@ def _crane(mu: float) -> params.Crane:
     return params.design_crane(
         base.boom, params.Cargo(base.cargo.cable_length, mu, base.cargo.mass)
     )
+
+
+@dataclass
+class _LaneRun:
+    """A sea-state-4 lane's history, with the ship's roll and sway at the crane."""
+
+    t: np.ndarray
+    theta: np.ndarray
+    beta: np.ndarray
+    roll: np.ndarray
+    sway: np.ndarray
 
 
 def _significant_swing(run) -> float:
@@ -88,11 +107,22 @@ def run(out="results", horizon: float = HORIZON) -> FigureResult:
     small_nonlinear = _significant_swing(small_run)
 
     motion = crane_motion(SS4, table, position)
+    lanes = run_batch(
+        [Lane(crane, motion, None), Lane(crane, motion, law)],
+        horizon,
+        sample_period=law.sample_period,
+        history_every=1,
+    )
+    ship_now = motion.evaluate(lanes.t)
     runs = {
-        "uncontrolled": build_crane_diagram(
-            crane, motion, None, BoomDrive.FIXED, log_period=law.sample_period
-        ).simulate(horizon),
-        "controlled": build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(horizon),
+        name: _LaneRun(
+            lanes.t,
+            lanes.theta[i],
+            lanes.beta[i],
+            ship_now[DOFS.index("roll"), 0],
+            ship_now[DOFS.index("sway"), 0],
+        )
+        for i, name in enumerate(("uncontrolled", "controlled"))
     }
     swing = {name: _significant_swing(r) for name, r in runs.items()}
     spectral = {
