@@ -1,3 +1,6 @@
+import shutil
+import subprocess
+
 import numpy as np
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -86,3 +89,48 @@ def pytest_collection_modifyitems(config, items):
     """The end-to-end reproduce first: with the suite on two workers (pyproject's addopts),
     its five minutes then run beside every other file instead of after them."""
     items.sort(key=lambda item: item.nodeid.split("::")[0] != "tests/test_reproduce.py")
+
+
+def chromium():
+    """Headless Chromium's path, or None."""
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def open_in_chromium(url: str, tmp_path, budget_ms: int = 5000, timeout: float = 120):
+    """Load a page in headless Chromium (its scripts run for ``budget_ms`` of virtual time);
+    returns (its DOM, its console errors). The report's and the site's browser tests."""
+    proc = subprocess.run(
+        [
+            chromium(),
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path}",
+            "--enable-logging=stderr",
+            "--v=0",
+            f"--virtual-time-budget={budget_ms}",
+            "--dump-dom",
+            url,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+    console = [line for line in proc.stderr.splitlines() if ":CONSOLE" in line]
+    benign = ("GL Driver Message", "software WebGL has been deprecated")
+    errors = [
+        line
+        for line in console
+        if any(w in line for w in ("Uncaught", "Error", "Failed", "not defined"))
+        and not any(b in line for b in benign)
+    ]
+    return proc.stdout, errors

@@ -13,14 +13,13 @@ import functools
 import http.server
 import json
 import os
-import shutil
-import subprocess
 import threading
 from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urldefrag, urlparse
 
 import pytest
+from conftest import chromium, open_in_chromium
 
 ROOT = Path(__file__).resolve().parent.parent
 BUILD = ROOT / "docs" / "_build" / "html"
@@ -148,14 +147,6 @@ def test_the_scenario_reference_lists_every_schema_key(site):
             ), path
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
 _CHECK = """<!DOCTYPE html><html><head><meta charset="utf-8"><title>check</title></head><body>
 <pre id="out"></pre><script>
 const pages = PAGES;
@@ -181,7 +172,7 @@ window.onload = () => setTimeout(next, 0);
 
 
 @pytest.mark.skipif(
-    _chromium() is None,
+    chromium() is None,
     reason="headless Chromium is not installed (.ci/run "
     "installs Debian's chromium when it can); the site is not opened",
 )
@@ -211,34 +202,12 @@ def test_the_site_loads_in_headless_chromium(site, tmp_path):
     thread.start()
     try:
         url = f"http://127.0.0.1:{server.server_address[1]}/__check__.html"
-        proc = subprocess.run(
-            [
-                _chromium(),
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-quic",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                f"--user-data-dir={tmp_path}",
-                "--enable-logging=stderr",
-                "--v=0",
-                "--virtual-time-budget=60000",
-                "--dump-dom",
-                url,
-            ],
-            capture_output=True,
-            text=True,
-            timeout=180,
-        )
+        dom, errors = open_in_chromium(url, tmp_path, budget_ms=60000, timeout=180)
     finally:
         server.shutdown()
         server.server_close()
-    dom = proc.stdout
     start, end = dom.find('<pre id="out">'), dom.find("</pre>")
-    assert start >= 0 and end > start, proc.stderr[-2000:]
+    assert start >= 0 and end > start, errors
     import html as html_module
 
     result = json.loads(html_module.unescape(dom[start + len('<pre id="out">') : end]))
@@ -248,9 +217,4 @@ def test_the_site_loads_in_headless_chromium(site, tmp_path):
         assert seen["broken"] == [], page
     assert "cranedrake" in result["index.html"]["title"]
     assert result["auto_examples/plot_stability_chart.html"]["images"] >= 1
-    errors = [
-        line
-        for line in proc.stderr.splitlines()
-        if ":CONSOLE" in line and any(w in line for w in ("Uncaught", "Error"))
-    ]
     assert errors == []

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import fixed_boom_cable_angle
+from conftest import chromium, fixed_boom_cable_angle, open_in_chromium
 
 from cranedrake import params
 from cranedrake.cli import main
@@ -117,7 +117,10 @@ def test_summary_has_every_key_and_horizon(reproduced):
 
     wall = summary["wall_s"]  # each entry's wall time and the total
     assert set(wall) == set(FIGURES) | {"total"}
-    assert all(v > 0 for v in wall.values()) and wall["total"] >= max(wall.values()) - 1e-6
+    entries = [v for name, v in wall.items() if name != "total"]
+    # Two workers: the whole run lasts at least its longest entry and at least half of them all.
+    assert all(v > 0 for v in entries)
+    assert wall["total"] >= max(max(entries), sum(entries) / 2) - 1.0
     table = (out / "summary.md").read_text()
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
     assert (out / "animation_crane3d_controlled.html").stat().st_size > 100_000
@@ -241,68 +244,22 @@ def test_ci_runs_the_readme_test_command():
     assert commands[1] in (ROOT / ".ci" / "run").read_text().splitlines()
 
 
-def _chromium():
-    import shutil
-
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-def _open_in_chromium(url: str, tmp_path) -> tuple[str, list[str]]:
-    """Load a page in headless Chromium; returns (its DOM, its console errors)."""
-    chromium = _chromium()
-    proc = subprocess.run(
-        [
-            chromium,
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            f"--user-data-dir={tmp_path}",
-            "--enable-logging=stderr",
-            "--v=0",
-            "--virtual-time-budget=5000",
-            "--dump-dom",
-            url,
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    console = [line for line in proc.stderr.splitlines() if ":CONSOLE" in line]
-    benign = ("GL Driver Message", "software WebGL has been deprecated")
-    errors = [
-        line
-        for line in console
-        if any(w in line for w in ("Uncaught", "Error", "Failed", "not defined"))
-        and not any(b in line for b in benign)
-    ]
-    return proc.stdout, errors
-
-
 @pytest.mark.skipif(
-    _chromium() is None,
+    chromium() is None,
     reason="headless Chromium is not installed (.ci/run installs Debian's "
     "chromium when it can); the report and animations are not opened",
 )
 def test_report_and_animations_load_in_headless_chromium(reproduced, tmp_path):
     out, _ = reproduced
     report = out / "report.html"
-    dom, errors = _open_in_chromium(report.as_uri(), tmp_path / "report")
+    dom, errors = open_in_chromium(report.as_uri(), tmp_path / "report")
     assert errors == []
     assert "cranedrake: the thesis reproduced" in dom
     for figure in ("fig5_3.png", "fig6_5.png", "fig6_6.png", "diagram_crane"):
         assert figure in dom
     for name in ("animation_tacs_controlled.html", "animation_tacs_uncontrolled.html"):
         assert name in dom
-        page, errors = _open_in_chromium((out / name).as_uri(), tmp_path / name)
+        page, errors = open_in_chromium((out / name).as_uri(), tmp_path / name)
         assert errors == []
         assert "<canvas" in page  # three.js drew the scene
 

@@ -28,6 +28,7 @@ when the kernels run interpreted (the reference and the fallback).
 
 from __future__ import annotations
 
+import inspect
 import math
 
 import numpy as np
@@ -189,24 +190,11 @@ def saturate(u, limit, back, e):
 
 # -- the steps and the kernels ------------------------------------------------------------
 
-FUNCTIONS = (
-    next_sample_time,
-    phasors,
-    advance,
-    commit,
-    dof,
-    rk3_stage2,
-    rk3_stage3,
-    rk3_update,
-    rk2_predict,
-    rk2_correct,
-    ring,
-    held_slot,
-    delayed_slot,
-    ring_read,
-    ring_write,
-    pid,
-    saturate,
+#: Every function above, registered with numba (derived, so that none is forgotten).
+FUNCTIONS = tuple(
+    f
+    for name, f in list(globals().items())
+    if inspect.isfunction(f) and f.__module__ == __name__ and not name.startswith("_")
 )
 if HAVE_NUMBA:
     for _f in FUNCTIONS:

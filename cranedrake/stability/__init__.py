@@ -7,9 +7,4 @@ The delay equation's functions are re-exported here: ``stability.rightmost_root`
 """
 
 from cranedrake.stability.delay_equation import *  # noqa: F403
-from cranedrake.stability.delay_equation import (  # noqa: F401  (private helpers the maps share)
-    _check_delay,
-    _check_gain,
-    _check_plant,
-)
 from cranedrake.stability.maps import *  # noqa: F403
