@@ -52,7 +52,9 @@ from cranedrake.builders.parts import (
 from cranedrake.builders.strike import PlanarStrikeGeometry, StrikeMonitor
 from cranedrake.files.record import RunRecord
 from cranedrake.params import Crane, DelayedFeedback
+from cranedrake.physics.kinematics import UnreachableTipTarget
 from cranedrake.systems import CargoPendulum
+from cranedrake.systems.compiled import CompiledCargoPendulum
 
 
 class BoomDrive(enum.Enum):
@@ -152,16 +154,26 @@ class CraneDiagram:
         ``strike_time`` says when. ``events["min_boom_clearance_m"]`` is the smallest distance
         from the cargo's centre to the boom's centre line over the run's samples."""
         config = self.default_config() if config is None else config
-        return simulate_crane(
-            self.diagram,
-            self.initial_context(theta0, theta_dot0),
-            horizon,
-            config,
-            self.loggers,
-            self.strike_monitor(clearance),
-            self.finest_period,
-            progress,
-        )
+        try:
+            return simulate_crane(
+                self.diagram,
+                self.initial_context(theta0, theta_dot0),
+                horizon,
+                config,
+                self.loggers,
+                self.strike_monitor(clearance),
+                self.finest_period,
+                progress,
+            )
+        except ValueError as error:  # the compiled law's acos or sqrt out of its domain
+            if self.law is None or "out of domain" not in str(error):
+                raise
+            raise UnreachableTipTarget(
+                "the law's tip target x_p = x_0 + k l sin(theta(t - tau)) went beyond the "
+                "boom's reach during the run: eq 5.13 needs |u| = |x_p - d cos(phi + alpha)| "
+                f"/ L < 1 (Drake: {error}). Reduce the gain k or the hoist length l, or move "
+                "x_0."
+            ) from error
 
 
 def build_crane_diagram(
@@ -172,6 +184,7 @@ def build_crane_diagram(
     log_period: float | None = None,
     x0: float | None = None,
     close_loop: bool = True,
+    compiled: bool = True,
 ) -> CraneDiagram:
     """Wire ship motion, boom, cargo and (optionally) the delayed-feedback controller.
 
@@ -186,6 +199,11 @@ def build_crane_diagram(
     ``close_loop=False`` (with a law) leaves the delay line out: the diagram is then purely
     continuous, with the law's input exported as ``delayed_cable`` and the plant's cable
     signal as ``cable``, ready for ``Linearize`` (``cranedrake.stability.linearization``).
+
+    ``compiled`` (the default): the plant, the boom tip and the law evaluated in C++
+    (``systems.compiled``: the same functions, compiled once into Drake's
+    ``SymbolicVectorSystem``s); ``compiled=False`` builds them as the Python LeafSystems, the
+    reference. The computed-torque drive is a Python LeafSystem in both.
     """
     drive = BoomDrive(drive)
     if not close_loop and feedback is None:
@@ -200,25 +218,26 @@ def build_crane_diagram(
 
     builder = DiagramBuilder()
     ship = AddShipMotion(builder, motion)
-    law, reference = AddBoomReference(builder, crane, feedback, ship.roll_output, x0)
+    law, reference = AddBoomReference(builder, crane, feedback, ship.roll_output, x0, compiled)
     pid = None
     channels = {"cable": None, "boom": None}  # the record's column order
     if drive is BoomDrive.PID:
-        plant = AddBoomCargoPlant(builder, crane, ship)
+        plant = AddBoomCargoPlant(builder, crane, ship, compiled=compiled)
         pid = AddBoomPid(builder, crane.pid, reference, plant.boom_state_output)
         builder.Connect(pid.get_output_port_control(), plant.torque_input)
         tip_port = plant.tip_output
         channels["boom"] = (plant.boom_state_output, BOOM_STATE)
         channels["torque"] = (pid.get_output_port_control(), TORQUE)
     elif drive is BoomDrive.COMPUTED_TORQUE:
-        plant = AddBoomCargoPlant(builder, crane, ship)
+        plant = AddBoomCargoPlant(builder, crane, ship, compiled=compiled)
         torque = AddComputedTorqueDrive(builder, crane, reference, plant, ship)
         tip_port = plant.tip_output
         channels["boom"] = (plant.boom_state_output, BOOM_STATE)
         channels["torque"] = (torque, TORQUE)
     else:
-        tip = AddBoomTipKinematics(builder, crane.boom, ship, reference)
-        plant = builder.AddNamedSystem("cargo_pendulum", CargoPendulum(crane.cargo))
+        tip = AddBoomTipKinematics(builder, crane.boom, ship, reference, compiled)
+        pendulum = CompiledCargoPendulum if compiled else CargoPendulum
+        plant = builder.AddNamedSystem("cargo_pendulum", pendulum(crane.cargo))
         builder.Connect(tip.tip_output, plant.tip_input)
         tip_port = tip.tip_output
         channels["boom"] = (reference, BOOM_MOTION)

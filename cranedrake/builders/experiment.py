@@ -221,14 +221,16 @@ def build_scale_experiment(
         )
     builder = DiagramBuilder()
     platform, deck = AddPlatformDeck(builder, motion, crane.boom, platform_period)
-    plant = AddBoomCargoPlant(builder, crane, deck, servo.reflected_inertia)
+    # The Python LeafSystems (compiled=False): the experiment's lane is checked against this
+    # diagram bit for bit, and its quantizers would turn a last-digit difference into a step.
+    plant = AddBoomCargoPlant(builder, crane, deck, servo.reflected_inertia, compiled=False)
 
     roll_meas = AddTiltSensor(builder, sensors, deck.roll_output)
     enc = AddExperimentEncoders(builder, sensors, plant, deck, roll_meas)
     boom_meas, cable_meas = enc.boom, enc.cable
 
     # Boom reference and the drive's command (in volts).
-    law, reference = AddBoomReference(builder, crane, feedback, roll_meas)
+    law, reference = AddBoomReference(builder, crane, feedback, roll_meas, compiled=False)
     delay = None if law is None else AddCableDelay(builder, feedback, cable_meas, law)
     volts = servo.in_volts(crane.pid)
     measured2 = builder.AddNamedSystem("measured_angle_and_rate", MatrixGain(np.eye(2, 3)))

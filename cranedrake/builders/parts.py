@@ -50,6 +50,11 @@ from cranedrake.systems import (
     make_boom_pid,
     make_cable_delay,
 )
+from cranedrake.systems.compiled import (
+    CompiledBoomCargoPlant,
+    CompiledBoomTipKinematics,
+    CompiledDelayedFeedbackLaw,
+)
 
 
 def motion_channel(name: str, unit: str) -> Channel:
@@ -89,23 +94,34 @@ def AddShipMotion(builder: DiagramBuilder, motion, name: str = "ship_motion") ->
 
 
 def AddBoomCargoPlant(
-    builder: DiagramBuilder, crane: Crane, ship, reflected_inertia: float = 0.0
+    builder: DiagramBuilder,
+    crane: Crane,
+    ship,
+    reflected_inertia: float = 0.0,
+    compiled: bool = True,
 ) -> BoomCargoPlant:
     """The coupled boom-cargo plant, its ``roll``, ``heave`` and ``sway`` inputs connected to
     ``ship`` (anything with ``roll_output``, ``heave_output`` and ``sway_output``: the ship
     source or the platform's deck). Its ``boom_torque`` input is left to the caller.
-    ``reflected_inertia``: a drive's inertia at the boom (``BoomCargoPlant``)."""
-    plant = builder.AddNamedSystem("boom_cargo_plant", BoomCargoPlant(crane, reflected_inertia))
+    ``reflected_inertia``: a drive's inertia at the boom (``BoomCargoPlant``). ``compiled``
+    (the default): the same plant evaluated in C++ (``systems.compiled.CompiledBoomCargoPlant``);
+    False: the Python LeafSystem."""
+    kind = CompiledBoomCargoPlant if compiled else BoomCargoPlant
+    plant = builder.AddNamedSystem("boom_cargo_plant", kind(crane, reflected_inertia))
     builder.Connect(ship.roll_output, plant.roll_input)
     builder.Connect(ship.heave_output, plant.heave_input)
     builder.Connect(ship.sway_output, plant.sway_input)
     return plant
 
 
-def AddBoomTipKinematics(builder: DiagramBuilder, boom: Boom, ship, boom_port) -> BoomTipKinematics:
+def AddBoomTipKinematics(
+    builder: DiagramBuilder, boom: Boom, ship, boom_port, compiled: bool = True
+) -> BoomTipKinematics:
     """The tip of a boom that moves exactly as ``boom_port`` [beta, beta', beta''] says (fixed
-    or ideally servoed), on the ship ``ship`` (as ``AddBoomCargoPlant``'s)."""
-    tip = builder.AddNamedSystem("boom_tip", BoomTipKinematics(boom))
+    or ideally servoed), on the ship ``ship`` (as ``AddBoomCargoPlant``'s); ``compiled`` as
+    there."""
+    kind = CompiledBoomTipKinematics if compiled else BoomTipKinematics
+    tip = builder.AddNamedSystem("boom_tip", kind(boom))
     builder.Connect(ship.roll_output, tip.roll_input)
     builder.Connect(ship.heave_output, tip.heave_input)
     builder.Connect(ship.sway_output, tip.sway_input)
@@ -119,19 +135,22 @@ def AddBoomReference(
     feedback: DelayedFeedback | None,
     roll_port,
     x0: float | None = None,
+    compiled: bool = True,
 ):
     """The boom's reference [beta, beta', beta'']: the delayed-feedback law (eqs 5.4, 5.14) fed
     by ``roll_port``, or, without a law, the constant nominal angle beta_0.
 
     Returns ``(law, reference_port)``; ``law`` is None without feedback. The law's
     ``delayed_cable`` input is left to the caller (``AddCableDelay``, or exported to open the
-    loop for linearization)."""
+    loop for linearization). ``compiled``: the law evaluated in C++
+    (``systems.compiled.CompiledDelayedFeedbackLaw``)."""
     if feedback is None:
         hold = builder.AddNamedSystem(
             "boom_reference", ConstantVectorSource(np.array([crane.boom.luff_angle, 0.0, 0.0]))
         )
         return None, hold.get_output_port()
-    law = builder.AddNamedSystem("delayed_feedback_law", DelayedFeedbackLaw(crane, feedback, x0))
+    kind = CompiledDelayedFeedbackLaw if compiled else DelayedFeedbackLaw
+    law = builder.AddNamedSystem("delayed_feedback_law", kind(crane, feedback, x0))
     builder.Connect(roll_port, law.roll_input)
     return law, law.boom_reference_output
 

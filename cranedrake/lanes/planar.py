@@ -80,6 +80,7 @@ from cranedrake.physics.kinematics import (
 from cranedrake.systems.boom_cargo_plant import (
     boom_cargo_accelerations,
     lagrange_terms,
+    solve_lagrange,
 )
 from cranedrake.systems.cargo_pendulum import cargo_angular_acceleration
 
@@ -97,6 +98,7 @@ PHYSICS = (
     feedback_tip_target,
     feedback_boom_reference,
     lagrange_terms,
+    solve_lagrange,
     boom_cargo_accelerations,
     cargo_angular_acceleration,
     significant_from_sums,

@@ -44,9 +44,11 @@ def linearize_opened(handles, input_name: str, output_name: str):
 def linearize_open_loop(crane: Crane, feedback: DelayedFeedback, drive: BoomDrive):
     """The continuous crane loop opened at the delay, linearized about the hanging
     equilibrium: input the delayed cable signal [theta, theta', theta''], output the cable
-    signal. Returns Drake's ``LinearSystem``."""
+    signal. Returns Drake's ``LinearSystem``. The diagram is built of the Python LeafSystems
+    (``compiled=False``): the compiled twins carry placeholder states
+    (``systems.compiled.CompiledSystem``) that ``Linearize`` would add as zero modes."""
     return linearize_opened(
-        build_crane_diagram(crane, ShipMotion(), feedback, drive, close_loop=False),
+        build_crane_diagram(crane, ShipMotion(), feedback, drive, close_loop=False, compiled=False),
         "delayed_cable",
         "cable",
     )

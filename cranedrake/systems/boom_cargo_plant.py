@@ -54,7 +54,13 @@ def boom_cargo_accelerations(q, v, roll, heave, torque, p: PlanarNumbers, sway=S
     gamma)) > 0), so the function runs on AutoDiffXd too. ``p`` is ``Crane.numbers`` (plain
     floats: the function also runs on numpy lanes and compiled, ``cranedrake.lanes.planar``).
     """
-    m11, m12, m22, b_beta, b_theta = lagrange_terms(q, v, roll, heave, p, sway)
+    return solve_lagrange(lagrange_terms(q, v, roll, heave, p, sway), torque)
+
+
+def solve_lagrange(terms, torque):
+    """(beta'', theta'') from M q'' = [tau, 0] - b by Cramer's rule, ``terms`` being
+    ``lagrange_terms``' (M11, M12, M22, b_beta, b_theta)."""
+    m11, m12, m22, b_beta, b_theta = terms
     r1 = torque - b_beta
     r2 = -b_theta
     det = m11 * m22 - m12 * m12
@@ -95,9 +101,28 @@ def lagrange_terms(q, v, roll, heave, p: PlanarNumbers, sway=STILL):
     return m11, m12, m22, b_beta, b_theta
 
 
+class BoomCargoState:
+    """The state [beta, theta, beta', theta'] of a boom-cargo plant (the LeafSystem and its
+    compiled twin, ``systems.compiled.CompiledBoomCargoPlant``)."""
+
+    def state_context(self, context):
+        """The context that holds the state: the system's own (a compiled twin's is inside)."""
+        return context
+
+    def cable_angle(self, context):
+        """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+        return self.state_context(context).get_continuous_state_vector()[1]
+
+    def set_state(self, context, beta, theta, beta_dot=0.0, theta_dot=0.0):
+        """Set [beta, theta, beta', theta'] in this system's context."""
+        self.state_context(context).get_mutable_continuous_state_vector().SetFromVector(
+            np.array([beta, theta, beta_dot, theta_dot])
+        )
+
+
 @TemplateSystem.define("BoomCargoPlant_", T_list=SCALARS)
 def BoomCargoPlant_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(BoomCargoState, LeafSystem_[T]):
         """Two-degree-of-freedom boom-cargo plant (see ``boom_cargo_accelerations``).
 
         Input ports: ``roll`` [alpha, alpha', alpha''], ``heave`` [h, h', h''], ``sway``
@@ -205,16 +230,6 @@ def BoomCargoPlant_(T):
             px, py = self._tip(context, x, False)[0:2]
             output.SetFromVector(
                 np.array(cargo_position(px, py, x[1], self.crane.cargo.cable_length))
-            )
-
-        def cable_angle(self, context):
-            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
-            return context.get_continuous_state_vector()[1]
-
-        def set_state(self, context, beta, theta, beta_dot=0.0, theta_dot=0.0):
-            """Set [beta, theta, beta', theta'] in this system's context."""
-            context.get_mutable_continuous_state_vector().SetFromVector(
-                np.array([beta, theta, beta_dot, theta_dot])
             )
 
     return Impl

@@ -27,9 +27,28 @@ def cargo_angular_acceleration(theta, theta_dot, tip_velocity, tip_acceleration,
     return -2.0 * mu * (theta_dot + (vx * c + vy * s) / l) - (g / l) * s - (ax * c + ay * s) / l
 
 
+class CargoState:
+    """The state [theta, theta'] of a cargo pendulum (the LeafSystem and its compiled twin,
+    ``systems.compiled.CompiledCargoPendulum``)."""
+
+    def state_context(self, context):
+        """The context that holds the state: the system's own (a compiled twin's is inside)."""
+        return context
+
+    def cable_angle(self, context):
+        """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+        return self.state_context(context).get_continuous_state_vector()[0]
+
+    def set_cable_state(self, context, theta, theta_dot=0.0):
+        """Set the initial cable angle [rad] and rate [rad/s] in this system's context."""
+        self.state_context(context).get_mutable_continuous_state_vector().SetFromVector(
+            np.array([theta, theta_dot])
+        )
+
+
 @TemplateSystem.define("CargoPendulum_", T_list=SCALARS)
 def CargoPendulum_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(CargoState, LeafSystem_[T]):
         """Eq 5.3 with the boom-tip motion as an input.
 
         Input port ``tip``: [x_p, y_p, x_p', y_p', x_p'', y_p''] in the inertial frame [m, m/s,
@@ -78,16 +97,6 @@ def CargoPendulum_(T):
             tip = self.tip_input.Eval(context)
             output.SetFromVector(
                 np.array(cargo_position(tip[0], tip[1], x[0], self.cargo.cable_length))
-            )
-
-        def cable_angle(self, context):
-            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
-            return context.get_continuous_state_vector()[0]
-
-        def set_cable_state(self, context, theta, theta_dot=0.0):
-            """Set the initial cable angle [rad] and rate [rad/s] in this system's context."""
-            context.get_mutable_continuous_state_vector().SetFromVector(
-                np.array([theta, theta_dot])
             )
 
     return Impl
