@@ -49,6 +49,25 @@ def _expression(e) -> Expression:
     return e if isinstance(e, Expression) else Expression(e)
 
 
+def _flatten(value):
+    """A nested tuple (namedtuples included) as a flat list, and the function that rebuilds
+    the same structure from a flat sequence (a stage's result, e.g. a ``ShipFrame``, becomes
+    its system's output vector, and the next stages read it in its own shape)."""
+    if not isinstance(value, (tuple, list)):
+        return [value], lambda flat: flat[0]
+    parts = [_flatten(v) for v in value]
+    kind = type(value)
+
+    def rebuild(flat):
+        out, i = [], 0
+        for items, part in parts:
+            out.append(part(flat[i : i + len(items)]))
+            i += len(items)
+        return kind._make(out) if hasattr(kind, "_make") else tuple(out)
+
+    return [x for items, _ in parts for x in items], rebuild
+
+
 def _variables(expressions) -> set:
     found = set()
     for e in expressions:
@@ -79,22 +98,23 @@ class CompiledSystem(Diagram):
     def __init__(self, name: str, inputs: dict, state: int, stages: list, outputs: dict):
         Diagram.__init__(self)
         builder = DiagramBuilder()
-        signals = {key: MakeVectorVariable(size, key) for key, size in inputs.items()}
-        ports = {}  # signal name -> output port inside, or None for an exported input
-        owner = {v.get_id(): key for key, vs in signals.items() for v in vs}
+        variables = {key: MakeVectorVariable(size, key) for key, size in inputs.items()}
+        signals = dict(variables)  # what the functions read: the variables in their shapes
+        ports = {}  # signal name -> output port inside (the inputs are exported instead)
         self._state = None
         if state:
             self._state = builder.AddNamedSystem(f"{name}_state", Integrator(state))
-            signals["x"] = MakeVectorVariable(state, "x")
+            variables["x"] = signals["x"] = MakeVectorVariable(state, "x")
             ports["x"] = self._state.get_output_port()
-            owner.update({v.get_id(): "x" for v in signals["x"]})
         exported = set()
 
-        def compile_(label, expressions):
-            """A memoryless system of ``expressions``, wired to the signals they use."""
-            expressions = [_expression(e) for e in expressions]
+        def compile_(label, result):
+            """A memoryless system of ``result``'s expressions, wired to the signals they use;
+            returns its output port and the function that rebuilds ``result``'s shape."""
+            flat, rebuild = _flatten(result)
+            expressions = [_expression(e) for e in flat]
             used = _variables(expressions)
-            keys = [k for k in signals if any(v.get_id() in used for v in signals[k])]
+            keys = [k for k in variables if any(v.get_id() in used for v in variables[k])]
             if not keys:
                 raise ValueError(f"{label} of {name} depends on nothing")
             placeholder = MakeVectorVariable(1, f"{label}_placeholder")
@@ -102,13 +122,13 @@ class CompiledSystem(Diagram):
                 f"{name}_{label}",
                 SymbolicVectorSystem(
                     state=placeholder,
-                    input=np.concatenate([signals[k] for k in keys]),
+                    input=np.concatenate([variables[k] for k in keys]),
                     dynamics=[Expression(0.0)],
                     output=np.array(expressions),
                 ),
             )
             if len(keys) > 1:
-                mux = builder.AddSystem(Multiplexer([signals[k].size for k in keys]))
+                mux = builder.AddSystem(Multiplexer([variables[k].size for k in keys]))
                 builder.Connect(mux.get_output_port(), system.get_input_port())
                 targets = [mux.get_input_port(i) for i in range(len(keys))]
             else:
@@ -121,11 +141,12 @@ class CompiledSystem(Diagram):
                 else:
                     builder.ExportInput(target, key)
                     exported.add(key)
-            return system.get_output_port(), len(expressions)
+            return system.get_output_port(), len(expressions), rebuild
 
         for key, f in stages:
-            ports[key], size = compile_(key, f(signals))
-            signals[key] = MakeVectorVariable(size, key)
+            ports[key], size, rebuild = compile_(key, f(signals))
+            variables[key] = MakeVectorVariable(size, key)
+            signals[key] = rebuild(variables[key])
         if state:
             if "xdot" not in ports:
                 raise ValueError(f"{name} has a state but no stage 'xdot'")

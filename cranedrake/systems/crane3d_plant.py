@@ -155,9 +155,8 @@ def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, p: Cran
     a [value, rate, acceleration] triple in the crane's convention; ``hoist`` (l, l', l'');
     ``p`` the crane's ``Crane3d.numbers``.
     """
-    surge, sway, heave, roll, pitch, yaw = motion
-    ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
-    return crane3d_accelerations_in(q, v, ship, yaw, hoist, slew_torque, luff_torque, p)
+    ship = ship_frame_of(motion)
+    return crane3d_accelerations_in(q, v, ship, motion[5], hoist, slew_torque, luff_torque, p)
 
 
 def crane3d_accelerations_in(
@@ -212,13 +211,60 @@ def effective_inertias(crane: Crane3d, slew=None, luff=None):
     return float(schur[0, 0]), float(schur[1, 1])
 
 
+def ship_frame_of(motion) -> ShipFrame:
+    """The ``ShipFrame`` of the ship's motion in ``SHIP_PORTS`` order (surge, sway, heave,
+    roll, pitch, yaw triples)."""
+    surge, sway, heave, roll, pitch, yaw = motion
+    return ship_frame(roll, pitch, yaw, surge, sway, heave)
+
+
+def _boom_tip(x, ship: ShipFrame, crane: Crane3d):
+    b = crane.crane.boom
+    pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))
+    frame = boom_frame(ship, (x[0], x[4]), (x[1], x[5]))
+    return boom_point(frame, pivot, b.length)
+
+
+def tip_state_3d(x, ship: ShipFrame, crane: Crane3d):
+    """The tip's [r_P, v_P] (6) at the plant's state x = [q, q'] (8) on the ship ``ship``."""
+    r, v, _, _, _ = _boom_tip(x, ship, crane)
+    return tuple(r) + tuple(v)
+
+
+def cargo_position_3d(x, ship: ShipFrame, yaw, l, crane: Crane3d):
+    """The cargo's position r_G = r_P + l u at the plant's state x, on the ship ``ship`` of
+    yaw triple ``yaw``, the cable ``l`` long."""
+    r = _boom_tip(x, ship, crane)[0]
+    chi = swing_heading((x[0], x[4], 0.0), yaw)
+    return add(r, scale(l, cable_frame((x[2], x[3], x[6], x[7]), chi).u))
+
+
+class Crane3dState:
+    """The state [q, q'] of the 3-D plant (the LeafSystem and its compiled twin,
+    ``systems.compiled.CompiledCrane3dPlant``)."""
+
+    def state_context(self, context):
+        """The context that holds the state: the system's own (a compiled twin's is inside)."""
+        return context
+
+    def cable_angle(self, context):
+        """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+        return self.state_context(context).get_continuous_state_vector()[2]
+
+    def set_state(self, context, q, v=(0.0, 0.0, 0.0, 0.0)):
+        """Set q = (sigma, beta, theta, phi_c) and their rates in this system's context."""
+        self.state_context(context).get_mutable_continuous_state_vector().SetFromVector(
+            np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)])
+        )
+
+
 #: Input ports of the 3-D plant that carry the ship's motion, in ``crane3d_accelerations``'s order.
 SHIP_PORTS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
 @TemplateSystem.define("Crane3dPlant_", T_list=SCALARS)
 def Crane3dPlant_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(Crane3dState, LeafSystem_[T]):
         """Four-degree-of-freedom slewing crane (``crane3d_accelerations``).
 
         Input ports: ``surge``, ``sway``, ``heave``, ``roll``, ``pitch``, ``yaw`` (each
@@ -309,36 +355,15 @@ def Crane3dPlant_(T):
             x, xd = self._x(context), self.EvalTimeDerivatives(context).CopyToVector()
             output.SetFromVector(np.array([x[3], x[7], xd[7]]))
 
-        def _frames(self, context):
-            x = self._x(context)
-            surge, sway, heave, roll, pitch, yaw = self._motion(context)
-            ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
-            b = self.crane.crane.boom
-            pivot = ship_point(ship, pivot_offset(b.pivot_distance, b.pivot_angle))
-            frame = boom_frame(ship, (x[0], x[4]), (x[1], x[5]))
-            return x, yaw, pivot, frame
-
         def CalcTip(self, context, output):
-            _, _, pivot, frame = self._frames(context)
-            r, v, _, _, _ = boom_point(frame, pivot, self.crane.crane.boom.length)
-            output.SetFromVector(np.array(list(r) + list(v)))
+            x, motion = self._x(context), self._motion(context)
+            output.SetFromVector(np.array(tip_state_3d(x, ship_frame_of(motion), self.crane)))
 
         def CalcCargoPosition(self, context, output):
-            x, yaw, pivot, frame = self._frames(context)
-            r, _, _, _, _ = boom_point(frame, pivot, self.crane.crane.boom.length)
-            chi = swing_heading((x[0], x[4], 0.0), yaw)
-            u = cable_frame((x[2], x[3], x[6], x[7]), chi).u
-            output.SetFromVector(np.array(add(r, scale(self.hoist_input.Eval(context)[0], u))))
-
-        def cable_angle(self, context):
-            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
-            return context.get_continuous_state_vector()[2]
-
-        def set_state(self, context, q, v=(0.0, 0.0, 0.0, 0.0)):
-            """Set q = (sigma, beta, theta, phi_c) and their rates in this system's context."""
-            context.get_mutable_continuous_state_vector().SetFromVector(
-                np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)])
-            )
+            x, motion = self._x(context), self._motion(context)
+            l = self.hoist_input.Eval(context)[0]
+            position = cargo_position_3d(x, ship_frame_of(motion), motion[5], l, self.crane)
+            output.SetFromVector(np.array(position))
 
     return Impl
 
