@@ -181,3 +181,42 @@ def test_a_compiled_run_is_the_python_run(drive, controlled):
     assert np.max(np.abs(runs[0].theta)) > 1e-3  # the cargo moves
     np.testing.assert_allclose(runs[1].theta, runs[0].theta, rtol=0, atol=1e-12)
     np.testing.assert_allclose(runs[1].beta, runs[0].beta, rtol=0, atol=1e-12)
+
+
+def test_the_3d_systems_compiled_double_path_is_their_python_functions():
+    """The 3-D plant's derivatives, the 3-D law's references and the strike geometry on
+    doubles go through numba (``lanes.leaf_kernels``); at random states and ship motions they
+    are the interpreted functions' to the last bits (1e-13 relative)."""
+    from cranedrake.lanes import leaf_kernels
+    from cranedrake.physics.kinematics3d import strike_geometry
+    from cranedrake.systems.crane3d_plant import crane3d_accelerations
+    from cranedrake.systems.swing_feedback3d import swing_references
+
+    crane = params.tacs1_3d(slew_angle=0.4)
+    b = crane.crane.boom
+    l = crane.crane.cargo.cable_length
+    rng = np.random.default_rng(2212)
+    for _ in range(20):
+        x = np.concatenate(
+            ([0.4, b.luff_angle], rng.uniform(-0.1, 0.1, 2), rng.uniform(-0.05, 0.05, 4))
+        )
+        motion = rng.uniform(-0.05, 0.05, 18)
+        triples = [tuple(motion[3 * i : 3 * i + 3]) for i in range(6)]
+        hoist = np.array([l, 0.1, -0.01])
+        ts, tl = rng.uniform(-1e7, 1e7, 2)
+        expected = crane3d_accelerations(x[:4], x[4:], triples, tuple(hoist), ts, tl, crane.numbers)
+        got = leaf_kernels.crane3d_derivatives(x, motion, hoist, ts, tl, crane.numbers)
+        np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-15)
+        slew_c = np.array([0.4, 0.01, 0.0])
+        luff_c = np.array([b.luff_angle, 0.0, 0.0])
+        din, dout = rng.uniform(-0.05, 0.05, 3), rng.uniform(-0.05, 0.05, 3)
+        for free in ((True, True), (False, True), (True, False)):
+            args = (l, slew_c, luff_c, din, dout, 0.1, 0.1, *free)
+            args += (b.pivot_distance, b.pivot_angle, b.length)
+            expected = swing_references(triples, *args)
+            got = leaf_kernels.swing_references_kernel(motion, *args)
+            np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-14)
+        geometry = (l, b.pivot_distance, b.pivot_angle, b.length)
+        expected = strike_geometry(x[0], x[1], x[2], x[3], triples, *geometry)
+        got = leaf_kernels.strike_geometry_kernel(x, motion, *geometry)
+        np.testing.assert_allclose(got, expected, rtol=1e-13)

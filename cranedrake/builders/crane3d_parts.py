@@ -8,7 +8,7 @@ to a segment; and the checks made after a run (``saturation_times``,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.systems.controllers import PidController
@@ -26,7 +26,7 @@ from cranedrake.params.crane3d import Crane3d
 from cranedrake.physics.frames3d import ship_frame, ship_point
 from cranedrake.physics.kinematics import boom_clearance
 from cranedrake.physics.kinematics3d import pivot_offset, strike_geometry
-from cranedrake.systems.crane3d_plant import SHIP_PORTS
+from cranedrake.systems.crane3d_plant import SHIP_PORTS, float_kernel
 
 
 @dataclass
@@ -157,6 +157,7 @@ class Crane3dStrikeGeometry:
     plant: object
     ship_ports: list
     hoist_port: object
+    _kernel: object = field(default=None, init=False, repr=False)
 
     def __call__(self, root_context, clearance: float = 0.0, at_start: bool = False):
         """(side, distance [m] from the cargo's centre to the boom's centre line)."""
@@ -170,9 +171,15 @@ class Crane3dStrikeGeometry:
             .CopyToVector()
         )
         b = self.crane.crane.boom
-        side, gap = strike_geometry(
-            x[0], x[1], x[2], x[3], motion, l, b.pivot_distance, b.pivot_angle, b.length
-        )
+        if self._kernel is None:
+            self._kernel = float_kernel("strike_geometry_kernel") or False
+        if self._kernel:  # the same function compiled
+            args = (l, b.pivot_distance, b.pivot_angle, b.length)
+            side, gap = self._kernel(x, np.concatenate(motion), *args)
+        else:
+            side, gap = strike_geometry(
+                x[0], x[1], x[2], x[3], motion, l, b.pivot_distance, b.pivot_angle, b.length
+            )
         return float(side), float(gap)
 
     def start_error(self, root_context, clearance: float) -> str:

@@ -258,6 +258,15 @@ class Crane3dState:
         )
 
 
+def float_kernel(name: str):
+    """The double-precision path of the 3-D LeafSystems: the function ``name`` of
+    ``cranedrake.lanes.leaf_kernels``, the same physics compiled by numba (as the lanes run
+    it), or None without numba (then the Python functions run, as for AutoDiffXd)."""
+    from cranedrake.lanes import leaf_kernels
+
+    return getattr(leaf_kernels, name) if leaf_kernels.HAVE_NUMBA else None
+
+
 #: Input ports of the 3-D plant that carry the ship's motion, in ``crane3d_accelerations``'s order.
 SHIP_PORTS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
@@ -285,6 +294,7 @@ def Crane3dPlant_(T):
                 raise TypeError(f"crane must be a Crane3d; got {type(crane).__name__}")
             self.crane = crane
             self.numbers = crane.numbers
+            self._kernel = float_kernel("crane3d_derivatives") if T is float else None
             self.DeclareContinuousState(4, 4, 0)
             self.ship_inputs = [self.DeclareVectorInputPort(n, 3) for n in SHIP_PORTS]
             (
@@ -325,15 +335,16 @@ def Crane3dPlant_(T):
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
-            qdd = crane3d_accelerations(
-                x[0:4],
-                x[4:8],
-                self._motion(context),
+            args = (
                 self.hoist_input.Eval(context),
                 self.slew_torque_input.Eval(context)[0],
                 self.luff_torque_input.Eval(context)[0],
                 self.numbers,
             )
+            if self._kernel is not None:  # doubles: the same function compiled
+                qdd = self._kernel(x, np.concatenate(self._motion(context)), *args)
+            else:
+                qdd = crane3d_accelerations(x[0:4], x[4:8], self._motion(context), *args)
             derivatives.get_mutable_vector().SetFromVector(np.concatenate([x[4:8], qdd]))
 
         def _x(self, context):

@@ -13,10 +13,35 @@ from cranedrake.params.crane3d import Crane3d, SwingFeedback
 from cranedrake.physics.frames3d import ship_frame
 from cranedrake.physics.kinematics import UnreachableTipTarget
 from cranedrake.physics.kinematics3d import boom_reference_3d, swing_centre, swing_targets
-from cranedrake.systems.crane3d_plant import SHIP_PORTS
+from cranedrake.systems.crane3d_plant import SHIP_PORTS, float_kernel
 
 #: The largest tip miss [m, per metre of boom] a solved reference may leave.
 MISS_TOLERANCE = 1e-7
+
+
+def swing_references(
+    motion, l, slew_c, luff_c, delayed_in, delayed_out, k, k_s, slew_free, luff_free, d, phi, L
+):
+    """The law's references (``SwingFeedbackLaw3d``): the tip's targets (eq 5.4 on both planes,
+    ``swing_targets`` with gains k, k_s on the cable l long) and the slew and luff that reach
+    them on the ship of ``motion`` (surge, sway, heave, roll, pitch, yaw triples;
+    ``boom_reference_3d``, eqs 5.13-5.14 in three dimensions). Returns (sigma, sigma',
+    sigma'', beta, beta', beta'', miss)."""
+    surge, sway, heave, roll, pitch, yaw = motion
+    ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
+    targets = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, L)
+    slew, luff, miss = boom_reference_3d(
+        ship,
+        swing_centre(ship, d, phi),
+        slew_c,
+        targets,
+        (slew_c, luff_c),
+        (slew_free, luff_free),
+        d,
+        phi,
+        L,
+    )
+    return (slew[0], slew[1], slew[2], luff[0], luff[1], luff[2], miss)
 
 
 @TemplateSystem.define("SwingFeedbackLaw3d_", T_list=SCALARS)
@@ -62,13 +87,13 @@ def SwingFeedbackLaw3d_(T):
             self.references_output = self.DeclareVectorOutputPort(
                 "references", 6, self.CalcReferences
             )
+            self._kernel = float_kernel("swing_references_kernel") if T is float else None
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.crane, other.feedback, converter=converter)
 
         def CalcReferences(self, context, output):
-            surge, sway, heave, roll, pitch, yaw = [p.Eval(context) for p in self.ship_inputs]
-            ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
+            motion = [p.Eval(context) for p in self.ship_inputs]
             l = self.hoist_input.Eval(context)[0]
             b = self.crane.crane.boom
             slew_c = self.slew_command_input.Eval(context)
@@ -79,27 +104,23 @@ def SwingFeedbackLaw3d_(T):
             delayed_out = self.delayed_out_of_plane_input.Eval(context) if slew_free else zero
             k = self.feedback.luff.gain if luff_free else 0.0
             k_s = self.feedback.slew.gain if slew_free else 0.0
-            targets = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, b.length)
-            slew, luff, miss = boom_reference_3d(
-                ship,
-                swing_centre(ship, b.pivot_distance, b.pivot_angle),
-                slew_c,
-                targets,
-                (slew_c, luff_c),
-                self.free,
-                b.pivot_distance,
-                b.pivot_angle,
-                b.length,
-            )
+            args = (l, slew_c, luff_c, delayed_in, delayed_out, k, k_s, slew_free, luff_free)
+            args += (b.pivot_distance, b.pivot_angle, b.length)
+            if self._kernel is not None:  # doubles: the same function compiled
+                refs = self._kernel(np.concatenate(motion), *args)
+            else:
+                refs = swing_references(motion, *args)
+            miss = refs[6]
             if not (_value(miss) <= MISS_TOLERANCE * b.length):
+                rho, tan = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, b.length)
                 raise UnreachableTipTarget(
-                    f"the tip target (radius {_value(targets[0][0]):.6g} m, tangential offset "
-                    f"{_value(targets[1][0]):.6g} m from the pivot's vertical at heading "
+                    f"the tip target (radius {_value(rho[0]):.6g} m, tangential offset "
+                    f"{_value(tan[0]):.6g} m from the pivot's vertical at heading "
                     f"{_value(slew_c[0]):.4g} rad) is beyond the boom's reach (length "
                     f"{b.length:.6g} m) at t = {context.get_time():.6g} s: reduce the gains or "
                     "the hoist length, or luff to a smaller radius"
                 )
-            output.SetFromVector(np.array(list(slew) + list(luff)))
+            output.SetFromVector(np.array(refs[:6]))
 
     return Impl
 
