@@ -2,6 +2,8 @@
 test_batch_experiment.py and the reproduce entry)."""
 
 import math
+import subprocess
+import sys
 from dataclasses import replace
 
 import numpy as np
@@ -71,3 +73,20 @@ def test_one_case_on_the_diagram_is_the_lane_s():
             assert lane[key] is None, key
         else:
             assert lane[key] == pytest.approx(value, abs=1e-15), key
+
+
+def test_the_experiment_lanes_compile_in_a_process_that_imports_nothing_else():
+    """A reproduce worker imports only what its entry needs: the compiled experiment kernel
+    must find every physics function it calls registered (a planar function the experiment
+    shares once was registered only by the planar lanes' module)."""
+    code = (
+        "from cranedrake import params\n"
+        "from cranedrake.calibration import experiment as em\n"
+        "from cranedrake.lanes.experiment import run_experiment_lanes\n"
+        "batch = run_experiment_lanes(em.Case(em.CALIBRATED).lanes(1),\n"
+        "                             params.scale_model_resonant_motion(), 1.0)\n"
+        "print(batch.outcome(0)['peak_rad'])\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert float(done.stdout.split()[-1]) > 0

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cranedrake.lanes import planar as _planar  # noqa: F401  (registers the physics it shares)
 from cranedrake.lanes.experiment_inputs import (
     _BAND,
     _BETA0,
