@@ -10,8 +10,10 @@ Rows (600 s of simulated time each, h = 0.01 s), with their ``--json`` keys:
   10,000 and reported with its count in ``lanes_count``);
 * ``lanes_3d_per_s``: irregular 3-D lanes per second on both cores;
 * ``diagram_planar_s``, ``diagram_planar_irregular_s`` (sea state 4, 200 components) and
-  ``diagram_3d_s``: the Drake diagrams of Python LeafSystems under Drake's RK3 at fixed steps,
-  the lanes' exact twins;
+  ``diagram_3d_s``: the Drake diagrams under Drake's RK3 at fixed steps, the lanes' twins (the
+  planar one of compiled systems, ``systems.compiled``; the 3-D one's plant, law and strike
+  monitor on numba, ``lanes.leaf_kernels``);
+* ``diagram_planar_python_s``: the planar diagram of the Python LeafSystems (the reference);
 * ``loop_planar_s``: the plain Python loop of the planar lane (``lanes.reference_loop``);
 * ``reference_s``: a fixed numpy workload (LU solves and FFTs), measured in the same run, so that
   ratios to it compare machines.
@@ -30,6 +32,25 @@ Profile (one 3-D lane, perf and numba's own timing; the issue 22 measurements):
     strike geometry                            120 ns   1x a step
   A 600 s lane at h = 0.01 s (60,000 steps) went 0.62 -> 0.20 s here (3.3 us a step); what
   is left is mostly the references' Newton iterations and the plant's frames (trig).
+
+Profile of the Drake diagrams (issue 22; perf and cProfile, this machine, loaded):
+
+  planar, 120 s at h = 0.01 s, the simulator alone (no strike monitor):
+    Python LeafSystems 3.05 s, compiled systems 1.46 s (2.1x); with the monitor 3.39 / 1.88 s
+  where the compiled run's time goes (perf, 600 s):
+    Drake's symbolic interpreter (Expression::Evaluate: tree walks, an Environment hash
+      per call, std::pow for every factor of a product, 10 % alone)         ~45 %
+    Drake's cache invalidation (DependencyTracker::NotePrerequisiteChange)  ~13 %
+    the seven loggers (VectorLogSink, every step)                           ~13 %
+    the strike monitor (Python, every step)                     ~20 us a step
+  3-D, 20 s (cProfile): before, the law's references 280 us a call (4 a step) and the plant's
+    derivatives ~190 us (3 a step), the ship's frame built 11 times a step; with the numba
+    path (lanes.leaf_kernels) each is ~2 us of dispatch plus its port reads, and Drake's
+    port evaluations from Python (Eval, ~90,000 calls) are now the largest part.
+  The 3-D plant as compiled systems (staged: ship frame 20 us, boom and cable frames 54,
+    boom points 13, (M, b) 78, Cholesky 8, solution 17) costs ~190 us a derivative, no
+    better than the Python function: Drake's interpreter is ~100x slower per operation than
+    numba, so the 3-D diagram uses numba on doubles instead.
 
 Usage: python analysis/benchmark_batch.py [--json FILE] [--lanes N] [--repeat K]
        [--diagram-repeat K] [--no-diagrams] [--no-study]
@@ -104,14 +125,20 @@ def planar(args):
     run_batch([lane], 1.0)  # compile, or load the cached kernel
     timed("lane_planar_s", "one lane, compiled", lambda: run_batch([lane], HORIZON), args.repeat)
     if args.diagrams:
-        timed(
-            "diagram_planar_s",
-            "Drake diagram (Python LeafSystems, RK3 at fixed steps)",
-            lambda: build_crane_diagram(crane, motion, law, BoomDrive.PID).simulate(
-                HORIZON, config=simulator_config("runge_kutta3", law.sample_period, None)
-            ),
-            args.diagram_repeat,
-        )
+        for key, label, compiled in (
+            ("diagram_planar_s", "Drake diagram (compiled systems, RK3 at fixed steps)", True),
+            ("diagram_planar_python_s", "Drake diagram of the Python LeafSystems", False),
+        ):
+            timed(
+                key,
+                label,
+                lambda compiled=compiled: build_crane_diagram(
+                    crane, motion, law, BoomDrive.PID, compiled=compiled
+                ).simulate(
+                    HORIZON, config=simulator_config("runge_kutta3", law.sample_period, None)
+                ),
+                args.diagram_repeat,
+            )
         timed(
             "loop_planar_s",
             "plain Python loop (reference_loop: the kernel interpreted)",

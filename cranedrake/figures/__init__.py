@@ -38,21 +38,20 @@ FIGURES = {
 }
 
 
-#: Each entry's wall time [s] as measured alone on two cores (``summary.json``'s ``wall_s``,
-#: 2026-12-18), so that the pool starts the longest first.
+#: Each entry's wall time [s] as measured in a whole reproduce on two cores (``summary.json``'s
+#: ``wall_s``, 2026-12-18, after the compiled diagrams), so that the pool starts the longest first.
 COST = {
-    "scale_experiment": 168,
-    "crane3d_checks": 143,
-    "fig6_5": 133,
-    "crane3d_cases": 113,
-    "operability": 81,
-    "fig4_9": 78,
-    "experiment_model": 70,
-    "seas": 67,
-    "fig6_7": 49,
-    "fig6_3": 38,
-    "fig5_2": 4,
-    "fig4_5_to_4_7": 3,
+    "scale_experiment": 152,
+    "crane3d_checks": 87,
+    "operability": 76,
+    "experiment_model": 64,
+    "fig4_9": 63,
+    "fig6_5": 57,
+    "crane3d_cases": 50,
+    "seas": 31,
+    "fig6_7": 25,
+    "fig6_3": 22,
+    "fig5_2": 3,
     "fig5_3": 2,
 }
 
