@@ -7,23 +7,26 @@ which Drake evaluates in C++ during a run, with no Python call per step. There i
 copy of any equation: change the function and both flavours change.
 
 ``CompiledSystem`` wraps them in a ``Diagram`` that has the Python system's port names and
-feedthrough: one ``SymbolicVectorSystem`` holds the state and its derivatives (its output is
-the state alone, so it feeds nothing through), and each output port is a memoryless
-``SymbolicVectorSystem`` fed only by what its expression uses (the state, and the inputs it
-names), so that a loop through an output that depends on the state alone (the boom PID on
-``boom_state``) is not taken for an algebraic loop. The diagram converts to AutoDiffXd (for
-``Linearize``), as the LeafSystems do.
+feedthrough: the state sits in Drake's ``Integrator``, and each stage (a shared
+subexpression: the Lagrange terms, the accelerations) and each output port is a
+``SymbolicVectorSystem`` fed only by what its expressions use, so that a loop through an output
+that depends on the state alone (the boom PID on ``boom_state``) is not taken for an algebraic
+loop. The diagram converts to AutoDiffXd, as the LeafSystems do; ``Linearize`` would see the
+stages' placeholder states (``CompiledSystem``) as zero modes, so the stability analysis
+builds the LeafSystems.
 
 The compiled systems here: ``CompiledBoomCargoPlant``, ``CompiledCargoPendulum``,
 ``CompiledBoomTipKinematics`` and ``CompiledDelayedFeedbackLaw``: the planar crane's
 diagram (``builders.build_crane_diagram(..., compiled=True)``, the default). The Python
 LeafSystems stay as the reference the tests compare against, and the only flavour of the
 systems that branch on values (quantizers, stick-slip friction, the scale experiment's
-sensors) or iterate (the 3-D crane's references).
+sensors). The 3-D crane is not compiled this way: Drake's expression interpreter made its plant
+no faster than the Python function (``docs/performance.md``), so its diagram runs the same
+functions through numba on doubles (``lanes.leaf_kernels``).
 
 One difference in behaviour: a target the boom cannot reach makes Drake's ``acos`` refuse
-its argument (|u| > 1 in eq 5.13) during the run; ``builders.parts.run_simulation`` turns
-that into the same ``kinematics.UnreachableTipTarget`` the Python law raises.
+its argument (|u| > 1 in eq 5.13) during the run; ``builders.crane.CraneDiagram.simulate``
+turns that into the same ``kinematics.UnreachableTipTarget`` the Python law raises.
 """
 
 from __future__ import annotations
