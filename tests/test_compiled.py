@@ -188,9 +188,8 @@ def test_the_3d_systems_compiled_double_path_is_their_python_functions():
     doubles go through numba (``lanes.leaf_kernels``); at random states and ship motions they
     are the interpreted functions' to the last bits (1e-13 relative)."""
     from cranedrake.lanes import leaf_kernels
-    from cranedrake.physics.kinematics3d import strike_geometry
-    from cranedrake.systems.crane3d_plant import crane3d_accelerations
-    from cranedrake.systems.swing_feedback3d import swing_references
+    from cranedrake.physics.kinematics3d import strike_geometry, swing_references
+    from cranedrake.systems.crane3d_plant import crane3d_accelerations, ship_frame_of
 
     crane = params.tacs1_3d(slew_angle=0.4)
     b = crane.crane.boom
@@ -213,9 +212,11 @@ def test_the_3d_systems_compiled_double_path_is_their_python_functions():
         for free in ((True, True), (False, True), (True, False)):
             args = (l, slew_c, luff_c, din, dout, 0.1, 0.1, *free)
             args += (b.pivot_distance, b.pivot_angle, b.length)
-            expected = swing_references(triples, *args)
-            got = leaf_kernels.swing_references_kernel(motion, *args)
-            np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-14)
+            slew, luff, miss = swing_references(ship_frame_of(triples), *args)
+            got_slew, got_luff, got_miss = leaf_kernels.swing_references_kernel(motion, *args)
+            np.testing.assert_allclose(
+                [*got_slew, *got_luff, got_miss], [*slew, *luff, miss], rtol=1e-13, atol=1e-14
+            )
         geometry = (l, b.pivot_distance, b.pivot_angle, b.length)
         expected = strike_geometry(x[0], x[1], x[2], x[3], triples, *geometry)
         got = leaf_kernels.strike_geometry_kernel(x, motion, *geometry)

@@ -159,6 +159,9 @@ class Crane3dStrikeGeometry:
     hoist_port: object
     _kernel: object = field(default=None, init=False, repr=False)
 
+    def __post_init__(self):
+        self._kernel = float_kernel("strike_geometry_kernel")  # None without numba
+
     def __call__(self, root_context, clearance: float = 0.0, at_start: bool = False):
         """(side, distance [m] from the cargo's centre to the boom's centre line)."""
         motion = [
@@ -171,9 +174,7 @@ class Crane3dStrikeGeometry:
             .CopyToVector()
         )
         b = self.crane.crane.boom
-        if self._kernel is None:
-            self._kernel = float_kernel("strike_geometry_kernel") or False
-        if self._kernel:  # the same function compiled
+        if self._kernel is not None:  # the same function compiled
             args = (l, b.pivot_distance, b.pivot_angle, b.length)
             side, gap = self._kernel(x, np.concatenate(motion), *args)
         else:

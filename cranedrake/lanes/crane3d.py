@@ -17,7 +17,7 @@ the sample period h (``simulator_config("runge_kutta3", h, None)``):
 
 * the two delay lines (Drake's ``DiscreteTimeDelay``) update at each sample instant with the
   plant's [theta, theta', theta''] and [phi_c, phi_c', phi_c''];
-* the laws (``kinematics3d.swing_targets``, ``boom_reference_3d``), each drive's rate limiter
+* the laws (``kinematics3d.swing_references``), each drive's rate limiter
   (r' = sat(x' + K (x - r), +-w_max), K = 5 w0), its PID (Drake's ``PidController``, or with a
   torque limit the saturated PID with back-calculation anti-windup of
   ``builders.crane3d_parts``, ``stepping.saturate``) and the plant
@@ -101,6 +101,7 @@ PHYSICS = (
     k3.swing_targets,
     k3.swing_centre,
     k3.boom_reference_3d,
+    k3.swing_references,
     k3.strike_geometry_in,
     solve_spd,
     _boom_inertia,
@@ -199,25 +200,20 @@ def _derivatives(x, held_in, held_out, ship, terms, hoist, p, law, gains, limits
     miss = 0.0
     if controlled:
         zero = (0.0, 0.0, 0.0)
-        targets = k3.swing_targets(
+        slew_ref, luff_ref, miss = k3.swing_references(
+            ship,
+            hoist[0],
+            slew_c,
+            luff_c,
             held_in if luff_free else zero,
             held_out if slew_free else zero,
-            luff_c,
-            k * hoist[0],
-            k_s * hoist[0],
-            p.L,
-        )
-        slew_ref, luff_ref, miss = k3.boom_reference_3d(
-            ship,
-            k3.swing_centre(ship, p.d, p.phi),
-            slew_c,
-            targets,
-            (slew_c, luff_c),
-            (slew_free, luff_free),
+            k,
+            k_s,
+            slew_free,
+            luff_free,
             p.d,
             p.phi,
             p.L,
-            4,
         )
     else:
         slew_ref, luff_ref = slew_c, luff_c

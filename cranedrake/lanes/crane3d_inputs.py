@@ -11,6 +11,8 @@ import numpy as np
 
 from cranedrake.builders.crane3d_parts import anti_windup_gain
 from cranedrake.lanes.stepping import (
+    check_one_sample_period,
+    motion_arrays,
     motion_components,
 )
 from cranedrake.params._checks import require
@@ -60,15 +62,7 @@ def prepare(lanes, components: int = 0) -> dict:
         )
         if fb is not None:
             periods |= {law.sample_period for law in (fb.luff, fb.slew) if law is not None}
-    require(
-        len(periods) <= 1,
-        "lanes' sample periods",
-        "one sample period h for every lane",
-        sorted(periods),
-        "sample_period",
-    )
-    motions = [motion_components(lane.motion) for lane in lanes]
-    ncomp = max(max(m.omega.size for m in motions), int(components))
+    check_one_sample_period(periods)
     n = len(lanes)
     arrays = dict(
         numbers=np.zeros((n, 10)),
@@ -77,17 +71,12 @@ def prepare(lanes, components: int = 0) -> dict:
         limits=np.zeros((n, 4)),
         delays=np.zeros((n, 2), dtype=np.int64),
         hoists=np.zeros(n),
-        c_re=np.zeros((n, 6, ncomp)),
-        c_im=np.zeros((n, 6, ncomp)),
-        omega=np.zeros((n, ncomp)),
         x_init=np.zeros((n, 12)),
+        **motion_arrays(lanes, components),
     )
-    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
+    for i, lane in enumerate(lanes):
         crane, fb = lane.crane, lane.feedback
         require(isinstance(crane, Crane3d), "lane crane", "a params.Crane3d", crane, "crane")
-        arrays["c_re"][i, :, : m.omega.size] = m.c.real
-        arrays["c_im"][i, :, : m.omega.size] = m.c.imag
-        arrays["omega"][i, : m.omega.size] = m.omega
         arrays["numbers"][i] = crane.numbers
         b, c = crane.crane.boom, crane.crane.cargo
         arrays["hoists"][i] = c.cable_length
@@ -115,25 +104,20 @@ def prepare(lanes, components: int = 0) -> dict:
         if fb is None:
             slew_ref, luff_ref = slew_c, luff_c
         else:
-            ev = m.evaluate([0.0])[:, :, 0]
+            ev = motion_components(lane.motion).evaluate([0.0])[:, :, 0]
             surge, sway, heave, roll, pitch, yaw = (tuple(ev[d]) for d in _MOTION)
             ship = f3.ship_frame(roll, pitch, yaw, surge, sway, heave)
-            l0 = c.cable_length
-            targets = k3.swing_targets(
+            slew_ref, luff_ref, _ = k3.swing_references(
+                ship,
+                c.cable_length,
+                slew_c,
+                luff_c,
                 (lane.theta0, 0.0, 0.0),
                 (lane.phi0, 0.0, 0.0),
-                luff_c,
-                (fb.luff.gain if luff_free else 0.0) * l0,
-                (fb.slew.gain if slew_free else 0.0) * l0,
-                b.length,
-            )
-            slew_ref, luff_ref, _ = k3.boom_reference_3d(
-                ship,
-                k3.swing_centre(ship, b.pivot_distance, b.pivot_angle),
-                slew_c,
-                targets,
-                (slew_c, luff_c),
-                (slew_free, luff_free),
+                fb.luff.gain if luff_free else 0.0,
+                fb.slew.gain if slew_free else 0.0,
+                slew_free,
+                luff_free,
                 b.pivot_distance,
                 b.pivot_angle,
                 b.length,

@@ -79,6 +79,7 @@ from cranedrake.lanes.experiment_inputs import (
 )
 from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
+    check_history_every,
     check_steps,
     compile_kernel,
     delayed_slot,
@@ -407,13 +408,7 @@ def run_experiment_lanes(
     lanes = list(lanes)
     arrays = prepare(lanes)
     steps, _ = check_steps(STEP, horizon, 0.0)
-    require(
-        isinstance(history_every, int) and history_every >= 0,
-        "history_every",
-        "a whole number >= 0 (0: no histories)",
-        history_every,
-        "history_every",
-    )
+    check_history_every(history_every)
     cranes = {lane.crane.boom for lane in lanes}
     require(
         len(cranes) == 1,

@@ -1,6 +1,6 @@
 """The 3-D crane's LeafSystems on doubles, compiled: the plant's accelerations
 (``systems.crane3d_plant.crane3d_accelerations``) and the law's references
-(``systems.swing_feedback3d.swing_references``) and the strike monitor's geometry
+(``kinematics3d.swing_references``) and the strike monitor's geometry
 (``kinematics3d.strike_geometry``), the same functions the Python path and the
 lanes call, compiled by numba (cached on disk with the physics' stamp, ``stepping``) behind a
 signature of arrays and scalars, so that a call from Python costs about 2 us of dispatch
@@ -12,11 +12,10 @@ from __future__ import annotations
 
 from cranedrake.lanes import crane3d as _registered  # noqa: F401  (the physics, registered)
 from cranedrake.lanes.stepping import HAVE_NUMBA, jitable, numba
-from cranedrake.physics.kinematics3d import strike_geometry
+from cranedrake.physics.kinematics3d import strike_geometry, swing_references
 from cranedrake.systems.crane3d_plant import crane3d_accelerations, ship_frame_of
-from cranedrake.systems.swing_feedback3d import swing_references
 
-jitable(ship_frame_of, crane3d_accelerations, swing_references, strike_geometry)
+jitable(ship_frame_of, crane3d_accelerations, strike_geometry)
 
 
 def _motion(m):
@@ -47,9 +46,9 @@ def _crane3d_derivatives(x, motion, hoist, slew_torque, luff_torque, p):
 def _swing_references(
     motion, l, slew_c, luff_c, delayed_in, delayed_out, k, k_s, slew_free, luff_free, d, phi, L
 ):
-    """``swing_references`` with the ship's ``motion`` as one array of 18."""
+    """``swing_references`` on the ship of ``motion``, one array of 18."""
     return swing_references(
-        _motion(motion),
+        ship_frame_of(_motion(motion)),
         l,
         (slew_c[0], slew_c[1], slew_c[2]),
         (luff_c[0], luff_c[1], luff_c[2]),

@@ -9,9 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cranedrake.lanes.stepping import (
-    motion_components,
-)
+from cranedrake.lanes.stepping import check_one_sample_period, motion_arrays, motion_components
 from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.params._checks import require
 from cranedrake.physics.kinematics import (
@@ -45,25 +43,13 @@ def prepare(lanes, components: int = 0) -> dict:
     lanes = list(lanes)
     require(len(lanes) > 0, "lanes", "at least one Lane", lanes, "lanes")
     periods = {lane.feedback.sample_period for lane in lanes if lane.feedback is not None}
-    require(
-        len(periods) <= 1,
-        "lanes' sample periods",
-        "one sample period h for every lane (the lanes step together)",
-        sorted(periods),
-        "sample_period",
-    )
-    motions = [motion_components(lane.motion) for lane in lanes]
-    ncomp = max(max(m.omega.size for m in motions), int(components))
+    check_one_sample_period(periods, " (the lanes step together)")
     n = len(lanes)
-    c_re, c_im = np.zeros((n, 6, ncomp)), np.zeros((n, 6, ncomp))
-    omega = np.zeros((n, ncomp))
     numbers, pid, law = np.zeros((n, 9)), np.zeros((n, 3)), np.zeros((n, 3))
     delay_steps, controlled = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.bool_)
     x_init = np.zeros((n, 5))
-    for i, (lane, m) in enumerate(zip(lanes, motions, strict=True)):
+    for i, lane in enumerate(lanes):
         crane, fb = lane.crane, lane.feedback
-        c_re[i, :, : m.omega.size], c_im[i, :, : m.omega.size] = m.c.real, m.c.imag
-        omega[i, : m.omega.size] = m.omega
         numbers[i] = crane.numbers
         b = crane.boom
         law[i, 2] = b.luff_angle
@@ -73,7 +59,7 @@ def prepare(lanes, components: int = 0) -> dict:
         controlled[i], delay_steps[i] = True, fb.delay_steps
         pid[i] = (crane.pid.kp, crane.pid.ki, crane.pid.kd)
         law[i, 0], law[i, 1] = b.nominal_tip_x, fb.gain * crane.cargo.cable_length
-        ev = m.evaluate([0.0])[:, :, 0]
+        ev = motion_components(lane.motion).evaluate([0.0])[:, :, 0]
         roll = tuple(ev[_ROLL])
         with np.errstate(invalid="ignore"):  # out of reach: NaN, flagged after the run
             beta, beta_dot, _ = feedback_boom_reference(
@@ -94,9 +80,7 @@ def prepare(lanes, components: int = 0) -> dict:
         law=law,
         delay_steps=delay_steps,
         controlled=controlled,
-        c_re=c_re,
-        c_im=c_im,
-        omega=omega,
         x_init=x_init,
+        **motion_arrays(lanes, components),
         h=h,
     )

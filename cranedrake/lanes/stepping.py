@@ -269,6 +269,35 @@ def compile_kernel(all_lanes, fastmath=False):
     return numba.njit(parallel=True, cache=True, fastmath=flags)(all_lanes)
 
 
+def motion_arrays(lanes, components: int = 0) -> dict:
+    """The lanes' motions as wave components (``motion_components``), padded with zero
+    amplitudes to the most components of any lane (at least ``components``): ``c_re``,
+    ``c_im`` (lanes x 6 x components) and ``omega`` (lanes x components), the kernels'
+    arrays."""
+    motions = [motion_components(lane.motion) for lane in lanes]
+    ncomp = max(max(m.omega.size for m in motions), int(components))
+    n = len(motions)
+    arrays = dict(
+        c_re=np.zeros((n, 6, ncomp)), c_im=np.zeros((n, 6, ncomp)), omega=np.zeros((n, ncomp))
+    )
+    for i, m in enumerate(motions):
+        arrays["c_re"][i, :, : m.omega.size] = m.c.real
+        arrays["c_im"][i, :, : m.omega.size] = m.c.imag
+        arrays["omega"][i, : m.omega.size] = m.omega
+    return arrays
+
+
+def check_one_sample_period(periods: set, why: str = "") -> None:
+    """Refuse lanes whose controllers sample at different periods (they step together)."""
+    require(
+        len(periods) <= 1,
+        "lanes' sample periods",
+        "one sample period h for every lane" + why,
+        sorted(periods),
+        "sample_period",
+    )
+
+
 def motion_components(motion):
     """A lane's motion as wave components: a ``seas.MotionComponents`` as it is, the thesis's
     harmonics (``params.ShipMotion``) as their components."""
@@ -287,9 +316,8 @@ def motion_components(motion):
     return motion
 
 
-def sample_period_of(arrays: dict, sample_period, history_every) -> float:
-    """The batch's h: ``sample_period``, or the controllers' (``arrays["h"]``, removed);
-    with ``history_every`` checked."""
+def check_history_every(history_every) -> None:
+    """Refuse a ``history_every`` that is not a whole number >= 0 (0: no histories)."""
     require(
         isinstance(history_every, int) and history_every >= 0,
         "history_every",
@@ -297,6 +325,12 @@ def sample_period_of(arrays: dict, sample_period, history_every) -> float:
         history_every,
         "history_every",
     )
+
+
+def sample_period_of(arrays: dict, sample_period, history_every) -> float:
+    """The batch's h: ``sample_period``, or the controllers' (``arrays["h"]``, removed);
+    with ``history_every`` checked."""
+    check_history_every(history_every)
     h = arrays.pop("h") if sample_period is None else float(sample_period)
     if h is None:
         raise ValueError("sample_period: give h for a batch without controllers")

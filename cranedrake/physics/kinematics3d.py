@@ -336,6 +336,41 @@ def boom_reference_3d(
     return (sigma, sigma_d, sigma_dd), (beta, beta_d, beta_dd), miss
 
 
+def swing_references(
+    ship: ShipFrame,
+    l,
+    slew_c,
+    luff_c,
+    delayed_in,
+    delayed_out,
+    k,
+    k_s,
+    slew_free,
+    luff_free,
+    d,
+    phi,
+    L,
+):
+    """The 3-D law's references: the tip's targets (eq 5.4 on both planes, ``swing_targets``
+    with gains k, k_s on the cable ``l`` long) and the slew and luff that reach them on the
+    ship ``ship`` (``boom_reference_3d``, eqs 5.13-5.14 in three dimensions), from the
+    operator's commands ``slew_c``, ``luff_c`` and the delayed swings. The one composition of
+    the law for the LeafSystem (``systems.SwingFeedbackLaw3d``), its compiled path and the
+    lanes. Returns ((sigma, sigma', sigma''), (beta, beta', beta''), miss)."""
+    targets = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, L)
+    return boom_reference_3d(
+        ship,
+        swing_centre(ship, d, phi),
+        slew_c,
+        targets,
+        (slew_c, luff_c),
+        (slew_free, luff_free),
+        d,
+        phi,
+        L,
+    )
+
+
 def strike_geometry(slew, luff, theta, phi, motion, hoist, d, phi_pivot, L):
     """Where the cargo is against the boom, for the strike check of the 3-D crane (the diagram's
     ``StrikeMonitor`` and the lanes): (side, distance [m] from the cargo's centre to the boom's

@@ -52,25 +52,6 @@ def _expression(e) -> Expression:
     return e if isinstance(e, Expression) else Expression(e)
 
 
-def _flatten(value):
-    """A nested tuple (namedtuples included) as a flat list, and the function that rebuilds
-    the same structure from a flat sequence (a stage's result, e.g. a ``ShipFrame``, becomes
-    its system's output vector, and the next stages read it in its own shape)."""
-    if not isinstance(value, (tuple, list)):
-        return [value], lambda flat: flat[0]
-    parts = [_flatten(v) for v in value]
-    kind = type(value)
-
-    def rebuild(flat):
-        out, i = [], 0
-        for items, part in parts:
-            out.append(part(flat[i : i + len(items)]))
-            i += len(items)
-        return kind._make(out) if hasattr(kind, "_make") else tuple(out)
-
-    return [x for items, _ in parts for x in items], rebuild
-
-
 def _variables(expressions) -> set:
     found = set()
     for e in expressions:
@@ -85,10 +66,10 @@ class CompiledSystem(Diagram):
     ``inputs``: {port name: size}, in port order. ``state``: the number of continuous states,
     held by Drake's ``Integrator``. ``stages``: [(signal name, f(s))], in order: ``s`` maps
     every signal so far to its variables (the inputs by name, ``"x"`` the state, then each
-    stage's result), and ``f`` returns the new signal's elements. A stateful system's stages
-    must include ``"xdot"``, the state's time derivative, which drives the integrator; a
-    stage (an acceleration, a mass matrix) is evaluated once however many later expressions
-    use it. ``outputs``: {port name: f(s)}, each the port's elements.
+    stage's result), and ``f`` returns the new signal's elements, a flat sequence. A
+    stateful system's stages must include ``"xdot"``, the state's time derivative, which drives
+    the integrator; a stage (an acceleration, a mass matrix) is evaluated once however many
+    later expressions use it. ``outputs``: {port name: f(s)}, each the port's elements.
 
     Each stage and each output is its own ``SymbolicVectorSystem``, fed only by the signals
     its expressions use, so that the ports' feedthrough is exact (an output of the state alone,
@@ -102,20 +83,18 @@ class CompiledSystem(Diagram):
         Diagram.__init__(self)
         builder = DiagramBuilder()
         variables = {key: MakeVectorVariable(size, key) for key, size in inputs.items()}
-        signals = dict(variables)  # what the functions read: the variables in their shapes
         ports = {}  # signal name -> output port inside (the inputs are exported instead)
         self._state = None
         if state:
             self._state = builder.AddNamedSystem(f"{name}_state", Integrator(state))
-            variables["x"] = signals["x"] = MakeVectorVariable(state, "x")
+            variables["x"] = MakeVectorVariable(state, "x")
             ports["x"] = self._state.get_output_port()
         exported = set()
 
         def compile_(label, result):
-            """A memoryless system of ``result``'s expressions, wired to the signals they use;
-            returns its output port and the function that rebuilds ``result``'s shape."""
-            flat, rebuild = _flatten(result)
-            expressions = [_expression(e) for e in flat]
+            """A memoryless system of the expressions ``result``, wired to the signals they
+            use; returns its output port and its size."""
+            expressions = [_expression(e) for e in result]
             used = _variables(expressions)
             keys = [k for k in variables if any(v.get_id() in used for v in variables[k])]
             if not keys:
@@ -144,18 +123,17 @@ class CompiledSystem(Diagram):
                 else:
                     builder.ExportInput(target, key)
                     exported.add(key)
-            return system.get_output_port(), len(expressions), rebuild
+            return system.get_output_port(), len(expressions)
 
         for key, f in stages:
-            ports[key], size, rebuild = compile_(key, f(signals))
+            ports[key], size = compile_(key, f(variables))
             variables[key] = MakeVectorVariable(size, key)
-            signals[key] = rebuild(variables[key])
         if state:
             if "xdot" not in ports:
                 raise ValueError(f"{name} has a state but no stage 'xdot'")
             builder.Connect(ports["xdot"], self._state.get_input_port())
         for port_name, f in outputs.items():
-            builder.ExportOutput(compile_(port_name, f(signals))[0], port_name)
+            builder.ExportOutput(compile_(port_name, f(variables))[0], port_name)
         missing = set(inputs) - exported
         if missing:
             raise ValueError(f"inputs {sorted(missing)} of {name} are used by nothing")

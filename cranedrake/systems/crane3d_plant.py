@@ -239,25 +239,6 @@ def cargo_position_3d(x, ship: ShipFrame, yaw, l, crane: Crane3d):
     return add(r, scale(l, cable_frame((x[2], x[3], x[6], x[7]), chi).u))
 
 
-class Crane3dState:
-    """The state [q, q'] of the 3-D plant (the LeafSystem and its compiled twin,
-    ``systems.compiled.CompiledCrane3dPlant``)."""
-
-    def state_context(self, context):
-        """The context that holds the state: the system's own (a compiled twin's is inside)."""
-        return context
-
-    def cable_angle(self, context):
-        """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
-        return self.state_context(context).get_continuous_state_vector()[2]
-
-    def set_state(self, context, q, v=(0.0, 0.0, 0.0, 0.0)):
-        """Set q = (sigma, beta, theta, phi_c) and their rates in this system's context."""
-        self.state_context(context).get_mutable_continuous_state_vector().SetFromVector(
-            np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)])
-        )
-
-
 def float_kernel(name: str):
     """The double-precision path of the 3-D LeafSystems: the function ``name`` of
     ``cranedrake.lanes.leaf_kernels``, the same physics compiled by numba (as the lanes run
@@ -273,7 +254,7 @@ SHIP_PORTS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 @TemplateSystem.define("Crane3dPlant_", T_list=SCALARS)
 def Crane3dPlant_(T):
-    class Impl(Crane3dState, LeafSystem_[T]):
+    class Impl(LeafSystem_[T]):
         """Four-degree-of-freedom slewing crane (``crane3d_accelerations``).
 
         Input ports: ``surge``, ``sway``, ``heave``, ``roll``, ``pitch``, ``yaw`` (each
@@ -375,6 +356,16 @@ def Crane3dPlant_(T):
             l = self.hoist_input.Eval(context)[0]
             position = cargo_position_3d(x, ship_frame_of(motion), motion[5], l, self.crane)
             output.SetFromVector(np.array(position))
+
+        def cable_angle(self, context):
+            """theta from the state alone (the ``cable`` port would evaluate the dynamics)."""
+            return context.get_continuous_state_vector()[2]
+
+        def set_state(self, context, q, v=(0.0, 0.0, 0.0, 0.0)):
+            """Set q = (sigma, beta, theta, phi_c) and their rates in this system's context."""
+            context.get_mutable_continuous_state_vector().SetFromVector(
+                np.concatenate([np.asarray(q, dtype=float), np.asarray(v, dtype=float)])
+            )
 
     return Impl
 

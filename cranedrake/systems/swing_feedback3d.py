@@ -10,38 +10,12 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from cranedrake._scalar import SCALARS
 from cranedrake._scalar import value_of as _value
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
-from cranedrake.physics.frames3d import ship_frame
 from cranedrake.physics.kinematics import UnreachableTipTarget
-from cranedrake.physics.kinematics3d import boom_reference_3d, swing_centre, swing_targets
-from cranedrake.systems.crane3d_plant import SHIP_PORTS, float_kernel
+from cranedrake.physics.kinematics3d import swing_references, swing_targets
+from cranedrake.systems.crane3d_plant import SHIP_PORTS, float_kernel, ship_frame_of
 
 #: The largest tip miss [m, per metre of boom] a solved reference may leave.
 MISS_TOLERANCE = 1e-7
-
-
-def swing_references(
-    motion, l, slew_c, luff_c, delayed_in, delayed_out, k, k_s, slew_free, luff_free, d, phi, L
-):
-    """The law's references (``SwingFeedbackLaw3d``): the tip's targets (eq 5.4 on both planes,
-    ``swing_targets`` with gains k, k_s on the cable l long) and the slew and luff that reach
-    them on the ship of ``motion`` (surge, sway, heave, roll, pitch, yaw triples;
-    ``boom_reference_3d``, eqs 5.13-5.14 in three dimensions). Returns (sigma, sigma',
-    sigma'', beta, beta', beta'', miss)."""
-    surge, sway, heave, roll, pitch, yaw = motion
-    ship = ship_frame(roll, pitch, yaw, surge, sway, heave)
-    targets = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, L)
-    slew, luff, miss = boom_reference_3d(
-        ship,
-        swing_centre(ship, d, phi),
-        slew_c,
-        targets,
-        (slew_c, luff_c),
-        (slew_free, luff_free),
-        d,
-        phi,
-        L,
-    )
-    return (slew[0], slew[1], slew[2], luff[0], luff[1], luff[2], miss)
 
 
 @TemplateSystem.define("SwingFeedbackLaw3d_", T_list=SCALARS)
@@ -107,10 +81,9 @@ def SwingFeedbackLaw3d_(T):
             args = (l, slew_c, luff_c, delayed_in, delayed_out, k, k_s, slew_free, luff_free)
             args += (b.pivot_distance, b.pivot_angle, b.length)
             if self._kernel is not None:  # doubles: the same function compiled
-                refs = self._kernel(np.concatenate(motion), *args)
+                slew, luff, miss = self._kernel(np.concatenate(motion), *args)
             else:
-                refs = swing_references(motion, *args)
-            miss = refs[6]
+                slew, luff, miss = swing_references(ship_frame_of(motion), *args)
             if not (_value(miss) <= MISS_TOLERANCE * b.length):
                 rho, tan = swing_targets(delayed_in, delayed_out, luff_c, k * l, k_s * l, b.length)
                 raise UnreachableTipTarget(
@@ -120,7 +93,7 @@ def SwingFeedbackLaw3d_(T):
                     f"{b.length:.6g} m) at t = {context.get_time():.6g} s: reduce the gains or "
                     "the hoist length, or luff to a smaller radius"
                 )
-            output.SetFromVector(np.array(refs[:6]))
+            output.SetFromVector(np.array([*slew, *luff]))
 
     return Impl
 
