@@ -180,17 +180,33 @@ def _ship(c_re, c_im, omega, z_re, z_im, lane):
     return (rv, rr, ra), (hv, hr, ha), (sv, sr, sa)
 
 
-def _derivatives(x, delayed, roll, heave, sway, p, pid, law, controlled):
-    """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
-    under the fixed boom (law[3] = beta_0)."""
+def _terms(x, roll, heave, sway, p, controlled):
+    """The plant's ``lagrange_terms`` at the lane's state ``x`` (shared by the two evaluations
+    at a sample instant, which see the same state and ship); zeros for the fixed boom."""
     if controlled:
-        beta_r, beta_r_dot, _ = feedback_boom_reference(
-            delayed, roll, law[0], law[1], p.d, p.phi, p.L
-        )
+        return lagrange_terms((x[0], x[1]), (x[2], x[3]), roll, heave, p, sway)
+    return (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _target(line, slot, law, controlled):
+    """The law's tip target (eq 5.4, ``feedback_tip_target``) of the delay line's sample in
+    ``slot``; zeros for the fixed boom."""
+    if controlled:
+        return feedback_tip_target(ring_read(line, slot), law[0], law[1])
+    return (0.0, 0.0, 0.0)
+
+
+def _derivatives(x, target, terms, roll, heave, sway, p, pid, law, controlled):
+    """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
+    under the fixed boom (law[3] = beta_0). ``target`` is the law's tip target (eq 5.4,
+    ``feedback_tip_target`` of the delayed sample: constant over a step, so computed once a
+    step, not once a stage) and ``terms`` the plant's ``_terms`` at ``x``: the law is
+    ``feedback_boom_reference`` and the plant ``boom_cargo_accelerations``, split where they
+    compose, so the values are theirs to the bit."""
+    if controlled:
+        beta_r, beta_r_dot, _ = luff_for_tip_x(target, roll, p.d, p.phi, p.L)
         torque = pid_output(pid[0], pid[1], pid[2], beta_r - x[0], beta_r_dot - x[2], x[4])
-        bdd, tdd = boom_cargo_accelerations(
-            (x[0], x[1]), (x[2], x[3]), roll, heave, torque, p, sway
-        )
+        bdd, tdd = solve_lagrange(terms, torque)
         return (x[2], x[3], bdd, tdd, beta_r - x[0]), tdd, torque
     tip = tip_motion(roll, heave, (law[3], 0.0, 0.0), p.d, p.phi, p.L, sway)
     tdd = cargo_angular_acceleration(x[1], x[3], (tip[2], tip[3]), (tip[4], tip[5]), p.l, p.mu, p.g)
@@ -263,9 +279,9 @@ def _lane(
         r2, h2, s2 = _ship(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
         # The delay line's update at t_k: sample with the value held since t_{k-1}.
         slot = held_slot(k, n)
-        _, tdd_now, torque_now = _derivatives(
-            x, ring_read(line, slot), r0, h0, s0, p, gains, lw, ctrl
-        )
+        t0 = _terms(x, r0, h0, s0, p, ctrl)  # for the update's evaluation and k1 alike
+        held = _target(line, slot, lw, ctrl)
+        _, tdd_now, torque_now = _derivatives(x, held, t0, r0, h0, s0, p, gains, lw, ctrl)
         ring_write(line, slot, x[1], x[3], tdd_now)
         # Statistics (from sample k_from on) and history at the sample instant (before the
         # step, as the logger).
@@ -302,13 +318,15 @@ def _lane(
         last_side = side
         if k == steps:
             break
-        delayed = ring_read(line, delayed_slot(k, n))
+        target = _target(line, delayed_slot(k, n), lw, ctrl)
         # Drake's RungeKutta3Integrator at a fixed step h (lanes.stepping).
-        k1, _, _ = _derivatives(x, delayed, r0, h0, s0, p, gains, lw, ctrl)
+        k1, _, _ = _derivatives(x, target, t0, r0, h0, s0, p, gains, lw, ctrl)
         rk3_stage2(x, k1, h, x2)
-        k2, _, _ = _derivatives(x2, delayed, r1, h1, s1, p, gains, lw, ctrl)
+        t1 = _terms(x2, r1, h1, s1, p, ctrl)
+        k2, _, _ = _derivatives(x2, target, t1, r1, h1, s1, p, gains, lw, ctrl)
         rk3_stage3(x, k1, k2, h, x2)
-        k3, _, _ = _derivatives(x2, delayed, r2, h2, s2, p, gains, lw, ctrl)
+        t2 = _terms(x2, r2, h2, s2, p, ctrl)
+        k3, _, _ = _derivatives(x2, target, t2, r2, h2, s2, p, gains, lw, ctrl)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
     if count == 0:  # struck before the statistics began
@@ -364,7 +382,7 @@ def _all_lanes(
         )
 
 
-jitable(_ship, _derivatives, _lane)
+jitable(_ship, _terms, _target, _derivatives, _lane)
 # Reassociation lets the compiler vectorize the sums over wave components.
 _compiled = compile_kernel(_all_lanes, fastmath=True)
 
