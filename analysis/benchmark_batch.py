@@ -24,9 +24,11 @@ take a minute), after a first call that compiles or loads the numba cache.
 Profile of one planar lane (``analysis/benchmark_simd.py``): 500 ns a step at 600 s, of which
   the ship-motion sums (vectorised over the components, packed AVX) are 25 % with 80
   components; the rest is four derivatives of about ten libm sin/cos/acos calls each (13 ns a
-  call) and the strike check. The law's tip target is computed once a step and the update
-  shares k1's Lagrange terms (0.034 -> 0.030 s). A structure-of-arrays loop over lanes does not
-  vectorise (no SVML in pip's llvmlite) and times the same as the per-lane loop.
+  call) and the strike check. The law's tip target is computed once a step, the update
+  shares k1's Lagrange terms and takes the last stage's reference (0.034 -> 0.028 s; the 3-D
+  lane, its references carried the same way, 0.137 -> 0.116 s). A structure-of-arrays loop
+  over lanes does not vectorise (no SVML in pip's llvmlite) and times the same as the
+  per-lane loop.
 
 Profile (one 3-D lane, perf and numba's own timing; the issue 22 measurements):
 

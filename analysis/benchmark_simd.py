@@ -5,8 +5,8 @@ The batch engine steps each lane in its own loop (``lanes.planar._lane``, lanes 
 cores by ``prange``). The alternative the issue names is a structure-of-arrays step: the state
 of a block of lanes as (variables, lanes) arrays, each stage one loop over the lanes, so that
 the compiler vectorises across lanes. This script measures both on the planar lane's own
-functions (no copy: the loops call the kernel's own ``lanes.planar._terms``, the law's tip
-target and ``lanes.planar._derivatives``: one whole derivative per lane):
+functions (no copy: the loops call the kernel's own ``lanes.planar._terms``, the law's
+``_reference`` and ``lanes.planar._derivatives``: one whole derivative per lane):
 
 1. **Where the per-lane step's time goes**: the same lane with the thesis's three sinusoids
    and with an 80-component sea; the difference is the ship-motion sums (``lanes.planar._ship``).
@@ -83,8 +83,13 @@ def _block_aos(x, delayed, ship, numbers, gains, law, out, repeat):
             sway = (ship[j, 6], ship[j, 7], ship[j, 8])
             xd, tdd, torque = planar._derivatives(
                 xj,
-                feedback_tip_target(
-                    (delayed[j, 0], delayed[j, 1], delayed[j, 2]), law[j, 0], law[j, 1]
+                planar._reference(
+                    feedback_tip_target(
+                        (delayed[j, 0], delayed[j, 1], delayed[j, 2]), law[j, 0], law[j, 1]
+                    ),
+                    roll,
+                    p,
+                    True,
                 ),
                 planar._terms(xj, roll, heave, sway, p, True),
                 roll,
@@ -120,8 +125,13 @@ def _block_soa(x, delayed, ship, numbers, gains, law, out, repeat):
             sway = (ship[6, j], ship[7, j], ship[8, j])
             xd, tdd, torque = planar._derivatives(
                 xj,
-                feedback_tip_target(
-                    (delayed[0, j], delayed[1, j], delayed[2, j]), law[0, j], law[1, j]
+                planar._reference(
+                    feedback_tip_target(
+                        (delayed[0, j], delayed[1, j], delayed[2, j]), law[0, j], law[1, j]
+                    ),
+                    roll,
+                    p,
+                    True,
                 ),
                 planar._terms(xj, roll, heave, sway, p, True),
                 roll,

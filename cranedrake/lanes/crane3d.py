@@ -188,19 +188,18 @@ def _terms(x, ship, yaw, hoist, p):
     return crane3d_terms((x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), ship, yaw, hoist, p)
 
 
-def _derivatives(x, held_in, held_out, ship, terms, hoist, p, law, gains, limits):
-    """(x', theta'', phi_c'', demands, miss) of one lane in the ship's frame ``ship`` (built
-    once per stage time, ``frames3d.ship_frame``), with the plant's ``terms`` (M, b) at ``x``
-    (``_terms``: shared by the two evaluations at a sample instant). ``law``:
-    (controlled, slew free, luff free, k, k_s, sigma_c, beta_c, K); ``gains``: the slew's and
-    the luff's (kp, ki, kd, back); ``limits``: (slew rate, slew torque, luff rate, luff
-    torque)."""
-    controlled, slew_free, luff_free, k, k_s, sigma_c, beta_c, gain_k = law
+def _references(ship, held_in, held_out, hoist, p, law):
+    """The laws' (slew, luff) references and the tip's miss (``kinematics3d.swing_references``)
+    in the ship's frame ``ship`` from the delayed samples; the operator's angles for the held
+    crane. ``law``: (controlled, slew free, luff free, k, k_s, sigma_c, beta_c, K). They
+    depend on no state, so the sample instant's evaluation is the last step's third stage's
+    (the same samples, released then and held now, in the same frame): the lane carries it
+    over."""
+    controlled, slew_free, luff_free, k, k_s, sigma_c, beta_c, _ = law
     slew_c, luff_c = (sigma_c, 0.0, 0.0), (beta_c, 0.0, 0.0)
-    miss = 0.0
     if controlled:
         zero = (0.0, 0.0, 0.0)
-        slew_ref, luff_ref, miss = k3.swing_references(
+        return k3.swing_references(
             ship,
             hoist[0],
             slew_c,
@@ -215,8 +214,17 @@ def _derivatives(x, held_in, held_out, ship, terms, hoist, p, law, gains, limits
             p.phi,
             p.L,
         )
-    else:
-        slew_ref, luff_ref = slew_c, luff_c
+    return slew_c, luff_c, 0.0
+
+
+def _derivatives(x, references, terms, law, gains, limits):
+    """(x', theta'', phi_c'', demands) of one lane under the laws' ``references``
+    (``_references``: built once per stage time, and carried from the last stage to the next
+    sample instant) with the plant's ``terms`` (M, b) at ``x`` (``_terms``: shared by the
+    two evaluations at a sample instant). ``gains``: the slew's and the luff's (kp, ki, kd,
+    back); ``limits``: (slew rate, slew torque, luff rate, luff torque)."""
+    slew_ref, luff_ref, _ = references
+    gain_k = law[7]
     ts, zs_dot, rs_dot, rate_s, dem_s = _drive(
         slew_ref, x[0], x[4], x[8], x[10], gains[0], limits[0], limits[1], gain_k
     )
@@ -225,7 +233,7 @@ def _derivatives(x, held_in, held_out, ship, terms, hoist, p, law, gains, limits
     )
     qdd = accelerations_from_terms(terms, ts, tl)
     xd = (x[4], x[5], x[6], x[7], qdd[0], qdd[1], qdd[2], qdd[3], zs_dot, zl_dot, rs_dot, rl_dot)
-    return xd, qdd[2], qdd[3], (rate_s, dem_s, rate_l, dem_l), miss
+    return xd, qdd[2], qdd[3], (rate_s, dem_s, rate_l, dem_l)
 
 
 def _frame(motion):
@@ -296,6 +304,15 @@ def _lane(
     bad = False
     m2 = _motion(c_re, c_im, omega, z_re, z_im, lane)
     f2 = _frame(m2)
+    # The laws' references at the sample instant t_0 (later ones carry over from the step).
+    refs2 = _references(
+        f2,
+        ring_read(ring_in, held_slot(0, n_in)),
+        ring_read(ring_out, held_slot(0, n_out)),
+        hoist,
+        p,
+        law,
+    )
     for k in range(steps + 1):
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
         # The motion and the ship's frame at t (the last step's at t + h), t + h/2 and t + h.
@@ -304,10 +321,9 @@ def _lane(
         m2 = _motion(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
         f1, f2 = _frame(m1), _frame(m2)
         s_in, s_out = held_slot(k, n_in), held_slot(k, n_out)
-        held_in, held_out = ring_read(ring_in, s_in), ring_read(ring_out, s_out)
         t0 = _terms(x, f0, m0[5], hoist, p)  # for the update's evaluation and k1 alike
-        _, tdd, pdd, dem, miss = _derivatives(x, held_in, held_out, f0, t0, hoist, p, law, gn, lim)
-        if law[0] and not (miss <= MISS_TOLERANCE * p.L):
+        _, tdd, pdd, dem = _derivatives(x, refs2, t0, law, gn, lim)
+        if law[0] and not (refs2[2] <= MISS_TOLERANCE * p.L):
             bad = True
         ring_write(ring_in, s_in, x[2], x[6], tdd)
         ring_write(ring_out, s_out, x[3], x[7], pdd)
@@ -350,15 +366,14 @@ def _lane(
         d_in = ring_read(ring_in, delayed_slot(k, n_in))
         d_out = ring_read(ring_out, delayed_slot(k, n_out))
         # Drake's RungeKutta3Integrator at a fixed step h (lanes.stepping).
-        k1, _, _, _, _ = _derivatives(x, d_in, d_out, f0, t0, hoist, p, law, gn, lim)
+        refs0 = _references(f0, d_in, d_out, hoist, p, law)
+        k1, _, _, _ = _derivatives(x, refs0, t0, law, gn, lim)
         rk3_stage2(x, k1, h, x2)
-        k2, _, _, _, _ = _derivatives(
-            x2, d_in, d_out, f1, _terms(x2, f1, m1[5], hoist, p), hoist, p, law, gn, lim
-        )
+        refs1 = _references(f1, d_in, d_out, hoist, p, law)
+        k2, _, _, _ = _derivatives(x2, refs1, _terms(x2, f1, m1[5], hoist, p), law, gn, lim)
         rk3_stage3(x, k1, k2, h, x2)
-        k3_, _, _, _, _ = _derivatives(
-            x2, d_in, d_out, f2, _terms(x2, f2, m2[5], hoist, p), hoist, p, law, gn, lim
-        )
+        refs2 = _references(f2, d_in, d_out, hoist, p, law)  # the next sample instant's too
+        k3_, _, _, _ = _derivatives(x2, refs2, _terms(x2, f2, m2[5], hoist, p), law, gn, lim)
         rk3_update(x, k1, k2, k3_, h)
         commit(z_re, z_im, zs_re, zs_im)
     n = max(count, 1)
@@ -419,7 +434,7 @@ def _all_lanes(
         )
 
 
-jitable(_drive, _terms, _derivatives, _frame, _motion, _lane)
+jitable(_drive, _terms, _references, _derivatives, _frame, _motion, _lane)
 _compiled = compile_kernel(_all_lanes, fastmath=True)
 
 

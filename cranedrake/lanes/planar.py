@@ -196,15 +196,25 @@ def _target(line, slot, law, controlled):
     return (0.0, 0.0, 0.0)
 
 
-def _derivatives(x, target, terms, roll, heave, sway, p, pid, law, controlled):
-    """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
-    under the fixed boom (law[3] = beta_0). ``target`` is the law's tip target (eq 5.4,
-    ``feedback_tip_target`` of the delayed sample: constant over a step, so computed once a
-    step, not once a stage) and ``terms`` the plant's ``_terms`` at ``x``: the law is
-    ``feedback_boom_reference`` and the plant ``boom_cargo_accelerations``, split where they
-    compose, so the values are theirs to the bit."""
+def _reference(target, roll, p, controlled):
+    """The law's boom reference (eq 5.14, ``luff_for_tip_x``) for the tip ``target`` at the
+    ship's ``roll``; zeros for the fixed boom. It depends on no state, so the sample
+    instant's evaluation is the last step's third stage's (the same target, released then and
+    held now, at the same time): the lane carries it over."""
     if controlled:
-        beta_r, beta_r_dot, _ = luff_for_tip_x(target, roll, p.d, p.phi, p.L)
+        return luff_for_tip_x(target, roll, p.d, p.phi, p.L)
+    return (0.0, 0.0, 0.0)
+
+
+def _derivatives(x, reference, terms, roll, heave, sway, p, pid, law, controlled):
+    """(x', theta'', torque) of one lane: the PID-driven plant under the law, or the pendulum
+    under the fixed boom (law[3] = beta_0). ``reference`` is the law's boom reference
+    (``_reference`` of ``feedback_tip_target`` of the delayed sample: together
+    ``feedback_boom_reference``) and ``terms`` the plant's ``_terms`` at ``x`` (with
+    ``solve_lagrange``: ``boom_cargo_accelerations``), split where they compose so that a
+    step shares what its evaluations have in common, the values theirs to the bit."""
+    if controlled:
+        beta_r, beta_r_dot, _ = reference
         torque = pid_output(pid[0], pid[1], pid[2], beta_r - x[0], beta_r_dot - x[2], x[4])
         bdd, tdd = solve_lagrange(terms, torque)
         return (x[2], x[3], bdd, tdd, beta_r - x[0]), tdd, torque
@@ -271,6 +281,8 @@ def _lane(
     zs_re = np.empty((3, ncomp))
     zs_im = np.empty((3, ncomp))
     r2, h2, s2 = _ship(c_re, c_im, omega, z_re, z_im, lane)  # at t_0
+    # The law's reference at the sample instant t_0 (later ones carry over from the step).
+    ref2 = _reference(_target(line, held_slot(0, n), lw, ctrl), r2, p, ctrl)
     for k in range(steps + 1):
         # The phasors at t + h/2 and t + h (the motion at t is the last step's at t + h).
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
@@ -280,8 +292,7 @@ def _lane(
         # The delay line's update at t_k: sample with the value held since t_{k-1}.
         slot = held_slot(k, n)
         t0 = _terms(x, r0, h0, s0, p, ctrl)  # for the update's evaluation and k1 alike
-        held = _target(line, slot, lw, ctrl)
-        _, tdd_now, torque_now = _derivatives(x, held, t0, r0, h0, s0, p, gains, lw, ctrl)
+        _, tdd_now, torque_now = _derivatives(x, ref2, t0, r0, h0, s0, p, gains, lw, ctrl)
         ring_write(line, slot, x[1], x[3], tdd_now)
         # Statistics (from sample k_from on) and history at the sample instant (before the
         # step, as the logger).
@@ -320,13 +331,17 @@ def _lane(
             break
         target = _target(line, delayed_slot(k, n), lw, ctrl)
         # Drake's RungeKutta3Integrator at a fixed step h (lanes.stepping).
-        k1, _, _ = _derivatives(x, target, t0, r0, h0, s0, p, gains, lw, ctrl)
+        ref0 = _reference(target, r0, p, ctrl)
+        k1, _, _ = _derivatives(x, ref0, t0, r0, h0, s0, p, gains, lw, ctrl)
         rk3_stage2(x, k1, h, x2)
         t1 = _terms(x2, r1, h1, s1, p, ctrl)
-        k2, _, _ = _derivatives(x2, target, t1, r1, h1, s1, p, gains, lw, ctrl)
+        k2, _, _ = _derivatives(
+            x2, _reference(target, r1, p, ctrl), t1, r1, h1, s1, p, gains, lw, ctrl
+        )
         rk3_stage3(x, k1, k2, h, x2)
         t2 = _terms(x2, r2, h2, s2, p, ctrl)
-        k3, _, _ = _derivatives(x2, target, t2, r2, h2, s2, p, gains, lw, ctrl)
+        ref2 = _reference(target, r2, p, ctrl)  # the next sample instant's too
+        k3, _, _ = _derivatives(x2, ref2, t2, r2, h2, s2, p, gains, lw, ctrl)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
     if count == 0:  # struck before the statistics began
@@ -382,7 +397,7 @@ def _all_lanes(
         )
 
 
-jitable(_ship, _terms, _target, _derivatives, _lane)
+jitable(_ship, _terms, _target, _reference, _derivatives, _lane)
 # Reassociation lets the compiler vectorize the sums over wave components.
 _compiled = compile_kernel(_all_lanes, fastmath=True)
 
