@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
 from cranedrake.files.interrupt import interrupt_at_steps
 from cranedrake.files.outputs import output_folder, save_png
@@ -198,6 +199,25 @@ def _operability(args) -> int:
     return 0
 
 
+def _rao(args) -> int:
+    from cranedrake import hull
+
+    summary = hull.run(args.hull, args.out, progress=sys.stderr.isatty())
+    print(f"{summary['name']}: {summary['source']}")
+    print(
+        f"  displacement {summary['mass'] / 1000:.0f} t, draft {summary['draft']:.2f} m, "
+        f"GM {summary['gm']:.3f} m, roll period {summary['roll_period_s']:.2f} s "
+        f"({int(summary['panels'])} panels, lid {int(summary['lid_panels'])})"
+    )
+    print(
+        f"  KG {summary['draft'] + summary['z_g']:.3f} m above the keel, "
+        f"KB + BM {summary['draft'] + summary['z_g'] + summary['gm']:.3f} m"
+    )
+    for name in summary["files"]:
+        print(f"wrote {Path(args.out) / name}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cranedrake",
@@ -282,6 +302,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="discard the finished runs of an earlier attempt and start again",
     )
     ops.set_defaults(func=_operability)
+    rao = sub.add_parser(
+        "rao",
+        help="a hull's RAOs by potential flow (a hull file, see cranedrake/data/hulls/)",
+        description="Compute a hull's motion RAOs with Capytaine (boundary elements; "
+        "pip install 'cranedrake[hull]'): write the table as CSV and NetCDF, the RAO plots "
+        "and a summary. Cached by the hull file's content.",
+    )
+    rao.add_argument("hull", help="the hull file, e.g. cranedrake/data/hulls/tacs1.yaml")
+    rao.add_argument("--out", default="results", help="output folder (default: results/)")
+    rao.set_defaults(func=_rao)
     return parser
 
 

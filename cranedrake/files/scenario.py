@@ -33,7 +33,7 @@ everything is SI as elsewhere. Every key:
       # or a measured record (format in cranedrake/seas/measured.py), relative to this file:
       motion_file: record.csv
     ship:                              # with a sea state only
-      rao: tacs1_proxy                 # tacs1_proxy | s175 | a CSV table (seas.rao.from_csv)
+      rao: tacs1_proxy                 # tacs1_proxy | tacs1_bem | s175 | .csv | .nc | hull .yaml
       crane_position_m: [18.14, 8.28, -14.64]   # pedestal from the CG, ship axes
                                        #   (default: T-ACS crane 2)
       speed_m_s: 0

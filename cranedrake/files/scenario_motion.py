@@ -55,6 +55,27 @@ def _sea_state(
         return crane_motion(sea, table, position, ship.speed_m_s)
 
 
+def rao_table(value: str, folder: Path, speed: float = 0.0):
+    """The RAO table a ship key names: a built-in table (``seas.rao.builtin``), a CSV table
+    (``seas.rao_csv.from_csv``), a NetCDF table (``seas.rao_netcdf.from_netcdf``) or a hull
+    file (``.yaml``: ``hull.rao_table_of``, computed once and cached), relative to
+    ``folder``. ``speed`` selects the S175's tabulated speed; the other tables are at zero
+    speed, the encounter frequency applied where the waves are realised."""
+    if value in seas.rao.BUILTIN:
+        return seas.builtin(value, speed)
+    path = folder / value
+    suffix = path.suffix.lower()
+    if suffix in (".yaml", ".yml"):
+        from cranedrake import hull
+
+        return hull.rao_table_of(path)
+    if suffix == ".nc":
+        from cranedrake.seas.rao_netcdf import from_netcdf
+
+        return from_netcdf(path)
+    return seas.from_csv(path)
+
+
 def ship_table(ship: ShipSpec, preset: str, folder: Path):
     """(the RAO table, the crane's pedestal position) of a ``ship`` section (the default
     position: the preset's, T-ACS crane 2, scaled for the scale model)."""
@@ -68,16 +89,13 @@ def ship_table(ship: ShipSpec, preset: str, folder: Path):
             f"ship.crane_position_m: expected [x, y, z] in metres; got {excerpt(position)}"
         )
     try:
-        if ship.rao in ("s175", "tacs1_proxy"):
-            table = seas.builtin(ship.rao, ship.speed_m_s)
-        else:
-            table = seas.from_csv(folder / ship.rao)
+        table = rao_table(ship.rao, folder, ship.speed_m_s)
     except params.ParameterError as exc:
         raise ScenarioError(f"ship.speed_m_s = {excerpt(ship.speed_m_s)}: {exc}") from None
     except ValueError as exc:
         raise ScenarioError(
-            f"ship.rao: expected tacs1_proxy, s175 or a CSV file (relative to "
-            f"the file's folder); {exc}"
+            f"ship.rao: expected {' | '.join(seas.rao.BUILTIN)}, a CSV or NetCDF table or a "
+            f"hull file (relative to the file's folder); {exc}"
         ) from None
     return table, tuple(position)
 

@@ -7,7 +7,7 @@ key:
 
     name: tacs_operability             # required: the study's folder and file names
     ship:                              # as in a scenario file
-      rao: tacs1_proxy                 # tacs1_proxy | s175 | a CSV table (seas.rao.from_csv)
+      rao: tacs1_proxy                 # tacs1_proxy | tacs1_bem | s175 | .csv | .nc | hull .yaml
       crane_position_m: null           # [x, y, z] from the CG, ship axes (default: T-ACS crane 2)
       speed_m_s: 0
     crane:                             # as in a scenario file: a preset and overrides

@@ -25,6 +25,7 @@ Built-in ships:
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass
@@ -198,6 +199,16 @@ class Hydrodynamics:
             out[:, i, :] = np.linalg.solve(h, self.force[:, i, :])
         return out
 
+    def with_roll_damping(self, ratio: float) -> Hydrodynamics:
+        """The coefficients with a viscous roll damping of ``ratio`` of critical added to
+        B44 at every frequency: 2 zeta sqrt(C44 (M44 + A44(w_roll))) at the undamped roll
+        frequency (the damping the potential flow lacks: bilge keels, hull friction, eddies)."""
+        w_roll = 2 * math.pi / self.roll_period()
+        inertia = self.mass_matrix[3, 3] + np.interp(w_roll, self.omega, self.added_mass[3, 3])
+        damping = self.damping.copy()
+        damping[3, 3] += 2 * ratio * math.sqrt(self.restoring[3, 3] * inertia)
+        return dataclasses.replace(self, damping=damping)
+
     def roll_period(self) -> float:
         """The undamped roll period [s]: w = sqrt(C44 / (M44 + A44(w))), by fixed point."""
         w = 0.5
@@ -288,20 +299,7 @@ def tacs1_proxy(
         base.force,
         base.particulars,
     )
-    w_roll = 2 * math.pi / tuned.roll_period()
-    inertia = base.mass_matrix[3, 3] + np.interp(w_roll, base.omega, base.added_mass[3, 3])
-    damping = base.damping.copy()
-    damping[3, 3] += 2 * roll_damping_ratio * math.sqrt(restoring[3, 3] * inertia)
-    tuned = Hydrodynamics(
-        base.omega,
-        base.heading,
-        base.mass_matrix,
-        base.added_mass,
-        damping,
-        restoring,
-        base.force,
-        base.particulars,
-    )
+    tuned = tuned.with_roll_damping(roll_damping_ratio)
     fine = tuned.interpolated(np.geomspace(base.omega[0], base.omega[-1], frequencies))
     gm_value = restoring[3, 3] / (mass * g)
     return RaoTable(
@@ -315,10 +313,26 @@ def tacs1_proxy(
     )
 
 
+def tacs1_bem() -> RaoTable:
+    """The T-ACS 1 hull of Table 6.1 by potential flow (package data: computed once by
+    ``analysis/make_tacs1_bem.py`` from ``cranedrake/data/hulls/tacs1.yaml`` with Capytaine;
+    the hull file lists its ``ASSUMPTION``s). Zero speed."""
+    from cranedrake.seas.rao_csv import from_csv
+
+    with resources.as_file(resources.files("cranedrake.data").joinpath("tacs1_bem_rao.csv")) as p:
+        return from_csv(p, name="tacs1_bem")
+
+
+#: The built-in tables by name.
+BUILTIN = ("tacs1_proxy", "tacs1_bem", "s175")
+
+
 def builtin(name: str, speed: float = 0.0) -> RaoTable:
-    """``s175`` or ``tacs1_proxy`` by name."""
+    """``s175``, ``tacs1_proxy`` or ``tacs1_bem`` by name."""
     if name == "s175":
         return s175(speed)
     if name == "tacs1_proxy":
         return tacs1_proxy(speed=speed)
-    raise ValueError(f"ship rao must be s175, tacs1_proxy or a CSV file; got {name!r}")
+    if name == "tacs1_bem":
+        return tacs1_bem()
+    raise ValueError(f"ship rao must be one of {', '.join(BUILTIN)} or a file; got {name!r}")

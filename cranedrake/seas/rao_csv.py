@@ -1,6 +1,7 @@
 """A user's RAO table from CSV (``from_csv``): the header states its units and its heading and phase
 conventions, and the table is converted once to the package's (``seas.rao``: rad/s, MSS
-headings, rad, e^{+i w t}).
+headings, rad, e^{+i w t}). ``to_csv`` writes a table in the same format (rad/s, deg, rad/m,
+deg, +iwt), atomically, so that ``from_csv`` reads it back to the printed digits.
 """
 
 from __future__ import annotations
@@ -130,3 +131,33 @@ def from_csv(path, name: str | None = None) -> RaoTable:
     return RaoTable(
         name or path.stem, freqs * scale_f, heads[order], rao[:, :, order], source=str(path)
     )
+
+
+def to_csv(table: RaoTable, path) -> Path:
+    """Write ``table`` as a CSV that ``from_csv`` reads (frequencies in rad/s, headings in
+    degrees (MSS), rotations in rad/m, phases in degrees, +iwt), atomically; the header also
+    carries the table's name and source, as comments."""
+    from cranedrake.files.outputs import write_text
+
+    lines = [
+        f"# cranedrake RAO table: {table.name}",
+        f"# source: {' '.join(table.source.split())}",
+        "# axes: MSS (x forward, y starboard, z down); motions at the centre of gravity,",
+        "#   per metre of wave amplitude: surge, sway, heave m/m; roll, pitch, yaw rad/m",
+        "# frequency_unit: rad/s",
+        "# heading_unit: deg",
+        "# heading_convention: MSS          (0 following, 90 toward starboard, 180 head)",
+        "# angle_unit: rad/m",
+        "# phase_unit: deg",
+        "# phase_convention: +iwt           (motion = Re{A e^{i phase} a e^{+iwt}})",
+        "frequency,heading,dof,amplitude,phase",
+    ]
+    for i, w in enumerate(table.omega):
+        for j, h in enumerate(table.heading):
+            for d, name in enumerate(DOFS):
+                z = table.rao[d, i, j]
+                lines.append(
+                    f"{w:.10g},{math.degrees(h):.10g},{name},{abs(z):.10g},"
+                    f"{math.degrees(math.atan2(z.imag, z.real)):.10g}"
+                )
+    return write_text(path, "\n".join(lines) + "\n")
