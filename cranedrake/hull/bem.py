@@ -34,11 +34,11 @@ from cranedrake.seas.rao import Hydrodynamics, RaoTable
 #: A half turn about x: Capytaine's axes (y port, z up) to MSS's (y starboard, z down).
 AXES = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
-#: Seconds per frequency per squared panel count (lid included), measured on a two-core
-#: machine of 2026 (Capytaine 3.0, Delhommeau's Green function, one thread): the basis of
-#: the refusal of meshes that would take hours. ASSUMPTION: other machines differ by a factor
-#: of a few.
-SECONDS_PER_PANEL2 = 1.6e-6
+#: Seconds per frequency per squared panel count (lid included), the basis of the refusal of
+#: meshes that would take hours: the T-ACS hull (1294 panels, 30 frequencies, 24 headings)
+#: took 21 s, 4.2e-7 s, on a two-core machine of 2026 (Capytaine 3.0, Delhommeau's Green
+#: function). ASSUMPTION: other machines differ by a factor of a few.
+SECONDS_PER_PANEL2 = 5e-7
 
 
 def require_capytaine():
@@ -164,18 +164,21 @@ def solve_bem(hull: Hull, progress: bool = True):
     import xarray as xr
 
     vertices, faces = mesh_of(hull)
-    body, inertia, stiffness, props = body_of(hull, vertices, faces)
     omega = frequencies(hull)
-    n_total = body.mesh.nb_faces + (body.lid_mesh.nb_faces if body.lid_mesh is not None else 0)
+    # The lid adds about its share of the surface: the waterplane's over the wetted area's.
+    wetted = float(np.sum(geometry.panel_areas(vertices, faces)))
+    lid_share = geometry.waterplane_integral(vertices, faces) / wetted
+    n_total = int(len(faces) * (1.0 + lid_share))
     estimate = estimated_seconds(n_total, omega.size)
     limit = hull.spec.limits.max_minutes * 60.0
     if estimate > limit:
         raise HullFileError(
-            f"hull: {n_total} panels (lid included) at {omega.size} frequencies would take "
+            f"hull: about {n_total} panels (lid included) at {omega.size} frequencies would take "
             f"about {estimate / 60:.0f} min here, above limits.max_minutes = "
             f"{hull.spec.limits.max_minutes:g}: use fewer panels or frequencies, or raise "
             "limits.max_minutes"
         )
+    body, inertia, stiffness, props = body_of(hull, vertices, faces)
     depth = hull.spec.waves.water_depth_m
     test = xr.Dataset(
         coords={

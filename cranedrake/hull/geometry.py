@@ -18,8 +18,10 @@ waterline is meshed; the waterplane is left open, as a surface-piercing body's m
   equilibrium, is at midships. It is a parametric form, not a lines plan: a ship's own mesh is
   better when there is one.
 
-``check_closed`` refuses a mesh that is not watertight below the waterline: every edge below
-z = 0 must be shared by exactly two panels (the waterline's edges by one).
+``check_closed`` refuses a mesh that is not watertight below the waterline (every edge below
+z = 0 shared by exactly two panels, the waterline's edges by one) or whose normals are not
+consistent (each shared edge run one way in one panel and the other way in the other), or
+point into the hull.
 """
 
 from __future__ import annotations
@@ -105,7 +107,7 @@ def box_barge(length: float, beam: float, draft: float, panels: int = 600):
     sec += [(beam / 2, z) for z in np.linspace(-draft, 0.0, n_z + 1)[1:]]
     sec = np.array(sec)
     rows = np.array([np.column_stack([np.full(len(sec), xi), sec]) for xi in x])
-    vertices, faces = _sides(rows)
+    vertices, faces = _outward(*_sides(rows))
     # The flat ends (transoms): a grid on x = +-L/2 below the waterline, both halves.
     ys = np.linspace(-beam / 2, beam / 2, 2 * n_y + 1)
     zs = np.linspace(-draft, 0.0, n_z + 1)
@@ -120,7 +122,7 @@ def box_barge(length: float, beam: float, draft: float, panels: int = 600):
             for j in range(len(zs) - 1):
                 q = [idx[i, j], idx[i + 1, j], idx[i + 1, j + 1], idx[i, j + 1]]
                 quads.append(np.array([q if sign > 0 else q[::-1]]))
-    return _outward(*_merge(np.vstack(verts), np.vstack(quads)))
+    return _merge(np.vstack(verts), np.vstack(quads))
 
 
 def _outward(vertices, faces):
@@ -200,11 +202,13 @@ def check_closed(vertices, faces, name: str = "mesh") -> None:
             "give the wetted surface only, or a closed hull that the solver clips"
         )
     edges: dict = {}
+    directed: dict = {}
     for q in faces:
         ids = list(dict.fromkeys(int(i) for i in q))
         for a, b in zip(ids, ids[1:] + ids[:1]):
             key = (min(a, b), max(a, b))
             edges[key] = edges.get(key, 0) + 1
+            directed[(a, b)] = directed.get((a, b), 0) + 1
     z_top = 1e-6 * max(np.ptp(vertices[:, 2]), 1.0)
     bad = [
         e
@@ -218,6 +222,14 @@ def check_closed(vertices, faces, name: str = "mesh") -> None:
             f"{name}: not watertight below the waterline: {len(bad)} edge(s) not shared by "
             f"two panels, e.g. between {np.round(vertices[a], 3).tolist()} and "
             f"{np.round(vertices[b], 3).tolist()} m"
+        )
+    flipped = [e for e, count in directed.items() if count > 1]
+    if flipped:
+        a, b = flipped[0]
+        raise ValueError(
+            f"{name}: the panels' normals are not consistent: {len(flipped)} edge(s) run the "
+            f"same way in two panels (one of them faces inward), e.g. between "
+            f"{np.round(vertices[a], 3).tolist()} and {np.round(vertices[b], 3).tolist()} m"
         )
     volume = enclosed_volume(vertices, faces)
     if not volume > 0:

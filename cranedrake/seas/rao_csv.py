@@ -55,7 +55,11 @@ def from_csv(path, name: str | None = None) -> RaoTable:
         if line.startswith("#"):
             if ":" in line:
                 key, value = line[1:].split(":", 1)
-                header[key.strip()] = value.strip().split()[0] if value.strip() else ""
+                key = key.strip()
+                if key in ("source", "name"):  # free text (to_csv writes them)
+                    header[key] = value.strip()
+                else:
+                    header[key] = value.strip().split()[0] if value.strip() else ""
             continue
         body_start = n
         break
@@ -128,8 +132,9 @@ def from_csv(path, name: str | None = None) -> RaoTable:
             "give each direction once"
         )
     order = np.argsort(heads)
+    source = f"{header['source']} ({path.name})" if header.get("source") else str(path)
     return RaoTable(
-        name or path.stem, freqs * scale_f, heads[order], rao[:, :, order], source=str(path)
+        name or path.stem, freqs * scale_f, heads[order], rao[:, :, order], source=source
     )
 
 

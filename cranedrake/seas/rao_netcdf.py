@@ -1,8 +1,8 @@
 """RAO tables as NetCDF, through xarray (``pip install 'cranedrake[hull]'``): ``to_netcdf``
 writes an ``RaoTable`` and, when it came from the boundary-element solver, Capytaine's own
 dataset beside it (added mass, radiation damping, excitation forces, in Capytaine's
-conventions, its complex values split into real and imaginary parts as Capytaine's
-``separate_complex_values`` does); ``from_netcdf`` reads the table back.
+conventions, its complex values split along a dimension ``complex`` = (re, im) by Capytaine's
+``separate_complex_values``); ``from_netcdf`` reads the table back.
 
 The table's variables carry cranedrake's conventions (``seas.rao``), stated in the file's
 attributes: ``rao_real`` and ``rao_imag`` (dof, omega, heading), headings in rad (MSS: 0
@@ -26,8 +26,9 @@ CONVENTIONS = (
     "(x forward, y starboard, z down), motions at the centre of gravity per metre of wave "
     "amplitude (surge, sway, heave m/m; roll, pitch, yaw rad/m), response Re{RAO a e^{+iwt}}, "
     "omega in rad/s, heading in rad with 0 following, pi/2 waves travelling toward starboard, "
-    "pi head seas. Capytaine's variables (added_mass, radiation_damping, *_force_real/imag, "
-    "dims influenced_dof, radiating_dof, wave_direction) are in Capytaine's conventions: x "
+    "pi head seas. Capytaine's variables (added_mass, radiation_damping, excitation_force "
+    "and its parts with a dim complex = (re, im); dims omega_bem, influenced_dof, "
+    "radiating_dof, wave_direction) are in Capytaine's conventions: x "
     "forward, y port, z up, e^{-iwt}, wave_direction the direction the waves travel, from +x "
     "toward +y; they are about the rotation_center."
 )
@@ -67,12 +68,9 @@ def table_dataset(table: RaoTable, capytaine_dataset=None):
             in (
                 "added_mass",
                 "radiation_damping",
-                "excitation_force_real",
-                "excitation_force_imag",
-                "diffraction_force_real",
-                "diffraction_force_imag",
-                "Froude_Krylov_force_real",
-                "Froude_Krylov_force_imag",
+                "excitation_force",
+                "diffraction_force",
+                "Froude_Krylov_force",
                 "hydrostatic_stiffness",
                 "inertia_matrix",
             )
