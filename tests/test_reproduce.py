@@ -95,6 +95,14 @@ REQUIRED = {
         "linear_vs_nonlinear_rel_diff",
         "study_wall_s",
     ],
+    "hull": [
+        "box_heave_long_wave",
+        "box_roll_period_rel_err",
+        "haskind_rel_err",
+        "s175_like_heave_median_rel_diff",
+        "tacs_bem_roll_period_s",
+        "tacs_bem_pct_5deg_thesis",
+    ],
 }
 
 
@@ -262,6 +270,20 @@ def test_report_and_animations_load_in_headless_chromium(reproduced, tmp_path):
         page, errors = open_in_chromium((out / name).as_uri(), tmp_path / name)
         assert errors == []
         assert "<canvas" in page  # three.js drew the scene
+
+
+def test_the_hull_entry_meets_its_checks(reproduced):
+    """The hull's checks against independent results, as the issue bounds them; the T-ACS
+    hull's roll period from Table 6.1's GM; its operability no higher than the proxy's (it
+    rolls more: docs/hull.md)."""
+    out, summary = reproduced
+    h = summary["hull"]
+    assert abs(h["box_heave_long_wave"] - 1.0) < 0.01
+    assert h["box_roll_period_rel_err"] < 0.02 and h["haskind_rel_err"] < 0.02
+    assert 9.5 < h["tacs_bem_roll_period_s"] < 12.0
+    assert h["tacs_bem_roll_rao_peak_deg_per_m"] > h["tacs_proxy_roll_rao_peak_deg_per_m"]
+    assert h["tacs_bem_pct_5deg_thesis"] <= summary["operability"]["pct_thesis_gains_5deg"]
+    assert (out / "hull_tacs1_bem_rao.png").stat().st_size > 10_000
 
 
 def test_the_operability_entry_writes_the_study_s_report(reproduced):

@@ -35,6 +35,8 @@ FIGURES = {
     "operability": "cranedrake.figures.operability",
     # Beyond the thesis: the model that predicts the experiment; the computed-torque drive.
     "experiment_model": "cranedrake.figures.experiment_model:entries",
+    # Beyond the thesis: the hull's RAOs by potential flow (cranedrake.hull, Capytaine).
+    "hull": "cranedrake.figures.hull",
 }
 
 
@@ -44,6 +46,7 @@ COST = {
     "scale_experiment": 152,
     "crane3d_checks": 87,
     "operability": 76,
+    "hull": 82,
     "experiment_model": 64,
     "fig4_9": 63,
     "fig6_5": 57,

@@ -211,6 +211,10 @@ def write_outputs(result: OperabilityResult, out) -> list:
     if result.schedule is not None:
         figures["gain_tradeoff.png"] = _tradeoff(result)
     figures["linear_vs_nonlinear.png"] = _linear_vs_nonlinear(result)
+    # The ship's RAOs at its centre of gravity, at the study's headings (hull.plots).
+    from cranedrake.hull.plots import rao_figure
+
+    figures["ship_rao.png"] = rao_figure(st.rao, headings_deg=[_deg(h) for h in st.grid.headings])
     for name, fig in figures.items():
         files.append(save_png(out / name, fig).name)
         plt.close(fig)
