@@ -88,9 +88,10 @@ class SeaSpec:
 
 @dataclass
 class ShipSpec:
-    """The ship in a sea state: its RAOs (built-in, or a CSV file relative to the scenario's
-    folder), the crane's pedestal [x, y, z] from the centre of gravity in the ship's axes [m]
-    (default: the preset's, T-ACS crane 2) and the ship's speed [m/s]."""
+    """The ship in a sea state: its RAOs (built-in: tacs1_proxy, tacs1_bem, s175; or a CSV or
+    NetCDF table, or a hull file whose RAOs are computed once and cached, relative to the
+    scenario's folder), the crane's pedestal [x, y, z] from the centre of gravity in the ship's
+    axes [m] (default: the preset's, T-ACS crane 2) and the ship's speed [m/s]."""
 
     rao: str = "tacs1_proxy"
     crane_position_m: list[float] | None = None

@@ -41,6 +41,7 @@ PACKAGES = (
     "systems",
     "builders",
     "seas",
+    "hull",
     "stability",
     "lanes",
     "operability",
