@@ -14,6 +14,8 @@ then the ranges.
       block_coefficient: 0.60        # ship only
       bilge_radius_m: 2.0            # ship only (0: square bilges)
       mesh_file: null                # mesh: a file Capytaine reads (relative to this file),
+                                     #   x forward, y to port, z up, the waterline at z = 0
+                                     #   (clipped there); the hull symmetric about y = 0
       mesh_format: null              #   its format when the suffix does not say (e.g. gdf)
       panels: 800                    # box, ship: about this many panels on the wetted surface
     mass:
