@@ -46,7 +46,7 @@ COST = {
     "scale_experiment": 152,
     "crane3d_checks": 87,
     "operability": 76,
-    "hull": 82,
+    "hull": 34,
     "experiment_model": 64,
     "fig4_9": 63,
     "fig6_5": 57,

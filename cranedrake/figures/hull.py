@@ -5,8 +5,8 @@ long-wave limits and its roll period against the closed form, Haskind's relation
 with the S175's main particulars against the S175's ShipX data. Then the shipped ``tacs1_bem``
 table (the T-ACS hull of Table 6.1, ``cranedrake/data/hulls/tacs1.yaml``) beside the
 ``tacs1_proxy``: the roll period, the beam-sea roll RAO's peak, and the operability study's
-headline with the thesis's gains on each ship (the reduced grid of the ``operability`` entry,
-the same realisations). The BEM solve of the T-ACS hull itself (about 20 s and the Green
+headline uncontrolled and with the thesis's gains on each ship (the reduced grid of the
+``operability`` entry, the same realisations). The BEM solve of the T-ACS hull itself (about 20 s and the Green
 function's one-time tabulation) is ``analysis/make_tacs1_bem.py``'s, not rerun here.
 """
 
@@ -70,14 +70,16 @@ def run(out="results") -> FigureResult:
             Row(f"{name}_roll_period_s", period, "s", note="beam-sea roll RAO's peak"),
             Row(f"{name}_roll_rao_peak_deg_per_m", peak, "deg/m"),
         ]
+    # The operability entry's reduced study on tacs1_bem, uncontrolled and with the thesis's
+    # gains (the designed schedule's design is left to cranedrake operability: time).
     study = reduced(default_study())
+    kept = tuple(c for c in study.controllers if c.kind == "none" or c.name == "thesis")
     with tempfile.TemporaryDirectory(prefix="cranedrake-hull-") as chunks:
-        on_bem = run_operability(replace(study, rao=bem_table), chunks)
+        on_bem = run_operability(replace(study, rao=bem_table, controllers=kept), chunks)
     values = headline(on_bem)
     for key, short, note in (
         ("pct_thesis_gains_5deg", "thesis", "thesis gains, 5 deg; the proxy's: operability.*"),
         ("pct_uncontrolled_5deg", "uncontrolled", "uncontrolled, 5 deg"),
-        ("pct_designed_5deg", "designed", "the designed schedule, 5 deg"),
     ):
         if key in values:
             result.rows.append(Row(f"tacs_bem_pct_5deg_{short}", values[key], "%", note=note))
