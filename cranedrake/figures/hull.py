@@ -6,8 +6,9 @@ with the S175's main particulars against the S175's ShipX data. Then the shipped
 table (the T-ACS hull of Table 6.1, ``cranedrake/data/hulls/tacs1.yaml``) beside the
 ``tacs1_proxy``: the roll period, the beam-sea roll RAO's peak, and the operability study's
 headline uncontrolled and with the thesis's gains on each ship (the reduced grid of the
-``operability`` entry, the same realisations). The BEM solve of the T-ACS hull itself (about 20 s and the Green
-function's one-time tabulation) is ``analysis/make_tacs1_bem.py``'s, not rerun here.
+``operability`` entry, the same realisations). The BEM solve of the T-ACS hull itself
+(about 20 s, and the Green function's one-time tabulation) is
+``analysis/make_tacs1_bem.py``'s, not rerun here.
 """
 
 from __future__ import annotations
