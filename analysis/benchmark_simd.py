@@ -68,12 +68,16 @@ def census(asm: str) -> dict:
 
 
 def asm_of(dispatcher) -> str:
+    """Every compiled signature's machine code, together."""
     return "\n".join(dispatcher.inspect_asm().values())
 
 
 @numba.njit(fastmath=True)
-def _block_aos(x, delayed, ship, numbers, gains, law, out, repeat):
-    """``_derivatives`` over the lanes, state (lanes, 5)."""
+def _block(x, delayed, ship, numbers, gains, law, out, repeat):
+    """``_derivatives`` over the lanes, indexed [lane, variable]. Called on C-ordered arrays
+    (AoS: each lane's variables together) and on the transposes of C-ordered (variable,
+    lane) arrays (SoA: each variable contiguous over the lanes); numba compiles one loop per
+    layout."""
     for _ in range(repeat):
         for j in range(x.shape[0]):
             q = numbers[j]
@@ -81,16 +85,12 @@ def _block_aos(x, delayed, ship, numbers, gains, law, out, repeat):
             xj = (x[j, 0], x[j, 1], x[j, 2], x[j, 3], x[j, 4])
             roll, heave = (ship[j, 0], ship[j, 1], ship[j, 2]), (ship[j, 3], ship[j, 4], ship[j, 5])
             sway = (ship[j, 6], ship[j, 7], ship[j, 8])
+            target = feedback_tip_target(
+                (delayed[j, 0], delayed[j, 1], delayed[j, 2]), law[j, 0], law[j, 1]
+            )
             xd, tdd, torque = planar._derivatives(
                 xj,
-                planar._reference(
-                    feedback_tip_target(
-                        (delayed[j, 0], delayed[j, 1], delayed[j, 2]), law[j, 0], law[j, 1]
-                    ),
-                    roll,
-                    p,
-                    True,
-                ),
+                planar._reference(target, roll, p, True),
                 planar._terms(xj, roll, heave, sway, p, True),
                 roll,
                 heave,
@@ -105,51 +105,19 @@ def _block_aos(x, delayed, ship, numbers, gains, law, out, repeat):
 
 
 @numba.njit(fastmath=True)
-def _block_soa(x, delayed, ship, numbers, gains, law, out, repeat):
-    """``_derivatives`` over the lanes, state (5, lanes): each variable contiguous over lanes."""
-    for _ in range(repeat):
-        for j in range(x.shape[1]):
-            p = PlanarNumbers(
-                numbers[0, j],
-                numbers[1, j],
-                numbers[2, j],
-                numbers[3, j],
-                numbers[4, j],
-                numbers[5, j],
-                numbers[6, j],
-                numbers[7, j],
-                numbers[8, j],
-            )
-            xj = (x[0, j], x[1, j], x[2, j], x[3, j], x[4, j])
-            roll, heave = (ship[0, j], ship[1, j], ship[2, j]), (ship[3, j], ship[4, j], ship[5, j])
-            sway = (ship[6, j], ship[7, j], ship[8, j])
-            xd, tdd, torque = planar._derivatives(
-                xj,
-                planar._reference(
-                    feedback_tip_target(
-                        (delayed[0, j], delayed[1, j], delayed[2, j]), law[0, j], law[1, j]
-                    ),
-                    roll,
-                    p,
-                    True,
-                ),
-                planar._terms(xj, roll, heave, sway, p, True),
-                roll,
-                heave,
-                sway,
-                p,
-                (gains[0, j], gains[1, j], gains[2, j]),
-                (law[0, j], law[1, j], 0.0, law[2, j]),
-                True,
-            )
-            for i in range(5):
-                out[i, j] = xd[i]
-
-
-@numba.njit(fastmath=True)
 def _sines(x, out):
     for i in range(x.shape[0]):
         out[i] = math.sin(x[i])
+
+
+def best_of(f, repeat: int) -> float:
+    """The shortest of ``repeat`` timed calls of ``f`` [s]."""
+    best = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 def sine_throughput(repeat: int) -> dict:
@@ -158,15 +126,10 @@ def sine_throughput(repeat: int) -> dict:
     x = np.random.default_rng(1).uniform(-3.0, 3.0, 1 << 20)
     out = np.empty_like(x)
     _sines(x, out)
-    rows = {}
-    for key, f in (("numba_libm_ns", lambda: _sines(x, out)), ("numpy_ns", lambda: np.sin(x, out))):
-        best = np.inf
-        for _ in range(repeat):
-            start = time.perf_counter()
-            f()
-            best = min(best, time.perf_counter() - start)
-        rows[key] = best / x.shape[0] * 1e9
-    return rows
+    return {
+        "numba_libm_ns": best_of(lambda: _sines(x, out), repeat) / x.shape[0] * 1e9,
+        "numpy_ns": best_of(lambda: np.sin(x, out), repeat) / x.shape[0] * 1e9,
+    }
 
 
 def block_inputs(n: int, seed: int = 0):
@@ -181,16 +144,6 @@ def block_inputs(n: int, seed: int = 0):
     gains = arrays["pid"].repeat(n, axis=0)
     lw = arrays["law"].repeat(n, axis=0)
     return x, delayed, ship, numbers, gains, lw
-
-
-def time_block(kernel, arrays, out, repeat: int, inner: int) -> float:
-    kernel(*arrays, out, 1)
-    best = np.inf
-    for _ in range(repeat):
-        start = time.perf_counter()
-        kernel(*arrays, out, inner)
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def main():
@@ -219,13 +172,7 @@ def main():
     many = Lane(crane, motion, law)
     planar.run_batch([few], 1.0)
     for key, lane in (("lane_thesis_s", few), ("lane_80_components_s", many)):
-        best = min(
-            (lambda s: (planar.run_batch([lane], 600.0), time.perf_counter() - s)[1])(
-                time.perf_counter()
-            )
-            for _ in range(args.repeat)
-        )
-        ROWS[key] = best
+        ROWS[key] = best_of(lambda lane=lane: planar.run_batch([lane], 600.0), args.repeat)
     steps = 60_000
     share = 1.0 - ROWS["lane_thesis_s"] / ROWS["lane_80_components_s"]
     print(
@@ -235,46 +182,38 @@ def main():
     )
 
     # 2. what the compiled kernel vectorises already
-    # The cached kernel cannot be inspected: the same loop compiled afresh, on one core.
+    # The cached kernel cannot be inspected: the same loop compiled afresh, on one core, and
+    # run once through run_batch in its place.
     fresh = numba.njit(fastmath=True)(planar._all_lanes)
-    arrays = prepare([many], 0)
-    fresh(
-        10,
-        0,
-        law.sample_period,
-        0,
-        arrays["numbers"],
-        arrays["pid"],
-        arrays["law"],
-        arrays["delay_steps"],
-        arrays["controlled"],
-        arrays["c_re"],
-        arrays["c_im"],
-        arrays["omega"],
-        arrays["x_init"],
-        np.zeros((1, len(planar.STATISTICS))),
-        np.zeros((1, 1)),
-        np.zeros((1, 1)),
-    )
+    cached, planar._compiled = planar._compiled, fresh
+    try:
+        planar.run_batch([many], 0.1)
+    finally:
+        planar._compiled = cached
     kernel_census = census(asm_of(fresh))
     ROWS["kernel_census"] = kernel_census
     print(f"2. the planar kernel's machine code: {kernel_census}")
 
     # 3. the derivative over a block of lanes, AoS and SoA
     aos = block_inputs(args.lanes)
-    soa = tuple(np.ascontiguousarray(a.T) for a in aos)
+    soa = tuple(np.ascontiguousarray(a.T).T for a in aos)  # (variable, lane) in memory
     inner = max(1, 200_000 // args.lanes)
-    out_aos, out_soa = np.empty((args.lanes, 5)), np.empty((5, args.lanes))
-    t_aos = time_block(_block_aos, aos, out_aos, args.repeat, inner)
-    t_soa = time_block(_block_soa, soa, out_soa, args.repeat, inner)
+    out_aos = np.empty((args.lanes, 5))
+    out_soa = np.empty((5, args.lanes)).T
+    times = {}
+    for key, arrays, out in (("aos", aos, out_aos), ("soa", soa, out_soa)):
+        _block(*arrays, out, 1)  # compile this layout's loop
+        times[key] = best_of(lambda a=arrays, o=out: _block(*a, o, inner), args.repeat)
+    t_aos, t_soa = times["aos"], times["soa"]
     # fastmath lets the compiler contract the two loops differently: equal to rounding.
-    if not np.allclose(out_aos, out_soa.T, rtol=1e-12, atol=1e-12):
+    if not np.allclose(out_aos, out_soa, rtol=1e-12, atol=1e-12):
         raise AssertionError("the AoS and SoA loops differ: the experiment is not like for like")
     per = args.lanes * inner
     ROWS["derivative_aos_ns"] = t_aos / per * 1e9
     ROWS["derivative_soa_ns"] = t_soa / per * 1e9
-    ROWS["census_aos"] = census(asm_of(_block_aos))
-    ROWS["census_soa"] = census(asm_of(_block_soa))
+    # One machine-code listing per layout, in the order compiled: AoS (C), then SoA (F).
+    listings = list(_block.inspect_asm().values())
+    ROWS["census_aos"], ROWS["census_soa"] = census(listings[0]), census(listings[1])
     print(
         f"3. _derivatives over {args.lanes} lanes: AoS {ROWS['derivative_aos_ns']:.1f} ns, "
         f"SoA {ROWS['derivative_soa_ns']:.1f} ns a lane-derivative "

@@ -89,7 +89,9 @@ def test_box_barge_follows_long_waves():
     r = checks.box_long_waves()
     assert r["heave"] == pytest.approx(1.0, rel=0.01)
     assert r["sway"] == pytest.approx(1.0, rel=0.01)  # the particles' horizontal excursion
-    assert r["roll_over_slope"] == pytest.approx(1.0, rel=0.05)  # the wave slope k a
+    # Roll follows the wave slope k a as w -> 0; the issue bounds only heave and sway. At
+    # w = 0.1 rad/s the box measured 0.978: the bound is a sanity check, not a derived one.
+    assert r["roll_over_slope"] == pytest.approx(1.0, rel=0.05)
 
 
 def test_box_barge_roll_period_is_the_closed_form_with_the_added_inertia():
@@ -118,6 +120,8 @@ def test_conventions_match_the_s175_data_in_long_waves():
         assert abs(ours[d]) == pytest.approx(abs(theirs[d]), rel=0.1), rao.DOFS[d]
     r = checks.s175_like()
     assert r["roll_period_s"] == pytest.approx(18.2, rel=0.05)  # the data's 18.2 s
+    # A figure to report (the hull shapes differ); 15 % of the largest is a sanity bound that
+    # a sign or unit mistake breaks (measured 4-5 %).
     for key in ("heave_beam", "heave_head", "pitch_head", "roll_beam"):
         assert 0.0 <= r[key] < 0.15, (key, r[key])
 
@@ -151,15 +155,20 @@ def test_cranedrake_rao_writes_tables_that_every_ship_key_reads(tmp_path, capsys
 def test_results_are_cached_by_the_hull_files_content(tmp_path, monkeypatch):
     path = write_hull(tmp_path, {**checks.BOX, "name": "cached_box"})
     first = hull.rao_table_of(path)
-    calls = []
-    monkeypatch.setattr(bem, "solve_bem", lambda *a, **k: calls.append(1))
+
+    class Solved(Exception):
+        pass
+
+    def solve(*args, **kwargs):
+        raise Solved
+
+    monkeypatch.setattr(bem, "solve_bem", solve)
     again = hull.rao_table_of(path)  # from the cache: no solve
-    assert not calls and np.array_equal(again.rao, first.rao)
+    assert np.array_equal(again.rao, first.rao) and again.source == first.source
     changed = {**checks.BOX, "name": "cached_box", "roll_damping_ratio": 0.03}
     write_hull(tmp_path, changed)
-    with pytest.raises(TypeError):  # a changed file solves again (the stub returns None)
+    with pytest.raises(Solved):  # a changed file is solved again
         hull.rao_table_of(path)
-    assert calls
 
 
 def test_tacs1_bem_is_a_builtin_table_with_its_own_roll_period():
@@ -168,7 +177,9 @@ def test_tacs1_bem_is_a_builtin_table_with_its_own_roll_period():
     assert table.name == "tacs1_bem" and "Capytaine" in table.source
     j = int(np.argmin(np.abs(table.heading - math.pi / 2)))
     w_peak = table.omega[np.argmax(np.abs(table.rao[3, :, j]))]
-    assert 9.5 < 2 * math.pi / w_peak < 12.0  # Table 6.1's GM, k_xx 0.35 B (the hull file)
+    # Table 6.1's GM 2.871 m and k_xx 8.1 m: 2 pi k / sqrt(g GM) = 9.6 s without added
+    # inertia; a ship's roll added inertia is 10-40 % of its own (up to 11.3 s).
+    assert 9.5 < 2 * math.pi / w_peak < 12.0
     jp = int(np.argmin(np.abs(proxy.heading - math.pi / 2)))
     w_proxy = proxy.omega[np.argmax(np.abs(proxy.rao[3, :, jp]))]
     assert 2 * math.pi / w_proxy == pytest.approx(9.4, rel=0.03)

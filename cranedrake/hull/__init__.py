@@ -34,13 +34,14 @@ def cache_dir() -> Path:
 
 
 def cache_key(hull: Hull) -> str:
-    """The hull file's (and mesh file's) bytes, the sources that turn them into a table, and
-    Capytaine's version: any change to one recomputes."""
+    """The hull file's (and mesh file's) bytes, the sources that turn them into a table and
+    store it, and Capytaine's version: any change to one recomputes."""
     from cranedrake.hull import bem
 
     digest = hashlib.sha256(hull.content)
     here = Path(__file__).resolve().parent
-    for path in sorted(here.glob("*.py")) + [here.parent / "seas" / "rao.py"]:
+    seas = here.parent / "seas"
+    for path in sorted(here.glob("*.py")) + [seas / "rao.py", seas / "rao_netcdf.py"]:
         digest.update(path.read_bytes())
     digest.update(bem.require_capytaine().__version__.encode())
     return digest.hexdigest()[:32]
@@ -62,16 +63,11 @@ def compute(hull: Hull, progress: bool = True, use_cache: bool = True):
             dataset = _capytaine_part(ds.load())
         return table, dataset, props
     dataset, props = bem.solve_bem(hull, progress=progress)
-    table = bem.rao_table(dataset, hull)
+    table, period = bem.solve_rao(dataset, hull)
     props = {k: float(v) for k, v in props.items()}
-    props["roll_period_s"] = bem.roll_period(dataset, hull)
-    ds = rao_netcdf.table_dataset(table, dataset)
-    ds.attrs["hull_properties"] = json.dumps(props)
+    props["roll_period_s"] = period
     path.parent.mkdir(parents=True, exist_ok=True)
-    from cranedrake.files.outputs import atomic_write
-
-    data = ds.to_netcdf(None, engine="scipy")
-    atomic_write(path, lambda f: f.write(bytes(data)), "wb")
+    rao_netcdf.to_netcdf(table, path, dataset, {"hull_properties": json.dumps(props)})
     return table, dataset, props
 
 

@@ -27,6 +27,7 @@ import time
 
 import numpy as np
 
+from cranedrake._extras import import_extra
 from cranedrake.hull import geometry
 from cranedrake.hull.spec import Hull, HullFileError
 from cranedrake.seas.rao import Hydrodynamics, RaoTable
@@ -42,14 +43,8 @@ SECONDS_PER_PANEL2 = 5e-7
 
 
 def require_capytaine():
-    """Capytaine, or an error that says how to install it."""
-    try:
-        import capytaine
-    except ImportError:  # pragma: no cover - exercised where capytaine is absent
-        raise HullFileError(
-            "computing RAOs needs Capytaine: pip install 'cranedrake[hull]' (or capytaine)"
-        ) from None
-    return capytaine
+    """Capytaine, or an error that says how to install it (the ``hull`` extra)."""
+    return import_extra("capytaine", "computing RAOs")
 
 
 def mesh_of(hull: Hull):
@@ -236,27 +231,25 @@ def to_mss(dataset, hull: Hull) -> Hydrodynamics:
 TABLE_FREQUENCIES = 240
 
 
-def rao_table(dataset, hull: Hull) -> RaoTable:
-    """The hull's ``RaoTable`` (MSS conventions, at the centre of gravity): the equations of
-    motion (``Hydrodynamics.solve``) on ``TABLE_FREQUENCIES`` points between the file's lowest
-    and highest frequency, the coefficients interpolated from the BEM's."""
+def solve_rao(dataset, hull: Hull) -> tuple[RaoTable, float]:
+    """The hull's ``RaoTable`` (MSS conventions, at the centre of gravity) and its undamped
+    roll period [s] with the computed added inertia: the equations of motion
+    (``Hydrodynamics.solve``) on ``TABLE_FREQUENCIES`` points between the file's lowest and
+    highest frequency, the coefficients interpolated from the BEM's."""
     coarse = to_mss(dataset, hull)
     hydro = coarse.interpolated(np.geomspace(coarse.omega[0], coarse.omega[-1], TABLE_FREQUENCIES))
+    period = hydro.roll_period()
     speed = hull.spec.speed_m_s
     assumed = " (ASSUMPTION, defaulted)" if hull.roll_damping_assumed else ""
-    return RaoTable(
+    table = RaoTable(
         hull.name,
         hydro.omega,
         hydro.heading,
         hydro.solve(),
         source=(
             f"Capytaine BEM of hull file {hull.name!r}; roll damping ratio "
-            f"{hull.roll_damping_ratio:g}{assumed}; roll period {hydro.roll_period():.3f} s; "
+            f"{hull.roll_damping_ratio:g}{assumed}; roll period {period:.3f} s; "
             f"solved at zero speed (speed {speed:g} m/s: encounter frequency only)"
         ),
     )
-
-
-def roll_period(dataset, hull: Hull) -> float:
-    """The undamped roll period [s] with the computed added inertia."""
-    return to_mss(dataset, hull).roll_period()
+    return table, period

@@ -19,6 +19,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -91,19 +92,20 @@ def box_roll_period(data: dict = BOX) -> dict:
     x = np.log(table.omega[i - 1 : i + 2])
     c = np.polyfit(x, amp[i - 1 : i + 2], 2)
     w_peak = math.exp(-c[1] / (2 * c[0]))
+    # The closed form's restoring and inertia in place of the panels' and the file's; the
+    # BEM's added inertia, at the roll frequency (``Hydrodynamics.roll_period``'s fixed point).
     volume = h.length_m * h.beam_m * h.draft_m
     mass = s.rho_kg_m3 * volume
     gm = h.draft_m / 2 + h.beam_m**2 / (12 * h.draft_m) - s.mass.kg_m
-    a44 = dataset["added_mass"].sel(influenced_dof="Roll", radiating_dof="Roll")
-    omega = dataset["omega"].values
-    w = 2 * math.pi / 6.0
-    for _ in range(50):  # the roll frequency with the added inertia at that frequency
-        inertia = mass * s.mass.roll_gyradius_m**2 + float(np.interp(w, omega, a44.values))
-        w = math.sqrt(s.rho_kg_m3 * s.g_m_s2 * volume * gm / inertia)
+    hydro = bem.to_mss(dataset, hull)
+    restoring, inertia = hydro.restoring.copy(), hydro.mass_matrix.copy()
+    restoring[3, 3] = s.rho_kg_m3 * s.g_m_s2 * volume * gm
+    inertia[3, 3] = mass * s.mass.roll_gyradius_m**2
+    period = dataclasses.replace(hydro, restoring=restoring, mass_matrix=inertia).roll_period()
     return {
         "peak_period_s": 2 * math.pi / w_peak,
-        "closed_form_period_s": 2 * math.pi / w,
-        "rel_err": abs(w / w_peak - 1.0),
+        "closed_form_period_s": period,
+        "rel_err": abs(period * w_peak / (2 * math.pi) - 1.0),
         "gm_closed_form_m": gm,
     }
 
@@ -151,12 +153,14 @@ def haskind(data: dict = BOX_FINE, omega: float = 0.8, heading_deg: float = 60.0
         x_d = fk[name] + diffraction.forces[name]
         forces[name] = abs(x_d)
         errors[name] = float(abs(x_h - x_d) / abs(x_d))
-    largest = {
-        name: forces[name]
-        >= 0.01 * max(forces[n] for n in (bem.DOF_NAMES[:3] if i < 3 else bem.DOF_NAMES[3:]))
-        for i, name in enumerate(bem.DOF_NAMES)
-    }
-    return {"errors": errors, "max_rel_err": max(e for n, e in errors.items() if largest[n])}
+    # Forces and moments apart: a component below 1 % of its kind's largest is no test.
+    kept = [
+        name
+        for group in (bem.DOF_NAMES[:3], bem.DOF_NAMES[3:])
+        for name in group
+        if forces[name] >= 0.01 * max(forces[n] for n in group)
+    ]
+    return {"errors": errors, "max_rel_err": max(errors[name] for name in kept)}
 
 
 def s175_like(data: dict = S175_LIKE) -> dict:

@@ -134,18 +134,22 @@ def from_csv(path, name: str | None = None) -> RaoTable:
     order = np.argsort(heads)
     source = f"{header['source']} ({path.name})" if header.get("source") else str(path)
     return RaoTable(
-        name or path.stem, freqs * scale_f, heads[order], rao[:, :, order], source=source
+        name or header.get("name") or path.stem,
+        freqs * scale_f,
+        heads[order],
+        rao[:, :, order],
+        source=source,
     )
 
 
 def to_csv(table: RaoTable, path) -> Path:
     """Write ``table`` as a CSV that ``from_csv`` reads (frequencies in rad/s, headings in
     degrees (MSS), rotations in rad/m, phases in degrees, +iwt), atomically; the header also
-    carries the table's name and source, as comments."""
+    carries the table's name (which ``from_csv`` reads back) and source."""
     from cranedrake.files.outputs import write_text
 
     lines = [
-        f"# cranedrake RAO table: {table.name}",
+        f"# name: {table.name}",
         f"# source: {' '.join(table.source.split())}",
         "# axes: MSS (x forward, y starboard, z down); motions at the centre of gravity,",
         "#   per metre of wave amplitude: surge, sway, heave m/m; roll, pitch, yaw rad/m",

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cranedrake._extras import import_extra
 from cranedrake.seas.rao import DOFS, RaoTable
 
 CONVENTIONS = (
@@ -35,13 +36,7 @@ CONVENTIONS = (
 
 
 def _xarray():
-    try:
-        import xarray
-    except ImportError:  # pragma: no cover - exercised where xarray is absent
-        raise ValueError(
-            "NetCDF RAO tables need xarray: pip install 'cranedrake[hull]' (or xarray)"
-        ) from None
-    return xarray
+    return import_extra("xarray", "NetCDF RAO tables")
 
 
 def table_dataset(table: RaoTable, capytaine_dataset=None):
@@ -91,11 +86,13 @@ def table_dataset(table: RaoTable, capytaine_dataset=None):
     return ds
 
 
-def to_netcdf(table: RaoTable, path, capytaine_dataset=None) -> Path:
-    """Write ``table`` (and Capytaine's dataset) as NetCDF, atomically."""
+def to_netcdf(table: RaoTable, path, capytaine_dataset=None, attrs=None) -> Path:
+    """Write ``table`` (and Capytaine's dataset, and any further global ``attrs``) as NetCDF,
+    atomically."""
     from cranedrake.files.outputs import atomic_write
 
     ds = table_dataset(table, capytaine_dataset)
+    ds.attrs.update(attrs or {})
     data = ds.to_netcdf(None, engine="scipy")  # bytes of a NetCDF 3 file
     return atomic_write(path, lambda f: f.write(bytes(data)), "wb")
 
