@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cranedrake.lanes import stationary
 from cranedrake.lanes.crane3d_inputs import _MOTION, Lane3d, prepare
 from cranedrake.lanes.kinds import LaneKind
 from cranedrake.lanes.stepping import (
@@ -54,7 +55,7 @@ from cranedrake.lanes.stepping import (
     jitable,
     phasors,
     prange,
-    ring,
+    ring_from,
     ring_read,
     ring_write,
     rk3_stage2,
@@ -270,6 +271,7 @@ def _lane(
     c_im,
     omega,
     x_init,
+    rings,
     out_stats,
     out_hist,
 ):
@@ -286,7 +288,7 @@ def _lane(
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
     zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
-    ring_in, ring_out = ring(n_in, x_init[lane, 2]), ring(n_out, x_init[lane, 3])
+    ring_in, ring_out = ring_from(rings[lane, 0], n_in), ring_from(rings[lane, 1], n_out)
     x = np.empty(12)
     for j in range(12):
         x[j] = x_init[lane, j]
@@ -409,6 +411,7 @@ def _all_lanes(
     c_im,
     omega,
     x_init,
+    rings,
     out_stats,
     out_hist,
 ):
@@ -429,9 +432,40 @@ def _all_lanes(
             c_im,
             omega,
             x_init,
+            rings,
             out_stats,
             out_hist,
         )
+
+
+def _flow(arrays):
+    """The continuous flow x' = f(x, u, d) of the first lane of ``arrays`` (``prepare``'s),
+    for its stationary start (``lanes.stationary``): u the ship's six motions' triples
+    (surge, sway, heave, roll, pitch, yaw), d the samples its two delay lines release; the
+    kernel's own ``_frame``, ``_references``, ``_terms`` and ``_derivatives``."""
+    p = Crane3dNumbers(*arrays["numbers"][0])
+    lw = arrays["laws"][0]
+    law = (lw[0] > 0.5, lw[1] > 0.5, lw[2] > 0.5, lw[3], lw[4], lw[5], lw[6], lw[7])
+    g = arrays["gains"][0]
+    gains = ((g[0], g[1], g[2], g[3]), (g[4], g[5], g[6], g[7]))
+    limits = tuple(arrays["limits"][0])
+    hoist = (arrays["hoists"][0], 0.0, 0.0)
+
+    def flow(x, u, d):
+        motion = tuple(tuple(u[3 * j : 3 * j + 3]) for j in range(6))
+        ship = _frame(motion)
+        refs = _references(ship, tuple(d[0]), tuple(d[1]), hoist, p, law)
+        terms = _terms(x, ship, motion[5], hoist, p)
+        return np.array(_derivatives(x, refs, terms, law, gains, limits)[0])
+
+    return flow
+
+
+def _lines(arrays):
+    """The 3-D lane's delay lines: the luff's on theta, the slew's on phi_c
+    (``lanes.stationary``)."""
+    n_in, n_out = (int(v) for v in arrays["delays"][0])
+    return ((2, 6, n_in), (3, 7, n_out))
 
 
 jitable(_drive, _terms, _references, _derivatives, _frame, _motion, _lane)
@@ -457,6 +491,7 @@ def run_batch3d(
     arrays = prepare(lanes, components)
     h = sample_period_of(arrays, sample_period, history_every)
     steps, k_from = check_steps(h, horizon, statistics_from)
+    stationary.apply(lanes, arrays, h, prepare, _flow, _MOTION, _lines)
     n = len(arrays["hoists"])
     stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1
@@ -476,6 +511,7 @@ def run_batch3d(
         arrays["c_im"],
         arrays["omega"],
         arrays["x_init"],
+        arrays["rings"],
         stats,
         hist,
     )

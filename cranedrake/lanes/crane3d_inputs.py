@@ -1,6 +1,6 @@
 """What the 3-D lanes start from (``lanes.crane3d`` is their kernel): a lane (``Lane3d``) and the
 kernel's arrays for a batch of them, each lane's start as ``Crane3dDiagram.initial_context``
-makes it (``prepare``).
+makes it (``prepare``; a lane's stationary start, ``lanes.stationary``, replaces it).
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from cranedrake.lanes.stepping import (
     check_one_sample_period,
     motion_arrays,
     motion_components,
+    ring_start,
 )
 from cranedrake.params._checks import require
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
@@ -30,13 +31,25 @@ _MOTION = tuple(DOFS.index(n) for n in ("surge", "sway", "heave", "roll", "pitch
 
 @dataclass(frozen=True)
 class Lane3d:
-    """One scenario of a 3-D batch (module docstring)."""
+    """One scenario of a 3-D batch (module docstring). ``stationary``: start on the stationary
+    response to this very motion (``lanes.stationary``) instead of at rest with the cable
+    released from (``theta0``, ``phi0``)."""
 
     crane: Crane3d
     motion: object  # seas.MotionComponents or params.ShipMotion (crane convention)
     feedback: SwingFeedback | None = None
     theta0: float = 0.0
     phi0: float = 0.0
+    stationary: bool = False
+
+    def __post_init__(self):
+        require(
+            not (self.stationary and (self.theta0 != 0.0 or self.phi0 != 0.0)),
+            "theta0, phi0",
+            "0 for a stationary start (the swing is the sea's)",
+            (self.theta0, self.phi0),
+            "theta0",
+        )
 
 
 def prepare(lanes, components: int = 0) -> dict:
@@ -64,6 +77,7 @@ def prepare(lanes, components: int = 0) -> dict:
             periods |= {law.sample_period for law in (fb.luff, fb.slew) if law is not None}
     check_one_sample_period(periods)
     n = len(lanes)
+    depth = max((max(_delay_steps(lane.feedback)) for lane in lanes), default=0)
     arrays = dict(
         numbers=np.zeros((n, 10)),
         laws=np.zeros((n, 8)),
@@ -72,6 +86,7 @@ def prepare(lanes, components: int = 0) -> dict:
         delays=np.zeros((n, 2), dtype=np.int64),
         hoists=np.zeros(n),
         x_init=np.zeros((n, 12)),
+        rings=np.zeros((n, 2, depth + 1, 3)),  # the luff's line (theta), the slew's (phi)
         **motion_arrays(lanes, components),
     )
     for i, lane in enumerate(lanes):
@@ -96,10 +111,9 @@ def prepare(lanes, components: int = 0) -> dict:
             b.luff_angle,
             5.0 * c.natural_frequency,
         )
-        arrays["delays"][i] = (
-            fb.luff.delay_steps if luff_free else 0,
-            fb.slew.delay_steps if slew_free else 0,
-        )
+        arrays["delays"][i] = steps = _delay_steps(fb)
+        for j, value in enumerate((lane.theta0, lane.phi0)):
+            ring_start(arrays["rings"][i, j], steps[j], value)
         slew_c, luff_c = (crane.slew_angle, 0.0, 0.0), (b.luff_angle, 0.0, 0.0)
         if fb is None:
             slew_ref, luff_ref = slew_c, luff_c
@@ -143,3 +157,10 @@ def prepare(lanes, components: int = 0) -> dict:
         )
     arrays["h"] = periods.pop() if periods else None
     return arrays
+
+
+def _delay_steps(fb) -> tuple:
+    """The (luff, slew) delay lines' lengths in samples (0 for a plane without its law)."""
+    if fb is None:
+        return (0, 0)
+    return tuple(0 if law is None else law.delay_steps for law in (fb.luff, fb.slew))

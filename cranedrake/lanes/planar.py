@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cranedrake.lanes import stationary
 from cranedrake.lanes.kinds import LaneKind
 from cranedrake.lanes.planar_inputs import _HEAVE, _ROLL, _SWAY, Lane, prepare
 from cranedrake.lanes.stepping import (
@@ -52,7 +53,7 @@ from cranedrake.lanes.stepping import (
     jitable,
     phasors,
     prange,
-    ring,
+    ring_from,
     ring_read,
     ring_write,
     rk3_stage2,
@@ -238,6 +239,7 @@ def _lane(
     c_im,
     omega,
     x_init,
+    rings,
     out_stats,
     out_theta,
     out_beta,
@@ -260,7 +262,7 @@ def _lane(
     lw = (law[lane, 0], law[lane, 1], 0.0, law[lane, 2])
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
-    line = ring(n, x_init[lane, 1])
+    line = ring_from(rings[lane, 0], n)
     x = np.empty(5)
     for j in range(5):
         x[j] = x_init[lane, j]
@@ -371,6 +373,7 @@ def _all_lanes(
     c_im,
     omega,
     x_init,
+    rings,
     out_stats,
     out_theta,
     out_beta,
@@ -391,10 +394,36 @@ def _all_lanes(
             c_im,
             omega,
             x_init,
+            rings,
             out_stats,
             out_theta,
             out_beta,
         )
+
+
+def _flow(arrays):
+    """The continuous flow x' = f(x, u, d) of the first lane of ``arrays`` (``prepare``'s),
+    for its stationary start (``lanes.stationary``): u the ship's (roll, heave, sway) triples,
+    d the sample its delay line releases; the kernel's own ``_target``, ``_reference``,
+    ``_terms`` and ``_derivatives``."""
+    p = PlanarNumbers(*arrays["numbers"][0])
+    ctrl = bool(arrays["controlled"][0])
+    gains = tuple(arrays["pid"][0])
+    law = arrays["law"][0]
+    lw = (law[0], law[1], 0.0, law[2])
+
+    def flow(x, u, d):
+        roll, heave, sway = tuple(u[0:3]), tuple(u[3:6]), tuple(u[6:9])
+        ref = _reference(_target(d, 0, lw, ctrl), roll, p, ctrl)
+        terms = _terms(x, roll, heave, sway, p, ctrl)
+        return np.array(_derivatives(x, ref, terms, roll, heave, sway, p, gains, lw, ctrl)[0])
+
+    return flow
+
+
+def _lines(arrays):
+    """The planar lane's one delay line: (theta, theta', samples) (``lanes.stationary``)."""
+    return ((1, 3, int(arrays["delay_steps"][0])),)
 
 
 jitable(_ship, _terms, _target, _reference, _derivatives, _lane)
@@ -437,6 +466,7 @@ def run_batch(
             "sample_period",
         )
     steps, k_from = check_steps(h, horizon, statistics_from)
+    stationary.apply(lanes, arrays, h, prepare, _flow, (_ROLL, _HEAVE, _SWAY), _lines)
     n = arrays["numbers"].shape[0]
     stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1
@@ -455,6 +485,7 @@ def run_batch(
         arrays["c_im"],
         arrays["omega"],
         arrays["x_init"],
+        arrays["rings"],
         stats,
         theta,
         beta,

@@ -1,6 +1,6 @@
 """What the planar lanes start from (``lanes.planar`` is their kernel): a lane (``Lane``) and the
 kernel's arrays for a batch of them, each lane's start as the diagram's ``initial_context``
-gives it (``prepare``).
+gives it (``prepare``; a lane's stationary start, ``lanes.stationary``, replaces it).
 """
 
 from __future__ import annotations
@@ -9,7 +9,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cranedrake.lanes.stepping import check_one_sample_period, motion_arrays, motion_components
+from cranedrake.lanes.stepping import (
+    check_one_sample_period,
+    motion_arrays,
+    motion_components,
+    ring_start,
+)
 from cranedrake.params import Crane, DelayedFeedback
 from cranedrake.params._checks import require
 from cranedrake.physics.kinematics import (
@@ -26,12 +31,24 @@ _ROLL, _HEAVE, _SWAY = DOFS.index("roll"), DOFS.index("heave"), DOFS.index("sway
 
 @dataclass(frozen=True)
 class Lane:
-    """One scenario of a batch (module docstring)."""
+    """One scenario of a batch (module docstring). ``stationary``: start on the stationary
+    response to this very motion (``lanes.stationary``) instead of at rest with the cable
+    released from ``theta0``."""
 
     crane: Crane
     motion: object  # seas.MotionComponents or params.ShipMotion (in the crane's convention)
     feedback: DelayedFeedback | None = None
     theta0: float = 0.0
+    stationary: bool = False
+
+    def __post_init__(self):
+        require(
+            not (self.stationary and self.theta0 != 0.0),
+            "theta0",
+            "0 for a stationary start (the swing is the sea's)",
+            self.theta0,
+            "theta0",
+        )
 
 
 def prepare(lanes, components: int = 0) -> dict:
@@ -48,11 +65,14 @@ def prepare(lanes, components: int = 0) -> dict:
     numbers, pid, law = np.zeros((n, 9)), np.zeros((n, 3)), np.zeros((n, 3))
     delay_steps, controlled = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.bool_)
     x_init = np.zeros((n, 5))
+    depth = max((lane.feedback.delay_steps for lane in lanes if lane.feedback), default=0)
+    rings = np.zeros((n, 1, depth + 1, 3))  # one delay line a lane
     for i, lane in enumerate(lanes):
         crane, fb = lane.crane, lane.feedback
         numbers[i] = crane.numbers
         b = crane.boom
         law[i, 2] = b.luff_angle
+        ring_start(rings[i, 0], 0 if fb is None else fb.delay_steps, lane.theta0)
         if fb is None:
             x_init[i] = (b.luff_angle, lane.theta0, 0.0, 0.0, 0.0)
             continue
@@ -81,6 +101,7 @@ def prepare(lanes, components: int = 0) -> dict:
         delay_steps=delay_steps,
         controlled=controlled,
         x_init=x_init,
+        rings=rings,
         **motion_arrays(lanes, components),
         h=h,
     )

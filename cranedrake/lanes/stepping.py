@@ -152,6 +152,16 @@ def ring(n, value):
     return r
 
 
+def ring_from(start, n):
+    """A delay line of ``n`` samples copied from its start ``start`` (rows 0..n of (x, x',
+    x''), as ``ring_start`` lays them out)."""
+    r = np.empty((n + 1, 3))
+    for j in range(n + 1):
+        for c in range(3):
+            r[j, c] = start[j, c]
+    return r
+
+
 def held_slot(k, n):
     """The row that update ``k`` of an ``n``-sample line writes (and reads as held before)."""
     return k % (n + 1)
@@ -314,6 +324,27 @@ def motion_components(motion):
         "motion",
     )
     return motion
+
+
+def ring_times(n, h):
+    """The times of the samples a line of ``n`` samples must hold at t = 0 to continue a
+    history: row j (1..n) is the sample of t_{j-1-n}, released by update j - 1; row 0 the one
+    held before update 0, of t_{-1-n} (the kernels' ``held_slot``, ``delayed_slot``). A line
+    of none holds the present."""
+    if n == 0:
+        return np.zeros(1)
+    return np.concatenate([[-(n + 1) * h], (np.arange(1, n + 1) - 1 - n) * h])
+
+
+def ring_start(rows, n, value=0.0, samples=None):
+    """The start of a line of ``n`` samples in ``rows`` (an (m + 1, 3) array, m >= n): filled
+    as the diagram's start fills it, (value, 0, 0), or with ``samples`` ((n + 1, 3) at
+    ``ring_times``: a history continued)."""
+    rows[:] = 0.0
+    if samples is None:
+        rows[: n + 1, 0] = value
+    else:
+        rows[: n + 1] = samples
 
 
 def check_history_every(history_every) -> None:

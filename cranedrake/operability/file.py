@@ -30,8 +30,11 @@ key:
       gamma: 3.3
       spreading: null                  # cos-2s exponent; null: long-crested
       components: 200                  # per realisation
+    start: stationary                  # stationary (each run on its sea's stationary
+                                       #   response, lanes.stationary) | rest
     duration_s: 600                    # each run's statistics window ...
-    warmup_s: 100                      # ... after this long from rest
+    warmup_s: 0                        # ... after this long (a start from rest needs
+                                       #   several 1 / mu: 1000 s and more)
     seeds: 3                           # realisations per cell
     sample_period_s: 0.01              # the controllers' h (and the runs' step)
     controllers:                       # required, distinct names
@@ -162,8 +165,9 @@ class StudyFile:
     model: str = field(default="planar", metadata={"choices": ("planar", "3d")})
     crane3d: StudyCrane3dSpec | None = None
     slew_deg: float = 90.0
+    start: str = field(default="stationary", metadata={"choices": operability.STARTS})
     duration_s: float = 600.0
-    warmup_s: float = 100.0
+    warmup_s: float = 0.0
     seeds: int = 3
     sample_period_s: float = 0.01
     design: DesignSpec | None = None
@@ -342,6 +346,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
             sea_table=_sea_table(spec.sea_states, folder),
             speed=ship.speed_m_s,
             slew=math.radians(spec.slew_deg),
+            start=spec.start,
             duration=spec.duration_s,
             warmup=spec.warmup_s,
             seeds=spec.seeds,

@@ -64,10 +64,11 @@ class OperabilityLanes:
             hs = st.grid.hs[k]
             motion = MotionComponents(c=unit.c * hs, omega=unit.omega)
             fb = self.feedbacks[c][j][i]
+            still = st.start == "stationary"
             if st.crane3d is None:
-                out.append(lanes2d.Lane(st.crane, motion, fb))
+                out.append(lanes2d.Lane(st.crane, motion, fb, stationary=still))
             else:
-                out.append(lanes3d.Lane3d(st.crane3d, motion, fb))
+                out.append(lanes3d.Lane3d(st.crane3d, motion, fb, stationary=still))
         return out
 
 

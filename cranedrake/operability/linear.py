@@ -55,7 +55,9 @@ def linear_companion(
                     study.speed,
                     study.slew,
                 )
-            theta = linear.linear_swing_history(motion, study.crane, t, fb)
+            theta = linear.linear_swing_history(
+                motion, study.crane, t, fb, from_rest=study.start == "rest"
+            )
             same[c, j, i, s] = significant(theta)
     return LinearCompanion(spectral=spectral, same_realisation=same)
 

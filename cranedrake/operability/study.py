@@ -25,6 +25,7 @@ from cranedrake.systems.boom_cargo_plant import holding_torque
 __all__ = [
     "SPECTRAL_POINTS",
     "KINDS",
+    "STARTS",
     "Controller",
     "Criteria",
     "TORQUE_LIMIT_OVER_STATIC",
@@ -39,6 +40,9 @@ __all__ = [
 SPECTRAL_POINTS = 20_000
 #: The controller kinds of a study.
 KINDS = ("none", "delayed_feedback", "designed")
+#: How a study's runs start: on the stationary response to their sea (``lanes.stationary``)
+#: or at rest, the cable hanging still.
+STARTS = ("stationary", "rest")
 
 
 @dataclass(frozen=True)
@@ -233,8 +237,9 @@ class OperabilityStudy:
     sea_table: SeaStateTable
     speed: float = 0.0
     slew: float = STARBOARD
+    start: str = "stationary"
     duration: float = 600.0
-    warmup: float = 100.0
+    warmup: float = 0.0
     seeds: int = 3
     sample_period: float = 0.01
     design: Design = field(default_factory=Design)
@@ -245,6 +250,7 @@ class OperabilityStudy:
         object.__setattr__(self, "controllers", tuple(self.controllers))
         object.__setattr__(self, "crane_position", tuple(float(v) for v in self.crane_position))
         require(len(self.controllers) >= 1, "controllers", "at least one", self.controllers)
+        require(self.start in STARTS, "start", " | ".join(STARTS), self.start)
         names = [c.name for c in self.controllers]
         require(len(set(names)) == len(names), "controllers", "with distinct names", names)
         require(

@@ -38,18 +38,30 @@ from cranedrake.seas.waves import encounter_frequency
 from cranedrake.stability.delay_equation import characteristic
 
 
+def pendulum_transfer(omega, cargo, feedback: DelayedFeedback | None = None):
+    """The cable angle per metre of horizontal motion X of the point the loop holds the tip
+    to [rad/m], -(s^2 + 2 mu s) / (l Delta(s)) at s = i omega (module docstring): uncontrolled
+    X is the tip's own motion and Delta = s^2 + 2 mu s + w0^2; under the law (gain k, the
+    sampled delay's mean lag tau + h/2) X is the law's centre's and Delta is eq 5.6's."""
+    s = 1j * np.asarray(omega, dtype=float)
+    p = s * s + 2 * cargo.damping * s
+    k, lag = (0.0, 0.0) if feedback is None else (feedback.gain, _lag(feedback))
+    delta = characteristic(s, k, lag, cargo.natural_frequency, cargo.damping)
+    return -p / (cargo.cable_length * delta)
+
+
+def _lag(feedback: DelayedFeedback) -> float:
+    """The sampled delay line's mean lag, tau + h/2."""
+    return feedback.delay + feedback.sample_period / 2
+
+
 def swing_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = None):
     """(H_sway, H_roll): the cable angle per unit sway [rad/m] and per unit roll [rad/rad] at
     the frequencies ``omega`` (module docstring)."""
-    b, c = crane.boom, crane.cargo
-    s = 1j * np.asarray(omega, dtype=float)
-    w0, mu, l = c.natural_frequency, c.damping, c.cable_length
-    p = s * s + 2 * mu * s
+    h_sway = pendulum_transfer(omega, crane.cargo, feedback)
     if feedback is None:
-        h_sway = -p / (l * characteristic(s, 0.0, 0.0, w0, mu))
-        return h_sway, -b.nominal_tip_height * h_sway
-    tau = feedback.delay + feedback.sample_period / 2
-    return -p / (l * characteristic(s, feedback.gain, tau, w0, mu)), np.zeros_like(s)
+        return h_sway, -crane.boom.nominal_tip_height * h_sway
+    return h_sway, np.zeros_like(h_sway)
 
 
 def linear_swing(
@@ -154,7 +166,7 @@ def boom_rate_transfer(omega, crane: Crane, feedback: DelayedFeedback | None = N
 
     g_x, g_a = rate(1.0, 0.0), rate(0.0, 1.0)
     h_sway, _ = swing_transfer(omega, crane, feedback)
-    tau = feedback.delay + feedback.sample_period / 2
+    tau = _lag(feedback)
     kl = feedback.gain * crane.cargo.cable_length
     return g_x * kl * s * np.exp(-s * tau) * h_sway, g_a * s
 
@@ -191,7 +203,11 @@ def significant_swing_spectral(
 
 
 def linear_swing_history(
-    motion: MotionComponents, crane: Crane, t, feedback: DelayedFeedback | None = None
+    motion: MotionComponents,
+    crane: Crane,
+    t,
+    feedback: DelayedFeedback | None = None,
+    from_rest: bool = True,
 ) -> np.ndarray:
     """theta(t) of the linear model for this very realisation (the nonlinear run's twin):
     the steady response Re sum_i a_i e^{i w_i t} (``linear_swing``) and, uncontrolled, the
@@ -199,12 +215,13 @@ def linear_swing_history(
     nonlinear runs start: e^{-mu t} (A cos w_d t + B sin w_d t), A = -theta_p(0),
     B = (mu A - theta_p'(0)) / w_d, w_d = sqrt(w0^2 - mu^2). The controlled loop's own
     transient (a delay equation's, damped at the rate of eq 5.6's rightmost root) is left out:
-    compare after it has died away."""
+    compare after it has died away. ``from_rest=False``: the steady response alone, the twin
+    of a run started on it (``lanes.stationary``)."""
     t = np.asarray(t, dtype=float)
     a = linear_swing(motion, crane, feedback)
     e = np.exp(1j * np.multiply.outer(t, motion.omega))  # (len t, n)
     theta = (e @ a).real
-    if feedback is None:
+    if feedback is None and from_rest:
         c = crane.cargo
         mu, w0 = c.damping, c.natural_frequency
         wd = math.sqrt(w0 * w0 - mu * mu)
@@ -212,3 +229,4 @@ def linear_swing_history(
         big_b = (mu * big_a - float(np.sum(1j * motion.omega * a).real)) / wd
         theta = theta + np.exp(-mu * t) * (big_a * np.cos(wd * t) + big_b * np.sin(wd * t))
     return theta
+

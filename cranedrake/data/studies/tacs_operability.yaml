@@ -20,7 +20,6 @@ grid:
   gamma: 3.3
   components: 200
 duration_s: 600
-warmup_s: 100
 seeds: 3
 sample_period_s: 0.01
 controllers:

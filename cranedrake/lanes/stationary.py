@@ -1,0 +1,161 @@
+"""The stationary start of a lane: begin each run on the stationary response to its own sea, so
+that no start-up transient is left to wait out.
+
+A lane started at rest reaches its stationary swing only after the lightly damped pendulum's
+free oscillation has died away, over its decay time 1 / mu (1000 s for the real-sea damping
+``params.REAL_SEA_CARGO_DAMPING``); a warm-up of a few hundred seconds leaves most of it, and
+the statistics of the window after it are biased low (an uncontrolled cell at Tp >= 8 s came out
+at 0.52-0.87 of its stationary value). Instead:
+
+1. **The lane's own linearisation.** Each lane kind supplies its continuous flow
+   x' = f(x, u, d), the very functions its kernel steps (``lanes.planar._flow``,
+   ``lanes.crane3d._flow``): u the ship's motions as (value, rate, acceleration) triples and d
+   the samples its delay lines release. ``linearize`` differentiates f by central differences
+   at the crane's rest (a calm sea, every line holding zeros): A = df/dx, B = df/du, and per
+   line E = df/dd. The drives' servos, rate limiters and PID integrators are in it, not only
+   the pendulum (the 3-D crane's slew servo gives a little, and moves the tip as much as the
+   ship's yaw does).
+2. **The closed loop in frequency.** A line of n samples releases the sample n steps old and
+   holds it for a step: for e^{i w t}, Z(w) = e^{-i w n h} (1 - e^{-i w h}) / (i w h). It carries
+   (theta, theta', theta'') of the state, and in the stationary response theta'' = i w theta'.
+   So each motion component U e^{i w t} gives the state X e^{i w t} with
+
+       (i w I - A - sum_lines E Z(w) C(w)) X = B U,   C(w) = [e_theta; e_theta'; i w e_theta'].
+
+3. **The start.** x(0) = x_rest + Re sum X, and every line filled with its angle's samples at
+   the times it holds (``stepping.ring_times``).
+
+To first order in the sea's amplitude the run then starts on its stationary path; what is left
+is the nonlinear model's departure from the linear one, and (controlled) the sampled law's
+small difference from its mean lag. The test (``tests/test_stationary.py``) checks both: the
+small-sea run follows the linear response from t = 0, and an uncontrolled cell's time-domain
+significant swing equals the stationary spectral value within its sampling error.
+"""
+
+from __future__ import annotations
+
+import pickle
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from cranedrake.lanes.stepping import motion_components, ring_start, ring_times
+from cranedrake.params._checks import require
+
+__all__ = ["Linearization", "linearize", "response", "start", "apply"]
+
+#: The central-difference step, relative to 1 (the flows' states and inputs are O(1) in SI).
+STEP = 1e-6
+
+
+@dataclass(frozen=True)
+class Linearization:
+    """A lane's flow linearised at rest (module docstring): ``a`` (nx, nx), ``b`` (nx, nu),
+    ``e`` (lines, nx, 3); ``lines`` per delay line (index of the angle, index of its rate,
+    samples n); ``dofs`` the motion's rows (``seas.rao.DOFS`` indices) that u's triples
+    stand for; ``x_rest`` the rest state."""
+
+    a: np.ndarray
+    b: np.ndarray
+    e: np.ndarray
+    lines: tuple
+    dofs: tuple
+    x_rest: np.ndarray
+
+
+def linearize(flow, x_rest, dofs, lines) -> Linearization:
+    """Central differences of ``flow(x, u, d)`` (x (nx,), u (3 len(dofs),), d (lines, 3))
+    at (x_rest, 0, 0); refuses a rest that is not one (|f| beyond round-off)."""
+    x_rest = np.asarray(x_rest, dtype=float)
+    nx, nu, nl = x_rest.size, 3 * len(dofs), len(lines)
+    u0, d0 = np.zeros(nu), np.zeros((nl, 3))
+    f0 = np.asarray(flow(x_rest, u0, d0), dtype=float)
+    scale = max(1.0, float(np.max(np.abs(x_rest))))
+    require(
+        np.all(np.isfinite(f0)) and float(np.max(np.abs(f0))) <= 1e-6 * scale,
+        "stationary start",
+        "a lane whose crane is at rest in a calm sea (|x'| ~ 0 there)",
+        f"|x'| = {float(np.max(np.abs(f0))):.3g}",
+    )
+
+    def column(bump):
+        plus, minus = bump(STEP), bump(-STEP)
+        return (np.asarray(flow(*plus)) - np.asarray(flow(*minus))) / (2 * STEP)
+
+    def at_x(j):
+        return lambda s: (x_rest + s * np.eye(nx)[j], u0, d0)
+
+    def at_u(j):
+        return lambda s: (x_rest, u0 + s * np.eye(nu)[j], d0)
+
+    def at_d(line, j):
+        def bump(s):
+            d = d0.copy()
+            d[line, j] = s
+            return x_rest, u0, d
+
+        return bump
+
+    a = np.stack([column(at_x(j)) for j in range(nx)], axis=1)
+    b = np.stack([column(at_u(j)) for j in range(nu)], axis=1)
+    e = np.array([np.stack([column(at_d(i, j)) for j in range(3)], axis=1) for i in range(nl)])
+    return Linearization(a, b, e.reshape(nl, nx, 3), tuple(lines), tuple(dofs), x_rest)
+
+
+def response(lin: Linearization, motion, h: float) -> np.ndarray:
+    """(components, nx): the complex state amplitude X of each motion component (module
+    docstring, step 2)."""
+    m = motion_components(motion)
+    w = np.asarray(m.omega, dtype=float)
+    c = np.asarray(m.c)[list(lin.dofs)]  # (dofs, n)
+    s = 1j * w
+    u = np.stack([c, s * c, s * s * c], axis=1).reshape(3 * len(lin.dofs), -1).T  # (n, nu)
+    nx = lin.a.shape[0]
+    mat = s[:, None, None] * np.eye(nx) - lin.a
+    for line, (i_val, i_rate, n) in enumerate(lin.lines):
+        wh = w * h
+        with np.errstate(invalid="ignore", divide="ignore"):
+            hold = np.where(wh > 0, (1 - np.exp(-1j * wh)) / np.where(wh > 0, 1j * wh, 1), 1.0)
+        z = np.exp(-1j * w * n * h) * hold
+        cmat = np.zeros((w.size, 3, nx), dtype=complex)
+        cmat[:, 0, i_val] = 1.0
+        cmat[:, 1, i_rate] = 1.0
+        cmat[:, 2, i_rate] = s
+        mat = mat - z[:, None, None] * (lin.e[line][None] @ cmat)
+    return np.linalg.solve(mat, (u @ lin.b.T)[..., None])[..., 0]
+
+
+def start(lin: Linearization, motion, h: float, x_out, rings_out) -> None:
+    """Write the stationary start (module docstring, step 3) of one lane: its state into
+    ``x_out`` and each line's samples into ``rings_out[line]``."""
+    m = motion_components(motion)
+    w = np.asarray(m.omega, dtype=float)
+    x = response(lin, m, h)
+    x_out[:] = lin.x_rest + x.sum(axis=0).real
+    for line, (i_val, i_rate, n) in enumerate(lin.lines):
+        t = ring_times(n, h)
+        e = np.exp(1j * np.multiply.outer(t, w))  # (rows, n)
+        samples = np.stack(
+            [(e @ x[:, i_val]).real, (e @ x[:, i_rate]).real, (e @ (1j * w * x[:, i_rate])).real],
+            axis=1,
+        )
+        ring_start(rings_out[line], n, samples=samples)
+
+
+def apply(lanes, arrays: dict, h: float, prepare, flow_of, dofs, lines_of) -> None:
+    """Give every lane of ``lanes`` with ``stationary`` set its stationary start in the
+    kernel's ``arrays`` (``x_init`` and ``rings``), the others untouched. A lane kind passes
+    its ``prepare``, ``flow_of(arrays)`` (the flow of the first lane of a prepared batch),
+    the motion rows its flow reads and ``lines_of(arrays)`` (its lines as in
+    ``Linearization``). One linearisation per (crane, feedback)."""
+    from cranedrake.seas.ship_motion import calm
+
+    cache: dict = {}
+    for i, lane in enumerate(lanes):
+        if not lane.stationary:
+            continue
+        key = pickle.dumps((lane.crane, lane.feedback), protocol=4)
+        if key not in cache:
+            rest = prepare([replace(lane, motion=calm(), stationary=False)])
+            cache[key] = linearize(flow_of(rest), rest["x_init"][0], dofs, lines_of(rest))
+        start(cache[key], lane.motion, h, arrays["x_init"][i], arrays["rings"][i])
