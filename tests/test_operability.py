@@ -229,8 +229,12 @@ def test_criteria_name_what_governs(small_study):
     assert ev.governing[1, 2, 0, 0, 1] == "luff rate"
     assert ev.limiting_hs[1, 1, 0, 0] == 0.5 and ev.limiting_hs[1, 0, 0, 0] == 1.0
     assert ev.at_top[1, 0, 0, 0]
-    assert ev.mpm[0, 0, 0, 0] == pytest.approx(
-        0.5 * math.radians(3.0) * math.sqrt(2 * math.log(120.0 / st.crane.cargo.period))
+    # The extreme: the level x whose Rayleigh probability of not being exceeded by any of the
+    # exposure's N maxima is the criteria's, (1 - exp(-x^2 / 2 sigma^2))^N = p.
+    sigma, n = 0.5 * math.radians(3.0), st.criteria.exposure / st.crane.cargo.period
+    x = ev.extreme[0, 0, 0, 0]
+    assert (1 - math.exp(-(x**2) / (2 * sigma**2))) ** n == pytest.approx(
+        st.criteria.non_exceedance, rel=1e-9
     )
 
 

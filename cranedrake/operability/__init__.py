@@ -8,7 +8,8 @@ lane of the batch engine (``cranedrake.lanes.planar``: the planar crane slewed t
 side, the ship's motion at the crane from its RAOs, ``seas.ship_motion.crane_motion``; or,
 with ``crane3d``, ``cranedrake.lanes.crane3d``: the slewing crane with its out-of-plane swing and
 its drives' limits, a slew law per controller), run for ``warmup`` + ``duration`` seconds
-from rest; the statistics count the last ``duration``. The lanes run as a resumable study
+from the stationary response to its sea (``lanes.stationary``; ``start: rest`` for the cable
+hanging still); the statistics count the last ``duration``. The lanes run as a resumable study
 (``cranedrake.lanes.study``), in-process or on Dask.
 
 A realisation scales with Hs exactly (the amplitudes are sqrt(2 S(w) dw), S proportional to
@@ -17,10 +18,12 @@ and scaled: the lanes of one Hs column see the same waves, larger.
 
 **Cells and criteria** (``evaluate``). Per cell (controller, heading, Tp, Hs), across seeds:
 the mean and spread of the significant swing (2 sigma), the mean and largest observed peak,
-and the most probable maximum over the duration of a narrow-banded Gaussian swing,
-MPM = sigma sqrt(2 ln N) with N = duration / T the swing's cycles (T the pendulum's period).
-The criteria: significant swing at each of the thresholds (one operability figure each),
-MPM against a largest swing, the cargo's excursion from under the tip l sin(MPM), the luff
+and the swing's extreme over the exposure: the level its largest value over ``exposure`` (3 h
+by default) stays below with probability ``non_exceedance`` (0.9), Rayleigh for a
+narrow-banded Gaussian swing about the pendulum's period (``cranedrake.extremes``, one
+definition with the design's luff rate). The criteria: significant swing at each of the
+thresholds (one operability figure each), that extreme against a largest swing, the cargo's
+excursion from under the tip l sin(extreme), the luff
 (and, in 3-D, slew) rate's and torque's peaks against the drives' limits (largest over seeds;
 in 3-D any saturation fails), and no strike (any seed). In 3-D the swing is the swing vector's
 (``_measures``). Each gives a utilisation (value / limit); the cell is workable when every one is
@@ -42,7 +45,7 @@ must agree (the model's test); as Hs grows, where they part is the nonlinearity.
 
 **Gain design** (``design_gains``): for each (heading, Tp), over a grid of (k, tau) and k = 0
 (the controller off), the pair with the largest linear limiting Hs, the Hs at which the linear
-significant swing reaches the threshold or the linear luff rate's most probable maximum
+significant swing reaches the threshold or the linear luff rate's extreme over the exposure
 reaches its limit (``seas.linear.boom_rate_transfer``), among those whose rightmost root (eq
 5.6, with the sampled delay's mean lag tau + h/2) has a damping ratio of at least
 ``min_damping_ratio``; then run in the time domain as the "designed" controller, a gain

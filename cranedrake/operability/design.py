@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cranedrake import stability
-from cranedrake.operability.evaluation import most_probable_maximum
+from cranedrake.operability.evaluation import swing_extreme
 from cranedrake.operability.study import SPECTRAL_POINTS, OperabilityStudy
 from cranedrake.params import DelayedFeedback
 from cranedrake.params.crane3d import SwingFeedback
@@ -66,13 +66,14 @@ def spectral_inputs(study: OperabilityStudy, points: int) -> list:
 
 def linear_limiting_hs(study: OperabilityStudy, swing_per_m, rate_per_m, threshold: float):
     """The Hs at which the linear significant swing reaches ``threshold`` or, when the study
-    has a luff rate criterion, the linear most probable maximum of the luff rate reaches it
+    has a luff rate criterion, the linear luff rate's extreme over the exposure
+    (``evaluation.swing_extreme``: narrow-banded about the pendulum's period) reaches it
     (both grow in proportion to Hs)."""
     with np.errstate(divide="ignore"):
         lim = threshold / np.asarray(swing_per_m, dtype=float)
         if study.criteria.luff_rate is not None:
-            mpm = most_probable_maximum(rate_per_m, study.duration, study.crane.cargo.period)
-            lim = np.minimum(lim, study.criteria.luff_rate / mpm)
+            peak = swing_extreme(study, rate_per_m)
+            lim = np.minimum(lim, study.criteria.luff_rate / peak)
     return lim
 
 

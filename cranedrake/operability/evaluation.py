@@ -9,10 +9,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cranedrake import extremes
 from cranedrake.operability.study import OperabilityStudy
 from cranedrake.systems.crane3d_plant import holding_torques_3d
 
-__all__ = ["Evaluation", "CRITERIA", "most_probable_maximum", "limiting_hs", "evaluate"]
+__all__ = ["Evaluation", "CRITERIA", "swing_extreme", "limiting_hs", "evaluate"]
 
 
 @dataclass
@@ -22,7 +23,7 @@ class Evaluation:
 
     sig_mean: np.ndarray  # (C, J, I, K) [rad]
     sig_spread: np.ndarray  # standard deviation over seeds [rad]
-    mpm: np.ndarray  # most probable maximum [rad]
+    extreme: np.ndarray  # the largest swing over the exposure at its probability [rad]
     peak_mean: np.ndarray
     peak_max: np.ndarray
     rate_max: np.ndarray  # [rad/s]
@@ -48,10 +49,15 @@ CRITERIA = (
 )
 
 
-def most_probable_maximum(significant, duration: float, period: float):
-    """sigma sqrt(2 ln N), sigma = significant / 2, N = duration / period (>= 1 cycle)."""
-    n = max(duration / period, math.e)
-    return 0.5 * np.asarray(significant) * math.sqrt(2.0 * math.log(n))
+def swing_extreme(study: OperabilityStudy, significant):
+    """The largest value over the study's exposure not exceeded with its probability
+    (``extremes.rayleigh_level``) of a narrow-banded response of the given significant
+    amplitude (2 sigma) about the pendulum's period: the one statistic of the swing's (and,
+    in the design, the luff rate's) extremes."""
+    cr = study.criteria
+    return extremes.rayleigh_level(
+        0.5 * np.asarray(significant), cr.exposure, study.crane.cargo.period, cr.non_exceedance
+    )
 
 
 def limiting_hs(hs, workable) -> tuple:
@@ -132,15 +138,15 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         peak_max = np.nanmax(peak, axis=3)
     rate_max = np.max(m["rate"], axis=3)
     torque_max = np.max(m["torque"], axis=3)
-    mpm = most_probable_maximum(sig_mean, study.duration, study.crane.cargo.period)
-    excursion = study.crane.cargo.cable_length * np.sin(np.minimum(mpm, math.pi / 2))
+    extreme = swing_extreme(study, sig_mean)
+    excursion = study.crane.cargo.cable_length * np.sin(np.minimum(extreme, math.pi / 2))
     strikes = struck.sum(axis=3)
     unreach = unreachable.sum(axis=3)
 
     def ratio(value, limit):
         return np.zeros_like(sig_mean) if limit is None else value / limit
 
-    fixed = [ratio(mpm, cr.max_swing), ratio(excursion, cr.max_excursion)] + [
+    fixed = [ratio(extreme, cr.max_swing), ratio(excursion, cr.max_excursion)] + [
         np.max(m[f"u_{name}"], axis=3)
         for name in ("luff_rate", "luff_torque", "slew_rate", "slew_torque")
     ]
@@ -164,7 +170,7 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     return Evaluation(
         sig_mean=sig_mean,
         sig_spread=sig_spread,
-        mpm=mpm,
+        extreme=extreme,
         peak_mean=peak_mean,
         peak_max=peak_max,
         rate_max=rate_max,

@@ -49,11 +49,13 @@ key:
       min_damping_ratio: 0.05          # of eq 5.6's rightmost root
     criteria:
       significant_swing_deg: [2, 5]    # required: one operability figure per threshold
-      max_swing_deg: null              # most probable maximum over the duration
-      max_excursion_m: null            # cargo from under the tip, l sin(MPM)
+      max_swing_deg: null              # the largest swing over the exposure (extremes)
+      max_excursion_m: null            # cargo from under the tip, l sin(that swing)
       luff_rate_rad_s: 0.05            # the luff drive's rate limit (3d: its limit, where it
       luff_torque_Nm: null             #   saturates); null: 1.5 x the boom's static moment
       no_strike: true
+      exposure_s: 10800                # the extremes' exposure (3 h: ASSUMPTION) ...
+      non_exceedance: 0.9              # ... and probability (cranedrake.extremes)
     sea_states: north_atlantic         # north_atlantic | a CSV (seas.sea_tables.from_csv),
                                        #   relative to this file
 
@@ -68,6 +70,7 @@ import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from cranedrake import operability
+from cranedrake.extremes import DEFAULT_EXPOSURE_S, DEFAULT_NON_EXCEEDANCE
 from cranedrake.files.scenario import _crane, _name
 from cranedrake.files.scenario_crane3d import build_crane3d
 from cranedrake.files.scenario_motion import ship_table
@@ -150,6 +153,8 @@ class CriteriaSpec:
     luff_rate_rad_s: float | None = None
     luff_torque_Nm: float | None = None
     no_strike: bool = True
+    exposure_s: float = DEFAULT_EXPOSURE_S
+    non_exceedance: float = DEFAULT_NON_EXCEEDANCE
 
 
 @dataclass
@@ -236,6 +241,8 @@ def _criteria(spec: CriteriaSpec) -> operability.Criteria:
             luff_rate=spec.luff_rate_rad_s,
             luff_torque=spec.luff_torque_Nm,
             no_strike=spec.no_strike,
+            exposure=spec.exposure_s,
+            non_exceedance=spec.non_exceedance,
         ),
     )
 

@@ -76,7 +76,7 @@ def _tables(result: OperabilityResult) -> dict:
             g.hs[k],
             f"{_deg(ev.sig_mean[c, j, i, k]):.4g}",
             f"{_deg(ev.sig_spread[c, j, i, k]):.4g}",
-            f"{_deg(ev.mpm[c, j, i, k]):.4g}",
+            f"{_deg(ev.extreme[c, j, i, k]):.4g}",
             f"{_deg(ev.peak_mean[c, j, i, k]):.4g}",
             f"{_deg(ev.peak_max[c, j, i, k]):.4g}",
             f"{ev.rate_max[c, j, i, k]:.4g}",

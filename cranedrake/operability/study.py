@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cranedrake.extremes import DEFAULT_EXPOSURE_S, DEFAULT_NON_EXCEEDANCE
 from cranedrake.lanes import crane3d as lanes3d
 from cranedrake.lanes import planar as lanes2d
 from cranedrake.params import Crane, DelayedFeedback, require
@@ -79,7 +80,9 @@ class Criteria:
     """The limits a workable cell stays within (module docstring); None: not a criterion,
     except ``luff_torque``, whose None is ``TORQUE_LIMIT_OVER_STATIC`` times the boom's static
     moment (a drive always has a torque limit). Angles [rad], lengths [m], rates [rad/s],
-    torques [N m]."""
+    torques [N m]. ``max_swing``, ``max_excursion`` and the design's luff rate are judged on
+    the largest value over ``exposure`` seconds not exceeded with probability
+    ``non_exceedance`` (``cranedrake.extremes.rayleigh_level``)."""
 
     significant_swing: tuple = (math.radians(2.0), math.radians(5.0))
     max_swing: float | None = None
@@ -87,6 +90,8 @@ class Criteria:
     luff_rate: float | None = None
     luff_torque: float | None = None
     no_strike: bool = True
+    exposure: float = DEFAULT_EXPOSURE_S  # [s] the extremes' exposure (cranedrake.extremes)
+    non_exceedance: float = DEFAULT_NON_EXCEEDANCE  # their probability of non-exceedance
 
     def __post_init__(self):
         object.__setattr__(self, "significant_swing", tuple(self.significant_swing))
@@ -97,6 +102,18 @@ class Criteria:
             "criteria.significant_swing",
             "one or more increasing angles > 0",
             self.significant_swing,
+        )
+        require(
+            math.isfinite(self.exposure) and self.exposure > 0,
+            "criteria.exposure_s",
+            "> 0 [s]",
+            self.exposure,
+        )
+        require(
+            0 < self.non_exceedance < 1,
+            "criteria.non_exceedance",
+            "a probability in (0, 1)",
+            self.non_exceedance,
         )
         for name in ("max_swing", "max_excursion", "luff_rate", "luff_torque"):
             v = getattr(self, name)
