@@ -11,6 +11,7 @@ import numpy as np
 
 from cranedrake import extremes
 from cranedrake.operability.study import OperabilityStudy
+from cranedrake.seas import sea_tables
 from cranedrake.systems.crane3d_plant import holding_torques_3d
 
 __all__ = ["Evaluation", "CRITERIA", "swing_extreme", "limiting_hs", "evaluate"]
@@ -36,6 +37,11 @@ class Evaluation:
     limiting_hs: np.ndarray  # (T, C, J, I) [m]
     at_top: np.ndarray  # (T, C, J, I) bool: no cell failed up to the grid's top
     percent: np.ndarray  # (T, C, J): percent operability over the sea-state table
+    # (T, C, J): the same with each bin spread over its Tp range (``sea_tables.spread``; None
+    # for a table without ranges), and the percent of its occurrence at periods beyond the
+    # grid's, counted with the limit at the grid's nearest period
+    percent_spread: np.ndarray | None = None
+    spread_outside_pct: float = 0.0
 
 
 CRITERIA = (
@@ -163,10 +169,13 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     workable = np.array(workable)
     lim, top = limiting_hs(g.hs, workable)
     table = study.sea_table
-    percent = np.zeros(lim.shape[:3])
-    for idx in np.ndindex(*lim.shape[:3]):
-        at_tp = np.interp(table.tp, g.tp, lim[idx])
-        percent[idx] = table.percent_operable(at_tp)
+    percent = _percent(table, g.tp, lim)
+    spread, outside = None, 0.0
+    if table.kind == "bins" and table.tp_range is not None:
+        cells = sea_tables.spread(table)
+        spread = _percent(cells, g.tp, lim)
+        beyond = (cells.tp < g.tp[0]) | (cells.tp > g.tp[-1])
+        outside = float(np.sum(cells.occurrence_pct[beyond]))
     return Evaluation(
         sig_mean=sig_mean,
         sig_spread=sig_spread,
@@ -183,7 +192,19 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         limiting_hs=lim,
         at_top=top,
         percent=percent,
+        percent_spread=spread,
+        spread_outside_pct=outside,
     )
+
+
+def _percent(table, grid_tp, lim) -> np.ndarray:
+    """Percent operability over ``table`` per (threshold, controller, heading) from the
+    limiting Hs ``lim`` (T, C, J, I) on the grid's periods, interpolated to each row's Tp
+    (held at the grid's end beyond it)."""
+    percent = np.zeros(lim.shape[:3])
+    for idx in np.ndindex(*lim.shape[:3]):
+        percent[idx] = table.percent_operable(np.interp(table.tp, grid_tp, lim[idx]))
+    return percent
 
 
 # -- the linear companion --------------------------------------------------------------------

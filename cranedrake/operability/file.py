@@ -57,7 +57,9 @@ key:
       exposure_s: 10800                # the extremes' exposure (3 h: ASSUMPTION) ...
       non_exceedance: 0.9              # ... and probability (cranedrake.extremes)
     sea_states: north_atlantic         # north_atlantic | a CSV (seas.sea_tables.from_csv),
-                                       #   relative to this file
+                                       #   relative to this file: bins, or a scatter diagram
+                                       #   in Hs x Tp or Hs x Tz (converted by the grid's
+                                       #   spectrum, sea_tables.tp_over_tz)
 
 No ``from __future__ import annotations``: ``yaml_load_typed`` reads the field types.
 """
@@ -247,7 +249,7 @@ def _criteria(spec: CriteriaSpec) -> operability.Criteria:
     )
 
 
-def _sea_table(name: str, folder: Path) -> sea_tables.SeaStateTable:
+def _sea_table(name: str, folder: Path, grid: GridSpec) -> sea_tables.SeaStateTable:
     if name == "thesis_table_1_1":
         raise StudyFileError(
             "sea_states: thesis_table_1_1 gives no occurrences, so no percent "
@@ -257,7 +259,7 @@ def _sea_table(name: str, folder: Path) -> sea_tables.SeaStateTable:
     if name in sea_tables.BUILTIN:
         return sea_tables.BUILTIN[name]()
     try:
-        return sea_tables.from_csv(folder / name)
+        return sea_tables.from_csv(folder / name, grid.spectrum, grid.gamma)
     except ValueError as exc:
         raise StudyFileError(
             f"sea_states: expected north_atlantic or a CSV table (relative to "
@@ -350,7 +352,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
             grid=grid,
             controllers=tuple(controllers),
             criteria=_criteria(spec.criteria),
-            sea_table=_sea_table(spec.sea_states, folder),
+            sea_table=_sea_table(spec.sea_states, folder, spec.grid),
             speed=ship.speed_m_s,
             slew=math.radians(spec.slew_deg),
             start=spec.start,

@@ -45,6 +45,15 @@ def headline(result: OperabilityResult) -> dict:
             out[f"pct_{key}_5deg"] = float(np.mean(ev.percent[t5, c]))
             if i10 and key != "thesis_gains":
                 out[f"limiting_hs_tp10_{key}_m"] = float(np.min(ev.limiting_hs[t5, c, :, i10[0]]))
+    if ev.percent_spread is not None and t5 is not None:
+        # percentage points, the largest over the controllers
+        out["scatter_vs_bins_pct_diff"] = float(
+            np.max(np.abs(np.mean(ev.percent_spread[t5] - ev.percent[t5], axis=1)))
+        )
+        out["spread_outside_grid_pct"] = ev.spread_outside_pct
+    c0 = result.controller_index("none")
+    if c0 is not None:
+        out["stationary_ratio_uncontrolled"] = float(np.median(result.stationary_ratio(c0)))
     rel = result.linear_vs_nonlinear()
     out["linear_vs_nonlinear_rel_diff"] = float(np.median(rel))
     out["linear_vs_nonlinear_rel_diff_max"] = float(np.max(rel))
@@ -296,6 +305,19 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
         + ", ".join(f"{k} {v}" for k, v in gov.items() if v)
         + ".</p>"
     )
+    if ev.percent_spread is not None:
+        rows = ", ".join(
+            f"{c.name} {np.mean(ev.percent[t_last, i]):.1f} % against "
+            f"{np.mean(ev.percent_spread[t_last, i]):.1f} %"
+            for i, c in enumerate(st.controllers)
+        )
+        parts.append(
+            "<h2>Sea-state bins and their periods</h2><p>At "
+            f"{_deg(st.criteria.significant_swing[t_last]):g} deg, one period per sea state "
+            f"against each state spread over its period range (sea_tables.spread): {rows}. "
+            f"{ev.spread_outside_pct:.1f} % of the spread occurrence lies at periods beyond "
+            "the grid's, counted with the limit at the nearest grid period.</p>"
+        )
     rel = result.linear_vs_nonlinear()
     parts.append(
         "<h2>Linear and nonlinear</h2><p>On the same realisations over the same "

@@ -57,6 +57,16 @@ class OperabilityResult:
                 return t
         return None
 
+    def stationary_ratio(self, c: int) -> np.ndarray:
+        """Controller c's time-domain significant swing (mean over seeds) over the stationary
+        spectral value (``LinearCompanion.spectral`` times Hs), per (heading, Tp, Hs) cell
+        with no unreachable seed: near 1 where the linear model holds and the runs start
+        stationary (``lanes.stationary``); below it from rest with a short warm-up."""
+        hs = np.asarray(self.study.grid.hs)
+        spectral = self.companion.spectral[c][..., None] * hs
+        ratio = self.evaluation.sig_mean[c] / spectral
+        return ratio[np.isfinite(ratio) & (self.evaluation.unreachable[c] == 0)]
+
     def linear_vs_nonlinear(self) -> np.ndarray:
         """|nonlinear - linear| / linear of each realisation's significant swing at the
         smallest Hs (C, J, I, S)."""

@@ -229,4 +229,3 @@ def linear_swing_history(
         big_b = (mu * big_a - float(np.sum(1j * motion.omega * a).real)) / wd
         theta = theta + np.exp(-mu * t) * (big_a * np.cos(wd * t) + big_b * np.sin(wd * t))
     return theta
-

@@ -38,6 +38,7 @@ import numpy as np
 
 from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 from cranedrake.params import require
+from cranedrake.seas import spectra
 from cranedrake.units import ft
 
 #: How far from 100 % a table's occurrences may sum (published tables are rounded) [%].
@@ -57,6 +58,7 @@ class SeaStateTable:
     tp: np.ndarray
     occurrence_pct: np.ndarray | None
     source: str = ""
+    tp_range: np.ndarray | None = None  # bins: (rows, 2) the 5th and 95th percentile Tp [s]
 
     def __post_init__(self):
         require(self.kind in ("bins", "scatter"), "kind", "bins | scatter", self.kind)
@@ -78,6 +80,18 @@ class SeaStateTable:
             self.hs_min,
         )
         require(np.all(self.tp > 0), f"{self.name}: periods", "> 0 [s]", self.tp)
+        if self.tp_range is not None:
+            r = np.asarray(self.tp_range, dtype=float)
+            object.__setattr__(self, "tp_range", r)
+            require(
+                r.shape == (n, 2)
+                and np.all(r[:, 0] > 0)
+                and np.all(r[:, 0] < self.tp)
+                and np.all(self.tp < r[:, 1]),
+                f"{self.name}: tp_min_s, tp_max_s",
+                "per row 0 < tp_min < the most probable Tp < tp_max [s]",
+                r,
+            )
         if self.occurrence_pct is not None:
             p = np.asarray(self.occurrence_pct, dtype=float)
             object.__setattr__(self, "occurrence_pct", p)
@@ -171,7 +185,14 @@ def _read(path) -> str:
 
 def bins_from_text(text: str, name: str, source: str = "") -> SeaStateTable:
     rows = _rows(text, source or name, BIN_COLUMNS)
+    header = next(line for line in text.splitlines() if line.strip() and line[0] != "#")
+    ranged = {"tp_min_s", "tp_max_s"} <= {h.strip() for h in header.split(",")}
+    tp_range = None
+    if ranged:
+        extra = _rows(text, source or name, ("tp_min_s", "tp_max_s"))
+        tp_range = [(r["tp_min_s"], r["tp_max_s"]) for r in extra]
     return SeaStateTable(
+        tp_range=tp_range,
         name=name,
         kind="bins",
         labels=tuple(r["sea_state"] for r in rows),
@@ -194,27 +215,96 @@ def north_atlantic() -> SeaStateTable:
     )
 
 
-def from_csv(path) -> SeaStateTable:
-    """A user's table: bins (the package file's columns) or an Hs-Tp scatter diagram
-    (``hs_m, tp_s, probability_pct``), told apart by the header."""
+def from_csv(path, spectrum: str = "jonswap", gamma: float = 3.3) -> SeaStateTable:
+    """A user's table: bins (the package file's columns, optionally ``tp_min_s, tp_max_s``) or
+    an Hs-Tp scatter diagram (``hs_m, tp_s, probability_pct``), or an Hs-Tz one (``hs_m, tz_s,
+    probability_pct``: the mean zero-crossing periods converted to peak periods by the study's
+    ``spectrum`` and ``gamma``, ``tp_over_tz``), told apart by the header."""
     text = _read(path)
     header = next(
         (line for line in text.splitlines() if line.strip() and not line.startswith("#")), ""
     )
     names = {h.strip() for h in header.split(",")}
     if "hs_m" in names:
-        rows = _rows(text, str(path), SCATTER_COLUMNS)
+        period = "tz_s" if "tz_s" in names and "tp_s" not in names else "tp_s"
+        rows = _rows(text, str(path), ("hs_m", period, "probability_pct"))
+        ratio = tp_over_tz(spectrum, gamma) if period == "tz_s" else 1.0
+        tp = [ratio * r[period] for r in rows]
         return SeaStateTable(
             name=Path(path).stem,
             kind="scatter",
-            labels=tuple(f"Hs {r['hs_m']:g} m, Tp {r['tp_s']:g} s" for r in rows),
+            labels=tuple(
+                f"Hs {r['hs_m']:g} m, {period[:2].capitalize()} {r[period]:g} s" for r in rows
+            ),
             hs_min=[r["hs_m"] for r in rows],
             hs_max=[r["hs_m"] for r in rows],
-            tp=[r["tp_s"] for r in rows],
+            tp=tp,
             occurrence_pct=[r["probability_pct"] for r in rows],
-            source=str(path),
+            source=str(path)
+            + (f" (Tz x {ratio:.4f}: {spectrum}, gamma {gamma:g})" if period == "tz_s" else ""),
         )
     return bins_from_text(text, Path(path).stem, str(path))
+
+
+def tp_over_tz(spectrum: str = "jonswap", gamma: float = 3.3) -> float:
+    """T_p / T_z of the implemented spectrum (``spectra.spectrum``) from its moments, T_z =
+    2 pi sqrt(m0 / m2): m0, m2 by quadrature up to 40 w_p, the w^-5 tail beyond in closed
+    form (its m2 is S(w_max) w_max^3 / 2). Pierson-Moskowitz gives 1.4077 (``pm_tp_over_tz``,
+    closed form); JONSWAP with gamma 3.3 gives 1.2863. A ratio, independent of Hs and Tp."""
+    tp = 10.0
+    wp = 2 * math.pi / tp
+    w = np.concatenate(
+        [np.linspace(0.2 * wp, 3 * wp, 40001), np.linspace(3 * wp, 40 * wp, 40001)[1:]]
+    )
+    s = spectra.spectrum(spectrum, w, 1.0, tp, gamma)
+    w_max = w[-1]
+    m0 = spectra.moment(w, s, 0) + s[-1] * w_max / 4
+    m2 = spectra.moment(w, s, 2) + s[-1] * w_max**3 / 2
+    return tp / (2 * math.pi * math.sqrt(m0 / m2))
+
+
+#: How a bin's occurrence is spread over its Tp range (``spread``): ASSUMPTION, a lognormal
+#: Tp with the table's 5th and 95th percentiles at the range's ends (the published tables give
+#: only those and the most probable period).
+SPREAD_Z95 = 1.6448536269514722
+
+
+def spread(table: SeaStateTable, hs_cells: int = 8, tp_cells: int = 41) -> SeaStateTable:
+    """A bins table with Tp ranges as a scatter diagram: each bin's occurrence spread evenly
+    over ``hs_cells`` Hs sub-bands (the bins' own assumption, ``workable_fraction``) and over
+    ``tp_cells`` periods by a lognormal through its 5th and 95th percentiles (``SPREAD_Z95``,
+    ASSUMPTION), each cell at its Hs band's top (a cell counts when all of it is workable)."""
+    require(
+        table.kind == "bins" and table.tp_range is not None,
+        f"{table.name}: spread",
+        "a bins table with tp_min_s and tp_max_s",
+        table.kind,
+    )
+    labels, hs, tp, occ = [], [], [], []
+    for r in range(len(table.labels)):
+        lo, hi = np.log(table.tp_range[r])
+        mu, sd = 0.5 * (lo + hi), (hi - lo) / (2 * SPREAD_Z95)
+        edges = np.linspace(mu - 3 * sd, mu + 3 * sd, tp_cells + 1)
+        cdf = 0.5 * (1 + np.vectorize(math.erf)((edges - mu) / (sd * math.sqrt(2))))
+        weight = np.diff(cdf) / (cdf[-1] - cdf[0])
+        centres = np.exp(0.5 * (edges[1:] + edges[:-1]))
+        tops = np.linspace(table.hs_min[r], table.hs_max[r], hs_cells + 1)[1:]
+        for top in tops:
+            for t, wgt in zip(centres, weight, strict=True):
+                labels.append(f"{table.labels[r]}: Hs {top:.3g} m, Tp {t:.3g} s")
+                hs.append(top)
+                tp.append(t)
+                occ.append(table.occurrence_pct[r] * wgt / hs_cells)
+    return SeaStateTable(
+        name=f"{table.name}_spread",
+        kind="scatter",
+        labels=tuple(labels),
+        hs_min=hs,
+        hs_max=hs,
+        tp=tp,
+        occurrence_pct=occ,
+        source=f"{table.source}, each bin spread over its Tp range (lognormal, ASSUMPTION)",
+    )
 
 
 def pm_tp_over_tz() -> float:
