@@ -220,13 +220,19 @@ def test_criteria_name_what_governs(small_study):
     view = stats.reshape(st.shape + (-1,))
     view[1, 0, 0, 0, 1, batch.STATISTICS.index("strike_time")] = 50.0  # thesis, one seed struck
     view[2, 0, 1, 1, 0, batch.STATISTICS.index("peak_theta")] = np.nan  # designed: unreachable
-    view[2, 0, 0, :, 1, batch.STATISTICS.index("peak_boom_rate")] = 0.08  # over 0.05 rad/s
+    view[2, 0, 0, :, 1, batch.STATISTICS.index("peak_boom_rate")] = 0.08  # observed only
+    # The rate is judged on its extreme over the exposure: 2 sigma = 0.025 rad/s in every seed
+    # gives (Rayleigh, 3 h, p = 0.9) about 4.3 sigma = 0.054 rad/s, over the 0.05 limit.
+    view[2, 0, 0, :, 1, batch.STATISTICS.index("significant_boom_rate")] = 0.025
     ev = op.evaluate(st, stats)
     assert ev.governing[0, 0, 0, 0, 0] == "significant swing" and not ev.workable[0, 0, 0, 0, 0]
     assert ev.workable[1, 0, 0, 0, 0]
     assert ev.governing[1, 1, 0, 0, 1] == "strike" and ev.strikes[1, 0, 0, 1] == 1
     assert ev.governing[1, 2, 0, 1, 0] == "reach"
     assert ev.governing[1, 2, 0, 0, 1] == "luff rate"
+    n = st.criteria.exposure / st.crane.cargo.period
+    level = 0.0125 * math.sqrt(-2 * math.log(1 - st.criteria.non_exceedance ** (1 / n)))
+    assert ev.utilisation[1, 3, 2, 0, 0, 1] == pytest.approx(level / 0.05, rel=1e-9)
     assert ev.limiting_hs[1, 1, 0, 0] == 0.5 and ev.limiting_hs[1, 0, 0, 0] == 1.0
     assert ev.at_top[1, 0, 0, 0]
     # The extreme: the level x whose Rayleigh probability of not being exceeded by any of the

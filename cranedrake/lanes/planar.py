@@ -117,6 +117,7 @@ STATISTICS = (
     "peak_torque_change",
     "min_boom_clearance",
     "strike_time",
+    "significant_boom_rate",
 )
 
 
@@ -133,6 +134,7 @@ class BatchResult:
     peak_torque_change: np.ndarray  # largest |tau - tau(0)| [N m]
     min_boom_clearance: np.ndarray  # smallest cargo-centre-to-boom distance [m]
     strike_time: np.ndarray  # when the cargo struck the boom [s] (the lane stopped), else NaN
+    significant_boom_rate: np.ndarray  # 2 standard deviations of beta' [rad/s]
     unreachable: np.ndarray  # bool: the law asked for a tip beyond reach (NaN from then on)
     t: np.ndarray | None = None
     theta: np.ndarray | None = None
@@ -272,6 +274,8 @@ def _lane(
     beta_lo = x[0]
     beta_hi = x[0]
     rate_peak = 0.0
+    rate_total = 0.0
+    rate_sq = 0.0
     torque0 = 0.0
     torque_peak = 0.0
     clearance = np.inf
@@ -314,6 +318,8 @@ def _lane(
             beta_lo = min(beta_lo, x[0])
             beta_hi = max(beta_hi, x[0])
             rate_peak = max(rate_peak, abs(x[2]))
+            rate_total += x[2]
+            rate_sq += x[2] * x[2]
             torque_peak = max(torque_peak, abs(torque_now - torque0))
         if decimate > 0 and k % decimate == 0:
             out_theta[lane, k // decimate] = x[1]
@@ -347,7 +353,7 @@ def _lane(
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
     if count == 0:  # struck before the statistics began
-        peak = total = total_sq = 0.0
+        peak = total = total_sq = rate_total = rate_sq = 0.0
         count = 1
     out_stats[lane, 0] = peak
     out_stats[lane, 1] = significant_from_sums(total, total_sq, count)
@@ -357,6 +363,7 @@ def _lane(
     out_stats[lane, 5] = torque_peak
     out_stats[lane, 6] = clearance
     out_stats[lane, 7] = strike
+    out_stats[lane, 8] = significant_from_sums(rate_total, rate_sq, count)
 
 
 def _all_lanes(

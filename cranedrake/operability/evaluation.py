@@ -82,8 +82,11 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
     variances and its peak bounded by both planes' peaks), and per drive its utilisation
     of the rate and torque limits. For the 3-D crane the limits are its drives' (a demand
     beyond a limit saturates: the utilisation is then 1 + the fraction of the window spent
-    there, so that any saturation fails the cell); for the planar crane the luff rate and
-    torque against the criteria, the boom fixed (on its brake, no torque) when uncontrolled."""
+    there, so that any saturation fails the cell); for the planar crane the luff rate's
+    extreme over the exposure (from the runs' significant rate, the design's statistic) and
+    the torque against the criteria, the boom fixed (on its brake, no torque) when
+    uncontrolled. A torque's utilisation is its dynamic part over the drive's torque beyond
+    the static moment (``_dynamic``)."""
     names = study.statistics
     s = np.asarray(stats).reshape(study.shape + (len(names),))
     col = {name: s[..., j] for j, name in enumerate(names)}
@@ -97,12 +100,17 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
     if study.crane3d is None:
         out["sig"], out["peak"] = col["significant_theta"], col["peak_theta"]
         rate = np.nan_to_num(col["peak_boom_rate"], nan=np.inf)
-        torque = abs(study.static_torque) + np.nan_to_num(col["peak_torque_change"], nan=np.inf)
-        cr = study.criteria
+        change = np.nan_to_num(col["peak_torque_change"], nan=np.inf)
         out["rate"] = np.where(controlled, rate, 0.0)
-        out["torque"] = np.where(controlled, torque, 0.0)
-        out["u_luff_rate"] = zero if cr.luff_rate is None else out["rate"] / cr.luff_rate
-        out["u_luff_torque"] = out["torque"] / study.torque_limit
+        out["torque"] = np.where(controlled, abs(study.static_torque) + change, 0.0)
+        # The rate on the design's statistic: its extreme over the exposure, from each run's
+        # significant rate (mean over seeds in ``evaluate``).
+        out["rate_sig"] = np.where(
+            controlled, np.nan_to_num(col["significant_boom_rate"], nan=np.inf), 0.0
+        )
+        out["u_luff_torque"] = np.where(controlled, change, 0.0) / _dynamic(
+            study.torque_limit, study.static_torque
+        )
         out["u_slew_rate"] = out["u_slew_torque"] = zero
         return out
     out["sig"] = np.hypot(col["significant_theta"], col["significant_phi"])
@@ -116,14 +124,24 @@ def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
         torque = abs(float(static[i])) + np.nan_to_num(
             col[f"peak_{axis}_torque_change"], nan=np.inf
         )
-        for kind, value in (("rate", rate), ("torque", torque)):
-            limit = getattr(lim, f"{axis}_{kind}")
+        change = torque - abs(float(static[i]))
+        for kind, value, limit in (
+            ("rate", rate, getattr(lim, f"{axis}_rate")),
+            ("torque", change, _dynamic(getattr(lim, f"{axis}_torque"), float(static[i]))),
+        ):
             saturated = col[f"{axis}_{kind}_saturated_s"]
             u = np.where(saturated > 0, 1.0 + saturated / study.duration, value / limit)
             out[f"u_{axis}_{kind}"] = np.nan_to_num(u, nan=np.inf)
         if axis == "luff":
             out["rate"], out["torque"] = rate, torque
     return out
+
+
+def _dynamic(limit: float, static: float) -> float:
+    """The torque a drive has beyond its static moment: a torque criterion's utilisation is
+    the dynamic torque over it (the same pass or fail as the whole torque against the limit,
+    but a cell at rest uses none of it, so the static moment never governs)."""
+    return max(limit - abs(static), 1e-12 * max(limit, 1.0))
 
 
 def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
@@ -152,9 +170,12 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
     def ratio(value, limit):
         return np.zeros_like(sig_mean) if limit is None else value / limit
 
-    fixed = [ratio(extreme, cr.max_swing), ratio(excursion, cr.max_excursion)] + [
-        np.max(m[f"u_{name}"], axis=3)
-        for name in ("luff_rate", "luff_torque", "slew_rate", "slew_torque")
+    if "rate_sig" in m:  # planar: the luff rate's extreme over the exposure, as designed
+        u_rate = ratio(swing_extreme(study, np.mean(m["rate_sig"], axis=3)), cr.luff_rate)
+    else:  # 3-D: the drive's limit, where it saturates
+        u_rate = np.max(m["u_luff_rate"], axis=3)
+    fixed = [ratio(extreme, cr.max_swing), ratio(excursion, cr.max_excursion), u_rate] + [
+        np.max(m[f"u_{name}"], axis=3) for name in ("luff_torque", "slew_rate", "slew_torque")
     ]
     util, workable, governing = [], [], []
     for t in cr.significant_swing:

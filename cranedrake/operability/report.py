@@ -303,7 +303,9 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
         "<h2>What governs</h2><p>Failed cells by governing criterion at "
         f"{_deg(st.criteria.significant_swing[t_last]):g} deg: "
         + ", ".join(f"{k} {v}" for k, v in gov.items() if v)
-        + ".</p>"
+        + ". A torque criterion counts the dynamic torque beyond the boom's static moment "
+        "(its utilisation is that over the drive's torque beyond the static moment), and the "
+        "luff rate (planar) its extreme over the exposure, the design's statistic.</p>"
     )
     if ev.percent_spread is not None:
         rows = ", ".join(
