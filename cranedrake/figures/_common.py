@@ -36,7 +36,15 @@ class FigureResult:
     files: list[str] = field(default_factory=list)
 
     def values(self) -> dict:
-        out = {row.key: row.computed for row in self.rows}
+        """{key: value}, a dotted key ("pct_5deg_3h.thesis") nested ({"pct_5deg_3h":
+        {"thesis": ...}})."""
+        out: dict = {}
+        for row in self.rows:
+            *path, last = row.key.split(".")
+            node = out
+            for part in path:
+                node = node.setdefault(part, {})
+            node[last] = row.computed
         if self.horizon_s is not None:
             out["horizon_s"] = self.horizon_s
         return out

@@ -37,6 +37,7 @@ class Evaluation:
     limiting_hs: np.ndarray  # (T, C, J, I) [m]
     at_top: np.ndarray  # (T, C, J, I) bool: no cell failed up to the grid's top
     percent: np.ndarray  # (T, C, J): percent operability over the sea-state table
+    combined: np.ndarray  # (T, C): over every heading, weighted by its probability
     # (T, C, J): the same with each bin spread over its Tp range (``sea_tables.spread``; None
     # for a table without ranges), and the percent of its occurrence at periods beyond the
     # grid's, counted with the limit at the grid's nearest period
@@ -178,8 +179,9 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         np.max(m[f"u_{name}"], axis=3) for name in ("luff_torque", "slew_rate", "slew_torque")
     ]
     util, workable, governing = [], [], []
+    bounded = extreme if cr.swing_statistic == "extreme" else sig_mean
     for t in cr.significant_swing:
-        u = np.stack([sig_mean / t] + fixed)  # (criteria, C, J, I, K)
+        u = np.stack([bounded / t] + fixed)  # (criteria, C, J, I, K)
         name = np.array(CRITERIA)[np.argmax(u, axis=0)]
         bad_strike = (strikes > 0) if cr.no_strike else np.zeros_like(strikes, dtype=bool)
         name = np.where(unreach > 0, "reach", np.where(bad_strike, "strike", name))
@@ -213,6 +215,7 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         limiting_hs=lim,
         at_top=top,
         percent=percent,
+        combined=percent @ g.heading_weights,
         percent_spread=spread,
         spread_outside_pct=outside,
     )

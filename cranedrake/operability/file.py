@@ -30,6 +30,7 @@ key:
       gamma: 3.3
       spreading: null                  # cos-2s exponent; null: long-crested
       components: 200                  # per realisation
+      heading_probability: null        # one per heading, summing to 1 (null: uniform)
     start: stationary                  # stationary (each run on its sea's stationary
                                        #   response, lanes.stationary) | rest
     duration_s: 600                    # each run's statistics window ...
@@ -49,6 +50,7 @@ key:
       min_damping_ratio: 0.05          # of eq 5.6's rightmost root
     criteria:
       significant_swing_deg: [2, 5]    # required: one operability figure per threshold
+      swing_statistic: significant     # what they bound: significant (2 sigma) | extreme
       max_swing_deg: null              # the largest swing over the exposure (extremes)
       max_excursion_m: null            # cargo from under the tip, l sin(that swing)
       luff_rate_rad_s: 0.05            # the luff drive's rate limit (3d: its limit, where it
@@ -111,6 +113,7 @@ class GridSpec:
     gamma: float = 3.3
     spreading: float | None = None
     components: int = 200
+    heading_probability: list[float] | None = None
 
 
 @dataclass
@@ -155,6 +158,9 @@ class CriteriaSpec:
     luff_rate_rad_s: float | None = None
     luff_torque_Nm: float | None = None
     no_strike: bool = True
+    swing_statistic: str = field(
+        default="significant", metadata={"choices": operability.SWING_STATISTICS}
+    )
     exposure_s: float = DEFAULT_EXPOSURE_S
     non_exceedance: float = DEFAULT_NON_EXCEEDANCE
 
@@ -217,6 +223,7 @@ def _grid(spec: GridSpec) -> operability.Grid:
             gamma=spec.gamma,
             spreading=spec.spreading,
             components=spec.components,
+            heading_probability=spec.heading_probability,
         )
     except ParameterError as exc:
         key = {
@@ -243,6 +250,7 @@ def _criteria(spec: CriteriaSpec) -> operability.Criteria:
             luff_rate=spec.luff_rate_rad_s,
             luff_torque=spec.luff_torque_Nm,
             no_strike=spec.no_strike,
+            swing_statistic=spec.swing_statistic,
             exposure=spec.exposure_s,
             non_exceedance=spec.non_exceedance,
         ),

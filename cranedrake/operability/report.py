@@ -27,11 +27,18 @@ from cranedrake.seas.sea_tables import pm_tp_over_tz
 
 
 def headline(result: OperabilityResult) -> dict:
-    """The summary keys (``operability.*``): percent operability at the 5 deg significant-swing
-    limit (averaged over the study's headings) for the uncontrolled crane, the thesis's gains
-    (the controller named ``thesis``) and the designed schedule; the limiting Hs at Tp = 10 s
-    (the least over the headings); the median relative difference of the linear and nonlinear
-    significant swings at the smallest Hs; the study's wall time and number of runs."""
+    """The summary keys (``operability.*``): percent operability at the 5 deg swing limit (over
+    the study's headings, weighted by their probabilities) for the uncontrolled crane, the
+    thesis's gains (the controller named ``thesis``) and the designed schedule; with the
+    swing's 3 h extreme as the statistic, ``pct_5deg_3h.<controller>`` (every controller, all
+    headings) and ``pct_5deg_3h_by_heading.<heading>.<controller>``; the limiting Hs at Tp =
+    10 s (the least over the headings); with a bins table that has Tp ranges, how far
+    (percentage points, the largest over the controllers) spreading each bin over its Tp range
+    moves the 5 deg figure, and how much of the spread occurrence lies beyond the grid's
+    periods; the uncontrolled crane's time-domain significant swing over the stationary
+    spectral value (median over its cells, ``OperabilityResult.stationary_ratio``); the median
+    relative difference of the linear and nonlinear significant swings at the smallest Hs; the
+    study's wall time and number of runs."""
     st, ev = result.study, result.evaluation
     t5 = result.threshold_index(5.0)
     i10 = [i for i, tp in enumerate(st.grid.tp) if abs(tp - 10.0) < 1e-9]
@@ -42,13 +49,20 @@ def headline(result: OperabilityResult) -> dict:
         ("designed", result.controller_index("designed")),
     ):
         if t5 is not None and c is not None:
-            out[f"pct_{key}_5deg"] = float(np.mean(ev.percent[t5, c]))
+            out[f"pct_{key}_5deg"] = float(ev.combined[t5, c])
             if i10 and key != "thesis_gains":
                 out[f"limiting_hs_tp10_{key}_m"] = float(np.min(ev.limiting_hs[t5, c, :, i10[0]]))
+    cr = st.criteria
+    if t5 is not None and cr.swing_statistic == "extreme" and abs(cr.exposure - 10800) < 1e-9:
+        for c, ctrl in enumerate(st.controllers):
+            out[f"pct_5deg_3h.{ctrl.name}"] = float(ev.combined[t5, c])
+            for j, head in enumerate(st.grid.headings):
+                key = f"pct_5deg_3h_by_heading.{_deg(head):g}.{ctrl.name}"
+                out[key] = float(ev.percent[t5, c, j])
     if ev.percent_spread is not None and t5 is not None:
         # percentage points, the largest over the controllers
         out["scatter_vs_bins_pct_diff"] = float(
-            np.max(np.abs(np.mean(ev.percent_spread[t5] - ev.percent[t5], axis=1)))
+            np.max(np.abs((ev.percent_spread[t5] - ev.percent[t5]) @ st.grid.heading_weights))
         )
         out["spread_outside_grid_pct"] = ev.spread_outside_pct
     c0 = result.controller_index("none")
@@ -272,18 +286,26 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
         + ".</p>",
     ]
     parts.append(
-        "<h2>Percent operability</h2><p>Over the sea-state table, per heading and "
-        "averaged over the headings (each equally likely).</p><table><tr><th>"
-        "controller</th><th>limit</th>"
+        "<h2>Percent operability</h2><p>Over the sea-state table, per heading and over "
+        "every heading weighted by its probability ("
+        + ", ".join(f"{h} deg {w:.3g}" for h, w in zip(heads, g.heading_weights, strict=True))
+        + "). The limits bound the "
+        + (
+            f"swing's extreme over {st.criteria.exposure / 3600:g} h, not exceeded with "
+            f"probability {st.criteria.non_exceedance:g}"
+            if st.criteria.swing_statistic == "extreme"
+            else "significant swing (2 sigma)"
+        )
+        + ".</p><table><tr><th>controller</th><th>limit</th>"
         + "".join(f"<th>{h} deg</th>" for h in heads)
-        + "<th>mean</th></tr>"
+        + "<th>all headings</th></tr>"
     )
     for t, lim in enumerate(st.criteria.significant_swing):
         for c, name in enumerate(names):
             parts.append(
                 f"<tr><td>{esc(name)}</td><td>{_deg(lim):g} deg</td>"
                 + "".join(f"<td>{v:.1f} %</td>" for v in ev.percent[t, c])
-                + f"<td>{np.mean(ev.percent[t, c]):.1f} %</td></tr>"
+                + f"<td>{ev.combined[t, c]:.1f} %</td></tr>"
             )
     parts.append("</table>")
     t_last = len(st.criteria.significant_swing) - 1
@@ -309,8 +331,8 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
     )
     if ev.percent_spread is not None:
         rows = ", ".join(
-            f"{c.name} {np.mean(ev.percent[t_last, i]):.1f} % against "
-            f"{np.mean(ev.percent_spread[t_last, i]):.1f} %"
+            f"{c.name} {ev.combined[t_last, i]:.1f} % against "
+            f"{ev.percent_spread[t_last, i] @ g.heading_weights:.1f} %"
             for i, c in enumerate(st.controllers)
         )
         parts.append(

@@ -27,6 +27,7 @@ __all__ = [
     "SPECTRAL_POINTS",
     "KINDS",
     "STARTS",
+    "SWING_STATISTICS",
     "Controller",
     "Criteria",
     "TORQUE_LIMIT_OVER_STATIC",
@@ -41,6 +42,9 @@ __all__ = [
 SPECTRAL_POINTS = 20_000
 #: The controller kinds of a study.
 KINDS = ("none", "delayed_feedback", "designed")
+#: What a study's swing limits bound: the significant swing (2 sigma) or its extreme over the
+#: exposure at the probability of non-exceedance (``cranedrake.extremes``).
+SWING_STATISTICS = ("significant", "extreme")
 #: How a study's runs start: on the stationary response to their sea (``lanes.stationary``)
 #: or at rest, the cable hanging still.
 STARTS = ("stationary", "rest")
@@ -80,9 +84,10 @@ class Criteria:
     """The limits a workable cell stays within (module docstring); None: not a criterion,
     except ``luff_torque``, whose None is ``TORQUE_LIMIT_OVER_STATIC`` times the boom's static
     moment (a drive always has a torque limit). Angles [rad], lengths [m], rates [rad/s],
-    torques [N m]. ``max_swing``, ``max_excursion`` and the design's luff rate are judged on
-    the largest value over ``exposure`` seconds not exceeded with probability
-    ``non_exceedance`` (``cranedrake.extremes.rayleigh_level``)."""
+    torques [N m]. ``max_swing``, ``max_excursion`` and the luff rate are judged on the
+    largest value over ``exposure`` seconds not exceeded with probability ``non_exceedance``
+    (``cranedrake.extremes.rayleigh_level``); the ``significant_swing`` limits bound the
+    significant swing or, with ``swing_statistic: extreme``, that extreme of the swing."""
 
     significant_swing: tuple = (math.radians(2.0), math.radians(5.0))
     max_swing: float | None = None
@@ -90,6 +95,7 @@ class Criteria:
     luff_rate: float | None = None
     luff_torque: float | None = None
     no_strike: bool = True
+    swing_statistic: str = "significant"  # what ``significant_swing``'s limits bound
     exposure: float = DEFAULT_EXPOSURE_S  # [s] the extremes' exposure (cranedrake.extremes)
     non_exceedance: float = DEFAULT_NON_EXCEEDANCE  # their probability of non-exceedance
 
@@ -102,6 +108,12 @@ class Criteria:
             "criteria.significant_swing",
             "one or more increasing angles > 0",
             self.significant_swing,
+        )
+        require(
+            self.swing_statistic in SWING_STATISTICS,
+            "criteria.swing_statistic",
+            " | ".join(SWING_STATISTICS),
+            self.swing_statistic,
         )
         require(
             math.isfinite(self.exposure) and self.exposure > 0,
@@ -194,7 +206,8 @@ def _sorted_grid(values, name: str, unit: str, positive: bool = True) -> tuple:
 class Grid:
     """The sea states of a study: Hs [m], Tp [s] and headings [rad] (MSS: 0 following, pi/2
     beam from port, pi head), each strictly increasing; the spectrum, JONSWAP's gamma, the
-    spreading exponent (None: long-crested) and the components of each realisation."""
+    spreading exponent (None: long-crested), the components of each realisation and the
+    headings' probabilities (None: equally likely, ASSUMPTION)."""
 
     hs: tuple
     tp: tuple
@@ -203,9 +216,21 @@ class Grid:
     gamma: float = 3.3
     spreading: float | None = None
     components: int = 200
+    heading_probability: tuple | None = None  # per heading (None: all equally likely)
 
     def __post_init__(self):
         object.__setattr__(self, "hs", _sorted_grid(self.hs, "grid.hs", "m"))
+        if self.heading_probability is not None:
+            p = tuple(float(v) for v in self.heading_probability)
+            object.__setattr__(self, "heading_probability", p)
+            require(
+                len(p) == len(self.headings)
+                and all(math.isfinite(v) and v >= 0 for v in p)
+                and abs(sum(p) - 1.0) <= 1e-6,
+                "grid.heading_probability",
+                f"{len(self.headings)} probabilities >= 0 (one per heading) summing to 1",
+                p,
+            )
         object.__setattr__(self, "tp", _sorted_grid(self.tp, "grid.tp", "s"))
         object.__setattr__(
             self, "headings", _sorted_grid(self.headings, "grid.headings", "rad", positive=False)
@@ -213,6 +238,13 @@ class Grid:
         # Every sea of the grid is a valid SeaState (spectrum, gamma, Hs and Tp ranges).
         for tp in (self.tp[0], self.tp[-1]):
             self.sea(self.hs[-1], tp, self.headings[0], 0)
+
+    @property
+    def heading_weights(self) -> np.ndarray:
+        """The headings' probabilities (uniform unless given)."""
+        if self.heading_probability is None:
+            return np.full(len(self.headings), 1.0 / len(self.headings))
+        return np.array(self.heading_probability)
 
     def sea(self, hs: float, tp: float, heading: float, seed: int) -> SeaState:
         return SeaState(
