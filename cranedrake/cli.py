@@ -190,8 +190,10 @@ def _operability(args) -> int:
         folder.mkdir()
         write_outputs(result, folder)
     print(
-        f"  {len(result.run.computed)} chunks run now, {len(result.run.resumed)} found done; "
-        f"study {result.wall_s:.1f} s"
+        f"  {sum(len(r.computed) for r in result.run)} chunks run now, "
+        f"{sum(len(r.resumed) for r in result.run)} found done, in {len(result.run)} rounds "
+        f"of the Hs bracketing ({int(result.evaluation.ran.sum())} of "
+        f"{result.evaluation.ran.size} cells); study {result.wall_s:.1f} s"
     )
     for key, value in headline(result).items():
         print(f"  operability.{key:36s} {value:.6g}")

@@ -446,4 +446,29 @@ def test_shipped_study_files_load_as_before(path):
     if path.stem == "tacs_operability":
         assert [c.name for c in study.controllers] == ["uncontrolled", "thesis", "k0.2", "designed"]
         assert study.grid.hs[0] == 0.25 and study.grid.hs[-1] == 4.0
+        assert [round(math.degrees(h)) for h in study.grid.headings] == list(range(0, 181, 30))
+        assert study.crane3d is not None and study.grid.spreading == 5
+        assert study.criteria.swing_statistic == "extreme" and study.rao.name == "tacs1_bem"
+    if path.stem == "tacs_planar_long_crested":
         assert [round(math.degrees(h)) for h in study.grid.headings] == [90, 135]
+        assert study.crane3d is None and study.grid.spreading is None
+
+
+def test_bracketing_gives_the_full_grid_s_limits_with_fewer_runs(tmp_path):
+    """Hs 0.25-3 m in 0.25 m steps: the bracketed study's limiting Hs, governing criteria and
+    percentages equal those of every cell run, from fewer runs; the cells above the first
+    failure at the largest limit are marked not run."""
+    data = yaml.safe_load(SMALL)
+    data["grid"].update(hs_step_m=0.25, hs_max_m=3.0)
+    data["controllers"] = data["controllers"][:2]
+    data.update(seeds=1, warmup_s=0, duration_s=120)
+    st = parse_study(data, "")
+    some = op.run_operability(st, tmp_path / "bracketed")
+    every = op.run_operability(st, tmp_path / "full", bracket=False)
+    a, b = some.evaluation, every.evaluation
+    assert np.array_equal(a.limiting_hs, b.limiting_hs) and np.array_equal(a.at_top, b.at_top)
+    assert np.array_equal(a.percent, b.percent)
+    assert b.ran.all() and 0 < a.ran.sum() < a.ran.size
+    assert np.all(a.governing[:, ~a.ran] == "not run")
+    # Below each first failure the two agree cell by cell.
+    assert np.array_equal(a.workable[:, a.ran], b.workable[:, a.ran])

@@ -27,7 +27,7 @@ H = 0.01
 @cache
 def studies():
     """The default study's ship and crane, planar and in three dimensions."""
-    with open("cranedrake/data/studies/tacs_operability.yaml") as f:
+    with open("cranedrake/data/studies/tacs_planar_long_crested.yaml") as f:
         data = yaml.safe_load(f)
     planar_study = parse_study(data)
     data["model"] = "3d"

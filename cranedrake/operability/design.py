@@ -65,12 +65,17 @@ def spectral_inputs(study: OperabilityStudy, points: int) -> list:
 
 
 def linear_limiting_hs(study: OperabilityStudy, swing_per_m, rate_per_m, threshold: float):
-    """The Hs at which the linear significant swing reaches ``threshold`` or, when the study
+    """The Hs at which the linear swing (its significant value, or with ``swing_statistic:
+    extreme`` its extreme over the exposure, as the evaluation bounds it) reaches
+    ``threshold`` or, when the study
     has a luff rate criterion, the linear luff rate's extreme over the exposure
     (``evaluation.swing_extreme``: narrow-banded about the pendulum's period) reaches it
     (both grow in proportion to Hs)."""
+    swing = np.asarray(swing_per_m, dtype=float)
+    if study.criteria.swing_statistic == "extreme":
+        swing = swing_extreme(study, swing)  # the statistic the evaluation bounds
     with np.errstate(divide="ignore"):
-        lim = threshold / np.asarray(swing_per_m, dtype=float)
+        lim = threshold / swing
         if study.criteria.luff_rate is not None:
             peak = swing_extreme(study, rate_per_m)
             lim = np.minimum(lim, study.criteria.luff_rate / peak)

@@ -5,6 +5,7 @@ workable cells and the limiting Hs (``evaluate``).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,7 @@ class Evaluation:
     # grid's, counted with the limit at the grid's nearest period
     percent_spread: np.ndarray | None = None
     spread_outside_pct: float = 0.0
+    ran: np.ndarray | None = None  # (C, J, I, K): the cell was run (``run._bracketed``)
 
 
 CRITERIA = (
@@ -145,20 +147,27 @@ def _dynamic(limit: float, static: float) -> float:
     return max(limit - abs(static), 1e-12 * max(limit, 1.0))
 
 
-def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
+def evaluate(study: OperabilityStudy, stats: np.ndarray, ran=None) -> Evaluation:
     """Cells, criteria, limiting Hs and percent operability from the lanes' statistics
     (``lanes.planar.STATISTICS`` or ``lanes.crane3d.STATISTICS`` columns, the lanes in
-    ``OperabilityStudy.shape`` order; ``_measures``)."""
+    ``OperabilityStudy.shape`` order; ``_measures``). ``ran`` (``OperabilityStudy.shape``
+    bool): which lanes were run (default all); a cell with a seed not run is not workable
+    and governed by "not run" (the bracketing leaves those above the first failure)."""
     cr, g = study.criteria, study.grid
+    ran = np.ones(study.shape, dtype=bool) if ran is None else np.asarray(ran, dtype=bool)
     m = _measures(study, stats)
+    m["unreachable"] &= ran
     unreachable, struck = m["unreachable"], m["struck"]
     sig = np.where(unreachable, np.nan, m["sig"])
-    sig_mean = np.nanmean(np.where(unreachable.all(axis=3, keepdims=True), 0.0, sig), axis=3)
+    with warnings.catch_warnings():  # a cell not run: every seed NaN, its mean NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        sig_mean = np.nanmean(np.where(unreachable.all(axis=3, keepdims=True), 0.0, sig), axis=3)
     finite = np.isfinite(sig).sum(axis=3)
     deviation = np.where(np.isfinite(sig), sig - sig_mean[:, :, :, None, :], 0.0)
     sig_spread = np.sqrt(np.sum(deviation**2, axis=3) / np.maximum(finite - 1, 1))
     peak = np.where(unreachable, np.nan, m["peak"])
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         peak_mean = np.nanmean(peak, axis=3)
         peak_max = np.nanmax(peak, axis=3)
     rate_max = np.max(m["rate"], axis=3)
@@ -189,7 +198,9 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         util.append(u)
         workable.append(ok)
         governing.append(name)
-    workable = np.array(workable)
+    missing = ~ran.all(axis=3)  # (C, J, I, K): cells above the first failure, not run
+    workable = np.array(workable) & ~missing
+    governing = np.where(missing, "not run", np.array(governing))
     lim, top = limiting_hs(g.hs, workable)
     table = study.sea_table
     percent = _percent(table, g.tp, lim)
@@ -211,7 +222,8 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray) -> Evaluation:
         unreachable=unreach,
         utilisation=np.array(util),
         workable=workable,
-        governing=np.array(governing),
+        governing=governing,
+        ran=~missing,
         limiting_hs=lim,
         at_top=top,
         percent=percent,

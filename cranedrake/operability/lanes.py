@@ -15,7 +15,7 @@ from cranedrake.lanes import planar as lanes2d
 from cranedrake.operability.study import OperabilityStudy
 from cranedrake.seas.ship_motion import MotionComponents
 
-__all__ = ["OperabilityLanes"]
+__all__ = ["OperabilityLanes", "SelectedLanes"]
 
 
 class OperabilityLanes:
@@ -73,3 +73,30 @@ class OperabilityLanes:
 
 
 # -- the gain design -------------------------------------------------------------------------
+
+
+class SelectedLanes:
+    """Some of a lane source's lanes, by their indices in it (``selection``), as a lane source
+    of their own: a round of the Hs bracketing (``run.run_operability``)."""
+
+    def __init__(self, source, selection):
+        self.source, self.selection = source, np.asarray(selection, dtype=np.int64)
+
+    def __len__(self) -> int:
+        return int(self.selection.size)
+
+    @property
+    def components(self) -> int:
+        return self.source.components
+
+    @property
+    def statistics(self) -> tuple:
+        return self.source.statistics
+
+    def fingerprint(self) -> str:
+        digest = hashlib.sha256(self.source.fingerprint().encode())
+        digest.update(self.selection.tobytes())
+        return digest.hexdigest()
+
+    def lanes(self, start: int, stop: int) -> list:
+        return [self.source.lanes(int(i), int(i) + 1)[0] for i in self.selection[start:stop]]

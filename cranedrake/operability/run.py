@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -15,13 +16,16 @@ from cranedrake.operability.design import (
     GainSchedule,
     design_gains,
     feedback_table,
+    linear_limiting_hs,
     spectral_inputs,
 )
 from cranedrake.operability.evaluation import Evaluation, evaluate
-from cranedrake.operability.lanes import OperabilityLanes
+from cranedrake.operability.lanes import OperabilityLanes, SelectedLanes
 from cranedrake.operability.linear import LinearCompanion, linear_companion
 from cranedrake.operability.releases import recovery, recovery_loops
 from cranedrake.operability.study import SPECTRAL_POINTS, OperabilityStudy
+from cranedrake.params.crane3d import SwingFeedback
+from cranedrake.seas import linear
 
 __all__ = ["OperabilityResult", "run_operability"]
 
@@ -37,7 +41,7 @@ class OperabilityResult:
     schedule: GainSchedule | None
     recovery: list
     stats: np.ndarray
-    run: object  # cranedrake.lanes.study.StudyResult
+    run: object  # the rounds' cranedrake.lanes.study.StudyResult, in order
     wall_s: float = 0.0
 
     def column(self, name: str) -> np.ndarray:
@@ -58,13 +62,15 @@ class OperabilityResult:
         return None
 
     def stationary_ratio(self, c: int) -> np.ndarray:
-        """Controller c's time-domain significant swing (mean over seeds) over the stationary
-        spectral value (``LinearCompanion.spectral`` times Hs), per (heading, Tp, Hs) cell
+        """Controller c's time-domain significant in-plane swing (mean over seeds) over the
+        stationary
+        spectral value (``LinearCompanion.spectral`` times Hs), per (heading, Tp, Hs) cell run,
         with no unreachable seed: near 1 where the linear model holds and the runs start
         stationary (``lanes.stationary``); below it from rest with a short warm-up."""
         hs = np.asarray(self.study.grid.hs)
         spectral = self.companion.spectral[c][..., None] * hs
-        ratio = self.evaluation.sig_mean[c] / spectral
+        with np.errstate(invalid="ignore"):
+            ratio = np.mean(self.column("significant_theta")[c], axis=2) / spectral
         return ratio[np.isfinite(ratio) & (self.evaluation.unreachable[c] == 0)]
 
     def linear_vs_nonlinear(self) -> np.ndarray:
@@ -84,9 +90,11 @@ def run_operability(
     chunk_size: int = 64,
     progress=None,
     echo=None,
+    bracket: bool = True,
 ) -> OperabilityResult:
-    """Design the gains, run every lane as a resumable study in ``folder``
-    (``cranedrake.lanes.study.run_study``), and evaluate (module docstring)."""
+    """Design the gains, run the lanes as resumable studies in ``folder``
+    (``cranedrake.lanes.study.run_study``), bracketing each Tp's limiting Hs (``_bracketed``;
+    ``bracket=False`` runs every cell of the grid), and evaluate (module docstring)."""
     from_start = time.perf_counter()
     say = echo if echo is not None else (lambda message: None)
     fine = spectral_inputs(study, SPECTRAL_POINTS)
@@ -95,20 +103,22 @@ def run_operability(
     )
     feedbacks = feedback_table(study, schedule)
     lanes = OperabilityLanes(study, feedbacks)
-    say(f"{len(lanes)} runs of {study.horizon:g} s ({study.warmup:g} s warm-up) in {folder}/ ...")
-    run = run_study(
-        lanes,
-        folder,
-        study.horizon,
-        study.sample_period,
-        chunk_size=chunk_size,
-        scheduler=scheduler,
-        workers=workers,
-        progress=progress,
-        statistics_from=study.warmup,
+    say(
+        f"up to {len(lanes)} runs of {study.horizon:g} s ({study.start} start, "
+        f"{study.warmup:g} s warm-up) in {folder}/, each Tp's Hs bracketed ..."
     )
-    stats = run.result.statistics()
-    evaluation = evaluate(study, stats)
+    guess = linear_guess(study, fine, feedbacks) if bracket else np.full(study.shape[:3], np.inf)
+    stats, ran, rounds = _bracketed(
+        study,
+        lanes,
+        guess,
+        folder,
+        scheduler,
+        workers,
+        chunk_size,
+        progress,
+    )
+    evaluation = evaluate(study, stats, ran)
     companion = linear_companion(study, feedbacks, fine, lanes)
     rec = recovery(study.crane, recovery_loops(study, schedule))
     return OperabilityResult(
@@ -118,6 +128,66 @@ def run_operability(
         schedule=schedule,
         recovery=rec,
         stats=stats,
-        run=run,
+        run=rounds,
         wall_s=time.perf_counter() - from_start,
     )
+
+
+def linear_guess(study: OperabilityStudy, fine, feedbacks) -> np.ndarray:
+    """(C, J, I): each controller's linear limiting Hs at the largest swing limit
+    (``design.linear_limiting_hs``, the in-plane swing of eq 5.6's loop): where the
+    bracketing starts."""
+    shape = study.shape[:3]
+    out = np.zeros(shape)
+    top = max(study.criteria.significant_swing)
+    for c, j, i in np.ndindex(*shape):
+        fb = feedbacks[c][j][i]
+        if isinstance(fb, SwingFeedback):
+            fb = fb.luff
+        sw = linear.significant_from_inputs(fine[j][i], study.crane, fb)
+        rt = 0.0 if fb is None else linear.boom_rate_from_inputs(fine[j][i], study.crane, fb)
+        out[c, j, i] = float(linear_limiting_hs(study, sw, rt, top))
+    return out
+
+
+def _bracketed(study, lanes, guess, folder, scheduler, workers, chunk_size, progress):
+    """Run, for every (controller, heading, Tp), the Hs of the grid from the smallest up to
+    the first that fails at the largest swing limit (a cell fails at every smaller limit
+    when it fails at the largest), every seed: round 0 up to one step beyond 1.25 x the
+    linear guess, each later round doubling the reach of the columns with no failure yet.
+    The limiting Hs is then the full grid's, exactly; the cells above the first failure are
+    not run (NaN, ``Evaluation.ran``). Each round is a resumable study in its own folder
+    (``cranedrake.lanes.study``), its selection a function of the rounds before."""
+    shape, hs = study.shape, np.asarray(study.grid.hs)
+    n_k = len(hs)
+    stats = np.full((int(np.prod(shape)), len(study.statistics)), np.nan)
+    ran = np.zeros(shape, dtype=bool)
+    reach = np.clip(np.searchsorted(hs, 1.25 * guess) + 2, 1, n_k)  # (C, J, I) cells to run
+    done_to = np.zeros(shape[:3], dtype=np.int64)
+    runs, index = [], np.arange(stats.shape[0]).reshape(shape)
+    for number in range(n_k + 1):
+        pick = np.zeros(shape, dtype=bool)
+        for c, j, i in np.ndindex(*shape[:3]):
+            pick[c, j, i, :, done_to[c, j, i] : reach[c, j, i]] = True
+        if not pick.any():
+            break
+        selection = index[pick]
+        run = run_study(
+            SelectedLanes(lanes, selection),
+            Path(folder) / f"round{number}",
+            study.horizon,
+            study.sample_period,
+            chunk_size=chunk_size,
+            scheduler=scheduler,
+            workers=workers,
+            progress=progress,
+            statistics_from=study.warmup,
+        )
+        stats[selection] = run.result.statistics()
+        ran |= pick
+        runs.append(run)
+        done_to = np.maximum(done_to, reach)
+        failed = ~evaluate(study, stats, ran).workable[-1] & ran.all(axis=3)  # (C, J, I, K)
+        open_ = ~failed.any(axis=-1) & (reach < n_k)
+        reach = np.where(open_, np.minimum(2 * reach, n_k), reach)
+    return stats, ran, runs
