@@ -94,6 +94,9 @@ REQUIRED = {
         "limiting_hs_tp10_designed_m",
         "linear_vs_nonlinear_rel_diff",
         "study_wall_s",
+        "stationary_ratio_uncontrolled",
+        "scatter_vs_bins_pct_diff",
+        "spread_outside_grid_pct",
     ],
     "hull": [
         "box_heave_long_wave",
@@ -102,6 +105,7 @@ REQUIRED = {
         "s175_like_heave_median_rel_diff",
         "tacs_bem_roll_period_s",
         "tacs_bem_pct_5deg_thesis",
+        "tacs_proxy_pct_5deg_thesis",
     ],
 }
 
@@ -282,7 +286,7 @@ def test_the_hull_entry_meets_its_checks(reproduced):
     assert h["box_roll_period_rel_err"] < 0.02 and h["haskind_rel_err"] < 0.02
     assert 9.5 < h["tacs_bem_roll_period_s"] < 12.0
     assert h["tacs_bem_roll_rao_peak_deg_per_m"] > h["tacs_proxy_roll_rao_peak_deg_per_m"]
-    assert h["tacs_bem_pct_5deg_thesis"] <= summary["operability"]["pct_thesis_gains_5deg"]
+    assert h["tacs_bem_pct_5deg_thesis"] <= h["tacs_proxy_pct_5deg_thesis"]
     assert (out / "hull_tacs1_bem_rao.png").stat().st_size > 10_000
 
 
@@ -293,5 +297,17 @@ def test_the_operability_entry_writes_the_study_s_report(reproduced):
     assert (out / "operability" / "limiting_hs_curves_5deg.png").stat().st_size > 10_000
     for key in ("pct_uncontrolled_5deg", "pct_thesis_gains_5deg", "pct_designed_5deg"):
         assert 0.0 <= ops[key] <= 100.0
-    assert ops["runs"] == 864
+    assert ops["runs"] == 4 * 3 * 3 * 2 * 9  # controllers, headings, Tp, seeds, Hs
     assert ops["linear_vs_nonlinear_rel_diff"] < 0.10  # the issue's bound at small Hs
+    # The 3 h extreme's figures: every controller, all headings and each heading.
+    names = ("uncontrolled", "thesis", "k0.2", "designed")
+    assert set(ops["pct_5deg_3h"]) == set(names)
+    assert ops["pct_5deg_3h"]["uncontrolled"] == ops["pct_uncontrolled_5deg"]
+    assert set(ops["pct_5deg_3h_by_heading"]) == {"0", "90", "180"}
+    for by in ops["pct_5deg_3h_by_heading"].values():
+        assert set(by) == set(names) and all(0.0 <= v <= 100.0 for v in by.values())
+    # Time-domain over spectral, the median over the cells run (a figure to report: with 200
+    # components a realisation resolves the 1e-3 rad/s resonance only by chance, so its
+    # variance is skewed and the median sits below the mean; the mean's agreement within the
+    # seeds' sampling error is tests/test_stationary.py's).
+    assert 0.0 < ops["stationary_ratio_uncontrolled"] < 1.5

@@ -45,8 +45,8 @@ FIGURES = {
 COST = {
     "scale_experiment": 152,
     "crane3d_checks": 87,
-    "operability": 76,
-    "hull": 34,
+    "operability": 92,
+    "hull": 50,
     "experiment_model": 64,
     "fig4_9": 63,
     "fig6_5": 57,

@@ -4,9 +4,10 @@ The checks against independent results on small meshes (``hull.checks``): the bo
 long-wave limits and its roll period against the closed form, Haskind's relation, and a hull
 with the S175's main particulars against the S175's ShipX data. Then the shipped ``tacs1_bem``
 table (the T-ACS hull of Table 6.1, ``cranedrake/data/hulls/tacs1.yaml``) beside the
-``tacs1_proxy``: the roll period, the beam-sea roll RAO's peak, and the operability study's
-headline uncontrolled and with the thesis's gains on each ship (the reduced grid of the
-``operability`` entry, the same realisations). The BEM solve of the T-ACS hull itself
+``tacs1_proxy``: the roll period, the beam-sea roll RAO's peak, and the planar long-crested
+study's (``studies/tacs_planar_long_crested.yaml``, beam and bow-quartering seas) headline
+uncontrolled and with the thesis's gains on each ship (a reduced grid, the same
+realisations). The BEM solve of the T-ACS hull itself
 (about 20 s, and the Green function's one-time tabulation) is
 ``analysis/make_tacs1_bem.py``'s, not rerun here.
 """
@@ -32,7 +33,7 @@ def _roll_peak(table) -> tuple[float, float]:
 
 
 def run(out="results") -> FigureResult:
-    from cranedrake.figures.operability import default_study, reduced
+    from cranedrake.figures.operability import reduced, study_file
     from cranedrake.hull import checks, plots
     from cranedrake.operability import run_operability
     from cranedrake.operability.report import headline
@@ -73,17 +74,28 @@ def run(out="results") -> FigureResult:
         ]
     # The operability entry's reduced study on tacs1_bem, uncontrolled and with the thesis's
     # gains (the designed schedule's design is left to cranedrake operability: time).
-    study = reduced(default_study())
+    study = reduced(
+        study_file("tacs_planar_long_crested"),
+        tps=(6.0, 8.0, 10.0, 12.0, 14.0),
+        heading_step_deg=45,
+    )
     kept = tuple(c for c in study.controllers if c.kind == "none" or c.name == "thesis")
-    with tempfile.TemporaryDirectory(prefix="cranedrake-hull-") as chunks:
-        on_bem = run_operability(replace(study, rao=bem_table, controllers=kept), chunks)
-    values = headline(on_bem)
-    for key, short, note in (
-        ("pct_thesis_gains_5deg", "thesis", "thesis gains, 5 deg; the proxy's: operability.*"),
-        ("pct_uncontrolled_5deg", "uncontrolled", "uncontrolled, 5 deg"),
-    ):
-        if key in values:
-            result.rows.append(Row(f"tacs_bem_pct_5deg_{short}", values[key], "%", note=note))
+    for name, table in (("tacs_bem", bem_table), ("tacs_proxy", proxy)):
+        with tempfile.TemporaryDirectory(prefix="cranedrake-hull-") as chunks:
+            values = headline(run_operability(replace(study, rao=table, controllers=kept), chunks))
+        for key, short in (
+            ("pct_thesis_gains_5deg", "thesis"),
+            ("pct_uncontrolled_5deg", "uncontrolled"),
+        ):
+            if key in values:
+                result.rows.append(
+                    Row(
+                        f"{name}_pct_5deg_{short}",
+                        values[key],
+                        "%",
+                        note=f"{short}, 5 deg significant swing, the planar long-crested study",
+                    )
+                )
     fig = plots.rao_figure(bem_table, headings_deg=(90, 135, 180))
     save_figure(fig, out, "hull_tacs1_bem_rao", result)
     return result

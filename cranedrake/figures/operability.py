@@ -2,16 +2,18 @@
 gains and with designed ones (``cranedrake.operability``).
 
 The default study (``studies/tacs_operability.yaml``, package data: T-ACS crane 2 with its
-89 ft hoist over the starboard side of the ``tacs1_proxy`` ship, beam and bow-quartering
-seas, the North Atlantic's sea states) on a reduced grid, to stay within reproduce's budget:
-Hs of 0.25 m, then in 0.5 m steps (the study: 0.25 m steps), Tp every 2 s (the study: 1 s),
-2 seeds (the study: 3).
-``cranedrake operability studies/tacs_operability.yaml`` runs the full one (about 2.5
-minutes on two cores). The study's whole report goes to ``operability/``.
+89 ft hoist in three dimensions, over the starboard side of the T-ACS hull, ``tacs1_bem``, in
+short-crested seas from every heading of the port side, judged on the swing's 3 h extreme,
+against the North Atlantic's sea states) on a reduced grid, to stay within reproduce's
+budget: headings every 90 deg (the study: 30), Tp 6, 10 and 14 s (the study: every 1 s from
+5 to 17), Hs of 0.25 m then in 0.5 m steps (the study: 0.25 m), 2 seeds (the study: 3).
+``cranedrake operability studies/tacs_operability.yaml`` runs the full one. The study's
+whole report goes to ``operability/``.
 """
 
 from __future__ import annotations
 
+import math
 import tempfile
 from dataclasses import replace
 from importlib import resources
@@ -22,29 +24,49 @@ from cranedrake.operability.file import load_study
 from cranedrake.operability.report import headline, write_outputs
 
 #: The reduced grid of reproduce (module docstring).
-HS_STEP, TP_STEP, SEEDS = 0.5, 2.0, 2
+HS_STEP, TPS, HEADING_STEP_DEG, SEEDS = 0.5, (6.0, 10.0, 14.0), 90.0, 2
 
 
-def default_study():
-    """The default study, as its file gives it."""
+def study_file(name: str = "tacs_operability"):
+    """A shipped study (package data ``studies/<name>.yaml``), as its file gives it."""
     with resources.as_file(
-        resources.files("cranedrake.data").joinpath("studies/tacs_operability.yaml")
+        resources.files("cranedrake.data").joinpath(f"studies/{name}.yaml")
     ) as path:
         return load_study(path)
 
 
-def reduced(study):
-    """The study on the reduced grid: its smallest Hs, then every ``HS_STEP``; its even
-    periods (10 s among them); ``SEEDS`` seeds."""
+def default_study():
+    """The default study, as its file gives it."""
+    return study_file()
+
+
+def reduced(study, tps=TPS, heading_step_deg=HEADING_STEP_DEG):
+    """The study on the reduced grid: its smallest Hs, then every ``HS_STEP``; the periods
+    ``tps`` that it has; its headings on multiples of ``heading_step_deg``; ``SEEDS`` seeds."""
     g = study.grid
-    tp = tuple(t for t in g.tp if abs(t / TP_STEP - round(t / TP_STEP)) < 1e-9)
+    tp = tuple(t for t in g.tp if any(abs(t - x) < 1e-9 for x in tps))
+    keep = [
+        j
+        for j, h in enumerate(g.headings)
+        if abs(math.degrees(h) / heading_step_deg - round(math.degrees(h) / heading_step_deg))
+        < 1e-9
+    ]
+    heads = tuple(g.headings[j] for j in keep) or g.headings
+    prob = g.heading_probability
+    if prob is not None and keep:
+        total = sum(prob[j] for j in keep)
+        prob = tuple(prob[j] / total for j in keep)
     hs = tuple(sorted({g.hs[0], *hs_steps(HS_STEP, g.hs[-1])}))
-    return replace(study, grid=replace(g, hs=hs, tp=tp), seeds=min(SEEDS, study.seeds))
+    return replace(
+        study,
+        grid=replace(g, hs=hs, tp=tp or g.tp, headings=heads, heading_probability=prob),
+        seeds=min(SEEDS, study.seeds),
+    )
 
 
 NOTES = {
-    "pct_uncontrolled_5deg": "significant swing <= 5 deg and the other criteria, North "
-    "Atlantic, mean over beam and bow-quartering seas",
+    "pct_uncontrolled_5deg": "the swing's 3 h extreme (p = 0.9) <= 5 deg and the other "
+    "criteria, North Atlantic, short-crested, every heading of the reduced grid",
     "pct_thesis_gains_5deg": "k = 0.05, tau = 2.5 s",
     "pct_designed_5deg": "the gain schedule (linear design, checked here in the time domain)",
     "limiting_hs_tp10_uncontrolled_m": "Tp 10 s, the least over the headings",

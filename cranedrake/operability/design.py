@@ -5,6 +5,7 @@ cell (``feedback_table``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,23 +46,36 @@ class GainSchedule:
     tradeoff: np.ndarray  # (k candidates, headings, Tp)
 
 
+#: Directions of a short-crested sea's spectral estimates: 5 deg steps (the trapezoid rule on
+#: the smooth, periodic cos-2s spreading converges fast: against 181 directions on each Tp's
+#: own band, the default study's estimates moved by 0.05-0.2 %).
+DIRECTIONS = 73
+
+
 def spectral_inputs(study: OperabilityStudy, points: int) -> list:
-    """``seas.linear.spectral_inputs`` per (heading, Tp) at Hs = 1 m."""
+    """``seas.linear.spectral_inputs`` per (heading, Tp) at Hs = 1 m. The RAOs and the
+    directions depend on the heading, not on Tp: per heading they are evaluated once, on one
+    frequency grid over every Tp's band with the finest spacing any band gets from
+    ``points`` (``linear.with_sea`` gives each Tp its density)."""
     g = study.grid
-    return [
-        [
-            linear.spectral_inputs(
-                g.sea(1.0, tp, head, 0),
-                study.rao,
-                study.crane_position,
-                study.speed,
-                points=points,
-                slew=study.slew,
-            )
-            for tp in g.tp
-        ]
-        for head in g.headings
-    ]
+    out = []
+    for head in g.headings:
+        seas = [g.sea(1.0, tp, head, 0) for tp in g.tp]
+        bands = [sea.frequency_band() for sea in seas]
+        lo, hi = min(b[0] for b in bands), max(b[1] for b in bands)
+        step = min((b[1] - b[0]) / (points - 1) for b in bands)
+        w = np.linspace(lo, hi, int(math.ceil((hi - lo) / step)) + 1)
+        base = linear.spectral_inputs(
+            seas[0],
+            study.rao,
+            study.crane_position,
+            study.speed,
+            directions=DIRECTIONS,
+            slew=study.slew,
+            omega=w,
+        )
+        out.append([linear.with_sea(base, sea) for sea in seas])
+    return out
 
 
 def linear_limiting_hs(study: OperabilityStudy, swing_per_m, rate_per_m, threshold: float):

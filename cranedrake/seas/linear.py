@@ -24,7 +24,7 @@ of |theta_i|^2 / 2: the significant amplitude is twice its square root.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -92,6 +92,10 @@ class SpectralInputs:
     sway: np.ndarray  # (directions, points)
     roll: np.ndarray
     density: np.ndarray  # (points,)
+    # With one encounter frequency for every direction (no speed), the directions' weighted
+    # sums sum D |R_sway|^2, sum D |R_roll|^2 and sum D R_sway conj(R_roll) (points,): the
+    # integral over directions collapses onto them, exactly
+    collapsed: tuple | None = None
 
 
 def spectral_inputs(
@@ -102,10 +106,16 @@ def spectral_inputs(
     points: int = 40_000,
     directions: int = 181,
     slew: float = STARBOARD,
+    omega=None,
 ) -> SpectralInputs:
-    """The sea's and ship's part of ``significant_swing_spectral`` (reused over controllers)."""
-    lo, hi = sea.frequency_band()
-    w = np.linspace(lo, hi, points)
+    """The sea's and ship's part of ``significant_swing_spectral`` (reused over controllers),
+    on ``points`` frequencies over the sea's band or on the frequencies ``omega`` (a grid
+    shared by several seas of one heading: ``with_sea`` then gives each its density)."""
+    if omega is None:
+        lo, hi = sea.frequency_band()
+        w = np.linspace(lo, hi, points)
+    else:
+        w = np.asarray(omega, dtype=float)
     if sea.spreading is None:
         heads, weights = np.array([sea.heading]), np.array([1.0])
     else:
@@ -119,17 +129,42 @@ def spectral_inputs(
         sway.append(rao[DOFS.index("sway")])
         roll.append(rao[DOFS.index("roll")])
         enc.append(encounter_frequency(w, head, speed))
+    sway, roll, enc = np.array(sway), np.array(roll), np.array(enc)
+    collapsed = None
+    if np.all(enc == enc[0]):
+        d = weights[:, None]
+        collapsed = (
+            np.sum(d * np.abs(sway) ** 2, axis=0),
+            np.sum(d * np.abs(roll) ** 2, axis=0),
+            np.sum(d * sway * np.conj(roll), axis=0),
+        )
     return SpectralInputs(
         w=w,
         weights=weights,
-        encounter=np.array(enc),
-        sway=np.array(sway),
-        roll=np.array(roll),
+        encounter=enc,
+        sway=sway,
+        roll=roll,
         density=sea.density(w),
+        collapsed=collapsed,
     )
 
 
+def with_sea(inputs: SpectralInputs, sea) -> SpectralInputs:
+    """``inputs`` for another sea of the same heading and spreading: its density on the same
+    frequencies (the RAOs and directions are the sea's heading's, not its period's)."""
+    return replace(inputs, density=sea.density(inputs.w))
+
+
 def _spectral_significant(inputs: SpectralInputs, transfer) -> float:
+    if inputs.collapsed is not None:
+        ss, rr, sr = inputs.collapsed
+        h_sway, h_roll = transfer(inputs.encounter[0])
+        power = (
+            np.abs(h_sway) ** 2 * ss
+            + np.abs(h_roll) ** 2 * rr
+            + 2.0 * np.real(h_sway * np.conj(h_roll) * sr)
+        )
+        return float(significant_from_variance(np.trapezoid(power * inputs.density, inputs.w)))
     total = 0.0
     for i, weight in enumerate(inputs.weights):
         h_sway, h_roll = transfer(inputs.encounter[i])
