@@ -151,7 +151,7 @@ def _operability(args) -> int:
     from cranedrake.lanes.study import StudyProgress
     from cranedrake.operability import run_operability
     from cranedrake.operability.file import load_study
-    from cranedrake.operability.report import headline, write_outputs
+    from cranedrake.operability.report import headline, key_name, write_outputs
 
     study = load_study(args.study)  # every check before any run
     out = output_folder(args.out)
@@ -196,7 +196,7 @@ def _operability(args) -> int:
         f"{result.evaluation.ran.size} cells); study {result.wall_s:.1f} s"
     )
     for key, value in headline(result).items():
-        print(f"  operability.{key:36s} {value:.6g}")
+        print(f"  operability.{key_name(key):36s} {value:.6g}")
     print(f"wrote {out / study.name}/operability.html and its CSV, PNG and summary.json")
     return 0
 

@@ -25,6 +25,7 @@ class Row:
     unit: str
     thesis: float | None = None
     note: str = ""
+    path: tuple | None = None  # in summary.json nested under these keys (``key`` is printed)
 
 
 @dataclass
@@ -36,11 +37,11 @@ class FigureResult:
     files: list[str] = field(default_factory=list)
 
     def values(self) -> dict:
-        """{key: value}, a dotted key ("pct_5deg_3h.thesis") nested ({"pct_5deg_3h":
-        {"thesis": ...}})."""
+        """{key: value}; a row with a ``path`` nested under it ({"pct_5deg_3h": {"thesis":
+        ...}})."""
         out: dict = {}
         for row in self.rows:
-            *path, last = row.key.split(".")
+            *path, last = row.path or (row.key,)
             node = out
             for part in path:
                 node = node.setdefault(part, {})

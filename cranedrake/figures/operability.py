@@ -21,7 +21,7 @@ from importlib import resources
 from cranedrake.figures._common import FigureResult, Row, output_dir, script_main
 from cranedrake.operability import hs_steps, run_operability
 from cranedrake.operability.file import load_study
-from cranedrake.operability.report import headline, write_outputs
+from cranedrake.operability.report import headline, key_name, write_outputs
 
 #: The reduced grid of reproduce (module docstring).
 HS_STEP, TPS, HEADING_STEP_DEG, SEEDS = 0.5, (6.0, 10.0, 14.0), 90.0, 2
@@ -94,7 +94,10 @@ def run(out="results") -> FigureResult:
         study.horizon,
     )
     for key, value in headline(result).items():
-        fr.rows.append(Row(key, value, UNITS.get(key.split("_")[0], ""), note=NOTES.get(key, "")))
+        name = key_name(key)
+        unit = UNITS.get(name.split("_")[0], "")
+        path = key if isinstance(key, tuple) else None
+        fr.rows.append(Row(name, value, unit, note=NOTES.get(name, ""), path=path))
     for r in result.recovery:
         slug = r.name.split(" ")[0].rstrip(",")
         fr.rows.append(

@@ -38,7 +38,8 @@ def headline(result: OperabilityResult) -> dict:
     periods; the uncontrolled crane's time-domain significant swing over the stationary
     spectral value (median over its cells, ``OperabilityResult.stationary_ratio``); the median
     relative difference of the linear and nonlinear significant swings at the smallest Hs; the
-    study's wall time and number of runs."""
+    study's wall time and number of runs. A nested key is a tuple (``nested`` makes the
+    JSON object; ``key_name`` its printed name)."""
     st, ev = result.study, result.evaluation
     t5 = result.threshold_index(5.0)
     i10 = [i for i, tp in enumerate(st.grid.tp) if abs(tp - 10.0) < 1e-9]
@@ -55,9 +56,9 @@ def headline(result: OperabilityResult) -> dict:
     cr = st.criteria
     if t5 is not None and cr.swing_statistic == "extreme" and abs(cr.exposure - 10800) < 1e-9:
         for c, ctrl in enumerate(st.controllers):
-            out[f"pct_5deg_3h.{ctrl.name}"] = float(ev.combined[t5, c])
+            out[("pct_5deg_3h", ctrl.name)] = float(ev.combined[t5, c])
             for j, head in enumerate(st.grid.headings):
-                key = f"pct_5deg_3h_by_heading.{_deg(head):g}.{ctrl.name}"
+                key = ("pct_5deg_3h_by_heading", f"{_deg(head):g}", ctrl.name)
                 out[key] = float(ev.percent[t5, c, j])
     if ev.percent_spread is not None and t5 is not None:
         # percentage points, the largest over the controllers
@@ -73,6 +74,23 @@ def headline(result: OperabilityResult) -> dict:
     out["linear_vs_nonlinear_rel_diff_max"] = float(np.max(rel))
     out["study_wall_s"] = float(result.wall_s)
     out["runs"] = int(np.prod(st.shape))
+    return out
+
+
+def key_name(key) -> str:
+    """A headline key as printed: a nested one's parts joined by dots."""
+    return ".".join(key) if isinstance(key, tuple) else key
+
+
+def nested(values: dict) -> dict:
+    """The headline as a JSON object, its tuple keys nested."""
+    out: dict = {}
+    for key, value in values.items():
+        *path, last = key if isinstance(key, tuple) else (key,)
+        node = out
+        for part in path:
+            node = node.setdefault(part, {})
+        node[last] = value
     return out
 
 

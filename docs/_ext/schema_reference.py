@@ -50,7 +50,7 @@ PACKAGES = (
     "figures",
 )
 #: Top-level modules of their own.
-MODULES = ("units", "metrics", "cli")
+MODULES = ("units", "metrics", "extremes", "cli")
 
 
 def _api(app) -> None:
