@@ -263,7 +263,7 @@ def write_outputs(result: OperabilityResult, out) -> list:
     files.append(
         write_text(
             out / "summary.json",
-            json.dumps({"operability": summary}, indent=1, sort_keys=True) + "\n",
+            json.dumps({"operability": nested(summary)}, indent=1, sort_keys=True) + "\n",
         ).name
     )
     files.append(_html(result, out, figures, summary).name)
@@ -405,7 +405,8 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
     parts.append(
         "</table><h2>Summary</h2><table>"
         + "".join(
-            f"<tr><td>operability.{esc(k)}</td><td>{v:.4g}</td></tr>" for k, v in summary.items()
+            f"<tr><td>operability.{esc(key_name(k))}</td><td>{v:.4g}</td></tr>"
+            for k, v in summary.items()
         )
         + "</table></body></html>"
     )
