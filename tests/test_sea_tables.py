@@ -1,10 +1,9 @@
 """Scatter diagrams and period conventions (``seas.sea_tables``): T_p / T_z from each spectrum's
 moments, Hs x Tz diagrams read in peak periods, and the Bales bins spread over their periods."""
 
-import math
-
 import numpy as np
 import pytest
+from scipy.special import ndtr
 
 from cranedrake import seas
 from cranedrake.seas import sea_tables
@@ -85,4 +84,4 @@ def test_a_bad_tp_range_is_refused(tmp_path):
     )
     with pytest.raises(Exception, match="most probable"):
         sea_tables.from_csv(path)
-    assert math.isfinite(sea_tables.SPREAD_Z95)
+    assert ndtr(sea_tables.SPREAD_Z95) == pytest.approx(0.95, rel=1e-12)

@@ -75,11 +75,10 @@ def test_planar_run_starts_on_its_stationary_response(controlled, heading):
     assert _rel_rms(still, want) < 0.02
     assert _rel_rms(rest, want) > 0.2
     if not controlled:  # the fixed boom: the linear model is eq 5.3's, seas.linear's
-        a = linear.linear_swing(motion, st.crane, None)
         assert (
             _rel_rms(want, linear.linear_swing_history(motion, st.crane, t, from_rest=False)) < 1e-6
         )
-        assert np.allclose(lin.x_rest[1:4:2], 0.0) and a.size == motion.omega.size
+        assert np.allclose(lin.x_rest[1:4:2], 0.0)
 
 
 @pytest.mark.parametrize("controlled", [False, True])

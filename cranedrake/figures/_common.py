@@ -13,7 +13,13 @@ matplotlib.use("Agg")
 matplotlib.rcParams["text.parse_math"] = False
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cranedrake.files.outputs import output_folder, save_npz, save_png, staged  # noqa: E402
+from cranedrake.files.outputs import (  # noqa: E402
+    nest,
+    output_folder,
+    save_npz,
+    save_png,
+    staged,
+)
 
 
 @dataclass
@@ -39,13 +45,7 @@ class FigureResult:
     def values(self) -> dict:
         """{key: value}; a row with a ``path`` nested under it ({"pct_5deg_3h": {"thesis":
         ...}})."""
-        out: dict = {}
-        for row in self.rows:
-            *path, last = row.path or (row.key,)
-            node = out
-            for part in path:
-                node = node.setdefault(part, {})
-            node[last] = row.computed
+        out = nest((row.path or (row.key,), row.computed) for row in self.rows)
         if self.horizon_s is not None:
             out["horizon_s"] = self.horizon_s
         return out

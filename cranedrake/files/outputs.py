@@ -152,3 +152,16 @@ class staged:
                 if stale.is_symlink() or stale.is_file():
                     stale.unlink()
         self.committed = names
+
+
+def nest(items) -> dict:
+    """A JSON object from (path, value) pairs, each path a tuple of keys: {"a": {"b": v}} from
+    (("a", "b"), v). Keys stay whole (a dot in a key is not a level)."""
+    out: dict = {}
+    for path, value in items:
+        *parents, last = path
+        node = out
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[last] = value
+    return out

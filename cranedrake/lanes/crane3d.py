@@ -255,6 +255,21 @@ def _motion(c_re, c_im, omega, z_re, z_im, lane):
     )
 
 
+def _constants(numbers, laws, gains, limits, hoists, lane):
+    """Lane ``lane``'s constants from the kernel's arrays (``prepare``): its crane's numbers,
+    law (controlled, slew free, luff free, k, k_s, sigma_c, beta_c, K), the drives' gains
+    ((kp, ki, kd, back) of the slew and the luff), limits and hoist; the kernel's and the
+    stationary start's (``_flow``)."""
+    q = numbers[lane]
+    p = Crane3dNumbers(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9])
+    lw = laws[lane]
+    law = (lw[0] > 0.5, lw[1] > 0.5, lw[2] > 0.5, lw[3], lw[4], lw[5], lw[6], lw[7])
+    g = gains[lane]
+    gn = ((g[0], g[1], g[2], g[3]), (g[4], g[5], g[6], g[7]))
+    lim = (limits[lane, 0], limits[lane, 1], limits[lane, 2], limits[lane, 3])
+    return p, law, gn, lim, (hoists[lane], 0.0, 0.0)
+
+
 def _lane(
     lane,
     steps,
@@ -276,14 +291,7 @@ def _lane(
     out_hist,
 ):
     """Step one lane (module docstring) and write its statistics and history."""
-    q = numbers[lane]
-    p = Crane3dNumbers(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9])
-    lw = laws[lane]
-    law = (lw[0] > 0.5, lw[1] > 0.5, lw[2] > 0.5, lw[3], lw[4], lw[5], lw[6], lw[7])
-    g = gains[lane]
-    gn = ((g[0], g[1], g[2], g[3]), (g[4], g[5], g[6], g[7]))
-    lim = (limits[lane, 0], limits[lane, 1], limits[lane, 2], limits[lane, 3])
-    hoist = (hoists[lane], 0.0, 0.0)
+    p, law, gn, lim, hoist = _constants(numbers, laws, gains, limits, hoists, lane)
     n_in, n_out = delays[lane, 0], delays[lane, 1]
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
@@ -443,13 +451,8 @@ def _flow(arrays):
     for its stationary start (``lanes.stationary``): u the ship's six motions' triples
     (surge, sway, heave, roll, pitch, yaw), d the samples its two delay lines release; the
     kernel's own ``_frame``, ``_references``, ``_terms`` and ``_derivatives``."""
-    p = Crane3dNumbers(*arrays["numbers"][0])
-    lw = arrays["laws"][0]
-    law = (lw[0] > 0.5, lw[1] > 0.5, lw[2] > 0.5, lw[3], lw[4], lw[5], lw[6], lw[7])
-    g = arrays["gains"][0]
-    gains = ((g[0], g[1], g[2], g[3]), (g[4], g[5], g[6], g[7]))
-    limits = tuple(arrays["limits"][0])
-    hoist = (arrays["hoists"][0], 0.0, 0.0)
+    names = ("numbers", "laws", "gains", "limits", "hoists")
+    p, law, gains, limits, hoist = _constants(*(arrays[name] for name in names), 0)
 
     def flow(x, u, d):
         motion = tuple(tuple(u[3 * j : 3 * j + 3]) for j in range(6))
@@ -468,7 +471,7 @@ def _lines(arrays):
     return ((2, 6, n_in), (3, 7, n_out))
 
 
-jitable(_drive, _terms, _references, _derivatives, _frame, _motion, _lane)
+jitable(_drive, _constants, _terms, _references, _derivatives, _frame, _motion, _lane)
 _compiled = compile_kernel(_all_lanes, fastmath=True)
 
 

@@ -226,6 +226,25 @@ def _derivatives(x, reference, terms, roll, heave, sway, p, pid, law, controlled
     return (0.0, x[3], 0.0, tdd, 0.0), tdd, 0.0
 
 
+def _constants(numbers, pid, law, controlled, lane):
+    """Lane ``lane``'s constants from the kernel's arrays (``prepare``): its crane's numbers,
+    PID gains, law (x_0, k l, 0, beta_0) and whether the law drives it; the kernel's and the
+    stationary start's (``_flow``)."""
+    p = PlanarNumbers(
+        numbers[lane, 0],
+        numbers[lane, 1],
+        numbers[lane, 2],
+        numbers[lane, 3],
+        numbers[lane, 4],
+        numbers[lane, 5],
+        numbers[lane, 6],
+        numbers[lane, 7],
+        numbers[lane, 8],
+    )
+    gains = (pid[lane, 0], pid[lane, 1], pid[lane, 2])
+    return p, gains, (law[lane, 0], law[lane, 1], 0.0, law[lane, 2]), controlled[lane]
+
+
 def _lane(
     lane,
     steps,
@@ -247,21 +266,8 @@ def _lane(
     out_beta,
 ):
     """Step one lane (module docstring) and write its statistics and history."""
-    p = PlanarNumbers(
-        numbers[lane, 0],
-        numbers[lane, 1],
-        numbers[lane, 2],
-        numbers[lane, 3],
-        numbers[lane, 4],
-        numbers[lane, 5],
-        numbers[lane, 6],
-        numbers[lane, 7],
-        numbers[lane, 8],
-    )
+    p, gains, lw, ctrl = _constants(numbers, pid, law, controlled, lane)
     n = delay_steps[lane]
-    ctrl = controlled[lane]
-    gains = (pid[lane, 0], pid[lane, 1], pid[lane, 2])
-    lw = (law[lane, 0], law[lane, 1], 0.0, law[lane, 2])
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
     line = ring_from(rings[lane, 0], n)
@@ -413,11 +419,9 @@ def _flow(arrays):
     for its stationary start (``lanes.stationary``): u the ship's (roll, heave, sway) triples,
     d the sample its delay line releases; the kernel's own ``_target``, ``_reference``,
     ``_terms`` and ``_derivatives``."""
-    p = PlanarNumbers(*arrays["numbers"][0])
-    ctrl = bool(arrays["controlled"][0])
-    gains = tuple(arrays["pid"][0])
-    law = arrays["law"][0]
-    lw = (law[0], law[1], 0.0, law[2])
+    p, gains, lw, ctrl = _constants(
+        arrays["numbers"], arrays["pid"], arrays["law"], arrays["controlled"], 0
+    )
 
     def flow(x, u, d):
         roll, heave, sway = tuple(u[0:3]), tuple(u[3:6]), tuple(u[6:9])
@@ -433,7 +437,7 @@ def _lines(arrays):
     return ((1, 3, int(arrays["delay_steps"][0])),)
 
 
-jitable(_ship, _terms, _target, _reference, _derivatives, _lane)
+jitable(_ship, _constants, _terms, _target, _reference, _derivatives, _lane)
 # Reassociation lets the compiler vectorize the sums over wave components.
 _compiled = compile_kernel(_all_lanes, fastmath=True)
 

@@ -41,6 +41,7 @@ import numpy as np
 
 from cranedrake.lanes.stepping import motion_components, ring_start, ring_times
 from cranedrake.params._checks import require
+from cranedrake.seas.ship_motion import MotionComponents, calm
 
 __all__ = ["Linearization", "linearize", "response", "start", "apply"]
 
@@ -78,28 +79,17 @@ def linearize(flow, x_rest, dofs, lines) -> Linearization:
         f"|x'| = {float(np.max(np.abs(f0))):.3g}",
     )
 
-    def column(bump):
-        plus, minus = bump(STEP), bump(-STEP)
-        return (np.asarray(flow(*plus)) - np.asarray(flow(*minus))) / (2 * STEP)
+    # One central-difference Jacobian over z = (x, u, d), split into A, B and the lines' E.
+    z0 = np.concatenate([x_rest, u0, d0.ravel()])
 
-    def at_x(j):
-        return lambda s: (x_rest + s * np.eye(nx)[j], u0, d0)
+    def flow_z(z):
+        return np.asarray(flow(z[:nx], z[nx : nx + nu], z[nx + nu :].reshape(nl, 3)))
 
-    def at_u(j):
-        return lambda s: (x_rest, u0 + s * np.eye(nu)[j], d0)
-
-    def at_d(line, j):
-        def bump(s):
-            d = d0.copy()
-            d[line, j] = s
-            return x_rest, u0, d
-
-        return bump
-
-    a = np.stack([column(at_x(j)) for j in range(nx)], axis=1)
-    b = np.stack([column(at_u(j)) for j in range(nu)], axis=1)
-    e = np.array([np.stack([column(at_d(i, j)) for j in range(3)], axis=1) for i in range(nl)])
-    return Linearization(a, b, e.reshape(nl, nx, 3), tuple(lines), tuple(dofs), x_rest)
+    step = STEP * np.eye(z0.size)
+    jac = np.stack([(flow_z(z0 + dz) - flow_z(z0 - dz)) / (2 * STEP) for dz in step], axis=1)
+    a, b = jac[:, :nx], jac[:, nx : nx + nu]
+    e = jac[:, nx + nu :].reshape(nx, nl, 3).transpose(1, 0, 2)
+    return Linearization(a, b, e, tuple(lines), tuple(dofs), x_rest)
 
 
 def response(lin: Linearization, motion, h: float) -> np.ndarray:
@@ -112,10 +102,10 @@ def response(lin: Linearization, motion, h: float) -> np.ndarray:
     u = np.stack([c, s * c, s * s * c], axis=1).reshape(3 * len(lin.dofs), -1).T  # (n, nu)
     nx = lin.a.shape[0]
     mat = s[:, None, None] * np.eye(nx) - lin.a
+    wh = w * h
+    with np.errstate(invalid="ignore", divide="ignore"):  # the zero-order hold, 1 at w = 0
+        hold = np.where(wh > 0, (1 - np.exp(-1j * wh)) / np.where(wh > 0, 1j * wh, 1), 1.0)
     for line, (i_val, i_rate, n) in enumerate(lin.lines):
-        wh = w * h
-        with np.errstate(invalid="ignore", divide="ignore"):
-            hold = np.where(wh > 0, (1 - np.exp(-1j * wh)) / np.where(wh > 0, 1j * wh, 1), 1.0)
         z = np.exp(-1j * w * n * h) * hold
         cmat = np.zeros((w.size, 3, nx), dtype=complex)
         cmat[:, 0, i_val] = 1.0
@@ -129,17 +119,13 @@ def start(lin: Linearization, motion, h: float, x_out, rings_out) -> None:
     """Write the stationary start (module docstring, step 3) of one lane: its state into
     ``x_out`` and each line's samples into ``rings_out[line]``."""
     m = motion_components(motion)
-    w = np.asarray(m.omega, dtype=float)
     x = response(lin, m, h)
     x_out[:] = lin.x_rest + x.sum(axis=0).real
-    for line, (i_val, i_rate, n) in enumerate(lin.lines):
-        t = ring_times(n, h)
-        e = np.exp(1j * np.multiply.outer(t, w))  # (rows, n)
-        samples = np.stack(
-            [(e @ x[:, i_val]).real, (e @ x[:, i_rate]).real, (e @ (1j * w * x[:, i_rate])).real],
-            axis=1,
-        )
-        ring_start(rings_out[line], n, samples=samples)
+    for line, (i_val, _, n) in enumerate(lin.lines):
+        # The angle's value, rate and acceleration at the line's times, as a motion's are
+        # evaluated (its rate state's amplitude is i w times the angle's: the flow's row).
+        angle = MotionComponents(c=x[:, i_val][None, :], omega=m.omega)
+        ring_start(rings_out[line], n, samples=angle.evaluate(ring_times(n, h))[0].T)
 
 
 def apply(lanes, arrays: dict, h: float, prepare, flow_of, dofs, lines_of) -> None:
@@ -148,14 +134,12 @@ def apply(lanes, arrays: dict, h: float, prepare, flow_of, dofs, lines_of) -> No
     its ``prepare``, ``flow_of(arrays)`` (the flow of the first lane of a prepared batch),
     the motion rows its flow reads and ``lines_of(arrays)`` (its lines as in
     ``Linearization``). One linearisation per (crane, feedback)."""
-    from cranedrake.seas.ship_motion import calm
-
     cache: dict = {}
     for i, lane in enumerate(lanes):
         if not lane.stationary:
             continue
         key = pickle.dumps((lane.crane, lane.feedback), protocol=4)
         if key not in cache:
-            rest = prepare([replace(lane, motion=calm(), stationary=False)])
+            rest = prepare([replace(lane, motion=calm(), stationary=False)])  # the crane at rest
             cache[key] = linearize(flow_of(rest), rest["x_init"][0], dofs, lines_of(rest))
         start(cache[key], lane.motion, h, arrays["x_init"][i], arrays["rings"][i])

@@ -341,10 +341,7 @@ def ring_start(rows, n, value=0.0, samples=None):
     as the diagram's start fills it, (value, 0, 0), or with ``samples`` ((n + 1, 3) at
     ``ring_times``: a history continued)."""
     rows[:] = 0.0
-    if samples is None:
-        rows[: n + 1, 0] = value
-    else:
-        rows[: n + 1] = samples
+    rows[: n + 1] = ring(n, value) if samples is None else samples
 
 
 def check_history_every(history_every) -> None:

@@ -180,7 +180,7 @@ def evaluate(study: OperabilityStudy, stats: np.ndarray, ran=None) -> Evaluation
     def ratio(value, limit):
         return np.zeros_like(sig_mean) if limit is None else value / limit
 
-    if "rate_sig" in m:  # planar: the luff rate's extreme over the exposure, as designed
+    if study.crane3d is None:  # planar: the luff rate's extreme over the exposure, as designed
         u_rate = ratio(swing_extreme(study, np.mean(m["rate_sig"], axis=3)), cr.luff_rate)
     else:  # 3-D: the drive's limit, where it saturates
         u_rate = np.max(m["u_luff_rate"], axis=3)

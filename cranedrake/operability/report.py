@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from cranedrake.figures._common import plt
-from cranedrake.files.outputs import save_png, write_text
+from cranedrake.files.outputs import nest, save_png, write_text
 from cranedrake.operability import CRITERIA, OperabilityResult, linear_limiting_hs
 from cranedrake.operability.figures import _curves, _deg, _heatmaps, _linear_vs_nonlinear, _tradeoff
 from cranedrake.seas.sea_tables import pm_tp_over_tz
@@ -30,8 +30,9 @@ def headline(result: OperabilityResult) -> dict:
     """The summary keys (``operability.*``): percent operability at the 5 deg swing limit (over
     the study's headings, weighted by their probabilities) for the uncontrolled crane, the
     thesis's gains (the controller named ``thesis``) and the designed schedule; with the
-    swing's 3 h extreme as the statistic, ``pct_5deg_3h.<controller>`` (every controller, all
-    headings) and ``pct_5deg_3h_by_heading.<heading>.<controller>``; the limiting Hs at Tp =
+    swing's extreme as the statistic, ``pct_5deg_<exposure>h.<controller>`` (every
+    controller, all headings; ``pct_5deg_3h`` for the default 3 h) and
+    ``pct_5deg_<exposure>h_by_heading.<heading>.<controller>``; the limiting Hs at Tp =
     10 s (the least over the headings); with a bins table that has Tp ranges, how far
     (percentage points, the largest over the controllers) spreading each bin over its Tp range
     moves the 5 deg figure, and how much of the spread occurrence lies beyond the grid's
@@ -54,11 +55,12 @@ def headline(result: OperabilityResult) -> dict:
             if i10 and key != "thesis_gains":
                 out[f"limiting_hs_tp10_{key}_m"] = float(np.min(ev.limiting_hs[t5, c, :, i10[0]]))
     cr = st.criteria
-    if t5 is not None and cr.swing_statistic == "extreme" and abs(cr.exposure - 10800) < 1e-9:
+    if t5 is not None and cr.swing_statistic == "extreme":
+        name = f"pct_5deg_{cr.exposure / 3600:g}h"  # pct_5deg_3h for the default 3 h
         for c, ctrl in enumerate(st.controllers):
-            out[("pct_5deg_3h", ctrl.name)] = float(ev.combined[t5, c])
+            out[(name, ctrl.name)] = float(ev.combined[t5, c])
             for j, head in enumerate(st.grid.headings):
-                key = ("pct_5deg_3h_by_heading", f"{_deg(head):g}", ctrl.name)
+                key = (f"{name}_by_heading", f"{_deg(head):g}", ctrl.name)
                 out[key] = float(ev.percent[t5, c, j])
     if ev.percent_spread is not None and t5 is not None:
         # percentage points, the largest over the controllers
@@ -83,15 +85,8 @@ def key_name(key) -> str:
 
 
 def nested(values: dict) -> dict:
-    """The headline as a JSON object, its tuple keys nested."""
-    out: dict = {}
-    for key, value in values.items():
-        *path, last = key if isinstance(key, tuple) else (key,)
-        node = out
-        for part in path:
-            node = node.setdefault(part, {})
-        node[last] = value
-    return out
+    """The headline as a JSON object, its tuple keys nested (``files.outputs.nest``)."""
+    return nest((k if isinstance(k, tuple) else (k,), v) for k, v in values.items())
 
 
 def _csv(rows: list, header: list) -> str:

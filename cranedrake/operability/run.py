@@ -63,10 +63,10 @@ class OperabilityResult:
 
     def stationary_ratio(self, c: int) -> np.ndarray:
         """Controller c's time-domain significant in-plane swing (mean over seeds) over the
-        stationary
-        spectral value (``LinearCompanion.spectral`` times Hs), per (heading, Tp, Hs) cell run,
-        with no unreachable seed: near 1 where the linear model holds and the runs start
-        stationary (``lanes.stationary``); below it from rest with a short warm-up."""
+        stationary spectral value (``LinearCompanion.spectral`` times Hs), per (heading, Tp,
+        Hs) cell run, with no unreachable seed: near 1 where the linear model holds and the
+        runs start stationary (``lanes.stationary``); below it from rest with a short
+        warm-up."""
         hs = np.asarray(self.study.grid.hs)
         spectral = self.companion.spectral[c][..., None] * hs
         with np.errstate(invalid="ignore"):
@@ -107,7 +107,12 @@ def run_operability(
         f"up to {len(lanes)} runs of {study.horizon:g} s ({study.start} start, "
         f"{study.warmup:g} s warm-up) in {folder}/, each Tp's Hs bracketed ..."
     )
-    guess = linear_guess(study, fine, feedbacks) if bracket else np.full(study.shape[:3], np.inf)
+    companion = linear_companion(study, feedbacks, fine, lanes)  # it needs no run
+    guess = (
+        linear_guess(study, companion.spectral, fine, feedbacks)
+        if bracket
+        else np.full(study.shape[:3], np.inf)
+    )
     stats, ran, rounds = _bracketed(
         study,
         lanes,
@@ -119,7 +124,6 @@ def run_operability(
         progress,
     )
     evaluation = evaluate(study, stats, ran)
-    companion = linear_companion(study, feedbacks, fine, lanes)
     rec = recovery(study.crane, recovery_loops(study, schedule))
     return OperabilityResult(
         study=study,
@@ -133,20 +137,19 @@ def run_operability(
     )
 
 
-def linear_guess(study: OperabilityStudy, fine, feedbacks) -> np.ndarray:
+def linear_guess(study: OperabilityStudy, swing_per_m, fine, feedbacks) -> np.ndarray:
     """(C, J, I): each controller's linear limiting Hs at the largest swing limit
-    (``design.linear_limiting_hs``, the in-plane swing of eq 5.6's loop): where the
-    bracketing starts."""
-    shape = study.shape[:3]
-    out = np.zeros(shape)
+    (``design.linear_limiting_hs``) from its linear significant swing per metre of Hs
+    (``LinearCompanion.spectral``, the in-plane swing of eq 5.6's loop) and luff rate: where
+    the bracketing starts."""
+    out = np.zeros(study.shape[:3])
     top = max(study.criteria.significant_swing)
-    for c, j, i in np.ndindex(*shape):
+    for c, j, i in np.ndindex(*out.shape):
         fb = feedbacks[c][j][i]
         if isinstance(fb, SwingFeedback):
             fb = fb.luff
-        sw = linear.significant_from_inputs(fine[j][i], study.crane, fb)
-        rt = 0.0 if fb is None else linear.boom_rate_from_inputs(fine[j][i], study.crane, fb)
-        out[c, j, i] = float(linear_limiting_hs(study, sw, rt, top))
+        rate = 0.0 if fb is None else linear.boom_rate_from_inputs(fine[j][i], study.crane, fb)
+        out[c, j, i] = float(linear_limiting_hs(study, swing_per_m[c, j, i], rate, top))
     return out
 
 
@@ -165,10 +168,10 @@ def _bracketed(study, lanes, guess, folder, scheduler, workers, chunk_size, prog
     reach = np.clip(np.searchsorted(hs, 1.25 * guess) + 2, 1, n_k)  # (C, J, I) cells to run
     done_to = np.zeros(shape[:3], dtype=np.int64)
     runs, index = [], np.arange(stats.shape[0]).reshape(shape)
+    k = np.arange(n_k)
     for number in range(n_k + 1):
-        pick = np.zeros(shape, dtype=bool)
-        for c, j, i in np.ndindex(*shape[:3]):
-            pick[c, j, i, :, done_to[c, j, i] : reach[c, j, i]] = True
+        cells = (k >= done_to[..., None]) & (k < reach[..., None])  # (C, J, I, K)
+        pick = np.broadcast_to(cells[:, :, :, None, :], shape)  # every seed
         if not pick.any():
             break
         selection = index[pick]

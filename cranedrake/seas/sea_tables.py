@@ -35,7 +35,9 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
+from scipy.special import ndtr, ndtri
 
+from cranedrake.extremes import zero_crossing_period
 from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 from cranedrake.params import require
 from cranedrake.seas import spectra
@@ -183,12 +185,18 @@ def _read(path) -> str:
     return data.decode("utf-8", errors="replace")
 
 
+def _columns(text: str) -> set:
+    """The column names of a table's header (its first line that is not a comment)."""
+    header = next(
+        (line for line in text.splitlines() if line.strip() and not line.startswith("#")), ""
+    )
+    return {h.strip() for h in header.split(",")}
+
+
 def bins_from_text(text: str, name: str, source: str = "") -> SeaStateTable:
     rows = _rows(text, source or name, BIN_COLUMNS)
-    header = next(line for line in text.splitlines() if line.strip() and line[0] != "#")
-    ranged = {"tp_min_s", "tp_max_s"} <= {h.strip() for h in header.split(",")}
     tp_range = None
-    if ranged:
+    if {"tp_min_s", "tp_max_s"} <= _columns(text):
         extra = _rows(text, source or name, ("tp_min_s", "tp_max_s"))
         tp_range = [(r["tp_min_s"], r["tp_max_s"]) for r in extra]
     return SeaStateTable(
@@ -221,10 +229,7 @@ def from_csv(path, spectrum: str = "jonswap", gamma: float = 3.3) -> SeaStateTab
     probability_pct``: the mean zero-crossing periods converted to peak periods by the study's
     ``spectrum`` and ``gamma``, ``tp_over_tz``), told apart by the header."""
     text = _read(path)
-    header = next(
-        (line for line in text.splitlines() if line.strip() and not line.startswith("#")), ""
-    )
-    names = {h.strip() for h in header.split(",")}
+    names = _columns(text)
     if "hs_m" in names:
         period = "tz_s" if "tz_s" in names and "tp_s" not in names else "tp_s"
         rows = _rows(text, str(path), ("hs_m", period, "probability_pct"))
@@ -260,13 +265,13 @@ def tp_over_tz(spectrum: str = "jonswap", gamma: float = 3.3) -> float:
     w_max = w[-1]
     m0 = spectra.moment(w, s, 0) + s[-1] * w_max / 4
     m2 = spectra.moment(w, s, 2) + s[-1] * w_max**3 / 2
-    return tp / (2 * math.pi * math.sqrt(m0 / m2))
+    return tp / float(zero_crossing_period(m0, m2))
 
 
 #: How a bin's occurrence is spread over its Tp range (``spread``): ASSUMPTION, a lognormal
 #: Tp with the table's 5th and 95th percentiles at the range's ends (the published tables give
 #: only those and the most probable period).
-SPREAD_Z95 = 1.6448536269514722
+SPREAD_Z95 = float(ndtri(0.95))
 
 
 def spread(table: SeaStateTable, hs_cells: int = 8, tp_cells: int = 41) -> SeaStateTable:
@@ -285,7 +290,7 @@ def spread(table: SeaStateTable, hs_cells: int = 8, tp_cells: int = 41) -> SeaSt
         lo, hi = np.log(table.tp_range[r])
         mu, sd = 0.5 * (lo + hi), (hi - lo) / (2 * SPREAD_Z95)
         edges = np.linspace(mu - 3 * sd, mu + 3 * sd, tp_cells + 1)
-        cdf = 0.5 * (1 + np.vectorize(math.erf)((edges - mu) / (sd * math.sqrt(2))))
+        cdf = ndtr((edges - mu) / sd)
         weight = np.diff(cdf) / (cdf[-1] - cdf[0])
         centres = np.exp(0.5 * (edges[1:] + edges[:-1]))
         tops = np.linspace(table.hs_min[r], table.hs_max[r], hs_cells + 1)[1:]
