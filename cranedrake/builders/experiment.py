@@ -21,6 +21,7 @@ from pydrake.systems.primitives import (
 from cranedrake.builders.experiment_parts import (
     AddBoomMotorFriction,
     AddBoomServo,
+    AddCableObserver,
     AddComputedTorqueCommand,
     AddExperimentEncoders,
     AddTiltSensor,
@@ -54,6 +55,7 @@ from cranedrake.params import (
     PidGains,
     Sensors,
 )
+from cranedrake.params.observer import CableObserver
 from cranedrake.systems import (
     LegStates,
     PlatformDeckMotion,
@@ -90,6 +92,7 @@ class ExperimentDiagram:
     clearance: float
     finest_period: float  # the shortest sampling period: platform, computer, tilt, loggers
     command_hold: object | None = None  # ZeroOrderHold of the PID's command (volts)
+    observer: object | None = None  # the CableAngleObserver (None: the raw rebuild)
     servo_lag: object | None = None  # the servo's FirstOrderLowPassFilter (torque)
 
     def initial_context(self, theta0: float = 0.0) -> Context:
@@ -103,16 +106,28 @@ class ExperimentDiagram:
         if self.delay is not None:
             fill_delay_line(context, self.delay, self.feedback, theta0)
         ki = self.pid_gains.ki if self.pid is not None else 0.0  # computed torque: no integral
-        beta0 = start_boom_on_reference(
-            context,
-            self.plant,
-            self.boom_reference,
-            self.pid,
-            self.crane,
-            ki,
-            theta0,
-            torque_per_unit=self.servo.torque_per_volt,
-        )
+        # With an observer the law's start reads its estimate, which reads the encoders, which
+        # read the boom's start: a second pass starts the boom on the consistent reference.
+        for _ in range(1 if self.observer is None else 2):
+            beta0 = start_boom_on_reference(
+                context,
+                self.plant,
+                self.boom_reference,
+                self.pid,
+                self.crane,
+                ki,
+                theta0,
+                torque_per_unit=self.servo.torque_per_volt,
+            )
+            encoders = ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0))
+            for encoder, angle in encoders:
+                if encoder is not None:
+                    q = encoder.quantize(angle)
+                    encoder.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
+            if self.observer is not None:
+                self.observer.set_initial(
+                    self.observer.GetMyMutableContextFromRoot(context), theta0, beta0
+                )
         # The held command and the servo's lag start at the torque that holds the boom.
         torque = float(holding_torque(beta0, theta0, self.crane))
         if self.command_hold is not None:
@@ -123,10 +138,6 @@ class ExperimentDiagram:
             self.servo_lag.set_initial_output_value(
                 self.servo_lag.GetMyMutableContextFromRoot(context), [torque]
             )
-        for encoder, angle in ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0)):
-            if encoder is not None:
-                q = encoder.quantize(angle)
-                encoder.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
         return context
 
     def simulate(
@@ -185,6 +196,7 @@ def build_scale_experiment(
     log_period: float = 0.005,
     platform_period: float = 1e-3,
     drive: str = "pid",
+    observer: CableObserver | None = None,
 ) -> ExperimentDiagram:
     """The 1/24 scale crane on the ship-motion platform, with the experiment's sensors.
 
@@ -195,7 +207,9 @@ def build_scale_experiment(
     its gain, its torque lag, its torque range, the cable pulling only; its rotor's inertia is
     added to the boom's) -> plus the motor's friction (smoothed, or stick-slip with
     ``sensors.breakaway``) -> luff torque. The law (if any) gets the delayed *measured* cable
-    angle and the *measured* roll.
+    angle and the *measured* roll; with an ``observer`` (``params.CableObserver``), their
+    estimates by the cable-angle observer (``systems.CableAngleObserver``: a Kalman filter on
+    the encoders and the tilt sensor).
 
     Sensors (``params.Sensors``; each None/0 is ideal): the tilt sensor samples the deck's
     roll; the boom-pivot encoder quantizes beta; the boom-tip encoder quantizes the cable's
@@ -225,9 +239,17 @@ def build_scale_experiment(
     # diagram bit for bit, and its quantizers would turn a last-digit difference into a step.
     plant = AddBoomCargoPlant(builder, crane, deck, servo.reflected_inertia, compiled=False)
 
-    roll_meas = AddTiltSensor(builder, sensors, deck.roll_output)
+    roll_meas, readings = AddTiltSensor(builder, sensors, deck.roll_output)
     enc = AddExperimentEncoders(builder, sensors, plant, deck, roll_meas)
     boom_meas, cable_meas = enc.boom, enc.cable
+    cable_observer = None
+    if observer is not None:  # the law reads the observer's estimates instead
+        if feedback is None:
+            raise ValueError("an observer feeds the delayed-feedback law: give feedback too")
+        cable_observer = AddCableObserver(
+            builder, crane, observer, sensors, enc, roll_meas, readings
+        )
+        cable_meas, roll_meas = cable_observer.cable_output, cable_observer.roll_output
 
     # Boom reference and the drive's command (in volts).
     law, reference = AddBoomReference(builder, crane, feedback, roll_meas, compiled=False)
@@ -288,6 +310,7 @@ def build_scale_experiment(
         clearance=clearance,
         command_hold=hold,
         servo_lag=lag,
+        observer=cable_observer,
         finest_period=min(
             platform_period,
             sensors.control_period,

@@ -35,6 +35,7 @@ from cranedrake.systems import (
     SampledTiltSensor,
     StickSlipFriction,
 )
+from cranedrake.systems.cable_observer import CableAngleObserver, experiment_observer
 
 #: The boom rates taken as stuck by the stick-slip friction [rad/s] (ASSUMPTION: well below
 #: the controlled boom's rates, ~1e-2 rad/s, above the integrator's round-off).
@@ -53,7 +54,7 @@ def AddTiltSensor(builder, sensors: Sensors, roll):
     """The platform's tilt sensor on the deck's roll port ``roll``: its first-order lag
     (``sensors.tilt_lag``), its seeded noise (``sensors.tilt_noise``) and its sampling
     (``sensors.tilt_sample_rate``), each left out where None. Returns the measured roll's
-    port [alpha, alpha', alpha'']."""
+    port [alpha, alpha', alpha''] and the port of its count of readings (None unsampled)."""
     roll_seen = roll
     if sensors.tilt_lag is not None:
         lag = builder.AddNamedSystem("tilt_lag", FirstOrderLowPassFilter(sensors.tilt_lag, 3))
@@ -70,19 +71,21 @@ def AddTiltSensor(builder, sensors: Sensors, roll):
         builder.Connect(scaled.get_output_port(), noisy.get_input_port(1))
         roll_seen = noisy.get_output_port()
     if sensors.tilt_sample_rate is None:
-        return roll_seen
+        return roll_seen, None
     tilt = builder.AddNamedSystem("tilt_sensor", SampledTiltSensor(1.0 / sensors.tilt_sample_rate))
     builder.Connect(roll_seen, tilt.roll_input)
-    return tilt.measured_roll_output
+    return tilt.measured_roll_output, tilt.readings_output
 
 
 @dataclass
 class ExperimentEncoders:
     """The measured boom angle [beta, beta', 0] and cable angle (``AddExperimentEncoders``),
-    and the two encoders (None on ideal sensors)."""
+    the tip encoder's own reading [theta - alpha - beta, ...] (``relative``), and the two
+    encoders (None on ideal sensors)."""
 
     boom: object
     cable: object
+    relative: object
     boom_encoder: object = None
     cable_encoder: object = None
 
@@ -94,16 +97,7 @@ def AddExperimentEncoders(builder, sensors: Sensors, plant, deck, roll_meas) -> 
     ``sensors.control_period``; exact where ``sensors.encoder_resolution`` is None."""
     pad = builder.AddNamedSystem("boom_state_padded", MatrixGain(np.eye(3, 2)))
     builder.Connect(plant.boom_state_output, pad.get_input_port())
-    if sensors.encoder_resolution is None:
-        return ExperimentEncoders(pad.get_output_port(), plant.cable_output)
-    pick_beta = builder.AddNamedSystem("beta", MatrixGain(np.array([[1.0, 0.0]])))
-    builder.Connect(plant.boom_state_output, pick_beta.get_input_port())
-    boom_enc = builder.AddNamedSystem(
-        "boom_encoder", Encoder(sensors.encoder_resolution, sensors.control_period)
-    )
-    builder.Connect(pick_beta.get_output_port(), boom_enc.angle_input)
-    boom_meas = boom_enc.measured_output
-    # The tip encoder: theta relative to the boom, theta - alpha - beta.
+    # The tip encoder's angle: theta relative to the boom, theta - alpha - beta.
     mux = builder.AddNamedSystem("cable_roll_boom", Multiplexer([3, 3, 3]))
     builder.Connect(plant.cable_output, mux.get_input_port(0))
     builder.Connect(deck.roll_output, mux.get_input_port(1))
@@ -112,6 +106,19 @@ def AddExperimentEncoders(builder, sensors: Sensors, plant, deck, roll_meas) -> 
     rel[0, 0], rel[0, 3], rel[0, 6] = 1.0, -1.0, -1.0
     relative = builder.AddNamedSystem("cable_relative_to_boom", MatrixGain(rel))
     builder.Connect(mux.get_output_port(), relative.get_input_port())
+    if sensors.encoder_resolution is None:
+        exact = builder.AddNamedSystem("cable_relative_padded", MatrixGain(np.eye(3, 1)))
+        builder.Connect(relative.get_output_port(), exact.get_input_port())
+        return ExperimentEncoders(
+            pad.get_output_port(), plant.cable_output, exact.get_output_port()
+        )
+    pick_beta = builder.AddNamedSystem("beta", MatrixGain(np.array([[1.0, 0.0]])))
+    builder.Connect(plant.boom_state_output, pick_beta.get_input_port())
+    boom_enc = builder.AddNamedSystem(
+        "boom_encoder", Encoder(sensors.encoder_resolution, sensors.control_period)
+    )
+    builder.Connect(pick_beta.get_output_port(), boom_enc.angle_input)
+    boom_meas = boom_enc.measured_output
     tip_enc = builder.AddNamedSystem(
         "cable_encoder", Encoder(sensors.encoder_resolution, sensors.control_period)
     )
@@ -120,7 +127,9 @@ def AddExperimentEncoders(builder, sensors: Sensors, plant, deck, roll_meas) -> 
     builder.Connect(tip_enc.measured_output, rebuild.get_input_port(0))
     builder.Connect(roll_meas, rebuild.get_input_port(1))
     builder.Connect(boom_meas, rebuild.get_input_port(2))
-    return ExperimentEncoders(boom_meas, rebuild.get_output_port(), boom_enc, tip_enc)
+    return ExperimentEncoders(
+        boom_meas, rebuild.get_output_port(), tip_enc.measured_output, boom_enc, tip_enc
+    )
 
 
 def AddComputedTorqueCommand(
@@ -155,6 +164,21 @@ def AddComputedTorqueCommand(
     to_volts = builder.AddNamedSystem("torque_to_volts", Gain(1.0 / servo.torque_per_volt, 1))
     builder.Connect(ct.torque_output, to_volts.get_input_port())
     return ct, to_volts.get_output_port()
+
+
+def AddCableObserver(builder, crane: Crane, spec, sensors: Sensors, encoders, roll_meas, readings):
+    """The cable-angle observer (``systems.CableAngleObserver``, designed for these sensors by
+    ``experiment_observer``) on the encoders' readings and the tilt sensor's (``roll_meas``,
+    its count of readings ``readings``). Returns the observer; its ``cable`` and ``roll``
+    outputs feed the law in place of the raw rebuild and the tilt sensor."""
+    design = experiment_observer(crane, spec, sensors)
+    observer = builder.AddNamedSystem("cable_observer", CableAngleObserver(design))
+    builder.Connect(encoders.boom, observer.boom_input)
+    builder.Connect(encoders.relative, observer.cable_input)
+    builder.Connect(roll_meas, observer.roll_input)
+    if observer.readings_input is not None:
+        builder.Connect(readings, observer.readings_input)
+    return observer
 
 
 def AddBoomServo(builder, sensors: Sensors, servo: BoomServo, command):

@@ -37,7 +37,9 @@ def SampledTiltSensor_(T):
 
         Input ``roll`` [alpha, alpha', alpha'']; only alpha is sensed. Output
         ``measured_roll`` [alpha_k, (alpha_k - alpha_{k-1}) / T_s, 0]: the last reading, the
-        rate by backward difference, no acceleration, all held between readings.
+        rate by backward difference, no acceleration, all held between readings; output
+        ``readings`` [n]: how many readings it has taken (an observer corrects with a new
+        one, ``systems.CableAngleObserver``).
         """
 
         def _construct(self, sample_period: float = 0.05, converter=None):
@@ -45,10 +47,16 @@ def SampledTiltSensor_(T):
             _check_period(sample_period)
             self.sample_period = sample_period
             self.roll_input = self.DeclareVectorInputPort("roll", 3)
-            self.DeclareDiscreteState(2)  # [alpha_k, alpha_{k-1}]
+            self.DeclareDiscreteState(3)  # [alpha_k, alpha_{k-1}, readings]
             self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self.Sample)
             self.measured_roll_output = self.DeclareVectorOutputPort(
                 "measured_roll", 3, self.CalcMeasured, prerequisites_of_calc={self.xd_ticket()}
+            )
+            self.readings_output = self.DeclareVectorOutputPort(
+                "readings",
+                1,
+                lambda c, o: o.SetFromVector(c.get_discrete_state_vector().value()[2:]),
+                prerequisites_of_calc={self.xd_ticket()},
             )
 
         def _construct_copy(self, other, converter=None):
@@ -57,11 +65,11 @@ def SampledTiltSensor_(T):
         def Sample(self, context, discrete_state):
             old = context.get_discrete_state_vector().CopyToVector()
             discrete_state.get_mutable_vector().SetFromVector(
-                np.array([self.roll_input.Eval(context)[0], old[0]])
+                np.array([self.roll_input.Eval(context)[0], old[0], old[2] + 1.0])
             )
 
         def CalcMeasured(self, context, output):
-            a, a_prev = context.get_discrete_state_vector().CopyToVector()
+            a, a_prev, _ = context.get_discrete_state_vector().CopyToVector()
             output.SetFromVector(
                 np.array([a, sampled_rate(a, a_prev, self.sample_period), 0.0 * a])
             )
