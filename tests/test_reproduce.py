@@ -296,7 +296,8 @@ def test_the_control_entry_judges_the_controllers_against_the_optimal_bound(repr
     """control.*: every controller's 5 deg operability and the best of them; none above the
     optimal (Wiener) bound for the drive, which grows with the drive's rate; the sea-state-4
     swings, controlled below uncontrolled at both headings; the luff rate sea state 5 needs
-    above sea state 4's, both beyond the T-ACS drive's 0.05 rad/s."""
+    above sea state 4's, both beyond the T-ACS drive's 0.05 rad/s; the cable-angle observer
+    on the scale model's calibrated sensors."""
     _, summary = reproduced
     ctl = summary["control"]
     pct = ctl["pct_5deg"]
@@ -313,6 +314,10 @@ def test_the_control_entry_judges_the_controllers_against_the_optimal_bound(repr
             assert swing[n] < swing["uncontrolled"]
     need = ctl["required_luff_rate_rad_s"]
     assert 0.05 < need["ss4"] < need["ss5"]
+    # The observer on the calibrated scale sensors: the raw runs are the calibration's (its
+    # peak 0.080 rad), and the observer at least halves them (the issue's goal).
+    assert ctl["scale_raw_peak_rad"] == pytest.approx(0.080, abs=0.01)
+    assert ctl["scale_observer_peak_rad"] <= 0.5 * ctl["scale_raw_peak_rad"]
 
 
 def test_the_operability_entry_writes_the_study_s_report(reproduced):

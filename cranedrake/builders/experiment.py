@@ -107,8 +107,12 @@ class ExperimentDiagram:
             fill_delay_line(context, self.delay, self.feedback, theta0)
         ki = self.pid_gains.ki if self.pid is not None else 0.0  # computed torque: no integral
         # With an observer the law's start reads its estimate, which reads the encoders, which
-        # read the boom's start: a second pass starts the boom on the consistent reference.
+        # read the boom's start: from a guess at the nominal luff angle, a second pass starts
+        # the boom on the consistent reference (``lanes.experiment_inputs`` starts the same).
+        beta0 = self.crane.boom.luff_angle
         for _ in range(1 if self.observer is None else 2):
+            if self.observer is not None:
+                self._set_readings(context, theta0, beta0)
             beta0 = start_boom_on_reference(
                 context,
                 self.plant,
@@ -119,15 +123,7 @@ class ExperimentDiagram:
                 theta0,
                 torque_per_unit=self.servo.torque_per_volt,
             )
-            encoders = ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0))
-            for encoder, angle in encoders:
-                if encoder is not None:
-                    q = encoder.quantize(angle)
-                    encoder.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
-            if self.observer is not None:
-                self.observer.set_initial(
-                    self.observer.GetMyMutableContextFromRoot(context), theta0, beta0
-                )
+        self._set_readings(context, theta0, beta0)
         # The held command and the servo's lag start at the torque that holds the boom.
         torque = float(holding_torque(beta0, theta0, self.crane))
         if self.command_hold is not None:
@@ -139,6 +135,18 @@ class ExperimentDiagram:
                 self.servo_lag.GetMyMutableContextFromRoot(context), [torque]
             )
         return context
+
+    def _set_readings(self, context, theta0: float, beta0: float) -> None:
+        """The encoders on the true angles of a start at (theta0, beta0), the observer's
+        estimate there."""
+        for encoder, angle in ((self.boom_encoder, beta0), (self.cable_encoder, theta0 - beta0)):
+            if encoder is not None:
+                q = encoder.quantize(angle)
+                encoder.GetMyMutableContextFromRoot(context).SetDiscreteState([q, q])
+        if self.observer is not None:
+            self.observer.set_initial(
+                self.observer.GetMyMutableContextFromRoot(context), theta0, beta0
+            )
 
     def simulate(
         self,

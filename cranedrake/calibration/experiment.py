@@ -171,14 +171,15 @@ SEEDS = 8
 
 @dataclass(frozen=True)
 class Case:
-    """One case of a study: the unknowns, the sensors (None: the unknowns' own) and the
-    boom drive."""
+    """One case of a study: the unknowns, the sensors (None: the unknowns' own), the boom
+    drive and the cable-angle observer (None: the raw rebuild)."""
 
     unknowns: Unknowns = NOMINAL
     sensors: params.Sensors | None = None
     drive: str = "pid"
+    observer: params.CableObserver | None = None  # the law on the observer's estimates
 
-    def lanes(self, seeds: int) -> list:
+    def lanes(self, seeds: int, first_seed: int = 0) -> list:
         sensors = self.unknowns.sensors() if self.sensors is None else self.sensors
         u = self.unknowns
         return [
@@ -188,17 +189,18 @@ class Case:
                 u.servo(),
                 params.SCALE_CONTROL,
                 self.drive,
+                observer=self.observer,
             )
-            for seed in range(seeds)
+            for seed in range(first_seed, first_seed + seeds)
         ]
 
 
-def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
-    """Each case's outcome over ``seeds`` noise realisations: the means of ``outcome``'s
-    numbers and of the RMS swing (over the seeds that neither struck the boom nor asked for a
-    tip beyond reach), ``<name>_sd`` their standard deviations, ``strikes`` and
-    ``unreachable`` how many seeds did. Cases with the same sampling rates run as one batch.
-    """
+def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS, first_seed: int = 0) -> list:
+    """Each case's outcome over ``seeds`` noise realisations (seeds ``first_seed`` on): the
+    means of ``outcome``'s numbers and of the RMS swing (over the seeds that neither struck
+    the boom nor asked for a tip beyond reach), ``<name>_sd`` their standard deviations,
+    ``strikes`` and ``unreachable`` how many seeds did. Cases with the same sampling rates
+    run as one batch."""
     cases = [c if isinstance(c, Case) else Case(c) for c in cases]
     require(isinstance(seeds, int) and seeds >= 1, "seeds", "a whole number >= 1", seeds, "seeds")
     motion = params.scale_model_resonant_motion()
@@ -208,7 +210,7 @@ def outcomes(cases, horizon: float = HORIZON, seeds: int = SEEDS) -> list:
         groups.setdefault((s.control_period, s.tilt_sample_rate), []).append(i)
     out = [None] * len(cases)
     for members in groups.values():
-        lanes = [lane for i in members for lane in cases[i].lanes(seeds)]
+        lanes = [lane for i in members for lane in cases[i].lanes(seeds, first_seed)]
         batch = run_experiment_lanes(lanes, motion, horizon)
         for j, i in enumerate(members):
             stats = batch.stats[j * seeds : (j + 1) * seeds]

@@ -124,7 +124,8 @@ def control(study, result) -> FigureResult:
     4 from the beam and bow-quartering (3-D lanes, the study's MRU and seeds, 600 s from the
     stationary start); and the luff rate a drive needs for sea states 4 and 5 to be workable
     at 5 deg at both headings with the best of the designed family (``design.required_rates``,
-    the linear model, the 3 h extreme)."""
+    the linear model, the 3 h extreme); the cable-angle observer on the scale model's
+    calibrated sensors (``scale_observer_rows``)."""
     from cranedrake.lanes.crane3d import STATISTICS as STATS3D
     from cranedrake.lanes.crane3d import run_batch3d
     from cranedrake.operability import optimal
@@ -219,7 +220,34 @@ def control(study, result) -> FigureResult:
                 path=("required_luff_rate_rad_s", name),
             )
         )
+    fr.rows += scale_observer_rows()
     return fr
+
+
+def scale_observer_rows() -> list:
+    """The cable-angle observer on the calibrated scale model's sensors
+    (``experiment_model.CALIBRATED``, Fig 6.6's controlled run, 30 s, the calibration's noise
+    seeds, the experiment's lanes) against the same runs on the raw rebuild
+    (``control.scale_observer_peak_rad``, ``control.scale_raw_peak_rad``)."""
+    from cranedrake import params
+    from cranedrake.calibration.experiment import CALIBRATED, SEEDS, Case, outcomes
+
+    raw, observed = outcomes([Case(CALIBRATED), Case(CALIBRATED, observer=params.SCALE_OBSERVER)])
+    rows = []
+    for key, got, how in (
+        ("scale_raw_peak_rad", raw, "the raw rebuild theta = phi + alpha_m + beta_m"),
+        ("scale_observer_peak_rad", observed, "the law on the observer's estimates"),
+    ):
+        rows.append(
+            Row(
+                key,
+                got["peak_rad"],
+                "rad",
+                note=f"calibrated scale model, 30 s, {how}; mean of {SEEDS} noise seeds, "
+                f"sd {got['peak_rad_sd']:.3f} rad",
+            )
+        )
+    return rows
 
 
 def run(out="results") -> list:

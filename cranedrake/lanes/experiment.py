@@ -57,6 +57,8 @@ from cranedrake.lanes.experiment_inputs import (
     _KL,
     _KP,
     _N,
+    _OBSERVED,
+    _OBSERVER_M,
     _QB0,
     _QC0,
     _RESOLUTION,
@@ -71,6 +73,7 @@ from cranedrake.lanes.experiment_inputs import (
     _X0,
     _Z0,
     LOG_PERIOD,
+    OBSERVER_ARRAYS,
     STATISTICS,
     STEP,
     deck_record,
@@ -108,12 +111,21 @@ from cranedrake.physics.kinematics import (
 from cranedrake.systems.boom_cargo_plant import (
     boom_cargo_accelerations,
 )
+from cranedrake.systems.cable_observer import observer_estimate, observer_phase, observer_update
 from cranedrake.systems.computed_torque import computed_torque
 from cranedrake.systems.friction import holding_torque_now, karnopp_friction
 from cranedrake.systems.sensors import quantize, sampled_rate
 
 jitable(
-    quantize, sampled_rate, karnopp_friction, holding_torque_now, computed_torque, crossing_time
+    quantize,
+    sampled_rate,
+    karnopp_friction,
+    holding_torque_now,
+    computed_torque,
+    crossing_time,
+    observer_phase,
+    observer_update,
+    observer_estimate,
 )
 
 
@@ -172,6 +184,7 @@ def _lane(
     ct,
     par,
     ints,
+    obs,
     out_stats,
     out_theta,
     out_beta,
@@ -184,6 +197,16 @@ def _lane(
     q = par[lane]
     n = ints[lane, _N]
     use_ct = ints[lane, _COMPUTED_TORQUE] == 1
+    # The cable-angle observer (``systems.CableAngleObserver``): its stored estimate, the roll
+    # readings it has seen and its gain's phase.
+    observed = ints[lane, _OBSERVED] == 1
+    obs_m = ints[lane, _OBSERVER_M]
+    ad, oc, oc0, og, oe, oz0 = obs
+    z = oz0[lane].copy()
+    zp = np.empty(z.shape[0])
+    zc = np.empty(z.shape[0])
+    seen = 0
+    since = obs_m - 1.0
     loop_period = q[_CONTROL_PERIOD]
     tilt_period = q[_TILT_PERIOD]
     still = (0.0, 0.0, 0.0)
@@ -269,6 +292,15 @@ def _lane(
             qb_rate = sampled_rate(qb, qb_prev, loop_period)
             qc_rate = sampled_rate(qc, qc_prev, loop_period)
             cable_m = ((qc + roll_m[0]) + qb, (qc_rate + roll_m[1]) + qb_rate)
+            if observed:  # the estimate of the held readings, stored
+                since = observer_phase(readings > seen, since, obs_m)
+                seen = readings
+                gain = og[lane, int(since)]
+                observer_update(z, (qb, qc, a), gain, ad[lane], oc[lane], oc0[lane], zp, zc)
+                z[:] = zc
+                est = observer_estimate(z, oe[lane])
+                cable_m = (est[0], est[1])
+                roll_m = (est[2], est[3], 0.0)
             slot = held_slot(loops, n)
             ref = feedback_boom_reference(
                 ring_read(line, slot), roll_m, q[_X0], q[_KL], p.d, p.phi, p.L
@@ -311,6 +343,12 @@ def _lane(
         if held_change and not use_ct:
             slot = delayed_slot(loops - 1, n)
             roll_m = (a, sampled_rate(a, a_prev, tilt_period), 0.0)
+            if observed:  # the observer's output: the stored estimate corrected, not stored
+                phase = observer_phase(readings > seen, since, obs_m)
+                gain = og[lane, int(phase)]
+                observer_update(z, (qb, qc, a), gain, ad[lane], oc[lane], oc0[lane], zp, zc)
+                est = observer_estimate(zc, oe[lane])
+                roll_m = (est[2], est[3], 0.0)
             ref = feedback_boom_reference(
                 ring_read(line, slot), roll_m, q[_X0], q[_KL], p.d, p.phi, p.L
             )
@@ -345,6 +383,7 @@ def _all_lanes(
     ct,
     par,
     ints,
+    obs,
     out_stats,
     out_theta,
     out_beta,
@@ -362,6 +401,7 @@ def _all_lanes(
             ct,
             par,
             ints,
+            obs,
             out_stats,
             out_theta,
             out_beta,
@@ -447,6 +487,7 @@ def run_experiment_lanes(
             arrays["ct"],
             arrays["par"],
             arrays["ints"],
+            tuple(arrays[k] for k in OBSERVER_ARRAYS),
             stats,
             theta,
             beta,

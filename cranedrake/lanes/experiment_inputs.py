@@ -25,6 +25,7 @@ from cranedrake.lanes.stepping import (
 )
 from cranedrake.params import BoomServo, Crane, DelayedFeedback, Sensors
 from cranedrake.params._checks import require
+from cranedrake.params.observer import CableObserver
 from cranedrake.physics.kinematics import (
     boom_line_side,
     feedback_boom_reference,
@@ -32,6 +33,14 @@ from cranedrake.physics.kinematics import (
 from cranedrake.systems.boom_cargo_plant import (
     holding_torque,
     with_reflected_inertia,
+)
+from cranedrake.systems.cable_observer import (
+    N_ESTIMATE,
+    N_MEASUREMENTS,
+    N_STATES,
+    experiment_observer,
+    observer_estimate,
+    observer_update,
 )
 from cranedrake.systems.computed_torque import computed_torque_gains
 from cranedrake.systems.sensors import quantize
@@ -68,11 +77,14 @@ from cranedrake.systems.sensors import quantize
     _QC0,
     _THETA0,
 ) = range(28)
-# Integer columns: the delay line's N, the drive (1: computed torque).
-_N, _COMPUTED_TORQUE = range(2)
+# Integer columns: the delay line's N, the drive (1: computed torque), the observer's use (1)
+# and its roll sensor's period in loops m.
+_N, _COMPUTED_TORQUE, _OBSERVED, _OBSERVER_M = range(4)
 
 
 STEP = 1e-3
+#: The observer's arrays in ``prepare``'s result, in the kernel's order.
+OBSERVER_ARRAYS = ("obs_ad", "obs_c", "obs_c0", "obs_gain", "obs_e", "obs_z0")
 
 
 #: The logger's period [s]: the statistics are over these samples, as ``outcome``'s.
@@ -90,6 +102,7 @@ class ExperimentLane:
     feedback: DelayedFeedback
     drive: str = "pid"  # or "computed_torque"
     theta0: float = 0.0
+    observer: CableObserver | None = None  # the cable-angle observer (None: the raw rebuild)
 
 
 #: The per-lane statistics, in the kernel's column order.
@@ -256,7 +269,8 @@ def prepare(lanes) -> dict:
     require(len(lanes) > 0, "lanes", "at least one ExperimentLane", lanes, "lanes")
     n = len(lanes)
     plant, ct = np.zeros((n, 9)), np.zeros((n, 9))
-    par, ints = np.zeros((n, _PARAMETERS)), np.zeros((n, 2), dtype=np.int64)
+    par, ints = np.zeros((n, _PARAMETERS)), np.zeros((n, 4), dtype=np.int64)
+    designs = {}
     for i, lane in enumerate(lanes):
         _check_lane(lane, i)
         crane, s, servo, fb = lane.crane, lane.sensors, lane.servo, lane.feedback
@@ -278,16 +292,10 @@ def prepare(lanes) -> dict:
         row[_TILT_NOISE] = 0.0 if s.tilt_noise is None else s.tilt_noise
         row[_CLEARANCE] = CLEARANCE
         row[_CONTROL_PERIOD], row[_TILT_PERIOD] = s.control_period, 1.0 / s.tilt_sample_rate
-        with np.errstate(invalid="ignore"):  # out of reach: NaN, refused below
-            beta0, beta_dot0, _ = feedback_boom_reference(
-                (lane.theta0, 0.0, 0.0),
-                (0.0, 0.0, 0.0),
-                row[_X0],
-                row[_KL],
-                b.pivot_distance,
-                b.pivot_angle,
-                b.length,
-            )
+        design = None
+        if lane.observer is not None:
+            design = experiment_observer(crane, lane.observer, s)
+        beta0, beta_dot0, z0 = _start(lane, row, design)
         require(
             np.isfinite(beta0) and boom_line_side(lane.theta0, beta0) > 0,
             f"lane {i} theta0",
@@ -301,5 +309,56 @@ def prepare(lanes) -> dict:
         row[_Z0] = 0.0 if lane.drive == "computed_torque" else (torque / g) / row[_KI]
         row[_QB0] = quantize(beta0, s.encoder_resolution)
         row[_QC0] = quantize(lane.theta0 - beta0, s.encoder_resolution)
-        ints[i] = (fb.delay_steps, lane.drive == "computed_torque")
-    return dict(plant=plant, ct=ct, par=par, ints=ints)
+        ints[i] = (fb.delay_steps, lane.drive == "computed_torque", design is not None, 1)
+        if design is not None:
+            ints[i, _OBSERVER_M] = design.m
+            designs[i] = (design, z0)
+    m = max(int(ints[:, _OBSERVER_M].max()), 1)
+    observer = dict(
+        obs_ad=np.zeros((n, N_STATES, N_STATES)),
+        obs_c=np.zeros((n, N_MEASUREMENTS, N_STATES)),
+        obs_c0=np.zeros((n, N_MEASUREMENTS)),
+        obs_gain=np.zeros((n, m, N_STATES, N_MEASUREMENTS)),
+        obs_e=np.zeros((n, N_ESTIMATE, N_STATES)),
+        obs_z0=np.zeros((n, N_STATES)),
+    )
+    for i, (design, z0) in designs.items():
+        observer["obs_ad"][i], observer["obs_c"][i], observer["obs_c0"][i] = (
+            design.ad,
+            design.c,
+            design.c0,
+        )
+        observer["obs_gain"][i, : design.m] = design.gains
+        observer["obs_e"][i], observer["obs_z0"][i] = design.e, z0
+    return dict(plant=plant, ct=ct, par=par, ints=ints, **observer)
+
+
+def _start(lane: ExperimentLane, row, design):
+    """(beta0, beta_dot0, the observer's stored estimate): the boom on the law's reference at
+    rest, as ``ExperimentDiagram.initial_context`` starts it: with the raw rebuild the law sees
+    a level ship; with an observer it sees the observer's estimate corrected with the
+    encoders' readings of the start (the tilt sensor has read nothing), from a first guess at
+    the nominal luff angle, then at the boom angle that gives (the diagram's two passes)."""
+    b = lane.crane.boom
+    res = lane.sensors.encoder_resolution
+    delayed = (lane.theta0, 0.0, 0.0)
+    roll = (0.0, 0.0, 0.0)
+    beta0, z0 = b.luff_angle, None
+    for _ in range(1 if design is None else 2):
+        if design is not None:  # the observer at beta0, corrected with the readings there
+            z0 = design.initial_state(lane.theta0, beta0)
+            y = (quantize(beta0, res), quantize(lane.theta0 - beta0, res), 0.0)
+            prior, out = np.empty(N_STATES), np.empty(N_STATES)
+            gain = design.gains[design.m - 1]
+            observer_update(z0, y, gain, design.ad, design.c, design.c0, prior, out)
+            est = observer_estimate(out, design.e)
+            roll = (est[2], est[3], 0.0)
+        with np.errstate(invalid="ignore"):  # out of reach: NaN, refused by the caller
+            beta0, beta_dot0, _ = feedback_boom_reference(
+                delayed, roll, row[_X0], row[_KL], b.pivot_distance, b.pivot_angle, b.length
+            )
+        if not np.isfinite(beta0):
+            break
+    if design is not None:
+        z0 = design.initial_state(lane.theta0, beta0)
+    return beta0, beta_dot0, z0

@@ -11,6 +11,7 @@ from cranedrake.params.crane import Boom, Cargo, Crane, DelayedFeedback, PidGain
 from cranedrake.params.experiment import SCALE_SERVO, BoomServo, Sensors
 from cranedrake.params.motion import Harmonic, ShipMotion
 from cranedrake.params.mru import Mru
+from cranedrake.params.observer import CableObserver
 from cranedrake.params.platform import (
     BALDOR,
     PLATFORM_BACKLASH,
@@ -27,6 +28,7 @@ from cranedrake.params.presets import (
     REAL_SEA_CARGO_DAMPING,
     SCALE,
     SCALE_CONTROL,
+    SCALE_OBSERVER,
     TACS_BOOM_LENGTH,
     TACS_BOOM_MASS,
     TACS_CABLE_LENGTH,
@@ -50,6 +52,7 @@ __all__ = [
     "Boom",
     "BOOM_POLE_OVER_OMEGA0",
     "BoomServo",
+    "CableObserver",
     "Cargo",
     "CarpalWrist",
     "Crane",
@@ -71,6 +74,7 @@ __all__ = [
     "require",
     "SCALE",
     "SCALE_CONTROL",
+    "SCALE_OBSERVER",
     "scale_model",
     "scale_model_resonant_motion",
     "SCALE_SERVO",

@@ -8,10 +8,13 @@ are parameters with documented default assumptions, marked ``ASSUMPTION``.
 
 from __future__ import annotations
 
+import math
+
 from cranedrake.params._checks import finite as _finite
 from cranedrake.params._checks import require
 from cranedrake.params.crane import Boom, Cargo, Crane, DelayedFeedback, PidGains
 from cranedrake.params.motion import Harmonic, ShipMotion
+from cranedrake.params.observer import CableObserver
 from cranedrake.units import deg, ft, inch, lb
 
 #: Scale of the model crane, section 6.2 ("1/24.175 scale model of a T-ACS 1 crane").
@@ -147,3 +150,11 @@ REAL_SEA_CARGO_DAMPING = 1e-3
 TACS_CONTROL = DelayedFeedback(gain=0.05, delay=2.5, sample_period=0.01)
 #: Figs 6.6, 6.7: k = 0.5, tau = 0.55 s on the scale model.
 SCALE_CONTROL = DelayedFeedback(gain=0.5, delay=0.55, sample_period=0.005)
+#: The cable-angle observer for the scale experiment (``systems.CableAngleObserver``): its
+#: wave filter at the platform's commanded roll (1 deg at 0.5 Hz: RMS 1 deg / sqrt 2, the
+#: frequency 2 pi 0.5 rad/s); damping and model errors at ``CableObserver``'s defaults, not
+#: tuned to the calibrated model (docs/controllers.md gives the spread of a tuning sweep).
+SCALE_OBSERVER = CableObserver(
+    roll_frequency=2.0 * math.pi * scale_model_resonant_motion().roll.frequency_hz,
+    roll_rms=scale_model_resonant_motion().roll.amplitude / math.sqrt(2.0),
+)

@@ -25,7 +25,7 @@ The measurements, each with the noise of its sensor:
     roll sensor     a_f (alpha without a lag)                  (its noise^2)
 
 Discretisation at the computer's loop period h: Van Loan's method (the process noise's
-covariance with the transition; the transition checked against Drake's
+covariance with the transition; the tests check the transition against Drake's
 ``DiscreteTimeApproximation``). The encoders are read every loop, the tilt sensor every m
 loops (m = its period / h, a whole number): the steady-state Kalman gain is then periodic,
 one gain per phase (loops since the last roll reading), from the Riccati recursion iterated
@@ -137,36 +137,49 @@ def van_loan(a: np.ndarray, gqg: np.ndarray, period: float) -> tuple:
 
 def periodic_gains(ad, wd, c, v, m: int) -> np.ndarray:
     """The steady-state gains of the Kalman filter whose roll row (``Y_ROLL``) is measured at
-    phase 0 of every m steps and the other rows at every step: K_p = P_p C_p' (C_p P_p C_p' +
-    V_p)^-1 with P_p the prior covariance at phase p, from the Riccati recursion iterated until
-    the gains of one cycle repeat (``RICCATI_TOLERANCE``). With m = 1 it is Drake's
-    ``DiscreteTimeSteadyStateKalmanFilter`` (its predictor gain L = A_d K). Returns (m, n, 3)."""
-    n = ad.shape[0]
+    phase 0 of every m steps and the other rows at every step (``riccati_cycle``). With m = 1
+    it is Drake's ``DiscreteTimeSteadyStateKalmanFilter`` (its predictor gain L = A_d K).
+    Returns (m, n, 3)."""
     if m == 1:
         predictor = DiscreteTimeSteadyStateKalmanFilter(ad, c, wd, v)
         return np.linalg.solve(ad, predictor)[None, :, :]
+    return riccati_cycle(ad, wd, c, v, m)[0]
+
+
+def riccati_cycle(ad, wd, c, v, m: int) -> tuple:
+    """(gains (m, n, 3), posterior covariances (m, n, n)) of the periodic filter: K_p = P_p
+    C_p' (C_p P_p C_p' + V_p)^-1, P_p the prior covariance at phase p (C_p: every row at
+    phase 0, the encoders' alone at the others), from the Riccati recursion (Joseph form)
+    iterated until the gains of one cycle repeat (``RICCATI_TOLERANCE``)."""
+    n = ad.shape[0]
     p = wd.copy()
     eye = np.eye(n)
     last = None
     for _ in range(RICCATI_CYCLES):
         gains = np.zeros((m, n, c.shape[0]))
+        posteriors = np.zeros((m, n, n))
         for phase in range(m):
-            rows = [0, 1, 2] if phase == 0 else [Y_BOOM, Y_CABLE]
+            rows = [Y_BOOM, Y_CABLE, Y_ROLL] if phase == 0 else [Y_BOOM, Y_CABLE]
             cp, vp = c[rows], v[np.ix_(rows, rows)]
             k = p @ cp.T @ np.linalg.inv(cp @ p @ cp.T + vp)
             gains[phase][:, rows] = k
             joseph = eye - k @ cp
-            p = joseph @ p @ joseph.T + k @ vp @ k.T
-            p = ad @ p @ ad.T + wd
+            posteriors[phase] = joseph @ p @ joseph.T + k @ vp @ k.T
+            p = ad @ posteriors[phase] @ ad.T + wd
             p = 0.5 * (p + p.T)
         if last is not None:
             change = np.max(np.abs(gains - last)) / max(np.max(np.abs(gains)), 1e-300)
             if change < RICCATI_TOLERANCE:
-                return gains
+                return gains, posteriors
         last = gains
     raise RuntimeError(
         f"the observer's Riccati recursion did not converge in {RICCATI_CYCLES} cycles"
     )
+
+
+def posterior_covariances(design: ObserverDesign) -> np.ndarray:
+    """The estimate's error covariance after each phase's correction (m, n, n)."""
+    return riccati_cycle(design.ad, design.wd, design.c, design.v, design.m)[1]
 
 
 def design_observer(
@@ -259,13 +272,12 @@ def observer_phase(new_reading, since, m):
     return min(since + 1.0, m - 1.0)
 
 
-def observer_update(z, y, gain, ad, c, c0, out):
-    """One step of the filter: the prior ad z of the stored estimate z, corrected by the
-    phase's ``gain`` (n x 3) with the innovation y - (c prior + c0); into ``out``. Plain loops:
-    it runs on floats, AutoDiffXd (object arrays) and in numba."""
+def observer_update(z, y, gain, ad, c, c0, prior, out):
+    """One step of the filter: the prior ad z of the stored estimate z (into ``prior``),
+    corrected by the phase's ``gain`` (n x 3) with the innovation y - (c prior + c0); into
+    ``out``. Plain loops: it runs on floats, AutoDiffXd (object arrays) and in numba."""
     n = ad.shape[0]
     ny = c.shape[0]
-    prior = [0.0 * z[0]] * n
     for i in range(n):
         s = 0.0 * z[0]
         for j in range(n):
@@ -354,7 +366,8 @@ def CableAngleObserver_(T):
                 self.roll_input.Eval(context)[0],
             ]
             out = [0.0 * z[0]] * N_STATES
-            observer_update(z, y, d.gains[int(since)], d.ad, d.c, d.c0, out)
+            prior = [0.0 * z[0]] * N_STATES
+            observer_update(z, y, d.gains[int(since)], d.ad, d.c, d.c0, prior, out)
             return out, count, since
 
         def Update(self, context, discrete_state):
