@@ -11,6 +11,7 @@ from cranedrake.systems.boom_cargo_plant import (
 )
 from cranedrake.systems.boom_controller import make_boom_pid
 from cranedrake.systems.boom_tip import BoomTipKinematics, BoomTipKinematics_
+from cranedrake.systems.cable_observer import CableAngleObserver, CableAngleObserver_
 from cranedrake.systems.cargo_pendulum import (
     CargoPendulum,
     CargoPendulum_,
@@ -120,6 +121,8 @@ __all__ = [
     "EulerRateIntegrator",
     "EulerRateIntegrator_",
     "LegStates",
+    "CableAngleObserver",
+    "CableAngleObserver_",
     "MotionReferenceUnit",
     "MotionReferenceUnit_",
     "PitchSingularity",
