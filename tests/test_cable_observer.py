@@ -128,22 +128,6 @@ def test_the_observer_system_converts_and_equals_the_update():
     np.testing.assert_allclose(o.roll_output.Eval(octx), [est[2], est[3], 0.0], atol=1e-15)
 
 
-def test_the_tilt_sensor_counts_its_readings():
-    from pydrake.systems.analysis import Simulator
-
-    from cranedrake.systems import SampledTiltSensor
-
-    builder = DiagramBuilder()
-    src = builder.AddSystem(ConstantVectorSource(np.zeros(3)))
-    tilt = builder.AddSystem(SampledTiltSensor(0.05))
-    builder.Connect(src.get_output_port(), tilt.roll_input)
-    diagram = builder.Build()
-    sim = Simulator(diagram)
-    sim.AdvanceTo(0.101)  # readings at 0, 0.05, 0.10
-    ctx = tilt.GetMyContextFromRoot(sim.get_context())
-    assert tilt.readings_output.Eval(ctx)[0] == 3.0
-
-
 @pytest.mark.parametrize("drive, theta0", [("pid", 0.0), ("computed_torque", 0.05)])
 def test_lanes_with_the_observer_are_the_diagram_bit_for_bit(drive, theta0):
     """The interpreted lanes with the observer give the diagram's theta and beta to the last

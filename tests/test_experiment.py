@@ -41,6 +41,8 @@ def test_tilt_sensor_samples_at_20_per_second_and_differences():
     sim.AdvanceTo(0.051)  # samples at 0 and 0.05
     out = tilt.measured_roll_output.Eval(tilt.GetMyContextFromRoot(sim.get_context()))
     np.testing.assert_allclose(out, [0.01, 0.0, 0.0])
+    # it counts its readings (the cable-angle observer corrects with a new one)
+    assert tilt.readings_output.Eval(tilt.GetMyContextFromRoot(sim.get_context()))[0] == 2.0
     assert tilt.ToAutoDiffXd() is not None
     with pytest.raises(ValueError, match="sample_period"):
         SampledTiltSensor(0.0)
