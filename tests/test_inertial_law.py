@@ -556,3 +556,71 @@ def test_the_optimal_bound_dominates_every_candidate_of_the_design():
     assert np.all(optimal.limiting_hs(free, math.radians(2.0)) == st.grid.hs[-1])
     pct = optimal.operability_bound(st, fronts)
     assert pct.shape == (2,) and np.all((0 <= pct) & (pct <= 100)) and pct[1] >= pct[0]
+
+
+def _lqr_variances(cargo, g, r, wd, zd, intensity):
+    """The swing and luff-rate variances of the LQR on the planar pendulum with a known
+    second-order shaping filter (d'' + 2 zd wd d' + wd^2 d = wd^2 e, E[e e] = intensity delta),
+    states [q, q', c, d, d'] (theta = q - (c + d) / l, q'' + 2 mu q' + w0^2 q = w0^2 (c + d) /
+    l, the boom's tip motion c' = u, beta' = g u), written here on scipy.linalg."""
+    import scipy.linalg
+
+    l, mu, w0 = cargo.cable_length, cargo.damping, cargo.natural_frequency
+    a = np.zeros((5, 5))
+    a[0, 1], a[1, 0], a[1, 1], a[1, 2], a[1, 3] = 1.0, -(w0**2), -2 * mu, w0**2 / l, w0**2 / l
+    a[3, 4], a[4, 3], a[4, 4] = 1.0, -(wd**2), -2 * zd * wd
+    b = np.zeros((5, 1))
+    b[2, 0] = 1.0
+    bw = np.zeros((5, 1))
+    bw[4, 0] = wd**2
+    h = np.array([[1.0, 0.0, -1.0 / l, -1.0 / l, 0.0]])
+    # a tip offset costs nothing (P(0) = 0): a 1e-9 weight on c keeps the Riccati pencil regular
+    q = h.T @ h + np.diag([0.0, 0.0, 1e-9, 0.0, 0.0])
+    rr = np.array([[r * g**2]])
+    p = scipy.linalg.solve_continuous_are(a, b, q, rr)
+    k = np.linalg.solve(rr, b.T @ p)
+    sigma = scipy.linalg.solve_continuous_lyapunov(a - b @ k, -bw @ bw.T * intensity)
+    return (h @ sigma @ h.T).item(), (g**2 * k @ sigma @ k.T).item()
+
+
+def test_the_causal_optimum_is_the_lqr_of_scipy_linalg():
+    """The causal (H2) optimum of ``operability.optimal`` by Wiener-Hopf on the bilinear grid
+    against the state-space LQR with the shaping filter's states known (scipy's Riccati
+    solver): the rate variance within 0.5 %, the swing within 1 % where the control leaves
+    it well above the grid's accuracy (the swing at r = 0.01 is a difference of nearly equal
+    terms: 4 % measured, not asserted); the rate factor M against Psi to round-off."""
+    from cranedrake.operability import optimal
+
+    cargo = params.Cargo(27.1, 0.001, 1e4, 9.81)
+    g, wd, zd, intensity = 0.04, 0.7, 0.15, 0.3
+    w, _ = optimal.causal_grid(cargo.natural_frequency)
+    hd = wd**2 / (-(w**2) + 2j * zd * wd * w + wd**2)
+    disturbance = intensity / math.pi * np.abs(hd) ** 2  # one-sided
+    for r in (1.0, 100.0):
+        m = optimal.rate_factor(w, cargo, g, r)[0]
+        psi = np.abs(seas.linear.pendulum_transfer(w, cargo)) ** 2 + r * (g * w) ** 2
+        np.testing.assert_allclose(np.abs(m) ** 2, psi, rtol=1e-10)
+        swing, rate = optimal.causal_powers(disturbance, cargo, g, [r])
+        lqr_swing, lqr_rate = _lqr_variances(cargo, g, r, wd, zd, intensity)
+        assert swing[0] == pytest.approx(lqr_swing, rel=0.01)
+        assert rate[0] == pytest.approx(lqr_rate, rel=0.005)
+    rate = optimal.causal_powers(disturbance, cargo, g, [0.01])[1]
+    assert rate[0] == pytest.approx(_lqr_variances(cargo, g, 0.01, wd, zd, intensity)[1], rel=0.005)
+
+
+def test_the_causal_front_lies_behind_the_non_causal_one():
+    """Knowing the sea in advance can only help: at every (heading, Tp) of a study the causal
+    optimum's swing is no less than the non-causal front's at the same luff rate, and its
+    operability no higher than the Wiener bound."""
+    from cranedrake.operability import optimal
+
+    st = _small_study()
+    nc, ca = optimal.front(st), optimal.causal_front(st)
+    for j in range(nc[0].shape[1]):
+        for i in range(nc[0].shape[2]):
+            order = np.argsort(nc[1][:, j, i])
+            inside = ca[1][:, j, i] <= nc[1][order[-1], j, i]
+            at_rate = np.interp(ca[1][:, j, i], nc[1][order, j, i], nc[0][order, j, i])
+            assert np.all(at_rate[inside] <= ca[0][inside, j, i] * (1 + 1e-3))
+    causal, wiener = optimal.operability_bound(st, ca), optimal.operability_bound(st, nc)
+    assert np.all(causal <= wiener + 1e-9) and np.all(causal >= 0)

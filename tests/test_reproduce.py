@@ -302,9 +302,12 @@ def test_the_control_entry_judges_the_controllers_against_the_optimal_bound(repr
     ctl = summary["control"]
     pct = ctl["pct_5deg"]
     names = ("uncontrolled", "thesis", "inertial", "designed")
-    assert set(pct) == set(names) | {"best", "optimal_bound"}
+    assert set(pct) == set(names) | {"best", "optimal", "optimal_bound"}
     assert pct["best"] == max(pct[n] for n in names[1:])
     assert all(pct[n] <= pct["optimal_bound"] for n in names)
+    # the causal optimum (LQG) sits under the non-causal bound and over every law
+    assert pct["optimal"] <= pct["optimal_bound"] + 1e-9
+    assert all(pct[n] <= pct["optimal"] for n in names)
     by_rate = [ctl["optimal_bound_pct_5deg_by_luff_rate"][k] for k in ("0.05", "0.1", "0.2")]
     assert by_rate[0] == pct["optimal_bound"] and by_rate[0] < by_rate[1] < by_rate[2]
     for heading in ("beam", "quartering"):

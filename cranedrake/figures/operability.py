@@ -184,6 +184,17 @@ def control(study, result) -> FigureResult:
             path=("pct_5deg", "optimal_bound"),
         )
     )
+    fr.rows.append(
+        Row(
+            "pct_5deg_optimal",
+            float(optimal.operability_bound(study, optimal.causal_front(study))[t5]),
+            "%",
+            note="the causal H2 (LQG) optimum with exact sensors (operability.optimal."
+            "causal_front): the best a real controller could do with this drive (in-plane, "
+            "linear)",
+            path=("pct_5deg", "optimal"),
+        )
+    )
     limits = study.crane3d.limits
     for rate in BOUND_RATES:
         faster = replace(
