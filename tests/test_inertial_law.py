@@ -537,6 +537,35 @@ def test_the_required_rate_is_the_limit_at_which_the_design_just_works():
             assert bool(np.any(lim >= hs)) is reaches
 
 
+def test_a_sea_state_s_required_rate_makes_its_top_hs_just_workable():
+    """``sea_state_rates``: for the North Atlantic's sea state 3 (Hs up to 1.25 m, Tp 7.5 s,
+    on the small study's grid) the luff rate each heading needs is ``required_rates`` at its
+    top Hs, and with the drive's limit a hair above it the design reaches 1.25 m at that Tp;
+    a hair below, not."""
+    from cranedrake.operability.design import (
+        candidate_responses,
+        linear_limiting_hs,
+        required_rates,
+        sea_state_rates,
+    )
+
+    st = _small_study()
+    responses = candidate_responses(st)
+    _, _, (sw, rt, slew), _ = responses
+    five = math.radians(5.0)
+    rates = sea_state_rates(st, (five,), responses)  # (1, R, 2, J)
+    row = list(st.sea_table.labels).index("3")
+    assert st.sea_table.tp[row] == st.grid.tp[0] and st.sea_table.hs_max[row] == 1.25
+    luff = required_rates(st, 1.25, five, responses)[0][:, 0]
+    np.testing.assert_array_equal(rates[0, row, 0], luff)
+    for j in np.flatnonzero(luff > 0):
+        for factor, reaches in ((1.0001, True), (0.9999, False)):
+            criteria = dataclasses.replace(st.criteria, luff_rate=float(luff[j]) * factor)
+            limited = dataclasses.replace(st, criteria=criteria)
+            lim = linear_limiting_hs(limited, sw, rt, five, slew)[:, j, 0]
+            assert bool(np.any(lim >= 1.25)) is reaches
+
+
 def test_the_optimal_bound_dominates_every_candidate_of_the_design():
     """The Wiener bound (``operability.optimal``) is the best any linear luff controller can do
     with the drive: every candidate of the design (each (k, tau, w) on eq 5.6's loop, the

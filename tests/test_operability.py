@@ -436,6 +436,8 @@ def test_small_study_end_to_end(small_study, small_result, tmp_path):
         "gain_schedule.csv",
         "required_rates.csv",
         "required_rates.png",
+        "required_rates_by_sea_state.csv",
+        "required_rates_by_sea_state.png",
         "recovery.csv",
         "summary.json",
     } <= set(files)
@@ -449,6 +451,16 @@ def test_small_study_end_to_end(small_study, small_result, tmp_path):
     need = r.schedule.required_rates  # (T, K, 2, J, I)
     finite = np.isfinite(need[:, 1:]) & np.isfinite(need[:, :-1])
     assert np.all(need[:, 1:][finite] >= need[:, :-1][finite] - 1e-12)
+    # Per sea state: a row per (limit, sea state, every heading and each), "every" the worst.
+    rows = (tmp_path / "required_rates_by_sea_state.csv").read_text().strip().splitlines()
+    table = small_study.sea_table
+    assert len(rows) == 1 + 2 * len(table.labels) * (1 + len(g.headings))
+    by_state = r.schedule.required_rates_by_sea_state  # (T, R, 2, J)
+    first = rows[1].split(",")
+    worst = np.max(by_state[0, 0, 0])
+    assert first[6] == "every" and (
+        first[7] == "nan" if np.isnan(worst) else float(first[7]) == pytest.approx(worst, 1e-3)
+    )
     # The weather windows of each controller's limits (operability.windows), as computed alone.
     ww = small_study.weather_windows
     for c, ctrl in enumerate(small_study.controllers):

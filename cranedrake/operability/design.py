@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from cranedrake import stability
-from cranedrake.operability.evaluation import swing_extreme
+from cranedrake.operability.evaluation import limit_at, swing_extreme
 from cranedrake.operability.study import SPECTRAL_POINTS, OperabilityStudy
 from cranedrake.params import DelayedFeedback
 from cranedrake.params.crane3d import SwingFeedback
@@ -27,6 +27,7 @@ __all__ = [
     "feedback_table",
     "candidate_responses",
     "required_rates",
+    "sea_state_rates",
 ]
 
 
@@ -63,8 +64,10 @@ class GainSchedule:
     cancellation: np.ndarray | None = None
     cancel_translation: bool = False
     # the crane maker's question (``required_rates``): per limit of ``thresholds`` and Hs of
-    # the grid, the luff and slew rate [rad/s] the best candidate needs, (T, K, 2, J, I)
+    # the grid, the luff and slew rate [rad/s] the best candidate needs, (T, K, 2, J, I); per
+    # row of the study's sea-state table (``sea_state_rates``), (T, R, 2, J)
     required_rates: np.ndarray | None = None
+    required_rates_by_sea_state: np.ndarray | None = None
 
     def feedback(self, j: int, i: int, h: float) -> DelayedFeedback:
         """The designed law at (heading j, Tp i), sampled every ``h`` (its gain not 0)."""
@@ -272,6 +275,24 @@ def required_rates(study: OperabilityStudy, hs, threshold: float, responses=None
     )
 
 
+def sea_state_rates(study: OperabilityStudy, limits, responses=None) -> np.ndarray:
+    """(T, R, 2, J): per swing limit of ``limits`` [rad] and row of the study's sea-state
+    table, the luff and slew rate [rad/s] the best candidate of the design needs for that sea
+    state to be workable at each heading (``required_rates``): at the row's top Hs (the whole
+    band workable) and its Tp, read along the grid's periods as the table reads the limiting
+    Hs (``evaluation.limit_at``; held at the grid's ends). NaN: no candidate meets the limit."""
+    responses = candidate_responses(study) if responses is None else responses
+    table, g = study.sea_table, study.grid
+    out = np.full((len(limits), len(table.labels), 2, len(g.headings)), np.nan)
+    for a, t in enumerate(limits):
+        for row, (hs, tp) in enumerate(zip(table.hs_max, table.tp, strict=True)):
+            needs = required_rates(study, float(hs), t, responses)  # (luff, slew), each (J, I)
+            for axis, need in enumerate(needs):
+                for j in range(len(g.headings)):
+                    out[a, row, axis, j] = limit_at(g.tp, need[j], float(tp))
+    return out
+
+
 def design_gains(
     study: OperabilityStudy, fine=None, threshold: float | None = None
 ) -> GainSchedule:
@@ -292,6 +313,7 @@ def design_gains(
     needs = np.array(
         [[required_rates(study, hs, t, responses) for hs in study.grid.hs] for t in limits]
     )
+    by_sea_state = sea_state_rates(study, limits, responses)
     lims = np.stack([linear_limiting_hs(study, sw, rt, t, slew) for t in limits], axis=1)
     score = _score(lims)
     top = int(np.argmax(limits))
@@ -320,6 +342,7 @@ def design_gains(
         cancellation=np.array([cands[m][3] for m in pick.ravel()]).reshape(shape),
         cancel_translation=study.design.cancel_translation,
         required_rates=needs,
+        required_rates_by_sea_state=by_sea_state,
     )
 
 

@@ -183,6 +183,48 @@ def _required_rates(result: OperabilityResult):
     return fig
 
 
+def _sea_state_rates(result: OperabilityResult):
+    """The crane maker's chart per sea state (``design.sea_state_rates``): for each row of the
+    study's sea-state table (its top Hs, its Tp), the luff and the slew rate a drive needs for
+    it to be workable at every heading with the best of the designed family, one line per
+    swing limit, and the drives' limits. A missing point: no candidate meets the limit."""
+    st, sch = result.study, result.schedule
+    table = st.sea_table
+    need = sch.required_rates_by_sea_state  # (T, R, 2, J)
+    worst = np.where(np.any(np.isnan(need), axis=3), np.nan, np.max(need, axis=3))  # (T, R, 2)
+    x = np.arange(len(table.labels))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    limits = (
+        (st.crane3d.limits.luff_rate, st.crane3d.limits.slew_rate)
+        if st.crane3d is not None
+        else (st.criteria.luff_rate, None)
+    )
+    for axis, (ax, name) in enumerate(zip(axes, ("luff", "slew"), strict=True)):
+        for a, t in enumerate(sch.thresholds):
+            ax.plot(x, worst[a, :, axis], "o-", lw=1.2, label=f"{_deg(t):g} deg")
+        if limits[axis] is not None and np.isfinite(limits[axis]):
+            ax.axhline(limits[axis], color="k", ls="--", lw=0.9, label="the drive's limit")
+        ax.set_xticks(
+            x,
+            [
+                f"{lab}\n{h:g} m\n{tp:g} s"
+                for lab, h, tp in zip(table.labels, table.hs_max, table.tp, strict=True)
+            ],
+            fontsize=7,
+        )
+        ax.set_xlabel("sea state (top Hs, Tp)")
+        ax.set_ylabel(f"{name} rate needed [rad/s] (3 h extreme)")
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle(
+        "The drive rate each sea state needs, every heading (the designed family's best, linear)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    return fig
+
+
 def _linear_vs_nonlinear(result: OperabilityResult):
     st, g = result.study, result.study.grid
     sig = result.column("significant_theta")  # (C, J, I, S, K)

@@ -29,6 +29,7 @@ from cranedrake.operability.figures import (
     _heatmaps,
     _linear_vs_nonlinear,
     _required_rates,
+    _sea_state_rates,
     _tradeoff,
 )
 from cranedrake.seas.sea_tables import pm_tp_over_tz
@@ -315,6 +316,44 @@ def _tables(result: OperabilityResult) -> dict:
                     "required_slew_rate_rad_s",
                 ],
             )
+        by_state = sch.required_rates_by_sea_state
+        if by_state is not None:  # the same per row of the sea-state table
+            table = st.sea_table
+            out["required_rates_by_sea_state.csv"] = _csv(
+                [
+                    [
+                        f"{_deg(t):g}",
+                        table.labels[r],
+                        f"{table.hs_min[r]:g}",
+                        f"{table.hs_max[r]:g}",
+                        f"{table.tp[r]:g}",
+                        "" if table.occurrence_pct is None else f"{table.occurrence_pct[r]:g}",
+                        heading,
+                        f"{luff:.4g}",
+                        f"{slew:.4g}",
+                    ]
+                    for a, t in enumerate(sch.thresholds)
+                    for r in range(len(table.labels))
+                    for heading, luff, slew in [
+                        ("every", *_worst(by_state[a, r])),
+                        *(
+                            (heads[j], by_state[a, r, 0, j], by_state[a, r, 1, j])
+                            for j in range(len(heads))
+                        ),
+                    ]
+                ],
+                [
+                    "swing_limit_deg",
+                    "sea_state",
+                    "hs_min_m",
+                    "hs_max_m",
+                    "tp_s",
+                    "occurrence_pct",
+                    "heading_deg",
+                    "required_luff_rate_rad_s",
+                    "required_slew_rate_rad_s",
+                ],
+            )
     if result.windows is not None:
         waits = list(next(iter(result.windows.flat)).p_within)
         rows = []
@@ -374,6 +413,12 @@ def _reached_states(result: OperabilityResult, t: int) -> list:
     return out
 
 
+def _worst(rates) -> tuple:
+    """(luff, slew) over every heading of a (2, J) block: the largest need, NaN if any heading
+    has no candidate that meets the limit."""
+    return tuple(float(np.nan) if np.any(np.isnan(row)) else float(np.max(row)) for row in rates)
+
+
 def write_outputs(result: OperabilityResult, out) -> list:
     """Every output of the study into the folder ``out`` (staged by the caller); returns the
     file names."""
@@ -390,6 +435,8 @@ def write_outputs(result: OperabilityResult, out) -> list:
         figures["gain_tradeoff.png"] = _tradeoff(result)
         if result.schedule.required_rates is not None:
             figures["required_rates.png"] = _required_rates(result)
+        if result.schedule.required_rates_by_sea_state is not None:
+            figures["required_rates_by_sea_state.png"] = _sea_state_rates(result)
     figures["linear_vs_nonlinear.png"] = _linear_vs_nonlinear(result)
     # The ship's RAOs at its centre of gravity, at the study's headings (hull.plots).
     from cranedrake.hull.plots import rao_figure
@@ -437,6 +484,7 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
                 "operability.csv",
                 "gain_schedule.csv",
                 "required_rates.csv",
+                "required_rates_by_sea_state.csv",
                 "recovery.csv",
                 "summary.json",
             )
