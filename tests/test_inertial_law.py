@@ -432,6 +432,10 @@ def test_3d_lanes_with_the_saturation_aware_law_match_the_diagram():
     assert batch.stats[0, STATISTICS3D.index("luff_rate_saturated_s")] == pytest.approx(
         run.events["luff_rate_saturated_s"], abs=0.051
     )
+    # the command reaches its limit and never passes it, in the lanes as in the diagram
+    over = batch.stats[0, STATISTICS3D.index("peak_command_rate_over_limit")]
+    assert over == pytest.approx(run.events["peak_command_rate_over_limit"], abs=1e-6)
+    assert 0.9 < over <= 1.0 + 1e-12
 
 
 # -- in the operability study ----------------------------------------------------------------------

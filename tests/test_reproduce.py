@@ -321,6 +321,8 @@ def test_the_control_entry_judges_the_controllers_against_the_optimal_bound(repr
     # peak 0.080 rad), and the observer at least halves them (the issue's goal).
     assert ctl["scale_raw_peak_rad"] == pytest.approx(0.080, abs=0.01)
     assert ctl["scale_observer_peak_rad"] <= 0.5 * ctl["scale_raw_peak_rad"]
+    # the drives' rate limiters: no run commands past a limit, and the limits are reached
+    assert 0.9 < ctl["max_commanded_rate_over_limit"] <= 1.0 + 1e-9
 
 
 def test_the_operability_entry_writes_the_study_s_report(reproduced):

@@ -222,7 +222,9 @@ def segment_distance(point, a, b):
 
 def saturation_times(run: RunRecord, crane: Crane3d) -> dict:
     """Per drive, how long [s] the rate demand and the torque demand exceeded their limits
-    (the logged samples over the limit, times the log period)."""
+    (the logged samples over the limit, times the log period); and
+    ``peak_command_rate_over_limit``, the largest rate either drive's PID was told to follow
+    (``<axis>_command_rate``) over its limit (a drive without a rate limit left out)."""
     dt = float(np.median(np.diff(run.t))) if run.t.size > 1 else 0.0
     lim = crane.limits
     out = {}
@@ -233,6 +235,12 @@ def saturation_times(run: RunRecord, crane: Crane3d) -> dict:
         ):
             demand = run[f"{axis}_{kind}_demand"]
             out[f"{axis}_{kind}_saturated_s"] = float(np.count_nonzero(np.abs(demand) > limit) * dt)
+    over = [
+        float(np.max(np.abs(run[f"{axis}_command_rate"]))) / getattr(lim, f"{axis}_rate")
+        for axis in ("slew", "luff")
+        if math.isfinite(getattr(lim, f"{axis}_rate")) and run.t.size
+    ]
+    out["peak_command_rate_over_limit"] = max(over, default=0.0)
     return out
 
 

@@ -124,8 +124,9 @@ def control(study, result) -> FigureResult:
     4 from the beam and bow-quartering (3-D lanes, the study's MRU and seeds, 600 s from the
     stationary start); and the luff rate a drive needs for sea states 4 and 5 to be workable
     at 5 deg at both headings with the best of the designed family (``design.required_rates``,
-    the linear model, the 3 h extreme); the cable-angle observer on the scale model's
-    calibrated sensors (``scale_observer_rows``)."""
+    the linear model, the 3 h extreme); the largest commanded drive rate over its limit in
+    every run; the cable-angle observer on the scale model's calibrated sensors
+    (``scale_observer_rows``)."""
     from cranedrake.lanes.crane3d import STATISTICS as STATS3D
     from cranedrake.lanes.crane3d import run_batch3d
     from cranedrake.operability import optimal
@@ -231,6 +232,21 @@ def control(study, result) -> FigureResult:
                 path=("required_luff_rate_rad_s", name),
             )
         )
+    # every run of the study and of sea state 4: the largest rate a drive was told to follow,
+    # over its limit (the rate limiters keep it at most 1)
+    column = STATS3D.index("peak_command_rate_over_limit")
+    peaks = np.concatenate(
+        [np.ravel(result.column("peak_command_rate_over_limit")), batch.stats[:, column]]
+    )
+    fr.rows.append(
+        Row(
+            "max_commanded_rate_over_limit",
+            float(np.nanmax(peaks)),
+            "",
+            note=f"over {peaks.size} runs (the study's and sea state 4's), every drive with a "
+            "rate limit",
+        )
+    )
     fr.rows += scale_observer_rows()
     return fr
 

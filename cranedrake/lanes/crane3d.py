@@ -154,6 +154,7 @@ STATISTICS = (
     "significant_cargo_excursion",
     "significant_luff_rate",
     "significant_slew_rate",
+    "peak_command_rate_over_limit",
 )
 
 
@@ -448,6 +449,7 @@ def _lane(
     peak_t = peak_p = 0.0
     travel = np.zeros(4)  # luff lo, hi, slew lo, hi
     rate_l = rate_s = tq_l = tq_s = 0.0
+    command_over = 0.0  # the drives' commanded rates over their limits, the largest
     sat = np.zeros(4)
     tq0_s = tq0_l = 0.0
     clearance = np.inf
@@ -488,7 +490,7 @@ def _lane(
         f1, f2 = _frame(m1), _frame(m2)
         s_in, s_out = held_slot(k, n_in), held_slot(k, n_out)
         t0 = _terms(x, f0, m0[5], hoist, p)  # for the update's evaluation and k1 alike
-        _, tdd, pdd, dem = _derivatives(x, refs2, t0, law, gn, lim)
+        xd0, tdd, pdd, dem = _derivatives(x, refs2, t0, law, gn, lim)
         if law[0] and not (refs2[2] <= MISS_TOLERANCE * p.L):
             bad = True
         ring_write(ring_in, s_in, x[2], x[6], tdd)
@@ -515,6 +517,11 @@ def _lane(
             rate_l, rate_s = max(rate_l, abs(x[5])), max(rate_s, abs(x[4]))
             tq_s = max(tq_s, abs(dem[1] - tq0_s))
             tq_l = max(tq_l, abs(dem[3] - tq0_l))
+            # what each PID is told to follow: r' + r_c' (``<axis>_command_rate``)
+            if lim[0] < math.inf:
+                command_over = max(command_over, abs(xd0[10] + xd0[12]) / lim[0])
+            if lim[2] < math.inf:
+                command_over = max(command_over, abs(xd0[11] + xd0[13]) / lim[2])
             sat[0] += h if abs(dem[2]) > lim[2] else 0.0
             sat[1] += h if abs(dem[3]) > lim[3] else 0.0
             sat[2] += h if abs(dem[0]) > lim[0] else 0.0
@@ -586,6 +593,7 @@ def _lane(
     tip_statistics(tips, max(count, 1), max(rate_count, 1), out[18:21])
     out[21] = significant_from_sums(sums[4], sums[5], n)
     out[22] = significant_from_sums(sums[6], sums[7], n)
+    out[23] = command_over
 
 
 def _all_lanes(
