@@ -206,3 +206,21 @@ def test_one_window_for_simulate_and_reproduce():
     assert sc.crane.cargo.damping == params.REAL_SEA_CARGO_DAMPING
     t = np.arange(0.0, 10.0, 1.0)
     assert metrics.window(t, 3.0).sum() == 7 and metrics.window(t, 20.0).all()
+
+
+def test_the_observer_key_takes_the_scenario_s_roll_and_is_refused_off_the_platform():
+    data = {**BASE, "platform": True}
+    data["controller"] = {**BASE["controller"], "observer": {}}
+    sc = parse_scenario(data)
+    assert sc.observer.roll_frequency == pytest.approx(2 * math.pi * 0.5)
+    assert sc.observer.roll_rms == pytest.approx(math.radians(1.0) / math.sqrt(2))
+    data["controller"]["observer"] = {"roll_frequency_hz": 0.4, "roll_rms_deg": 2.0}
+    sc = parse_scenario(data)
+    assert sc.observer.roll_frequency == pytest.approx(2 * math.pi * 0.4)
+    assert sc.observer.roll_rms == pytest.approx(math.radians(2.0))
+    data["controller"]["observer"] = {"roll_damping": 0.0}
+    with pytest.raises(ScenarioError, match=r"controller\.observer\.roll_damping = 0"):
+        parse_scenario(data)
+    ship = {**BASE, "controller": {**BASE["controller"], "observer": {}}}
+    with pytest.raises(ScenarioError, match="controller.observer: the cable-angle observer"):
+        parse_scenario(ship)

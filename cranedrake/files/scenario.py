@@ -45,6 +45,10 @@ everything is SI as elsewhere. Every key:
       cancellation: 1.0                # w: the measured motion the law cancels (0: the
                                        #   feedback in the ship's coordinates)
       cancel_translation: false        # true: the sway too, from sensors.mru (inertial law)
+      observer: null                   # platform: true: the law on the cable-angle observer
+                                       #   ({}: its wave filter at the scenario's roll;
+                                       #   keys roll_frequency_hz, roll_rms_deg,
+                                       #   roll_damping, cargo_accel_psd, boom_accel_psd)
     boom: pid                          # fixed | ideal | pid | computed_torque (eq 5.15;
                                        #   default: pid if controlled)
     platform: false                    # true: the scale model on the ship-motion platform
@@ -155,6 +159,8 @@ class Scenario:
     statistics_from: float = 0.0
     #: The ship's motion reference unit the laws read (``sensors.mru``; None: exact).
     mru: params.Mru | None = None
+    #: The scale experiment's cable-angle observer (``controller.observer``; None: none).
+    observer: params.CableObserver | None = None
 
     def __post_init__(self):
         require(
@@ -180,7 +186,7 @@ class Scenario:
     def uncontrolled(self) -> "Scenario":
         """The same scenario without the controller (the reference for the reduction)."""
         boom = BoomDrive.PID if self.platform or self.crane3d else BoomDrive.FIXED
-        return replace(self, feedback=None, boom=boom, swing=None)
+        return replace(self, feedback=None, boom=boom, swing=None, observer=None)
 
 
 def _crane(spec: CraneSpec) -> params.Crane:
@@ -233,6 +239,43 @@ def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
         )
 
 
+def _observer(spec: ControllerSpec | None, motion, platform: bool) -> params.CableObserver | None:
+    """``controller.observer``: the cable-angle observer, its wave filter at the scenario's own
+    harmonic roll where the file leaves it out."""
+    if spec is None or spec.observer is None:
+        return None
+    if spec.type != "delayed_feedback" or not platform:
+        raise ScenarioError(
+            "controller.observer: the cable-angle observer feeds the scale experiment's "
+            "delayed-feedback law (platform: true, type: delayed_feedback)"
+        )
+    o = spec.observer
+    roll = getattr(motion, "roll", None)
+    harmonic = isinstance(roll, params.Harmonic) and roll.amplitude > 0 and roll.frequency_hz > 0
+    if (o.roll_frequency_hz is None or o.roll_rms_deg is None) and not harmonic:
+        raise ScenarioError(
+            "controller.observer: give roll_frequency_hz and roll_rms_deg (the scenario's sea "
+            "has no harmonic roll to take them from)"
+        )
+    frequency = roll.frequency_hz if o.roll_frequency_hz is None else o.roll_frequency_hz
+    rms = roll.amplitude / math.sqrt(2.0) if o.roll_rms_deg is None else deg(o.roll_rms_deg)
+    keys = {
+        "roll_frequency": "roll_frequency_hz",
+        "roll_rms": "roll_rms_deg",
+        "roll_damping": "roll_damping",
+        "cargo_accel_psd": "cargo_accel_psd",
+        "boom_accel_psd": "boom_accel_psd",
+    }
+    with _section("controller.observer", o, keys):
+        return params.CableObserver(
+            roll_frequency=2.0 * math.pi * frequency,
+            roll_rms=rms,
+            roll_damping=o.roll_damping,
+            cargo_accel_psd=o.cargo_accel_psd,
+            boom_accel_psd=o.boom_accel_psd,
+        )
+
+
 def _sensors(spec: SensorsSpec | None, period: float) -> params.Sensors:
     spec = SensorsSpec() if spec is None else spec
     counts = spec.encoder_counts_per_rev
@@ -282,6 +325,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     folder = Path(source).parent if source else Path(".")
     motion = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
     feedback = _feedback(spec.controller)
+    observer = _observer(spec.controller, motion, spec.platform)
     default_boom = (
         "pid" if (feedback is not None or spec.platform or spec.crane3d is not None) else "fixed"
     )
@@ -354,6 +398,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             outputs=spec.outputs,
             source=source,
             mru=mru,
+            observer=observer,
             **(
                 {}
                 if three_d is None

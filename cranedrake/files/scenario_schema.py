@@ -98,6 +98,22 @@ class ShipSpec:
     speed_m_s: float = 0.0
 
 
+_OBSERVER = params.CableObserver(roll_frequency=1.0, roll_rms=0.01)
+
+
+@dataclass
+class ObserverSpec:
+    """The cable-angle observer of the scale experiment (``params.CableObserver``): its wave
+    filter's roll frequency and RMS (null: the scenario's own harmonic roll, its frequency and
+    amplitude / sqrt 2), its damping and the two model errors (each its ASSUMPTION default)."""
+
+    roll_frequency_hz: float | None = None
+    roll_rms_deg: float | None = None
+    roll_damping: float = _OBSERVER.roll_damping
+    cargo_accel_psd: float = _OBSERVER.cargo_accel_psd
+    boom_accel_psd: float = _OBSERVER.boom_accel_psd
+
+
 @dataclass
 class ControllerSpec:
     type: str | None = _required("one of none | delayed_feedback", ("none", "delayed_feedback"))
@@ -106,6 +122,8 @@ class ControllerSpec:
     sample_period_s: float = params.DelayedFeedback.sample_period
     cancellation: float = params.DelayedFeedback.cancellation
     cancel_translation: bool = params.DelayedFeedback.cancel_translation
+    # the scale experiment's law on a Kalman filter's estimates ({}: its defaults)
+    observer: ObserverSpec | None = None
 
 
 _MRU = params.Mru()

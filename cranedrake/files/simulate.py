@@ -39,6 +39,7 @@ def run_once(scenario: Scenario, progress=None) -> RunRecord:
             scenario.feedback,
             scenario.sensors,
             drive=scenario.boom.value,
+            observer=scenario.observer,
         )
         return handles.simulate(scenario.horizon, theta0=scenario.theta0, progress=progress)
     handles = build_crane_diagram(

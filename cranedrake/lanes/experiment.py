@@ -22,6 +22,10 @@ PID, the sensors, the servo, the law, the drive), stepped exactly as the diagram
   are integrated through the servo's torque range (``Saturation``), the stick-slip friction
   (``systems.karnopp_friction`` against ``holding_torque_now``) and the plant
   (``systems.boom_cargo_accelerations``), all registered with numba and called as they are.
+* With a cable-angle observer (``ExperimentLane.observer``) the loop corrects its estimate
+  with the held readings (``systems.cable_observer.observer_update``, the LeafSystem's own
+  step, its gain's phase from the tilt sensor's count of readings) and the law and the delay
+  line take the estimate in place of the rebuilt angle and the tilt reading.
 * The strike monitor (``builders.StrikeMonitor``) and the logger's 5 ms samples are the
   diagram's.
 

@@ -205,6 +205,13 @@ def _check_lane(lane: ExperimentLane, i: int) -> None:
         "drive",
     )
     require(
+        lane.observer is None or isinstance(lane.observer, CableObserver),
+        f"{where} observer",
+        "None or a params.CableObserver",
+        lane.observer,
+        "observer",
+    )
+    require(
         isinstance(lane.feedback, DelayedFeedback),
         f"{where} feedback",
         "a DelayedFeedback (the lanes run the controlled experiment)",

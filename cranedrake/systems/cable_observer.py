@@ -92,8 +92,9 @@ class ObserverDesign:
     ``c`` (3 x 7) and offsets ``c0`` (y = c z + c0), the periodic gains ``gains`` (m, 7, 3; the
     roll column zero except at phase 0), the estimate's map ``e`` (4 x 7: theta, theta', alpha,
     alpha'), the loop period, the roll sensor's period in loops ``m`` (1: read every loop) and
-    in seconds ``roll_period`` (None: every loop), and
-    the continuous model (``a``, ``g``, ``q``, ``v``) it came from."""
+    in seconds ``roll_period`` (None: every loop), the boom angle ``beta0`` it is linearised
+    about, the continuous model (``a``, the noise input ``g``, its intensities ``q``), the
+    discrete process noise ``wd`` and the measurements' variances ``v``."""
 
     ad: np.ndarray
     c: np.ndarray
