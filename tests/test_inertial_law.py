@@ -657,3 +657,6 @@ def test_the_causal_front_lies_behind_the_non_causal_one():
             assert np.all(at_rate[inside] <= ca[0][inside, j, i] * (1 + 1e-3))
     causal, wiener = optimal.operability_bound(st, ca), optimal.operability_bound(st, nc)
     assert np.all(causal <= wiener + 1e-9) and np.all(causal >= 0)
+    undamped = dataclasses.replace(st.crane, cargo=dataclasses.replace(st.crane.cargo, damping=0.0))
+    with pytest.raises(params.ParameterError, match="cargo damping"):
+        optimal.causal_front(dataclasses.replace(st, crane=undamped))

@@ -48,6 +48,7 @@ from cranedrake.metrics import significant_from_variance
 from cranedrake.operability.design import linear_limiting_hs, spectral_inputs
 from cranedrake.operability.evaluation import _percent
 from cranedrake.operability.study import OperabilityStudy
+from cranedrake.params import require
 from cranedrake.physics.kinematics import luff_for_tip_x
 from cranedrake.seas import linear
 
@@ -75,6 +76,12 @@ def _rate_gain(crane) -> float:
     )
 
 
+def _disturbance_power(x, height: float) -> np.ndarray:
+    """|d|^2 per unit S(w) on the spectral inputs ``x``: the fixed boom's tip motion d = s -
+    H alpha (``seas.linear``'s sway-roll power), over the directions."""
+    return linear._sway_roll_power(x, lambda we: (np.ones_like(we), -height * np.ones_like(we)))
+
+
 def _powers(x, crane, prices) -> tuple:
     """(swing, rate) power per unit S(w) for each price (points, prices) on the spectral
     inputs ``x``: the tip's disturbance d = s - H alpha through the Wiener optimum (module
@@ -83,8 +90,7 @@ def _powers(x, crane, prices) -> tuple:
     if x.collapsed is None:  # at speed the directions meet the waves at their own frequencies
         raise ValueError("the optimal bound needs a ship at rest (one encounter frequency)")
     w = x.encounter[0]
-    # |d|^2 per unit S(w): the fixed boom's tip motion, d = s - H alpha (seas.linear's power)
-    dd = linear._sway_roll_power(x, lambda we: (np.ones_like(we), -height * np.ones_like(we)))
+    dd = _disturbance_power(x, height)
     p2 = np.abs(linear.pendulum_transfer(w, crane.cargo)) ** 2
     r = np.asarray(prices, dtype=float)[None, :]
     q = r * (g * w[:, None]) ** 2
@@ -188,6 +194,14 @@ def causal_front(study: OperabilityStudy, points: int = 4000, prices=PRICES) -> 
     the significant in-plane swing [rad] and luff rate [rad/s] per metre of Hs of the best
     causal controller at each price, at each (heading, Tp) of the study."""
     crane = study.crane
+    require(
+        crane.cargo.damping > 0,
+        "cargo damping",
+        "> 0 1/s for the causal optimum (an undamped pendulum's poles lie on its frequency "
+        "grid's axis)",
+        crane.cargo.damping,
+        "damping",
+    )
     height, g = crane.boom.nominal_tip_height, _rate_gain(crane)
     w, _ = causal_grid(crane.cargo.natural_frequency)
     inputs = spectral_inputs(study, points)
@@ -197,9 +211,7 @@ def causal_front(study: OperabilityStudy, points: int = 4000, prices=PRICES) -> 
         for i, x in enumerate(seas):
             if x.collapsed is None:
                 raise ValueError("the optimal bound needs a ship at rest (one encounter frequency)")
-            power = linear._sway_roll_power(
-                x, lambda we: (np.ones_like(we), -height * np.ones_like(we))
-            )
+            power = _disturbance_power(x, height)
             sd = np.interp(np.abs(w), x.encounter[0], power * x.density, left=0.0, right=0.0)
             var_swing, var_rate = causal_powers(sd, crane.cargo, g, prices)
             swing[:, j, i] = significant_from_variance(var_swing)
