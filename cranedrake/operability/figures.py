@@ -214,7 +214,8 @@ def _sea_state_rates(result: OperabilityResult):
         )
         ax.set_xlabel("sea state (top Hs, Tp)")
         ax.set_ylabel(f"{name} rate needed [rad/s] (3 h extreme)")
-        ax.set_yscale("log")
+        if np.any(worst[:, :, axis] > 0):  # rates span decades; none at all: a linear axis
+            ax.set_yscale("log")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
     fig.suptitle(
