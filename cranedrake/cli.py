@@ -147,8 +147,8 @@ def _stability(args) -> int:
 def _operability(args) -> int:
     import shutil
 
-    from cranedrake.files.outputs import staged
-    from cranedrake.lanes.study import StudyProgress
+    from cranedrake.files.outputs import MARKER, staged
+    from cranedrake.lanes.study import StudyProgress, study_folder_foreign
     from cranedrake.operability import run_operability
     from cranedrake.operability.file import load_study
     from cranedrake.operability.report import headline, key_name, write_outputs
@@ -156,7 +156,25 @@ def _operability(args) -> int:
     study = load_study(args.study)  # every check before any run
     out = output_folder(args.out)
     chunks = out / f"{study.name}.chunks"
+    report = out / study.name  # checked now, not after the runs: a commit would refuse it
+    if report.exists() or report.is_symlink():
+        earlier = report.is_dir() and (
+            (report / MARKER).exists()
+            or (report / "operability.html").exists()
+            or not any(report.iterdir())
+        )
+        if not earlier:
+            raise ValueError(
+                f"{report} exists and is not a study report's folder: the report would "
+                "replace it; move it away or choose another output folder (or study name)"
+            )
     if args.fresh and chunks.exists():
+        foreign = study_folder_foreign(chunks)
+        if foreign is not None:
+            raise ValueError(
+                f"--fresh: {chunks} is not a study's folder of finished runs ({foreign}); "
+                "nothing was removed: move it away or choose another output folder"
+            )
         shutil.rmtree(chunks)
     where = args.scheduler or "in-process"
     print(

@@ -8,6 +8,10 @@
   the renames run). On an error or an interrupt the staging folder is removed and ``out`` is
   as it was. ``replaces`` names the files of the set that a run may no longer produce (a CSV
   switched off): they are removed in the same commit, so that old and new never mix.
+  A commit never removes what a run did not write: a folder it replaces must be one a run
+  committed (it holds the ``MARKER`` file) or hold nothing the new one does not rewrite, and
+  a file never replaces a folder; otherwise ``OutputConflict`` names the path, before any
+  rename.
 * ``check_stem(name)``: a run's name must be a plain file stem.
 * ``output_folder(out)``: the output folder, refusing an empty path.
 """
@@ -101,6 +105,48 @@ def save_png(path, fig, dpi: int = 120) -> Path:
     return atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=dpi, bbox_inches="tight"))
 
 
+#: The file a commit leaves in every folder it writes: what a later commit may replace whole.
+MARKER = ".cranedrake-output"
+
+
+class OutputConflict(ValueError):
+    """A commit would remove what the run did not write (``staged``)."""
+
+
+def _files_under(folder: Path) -> set:
+    return {
+        p.relative_to(folder).as_posix()
+        for p in folder.rglob("*")
+        if (p.is_file() or p.is_symlink()) and p.name != MARKER
+    }
+
+
+def replace_conflict(target: Path, incoming: Path) -> str | None:
+    """Why putting ``incoming`` (a staged file or folder) at ``target`` would remove what no
+    run wrote, or None: a folder over a folder that a run committed (``MARKER``) or whose
+    every file the new one rewrites; a file over a file (the previous output). A file never
+    replaces a non-empty folder, nor a folder a file."""
+    if not (target.exists() or target.is_symlink()):
+        return None
+    if target.is_dir() and not target.is_symlink():
+        if not incoming.is_dir():
+            if any(target.iterdir()):
+                return f"{target} is a folder with files; this run writes a file of that name"
+            return None
+        if (target / MARKER).exists():
+            return None
+        foreign = sorted(_files_under(target) - _files_under(incoming))
+        if foreign:
+            return (
+                f"{target} holds files this run did not write (such as {foreign[0]}); it "
+                "would replace the folder"
+            )
+        return None
+    if incoming.is_dir():
+        return f"{target} is a file; this run writes a folder of that name"
+    return None
+
+
 @contextlib.contextmanager
 def sigint_held():
     """Hold SIGINT (delivered when the block ends) while a commit's renames run."""
@@ -141,6 +187,14 @@ class staged:
 
     def _commit(self) -> None:
         names = sorted(p.name for p in self.path.iterdir())
+        for name in names:  # every check before the first rename
+            why = replace_conflict(self.out / name, self.path / name)
+            if why is not None:
+                raise OutputConflict(
+                    f"{why}: nothing was written; move it away or choose another output folder"
+                )
+            if (self.path / name).is_dir():
+                (self.path / name / MARKER).write_text("written by cranedrake\n")
         with sigint_held():
             for name in names:
                 target = self.out / name

@@ -210,6 +210,20 @@ def _chunk_path(folder: Path, index: int) -> Path:
     return folder / f"chunk-{index:05d}.npz"
 
 
+def study_folder_foreign(folder: Path) -> str | None:
+    """What in ``folder`` a study did not write (its ``study.json`` and ``chunk-NNNNN.npz``,
+    their temporary files), or None: the folder a ``--fresh`` may remove."""
+    if not folder.is_dir() or folder.is_symlink():
+        return "it is not a folder"
+    for p in folder.rglob("*"):
+        name = p.name
+        ours = name == "study.json" or (name.startswith("chunk-") and name.endswith(".npz"))
+        temporary = name.startswith(".") and name.endswith(".tmp")
+        if p.parent != folder or not (ours or temporary):
+            return f"such as {p.relative_to(folder).as_posix()}"
+    return None
+
+
 def _open_folder(folder: Path, plan: dict) -> None:
     manifest = folder / "study.json"
     if manifest.exists():

@@ -1,0 +1,91 @@
+"""The hostile inputs of issue 26, one test per class: each fails on the old behaviour (data
+lost through a name, a damaged chunk used or a traceback, an ignored key, an unclear error)."""
+
+from pathlib import Path
+
+import pytest
+
+from cranedrake import cli
+from cranedrake.files.outputs import MARKER, OutputConflict, staged
+from tests.test_operability import SMALL
+
+
+def _files(folder: Path) -> dict:
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes() for p in folder.rglob("*") if p.is_file()
+    }
+
+
+# -- data loss through a name ---------------------------------------------------------------
+
+
+def test_a_commit_never_removes_what_no_run_wrote(tmp_path):
+    """A user's folder named like a run's output folder, and a folder named like a figure,
+    survive a commit that would replace them: ``OutputConflict`` names the path and nothing is
+    written. A folder a run committed (its marker) is replaced whole, stale files and all; one
+    from an older release whose every file the new run rewrites is replaced too."""
+    out = tmp_path / "out"
+    mine = out / "study"
+    mine.mkdir(parents=True)
+    (mine / "notes.txt").write_text("my notes")
+    (out / "base.png").mkdir()
+    (out / "base.png" / "keep.txt").write_text("keep")
+    before = _files(out)
+    for name, payload in (("study", "folder"), ("base.png", "file")):
+        with pytest.raises(OutputConflict, match=str(out / name)), staged(out) as stage:
+            if payload == "folder":
+                (stage.path / name).mkdir()
+                (stage.path / name / "summary.json").write_text("{}")
+            else:
+                (stage.path / name).write_bytes(b"png")
+        assert _files(out) == before  # nothing written, nothing removed
+    assert not any(p.name.startswith(".staging-") for p in out.iterdir())
+    # a run's own folder (marked) is replaced whole
+    with staged(out) as stage:
+        (stage.path / "run").mkdir()
+        (stage.path / "run" / "a.csv").write_text("1")
+        (stage.path / "run" / "b.csv").write_text("2")
+    assert (out / "run" / MARKER).exists()
+    with staged(out) as stage:
+        (stage.path / "run").mkdir()
+        (stage.path / "run" / "a.csv").write_text("3")
+    assert sorted(p.name for p in (out / "run").iterdir()) == [MARKER, "a.csv"]
+    # an unmarked folder whose every file the new run rewrites (an older release's output)
+    old = out / "older"
+    old.mkdir()
+    (old / "a.csv").write_text("old")
+    with staged(out) as stage:
+        (stage.path / "older").mkdir()
+        (stage.path / "older" / "a.csv").write_text("new")
+    assert (old / "a.csv").read_text() == "new"
+
+
+def test_a_study_named_like_a_folder_or_a_chunk_folder_is_refused_before_it_runs(tmp_path, capsys):
+    """A study called ``tiny.chunks`` would put its report over study ``tiny``'s finished
+    runs, and one called like a user's folder over that folder: both are refused at once,
+    naming the folder, which stays as it was; ``--fresh`` removes only a study's own folder."""
+    out = tmp_path / "out"
+    chunks = out / "tiny.chunks"
+    chunks.mkdir(parents=True)
+    (chunks / "study.json").write_text("{}")
+    (chunks / "chunk-00000.npz").write_bytes(b"x")
+    user = out / "mine"
+    user.mkdir()
+    (user / "data.csv").write_text("1,2")
+    before = _files(out)
+    for name in ("tiny.chunks", "mine"):
+        study = tmp_path / f"{name}.yaml"
+        study.write_text(SMALL.replace("name: small", f"name: {name}"))
+        assert cli.main(["operability", str(study), "--out", str(out)]) == 2
+        assert f"{out / name} exists and is not a study report's folder" in capsys.readouterr().err
+        assert _files(out) == before
+    # --fresh on a "chunks" folder that holds other files
+    (out / "other.chunks").mkdir()
+    (out / "other.chunks" / "thesis.pdf").write_bytes(b"%PDF")
+    study = tmp_path / "other.yaml"
+    study.write_text(SMALL.replace("name: small", "name: other"))
+    assert cli.main(["operability", str(study), "--out", str(out), "--fresh"]) == 2
+    assert "is not a study's folder of finished runs (such as thesis.pdf)" in (
+        capsys.readouterr().err
+    )
+    assert (out / "other.chunks" / "thesis.pdf").exists()
