@@ -3,6 +3,7 @@ lost through a name, a damaged chunk used or a traceback, an ignored key, an unc
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from cranedrake import cli
@@ -89,3 +90,40 @@ def test_a_study_named_like_a_folder_or_a_chunk_folder_is_refused_before_it_runs
         capsys.readouterr().err
     )
     assert (out / "other.chunks" / "thesis.pdf").exists()
+
+
+# -- damaged chunks -------------------------------------------------------------------------
+
+
+def test_damaged_chunks_are_run_again_with_a_note(tmp_path, capsys):
+    """A truncated, an empty, a random-bytes and a well-formed chunk of NaNs (without its
+    study's fingerprint) are each found on resume, named in one line, and run again: the
+    summary equals the first run's, and nothing suggests ``allow_pickle``."""
+    import json
+
+    study = tmp_path / "tiny.yaml"
+    study.write_text(SMALL.replace("name: small", "name: tiny").replace("seeds: 2", "seeds: 1"))
+    out = tmp_path / "out"
+    assert cli.main(["operability", str(study), "--out", str(out), "--chunk-size", "2"]) == 0
+    first = json.loads((out / "tiny" / "summary.json").read_text())
+    capsys.readouterr()
+    chunks = sorted((out / "tiny.chunks").rglob("chunk-*.npz"))
+    assert len(chunks) >= 4
+    data = chunks[0].read_bytes()
+    chunks[0].write_bytes(data[: len(data) // 2])
+    chunks[1].write_bytes(b"")
+    chunks[2].write_bytes(np.random.default_rng(0).bytes(300))
+    with np.load(chunks[3]) as f:
+        lanes = f["lanes"]
+        shape = f["stats"].shape
+    np.savez(chunks[3], stats=np.full(shape, np.nan), lanes=lanes)
+    assert cli.main(["operability", str(study), "--out", str(out), "--chunk-size", "2"]) == 0
+    said = capsys.readouterr()
+    text = said.out + said.err
+    for path in chunks[:4]:
+        assert f"{path}: " in text and "its runs are done again" in text
+    assert "allow_pickle" not in text and "Traceback" not in text
+    again = json.loads((out / "tiny" / "summary.json").read_text())["operability"]
+    first = first["operability"]
+    percentages = [k for k in first if k.startswith("pct_")]
+    assert percentages and all(again[k] == first[k] for k in percentages)

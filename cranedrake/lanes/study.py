@@ -34,9 +34,11 @@ import json
 import logging
 import math
 import pickle
+import re
 import sys
 import time
 import uuid
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -117,6 +119,7 @@ class StudyResult:
     computed: list = field(default_factory=list)
     resumed: list = field(default_factory=list)
     wall_s: float = 0.0
+    redone: list = field(default_factory=list)  # chunks found unusable and run again
 
 
 class StudyProgress:
@@ -211,15 +214,27 @@ def _chunk_path(folder: Path, index: int) -> Path:
 
 
 def study_folder_foreign(folder: Path) -> str | None:
-    """What in ``folder`` a study did not write (its ``study.json`` and ``chunk-NNNNN.npz``,
-    their temporary files), or None: the folder a ``--fresh`` may remove."""
+    """What in ``folder`` a study did not write, or None: the folder a ``--fresh`` may remove.
+    A study writes ``study.json`` and ``chunk-NNNNN.npz`` (and their temporary files), in the
+    folder or in its ``roundN`` folders (``operability.run``'s rounds)."""
     if not folder.is_dir() or folder.is_symlink():
         return "it is not a folder"
-    for p in folder.rglob("*"):
+
+    def ours(p: Path) -> bool:
         name = p.name
-        ours = name == "study.json" or (name.startswith("chunk-") and name.endswith(".npz"))
-        temporary = name.startswith(".") and name.endswith(".tmp")
-        if p.parent != folder or not (ours or temporary):
+        return (
+            name == "study.json"
+            or (name.startswith("chunk-") and name.endswith(".npz"))
+            or (name.startswith(".") and name.endswith(".tmp"))
+        )
+
+    for p in folder.rglob("*"):
+        parent_ok = p.parent == folder or re.fullmatch(r"round\d+", p.parent.name) is not None
+        if p.is_dir() and not p.is_symlink():
+            fine = p.parent == folder and re.fullmatch(r"round\d+", p.name) is not None
+        else:
+            fine = parent_ok and ours(p)
+        if not fine:
             return f"such as {p.relative_to(folder).as_posix()}"
     return None
 
@@ -250,15 +265,23 @@ def _open_folder(folder: Path, plan: dict) -> None:
     write_text(manifest, json.dumps(plan, indent=1, sort_keys=True) + "\n")
 
 
-def _load_chunk(path: Path, start: int, stop: int, columns: int) -> np.ndarray:
-    with np.load(path) as f:
-        stats, lanes = f["stats"], f["lanes"]
-    if tuple(lanes) != (start, stop) or stats.shape != (stop - start, columns):
-        raise ValueError(
-            f"{path}: holds lanes {tuple(lanes)}, expected ({start}, {stop}); the "
-            "folder is damaged: delete it to start again"
-        )
-    return stats
+def _load_chunk(path: Path, start: int, stop: int, columns: int, fingerprint: str):
+    """(stats, None) of a finished chunk, or (None, why) when it cannot be used: unreadable
+    (truncated, empty, not a chunk), another study's or an older release's (the fingerprint
+    inside it), or the wrong lanes or shape. Read without pickles."""
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            stats, lanes = np.asarray(f["stats"]), np.asarray(f["lanes"])
+            found = str(f["fingerprint"]) if "fingerprint" in f.files else None
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        return None, f"unreadable ({type(exc).__name__})"
+    if found != fingerprint:
+        return None, "not this study's (its fingerprint differs or is missing)"
+    if tuple(lanes.tolist()) != (start, stop) or stats.shape != (stop - start, columns):
+        return None, f"holds lanes {tuple(lanes.tolist())} of shape {stats.shape}"
+    if stats.dtype.kind != "f":
+        return None, f"holds {stats.dtype} statistics"
+    return stats, None
 
 
 def _client(scheduler, workers: int):
@@ -304,13 +327,15 @@ def run_study(
     progress=None,
     compiled: bool = True,
     statistics_from: float = 0.0,
+    echo=None,
 ) -> StudyResult:
     """Run the study ``source`` into ``folder`` (module docstring) and return every lane's
     statistics (``planar.run_batch``'s, with its ``horizon``, ``sample_period`` and
     ``statistics_from``). ``progress(done_lanes, total_lanes, new_lanes)`` is called as chunks
     finish
     (``StudyProgress`` draws a bar); raising from it (KeyboardInterrupt) stops the study with
-    the finished chunks kept."""
+    the finished chunks kept. A finished chunk that cannot be used (``_load_chunk``: damaged,
+    another study's) is run again, with a line to ``echo``."""
     require(
         isinstance(chunk_size, int) and chunk_size >= 1,
         "chunk_size",
@@ -327,13 +352,19 @@ def run_study(
     names = tuple(getattr(source, "statistics", _planar.STATISTICS))
     stats = np.full((n, len(names)), np.nan)
     done, todo = [], []
+    say = echo if echo is not None else (lambda message: None)
+    redone = []
     for i, a, b in bounds:
         path = _chunk_path(folder, i)
-        if path.exists():
-            stats[a:b] = _load_chunk(path, a, b, len(names))
-            done.append(i)
-        else:
-            todo.append((i, a, b))
+        if path.exists() or path.is_symlink():
+            got, why = _load_chunk(path, a, b, len(names), plan["fingerprint"])
+            if got is not None:
+                stats[a:b] = got
+                done.append(i)
+                continue
+            say(f"{path}: {why}; its runs are done again")
+            redone.append(i)
+        todo.append((i, a, b))
     lanes_done = sum(b - a for i, a, b in bounds if i in set(done))
     computed = []
     report = progress if progress is not None else (lambda *a: None)
@@ -342,7 +373,14 @@ def run_study(
 
     def finish(i, a, b, chunk_stats):
         nonlocal lanes_done
-        save_npz(_chunk_path(folder, i), {"stats": chunk_stats, "lanes": np.array([a, b])})
+        save_npz(
+            _chunk_path(folder, i),
+            {
+                "stats": chunk_stats,
+                "lanes": np.array([a, b]),
+                "fingerprint": np.array(plan["fingerprint"]),
+            },
+        )
         stats[a:b] = chunk_stats
         computed.append(i)
         lanes_done += b - a
@@ -380,5 +418,9 @@ def run_study(
                     cluster.close()
     result = kind_by_statistics(names).result_from_statistics(stats)
     return StudyResult(
-        result, computed=computed, resumed=done, wall_s=time.perf_counter() - start_time
+        result,
+        computed=computed,
+        resumed=done,
+        wall_s=time.perf_counter() - start_time,
+        redone=redone,
     )

@@ -125,6 +125,7 @@ def run_operability(
         workers,
         chunk_size,
         progress,
+        say,
     )
     evaluation = evaluate(study, stats, ran)
     ww = study.weather_windows
@@ -167,7 +168,7 @@ def linear_guess(study: OperabilityStudy, swing_per_m, fine, feedbacks) -> np.nd
     return out
 
 
-def _bracketed(study, lanes, guess, folder, scheduler, workers, chunk_size, progress):
+def _bracketed(study, lanes, guess, folder, scheduler, workers, chunk_size, progress, echo=None):
     """Run, for every (controller, heading, Tp), the Hs of the grid from the smallest up to
     the first that fails at the largest swing limit (a cell fails at every smaller limit
     when it fails at the largest), every seed: round 0 up to one step beyond 1.25 x the
@@ -199,6 +200,7 @@ def _bracketed(study, lanes, guess, folder, scheduler, workers, chunk_size, prog
             workers=workers,
             progress=progress,
             statistics_from=study.warmup,
+            echo=echo,
         )
         stats[selection] = run.result.statistics()
         ran |= pick
