@@ -127,3 +127,71 @@ def test_damaged_chunks_are_run_again_with_a_note(tmp_path, capsys):
     first = first["operability"]
     percentages = [k for k in first if k.startswith("pct_")]
     assert percentages and all(again[k] == first[k] for k in percentages)
+
+
+# -- ignored keys and unclear errors --------------------------------------------------------
+
+
+def test_a_law_s_key_on_no_law_is_refused():
+    """``controller: {type: none, gain: 0.5}`` names the key that would be ignored."""
+    from cranedrake.files.scenario import ScenarioError, parse_scenario
+
+    base = {"name": "t", "crane": {"preset": "tacs1"}, "sea": {"resonant": {}}, "horizon_s": 20}
+    assert parse_scenario({**base, "controller": {"type": "none"}}).feedback is None
+    for extra, key in (({"gain": 0.5}, "gain"), ({"sample_period_s": 0.02}, "sample_period_s")):
+        with pytest.raises(ScenarioError, match=f"controller: {key} belongs to type delayed"):
+            parse_scenario({**base, "controller": {"type": "none", **extra}})
+
+
+def test_errors_name_the_controller_and_say_what_is_wrong():
+    """A study's bad gain or delay names the controller and its key; the stability API says
+    "finite" of an infinite delay (not ``got []``) and refuses a ragged list of gains with a
+    ``ValueError`` naming k (not numpy's ``TypeError``)."""
+    import math
+
+    import yaml
+
+    from cranedrake import stability
+    from cranedrake.operability.file import StudyFileError, parse_study
+
+    for change, message in (
+        ({"gain": 2.0}, r"controllers\[1\]\.gain: controller thesis: gain k must be in"),
+        ({"delay_s": math.inf}, r"controllers\[1\]\.delay_s: controller thesis: .*finite"),
+    ):
+        data = yaml.safe_load(SMALL)
+        data["controllers"][1].update(change)
+        with pytest.raises(StudyFileError, match=message):
+            parse_study(data, "")
+    with pytest.raises(ValueError, match=r"delay tau must be finite and > 0 s; got \[inf\]"):
+        stability.rightmost_root(0.5, math.inf, 3.0, 0.0)
+    with pytest.raises(ValueError, match="gain k must be a number or a list of numbers"):
+        stability.rightmost_root([[0.5], [0.2, 0.3]], 1.0, 3.0, 0.0)
+
+
+def test_a_csv_saved_with_a_byte_order_mark_is_read_and_other_encodings_named(tmp_path):
+    """Spreadsheets save CSV with a UTF-8 byte-order mark: a motion record, an RAO table and
+    a sea-state table read the same with it; a Latin-1 file is refused naming the byte."""
+    import codecs
+
+    from cranedrake.seas import rao_csv, sea_tables
+    from cranedrake.seas.measured import load_motion_csv
+
+    root = Path(__file__).resolve().parents[1]
+    record = root / "scenarios" / "ss4_motion_record.csv"
+    with_bom = tmp_path / "record.csv"
+    with_bom.write_bytes(codecs.BOM_UTF8 + record.read_bytes())
+    a, b = load_motion_csv(record), load_motion_csv(with_bom)
+    np.testing.assert_array_equal(a.values, b.values)
+    rao = root / "cranedrake" / "data" / "tacs1_bem_rao.csv"
+    rao_bom = tmp_path / "rao.csv"
+    rao_bom.write_bytes(codecs.BOM_UTF8 + rao.read_bytes())
+    np.testing.assert_array_equal(
+        rao_csv.from_csv(rao, "r").rao, rao_csv.from_csv(rao_bom, "r").rao
+    )
+    table = tmp_path / "scatter.csv"
+    table.write_bytes(codecs.BOM_UTF8 + b"hs_m,tp_s,probability_pct\n1.0,8.0,60\n2.0,9.0,40\n")
+    assert sea_tables.from_csv(table).kind == "scatter"
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes(b"# axes: ship\n# caf\xe9\n")
+    with pytest.raises(ValueError, match=r"motion record .*latin.csv: not UTF-8 text \(byte"):
+        load_motion_csv(latin)

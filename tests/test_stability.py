@@ -127,7 +127,7 @@ def test_bad_input_is_refused_with_named_parameters():
         stability.rightmost_root(1.0, 1.0, W0, MU)
     with pytest.raises(ValueError, match="not strongly stable"):
         stability.damping_map([0.5, -1.2], [1.0], W0, MU)
-    with pytest.raises(ValueError, match="delay tau must be > 0"):
+    with pytest.raises(ValueError, match="delay tau must be finite and > 0"):
         stability.rightmost_root(0.5, 0.0, W0, MU)
 
 

@@ -220,7 +220,20 @@ def _crane(spec: CraneSpec) -> params.Crane:
 
 
 def _feedback(spec: ControllerSpec | None) -> params.DelayedFeedback | None:
-    if spec is None or spec.type == "none":
+    if spec is None:
+        return None
+    if spec.type == "none":  # a law's key on no law is a mistake, not a default
+        given = [
+            f.name
+            for f in dataclasses.fields(ControllerSpec)
+            if f.name != "type" and getattr(spec, f.name) != getattr(ControllerSpec(), f.name)
+        ]
+        if given:
+            verb = "belongs" if len(given) == 1 else "belong"
+            raise ScenarioError(
+                f"controller: {', '.join(given)} {verb} to type delayed_feedback (this one is "
+                "none): remove it or set type: delayed_feedback"
+            )
         return None
     for key in ("gain", "delay_s"):
         if getattr(spec, key) is None:

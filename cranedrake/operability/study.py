@@ -15,7 +15,7 @@ import numpy as np
 from cranedrake.extremes import DEFAULT_EXPOSURE_S, DEFAULT_NON_EXCEEDANCE
 from cranedrake.lanes import crane3d as lanes3d
 from cranedrake.lanes import planar as lanes2d
-from cranedrake.params import Crane, DelayedFeedback, require
+from cranedrake.params import Crane, DelayedFeedback, ParameterError, require
 from cranedrake.params._checks import whole_multiple
 from cranedrake.params.crane3d import Crane3d
 from cranedrake.params.mru import Mru, mru_numbers
@@ -392,15 +392,21 @@ class OperabilityStudy:
                 f"a whole number of sample periods h = {h:g} s, >= {lo:g}",
                 v,
             )
-        for c in self.controllers:
+        for index, c in enumerate(self.controllers):
             require(
                 not (c.saturation_aware and self.crane3d is None),
                 f"controller {c.name}: saturation_aware",
                 "with model: 3d (the planar crane's drive has no rate limiter)",
                 c.saturation_aware,
             )
+            owner = f"controller {c.name}"
+            keys = {"gain": "gain", "delay": "delay_s"}
             if c.kind == "delayed_feedback":
-                DelayedFeedback(c.gain, c.delay, h)  # named errors for k, tau
+                try:  # the law's checks of k and tau, said of this controller
+                    DelayedFeedback(c.gain, c.delay, h)
+                except ParameterError as exc:
+                    key = keys.get(exc.field, exc.field)
+                    raise exc.within(owner, f"controllers[{index}].{key}") from None
             if c.slew_gain is not None:
                 require(
                     self.crane3d is not None,
@@ -408,7 +414,11 @@ class OperabilityStudy:
                     "given only for the crane in three dimensions (model: 3d)",
                     c.slew_gain,
                 )
-                DelayedFeedback(c.slew_gain, c.slew_delay, h)
+                try:
+                    DelayedFeedback(c.slew_gain, c.slew_delay, h)
+                except ParameterError as exc:
+                    key = {"gain": "slew_gain", "delay": "slew_delay_s"}.get(exc.field, exc.field)
+                    raise exc.within(owner, f"controllers[{index}].{key}") from None
         self._check_against_rao()
         self._check_sea_table()
         if self.weather_windows is not None:

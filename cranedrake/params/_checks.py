@@ -23,6 +23,12 @@ class ParameterError(ValueError):
     def __init__(self, name: str, allowed: str, value, field: str | None = None):
         super().__init__(f"{name} must be {allowed}; got {excerpt(value)}")
         self.field = field if field is not None else name
+        self.name, self.allowed, self.value = name, allowed, value
+
+    def within(self, owner: str, field: str) -> ParameterError:
+        """The same error, said of ``owner`` (e.g. a study's ``controllers[1] (thesis)``),
+        its field ``field`` (the file's key)."""
+        return ParameterError(f"{owner}: {self.name}", self.allowed, self.value, field)
 
 
 def require(condition: bool, name: str, allowed: str, value, field: str | None = None) -> None:

@@ -299,7 +299,13 @@ class DelayedFeedback:
             self.sample_period,
             "sample_period",
         )
-        require(_finite(self.delay) and self.delay > 0, "delay tau", "> 0 s", self.delay, "delay")
+        require(
+            _finite(self.delay) and self.delay > 0,
+            "delay tau",
+            "finite and > 0 s",
+            self.delay,
+            "delay",
+        )
         steps = self.delay / self.sample_period
         require(
             steps <= self.MAX_DELAY_SAMPLES,

@@ -36,6 +36,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from cranedrake.files.user_text import read_user_text
 from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 from cranedrake.seas.rao import DOFS
 from cranedrake.seas.ship_motion import ShipMotionPorts, to_crane_plane
@@ -63,11 +64,7 @@ class MeasuredMotion:
 def load_motion_csv(path) -> MeasuredMotion:
     """Read a measured-motion file (module docstring); errors name the line or column."""
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{path}: not a regular file")
-    if path.stat().st_size > 64 * MAX_FILE_BYTES:
-        raise ValueError(f"{path}: larger than {64 * MAX_FILE_BYTES} bytes")
-    lines = path.read_text().splitlines()
+    lines = read_user_text(path, 64 * MAX_FILE_BYTES, "motion record").splitlines()
     axes, start = None, 0
     for n, line in enumerate(lines):
         if not line.startswith("#"):

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cranedrake.files.user_text import read_user_text
 from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 from cranedrake.seas.rao import DOFS, RaoTable
 
@@ -43,13 +44,8 @@ def from_csv(path, name: str | None = None) -> RaoTable:
     (frequency, heading, dof) of the grid must be given once; a missing key, a missing or
     repeated grid point, a non-number or a NaN is an error naming the key or the row."""
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{path}: not a regular file")
-    if path.stat().st_size > 16 * MAX_FILE_BYTES:
-        raise ValueError(f"{path}: larger than {16 * MAX_FILE_BYTES} bytes")
     header, rows = {}, []
-    with open(path, newline="") as f:
-        lines = f.read().splitlines()
+    lines = read_user_text(path, 16 * MAX_FILE_BYTES, "RAO table").splitlines()
     body_start = 0
     for n, line in enumerate(lines):
         if line.startswith("#"):

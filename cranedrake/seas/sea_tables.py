@@ -38,6 +38,7 @@ import numpy as np
 from scipy.special import ndtr, ndtri
 
 from cranedrake.extremes import zero_crossing_period
+from cranedrake.files.user_text import read_user_text
 from cranedrake.files.yaml_strict import MAX_FILE_BYTES
 from cranedrake.params import require
 from cranedrake.seas import spectra
@@ -178,14 +179,7 @@ SCATTER_COLUMNS = ("hs_m", "tp_s", "probability_pct")
 
 
 def _read(path) -> str:
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"sea-state table {path}: not a file")
-    with path.open("rb") as f:
-        data = f.read(MAX_FILE_BYTES + 1)
-    if len(data) > MAX_FILE_BYTES:
-        raise ValueError(f"sea-state table {path}: larger than {MAX_FILE_BYTES} bytes")
-    return data.decode("utf-8", errors="replace")
+    return read_user_text(path, MAX_FILE_BYTES, "sea-state table")
 
 
 def _columns(text: str) -> set:

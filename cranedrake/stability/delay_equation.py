@@ -69,8 +69,19 @@ def _check_plant(omega0, mu):
         raise ValueError(f"mu must be finite and >= 0 1/s; got {mu!r}")
 
 
+def _as_numbers(values, name: str) -> np.ndarray:
+    """``values`` as a float array, or a ``ValueError`` naming ``name`` (not numpy's
+    ``TypeError``)."""
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name} must be a number or a list of numbers; got {values!r:.60}"
+        ) from None
+
+
 def _check_gain(k):
-    k = np.asarray(k, dtype=float)
+    k = _as_numbers(k, "gain k")
     if k.size == 0:
         raise ValueError("k must hold at least one gain")
     if not np.all(np.isfinite(k)) or np.any(np.abs(k) >= 1):
@@ -83,11 +94,12 @@ def _check_gain(k):
 
 
 def _check_delay(tau, omega0=None):
-    tau = np.asarray(tau, dtype=float)
+    tau = _as_numbers(tau, "delay tau")
     if tau.size == 0:
         raise ValueError("tau must hold at least one delay")
     if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
-        raise ValueError(f"delay tau must be > 0 s; got {tau[~(tau > 0)].ravel()[:3].tolist()}")
+        bad = tau[~(np.isfinite(tau) & (tau > 0))]
+        raise ValueError(f"delay tau must be finite and > 0 s; got {bad.ravel()[:3].tolist()}")
     if omega0 is not None:
         limit = MAX_DELAY_PERIODS * 2 * np.pi / omega0
         if np.any(tau > limit):
