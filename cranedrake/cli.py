@@ -148,7 +148,7 @@ def _operability(args) -> int:
     import shutil
 
     from cranedrake.files.outputs import MARKER, staged
-    from cranedrake.lanes.study import StudyProgress, study_folder_foreign
+    from cranedrake.lanes.study import StudyProgress, study_folder_foreign, study_lock
     from cranedrake.operability import run_operability
     from cranedrake.operability.file import load_study
     from cranedrake.operability.report import headline, key_name, write_outputs
@@ -175,7 +175,8 @@ def _operability(args) -> int:
                 f"--fresh: {chunks} is not a study's folder of finished runs ({foreign}); "
                 "nothing was removed: move it away or choose another output folder"
             )
-        shutil.rmtree(chunks)
+        with study_lock(chunks):  # not under a run that holds it
+            shutil.rmtree(chunks)
     where = args.scheduler or "in-process"
     print(
         f"cranedrake operability: {study.name} -> {out}/{study.name}/ ({where}; finished "

@@ -195,3 +195,24 @@ def test_a_csv_saved_with_a_byte_order_mark_is_read_and_other_encodings_named(tm
     latin.write_bytes(b"# axes: ship\n# caf\xe9\n")
     with pytest.raises(ValueError, match=r"motion record .*latin.csv: not UTF-8 text \(byte"):
         load_motion_csv(latin)
+
+
+# -- two runs on one study folder -----------------------------------------------------------
+
+
+def test_a_second_run_on_a_busy_study_folder_is_refused_at_once(tmp_path, capsys):
+    """While one run holds a study folder, a second one (or a ``--fresh``) is refused at once
+    naming the folder and the holder, instead of computing the same chunks twice."""
+    from cranedrake.lanes.study import study_lock
+
+    study = tmp_path / "tiny.yaml"
+    study.write_text(SMALL.replace("name: small", "name: tiny").replace("seeds: 2", "seeds: 1"))
+    out = tmp_path / "out"
+    with study_lock(out / "tiny.chunks"):
+        for extra in ([], ["--fresh"]):
+            assert cli.main(["operability", str(study), "--out", str(out), *extra]) == 2
+            err = capsys.readouterr().err
+            assert f"study folder {out / 'tiny.chunks'} is in use by process" in err
+        assert (out / "tiny.chunks").is_dir()
+        assert not (out / "tiny.chunks" / "round0").exists()  # refused before any run
+    assert not (out / "tiny").exists()

@@ -29,12 +29,15 @@ lost, none run twice); a different study in the same folder is refused.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import logging
 import math
+import os
 import pickle
 import re
+import socket
 import sys
 import time
 import uuid
@@ -51,6 +54,10 @@ from cranedrake.lanes.kinds import kind_by_statistics, kind_of
 from cranedrake.lanes.stepping import motion_components
 from cranedrake.params._checks import require
 
+try:  # the study folder's lock (POSIX); elsewhere runs are not locked
+    import fcntl
+except ImportError:  # pragma: no cover
+    fcntl = None
 try:  # Dask is needed only for a cluster; in-process studies run without it
     import distributed
 
@@ -213,6 +220,44 @@ def _chunk_path(folder: Path, index: int) -> Path:
     return folder / f"chunk-{index:05d}.npz"
 
 
+#: The file a running study holds locked (``study_lock``).
+LOCK = ".lock"
+
+
+@contextlib.contextmanager
+def study_lock(folder):
+    """Hold ``folder``'s lock for a run: a second run on the same folder (another process, or
+    the CLI's ``--fresh``) is refused at once with a ``StudyBusy`` naming the folder and the
+    holder's process, instead of computing the same chunks twice. An advisory ``flock``,
+    released when the run ends or its process dies (none where the platform has no
+    ``fcntl``)."""
+    folder = output_folder(folder)
+    path = folder / LOCK
+    handle = open(path, "a+")
+    try:
+        if fcntl is not None:
+            try:
+                fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                handle.seek(0)
+                holder = handle.read().strip() or "another process"
+                raise StudyBusy(
+                    f"study folder {folder} is in use by {holder}: wait for that run to "
+                    "finish (it resumes nothing twice), or use another output folder"
+                ) from None
+            handle.seek(0)
+            handle.truncate()
+            handle.write(f"process {os.getpid()} on {socket.gethostname()}\n")
+            handle.flush()
+        yield folder
+    finally:
+        handle.close()
+
+
+class StudyBusy(RuntimeError):
+    """Another run holds the study folder (``study_lock``)."""
+
+
 def study_folder_foreign(folder: Path) -> str | None:
     """What in ``folder`` a study did not write, or None: the folder a ``--fresh`` may remove.
     A study writes ``study.json`` and ``chunk-NNNNN.npz`` (and their temporary files), in the
@@ -223,7 +268,7 @@ def study_folder_foreign(folder: Path) -> str | None:
     def ours(p: Path) -> bool:
         name = p.name
         return (
-            name == "study.json"
+            name in ("study.json", LOCK)
             or (name.startswith("chunk-") and name.endswith(".npz"))
             or (name.startswith(".") and name.endswith(".tmp"))
         )
@@ -345,7 +390,28 @@ def run_study(
     start_time = time.perf_counter()
     n = len(source)
     require(n >= 1, "study", "at least one lane", n)
-    folder = output_folder(folder)
+    with study_lock(folder) as folder:
+        return _run_study_locked(
+            source, folder, horizon, sample_period, chunk_size, scheduler, workers, progress,
+            compiled, statistics_from, echo, start_time,
+        )  # fmt: skip
+
+
+def _run_study_locked(
+    source,
+    folder,
+    horizon,
+    sample_period,
+    chunk_size,
+    scheduler,
+    workers,
+    progress,
+    compiled,
+    statistics_from,
+    echo,
+    start_time,
+) -> StudyResult:
+    n = len(source)
     plan = _plan(source, horizon, sample_period, chunk_size, statistics_from)
     _open_folder(folder, plan)
     bounds = [(i, a, min(a + chunk_size, n)) for i, a in enumerate(range(0, n, chunk_size))]

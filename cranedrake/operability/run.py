@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cranedrake.lanes.study import run_study
+from cranedrake.lanes.study import run_study, study_lock
 from cranedrake.operability.design import (
     GainSchedule,
     design_gains,
@@ -97,7 +97,17 @@ def run_operability(
 ) -> OperabilityResult:
     """Design the gains, run the lanes as resumable studies in ``folder``
     (``cranedrake.lanes.study.run_study``), bracketing each Tp's limiting Hs (``_bracketed``;
-    ``bracket=False`` runs every cell of the grid), and evaluate (module docstring)."""
+    ``bracket=False`` runs every cell of the grid), and evaluate (module docstring). The
+    folder is locked for the run (``study_lock``): a second run on it is refused at once."""
+    with study_lock(folder):
+        return _run_operability(
+            study, folder, scheduler, workers, chunk_size, progress, echo, bracket
+        )
+
+
+def _run_operability(
+    study, folder, scheduler, workers, chunk_size, progress, echo, bracket
+) -> OperabilityResult:
     from_start = time.perf_counter()
     say = echo if echo is not None else (lambda message: None)
     fine = spectral_inputs(study, SPECTRAL_POINTS)
