@@ -216,3 +216,38 @@ def test_a_second_run_on_a_busy_study_folder_is_refused_at_once(tmp_path, capsys
         assert (out / "tiny.chunks").is_dir()
         assert not (out / "tiny.chunks" / "round0").exists()  # refused before any run
     assert not (out / "tiny").exists()
+
+
+# -- resume ---------------------------------------------------------------------------------
+
+
+def test_the_same_study_resumes_from_another_folder_and_after_a_criteria_change(tmp_path, capsys):
+    """The study file moved (its RAO table reached by another relative path) and its swing
+    limits changed: the runs are the same, so every chunk is found done. A change the runs
+    depend on is refused naming ``--fresh``."""
+    root = Path(__file__).resolve().parents[1]
+    rao = root / "cranedrake" / "data" / "tacs1_bem_rao.csv"
+    (tmp_path / "a" / "b").mkdir(parents=True)
+    (tmp_path / "a" / "rao.csv").write_bytes(rao.read_bytes())
+    text = (
+        SMALL.replace("name: small", "name: tiny\nship: {rao: RAO}")
+        .replace("seeds: 2", "seeds: 1")
+        .replace("  - {name: designed, type: designed}\n", "")
+    )
+    first = tmp_path / "a" / "tiny.yaml"
+    first.write_text(text.replace("RAO", "rao.csv"))
+    moved = tmp_path / "a" / "b" / "tiny.yaml"
+    moved.write_text(
+        text.replace("RAO", "../rao.csv").replace(
+            "significant_swing_deg: [2, 5]", "significant_swing_deg: [2, 6]"
+        )
+    )
+    out = str(tmp_path / "out")
+    assert cli.main(["operability", str(first), "--out", out]) == 0
+    capsys.readouterr()
+    assert cli.main(["operability", str(moved), "--out", out]) == 0
+    assert "0 chunks run now" in capsys.readouterr().out
+    changed = tmp_path / "a" / "changed.yaml"
+    changed.write_text(text.replace("RAO", "rao.csv").replace("duration_s: 120", "duration_s: 140"))
+    assert cli.main(["operability", str(changed), "--out", out]) == 2
+    assert "run with --fresh to start again" in capsys.readouterr().err

@@ -297,9 +297,9 @@ def _open_folder(folder: Path, plan: dict) -> None:
         if found != plan:
             differ = sorted(k for k in set(plan) | set(found) if plan.get(k) != found.get(k))
             raise ValueError(
-                f"study folder {folder} holds a different study (it differs in "
-                f"{', '.join(differ)}): choose another folder, or delete this one "
-                "to start again"
+                f"study folder {folder} holds a different study's runs (it differs in "
+                f"{', '.join(differ)}): run with --fresh to start again (the CLI), choose "
+                "another output folder, or delete this one"
             )
         return
     for stale in folder.glob("chunk-*.npz"):  # chunks without a manifest belong to nobody

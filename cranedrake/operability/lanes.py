@@ -44,9 +44,18 @@ class OperabilityLanes:
     def statistics(self) -> tuple:
         return self.study.statistics
 
+    #: The study's fields the runs do not depend on: its name (the folder says it), what the
+    #: evaluation judges them by and the tables it weighs them with.
+    POST_PROCESSING = ("name", "criteria", "sea_table", "scale_table", "weather_windows")
+
     def fingerprint(self) -> str:
-        # what the runs depend on: the study's fields but the post-processing's weather windows
-        runs = {k: v for k, v in vars(self.study).items() if k != "weather_windows"}
+        """What the runs depend on: the study's fields but ``POST_PROCESSING``, the RAO table
+        by its numbers (not the name or the path it was read from), and the laws. The same
+        study resumes from any folder and after a change of its criteria alone (the rounds of
+        the Hs bracketing whose cells that changes are refused, naming ``--fresh``)."""
+        runs = {k: v for k, v in vars(self.study).items() if k not in self.POST_PROCESSING}
+        rao = runs.pop("rao")
+        runs["rao"] = (rao.omega.tobytes(), rao.heading.tobytes(), rao.rao.tobytes())
         return hashlib.sha256(pickle.dumps((runs, self.feedbacks), protocol=4)).hexdigest()
 
     def _unit(self, j: int, i: int, s: int) -> MotionComponents:
