@@ -251,3 +251,41 @@ def test_the_same_study_resumes_from_another_folder_and_after_a_criteria_change(
     changed.write_text(text.replace("RAO", "rao.csv").replace("duration_s: 120", "duration_s: 140"))
     assert cli.main(["operability", str(changed), "--out", out]) == 2
     assert "run with --fresh to start again" in capsys.readouterr().err
+
+
+# -- the work a study asks for --------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "change, what",
+    [
+        (("seeds: 2", "seeds: 1000000"), "runs"),
+        (("duration_s: 120", "duration_s: 10000000"), "CRANEDRAKE_MAX_STEPS"),
+        (("workers", None), "workers must be a whole number in [1, "),
+        (("scheduler", None), "scheduler tcp://127.0.0.1:9: no Dask scheduler answered"),
+    ],
+)
+def test_a_study_beyond_its_work_or_a_bad_cluster_is_refused_before_it_starts(
+    tmp_path, capsys, change, what
+):
+    """A million seeds, a 1e7 s duration, --workers 100000 and a scheduler address nothing
+    answers at (on loopback) are each refused before the design's work, naming what and the
+    limit (raised by CRANEDRAKE_MAX_STUDY_WORK, or a run's by CRANEDRAKE_MAX_STEPS): no round
+    of runs is started."""
+    text = SMALL.replace("name: small", "name: big")
+    extra = []
+    if change[0] == "workers":
+        extra = ["--scheduler", "local", "--workers", "100000"]
+    elif change[0] == "scheduler":
+        extra = ["--scheduler", "tcp://127.0.0.1:9"]
+    else:
+        text = text.replace(*change)
+    study = tmp_path / "big.yaml"
+    study.write_text(text)
+    out = tmp_path / "out"
+    assert cli.main(["operability", str(study), "--out", str(out), *extra]) == 2
+    err = capsys.readouterr().err
+    assert what in err
+    if change[0] == "seeds: 2":
+        assert "CRANEDRAKE_MAX_STUDY_WORK" in err
+    assert not (out / "big.chunks" / "round0").exists()

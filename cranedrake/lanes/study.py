@@ -329,7 +329,31 @@ def _load_chunk(path: Path, start: int, stop: int, columns: int, fingerprint: st
     return stats, None
 
 
-def _client(scheduler, workers: int):
+#: The most LocalCluster processes a study starts (a typo like --workers 100000 is refused).
+MAX_WORKERS = max(64, 4 * (os.cpu_count() or 1))
+#: How long a scheduler address may take to answer before a study starts [s].
+CONNECT_TIMEOUT = 5.0
+
+
+def check_scheduler(scheduler, workers: int = 2) -> None:
+    """Refuse, before a study's work starts, what ``_client`` would fail on later: a
+    LocalCluster of more than ``MAX_WORKERS`` processes, and a scheduler address that does not
+    answer within ``CONNECT_TIMEOUT`` (the connection is made, then closed)."""
+    if scheduler is None or isinstance(scheduler, distributed.Client if HAVE_DASK else ()):
+        return
+    if scheduler == "local":
+        require(
+            isinstance(workers, int) and 1 <= workers <= MAX_WORKERS,
+            "workers",
+            f"a whole number in [1, {MAX_WORKERS}] (4 per core here, at least 64)",
+            workers,
+        )
+        return
+    client, _ = _client(scheduler, workers, timeout=CONNECT_TIMEOUT)
+    client.close()
+
+
+def _client(scheduler, workers: int, timeout: float = 30.0):
     """(client, owned): a Dask client for ``scheduler`` (module docstring); ``owned`` when
     this call made it (and must close it and its cluster)."""
     if not HAVE_DASK:
@@ -341,7 +365,10 @@ def _client(scheduler, workers: int):
         return scheduler, False
     if scheduler == "local":
         require(
-            isinstance(workers, int) and workers >= 1, "workers", "a whole number >= 1", workers
+            isinstance(workers, int) and 1 <= workers <= MAX_WORKERS,
+            "workers",
+            f"a whole number in [1, {MAX_WORKERS}] (4 per core here, at least 64)",
+            workers,
         )
         cluster = distributed.LocalCluster(
             n_workers=workers,
@@ -358,7 +385,13 @@ def _client(scheduler, workers: int):
         "such as tcp://host:8786, or a distributed.Client",
         scheduler,
     )
-    return distributed.Client(scheduler, timeout="30s"), True
+    try:
+        return distributed.Client(scheduler, timeout=f"{timeout:g}s"), True
+    except (OSError, TimeoutError) as exc:
+        raise RuntimeError(
+            f"scheduler {scheduler}: no Dask scheduler answered within {timeout:g} s "
+            f"({type(exc).__name__}); check the address, or run without --scheduler"
+        ) from None
 
 
 def run_study(

@@ -5,13 +5,15 @@ study, evaluate (``run_operability``).
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from cranedrake.lanes.study import run_study, study_lock
+from cranedrake.builders.parts import check_work
+from cranedrake.lanes.study import check_scheduler, run_study, study_lock
 from cranedrake.operability.design import (
     GainSchedule,
     design_gains,
@@ -85,6 +87,42 @@ class OperabilityResult:
         return np.abs(nl - lin) / lin
 
 
+#: The largest study run without being asked: lanes x steps x wave components (the full
+#: default study is 2.1e11: about 20 minutes here with its Hs bracketing); the environment's
+#: CRANEDRAKE_MAX_STUDY_WORK raises it.
+DEFAULT_MAX_STUDY_WORK = 2e12
+
+
+def max_study_work() -> float:
+    """The study work limit: ``CRANEDRAKE_MAX_STUDY_WORK`` if set, else the default."""
+    text = os.environ.get("CRANEDRAKE_MAX_STUDY_WORK", "")
+    try:
+        return float(text) if text.strip() else DEFAULT_MAX_STUDY_WORK
+    except ValueError:
+        raise ValueError(f"CRANEDRAKE_MAX_STUDY_WORK must be a number; got {text!r}") from None
+
+
+def check_study_work(study: OperabilityStudy) -> float:
+    """Refuse, before any design or run, a study whose runs are each too long
+    (``builders.parts.check_work``, CRANEDRAKE_MAX_STEPS) or of more than ``max_study_work()``
+    in all (every lane
+    of the grid, each of horizon / sample period steps over the grid's wave components: the
+    bracketing may run fewer). Returns the work."""
+    check_work(study.horizon, study.sample_period)  # each run's steps, as a scenario's
+    lanes = float(np.prod(study.shape))
+    steps = study.horizon / study.sample_period
+    work = lanes * steps * study.grid.components
+    if work > max_study_work():
+        raise ValueError(
+            f"the study would take up to {work:.3g} lane-steps x components ({lanes:.3g} runs "
+            f"of {study.horizon:g} s at {study.sample_period:g} s steps, "
+            f"{study.grid.components} wave components), over the limit of "
+            f"{max_study_work():.3g} (the full default study: 2.1e11): reduce the seeds, the "
+            "grid, the duration or the components, or set CRANEDRAKE_MAX_STUDY_WORK to raise it"
+        )
+    return work
+
+
 def run_operability(
     study: OperabilityStudy,
     folder,
@@ -99,6 +137,8 @@ def run_operability(
     (``cranedrake.lanes.study.run_study``), bracketing each Tp's limiting Hs (``_bracketed``;
     ``bracket=False`` runs every cell of the grid), and evaluate (module docstring). The
     folder is locked for the run (``study_lock``): a second run on it is refused at once."""
+    check_study_work(study)
+    check_scheduler(scheduler, workers)  # a bad address or worker count before the design
     with study_lock(folder):
         return _run_operability(
             study, folder, scheduler, workers, chunk_size, progress, echo, bracket

@@ -388,6 +388,10 @@ def significant_swing_spectral(
     )
 
 
+#: Samples x components evaluated at once by ``linear_swing_history`` (16 MB of complex).
+HISTORY_BLOCK = 1_000_000
+
+
 def linear_swing_history(
     motion: MotionComponents,
     crane: Crane,
@@ -406,8 +410,11 @@ def linear_swing_history(
     of a run started on it (``lanes.stationary``)."""
     t = np.asarray(t, dtype=float)
     a = linear_swing(motion, crane, feedback, mru)
-    e = np.exp(1j * np.multiply.outer(t, motion.omega))  # (len t, n)
-    theta = (e @ a).real
+    theta = np.empty(t.shape)
+    block = max(1, HISTORY_BLOCK // max(1, motion.omega.size))  # bounded memory per block
+    for start in range(0, t.size, block):
+        e = np.exp(1j * np.multiply.outer(t.ravel()[start : start + block], motion.omega))
+        theta.ravel()[start : start + block] = (e @ a).real
     if feedback is None and from_rest:
         c = crane.cargo
         mu, w0 = c.damping, c.natural_frequency
