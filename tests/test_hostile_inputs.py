@@ -289,3 +289,39 @@ def test_a_study_beyond_its_work_or_a_bad_cluster_is_refused_before_it_starts(
     if change[0] == "seeds: 2":
         assert "CRANEDRAKE_MAX_STUDY_WORK" in err
     assert not (out / "big.chunks" / "round0").exists()
+
+
+# -- physical ranges and memory on the motion record ----------------------------------------
+
+
+def _record(path: Path, t, **columns) -> Path:
+    units = {"roll": "deg", "heave": "m"}
+    names = ["t [s]"] + [f"{k} [{units[k]}]" for k in columns]
+    rows = np.column_stack([t, *columns.values()])
+    path.write_text(
+        "# axes: ship\n" + ",".join(names) + "\n"
+        + "\n".join(",".join(f"{x:.9g}" for x in r) for r in rows) + "\n"
+    )  # fmt: skip
+    return path
+
+
+def test_a_motion_record_beyond_a_ship_s_motion_or_its_size_is_refused(tmp_path):
+    """A heave of 400 g (1 m at 10 Hz), a roll of 90 deg and 200 001 samples are each refused
+    naming the line (or the count) and what is allowed; a record inside the ranges loads."""
+    from cranedrake.seas.measured import MAX_ROWS, load_motion_csv
+
+    t = np.arange(0.0, 20.0, 0.01)
+    ok = _record(tmp_path / "ok.csv", t, roll=2 * np.sin(0.6 * t), heave=np.sin(0.6 * t))
+    assert load_motion_csv(ok).t.size == t.size
+    heave = _record(tmp_path / "heave.csv", t, heave=np.sin(2 * np.pi * 10 * t))
+    with pytest.raises(
+        ValueError, match=r"heave.csv: line \d+: heave accelerates at .* g\), beyond 2 g"
+    ):
+        load_motion_csv(heave)
+    roll = _record(tmp_path / "roll.csv", t, roll=90 * np.sin(0.6 * t))
+    with pytest.raises(ValueError, match=r"roll.csv: line \d+: roll .* deg, beyond the 45 deg"):
+        load_motion_csv(roll)
+    big = np.arange(MAX_ROWS + 1) * 0.1
+    many = _record(tmp_path / "many.csv", big, heave=np.zeros_like(big))
+    with pytest.raises(ValueError, match=f"{MAX_ROWS + 1} samples, over the {MAX_ROWS}"):
+        load_motion_csv(many)

@@ -43,6 +43,15 @@ from cranedrake.seas.ship_motion import ShipMotionPorts, to_crane_plane
 
 #: A time step more than this many times the median step is a gap in the record.
 MAX_GAP = 5.0
+#: The most samples a record may hold (the spline's memory grows with them: at 10 Hz, 5.5 h).
+MAX_ROWS = 200_000
+#: The physical ranges of a ship's measured motion (ASSUMPTION: beyond them a record is in
+#: the wrong unit, or not of a ship a crane works on): roll and pitch within 45 deg, every
+#: translation within 100 m of its start, and the translations' accelerations (their second
+#: differences, what the playback's spline feeds the crane) within 2 g.
+MAX_ANGLE_DEG = 45.0
+MAX_TRANSLATION_M = 100.0
+MAX_ACCELERATION_G = 2.0
 _UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "ft": 0.3048, "rad": 1.0, "deg": math.pi / 180}
 _ANGLES = ("roll", "pitch", "yaw")
 
@@ -121,6 +130,11 @@ def load_motion_csv(path) -> MeasuredMotion:
         rows.append((r, values))
     if len(rows) < 4:
         raise ValueError(f"{path}: at least 4 rows are needed; got {len(rows)}")
+    if len(rows) > MAX_ROWS:
+        raise ValueError(
+            f"{path}: {len(rows)} samples, over the {MAX_ROWS} a record may hold: resample it "
+            "to a coarser step (10 Hz resolves every ship motion) or cut it"
+        )
     data = np.array([v for _, v in rows])
     t = data[:, names.index("t")]
     steps = np.diff(t)
@@ -140,9 +154,43 @@ def load_motion_csv(path) -> MeasuredMotion:
     for k, (dof, unit) in enumerate(columns):
         if dof != "t":
             values[DOFS.index(dof)] = data[:, k] * _UNITS[unit]
+    _check_physical(path, t, values, [r for r, _ in rows])
     if axes == "ship":  # to the crane's plane over the starboard side
         values = to_crane_plane(values)
     return MeasuredMotion(t=t - t[0], values=values, source=str(path))
+
+
+def _check_physical(path, t, values, lines) -> None:
+    """The record's motion within a ship's (``MAX_ANGLE_DEG``, ``MAX_TRANSLATION_M``,
+    ``MAX_ACCELERATION_G``); the first sample beyond named by its line."""
+    for dof in ("roll", "pitch"):
+        v = values[DOFS.index(dof)]
+        bad = np.nonzero(np.abs(v) > math.radians(MAX_ANGLE_DEG))[0]
+        if bad.size:
+            raise ValueError(
+                f"{path}: line {lines[bad[0]]}: {dof} {math.degrees(v[bad[0]]):.4g} deg, beyond "
+                f"the {MAX_ANGLE_DEG:g} deg of a ship a crane works on (is the unit right?)"
+            )
+    dt = np.diff(t)
+    for dof in ("surge", "sway", "heave"):
+        v = values[DOFS.index(dof)]
+        bad = np.nonzero(np.abs(v - v[0]) > MAX_TRANSLATION_M)[0]
+        if bad.size:
+            raise ValueError(
+                f"{path}: line {lines[bad[0]]}: {dof} {v[bad[0]]:.4g} m, more than "
+                f"{MAX_TRANSLATION_M:g} m from its start (is the unit right?)"
+            )
+        # the second difference on an uneven grid: 2 (v' forward - v' backward) / (h1 + h2)
+        slope = np.diff(v) / dt
+        accel = 2.0 * np.diff(slope) / (dt[1:] + dt[:-1])
+        bad = np.nonzero(np.abs(accel) > MAX_ACCELERATION_G * 9.80665)[0]
+        if bad.size:
+            a = accel[bad[0]]
+            raise ValueError(
+                f"{path}: line {lines[bad[0] + 1]}: {dof} accelerates at {a:.4g} m/s^2 "
+                f"({a / 9.80665:.3g} g), beyond {MAX_ACCELERATION_G:g} g: the record is in the "
+                "wrong unit or too noisy for its step (smooth or resample it)"
+            )
 
 
 def AddMeasuredMotion(
