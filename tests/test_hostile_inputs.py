@@ -325,3 +325,28 @@ def test_a_motion_record_beyond_a_ship_s_motion_or_its_size_is_refused(tmp_path)
     many = _record(tmp_path / "many.csv", big, heave=np.zeros_like(big))
     with pytest.raises(ValueError, match=f"{MAX_ROWS + 1} samples, over the {MAX_ROWS}"):
         load_motion_csv(many)
+
+
+def test_a_16_g_hoist_and_a_90_deg_out_of_plane_start_are_refused():
+    """The 3-D scenario's hoist move beyond a winch's rate or acceleration, and an
+    out-of-plane start at 90 deg (once reported as a strike at t = 3e-14 s), are refused
+    naming the key."""
+    from cranedrake.files.scenario import ScenarioError, parse_scenario
+
+    base = {
+        "name": "t",
+        "crane": {"preset": "tacs1"},
+        "sea": {"resonant": {}},
+        "horizon_s": 20,
+        "crane3d": {"slew_angle_deg": 45},
+    }
+    fast = {"hoist": [{"start_s": 1, "duration_s": 1.0, "cable_length_m": 10.0}]}
+    with pytest.raises(ScenarioError, match=r"crane3d.operator.*hoist move 0 .* within a winch"):
+        parse_scenario({**base, "crane3d": {**base["crane3d"], "operator": fast}})
+    slow = {"hoist": [{"start_s": 1, "duration_s": 60.0, "cable_length_m": 20.0}]}
+    assert parse_scenario({**base, "crane3d": {**base["crane3d"], "operator": slow}})
+    tilted = {**base["crane3d"], "initial_out_of_plane_angle_deg": 90}
+    with pytest.raises(
+        ScenarioError, match=r"crane3d.initial_out_of_plane_angle_deg = 90.*below 80 deg"
+    ):
+        parse_scenario({**base, "crane3d": tilted})

@@ -36,7 +36,13 @@ from cranedrake.builders.crane3d_parts import (
     min_boom_clearance_3d,
     saturation_times,
 )
-from cranedrake.builders.operator import AddOperatorProfile, Move, check_moves
+from cranedrake.builders.operator import (
+    PEAK_ACCELERATION,
+    PEAK_RATE,
+    AddOperatorProfile,
+    Move,
+    check_moves,
+)
 from cranedrake.builders.parts import (
     AddLoggers,
     AddMotionReferenceUnit,
@@ -79,6 +85,12 @@ COMMANDS = {
 }
 
 
+#: A winch's limits (ASSUMPTION: offshore crane winches hoist at up to about 2 m/s, at an
+#: acceleration well under 1 m/s^2; twice the rate and the acceleration are allowed).
+MAX_HOIST_RATE = 4.0
+MAX_HOIST_ACCELERATION = 2.0
+
+
 @dataclass(frozen=True)
 class OperatorCommands:
     """The operator's moves, each a tuple of ``operator.Move`` on its axis: ``slew`` to a
@@ -112,6 +124,24 @@ class OperatorCommands:
                 m.target,
                 "hoist",
             )
+
+    def check_hoist(self, cable_length: float) -> None:
+        """Each hoist move within a winch's rate and acceleration (``MAX_HOIST_RATE``,
+        ``MAX_HOIST_ACCELERATION``; the S-curve's peaks, ``operator.PEAK_RATE`` and
+        ``PEAK_ACCELERATION``), from ``cable_length`` (the cable's start) on."""
+        length = cable_length
+        for i, m in enumerate(self.hoist):
+            span = abs(m.target - length)
+            rate, accel = PEAK_RATE * span / m.duration, PEAK_ACCELERATION * span / m.duration**2
+            require(
+                rate <= MAX_HOIST_RATE and accel <= MAX_HOIST_ACCELERATION,
+                f"operator hoist move {i} ({length:g} m to {m.target:g} m in {m.duration:g} s)",
+                f"within a winch's {MAX_HOIST_RATE:g} m/s and {MAX_HOIST_ACCELERATION:g} m/s^2 "
+                f"(it peaks at {rate:.3g} m/s, {accel:.3g} m/s^2: give it a longer duration)",
+                m.duration,
+                "hoist",
+            )
+            length = m.target
 
     def luff_moves(self, boom_length: float) -> tuple:
         """The luff moves as luff angles, beta = acos(radius / L) (level ship)."""
@@ -290,6 +320,7 @@ def build_crane3d_diagram(
     luff_cmd = AddOperatorProfile(
         builder, "operator_luff", boom.luff_angle, operator.luff_moves(boom.length)
     )
+    operator.check_hoist(cargo.cable_length)
     hoist = AddOperatorProfile(builder, "hoist", cargo.cable_length, operator.hoist)
     plant = builder.AddNamedSystem("crane3d_plant", Crane3dPlant(crane))
     for name in SHIP_PORTS:

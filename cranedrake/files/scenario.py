@@ -176,6 +176,13 @@ class Scenario:
             self.statistics_from,
         )
         require(
+            math.isfinite(self.phi0) and abs(self.phi0) < self.MAX_THETA0,
+            "initial out-of-plane angle",
+            "below 80 deg (1.396 rad)",
+            self.phi0,
+            "phi0",
+        )
+        require(
             math.isfinite(self.theta0) and abs(self.theta0) < self.MAX_THETA0,
             "initial cable angle",
             "below 80 deg (1.396 rad)",
@@ -394,6 +401,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     keys = {
         "horizon": "horizon_s",
         "theta0": "initial_cable_angle_deg",
+        "phi0": "crane3d.initial_out_of_plane_angle_deg",
         "statistics_from": "statistics_from_s",
     }
     with _section("", spec, keys):

@@ -94,4 +94,5 @@ def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
     with _section("crane3d.operator", op, {"slew": "slew", "luff": "luff", "hoist": "hoist"}):
         commands = OperatorCommands(**moves)
         commands.luff_moves(crane.boom.length)
+        commands.check_hoist(crane.cargo.cable_length)
     return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg)

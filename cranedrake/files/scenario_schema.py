@@ -364,4 +364,7 @@ def _section(path: str, spec, keys: dict[str, str]):
         key = keys.get(exc.field)
         if key is None:
             raise ScenarioError(f"{path}: {exc}") from None
-        raise ScenarioError(f"{_join(path, key)} = {excerpt(getattr(spec, key))}: {exc}") from None
+        value = spec
+        for part in key.split("."):  # a key of a nested section: crane3d.initial_...
+            value = getattr(value, part, None)
+        raise ScenarioError(f"{_join(path, key)} = {excerpt(value)}: {exc}") from None
