@@ -350,3 +350,25 @@ def test_a_16_g_hoist_and_a_90_deg_out_of_plane_start_are_refused():
         ScenarioError, match=r"crane3d.initial_out_of_plane_angle_deg = 90.*below 80 deg"
     ):
         parse_scenario({**base, "crane3d": tilted})
+
+
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        ("criteria", {"significant_swing_deg": [2, 1e9]}, r"angles in \(0, 45 deg\]"),
+        ("criteria", {"significant_swing_deg": [2, 5], "max_swing_deg": 1e9}, r"max_swing"),
+        ("criteria", {"significant_swing_deg": [5], "luff_rate_rad_s": 1e9}, r"\(0, 10\] rad/s"),
+        ("ship", {"crane_position_m": [1e6, 0, -10]}, r"^ship.crane_position_m: .*300"),
+    ],
+)
+def test_a_study_s_limits_and_crane_lie_in_their_physical_ranges(key, value, message):
+    """A 1e9 deg swing limit, a 1e9 rad/s luff rate and a crane 1000 km from the ship are
+    refused naming the key and the range."""
+    import yaml
+
+    from cranedrake.operability.file import StudyFileError, parse_study
+
+    data = yaml.safe_load(SMALL)
+    data[key] = value
+    with pytest.raises(StudyFileError, match=message):
+        parse_study(data, "")

@@ -475,6 +475,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         "warmup_s": "warmup_s",
         "sample_period h": "sample_period_s",
         "sample_period": "sample_period_s",
+        "crane_position": "ship.crane_position_m",
     }
     try:
         return operability.OperabilityStudy(

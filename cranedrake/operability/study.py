@@ -141,10 +141,11 @@ class Criteria:
         object.__setattr__(self, "significant_swing", tuple(self.significant_swing))
         require(
             len(self.significant_swing) >= 1
-            and all(math.isfinite(v) and v > 0 for v in self.significant_swing)
+            and all(math.isfinite(v) and 0 < v <= MAX_SWING_LIMIT for v in self.significant_swing)
             and list(self.significant_swing) == sorted(set(self.significant_swing)),
             "criteria.significant_swing",
-            "one or more increasing angles > 0",
+            f"one or more increasing angles in (0, {math.degrees(MAX_SWING_LIMIT):g} deg] "
+            "(a swing beyond is no cargo handling)",
             self.significant_swing,
         )
         require(
@@ -165,23 +166,29 @@ class Criteria:
             "a probability in (0, 1)",
             self.non_exceedance,
         )
-        for name in (
-            "max_swing",
-            "max_excursion",
-            "max_tip_heave",
-            "max_tip_velocity",
-            "max_cargo_excursion",
-            "luff_rate",
-            "luff_torque",
+        for name, top, unit in (
+            ("max_swing", math.radians(90.0), "rad (90 deg)"),
+            ("max_excursion", 1000.0, "m"),
+            ("max_tip_heave", 100.0, "m"),
+            ("max_tip_velocity", 100.0, "m/s"),
+            ("max_cargo_excursion", 1000.0, "m"),
+            ("luff_rate", 10.0, "rad/s"),
+            ("luff_torque", 1e12, "N m"),
         ):
             v = getattr(self, name)
             require(
-                v is None or (math.isfinite(v) and v > 0),
+                v is None or (math.isfinite(v) and 0 < v <= top),
                 f"criteria.{name}",
-                "> 0 (or null: not a criterion)",
+                f"in (0, {top:g}] {unit} (or null: not a criterion)",
                 v,
             )
 
+
+#: The largest significant-swing limit a study judges by [rad]: 45 deg.
+MAX_SWING_LIMIT = math.radians(45.0)
+#: The crane's pedestal within this of the ship's centre of gravity [m]: the largest ships
+#: are 460 m long and 70 m wide (a position beyond is a unit or sign mistake).
+MAX_CRANE_OFFSET = (300.0, 100.0, 100.0)
 
 #: ASSUMPTION (as the 3-D crane's, ``params.crane3d.ActuatorLimits``): the luff drive gives at
 #: most 1.5 times the boom's static moment.
@@ -373,6 +380,18 @@ class OperabilityStudy:
         if self.mru is not None:  # the lanes read it every whole number of steps
             mru_numbers(self.mru, self.sample_period)
         object.__setattr__(self, "crane_position", tuple(float(v) for v in self.crane_position))
+        require(
+            len(self.crane_position) == 3
+            and all(
+                math.isfinite(v) and abs(v) <= top
+                for v, top in zip(self.crane_position, MAX_CRANE_OFFSET, strict=False)
+            ),
+            "ship.crane_position_m",
+            f"[x, y, z] from the ship's centre of gravity within +-{MAX_CRANE_OFFSET[0]:g}, "
+            f"+-{MAX_CRANE_OFFSET[1]:g}, +-{MAX_CRANE_OFFSET[2]:g} m (ship axes)",
+            self.crane_position,
+            "crane_position",
+        )
         require(len(self.controllers) >= 1, "controllers", "at least one", self.controllers)
         require(self.start in STARTS, "start", " | ".join(STARTS), self.start)
         names = [c.name for c in self.controllers]
