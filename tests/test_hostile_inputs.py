@@ -372,3 +372,33 @@ def test_a_study_s_limits_and_crane_lie_in_their_physical_ranges(key, value, mes
     data[key] = value
     with pytest.raises(StudyFileError, match=message):
         parse_study(data, "")
+
+
+# -- silent extrapolation -------------------------------------------------------------------
+
+
+def test_a_scenario_s_sea_outside_its_rao_table_is_refused_as_a_study_s_is(tmp_path):
+    """One rule for both: a table of one heading used for a head sea, and a Tp whose waves lie
+    beyond the table's frequencies, are refused by ``simulate``'s scenario as by a study, each
+    naming the key and the table's range."""
+    import dataclasses
+
+    from cranedrake.files.scenario import ScenarioError, parse_scenario
+    from cranedrake.seas import rao, rao_csv
+
+    full = rao.tacs1_bem()
+    j = int(np.argmin(np.abs(full.heading - np.pi / 2)))  # the beam sea's heading alone
+    one = dataclasses.replace(
+        full, heading=full.heading[j : j + 1], rao=full.rao[:, :, j : j + 1], name="one_heading"
+    )
+    path = rao_csv.to_csv(one, tmp_path / "one.csv")
+    sea = {"hs_m": 1.0, "tp_s": 9.0, "heading_deg": float(np.degrees(one.heading[0]))}
+    base = {"name": "t", "crane": {"preset": "tacs1"}, "horizon_s": 20}
+    ship = {"rao": str(path)}
+    assert parse_scenario({**base, "sea": sea, "ship": ship}).motion is not None
+    head = {**sea, "heading_deg": 180.0}
+    with pytest.raises(ScenarioError, match=r"sea.heading_deg = 180.*within the RAO table"):
+        parse_scenario({**base, "sea": head, "ship": ship})
+    long = {**sea, "tp_s": 29.0}
+    with pytest.raises(ScenarioError, match=r"sea.tp_s = 29.*frequencies"):
+        parse_scenario({**base, "sea": long, "ship": ship})

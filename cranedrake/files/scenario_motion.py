@@ -14,6 +14,7 @@ from cranedrake.files.scenario_schema import (
     _section,
 )
 from cranedrake.params import excerpt
+from cranedrake.seas.rao import check_coverage
 from cranedrake.seas.ship_motion import crane_motion
 from cranedrake.units import deg
 
@@ -51,6 +52,9 @@ def _sea_state(
         )
     ship = ShipSpec() if ship is None else ship
     table, position = ship_table(ship, preset, folder)
+    with _section("sea", spec, {"tp": "tp_s", "heading": "heading_deg"}):
+        # the study's rule: refused, not extrapolated (``seas.rao.check_coverage``)
+        check_coverage(table, sea.frequency_band()[0], sea.tp, sea.heading)
     with _section("ship", ship, {"speed": "speed_m_s"}):
         return crane_motion(sea, table, position, ship.speed_m_s)
 

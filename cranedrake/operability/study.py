@@ -19,7 +19,7 @@ from cranedrake.params import Crane, DelayedFeedback, ParameterError, require
 from cranedrake.params._checks import whole_multiple
 from cranedrake.params.crane3d import Crane3d
 from cranedrake.params.mru import Mru, mru_numbers
-from cranedrake.seas.rao import RaoTable
+from cranedrake.seas.rao import RaoTable, check_coverage
 from cranedrake.seas.sea_tables import SeaStateTable
 from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, crane_motion
 from cranedrake.seas.waves import SeaState
@@ -444,37 +444,13 @@ class OperabilityStudy:
             self.weather_windows.check(self.grid.headings, self.grid.tp)
 
     def _check_against_rao(self) -> None:
-        """Every sea's waves above the RAO table's lowest frequency (the ship's response there,
-        heave and roll resonance, cannot be guessed) and its peak below the highest (the
-        short waves of a spectrum's tail beyond the table meet a ship that hardly moves; the
-        table's last value is used there); every heading inside the table's headings (or the
-        table goes round the circle)."""
-        w_lo, w_hi = float(self.rao.omega[0]), float(self.rao.omega[-1])
+        """Every sea of the grid against the RAO table (``seas.rao.check_coverage``: the rule
+        a scenario's sea meets too)."""
         g = self.grid
         for tp in g.tp:
-            lo, _ = g.sea(1.0, tp, g.headings[0], 0).frequency_band()
-            require(
-                lo >= w_lo * (1 - 1e-9) and 2 * math.pi / tp <= w_hi,
-                "grid.tp",
-                f"within the RAO table {self.rao.name}'s frequencies "
-                f"{w_lo:.3f}-{w_hi:.3f} rad/s: a Tp of {tp:g} s has its peak at "
-                f"{2 * math.pi / tp:.3f} rad/s and waves down to {lo:.3f} rad/s",
-                tp,
-            )
-        heads = self.rao.heading
-        steps = np.diff(np.append(heads, heads[0] + 2 * np.pi))
-        full = heads.size >= 2 and np.max(steps) <= 2 * np.min(steps) + 1e-9
-        if not full:
             for head in g.headings:
-                b = (head - heads[0]) % (2 * np.pi) + heads[0]
-                require(
-                    b <= heads[-1] + 1e-9,
-                    "grid.headings",
-                    f"within the RAO table "
-                    f"{self.rao.name}'s headings {math.degrees(heads[0]):g}-"
-                    f"{math.degrees(heads[-1]):g} deg",
-                    math.degrees(head),
-                )
+                lo, _ = g.sea(1.0, tp, head, 0).frequency_band()
+                check_coverage(self.rao, lo, tp, head, ("grid.tp", "grid.headings"))
 
     def _check_sea_table(self) -> None:
         t, g = self.sea_table, self.grid

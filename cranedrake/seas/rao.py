@@ -98,6 +98,41 @@ class RaoTable:
         return out.reshape((6,) + omega.shape)
 
 
+def check_coverage(
+    table: RaoTable, wave_low: float, tp: float, heading: float, keys=("tp", "heading")
+) -> None:
+    """The one rule for a sea against an RAO table (a study's grid and a scenario's sea alike):
+    its waves above the table's lowest frequency (``wave_low`` [rad/s], the sea's band: the
+    ship's response there, heave and roll resonance, cannot be guessed) and its peak 2 pi / tp
+    below the highest (the short waves of a spectrum's tail beyond meet a ship that hardly
+    moves; the table's last value is used there); its ``heading`` inside the table's headings,
+    unless the table goes round the circle. ``ParameterError`` otherwise, of the fields
+    ``keys`` (tp, heading)."""
+    w_lo, w_hi = float(table.omega[0]), float(table.omega[-1])
+    require(
+        wave_low >= w_lo * (1 - 1e-9) and 2 * math.pi / tp <= w_hi,
+        keys[0],
+        f"within the RAO table {table.name}'s frequencies {w_lo:.3f}-{w_hi:.3f} rad/s: a Tp "
+        f"of {tp:g} s has its peak at {2 * math.pi / tp:.3f} rad/s and waves down to "
+        f"{wave_low:.3f} rad/s",
+        tp,
+        keys[0],
+    )
+    heads = table.heading
+    steps = np.diff(np.append(heads, heads[0] + 2 * np.pi))
+    full = heads.size >= 2 and np.max(steps) <= 2 * np.min(steps) + 1e-9
+    if not full:
+        b = (heading - heads[0]) % (2 * np.pi) + heads[0]
+        require(
+            b <= heads[-1] + 1e-9,
+            keys[1],
+            f"within the RAO table {table.name}'s headings {math.degrees(heads[0]):g}-"
+            f"{math.degrees(heads[-1]):g} deg",
+            math.degrees(heading),
+            keys[1],
+        )
+
+
 def at_point(rao: np.ndarray, point) -> np.ndarray:
     """RAOs (6, ...) at a point fixed to the ship, ``point`` = (x, y, z) [m] from the centre
     of gravity in the ship's axes, by the rigid-body transfer for small rotations: the
