@@ -1,0 +1,59 @@
+"""Tests that fail when the physics is wrong (issue 26): each law's sign and gain, and the
+headline numbers, pinned by an independent computation (a closed form, eq 5.6's roots)."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from cranedrake import params, stability
+from cranedrake.builders import BoomDrive, build_crane_diagram
+from cranedrake.lanes.crane3d import run_batch3d
+from cranedrake.lanes.crane3d_inputs import Lane3d
+from cranedrake.systems.computed_torque import computed_torque_gains
+
+
+def test_the_computed_torque_drive_is_critically_damped_at_its_pole():
+    """Eq 5.15 with its feedback term: on a still ship, the cable at rest, a boom started
+    0.01 rad off its reference returns as e'' + k_d e' + k_p e = 0 with k_p = w_c^2,
+    k_d = 2 w_c: e(t) = e0 (1 + w_c t) e^{-w_c t} exactly (the drive cancels the cable's
+    reaction), to the integrator's accuracy (measured 3e-7 rad). An underdamped feedback (the
+    mutation that flips the calibrated experiment's verdict) misses it by 1e-3."""
+    crane = params.scale_model()
+    handles = build_crane_diagram(
+        crane, params.ShipMotion(), None, BoomDrive.COMPUTED_TORQUE, compiled=False
+    )
+    context = handles.initial_context()
+    beta0, e0 = crane.boom.luff_angle, 0.01
+    handles.plant.set_state(handles.plant.GetMyMutableContextFromRoot(context), beta0 + e0, 0, 0, 0)
+    simulator = Simulator(handles.diagram, context)
+    kp, kd = computed_torque_gains(crane)
+    wc = math.sqrt(kp)
+    assert kd == pytest.approx(2.0 * wc, rel=1e-12)
+    for t in np.linspace(0.0, 5.0 / wc, 11)[1:]:
+        simulator.AdvanceTo(t)
+        plant_context = handles.plant.GetMyContextFromRoot(simulator.get_context())
+        beta = handles.plant.boom_state_output.Eval(plant_context)[0]
+        assert beta - beta0 == pytest.approx(e0 * (1 + wc * t) * math.exp(-wc * t), abs=2e-6)
+
+
+def test_the_slew_law_damps_an_out_of_plane_swing_at_eq_5_6_s_rate():
+    """The T-ACS crane in 3-D on a still ship, the out-of-plane swing released from 0.02 rad
+    with the slew law alone (k = 0.1, tau = 2.5 s): its envelope decays at eq 5.6's rightmost
+    root (the sampled delay's mean lag tau + h/2), within 10 % (measured -0.0330 against
+    -0.0320 1/s); with the law's sign flipped the swing grows (measured +0.0135 1/s)."""
+    crane = params.tacs1_3d()
+    c, h = crane.cargo, 0.05
+    rates = []
+    for k in (0.1, -0.1):
+        law = params.SwingFeedback(None, params.DelayedFeedback(k, 2.5, h))
+        lane = Lane3d(crane, params.ShipMotion(), law, phi0=0.02)
+        run = run_batch3d([lane], 200.0, sample_period=h, history_every=1)
+        t, phi = run.t, run.phi[0]
+        early = np.max(np.abs(phi[t < c.period]))
+        late = np.max(np.abs(phi[t >= 200.0 - c.period]))
+        rates.append(math.log(late / early) / (200.0 - c.period))
+    root = stability.rightmost_root(0.1, 2.5 + h / 2, c.natural_frequency, c.damping)
+    assert rates[0] == pytest.approx(root.real, rel=0.10)
+    assert rates[1] > 0.0
