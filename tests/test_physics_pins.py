@@ -57,3 +57,47 @@ def test_the_slew_law_damps_an_out_of_plane_swing_at_eq_5_6_s_rate():
     root = stability.rightmost_root(0.1, 2.5 + h / 2, c.natural_frequency, c.damping)
     assert rates[0] == pytest.approx(root.real, rel=0.10)
     assert rates[1] > 0.0
+
+
+def test_the_motion_at_a_point_is_the_rigid_body_s_small_rotation():
+    """``seas.rao.at_point``'s lever terms against the rigid body itself: a point of the ship
+    rotated by scipy's rotation of the small rotation vector (roll, pitch, yaw) eps, its
+    displacement over eps, for a random complex motion (real and imaginary parts alike)."""
+    from scipy.spatial.transform import Rotation
+
+    from cranedrake.seas.rao import at_point
+
+    rng = np.random.default_rng(3)
+    motion = rng.normal(size=6) + 1j * rng.normal(size=6)
+    point = np.array([18.1, 8.3, -14.6])
+    got = at_point(motion.reshape(6, 1), point)[:, 0]
+    eps = 1e-7
+    for part in (np.real, np.imag):
+        m = part(motion)
+        moved = Rotation.from_rotvec(eps * m[3:]).apply(point)
+        lever = (moved - point) / eps
+        np.testing.assert_allclose(part(got[:3]), m[:3] + lever, rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(part(got[3:]), m[3:], rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("s", [1.0, 4.0, 15.0])
+def test_short_crested_weights_are_the_cos_2s_spreading(s):
+    """The cos-2s spreading integrates to 1 (scipy's quad), and the directional weights the
+    linear estimates sum over (``seas.linear.spectral_inputs``) are its integral over each
+    direction's bin, within the rectangle rule's error: a smooth function of direction
+    averages to its quad value."""
+    from scipy.integrate import quad
+
+    from cranedrake import seas
+    from cranedrake.seas import linear
+    from cranedrake.seas.spectra import spreading
+
+    total, _ = quad(lambda b: float(spreading(b, s)), -math.pi, math.pi)
+    assert total == pytest.approx(1.0, abs=1e-10)
+    sea = seas.SeaState(hs=1.0, tp=9.0, heading=math.radians(90.0), spreading=s)
+    x = linear.spectral_inputs(sea, seas.rao.tacs1_proxy(), (18.1, 8.3, -14.6), points=50)
+    assert np.sum(x.weights) == pytest.approx(1.0, abs=1e-6)
+    rel = np.linspace(-math.pi, math.pi, x.weights.size)
+    f = np.cos(rel) ** 2
+    exact, _ = quad(lambda b: float(spreading(b, s)) * math.cos(b) ** 2, -math.pi, math.pi)
+    assert np.sum(x.weights * f) == pytest.approx(exact, abs=1e-5)
