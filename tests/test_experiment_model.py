@@ -90,3 +90,23 @@ def test_the_experiment_lanes_compile_in_a_process_that_imports_nothing_else():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
     assert float(done.stdout.split()[-1]) > 0
+
+
+def test_two_families_reproduce_fig_6_6_and_a_better_motor_tells_them_apart():
+    """On the widened ranges (friction to 12 N m, the servo down to 1.5 w0) the soft servo
+    with heavy friction (``FRICTION_FAMILY``, nominal sensors) reproduces both of Fig 6.6's
+    numbers as the calibrated noisy sensor does; a quarter of the friction moves them apart:
+    the friction family's peak falls (measured 0.124 -> 0.057 rad), the sensor family's rises
+    (0.080 -> 0.117: its friction damps the noise-driven motion)."""
+    assert em.RANGES["friction"][1] >= 12.0 and em.RANGES["servo_pole"][0] <= 1.5
+    fam, cal = em.FRICTION_FAMILY, em.CALIBRATED
+    cases = [
+        em.Case(fam),
+        em.Case(replace(fam, friction=fam.friction / 4)),
+        em.Case(cal),
+        em.Case(replace(cal, friction=cal.friction / 4)),
+    ]
+    family, family_motor, sensor, sensor_motor = em.outcomes(cases, seeds=4)
+    assert em.reproduces(family) and em.reproduces(sensor)
+    assert family_motor["peak_rad"] < 0.7 * family["peak_rad"]
+    assert sensor_motor["peak_rad"] > 1.2 * sensor["peak_rad"]

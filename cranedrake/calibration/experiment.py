@@ -8,12 +8,16 @@ encoders, the computer's held command at its 5 ms loop, the servo's torque lag a
 that only pulls, the rotor's inertia at the boom, and the motor's friction that sticks and
 slips. Its unknowns (``Unknowns``), each within a range the hardware allows (``RANGES``):
 
-* sliding friction at the boom, 0.5-4 N m: 2-17 % of the 23 N m that holds the boom up; the
-  thesis calls the dead zone "significant";
+* sliding friction at the boom, 0.5-12 N m: 2-52 % of the 23 N m that holds the boom up; the
+  thesis calls the dead zone "significant". A geared servo's friction at its output rarely
+  passes half its working torque (a worm gear's approaches it), and beyond it the PID could
+  not start the boom against its weight;
 * breakaway over sliding friction, 1.0-2.0: static-to-kinetic ratios of gearheads, pulleys
   and seals lie about 1.2-1.6;
-* the servo's stiffness, the boom PID's triple pole over w0, 2-8 (the simulation used 5,
-  ASSUMPTION): the thesis designed it "similar to" the platform's and gives no gains;
+* the servo's stiffness, the boom PID's triple pole over w0, 1.5-8 (the simulation used 5,
+  ASSUMPTION): the thesis designed it "similar to" the platform's and gives no gains. At
+  1.5 w0 the boom still follows the law's motion at the pendulum's frequency with under 90
+  deg of lag, a soft servo; below it the law's feedback arrives out of phase;
 * the servo's torque bandwidth, 5-100 Hz: a brushless amplifier's current loop is faster, the
   cable and pulleys are not stiff;
 * the tilt sensor's lag, 0-0.3 s: a 2000-era digital inclinometer with a 20 samples/s output
@@ -96,9 +100,9 @@ REFLECTED_INERTIA = 0.064
 NOMINAL = Unknowns()
 #: The ranges of the unknowns (module docstring), as (low, high).
 RANGES = {
-    "friction": (0.5, 4.0),
+    "friction": (0.5, 12.0),
     "breakaway_ratio": (1.0, 2.0),
-    "servo_pole": (2.0, 8.0),
+    "servo_pole": (1.5, 8.0),
     "servo_bandwidth_hz": (5.0, 100.0),
     "tilt_lag": (0.0, 0.3),
     "tilt_noise_deg": (0.0, 0.1),
@@ -117,17 +121,30 @@ RANGES = {
 #:   experiment's, the seeds' spread up to the peak itself (0.087 +- 0.093 rad); stiffer, or
 #:   with a slower torque, it loses the swing.
 #:
-#: Friction alone, at the nominal noise, moves the peak by under 0.003 rad: ruled out. The
-#: calibration is the first family at the lag's top (0.080 +- 0.007 rad, 0.149 rad): the
+#: Friction alone, at the nominal noise and servo, moves the peak by under 0.003 rad; with a
+#: soft servo it is the other explanation (``FRICTION_FAMILY``). The calibration is the first
+#: family at the lag's top (0.080 +- 0.007 rad, 0.149 rad): the
 #: thesis designed the servo "similar to" the platform's by root locus, not at its stability
 #: limit, and its conclusions name the 20 samples/s tilt sensor and "low resolution and noise".
 #: The peak stays 20 % short of 0.10 rad; single seeds reach it (0.06-0.12 rad).
 CALIBRATED = replace(NOMINAL, tilt_lag=0.3, tilt_noise_deg=0.1)
+#: The other explanation, on the ranges widened to what the hardware allows (the friction up
+#: to 12 N m, the servo down to 1.5 w0; 2026-12-24, an independent check's finding, mapped by
+#: the pair friction x servo_pole): a soft servo (1.5-2 w0) with 6-12 N m of friction, on the
+#: nominal sensors, reproduces both of Fig 6.6's numbers too. This case, 1.5 w0 and 8 N m:
+#: 0.124 +- 0.002 rad peak, 0.145 rad boom peak-to-peak. Fig 6.6's two numbers cannot tell
+#: the two families apart; a better motor can: a quarter of the friction takes this family's
+#: peak to 0.057 rad and the calibrated (sensor) family's up to 0.117 rad (its friction damps
+#: the noise-driven motion). The seeds' spread differs too: the friction family is nearly
+#: deterministic (+-0.002 rad), the sensor family's is a noise (+-0.007 rad).
+FRICTION_FAMILY = replace(NOMINAL, servo_pole=1.5, friction=8.0)
 #: The pairs mapped by default: each kind of unknown with its own kind (the friction's two
-#: levels, the tilt sensor's lag and noise, the servo's stiffness and bandwidth), and the
-#: mixed pairs that show whether the sensor and the servo explanations combine.
+#: levels, the tilt sensor's lag and noise, the servo's stiffness and bandwidth), the mixed
+#: pairs that show whether the sensor and the servo explanations combine, and the friction
+#: with the servo's stiffness (the other explanation, ``FRICTION_FAMILY``).
 PAIRS = (
     ("friction", "breakaway_ratio"),
+    ("friction", "servo_pole"),
     ("tilt_lag", "tilt_noise_deg"),
     ("servo_pole", "servo_bandwidth_hz"),
     ("tilt_noise_deg", "servo_pole"),

@@ -26,6 +26,7 @@ import numpy as np
 
 from cranedrake.calibration.experiment import (
     CALIBRATED,
+    FRICTION_FAMILY,
     PAIRS,
     TARGET_BOOM_PP,
     TARGET_PEAK,
@@ -169,6 +170,45 @@ def _sweep_figure(pid: np.ndarray, ct: np.ndarray):
     return fig
 
 
+def family_rows() -> list:
+    """The two explanations of Fig 6.6 (``calibration.experiment.FRICTION_FAMILY``): the
+    friction family's two numbers beside the experiment's, and the measurement that tells the
+    families apart, a better motor (a quarter of the friction and breakaway), in each."""
+    better = {
+        "sensor_family": replace(CALIBRATED, friction=CALIBRATED.friction / 4),
+        "friction_family": replace(FRICTION_FAMILY, friction=FRICTION_FAMILY.friction / 4),
+    }
+    cases = [Case(FRICTION_FAMILY)] + [Case(u) for u in better.values()]
+    family, *motors = outcomes(cases)
+    rows = [
+        Row(
+            "friction_family_peak_rad",
+            family["peak_rad"],
+            "rad",
+            thesis=TARGET_PEAK,
+            note="soft servo 1.5 w0, 8 N m, nominal sensors (FRICTION_FAMILY); sd "
+            f"{family['peak_rad_sd']:.3f}",
+        ),
+        Row(
+            "friction_family_boom_pp_rad",
+            family["boom_pp_rad"],
+            "rad",
+            thesis=TARGET_BOOM_PP,
+            note="over the whole run",
+        ),
+    ]
+    for (name, _), res in zip(better.items(), motors, strict=True):
+        rows.append(
+            Row(
+                f"better_motor_{name}_peak_rad",
+                res["peak_rad"],
+                "rad",
+                note="a quarter of the friction: the families predict opposite effects",
+            )
+        )
+    return rows
+
+
 def run(out="results") -> FigureResult:
     out = output_dir(out)
     fr = FigureResult(
@@ -265,6 +305,7 @@ def run(out="results") -> FigureResult:
         )
     best = min((r["peak_rad"], name) for name, r in study.items() if name != "as_calibrated")
     fr.rows.append(Row("study_best_improvement_peak_rad", best[0], "rad", note=best[1]))
+    fr.rows += family_rows()
     # Computed torque: how good must the tilt sensor be?
     sweep = [
         replace(CALIBRATED, tilt_lag=float(lag), tilt_noise_deg=float(noise))
