@@ -355,3 +355,19 @@ def test_the_operability_entry_writes_the_study_s_report(reproduced):
     # counts (whole numbers): the stationary start's early strikes, those that could decide
     assert 0 <= ops["early_strikes_below_limit"] <= ops["stationary_start_early_strikes"]
     assert isinstance(ops["stationary_start_early_strikes"], int)
+
+
+def test_the_experiment_model_reproduces_fig_6_6_both_ways(reproduced):
+    """experiment_model.*: the calibrated model and the friction family each within 30 % of
+    Fig 6.6's peak (0.10 rad) and boom peak-to-peak (0.14 rad); a better motor moves them in
+    opposite directions. A mutation of the calibrated tilt noise (0.1 -> 0.03 deg: peak
+    0.041 rad) fails the first."""
+    _, summary = reproduced
+    e = summary["experiment_model"]
+    for swing, pp in (
+        (e["peak_controlled_rad"], e["boom_pp_rad"]),
+        (e["friction_family_peak_rad"], e["friction_family_boom_pp_rad"]),
+    ):
+        assert abs(swing / 0.10 - 1) <= 0.30 and abs(pp / 0.14 - 1) <= 0.30
+    assert e["better_motor_sensor_family_peak_rad"] > e["peak_controlled_rad"]
+    assert e["better_motor_friction_family_peak_rad"] < e["friction_family_peak_rad"]
