@@ -101,3 +101,38 @@ def test_short_crested_weights_are_the_cos_2s_spreading(s):
     f = np.cos(rel) ** 2
     exact, _ = quad(lambda b: float(spreading(b, s)) * math.cos(b) ** 2, -math.pi, math.pi)
     assert np.sum(x.weights * f) == pytest.approx(exact, abs=1e-5)
+
+
+def test_the_law_s_luff_rates_are_the_time_derivatives_of_its_angle():
+    """``luff_for_tip_x``'s rate and acceleration against central differences of its angle
+    along a smooth motion of the target, the roll and the sway together (each mutation of a
+    sign or a term in the chain rule of eq 5.13 misses by far more than the differences'
+    1e-7)."""
+    from cranedrake.physics.kinematics import cargo_position, luff_for_tip_x
+
+    b = params.tacs1().boom
+    d, phi, L = b.pivot_distance, b.pivot_angle, b.length
+
+    def motion(t):
+        x = (
+            b.nominal_tip_x + 0.8 * np.sin(0.7 * t),
+            0.56 * np.cos(0.7 * t),
+            -0.392 * np.sin(0.7 * t),
+        )
+        roll = (0.05 * np.sin(0.5 * t), 0.025 * np.cos(0.5 * t), -0.0125 * np.sin(0.5 * t))
+        sway = (0.6 * np.sin(0.4 * t), 0.24 * np.cos(0.4 * t), -0.096 * np.sin(0.4 * t))
+        return x, roll, sway
+
+    def luff(t):
+        x, roll, sway = motion(t)
+        return luff_for_tip_x(x, roll, d, phi, L, sway)
+
+    eps = 1e-4
+    for t in (0.3, 2.0, 5.1):
+        beta = [luff(t + k * eps)[0] for k in (-1, 0, 1)]
+        _, rate, accel = luff(t)
+        assert rate == pytest.approx((beta[2] - beta[0]) / (2 * eps), abs=1e-7)
+        assert accel == pytest.approx((beta[2] - 2 * beta[1] + beta[0]) / eps**2, abs=1e-4)
+    # eq 5.1: the cargo hangs l below the tip, displaced by l sin(theta) toward +x
+    gx, gy = cargo_position(1.0, 2.0, 0.1, 10.0)
+    assert (gx, gy) == pytest.approx((1.0 + 10.0 * math.sin(0.1), 2.0 - 10.0 * math.cos(0.1)))
