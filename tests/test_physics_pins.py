@@ -136,3 +136,37 @@ def test_the_law_s_luff_rates_are_the_time_derivatives_of_its_angle():
     # eq 5.1: the cargo hangs l below the tip, displaced by l sin(theta) toward +x
     gx, gy = cargo_position(1.0, 2.0, 0.1, 10.0)
     assert (gx, gy) == pytest.approx((1.0 + 10.0 * math.sin(0.1), 2.0 - 10.0 * math.cos(0.1)))
+
+
+def test_the_law_cancels_the_sway_only_when_told_and_reads_the_thesis_s_defaults():
+    """Eq 5.13 with the sway (``feedback_boom_reference``): the tip it asks for, put through the
+    plant's own kinematics (``tip_motion``) on a rolling, swaying ship, is at x_p = x0 + k l
+    sin(theta(t - tau)) exactly when the law cancels the translation, and at x_p + s when it
+    does not (the thesis's law measures the roll alone); its defaults are the thesis's (w = 1,
+    the sway not read); a target beyond the boom's reach on either side is refused."""
+    from cranedrake.physics.kinematics import (
+        UnreachableTipTarget,
+        check_tip_reach,
+        feedback_boom_reference,
+        tip_motion,
+    )
+
+    b = params.tacs1().boom
+    d, phi, L = b.pivot_distance, b.pivot_angle, b.length
+    x0, kl = b.nominal_tip_x, 0.05 * 27.1
+    cable, roll, sway = (0.1, 0.02, -0.01), (0.04, 0.01, -0.002), (0.7, 0.1, -0.03)
+    xp = x0 + kl * math.sin(cable[0])
+    for translation, expected in ((True, xp), (False, xp + sway[0])):
+        beta = feedback_boom_reference(cable, roll, x0, kl, d, phi, L, sway, 1.0, translation)
+        tip = tip_motion(roll, (0.0, 0.0, 0.0), beta, d, phi, L, sway)
+        assert tip[0] == pytest.approx(expected, abs=1e-12)
+    default = feedback_boom_reference(cable, roll, x0, kl, d, phi, L, sway)
+    thesis = feedback_boom_reference(cable, roll, x0, kl, d, phi, L, (0, 0, 0), 1.0, False)
+    assert default == pytest.approx(thesis, abs=1e-15)
+    for target in (d * math.cos(phi) - L - 0.01, d * math.cos(phi) + L + 0.01):
+        with pytest.raises(UnreachableTipTarget, match="beyond the boom's reach"):
+            check_tip_reach(target, 0.0, d, phi, L)
+    with pytest.raises(UnreachableTipTarget) as info:
+        check_tip_reach(d * math.cos(phi + 0.05) + L + 0.01, 0.05, d, phi, L)
+    lo, hi = d * math.cos(phi + 0.05) - L, d * math.cos(phi + 0.05) + L
+    assert f"({lo:.6g}, {hi:.6g}) m" in str(info.value)
