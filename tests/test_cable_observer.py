@@ -144,6 +144,7 @@ def test_lanes_with_the_observer_are_the_diagram_bit_for_bit(drive, theta0):
     np.testing.assert_allclose(got.beta[0], run.beta, rtol=0, atol=1e-15)
 
 
+@pytest.mark.slow  # the default suite checks it on seeds 0-7 through reproduce's control.*
 def test_the_observer_at_least_halves_the_calibrated_peak():
     """The issue's goal on the calibrated scale sensors (tilt lag 0.3 s, noise 0.1 deg),
     Fig 6.6's 30 s, on seeds the presets were not chosen on (8-11): the raw rebuild peaks

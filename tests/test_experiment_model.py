@@ -92,6 +92,7 @@ def test_the_experiment_lanes_compile_in_a_process_that_imports_nothing_else():
     assert float(done.stdout.split()[-1]) > 0
 
 
+@pytest.mark.slow  # the default suite checks it through reproduce's experiment_model.*
 def test_two_families_reproduce_fig_6_6_and_a_better_motor_tells_them_apart():
     """On the widened ranges (friction to 12 N m, the servo down to 1.5 w0) the soft servo
     with heavy friction (``FRICTION_FAMILY``, nominal sensors) reproduces both of Fig 6.6's
