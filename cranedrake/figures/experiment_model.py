@@ -209,6 +209,32 @@ def family_rows() -> list:
     return rows
 
 
+def scale_observer_rows() -> list:
+    """The cable-angle observer on the calibrated scale model's sensors
+    (``experiment_model.CALIBRATED``, Fig 6.6's controlled run, 30 s, the calibration's noise
+    seeds, the experiment's lanes) against the same runs on the raw rebuild
+    (``control.scale_observer_peak_rad``, ``control.scale_raw_peak_rad``)."""
+    from cranedrake import params
+    from cranedrake.calibration.experiment import SEEDS
+
+    raw, observed = outcomes([Case(CALIBRATED), Case(CALIBRATED, observer=params.SCALE_OBSERVER)])
+    rows = []
+    for key, got, how in (
+        ("scale_raw_peak_rad", raw, "the raw rebuild theta = phi + alpha_m + beta_m"),
+        ("scale_observer_peak_rad", observed, "the law on the observer's estimates"),
+    ):
+        rows.append(
+            Row(
+                key,
+                got["peak_rad"],
+                "rad",
+                note=f"calibrated scale model, 30 s, {how}; mean of {SEEDS} noise seeds, "
+                f"sd {got['peak_rad_sd']:.3f} rad",
+            )
+        )
+    return rows
+
+
 def run(out="results") -> FigureResult:
     out = output_dir(out)
     fr = FigureResult(
@@ -372,9 +398,14 @@ def computed_torque_rows(result: FigureResult) -> FigureResult:
 
 
 def entries(out="results") -> list:
-    """The reproduce entry: ``experiment_model.*`` and ``computed_torque.*``."""
+    """The reproduce entry: ``experiment_model.*``, ``computed_torque.*`` and the cable-angle
+    observer on these sensors, reported with the controllers (``control.scale_*``:
+    ``reproduce`` merges them with the operability entry's ``control``; here the experiment's
+    platform and noise records are already made)."""
     result = run(out)
-    return [result, computed_torque_rows(result)]
+    control = FigureResult("control", "controllers for real seas (docs/controllers.md)", None)
+    control.rows = scale_observer_rows()
+    return [result, computed_torque_rows(result), control]
 
 
 main = script_main(entries, __doc__)

@@ -125,8 +125,8 @@ def control(study, result) -> FigureResult:
     stationary start); and the luff rate a drive needs for sea states 4 and 5 to be workable
     at 5 deg at both headings with the best of the designed family (``design.required_rates``,
     the linear model, the 3 h extreme); the largest commanded drive rate over its limit in
-    every run; the cable-angle observer on the scale model's calibrated sensors
-    (``scale_observer_rows``)."""
+    every run. (The cable-angle observer's ``control.scale_*`` come from the experiment model's
+    entry, ``experiment_model.scale_observer_rows``, where its records are already made.)"""
     from cranedrake.lanes.crane3d import STATISTICS as STATS3D
     from cranedrake.lanes.crane3d import run_batch3d
     from cranedrake.operability import optimal
@@ -247,34 +247,7 @@ def control(study, result) -> FigureResult:
             "rate limit",
         )
     )
-    fr.rows += scale_observer_rows()
     return fr
-
-
-def scale_observer_rows() -> list:
-    """The cable-angle observer on the calibrated scale model's sensors
-    (``experiment_model.CALIBRATED``, Fig 6.6's controlled run, 30 s, the calibration's noise
-    seeds, the experiment's lanes) against the same runs on the raw rebuild
-    (``control.scale_observer_peak_rad``, ``control.scale_raw_peak_rad``)."""
-    from cranedrake import params
-    from cranedrake.calibration.experiment import CALIBRATED, SEEDS, Case, outcomes
-
-    raw, observed = outcomes([Case(CALIBRATED), Case(CALIBRATED, observer=params.SCALE_OBSERVER)])
-    rows = []
-    for key, got, how in (
-        ("scale_raw_peak_rad", raw, "the raw rebuild theta = phi + alpha_m + beta_m"),
-        ("scale_observer_peak_rad", observed, "the law on the observer's estimates"),
-    ):
-        rows.append(
-            Row(
-                key,
-                got["peak_rad"],
-                "rad",
-                note=f"calibrated scale model, 30 s, {how}; mean of {SEEDS} noise seeds, "
-                f"sd {got['peak_rad_sd']:.3f} rad",
-            )
-        )
-    return rows
 
 
 def run(out="results") -> list:
