@@ -135,6 +135,7 @@ def control(study, result) -> FigureResult:
         design_gains,
         feedback_table,
         required_rates,
+        spectral_inputs,
     )
     from cranedrake.operability.lanes import OperabilityLanes
 
@@ -174,7 +175,8 @@ def control(study, result) -> FigureResult:
                 )
             )
     # the yardstick: the best any luff controller could do with this drive (and faster ones)
-    fronts = optimal.front(study)
+    inputs = spectral_inputs(study, 4000)  # the Wiener and the causal fronts' seas, once
+    fronts = optimal.front(study, inputs=inputs)
     fr.rows.append(
         Row(
             "pct_5deg_optimal_bound",
@@ -188,7 +190,7 @@ def control(study, result) -> FigureResult:
     fr.rows.append(
         Row(
             "pct_5deg_optimal",
-            float(optimal.operability_bound(study, optimal.causal_front(study))[t5]),
+            float(optimal.operability_bound(study, optimal.causal_front(study, inputs=inputs))[t5]),
             "%",
             note="the causal H2 (LQG) optimum with exact sensors (operability.optimal."
             "causal_front): the best a real controller could do with this drive (in-plane, "

@@ -6,8 +6,9 @@ sensor's noise recorded once from the diagram's own systems (``deck_record``,
 
 from __future__ import annotations
 
+import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
@@ -300,8 +301,8 @@ def prepare(lanes) -> dict:
         row[_CLEARANCE] = CLEARANCE
         row[_CONTROL_PERIOD], row[_TILT_PERIOD] = s.control_period, 1.0 / s.tilt_sample_rate
         design = None
-        if lane.observer is not None:
-            design = experiment_observer(crane, lane.observer, s)
+        if lane.observer is not None:  # one design per crane, observer and sensors' rates
+            design = _observer_design(crane, lane.observer, replace(s, noise_seed=0))
         beta0, beta_dot0, z0 = _start(lane, row, design)
         require(
             np.isfinite(beta0) and boom_line_side(lane.theta0, beta0) > 0,
@@ -338,6 +339,12 @@ def prepare(lanes) -> dict:
         observer["obs_gain"][i, : design.m] = design.gains
         observer["obs_e"][i], observer["obs_z0"][i] = design.e, z0
     return dict(plant=plant, ct=ct, par=par, ints=ints, **observer)
+
+
+@functools.lru_cache(maxsize=64)
+def _observer_design(crane, spec, sensors):
+    """``experiment_observer``, made once for lanes that differ only in their noise seed."""
+    return experiment_observer(crane, spec, sensors)
 
 
 def _start(lane: ExperimentLane, row, design):

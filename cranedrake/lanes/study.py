@@ -335,6 +335,15 @@ MAX_WORKERS = max(64, 4 * (os.cpu_count() or 1))
 CONNECT_TIMEOUT = 5.0
 
 
+def _check_workers(workers) -> None:
+    require(
+        isinstance(workers, int) and 1 <= workers <= MAX_WORKERS,
+        "workers",
+        f"a whole number in [1, {MAX_WORKERS}] (4 per core here, at least 64)",
+        workers,
+    )
+
+
 def check_scheduler(scheduler, workers: int = 2) -> None:
     """Refuse, before a study's work starts, what ``_client`` would fail on later: a
     LocalCluster of more than ``MAX_WORKERS`` processes, and a scheduler address that does not
@@ -342,12 +351,7 @@ def check_scheduler(scheduler, workers: int = 2) -> None:
     if scheduler is None or isinstance(scheduler, distributed.Client if HAVE_DASK else ()):
         return
     if scheduler == "local":
-        require(
-            isinstance(workers, int) and 1 <= workers <= MAX_WORKERS,
-            "workers",
-            f"a whole number in [1, {MAX_WORKERS}] (4 per core here, at least 64)",
-            workers,
-        )
+        _check_workers(workers)
         return
     client, _ = _client(scheduler, workers, timeout=CONNECT_TIMEOUT)
     client.close()
@@ -364,12 +368,7 @@ def _client(scheduler, workers: int, timeout: float = 30.0):
     if isinstance(scheduler, distributed.Client):
         return scheduler, False
     if scheduler == "local":
-        require(
-            isinstance(workers, int) and 1 <= workers <= MAX_WORKERS,
-            "workers",
-            f"a whole number in [1, {MAX_WORKERS}] (4 per core here, at least 64)",
-            workers,
-        )
+        _check_workers(workers)
         cluster = distributed.LocalCluster(
             n_workers=workers,
             threads_per_worker=1,

@@ -189,7 +189,7 @@ def causal_powers(disturbance, cargo, g: float, prices) -> tuple:
     return np.array(swing), np.array(rate)
 
 
-def causal_front(study: OperabilityStudy, points: int = 4000, prices=PRICES) -> tuple:
+def causal_front(study: OperabilityStudy, points: int = 4000, prices=PRICES, inputs=None) -> tuple:
     """(swing, rate), each (prices, J, I): ``front`` for the causal optimum (module docstring):
     the significant in-plane swing [rad] and luff rate [rad/s] per metre of Hs of the best
     causal controller at each price, at each (heading, Tp) of the study."""
@@ -204,7 +204,7 @@ def causal_front(study: OperabilityStudy, points: int = 4000, prices=PRICES) -> 
     )
     height, g = crane.boom.nominal_tip_height, _rate_gain(crane)
     w, _ = causal_grid(crane.cargo.natural_frequency)
-    inputs = spectral_inputs(study, points)
+    inputs = spectral_inputs(study, points) if inputs is None else inputs
     shape = (len(prices), len(study.grid.headings), len(study.grid.tp))
     swing, rate = np.zeros(shape), np.zeros(shape)
     for j, seas in enumerate(inputs):
@@ -219,10 +219,12 @@ def causal_front(study: OperabilityStudy, points: int = 4000, prices=PRICES) -> 
     return swing, rate
 
 
-def front(study: OperabilityStudy, points: int = 4000, prices=PRICES) -> tuple:
+def front(study: OperabilityStudy, points: int = 4000, prices=PRICES, inputs=None) -> tuple:
     """(swing, rate), each (prices, J, I): the significant in-plane swing [rad] and luff rate
-    [rad/s] per metre of Hs of the optimum at each price, at each (heading, Tp) of the study."""
-    inputs = spectral_inputs(study, points)
+    [rad/s] per metre of Hs of the optimum at each price, at each (heading, Tp) of the study.
+    ``inputs``: ``design.spectral_inputs(study, points)`` if already made (``causal_front``
+    takes the same)."""
+    inputs = spectral_inputs(study, points) if inputs is None else inputs
     shape = (len(prices), len(study.grid.headings), len(study.grid.tp))
     swing, rate = np.zeros(shape), np.zeros(shape)
     for j, seas in enumerate(inputs):
