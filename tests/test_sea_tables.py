@@ -22,12 +22,17 @@ def test_tp_over_tz_from_the_moments():
     )
     sea = seas.SeaState(hs=2.0, tp=10.0, components=2000, seed=3, band=(0.2, 6.0))
     waves = seas.realise(sea)
-    t = np.arange(0.0, 20000.0, 0.05)
-    eta = np.zeros_like(t)
-    for a, w, p in zip(waves.amplitude, waves.omega, waves.phase, strict=True):
-        eta += a * np.cos(w * t + p)
+    dt, block, blocks = 0.05, 500, 800  # 20,000 s in blocks of 25 s
+    # eta(t0 + m dt) = Re sum_k a_k e^(i p_k) e^(i w_k t0) e^(i w_k m dt): one matrix product
+    # per block (the sum of 2000 cosines at 400,000 instants, as a loop over them would give)
+    steps = np.exp(1j * np.outer(waves.omega, dt * np.arange(block)))
+    start = waves.amplitude * np.exp(1j * waves.phase)
+    eta = np.concatenate(
+        [(start * np.exp(1j * waves.omega * (b * block * dt))) @ steps for b in range(blocks)]
+    ).real
     up = np.count_nonzero((eta[:-1] < 0) & (eta[1:] >= 0))
-    assert 10.0 / (t[-1] / up) == pytest.approx(sea_tables.tp_over_tz("jonswap", 3.3), rel=0.02)
+    duration = dt * (block * blocks - 1)
+    assert 10.0 / (duration / up) == pytest.approx(sea_tables.tp_over_tz("jonswap", 3.3), rel=0.02)
 
 
 def test_an_hs_tz_scatter_diagram_is_read_in_peak_periods(tmp_path):

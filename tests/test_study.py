@@ -56,15 +56,6 @@ def test_in_process_study_equals_one_batch_and_its_chunks_are_files(tmp_path, la
     assert not list(tmp_path.glob(".*.tmp"))  # no temporary file left
 
 
-@pytest.mark.skipif(not study.HAVE_DASK, reason="dask[distributed] is not installed")
-def test_two_worker_local_cluster_is_bit_identical_to_the_serial_run(tmp_path, lanes, serial):
-    run = study.run_study(
-        study.LaneList(lanes), tmp_path, HORIZON, chunk_size=3, scheduler="local", workers=2
-    )
-    assert sorted(run.computed) == [0, 1, 2, 3]
-    assert _same(run.result, serial)
-
-
 @dataclass(frozen=True)
 class KillsItsWorker(study.LaneList):
     """The lanes of ``LaneList``, but the first process to build chunk 1's lanes dies there
@@ -80,7 +71,12 @@ class KillsItsWorker(study.LaneList):
 
 
 @pytest.mark.skipif(not study.HAVE_DASK, reason="dask[distributed] is not installed")
-def test_a_worker_killed_mid_study_is_survived(tmp_path, lanes, serial):
+def test_a_two_worker_local_cluster_survives_a_killed_worker_bit_identically(
+    tmp_path, lanes, serial
+):
+    """On a LocalCluster of two processes (one Dask cluster for both checks: starting one costs
+    more than the study), a worker killed mid-study is replaced, every chunk is written once,
+    and the result is the serial run's to the last bit."""
     marker = tmp_path / "killed"
     source = KillsItsWorker(tuple(lanes), marker=str(marker))
     run = study.run_study(
