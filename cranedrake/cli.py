@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+import warnings
 from pathlib import Path
 
 from cranedrake.files.interrupt import interrupt_at_steps
@@ -336,11 +337,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _print_advice(message, category, filename, lineno, file=None, line=None):
+    """``warnings.showwarning`` for the command: a ``CranedrakeWarning`` as one line on stderr
+    (``cranedrake: warning: ...``), every other warning as Python prints it."""
+    from cranedrake.advice import CranedrakeWarning
+
+    if issubclass(category, CranedrakeWarning):
+        print(f"cranedrake: warning: {message}", file=sys.stderr, flush=True)
+    else:
+        _showwarning(message, category, filename, lineno, file, line)
+
+
+_showwarning = warnings.showwarning
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        with interrupt_at_steps():
+        with interrupt_at_steps(), warnings.catch_warnings():
+            warnings.showwarning = _print_advice
             return args.func(args)
     except KeyboardInterrupt:
         # Every writer stages or renames, so nothing half-written is left behind.

@@ -17,7 +17,7 @@ from cranedrake.lanes import planar as batch
 from cranedrake.lanes.crane3d_inputs import Lane3d
 from cranedrake.operability import evaluation, windows
 from cranedrake.operability import releases as recovery_module
-from cranedrake.operability.figures import steepness_limit_hs
+from cranedrake.seas.sea_tables import steepness_limit_hs
 from cranedrake.operability.file import StudyFileError, load_study, parse_study
 from cranedrake.operability.report import headline, write_outputs
 from cranedrake.seas import linear, sea_tables

@@ -102,7 +102,8 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from cranedrake import params, seas
+from cranedrake import advice, params, seas
+from cranedrake.advice import warn
 from cranedrake.builders import BoomDrive
 from cranedrake.files.outputs import check_stem
 from cranedrake.files.scenario_crane3d import _crane3d
@@ -161,6 +162,11 @@ class Scenario:
     mru: params.Mru | None = None
     #: The scale experiment's cable-angle observer (``controller.observer``; None: none).
     observer: params.CableObserver | None = None
+    #: A sea state's sea and RAO table (None for other motions).
+    sea_state: seas.SeaState | None = None
+    rao: object = None  # seas.RaoTable
+    #: The warnings the scenario earned (``cranedrake.advice``), one line each.
+    advice: tuple = ()
 
     def __post_init__(self):
         require(
@@ -343,7 +349,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     name = _name(spec.name)
     crane = _crane(spec.crane)
     folder = Path(source).parent if source else Path(".")
-    motion = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
+    motion, sea_and_table = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
     feedback = _feedback(spec.controller)
     observer = _observer(spec.controller, motion, spec.platform)
     default_boom = (
@@ -404,6 +410,8 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         "phi0": "crane3d.initial_out_of_plane_angle_deg",
         "statistics_from": "statistics_from_s",
     }
+    advice = _advice(crane, motion, sea_and_table, feedback, spec)
+    warn(advice)
     with _section("", spec, keys):
         return Scenario(
             name=name,
@@ -420,6 +428,9 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             source=source,
             mru=mru,
             observer=observer,
+            sea_state=None if sea_and_table is None else sea_and_table[0],
+            rao=None if sea_and_table is None else sea_and_table[1],
+            advice=tuple(advice),
             **(
                 {}
                 if three_d is None
@@ -428,6 +439,23 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
                 )
             ),
         )
+
+
+def _advice(crane, motion, sea_and_table, feedback, spec) -> list[str]:
+    """The warnings a scenario earns (``cranedrake.advice``): zero cargo damping in an
+    irregular sea, a delay off the stability chart's good region, a sea the RAO table does
+    not resolve or beyond the steepness bound."""
+    irregular = sea_and_table is not None or isinstance(motion, seas.MeasuredMotion)
+    out = advice.cargo_damping(crane.cargo.damping, irregular, "crane.damping_per_s")
+    if feedback is not None:
+        out += advice.delayed_feedback(
+            crane, feedback.gain, feedback.delay, "controller", feedback.sample_period
+        )
+    if sea_and_table is not None:
+        sea, table = sea_and_table
+        out += advice.rao_resolution(table, sea.spectrum, sea.gamma, [sea.tp], "sea.tp_s")
+        out += advice.steepness(sea.hs, sea.tp, "sea")
+    return out
 
 
 def parse_scenario(data, source: str = "") -> Scenario:

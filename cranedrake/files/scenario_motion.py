@@ -56,7 +56,7 @@ def _sea_state(
         # the study's rule: refused, not extrapolated (``seas.rao.check_coverage``)
         check_coverage(table, sea.frequency_band()[0], sea.tp, sea.heading)
     with _section("ship", ship, {"speed": "speed_m_s"}):
-        return crane_motion(sea, table, position, ship.speed_m_s)
+        return crane_motion(sea, table, position, ship.speed_m_s), (sea, table)
 
 
 def rao_table(value: str, folder: Path, speed: float = 0.0):
@@ -112,7 +112,8 @@ def _motion(
     folder: Path = Path("."),
 ):
     """The ship's motion: the thesis's sinusoids (``params.ShipMotion``), a realised sea state
-    at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``)."""
+    at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``);
+    with the sea state and its RAO table, (motion, (sea, table)), else (motion, None)."""
     harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
     spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
     given = {
@@ -133,14 +134,14 @@ def _motion(
         return _sea_state(spec, ship, crane, preset, folder)
     if spec.motion_file is not None:
         try:
-            return seas.measured.load_motion_csv(folder / spec.motion_file)
+            return seas.measured.load_motion_csv(folder / spec.motion_file), None
         except ValueError as exc:
             raise ScenarioError(f"sea.motion_file: {exc}") from None
     if spec.resonant is not None:
         with _section("sea.resonant", spec.resonant, {"detuning": "detuning"}):
             if preset == "tacs1":
-                return params.tacs1_resonant_motion(crane, spec.resonant.detuning)
-            return params.scale_model_resonant_motion(spec.resonant.detuning)
+                return params.tacs1_resonant_motion(crane, spec.resonant.detuning), None
+            return params.scale_model_resonant_motion(spec.resonant.detuning), None
     motion = {}
     for name, h in harmonics.items():
         if h is None:
@@ -157,7 +158,7 @@ def _motion(
                 deg(amp) if amp_key == "amplitude_deg" else amp, h.frequency_hz, deg(h.phase_deg)
             )
     try:
-        return params.ShipMotion(**motion)
+        return params.ShipMotion(**motion), None
     except params.ParameterError as exc:
         name = exc.field.split(".")[0]
         key = "amplitude_deg" if name in ("roll", "pitch") else "amplitude_m"

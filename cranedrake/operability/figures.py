@@ -12,22 +12,11 @@ import numpy as np
 
 from cranedrake.figures._common import plt
 from cranedrake.operability import OperabilityResult, linear_limiting_hs
-from cranedrake.seas.sea_tables import pm_tp_over_tz
-from cranedrake.seas.waves import G
+from cranedrake.seas.sea_tables import steepness_limit_hs
 
 
 def _deg(x):
     return float(np.degrees(x))
-
-
-#: DNV-RP-H103's steepness bound's constant: T_z >= 8.9 sqrt(Hs / g).
-DNV_STEEPNESS = 8.9
-
-
-def steepness_limit_hs(tp) -> np.ndarray:
-    """The largest Hs [m] DNV-RP-H103 allows at the peak period ``tp`` (module docstring)."""
-    tz = np.asarray(tp, dtype=float) / pm_tp_over_tz()
-    return G * (tz / DNV_STEEPNESS) ** 2
 
 
 def _heatmaps(result: OperabilityResult, t: int):

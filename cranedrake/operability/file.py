@@ -97,7 +97,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from cranedrake import operability
+from cranedrake import advice, operability
 from cranedrake.extremes import DEFAULT_EXPOSURE_S, DEFAULT_NON_EXCEEDANCE
 from cranedrake.files.scenario import _crane, _name
 from cranedrake.files.scenario_crane3d import build_crane3d
@@ -478,7 +478,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         "crane_position": "ship.crane_position_m",
     }
     try:
-        return operability.OperabilityStudy(
+        study = operability.OperabilityStudy(
             name=name,
             crane=crane,
             rao=table,
@@ -505,6 +505,8 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         if exc.field in ("heading", "ship_heading_deg"):
             key = f"weather_windows.{exc.field}"
         raise StudyFileError(f"{key}: {exc}") from None
+    advice.warn(advice.study(study))  # runs, but probably not as meant (cranedrake.advice)
+    return study
 
 
 def parse_study(data, source: str = "") -> operability.OperabilityStudy:

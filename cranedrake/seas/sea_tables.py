@@ -317,6 +317,20 @@ def pm_tp_over_tz() -> float:
     return (5.0 * math.pi / 4.0) ** 0.25
 
 
+#: DNV-RP-H103's steepness bound's constant: T_z >= 8.9 sqrt(Hs / g).
+DNV_STEEPNESS = 8.9
+
+
+def steepness_limit_hs(tp) -> np.ndarray:
+    """The largest Hs [m] DNV-RP-H103 allows at the peak period ``tp`` [s]:
+    T_z >= 8.9 sqrt(Hs / g), T_z from Tp by the Pierson-Moskowitz ratio (``pm_tp_over_tz``).
+    A steeper sea breaks."""
+    from cranedrake.seas.waves import G
+
+    tz = np.asarray(tp, dtype=float) / pm_tp_over_tz()
+    return G * (tz / DNV_STEEPNESS) ** 2
+
+
 #: Thesis Table 1.1 (Pierson-Moskowitz): sea state, significant height [ft] (low, high),
 #: average period [s] (low, high). Sea state 0's "< 0.5 ft" is read as 0-0.5 ft.
 TABLE_1_1 = (
