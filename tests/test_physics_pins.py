@@ -170,3 +170,124 @@ def test_the_law_cancels_the_sway_only_when_told_and_reads_the_thesis_s_defaults
         check_tip_reach(d * math.cos(phi + 0.05) + L + 0.01, 0.05, d, phi, L)
     lo, hi = d * math.cos(phi + 0.05) - L, d * math.cos(phi + 0.05) + L
     assert f"({lo:.6g}, {hi:.6g}) m" in str(info.value)
+
+
+def _station_by_hand(c, x):
+    """The motion (6, n) at (x, 0, 0) from the centre of gravity's, for small rotations written
+    out: the sway gains yaw x, the heave loses pitch x, the surge and the rotations are the
+    same (x forward, y starboard, z down)."""
+    out = np.array(c, dtype=complex)
+    out[1] = c[1] + c[5] * x
+    out[2] = c[2] - c[4] * x
+    return out
+
+
+@pytest.mark.parametrize("slew", [None, 0.7])
+def test_the_crane_s_motion_is_the_ship_s_at_its_station_in_its_plane(slew):
+    """``crane_motion`` takes the ship's motion at the pedestal's station on the centre line,
+    (x, 0, 0), whatever its y and z (the preset's pivot offsets place the pedestal across and
+    above), at the given speed (its default 0), turned into the plane of the given slew."""
+    from cranedrake import seas
+    from cranedrake.seas.ship_motion import (
+        STARBOARD,
+        crane_motion,
+        motion_at_point,
+        to_crane_plane,
+    )
+    from cranedrake.seas.waves import realise
+
+    sea = seas.SeaState(hs=2.0, tp=9.0, heading=math.radians(120), components=30, seed=4)
+    table = seas.builtin("tacs1_proxy")
+    position = (18.14, 8.28, -14.64)
+    angle = STARBOARD if slew is None else slew
+    for speed in (0.0, 4.0):
+        cg = motion_at_point(realise(sea), table, (0.0, 0.0, 0.0), speed)
+        expected = to_crane_plane(_station_by_hand(cg.c, position[0]), angle)
+        kwargs = {} if slew is None else {"slew": slew}
+        got = crane_motion(sea, table, position, speed, **kwargs)
+        np.testing.assert_allclose(got.c, expected, rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(got.omega, cg.omega, rtol=0, atol=0)
+    default = crane_motion(sea, table, position)
+    zero = crane_motion(sea, table, position, 0.0)
+    np.testing.assert_array_equal(default.c, zero.c)
+    # in the crane's plane over the starboard side its in-plane sway is the ship's sway
+    np.testing.assert_allclose(to_crane_plane(cg.c, STARBOARD)[1], cg.c[1], rtol=1e-15)
+
+
+def test_the_tip_reference_is_refused_outside_the_boom_s_reach_on_both_sides():
+    """d cos(phi) - L < x_0 < d cos(phi) + L (the boom along the line to the target at each
+    end), and the message gives that range."""
+    from cranedrake.systems.delayed_feedback import check_reach
+
+    crane = params.tacs1()
+    b = crane.boom
+    xo = b.pivot_distance * math.cos(b.pivot_angle)
+    for inside in (xo - 0.999 * b.length, xo, xo + 0.999 * b.length):
+        check_reach(crane, inside)
+    for outside in (xo - 1.001 * b.length, xo + 1.001 * b.length, math.inf, math.nan):
+        with pytest.raises(ValueError) as err:
+            check_reach(crane, outside)
+        assert f"({xo - b.length:.6g}, {xo + b.length:.6g}) m" in str(err.value)
+        assert f"pivot at x = {xo:.6g} m" in str(err.value)
+
+
+def test_a_sea_state_counts_as_workable_exactly_up_to_its_limit():
+    """A scatter cell is workable when its Hs is at most the limit (a limit that lands on a
+    cell's Hs, as a grid's Hs does, includes it); a band [hs_min, hs_max] counts the fraction
+    of it below the limit; a band of no width counts whole or not at all."""
+    from cranedrake.seas.sea_tables import SeaStateTable
+
+    hs = np.array([1.0, 2.0, 3.0])
+    scatter = SeaStateTable(
+        name="s",
+        kind="scatter",
+        labels=("a", "b", "c"),
+        hs_min=hs,
+        hs_max=hs,
+        tp=np.array([8.0, 8.0, 8.0]),
+        occurrence_pct=np.array([50.0, 30.0, 20.0]),
+    )
+    np.testing.assert_array_equal(scatter.workable_fraction(np.full(3, 2.0)), [1.0, 1.0, 0.0])
+    np.testing.assert_array_equal(scatter.workable_fraction(np.full(3, 2.5)), [1.0, 1.0, 0.0])
+    # a limit interpolated onto a cell's period may land an ulp under its Hs: still workable
+    np.testing.assert_array_equal(
+        scatter.workable_fraction(np.full(3, 2.0 - 1e-13)), [1.0, 1.0, 0.0]
+    )
+    assert scatter.percent_operable(np.full(3, 2.0)) == 80.0
+    bins = SeaStateTable(
+        name="b",
+        kind="bins",
+        labels=("a", "b", "c"),
+        hs_min=np.array([0.0, 1.0, 2.0]),
+        hs_max=np.array([1.0, 2.0, 2.0]),
+        tp=np.array([8.0, 8.0, 8.0]),
+        occurrence_pct=np.array([50.0, 30.0, 20.0]),
+    )
+    np.testing.assert_allclose(bins.workable_fraction(np.full(3, 1.25)), [1.0, 0.25, 0.0])
+    np.testing.assert_array_equal(bins.workable_fraction(np.full(3, 2.0)), [1.0, 1.0, 1.0])
+    assert bins.percent_operable(np.full(3, 1.25)) == pytest.approx(50.0 + 7.5)
+
+
+def test_a_bin_s_periods_are_spread_by_its_lognormal():
+    """Each bin's periods: a lognormal through its Tp range's 5th and 95th percentiles, cut at
+    3 sigma either side and renormalised; the spread's mean of ln Tp is the bin's centre and
+    its variance that of the truncated normal, sigma^2 (1 - 2 a phi(a) / (2 Phi(a) - 1)) with
+    a = 3, computed here in closed form."""
+    from scipy.stats import norm
+
+    from cranedrake.seas import sea_tables
+
+    table = sea_tables.north_atlantic()
+    cells = sea_tables.spread(table, hs_cells=1, tp_cells=401)
+    a = 3.0
+    shrink = 1 - 2 * a * norm.pdf(a) / (2 * norm.cdf(a) - 1)
+    for r, label in enumerate(table.labels):
+        mine = np.array([lab.startswith(f"{label}:") for lab in cells.labels])
+        assert mine.sum() == 401
+        w = cells.occurrence_pct[mine] / cells.occurrence_pct[mine].sum()
+        ln = np.log(cells.tp[mine])
+        lo, hi = np.log(table.tp_range[r])
+        mu, sd = 0.5 * (lo + hi), (hi - lo) / (2 * sea_tables.SPREAD_Z95)
+        assert np.sum(w * ln) == pytest.approx(mu, abs=1e-6 * sd)
+        assert np.sum(w * (ln - mu) ** 2) == pytest.approx(sd**2 * shrink, rel=1e-4)
+        assert np.min(ln) == pytest.approx(mu - a * sd + a * sd / 401, rel=1e-9)  # a centre
