@@ -66,3 +66,31 @@ def test_zero_crossing_period_from_moments():
 def test_bad_inputs_are_refused_by_name(call, match):
     with pytest.raises(ParameterError, match=match):
         call()
+
+
+def test_the_gumbel_fit_is_the_method_of_moments_with_the_sample_variance():
+    """Maxima 1, 2, 3: mean 2, sample standard deviation (n - 1) 1, so the scale is
+    sqrt(6) / pi and the location 2 - 0.5772 sqrt(6) / pi (the moments of a Gumbel law)."""
+    a, b = extremes.gumbel_fit([1.0, 2.0, 3.0])
+    assert b == pytest.approx(math.sqrt(6.0) / math.pi, rel=1e-12)
+    assert a == pytest.approx(2.0 - 0.5772156649 * math.sqrt(6.0) / math.pi, rel=1e-9)
+
+
+def test_the_gumbel_level_s_standard_error_is_its_spread_over_samples():
+    """Kite's standard error of the moments estimator, against the spread of the estimate
+    over 4000 samples of 400 window maxima drawn from a known Gumbel law (a = 1, b = 0.3), at
+    the 3 h extreme of 10 min windows with p = 0.9 (the study's defaults): within 4 % (the
+    Monte Carlo's own 1 / sqrt(2 x 4000) is 1.1 %; the formula is asymptotic: 5 % high at 40
+    maxima, measured). A 1.1396 read as 2.1396 is 9 % off, a 1.1 as 2.1 29 %."""
+    rng = np.random.default_rng(11)
+    a, b, n = 1.0, 0.3, 400
+    window, exposure, p = 600.0, 10800.0, 0.9
+    y = math.log(exposure / window) - math.log(-math.log(p))
+    estimates, errors = [], []
+    for _ in range(4000):
+        sample = a - b * np.log(-np.log(rng.uniform(size=n)))
+        level, se = extremes.gumbel_level(sample, window, exposure, p)
+        estimates.append(level)
+        errors.append(se)
+    assert np.mean(estimates) == pytest.approx(a + b * y, rel=0.01)  # unbiased to 1 %
+    assert np.mean(errors) == pytest.approx(np.std(estimates), rel=0.04)
