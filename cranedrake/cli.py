@@ -152,7 +152,7 @@ def _operability(args) -> int:
     from cranedrake.lanes.study import StudyProgress, study_folder_foreign, study_lock
     from cranedrake.operability import run_operability
     from cranedrake.operability.file import load_study
-    from cranedrake.operability.report import headline, key_name, write_outputs
+    from cranedrake.operability.report import answer_lines, write_outputs
 
     study = load_study(args.study)  # every check before any run
     out = output_folder(args.out)
@@ -215,8 +215,8 @@ def _operability(args) -> int:
         f"of the Hs bracketing ({int(result.evaluation.ran.sum())} of "
         f"{result.evaluation.ran.size} cells); study {result.wall_s:.1f} s"
     )
-    for key, value in headline(result).items():
-        print(f"  operability.{key_name(key):36s} {value:.6g}")
+    for line in answer_lines(result):
+        print(f"  {line}")
     print(f"wrote {out / study.name}/operability.html and its CSV, PNG and summary.json")
     return 0
 

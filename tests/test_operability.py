@@ -17,10 +17,10 @@ from cranedrake.lanes import planar as batch
 from cranedrake.lanes.crane3d_inputs import Lane3d
 from cranedrake.operability import evaluation, windows
 from cranedrake.operability import releases as recovery_module
-from cranedrake.seas.sea_tables import steepness_limit_hs
 from cranedrake.operability.file import StudyFileError, load_study, parse_study
-from cranedrake.operability.report import headline, write_outputs
+from cranedrake.operability.report import answer, answer_lines, headline, limit_text, write_outputs
 from cranedrake.seas import linear, sea_tables
+from cranedrake.seas.sea_tables import steepness_limit_hs
 from cranedrake.seas.ship_motion import crane_plane_matrix, to_crane_plane
 
 # -- sea-state tables --------------------------------------------------------------------------
@@ -497,6 +497,40 @@ def test_small_study_end_to_end(small_study, small_result, tmp_path):
     assert np.allclose(ev.extreme_se, ev.extreme * rel)
 
 
+def test_the_answer_is_the_study_s_own(small_study, small_result):
+    """The summary a user reads is built from the study's own limits, controllers and
+    headings (not fixed to 5 deg, Tp 10 s and a controller named thesis): each percent is the
+    evaluation's; the highest workable sea state per heading is the highest North-Atlantic
+    code whose whole Hs band lies below the limit at its most probable period (the limit read
+    linearly between the grid's periods, held beyond them), found here by hand; a limit off
+    the grid reads "< first Hs" or "> last Hs"."""
+    r, st = small_result, small_study
+    a = answer(r)
+    ev, g = r.evaluation, st.grid
+    table = sea_tables.north_atlantic()
+    for t, limit in enumerate(("2deg", "5deg")):
+        for c, ctrl in enumerate(st.controllers):
+            assert a[("pct_operable", limit, ctrl.name)] == ev.combined[t, c]
+            lim = np.interp(table.tp, g.tp, ev.limiting_hs[t, c, 0])
+            ok = [lab for lab, top, x in zip(table.labels, table.hs_max, lim) if top <= x]
+            assert a[("highest_sea_state", limit, "90", ctrl.name)] == (ok[-1] if ok else None)
+            for i, tp in enumerate(g.tp):
+                text = a[("limiting_hs_m", limit, ctrl.name, "90", f"{tp:g}")]
+                value = ev.limiting_hs[t, c, 0, i]
+                if value == 0:
+                    assert text == "< 0.5"
+                elif ev.at_top[t, c, 0, i]:
+                    assert text == "> 1"
+                else:
+                    assert text == f"{value:g}"
+    assert limit_text(0.0, False, (0.25, 4.0)) == "< 0.25"
+    assert limit_text(4.0, True, (0.25, 4.0)) == "> 4"
+    assert limit_text(1.5, False, (0.25, 4.0)) == "1.5"
+    lines = answer_lines(r)
+    assert any("significant swing <= 2 deg" in line for line in lines)
+    assert sum(line.strip().startswith("designed") for line in lines) == 2
+
+
 def test_recovery_from_a_release(small_study):
     crane = small_study.crane
     fb = params.DelayedFeedback(0.05, 2.5, 0.05)
@@ -515,7 +549,9 @@ def test_the_cli_runs_a_study_and_resumes_it(tmp_path, capsys):
     study.write_text(SMALL.replace("name: small", "name: tiny").replace("seeds: 2", "seeds: 1"))
     assert cli.main(["operability", str(study), "--out", str(tmp_path / "out")]) == 0
     assert (tmp_path / "out" / "tiny" / "operability.html").exists()
-    assert "12 runs of 320 s" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "12 runs of 320 s" in printed
+    assert "significant swing <= 5 deg" in printed  # the study's own answer
     assert cli.main(["operability", str(study), "--out", str(tmp_path / "out")]) == 0
     assert "0 chunks run now" in capsys.readouterr().out  # every chunk found done
 

@@ -102,6 +102,82 @@ def headline(result: OperabilityResult) -> dict:
     return out
 
 
+def limit_text(value: float, at_top: bool, hs) -> str:
+    """A limiting Hs [m] as a person reads it: "< h0" when not even the grid's first Hs h0 is
+    workable (the number is then 0), "> hN" when every Hs of the grid is (hN its last; the
+    limit lies beyond the grid), else the value."""
+    if value <= 0.0:
+        return f"< {hs[0]:g}"
+    if at_top:
+        return f"> {hs[-1]:g}"
+    return f"{value:g}"
+
+
+def _sea_states(study):
+    """The sea states that name a result: the study's own table if it is of sea-state bins,
+    else the North Atlantic's (Bales 1983: the WMO codes' Hs bands with their most probable
+    Tp)."""
+    from cranedrake.seas import sea_tables
+
+    table = study.sea_table
+    return table if table.kind == "bins" else sea_tables.north_atlantic()
+
+
+def answer(result: OperabilityResult) -> dict:
+    """The study's own answer, from its own criteria, controllers and headings (the terminal
+    summary and ``summary.json``'s ``answer``): for each significant-swing limit, each
+    controller's percent of the sea-state table's time workable (its headings weighted, and per
+    heading); per heading the highest sea state workable (``_sea_states``: its whole Hs band
+    below the limit at its period, ``limit_at``), or None below the lowest; and the limiting
+    Hs per heading and Tp as text (``limit_text``). Keys: ``<limit>deg``, the controllers'
+    names, the headings in degrees, the periods in seconds."""
+    from cranedrake.operability.evaluation import limit_at
+
+    st, ev, g = result.study, result.evaluation, result.study.grid
+    states = _sea_states(st)
+    out: dict = {"sea_state_table": st.sea_table.name, "sea_states_named_by": states.name}
+    for t, limit in enumerate(st.criteria.significant_swing):
+        lim_key = f"{_deg(limit):g}deg"
+        for c, ctrl in enumerate(st.controllers):
+            out[("pct_operable", lim_key, ctrl.name)] = float(ev.combined[t, c])
+            for j, head in enumerate(g.headings):
+                h = f"{_deg(head):g}"
+                out[("pct_operable_by_heading", lim_key, h, ctrl.name)] = float(ev.percent[t, c, j])
+                frac = states.workable_fraction(limit_at(g.tp, ev.limiting_hs[t, c, j], states.tp))
+                whole = [states.labels[r] for r in range(len(states.labels)) if frac[r] >= 1.0]
+                out[("highest_sea_state", lim_key, h, ctrl.name)] = whole[-1] if whole else None
+                for i, tp in enumerate(g.tp):
+                    out[("limiting_hs_m", lim_key, ctrl.name, h, f"{tp:g}")] = limit_text(
+                        float(ev.limiting_hs[t, c, j, i]), bool(ev.at_top[t, c, j, i]), g.hs
+                    )
+    return out
+
+
+def answer_lines(result: OperabilityResult) -> list[str]:
+    """``answer`` as the lines the command prints: per limit, each controller's percent of the
+    time and its highest workable sea state per heading ("-": not even the lowest)."""
+    st, g = result.study, result.study.grid
+    a = answer(result)
+    heads = [f"{_deg(h):g}" for h in g.headings]
+    names = [c.name for c in st.controllers]
+    width = max(len("controller"), *(len(n) for n in names))
+    lines = [
+        f"the percent of the {st.sea_table.name} table's time workable, and per heading [deg] "
+        f"the highest sea state workable ({a['sea_states_named_by']} codes):"
+    ]
+    for limit in st.criteria.significant_swing:
+        key = f"{_deg(limit):g}deg"
+        lines.append(f"  significant swing <= {_deg(limit):g} deg")
+        lines.append(f"    {'controller':{width}}  time %  " + " ".join(f"{h:>4}" for h in heads))
+        for n in names:
+            states = [a[("highest_sea_state", key, h, n)] for h in heads]
+            lines.append(
+                f"    {n:{width}}  {a[('pct_operable', key, n)]:6.1f}  "
+                + " ".join(f"{'-' if x is None else x:>4}" for x in states)
+            )
+    return lines
+
+
 def early_strikes(result: OperabilityResult) -> np.ndarray:
     """(C, J, I, S, K) bool: the lanes that struck the boom within one pendulum period of a
     stationary start. The start is the linear response's; where that is far beyond the small
@@ -239,6 +315,7 @@ def _tables(result: OperabilityResult) -> dict:
                     g.tp[i],
                     f"{ev.limiting_hs[t, c, j, i]:g}",
                     bool(ev.at_top[t, c, j, i]),
+                    limit_text(ev.limiting_hs[t, c, j, i], ev.at_top[t, c, j, i], g.hs),
                     f"{lin[i]:.4g}",
                 ]
             )
@@ -253,6 +330,7 @@ def _tables(result: OperabilityResult) -> dict:
                 "tp_s",
                 "limiting_hs_m",
                 "at_grid_top",
+                "limiting_hs",
                 "linear_limiting_hs_m",
             ],
         ),
@@ -449,7 +527,12 @@ def write_outputs(result: OperabilityResult, out) -> list:
     files.append(
         write_text(
             out / "summary.json",
-            json.dumps({"operability": nested(summary)}, indent=1, sort_keys=True) + "\n",
+            json.dumps(
+                {"operability": nested(summary), "answer": nested(answer(result))},
+                indent=1,
+                sort_keys=True,
+            )
+            + "\n",
         ).name
     )
     files.append(_html(result, out, figures, summary).name)
