@@ -62,6 +62,24 @@ class Progress:
             print(file=sys.stderr)
 
 
+def shown_value(name: str, value) -> str:
+    """A summary value as a person reads it: an angle (a key ending in ``_rad``) in degrees
+    with the radians the files hold beside it, an angular rate in deg/s likewise, other
+    numbers with the unit their key names."""
+    import math
+
+    if not isinstance(value, float):
+        return str(value)
+    if name.endswith("_rad"):
+        return f"{math.degrees(value):.4g} deg ({value:.6g} rad)"
+    if name.endswith("_rad_s"):
+        return f"{math.degrees(value):.4g} deg/s ({value:.6g} rad/s)"
+    for suffix, unit in (("_m_s", "m/s"), ("_pct", "%"), ("_m", "m"), ("_s", "s")):
+        if name.endswith(suffix):
+            return f"{value:.6g} {unit}"
+    return f"{value:.6g}"
+
+
 def _simulate(args) -> int:
     from cranedrake.files.scenario import load_scenario
     from cranedrake.files.simulate import run_scenario
@@ -82,8 +100,8 @@ def _simulate(args) -> int:
     files = summary.pop("files")
     for key, value in summary.items():
         for sub, v in value.items() if isinstance(value, dict) else [(None, value)]:
-            shown = f"{v:.6g}" if isinstance(v, float) else str(v)
-            print(f"  {key if sub is None else f'{key}.{sub}':36s} {shown}")
+            name = key if sub is None else f"{key}.{sub}"
+            print(f"  {name:44s} {shown_value(name, v)}")
     if "strike_time_s" in summary:
         print(
             f"  the cargo struck the boom at t = {summary['strike_time_s']:.3f} s: the run "

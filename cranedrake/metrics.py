@@ -41,6 +41,13 @@ def significant(x) -> float:
     return float(2.0 * np.std(x))
 
 
+#: ASSUMPTION: the start-up left out of a run's statistics in an irregular sea [s] (a
+#: scenario's default ``statistics_from_s`` with a sea state or a measured record, and the
+#: reproduced sea-state-4 figures'). A run starts at rest; the T-ACS's controlled loop decays at
+#: about 0.016 1/s (eq 5.6), so its start-up is under 1 % of its size after 300 s.
+SEA_STATISTICS_FROM = 300.0
+
+
 def window(t, start: float = 0.0) -> np.ndarray:
     """The samples t >= ``start`` [s] that every run's statistics are taken over (a scenario's
     ``statistics_from_s``, the reproduced sea-state-4 figures'), the whole record when it

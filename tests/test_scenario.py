@@ -208,6 +208,27 @@ def test_one_window_for_simulate_and_reproduce():
     assert metrics.window(t, 3.0).sum() == 7 and metrics.window(t, 20.0).all()
 
 
+def test_the_default_window_leaves_out_the_start_up_in_a_real_sea_only():
+    """Without ``statistics_from_s``: in a sea state (or a measured record) the statistics
+    start after ``metrics.SEA_STATISTICS_FROM`` (at most half the horizon), as the reproduced
+    sea-state-4 figures do; with the thesis's sinusoids from t = 0, as its figures do."""
+    import warnings
+
+    from cranedrake import metrics
+
+    sea = {"hs_m": 1.0, "tp_s": 9.0, "heading_deg": 90, "components": 20}
+    data = {"name": "s", "crane": {"preset": "tacs1", "damping_per_s": 0.001}, "sea": sea}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        long = parse_scenario({**data, "horizon_s": 1200})
+        short = parse_scenario({**data, "horizon_s": 100})
+        harmonic = parse_scenario({**data, "sea": {"resonant": {}}, "horizon_s": 1200})
+        given = parse_scenario({**data, "horizon_s": 1200, "statistics_from_s": 0})
+    assert long.statistics_from == metrics.SEA_STATISTICS_FROM == 300.0
+    assert short.statistics_from == 50.0
+    assert harmonic.statistics_from == 0.0 and given.statistics_from == 0.0
+
+
 def test_the_observer_key_takes_the_scenario_s_roll_and_is_refused_off_the_platform():
     data = {**BASE, "platform": True}
     data["controller"] = {**BASE["controller"], "observer": {}}

@@ -41,16 +41,16 @@ from cranedrake.figures._common import (
     script_main,
 )
 from cranedrake.lanes.planar import Lane, run_batch
+from cranedrake.metrics import SEA_STATISTICS_FROM, window
 from cranedrake.metrics import significant as significant_amplitude
-from cranedrake.metrics import window
 from cranedrake.seas import SeaState, realise, s175, tacs1_proxy
 from cranedrake.seas.linear import significant_swing, significant_swing_spectral
 from cranedrake.seas.rao import DOFS, at_point, s175_hydrodynamics
 from cranedrake.seas.ship_motion import crane_motion, significant_motion
 
 HORIZON = 1200.0  # s: 115 pendulum periods
-TRANSIENT = 300.0  # s left out of the statistics (the runs start at rest; the scenario
-# scenarios/tacs_ss4_beam_sea.yaml's statistics_from_s, so that simulate prints these figures)
+TRANSIENT = SEA_STATISTICS_FROM  # s left out of the statistics: the runs start at rest (a
+# sea scenario's default statistics_from_s, so that simulate prints these figures)
 SS4 = SeaState(hs=1.88, tp=8.8, heading=math.pi / 2)
 SMALL = SeaState(hs=0.5, tp=8.8, heading=math.pi / 2)
 DAMPINGS = (5e-4, 1e-3, 1e-2)

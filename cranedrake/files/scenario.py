@@ -66,8 +66,11 @@ everything is SI as elsewhere. Every key:
                                        #   angle_noise_deg, translation_noise_m, ...); null:
                                        #   the motion exactly
     horizon_s: 600
-    statistics_from_s: 0               # the statistics' window is t >= this (a run from rest
-                                       #   leaves out its start-up transient)
+    statistics_from_s: null            # the statistics' window is t >= this (a run from rest
+                                       #   leaves out its start-up transient); null: 300 s
+                                       #   (metrics.SEA_STATISTICS_FROM, at most half the
+                                       #   horizon) in a sea state or a measured record, 0
+                                       #   with the thesis's sinusoids
     initial_cable_angle_deg: 0
     crane3d:                           # optional: the crane in three dimensions (params.Crane3d)
       slew_angle_deg: 45               # the boom's starting slew from outboard, + toward the bow
@@ -121,6 +124,7 @@ from cranedrake.files.scenario_schema import (
     check_schema,
 )
 from cranedrake.files.yaml_strict import StrictYamlError, load_yaml_file
+from cranedrake.metrics import SEA_STATISTICS_FROM
 from cranedrake.params import excerpt, require
 from cranedrake.units import deg
 
@@ -410,6 +414,10 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         "phi0": "crane3d.initial_out_of_plane_angle_deg",
         "statistics_from": "statistics_from_s",
     }
+    irregular = sea_and_table is not None or isinstance(motion, seas.MeasuredMotion)
+    statistics_from = spec.statistics_from_s
+    if statistics_from is None:  # the one default window (metrics.SEA_STATISTICS_FROM)
+        statistics_from = min(SEA_STATISTICS_FROM, 0.5 * spec.horizon_s) if irregular else 0.0
     advice = _advice(crane, motion, sea_and_table, feedback, spec)
     warn(advice)
     with _section("", spec, keys):
@@ -422,7 +430,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             platform=spec.platform,
             sensors=sensors,
             horizon=spec.horizon_s,
-            statistics_from=spec.statistics_from_s,
+            statistics_from=statistics_from,
             theta0=deg(spec.initial_cable_angle_deg),
             outputs=spec.outputs,
             source=source,

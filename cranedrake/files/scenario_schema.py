@@ -264,7 +264,7 @@ class ScenarioFile:
     platform: bool = False
     sensors: SensorsSpec | None = None
     horizon_s: float | None = _required("a horizon [s]")
-    statistics_from_s: float = 0.0
+    statistics_from_s: float | None = None
     initial_cable_angle_deg: float = 0.0
     crane3d: Crane3dSpec | None = None
     outputs: Outputs = field(default_factory=Outputs)

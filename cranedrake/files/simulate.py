@@ -93,7 +93,18 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
         reference = run_once(scenario.uncontrolled(), progress)
     summary = summarize(series, reference, scenario.statistics_from)
     if isinstance(scenario.motion, MotionComponents):  # a sea state: the motion at the crane
-        summary["ship_motion_significant"] = significant_motion(scenario.motion)
+        unit = {
+            "surge": "m",
+            "sway": "m",
+            "heave": "m",
+            "roll": "rad",
+            "pitch": "rad",
+            "yaw": "rad",
+        }
+        summary["ship_motion_significant"] = {
+            f"{dof}_{unit[dof]}": value
+            for dof, value in significant_motion(scenario.motion).items()
+        }
     with staged(out, replaces=files_of(scenario.name)) as stage:
         stem = stage.path / scenario.name
         if scenario.outputs.csv:
