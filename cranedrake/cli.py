@@ -13,7 +13,7 @@ from cranedrake.files.outputs import output_folder, save_png
 
 
 def _reproduce(args) -> int:
-    from cranedrake.figures import reproduce, select
+    from cranedrake.figures import estimate, reproduce, select
 
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
     names = select(only)
@@ -21,7 +21,9 @@ def _reproduce(args) -> int:
     start = time.perf_counter()
     print(
         f"cranedrake reproduce: {', '.join(names)} -> {args.out}/ "
-        f"({args.jobs} process{'es' if args.jobs > 1 else ''})",
+        f"({args.jobs} process{'es' if args.jobs > 1 else ''}; about "
+        f"{estimate(names, args.jobs) / 60:.1f} min on two idle cores, by the entries' "
+        "measured times; each entry is reported as it finishes)",
         flush=True,
     )
     results = reproduce(

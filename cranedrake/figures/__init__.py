@@ -41,22 +41,32 @@ FIGURES = {
 
 
 #: Each entry's wall time [s] as measured in a whole reproduce on two cores (``summary.json``'s
-#: ``wall_s``, 2026-12-18, after the compiled diagrams), so that the pool starts the longest first.
+#: ``wall_s``, 2026-12-24), so that the pool starts the longest first and ``estimate`` can
+#: say at the start how long the run will take.
 COST = {
-    "scale_experiment": 152,
-    "crane3d_checks": 87,
-    "operability": 112,
-    "hull": 50,
-    "experiment_model": 64,
-    "fig4_9": 63,
-    "fig6_5": 57,
-    "crane3d_cases": 50,
-    "seas": 31,
-    "fig6_7": 25,
-    "fig6_3": 22,
-    "fig5_2": 3,
-    "fig5_3": 2,
+    "operability": 199,
+    "scale_experiment": 93,
+    "crane3d_checks": 64,
+    "experiment_model": 52,
+    "fig6_5": 34,
+    "hull": 26,
+    "fig4_9": 26,
+    "seas": 23,
+    "crane3d_cases": 23,
+    "fig6_3": 14,
+    "fig6_7": 14,
+    "fig5_2": 2,
+    "fig5_3": 1,
 }
+
+
+def estimate(names, jobs: int) -> float:
+    """The run's wall time [s] by ``COST`` (1 s for an entry not in it), the longest first on
+    ``jobs`` processes, as the pool runs them."""
+    busy = [0.0] * max(1, min(jobs, len(names)))
+    for name in sorted(names, key=lambda n: -COST.get(n, 1)):
+        busy[busy.index(min(busy))] += COST.get(name, 1)
+    return max(busy)
 
 
 def _run_one(name: str, out: str) -> tuple[list[FigureResult], float]:

@@ -12,6 +12,8 @@ the crane in three dimensions.
 from __future__ import annotations
 
 import html
+import logging
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -27,6 +29,20 @@ from cranedrake.physics import kinematics3d
 from cranedrake.physics.kinematics import pivot_motion
 
 
+def _meshcat():
+    """A Meshcat for one animation, without Drake's "Meshcat listening for connections" log
+    line (the animation goes to a file; nobody is meant to connect). ``CRANEDRAKE_VERBOSE=1``
+    keeps Drake's messages."""
+    logger = logging.getLogger("drake")
+    level = logger.level
+    if not os.environ.get("CRANEDRAKE_VERBOSE"):
+        logger.setLevel(logging.WARNING)
+    try:
+        return StartMeshcat()
+    finally:
+        logger.setLevel(level)
+
+
 def _ry(angle):
     """Rotation turning x toward z by ``angle`` (counter-clockwise in the crane's plane)."""
     return RotationMatrix.MakeYRotation(-angle)
@@ -36,7 +52,7 @@ def crane_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Path
     """Save a Meshcat animation of a crane's ``RunRecord`` (the planar crane drawn in 3D: x
     outboard, z up, y along the ship) as a standalone HTML file; returns its path."""
     b, c = crane.boom, crane.cargo
-    meshcat = StartMeshcat()
+    meshcat = _meshcat()
     meshcat.Delete()
     beam = 2 * b.pivot_distance * np.cos(b.pivot_angle) + 5.0
     depth = 0.6 * b.pivot_distance * np.sin(b.pivot_angle)
@@ -110,7 +126,7 @@ def crane3d_animation(run, crane, path, fps: float = 4.0, title: str = "") -> Pa
     (its length following the hoist) and the cargo swinging in both planes, over a translucent
     sea surface at the station's mean height; returns the file's path."""
     b, c = crane.crane.boom, crane.crane.cargo
-    meshcat = StartMeshcat()
+    meshcat = _meshcat()
     meshcat.Delete()
     beam = 2 * b.pivot_distance * np.cos(b.pivot_angle) + 5.0
     depth = 0.6 * b.pivot_distance * np.sin(b.pivot_angle)
@@ -216,10 +232,22 @@ def diagram_picture(diagram, out: Path, stem: str) -> str:
             return f'<img class="diagram" src="{stem}.svg" alt="{stem}">'
         except (subprocess.SubprocessError, OSError):
             pass
+    # No Graphviz: the diagram's wiring as a list a person reads (never its raw DOT source).
+    wires = sorted(
+        (
+            f"{src.get_name()}.{src.get_output_port(o).get_name()}",
+            f"{dst.get_name()}.{dst.get_input_port(i).get_name()}",
+        )
+        for (dst, i), (src, o) in diagram.connection_map().items()
+    )
+    items = "".join(
+        f"<li><code>{html.escape(a)}</code> &rarr; <code>{html.escape(b)}</code></li>"
+        for a, b in wires
+    )
     return (
-        f"<p>Graphviz's <code>dot</code> is not installed: the diagram's source "
-        f'(<a href="{stem}.dot">{stem}.dot</a>) follows.</p>'
-        f"<pre>{html.escape(source[:4000])}</pre>"
+        f"<p>Graphviz's <code>dot</code> is not installed, so the diagram is not drawn (its "
+        f'source: <a href="{stem}.dot">{stem}.dot</a>); its {len(wires)} connections, output '
+        f"to input:</p><ul>{items}</ul>"
     )
 
 
@@ -240,6 +268,11 @@ def _diagrams(out: Path) -> str:
 def write_report(out, results: dict) -> Path:
     """``report.html`` in ``out`` for the ``FigureResult``s of a reproduce run."""
     out = Path(out)
+    intro = (
+        "<p>Every figure beside its numbers: computed, and the thesis's where it gives one. "
+        'Data: <a href="summary.json">summary.json</a>, '
+        '<a href="summary.md">summary.md</a>.</p>'
+    )
     parts = [
         '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">',
         "<title>cranedrake reproduce</title><style>",
@@ -248,9 +281,7 @@ def write_report(out, results: dict) -> Path:
         "padding:2px 8px;text-align:left}img{max-width:100%}img.diagram{border:1px solid",
         " #ddd}</style></head><body>",
         "<h1>cranedrake: the thesis reproduced</h1>",
-        "<p>Every figure beside its numbers: computed, and the thesis's where it gives one. "
-        'Data: <a href="summary.json">summary.json</a>, '
-        '<a href="summary.md">summary.md</a>.</p>',
+        intro,
     ]
     animations = [
         p
@@ -265,16 +296,28 @@ def write_report(out, results: dict) -> Path:
     ]
     if animations:
         parts.append(
-            "<h2>3D animations</h2><ul>"
+            '<h2 id="animations">3D animations</h2><ul>'
             + "".join(
                 f'<li><a href="{a}">{a.replace("animation_", "").replace(".html", "")}</a></li>'
                 for a in animations
             )
             + "</ul>"
         )
+    contents = ['<nav id="contents"><h2>Contents</h2><ol>']
+    if animations:
+        contents.append('<li><a href="#animations">3D animations</a></li>')
+    contents += [
+        f'<li><a href="#{html.escape(name)}">{html.escape(name)}</a>: '
+        f"{html.escape(result.title)}</li>"
+        for name, result in results.items()
+    ]
+    contents.append('<li><a href="#diagrams">Diagrams</a></li></ol></nav>')
+    parts[parts.index(intro) + 1 : parts.index(intro) + 1] = contents
+    back = '<p class="back"><a href="#contents">contents</a></p>'
     for name, result in results.items():
         parts.append(
             f'<h2 id="{html.escape(name)}">{html.escape(name)}: {html.escape(result.title)}</h2>'
+            + back
         )
         if result.horizon_s is not None:
             parts.append(f"<p>Simulated horizon {result.horizon_s:g} s.</p>")
@@ -293,6 +336,6 @@ def write_report(out, results: dict) -> Path:
                 f"<td>{html.escape(row.unit)}</td><td>{html.escape(row.note)}</td></tr>"
             )
         parts.append("</table>")
-    parts.append("<h2>Diagrams</h2>" + _diagrams(out))
+    parts.append('<h2 id="diagrams">Diagrams</h2>' + back + _diagrams(out))
     parts.append("</body></html>")
     return write_text(out / "report.html", "\n".join(parts))
