@@ -1,6 +1,8 @@
-# The T-ACS crane in three dimensions (issue 12): the boom slewed 45 deg over an oblique,
-# resonant sea (roll and pitch 1 deg at the pendulum's frequency, a quarter period apart), both
-# delayed-feedback laws on, and the operator slewing back to 0 deg and hoisting to 45 ft.
+# The T-ACS crane in three dimensions (issue 12): the boom slewed 45 deg from the starboard
+# beam toward the bow (slew_deg 45: from the bow toward starboard) over an oblique, resonant
+# sea (roll and pitch 1 deg at the pendulum's frequency, a quarter period apart), both
+# delayed-feedback laws on, and the operator slewing back over the starboard side (slew_deg
+# 90) and hoisting to 45 ft.
 name: tacs_3d_oblique_slew
 crane:
   preset: tacs1
@@ -13,10 +15,10 @@ controller:
   gain: 0.05
   delay_s: 2.5
   sample_period_s: 0.05
+slew_deg: 45
 crane3d:
-  slew_angle_deg: 45
   slew_controller: {gain: 0.05, delay_s: 2.5}
   operator:
-    slew:  [{start_s: 60, duration_s: 30, target_deg: 0}]
+    slew:  [{start_s: 60, duration_s: 30, slew_deg: 90}]
     hoist: [{start_s: 120, duration_s: 60, cable_length_m: 13.716}]
 horizon_s: 240

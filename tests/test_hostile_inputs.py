@@ -338,7 +338,8 @@ def test_a_16_g_hoist_and_a_90_deg_out_of_plane_start_are_refused():
         "crane": {"preset": "tacs1"},
         "sea": {"resonant": {}},
         "horizon_s": 20,
-        "crane3d": {"slew_angle_deg": 45},
+        "slew_deg": 45,
+        "crane3d": {},
     }
     fast = {"hoist": [{"start_s": 1, "duration_s": 1.0, "cable_length_m": 10.0}]}
     with pytest.raises(ScenarioError, match=r"crane3d.operator.*hoist move 0 .* within a winch"):

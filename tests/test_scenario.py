@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
+from cranedrake import params
 from cranedrake.cli import main
 from cranedrake.files.scenario import ScenarioError, load_scenario, parse_scenario
 from cranedrake.files.simulate import run_scenario
@@ -184,7 +185,7 @@ def test_3d_scenario_loads_and_runs(tmp_path):
         ({"slew_controller": {"gain": 1.5, "delay_s": 2.5}}, "crane3d.slew_controller.gain"),
         ({"limits": {"slew_rate_rad_s": -1.0}}, "crane3d.limits.slew_rate_rad_s"),
         ({"operator": {"hoist": [{"start_s": 0, "duration_s": 10}]}}, "cable_length_m: missing"),
-        ({"slew_angle_deg": 270}, "crane3d.slew_angle_deg"),
+        ({"slew_angle_deg": 45}, "give slew_deg .* only"),  # both conventions at once
     ):
         bad = yaml.safe_load(path.read_text())
         bad["crane3d"].update(change)
@@ -206,6 +207,60 @@ def test_one_window_for_simulate_and_reproduce():
     assert sc.crane.cargo.damping == params.REAL_SEA_CARGO_DAMPING
     t = np.arange(0.0, 10.0, 1.0)
     assert metrics.window(t, 3.0).sum() == 7 and metrics.window(t, 20.0).all()
+
+
+def test_one_slew_convention_and_old_files_read_with_a_note():
+    """``slew_deg`` from the bow toward starboard in every file (a study's, the seas'); the
+    3-D crane's angle is from outboard toward the bow, sigma = 90 deg - slew_deg. The old keys
+    (``crane3d.slew_angle_deg``, a move's ``target_deg``, from outboard) load as the same crane,
+    with a note; a planar sea state is taken in the plane of its slew (the crane over the bow
+    sees the ship's surge and pitch, not its sway and roll)."""
+    import warnings
+
+    from cranedrake import seas
+    from cranedrake.advice import CranedrakeWarning
+    from cranedrake.seas.ship_motion import crane_motion
+
+    new = {
+        "name": "n",
+        "crane": {"preset": "tacs1"},
+        "sea": {"resonant": {}},
+        "horizon_s": 20,
+        "slew_deg": 30,
+        "crane3d": {"operator": {"slew": [{"start_s": 1, "duration_s": 5, "slew_deg": 120}]}},
+    }
+    old = {
+        **new,
+        "crane3d": {
+            "slew_angle_deg": 60,
+            "operator": {"slew": [{"start_s": 1, "duration_s": 5, "target_deg": -30}]},
+        },
+    }
+    del old["slew_deg"]
+    a = parse_scenario(new)
+    assert a.advice == ()
+    with pytest.warns(CranedrakeWarning, match="slew_angle_deg: 60 is the old convention"):
+        b = parse_scenario(old)
+    assert b.crane3d.slew_angle == a.crane3d.slew_angle == pytest.approx(math.radians(60))
+    assert (
+        b.operator.slew[0].target == a.operator.slew[0].target == pytest.approx(math.radians(-30))
+    )
+    assert len(b.advice) == 2
+    sea = {"hs_m": 1.0, "tp_s": 9.0, "heading_deg": 150, "components": 20}
+    data = {"name": "p", "crane": {"preset": "tacs1", "damping_per_s": 0.001}, "sea": sea}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CranedrakeWarning)
+        bow = parse_scenario({**data, "horizon_s": 20, "slew_deg": 0})
+        beam = parse_scenario({**data, "horizon_s": 20})
+    sea_state = seas.SeaState(hs=1.0, tp=9.0, heading=math.radians(150), components=20)
+    position = params.TACS_CRANE2_POSITION
+    table = seas.builtin("tacs1_proxy")
+    np.testing.assert_allclose(bow.motion.c, crane_motion(sea_state, table, position, 0.0, 0.0).c)
+    np.testing.assert_allclose(
+        beam.motion.c, crane_motion(sea_state, table, position, 0.0, math.pi / 2).c
+    )
+    with pytest.raises(ScenarioError, match="slew_deg: the planar crane's slew"):
+        parse_scenario({**data, "sea": {"resonant": {}}, "horizon_s": 20, "slew_deg": 0})
 
 
 def test_the_default_window_leaves_out_the_start_up_in_a_real_sea_only():

@@ -65,6 +65,9 @@ everything is SI as elsewhere. Every key:
                                        #   output_rate_hz, bandwidth_hz, highpass_period_s,
                                        #   angle_noise_deg, translation_noise_m, ...); null:
                                        #   the motion exactly
+    slew_deg: 90                       # the boom's slew from the bow toward starboard (as a
+                                       #   study's and the seas' headings: 90 over the
+                                       #   starboard side); a sea state is taken in its plane
     horizon_s: 600
     statistics_from_s: null            # the statistics' window is t >= this (a run from rest
                                        #   leaves out its start-up transient); null: 300 s
@@ -73,13 +76,14 @@ everything is SI as elsewhere. Every key:
                                        #   with the thesis's sinusoids
     initial_cable_angle_deg: 0
     crane3d:                           # optional: the crane in three dimensions (params.Crane3d)
-      slew_angle_deg: 45               # the boom's starting slew from outboard, + toward the bow
+      # the boom's starting slew is the scenario's slew_deg (from the bow toward starboard;
+      # the old slew_angle_deg, from outboard toward the bow, still loads with a note)
       house_inertia_kg_m2: null        # null: the preset's (ASSUMPTION, params.crane3d)
       limits: {unlimited: false, luff_rate_rad_s: 0.05, luff_torque_Nm: null,
                slew_rate_rad_s: 0.10, slew_torque_Nm: null}    # null: the preset's
       slew_controller: {gain: 0.05, delay_s: 2.5}   # out-of-plane law, at the controller's period
       operator:                        # S-curve moves (cranedrake.builders.operator)
-        slew:  [{start_s: 10, duration_s: 30, target_deg: 90}]
+        slew:  [{start_s: 10, duration_s: 30, slew_deg: 0}]   # to over the bow
         luff:  [{start_s: 50, duration_s: 20, radius_m: 25}]
         hoist: [{start_s: 80, duration_s: 60, cable_length_m: 13.7}]
       initial_out_of_plane_angle_deg: 0
@@ -109,7 +113,7 @@ from cranedrake import advice, params, seas
 from cranedrake.advice import warn
 from cranedrake.builders import BoomDrive
 from cranedrake.files.outputs import check_stem
-from cranedrake.files.scenario_crane3d import _crane3d
+from cranedrake.files.scenario_crane3d import DEFAULT_SLEW_DEG, _crane3d, old_slew_note
 from cranedrake.files.scenario_motion import _motion
 from cranedrake.files.scenario_schema import (
     PRESETS,
@@ -353,7 +357,12 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     name = _name(spec.name)
     crane = _crane(spec.crane)
     folder = Path(source).parent if source else Path(".")
-    motion, sea_and_table = _motion(spec.sea, crane, spec.crane.preset, spec.ship, folder)
+    notes: list[str] = []  # an old key read in today's convention
+    slew_deg = _slew(spec, notes)
+    planar_slew = None if spec.crane3d is not None or spec.slew_deg is None else slew_deg
+    motion, sea_and_table = _motion(
+        spec.sea, crane, spec.crane.preset, spec.ship, folder, planar_slew
+    )
     feedback = _feedback(spec.controller)
     observer = _observer(spec.controller, motion, spec.platform)
     default_boom = (
@@ -379,7 +388,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             raise ScenarioError(
                 "boom: the 3-D crane's boom is always on its servos; use pid (or leave boom out)"
             )
-        three_d = _crane3d(spec.crane3d, crane, feedback)
+        three_d = _crane3d(spec.crane3d, crane, feedback, slew_deg, notes)
     if spec.outputs.animation and spec.platform:
         raise ScenarioError(
             "outputs.animation: only for the crane on its ship (platform: "
@@ -418,7 +427,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     statistics_from = spec.statistics_from_s
     if statistics_from is None:  # the one default window (metrics.SEA_STATISTICS_FROM)
         statistics_from = min(SEA_STATISTICS_FROM, 0.5 * spec.horizon_s) if irregular else 0.0
-    advice = _advice(crane, motion, sea_and_table, feedback, spec)
+    advice = notes + _advice(crane, motion, sea_and_table, feedback, spec)
     warn(advice)
     with _section("", spec, keys):
         return Scenario(
@@ -447,6 +456,36 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
                 )
             ),
         )
+
+
+def _slew(spec: ScenarioFile, notes: list) -> float:
+    """The boom's slew [deg] in the files' one convention (``scenario_crane3d.DEFAULT_SLEW_DEG``:
+    from the bow toward starboard): ``slew_deg``, or the old ``crane3d.slew_angle_deg`` (from
+    outboard, + toward the bow) read with a note."""
+    old = spec.crane3d.slew_angle_deg if spec.crane3d is not None else None
+    if old is not None:
+        if spec.slew_deg is not None:
+            raise ScenarioError(
+                "slew_deg and crane3d.slew_angle_deg: give slew_deg (from the bow toward "
+                "starboard) only; crane3d.slew_angle_deg is the old key (from outboard)"
+            )
+        notes.append(old_slew_note("crane3d.slew_angle_deg", old))
+        return 90.0 - old
+    if spec.slew_deg is None:
+        return DEFAULT_SLEW_DEG
+    if not math.isfinite(spec.slew_deg):
+        raise ScenarioError(f"slew_deg: must be finite [deg]; got {excerpt(spec.slew_deg)}")
+    if spec.crane3d is None and (spec.sea is None or not _is_sea_state(spec.sea)):
+        raise ScenarioError(
+            "slew_deg: the planar crane's slew turns a sea state into its plane; the thesis's "
+            "sinusoids and a measured record are already the motion in the crane's plane "
+            "(remove slew_deg, or use a sea state or a crane3d section)"
+        )
+    return spec.slew_deg
+
+
+def _is_sea_state(sea) -> bool:
+    return sea.spectrum is not None or sea.hs_m is not None or sea.tp_s is not None
 
 
 def _advice(crane, motion, sea_and_table, feedback, spec) -> list[str]:

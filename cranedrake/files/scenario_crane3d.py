@@ -3,6 +3,7 @@ slewing, its drives' limits, its slew law and its operator's moves, from the fil
 section; ``build_crane3d`` is shared with the study files.
 """
 
+import dataclasses
 import math
 import types
 
@@ -16,6 +17,32 @@ from cranedrake.files.scenario_schema import (
     _section,
 )
 from cranedrake.units import deg
+
+#: The one slew convention of scenario and study files (``slew_deg``): the boom's direction
+#: from the bow toward starboard [deg], as the seas' headings are counted (MSS): 0 over the
+#: bow, 90 over the starboard side (the default), 180 over the stern. Inside, the 3-D crane's
+#: angle (``params.Crane3d.slew_angle``) is the thesis crane's, from outboard (the starboard
+#: beam) toward the bow: sigma = 90 deg - slew_deg.
+DEFAULT_SLEW_DEG = 90.0
+
+
+def crane_slew(slew_deg: float, wrap: bool = True) -> float:
+    """The 3-D crane's slew angle sigma [rad] of a file's ``slew_deg`` (module constant), in
+    (-pi, pi] (``wrap``; a move's target is not wrapped: the way round is the operator's)."""
+    sigma = math.radians(90.0 - slew_deg)
+    if not wrap:
+        return sigma
+    sigma = math.remainder(sigma, 2 * math.pi)
+    return math.pi if sigma <= -math.pi else sigma
+
+
+def old_slew_note(key: str, value: float) -> str:
+    """The note for a file's old from-outboard slew key, read in the one convention."""
+    return (
+        f"{key}: {value:g} is the old convention (from outboard, + toward the bow), read as "
+        f"slew_deg: {90.0 - value:g} (from the bow toward starboard, as studies and seas "
+        "count it); write slew_deg to silence this note"
+    )
 
 
 def build_crane3d(
@@ -55,10 +82,12 @@ def build_crane3d(
     return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
 
 
-def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
-    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section."""
+def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback, slew_deg: float, notes: list):
+    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section, the
+    boom slewed to ``slew_deg`` (the file's convention, ``DEFAULT_SLEW_DEG``); a note for each
+    old from-outboard key appended to ``notes``."""
     crane3d = build_crane3d(
-        crane, spec.house_inertia_kg_m2, deg(spec.slew_angle_deg), spec.limits, "crane3d"
+        crane, spec.house_inertia_kg_m2, crane_slew(slew_deg), spec.limits, "crane3d"
     )
     slew_law = None
     if spec.slew_controller is not None:
@@ -79,13 +108,21 @@ def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback):
     op = spec.operator or OperatorSpec()
     moves = {}
     for axis, key, convert in (
-        ("slew", "target_deg", deg),
+        ("slew", "slew_deg", lambda v: crane_slew(v, wrap=False)),
         ("luff", "radius_m", float),
         ("hoist", "cable_length_m", float),
     ):
         out = []
         for i, m in enumerate(getattr(op, axis)):
             where = f"crane3d.operator.{axis}[{i}]"
+            if axis == "slew" and m.target_deg is not None:
+                if m.slew_deg is not None:
+                    raise ScenarioError(
+                        f"{where}: give slew_deg (from the bow) or the old target_deg (from "
+                        "outboard), not both"
+                    )
+                notes.append(old_slew_note(f"{where}.target_deg", m.target_deg))
+                m = dataclasses.replace(m, slew_deg=90.0 - m.target_deg)
             if getattr(m, key) is None:
                 raise ScenarioError(f"{where}.{key}: missing; a {axis} move needs {key}")
             with _section(where, m, {"start": "start_s", "duration": "duration_s", "target": key}):

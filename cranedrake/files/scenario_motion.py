@@ -15,14 +15,21 @@ from cranedrake.files.scenario_schema import (
 )
 from cranedrake.params import excerpt
 from cranedrake.seas.rao import check_coverage
-from cranedrake.seas.ship_motion import crane_motion
+from cranedrake.seas.ship_motion import STARBOARD, crane_motion
 from cranedrake.units import deg
 
 
 def _sea_state(
-    spec: SeaSpec, ship: ShipSpec | None, crane: params.Crane, preset: str, folder: Path
+    spec: SeaSpec,
+    ship: ShipSpec | None,
+    crane: params.Crane,
+    preset: str,
+    folder: Path,
+    slew_deg: float | None = None,
 ):
-    """A realised sea state at the crane (``seas.ship_motion.crane_motion``)."""
+    """A realised sea state at the crane (``seas.ship_motion.crane_motion``), in the plane of
+    the crane slewed to ``slew_deg`` (from the bow toward starboard; None: over the starboard
+    side, the frame a 3-D crane slews in)."""
     for key in ("hs_m", "tp_s"):
         if getattr(spec, key) is None:
             raise ScenarioError(f"sea.{key}: missing; a sea state needs hs_m and tp_s")
@@ -56,7 +63,8 @@ def _sea_state(
         # the study's rule: refused, not extrapolated (``seas.rao.check_coverage``)
         check_coverage(table, sea.frequency_band()[0], sea.tp, sea.heading)
     with _section("ship", ship, {"speed": "speed_m_s"}):
-        return crane_motion(sea, table, position, ship.speed_m_s), (sea, table)
+        slew = STARBOARD if slew_deg is None else math.radians(slew_deg)
+        return crane_motion(sea, table, position, ship.speed_m_s, slew), (sea, table)
 
 
 def rao_table(value: str, folder: Path, speed: float = 0.0):
@@ -110,6 +118,7 @@ def _motion(
     preset: str,
     ship: ShipSpec | None = None,
     folder: Path = Path("."),
+    slew_deg: float | None = None,
 ):
     """The ship's motion: the thesis's sinusoids (``params.ShipMotion``), a realised sea state
     at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``);
@@ -131,7 +140,7 @@ def _motion(
     if ship is not None and not spectral:
         raise ScenarioError("ship: only used with a sea state (sea: {hs_m, tp_s, ...})")
     if spectral:
-        return _sea_state(spec, ship, crane, preset, folder)
+        return _sea_state(spec, ship, crane, preset, folder, slew_deg)
     if spec.motion_file is not None:
         try:
             return seas.measured.load_motion_csv(folder / spec.motion_file), None

@@ -195,11 +195,14 @@ class SensorsSpec:
 @dataclass
 class MoveSpec:
     """One operator move: start and duration [s] and the target (its key names the axis's
-    unit: ``target_deg`` for a slew, ``radius_m`` for a luff, ``cable_length_m`` for a hoist)."""
+    unit: ``slew_deg`` for a slew, from the bow toward starboard as the scenario's ``slew_deg``,
+    ``radius_m`` for a luff, ``cable_length_m`` for a hoist; a slew's old ``target_deg``, from
+    outboard toward the bow, still loads, with a note)."""
 
     start_s: float | None = _required("a start time [s]")
     duration_s: float | None = _required("a duration [s]")
-    target_deg: float | None = None
+    slew_deg: float | None = None  # a slew's target, from the bow toward starboard
+    target_deg: float | None = None  # the old key: from outboard toward the bow (a note)
     radius_m: float | None = None
     cable_length_m: float | None = None
 
@@ -233,7 +236,7 @@ class SlewControllerSpec:
 class Crane3dSpec:
     """The crane in three dimensions (``params.Crane3d``): the preset crane slewing."""
 
-    slew_angle_deg: float = 0.0
+    slew_angle_deg: float | None = None  # the old key, from outboard toward the bow (a note)
     house_inertia_kg_m2: float | None = None
     limits: LimitsSpec | None = None
     slew_controller: SlewControllerSpec | None = None
@@ -263,6 +266,7 @@ class ScenarioFile:
     boom: str | None = _choice(tuple(d.value for d in BoomDrive))
     platform: bool = False
     sensors: SensorsSpec | None = None
+    slew_deg: float | None = None  # the boom's slew from the bow toward starboard (default 90)
     horizon_s: float | None = _required("a horizon [s]")
     statistics_from_s: float | None = None
     initial_cable_angle_deg: float = 0.0

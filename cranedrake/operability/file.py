@@ -100,7 +100,7 @@ from pydrake.common.yaml import yaml_load_typed
 from cranedrake import advice, operability
 from cranedrake.extremes import DEFAULT_EXPOSURE_S, DEFAULT_NON_EXCEEDANCE
 from cranedrake.files.scenario import _crane, _name
-from cranedrake.files.scenario_crane3d import build_crane3d
+from cranedrake.files.scenario_crane3d import build_crane3d, crane_slew
 from cranedrake.files.scenario_motion import ship_table
 from cranedrake.files.scenario_schema import (
     CraneSpec,
@@ -449,11 +449,9 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
         raise StudyFileError(f"slew_deg: must be finite; got {excerpt(spec.slew_deg)}")
     crane3d = None
     if spec.model == "3d":
-        # The 3-D crane's slew is from outboard toward the bow; slew_deg from the bow toward
-        # starboard, the crane reaching over the starboard side at 90.
-        sigma = math.remainder(math.radians(90.0 - spec.slew_deg), 2 * math.pi)
-        if sigma == -math.pi:
-            sigma = math.pi
+        # slew_deg in the files' one convention (from the bow toward starboard), the 3-D
+        # crane's from outboard (``scenario_crane3d.crane_slew``)
+        sigma = crane_slew(spec.slew_deg)
         c3 = spec.crane3d or StudyCrane3dSpec()
         limits = c3.limits or LimitsSpec()
         cr = spec.criteria
