@@ -52,6 +52,20 @@ def test_csv_and_npz_round_trip(tmp_path):
         np.testing.assert_array_equal(z["t"], run.t)
 
 
+def test_a_csv_at_its_output_period_keeps_the_samples_at_its_multiples(tmp_path):
+    """Every 0.1 s of a 0.01 s record: the samples at 0, 0.1, 0.2 ... (the first at or after
+    each multiple), their values exact; a period at most the record's keeps every sample."""
+    t = np.round(np.arange(0.0, 2.0 + 1e-9, 0.01), 12)
+    run = RunRecord(t=t, signals={"theta": np.sin(t)}, units={"theta": "rad"}, horizon=2.0)
+    run.to_csv(tmp_path / "r.csv", 0.1)
+    data = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(data[:, 0], np.arange(21) * 0.1, atol=1e-12)
+    np.testing.assert_array_equal(data[:, 1], np.sin(t[::10]))
+    assert run.rows_every(0.01).size == run.rows_every(0.001).size == t.size
+    with pytest.raises(ValueError, match="csv period"):
+        run.rows_every(0.0)
+
+
 def test_summary_statistics():
     run = _record()
     s = run.summary()

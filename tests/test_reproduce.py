@@ -121,6 +121,9 @@ def reproduced(tmp_path_factory):
 
 def test_summary_has_every_key_and_horizon(reproduced):
     out, summary = reproduced
+    # its outputs fit a laptop's scratch folder: the CSVs every 0.1 s, the NPZs at full rate
+    total = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
+    assert total < 100e6, f"reproduce wrote {total / 1e6:.0f} MB"
     for figure, keys in REQUIRED.items():
         for key in keys + (["horizon_s"] if figure in SIMULATED else []):
             assert isinstance(summary[figure][key], float), (figure, key)

@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 # Titles and labels are literal text: a name like "x$^$" must not be parsed as mathtext.
 matplotlib.rcParams["text.parse_math"] = False
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 from cranedrake.files.outputs import (  # noqa: E402
     nest,
@@ -20,6 +21,7 @@ from cranedrake.files.outputs import (  # noqa: E402
     save_png,
     staged,
 )
+from cranedrake.files.record import CSV_PERIOD  # noqa: E402
 
 
 @dataclass
@@ -108,8 +110,17 @@ def plot_cable_and_boom(
 
 
 def save_arrays(out: Path, stem: str, result: FigureResult, arrays: dict) -> None:
-    """A figure's data as ``<stem>.npz``, listed among its files."""
-    result.files.append(save_npz(out / f"{stem}.npz", arrays).name)
+    """A figure's data as ``<stem>.npz``, listed among its files: every sample, time bases in
+    double precision and the signals in single (7 significant digits, far finer than any
+    figure reads; the summaries' numbers are computed in double before). That keeps a whole
+    reproduce under 100 MB."""
+    small = {
+        k: v.astype(np.float32)
+        if isinstance(v, np.ndarray) and v.dtype == np.float64 and not k.split(".")[-1] == "t"
+        else v
+        for k, v in arrays.items()
+    }
+    result.files.append(save_npz(out / f"{stem}.npz", small).name)
 
 
 def finish_time_panels(fig, axes, ylabel: str, title: str) -> None:
@@ -122,13 +133,13 @@ def finish_time_panels(fig, axes, ylabel: str, title: str) -> None:
 
 
 def save_runs(out: Path, stem: str, runs: dict, result: FigureResult, csv: bool = True) -> None:
-    """Each ``RunRecord`` as ``<stem>_<run>.csv`` (if ``csv``), and all of them in
-    ``<stem>.npz`` (keys ``<run>.<signal>``)."""
+    """Each ``RunRecord`` as ``<stem>_<run>.csv`` (if ``csv``) at ``CSV_PERIOD``, and all of
+    them in ``<stem>.npz`` at full rate (keys ``<run>.<signal>``)."""
     arrays = {}
     for name, run in runs.items():
         arrays.update(run.arrays(f"{name}."))
         if csv:
-            result.files.append(run.to_csv(out / f"{stem}_{name}.csv").name)
+            result.files.append(run.to_csv(out / f"{stem}_{name}.csv", CSV_PERIOD).name)
     save_arrays(out, stem, result, arrays)
 
 

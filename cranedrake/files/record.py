@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +21,7 @@ import numpy as np
 
 from cranedrake.files.outputs import save_npz, write_text
 from cranedrake.metrics import peak, significant, window
+from cranedrake.params import require
 
 
 @dataclass(frozen=True)
@@ -37,6 +39,11 @@ class Channel:
             raise ValueError(
                 f"a channel needs one unit per name; got {self.names} and {self.units}"
             )
+
+
+#: The output period [s] of a run's CSV (reproduce's, and a scenario's ``outputs.csv_period_s``
+#: default): ten samples a second, what a spreadsheet reads; the NPZ keeps every sample.
+CSV_PERIOD = 0.1
 
 
 @dataclass
@@ -120,18 +127,35 @@ class RunRecord:
                 units.update({f"{name}_{i + 1}": self.units[name] for i in range(len(data))})
         return units
 
-    def csv_text(self) -> str:
-        """The record as CSV: a header ``name [unit]``, one row per sample."""
+    def rows_every(self, period: float | None) -> np.ndarray:
+        """The indices of the samples a CSV at output ``period`` [s] keeps: the first sample at
+        or after each multiple of ``period`` (every sample for None or a period at most the
+        record's own)."""
+        n = np.shape(self.t)[0]
+        if period is None or n < 2:
+            return np.arange(n)
+        require(math.isfinite(period) and period > 0, "csv period", "> 0 [s]", period, "period")
+        t = np.asarray(self.t, dtype=float)
+        marks = np.arange(t[0], t[-1] + 0.5 * period, period)
+        keep = np.unique(np.searchsorted(t, marks - 1e-9 * period))
+        return keep[keep < n]
+
+    def csv_text(self, period: float | None = None) -> str:
+        """The record as CSV: a header ``name [unit]``, one row per sample, or per output
+        ``period`` [s] (``rows_every``; the NPZ keeps every sample)."""
         cols, units = self.columns(), self.column_units()
+        rows = self.rows_every(period)
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
         writer.writerow([f"{k} [{units[k]}]" for k in cols])
-        writer.writerows(np.column_stack(list(cols.values())).tolist())
+        table = np.column_stack([np.asarray(v, dtype=float)[rows] for v in cols.values()])
+        writer.writerows(table.tolist())  # repr of floats: exact
         return buffer.getvalue()
 
-    def to_csv(self, path) -> Path:
-        """Write the CSV atomically (``outputs.atomic_write``)."""
-        return write_text(path, self.csv_text())
+    def to_csv(self, path, period: float | None = None) -> Path:
+        """Write the CSV (at output ``period`` [s], ``csv_text``) atomically
+        (``outputs.atomic_write``)."""
+        return write_text(path, self.csv_text(period))
 
     def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
         """``{prefix + name: array}`` of ``t`` and every signal, for ``np.savez``."""

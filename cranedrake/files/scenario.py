@@ -87,7 +87,9 @@ everything is SI as elsewhere. Every key:
         luff:  [{start_s: 50, duration_s: 20, radius_m: 25}]
         hoist: [{start_s: 80, duration_s: 60, cable_length_m: 13.7}]
       initial_out_of_plane_angle_deg: 0
-    outputs: {csv: true, npz: true, figures: true, animation: false}   # animation: Meshcat HTML
+    outputs: {csv: true, csv_period_s: 0.1, npz: true, figures: true, animation: false}
+                                       # the CSV every csv_period_s (the NPZ: every sample);
+                                       #   animation: a Meshcat HTML
 
 Where the values come from: the schema only reads the file. Its defaults are the parameter
 dataclasses' own (``params.DelayedFeedback.sample_period``, ``params.Sensors``), a crane's
@@ -389,6 +391,12 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
                 "boom: the 3-D crane's boom is always on its servos; use pid (or leave boom out)"
             )
         three_d = _crane3d(spec.crane3d, crane, feedback, slew_deg, notes)
+    period = spec.outputs.csv_period_s
+    if not (math.isfinite(period) and period > 0):
+        raise ScenarioError(
+            f"outputs.csv_period_s = {excerpt(period)}: must be > 0 s (the CSV's output "
+            "period; the NPZ keeps every sample)"
+        )
     if spec.outputs.animation and spec.platform:
         raise ScenarioError(
             "outputs.animation: only for the crane on its ship (platform: "

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 from cranedrake import params, seas
 from cranedrake.builders import BoomDrive
+from cranedrake.files.record import CSV_PERIOD
 from cranedrake.params import excerpt
 
 
@@ -249,6 +250,7 @@ class Outputs:
     """Which of a run's files to write (the file's ``outputs`` section, and the scenario's)."""
 
     csv: bool = True
+    csv_period_s: float = CSV_PERIOD  # the CSV's output period [s]; the NPZ keeps every sample
     npz: bool = True
     figures: bool = True
     animation: bool = False  # a Meshcat animation, <name>_animation.html (crane runs)

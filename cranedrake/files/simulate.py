@@ -108,7 +108,7 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
     with staged(out, replaces=files_of(scenario.name)) as stage:
         stem = stage.path / scenario.name
         if scenario.outputs.csv:
-            series.to_csv(f"{stem}.csv")
+            series.to_csv(f"{stem}.csv", scenario.outputs.csv_period_s)
         if scenario.outputs.npz:
             extra = {} if reference is None else reference.arrays("uncontrolled.")
             save_npz(f"{stem}.npz", {**series.arrays(), **extra})
