@@ -41,8 +41,8 @@ def _reproduce(args) -> int:
 class Progress:
     """A one-line progress display on a terminal's stderr, shown once a run has taken 2 s."""
 
-    def __init__(self, label: str, delay: float = 2.0):
-        self.label, self.delay = label, delay
+    def __init__(self, label: str, delay: float = 2.0, unit: str = "s"):
+        self.label, self.delay, self.unit = label, delay, unit
         self.start = time.perf_counter()
         self.shown = False
         self.enabled = sys.stderr.isatty()
@@ -52,8 +52,13 @@ class Progress:
             return
         self.shown = True
         pct = 100.0 * t / horizon
+        where = (
+            f"t = {t:.1f} of {horizon:g} s"
+            if self.unit == "s"
+            else f"{t:g} of {horizon:g} {self.unit}"
+        )
         print(
-            f"\r  {self.label}: {pct:5.1f} % (t = {t:.1f} of {horizon:g} s)",
+            f"\r  {self.label}: {pct:5.1f} % ({where})",
             end="",
             file=sys.stderr,
             flush=True,
@@ -150,7 +155,11 @@ def _stability(args) -> int:
     from cranedrake.figures._stability_cases import damping_grid, draw_damping, shade_unstable
 
     out = output_dir(args.out)
-    k, tau_T, dmap = damping_grid(w0, args.damping, 2.0, 0.95, 160)
+    progress = Progress("stability chart", unit="delays")
+    try:
+        k, tau_T, dmap = damping_grid(w0, args.damping, 2.0, 0.95, 160, progress=progress)
+    finally:
+        progress.close()
     fig, ax = plt.subplots(figsize=(7, 5))
     draw_damping(fig, ax, k, tau_T, dmap)
     shade_unstable(ax, k, tau_T, dmap, color="#e8a0a0")

@@ -53,3 +53,20 @@ def test_reproduce_estimates_its_time_from_the_entries_measured_costs():
     two = estimate(names, 2)
     assert max(COST.values()) <= two and total / 2 <= two <= total / 2 + max(COST.values())
     assert set(COST) <= set(FIGURES)  # no stale entry
+
+
+def test_the_stability_chart_reports_its_progress(capsys):
+    """``damping_map`` calls back after each delay; the command's one-line display on a
+    terminal counts them (shown once the work has taken its 2 s)."""
+    from cranedrake import cli, stability
+
+    calls = []
+    stability.damping_map(
+        [0.0, 0.5], [0.5, 1.0, 1.5], 1.0, 0.01, progress=lambda *a: calls.append(a)
+    )
+    assert calls == [(1, 3), (2, 3), (3, 3)]
+    shown = cli.Progress("stability chart", delay=0.0, unit="delays")
+    shown.enabled = True  # as on a terminal
+    shown(40, 160)
+    shown.close()
+    assert "stability chart:  25.0 % (40 of 160 delays)" in capsys.readouterr().err

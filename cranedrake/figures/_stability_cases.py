@@ -16,12 +16,15 @@ CASES = {
 }
 
 
-def damping_grid(omega0: float, mu: float, tau_over_T_max: float, k_max: float, grid: int):
-    """(k, tau / T, DampingMap) on a grid of k in [0, k_max] and tau / T in (0, max]."""
+def damping_grid(
+    omega0: float, mu: float, tau_over_T_max: float, k_max: float, grid: int, progress=None
+):
+    """(k, tau / T, DampingMap) on a grid of k in [0, k_max] and tau / T in (0, max];
+    ``progress(done, total)`` after each delay (``stability.damping_map``)."""
     period = 2 * np.pi / omega0
     k = np.linspace(0.0, k_max, grid)
     tau_T = np.linspace(tau_over_T_max / grid, tau_over_T_max, grid)
-    return k, tau_T, stability.damping_map(k, tau_T * period, omega0, mu)
+    return k, tau_T, stability.damping_map(k, tau_T * period, omega0, mu, progress=progress)
 
 
 def stability_charts(tau_over_T_max: float, k_max: float, grid: int):

@@ -100,6 +100,7 @@ def damping_map(
     tracked: int = 6,
     reseed: int = 40,
     chain: int = 3,
+    progress=None,
 ) -> DampingMap:
     """The rightmost root over a (k, tau) grid (``DampingMap``), by continuation in tau: for every
     gain at once, the ``tracked``
@@ -109,7 +110,8 @@ def damping_map(
     ``reseed``-th delay the spectral method (``damping_map_spectral``'s) starts the tracked
     set afresh.
     The same rightmost roots as ``damping_map_spectral`` (to 1e-10; tested on grids and at
-    random points) in about a tenth of the time. The delays are taken in increasing order."""
+    random points) in about a tenth of the time. The delays are taken in increasing order;
+    ``progress(done, total)``, if given, is called after each."""
     _check_plant(omega0, mu)
     k = _check_gain(np.atleast_1d(k_values)).ravel()
     tau = _check_delay(np.atleast_1d(tau_values), omega0).ravel()
@@ -146,6 +148,8 @@ def damping_map(
         for i in np.nonzero(~np.isfinite(best))[0]:  # nothing converged: the full method
             best[i] = rightmost_root(k[i], t, omega0, mu)
         root[:, col] = best
+        if progress is not None:
+            progress(j + 1, tau.size)
     return DampingMap(k=k, tau=tau, root=root)
 
 
