@@ -167,6 +167,14 @@ class RunRecord:
         """Write the NPZ atomically (``outputs.atomic_write``)."""
         return save_npz(path, self.arrays())
 
+    def plot(self, reference=None, title: str = "", label: str = "controlled", statistics_from=0.0):
+        """The run's response plot (``files.plots.plot_run``: the swing in degrees with its
+        uncontrolled twin ``reference``, the boom, the ship's motion at the crane, the
+        statistics' window from ``statistics_from`` [s]); returns the matplotlib figure."""
+        from cranedrake.files.plots import plot_run
+
+        return plot_run(self, reference, title, label, statistics_from)
+
     def window(self, statistics_from: float = 0.0) -> np.ndarray:
         """The samples of the statistics' window (``metrics.window``)."""
         return window(self.t, statistics_from)

@@ -14,7 +14,7 @@ import json
 
 from cranedrake.builders import build_crane_diagram, build_scale_experiment
 from cranedrake.builders.crane3d import build_crane3d_diagram
-from cranedrake.figures._common import plot_cable_and_boom, plt
+from cranedrake.figures._common import plt
 from cranedrake.files.outputs import save_npz, save_png, staged, write_text
 from cranedrake.files.record import RunRecord
 from cranedrake.files.report import crane3d_animation, crane_animation
@@ -126,37 +126,10 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
 
 
 def _plot(scenario, series, reference, path):
+    """The run's response plot (``RunRecord.plot``), titled with the scenario's name."""
     label = "controlled" if scenario.feedback or scenario.swing else "uncontrolled"
-    title = f"{scenario.name} ({scenario.source})"
-    if "phi" in series:
-        fig = plot_crane3d(series, reference, title, label)
-    else:
-        fig = plot_cable_and_boom(series, reference, title, label)
+    fig = series.plot(
+        reference, title=scenario.name, label=label, statistics_from=scenario.statistics_from
+    )
     save_png(path, fig, dpi=110)
     plt.close(fig)
-
-
-def plot_crane3d(run, reference=None, title: str = "", label: str = "controlled"):
-    """A 3-D crane run: the in-plane and out-of-plane swing (the uncontrolled ``reference``
-    dashed, if given), the slew and luff angles, and the cable length."""
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for ax, name, unit in (
-        (axes[0], "theta", "in-plane swing theta [rad]"),
-        (axes[1], "phi", "out-of-plane swing phi_c [rad]"),
-    ):
-        if reference is not None:
-            ax.plot(reference.t, reference[name], "--", lw=0.8, label="uncontrolled")
-        ax.plot(run.t, run[name], lw=1.0, label=label)
-        ax.set_ylabel(unit)
-        ax.legend(loc="upper left", fontsize=8)
-    axes[2].plot(run.t, run.sigma, lw=0.9, label="slew sigma")
-    axes[2].plot(run.t, run.beta, lw=0.9, label="luff beta")
-    axes[2].set_ylabel("boom [rad]")
-    axes[2].legend(loc="upper left", fontsize=8)
-    axes[3].plot(run.t, run.l, lw=0.9)
-    axes[3].set_ylabel("cable length l [m]")
-    axes[3].set_xlabel("time [s]")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    fig.suptitle(title)
-    return fig

@@ -1,0 +1,116 @@
+"""A run's response plot (``RunRecord.plot``), the visualizer apart from the models: stacked
+panels on one time axis, in the style of python-control's response plots, each one quantity
+with its unit, angles in degrees: the swing (the uncontrolled twin dashed, the statistics'
+window marked and its significant amplitude drawn), the boom (and its command where the run
+logs it), the ship's motion at the crane (roll, and the heave and sway) and, for the 3-D crane,
+the out-of-plane swing, the slew and the cable length. ``cranedrake simulate`` draws it for
+every scenario.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cranedrake.figures._common import plt
+from cranedrake.metrics import significant, window
+
+#: One colour per quantity across the package's figures: the controlled run, the uncontrolled
+#: twin, the statistics' window, the ship.
+COLOURS = {"controlled": "C0", "uncontrolled": "0.45", "window": "#f2f2f2", "ship": "C2"}
+
+
+def _deg(x):
+    return np.degrees(np.asarray(x, dtype=float))
+
+
+def _panel_swing(ax, run, reference, name, label, statistics_from):
+    if reference is not None and name in reference:
+        ax.plot(
+            reference.t,
+            _deg(reference[name]),
+            "--",
+            lw=0.8,
+            color=COLOURS["uncontrolled"],
+            label="uncontrolled",
+        )
+    ax.plot(run.t, _deg(run[name]), lw=0.9, color=COLOURS["controlled"], label=label)
+    w = window(run.t, statistics_from)
+    sig = math.degrees(significant(run[name][w]))
+    for sign in (1, -1):
+        ax.axhline(sign * sig, color=COLOURS["controlled"], ls=":", lw=0.8)
+    text = f"significant, t >= {statistics_from:g} s: {label} {sig:.3g} deg"
+    if reference is not None and name in reference:
+        ref = math.degrees(significant(reference[name][window(reference.t, statistics_from)]))
+        text += f", uncontrolled {ref:.3g} deg"
+    ax.text(
+        1.0,
+        1.02,
+        text,
+        transform=ax.transAxes,
+        ha="right",
+        va="bottom",
+        fontsize=8,
+    )
+
+
+def plot_run(run, reference=None, title: str = "", label: str = "controlled", statistics_from=0.0):
+    """The response plot of a ``RunRecord`` (module docstring); ``reference`` the uncontrolled
+    twin (dashed), ``statistics_from`` [s] the statistics' window (the time before it is
+    shaded). Returns the figure."""
+    three_d = "phi" in run
+    panels = [("theta", "in-plane swing theta [deg]")]
+    if three_d:
+        panels.append(("phi", "out-of-plane swing phi_c [deg]"))
+    panels.append(("boom", "boom angles [deg]" if three_d else "boom angle to the deck [deg]"))
+    if three_d:
+        panels.append(("l", "cable length l [m]"))
+    ship_angles = [n for n in ("roll", "pitch") if n in run]
+    ship_moves = [n for n in ("heave", "sway") if n in run]
+    if ship_angles:
+        panels.append(("ship_angles", f"ship's {' and '.join(ship_angles)} [deg]"))
+    if ship_moves:
+        panels.append(("ship_moves", f"{' and '.join(ship_moves)} at the crane [m]"))
+    fig, axes = plt.subplots(
+        len(panels), 1, figsize=(9, 1.9 * len(panels) + 1.0), sharex=True, squeeze=False
+    )
+    axes = axes[:, 0]
+    for ax, (what, ylabel) in zip(axes, panels, strict=True):
+        if statistics_from > 0:
+            ax.axvspan(run.t[0], statistics_from, color=COLOURS["window"], zorder=0)
+        if what in ("theta", "phi"):
+            _panel_swing(ax, run, reference, what, label, statistics_from)
+        elif what == "boom":
+            ax.plot(run.t, _deg(run.beta), lw=0.9, label="luff beta")
+            if three_d and "sigma" in run:  # in the files' convention, from the bow
+                ax.plot(run.t, 90.0 - _deg(run.sigma), lw=0.9, label="slew (from the bow)")
+            if "beta_ref" in run:
+                ax.plot(run.t, _deg(run.beta_ref), "--", lw=0.8, label="luff command")
+        elif what == "l":
+            ax.plot(run.t, run.l, lw=0.9, color=COLOURS["controlled"])
+        elif what == "ship_angles":
+            for n, style in zip(ship_angles, ("-", "--"), strict=False):
+                ax.plot(run.t, _deg(run[n]), style, lw=0.8, color=COLOURS["ship"], label=n)
+        elif what == "ship_moves":
+            for n, style in zip(ship_moves, ("-", "--"), strict=False):
+                ax.plot(run.t, run[n], style, lw=0.8, color=COLOURS["ship"], label=n)
+        ax.set_ylabel(ylabel, fontsize=9)
+        ax.grid(alpha=0.3)
+        handles, _ = ax.get_legend_handles_labels()
+        if len(handles) > 1:
+            # beside the panel, never over the data
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    axes[-1].set_xlabel("time [s]")
+    if statistics_from > 0:
+        axes[0].text(
+            0.0,
+            1.02,
+            f"shaded: the start-up left out of the statistics (t < {statistics_from:g} s)",
+            transform=axes[0].transAxes,
+            fontsize=8,
+            va="bottom",
+        )
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
