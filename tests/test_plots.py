@@ -44,3 +44,28 @@ def test_the_response_plot_reads_in_degrees_with_units(three_d):
         assert boom[1].get_label() == "slew (from the bow)"
         np.testing.assert_allclose(boom[1].get_ydata(), 90.0)
     assert fig._suptitle.get_text() == "case"
+
+
+def test_the_sea_page_checks_the_sea_and_its_swing_spectrum_holds_its_variance():
+    """(a) the realisation's Hs, 4 sigma of its surface, within 5 % of the asked; (c) the
+    plotted swing spectrum [deg^2 s] integrates over w to the swing's variance [deg^2] in the
+    statistics' window (Parseval: Welch's density in Hz, shown per rad/s)."""
+    from cranedrake import params, seas
+    from cranedrake.files.plots import plot_sea
+    from cranedrake.seas.ship_motion import crane_motion
+
+    sea = seas.SeaState(hs=2.0, tp=9.0, components=80, seed=2)
+    crane = params.tacs1()
+    motion = crane_motion(sea, seas.builtin("tacs1_proxy"), params.TACS_CRANE2_POSITION)
+    t = np.arange(0.0, 1800.0, 0.05)
+    theta = 0.05 * np.sin(0.6 * t) + 0.02 * np.sin(0.9 * t + 1.0)
+    units = {"theta": "rad", "beta": "rad"}
+    run = RunRecord(t=t, signals={"theta": theta, "beta": 0 * t}, units=units, horizon=1800.0)
+    fig = plot_sea(sea, motion, crane, run, None, statistics_from=300.0)
+    title = fig.axes[0].get_title()
+    realised = float(title.split("asked, ")[1].split(" m realised")[0])
+    assert realised == pytest.approx(2.0, rel=0.05)
+    (line,) = fig.axes[2].get_lines()[:1]
+    w, p = line.get_xdata(), line.get_ydata()
+    variance = np.var(np.degrees(theta[t >= 300.0]))
+    assert np.trapezoid(p, w) == pytest.approx(variance, rel=0.02)

@@ -114,3 +114,78 @@ def plot_run(run, reference=None, title: str = "", label: str = "controlled", st
     fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def plot_sea(sea, motion, crane, run, reference=None, statistics_from: float = 0.0):
+    """The sea page of a scenario in a sea state (``simulate`` writes it as
+    ``<name>_sea.png``; the reproduce report's sea-state-4 page for the user's own case): (a)
+    the sea's spectrum, its target and its realised components, with the realisation's Hs (4
+    sigma of the surface over the run) against the asked one; (b) the ship's motion at the
+    crane as the run met it (``motion``, the realised components: sway, heave and roll times
+    the tip's height, m^2 s), the pendulum's w0 dotted; (c) the cable angle's spectrum over
+    the statistics' window (Welch), controlled and uncontrolled, in deg^2 s. Returns the
+    figure."""
+    from scipy.signal import welch
+
+    from cranedrake.seas.rao import DOFS
+    from cranedrake.seas.waves import realise
+
+    waves = realise(sea)
+    fig, axes = plt.subplots(3, 1, figsize=(9, 9))
+    lo, hi = sea.frequency_band()
+    w = np.linspace(lo, hi, 1000)
+    axes[0].plot(w, sea.density(w), color="k", lw=1.0, label="target S(w)")
+    axes[0].plot(
+        waves.omega,
+        waves.amplitude**2 / (2 * waves.bin_width),
+        ".",
+        ms=3,
+        color=COLOURS["controlled"],
+        label=f"the {waves.omega.size} realised components",
+    )
+    t = np.asarray(run.t, dtype=float)
+    hs = 4 * float(np.std(waves.elevation(t)))
+    axes[0].set_title(
+        f"(a) the sea: Hs {sea.hs:g} m asked, {hs:.3g} m realised over the run (4 sigma); "
+        f"Tp {sea.tp:g} s",
+        fontsize=10,
+    )
+    axes[0].set_ylabel("S [m^2 s]")
+    omega = np.abs(np.asarray(motion.omega, dtype=float))
+    width = np.gradient(np.sort(omega)) if omega.size > 1 else np.ones(1)
+    width = width[np.argsort(np.argsort(omega))]
+    height = crane.boom.nominal_tip_height
+    for name, scale in (("sway", 1.0), ("heave", 1.0), ("roll", height)):
+        power = (scale * np.abs(motion.c[DOFS.index(name)])) ** 2 / (2 * width)
+        label = "roll x tip height" if name == "roll" else name
+        axes[1].plot(omega, power, ".", ms=3, label=label)
+    axes[1].set_ylabel("at the crane [m^2 s]")
+    axes[1].set_title("(b) the ship's motion at the crane, as the run met it", fontsize=10)
+    w0 = crane.cargo.natural_frequency
+    for ax in axes[:2]:
+        ax.axvline(w0, color="k", ls=":", lw=0.8)
+        ax.set_xlabel("frequency [rad/s] (dotted: the pendulum's w0)")
+    for r, name, style in ((reference, "uncontrolled", "--"), (run, "controlled", "-")):
+        if r is None:
+            continue
+        wr = window(r.t, statistics_from)
+        fs = 1.0 / float(np.median(np.diff(r.t)))  # each record at its own rate
+        # segments of 300 s (0.02 rad/s apart), or the whole window if shorter
+        f, p = welch(np.degrees(r.theta[wr]), fs=fs, nperseg=min(int(np.sum(wr)), int(300 * fs)))
+        colour = COLOURS["uncontrolled" if name == "uncontrolled" else "controlled"]
+        axes[2].plot(2 * np.pi * f, p / (2 * np.pi), style, color=colour, lw=0.9, label=name)
+    axes[2].axvline(w0, color="k", ls=":", lw=0.8)
+    top = min(hi, max(4 * 2 * math.pi / sea.tp, 3 * w0))
+    for ax in axes:
+        ax.set_xlim(0, top)
+    axes[2].set_xlabel("frequency [rad/s]")
+    axes[2].set_ylabel("swing [deg^2 s]")
+    axes[2].set_title(
+        f"(c) the cable angle's spectrum, t >= {statistics_from:g} s (Welch)", fontsize=10
+    )
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    fig.tight_layout()
+    return fig

@@ -77,6 +77,7 @@ def files_of(name: str) -> tuple[str, ...]:
         f"{name}.csv",
         f"{name}.npz",
         f"{name}.png",
+        f"{name}_sea.png",
         f"{name}_summary.json",
         f"{name}_animation.html",
     )
@@ -114,6 +115,19 @@ def run_scenario(scenario: Scenario, out="results", progress=None, echo=print) -
             save_npz(f"{stem}.npz", {**series.arrays(), **extra})
         if scenario.outputs.figures:
             _plot(scenario, series, reference, f"{stem}.png")
+            if scenario.sea_state is not None:  # the sea page: the sea, the ship, the swing
+                from cranedrake.files.plots import plot_sea
+
+                fig = plot_sea(
+                    scenario.sea_state,
+                    scenario.motion,
+                    scenario.crane,
+                    series,
+                    reference,
+                    scenario.statistics_from,
+                )
+                save_png(f"{stem}_sea.png", fig, dpi=110)
+                plt.close(fig)
         if scenario.outputs.animation:
             title = f"{scenario.name} ({scenario.source})"
             if scenario.crane3d is not None:
