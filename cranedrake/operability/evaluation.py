@@ -132,6 +132,17 @@ def limiting_hs(hs, workable) -> tuple:
     return lim, count == hs.size
 
 
+def limit_text(value: float, at_top: bool, hs) -> str:
+    """A limiting Hs [m] as a person reads it: "< h0" when not even the grid's first Hs h0 is
+    workable (the number is then 0), "> hN" when every Hs of the grid is (hN its last; the
+    limit lies beyond the grid), else the value."""
+    if value <= 0.0:
+        return f"< {hs[0]:g}"
+    if at_top:
+        return f"> {hs[-1]:g}"
+    return f"{value:g}"
+
+
 def _measures(study: OperabilityStudy, stats: np.ndarray) -> dict:
     """Per lane (``OperabilityStudy.shape``) what the criteria read: the swing (planar: theta;
     3-D: the swing vector, sqrt(theta^2 + phi_c^2), its significant value from both planes'

@@ -12,7 +12,11 @@ import numpy as np
 
 from cranedrake.figures._common import plt
 from cranedrake.operability import OperabilityResult, linear_limiting_hs
+from cranedrake.operability.evaluation import limit_text
 from cranedrake.seas.sea_tables import steepness_limit_hs
+
+#: One marker per controller, in the study's order.
+MARKERS = "osD^v<>"
 
 
 def _deg(x):
@@ -22,7 +26,7 @@ def _deg(x):
 def _heatmaps(result: OperabilityResult, t: int):
     st, ev, g = result.study, result.evaluation, result.study.grid
     n = len(st.controllers)
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n + 1, 3.2), squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n + 1, 3.6), squeeze=False, layout="constrained")
     vmax = g.hs[-1]
     for c, ax in enumerate(axes[0]):
         data = ev.limiting_hs[t, c]
@@ -39,11 +43,10 @@ def _heatmaps(result: OperabilityResult, t: int):
         ax.set_xlabel("Tp [s]")
         ax.set_title(st.controllers[c].name)
         for j, i in np.ndindex(*data.shape):
-            mark = "+" if ev.at_top[t, c, j, i] else ""
             ax.text(
                 g.tp[i],
                 j,
-                f"{data[j, i]:.2g}{mark}",
+                limit_text(float(data[j, i]), bool(ev.at_top[t, c, j, i]), g.hs).replace(" ", ""),
                 ha="center",
                 va="center",
                 fontsize=6,
@@ -53,7 +56,8 @@ def _heatmaps(result: OperabilityResult, t: int):
     fig.colorbar(im, ax=axes[0].tolist(), label="limiting Hs [m]")
     fig.suptitle(
         f"Limiting Hs, significant swing <= {_deg(st.criteria.significant_swing[t]):g}"
-        " deg and the other criteria (+: no cell failed up to the grid's top)"
+        f" deg and the other criteria (<{g.hs[0]:g}: not even the grid's first Hs; "
+        f">{g.hs[-1]:g}: beyond its last)"
     )
     return fig
 
@@ -61,7 +65,10 @@ def _heatmaps(result: OperabilityResult, t: int):
 def _curves(result: OperabilityResult, t: int):
     st, ev, g = result.study, result.evaluation, result.study.grid
     nh = len(g.headings)
-    fig, axes = plt.subplots(1, nh, figsize=(5.2 * nh, 4.2), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(
+        1, nh, figsize=(5.2 * nh, 4.6), squeeze=False, sharey=True, layout="constrained"
+    )
+    top = g.hs[-1] * 1.2
     tp_fine = np.linspace(g.tp[0], g.tp[-1], 200)
     table = st.sea_table
     for j, ax in enumerate(axes[0]):
@@ -81,22 +88,131 @@ def _curves(result: OperabilityResult, t: int):
             tp_fine, steepness_limit_hs(tp_fine), "k:", lw=1, label="DNV-RP-H103 steepness bound"
         )
         for c, ctrl in enumerate(st.controllers):
-            (line,) = ax.plot(g.tp, ev.limiting_hs[t, c, j], "o-", ms=3, label=ctrl.name)
+            # equal curves stay visible: each controller its own marker and line width, the
+            # later ones drawn thinner on top
+            (line,) = ax.plot(
+                g.tp,
+                ev.limiting_hs[t, c, j],
+                MARKERS[c % len(MARKERS)] + "-",
+                ms=6 - 1.2 * (c % 4),
+                lw=2.4 - 0.5 * (c % 4),
+                mfc="none",
+                label=ctrl.name,
+                zorder=3 + c,
+            )
             lin = linear_limiting_hs(
                 st, result.companion.spectral[c, j], 0.0, st.criteria.significant_swing[t]
             )
-            ax.plot(g.tp, np.minimum(lin, g.hs[-1] * 1.2), "--", lw=0.8, color=line.get_color())
-        ax.set_ylim(0, g.hs[-1] * 1.2)
+            ax.plot(g.tp, np.minimum(lin, top), "--", lw=0.8, color=line.get_color())
+            off = np.asarray(lin) > top  # beyond the axis: an arrow at its edge
+            if np.any(off):
+                ax.plot(
+                    np.asarray(g.tp)[off],
+                    np.full(off.sum(), top),
+                    "^",
+                    color=line.get_color(),
+                    ms=5,
+                    clip_on=False,
+                )
+        ax.set_ylim(0, top)
         ax.set_xlabel("Tp [s]")
         ax.set_title(f"heading {_deg(g.headings[j]):g} deg")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("limiting Hs [m]")
-    axes[0][-1].legend(fontsize=7, loc="upper left")
+    handles, labels = axes[0][-1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=8)
     fig.suptitle(
         f"Limiting Hs at {_deg(st.criteria.significant_swing[t]):g} deg (solid: the "
-        "nonlinear runs; dashed: the stationary linear estimate of the swing alone); "
-        f"bands: {table.name}'s sea states"
+        "nonlinear runs; dashed: the stationary linear estimate of the swing alone, ^ where "
+        f"it lies above the axis); bands: {table.name}'s sea states"
     )
+    return fig
+
+
+def _polar(result: OperabilityResult, t: int):
+    """The limiting Hs against heading, one polar panel per controller, one curve per Tp (the
+    heading as the seas count it, MSS: 0 following, 90 from port, 180 head; the bow up)."""
+    st, ev, g = result.study, result.evaluation, result.study.grid
+    n = len(st.controllers)
+    fig, axes = plt.subplots(
+        1,
+        n,
+        figsize=(3.4 * n + 1.5, 3.9),
+        squeeze=False,
+        subplot_kw={"projection": "polar"},
+        layout="constrained",
+    )
+    heads = np.asarray(g.headings, dtype=float)
+    colours = plt.get_cmap("viridis")(np.linspace(0, 1, len(g.tp)))
+    for c, ax in enumerate(axes[0]):
+        for i, tp in enumerate(g.tp):
+            ax.plot(
+                heads,
+                ev.limiting_hs[t, c, :, i],
+                "o-",
+                ms=3,
+                lw=1.0,
+                color=colours[i],
+                label=f"Tp {tp:g} s",
+            )
+        ax.set_theta_zero_location("N")  # a sea from astern (0, following) at the top
+        ax.set_ylim(0, g.hs[-1])
+        ax.set_title(st.controllers[c].name, fontsize=10)
+        ax.tick_params(labelsize=7)
+    handles, labels = axes[0][-1].get_legend_handles_labels()
+    step = max(1, len(labels) // 8)
+    fig.legend(handles[::step], labels[::step], loc="outside right center", fontsize=7)
+    fig.suptitle(
+        f"Limiting Hs [m] against the wave heading (MSS, deg), significant swing <= "
+        f"{_deg(st.criteria.significant_swing[t]):g} deg"
+    )
+    return fig
+
+
+def _sea_check(result: OperabilityResult):
+    """The study's seas against their spectra: at its shortest, middle and longest Tp, the
+    target spectrum (per m^2 of Hs) and the first seed's realised components, with the
+    realisation's Hs (4 sigma of its surface over the warm-up and the duration)."""
+    from dataclasses import replace as _replace
+
+    from cranedrake.seas.waves import SeaState, realise
+
+    st, g = result.study, result.study.grid
+    picks = sorted({0, len(g.tp) // 2, len(g.tp) - 1})
+    fig, axes = plt.subplots(
+        1, len(picks), figsize=(4.2 * len(picks), 3.4), squeeze=False, layout="constrained"
+    )
+    t = np.arange(0.0, st.warmup + st.duration, 0.5)
+    for ax, i in zip(axes[0], picks, strict=True):
+        sea = SeaState(
+            hs=1.0,
+            tp=g.tp[i],
+            spectrum=g.spectrum,
+            gamma=g.gamma,
+            heading=g.headings[0],
+            spreading=g.spreading,
+            components=g.components,
+        )
+        sea = _replace(sea, seed=0)
+        waves = realise(sea)
+        lo, hi = sea.frequency_band()
+        w = np.linspace(lo, hi, 500)
+        ax.plot(w, sea.density(w), "k", lw=1.0, label="target")
+        ax.plot(
+            waves.omega,
+            waves.amplitude**2 / (2 * waves.bin_width),
+            ".",
+            ms=3,
+            label=f"{waves.omega.size} components",
+        )
+        hs = 4 * float(np.std(waves.elevation(t)))
+        ax.set_title(f"Tp {g.tp[i]:g} s: Hs 1 m asked, {hs:.3g} m realised", fontsize=9)
+        ax.set_xlabel("frequency [rad/s]")
+        ax.set_xlim(0, min(hi, 4 * 2 * np.pi / g.tp[i]))
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("S per m^2 of Hs [s]")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(f"The study's seas against their spectra ({g.spectrum}, seed 0)")
     return fig
 
 

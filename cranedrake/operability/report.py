@@ -23,12 +23,15 @@ import numpy as np
 from cranedrake.figures._common import plt
 from cranedrake.files.outputs import nest, save_png, write_text
 from cranedrake.operability import CRITERIA, TIP_STATISTICS, OperabilityResult, linear_limiting_hs
+from cranedrake.operability.evaluation import limit_text
 from cranedrake.operability.figures import (
     _curves,
     _deg,
     _heatmaps,
     _linear_vs_nonlinear,
+    _polar,
     _required_rates,
+    _sea_check,
     _sea_state_rates,
     _tradeoff,
 )
@@ -100,17 +103,6 @@ def headline(result: OperabilityResult) -> dict:
     out["study_wall_s"] = float(result.wall_s)
     out["runs"] = int(np.prod(st.shape))
     return out
-
-
-def limit_text(value: float, at_top: bool, hs) -> str:
-    """A limiting Hs [m] as a person reads it: "< h0" when not even the grid's first Hs h0 is
-    workable (the number is then 0), "> hN" when every Hs of the grid is (hN its last; the
-    limit lies beyond the grid), else the value."""
-    if value <= 0.0:
-        return f"< {hs[0]:g}"
-    if at_top:
-        return f"> {hs[-1]:g}"
-    return f"{value:g}"
 
 
 def _sea_states(study):
@@ -509,6 +501,7 @@ def write_outputs(result: OperabilityResult, out) -> list:
     for t, lim in enumerate(st.criteria.significant_swing):
         figures[f"limiting_hs_map_{_deg(lim):g}deg.png"] = _heatmaps(result, t)
         figures[f"limiting_hs_curves_{_deg(lim):g}deg.png"] = _curves(result, t)
+        figures[f"limiting_hs_polar_{_deg(lim):g}deg.png"] = _polar(result, t)
     if result.schedule is not None:
         figures["gain_tradeoff.png"] = _tradeoff(result)
         if result.schedule.required_rates is not None:
@@ -516,6 +509,7 @@ def write_outputs(result: OperabilityResult, out) -> list:
         if result.schedule.required_rates_by_sea_state is not None:
             figures["required_rates_by_sea_state.png"] = _sea_state_rates(result)
     figures["linear_vs_nonlinear.png"] = _linear_vs_nonlinear(result)
+    figures["sea_check.png"] = _sea_check(result)
     # The ship's RAOs at its centre of gravity, at the study's headings (hull.plots).
     from cranedrake.hull.plots import rao_figure
 
