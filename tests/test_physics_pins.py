@@ -291,3 +291,55 @@ def test_a_bin_s_periods_are_spread_by_its_lognormal():
         assert np.sum(w * ln) == pytest.approx(mu, abs=1e-6 * sd)
         assert np.sum(w * (ln - mu) ** 2) == pytest.approx(sd**2 * shrink, rel=1e-4)
         assert np.min(ln) == pytest.approx(mu - a * sd + a * sd / 401, rel=1e-9)  # a centre
+
+
+def test_the_roll_period_solves_its_natural_frequency_equation():
+    """w^2 (M44 + A44(w)) = C44, solved here by Brent's method (``roll_period`` iterates a
+    fixed point); the proxy's C44 is set so that the undamped roll period is 9.4 s, and its
+    beam-sea roll RAO peaks there (within 1 %: the damping and the sway coupling move it)."""
+    from scipy.optimize import brentq
+
+    from cranedrake.seas import rao
+
+    h = rao.s175_hydrodynamics(0.0, roll_viscous="none")
+
+    def residual(w):
+        return (
+            w * w * (h.mass_matrix[3, 3] + np.interp(w, h.omega, h.added_mass[3, 3]))
+            - (h.restoring[3, 3])
+        )
+
+    w = brentq(residual, 0.05, 3.0, xtol=1e-14)
+    assert h.roll_period() == pytest.approx(2 * math.pi / w, rel=1e-9)
+    table = rao.tacs1_proxy()
+    j = int(np.argmin(np.abs(table.heading - math.pi / 2)))
+    peak = table.omega[int(np.argmax(np.abs(table.rao[3, :, j])))]
+    assert 2 * math.pi / peak == pytest.approx(rao.TACS_ROLL_PERIOD, rel=0.01)
+
+
+def test_the_roll_damping_is_its_ratio_of_critical_and_sets_the_roll_peak():
+    """``with_roll_damping(zeta)`` adds 2 zeta sqrt(C44 (M44 + A44(w_roll))) to B44 at every
+    frequency, the potential damping kept; and the proxy's beam-sea roll peak falls as the
+    single-degree-of-freedom estimate F44 / (w B44) says when zeta doubles (the ratio within
+    5 %; the sway coupling lowers both peaks alike)."""
+    from cranedrake.seas import rao
+
+    h = rao.s175_hydrodynamics(0.0, roll_viscous="none")
+    w_roll = 2 * math.pi / h.roll_period()
+    inertia = h.mass_matrix[3, 3] + np.interp(w_roll, h.omega, h.added_mass[3, 3])
+    added = h.with_roll_damping(0.05).damping - h.damping
+    expected = np.zeros_like(added)
+    expected[3, 3] = 2 * 0.05 * math.sqrt(h.restoring[3, 3] * inertia)
+    np.testing.assert_allclose(added, expected, rtol=1e-12, atol=0)
+    # the proxy at its 9.4 s: the peaks at zeta = 0.05 and 0.1
+    w = 2 * math.pi / rao.TACS_ROLL_PERIOD
+    i44 = h.mass_matrix[3, 3] + np.interp(w, h.omega, h.added_mass[3, 3])
+    b_pot = np.interp(w, h.omega, h.damping[3, 3])
+    critical = 2 * math.sqrt(w * w * i44 * i44)
+    estimate = (b_pot + 0.1 * critical) / (b_pot + 0.05 * critical)
+    peaks = []
+    for zeta in (0.05, 0.1):
+        table = rao.tacs1_proxy(roll_damping_ratio=zeta)
+        j = int(np.argmin(np.abs(table.heading - math.pi / 2)))
+        peaks.append(np.max(np.abs(table.rao[3, :, j])))
+    assert peaks[0] / peaks[1] == pytest.approx(estimate, rel=0.05)
