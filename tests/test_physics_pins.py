@@ -343,3 +343,39 @@ def test_the_roll_damping_is_its_ratio_of_critical_and_sets_the_roll_peak():
         j = int(np.argmin(np.abs(table.heading - math.pi / 2)))
         peaks.append(np.max(np.abs(table.rao[3, :, j])))
     assert peaks[0] / peaks[1] == pytest.approx(estimate, rel=0.05)
+
+
+def test_the_s175_s_coefficients_at_a_speed_are_the_data_s_linear_interpolation():
+    """At a tabulated speed, the data's coefficients; between two, the straight line between
+    them (the midpoint their mean, a quarter of the way a quarter of the step); at the last
+    speed, the last; beyond the data, refused with its range."""
+    from cranedrake.params import ParameterError
+    from cranedrake.seas import rao
+
+    data = rao._s175_data()
+    speeds, b = data["speeds_m_s"], data["potential_damping"]
+    for k in (0, 2, speeds.size - 1):
+        got = rao.s175_hydrodynamics(float(speeds[k]), roll_viscous="none").damping
+        np.testing.assert_allclose(got, b[..., k], rtol=1e-12, atol=0)
+    for k, frac in ((0, 0.5), (1, 0.25), (3, 0.75)):
+        speed = float(speeds[k] + frac * (speeds[k + 1] - speeds[k]))
+        got = rao.s175_hydrodynamics(speed, roll_viscous="none").damping
+        want = (1 - frac) * b[..., k] + frac * b[..., k + 1]
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.max(np.abs(b)))
+    with pytest.raises(ParameterError, match=r"speed.*\[0, 10\.29\] m/s"):
+        rao.s175_hydrodynamics(float(speeds[-1]) + 0.1)
+
+
+def test_the_proxy_s_loading_condition_by_gm_is_the_same_ship_as_by_its_roll_period():
+    """C44 = m g GM: the GM that gives the 9.4 s roll period, w^2 (M44 + A44(w)) / (m g)
+    computed here from the S175's coefficients, gives the same RAOs as the period itself."""
+    from cranedrake.seas import rao
+
+    h = rao.s175_hydrodynamics(0.0, roll_viscous="none")
+    w = 2 * math.pi / rao.TACS_ROLL_PERIOD
+    mass, g = float(h.particulars["m"]), float(h.particulars["g"])
+    gm = w * w * (h.mass_matrix[3, 3] + np.interp(w, h.omega, h.added_mass[3, 3])) / (mass * g)
+    by_period = rao.tacs1_proxy()
+    by_gm = rao.tacs1_proxy(roll_period=None, gm=gm)
+    np.testing.assert_allclose(by_gm.rao, by_period.rao, rtol=1e-9, atol=1e-12)
+    assert f"GM = {gm:.3f} m" in by_period.source
