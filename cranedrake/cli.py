@@ -162,7 +162,7 @@ def _stability(args) -> int:
         progress.close()
     fig, ax = plt.subplots(figsize=(7, 5))
     draw_damping(fig, ax, k, tau_T, dmap)
-    shade_unstable(ax, k, tau_T, dmap, color="#e8a0a0")
+    shade_unstable(ax, k, tau_T, dmap)
     ax.set_xlabel("tau / T")
     ax.set_ylabel("gain k")
     ax.set_title(f"l = {args.length:g} m, mu = {args.damping:g} 1/s (red: unstable)")

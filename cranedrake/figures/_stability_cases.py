@@ -49,16 +49,23 @@ def stability_charts(tau_over_T_max: float, k_max: float, grid: int):
     return fig, cases, arrays
 
 
-def shade_unstable(ax, k, tau_T, dmap, color="0.75") -> None:
-    """Fill where the rightmost root has a positive real part."""
+#: One colour meaning across the stability figures (Figs 5.2, 5.3, ``cranedrake stability``):
+#: light red is unstable; the damping of the stable loops is a blue scale (grey means nothing).
+UNSTABLE_COLOUR = "#e8a0a0"
+DAMPING_CMAP = "Blues"
+
+
+def shade_unstable(ax, k, tau_T, dmap, color=UNSTABLE_COLOUR) -> None:
+    """Fill where the rightmost root has a positive real part (``UNSTABLE_COLOUR``)."""
     ax.contourf(tau_T, k, (dmap.damping < 0).astype(float), levels=[0.5, 1.5], colors=[color])
 
 
 def draw_damping(fig, ax, k, tau_T, dmap, levels: int = 12) -> None:
-    """Grey contours of -Re(s) where stable (darker: more damped), with a colour bar whose
+    """Filled contours of -Re(s) where stable (``DAMPING_CMAP``, darker: more damped), with a
+    colour bar whose
     levels are round numbers (matplotlib's ``MaxNLocator``: 0.1, 0.2, ... not 0.0775, ...)."""
     damping = dmap.damping
     stable = np.where(damping > 0, damping, np.nan)
     bounds = MaxNLocator(nbins=levels, steps=[1, 2, 2.5, 5, 10]).tick_values(0.0, np.nanmax(stable))
-    cs = ax.contourf(tau_T, k, stable, levels=bounds[bounds >= 0], cmap="Greys")
+    cs = ax.contourf(tau_T, k, stable, levels=bounds[bounds >= 0], cmap=DAMPING_CMAP)
     fig.colorbar(cs, ax=ax, label="damping -Re(s) [1/s]")

@@ -43,7 +43,7 @@ def run(out="results", grid: int = 160) -> FigureResult:
             note="pi sqrt(1 - k) / w0 for mu = 0, k = 0.05",
         )
     )
-    fig.suptitle("Fig 5.2: linear stability (shaded: unstable)")
+    fig.suptitle("Fig 5.2: linear stability (red: unstable)")
     save_figure(fig, out, "fig5_2", result, arrays)
     return result
 

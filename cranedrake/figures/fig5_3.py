@@ -9,7 +9,12 @@ from __future__ import annotations
 
 from cranedrake import stability
 from cranedrake.figures._common import FigureResult, Row, output_dir, save_figure, script_main
-from cranedrake.figures._stability_cases import CASES, draw_damping, stability_charts
+from cranedrake.figures._stability_cases import (
+    CASES,
+    draw_damping,
+    shade_unstable,
+    stability_charts,
+)
 
 TAU_OVER_T_MAX = 1.0
 K_MAX = 0.95
@@ -21,6 +26,7 @@ def run(out="results", grid: int = 200) -> FigureResult:
     out = output_dir(out)
     for ax, _, _, k, tau_T, dmap in cases:
         draw_damping(fig, ax, k, tau_T, dmap)
+        shade_unstable(ax, k, tau_T, dmap)  # the colour Fig 5.2 and the command use
         ax.contour(tau_T, k, dmap.damping, levels=[0.0], colors="r", linewidths=0.8)
     scale = CASES["scale"][1]
     w0, mu, T = scale.natural_frequency, scale.damping, scale.period
@@ -40,7 +46,7 @@ def run(out="results", grid: int = 200) -> FigureResult:
             note="T-ACS, k = 0.05, tau = 2.5 s",
         ),
     ]
-    fig.suptitle("Fig 5.3: damping of the delayed-feedback loop (red: stability boundary)")
+    fig.suptitle("Fig 5.3: damping of the delayed-feedback loop (shaded red: unstable)")
     save_figure(fig, out, "fig5_3", result, arrays)
     return result
 
