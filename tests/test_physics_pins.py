@@ -379,3 +379,44 @@ def test_the_proxy_s_loading_condition_by_gm_is_the_same_ship_as_by_its_roll_per
     by_gm = rao.tacs1_proxy(roll_period=None, gm=gm)
     np.testing.assert_allclose(by_gm.rao, by_period.rao, rtol=1e-9, atol=1e-12)
     assert f"GM = {gm:.3f} m" in by_period.source
+
+
+def test_the_saturation_aware_limiter_gives_the_feedback_the_rate_first():
+    """``priority_rates``: the feedback's demand clipped to the limit, the cancellation's to
+    what is left, either sign."""
+    from cranedrake.systems.rate_limiter import priority_rates
+
+    assert priority_rates(0.3, 0.5, 1.0) == (0.3, 0.5)
+    assert priority_rates(0.3, 0.9, 1.0) == pytest.approx((0.3, 0.7))
+    assert priority_rates(-0.3, -0.9, 1.0) == pytest.approx((-0.3, -0.7))
+    assert priority_rates(0.3, -0.9, 1.0) == pytest.approx((0.3, -0.7))
+    assert priority_rates(1.5, 0.4, 1.0) == (1.0, 0.0)
+    assert priority_rates(-1.5, -0.4, 1.0) == (-1.0, 0.0)
+
+
+def test_below_its_limit_each_part_tracks_its_reference_at_the_gain_s_rate():
+    """Within the rate limit each state follows its part, r' = K (x - r) + x': the error of a
+    part whose reference ramps decays as e0 exp(-K t) (closed form), the feedback's toward
+    x_f, the cancellation's toward x - x_f, and the sum toward x."""
+    from cranedrake.systems.rate_limiter import priority_demands, priority_rates
+
+    gain, dt = 2.0, 1e-4
+    rf, rc = 0.1, -0.05  # the states start off their references by 0.1 and -0.05 - 0.2
+    t = 0.0
+    for _ in range(int(round(1.0 / dt))):
+
+        def rates(t, rf, rc):
+            x_f = [0.3 * t, 0.3]  # a ramp: x_f(0) = 0
+            x = [0.2 + 0.5 * t, 0.5]  # the whole law: x - x_f = 0.2 + 0.2 t
+            return priority_rates(*priority_demands(x_f, x, rf, rc, gain), 100.0)
+
+        k1 = rates(t, rf, rc)
+        k2 = rates(t + dt / 2, rf + dt / 2 * k1[0], rc + dt / 2 * k1[1])
+        k3 = rates(t + dt / 2, rf + dt / 2 * k2[0], rc + dt / 2 * k2[1])
+        k4 = rates(t + dt, rf + dt * k3[0], rc + dt * k3[1])
+        rf += dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        rc += dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        t += dt
+    decay = math.exp(-gain * t)
+    assert 0.3 * t - rf == pytest.approx(-0.1 * decay, rel=1e-8)
+    assert (0.2 + 0.2 * t) - rc == pytest.approx(0.25 * decay, rel=1e-8)
