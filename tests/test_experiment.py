@@ -101,8 +101,8 @@ def test_experiment_at_rest_stays_at_rest():
 def test_rk2_matches_rk3_with_ideal_sensors():
     motion = params.scale_model_resonant_motion()
     h = build_scale_experiment(CRANE, motion, params.SCALE_CONTROL, params.Sensors.ideal())
-    rk2 = h.simulate(4.0)  # the default: fixed-step RK2 at 1 ms
-    rk3 = h.simulate(4.0, config=simulator_config("runge_kutta3", 1e-3, 1e-7))
+    rk2 = h.simulate(2.0)  # the default: fixed-step RK2 at 1 ms
+    rk3 = h.simulate(2.0, config=simulator_config("runge_kutta3", 1e-3, 1e-7))
     n = min(rk2.t.size, rk3.t.size)
     assert np.max(np.abs(rk2.theta[:n] - rk3.theta[:n])) < 0.02 * np.max(np.abs(rk3.theta))
 

@@ -631,10 +631,16 @@ def test_bad_controllers_and_tables(tmp_path, small_study):
 
 # -- the crane in three dimensions -------------------------------------------------------------
 
-SMALL_3D = SMALL.replace("name: small", "name: small3d\nmodel: 3d\nslew_deg: 70").replace(
-    "  - {name: designed, type: designed}",
-    "  - {name: both, type: delayed_feedback, gain: 0.2, delay_s: 2.5, slew_gain: 0.2,"
-    " slew_delay_s: 2.5}\n  - {name: designed, type: designed}",
+# the 3-D lanes cost several times the planar ones: a short warm-up (the study starts from the
+# stationary response, so the swing is already stationary)
+SMALL_3D = (
+    SMALL.replace("name: small", "name: small3d\nmodel: 3d\nslew_deg: 70")
+    .replace("warmup_s: 200", "warmup_s: 20")
+    .replace(
+        "  - {name: designed, type: designed}",
+        "  - {name: both, type: delayed_feedback, gain: 0.2, delay_s: 2.5, slew_gain: 0.2,"
+        " slew_delay_s: 2.5}\n  - {name: designed, type: designed}",
+    )
 )
 
 
