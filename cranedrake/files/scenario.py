@@ -435,8 +435,8 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     statistics_from = spec.statistics_from_s
     if statistics_from is None:  # the one default window (metrics.SEA_STATISTICS_FROM)
         statistics_from = min(SEA_STATISTICS_FROM, 0.5 * spec.horizon_s) if irregular else 0.0
-    advice = notes + _advice(crane, motion, sea_and_table, feedback, spec)
-    warn(advice)
+    earned = notes + _advice(crane, motion, sea_and_table, feedback, spec)
+    warn(earned)
     with _section("", spec, keys):
         return Scenario(
             name=name,
@@ -455,7 +455,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             observer=observer,
             sea_state=None if sea_and_table is None else sea_and_table[0],
             rao=None if sea_and_table is None else sea_and_table[1],
-            advice=tuple(advice),
+            advice=tuple(earned),
             **(
                 {}
                 if three_d is None
