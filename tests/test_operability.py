@@ -440,6 +440,9 @@ def test_small_study_end_to_end(small_study, small_result, tmp_path):
         "required_rates_by_sea_state.png",
         "recovery.csv",
         "summary.json",
+        "limiting_hs_polar_5deg.png",
+        "sea_check.png",
+        "governing_cells.png",
     } <= set(files)
     summary = json.loads((tmp_path / "summary.json").read_text())["operability"]
     assert summary["runs"] == 24

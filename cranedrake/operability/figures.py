@@ -350,3 +350,68 @@ def _linear_vs_nonlinear(result: OperabilityResult):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     return fig
+
+
+def _governing_series(result: OperabilityResult):
+    """Each controller's governing cell at the study's largest swing limit, run again with
+    its history (studies keep only statistics): the (heading, Tp) of its lowest limiting Hs,
+    at the first Hs above that limit (the grid's last if none fails), the first seed; the
+    swing in degrees over the warm-up (shaded) and the duration, against the limit on its
+    significant value (2 sigma, dotted)."""
+    from cranedrake.lanes.crane3d import run_batch3d
+    from cranedrake.lanes.planar import run_batch
+    from cranedrake.operability.design import feedback_table
+    from cranedrake.operability.lanes import OperabilityLanes
+
+    st, ev, g = result.study, result.evaluation, result.study.grid
+    t = len(st.criteria.significant_swing) - 1
+    limit = _deg(st.criteria.significant_swing[t])
+    source = OperabilityLanes(st, feedback_table(st, result.schedule))
+    cells = []
+    for c in range(len(st.controllers)):
+        lim = ev.limiting_hs[t, c]
+        j, i = (int(x) for x in np.unravel_index(np.argmin(lim), lim.shape))
+        k = min(int(np.searchsorted(g.hs, lim[j, i] + 1e-9)), len(g.hs) - 1)
+        cells.append((c, j, i, k))
+    lanes = [
+        source.lanes(n, n + 1)[0]
+        for n in (int(np.ravel_multi_index((c, j, i, 0, k), st.shape)) for c, j, i, k in cells)
+    ]
+    every = max(1, int(round(0.1 / st.sample_period)))
+    run = run_batch3d if st.crane3d is not None else run_batch
+    res = run(lanes, st.horizon, sample_period=st.sample_period, history_every=every)
+    fig, axes = plt.subplots(
+        len(cells),
+        1,
+        figsize=(9, 1.8 * len(cells) + 1.2),
+        sharex=True,
+        squeeze=False,
+        layout="constrained",
+    )
+    for n, (ax, (c, j, i, k)) in enumerate(zip(axes[:, 0], cells, strict=True)):
+        if st.warmup > 0:
+            ax.axvspan(0, st.warmup, color="#f2f2f2", zorder=0)
+        ax.plot(res.t, np.degrees(res.theta[n]), lw=0.7, label="in-plane theta")
+        if st.crane3d is not None:
+            ax.plot(res.t, np.degrees(res.phi[n]), lw=0.7, label="out-of-plane phi_c")
+        for sign in (1, -1):
+            ax.axhline(sign * limit, color="k", ls=":", lw=0.8)
+        ax.set_ylabel("swing [deg]", fontsize=8)
+        ax.set_title(
+            f"{st.controllers[c].name}: heading {_deg(g.headings[j]):g} deg, Tp {g.tp[i]:g} s, "
+            f"Hs {g.hs[k]:g} m, seed 0; "
+            + (
+                f"workable up to the grid's top (nearest its limit: {ev.governing[t, c, j, i, k]})"
+                if ev.workable[t, c, j, i, k]
+                else f"fails on {ev.governing[t, c, j, i, k]}"
+            ),
+            fontsize=9,
+        )
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+    axes[-1, 0].set_xlabel("time [s] (shaded: the warm-up)")
+    fig.suptitle(
+        f"Each controller's governing cell at {limit:g} deg (dotted: the limit on the "
+        "significant swing)"
+    )
+    return fig

@@ -27,6 +27,7 @@ from cranedrake.operability.evaluation import limit_text
 from cranedrake.operability.figures import (
     _curves,
     _deg,
+    _governing_series,
     _heatmaps,
     _linear_vs_nonlinear,
     _polar,
@@ -510,6 +511,7 @@ def write_outputs(result: OperabilityResult, out) -> list:
             figures["required_rates_by_sea_state.png"] = _sea_state_rates(result)
     figures["linear_vs_nonlinear.png"] = _linear_vs_nonlinear(result)
     figures["sea_check.png"] = _sea_check(result)
+    figures["governing_cells.png"] = _governing_series(result)
     # The ship's RAOs at its centre of gravity, at the study's headings (hull.plots).
     from cranedrake.hull.plots import rao_figure
 
