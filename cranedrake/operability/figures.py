@@ -356,8 +356,9 @@ def _governing_series(result: OperabilityResult):
     """Each controller's governing cell at the study's largest swing limit, run again with
     its history (studies keep only statistics): the (heading, Tp) of its lowest limiting Hs,
     at the first Hs above that limit (the grid's last if none fails), the first seed; the
-    swing in degrees over the warm-up (shaded) and the duration, against the limit on its
-    significant value (2 sigma, dotted)."""
+    swing in degrees over the warm-up (shaded) and the duration, against the limit (dotted),
+    which bounds the statistic the study's criteria name (the significant swing, or its
+    extreme over the exposure), from the mean over the seeds."""
     from cranedrake.lanes.crane3d import run_batch3d
     from cranedrake.lanes.planar import run_batch
     from cranedrake.operability.design import feedback_table
@@ -409,9 +410,17 @@ def _governing_series(result: OperabilityResult):
         )
         ax.grid(alpha=0.3)
     axes[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
-    axes[-1, 0].set_xlabel("time [s] (shaded: the warm-up)")
+    axes[-1, 0].set_xlabel("time [s]" + (" (shaded: the warm-up)" if st.warmup > 0 else ""))
+    cr = st.criteria
+    bounded = (
+        f"the swing's {cr.exposure / 3600:g} h extreme (p = {cr.non_exceedance:g}, from the "
+        "seeds' mean significant swing)"
+        if cr.swing_statistic == "extreme"
+        else "the significant swing (2 sigma, the seeds' mean)"
+    )
     fig.suptitle(
-        f"Each controller's governing cell at {limit:g} deg (dotted: the limit on the "
-        "significant swing)"
+        f"Each controller's governing cell, the first seed: the limit {limit:g} deg (dotted) "
+        f"bounds {bounded}",
+        fontsize=10,
     )
     return fig
