@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import yaml
 from scipy.optimize import brentq
+from test_operability import SMALL as OPERABILITY_SMALL
 
 from cranedrake import advice, params, seas, stability
 from cranedrake.advice import CranedrakeWarning
@@ -127,21 +128,10 @@ def test_a_sea_beyond_the_steepness_bound():
     assert line.startswith("sea: Tp 30 s is longer than the seas of any scatter table")
 
 
-SMALL = """
-name: small
-crane: {preset: tacs1, damping_per_s: 0.001}
-grid:
-  hs_step_m: 0.5
-  hs_max_m: 1.0
-  tp_s: {from_s: 5, to_s: 17, step_s: 6}
-  headings_deg: [90]
-duration_s: 120
-seeds: 1
-controllers:
-  - {name: uncontrolled, type: none}
-  - {name: thesis, type: delayed_feedback, gain: 0.05, delay_s: 2.5}
-criteria: {significant_swing_deg: [5]}
-"""
+# the operability tests' small study, its periods widened to the North Atlantic's
+SMALL = OPERABILITY_SMALL.replace(
+    "{from_s: 7.5, to_s: 10, step_s: 2.5}", "{from_s: 5, to_s: 17, step_s: 6}"
+)
 
 
 def _study(text):

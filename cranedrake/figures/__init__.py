@@ -60,11 +60,17 @@ COST = {
 }
 
 
+def by_cost(names) -> list:
+    """The entries the longest first (``COST``; 1 s for an entry not in it): the pool's
+    order."""
+    return sorted(names, key=lambda n: -COST.get(n, 1))
+
+
 def estimate(names, jobs: int) -> float:
     """The run's wall time [s] by ``COST`` (1 s for an entry not in it), the longest first on
-    ``jobs`` processes, as the pool runs them."""
+    ``jobs`` processes, as the pool runs them (``by_cost``)."""
     busy = [0.0] * max(1, min(jobs, len(names)))
-    for name in sorted(names, key=lambda n: -COST.get(n, 1)):
+    for name in by_cost(names):
         busy[busy.index(min(busy))] += COST.get(name, 1)
     return max(busy)
 
@@ -120,7 +126,7 @@ def reproduce(out="results", only=None, jobs: int = 2, echo=print) -> dict[str, 
                 try:
                     futures = {
                         pool.submit(_run_one, name, str(stage.path)): name
-                        for name in sorted(names, key=lambda n: -COST.get(n, 1))
+                        for name in by_cost(names)
                     }
                     # Each entry reported as it finishes (the longest were started first).
                     for future in as_completed(futures):

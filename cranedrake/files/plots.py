@@ -116,6 +116,28 @@ def plot_run(run, reference=None, title: str = "", label: str = "controlled", st
     return fig
 
 
+def sea_spectrum_panel(ax, sea, t) -> float:
+    """Draw a sea's target spectrum and its realisation's components (a^2 / (2 dw), seeded as
+    ``waves.realise`` draws them) on ``ax``; return the realisation's Hs, 4 sigma of its
+    surface at the instants ``t`` (the check of a realised sea against its spectrum, shared by
+    the sea page and the operability report)."""
+    from cranedrake.seas.waves import realise
+
+    waves = realise(sea)
+    lo, hi = sea.frequency_band()
+    w = np.linspace(lo, hi, 1000)
+    ax.plot(w, sea.density(w), color="k", lw=1.0, label="target S(w)")
+    ax.plot(
+        waves.omega,
+        waves.amplitude**2 / (2 * waves.bin_width),
+        ".",
+        ms=3,
+        color=COLOURS["controlled"],
+        label=f"the {waves.omega.size} realised components",
+    )
+    return 4 * float(np.std(waves.elevation(np.asarray(t, dtype=float))))
+
+
 def plot_sea(sea, motion, crane, run, reference=None, statistics_from: float = 0.0):
     """The sea page of a scenario in a sea state (``simulate`` writes it as
     ``<name>_sea.png``; the reproduce report's sea-state-4 page for the user's own case): (a)
@@ -128,23 +150,11 @@ def plot_sea(sea, motion, crane, run, reference=None, statistics_from: float = 0
     from scipy.signal import welch
 
     from cranedrake.seas.rao import DOFS
-    from cranedrake.seas.waves import realise
 
-    waves = realise(sea)
     fig, axes = plt.subplots(3, 1, figsize=(9, 9))
     lo, hi = sea.frequency_band()
-    w = np.linspace(lo, hi, 1000)
-    axes[0].plot(w, sea.density(w), color="k", lw=1.0, label="target S(w)")
-    axes[0].plot(
-        waves.omega,
-        waves.amplitude**2 / (2 * waves.bin_width),
-        ".",
-        ms=3,
-        color=COLOURS["controlled"],
-        label=f"the {waves.omega.size} realised components",
-    )
     t = np.asarray(run.t, dtype=float)
-    hs = 4 * float(np.std(waves.elevation(t)))
+    hs = sea_spectrum_panel(axes[0], sea, t)
     axes[0].set_title(
         f"(a) the sea: Hs {sea.hs:g} m asked, {hs:.3g} m realised over the run (4 sigma); "
         f"Tp {sea.tp:g} s",

@@ -116,7 +116,7 @@ from cranedrake.advice import warn
 from cranedrake.builders import BoomDrive
 from cranedrake.files.outputs import check_stem
 from cranedrake.files.scenario_crane3d import DEFAULT_SLEW_DEG, _crane3d, old_slew_note
-from cranedrake.files.scenario_motion import _motion
+from cranedrake.files.scenario_motion import _motion, is_sea_state
 from cranedrake.files.scenario_schema import (
     PRESETS,
     ControllerSpec,
@@ -172,9 +172,8 @@ class Scenario:
     mru: params.Mru | None = None
     #: The scale experiment's cable-angle observer (``controller.observer``; None: none).
     observer: params.CableObserver | None = None
-    #: A sea state's sea and RAO table (None for other motions).
+    #: A sea state's sea (None for other motions).
     sea_state: seas.SeaState | None = None
-    rao: object = None  # seas.RaoTable
     #: The warnings the scenario earned (``cranedrake.advice``), one line each.
     advice: tuple = ()
 
@@ -454,7 +453,6 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             mru=mru,
             observer=observer,
             sea_state=None if sea_and_table is None else sea_and_table[0],
-            rao=None if sea_and_table is None else sea_and_table[1],
             advice=tuple(earned),
             **(
                 {}
@@ -483,17 +481,13 @@ def _slew(spec: ScenarioFile, notes: list) -> float:
         return DEFAULT_SLEW_DEG
     if not math.isfinite(spec.slew_deg):
         raise ScenarioError(f"slew_deg: must be finite [deg]; got {excerpt(spec.slew_deg)}")
-    if spec.crane3d is None and (spec.sea is None or not _is_sea_state(spec.sea)):
+    if spec.crane3d is None and (spec.sea is None or not is_sea_state(spec.sea)):
         raise ScenarioError(
             "slew_deg: the planar crane's slew turns a sea state into its plane; the thesis's "
             "sinusoids and a measured record are already the motion in the crane's plane "
             "(remove slew_deg, or use a sea state or a crane3d section)"
         )
     return spec.slew_deg
-
-
-def _is_sea_state(sea) -> bool:
-    return sea.spectrum is not None or sea.hs_m is not None or sea.tp_s is not None
 
 
 def _advice(crane, motion, sea_and_table, feedback, spec) -> list[str]:

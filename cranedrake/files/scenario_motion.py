@@ -112,6 +112,11 @@ def ship_table(ship: ShipSpec, preset: str, folder: Path):
     return table, tuple(position)
 
 
+def is_sea_state(spec: SeaSpec) -> bool:
+    """Whether a ``sea`` section describes a sea state (any of its spectrum, hs_m, tp_s)."""
+    return spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
+
+
 def _motion(
     spec: SeaSpec,
     crane: params.Crane,
@@ -124,7 +129,7 @@ def _motion(
     at the crane (``seas.MotionComponents``) or a measured record (``seas.MeasuredMotion``);
     with the sea state and its RAO table, (motion, (sea, table)), else (motion, None)."""
     harmonics = {n: getattr(spec, n) for n in ("roll", "pitch", "heave", "sway")}
-    spectral = spec.spectrum is not None or spec.hs_m is not None or spec.tp_s is not None
+    spectral = is_sea_state(spec)
     given = {
         "resonant": spec.resonant is not None,
         "harmonics": any(h is not None for h in harmonics.values()),

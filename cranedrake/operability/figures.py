@@ -11,6 +11,7 @@ import warnings
 import numpy as np
 
 from cranedrake.figures._common import plt
+from cranedrake.files.plots import COLOURS
 from cranedrake.operability import OperabilityResult, linear_limiting_hs
 from cranedrake.operability.evaluation import limit_text
 from cranedrake.seas.sea_tables import steepness_limit_hs
@@ -173,9 +174,7 @@ def _sea_check(result: OperabilityResult):
     """The study's seas against their spectra: at its shortest, middle and longest Tp, the
     target spectrum (per m^2 of Hs) and the first seed's realised components, with the
     realisation's Hs (4 sigma of its surface over the warm-up and the duration)."""
-    from dataclasses import replace as _replace
-
-    from cranedrake.seas.waves import SeaState, realise
+    from cranedrake.files.plots import sea_spectrum_panel
 
     st, g = result.study, result.study.grid
     picks = sorted({0, len(g.tp) // 2, len(g.tp) - 1})
@@ -184,28 +183,9 @@ def _sea_check(result: OperabilityResult):
     )
     t = np.arange(0.0, st.warmup + st.duration, 0.5)
     for ax, i in zip(axes[0], picks, strict=True):
-        sea = SeaState(
-            hs=1.0,
-            tp=g.tp[i],
-            spectrum=g.spectrum,
-            gamma=g.gamma,
-            heading=g.headings[0],
-            spreading=g.spreading,
-            components=g.components,
-        )
-        sea = _replace(sea, seed=0)
-        waves = realise(sea)
-        lo, hi = sea.frequency_band()
-        w = np.linspace(lo, hi, 500)
-        ax.plot(w, sea.density(w), "k", lw=1.0, label="target")
-        ax.plot(
-            waves.omega,
-            waves.amplitude**2 / (2 * waves.bin_width),
-            ".",
-            ms=3,
-            label=f"{waves.omega.size} components",
-        )
-        hs = 4 * float(np.std(waves.elevation(t)))
+        sea = g.sea(1.0, g.tp[i], g.headings[0], 0)  # the study's first seed, as it runs it
+        hi = sea.frequency_band()[1]
+        hs = sea_spectrum_panel(ax, sea, t)
         ax.set_title(f"Tp {g.tp[i]:g} s: Hs 1 m asked, {hs:.3g} m realised", fontsize=9)
         ax.set_xlabel("frequency [rad/s]")
         ax.set_xlim(0, min(hi, 4 * 2 * np.pi / g.tp[i]))
@@ -391,7 +371,7 @@ def _governing_series(result: OperabilityResult):
     )
     for n, (ax, (c, j, i, k)) in enumerate(zip(axes[:, 0], cells, strict=True)):
         if st.warmup > 0:
-            ax.axvspan(0, st.warmup, color="#f2f2f2", zorder=0)
+            ax.axvspan(0, st.warmup, color=COLOURS["window"], zorder=0)
         ax.plot(res.t, np.degrees(res.theta[n]), lw=0.7, label="in-plane theta")
         if st.crane3d is not None:
             ax.plot(res.t, np.degrees(res.phi[n]), lw=0.7, label="out-of-plane phi_c")
