@@ -4,7 +4,7 @@ factor (issue 28; until the batch engine has landing lanes, one Drake diagram a 
 40 s each for 400 s of landing).
 
     python analysis/landing_seeds.py scenarios/tacs_landing_ss3.yaml --seeds 12 \\
-        [--modes naive,ahc,routine] [--jobs 2] [--out results/landing_seeds.json]
+        [--modes naive,routine,routine_ahc] [--jobs 2] [--out results/landing_seeds.json]
 
 Progress on the terminal, one line a landing; the result is written once, atomically, at the
 end (an interrupt leaves no file).
@@ -60,7 +60,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenario")
     parser.add_argument("--seeds", type=int, default=12)
-    parser.add_argument("--modes", default="naive,ahc,routine")
+    parser.add_argument("--modes", default="naive,routine,routine_ahc")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", default="results/landing_seeds.json")
     args = parser.parse_args(argv)

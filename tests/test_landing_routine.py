@@ -48,7 +48,7 @@ def test_a_planned_descent_s_touchdown_speed_is_the_closed_form():
     t = np.arange(0, 40, dt)
     g = 2.0 + AMPLITUDE * np.sin(OMEGA * t)
     starts = [0, 400, 900]
-    got = touchdown_speeds(g, dt, v, starts)
+    got = touchdown_speeds(g, dt, v, math.inf, 901)[starts]  # no ramp
     for s, speed in zip(starts, got, strict=True):
         ts = s * dt
 
@@ -65,9 +65,9 @@ def landings():
     scene = LandingScene(start_height=4.0)
     return {
         mode: simulate_landing(
-            _sea(), still, raft, 60.0, scene, hoist=HOIST, routine=replace(FAST, mode=mode)
+            _sea(), still, raft, 100.0, scene, hoist=HOIST, routine=replace(FAST, mode=mode)
         )  # fmt: skip
-        for mode in ("naive", "ahc", "routine")
+        for mode in ("naive", "routine", "routine_ahc")
     }
 
 
@@ -80,7 +80,7 @@ def test_the_routine_touches_down_when_the_deck_falls_fastest(landings):
     lag against the deck (A w times w / K); the naive descent, at whatever phase it arrives,
     no slower than that least speed less the bounce."""
     v = FAST.descent_speed
-    ahc = landings["ahc"]
+    ahc = landings["routine_ahc"]
     paid = ahc.state[4, np.flatnonzero(ahc.phase == PHASES.index("slack"))[0]]
     bounce = HOIST.winch_acceleration / math.sqrt(HOIST.ea / (Container().mass * paid))
     routine = landings["routine"].metrics["impact_speed_m_s"]
@@ -97,12 +97,18 @@ def test_the_routine_goes_through_its_phases_in_order(landings):
     rec = landings["routine"]
     seen = [int(p) for p in rec.phase]
     order = [p for i, p in enumerate(seen) if i == 0 or p != seen[i - 1]]
-    assert order == list(range(len(PHASES)))  # lower, hover, descend, slack, landed
-    landed = np.flatnonzero(rec.phase == PHASES.index("landed"))[0]
+    assert order == list(range(len(PHASES)))  # lower, ..., landed, lift, lifted
+    landed = np.flatnonzero(rec.phase == PHASES.index("landed"))
     touch = np.flatnonzero(rec.phase == PHASES.index("slack"))[0]
-    assert rec.state[4, landed] - rec.state[4, touch] == pytest.approx(FAST.slack, abs=0.1)
-    # the rope slack once landed: the deck carries the weight
-    assert rec.loads[0, -1] == 0.0 and rec.loads[1, -1] > 0.0
+    assert rec.state[4, landed[0]] - rec.state[4, touch] == pytest.approx(FAST.slack, abs=0.1)
+    # the rope slack while landed: the deck carries the weight
+    assert rec.loads[0, landed[-1]] == 0.0 and rec.loads[1, landed[-1]] > 0.0
+    # it rests its dwell at least, then lifts clear of the deck and holds there
+    assert rec.t[landed[-1]] - rec.t[landed[0]] >= FAST.dwell_s - 1e-9
+    m = rec.metrics
+    assert m["lifted"] and not m["rehit"] and m["liftoff_time_s"] > m["lift_start_s"]
+    lifted = rec.phase == PHASES.index("lifted")
+    assert np.all(rec.loads[1, lifted] == 0.0) and rec.gap[0, lifted][0] >= FAST.hover_height
     assert landings["naive"].phase[0] == PHASES.index("descend")  # no hover
     # EN 13852-1's form with K_H = 1: the raft's deck heaves A w sin, 2 sigma = sqrt(2) A w
     m = rec.metrics
@@ -142,3 +148,31 @@ def test_the_hover_clears_a_deck_that_heaves_more_than_the_hover_height():
     hover = rec.phase == PHASES.index("hover")
     mean_gap = np.mean(rec.gap[0][hover])
     assert mean_gap >= 3 * 1.5 / math.sqrt(2) * 0.9  # about 3 sigma (the recorded estimate)
+
+
+def test_the_lift_off_avoids_the_re_hit_that_a_naive_lift_meets():
+    """A raft heaving 1 m at 8 s: its deck rises at up to A w = 0.79 m/s, faster than the
+    winch lifts (0.5 m/s), so a lift taken at the wrong phase is caught by the deck's next
+    rise, or bounces back onto it off the snapped rope. Over five dwells (a quarter period
+    apart and between), the naive lift, which goes when its dwell is over, re-hits at least
+    once; the routine, which waits for the predicted lift that clears the deck's next rise
+    widest, never does, and it lifts only where its prediction said the cargo clears: its
+    least clearance after the lift-off is above zero. The snap is the price (docs/landing.md):
+    a lift that outruns the deck tightens the rope as the deck falls away."""
+    still, raft = _tables()
+    sea = replace(_sea(), amplitude=np.array([1.0]))
+    rehits = {"naive": 0, "routine": 0}
+    for dwell in (20.0, 21.0, 22.0, 23.0, 24.0):
+        for mode in rehits:
+            rec = simulate_landing(
+                sea, still, raft, 100.0, LandingScene(start_height=8.0), hoist=HOIST,
+                routine=replace(FAST, mode=mode, dwell_s=dwell, hover_height=1.0),
+            )  # fmt: skip
+            m = rec.metrics
+            assert m["lifted"], (mode, dwell)
+            rehits[mode] += m["rehit"]
+            if mode == "routine":
+                off = rec.t >= m["liftoff_time_s"]
+                clear = off & (rec.phase == PHASES.index("lift"))
+                assert np.min(rec.gap[0, clear]) > 0.0
+    assert rehits["naive"] >= 1 and rehits["routine"] == 0, rehits

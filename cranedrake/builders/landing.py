@@ -180,7 +180,7 @@ def build_landing(
     builder.Connect(both.get_output_port(), gap.get_input_port())  # y - y_D - h/2, y' - y_D'
     winch = builder.AddSystem(MatrixGain(_rows(6, [4, 5])))
     builder.Connect(plant.state_output, winch.get_input_port())
-    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist))
+    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, p.mass * g))
     builder.Connect(gap.get_output_port(), ctrl.gap_input)
     builder.Connect(relative.get_output_port(), ctrl.relative_input)
     builder.Connect(winch.get_output_port(), ctrl.paid_out_input)
@@ -208,11 +208,14 @@ def build_landing(
 
 
 def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> dict:
-    """The landing's criteria (module docstring)."""
+    """The landing's criteria (module docstring), from its record: the touchdown's, the
+    lift-off's, the rope's and EN 13852-1's."""
     g = THESIS_GRAVITY
     weight = container.mass * g
     push, tension = rec.loads[1], rec.loads[0]
     contact = push > 0.0
+    lift = np.flatnonzero(rec.phase >= PHASES.index("lift"))
+    lift_start = int(lift[0]) if lift.size else rec.t.size
     out = {"touchdown_time_s": math.nan, "impact_speed_m_s": math.nan, "touchdown_phase": None}
     if np.any(contact):
         first = int(np.argmax(contact))
@@ -221,14 +224,14 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
         # deck rising into the cargo before the routine chose to land
         out["touchdown_phase"] = PHASES[int(rec.phase[first])]
         out["impact_speed_m_s"] = float(-rec.gap[1, max(first - 1, 0)])  # just before
-        after = contact[first:]
-        starts = np.flatnonzero(after[1:] & ~after[:-1])
-        out["recontacts"] = int(starts.size)
+        landed = contact[first : max(lift_start, first + 1)]
+        out["recontacts"] = int(np.count_nonzero(landed[1:] & ~landed[:-1]))
     else:
         out["recontacts"] = 0
     untouched = ~np.cumsum(contact).astype(bool)
     out["slack_before_touchdown_s"] = float(np.sum((tension == 0.0) & untouched) * LOG_PERIOD)
     out["snap_load_factor"] = float(np.max(tension) / weight)
+    out.update(lift_off_metrics(rec, contact, lift_start, weight))
     # EN 13852-1's hoisting speed, V_H = K_H sqrt(V_D^2 + V_C^2), from the deck's and the
     # tip's significant vertical velocities (2 sigma over the run; K_H = 1 here: multiply by
     # the edition's factor), against the winch's speed
@@ -241,7 +244,34 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
         out["required_hoist_speed_kh1_m_s"] = need
         out["winch_speed_over_required_kh1"] = hoist.winch_speed / need if need > 0 else math.inf
     out["dynamic_amplification_factor"] = dynamic_amplification(container.mass / 1000.0)
-    out["landed"] = bool(np.any(rec.phase == PHASES.index("landed")))
+    out["landed"] = bool(np.any(rec.phase >= PHASES.index("landed")))
+    return out
+
+
+def lift_off_metrics(rec: LandingRecord, contact, lift_start: int, weight: float) -> dict:
+    """The lift-off's criteria: when the routine began to lift and how long after its dwell
+    it waited, when the cargo left the deck (the first sample off it after the lift began),
+    whether it hit the deck again after that (a re-hit), the rope's peak tension over the
+    weight from the lift's start, and whether the cargo reached its clearance."""
+    out = {
+        "lift_start_s": math.nan, "liftoff_time_s": math.nan, "rehit": False,
+        "rehit_time_s": math.nan, "lift_snap_load_factor": math.nan, "lifted": False,
+    }  # fmt: skip
+    if lift_start >= rec.t.size:
+        return out
+    out["lift_start_s"] = float(rec.t[lift_start])
+    out["lift_snap_load_factor"] = float(np.max(rec.loads[0, lift_start:]) / weight)
+    off = np.flatnonzero(~contact[lift_start:])
+    if off.size:
+        leave = lift_start + int(off[0])
+        out["liftoff_time_s"] = float(rec.t[leave])
+        again = np.flatnonzero(contact[leave:])
+        if again.size:
+            out["rehit"] = True
+            out["rehit_time_s"] = float(rec.t[leave + int(again[0])])
+    out["lifted"] = bool(np.any(rec.phase == PHASES.index("lifted")))
+    if out["lifted"]:
+        out["lifted_time_s"] = float(rec.t[int(np.argmax(rec.phase == PHASES.index("lifted")))])
     return out
 
 

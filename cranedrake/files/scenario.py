@@ -100,8 +100,10 @@ everything is SI as elsewhere. Every key:
               winch_acceleration_m_s2: 0.5, winch_gain_per_s: 5}
       routine: {mode: routine, hover_height_m: 2, descent_speed_m_s: 0.5, slack_m: 2,
                 period_s: 0.1, predictor_period_s: 0.5, predictor_order: 20, window_s: 120,
-                max_wait_s: 600, go_margin_m_s: 0.05, lookahead_s: 10}
-                                       # mode: naive | ahc | routine
+                max_wait_s: 600, go_margin_m_s: 0.05, lookahead_s: 10, lift_off: true,
+                dwell_s: 20, lift_speed_m_s: 0.5}
+                                       # mode: naive | routine | routine_ahc; lift_off: lift
+                                       #   the cargo again after dwell_s on the deck
     outputs: {csv: true, csv_period_s: 0.1, npz: true, figures: true, animation: false}
                                        # the CSV every csv_period_s (the NPZ: every sample);
                                        #   animation: a Meshcat HTML

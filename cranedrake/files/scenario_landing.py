@@ -58,6 +58,7 @@ ROUTINE_KEYS = {
     "slack": "slack_m", "period": "period_s", "predictor_period": "predictor_period_s",
     "predictor_order": "predictor_order", "window_s": "window_s",
     "max_wait_s": "max_wait_s", "go_margin": "go_margin_m_s", "lookahead_s": "lookahead_s",
+    "lift_off": "lift_off", "dwell_s": "dwell_s", "lift_speed": "lift_speed_m_s",
 }  # fmt: skip
 
 
@@ -123,11 +124,13 @@ def build_landing(
     hoist = _parameters("landing.hoist", spec.hoist, Hoist, HOIST_KEYS)
     routine = _parameters("landing.routine", spec.routine, LandingRoutine, ROUTINE_KEYS)
     r = spec.routine
-    if routine.descent_speed > hoist.winch_speed:
-        raise ScenarioError(
-            f"landing.routine.descent_speed_m_s = {excerpt(r.descent_speed_m_s)}: above the "
-            f"winch's speed ({hoist.winch_speed:g} m/s, landing.hoist.winch_speed_m_s)"
-        )
+    for key, speed in (("descent_speed_m_s", routine.descent_speed),
+                       ("lift_speed_m_s", routine.lift_speed)):  # fmt: skip
+        if speed > hoist.winch_speed:
+            raise ScenarioError(
+                f"landing.routine.{key} = {excerpt(getattr(r, key))}: above the winch's "
+                f"speed ({hoist.winch_speed:g} m/s, landing.hoist.winch_speed_m_s)"
+            )
     lighter_origin = (tip[0], centre_y, 0.0)
     with _section("landing", spec, {"start_height": "start_height_m", "landing_point": "lighter"}):
         scene = LandingScene(

@@ -305,6 +305,9 @@ class RoutineSpec:
     max_wait_s: float = _ROUTINE.max_wait_s
     go_margin_m_s: float = _ROUTINE.go_margin
     lookahead_s: float = _ROUTINE.lookahead_s
+    lift_off: bool = _ROUTINE.lift_off
+    dwell_s: float = _ROUTINE.dwell_s
+    lift_speed_m_s: float = _ROUTINE.lift_speed
 
 
 @dataclass

@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 
+from cranedrake.lanes.stepping import jitable
 from cranedrake.params import require
 
 
@@ -34,6 +35,36 @@ def _record(history) -> np.ndarray:
     x = np.asarray(history, dtype=float)
     require(x.ndim == 1 and np.all(np.isfinite(x)), "history", "a finite 1-D record", x.shape)
     return x
+
+
+def ar_fit(x, order):
+    """``fit`` without its checks: plain loops and a least-squares solve, so that numba
+    compiles it into the landing lanes (``lanes.landing``)."""
+    rows = x.shape[0] - order
+    past = np.empty((rows, order))
+    target = np.empty(rows)
+    for n in range(rows):
+        for k in range(order):
+            past[n, k] = x[n + order - 1 - k]  # x_{n-1} ... x_{n-p}
+        target[n] = x[n + order]
+    return np.linalg.lstsq(past, target)[0]
+
+
+def ar_predict(x, a, steps):
+    """``predict`` without its checks (``ar_fit``'s reason)."""
+    order = a.shape[0]
+    buf = np.empty(order + steps)
+    for k in range(order):
+        buf[k] = x[x.shape[0] - order + k]  # oldest first
+    for n in range(steps):
+        nxt = 0.0
+        for k in range(order):
+            nxt += a[k] * buf[order + n - 1 - k]
+        buf[order + n] = nxt
+    return buf[order:].copy()
+
+
+jitable(ar_fit, ar_predict)
 
 
 def fit(history, order: int) -> np.ndarray:
@@ -46,10 +77,7 @@ def fit(history, order: int) -> np.ndarray:
         f"an integer in [1, {(x.size - 1) // 2}] (at most half the window)",
         order,
     )
-    rows = np.lib.stride_tricks.sliding_window_view(x, order + 1)  # (N - p, p + 1)
-    past = rows[:, :-1][:, ::-1]  # x_{n-1} ... x_{n-p}
-    a, *_ = np.linalg.lstsq(past, rows[:, -1], rcond=None)
-    return a
+    return ar_fit(x, order)
 
 
 def predict(history, coefficients, steps: int) -> np.ndarray:
@@ -58,13 +86,7 @@ def predict(history, coefficients, steps: int) -> np.ndarray:
     x = _record(history)
     require(x.size >= a.size, "history", f"at least the model's {a.size} samples", x.size)
     require(isinstance(steps, int) and steps >= 1, "steps", "an integer >= 1", steps)
-    buf = list(x[-a.size :][::-1])  # newest first
-    out = np.empty(steps)
-    for n in range(steps):
-        nxt = float(np.dot(a, buf[: a.size]))
-        out[n] = nxt
-        buf.insert(0, nxt)
-    return out
+    return ar_predict(x, a, steps)
 
 
 def ideal_error(covariance, order: int, steps: int) -> float:

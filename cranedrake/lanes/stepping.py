@@ -258,7 +258,7 @@ def _physics_stamp(root=None) -> str:
 
     root = Path(__file__).resolve().parent.parent if root is None else Path(root)
     digest = hashlib.sha256()
-    for folder in ("physics", "systems", "lanes", "params", "builders", "seas"):
+    for folder in ("physics", "systems", "lanes", "params", "builders", "seas", "landing"):
         for path in sorted((root / folder).glob("*.py")):
             digest.update(path.name.encode())
             digest.update(path.read_bytes())

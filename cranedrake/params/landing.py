@@ -158,11 +158,13 @@ def landing_numbers(container: Container, hoist: Hoist, gravity: float) -> Landi
     )
 
 
-#: The landing routine's modes: ``naive`` lowers at the descent speed from the start;
-#: ``ahc`` adds active heave compensation (the winch cancels the measured relative motion,
-#: within its limits); ``routine`` waits at the hover height for the predicted moment of the
-#: lowest touchdown speed (``cranedrake.landing.routine``).
-MODES = ("naive", "ahc", "routine")
+#: The landing routine's modes: ``naive`` lowers at the descent speed from the start and
+#: lifts at the lift speed once its dwell is over; ``routine`` waits at the hover height for
+#: the predicted moment of the lowest touchdown speed, and on the deck for the predicted
+#: moment of a lift-off without a re-hit (``cranedrake.landing.routine``); ``routine_ahc``
+#: hovers to measure, then descends and lifts with active heave compensation (the winch
+#: cancels the measured relative motion, within its limits).
+MODES = ("naive", "routine", "routine_ahc")
 
 
 @dataclass(frozen=True)
@@ -171,9 +173,11 @@ class LandingRoutine:
     (``MODES``), the ``hover_height`` [m] of the cargo's bottom above the deck's mean where it
     waits, the ``descent_speed`` [m/s] it lowers at (at most the winch's), the ``slack`` [m]
     it pays out after touchdown, its control ``period`` [s], the predictor's sample period,
-    order and fitting window [s], the longest wait [s], how close to the best predicted
-    touchdown speed [m/s] the moment must be to go, and how far ahead [s] it weighs the
-    moments to start (ASSUMPTION: the defaults; docs/landing.md)."""
+    order and fitting window [s], the longest wait [s] (at the hover height, and on the deck
+    for the lift), how close to the best predicted touchdown (or separation) speed [m/s] the
+    moment must be to go, how far ahead [s] it weighs the moments to start; then whether it
+    lifts the cargo off again (``lift_off``), after ``dwell_s`` [s] on the deck, at
+    ``lift_speed`` [m/s] (ASSUMPTION: the defaults; docs/landing.md)."""
 
     mode: str = "routine"
     hover_height: float = 2.0
@@ -186,6 +190,9 @@ class LandingRoutine:
     max_wait_s: float = 600.0
     go_margin: float = 0.05
     lookahead_s: float = 10.0
+    lift_off: bool = True
+    dwell_s: float = 20.0
+    lift_speed: float = 0.5
 
     def __post_init__(self):
         require(self.mode in MODES, "mode", " | ".join(MODES), self.mode)
@@ -199,9 +206,12 @@ class LandingRoutine:
             ("max_wait_s", 0.0, 3600.0, "s"),
             ("go_margin", 0.0, 5.0, "m/s"),
             ("lookahead_s", 0.0, 60.0, "s"),
+            ("dwell_s", 0.0, 3600.0, "s"),
+            ("lift_speed", 0.01, 5.0, "m/s"),
         ):
             v = getattr(self, name)
             require(math.isfinite(v) and lo <= v <= hi, name, f"in [{lo:g}, {hi:g}] {unit}", v)
+        require(isinstance(self.lift_off, bool), "lift_off", "true or false", self.lift_off)
         ratio = self.predictor_period / self.period
         require(
             abs(ratio - round(ratio)) < 1e-9,
