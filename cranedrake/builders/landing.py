@@ -127,6 +127,26 @@ def point_motions(sea, crane: RaoTable, lighter: RaoTable, scene: LandingScene):
     return c, tip.omega
 
 
+def scene_offsets(scene: LandingScene) -> np.ndarray:
+    """The crane plane's nominal places (x outboard, y up = -z): the tip's (x, y) and the
+    deck's height under it [m]."""
+    return np.array([scene.tip[1], -scene.tip[2], -(scene.lighter[2] + scene.landing_point[2])])
+
+
+def landing_start(c, omega, scene: LandingScene, container: Container, p) -> np.ndarray:
+    """The plant's state at t = 0 (``systems.LandingPlant``): the cargo hanging under the
+    tip, its bottom ``start_height`` above the deck, the rope stretched by its weight, moving
+    with the tip (a cargo at rest under a moving tip would start with a jerk of the rope: a
+    start-up transient no landing has); ``c``, ``omega``: ``point_motions``'."""
+    tip_x0, tip_y0, deck0 = scene_offsets(scene)
+    (tip_x, tip_y, _, deck_y), (tip_vx, tip_vy, _, _) = (
+        MotionComponents(c, omega).evaluate([0.0])[:, :2, 0].T
+    )
+    y0 = deck0 + deck_y + scene.start_height + 0.5 * container.height
+    length = (tip_y0 + tip_y - y0) / (1.0 + p.mass * p.gravity / p.ea)
+    return np.array([tip_x0 + tip_x, y0, tip_vx, tip_vy, length, 0.0])
+
+
 def _rows(n: int, picks) -> np.ndarray:
     """The (len(picks), n) matrix that picks those elements of an n-vector."""
     return np.eye(n)[list(picks)]
@@ -158,9 +178,7 @@ def build_landing(
     builder = DiagramBuilder()
     c, omega = point_motions(sea, crane, lighter, scene)
     sums = AddComponentSum(builder, c, omega, "landing_motion")  # 12: 4 rows x (v, r, a)
-    # the crane plane's nominal places: the tip, and the deck under it (y up = -z)
-    tip0 = np.array([scene.tip[1], -scene.tip[2]])
-    deck0 = -(scene.lighter[2] + scene.landing_point[2])
+    *tip0, deck0 = scene_offsets(scene)
     # rows of ``sums``: tip x (0, rate 1), tip y (3, 4), deck x (6, 7), deck y (9, 10)
     tip = _affine(builder, _rows(12, [0, 3, 1, 4]), [tip0[0], tip0[1], 0.0, 0.0])
     deck = _affine(builder, _rows(12, [9, 10, 7]), [deck0, 0.0, 0.0])  # y_D, y_D', x_D'
@@ -194,16 +212,7 @@ def build_landing(
         "tip": LogVectorOutput(tip.get_output_port(), builder, LOG_PERIOD),
         "deck": LogVectorOutput(deck.get_output_port(), builder, LOG_PERIOD),
     }
-    # the cargo hanging under the tip, its bottom start_height above the deck, the rope
-    # stretched by its weight,
-    # moving with the tip at t = 0 (a cargo at rest under a moving tip would start with a
-    # jerk of the rope: a start-up transient no landing has)
-    (tip_x, tip_y, _, deck_y), (tip_vx, tip_vy, _, _) = (
-        MotionComponents(c, omega).evaluate([0.0])[:, :2, 0].T
-    )
-    y0 = deck0 + deck_y + scene.start_height + 0.5 * container.height
-    length = (tip0[1] + tip_y - y0) / (1.0 + p.mass * g / p.ea)
-    start = np.array([tip0[0] + tip_x, y0, tip_vx, tip_vy, length, 0.0])
+    start = landing_start(c, omega, scene, container, p)
     return builder.Build(), plant, logs, start
 
 
@@ -285,8 +294,11 @@ def simulate_landing(
     hoist: Hoist = Hoist(),
     routine: LandingRoutine = LandingRoutine(),
     accuracy: float = 1e-6,
+    step: float | None = None,
 ) -> LandingRecord:
-    """Build and run one landing for ``horizon`` seconds (module docstring)."""
+    """Build and run one landing for ``horizon`` seconds (module docstring): Drake's RK3 at
+    ``accuracy`` with steps of at most 10 ms, or (``step``) in fixed steps of that size, as
+    the landing lanes step (``lanes.landing``)."""
     require(math.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
     diagram, plant, logs, start = build_landing(
         sea, crane, lighter, scene, container, hoist, routine
@@ -294,8 +306,14 @@ def simulate_landing(
     sim = Simulator(diagram)
     ctx = sim.get_mutable_context()
     plant.set_state(plant.GetMyMutableContextFromRoot(ctx), start)
-    sim.get_mutable_integrator().set_target_accuracy(accuracy)
-    sim.get_mutable_integrator().set_maximum_step_size(0.01)
+    integrator = sim.get_mutable_integrator()
+    if step is None:
+        integrator.set_target_accuracy(accuracy)
+        integrator.set_maximum_step_size(0.01)
+    else:
+        require(math.isfinite(step) and 0 < step <= 0.01, "step", "in (0, 0.01] s", step)
+        integrator.set_fixed_step_mode(True)
+        integrator.set_maximum_step_size(step)
     sim.AdvanceTo(horizon)
     data = {k: log.FindLog(ctx) for k, log in logs.items()}
     rec = LandingRecord(

@@ -1,0 +1,314 @@
+"""Landing lanes: many landings of the reduced model (``physics.landing``) under the landing
+routine (``landing.routine``), each in its own realised sea, compiled by numba over lanes
+(issue 28's studies).
+
+What a lane is: one landing (``LandingLane``: the sea, the two ships' RAO tables, the scene,
+the container, the hoist and the routine), stepped exactly as ``builders.landing``'s diagram
+steps when it is simulated at the lanes' fixed step (``simulate_landing(..., step=h)``:
+Drake's ``RungeKutta3Integrator`` in fixed-step mode):
+
+* The boom tip's and the landing point's motion in the crane's plane is the four rows of
+  ``builders.landing.point_motions``, summed by phasor recurrence (``lanes.stepping``); the
+  diagram sums the same components with Drake's ``Sine``.
+* At each step's start the routine's periodic update (every ``routine.period``) reads the gap,
+  the tip's height over the deck and the winch, and steps its state: ``landing.routine.update``,
+  the LeafSystem's own function. Its command (``landing.routine.command``) is evaluated at each
+  of RK3's stages, as the diagram's output port is.
+* The derivatives are ``physics.landing.planar_derivatives``, the LeafSystem's own.
+* The log: every ``builders.landing.LOG_PERIOD`` after the step that reaches it (before that
+  instant's update, as Drake publishes), and at t = 0 before any update; the same channels as
+  ``LandingRecord``, so that ``builders.landing.landing_metrics``, the diagram's own, gives each
+  lane's criteria.
+
+Against the diagram (``tests/test_landing_lanes.py``) a lane agrees to round-off on the same
+step. ``run_landing_lanes`` returns each lane's metrics, and its record on request; lanes run
+in chunks (``CHUNK``) so that a study's memory stays bounded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cranedrake.builders.landing import (
+    LOG_PERIOD,
+    LandingRecord,
+    LandingScene,
+    landing_metrics,
+    landing_start,
+    point_motions,
+    scene_offsets,
+)
+from cranedrake.landing.routine import (
+    HEAD,
+    RoutineNumbers,
+    command,
+    routine_numbers,
+    start_state,
+    update,
+)
+from cranedrake.lanes.stepping import (
+    HAVE_NUMBA,
+    advance,
+    commit,
+    compile_kernel,
+    dof,
+    jitable,
+    phasors,
+    prange,
+    rk3_stage2,
+    rk3_stage3,
+    rk3_update,
+    run_kernel,
+)
+from cranedrake.params import require
+from cranedrake.params.landing import (
+    Container,
+    Hoist,
+    LandingNumbers,
+    LandingRoutine,
+    landing_numbers,
+)
+from cranedrake.physics import hoist as _hoist
+from cranedrake.physics import landing as _landing
+from cranedrake.physics.landing import planar_derivatives, planar_loads
+from cranedrake.seas.rao import RaoTable
+from cranedrake.units import THESIS_GRAVITY
+
+#: The lanes' fixed step [s]: RK3 is stable to h w < 1.7 on the corners' contact (w = 100
+#: rad/s for the thesis's container) and resolves a touchdown's contact (about pi / w = 30
+#: ms) in a dozen steps.
+STEP = 0.0025
+#: Lanes run at once (a chunk's records: lanes x 19 channels x samples).
+CHUNK = 16
+#: The log's channels, in ``LandingRecord``'s order: state (6), loads (2), gap (2), phase,
+#: command, tip (4), deck (3).
+CHANNELS = 19
+
+
+@dataclass(frozen=True)
+class LandingLane:
+    """One landing (module docstring): the ``sea`` (a ``SeaState`` or its realised
+    ``WaveComponents``), the ``crane`` ship's and the ``lighter``'s RAO tables, and the
+    landing's settings (``builders.landing.simulate_landing``'s)."""
+
+    sea: object
+    crane: RaoTable
+    lighter: RaoTable
+    scene: LandingScene = LandingScene()
+    container: Container = Container()
+    hoist: Hoist = Hoist()
+    routine: LandingRoutine = LandingRoutine()
+
+
+#: The physics the lanes call, registered with numba as they are.
+PHYSICS = (
+    _hoist.pos, _hoist.one_sided_force, _hoist.rope_stiffness, _hoist.rope_frequency,
+    _hoist.rope_dissipation, _landing.rope_force,
+    _landing.deck_force, _landing.winch_acceleration, planar_loads, planar_derivatives,
+)  # fmt: skip
+jitable(*PHYSICS)
+
+
+def _plant(a, lane):
+    return LandingNumbers(
+        a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5], a[lane, 6],
+        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11],
+    )  # fmt: skip
+
+
+def _routine(a, lane):
+    return RoutineNumbers(
+        int(a[lane, 0]), a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5],
+        int(a[lane, 6]), int(a[lane, 7]), int(a[lane, 8]), int(a[lane, 9]), a[lane, 10],
+        a[lane, 11], int(a[lane, 12]), a[lane, 13] > 0.5, a[lane, 14], a[lane, 15],
+        a[lane, 16], a[lane, 17], a[lane, 18],
+    )  # fmt: skip
+
+
+def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel):
+    """The tip [x, y, x', y'], the deck [y_D, y_D', x_D'] and the tip over the deck [r, r']
+    at the phasors z (``builders.landing.build_landing``'s AffineSystems)."""
+    tx = dof(c_re, c_im, omega, z_re, z_im, lane, 0)
+    ty = dof(c_re, c_im, omega, z_re, z_im, lane, 1)
+    dx = dof(c_re, c_im, omega, z_re, z_im, lane, 2)
+    dy = dof(c_re, c_im, omega, z_re, z_im, lane, 3)
+    tip[0] = o[lane, 0] + tx[0]
+    tip[1] = o[lane, 1] + ty[0]
+    tip[2] = tx[1]
+    tip[3] = ty[1]
+    deck[0] = o[lane, 2] + dy[0]
+    deck[1] = dy[1]
+    deck[2] = dx[1]
+    rel[0] = (o[lane, 1] - o[lane, 2]) + (ty[0] - dy[0])
+    rel[1] = ty[1] - dy[1]
+
+
+def _derivatives(x, tip, deck, u, p, out):
+    d = planar_derivatives(x, (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]), u, p)
+    for j in range(6):
+        out[j] = d[j]
+
+
+def _log(logs, lane, i, x, tip, deck, s, rel, p, q):
+    row = logs[lane]
+    for j in range(6):
+        row[j, i] = x[j]
+    loads = planar_loads(x, (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]), p)
+    row[6, i] = loads[2]
+    row[7, i] = loads[5]
+    row[8, i] = x[1] - deck[0] - 0.5 * p.height
+    row[9, i] = x[3] - deck[1]
+    row[10, i] = s[0]
+    row[11, i] = command(s, rel[1], q)
+    for j in range(4):
+        row[12 + j, i] = tip[j]
+    for j in range(3):
+        row[16 + j, i] = deck[j]
+
+
+def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine, x0,
+          state, logs):  # fmt: skip
+    p = _plant(plant, lane)
+    q = _routine(routine, lane)
+    ncomp = omega.shape[1]
+    z_re, z_im, half_re, half_im = phasors(omega, lane, h)
+    zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
+    x = x0[lane].copy()
+    s = state[lane]
+    tip, deck, rel = np.empty(4), np.empty(3), np.empty(2)
+    k1, k2, k3, xs = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
+    _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel)
+    _log(logs, lane, 0, x, tip, deck, s, rel, p, q)
+    for k in range(steps):
+        advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
+        _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel)
+        if k % update_every == 0:
+            update(s, k * h, x[1] - deck[0] - 0.5 * p.height, rel[0], x[4], x[5], q)
+        _derivatives(x, tip, deck, command(s, rel[1], q), p, k1)
+        rk3_stage2(x, k1, h, xs)
+        _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, tip, deck, rel)
+        _derivatives(xs, tip, deck, command(s, rel[1], q), p, k2)
+        rk3_stage3(x, k1, k2, h, xs)
+        _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, tip, deck, rel)
+        _derivatives(xs, tip, deck, command(s, rel[1], q), p, k3)
+        rk3_update(x, k1, k2, k3, h)
+        commit(z_re, z_im, zs_re, zs_im)
+        if (k + 1) % log_every == 0:
+            _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel)
+            _log(logs, lane, (k + 1) // log_every, x, tip, deck, s, rel, p, q)
+
+
+def _all_lanes(steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine, x0,
+               state, logs):  # fmt: skip
+    for lane in prange(plant.shape[0]):
+        _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine,
+              x0, state, logs)  # fmt: skip
+
+
+jitable(_plant, _routine, _inputs, _derivatives, _log, _lane)
+_compiled = compile_kernel(_all_lanes)
+
+
+def kernel(compiled: bool = True):
+    """The lane loop: compiled by numba (parallel over lanes, cached on disk), or the same
+    functions interpreted (``compiled=False``, the reference and the fallback)."""
+    return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
+
+
+def _whole(value: float, h: float, name: str) -> int:
+    n = value / h
+    require(
+        abs(n - round(n)) < 1e-9 and round(n) >= 1,
+        name,
+        f"a whole number of the lanes' step ({h:g} s)",
+        value,
+    )
+    return int(round(n))
+
+
+def prepare(lanes, h: float) -> dict:
+    """The kernel's arrays for ``lanes`` (module docstring)."""
+    g = THESIS_GRAVITY
+    motions = [point_motions(lane.sea, lane.crane, lane.lighter, lane.scene) for lane in lanes]
+    width = max(m[1].size for m in motions)
+    n = len(lanes)
+    c = np.zeros((n, 4, width), complex)
+    omega = np.zeros((n, width))
+    offsets = np.zeros((n, 3))
+    plant = np.zeros((n, len(LandingNumbers._fields)))
+    routine = np.zeros((n, len(RoutineNumbers._fields)))
+    x0 = np.zeros((n, 6))
+    numbers = [routine_numbers(lane.routine, lane.hoist, lane.container.mass * g) for lane in lanes]
+    state = np.zeros((n, HEAD + max(q.window for q in numbers)))
+    periods = set()
+    for i, (lane, (ci, wi), q) in enumerate(zip(lanes, motions, numbers, strict=True)):
+        c[i, :, : wi.size], omega[i, : wi.size] = ci, wi
+        offsets[i] = scene_offsets(lane.scene)
+        p = landing_numbers(lane.container, lane.hoist, g)
+        plant[i] = p
+        routine[i] = [float(v) for v in q]
+        x0[i] = landing_start(ci, wi, lane.scene, lane.container, p)
+        s0 = start_state(q)
+        state[i, : s0.size] = s0
+        periods.add(lane.routine.period)
+    require(len(periods) == 1, "lanes' routine periods", "one period", sorted(periods))
+    return {
+        "c_re": np.ascontiguousarray(c.real), "c_im": np.ascontiguousarray(c.imag),
+        "omega": omega, "offsets": offsets, "plant": plant, "routine": routine, "x0": x0,
+        "state": state, "update_every": _whole(periods.pop(), h, "routine.period"),
+        "log_every": _whole(LOG_PERIOD, h, "LOG_PERIOD"),
+    }  # fmt: skip
+
+
+def records(arrays: dict, logs: np.ndarray) -> list:
+    """Each lane's log as a ``LandingRecord`` (without its metrics)."""
+    t = np.arange(logs.shape[2]) * LOG_PERIOD
+    return [
+        LandingRecord(
+            t=t,
+            state=log[0:6],
+            loads=log[6:8],
+            gap=log[8:10],
+            phase=log[10],
+            command=log[11],
+            tip=log[12:16],
+            deck=log[16:19],
+        )  # fmt: skip
+        for log in logs
+    ]
+
+
+def run_landing_lanes(
+    lanes, horizon: float, h: float = STEP, compiled: bool = True, keep: bool = False,
+    progress=None,
+):  # fmt: skip
+    """Run every lane for ``horizon`` seconds (module docstring), ``CHUNK`` at a time.
+    Returns each lane's metrics (``landing_metrics``), and with ``keep`` also its
+    ``LandingRecord`` (metrics attached). ``progress(done, total)`` is called after each
+    chunk."""
+    lanes = list(lanes)
+    require(len(lanes) >= 1, "lanes", "at least one LandingLane", len(lanes))
+    require(math.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
+    steps = _whole(horizon, h, "horizon")
+    out, kept = [], []
+    for start in range(0, len(lanes), CHUNK):
+        chunk = lanes[start : start + CHUNK]
+        a = prepare(chunk, h)
+        samples = steps // a["log_every"] + 1
+        logs = np.zeros((len(chunk), CHANNELS, samples))
+        run_kernel(
+            kernel(compiled), steps, float(h), a["update_every"], a["log_every"], a["c_re"],
+            a["c_im"], a["omega"], a["offsets"], a["plant"], a["routine"], a["x0"], a["state"],
+            logs,
+        )  # fmt: skip
+        for lane, rec in zip(chunk, records(a, logs), strict=True):
+            rec.metrics = landing_metrics(rec, lane.container, lane.hoist)
+            out.append(rec.metrics)
+            if keep:
+                kept.append(rec)
+        if progress is not None:
+            progress(len(out), len(lanes))
+    return (out, kept) if keep else out
