@@ -148,31 +148,3 @@ def test_the_hover_clears_a_deck_that_heaves_more_than_the_hover_height():
     hover = rec.phase == PHASES.index("hover")
     mean_gap = np.mean(rec.gap[0][hover])
     assert mean_gap >= 3 * 1.5 / math.sqrt(2) * 0.9  # about 3 sigma (the recorded estimate)
-
-
-def test_the_lift_off_avoids_the_re_hit_that_a_naive_lift_meets():
-    """A raft heaving 1 m at 8 s: its deck rises at up to A w = 0.79 m/s, faster than the
-    winch lifts (0.5 m/s), so a lift taken at the wrong phase is caught by the deck's next
-    rise, or bounces back onto it off the snapped rope. Over five dwells (a quarter period
-    apart and between), the naive lift, which goes when its dwell is over, re-hits at least
-    once; the routine, which waits for the predicted lift that clears the deck's next rise
-    widest, never does, and it lifts only where its prediction said the cargo clears: its
-    least clearance after the lift-off is above zero. The snap is the price (docs/landing.md):
-    a lift that outruns the deck tightens the rope as the deck falls away."""
-    still, raft = _tables()
-    sea = replace(_sea(), amplitude=np.array([1.0]))
-    rehits = {"naive": 0, "routine": 0}
-    for dwell in (20.0, 21.0, 22.0, 23.0, 24.0):
-        for mode in rehits:
-            rec = simulate_landing(
-                sea, still, raft, 100.0, LandingScene(start_height=8.0), hoist=HOIST,
-                routine=replace(FAST, mode=mode, dwell_s=dwell, hover_height=1.0),
-            )  # fmt: skip
-            m = rec.metrics
-            assert m["lifted"], (mode, dwell)
-            rehits[mode] += m["rehit"]
-            if mode == "routine":
-                off = rec.t >= m["liftoff_time_s"]
-                clear = off & (rec.phase == PHASES.index("lift"))
-                assert np.min(rec.gap[0, clear]) > 0.0
-    assert rehits["naive"] >= 1 and rehits["routine"] == 0, rehits

@@ -27,20 +27,21 @@ length L and rate L'. It records r every ``predictor_period`` from the start. It
    active heave compensation, within the winch's limits).
 4. ``slack``: once the gap closes, pay out ``slack`` more at the winch's speed, so that the
    rope stays slack while the deck moves. It records L and r at the touchdown.
-5. ``landed``: hold for ``dwell_s``; then (``lift_off``) choose the moment to lift. On the
-   deck the rope's slack is sigma = (L - L_0) - (r - r_0) - L_0 W / EA (L_0, r_0 at the
-   touchdown, when the rope was taut, stretched by the weight W that the crane's load cell
-   reads). Hauling in at the lift speed v from s seconds from now, the hook stands
-   z(t) = (r(t) - r) + v (t - s) - sigma above the cargo's resting place (``travel``
-   again): the cargo rests while z <= 0 and hangs z above the deck once lifted. A start is
-   safe if z, once above 0, stays above 0 until it reaches the clearance (the hover height:
-   the deck can no longer reach it), and its worth is the least height above the deck the
-   cargo passes on the way (``lift_off_clearances``): the widest is the lift that starts
-   as the deck falls away from its crest, the offshore rule, so that the deck's next rise
-   finds the cargo highest.
-   The routine lifts when starting now is safe and within ``LIFT_MARGIN`` of the best safe
-   start within ``lookahead_s`` (or after ``max_wait_s``): the moment that avoids a
-   re-hit.
+5. ``landed``: hold for ``dwell_s``; then (``lift_off``) choose the moment to lift. On the deck the
+   rope's slack is sigma = (L - L_0) - (r - r_0) - L_0 W / EA (L_0, r_0 at the touchdown, when the
+   rope was taut, stretched by the weight W that the crane's load cell reads). Hauling in at the
+   lift speed v from s seconds from now, the hook stands z(t) = (r(t) - r) + v (t - s) - sigma above
+   the cargo's resting place (``travel`` again): the cargo rests while z <= 0 and hangs z above the
+   deck once lifted. A start is clear if z, once above 0, stays above 0 until it reaches the
+   clearance (the hover height: the deck can no longer reach it); the least z on the way where z
+   falls (the deck gaining on the cargo) is its margin against a re-hit, and z's rate as it passes 0
+   is the speed at which the rope tightens, which the snap grows with (``lift_off_clearances``). A
+   start is safe if its margin is ``SAFE_CLEARANCE`` (or, where no start foreseen within
+   ``lookahead_s`` has that much, within ``LIFT_MARGIN`` of the widest: the lift that starts as the
+   deck falls away from its crest, the offshore rule); the routine lifts when starting now is safe
+   and the rope would tighten no faster than the lift speed (as from a still deck: heave
+   compensation's snap) or than the gentlest safe start foreseen, within ``go_margin`` (or after
+   ``max_wait_s``): the moment that avoids a re-hit, and then a snap.
 6. ``lift``: haul in at ``lift_speed`` (with ``routine_ahc``, less r': the cargo leaves the
    deck at v whatever the ships do).
 7. ``lifted``: hold, once the gap reaches the clearance.
@@ -77,8 +78,12 @@ MEAN_OVER_S = 10.0
 #: ASSUMPTION: the hover height's least multiple of the relative motion's standard deviation
 #: (a Gaussian motion passes 3 sigma once in about 370 crossings).
 HOVER_SIGMAS = 3.0
-#: ASSUMPTION: how close [m] to the widest least clearance it foresees a lift-off must be
-#: to go (module docstring, phase 5): about the rope's bounce after the snap, v / w_rope.
+#: ASSUMPTION: the least clearance [m] over the deck's next rises that makes a lift safe
+#: (module docstring, phase 5): the rope's bounce after the snap (v / w_rope, about 0.05 m)
+#: and the predictor's error a few seconds ahead, with room.
+SAFE_CLEARANCE = 0.5
+#: ASSUMPTION: where no lift is that safe, how close [m] to the widest least clearance it
+#: foresees a lift must be.
 LIFT_MARGIN = 0.1
 
 # the state vector's head (``start_state``); r's record follows it
@@ -179,29 +184,37 @@ def touchdown_speeds(hover_gap, dt, speed, acceleration, count):
 
 def lift_off_clearances(relative, dt, slack, speed, acceleration, clearance, count):
     """For a lift at ``speed`` (from rest: ``travel``) started at each of the first ``count``
-    samples of the predicted ``relative`` motion r (sampled every ``dt``; r[0] now) with the
-    rope's ``slack`` now (module docstring, phase 5): the least height of the cargo's bottom
-    above the deck between its lift-off and its reaching ``clearance``, or NaN where it
-    would fall back to the deck (a re-hit) or not reach the clearance within the
-    prediction. The hook's height over the cargo's resting place is
-    z(t) = (r(t) - r) + travel(t - s) - sigma: the cargo rests while z <= 0 and hangs at z
-    above the deck once lifted."""
+    samples of the predicted ``relative`` motion r (sampled every ``dt``; r[0] now) with the rope's
+    ``slack`` now (module docstring, phase 5), (2, count): the least height of the cargo's bottom
+    above the deck where the deck gains on it, between its lift-off and its reaching ``clearance``
+    (inf where it rises all the way; NaN where it would fall back to the deck, a re-hit, or not
+    reach the clearance within the prediction), and the speed at which the rope tightens as it lifts
+    (the snap grows with it). The hook's height over the cargo's resting place is z(t) = (r(t) - r)
+    + travel(t - s) - sigma: the cargo rests while z <= 0 and hangs at z above the deck once
+    lifted."""
     r = relative
     n = r.shape[0]
-    out = np.full(count, np.nan)
+    out = np.full((2, count), np.nan)
     for s in range(count):
-        lifted, least = False, np.inf
+        lifted, least, before = False, np.inf, 0.0
         for k in range(s, n):
             z = (r[k] - r[0]) + travel((k - s) * dt, speed, acceleration) - slack
             if not lifted:
                 lifted = z > 0.0
+                if lifted:
+                    out[1, s] = (z - before) / dt if k > s else np.nan
+                before = z
             elif z <= 0.0:
                 break  # a re-hit
             else:
-                least = min(least, z)
+                if z < before:  # the deck gaining on the cargo
+                    least = min(least, z)
+                before = z
             if lifted and z >= clearance:
-                out[s] = min(least, z)
+                out[0, s] = least
                 break
+        if np.isnan(out[0, s]):
+            out[1, s] = np.nan
     return out
 
 
@@ -267,11 +280,19 @@ def go_up(s, rel, length, p) -> bool:
     rise = (max(slack, 0.0) + clearance) / p.lift_speed
     count = p.lookahead + 1
     steps = count + int(np.ceil(2.0 * rise / p.dt)) + 2
-    least = lift_off_clearances(
+    least, tightening = lift_off_clearances(
         _prediction(s, rel, p, steps), p.dt, slack, p.lift_speed, p.winch_acceleration,
         clearance, count,
     )  # fmt: skip
-    return _best_is_now(least, LIFT_MARGIN)  # the widest least clearance is the best
+    if np.isnan(least[0]) or np.isnan(tightening[0]):
+        return False
+    # NaN: not safe
+    safe = (least >= min(SAFE_CLEARANCE, np.nanmax(least) - LIFT_MARGIN)) & np.isfinite(tightening)
+    # and the rope tightening no faster than the winch alone would tighten it from a still
+    # deck (heave compensation's snap), or as gently as any safe start foreseen
+    return bool(safe[0]) and tightening[0] <= (
+        max(p.lift_speed, np.min(tightening[safe])) + p.go_margin
+    )
 
 
 def command(s, rel_rate, p) -> float:

@@ -54,7 +54,6 @@ from cranedrake.lanes.stepping import (
     advance,
     commit,
     compile_kernel,
-    dof,
     jitable,
     phasors,
     prange,
@@ -62,6 +61,7 @@ from cranedrake.lanes.stepping import (
     rk3_stage3,
     rk3_update,
     run_kernel,
+    values_and_rates,
 )
 from cranedrake.params import require
 from cranedrake.params.landing import (
@@ -128,22 +128,20 @@ def _routine(a, lane):
     )  # fmt: skip
 
 
-def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel):
+def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel):
     """The tip [x, y, x', y'], the deck [y_D, y_D', x_D'] and the tip over the deck [r, r']
-    at the phasors z (``builders.landing.build_landing``'s AffineSystems)."""
-    tx = dof(c_re, c_im, omega, z_re, z_im, lane, 0)
-    ty = dof(c_re, c_im, omega, z_re, z_im, lane, 1)
-    dx = dof(c_re, c_im, omega, z_re, z_im, lane, 2)
-    dy = dof(c_re, c_im, omega, z_re, z_im, lane, 3)
-    tip[0] = o[lane, 0] + tx[0]
-    tip[1] = o[lane, 1] + ty[0]
-    tip[2] = tx[1]
-    tip[3] = ty[1]
-    deck[0] = o[lane, 2] + dy[0]
-    deck[1] = dy[1]
-    deck[2] = dx[1]
-    rel[0] = (o[lane, 1] - o[lane, 2]) + (ty[0] - dy[0])
-    rel[1] = ty[1] - dy[1]
+    at the phasors z (``builders.landing.build_landing``'s AffineSystems); ``m`` (4, 2) holds
+    the four rows' values and rates."""
+    values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
+    tip[0] = o[lane, 0] + m[0, 0]
+    tip[1] = o[lane, 1] + m[1, 0]
+    tip[2] = m[0, 1]
+    tip[3] = m[1, 1]
+    deck[0] = o[lane, 2] + m[3, 0]
+    deck[1] = m[3, 1]
+    deck[2] = m[2, 1]
+    rel[0] = (o[lane, 1] - o[lane, 2]) + (m[1, 0] - m[3, 0])
+    rel[1] = m[1, 1] - m[3, 1]
 
 
 def _derivatives(x, tip, deck, u, p, out):
@@ -178,26 +176,25 @@ def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, 
     zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
     x = x0[lane].copy()
     s = state[lane]
-    tip, deck, rel = np.empty(4), np.empty(3), np.empty(2)
+    tip, deck, rel, m = np.empty(4), np.empty(3), np.empty(2), np.empty((4, 2))
     k1, k2, k3, xs = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
-    _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel)
+    _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel)
     _log(logs, lane, 0, x, tip, deck, s, rel, p, q)
     for k in range(steps):
+        # tip, deck and rel hold the inputs at t = k h (the last step's third stage)
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
-        _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel)
         if k % update_every == 0:
             update(s, k * h, x[1] - deck[0] - 0.5 * p.height, rel[0], x[4], x[5], q)
         _derivatives(x, tip, deck, command(s, rel[1], q), p, k1)
         rk3_stage2(x, k1, h, xs)
-        _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, tip, deck, rel)
+        _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, m, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, k2)
         rk3_stage3(x, k1, k2, h, xs)
-        _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, tip, deck, rel)
+        _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, m, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if (k + 1) % log_every == 0:
-            _inputs(c_re, c_im, omega, z_re, z_im, lane, o, tip, deck, rel)
             _log(logs, lane, (k + 1) // log_every, x, tip, deck, s, rel, p, q)
 
 
@@ -209,7 +206,7 @@ def _all_lanes(steps, h, update_every, log_every, c_re, c_im, omega, o, plant, r
 
 
 jitable(_plant, _routine, _inputs, _derivatives, _log, _lane)
-_compiled = compile_kernel(_all_lanes)
+_compiled = compile_kernel(_all_lanes, fastmath=True)
 
 
 def kernel(compiled: bool = True):

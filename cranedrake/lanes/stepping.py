@@ -95,6 +95,22 @@ def dof(c_re, c_im, omega, z_re, z_im, lane, d):
     return (v, r, a)
 
 
+def values_and_rates(c_re, c_im, omega, z_re, z_im, lane, out):
+    """Every row's (value, rate) into ``out`` (rows, 2), as ``dof`` gives them, in one pass
+    over the components (each phasor read once for all the rows)."""
+    rows = out.shape[0]
+    for d in range(rows):
+        out[d, 0] = 0.0
+        out[d, 1] = 0.0
+    w_lane = omega[lane]
+    cr, ci = c_re[lane], c_im[lane]
+    for i in range(w_lane.shape[0]):
+        w, zr, zi = w_lane[i], z_re[i], z_im[i]
+        for d in range(rows):
+            out[d, 0] += cr[d, i] * zr - ci[d, i] * zi
+            out[d, 1] -= w * (cr[d, i] * zi + ci[d, i] * zr)
+
+
 # -- Drake's fixed-step integrators -------------------------------------------------------
 
 

@@ -1,0 +1,96 @@
+"""The landing lanes (``lanes.landing``) against the landing diagram they must equal when it
+is stepped alike, the compiled kernel against itself interpreted, the lift-off's re-hit that
+the routine avoids, and the lanes' bad inputs."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from test_landing_routine import FAST, HOIST, _sea, _tables
+
+from cranedrake.builders.landing import LandingScene, simulate_landing
+from cranedrake.files.scenario import load_scenario
+from cranedrake.landing.routine import PHASES
+from cranedrake.lanes.landing import STEP, LandingLane, run_landing_lanes
+from cranedrake.lanes.stepping import HAVE_NUMBA
+from cranedrake.params import ParameterError
+
+#: A raft heaving 1 m at 8 s: its deck rises at up to A w = 0.79 m/s, faster than the winch
+#: lifts (0.5 m/s).
+HEAVY = replace(_sea(), amplitude=np.array([1.0]))
+SCENE = LandingScene(start_height=8.0)
+
+
+def _raft_lane(mode, dwell=23.0):
+    still, raft = _tables()
+    routine = replace(FAST, mode=mode, dwell_s=dwell, hover_height=1.0)
+    return LandingLane(HEAVY, still, raft, SCENE, hoist=HOIST, routine=routine)
+
+
+def test_a_lane_is_the_diagram_stepped_alike():
+    """Each mode, through every phase to the lift (and the naive lift's re-hit): the lane's
+    record is the diagram's at the same fixed RK3 step (``simulate_landing(step=STEP)``) to
+    round-off (measured: 1e-10 m over 100 s), its phases the same sample for sample, its
+    criteria the same."""
+    lanes = [_raft_lane(mode) for mode in ("naive", "routine", "routine_ahc")]
+    metrics, records = run_landing_lanes(lanes, 100.0, keep=True)
+    for lane, m, rec in zip(lanes, metrics, records, strict=True):
+        ref = simulate_landing(
+            lane.sea, lane.crane, lane.lighter, 100.0, lane.scene, hoist=lane.hoist,
+            routine=lane.routine, step=STEP,
+        )  # fmt: skip
+        assert rec.t.size == ref.t.size
+        np.testing.assert_allclose(rec.state, ref.state, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(rec.loads, ref.loads, rtol=1e-8, atol=1e-3)  # [N]
+        assert np.array_equal(rec.phase, ref.phase)
+        assert int(rec.phase[-1]) == PHASES.index("lifted")
+        for key, value in ref.metrics.items():
+            if isinstance(value, float) and math.isfinite(value):
+                assert m[key] == pytest.approx(value, rel=1e-8, abs=1e-9), key
+            else:
+                assert m[key] == value or (value != value and m[key] != m[key]), key
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
+def test_compiled_equals_interpreted():
+    """A naive lane of the shipped SS3 landing (150 wave components) through its
+    touchdown, 25 s: the compiled kernel (fastmath on the component sums) gives the
+    interpreted one's record to 1e-9 m."""
+    s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
+    lane = LandingLane(replace(s.sea, seed=3), s.crane_table, s.lighter_table, s.scene,
+                       s.container, s.hoist, replace(s.routine, mode="naive"))  # fmt: skip
+    (_, (fast,)), (_, (slow,)) = (
+        run_landing_lanes([lane], 25.0, keep=True, compiled=c) for c in (True, False)
+    )
+    np.testing.assert_allclose(fast.state, slow.state, rtol=0, atol=1e-9)
+    assert np.array_equal(fast.phase, slow.phase)
+    assert np.max(fast.loads[1]) > 0 and fast.metrics["touchdown_phase"] == "descend"
+
+
+def test_the_lift_off_avoids_the_re_hit_that_a_naive_lift_meets():
+    """On the heavy raft a lift taken at the wrong phase is caught by the deck's next rise,
+    or bounces back onto it off the snapped rope. Over five dwells (between a quarter and a
+    half period apart), the naive lift, which goes when its dwell is over, re-hits at least
+    once; the routine, which lifts only where its prediction clears the deck's next rises,
+    never does, and every one of its lifts reaches the clearance."""
+    dwells = (20.0, 21.0, 22.0, 23.0, 24.0)
+    lanes = [_raft_lane(mode, dwell) for mode in ("naive", "routine") for dwell in dwells]
+    metrics = run_landing_lanes(lanes, 100.0)
+    naive, routine = metrics[: len(dwells)], metrics[len(dwells) :]
+    assert all(m["lifted"] for m in metrics)
+    assert sum(m["rehit"] for m in naive) >= 1
+    assert not any(m["rehit"] for m in routine)
+
+
+def test_bad_lanes_are_refused_by_name():
+    lane = _raft_lane("naive")
+    with pytest.raises(ParameterError, match="horizon"):
+        run_landing_lanes([lane], 10.001)  # not a whole number of steps
+    with pytest.raises(ParameterError, match="routine.period"):
+        run_landing_lanes([lane], 9.0, h=0.03)  # 0.1 s is not 3.33 steps
+    with pytest.raises(ParameterError, match="periods"):
+        other = replace(lane, routine=replace(FAST, period=0.05, predictor_period=0.5))
+        run_landing_lanes([lane, other], 10.0)
+    with pytest.raises(ParameterError, match="lanes"):
+        run_landing_lanes([], 10.0)
