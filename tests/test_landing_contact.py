@@ -22,6 +22,8 @@ from cranedrake.builders.landing_scene import (
     AddDeck,
     corner_contact,
     corner_points,
+    deck_scene,
+    drop_container,
 )
 from cranedrake.params import ParameterError
 from cranedrake.params.landing import Container
@@ -31,22 +33,7 @@ CONTAINER = Container()
 
 
 def _scene(container, deck_tilt=0.0, gravity=True, stiction=1e-3):
-    builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlantSceneGraph(builder, 0.0)
-    if not gravity:
-        plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, 0.0])
-    body = AddContainer(plant, container)
-    AddDeck(
-        plant, RigidTransform(RollPitchYaw(deck_tilt, 0, 0), [0, 0, 0]), (30.0, 30.0), container
-    )
-    plant.set_stiction_tolerance(stiction)
-    plant.Finalize()
-    state = LogVectorOutput(plant.get_state_output_port(), builder, 1e-4)
-    accel = LogVectorOutput(plant.get_generalized_acceleration_output_port(), builder, 1e-4)
-    diagram = builder.Build()
-    sim = Simulator(diagram)
-    sim.get_mutable_integrator().set_target_accuracy(1e-9)
-    return plant, body, sim, state, accel
+    return deck_scene(container, deck_tilt, gravity, stiction)
 
 
 def _rest_height(c):
@@ -54,18 +41,7 @@ def _rest_height(c):
     return c.height / 2
 
 
-def _drop(container, height, speed=0.0, gravity=True, horizon=1.0):
-    plant, body, sim, state, accel = _scene(container, gravity=gravity)
-    ctx = sim.get_mutable_context()
-    pc = plant.GetMyMutableContextFromRoot(ctx)
-    plant.SetFreeBodyPose(pc, body, RigidTransform([0, 0, _rest_height(container) + height]))
-    v = np.zeros(6)
-    v[5] = -speed
-    plant.SetVelocities(pc, v)
-    sim.AdvanceTo(horizon)
-    g = -plant.gravity_field().gravity_vector()[2]
-    s, a = state.FindLog(ctx), accel.FindLog(ctx)
-    return s.sample_times(), s.data()[6] - _rest_height(container), s.data()[12], a.data()[5], g
+_drop = drop_container
 
 
 def test_a_flat_drop_s_peak_force_and_rebound_are_the_energy_balance_s():

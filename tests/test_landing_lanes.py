@@ -58,7 +58,8 @@ def test_compiled_equals_interpreted():
     touchdown, 25 s: the compiled kernel (fastmath on the component sums) gives the
     interpreted one's record to 1e-9 m."""
     s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
-    lane = LandingLane(replace(s.sea, seed=3), s.crane_table, s.lighter_table, s.scene,
+    scene = replace(s.scene, start_height=3.0)  # down in 25 s at 0.25 m/s
+    lane = LandingLane(replace(s.sea, seed=3), s.crane_table, s.lighter_table, scene,
                        s.container, s.hoist, replace(s.routine, mode="naive"))  # fmt: skip
     (_, (fast,)), (_, (slow,)) = (
         run_landing_lanes([lane], 25.0, keep=True, compiled=c) for c in (True, False)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from cranedrake.builders.landing import LandingScene, simulate_landing
+from cranedrake.builders.landing import LOG_PERIOD, LandingScene, simulate_landing
 from cranedrake.landing.routine import PHASES, touchdown_speeds
 from cranedrake.params import ParameterError
 from cranedrake.params.landing import Container, Hoist, LandingRoutine
@@ -104,7 +104,7 @@ def test_the_routine_goes_through_its_phases_in_order(landings):
     # the rope slack while landed: the deck carries the weight
     assert rec.loads[0, landed[-1]] == 0.0 and rec.loads[1, landed[-1]] > 0.0
     # it rests its dwell at least, then lifts clear of the deck and holds there
-    assert rec.t[landed[-1]] - rec.t[landed[0]] >= FAST.dwell_s - 1e-9
+    assert rec.t[landed[-1]] - rec.t[landed[0]] >= FAST.dwell_s - LOG_PERIOD - 1e-9
     m = rec.metrics
     assert m["lifted"] and not m["rehit"] and m["liftoff_time_s"] > m["lift_start_s"]
     lifted = rec.phase == PHASES.index("lifted")

@@ -28,7 +28,12 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, LogVectorOutput, MatrixGain, Multiplexer
 
-from cranedrake.landing.routine import PHASES, LandingRoutineController
+from cranedrake.landing.routine import (
+    PHASES,
+    LandingRoutineController,
+    record_times,
+    routine_numbers,
+)
 from cranedrake.metrics import significant
 from cranedrake.params import require
 from cranedrake.params.landing import Container, Hoist, LandingRoutine, landing_numbers
@@ -147,6 +152,17 @@ def landing_start(c, omega, scene: LandingScene, container: Container, p) -> np.
     return np.array([tip_x0 + tip_x, y0, tip_vx, tip_vy, length, 0.0])
 
 
+def relative_before(c, omega, scene, routine: LandingRoutine, hoist: Hoist, weight: float):
+    """The tip's height over the deck, r, at the routine's ``record_times`` before the start
+    (``routine.measured_before``), or None; ``c``, ``omega``: ``point_motions``'."""
+    if not routine.measured_before:
+        return None
+    q = routine_numbers(routine, hoist, weight)
+    _, tip_y0, deck0 = scene_offsets(scene)
+    values = MotionComponents(c, omega).evaluate(record_times(q))[:, 0, :]  # rows: 4
+    return (tip_y0 - deck0) + values[1] - values[3]
+
+
 def _rows(n: int, picks) -> np.ndarray:
     """The (len(picks), n) matrix that picks those elements of an n-vector."""
     return np.eye(n)[list(picks)]
@@ -198,7 +214,8 @@ def build_landing(
     builder.Connect(both.get_output_port(), gap.get_input_port())  # y - y_D - h/2, y' - y_D'
     winch = builder.AddSystem(MatrixGain(_rows(6, [4, 5])))
     builder.Connect(plant.state_output, winch.get_input_port())
-    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, p.mass * g))
+    before = relative_before(c, omega, scene, routine, hoist, p.mass * g)
+    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, p.mass * g, before))
     builder.Connect(gap.get_output_port(), ctrl.gap_input)
     builder.Connect(relative.get_output_port(), ctrl.relative_input)
     builder.Connect(winch.get_output_port(), ctrl.paid_out_input)
@@ -240,6 +257,7 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
     untouched = ~np.cumsum(contact).astype(bool)
     out["slack_before_touchdown_s"] = float(np.sum((tension == 0.0) & untouched) * LOG_PERIOD)
     out["snap_load_factor"] = float(np.max(tension) / weight)
+    out["landing_snap_load_factor"] = float(np.max(tension[: max(lift_start, 1)]) / weight)
     out.update(lift_off_metrics(rec, contact, lift_start, weight))
     # EN 13852-1's hoisting speed, V_H = K_H sqrt(V_D^2 + V_C^2), from the deck's and the
     # tip's significant vertical velocities (2 sigma over the run; K_H = 1 here: multiply by

@@ -9,6 +9,9 @@ touchdown, bouncing, sliding, re-hit and lift-off come from Drake's contact mode
   point stiffness, Hunt and Crossley dissipation and Coulomb friction.
 * ``AddDeck(plant, X_WD, ...)``: a deck of given size whose top face is the frame D's x-y
   plane (z up), welded to ``body`` (the world, or a lighter's body), with the same material.
+* ``deck_scene`` and ``drop_container``: the container over a fixed (optionally tilted) deck,
+  and a drop onto it, logged at 0.1 ms: the contact's checks (``tests/test_landing_contact``)
+  and ``reproduce``'s ``landing.drop_test_rel_err``.
 
 Drake combines two materials in contact as springs in series, k = k_1 k_2 / (k_1 + k_2), and
 weights their dissipations by the other's stiffness, d = (k_2 d_1 + k_1 d_2) / (k_1 + k_2); with
@@ -27,9 +30,12 @@ from pydrake.geometry import (
     ProximityProperties,
     Sphere,
 )
-from pydrake.math import RigidTransform
-from pydrake.multibody.plant import CoulombFriction
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, CoulombFriction
 from pydrake.multibody.tree import SpatialInertia
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
 
 from cranedrake.params import require
 from cranedrake.params.landing import Container, corner_contact  # noqa: F401 (re-exported)
@@ -99,3 +105,51 @@ def AddDeck(plant, X_WD: RigidTransform, size, container: Container, body=None, 
     plant.RegisterCollisionGeometry(body, X, shape, name, contact_material(container))
     plant.RegisterVisualGeometry(body, X, shape, f"{name}_visual", np.array([0.5, 0.5, 0.55, 1]))
     return body
+
+
+#: The drop's log period [s]: a contact lasts about 30 ms.
+DROP_LOG_PERIOD = 1e-4
+
+
+def deck_scene(container: Container, deck_tilt: float = 0.0, gravity: bool = True,
+               stiction: float = 1e-3):  # fmt: skip
+    """The container free over a 30 m square deck at the world's origin, rolled by
+    ``deck_tilt`` [rad], in a continuous plant simulated at accuracy 1e-9: (plant, body,
+    simulator, state log, acceleration log)."""
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlantSceneGraph(builder, 0.0)
+    if not gravity:
+        plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, 0.0])
+    body = AddContainer(plant, container)
+    AddDeck(
+        plant, RigidTransform(RollPitchYaw(deck_tilt, 0, 0), [0, 0, 0]), (30.0, 30.0), container
+    )
+    plant.set_stiction_tolerance(stiction)
+    plant.Finalize()
+    state = LogVectorOutput(plant.get_state_output_port(), builder, DROP_LOG_PERIOD)
+    accel = LogVectorOutput(
+        plant.get_generalized_acceleration_output_port(), builder, DROP_LOG_PERIOD
+    )
+    sim = Simulator(builder.Build())
+    sim.get_mutable_integrator().set_target_accuracy(1e-9)
+    return plant, body, sim, state, accel
+
+
+def drop_container(container: Container, height: float, speed: float = 0.0,
+                   gravity: bool = True, horizon: float = 1.0):  # fmt: skip
+    """The container dropped flat from ``height`` [m] (its bottom above the deck) at
+    ``speed`` [m/s] downward onto the still deck (``deck_scene``): (t, the bottom's height,
+    its vertical velocity, its vertical acceleration, g) over ``horizon`` [s]."""
+    require(np.isfinite(height) and height >= 0, "height", ">= 0 m", height)
+    plant, body, sim, state, accel = deck_scene(container, gravity=gravity)
+    ctx = sim.get_mutable_context()
+    pc = plant.GetMyMutableContextFromRoot(ctx)
+    rest = container.height / 2  # its centre with the corners just touching
+    plant.SetFreeBodyPose(pc, body, RigidTransform([0, 0, rest + height]))
+    v = np.zeros(6)
+    v[5] = -speed
+    plant.SetVelocities(pc, v)
+    sim.AdvanceTo(horizon)
+    g = -plant.gravity_field().gravity_vector()[2]
+    s, a = state.FindLog(ctx), accel.FindLog(ctx)
+    return s.sample_times(), s.data()[6] - rest, s.data()[12], a.data()[5], g

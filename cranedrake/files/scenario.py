@@ -98,12 +98,13 @@ everything is SI as elsewhere. Every key:
                   corner_stiffness_N_m: 1e8, corner_dissipation_s_m: 1.43, friction: 0.3}
       hoist: {ea_N: 5e7, damping_ratio: 0.02, winch_speed_m_s: 0.5,
               winch_acceleration_m_s2: 0.5, winch_gain_per_s: 5}
-      routine: {mode: routine, hover_height_m: 2, descent_speed_m_s: 0.5, slack_m: 2,
+      routine: {mode: routine, hover_height_m: 2, descent_speed_m_s: 0.25, slack_m: 2,
                 period_s: 0.1, predictor_period_s: 0.5, predictor_order: 20, window_s: 120,
                 max_wait_s: 600, go_margin_m_s: 0.05, lookahead_s: 10, lift_off: true,
-                dwell_s: 20, lift_speed_m_s: 0.5}
+                dwell_s: 20, lift_speed_m_s: 0.5, measured_before: true}
                                        # mode: naive | routine | routine_ahc; lift_off: lift
-                                       #   the cargo again after dwell_s on the deck
+                                       #   the cargo again after dwell_s on the deck;
+                                       #   measured_before: r recorded window_s before t = 0
     outputs: {csv: true, csv_period_s: 0.1, npz: true, figures: true, animation: false}
                                        # the CSV every csv_period_s (the NPZ: every sample);
                                        #   animation: a Meshcat HTML

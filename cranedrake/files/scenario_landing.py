@@ -59,6 +59,7 @@ ROUTINE_KEYS = {
     "predictor_order": "predictor_order", "window_s": "window_s",
     "max_wait_s": "max_wait_s", "go_margin": "go_margin_m_s", "lookahead_s": "lookahead_s",
     "lift_off": "lift_off", "dwell_s": "dwell_s", "lift_speed": "lift_speed_m_s",
+    "measured_before": "measured_before",
 }  # fmt: skip
 
 

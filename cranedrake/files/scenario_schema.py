@@ -308,6 +308,7 @@ class RoutineSpec:
     lift_off: bool = _ROUTINE.lift_off
     dwell_s: float = _ROUTINE.dwell_s
     lift_speed_m_s: float = _ROUTINE.lift_speed
+    measured_before: bool = _ROUTINE.measured_before
 
 
 @dataclass

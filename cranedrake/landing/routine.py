@@ -144,11 +144,27 @@ def routine_numbers(routine: LandingRoutine, hoist: Hoist, weight: float) -> Rou
     )
 
 
-def start_state(p: RoutineNumbers) -> np.ndarray:
+def record_times(p: RoutineNumbers) -> np.ndarray:
+    """The times [s] of the r samples the routine's record holds at the start when the
+    motion was measured before it (``start_state``), oldest first: the samples ``update``
+    takes are at t = m dt - period (m = 1, 2, ...), so those before the start are at
+    -period - j dt (j = 0, 1, ...)."""
+    return -p.period - p.dt * np.arange(p.window)[::-1]
+
+
+def start_state(p: RoutineNumbers, before=None) -> np.ndarray:
     """The routine's state at the start (module docstring): ``descend`` for ``naive``,
-    ``lower`` otherwise."""
+    ``lower`` otherwise; ``before``: r at ``record_times`` (the ships' motion reference
+    units measure the relative motion before the lift begins), or None for an empty
+    record."""
     s = np.zeros(HEAD + p.window)
     s[PHASE] = DESCEND if p.mode == NAIVE else LOWER
+    if before is not None:
+        before = np.asarray(before, dtype=float)
+        if before.shape != (p.window,) or not np.all(np.isfinite(before)):
+            raise ValueError(f"before must be {p.window} finite samples of r; got {before.shape}")
+        s[HEAD:] = before
+        s[RECORDED] = p.window
     return s
 
 
@@ -370,13 +386,14 @@ class LandingRoutineController(LeafSystem):
 
     Input ports: ``gap`` [g, g'] (the cargo's bottom above the deck [m, m/s]); ``relative``
     [r, r'] (the boom tip above the deck [m, m/s]); ``paid_out`` [L, L'] (the winch [m,
-    m/s]). ``weight`` [N]: the cargo's, as the crane's load cell reads it. Output ports:
+    m/s]). ``weight`` [N]: the cargo's, as the crane's load cell reads it; ``before``: the
+    record of r before the start (``start_state``). Output ports:
     ``winch_command`` [u] (the pay-out rate [m/s], positive lowers); ``phase`` [index into
     ``PHASES``]. Not for linearisation: a hybrid controller (doubles
     only).
     """
 
-    def __init__(self, routine: LandingRoutine, hoist: Hoist, weight: float):
+    def __init__(self, routine: LandingRoutine, hoist: Hoist, weight: float, before=None):
         super().__init__()
         if not isinstance(routine, LandingRoutine):
             raise TypeError(f"routine must be a LandingRoutine; got {type(routine).__name__}")
@@ -385,7 +402,7 @@ class LandingRoutineController(LeafSystem):
         self.gap_input = self.DeclareVectorInputPort("gap", 2)
         self.relative_input = self.DeclareVectorInputPort("relative", 2)
         self.paid_out_input = self.DeclareVectorInputPort("paid_out", 2)
-        self._state = self.DeclareDiscreteState(start_state(self.numbers))
+        self._state = self.DeclareDiscreteState(start_state(self.numbers, before))
         self.DeclarePeriodicDiscreteUpdateEvent(routine.period, 0.0, self._update)
         self.command_output = self.DeclareVectorOutputPort("winch_command", 1, self._command)
         self.phase_output = self.DeclareVectorOutputPort(

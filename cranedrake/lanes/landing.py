@@ -39,6 +39,7 @@ from cranedrake.builders.landing import (
     landing_metrics,
     landing_start,
     point_motions,
+    relative_before,
     scene_offsets,
 )
 from cranedrake.landing.routine import (
@@ -248,7 +249,9 @@ def prepare(lanes, h: float) -> dict:
         plant[i] = p
         routine[i] = [float(v) for v in q]
         x0[i] = landing_start(ci, wi, lane.scene, lane.container, p)
-        s0 = start_state(q)
+        s0 = start_state(
+            q, relative_before(ci, wi, lane.scene, lane.routine, lane.hoist, p.mass * g)
+        )
         state[i, : s0.size] = s0
         periods.add(lane.routine.period)
     require(len(periods) == 1, "lanes' routine periods", "one period", sorted(periods))

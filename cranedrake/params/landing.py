@@ -177,11 +177,14 @@ class LandingRoutine:
     for the lift), how close to the best predicted touchdown (or separation) speed [m/s] the
     moment must be to go, how far ahead [s] it weighs the moments to start; then whether it
     lifts the cargo off again (``lift_off``), after ``dwell_s`` [s] on the deck, at
-    ``lift_speed`` [m/s] (ASSUMPTION: the defaults; docs/landing.md)."""
+    ``lift_speed`` [m/s]; and whether the relative motion was measured for ``window_s``
+    before the start (``measured_before``: the motion reference units run before the lift
+    begins, so the routine need not wait to fill its record) (ASSUMPTION: the defaults;
+    docs/landing.md)."""
 
     mode: str = "routine"
     hover_height: float = 2.0
-    descent_speed: float = 0.5
+    descent_speed: float = 0.25
     slack: float = 2.0
     period: float = 0.1
     predictor_period: float = 0.5
@@ -193,6 +196,7 @@ class LandingRoutine:
     lift_off: bool = True
     dwell_s: float = 20.0
     lift_speed: float = 0.5
+    measured_before: bool = True
 
     def __post_init__(self):
         require(self.mode in MODES, "mode", " | ".join(MODES), self.mode)
@@ -211,7 +215,9 @@ class LandingRoutine:
         ):
             v = getattr(self, name)
             require(math.isfinite(v) and lo <= v <= hi, name, f"in [{lo:g}, {hi:g}] {unit}", v)
-        require(isinstance(self.lift_off, bool), "lift_off", "true or false", self.lift_off)
+        for name in ("lift_off", "measured_before"):
+            v = getattr(self, name)
+            require(isinstance(v, bool), name, "true or false", v)
         ratio = self.predictor_period / self.period
         require(
             abs(ratio - round(ratio)) < 1e-9,
