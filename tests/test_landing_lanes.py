@@ -1,6 +1,7 @@
 """The landing lanes (``lanes.landing``) against the landing diagram they must equal when it
 is stepped alike, the compiled kernel against itself interpreted, the lift-off's re-hit that
-the routine avoids, and the lanes' bad inputs."""
+the routine avoids, the lanes' bad inputs, and a small transfer study on them
+(``landing.study``)."""
 
 import math
 from dataclasses import replace
@@ -11,10 +12,12 @@ from test_landing_routine import FAST, HOIST, _sea, _tables
 
 from cranedrake.builders.landing import LandingScene, simulate_landing
 from cranedrake.files.scenario import load_scenario
+from cranedrake.landing import study
 from cranedrake.landing.routine import PHASES
 from cranedrake.lanes.landing import STEP, LandingLane, run_landing_lanes
 from cranedrake.lanes.stepping import HAVE_NUMBA
 from cranedrake.params import ParameterError
+from cranedrake.seas.sea_tables import north_atlantic
 
 #: A raft heaving 1 m at 8 s: its deck rises at up to A w = 0.79 m/s, faster than the winch
 #: lifts (0.5 m/s).
@@ -95,3 +98,26 @@ def test_bad_lanes_are_refused_by_name():
         run_landing_lanes([lane, other], 10.0)
     with pytest.raises(ParameterError, match="lanes"):
         run_landing_lanes([], 10.0)
+
+
+def test_a_small_study_s_rows_carry_their_verdicts():
+    s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
+    setup = replace(s, routine=replace(s.routine, dwell_s=10.0))
+    criteria = study.TransferCriteria(window_s=150.0)
+    seas = study.table_seas(north_atlantic(), [0.5], s.sea)
+    rows = study.run_transfers(setup, seas, 2, ("naive", "routine"), criteria)
+    assert [(r["seed"], r["mode"]) for r in rows] == [
+        (0, "naive"), (0, "routine"), (1, "naive"), (1, "routine"),
+    ]  # fmt: skip
+    for r in rows:
+        assert {k: r[k] for k in ("landing_safe", "liftoff_safe", "transfer_safe")} == (
+            study.transfer_verdict(r, criteria, setup.container)
+        )
+        assert r["landed"]
+    summary = study.summarise(rows, 1, ("naive", "routine"))
+    assert summary[(0, "naive")]["landings"] == 2
+    assert 0.0 <= summary[(0, "routine")]["transfer_safe"] <= 1.0
+    with pytest.raises(ParameterError, match="modes"):
+        study.run_transfers(setup, seas, 1, ("drop",))
+    with pytest.raises(ParameterError, match="window_s"):
+        study.TransferCriteria(window_s=5.0)
