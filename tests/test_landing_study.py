@@ -16,7 +16,8 @@ from cranedrake.seas.sea_tables import north_atlantic
 
 SAFE = {
     "impact_speed_m_s": 0.3, "landing_snap_load_factor": 1.2, "lift_snap_load_factor": 1.3,
-    "lifted": True, "rehit": False, "lifted_time_s": 200.0,
+    "lifted": True, "rehit": False, "lifted_time_s": 200.0, "approach_swing_deg": 3.0,
+    "lift_swing_deg": 2.0,
 }  # fmt: skip
 C = Container()
 
@@ -39,6 +40,18 @@ def test_each_criterion_decides_alone(change, landing, liftoff, transfer):
     assert (v["landing_safe"], v["liftoff_safe"], v["transfer_safe"]) == (
         landing, liftoff, transfer,
     )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "change, landing, liftoff",
+    [({}, True, True), ({"approach_swing_deg": 5.5}, False, True),
+     ({"lift_swing_deg": 6.0}, True, False)],
+)  # fmt: skip
+def test_a_swing_limit_counts_only_when_given(change, landing, liftoff):
+    m = {**SAFE, **change}
+    assert study.transfer_verdict(m, study.TransferCriteria(), C)["transfer_safe"]
+    v = study.transfer_verdict(m, study.TransferCriteria(swing_limit_deg=5.0), C)
+    assert (v["landing_safe"], v["liftoff_safe"]) == (landing, liftoff)
 
 
 def test_the_snap_limit_is_the_lifting_guidelines_daf_unless_given():

@@ -257,6 +257,7 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
     untouched = ~np.cumsum(contact).astype(bool)
     out["slack_before_touchdown_s"] = float(np.sum((tension == 0.0) & untouched) * LOG_PERIOD)
     out["snap_load_factor"] = float(np.max(tension) / weight)
+    out.update(swing_metrics(rec, contact, lift_start))
     out["landing_snap_load_factor"] = float(np.max(tension[: max(lift_start, 1)]) / weight)
     out.update(lift_off_metrics(rec, contact, lift_start, weight))
     # EN 13852-1's hoisting speed, V_H = K_H sqrt(V_D^2 + V_C^2), from the deck's and the
@@ -273,6 +274,23 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
     out["dynamic_amplification_factor"] = dynamic_amplification(container.mass / 1000.0)
     out["landed"] = bool(np.any(rec.phase >= PHASES.index("landed")))
     return out
+
+
+def swing_metrics(rec: LandingRecord, contact, lift_start: int) -> dict:
+    """The cargo's largest swing [deg] (the rope's angle from the vertical in the crane's
+    plane, atan((x - x_P) / (y_P - y))) on its way down, before it first touches the deck,
+    and on its way up, from its lift-off; NaN where there is no such stretch."""
+    if rec.tip is None:
+        return {}
+    angle = np.degrees(np.abs(np.arctan2(rec.state[0] - rec.tip[0], rec.tip[1] - rec.state[1])))
+    first = int(np.argmax(contact)) if np.any(contact) else rec.t.size
+    off = np.flatnonzero(~contact[lift_start:]) if lift_start < rec.t.size else np.array([])
+    down = angle[:first]
+    up = angle[lift_start + int(off[0]) :] if off.size else angle[:0]
+    return {
+        "approach_swing_deg": float(np.max(down)) if down.size else math.nan,
+        "lift_swing_deg": float(np.max(up)) if up.size else math.nan,
+    }
 
 
 def lift_off_metrics(rec: LandingRecord, contact, lift_start: int, weight: float) -> dict:

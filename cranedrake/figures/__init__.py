@@ -39,6 +39,8 @@ FIGURES = {
     "experiment_model": "cranedrake.figures.experiment_model:entries",
     # Beyond the thesis: the hull's RAOs by potential flow (cranedrake.hull, Capytaine).
     "hull": "cranedrake.figures.hull",
+    # Beyond the thesis: landing on a lighter and lifting off (cranedrake.landing).
+    "landing": "cranedrake.figures.landing",
 }
 
 
@@ -52,6 +54,7 @@ COST = {
     "experiment_model": 52,
     "fig6_5": 34,
     "hull": 26,
+    "landing": 40,
     "fig4_9": 26,
     "seas": 23,
     "crane3d_cases": 23,

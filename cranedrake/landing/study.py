@@ -10,7 +10,10 @@ limiting Hs of a transfer and the percent of a sea-state table's time a transfer
   tonnes, ``physics.hoist.dynamic_amplification``), or ``snap_limit`` if given;
 * a safe lift-off: the cargo left the deck and reached its clearance without hitting the deck
   again (a re-hit), the rope's peak tension from the lift's start within the same limit;
-* a safe transfer: both, the cargo clear of the deck within ``window_s`` of the start.
+* a safe transfer: both, the cargo clear of the deck within ``window_s`` of the start;
+* with a ``swing_limit_deg``, also the cargo's swing on its way down and up within it (the
+  swing studies' criterion: 5 deg; the boom is held still in the reduced model, so this is the
+  swing no controller damps).
 
 ``transfer_verdict(metrics, criteria, container)`` says which of these a landing's metrics
 (``builders.landing.landing_metrics``) meet. ``run_transfers`` runs the landings of one setup
@@ -49,12 +52,14 @@ class TransferCriteria:
     """What makes a landing and its lift-off safe (module docstring): the ``impact_limit``
     [m/s], the ``snap_limit`` (peak rope tension over the weight; None: the DAF of the lifting
     guidelines for the cargo's mass), the ``window_s`` [s] and the ``required`` share of
-    safe transfers for a landing sea."""
+    safe transfers for a landing sea, and the ``swing_limit_deg`` (None: no swing
+    criterion)."""
 
     impact_limit: float = IMPACT_LIMIT
     snap_limit: float | None = None
     window_s: float = WINDOW_S
     required: float = REQUIRED
+    swing_limit_deg: float | None = None
 
     def __post_init__(self):
         require(
@@ -75,6 +80,11 @@ class TransferCriteria:
             math.isfinite(self.required) and 0 < self.required <= 1,
             "required", "in (0, 1]", self.required,
         )  # fmt: skip
+        if self.swing_limit_deg is not None:
+            require(
+                math.isfinite(self.swing_limit_deg) and 0 < self.swing_limit_deg <= 45,
+                "swing_limit_deg", "in (0, 45] deg, or null", self.swing_limit_deg,
+            )  # fmt: skip
 
     def snap(self, container: Container) -> float:
         """The snap factor allowed for ``container``: ``snap_limit`` or the DAF."""
@@ -97,6 +107,10 @@ def transfer_verdict(metrics: dict, criteria: TransferCriteria, container: Conta
         bool(metrics["lifted"]) and not metrics["rehit"] and math.isfinite(lift_snap)
         and lift_snap <= snap
     )  # fmt: skip
+    if criteria.swing_limit_deg is not None:
+        limit = criteria.swing_limit_deg
+        landing = landing and metrics["approach_swing_deg"] <= limit
+        liftoff = liftoff and metrics["lift_swing_deg"] <= limit
     done = metrics.get("lifted_time_s", math.inf) <= criteria.window_s
     return {"landing_safe": landing, "liftoff_safe": liftoff,
             "transfer_safe": landing and liftoff and done}  # fmt: skip
