@@ -121,3 +121,31 @@ def test_a_small_study_s_rows_carry_their_verdicts():
         study.run_transfers(setup, seas, 1, ("drop",))
     with pytest.raises(ParameterError, match="window_s"):
         study.TransferCriteria(window_s=5.0)
+
+
+def test_the_transfer_s_operability_over_headings_and_its_report():
+    """``landing.study.transfer_operability`` at two headings of one Hs: each heading's
+    limiting Hs is the Hs simulated where every transfer is safe and 0 where fewer than the
+    required share are, its percent the table's below that Hs, and the headings' weighted
+    percent their mean by the weights; the operability report's section names each."""
+    import math as _m
+
+    from cranedrake.operability.report import _transfer_html
+
+    s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
+    setup = replace(s, routine=replace(s.routine, dwell_s=10.0))
+    ts = study.TransferStudy(setup, (0.5,), 2, ("naive",), study.TransferCriteria(window_s=150.0))
+    table = north_atlantic()
+    weights = (0.25, 0.75)
+    out = study.transfer_operability(ts, table, (_m.radians(90), _m.radians(180)), weights)
+    total = 0.0
+    for w, h in zip(weights, ("90", "180"), strict=True):
+        cell = out["by_heading"][h]["naive"]
+        assert cell["limiting_hs_m"] == (0.5 if cell["transfer_safe"][0] >= 0.95 else 0.0)
+        assert cell["pct_transfer"] == pytest.approx(
+            study.percent_transfer(table, cell["limiting_hs_m"])
+        )
+        total += w * cell["pct_transfer"]
+    assert out["pct_transfer"]["naive"] == pytest.approx(total)
+    text = _transfer_html(out, ["90", "180"])
+    assert "The transfer to the lighter" in text and "90 deg" in text and "180 deg" in text

@@ -777,3 +777,28 @@ def test_bracketing_gives_the_full_grid_s_limits_with_fewer_runs(tmp_path):
     assert np.all(a.governing[:, ~a.ran] == "not run")
     # Below each first failure the two agree cell by cell.
     assert np.array_equal(a.workable[:, a.ran], b.workable[:, a.ran])
+
+
+def test_a_transfer_section_reads_its_landing_scenario(tmp_path):
+    """``transfer`` (landing.study): its scenario's landing, relative to the study file; a
+    scenario without a landing, a bad Hs list and a bad mode each named by their key."""
+    from pathlib import Path
+
+    landing = Path(__file__).resolve().parents[1] / "scenarios" / "tacs_landing_ss3.yaml"
+    data = yaml.safe_load(SMALL)
+    data["transfer"] = {"scenario": str(landing), "hs_m": [0.5, 1.0], "seeds": 2,
+                        "modes": ["naive", "routine"], "swing_limit_deg": 5}  # fmt: skip
+    tr = parse_study(data, str(tmp_path / "s.yaml")).transfer
+    assert tr.hs == (0.5, 1.0) and tr.seeds == 2 and tr.modes == ("naive", "routine")
+    assert tr.criteria.swing_limit_deg == 5 and tr.setup.container.mass > 20_000
+    assert parse_study(yaml.safe_load(SMALL), "").transfer is None
+    plain = Path(__file__).resolve().parents[1] / "scenarios" / "tacs_fig6_5_controlled.yaml"
+    for change, message in (
+        ({"scenario": str(plain)}, "transfer.scenario: .* has no landing section"),
+        ({"hs_m": [1.0, 0.5]}, "transfer.hs_m"),
+        ({"modes": ["drop"]}, "transfer.modes"),
+        ({"window_s": 1.0}, "transfer.window_s"),
+    ):
+        bad = {**data, "transfer": {**data["transfer"], **change}}
+        with pytest.raises(StudyFileError, match=message):
+            parse_study(bad, str(tmp_path / "s.yaml"))

@@ -411,6 +411,10 @@ def check_schema(data, schema, path: str = "") -> None:
                 check_schema(entry, item, f"{where}[{i}]")
             continue
         kind = typing.get_origin(kind) or kind
+        if kind is list and item is str:  # a list of names
+            if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+                raise ScenarioError(f"{where}: expected a list of texts; got {excerpt(value)}")
+            continue
         ok = {
             float: _is_number(value),
             int: isinstance(value, int) and not isinstance(value, bool),

@@ -207,3 +207,66 @@ def table_seas(table, hs_points, base):
         row = int(rows[-1]) if rows.size else int(np.argmax(table.hs_max))
         out.append(replace(base, hs=float(hs), tp=float(table.tp[row])))
     return out
+
+
+@dataclass(frozen=True)
+class TransferStudy:
+    """A transfer study beside an operability study (``cranedrake operability``'s
+    ``transfer`` section): the landing ``setup`` (``files.scenario_landing.LandingSetup``),
+    the ``hs`` simulated [m] (each at the sea-state table's Tp), the ``seeds`` per point,
+    the landing ``modes`` and the ``criteria``."""
+
+    setup: object
+    hs: tuple
+    seeds: int = 8
+    modes: tuple = MODES
+    criteria: TransferCriteria = TransferCriteria()
+
+    def __post_init__(self):
+        hs = tuple(float(h) for h in self.hs)
+        require(
+            len(hs) >= 1 and all(math.isfinite(h) and 0 < h <= 20 for h in hs)
+            and all(b > a for a, b in zip(hs, hs[1:])),
+            "hs_m", "increasing Hs in (0, 20] m", self.hs,
+        )  # fmt: skip
+        object.__setattr__(self, "hs", hs)
+        require(isinstance(self.seeds, int) and 1 <= self.seeds <= 10_000, "seeds",
+                "an integer in [1, 10000]", self.seeds)  # fmt: skip
+        require(len(self.modes) >= 1 and all(m in MODES for m in self.modes), "modes",
+                " | ".join(MODES), self.modes)  # fmt: skip
+
+
+def transfer_operability(ts: TransferStudy, table, headings, probability=None,
+                         progress=None) -> dict:  # fmt: skip
+    """The transfer's operability (module docstring) at each of ``headings`` [rad] (the
+    setup's sea turned to each) over ``table``: per heading and mode the share of safe
+    transfers at each Hs, the limiting Hs and the percent of the table's time; per mode the
+    percent over the headings weighted by ``probability`` (None: uniform)."""
+    headings = [float(h) for h in headings]
+    p = np.full(len(headings), 1.0 / len(headings)) if probability is None else np.asarray(
+        probability, dtype=float)  # fmt: skip
+    seas = [s for h in headings for s in table_seas(table, ts.hs, replace(ts.setup.sea, heading=h))]
+    rows = run_transfers(ts.setup, seas, ts.seeds, ts.modes, ts.criteria, progress=progress)
+    summary = summarise(rows, len(seas), ts.modes)
+    n = len(ts.hs)
+    out = {"hs_m": list(ts.hs), "by_heading": {}, "pct_transfer": {}, "seeds": ts.seeds,
+           "criteria": {"impact_limit_m_s": ts.criteria.impact_limit,
+                        "snap_limit": ts.criteria.snap(ts.setup.container),
+                        "window_s": ts.criteria.window_s, "required": ts.criteria.required,
+                        "swing_limit_deg": ts.criteria.swing_limit_deg}}  # fmt: skip
+    for mode in ts.modes:
+        total = 0.0
+        for j, h in enumerate(headings):
+            share = [summary[(j * n + k, mode)]["transfer_safe"] for k in range(n)]
+            limit = limiting_hs(ts.hs, share, ts.criteria.required)
+            pct = percent_transfer(table, limit)
+            total += p[j] * pct
+            out["by_heading"].setdefault(f"{math.degrees(h):g}", {})[mode] = {
+                "transfer_safe": share, "limiting_hs_m": limit, "pct_transfer": pct,
+                "impact_p95_m_s": [summary[(j * n + k, mode)]["impact_p95_m_s"]
+                                   for k in range(n)],
+                "rehit_probability": [summary[(j * n + k, mode)]["rehit_probability"]
+                                      for k in range(n)],
+            }  # fmt: skip
+        out["pct_transfer"][mode] = float(total)
+    return out

@@ -86,6 +86,19 @@ key:
       heading: worst                   # worst | best | fixed (heading_deg) | series
       heading_deg: null                #   (ship_heading_deg: the ship's compass heading)
       ship_heading_deg: null
+    transfer:                          # optional (cranedrake.landing.study): landings and
+                                       #   lift-offs on a lighter at the grid's headings
+      scenario: ../scenarios/tacs_landing_ss3.yaml   # required: a scenario with a landing
+                                       #   section (its lighter, hoist, container, routine),
+                                       #   relative to this file; its sea turned to each heading
+      hs_m: [0.5, 0.875, 1.25, 1.875, 2.5]   # the Hs simulated, each at the table's Tp
+      seeds: 8                         # landings per Hs, heading and mode
+      modes: [naive, routine, routine_ahc]
+      impact_limit_m_s: 0.61           # the criteria (landing.study.TransferCriteria;
+      snap_limit: null                 #   null: the DAF of the lifting guidelines)
+      window_s: 600
+      required: 0.95                   # the share of safe transfers of a landing sea
+      swing_limit_deg: null            # the cargo's swing down and up (null: none)
 
 No ``from __future__ import annotations``: ``yaml_load_typed`` reads the field types.
 """
@@ -226,6 +239,19 @@ class WindowsSpec:
 
 
 @dataclass
+class TransferSpec:
+    scenario: str | None = _required("a scenario file with a landing section")
+    hs_m: list[float] = field(default_factory=lambda: [0.5, 0.875, 1.25, 1.875, 2.5])
+    seeds: int = 8
+    modes: list[str] = field(default_factory=lambda: ["naive", "routine", "routine_ahc"])
+    impact_limit_m_s: float = 0.61
+    snap_limit: float | None = None
+    window_s: float = 600.0
+    required: float = 0.95
+    swing_limit_deg: float | None = None
+
+
+@dataclass
 class StudyFile:
     """The schema of a study file (module docstring)."""
 
@@ -247,6 +273,37 @@ class StudyFile:
     design: DesignSpec | None = None
     sea_states: str = "north_atlantic"
     weather_windows: WindowsSpec | None = None
+    transfer: TransferSpec | None = None
+
+
+def _transfer(spec: TransferSpec | None, folder: Path):
+    """The study's transfer section as a ``landing.study.TransferStudy`` (None without one)."""
+    if spec is None:
+        return None
+    from cranedrake.files.scenario import load_scenario
+    from cranedrake.landing.study import TransferCriteria, TransferStudy
+
+    path = folder / spec.scenario
+    try:
+        scenario = load_scenario(path)
+    except (OSError, ValueError) as exc:
+        raise StudyFileError(f"transfer.scenario: {spec.scenario}: {exc}") from None
+    if scenario.landing is None:
+        raise StudyFileError(
+            f"transfer.scenario: {spec.scenario} has no landing section (a landing scenario: "
+            "scenarios/tacs_landing_ss3.yaml)"
+        )
+    keys = {"impact_limit": "impact_limit_m_s", "hs": "hs_m"}
+    try:
+        criteria = TransferCriteria(
+            spec.impact_limit_m_s, spec.snap_limit, spec.window_s, spec.required,
+            spec.swing_limit_deg,
+        )  # fmt: skip
+        return TransferStudy(
+            scenario.landing, tuple(spec.hs_m), spec.seeds, tuple(spec.modes), criteria
+        )
+    except ParameterError as exc:
+        raise StudyFileError(f"transfer.{keys.get(exc.field, exc.field)}: {exc}") from None
 
 
 def _keyed(key: str, call):
@@ -496,6 +553,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
             scale_table=sea_tables.thesis_table_1_1(),
             crane3d=crane3d,
             weather_windows=_weather_windows(spec.weather_windows, folder, spec.grid),
+            transfer=_transfer(spec.transfer, folder),
             mru=_mru(spec.sensors),
         )
     except ParameterError as exc:

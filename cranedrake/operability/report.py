@@ -168,6 +168,10 @@ def answer_lines(result: OperabilityResult) -> list[str]:
                 f"    {n:{width}}  {a[('pct_operable', key, n)]:6.1f}  "
                 + " ".join(f"{'-' if x is None else x:>4}" for x in states)
             )
+    if result.transfer is not None:
+        tr = result.transfer
+        lines.append("  the transfer to the lighter (landing and lift-off), time %: " + ", ".join(
+            f"{m} {v:.1f}" for m, v in tr["pct_transfer"].items()))  # fmt: skip
     return lines
 
 
@@ -524,7 +528,11 @@ def write_outputs(result: OperabilityResult, out) -> list:
         write_text(
             out / "summary.json",
             json.dumps(
-                {"operability": nested(summary), "answer": nested(answer(result))},
+                {
+                    "operability": nested(summary),
+                    "answer": nested(answer(result)),
+                    **({"transfer": result.transfer} if result.transfer is not None else {}),
+                },
                 indent=1,
                 sort_keys=True,
             )
@@ -533,6 +541,37 @@ def write_outputs(result: OperabilityResult, out) -> list:
     )
     files.append(_html(result, out, figures, summary).name)
     return files
+
+
+def _transfer_html(tr: dict, heads: list) -> str:
+    """The transfer's section (``landing.study.transfer_operability``)."""
+    c = tr["criteria"]
+    swing = "" if c["swing_limit_deg"] is None else f", swing within {c['swing_limit_deg']:g} deg"
+    modes = list(tr["pct_transfer"])
+    rows = "".join(
+        f"<tr><td>{html.escape(m)}</td>"
+        + "".join(
+            f"<td>{tr['by_heading'][h][m]['pct_transfer']:.1f} % "
+            f"(Hs {tr['by_heading'][h][m]['limiting_hs_m']:.2f} m)</td>"
+            for h in tr["by_heading"]
+        )
+        + f"<td>{tr['pct_transfer'][m]:.1f} %</td></tr>"
+        for m in modes
+    )
+    return (
+        "<h2>The transfer to the lighter</h2><p>Landings and lift-offs on the lighter "
+        f"(cranedrake.landing), {tr['seeds']} per Hs, heading and mode, at Hs "
+        + ", ".join(f"{h:g}" for h in tr["hs_m"])
+        + " m (each at the table's period): a transfer is safe if it touches down within "
+        f"{c['impact_limit_m_s']:g} m/s, its rope's peak tension stays within "
+        f"{c['snap_limit']:.2f} x the weight, it lifts off without a re-hit and is clear "
+        f"within {c['window_s']:g} s{swing}. The percent of the table's time with at least "
+        f"{c['required']:.0%} of transfers safe (the limiting Hs):</p><table><tr><th>mode</th>"
+        + "".join(f"<th>{h} deg</th>" for h in tr["by_heading"])
+        + "<th>all headings</th></tr>"
+        + rows
+        + "</table>"
+    )
 
 
 def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) -> Path:
@@ -602,6 +641,8 @@ def _html(result: OperabilityResult, out: Path, figures: dict, summary: dict) ->
         + "; ".join(f"{esc(n)}: {esc(s)}" for n, s in _reached_states(result, t_last))
         + ".</p>"
     )
+    if result.transfer is not None:
+        parts.append(_transfer_html(result.transfer, heads))
     for name in figures:
         parts.append(f'<img src="{esc(name)}" alt="{esc(name)}">')
     gov = {}

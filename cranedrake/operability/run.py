@@ -47,6 +47,8 @@ class OperabilityResult:
     wall_s: float = 0.0
     # (T, C) windows.WindowStats of the study's weather_windows (None: not asked)
     windows: np.ndarray | None = None
+    # landing.study.transfer_operability of the study's transfer (None: not asked)
+    transfer: dict | None = None
 
     def column(self, name: str) -> np.ndarray:
         """One statistic of every lane, shaped (controllers, headings, Tp, seeds, Hs)."""
@@ -185,6 +187,14 @@ def _run_operability(
         else ww.for_study(evaluation.limiting_hs, study.grid.headings, np.asarray(study.grid.tp))
     )
     rec = recovery(study.crane, recovery_loops(study, schedule))
+    transfer = None
+    if study.transfer is not None:
+        from cranedrake.landing.study import transfer_operability
+
+        say("the transfer: landings and lift-offs on the lighter")
+        transfer = transfer_operability(
+            study.transfer, study.sea_table, study.grid.headings, study.grid.heading_weights
+        )
     return OperabilityResult(
         study=study,
         evaluation=evaluation,
@@ -195,6 +205,7 @@ def _run_operability(
         run=rounds,
         wall_s=time.perf_counter() - from_start,
         windows=windows,
+        transfer=transfer,
     )
 
 

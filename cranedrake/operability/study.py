@@ -374,6 +374,9 @@ class OperabilityStudy:
     # the persistence of the limits over a series of sea states (None: not asked; not part
     # of the lanes' fingerprint: changing it re-runs nothing)
     weather_windows: object = None  # windows.WeatherWindows
+    # landings and lift-offs on a lighter at the grid's headings (None: not asked; not part of
+    # the lanes' fingerprint either)
+    transfer: object = None  # landing.study.TransferStudy
 
     def __post_init__(self):
         object.__setattr__(self, "controllers", tuple(self.controllers))
