@@ -1,7 +1,8 @@
 """The landing lanes (``lanes.landing``) against the landing diagram they must equal when it
 is stepped alike, the compiled kernel against itself interpreted, the lift-off's re-hit that
-the routine avoids, the lanes' bad inputs, and a small transfer study on them
-(``landing.study``)."""
+the routine avoids, the lanes' bad inputs, a small transfer study on them
+(``landing.study``), and the lanes against the MultibodyPlant scene they reduce
+(``builders.landing_multibody``; here, where the kernel is compiled once)."""
 
 import math
 from dataclasses import replace
@@ -11,6 +12,7 @@ import pytest
 from test_landing_routine import FAST, HOIST, _sea, _tables
 
 from cranedrake.builders.landing import LandingScene, simulate_landing
+from cranedrake.builders.landing_multibody import compare_with_reduced
 from cranedrake.files.scenario import load_scenario
 from cranedrake.landing import study
 from cranedrake.landing.routine import PHASES
@@ -149,3 +151,16 @@ def test_the_transfer_s_operability_over_headings_and_its_report():
     assert out["pct_transfer"]["naive"] == pytest.approx(total)
     text = _transfer_html(out, ["90", "180"])
     assert "The transfer to the lighter" in text and "90 deg" in text and "180 deg" in text
+
+
+def test_the_reduced_model_s_impact_and_peak_tension_are_the_multibody_scene_s():
+    """A naive landing in the shipped SS3 sea (150 components, both ships moving), to 1 s
+    past the touchdown: the impact speeds agree within 1e-4 of each other and the peak
+    tensions within 1e-4 (measured 1.5e-5 and 4e-6: the lanes' fixed 2.5 ms step against
+    the plant's error-controlled one; the container lands flat, its four corners together,
+    as the reduced model has them)."""
+    s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
+    (row,) = compare_with_reduced(s, seeds=(1,), start_height=3.0)
+    assert row["impact_speed_m_s"][1] > 0.1  # it did land
+    assert row["impact_speed_m_s_rel_diff"] < 1e-4
+    assert row["snap_load_factor_rel_diff"] < 1e-4

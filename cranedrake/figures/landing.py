@@ -15,7 +15,10 @@ the landing lanes (``lanes.landing``) over the transfer's window:
   studies' 5 deg (``pct_transfer_5deg``; the boom is held still in the reduced model: the
   swing is the one no controller damps);
 * the contact's check: a container dropped flat 0.1 m on a still deck in the MultibodyPlant
-  scene, its peak force against the energy balance (``drop_test_rel_err``).
+  scene, its peak force against the energy balance (``drop_test_rel_err``);
+* the reduced model against the MultibodyPlant scene on the same realisations
+  (``builders.landing_multibody.compare_with_reduced``: naive landings of two seeds, to 1 s
+  past the touchdown): the relative differences of the impact speeds and peak tensions.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from cranedrake.builders.landing_multibody import compare_with_reduced
 from cranedrake.builders.landing_scene import corner_contact, drop_container
 from cranedrake.figures._common import FigureResult, Row, output_dir, save_figure, script_main
 from cranedrake.files.scenario import load_scenario
@@ -104,6 +108,14 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
                          path=(name, mode)))  # fmt: skip
     r.append(Row("drop_test_rel_err", drop_test_rel_err(setup.container), "",
                  note="MultibodyPlant, undamped flat drop of 0.1 m"))  # fmt: skip
+    pairs = compare_with_reduced(setup)
+    r.append(Row("reduced_vs_mbp_impact_rel_diff",
+                 max(x["impact_speed_m_s_rel_diff"] for x in pairs), "",
+                 note=f"largest over seeds {[x['seed'] for x in pairs]}: the lanes against the "
+                 "MultibodyPlant scene, naive landings"))  # fmt: skip
+    r.append(Row("reduced_vs_mbp_peak_tension_rel_diff",
+                 max(x["snap_load_factor_rel_diff"] for x in pairs), "",
+                 note="the rope's peak tension up to 1 s after the touchdown"))  # fmt: skip
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for mode in MODES:
         axes[0].plot(HS, [summary[(i, mode)]["transfer_safe"] for i in range(len(HS))], "o-",
