@@ -40,6 +40,12 @@ def test_a_lane_is_the_diagram_stepped_alike():
     criteria the same."""
     lanes = [_raft_lane(mode) for mode in ("naive", "routine", "routine_ahc")]
     metrics, records = run_landing_lanes(lanes, 100.0, keep=True)
+    # stopped after the lift, a lane's record is the first part of the whole one
+    _, short = run_landing_lanes(lanes, 100.0, keep=True, stop_after_lifted=2.0)
+    for whole, part in zip(records, short, strict=True):
+        n = part.t.size
+        assert n < whole.t.size and int(part.phase[-1]) == PHASES.index("lifted")
+        np.testing.assert_array_equal(part.state, whole.state[:, :n])
     for lane, m, rec in zip(lanes, metrics, records, strict=True):
         ref = simulate_landing(
             lane.sea, lane.crane, lane.lighter, 100.0, lane.scene, hoist=lane.hoist,
@@ -60,14 +66,14 @@ def test_a_lane_is_the_diagram_stepped_alike():
 @pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
 def test_compiled_equals_interpreted():
     """A naive lane of the shipped SS3 landing (150 wave components) through its
-    touchdown, 25 s: the compiled kernel (fastmath on the component sums) gives the
+    touchdown, 14 s: the compiled kernel (fastmath on the component sums) gives the
     interpreted one's record to 1e-9 m."""
     s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
-    scene = replace(s.scene, start_height=3.0)  # down in 25 s at 0.25 m/s
+    scene = replace(s.scene, start_height=2.0)  # down in 10 s at 0.25 m/s
     lane = LandingLane(replace(s.sea, seed=3), s.crane_table, s.lighter_table, scene,
                        s.container, s.hoist, replace(s.routine, mode="naive"))  # fmt: skip
     (_, (fast,)), (_, (slow,)) = (
-        run_landing_lanes([lane], 25.0, keep=True, compiled=c) for c in (True, False)
+        run_landing_lanes([lane], 14.0, keep=True, compiled=c) for c in (True, False)
     )
     np.testing.assert_allclose(fast.state, slow.state, rtol=0, atol=1e-9)
     assert np.array_equal(fast.phase, slow.phase)

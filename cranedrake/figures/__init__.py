@@ -54,7 +54,7 @@ COST = {
     "experiment_model": 52,
     "fig6_5": 34,
     "hull": 26,
-    "landing": 40,
+    "landing": 45,
     "fig4_9": 26,
     "seas": 23,
     "crane3d_cases": 23,

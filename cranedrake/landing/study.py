@@ -43,6 +43,9 @@ IMPACT_LIMIT = 0.61  # 2 ft/s
 #: ASSUMPTION: the time [s] a transfer may take, from the cargo hanging at its start height to
 #: its being lifted clear again.
 WINDOW_S = 600.0
+#: How long [s] a study's landing runs on after its cargo is lifted clear (a re-hit later
+#: than that is the next lift's business): the lanes stop there.
+AFTER_LIFTED_S = 10.0
 #: The issue's goal: a landing sea is one where at least this share of transfers is safe.
 REQUIRED = 0.95
 
@@ -136,7 +139,8 @@ def run_transfers(setup, seas, seeds: int, modes=MODES, criteria=TransferCriteri
                     replace(sea, seed=seed), setup.crane_table, setup.lighter_table,
                     setup.scene, setup.container, setup.hoist, replace(setup.routine, mode=mode),
                 ))  # fmt: skip
-    metrics = run_landing_lanes(lanes, criteria.window_s, compiled=compiled, progress=progress)
+    metrics = run_landing_lanes(lanes, criteria.window_s, compiled=compiled, progress=progress,
+                                stop_after_lifted=AFTER_LIFTED_S)  # fmt: skip
     return [
         {"sea": i, "seed": seed, "mode": mode, **m,
          **transfer_verdict(m, criteria, setup.container)}

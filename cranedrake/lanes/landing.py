@@ -44,6 +44,7 @@ from cranedrake.builders.landing import (
 )
 from cranedrake.landing.routine import (
     HEAD,
+    LIFTED,
     RoutineNumbers,
     command,
     routine_numbers,
@@ -169,7 +170,7 @@ def _log(logs, lane, i, x, tip, deck, s, rel, p, q):
 
 
 def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine, x0,
-          state, logs):  # fmt: skip
+          state, logs, stop_after, kept):  # fmt: skip
     p = _plant(plant, lane)
     q = _routine(routine, lane)
     ncomp = omega.shape[1]
@@ -181,6 +182,8 @@ def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, 
     k1, k2, k3, xs = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
     _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel)
     _log(logs, lane, 0, x, tip, deck, s, rel, p, q)
+    kept[lane] = steps // log_every + 1
+    lifted_at = -1.0
     for k in range(steps):
         # tip, deck and rel hold the inputs at t = k h (the last step's third stage)
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
@@ -196,14 +199,21 @@ def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, 
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if (k + 1) % log_every == 0:
-            _log(logs, lane, (k + 1) // log_every, x, tip, deck, s, rel, p, q)
+            i = (k + 1) // log_every
+            _log(logs, lane, i, x, tip, deck, s, rel, p, q)
+            if stop_after >= 0.0:  # the transfer is over: stop this long after it
+                if lifted_at < 0.0 and int(s[0]) == LIFTED:
+                    lifted_at = (k + 1) * h
+                if lifted_at >= 0.0 and (k + 1) * h >= lifted_at + stop_after:
+                    kept[lane] = i + 1
+                    break
 
 
 def _all_lanes(steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine, x0,
-               state, logs):  # fmt: skip
+               state, logs, stop_after, kept):  # fmt: skip
     for lane in prange(plant.shape[0]):
         _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine,
-              x0, state, logs)  # fmt: skip
+              x0, state, logs, stop_after, kept)  # fmt: skip
 
 
 jitable(_plant, _routine, _inputs, _derivatives, _log, _lane)
@@ -263,48 +273,52 @@ def prepare(lanes, h: float) -> dict:
     }  # fmt: skip
 
 
-def records(arrays: dict, logs: np.ndarray) -> list:
-    """Each lane's log as a ``LandingRecord`` (without its metrics)."""
-    t = np.arange(logs.shape[2]) * LOG_PERIOD
-    return [
-        LandingRecord(
-            t=t,
-            state=log[0:6],
-            loads=log[6:8],
-            gap=log[8:10],
-            phase=log[10],
-            command=log[11],
-            tip=log[12:16],
-            deck=log[16:19],
+def records(logs: np.ndarray, kept) -> list:
+    """Each lane's log, its first ``kept`` samples, as a ``LandingRecord`` (without its
+    metrics)."""
+    out = []
+    for log, n in zip(logs, kept, strict=True):
+        log = log[:, : int(n)]
+        out.append(
+            LandingRecord(
+                t=np.arange(log.shape[1]) * LOG_PERIOD, state=log[0:6], loads=log[6:8],
+                gap=log[8:10], phase=log[10], command=log[11], tip=log[12:16],
+                deck=log[16:19],
+            )
         )  # fmt: skip
-        for log in logs
-    ]
+    return out
 
 
 def run_landing_lanes(
     lanes, horizon: float, h: float = STEP, compiled: bool = True, keep: bool = False,
-    progress=None,
+    progress=None, stop_after_lifted: float | None = None,
 ):  # fmt: skip
-    """Run every lane for ``horizon`` seconds (module docstring), ``CHUNK`` at a time.
-    Returns each lane's metrics (``landing_metrics``), and with ``keep`` also its
-    ``LandingRecord`` (metrics attached). ``progress(done, total)`` is called after each
-    chunk."""
+    """Run every lane for ``horizon`` seconds (module docstring), ``CHUNK`` at a time, or
+    (``stop_after_lifted``) until that long [s] after its cargo is lifted clear (its record
+    ends there: nothing of the transfer happens later). Returns each lane's metrics
+    (``landing_metrics``), and with ``keep`` also its ``LandingRecord`` (metrics attached).
+    ``progress(done, total)`` is called after each chunk."""
     lanes = list(lanes)
     require(len(lanes) >= 1, "lanes", "at least one LandingLane", len(lanes))
     require(math.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
     steps = _whole(horizon, h, "horizon")
+    if stop_after_lifted is not None:
+        require(math.isfinite(stop_after_lifted) and stop_after_lifted >= 0,
+                "stop_after_lifted", ">= 0 s, or None", stop_after_lifted)  # fmt: skip
+    stop = -1.0 if stop_after_lifted is None else float(stop_after_lifted)
     out, kept = [], []
     for start in range(0, len(lanes), CHUNK):
         chunk = lanes[start : start + CHUNK]
         a = prepare(chunk, h)
         samples = steps // a["log_every"] + 1
         logs = np.zeros((len(chunk), CHANNELS, samples))
+        lengths = np.zeros(len(chunk), dtype=np.int64)
         run_kernel(
             kernel(compiled), steps, float(h), a["update_every"], a["log_every"], a["c_re"],
             a["c_im"], a["omega"], a["offsets"], a["plant"], a["routine"], a["x0"], a["state"],
-            logs,
+            logs, stop, lengths,
         )  # fmt: skip
-        for lane, rec in zip(chunk, records(a, logs), strict=True):
+        for lane, rec in zip(chunk, records(logs, lengths), strict=True):
             rec.metrics = landing_metrics(rec, lane.container, lane.hoist)
             out.append(rec.metrics)
             if keep:
