@@ -225,7 +225,7 @@ def plot_landing(rec, reference=None, title: str = "", weight: float = 1.0):
         p = phase[a]
         if p % 2:
             axes[0].axvspan(rec.t[a], rec.t[b], color=COLOURS["window"], zorder=0)
-        axes[0].text(rec.t[a], 1.0 + 0.07 * (n % 3), PHASES[p], fontsize=8, va="bottom",
+        axes[0].text(rec.t[a], 1.0 + 0.06 * (n % 4), PHASES[p], fontsize=8, va="bottom",
                      transform=axes[0].get_xaxis_transform())  # fmt: skip
     axes[0].axhline(0.0, color="k", lw=0.6)
     axes[0].set_ylabel("cargo above deck [m]")
