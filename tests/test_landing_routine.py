@@ -12,7 +12,7 @@ import pytest
 from scipy.optimize import brentq
 
 from cranedrake.builders.landing import LOG_PERIOD, LandingScene, simulate_landing
-from cranedrake.landing.routine import PHASES, touchdown_speeds
+from cranedrake.landing.routine import PHASES, lift_off_clearances, touchdown_speeds
 from cranedrake.params import ParameterError
 from cranedrake.params.landing import Container, Hoist, LandingRoutine
 from cranedrake.seas import rao
@@ -148,3 +148,27 @@ def test_the_hover_clears_a_deck_that_heaves_more_than_the_hover_height():
     hover = rec.phase == PHASES.index("hover")
     mean_gap = np.mean(rec.gap[0][hover])
     assert mean_gap >= 3 * 1.5 / math.sqrt(2) * 0.9  # about 3 sigma (the recorded estimate)
+
+
+def test_a_planned_lift_s_clearance_and_tightening_by_hand():
+    """On a still deck (r constant) a lift at v with slack sigma goes taut after sigma / v,
+    the rope tightening at v, and the cargo rises all the way (no dip: an infinite margin).
+    Lifted as the deck falls, r = r_0 + A sin(w t): the hook stands z = A sin(w t) + v t -
+    sigma above the deck, which gains on it where w A cos(w t) < -v: with A = 1 m (8 s) its
+    least height there is the minimum of z, by hand; with A = 3 m it falls back to 0 before
+    it clears 5 m (a re-hit: NaN). A rope already taut tightens at the rate ahead."""
+    dt, v, sigma = 0.01, 0.5, 0.05
+    still = np.full(4000, 20.0)
+    least, tight = lift_off_clearances(still, dt, 1.0, v, math.inf, 2.0, 3)
+    assert np.all(np.isinf(least))
+    np.testing.assert_allclose(tight, v, rtol=1e-9)
+    w = 2 * math.pi / 8.0
+    t = np.arange(4000) * dt
+    least, _ = lift_off_clearances(20.0 + np.sin(w * t), dt, sigma, v, math.inf, 3.0, 1)
+    dip = 2 * math.pi - math.acos(-v / w)  # w t where z' = 0, z at its minimum
+    want = math.sin(dip) + v * dip / w - sigma
+    assert least[0] == pytest.approx(want, abs=1e-3)
+    least, _ = lift_off_clearances(20.0 + 3.0 * np.sin(w * t), dt, sigma, v, math.inf, 5.0, 1)
+    assert np.isnan(least[0])
+    _, tight = lift_off_clearances(still, dt, -0.2, v, math.inf, 2.0, 1)
+    assert tight[0] == pytest.approx(v)

@@ -217,8 +217,11 @@ def lift_off_clearances(relative, dt, slack, speed, acceleration, clearance, cou
             z = (r[k] - r[0]) + travel((k - s) * dt, speed, acceleration) - slack
             if not lifted:
                 lifted = z > 0.0
-                if lifted:
-                    out[1, s] = (z - before) / dt if k > s else np.nan
+                if lifted and k > s:
+                    out[1, s] = (z - before) / dt
+                elif lifted and k + 1 < n:  # taut already: the rate ahead
+                    ahead = (r[k + 1] - r[0]) + travel((k + 1 - s) * dt, speed, acceleration)
+                    out[1, s] = (ahead - slack - z) / dt
                 before = z
             elif z <= 0.0:
                 break  # a re-hit
@@ -349,9 +352,8 @@ def update(s, t, g, rel, length, length_rate, p) -> None:
     # the winch's stopping distance, L'^2 / (2 A), so that it comes to rest at the height
     stopping = length_rate * length_rate / (2.0 * p.winch_acceleration)
     if phase == LOWER:
-        if int(s[RECORDED]) >= p.mean_samples and mean_gap(s, g, rel, p) - stopping <= hover_height(
-            s, p
-        ):
+        measured = int(s[RECORDED]) >= p.mean_samples
+        if measured and mean_gap(s, g, rel, p) - stopping <= hover_height(s, p):
             s[PHASE], s[SINCE] = HOVER, t
     elif phase == HOVER:
         if full and sample:
