@@ -35,6 +35,7 @@ PAGES = (
     "crane3d.html",
     "operability.html",
     "landing.html",
+    "realtime.html",
     "experiment_model.html",
     "performance.html",
     "design_notes.html",

@@ -45,6 +45,8 @@ PACKAGES = (
     "stability",
     "lanes",
     "operability",
+    "landing",
+    "realtime",
     "calibration",
     "files",
     "figures",

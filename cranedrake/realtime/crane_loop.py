@@ -1,0 +1,229 @@
+"""The planar crane's controller and its simulated crane as two diagrams that talk over LCM
+(issue 29; Drake's ``examples/hardware_sim`` pattern: the same controller runs against a
+crane or against a simulated one over the same messages, ``realtime.messages``).
+
+* ``build_crane_controller``: the sensors in (``SENSORS``), the delayed-feedback law (eqs
+  5.4, 5.14, ``builders.parts.AddBoomReference``), its delay line (``DiscreteTimeDelay``) and
+  the boom's PID (``AddBoomPid``), the luff torque out (``COMMANDS``) every sample period:
+  the controller half of ``builders.build_crane_diagram``'s PID crane, built from the same
+  parts.
+* ``build_crane_plant_sim``: the ship's motion and the boom-cargo plant
+  (``AddShipMotion``, ``AddBoomCargoPlant``), the commands in, the sensors out every
+  ``SENSORS.period``: the plant half, the hardware's stand-in.
+* ``run_hil``: both in one process over ``memq://`` (or the URL given), each in its own
+  simulator at a real-time rate, in two threads, started as the one diagram starts
+  (``CraneDiagram.initial_context``: the boom on its reference, the PID's integrator at the
+  holding torque, the delay line full); returns the simulated crane's record and the loop's
+  figures (``HilResult``).
+
+Each diagram carries its own ``LcmInterfaceSystem`` on the shared ``DrakeLcm``, which hands
+the messages to the subscribers at each step.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.lcm import DrakeLcm
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.lcm import LcmInterfaceSystem
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, MatrixGain, Multiplexer
+
+from cranedrake.builders.crane import BoomDrive, build_crane_diagram
+from cranedrake.builders.parts import (
+    AddBoomCargoPlant,
+    AddBoomPid,
+    AddBoomReference,
+    AddCableDelay,
+    AddShipMotion,
+)
+from cranedrake.params import Crane, DelayedFeedback, require
+from cranedrake.realtime.messages import COMMANDS, SENSORS, AddChannelInput, AddChannelOutput
+
+
+def only_url_is_local(url: str) -> None:
+    """Tests, benchmarks and the default examples talk over ``memq://`` (in-process) only;
+    a user's own URL is theirs to give (README)."""
+    require(isinstance(url, str) and url.startswith(("memq://", "udpm://")), "lcm_url",
+            "memq:// (in-process) or a udpm:// URL of your network", url)  # fmt: skip
+
+
+class LoopClock(LeafSystem):
+    """The wall-clock time of each of the controller's periodic ticks (its publish events
+    every ``period``): the loop's period jitter."""
+
+    def __init__(self, period: float):
+        super().__init__()
+        self.ticks: list[float] = []
+        self.DeclarePeriodicPublishEvent(period, 0.0, self._tick)
+
+    def _tick(self, context):
+        self.ticks.append(time.perf_counter())
+
+
+@dataclass
+class ControllerDiagram:
+    diagram: object
+    delay: object
+    pid: object
+    clock: LoopClock
+
+
+def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None,
+                           compiled: bool = True,
+                           command_period: float | None = None) -> ControllerDiagram:  # fmt: skip
+    """The controller (module docstring) on ``lcm`` (a ``DrakeLcm``), publishing every
+    ``command_period`` [s] (default: the law's sample period)."""
+    period = feedback.sample_period if command_period is None else command_period
+    builder = DiagramBuilder()
+    builder.AddSystem(LcmInterfaceSystem(lcm))
+    beta0 = crane.boom.luff_angle
+    rest = np.zeros(SENSORS.size)
+    rest[3] = beta0
+    sensors = AddChannelInput(builder, lcm, SENSORS, rest)
+    split = builder.AddNamedSystem("sensor_fields", Demultiplexer([3, 2, 3, 3]))
+    builder.Connect(sensors.GetOutputPort("value"), split.get_input_port())
+    # the law reads the roll and the sway as [value, rate, acceleration]
+    motion = {"roll": split.get_output_port(2), "sway": split.get_output_port(3)}
+    law, reference = AddBoomReference(builder, crane, feedback, motion["roll"], x0, compiled,
+                                      motion["sway"])  # fmt: skip
+    delay = AddCableDelay(builder, feedback, split.get_output_port(0), law)
+    pid = AddBoomPid(builder, crane.pid, reference, split.get_output_port(1))
+    stamp = builder.AddNamedSystem("sensor_time", MatrixGain(np.array([[1.0, 0.0]])))
+    builder.Connect(sensors.GetOutputPort("received"), stamp.get_input_port())
+    command = builder.AddNamedSystem("command_fields", Multiplexer([1, 1]))
+    builder.Connect(pid.get_output_port_control(), command.get_input_port(0))
+    builder.Connect(stamp.get_output_port(), command.get_input_port(1))
+    AddChannelOutput(builder, lcm, COMMANDS, command.get_output_port(), period)
+    clock = builder.AddNamedSystem("loop_clock", LoopClock(period))
+    diagram = builder.Build()
+    diagram.set_name("crane_controller")
+    return ControllerDiagram(diagram, delay, pid, clock)
+
+
+@dataclass
+class PlantSimDiagram:
+    diagram: object
+    plant: object
+    logs: dict
+
+
+def build_crane_plant_sim(crane: Crane, motion, lcm, holding_torque: float = 0.0,
+                          compiled: bool = True,
+                          sensor_period: float = SENSORS.period) -> PlantSimDiagram:  # fmt: skip
+    """The simulated crane (module docstring) on ``lcm``: ``motion`` as
+    ``AddShipMotion`` takes it; ``holding_torque`` [N m] until the first command arrives;
+    its sensors every ``sensor_period`` [s]."""
+    builder = DiagramBuilder()
+    builder.AddSystem(LcmInterfaceSystem(lcm))
+    ship = AddShipMotion(builder, motion)
+    plant = AddBoomCargoPlant(builder, crane, ship, compiled=compiled)
+    commands = AddChannelInput(builder, lcm, COMMANDS, [holding_torque, 0.0])
+    torque = builder.AddNamedSystem("luff_torque", MatrixGain(np.array([[1.0, 0.0]])))
+    builder.Connect(commands.GetOutputPort("value"), torque.get_input_port())
+    builder.Connect(torque.get_output_port(), plant.torque_input)
+    fields = builder.AddNamedSystem("sensor_fields", Multiplexer([3, 2, 3, 3]))
+    builder.Connect(plant.cable_output, fields.get_input_port(0))
+    builder.Connect(plant.boom_state_output, fields.get_input_port(1))
+    builder.Connect(ship.roll_output, fields.get_input_port(2))
+    builder.Connect(ship.sway_output, fields.get_input_port(3))
+    AddChannelOutput(builder, lcm, SENSORS, fields.get_output_port(), sensor_period)
+    logs = {
+        "cable": LogVectorOutput(plant.cable_output, builder, sensor_period),
+        "boom": LogVectorOutput(plant.boom_state_output, builder, sensor_period),
+        "command": LogVectorOutput(commands.GetOutputPort("value"), builder, sensor_period),
+        "received": LogVectorOutput(commands.GetOutputPort("received"), builder, sensor_period),
+    }
+    diagram = builder.Build()
+    diagram.set_name("crane_plant_sim")
+    return PlantSimDiagram(diagram, plant, logs)
+
+
+@dataclass
+class HilResult:
+    """A hardware-in-the-loop run: the simulated crane's ``t``, ``theta``, ``beta`` (every
+    sensor period), the commands' ``latency`` [s] (each command's publication time less the
+    timestamp of the sensor message it was computed from), the controller's tick times (wall clock),
+    and each simulator's achieved real-time rate."""
+
+    t: np.ndarray
+    theta: np.ndarray
+    beta: np.ndarray
+    latency: np.ndarray
+    ticks: np.ndarray
+    rate_achieved: dict
+
+    def jitter_ms(self, period: float) -> dict:
+        """The loop's period error |dt - period| [ms]: median and 99th percentile."""
+        err = np.abs(np.diff(self.ticks) - period) * 1e3
+        return {"median": float(np.median(err)), "p99": float(np.percentile(err, 99))}
+
+
+def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
+            realtime_rate: float = 1.0, lcm_url: str = "memq://",
+            sensor_period: float = SENSORS.period,
+            command_period: float | None = None) -> HilResult:  # fmt: skip
+    """The controller and the simulated crane together (module docstring) for ``horizon``
+    seconds, each at ``realtime_rate``; the sensors every ``sensor_period``, the commands
+    every ``command_period`` (default: the law's sample period)."""
+    require(np.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
+    require(np.isfinite(realtime_rate) and 0 < realtime_rate <= 10, "realtime_rate",
+            "in (0, 10]", realtime_rate)  # fmt: skip
+    only_url_is_local(lcm_url)
+    one = build_crane_diagram(crane, motion, feedback, BoomDrive.PID)
+    start = one.initial_context()
+    lcm = DrakeLcm(lcm_url)
+    pid_state = one.pid.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
+    holding = float(crane.pid.ki * pid_state[0]) if pid_state.size else 0.0
+    ctrl = build_crane_controller(crane, feedback, lcm, command_period=command_period)
+    sim_c = Simulator(ctrl.diagram)
+    ctx_c = sim_c.get_mutable_context()
+    ctrl.delay.GetMyMutableContextFromRoot(ctx_c).SetDiscreteState(
+        0, one.delay.GetMyContextFromRoot(start).get_discrete_state(0).CopyToVector()
+    )
+    ctrl.pid.GetMyMutableContextFromRoot(ctx_c).SetContinuousState(pid_state)
+    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding, sensor_period=sensor_period)
+    sim_p = Simulator(crane_sim.diagram)
+    ctx_p = sim_p.get_mutable_context()
+    crane_sim.plant.GetMyMutableContextFromRoot(ctx_p).SetContinuousState(
+        one.plant.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
+    )
+    config = one.default_config()
+    sims = {"controller": sim_c, "crane": sim_p}
+    rates, errors = {}, []
+    for sim in sims.values():
+        ApplySimulatorConfig(config, sim)
+        sim.set_target_realtime_rate(realtime_rate)
+        sim.Initialize()
+
+    def advance(name, sim):
+        try:
+            wall = time.perf_counter()
+            sim.AdvanceTo(horizon)
+            rates[name] = horizon / (time.perf_counter() - wall)
+        except Exception as exc:  # noqa: BLE001 - reported after the join
+            errors.append(exc)
+
+    threads = [threading.Thread(target=advance, args=item) for item in sims.items()]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    if errors:
+        raise errors[0]
+    data = {k: log.FindLog(ctx_p) for k, log in crane_sim.logs.items()}
+    t = data["cable"].sample_times()
+    got, cmd = data["received"].data(), data["command"].data()
+    # per command received: its publication time less its sensor message's timestamp
+    arrived = got[1] > 0.5
+    sent, measured = got[0][arrived], cmd[1][arrived]
+    first = np.r_[True, np.diff(sent) != 0]
+    latency = (sent - measured)[first]
+    return HilResult(
+        t=t, theta=data["cable"].data()[0], beta=data["boom"].data()[0], latency=latency,
+        ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
+    )  # fmt: skip

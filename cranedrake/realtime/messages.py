@@ -1,0 +1,173 @@
+"""The crane's message set (issue 29): the channels between a crane (or its simulated
+stand-in, ``realtime.crane_loop.build_crane_plant_sim``) and the controller
+(``build_crane_controller``), as Drake's ``lcmt_drake_signal`` (a named vector and a
+timestamp in microseconds), and the systems that turn a channel into a vector and back.
+
+A channel (``Channel``) has a name, its fields in order with their units, its period and its
+sender. A crane's PLC or a sensor bridge implements the interface by publishing
+``SENSORS`` at its period and applying ``COMMANDS``:
+
+* ``CRANEDRAKE_CRANE_SENSORS``, from the crane every 5 ms: theta [rad], theta_dot [rad/s],
+  theta_ddot [rad/s^2] (the cable angle from the tip encoders, and its rates); beta [rad],
+  beta_dot [rad/s] (the boom's luff encoder); roll [rad], roll_rate [rad/s],
+  roll_acceleration [rad/s^2], sway [m], sway_rate [m/s], sway_acceleration [m/s^2] (the
+  motion reference unit).
+* ``CRANEDRAKE_CRANE_COMMANDS``, from the controller every control period: luff_torque
+  [N m] (the luff drive's command); sensor_time [s] (the timestamp of the sensor message it
+  was computed from: the crane measures the loop's latency from it).
+
+The same table is in docs/realtime.md.
+
+ASSUMPTION: the rates are the sensor bridge's (the tip encoders' angle differentiated, the
+motion reference unit's rates and accelerations): the law (eq 5.14) takes the delayed cable
+angle and the ship's roll and sway each with their first two derivatives, and gives the
+boom's reference with its rates.
+
+The timestamp is the sender's time in microseconds (simulation time for the simulated crane,
+which runs at real-time rate). A message whose fields are not the channel's is refused by
+name (``MessageDecoder``): a bridge that sends the wrong vector is a configuration error, not
+a signal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from drake import lcmt_drake_signal
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+
+from cranedrake.params import require
+
+
+@dataclass(frozen=True)
+class Channel:
+    """A channel of the message set (module docstring): its LCM ``name``, ``fields`` and
+    their ``units`` (in order), the ``period`` [s] its sender publishes at (None: the
+    controller's sample period), and the ``sender``."""
+
+    name: str
+    fields: tuple
+    units: tuple
+    period: float | None
+    sender: str
+
+    def __post_init__(self):
+        require(len(self.fields) == len(self.units) >= 1, "fields", "one unit per field",
+                (self.fields, self.units))  # fmt: skip
+
+    @property
+    def size(self) -> int:
+        return len(self.fields)
+
+
+#: The crane's sensors (module docstring).
+SENSORS = Channel(
+    "CRANEDRAKE_CRANE_SENSORS",
+    (
+        "theta",
+        "theta_dot",
+        "theta_ddot",
+        "beta",
+        "beta_dot",
+        "roll",
+        "roll_rate",
+        "roll_acceleration",
+        "sway",
+        "sway_rate",
+        "sway_acceleration",
+    ),
+    ("rad", "rad/s", "rad/s^2", "rad", "rad/s", "rad", "rad/s", "rad/s^2", "m", "m/s", "m/s^2"),
+    0.005,
+    "crane",
+)
+#: The controller's commands (module docstring).
+COMMANDS = Channel(
+    "CRANEDRAKE_CRANE_COMMANDS", ("luff_torque", "sensor_time"), ("N m", "s"), None, "controller"
+)
+
+
+class MessageEncoder(LeafSystem):
+    """A vector of ``channel``'s fields into an ``lcmt_drake_signal`` (its ``coord`` the
+    field names, its ``timestamp`` the context's time in microseconds). Doubles only: a
+    message's boundary is not in a linearised loop."""
+
+    def __init__(self, channel: Channel):
+        super().__init__()
+        self.channel = channel
+        self.DeclareVectorInputPort("value", channel.size)
+        self.DeclareAbstractOutputPort(
+            "message", lambda: AbstractValue.Make(lcmt_drake_signal()), self._message
+        )
+
+    def _message(self, context, output):
+        m = lcmt_drake_signal()
+        v = self.get_input_port().Eval(context)
+        m.dim = self.channel.size
+        m.val = [float(x) for x in v]
+        m.coord = list(self.channel.fields)
+        m.timestamp = int(round(context.get_time() * 1e6))
+        output.set_value(m)
+
+
+class MessageDecoder(LeafSystem):
+    """An ``lcmt_drake_signal`` of ``channel`` into the vector of its fields (``value``) and
+    [the message's timestamp [s], whether one has arrived] (``received``); before the first
+    message, ``default``. A message with other fields is refused (ValueError) by name.
+    Doubles only, as ``MessageEncoder``."""
+
+    def __init__(self, channel: Channel, default):
+        super().__init__()
+        self.channel = channel
+        self.default = np.asarray(default, dtype=float)
+        require(self.default.shape == (channel.size,), "default",
+                f"{channel.size} values ({', '.join(channel.fields)})", default)  # fmt: skip
+        self.DeclareAbstractInputPort("message", AbstractValue.Make(lcmt_drake_signal()))
+        self.DeclareVectorOutputPort("value", channel.size, self._value)
+        self.DeclareVectorOutputPort("received", 2, self._received)
+
+    def _read(self, context):
+        m = self.get_input_port().Eval(context)
+        if m.dim == 0:  # nothing yet
+            return None
+        if m.dim != self.channel.size or tuple(m.coord) != self.channel.fields:
+            raise ValueError(
+                f"{self.channel.name}: a message with fields {tuple(m.coord)}; the channel's "
+                f"are {self.channel.fields} ({', '.join(self.channel.units)})"
+            )
+        return m
+
+    def _value(self, context, output: BasicVector):
+        m = self._read(context)
+        output.SetFromVector(self.default if m is None else np.array(m.val))
+
+    def _received(self, context, output: BasicVector):
+        m = self._read(context)
+        output.SetFromVector([0.0, 0.0] if m is None else [m.timestamp * 1e-6, 1.0])
+
+
+def AddChannelInput(builder, lcm, channel: Channel, default) -> MessageDecoder:
+    """Subscribe to ``channel`` on ``lcm`` and decode it; returns the decoder (its
+    ``value`` and ``received`` ports)."""
+    sub = builder.AddNamedSystem(
+        f"{channel.name}_subscriber",
+        LcmSubscriberSystem.Make(channel.name, lcmt_drake_signal, lcm),
+    )
+    decoder = builder.AddNamedSystem(f"{channel.name}_decoder", MessageDecoder(channel, default))
+    builder.Connect(sub.get_output_port(), decoder.get_input_port())
+    return decoder
+
+
+def AddChannelOutput(builder, lcm, channel: Channel, port, period: float):
+    """Encode ``port`` as ``channel`` and publish it on ``lcm`` every ``period`` [s]."""
+    require(np.isfinite(period) and period > 0, "period", "> 0 s", period)
+    encoder = builder.AddNamedSystem(f"{channel.name}_encoder", MessageEncoder(channel))
+    builder.Connect(port, encoder.get_input_port())
+    pub = builder.AddNamedSystem(
+        f"{channel.name}_publisher",
+        LcmPublisherSystem.Make(channel.name, lcmt_drake_signal, lcm, period),
+    )
+    builder.Connect(encoder.get_output_port(), pub.get_input_port())
+    return pub
