@@ -115,6 +115,18 @@ REQUIRED = {
         "tacs_bem_pct_5deg_thesis",
         "tacs_proxy_pct_5deg_thesis",
     ],
+    "landing": [
+        "drop_test_rel_err",
+        "reduced_vs_mbp_impact_rel_diff",
+        "reduced_vs_mbp_peak_tension_rel_diff",
+    ],
+    "realtime": [
+        "rate_achieved",
+        "latency_ms",
+        "jitter_p99_ms",
+        "jitter_p99_ms_at_5ms",
+        "hil_vs_diagram_peak_rel_diff",
+    ],
 }
 
 
@@ -144,6 +156,14 @@ def test_summary_has_every_key_and_horizon(reproduced):
     # Two workers: the whole run lasts at least its longest entry and at least half of them all.
     assert all(v > 0 for v in entries)
     assert wall["total"] >= max(max(entries), sum(entries) / 2) - 1.0
+    for key in ("impact_velocity_mpm_m_s", "rehit_probability", "snap_load_factor"):
+        for mode in ("naive", "routine", "routine_ahc"):
+            for state in ("ss3", "ss4"):
+                assert isinstance(summary["landing"][key][mode][state], float), (key, mode)
+    for key in ("pct_transfer", "pct_transfer_5deg"):
+        assert set(summary["landing"][key]) == {"naive", "routine", "routine_ahc"}
+    assert summary["landing"]["drop_test_rel_err"] < 1e-3  # the contact's energy balance
+    assert summary["landing"]["reduced_vs_mbp_impact_rel_diff"] < 1e-3
     table = (out / "summary.md").read_text()
     assert "| fig6_5 | peak_reduction_pct | 98.8 |" in table
     assert (out / "animation_crane3d_controlled.html").stat().st_size > 100_000

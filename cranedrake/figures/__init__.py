@@ -41,6 +41,8 @@ FIGURES = {
     "hull": "cranedrake.figures.hull",
     # Beyond the thesis: landing on a lighter and lifting off (cranedrake.landing).
     "landing": "cranedrake.figures.landing",
+    # Beyond the thesis: the controller in real time over LCM (cranedrake.realtime).
+    "realtime": "cranedrake.figures.realtime",
 }
 
 
@@ -54,7 +56,8 @@ COST = {
     "experiment_model": 52,
     "fig6_5": 34,
     "hull": 26,
-    "landing": 45,
+    "landing": 40,
+    "realtime": 25,
     "fig4_9": 26,
     "seas": 23,
     "crane3d_cases": 23,

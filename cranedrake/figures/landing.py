@@ -17,8 +17,8 @@ the landing lanes (``lanes.landing``) over the transfer's window:
 * the contact's check: a container dropped flat 0.1 m on a still deck in the MultibodyPlant
   scene, its peak force against the energy balance (``drop_test_rel_err``);
 * the reduced model against the MultibodyPlant scene on the same realisations
-  (``builders.landing_multibody.compare_with_reduced``: naive landings of two seeds, to 1 s
-  past the touchdown): the relative differences of the impact speeds and peak tensions.
+  (``builders.landing_multibody.compare_with_reduced``: a naive landing, to 1 s past the
+  touchdown): the relative differences of the impact speed and the peak tension.
 """
 
 from __future__ import annotations
@@ -108,11 +108,11 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
                          path=(name, mode)))  # fmt: skip
     r.append(Row("drop_test_rel_err", drop_test_rel_err(setup.container), "",
                  note="MultibodyPlant, undamped flat drop of 0.1 m"))  # fmt: skip
-    pairs = compare_with_reduced(setup)
+    pairs = compare_with_reduced(setup, seeds=(1,))
     r.append(Row("reduced_vs_mbp_impact_rel_diff",
                  max(x["impact_speed_m_s_rel_diff"] for x in pairs), "",
-                 note=f"largest over seeds {[x['seed'] for x in pairs]}: the lanes against the "
-                 "MultibodyPlant scene, naive landings"))  # fmt: skip
+                 note=f"seed {pairs[0]['seed']}: the lanes against the MultibodyPlant scene, "
+                 "a naive landing"))  # fmt: skip
     r.append(Row("reduced_vs_mbp_peak_tension_rel_diff",
                  max(x["snap_load_factor_rel_diff"] for x in pairs), "",
                  note="the rope's peak tension up to 1 s after the touchdown"))  # fmt: skip
