@@ -13,7 +13,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from cranedrake import params
 from cranedrake.builders.crane import BoomDrive, build_crane_diagram
 from cranedrake.params import ParameterError
-from cranedrake.realtime.crane_loop import only_url_is_local, run_hil
+from cranedrake.realtime.crane_loop import check_lcm_url, run_hil
 from cranedrake.realtime.messages import COMMANDS, SENSORS, MessageDecoder, MessageEncoder
 
 
@@ -75,7 +75,7 @@ def test_hardware_in_the_loop_matches_the_one_diagram_within_what_the_latency_ex
     assert diffs[1] < 0.75 * diffs[0]  # in proportion to the latency: half
 
 
-def test_only_in_process_or_a_users_network_url():
-    only_url_is_local("memq://")
+def test_the_lcm_url_is_in_process_or_a_users_network():
+    check_lcm_url("memq://")
     with pytest.raises(ParameterError, match="lcm_url"):
-        only_url_is_local("tcp://10.0.0.1:7667")
+        check_lcm_url("tcp://10.0.0.1:7667")

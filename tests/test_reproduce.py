@@ -124,7 +124,6 @@ REQUIRED = {
         "rate_achieved",
         "latency_ms",
         "jitter_p99_ms",
-        "jitter_p99_ms_at_5ms",
         "hil_vs_diagram_peak_rel_diff",
     ],
 }

@@ -28,6 +28,8 @@ in chunks (``CHUNK``) so that a study's memory stays bounded.
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,8 +57,8 @@ from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
     advance,
     commit,
-    compile_kernel,
     jitable,
+    numba,
     phasors,
     prange,
     rk3_stage2,
@@ -217,13 +219,33 @@ def _all_lanes(steps, h, update_every, log_every, c_re, c_im, omega, o, plant, r
 
 
 jitable(_plant, _routine, _inputs, _derivatives, _log, _lane)
-_compiled = compile_kernel(_all_lanes, fastmath=True)
+#: The kernel compiled serially and releasing the GIL, its lanes split over threads
+#: (``run_landing_lanes``): numba's parallel compile of this kernel (the routine's
+#: least-squares fit inside) takes 35 s against 15 s serial, measured.
+_compiled = (
+    numba.njit(cache=True, nogil=True, fastmath={"reassoc", "contract", "arcp"})(_all_lanes)
+    if HAVE_NUMBA
+    else None
+)
 
 
 def kernel(compiled: bool = True):
-    """The lane loop: compiled by numba (parallel over lanes, cached on disk), or the same
-    functions interpreted (``compiled=False``, the reference and the fallback)."""
+    """The lane loop: compiled by numba (cached on disk; the lanes split over threads), or
+    the same functions interpreted (``compiled=False``, the reference and the fallback)."""
     return _compiled if (compiled and HAVE_NUMBA) else _all_lanes
+
+
+def _run_split(run, lanes: int, compiled: bool) -> None:
+    """``run(lo, hi)`` over the lanes split into one slice a core (compiled: the kernel
+    releases the GIL), or in one call (interpreted)."""
+    parts = min(lanes, os.cpu_count() or 1) if (compiled and HAVE_NUMBA) else 1
+    bounds = np.linspace(0, lanes, parts + 1).astype(int)
+    if parts == 1:
+        run(0, lanes)
+        return
+    with ThreadPoolExecutor(max_workers=parts) as pool:
+        for f in [pool.submit(run, lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:])]:
+            f.result()
 
 
 def _whole(value: float, h: float, name: str) -> int:
@@ -313,11 +335,16 @@ def run_landing_lanes(
         samples = steps // a["log_every"] + 1
         logs = np.zeros((len(chunk), CHANNELS, samples))
         lengths = np.zeros(len(chunk), dtype=np.int64)
-        run_kernel(
-            kernel(compiled), steps, float(h), a["update_every"], a["log_every"], a["c_re"],
-            a["c_im"], a["omega"], a["offsets"], a["plant"], a["routine"], a["x0"], a["state"],
-            logs, stop, lengths,
-        )  # fmt: skip
+
+        def run(lo, hi, a=a, logs=logs, lengths=lengths):
+            run_kernel(
+                kernel(compiled), steps, float(h), a["update_every"], a["log_every"],
+                *(a[k][lo:hi] for k in ("c_re", "c_im", "omega", "offsets", "plant", "routine",
+                                         "x0", "state")),
+                logs[lo:hi], stop, lengths[lo:hi],
+            )  # fmt: skip
+
+        _run_split(run, len(chunk), compiled)
         for lane, rec in zip(chunk, records(logs, lengths), strict=True):
             rec.metrics = landing_metrics(rec, lane.container, lane.hoist)
             out.append(rec.metrics)

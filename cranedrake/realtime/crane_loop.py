@@ -45,9 +45,10 @@ from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.realtime.messages import COMMANDS, SENSORS, AddChannelInput, AddChannelOutput
 
 
-def only_url_is_local(url: str) -> None:
-    """Tests, benchmarks and the default examples talk over ``memq://`` (in-process) only;
-    a user's own URL is theirs to give (README)."""
+def check_lcm_url(url: str) -> None:
+    """An LCM URL the loop may use: ``memq://`` (in-process: every test, benchmark and
+    default example), or a ``udpm://`` URL that the user gives for their own network
+    (README). Anything else is refused by name."""
     require(isinstance(url, str) and url.startswith(("memq://", "udpm://")), "lcm_url",
             "memq:// (in-process) or a udpm:// URL of your network", url)  # fmt: skip
 
@@ -173,7 +174,7 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     require(np.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
     require(np.isfinite(realtime_rate) and 0 < realtime_rate <= 10, "realtime_rate",
             "in (0, 10]", realtime_rate)  # fmt: skip
-    only_url_is_local(lcm_url)
+    check_lcm_url(lcm_url)
     one = build_crane_diagram(crane, motion, feedback, BoomDrive.PID)
     start = one.initial_context()
     lcm = DrakeLcm(lcm_url)
