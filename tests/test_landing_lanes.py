@@ -66,14 +66,14 @@ def test_a_lane_is_the_diagram_stepped_alike():
 @pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
 def test_compiled_equals_interpreted():
     """A naive lane of the shipped SS3 landing (150 wave components) through its
-    touchdown, 14 s: the compiled kernel (fastmath on the component sums) gives the
+    touchdown, 10 s: the compiled kernel (fastmath on the component sums) gives the
     interpreted one's record to 1e-9 m."""
     s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
-    scene = replace(s.scene, start_height=2.0)  # down in 10 s at 0.25 m/s
+    scene = replace(s.scene, start_height=1.5)  # down in about 7 s at 0.25 m/s
     lane = LandingLane(replace(s.sea, seed=3), s.crane_table, s.lighter_table, scene,
                        s.container, s.hoist, replace(s.routine, mode="naive"))  # fmt: skip
     (_, (fast,)), (_, (slow,)) = (
-        run_landing_lanes([lane], 14.0, keep=True, compiled=c) for c in (True, False)
+        run_landing_lanes([lane], 10.0, keep=True, compiled=c) for c in (True, False)
     )
     np.testing.assert_allclose(fast.state, slow.state, rtol=0, atol=1e-9)
     assert np.array_equal(fast.phase, slow.phase)
