@@ -72,7 +72,9 @@ def test_hardware_in_the_loop_matches_the_one_diagram_within_what_the_latency_ex
         diffs.append(np.max(np.abs(np.interp(ref.t, hil.t, hil.theta) - ref.theta)) / peak)
         assert set(hil.rate_achieved) == {"controller", "crane"}
     assert diffs[0] < 0.01
-    assert diffs[1] < 0.75 * diffs[0]  # in proportion to the latency: half
+    # in proportion to the latency: half (0.52 measured); the margin is the two threads'
+    # meeting times, which the loaded machine moves by a sensor period or two
+    assert diffs[1] < 0.75 * diffs[0]
 
 
 def test_the_lcm_url_is_in_process_or_a_users_network():

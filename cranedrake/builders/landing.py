@@ -160,7 +160,7 @@ def relative_before(c, omega, scene, routine: LandingRoutine, hoist: Hoist, weig
     q = routine_numbers(routine, hoist, weight)
     _, tip_y0, deck0 = scene_offsets(scene)
     values = MotionComponents(c, omega).evaluate(record_times(q))[:, 0, :]  # rows: 4
-    return (tip_y0 - deck0) + values[1] - values[3]
+    return (tip_y0 - deck0) + values[TIP_Y // 3] - values[DECK_Y // 3]
 
 
 def _rows(n: int, picks) -> np.ndarray:
@@ -178,6 +178,57 @@ def _affine(builder, D, y0):
     )  # fmt: skip
 
 
+@dataclass
+class LandingMotionPorts:
+    """``AddLandingMotion``'s output ports: ``sums`` (the four rows' value, rate and
+    acceleration, 12), the boom ``tip`` [x, y, x', y'], the ``deck`` under the cargo [y_D,
+    y_D', x_D'] and the tip's height over it, ``relative`` [r, r'], in the crane's plane."""
+
+    sums: object
+    tip: object
+    deck: object
+    relative: object
+
+
+#: The rows of ``AddLandingMotion``'s sums: tip x (0, its rate 1, acceleration 2), tip y
+#: (3, 4, 5), deck x (6, 7, 8), deck y (9, 10, 11).
+TIP_X, TIP_Y, DECK_X, DECK_Y = 0, 3, 6, 9
+
+
+def AddLandingMotion(builder, c, omega, scene: LandingScene) -> LandingMotionPorts:
+    """The boom tip's and the landing point's motion (``point_motions``' ``c``, ``omega``)
+    as Drake primitives (``AddComponentSum``, stateless ``AffineSystem``s), placed at the
+    scene's nominal places (``scene_offsets``)."""
+    sums = AddComponentSum(builder, c, omega, "landing_motion")
+    *tip0, deck0 = scene_offsets(scene)
+    tip = _affine(builder, _rows(12, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]),
+                  [tip0[0], tip0[1], 0.0, 0.0])  # fmt: skip
+    deck = _affine(builder, _rows(12, [DECK_Y, DECK_Y + 1, DECK_X + 1]), [deck0, 0.0, 0.0])
+    relative = _affine(builder, _rows(12, [TIP_Y, TIP_Y + 1]) - _rows(12, [DECK_Y, DECK_Y + 1]),
+                       [tip0[1] - deck0, 0.0])  # fmt: skip
+    for system in (tip, deck, relative):
+        builder.Connect(sums, system.get_input_port())
+    return LandingMotionPorts(
+        sums, tip.get_output_port(), deck.get_output_port(), relative.get_output_port()
+    )
+
+
+def AddLandingRoutine(
+    builder, routine: LandingRoutine, hoist: Hoist, weight: float, motion, gap_port,
+    relative_port, paid_out_port,
+) -> LandingRoutineController:  # fmt: skip
+    """The landing routine (``LandingRoutineController``) on the measured gap [g, g'], the
+    tip's height over the deck [r, r'] and the winch [L, L'], its record of r before the
+    start from ``motion`` = (c, omega, scene) (``relative_before``); returns it (its
+    ``command_output`` is left to the caller)."""
+    before = relative_before(*motion, routine, hoist, weight)
+    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, weight, before))
+    builder.Connect(gap_port, ctrl.gap_input)
+    builder.Connect(relative_port, ctrl.relative_input)
+    builder.Connect(paid_out_port, ctrl.paid_out_input)
+    return ctrl
+
+
 def build_landing(
     sea: SeaState,
     crane: RaoTable,
@@ -193,32 +244,23 @@ def build_landing(
     p = landing_numbers(container, hoist, g)
     builder = DiagramBuilder()
     c, omega = point_motions(sea, crane, lighter, scene)
-    sums = AddComponentSum(builder, c, omega, "landing_motion")  # 12: 4 rows x (v, r, a)
-    *tip0, deck0 = scene_offsets(scene)
-    # rows of ``sums``: tip x (0, rate 1), tip y (3, 4), deck x (6, 7), deck y (9, 10)
-    tip = _affine(builder, _rows(12, [0, 3, 1, 4]), [tip0[0], tip0[1], 0.0, 0.0])
-    deck = _affine(builder, _rows(12, [9, 10, 7]), [deck0, 0.0, 0.0])  # y_D, y_D', x_D'
-    relative = _affine(  # the tip's height over the deck, r and r'
-        builder, _rows(12, [3, 4]) - _rows(12, [9, 10]), [tip0[1] - deck0, 0.0]
-    )
-    for system in (tip, deck, relative):
-        builder.Connect(sums, system.get_input_port())
+    motion = AddLandingMotion(builder, c, omega, scene)
     plant = builder.AddSystem(LandingPlant(p))
-    builder.Connect(tip.get_output_port(), plant.tip_input)
-    builder.Connect(deck.get_output_port(), plant.deck_input)
+    builder.Connect(motion.tip, plant.tip_input)
+    builder.Connect(motion.deck, plant.deck_input)
     # the routine's measurements: the gap (the cargo's bottom above the deck) and the winch
     both = builder.AddSystem(Multiplexer([6, 3]))
     builder.Connect(plant.state_output, both.get_input_port(0))
-    builder.Connect(deck.get_output_port(), both.get_input_port(1))
+    builder.Connect(motion.deck, both.get_input_port(1))
+    # physics.landing.bottom_gap as a matrix: y - y_D - h/2, and its rate y' - y_D'
     gap = _affine(builder, _rows(9, [1, 3]) - _rows(9, [6, 7]), [-0.5 * container.height, 0.0])
-    builder.Connect(both.get_output_port(), gap.get_input_port())  # y - y_D - h/2, y' - y_D'
+    builder.Connect(both.get_output_port(), gap.get_input_port())
     winch = builder.AddSystem(MatrixGain(_rows(6, [4, 5])))
     builder.Connect(plant.state_output, winch.get_input_port())
-    before = relative_before(c, omega, scene, routine, hoist, p.mass * g)
-    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, p.mass * g, before))
-    builder.Connect(gap.get_output_port(), ctrl.gap_input)
-    builder.Connect(relative.get_output_port(), ctrl.relative_input)
-    builder.Connect(winch.get_output_port(), ctrl.paid_out_input)
+    ctrl = AddLandingRoutine(
+        builder, routine, hoist, p.mass * g, (c, omega, scene), gap.get_output_port(),
+        motion.relative, winch.get_output_port(),
+    )  # fmt: skip
     builder.Connect(ctrl.command_output, plant.winch_input)
     logs = {
         "state": LogVectorOutput(plant.state_output, builder, LOG_PERIOD),
@@ -226,8 +268,8 @@ def build_landing(
         "gap": LogVectorOutput(gap.get_output_port(), builder, LOG_PERIOD),
         "phase": LogVectorOutput(ctrl.phase_output, builder, LOG_PERIOD),
         "command": LogVectorOutput(ctrl.command_output, builder, LOG_PERIOD),
-        "tip": LogVectorOutput(tip.get_output_port(), builder, LOG_PERIOD),
-        "deck": LogVectorOutput(deck.get_output_port(), builder, LOG_PERIOD),
+        "tip": LogVectorOutput(motion.tip, builder, LOG_PERIOD),
+        "deck": LogVectorOutput(motion.deck, builder, LOG_PERIOD),
     }
     start = landing_start(c, omega, scene, container, p)
     return builder.Build(), plant, logs, start
@@ -242,9 +284,12 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
     contact = push > 0.0
     lift = np.flatnonzero(rec.phase >= PHASES.index("lift"))
     lift_start = int(lift[0]) if lift.size else rec.t.size
+    # the first sample on the deck, and the first off it after the lift began (or none)
+    first = int(np.argmax(contact)) if np.any(contact) else rec.t.size
+    off = np.flatnonzero(~contact[lift_start:])
+    leave = lift_start + int(off[0]) if off.size else rec.t.size
     out = {"touchdown_time_s": math.nan, "impact_speed_m_s": math.nan, "touchdown_phase": None}
-    if np.any(contact):
-        first = int(np.argmax(contact))
+    if first < rec.t.size:
         out["touchdown_time_s"] = float(rec.t[first])
         # the phase it touched in: descend (or, naive, from the start); lower or hover is the
         # deck rising into the cargo before the routine chose to land
@@ -257,9 +302,9 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
     untouched = ~np.cumsum(contact).astype(bool)
     out["slack_before_touchdown_s"] = float(np.sum((tension == 0.0) & untouched) * LOG_PERIOD)
     out["snap_load_factor"] = float(np.max(tension) / weight)
-    out.update(swing_metrics(rec, contact, lift_start))
+    out.update(swing_metrics(rec, first, leave))
     out["landing_snap_load_factor"] = float(np.max(tension[: max(lift_start, 1)]) / weight)
-    out.update(lift_off_metrics(rec, contact, lift_start, weight))
+    out.update(lift_off_metrics(rec, contact, lift_start, leave, weight))
     # EN 13852-1's hoisting speed, V_H = K_H sqrt(V_D^2 + V_C^2), from the deck's and the
     # tip's significant vertical velocities (2 sigma over the run; K_H = 1 here: multiply by
     # the edition's factor), against the winch's speed
@@ -276,28 +321,28 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
     return out
 
 
-def swing_metrics(rec: LandingRecord, contact, lift_start: int) -> dict:
+def swing_metrics(rec: LandingRecord, first: int, leave: int) -> dict:
     """The cargo's largest swing [deg] (the rope's angle from the vertical in the crane's
-    plane, atan((x - x_P) / (y_P - y))) on its way down, before it first touches the deck,
-    and on its way up, from its lift-off; NaN where there is no such stretch."""
+    plane, atan((x - x_P) / (y_P - y))) on its way down, before it first touches the deck
+    (sample ``first``), and on its way up, from its lift-off (sample ``leave``); NaN where
+    there is no such stretch."""
     if rec.tip is None:
         return {}
     angle = np.degrees(np.abs(np.arctan2(rec.state[0] - rec.tip[0], rec.tip[1] - rec.state[1])))
-    first = int(np.argmax(contact)) if np.any(contact) else rec.t.size
-    off = np.flatnonzero(~contact[lift_start:]) if lift_start < rec.t.size else np.array([])
-    down = angle[:first]
-    up = angle[lift_start + int(off[0]) :] if off.size else angle[:0]
+    down, up = angle[:first], angle[leave:]
     return {
         "approach_swing_deg": float(np.max(down)) if down.size else math.nan,
         "lift_swing_deg": float(np.max(up)) if up.size else math.nan,
     }
 
 
-def lift_off_metrics(rec: LandingRecord, contact, lift_start: int, weight: float) -> dict:
-    """The lift-off's criteria: when the routine began to lift and how long after its dwell
-    it waited, when the cargo left the deck (the first sample off it after the lift began),
+def lift_off_metrics(rec: LandingRecord, contact, lift_start: int, leave: int,
+                     weight: float) -> dict:  # fmt: skip
+    """The lift-off's criteria: when the routine began to lift (sample ``lift_start``), when
+    the cargo left the deck (``leave``: the first sample off it after the lift began),
     whether it hit the deck again after that (a re-hit), the rope's peak tension over the
-    weight from the lift's start, and whether the cargo reached its clearance."""
+    weight from the lift's start, and whether (and when) the cargo reached its
+    clearance."""
     out = {
         "lift_start_s": math.nan, "liftoff_time_s": math.nan, "rehit": False,
         "rehit_time_s": math.nan, "lift_snap_load_factor": math.nan, "lifted": False,
@@ -306,9 +351,7 @@ def lift_off_metrics(rec: LandingRecord, contact, lift_start: int, weight: float
         return out
     out["lift_start_s"] = float(rec.t[lift_start])
     out["lift_snap_load_factor"] = float(np.max(rec.loads[0, lift_start:]) / weight)
-    off = np.flatnonzero(~contact[lift_start:])
-    if off.size:
-        leave = lift_start + int(off[0])
+    if leave < rec.t.size:
         out["liftoff_time_s"] = float(rec.t[leave])
         again = np.flatnonzero(contact[leave:])
         if again.size:

@@ -30,7 +30,13 @@ from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from cranedrake.builders.landing import (
+    DECK_X,
+    DECK_Y,
     LOG_PERIOD,
+    TIP_X,
+    TIP_Y,
+    AddLandingMotion,
+    AddLandingRoutine,
     LandingRecord,
     LandingScene,
     _affine,
@@ -38,16 +44,14 @@ from cranedrake.builders.landing import (
     landing_metrics,
     landing_start,
     point_motions,
-    relative_before,
     scene_offsets,
 )
 from cranedrake.builders.landing_scene import AddContainer, AddDeck
-from cranedrake.landing.routine import LandingRoutineController
 from cranedrake.params import require
 from cranedrake.params.landing import Container, Hoist, LandingRoutine, landing_numbers
 from cranedrake.physics.hoist import rope_dissipation
-from cranedrake.physics.landing import rope_force, winch_acceleration
-from cranedrake.seas.ship_motion import AddComponentSum, MotionComponents
+from cranedrake.physics.landing import bottom_gap, rope_force, winch_acceleration
+from cranedrake.seas.ship_motion import MotionComponents
 from cranedrake.units import THESIS_GRAVITY
 
 
@@ -60,9 +64,9 @@ class RopeWinch(LeafSystem):
     ``tension`` [T], ``gap`` [g, g'] (the container's bottom above the deck). Doubles only:
     not in a linearised loop."""
 
-    def __init__(self, body, numbers, height: float):
+    def __init__(self, body, numbers):
         super().__init__()
-        self._body, self._p, self._half = body.index(), numbers, 0.5 * height
+        self._body, self._p = body.index(), numbers
         self.DeclareContinuousState(2)
         self.poses_input = self.DeclareAbstractInputPort(
             "body_poses", AbstractValue.Make([RigidTransform()])
@@ -126,8 +130,8 @@ class RopeWinch(LeafSystem):
         output.SetAtIndex(0, self._rope(context)[2])
 
     def _gap(self, context, output: BasicVector):
-        _, z, _, vz = self._centre(context)
-        output.SetFromVector([z - self._half, vz])
+        _, z, _, vz = self._centre(context)  # the deck's frame: the deck at 0
+        output.SetFromVector([bottom_gap(z, self._p.height, 0.0), vz])
 
 
 def simulate_multibody_landing(
@@ -136,9 +140,9 @@ def simulate_multibody_landing(
     routine: LandingRoutine = LandingRoutine(), accuracy: float = 1e-6,
 ) -> LandingRecord:  # fmt: skip
     """One landing in the multibody scene (module docstring), for ``horizon`` seconds: a
-    ``LandingRecord`` in the reduced model's terms (the deck's height 0 and the tip's place
-    relative to the deck; the state's x, y the container's centre in the deck's frame) with
-    ``landing_metrics``' criteria."""
+    ``LandingRecord`` in the reduced model's terms (the crane's plane: the container's centre,
+    the tip and the deck where the reduced model has them) with ``landing_metrics``'
+    criteria, EN 13852-1's velocities included."""
     require(math.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
     g = THESIS_GRAVITY
     p = landing_numbers(container, hoist, g)
@@ -149,26 +153,26 @@ def simulate_multibody_landing(
     body = AddContainer(plant, container)
     AddDeck(plant, RigidTransform(), (4.0 * container.length, 4.0 * container.length), container)
     plant.Finalize()
-    sums = AddComponentSum(builder, c, omega, "landing_motion")  # 12: 4 rows x (v, r, a)
+    motion = AddLandingMotion(builder, c, omega, scene)
     tip_x0, tip_y0, deck0 = scene_offsets(scene)
-    # the tip relative to the deck: rows tip x (0, 1), tip y (3, 4) less deck x (6, 7), y (9, 10)
-    tip = _affine(builder, _rows(12, [0, 3, 1, 4]) - _rows(12, [6, 9, 7, 10]),
+    # the deck's place [x_D, y_D, x_D', y_D'] and acceleration, and the tip relative to it
+    deck_rows = [DECK_X, DECK_Y, DECK_X + 1, DECK_Y + 1]
+    place = _affine(builder, _rows(12, deck_rows), [tip_x0, deck0, 0.0, 0.0])
+    deck_acc = _affine(builder, _rows(12, [DECK_X + 2, DECK_Y + 2]), [0.0, 0.0])
+    tip = _affine(builder, _rows(12, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]) - _rows(12, deck_rows),
                   [0.0, tip_y0 - deck0, 0.0, 0.0])  # fmt: skip
-    deck_acc = _affine(builder, _rows(12, [8, 11]), [0.0, 0.0])
-    relative = _affine(builder, _rows(12, [3, 4]) - _rows(12, [9, 10]), [tip_y0 - deck0, 0.0])
-    for system in (tip, deck_acc, relative):
-        builder.Connect(sums, system.get_input_port())
-    rope = builder.AddSystem(RopeWinch(body, p, container.height))
+    for system in (place, deck_acc, tip):
+        builder.Connect(motion.sums, system.get_input_port())
+    rope = builder.AddSystem(RopeWinch(body, p))
     builder.Connect(plant.get_body_poses_output_port(), rope.poses_input)
     builder.Connect(plant.get_body_spatial_velocities_output_port(), rope.velocities_input)
     builder.Connect(tip.get_output_port(), rope.tip_input)
     builder.Connect(deck_acc.get_output_port(), rope.deck_input)
     builder.Connect(rope.forces_output, plant.get_applied_spatial_force_input_port())
-    before = relative_before(c, omega, scene, routine, hoist, p.mass * g)
-    ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, p.mass * g, before))
-    builder.Connect(rope.gap_output, ctrl.gap_input)
-    builder.Connect(relative.get_output_port(), ctrl.relative_input)
-    builder.Connect(rope.winch_output, ctrl.paid_out_input)
+    ctrl = AddLandingRoutine(
+        builder, routine, hoist, p.mass * g, (c, omega, scene), rope.gap_output,
+        motion.relative, rope.winch_output,
+    )  # fmt: skip
     builder.Connect(ctrl.command_output, rope.winch_input)
     push = builder.AddSystem(ContactPush(plant))
     builder.Connect(plant.get_contact_results_output_port(), push.get_input_port())
@@ -182,7 +186,9 @@ def simulate_multibody_landing(
         "gap": LogVectorOutput(rope.gap_output, builder, LOG_PERIOD),
         "phase": LogVectorOutput(ctrl.phase_output, builder, LOG_PERIOD),
         "command": LogVectorOutput(ctrl.command_output, builder, LOG_PERIOD),
-        "tip": LogVectorOutput(tip.get_output_port(), builder, LOG_PERIOD),
+        "tip": LogVectorOutput(motion.tip, builder, LOG_PERIOD),
+        "deck": LogVectorOutput(motion.deck, builder, LOG_PERIOD),
+        "place": LogVectorOutput(place.get_output_port(), builder, LOG_PERIOD),
     }
     diagram = builder.Build()
     sim = Simulator(diagram)
@@ -205,12 +211,14 @@ def simulate_multibody_landing(
     sim.AdvanceTo(horizon)
     data = {k: log.FindLog(ctx) for k, log in logs.items()}
     q = data["state"].data()
-    state = np.vstack([q[4], q[6], q[7 + 3], q[7 + 5], data["winch"].data()])
-    t = data["state"].sample_times()
+    # the container's centre back in the crane's plane: its place in the deck's frame plus
+    # the deck's
+    rel = np.vstack([q[4], q[6], q[7 + 3], q[7 + 5]])
+    state = np.vstack([rel + data["place"].data(), data["winch"].data()])
     rec = LandingRecord(
-        t=t, state=state, loads=data["loads"].data(), gap=data["gap"].data(),
-        phase=data["phase"].data()[0], command=data["command"].data()[0],
-        tip=data["tip"].data(), deck=np.zeros((3, t.size)),
+        t=data["state"].sample_times(), state=state, loads=data["loads"].data(),
+        gap=data["gap"].data(), phase=data["phase"].data()[0],
+        command=data["command"].data()[0], tip=data["tip"].data(), deck=data["deck"].data(),
     )  # fmt: skip
     rec.metrics = landing_metrics(rec, container, hoist)
     return rec

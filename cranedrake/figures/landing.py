@@ -95,17 +95,10 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
                          f"{criteria.snap(setup.container):.2f}",
                          path=("snap_load_factor", mode, label)))  # fmt: skip
         for name, crit in (("pct_transfer", criteria), ("pct_transfer_5deg", swing)):
-            share = [
-                np.mean([
-                    study.transfer_verdict(x, crit, setup.container)["transfer_safe"]
-                    for x in rows if x["mode"] == mode and x["sea"] == i
-                ])
-                for i in range(len(HS))
-            ]  # fmt: skip
-            limit = study.limiting_hs(HS, share, crit.required)
-            r.append(Row(f"{name}_{mode}", study.percent_transfer(table, limit), "%",
-                         note=f"limiting Hs {limit:.2f} m ({crit.required:.0%} safe)",
-                         path=(name, mode)))  # fmt: skip
+            cell = study.transfer_limit(rows, HS, table, crit, setup.container, mode)
+            r.append(Row(f"{name}_{mode}", cell["pct_transfer"], "%",
+                         note=f"limiting Hs {cell['limiting_hs_m']:.2f} m "
+                         f"({crit.required:.0%} safe)", path=(name, mode)))  # fmt: skip
     r.append(Row("drop_test_rel_err", drop_test_rel_err(setup.container), "",
                  note="MultibodyPlant, undamped flat drop of 0.1 m"))  # fmt: skip
     pairs = compare_with_reduced(setup, seeds=(1,))

@@ -240,6 +240,21 @@ class TransferStudy:
                 " | ".join(MODES), self.modes)  # fmt: skip
 
 
+def transfer_limit(rows: list, hs, table, criteria: TransferCriteria, container: Container,
+                   mode: str, first: int = 0) -> dict:  # fmt: skip
+    """For one ``mode``, the seas ``first`` .. ``first + len(hs) - 1`` of ``run_transfers``'
+    ``rows`` (one a Hs of ``hs``) judged by ``criteria``: the share of safe transfers at each
+    Hs, the limiting Hs (``limiting_hs``) and the percent of ``table``'s time below it."""
+    share = [
+        float(np.mean([transfer_verdict(r, criteria, container)["transfer_safe"]
+                       for r in rows if r["mode"] == mode and r["sea"] == first + k]))
+        for k in range(len(hs))
+    ]  # fmt: skip
+    limit = limiting_hs(hs, share, criteria.required)
+    return {"transfer_safe": share, "limiting_hs_m": limit,
+            "pct_transfer": percent_transfer(table, limit)}  # fmt: skip
+
+
 def transfer_operability(ts: TransferStudy, table, headings, probability=None,
                          progress=None) -> dict:  # fmt: skip
     """The transfer's operability (module docstring) at each of ``headings`` [rad] (the
@@ -261,12 +276,11 @@ def transfer_operability(ts: TransferStudy, table, headings, probability=None,
     for mode in ts.modes:
         total = 0.0
         for j, h in enumerate(headings):
-            share = [summary[(j * n + k, mode)]["transfer_safe"] for k in range(n)]
-            limit = limiting_hs(ts.hs, share, ts.criteria.required)
-            pct = percent_transfer(table, limit)
-            total += p[j] * pct
+            cell = transfer_limit(rows, ts.hs, table, ts.criteria, ts.setup.container, mode,
+                                  j * n)  # fmt: skip
+            total += p[j] * cell["pct_transfer"]
             out["by_heading"].setdefault(f"{math.degrees(h):g}", {})[mode] = {
-                "transfer_safe": share, "limiting_hs_m": limit, "pct_transfer": pct,
+                **cell,
                 "impact_p95_m_s": [summary[(j * n + k, mode)]["impact_p95_m_s"]
                                    for k in range(n)],
                 "rehit_probability": [summary[(j * n + k, mode)]["rehit_probability"]

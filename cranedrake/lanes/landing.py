@@ -47,6 +47,7 @@ from cranedrake.builders.landing import (
 from cranedrake.landing.routine import (
     HEAD,
     LIFTED,
+    PHASE,
     RoutineNumbers,
     command,
     routine_numbers,
@@ -77,7 +78,7 @@ from cranedrake.params.landing import (
 )
 from cranedrake.physics import hoist as _hoist
 from cranedrake.physics import landing as _landing
-from cranedrake.physics.landing import planar_derivatives, planar_loads
+from cranedrake.physics.landing import bottom_gap, planar_derivatives, planar_loads
 from cranedrake.seas.rao import RaoTable
 from cranedrake.units import THESIS_GRAVITY
 
@@ -111,7 +112,8 @@ class LandingLane:
 PHYSICS = (
     _hoist.pos, _hoist.one_sided_force, _hoist.rope_stiffness, _hoist.rope_frequency,
     _hoist.rope_dissipation, _landing.rope_force,
-    _landing.deck_force, _landing.winch_acceleration, planar_loads, planar_derivatives,
+    bottom_gap, _landing.deck_force, _landing.winch_acceleration, planar_loads,
+    planar_derivatives,
 )  # fmt: skip
 jitable(*PHYSICS)
 
@@ -154,17 +156,18 @@ def _derivatives(x, tip, deck, u, p, out):
         out[j] = d[j]
 
 
-def _log(logs, lane, i, x, tip, deck, s, rel, p, q):
+def _log(logs, lane, i, x, tip, deck, s, u, p):
+    """Sample ``i`` of the lane's record (``CHANNELS``); ``u`` the command in force."""
     row = logs[lane]
     for j in range(6):
         row[j, i] = x[j]
     loads = planar_loads(x, (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]), p)
     row[6, i] = loads[2]
     row[7, i] = loads[5]
-    row[8, i] = x[1] - deck[0] - 0.5 * p.height
+    row[8, i] = bottom_gap(x[1], p.height, deck[0])
     row[9, i] = x[3] - deck[1]
-    row[10, i] = s[0]
-    row[11, i] = command(s, rel[1], q)
+    row[10, i] = s[PHASE]
+    row[11, i] = u
     for j in range(4):
         row[12 + j, i] = tip[j]
     for j in range(3):
@@ -183,28 +186,29 @@ def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, 
     tip, deck, rel, m = np.empty(4), np.empty(3), np.empty(2), np.empty((4, 2))
     k1, k2, k3, xs = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
     _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel)
-    _log(logs, lane, 0, x, tip, deck, s, rel, p, q)
+    _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p)
     kept[lane] = steps // log_every + 1
     lifted_at = -1.0
     for k in range(steps):
         # tip, deck and rel hold the inputs at t = k h (the last step's third stage)
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
         if k % update_every == 0:
-            update(s, k * h, x[1] - deck[0] - 0.5 * p.height, rel[0], x[4], x[5], q)
+            update(s, k * h, bottom_gap(x[1], p.height, deck[0]), rel[0], x[4], x[5], q)
         _derivatives(x, tip, deck, command(s, rel[1], q), p, k1)
         rk3_stage2(x, k1, h, xs)
         _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, m, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, k2)
         rk3_stage3(x, k1, k2, h, xs)
         _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, m, tip, deck, rel)
-        _derivatives(xs, tip, deck, command(s, rel[1], q), p, k3)
+        u = command(s, rel[1], q)  # at t + h: the log's, as the diagram's output port gives it
+        _derivatives(xs, tip, deck, u, p, k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if (k + 1) % log_every == 0:
             i = (k + 1) // log_every
-            _log(logs, lane, i, x, tip, deck, s, rel, p, q)
+            _log(logs, lane, i, x, tip, deck, s, u, p)
             if stop_after >= 0.0:  # the transfer is over: stop this long after it
-                if lifted_at < 0.0 and int(s[0]) == LIFTED:
+                if lifted_at < 0.0 and int(s[PHASE]) == LIFTED:
                     lifted_at = (k + 1) * h
                 if lifted_at >= 0.0 and (k + 1) * h >= lifted_at + stop_after:
                     kept[lane] = i + 1

@@ -45,9 +45,15 @@ def rope_force(x, y, vx, vy, tip_x, tip_y, tip_vx, tip_vy, paid_out, paid_out_ra
     return -tension * rx / s, -tension * ry / s, tension
 
 
+def bottom_gap(y, height, deck_y):
+    """The cargo's bottom above the deck [m]: y - h / 2 - y_D (its centre at height y; the
+    penetration is its negative)."""
+    return y - 0.5 * height - deck_y
+
+
 def deck_force(y, vx, vy, height, deck_y, deck_vy, deck_vx, corners, k, d, friction):
     """(F_x, F_y) [N] of the deck on the cargo (module docstring) and its push N [N]."""
-    push = corners * one_sided_force(deck_y - (y - 0.5 * height), deck_vy - vy, k, d)
+    push = corners * one_sided_force(-bottom_gap(y, height, deck_y), deck_vy - vy, k, d)
     return -friction * push * np.tanh((vx - deck_vx) / SLIP_SPEED), push, push
 
 
