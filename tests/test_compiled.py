@@ -187,11 +187,14 @@ def test_the_3d_systems_compiled_double_path_is_their_python_functions():
     """The 3-D plant's derivatives, the 3-D law's references and the strike geometry on
     doubles go through numba (``lanes.leaf_kernels``); at random states and ship motions they
     are the interpreted functions' to the last bits (1e-13 relative)."""
+    from dataclasses import replace
+
     from cranedrake.lanes import leaf_kernels
+    from cranedrake.params.wind import container_drag
     from cranedrake.physics.kinematics3d import strike_geometry, swing_references
     from cranedrake.systems.crane3d_plant import crane3d_accelerations, ship_frame_of
 
-    crane = params.tacs1_3d(slew_angle=0.4)
+    crane = replace(params.tacs1_3d(slew_angle=0.4), drag=container_drag())  # in a wind
     b = crane.crane.boom
     l = crane.crane.cargo.cable_length
     rng = np.random.default_rng(2212)
@@ -203,8 +206,11 @@ def test_the_3d_systems_compiled_double_path_is_their_python_functions():
         triples = [tuple(motion[3 * i : 3 * i + 3]) for i in range(6)]
         hoist = np.array([l, 0.1, -0.01])
         ts, tl = rng.uniform(-1e7, 1e7, 2)
-        expected = crane3d_accelerations(x[:4], x[4:], triples, tuple(hoist), ts, tl, crane.numbers)
-        got = leaf_kernels.crane3d_derivatives(x, motion, hoist, ts, tl, crane.numbers)
+        wind = rng.uniform(-20.0, 20.0, 3)
+        expected = crane3d_accelerations(
+            x[:4], x[4:], triples, tuple(hoist), ts, tl, crane.numbers, tuple(wind)
+        )
+        got = leaf_kernels.crane3d_derivatives(x, motion, hoist, ts, tl, crane.numbers, wind)
         np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-15)
         slew_c = np.array([0.4, 0.01, 0.0])
         luff_c = np.array([b.luff_angle, 0.0, 0.0])

@@ -59,6 +59,7 @@ from cranedrake.params import Cargo
 from cranedrake.params._checks import require
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
 from cranedrake.params.mru import Mru
+from cranedrake.seas.wind import AddWind, WindComponents
 from cranedrake.systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
 from cranedrake.systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
 from cranedrake.systems.swing_feedback3d import SwingFeedbackLaw3d
@@ -290,6 +291,7 @@ def build_crane3d_diagram(
     close_loop: bool = True,
     rate_limiter_gain: float | None = None,
     mru: Mru | None = None,
+    wind: WindComponents | None = None,
 ) -> Crane3dDiagram:
     """Wire ship motion, operator, the 3-D crane and (optionally) the two delayed-feedback
     laws (module docstring).
@@ -302,7 +304,9 @@ def build_crane3d_diagram(
     K [1/s] (default
     5 w0) pulls a rate-limited reference back onto its target after the limit. ``mru``: the
     laws read the ship's six motions as this motion reference unit measures them
-    (``systems.MotionReferenceUnit``); None: exactly.
+    (``systems.MotionReferenceUnit``); None: exactly. ``wind``: the air's velocity at the
+    cargo (``seas.wind.wind_components``; None: still air), acting through the crane's
+    ``drag`` (``params.wind.CargoDrag``).
     """
     if not isinstance(crane, Crane3d):
         raise TypeError(f"crane must be a params.Crane3d; got {type(crane).__name__}")
@@ -326,6 +330,8 @@ def build_crane3d_diagram(
     for name in SHIP_PORTS:
         builder.Connect(getattr(ship, f"{name}_output"), plant.GetInputPort(name))
     builder.Connect(hoist, plant.hoist_input)
+    if wind is not None:
+        builder.Connect(AddWind(builder, wind), plant.wind_input)
 
     law, delays, unit = None, {}, None
     if feedback is None:

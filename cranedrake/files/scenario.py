@@ -87,6 +87,18 @@ everything is SI as elsewhere. Every key:
         luff:  [{start_s: 50, duration_s: 20, radius_m: 25}]
         hoist: [{start_s: 80, duration_s: 60, cable_length_m: 13.7}]
       initial_out_of_plane_angle_deg: 0
+      wind:                            # optional: wind on the cargo (params.wind, seas.wind)
+        mean_speed_m_s: 12             # U_0, the one-hour mean at 10 m (required)
+        heading_deg: null              # blowing toward, counted as the sea's heading_deg;
+                                       #   null: the sea's (a wind sea), else 270 (from
+                                       #   starboard)
+        height_m: 25                   # the cargo's height above the sea (ASSUMPTION)
+        spectrum: froya                # froya (NPD gusts about the mean) | steady (mean only)
+        components: 120                # the gusts' sinusoids over 1/2400-0.5 Hz
+        seed: null                     # null: the sea's seed
+        drag_coefficient: 1.05         # the container's faces' C_D (ASSUMPTION)
+        drag_areas_m2: null            # [radial, tangential, vertical] C_D A; null: the
+                                       #   20 ft container's, its length across the boom
     landing:                           # optional: land the cargo on a lighter alongside
                                        #   (cranedrake.builders.landing; a sea state only,
                                        #   the boom held at its luff angle)
@@ -185,6 +197,8 @@ class Scenario:
     swing: params.SwingFeedback | None = None
     operator: object = None  # builders.crane3d.OperatorCommands
     phi0: float = 0.0
+    #: The air's velocity at the 3-D crane's cargo (``crane3d.wind``; None: still air).
+    wind: object = None  # seas.wind.WindComponents
     #: The statistics' window: t >= this [s] (``RunRecord.summary``).
     statistics_from: float = 0.0
     #: The ship's motion reference unit the laws read (``sensors.mru``; None: exact).
@@ -410,7 +424,8 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             raise ScenarioError(
                 "boom: the 3-D crane's boom is always on its servos; use pid (or leave boom out)"
             )
-        three_d = _crane3d(spec.crane3d, crane, feedback, slew_deg, notes)
+        sea = None if sea_and_table is None else sea_and_table[0]
+        three_d = _crane3d(spec.crane3d, crane, feedback, slew_deg, notes, sea)
     landing = None
     if spec.landing is not None:
         landing = _landing(spec, crane, sea_and_table, slew_deg, folder, feedback)
@@ -483,7 +498,11 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
                 {}
                 if three_d is None
                 else dict(
-                    crane3d=three_d[0], swing=three_d[1], operator=three_d[2], phi0=three_d[3]
+                    crane3d=three_d[0],
+                    swing=three_d[1],
+                    operator=three_d[2],
+                    phi0=three_d[3],
+                    wind=three_d[4],
                 )
             ),
         )

@@ -14,8 +14,12 @@ from cranedrake.files.scenario_schema import (
     Crane3dSpec,
     OperatorSpec,
     ScenarioError,
+    WindSpec,
     _section,
 )
+from cranedrake.params.wind import CargoDrag, Wind, container_drag
+from cranedrake.seas.ship_motion import STARBOARD
+from cranedrake.seas.wind import wind_components
 from cranedrake.units import deg
 
 #: The one slew convention of scenario and study files (``slew_deg``): the boom's direction
@@ -82,13 +86,66 @@ def build_crane3d(
     return params.Crane3d(slewing.crane, slewing.slew, limits, slewing.slew_angle)
 
 
-def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback, slew_deg: float, notes: list):
-    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0) of a ``crane3d`` section, the
-    boom slewed to ``slew_deg`` (the file's convention, ``DEFAULT_SLEW_DEG``); a note for each
-    old from-outboard key appended to ``notes``."""
+def build_wind(spec: WindSpec, sea, where: str) -> tuple:
+    """(CargoDrag, Wind) of a ``wind`` section at ``where`` (a scenario's or a study's): the
+    thesis's container's drag (``params.wind.container_drag``) unless the file gives its
+    areas, and the wind; ``sea`` (a ``seas.SeaState`` or None) lends its heading and seed to
+    the keys left null (a wind sea's wind; a study's lanes take each heading's own)."""
+    heading = spec.heading_deg
+    if heading is None:
+        heading = math.degrees(sea.heading) if sea is not None else math.degrees(Wind.heading)
+    seed = spec.seed if spec.seed is not None else (sea.seed if sea is not None else 0)
+    keys = {
+        "mean_speed": "mean_speed_m_s",
+        "heading": "heading_deg",
+        "height": "height_m",
+        "spectrum": "spectrum",
+        "components": "components",
+        "seed": "seed",
+        "drag_coefficient": "drag_coefficient",
+        "area_radial": "drag_areas_m2",
+        "area_tangential": "drag_areas_m2",
+        "area_vertical": "drag_areas_m2",
+    }
+    with _section(where, spec, keys):
+        wind = Wind(
+            spec.mean_speed_m_s,
+            math.radians(heading),
+            spec.height_m,
+            spec.spectrum,
+            spec.components,
+            seed,
+        )
+        if spec.drag_areas_m2 is None:
+            drag = container_drag(drag_coefficient=spec.drag_coefficient)
+        else:
+            areas = spec.drag_areas_m2
+            if len(areas) != 3:
+                raise ScenarioError(
+                    f"{where}.drag_areas_m2: expected three numbers [radial, tangential, "
+                    f"vertical] (C_D A, m^2); got {len(areas)}"
+                )
+            drag = CargoDrag(*(float(a) for a in areas))
+    return drag, wind
+
+
+def _crane3d(
+    spec: Crane3dSpec, crane: params.Crane, feedback, slew_deg: float, notes: list, sea=None
+):
+    """(Crane3d, SwingFeedback or None, OperatorCommands, phi0, WindComponents or None) of a
+    ``crane3d`` section, the boom slewed to ``slew_deg`` (the file's convention,
+    ``DEFAULT_SLEW_DEG``), in the wind of its ``wind`` section (``build_wind``; ``sea`` the
+    scenario's sea state or None); a note for each old from-outboard key appended to
+    ``notes``."""
     crane3d = build_crane3d(
         crane, spec.house_inertia_kg_m2, crane_slew(slew_deg), spec.limits, "crane3d"
     )
+    wind = None
+    if spec.wind is not None:
+        drag, air = build_wind(spec.wind, sea, "crane3d.wind")
+        crane3d = dataclasses.replace(crane3d, drag=drag)
+        # in the frame of the 3-D crane's motion: over the starboard side
+        wind = wind_components(air, STARBOARD)
     slew_law = None
     if spec.slew_controller is not None:
         period = feedback.sample_period if feedback else params.DelayedFeedback.sample_period
@@ -132,4 +189,4 @@ def _crane3d(spec: Crane3dSpec, crane: params.Crane, feedback, slew_deg: float, 
         commands = OperatorCommands(**moves)
         commands.luff_moves(crane.boom.length)
         commands.check_hoist(crane.cargo.cable_length)
-    return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg)
+    return crane3d, swing, commands, deg(spec.initial_out_of_plane_angle_deg), wind

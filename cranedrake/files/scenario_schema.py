@@ -234,6 +234,25 @@ class SlewControllerSpec:
     delay_s: float | None = _required("a delay tau_s [s]")
 
 
+_WIND = params.wind.Wind(10.0)
+
+
+@dataclass
+class WindSpec:
+    """The wind on the 3-D crane's cargo (``params.wind``, ``seas.wind``)."""
+
+    mean_speed_m_s: float | None = _required("the one-hour mean wind speed at 10 m [m/s]")
+    heading_deg: float | None = None  # blowing toward, as the sea's heading_deg; null: the sea's
+    height_m: float = _WIND.height
+    spectrum: str = _choice(params.wind.SPECTRA, _WIND.spectrum)
+    components: int = _WIND.components
+    seed: int | None = None  # null: the sea's seed
+    drag_coefficient: float = params.wind.BOX_DRAG_COEFFICIENT
+    drag_areas_m2: list[float] | None = (
+        None  # [radial, tangential, vertical] C_D A; null: the box's
+    )
+
+
 @dataclass
 class Crane3dSpec:
     """The crane in three dimensions (``params.Crane3d``): the preset crane slewing."""
@@ -244,6 +263,7 @@ class Crane3dSpec:
     slew_controller: SlewControllerSpec | None = None
     operator: OperatorSpec | None = None
     initial_out_of_plane_angle_deg: float = 0.0
+    wind: WindSpec | None = None
 
 
 @dataclass

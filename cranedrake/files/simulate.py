@@ -29,7 +29,12 @@ def run_once(scenario: Scenario, progress=None) -> RunRecord:
     """Simulate a scenario; returns its ``RunRecord`` (which stops at a strike)."""
     if scenario.crane3d is not None:
         handles = build_crane3d_diagram(
-            scenario.crane3d, scenario.motion, scenario.swing, scenario.operator, mru=scenario.mru
+            scenario.crane3d,
+            scenario.motion,
+            scenario.swing,
+            scenario.operator,
+            mru=scenario.mru,
+            wind=scenario.wind,
         )
         return handles.simulate(
             scenario.horizon, theta0=scenario.theta0, phi0=scenario.phi0, progress=progress

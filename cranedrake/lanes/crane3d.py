@@ -46,6 +46,7 @@ from cranedrake.lanes.kinds import LaneKind
 from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
     SENSED,
+    WIND_ROWS,
     accumulate_tip,
     advance,
     check_steps,
@@ -75,6 +76,7 @@ from cranedrake.params.mru import reading_error, reading_noise, splitmix64
 from cranedrake.physics import frames3d as f3
 from cranedrake.physics import kinematics3d as k3
 from cranedrake.physics.kinematics import boom_clearance, crossing_time, law_motion
+from cranedrake.physics.wind import cargo_air_force
 from cranedrake.systems.crane3d_plant import (
     _boom_inertia,
     accelerations_from_terms,
@@ -115,6 +117,7 @@ PHYSICS = (
     k3.boom_points_in,
     solve_spd,
     _boom_inertia,
+    cargo_air_force,
     crane3d_terms,
     crane3d_accelerations_in,
     accelerations_from_terms,
@@ -204,9 +207,10 @@ def _drive(ref, x, xd, z, r, gains, rate_limit, torque_limit, gain_k):
     return u, d0 - x, r_dot, demand, u
 
 
-def _terms(x, ship, yaw, hoist, p):
-    """The plant's (M, b) at the lane's state ``x`` (``crane3d_terms``)."""
-    return crane3d_terms((x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7]), ship, yaw, hoist, p)
+def _terms(x, ship, yaw, hoist, p, wind):
+    """The plant's (M, b) at the lane's state ``x`` in the ``wind`` (``crane3d_terms``)."""
+    q, v = (x[0], x[1], x[2], x[3]), (x[4], x[5], x[6], x[7])
+    return crane3d_terms(q, v, ship, yaw, hoist, p, wind)
 
 
 def _references(ship, held_in, held_out, hoist, p, law, level):
@@ -377,6 +381,16 @@ def _motion(c_re, c_im, omega, z_re, z_im, lane):
     )
 
 
+def _wind(c_re, c_im, omega, z_re, z_im, lane, p):
+    """The air's velocity at the cargo (the crane's frame) from the phasors' wind rows
+    (``stepping.WIND_ROWS``); still air for a cargo without drag (it would move nothing)."""
+    if p.k_r == 0.0 and p.k_t == 0.0 and p.k_v == 0.0:
+        return (0.0, 0.0, 0.0)
+    wx = dof(c_re, c_im, omega, z_re, z_im, lane, WIND_ROWS[0])[0]
+    wz = dof(c_re, c_im, omega, z_re, z_im, lane, WIND_ROWS[1])[0]
+    return (wx, 0.0, wz)
+
+
 def _constants(numbers, laws, gains, limits, hoists, lane):
     """Lane ``lane``'s constants from the kernel's arrays (``prepare``): its crane's numbers,
     law (controlled, slew free, luff free, k, k_s, sigma_c, beta_c, K, w, cancels the
@@ -385,7 +399,9 @@ def _constants(numbers, laws, gains, limits, hoists, lane):
     ((kp, ki, kd, back) of the slew and the luff), limits and hoist; the kernel's and the
     stationary start's (``_flow``)."""
     q = numbers[lane]
-    p = Crane3dNumbers(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9])
+    p = Crane3dNumbers(
+        q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]
+    )
     lw = laws[lane]
     law = (
         lw[0] > 0.5,
@@ -461,6 +477,7 @@ def _lane(
     last_height = 0.0
     bad = False
     m2 = _motion(c_re, c_im, omega, z_re, z_im, lane)
+    w2 = _wind(c_re, c_im, omega, z_re, z_im, lane, p)
     f2 = _frame(m2)
     # The MRU's reading held at t_0 (before its first: the stationary value, without noise),
     # and the ship as the laws see it then.
@@ -484,12 +501,14 @@ def _lane(
     for k in range(steps + 1):
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
         # The motion and the ship's frame at t (the last step's at t + h), t + h/2 and t + h.
-        m0, f0 = m2, f2
+        m0, f0, w0 = m2, f2, w2
         m1 = _motion(c_re, c_im, omega, zs_re[1], zs_im[1], lane)
         m2 = _motion(c_re, c_im, omega, zs_re[2], zs_im[2], lane)
+        w1 = _wind(c_re, c_im, omega, zs_re[1], zs_im[1], lane, p)
+        w2 = _wind(c_re, c_im, omega, zs_re[2], zs_im[2], lane, p)
         f1, f2 = _frame(m1), _frame(m2)
         s_in, s_out = held_slot(k, n_in), held_slot(k, n_out)
-        t0 = _terms(x, f0, m0[5], hoist, p)  # for the update's evaluation and k1 alike
+        t0 = _terms(x, f0, m0[5], hoist, p, w0)  # for the update's evaluation and k1 alike
         xd0, tdd, pdd, dem = _derivatives(x, refs2, t0, law, gn, lim)
         if law[0] and not (refs2[2] <= MISS_TOLERANCE * p.L):
             bad = True
@@ -568,10 +587,10 @@ def _lane(
         k1, _, _, _ = _derivatives(x, refs0, t0, law, gn, lim)
         rk3_stage2(x, k1, h, x2)
         refs1 = _references(seen1, d_in, d_out, hoist, p, law, level)
-        k2, _, _, _ = _derivatives(x2, refs1, _terms(x2, f1, m1[5], hoist, p), law, gn, lim)
+        k2, _, _, _ = _derivatives(x2, refs1, _terms(x2, f1, m1[5], hoist, p, w1), law, gn, lim)
         rk3_stage3(x, k1, k2, h, x2)
         refs2 = _references(seen2, d_in, d_out, hoist, p, law, level)  # next instant's too
-        k3_, _, _, _ = _derivatives(x2, refs2, _terms(x2, f2, m2[5], hoist, p), law, gn, lim)
+        k3_, _, _, _ = _derivatives(x2, refs2, _terms(x2, f2, m2[5], hoist, p, w2), law, gn, lim)
         rk3_update(x, k1, k2, k3_, h)
         commit(z_re, z_im, zs_re, zs_im)
     n = max(count, 1)
@@ -657,7 +676,9 @@ def _flow(arrays):
         refs = _references(
             _law_frame(ship, seen, law), tuple(d[0]), tuple(d[1]), hoist, p, law, level
         )
-        terms = _terms(x, ship, motion[5], hoist, p)
+        # ASSUMPTION: the stationary start is the sea's alone, in still air (the wind's mean
+        # deflection and gusts then grow from the start, as a released cable's swing does)
+        terms = _terms(x, ship, motion[5], hoist, p, (0.0, 0.0, 0.0))
         return np.array(_derivatives(x, refs, terms, law, gains, limits)[0])
 
     return flow
@@ -680,6 +701,7 @@ jitable(
     _law_references,
     _constants,
     _terms,
+    _wind,
     _references,
     _derivatives,
     _frame,

@@ -22,6 +22,7 @@ from cranedrake.params.crane3d import Crane3d, SwingFeedback
 from cranedrake.params.mru import Mru, mru_numbers
 from cranedrake.physics import kinematics3d as k3
 from cranedrake.seas.rao import DOFS
+from cranedrake.seas.wind import WindComponents
 from cranedrake.systems.crane3d_plant import (
     holding_torques_3d,
 )
@@ -43,8 +44,16 @@ class Lane3d:
     phi0: float = 0.0
     stationary: bool = False
     mru: Mru | None = None  # the laws read the ship's motion through it (None: exactly)
+    wind: WindComponents | None = None  # the air at the cargo (None: still)
 
     def __post_init__(self):
+        require(
+            self.wind is None or isinstance(self.wind, WindComponents),
+            "lane wind",
+            "a seas.wind.WindComponents or None",
+            self.wind,
+            "wind",
+        )
         require(
             not (self.stationary and (self.theta0 != 0.0 or self.phi0 != 0.0)),
             "theta0, phi0",
@@ -81,7 +90,7 @@ def prepare(lanes, components: int = 0) -> dict:
     n = len(lanes)
     depth = max((max(_delay_steps(lane.feedback)) for lane in lanes), default=0)
     arrays = dict(
-        numbers=np.zeros((n, 10)),
+        numbers=np.zeros((n, 13)),
         laws=np.zeros((n, 19)),
         gains=np.zeros((n, 8)),
         limits=np.zeros((n, 4)),

@@ -29,9 +29,9 @@ def _motion(m):
     )
 
 
-def _crane3d_derivatives(x, motion, hoist, slew_torque, luff_torque, p):
-    """(sigma'', beta'', theta'', phi_c'') at the state x (8) and the ship's ``motion`` (18, in
-    ``SHIP_PORTS`` order)."""
+def _crane3d_derivatives(x, motion, hoist, slew_torque, luff_torque, p, wind):
+    """(sigma'', beta'', theta'', phi_c'') at the state x (8), the ship's ``motion`` (18, in
+    ``SHIP_PORTS`` order) and the air's velocity at the cargo ``wind`` (3)."""
     return crane3d_accelerations(
         (x[0], x[1], x[2], x[3]),
         (x[4], x[5], x[6], x[7]),
@@ -40,6 +40,7 @@ def _crane3d_derivatives(x, motion, hoist, slew_torque, luff_torque, p):
         slew_torque,
         luff_torque,
         p,
+        (wind[0], wind[1], wind[2]),
     )
 
 

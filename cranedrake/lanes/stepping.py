@@ -336,6 +336,9 @@ def compile_kernel(all_lanes, fastmath=False):
 #: The row of the lanes' motion arrays where the motion as the law measures it begins: rows
 #: 0-5 are the true motion (``seas.rao.DOFS``), rows SENSED + d its measurement (``sensed``).
 SENSED = 6
+#: The rows of ``motion_arrays`` below the sensed motions: the air's velocity at the cargo
+#: along the crane frame's x and z (``seas.wind.WindComponents``).
+WIND_ROWS = (2 * SENSED, 2 * SENSED + 1)
 
 
 def sensed(lane):
@@ -354,22 +357,31 @@ def sensed(lane):
 
 
 def motion_arrays(lanes, components: int = 0) -> dict:
-    """The lanes' motions as wave components with their measurements (``sensed``), padded with
-    zero amplitudes to the most components of any lane (at least ``components``): ``c_re``,
-    ``c_im`` (lanes x 12 x components) and ``omega`` (lanes x components), the kernels'
-    arrays."""
+    """The lanes' motions as wave components with their measurements (``sensed``), and below
+    them the air's velocity at the cargo (``WIND_ROWS``: a lane's ``wind``, a
+    ``seas.wind.WindComponents``, its components after the sea's; none, still air), padded
+    with zero amplitudes to the most components of any lane (at least ``components``):
+    ``c_re``, ``c_im`` (lanes x 14 x components) and ``omega`` (lanes x components), the
+    kernels' arrays."""
     motions = [sensed(lane) for lane in lanes]
-    ncomp = max(max(m.omega.size for m in motions), int(components))
-    n, rows = len(motions), 2 * SENSED
+    winds = [getattr(lane, "wind", None) for lane in lanes]
+    sizes = [m.omega.size + (0 if w is None else w.omega.size) for m, w in zip(motions, winds)]
+    ncomp = max(max(sizes), int(components))
+    n, rows = len(motions), 2 * SENSED + len(WIND_ROWS)
     arrays = dict(
         c_re=np.zeros((n, rows, ncomp)),
         c_im=np.zeros((n, rows, ncomp)),
         omega=np.zeros((n, ncomp)),
     )
-    for i, m in enumerate(motions):
-        arrays["c_re"][i, :, : m.omega.size] = m.c.real
-        arrays["c_im"][i, :, : m.omega.size] = m.c.imag
-        arrays["omega"][i, : m.omega.size] = m.omega
+    for i, (m, w) in enumerate(zip(motions, winds)):
+        k = m.omega.size
+        arrays["c_re"][i, : 2 * SENSED, :k] = m.c.real
+        arrays["c_im"][i, : 2 * SENSED, :k] = m.c.imag
+        arrays["omega"][i, :k] = m.omega
+        if w is not None:
+            arrays["c_re"][i, WIND_ROWS[0] :, k : k + w.omega.size] = w.c.real
+            arrays["c_im"][i, WIND_ROWS[0] :, k : k + w.omega.size] = w.c.imag
+            arrays["omega"][i, k : k + w.omega.size] = w.omega
     return arrays
 
 

@@ -18,6 +18,10 @@ key:
     crane3d:                           # with model: 3d only
       house_inertia_kg_m2: null        # null: the T-ACS preset's (ASSUMPTION, params.crane3d)
       limits: {slew_rate_rad_s: 0.1}   # the drives' limits (null keys: the preset's)
+      wind: null                       # wind on the cargo, as a scenario's crane3d.wind
+                                       #   ({mean_speed_m_s: 12, ...}; heading_deg null:
+                                       #   along each heading's sea; the gusts' seed the
+                                       #   wind's seed plus the sea's)
     slew_deg: 90                       # the boom's slew from the bow toward starboard (90: over
                                        #   the starboard side); the planar crane in that plane
     grid:
@@ -103,6 +107,7 @@ key:
 No ``from __future__ import annotations``: ``yaml_load_typed`` reads the field types.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -113,7 +118,7 @@ from pydrake.common.yaml import yaml_load_typed
 from cranedrake import advice, operability
 from cranedrake.extremes import DEFAULT_EXPOSURE_S, DEFAULT_NON_EXCEEDANCE
 from cranedrake.files.scenario import _crane, _name
-from cranedrake.files.scenario_crane3d import build_crane3d, crane_slew
+from cranedrake.files.scenario_crane3d import build_crane3d, build_wind, crane_slew
 from cranedrake.files.scenario_motion import ship_table
 from cranedrake.files.scenario_schema import (
     CraneSpec,
@@ -121,6 +126,7 @@ from cranedrake.files.scenario_schema import (
     MruSpec,
     ScenarioError,
     ShipSpec,
+    WindSpec,
     _required,
     build_mru,
     check_schema,
@@ -182,6 +188,7 @@ class StudyCrane3dSpec:
 
     house_inertia_kg_m2: float | None = None
     limits: LimitsSpec | None = None
+    wind: WindSpec | None = None  # heading_deg null: along each heading's sea
 
 
 @dataclass
@@ -504,7 +511,7 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
     )
     if not math.isfinite(spec.slew_deg):
         raise StudyFileError(f"slew_deg: must be finite; got {excerpt(spec.slew_deg)}")
-    crane3d = None
+    crane3d = wind = None
     if spec.model == "3d":
         # slew_deg in the files' one convention (from the bow toward starboard), the 3-D
         # crane's from outboard (``scenario_crane3d.crane_slew``)
@@ -522,6 +529,9 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
                 limits.slew_torque_Nm,
             )
         crane3d = build_crane3d(crane, c3.house_inertia_kg_m2, sigma, limits, "crane3d")
+        if c3.wind is not None:
+            drag, wind = build_wind(c3.wind, None, "crane3d.wind")
+            crane3d = dataclasses.replace(crane3d, drag=drag)
     elif spec.crane3d is not None:
         raise StudyFileError("crane3d: only with model: 3d")
     keys = {
@@ -552,6 +562,8 @@ def build_study(spec: StudyFile, source: str = "") -> operability.OperabilityStu
             design=design,
             scale_table=sea_tables.thesis_table_1_1(),
             crane3d=crane3d,
+            wind=wind,
+            wind_along_sea=wind is not None and c3.wind.heading_deg is None,
             weather_windows=_weather_windows(spec.weather_windows, folder, spec.grid),
             transfer=_transfer(spec.transfer, folder),
             mru=_mru(spec.sensors),

@@ -66,6 +66,14 @@ class OperabilityLanes:
             self._cache[key] = self.study.unit_motion(j, i, s)
         return self._cache[key]
 
+    def _wind(self, j: int, s: int):
+        key = ("wind", j, s)
+        if key not in self._cache:
+            if len(self._cache) > 64:
+                self._cache.clear()
+            self._cache[key] = self.study.unit_wind(j, s)
+        return self._cache[key]
+
     def lanes(self, start: int, stop: int) -> list:
         st = self.study
         out = []
@@ -80,7 +88,10 @@ class OperabilityLanes:
             if st.crane3d is None:
                 out.append(lanes2d.Lane(st.crane, motion, fb, stationary=still, mru=mru))
             else:
-                out.append(lanes3d.Lane3d(st.crane3d, motion, fb, stationary=still, mru=mru))
+                wind = self._wind(int(j), int(s))
+                out.append(
+                    lanes3d.Lane3d(st.crane3d, motion, fb, stationary=still, mru=mru, wind=wind)
+                )
         return out
 
 
@@ -109,6 +120,14 @@ class SelectedLanes:
         digest = hashlib.sha256(self.source.fingerprint().encode())
         digest.update(self.selection.tobytes())
         return digest.hexdigest()
+
+    def _wind(self, j: int, s: int):
+        key = ("wind", j, s)
+        if key not in self._cache:
+            if len(self._cache) > 64:
+                self._cache.clear()
+            self._cache[key] = self.study.unit_wind(j, s)
+        return self._cache[key]
 
     def lanes(self, start: int, stop: int) -> list:
         return [self.source.lanes(int(i), int(i) + 1)[0] for i in self.selection[start:stop]]

@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import math
 import pickle
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -19,10 +19,12 @@ from cranedrake.params import Crane, DelayedFeedback, ParameterError, require
 from cranedrake.params._checks import whole_multiple
 from cranedrake.params.crane3d import Crane3d
 from cranedrake.params.mru import Mru, mru_numbers
+from cranedrake.params.wind import Wind
 from cranedrake.seas.rao import RaoTable, check_coverage
 from cranedrake.seas.sea_tables import SeaStateTable
 from cranedrake.seas.ship_motion import STARBOARD, MotionComponents, crane_motion
 from cranedrake.seas.waves import SeaState
+from cranedrake.seas.wind import WindComponents, wind_components
 from cranedrake.systems.boom_cargo_plant import holding_torque
 
 __all__ = [
@@ -371,6 +373,10 @@ class OperabilityStudy:
     scale_table: SeaStateTable | None = None  # sea states to name in the report
     crane3d: Crane3d | None = None  # the crane in three dimensions (None: planar)
     mru: Mru | None = None  # the ship's motion reference unit the laws read (None: exact)
+    # the wind on the 3-D crane's cargo (None: still air), blowing along each heading's sea
+    # when ``wind_along_sea``; its gusts' seed is the wind's plus the sea's
+    wind: Wind | None = None
+    wind_along_sea: bool = True
     # the persistence of the limits over a series of sea states (None: not asked; not part
     # of the lanes' fingerprint: changing it re-runs nothing)
     weather_windows: object = None  # windows.WeatherWindows
@@ -380,6 +386,12 @@ class OperabilityStudy:
 
     def __post_init__(self):
         object.__setattr__(self, "controllers", tuple(self.controllers))
+        require(
+            self.wind is None or (isinstance(self.wind, Wind) and self.crane3d is not None),
+            "wind",
+            "a params.wind.Wind on the 3-D crane (model: 3d), or None",
+            self.wind,
+        )
         if self.mru is not None:  # the lanes read it every whole number of steps
             mru_numbers(self.mru, self.sample_period)
         object.__setattr__(self, "crane_position", tuple(float(v) for v in self.crane_position))
@@ -512,6 +524,16 @@ class OperabilityStudy:
         if self.crane3d is not None:
             return crane_motion(sea, self.rao, self.crane_position, self.speed, STARBOARD)
         return crane_motion(sea, self.rao, self.crane_position, self.speed, self.slew)
+
+    def unit_wind(self, heading: int, seed: int) -> WindComponents | None:
+        """The wind of the realisation ``seed`` at the grid's heading ``heading`` (the same at
+        every Hs and Tp: ASSUMPTION, the study's wind is one condition), in the frame of the
+        3-D crane over the starboard side; None in still air."""
+        if self.wind is None:
+            return None
+        w = self.wind
+        along = self.grid.headings[heading] if self.wind_along_sea else w.heading
+        return wind_components(replace(w, heading=float(along), seed=w.seed + seed), STARBOARD)
 
     def fingerprint(self) -> str:
         return hashlib.sha256(pickle.dumps(self, protocol=4)).hexdigest()

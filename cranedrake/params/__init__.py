@@ -113,3 +113,7 @@ __all__ += [
     "slewing",
     "tacs1_3d",
 ]
+from cranedrake.params import wind  # noqa: E402
+from cranedrake.params.wind import CargoDrag, Wind, container_drag  # noqa: E402
+
+__all__ += ["CargoDrag", "Wind", "container_drag", "wind"]

@@ -15,6 +15,7 @@ from cranedrake.params._checks import finite as _finite
 from cranedrake.params._checks import require
 from cranedrake.params.crane import Crane, DelayedFeedback, PidGains
 from cranedrake.params.presets import MAX_POLE_OVER_OMEGA0, SCALE, scale_model, tacs1
+from cranedrake.params.wind import CargoDrag
 
 
 @dataclass(frozen=True)
@@ -82,7 +83,8 @@ class Crane3dNumbers(NamedTuple):
     distance
     d and angle phi, boom length L, boom mass m_b, its inertias about its middle across (i_c)
     and along (i_a) it, the house's about the slew axis (i_s), cargo mass m, damping mu and
-    gravity g (SI). ``Crane3d.numbers``."""
+    gravity g (SI), and the cargo's air drag k = rho C_D A / 2 along the swing plane's radial, its
+    normal and the vertical [kg/m] (``params.wind.CargoDrag``). ``Crane3d.numbers``."""
 
     d: float
     phi: float
@@ -94,6 +96,9 @@ class Crane3dNumbers(NamedTuple):
     m: float
     mu: float
     g: float
+    k_r: float
+    k_t: float
+    k_v: float
 
 
 @dataclass(frozen=True)
@@ -105,12 +110,15 @@ class Crane3d:
     slew: the house and the slew servo.
     limits: the drives' rate and torque limits.
     slew_angle: sigma_0, the boom's starting slew from outboard [rad] (in (-pi, pi]).
+    drag: the cargo's air drag (``params.wind.CargoDrag``; the default none, the thesis's
+        cargo: a wind then moves nothing).
     """
 
     crane: Crane
     slew: Slew
     limits: ActuatorLimits = ActuatorLimits()
     slew_angle: float = 0.0
+    drag: CargoDrag = CargoDrag()
 
     def __post_init__(self):
         require(isinstance(self.crane, Crane), "crane", "a params.Crane", self.crane, "crane")
@@ -120,6 +128,7 @@ class Crane3d:
             "in (-pi, pi] rad",
             self.slew_angle,
         )
+        require(isinstance(self.drag, CargoDrag), "drag", "a params.wind.CargoDrag", self.drag)
 
     @property
     def numbers(self) -> Crane3dNumbers:
@@ -136,6 +145,7 @@ class Crane3d:
             c.mass,
             c.damping,
             c.gravity,
+            *self.drag.coefficients,
         )
 
     @property

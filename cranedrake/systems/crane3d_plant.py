@@ -36,6 +36,7 @@ from cranedrake.physics.kinematics3d import (
     pivot_offset,
     swing_heading,
 )
+from cranedrake.physics.wind import cargo_air_force
 
 
 def solve_spd(m, r):
@@ -70,7 +71,7 @@ def _boom_inertia(e, i_a, i_c, x):
     return add(scale(i_a * ex, e), scale(i_c, sub(x, scale(ex, e))))
 
 
-def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
+def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers, wind=(0.0, 0.0, 0.0)):
     """The mass matrix M (4x4, a tuple of rows) and the bias b (4) of the 3-D crane's equations
     M q'' = [tau_slew, tau_luff, 0, 0] - b, with q = (sigma, beta, theta, phi_c).
 
@@ -80,7 +81,9 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
 
     * cargo, a point mass m at G = P + l u: M += m J_G^T J_G, b += J_G^T (m (a_G0 + g y) - F),
       with the linear drag of eq 5.2 on the velocity across the cable,
-      F = -2 mu m (v_G - (v_G . u) u);
+      F = -2 mu m (v_G - (v_G . u) u), and the air's drag in the ``wind`` (the air's velocity
+      at the cargo, the crane's frame [m/s]; ``physics.wind.cargo_air_force`` with the
+      numbers' k_r, k_t, k_v; none when they are 0, the thesis's cargo);
     * boom, mass m_b at its middle, inertia I_c about the axes across it and I_a about its
       own: M += m_b J_c^T J_c + J_w^T I J_w, b += J_c^T m_b (a_c0 + g y) + J_w^T (I w'_0 +
       w x I w);
@@ -117,6 +120,8 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     v_perp = sub(v_g, scale(dot(v_g, u), u))
     # m (a_G0 + g y) - F, the cargo's force balance at q'' = 0.
     f_g = add(scale(m, a_g0), scale(m * g, Y), scale(2.0 * mu * m, v_perp))
+    if p.k_r != 0.0 or p.k_t != 0.0 or p.k_v != 0.0:
+        f_g = sub(f_g, cargo_air_force(wind, v_g, chi[0], p.k_r, p.k_t, p.k_v))
 
     # The boom's rigid-body terms.
     e, w = frame.e, frame.omega
@@ -148,24 +153,26 @@ def crane3d_terms(q, v, ship: ShipFrame, yaw, hoist, p: Crane3dNumbers):
     return mass, bias
 
 
-def crane3d_accelerations(q, v, motion, hoist, slew_torque, luff_torque, p: Crane3dNumbers):
+def crane3d_accelerations(
+    q, v, motion, hoist, slew_torque, luff_torque, p: Crane3dNumbers, wind=(0.0, 0.0, 0.0)
+):
     """(sigma'', beta'', theta'', phi_c'') of the 3-D crane (``crane3d_terms``).
 
     ``motion`` is the ship's (surge, sway, heave, roll, pitch, yaw) at the crane's station, each
     a [value, rate, acceleration] triple in the crane's convention; ``hoist`` (l, l', l'');
-    ``p`` the crane's ``Crane3d.numbers``.
+    ``p`` the crane's ``Crane3d.numbers``; ``wind`` the air's velocity at the cargo [m/s].
     """
     ship = ship_frame_of(motion)
-    return crane3d_accelerations_in(q, v, ship, motion[5], hoist, slew_torque, luff_torque, p)
+    return crane3d_accelerations_in(q, v, ship, motion[5], hoist, slew_torque, luff_torque, p, wind)
 
 
 def crane3d_accelerations_in(
-    q, v, ship: ShipFrame, yaw, hoist, slew_torque, luff_torque, p: Crane3dNumbers
+    q, v, ship: ShipFrame, yaw, hoist, slew_torque, luff_torque, p: Crane3dNumbers, wind
 ):
     """``crane3d_accelerations`` in a ship frame already built (``frames3d.ship_frame``): the
     lanes build each stage's frame once for the laws and the plant."""
     return accelerations_from_terms(
-        crane3d_terms(q, v, ship, yaw, hoist, p), slew_torque, luff_torque
+        crane3d_terms(q, v, ship, yaw, hoist, p, wind), slew_torque, luff_torque
     )
 
 
@@ -261,7 +268,9 @@ def Crane3dPlant_(T):
         [value, rate, acceleration], the ship's motion at the crane's station in the crane's
         convention), ``hoist`` [l, l', l''] (cable length), ``slew_torque`` [tau_s] and
         ``luff_torque`` [tau_l] (N m, about the slew axis, positive slewing toward the bow,
-        and the luff axis, positive raising the boom).
+        and the luff axis, positive raising the boom), ``wind`` [w_x, w_y, w_z] (the air's
+        velocity at the cargo, the crane's frame [m/s]; unconnected, still air: the crane's
+        ``params.Crane3d.drag`` makes it act).
         State: [sigma, beta, theta, phi_c, sigma', beta', theta', phi_c'].
         Output ports: ``slew_state`` [sigma, sigma'], ``boom_state`` [beta, beta'] (for the
         servos), ``cable`` [theta, theta', theta''] (in-plane, as the planar plant's),
@@ -289,6 +298,7 @@ def Crane3dPlant_(T):
             self.hoist_input = self.DeclareVectorInputPort("hoist", 3)
             self.slew_torque_input = self.DeclareVectorInputPort("slew_torque", 1)
             self.luff_torque_input = self.DeclareVectorInputPort("luff_torque", 1)
+            self.wind_input = self.DeclareVectorInputPort("wind", 3)  # last: older indices hold
             state = {self.xc_ticket()}
             kinematic = state | {p.ticket() for p in self.ship_inputs} | {self.hoist_input.ticket()}
             self.slew_state_output = self.DeclareVectorOutputPort(
@@ -316,11 +326,14 @@ def Crane3dPlant_(T):
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
+            still = not self.wind_input.HasValue(context)
+            wind = np.zeros(3) if still else self.wind_input.Eval(context)
             args = (
                 self.hoist_input.Eval(context),
                 self.slew_torque_input.Eval(context)[0],
                 self.luff_torque_input.Eval(context)[0],
                 self.numbers,
+                wind,
             )
             if self._kernel is not None:  # doubles: the same function compiled
                 qdd = self._kernel(x, np.concatenate(self._motion(context)), *args)
