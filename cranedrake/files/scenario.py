@@ -117,6 +117,18 @@ everything is SI as elsewhere. Every key:
                                        # mode: naive | routine | routine_ahc; lift_off: lift
                                        #   the cargo again after dwell_s on the deck;
                                        #   measured_before: r recorded window_s before t = 0
+    realtime:                          # optional: the controller as a real-time program
+                                       #   (cranedrake controller | plant-sim | hil; the
+                                       #   planar crane under a controller)
+      lcm_url: memq://                 # memq:// (this process) or your network's udpm:// URL
+      sensor_period_s: 0.005           # the crane's sensor messages
+      command_period_s: null           # the commands; null: the controller's sample period
+      watchdog_periods: 4              # sensor periods of silence before the safe hold
+      ramp_s: 2.0                      # the bumpless ramp between reference sources
+      luff_min_deg: 5                  # the reference's luff range
+      luff_max_deg: 85
+      luff_rate_rad_s: null            # the reference's rate limit; null: 0.05 rad/s
+      luff_torque_Nm: null             # the torque's limit; null: 1.5 x the static moment
     outputs: {csv: true, csv_period_s: 0.1, npz: true, figures: true, animation: false}
                                        # the CSV every csv_period_s (the NPZ: every sample);
                                        #   animation: a Meshcat HTML
@@ -152,6 +164,7 @@ from cranedrake.files.scenario_schema import (
     ControllerSpec,
     CraneSpec,
     Outputs,
+    RealtimeSpec,
     ScenarioError,
     ScenarioFile,
     SensorsSpec,
@@ -211,6 +224,8 @@ class Scenario:
     advice: tuple = ()
     #: A landing on a lighter (a ``landing`` section: ``files.scenario_landing``).
     landing: object = None
+    #: The controller as a real-time program (a ``realtime`` section: ``RealtimeSettings``).
+    realtime: object = None
 
     def __post_init__(self):
         require(
@@ -426,6 +441,15 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             )
         sea = None if sea_and_table is None else sea_and_table[0]
         three_d = _crane3d(spec.crane3d, crane, feedback, slew_deg, notes, sea)
+    realtime = None
+    if spec.realtime is not None:
+        if spec.crane3d is not None or spec.platform or spec.landing is not None:
+            raise ScenarioError(
+                "realtime: the message set is the planar crane's on its ship (the 3-D crane's, "
+                "the scale experiment's and the landing's are not built); remove crane3d, "
+                "platform or landing"
+            )
+        realtime = _realtime(spec.realtime, crane, feedback)
     landing = None
     if spec.landing is not None:
         landing = _landing(spec, crane, sea_and_table, slew_deg, folder, feedback)
@@ -494,6 +518,7 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
             sea_state=None if sea_and_table is None else sea_and_table[0],
             advice=tuple(earned),
             landing=landing,
+            realtime=realtime,
             **(
                 {}
                 if three_d is None
@@ -506,6 +531,57 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
                 )
             ),
         )
+
+
+@dataclass(frozen=True)
+class RealtimeSettings:
+    """A scenario's ``realtime`` section, read: the LCM URL, the sensors' and the commands'
+    periods [s] and the safety layer (``realtime.supervisor.Safety``)."""
+
+    lcm_url: str
+    sensor_period: float
+    command_period: float
+    safety: object
+
+
+def _realtime(spec: RealtimeSpec, crane, feedback) -> RealtimeSettings:
+    """The ``realtime`` section (``RealtimeSettings``): the planar crane under a controller."""
+    from cranedrake.realtime.crane_loop import check_lcm_url
+    from cranedrake.realtime.supervisor import crane_safety
+
+    if feedback is None:
+        raise ScenarioError(
+            "realtime: the real-time controller runs a law; give a controller section "
+            "(type: delayed_feedback)"
+        )
+    keys = {"lcm_url": "lcm_url"}
+    with _section("realtime", spec, keys):
+        check_lcm_url(spec.lcm_url)
+    for key in ("sensor_period_s", "command_period_s"):
+        v = getattr(spec, key)
+        if v is not None and not (math.isfinite(v) and 1e-4 <= v <= 1.0):
+            raise ScenarioError(f"realtime.{key} = {excerpt(v)}: must be in [0.0001, 1] s")
+    changes = dict(
+        watchdog_periods=spec.watchdog_periods,
+        ramp_s=spec.ramp_s,
+        luff_min=math.radians(spec.luff_min_deg),
+        luff_max=math.radians(spec.luff_max_deg),
+    )
+    if spec.luff_rate_rad_s is not None:
+        changes["luff_rate"] = spec.luff_rate_rad_s
+    if spec.luff_torque_Nm is not None:
+        changes["luff_torque"] = spec.luff_torque_Nm
+    keys = {
+        "watchdog_periods": "watchdog_periods",
+        "ramp_s": "ramp_s",
+        "luff_min": "luff_min_deg",
+        "luff_rate": "luff_rate_rad_s",
+        "luff_torque": "luff_torque_Nm",
+    }
+    with _section("realtime", spec, keys):
+        safety = crane_safety(crane, **changes)
+    command = feedback.sample_period if spec.command_period_s is None else spec.command_period_s
+    return RealtimeSettings(spec.lcm_url, spec.sensor_period_s, command, safety)
 
 
 def _landing(spec: ScenarioFile, crane, sea_and_table, slew_deg, folder, feedback):

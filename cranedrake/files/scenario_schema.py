@@ -343,6 +343,22 @@ class LandingSpec:
 
 
 @dataclass
+class RealtimeSpec:
+    """The controller as a real-time program (``cranedrake controller``, ``plant-sim``,
+    ``hil``; ``realtime.supervisor``): the bus, the periods and the safety layer."""
+
+    lcm_url: str = "memq://"  # memq:// (this process) or your network's udpm:// URL
+    sensor_period_s: float = 0.005
+    command_period_s: float | None = None  # null: the controller's sample period
+    watchdog_periods: int = 4
+    ramp_s: float = 2.0
+    luff_min_deg: float = 5.0
+    luff_max_deg: float = 85.0
+    luff_rate_rad_s: float | None = None  # null: the T-ACS drive's 0.05 rad/s
+    luff_torque_Nm: float | None = None  # null: 1.5 times the static luff moment
+
+
+@dataclass
 class ScenarioFile:
     """The schema of a scenario file (see the module docstring)."""
 
@@ -360,6 +376,7 @@ class ScenarioFile:
     initial_cable_angle_deg: float = 0.0
     crane3d: Crane3dSpec | None = None
     landing: LandingSpec | None = None
+    realtime: RealtimeSpec | None = None
     outputs: Outputs = field(default_factory=Outputs)
 
 

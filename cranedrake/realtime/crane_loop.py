@@ -22,6 +22,7 @@ the messages to the subscribers at each step.
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from dataclasses import dataclass
@@ -31,7 +32,13 @@ from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.lcm import LcmInterfaceSystem
-from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, MatrixGain, Multiplexer
+from pydrake.systems.primitives import (
+    Demultiplexer,
+    LogVectorOutput,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+)
 
 from cranedrake.builders.crane import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import (
@@ -43,6 +50,13 @@ from cranedrake.builders.parts import (
 )
 from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.realtime.messages import COMMANDS, SENSORS, AddChannelInput, AddChannelOutput
+from cranedrake.realtime.supervisor import (
+    Safety,
+    Supervisor,
+    crane_safety,
+    running_state,
+    start_state,
+)
 
 
 def check_lcm_url(url: str) -> None:
@@ -72,13 +86,19 @@ class ControllerDiagram:
     delay: object
     pid: object
     clock: LoopClock
+    supervisor: Supervisor
+    status_log: object
 
 
 def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None,
-                           compiled: bool = True,
-                           command_period: float | None = None) -> ControllerDiagram:  # fmt: skip
+                           compiled: bool = True, command_period: float | None = None,
+                           safety: Safety | None = None) -> ControllerDiagram:  # fmt: skip
     """The controller (module docstring) on ``lcm`` (a ``DrakeLcm``), publishing every
-    ``command_period`` [s] (default: the law's sample period)."""
+    ``command_period`` [s] (default: the law's sample period), its law's reference through
+    the safety layer (``realtime.supervisor``; ``safety`` None: ``crane_safety(crane)``) and
+    its torque saturated at ``safety.luff_torque``. The diagram's input port ``operator``
+    [wants manual, the operator's luff angle] (unconnected: the law) and output port
+    ``status`` are the supervisor's."""
     period = feedback.sample_period if command_period is None else command_period
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
@@ -93,17 +113,74 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     law, reference = AddBoomReference(builder, crane, feedback, motion["roll"], x0, compiled,
                                       motion["sway"])  # fmt: skip
     delay = AddCableDelay(builder, feedback, split.get_output_port(0), law)
-    pid = AddBoomPid(builder, crane.pid, reference, split.get_output_port(1))
+    safety = crane_safety(crane) if safety is None else safety
+    guard = builder.AddNamedSystem(
+        "supervisor", Supervisor(safety, feedback.sample_period, crane.boom.luff_angle)
+    )
+    builder.Connect(reference, guard.GetInputPort("law_reference"))
+    builder.Connect(split.get_output_port(1), guard.GetInputPort("boom"))
+    builder.Connect(sensors.GetOutputPort("received"), guard.GetInputPort("received"))
+    builder.Connect(sensors.GetOutputPort("value"), guard.GetInputPort("sensors"))
+    builder.ExportInput(guard.GetInputPort("operator"), "operator")
+    builder.ExportOutput(guard.GetOutputPort("status"), "status")
+    pid = AddBoomPid(builder, crane.pid, guard.GetOutputPort("reference"), split.get_output_port(1))
+    torque = builder.AddNamedSystem(
+        "luff_torque_limit", Saturation([-safety.luff_torque], [safety.luff_torque])
+    )
+    builder.Connect(pid.get_output_port_control(), torque.get_input_port())
     stamp = builder.AddNamedSystem("sensor_time", MatrixGain(np.array([[1.0, 0.0]])))
     builder.Connect(sensors.GetOutputPort("received"), stamp.get_input_port())
-    command = builder.AddNamedSystem("command_fields", Multiplexer([1, 1]))
-    builder.Connect(pid.get_output_port_control(), command.get_input_port(0))
+    command = builder.AddNamedSystem("command_fields", Multiplexer([1, 1, 1]))
+    builder.Connect(torque.get_output_port(), command.get_input_port(0))
     builder.Connect(stamp.get_output_port(), command.get_input_port(1))
+    builder.Connect(guard.GetOutputPort("hold"), command.get_input_port(2))
     AddChannelOutput(builder, lcm, COMMANDS, command.get_output_port(), period)
     clock = builder.AddNamedSystem("loop_clock", LoopClock(period))
+    status_log = LogVectorOutput(guard.GetOutputPort("status"), builder, period)
     diagram = builder.Build()
     diagram.set_name("crane_controller")
-    return ControllerDiagram(diagram, delay, pid, clock)
+    return ControllerDiagram(diagram, delay, pid, clock, guard, status_log)
+
+
+class LuffDrive(LeafSystem):
+    """The crane's luff drive as its PLC runs it (the simulated crane's side of ``COMMANDS``):
+    the commanded torque while the command's ``hold`` is 0 (``torque0`` before any command);
+    from the first cycle with
+    ``hold`` 1, the boom held where it is then on the drive's own encoder,
+    tau = tau_0 + k_p (beta_h - beta) - k_d beta' (tau_0 the last torque commanded before the
+    hold: it carried the boom's weight), until ``hold`` is 0 again. ASSUMPTION: the drive's
+    brake as a stiff local position loop with the boom PID's P and D gains (``pid``), its
+    cycle ``period``. Doubles only (outside every linearised loop).
+
+    Input ports: ``command`` (the ``COMMANDS`` fields), ``boom`` [beta, beta'] (the drive's
+    encoder). Output port: ``torque`` [N m]."""
+
+    def __init__(self, pid, period: float, torque0: float = 0.0):
+        super().__init__()
+        self.kp, self.kd = float(pid.kp), float(pid.kd)
+        self.command_input = self.DeclareVectorInputPort("command", COMMANDS.size)
+        self.boom_input = self.DeclareVectorInputPort("boom", 2)
+        # [holding (0/1), beta_h, tau_0]: tau_0 from ``torque0`` until a command comes
+        self._state = self.DeclareDiscreteState([0.0, 0.0, float(torque0)])
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort("torque", 1, self._torque)
+
+    def _update(self, context, state):
+        x = context.get_discrete_state(self._state).CopyToVector()
+        cmd = self.command_input.Eval(context)
+        if cmd[2] > 0.5 and x[0] < 0.5:
+            x[:] = (1.0, self.boom_input.Eval(context)[0], x[2])
+        elif cmd[2] <= 0.5:
+            x[:] = (0.0, x[1], cmd[0])
+        state.get_mutable_vector(self._state).SetFromVector(x)
+
+    def _torque(self, context, output):
+        x = context.get_discrete_state(self._state).get_value()
+        if x[0] < 0.5:
+            output.SetFromVector([self.command_input.Eval(context)[0]])
+            return
+        beta, rate = self.boom_input.Eval(context)
+        output.SetFromVector([x[2] + self.kp * (x[1] - beta) - self.kd * rate])
 
 
 @dataclass
@@ -114,29 +191,34 @@ class PlantSimDiagram:
 
 
 def build_crane_plant_sim(crane: Crane, motion, lcm, holding_torque: float = 0.0,
-                          compiled: bool = True,
-                          sensor_period: float = SENSORS.period) -> PlantSimDiagram:  # fmt: skip
+                          compiled: bool = True, sensor_period: float = SENSORS.period,
+                          silent=()) -> PlantSimDiagram:  # fmt: skip
     """The simulated crane (module docstring) on ``lcm``: ``motion`` as
     ``AddShipMotion`` takes it; ``holding_torque`` [N m] until the first command arrives;
-    its sensors every ``sensor_period`` [s]."""
+    its sensors every ``sensor_period`` [s], except within the ``silent`` intervals
+    [(start, end), ...] (a sensor bridge that stops: the watchdog's test)."""
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
     ship = AddShipMotion(builder, motion)
     plant = AddBoomCargoPlant(builder, crane, ship, compiled=compiled)
-    commands = AddChannelInput(builder, lcm, COMMANDS, [holding_torque, 0.0])
-    torque = builder.AddNamedSystem("luff_torque", MatrixGain(np.array([[1.0, 0.0]])))
-    builder.Connect(commands.GetOutputPort("value"), torque.get_input_port())
-    builder.Connect(torque.get_output_port(), plant.torque_input)
+    commands = AddChannelInput(builder, lcm, COMMANDS, [holding_torque, 0.0, 0.0])
+    drive = builder.AddNamedSystem(
+        "luff_drive", LuffDrive(crane.pid, sensor_period, holding_torque)
+    )
+    builder.Connect(commands.GetOutputPort("value"), drive.GetInputPort("command"))
+    builder.Connect(plant.boom_state_output, drive.GetInputPort("boom"))
+    builder.Connect(drive.GetOutputPort("torque"), plant.torque_input)
     fields = builder.AddNamedSystem("sensor_fields", Multiplexer([3, 2, 3, 3]))
     builder.Connect(plant.cable_output, fields.get_input_port(0))
     builder.Connect(plant.boom_state_output, fields.get_input_port(1))
     builder.Connect(ship.roll_output, fields.get_input_port(2))
     builder.Connect(ship.sway_output, fields.get_input_port(3))
-    AddChannelOutput(builder, lcm, SENSORS, fields.get_output_port(), sensor_period)
+    AddChannelOutput(builder, lcm, SENSORS, fields.get_output_port(), sensor_period, silent)
     logs = {
         "cable": LogVectorOutput(plant.cable_output, builder, sensor_period),
         "boom": LogVectorOutput(plant.boom_state_output, builder, sensor_period),
         "command": LogVectorOutput(commands.GetOutputPort("value"), builder, sensor_period),
+        "torque": LogVectorOutput(drive.GetOutputPort("torque"), builder, sensor_period),
         "received": LogVectorOutput(commands.GetOutputPort("received"), builder, sensor_period),
     }
     diagram = builder.Build()
@@ -157,6 +239,22 @@ class HilResult:
     latency: np.ndarray
     ticks: np.ndarray
     rate_achieved: dict
+    status_t: np.ndarray  # the controller's supervisor, every command period
+    status: np.ndarray  # (5, n): ``Supervisor``'s status
+
+    def modes(self) -> np.ndarray:
+        """The supervisor's mode at each ``status_t`` (``supervisor.MODES``' indices)."""
+        return self.status[0].astype(int)
+
+    def hold_after(self, silent_from: float, sensor_period: float = SENSORS.period) -> float:
+        """The time [s] from the last sensor message before ``silent_from`` (the sensors
+        published every ``sensor_period`` from 0) to the controller's safe hold (nan: no
+        hold)."""
+        held = self.status[2][np.isfinite(self.status[2]) & (self.status[2] >= silent_from)]
+        if held.size == 0:
+            return float("nan")
+        last = math.ceil(silent_from / sensor_period - 1e-9) * sensor_period - sensor_period
+        return float(held.min() - last)
 
     def jitter_ms(self, period: float) -> dict:
         """The loop's period error |dt - period| [ms]: median and 99th percentile."""
@@ -166,11 +264,17 @@ class HilResult:
 
 def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
             realtime_rate: float = 1.0, lcm_url: str = "memq://",
-            sensor_period: float = SENSORS.period,
-            command_period: float | None = None) -> HilResult:  # fmt: skip
+            sensor_period: float = SENSORS.period, command_period: float | None = None,
+            safety: Safety | None = None, silent=(), log=None,
+            running: bool = True) -> HilResult:  # fmt: skip
     """The controller and the simulated crane together (module docstring) for ``horizon``
-    seconds, each at ``realtime_rate``; the sensors every ``sensor_period``, the commands
-    every ``command_period`` (default: the law's sample period)."""
+    seconds, each at ``realtime_rate``; the sensors every ``sensor_period`` except within the
+    ``silent`` intervals, the commands every ``command_period`` (default: the law's sample
+    period), the controller's safety layer ``safety`` (None: ``crane_safety(crane)``).
+    ``log``: a ``realtime.message_log.MessageLog`` to record every message on the bus.
+    ``running``: the controller is already on the law at t = 0, as the one diagram's is
+    (``supervisor.running_state``); False: it starts waiting for the first sensor message,
+    checks it and ramps onto the law (``supervisor.start_state``)."""
     require(np.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
     require(np.isfinite(realtime_rate) and 0 < realtime_rate <= 10, "realtime_rate",
             "in (0, 10]", realtime_rate)  # fmt: skip
@@ -180,14 +284,22 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     lcm = DrakeLcm(lcm_url)
     pid_state = one.pid.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
     holding = float(crane.pid.ki * pid_state[0]) if pid_state.size else 0.0
-    ctrl = build_crane_controller(crane, feedback, lcm, command_period=command_period)
+    if log is not None:
+        log.attach(lcm)
+    ctrl = build_crane_controller(crane, feedback, lcm, command_period=command_period,
+                                  safety=safety)  # fmt: skip
     sim_c = Simulator(ctrl.diagram)
     ctx_c = sim_c.get_mutable_context()
+    # the supervisor starts from the boom's reference, as the one diagram's boom does
+    beta0 = one.plant.boom_state_output.Eval(one.plant.GetMyContextFromRoot(start))[0]
+    first = running_state(beta0) if running else start_state(beta0)
+    ctrl.supervisor.GetMyMutableContextFromRoot(ctx_c).SetDiscreteState(first)
     ctrl.delay.GetMyMutableContextFromRoot(ctx_c).SetDiscreteState(
         0, one.delay.GetMyContextFromRoot(start).get_discrete_state(0).CopyToVector()
     )
     ctrl.pid.GetMyMutableContextFromRoot(ctx_c).SetContinuousState(pid_state)
-    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding, sensor_period=sensor_period)
+    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding, sensor_period=sensor_period,
+                                      silent=silent)  # fmt: skip
     sim_p = Simulator(crane_sim.diagram)
     ctx_p = sim_p.get_mutable_context()
     crane_sim.plant.GetMyMutableContextFromRoot(ctx_p).SetContinuousState(
@@ -224,7 +336,9 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     sent, measured = got[0][arrived], cmd[1][arrived]
     first = np.r_[True, np.diff(sent) != 0]
     latency = (sent - measured)[first]
+    status = ctrl.status_log.FindLog(ctx_c)
     return HilResult(
         t=t, theta=data["cable"].data()[0], beta=data["boom"].data()[0], latency=latency,
         ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
+        status_t=status.sample_times(), status=status.data(),
     )  # fmt: skip

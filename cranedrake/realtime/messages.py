@@ -14,7 +14,10 @@ sender. A crane's PLC or a sensor bridge implements the interface by publishing
   motion reference unit).
 * ``CRANEDRAKE_CRANE_COMMANDS``, from the controller every control period: luff_torque
   [N m] (the luff drive's command); sensor_time [s] (the timestamp of the sensor message it
-  was computed from: the crane measures the loop's latency from it).
+  was computed from: the crane measures the loop's latency from it); hold [1 or 0] (1: the
+  controller is not driving the boom (waiting, in its safe hold or refused,
+  ``realtime.supervisor``), so the drive holds the boom where it is on its own brake and
+  encoder, and luff_torque is to be ignored).
 
 The same table is in docs/realtime.md.
 
@@ -37,7 +40,7 @@ import numpy as np
 from drake import lcmt_drake_signal
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem
-from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.lcm import LcmSubscriberSystem
 
 from cranedrake.params import require
 
@@ -85,7 +88,11 @@ SENSORS = Channel(
 )
 #: The controller's commands (module docstring).
 COMMANDS = Channel(
-    "CRANEDRAKE_CRANE_COMMANDS", ("luff_torque", "sensor_time"), ("N m", "s"), None, "controller"
+    "CRANEDRAKE_CRANE_COMMANDS",
+    ("luff_torque", "sensor_time", "hold"),
+    ("N m", "s", "1"),
+    None,
+    "controller",
 )
 
 
@@ -160,14 +167,36 @@ def AddChannelInput(builder, lcm, channel: Channel, default) -> MessageDecoder:
     return decoder
 
 
-def AddChannelOutput(builder, lcm, channel: Channel, port, period: float):
-    """Encode ``port`` as ``channel`` and publish it on ``lcm`` every ``period`` [s]."""
-    require(np.isfinite(period) and period > 0, "period", "> 0 s", period)
+class ChannelPublisher(LeafSystem):
+    """Publish the ``lcmt_drake_signal`` on its input as ``channel`` on ``lcm`` every
+    ``period`` [s] (as Drake's ``LcmPublisherSystem``), except within the ``silent``
+    intervals [(start, end), ...] of simulation time: a sensor bridge that stops sending
+    (the watchdog's test, ``realtime.crane_loop.build_crane_plant_sim``)."""
+
+    def __init__(self, channel: Channel, lcm, period: float, silent=()):
+        super().__init__()
+        require(np.isfinite(period) and period > 0, "period", "> 0 s", period)
+        self.silent = tuple((float(a), float(b)) for a, b in silent)
+        for a, b in self.silent:
+            require(0 <= a < b, "silent interval", "(start, end) with 0 <= start < end s", (a, b))
+        self.channel, self.lcm = channel, lcm
+        self.DeclareAbstractInputPort("message", AbstractValue.Make(lcmt_drake_signal()))
+        self.DeclarePeriodicPublishEvent(period, 0.0, self._publish)
+
+    def _publish(self, context):
+        t = context.get_time()
+        if any(a <= t < b for a, b in self.silent):
+            return
+        self.lcm.Publish(self.channel.name, self.get_input_port().Eval(context).encode())
+
+
+def AddChannelOutput(builder, lcm, channel: Channel, port, period: float, silent=()):
+    """Encode ``port`` as ``channel`` and publish it on ``lcm`` every ``period`` [s]
+    (``ChannelPublisher``: not within the ``silent`` intervals)."""
     encoder = builder.AddNamedSystem(f"{channel.name}_encoder", MessageEncoder(channel))
     builder.Connect(port, encoder.get_input_port())
     pub = builder.AddNamedSystem(
-        f"{channel.name}_publisher",
-        LcmPublisherSystem.Make(channel.name, lcmt_drake_signal, lcm, period),
+        f"{channel.name}_publisher", ChannelPublisher(channel, lcm, period, silent)
     )
     builder.Connect(encoder.get_output_port(), pub.get_input_port())
     return pub

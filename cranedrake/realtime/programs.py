@@ -1,0 +1,175 @@
+"""The real-time programs (issue 29): ``cranedrake controller``, ``cranedrake plant-sim`` and
+``cranedrake hil``, each from a scenario file with a ``realtime`` section.
+
+* ``run_controller``: the controller diagram alone (``crane_loop.build_crane_controller``)
+  on the scenario's bus, paced to real time. It starts as a controller on a crane does: waiting
+  for the first sensor message, checking it (``supervisor``: a sensor out of range stops the
+  program with ``RefusedStart``, naming the sensor), then fading onto the law.
+  ASSUMPTION: its PID's integrator starts at the torque that holds the boom still at its
+  nominal angle (the model's, ``holding_torque``), since the message set carries no drive
+  torque to start from. The drive holds the boom on its brake until the controller drives
+  (the commands' ``hold``).
+* ``run_plant_sim``: the simulated crane (``build_crane_plant_sim``) of the scenario's sea and
+  crane, started at rest with the cable at its initial angle, paced to real time: the
+  hardware's stand-in. Returns its ``RunRecord``.
+* ``run_hil``'s CLI twin, ``cranedrake hil``, is in ``cli``.
+
+A program's bus is ``bus(url)``: within one process every program given the same
+``memq://`` URL shares one ``DrakeLcm`` (so the controller and the simulated crane can run in
+two threads of one process, as the tests do); ``udpm://`` URLs, given by the user for their
+own network, reach other processes and machines.
+
+Each program advances its simulator in slices of ``SLICE`` seconds, so that a refusal or an
+interrupt (Ctrl-C) stops it between slices, and its message log is then written whole
+(atomically), or not at all.
+"""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.lcm import DrakeLcm
+from pydrake.systems.analysis import Simulator
+
+from cranedrake.files.record import Channel, RunRecord
+from cranedrake.params import require
+from cranedrake.realtime.crane_loop import (
+    build_crane_controller,
+    build_crane_plant_sim,
+    check_lcm_url,
+)
+from cranedrake.realtime.message_log import MessageLog
+from cranedrake.realtime.supervisor import MODES
+from cranedrake.systems.boom_cargo_plant import holding_torque
+
+#: The programs' slice of simulated time between checks [s].
+SLICE = 0.1
+_BUSES: dict = {}
+_BUSES_LOCK = threading.Lock()
+
+
+class RefusedStart(ValueError):
+    """The controller refused to start: a sensor read out of its range (the message names it)."""
+
+
+def bus(url: str) -> DrakeLcm:
+    """The ``DrakeLcm`` of ``url`` (module docstring): one per ``memq://`` URL in a process."""
+    check_lcm_url(url)
+    if not url.startswith("memq://"):
+        return DrakeLcm(url)
+    with _BUSES_LOCK:
+        if url not in _BUSES:
+            _BUSES[url] = DrakeLcm(url)
+        return _BUSES[url]
+
+
+def _settings(scenario):
+    rt = scenario.realtime
+    require(rt is not None, "scenario realtime", "a realtime section (see the scenario keys)",
+            scenario.name, "realtime")  # fmt: skip
+    return rt
+
+
+def _advance(sim, duration, progress, check=None):
+    t = 0.0
+    while t < duration - 1e-12:
+        t = min(duration, t + SLICE)
+        sim.AdvanceTo(t)
+        if progress is not None:
+            progress(t, duration)
+        if check is not None:
+            check()
+
+
+@dataclass
+class ControllerRun:
+    """What the controller did: its supervisor's status every command period (``t``,
+    ``status``: ``Supervisor``'s five rows) and the achieved real-time rate."""
+
+    t: np.ndarray
+    status: np.ndarray
+    rate_achieved: float
+
+    def modes(self) -> list:
+        return [MODES[int(m)] for m in self.status[0]]
+
+
+def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_path=None,
+                   progress=None) -> ControllerRun:  # fmt: skip
+    """The controller of ``scenario`` for ``duration`` seconds (module docstring); every
+    message on the bus written to ``log_path`` (.npz) at the end, when given."""
+    import time
+
+    rt = _settings(scenario)
+    require(np.isfinite(duration) and 0 < duration <= 86400, "duration", "in (0, 86400] s",
+            duration)  # fmt: skip
+    lcm = bus(rt.lcm_url)
+    log = None
+    if log_path is not None:
+        log = MessageLog()
+        log.attach(lcm)
+    crane, law = scenario.crane, scenario.feedback
+    ctrl = build_crane_controller(crane, law, lcm, command_period=rt.command_period,
+                                  safety=rt.safety)  # fmt: skip
+    sim = Simulator(ctrl.diagram)
+    context = sim.get_mutable_context()
+    tau = holding_torque(crane.boom.luff_angle, 0.0, crane)
+    ki = crane.pid.ki
+    if ki > 0:
+        ctrl.pid.GetMyMutableContextFromRoot(context).SetContinuousState([tau / ki])
+    sim.set_target_realtime_rate(realtime_rate)
+    sim.Initialize()
+    guard_context = ctrl.supervisor.GetMyContextFromRoot(context)
+
+    def check():
+        why = ctrl.supervisor.refusal(guard_context)
+        if why is not None:
+            raise RefusedStart(why)
+
+    wall = time.perf_counter()
+    try:
+        _advance(sim, duration, progress, check)
+    finally:
+        if log is not None:
+            log.save(log_path)
+    status = ctrl.status_log.FindLog(context)
+    return ControllerRun(status.sample_times(), status.data(),
+                         sim.get_context().get_time() / (time.perf_counter() - wall))  # fmt: skip
+
+
+PLANT = {
+    "cable": Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2")),
+    "boom": Channel(("beta", "beta_dot"), ("rad", "rad/s")),
+}
+
+
+def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=(),
+                  progress=None) -> RunRecord:  # fmt: skip
+    """The simulated crane of ``scenario`` for ``duration`` seconds (module docstring),
+    silent within ``silent`` [(start, end), ...]; its record: the cable, the boom and the
+    torque its drive applied (the commanded one, or its brake's)."""
+    rt = _settings(scenario)
+    require(np.isfinite(duration) and 0 < duration <= 86400, "duration", "in (0, 86400] s",
+            duration)  # fmt: skip
+    crane = scenario.crane
+    hold = holding_torque(crane.boom.luff_angle, scenario.theta0, crane)
+    sim_diagram = build_crane_plant_sim(crane, scenario.motion, bus(rt.lcm_url), hold,
+                                        sensor_period=rt.sensor_period, silent=silent)  # fmt: skip
+    sim = Simulator(sim_diagram.diagram)
+    context = sim.get_mutable_context()
+    plant_context = sim_diagram.plant.GetMyMutableContextFromRoot(context)
+    sim_diagram.plant.set_state(plant_context, crane.boom.luff_angle, scenario.theta0)
+    sim.set_target_realtime_rate(realtime_rate)
+    sim.Initialize()
+    _advance(sim, duration, progress)
+    logs = {k: sim_diagram.logs[k].FindLog(context) for k in ("cable", "boom", "torque")}
+    t = logs["cable"].sample_times()
+    signals = {}
+    units = {}
+    for key, channel in PLANT.items():
+        for name, unit, row in zip(channel.names, channel.units, logs[key].data(), strict=True):
+            signals[name], units[name] = row, unit
+    signals["luff_torque"], units["luff_torque"] = logs["torque"].data()[0], "N m"
+    return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)

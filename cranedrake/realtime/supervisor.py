@@ -1,0 +1,325 @@
+"""The controller's safety layer (issue 29): what stands between the law and the luff drive
+when the controller runs on a crane.
+
+``Supervisor`` takes the law's boom reference and gives the boom PID the reference it may
+follow, stepped at the controller's period h (``supervise``, one plain function, is the
+whole logic):
+
+* **Watchdog.** Each sensor message carries its timestamp. If no new one has arrived for more
+  than ``Safety.watchdog_periods`` sensor periods, the controller holds: the law is off, and
+  the command's ``hold`` field tells the drive to hold the boom where it is, on its own brake
+  and encoder (the controller's measurements have stopped, so its PID cannot). Its own
+  reference rests at the boom's last measured angle (mode ``HOLD``), so the PID's error stays
+  at zero and nothing winds up. When messages come again, the reference blends from the held
+  angle back onto the law over ``ramp_s``.
+* **Bumpless transfer.** The ``operator`` input [wants manual (0/1), the operator's luff angle]
+  switches between the operator (``OPERATOR``) and the law (``AUTO``). Every change of source
+  but the hold (start, operator, law, back from the hold) blends the old source into the new
+  one over ``ramp_s`` (``reference``), so that neither the reference nor its rate steps.
+* **Limits on every command.** The reference stays within the boom's luff range
+  [``luff_min``, ``luff_max``] and moves at most ``luff_rate`` per second. The luff torque is
+  saturated at ``luff_torque`` (a Drake ``Saturation`` after the PID,
+  ``realtime.crane_loop``). Each tick a limit acts is counted (``status``).
+* **Refusal to start.** The first sensor message is checked against ``Safety.ranges`` before
+  the law may act. A sensor out of its range puts the controller in ``REFUSED``: the boom is
+  held at its start angle for good, and ``refusal`` names the field, its value and its range.
+  A loop that starts on a broken encoder or a swinging load is not started.
+
+The supervisor runs on doubles only. It is outside every linearised loop: the stability
+analysis linearises the law, not the safety layer.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from cranedrake.params import require
+from cranedrake.realtime.messages import SENSORS
+
+#: The supervisor's modes (``status[0]``).
+WAITING, AUTO, HOLD, OPERATOR, REFUSED = 0, 1, 2, 3, 4
+MODES = ("waiting", "auto", "hold", "operator", "refused")
+
+#: ASSUMPTION: the sensors' plausible ranges at the start (a sensor beyond them is broken, or
+#: the load is already swinging hard): the cable within 20 deg of the vertical and slower than
+#: 0.5 rad/s, the deck within 20 deg and the MRU's sway within 5 m.
+DEFAULT_RANGES = {
+    "theta": (-math.radians(20.0), math.radians(20.0)),
+    "theta_dot": (-0.5, 0.5),
+    "roll": (-math.radians(20.0), math.radians(20.0)),
+    "sway": (-5.0, 5.0),
+}
+
+
+@dataclass(frozen=True)
+class Safety:
+    """The safety layer's settings (module docstring).
+
+    watchdog_periods: N, the sensor periods without a new message that put the controller in
+        its hold (an integer >= 1).
+    ramp_s: the ramp from one reference source to the next [s] (> 0).
+    luff_min, luff_max: the boom's luff range [rad] (0 < luff_min < luff_max < pi/2).
+    luff_rate: the reference's largest rate [rad/s] (> 0, ``inf``: none).
+    luff_torque: the torque command's largest magnitude [N m] (> 0, ``inf``: none).
+    ranges: {sensor field: (low, high)} checked on the first message (``DEFAULT_RANGES``;
+        the luff range is added for ``beta``).
+    """
+
+    luff_min: float
+    luff_max: float
+    watchdog_periods: int = 4
+    ramp_s: float = 2.0
+    luff_rate: float = math.inf
+    luff_torque: float = math.inf
+    ranges: dict = field(default_factory=lambda: dict(DEFAULT_RANGES))
+
+    def __post_init__(self):
+        require(isinstance(self.watchdog_periods, int) and self.watchdog_periods >= 1,
+                "watchdog_periods", "an integer >= 1", self.watchdog_periods)  # fmt: skip
+        require(math.isfinite(self.ramp_s) and self.ramp_s > 0, "ramp_s", "> 0 s", self.ramp_s)
+        require(0 < self.luff_min < self.luff_max < math.pi / 2, "luff range",
+                "0 < luff_min < luff_max < pi/2 rad", (self.luff_min, self.luff_max),
+                "luff_min")  # fmt: skip
+        for name in ("luff_rate", "luff_torque"):
+            v = getattr(self, name)
+            require(not math.isnan(v) and v > 0, name, "> 0 (inf: no limit)", v)
+        for key, (lo, hi) in self.ranges.items():
+            require(key in SENSORS.fields, "ranges", f"sensor fields ({', '.join(SENSORS.fields)})",
+                    key)  # fmt: skip
+            require(lo < hi, f"ranges[{key}]", "(low, high) with low < high", (lo, hi), "ranges")
+
+    @property
+    def watchdog_s(self) -> float:
+        """The silence that trips the watchdog [s]: N sensor periods."""
+        return self.watchdog_periods * SENSORS.period
+
+    def all_ranges(self) -> dict:
+        """``ranges`` with the luff range for ``beta``."""
+        return {**self.ranges, "beta": (self.luff_min, self.luff_max)}
+
+
+def crane_safety(crane, **changes) -> Safety:
+    """A planar crane's safety settings: the luff range 5-85 deg (ASSUMPTION: a luffing boom's
+    stops) and the drive limits of its 3-D twin's rules (``params.slewing``: the T-ACS's luff
+    rate, 1.5 times the static luff moment), with ``changes``."""
+    from cranedrake.params.crane3d import (
+        LUFF_TORQUE_OVER_STATIC,
+        TACS_LUFF_RATE,
+        static_luff_moment,
+    )
+
+    base = dict(
+        luff_min=math.radians(5.0),
+        luff_max=math.radians(85.0),
+        luff_rate=TACS_LUFF_RATE,
+        luff_torque=LUFF_TORQUE_OVER_STATIC * static_luff_moment(crane),
+    )
+    return Safety(**{**base, **changes})
+
+
+def out_of_range(sensors, safety: Safety):
+    """The first sensor field (``SENSORS`` order) outside its range, as (field, value,
+    (low, high)); None when every one is within."""
+    ranges = safety.all_ranges()
+    for i, name in enumerate(SENSORS.fields):
+        if name in ranges:
+            lo, hi = ranges[name]
+            v = float(sensors[i])
+            if not (lo <= v <= hi):  # NaN is out of range too
+                return name, v, (lo, hi)
+    return None
+
+
+# The supervisor's state (``supervise``):
+(S_MODE, S_STAMP, S_FRESH_AT, S_HOLD, S_RAMP_AT, S_OFFSET, S_REF, S_PREV, S_HOLD_AT,
+ S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM) = range(13)  # fmt: skip
+STATE_SIZE = 13
+
+
+def start_state(luff0: float) -> np.ndarray:
+    """Waiting for the first sensor message, the reference at the start angle ``luff0``."""
+    x = np.zeros(STATE_SIZE)
+    x[S_MODE] = WAITING
+    x[S_HOLD] = x[S_REF] = x[S_PREV] = luff0
+    x[S_FRESH_AT] = x[S_HOLD_AT] = x[S_RAMP_AT] = -math.inf
+    x[S_REFUSED] = -1
+    return x
+
+
+def running_state(luff0: float, t0: float = 0.0) -> np.ndarray:
+    """Already running on the law at ``t0`` (its last sensor message then), the reference at
+    ``luff0``: a controller that was on before the record starts (the hardware-in-the-loop
+    check's start, as the one diagram's)."""
+    x = start_state(luff0)
+    x[S_MODE], x[S_FRESH_AT], x[S_STAMP] = AUTO, t0, -1.0
+    return x
+
+
+def target(mode, x, law, operator) -> tuple:
+    """(beta, beta') of the source of ``mode``: the law's, the operator's, or the held angle
+    (waiting, hold, refused)."""
+    if mode == AUTO:
+        return law[0], law[1]
+    if mode == OPERATOR:
+        return operator[1], 0.0
+    return x[S_HOLD], 0.0
+
+
+def reference(x, t, h, law, operator, safety: Safety) -> tuple:
+    """(beta, beta', limited): the reference the supervisor in state ``x`` gives at time ``t``
+    for the law's ``law`` [beta, beta', beta''] and the ``operator``'s [wants manual, beta].
+    After a change of source at t_s, from source a (and the offset d the reference had from
+    it then: a ramp cut short) to source b, it blends them,
+
+        r = (1 - w) (a + d) + w b,   w = 3 s^2 - 2 s^3,   s = (t - t_s) / ramp_s in [0, 1],
+
+    so that both the reference and its rate pass from the old source's to the new one's
+    without a step (the PID's derivative term sees the rate: a step in it is a torque kick).
+    Then the reference stays within the luff range and moves at most ``luff_rate`` h from the
+    last tick's."""
+    mode = int(x[S_MODE])
+    goal, rate = target(mode, x, law, operator)
+    s = min(1.0, max(0.0, (t - x[S_RAMP_AT]) / safety.ramp_s))
+    if s < 1.0:
+        old, old_rate = target(int(x[S_FROM]), x, law, operator)
+        old += x[S_OFFSET]
+        w, w_dot = s * s * (3.0 - 2.0 * s), 6.0 * s * (1.0 - s) / safety.ramp_s
+        ref = (1.0 - w) * old + w * goal
+        ref_rate = (1.0 - w) * old_rate + w * rate + w_dot * (goal - old)
+    else:
+        ref, ref_rate = goal, rate
+    limited = False
+    step = safety.luff_rate * h
+    if abs(ref - x[S_PREV]) > step:
+        ref, limited = x[S_PREV] + math.copysign(step, ref - x[S_PREV]), True
+    if not (safety.luff_min <= ref <= safety.luff_max):
+        ref, ref_rate, limited = min(max(ref, safety.luff_min), safety.luff_max), 0.0, True
+    if abs(ref_rate) > safety.luff_rate:
+        ref_rate, limited = math.copysign(safety.luff_rate, ref_rate), True
+    return ref, ref_rate, limited
+
+
+def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety) -> np.ndarray:
+    """The supervisor's state after the tick at time ``t`` (period ``h``; module docstring):
+    ``law`` the law's [beta, beta', beta''], ``boom`` the measured [beta, beta'],
+    ``received`` [the last sensor message's timestamp, whether one has arrived], ``sensors``
+    its fields, ``operator`` [wants manual, the operator's beta]."""
+    x = np.array(x, dtype=float)
+    mode = int(x[S_MODE])
+    arrived = received[1] > 0.5
+    if arrived and received[0] != x[S_STAMP]:
+        x[S_STAMP], x[S_FRESH_AT] = received[0], t
+    silent = arrived and (t - x[S_FRESH_AT]) > safety.watchdog_s + 1e-9
+    wanted = OPERATOR if operator[0] > 0.5 else AUTO
+
+    def switch(to):
+        x[S_FROM], x[S_MODE], x[S_RAMP_AT] = x[S_MODE], to, t
+        x[S_OFFSET] = x[S_REF] - target(int(x[S_FROM]), x, law, operator)[0]
+
+    if mode == WAITING and arrived:
+        bad = out_of_range(sensors, safety)
+        if bad is not None:
+            x[S_MODE], x[S_REFUSED] = REFUSED, SENSORS.fields.index(bad[0])
+            x[S_REFUSED_VALUE] = bad[1]
+        else:
+            switch(wanted)
+    elif mode in (AUTO, OPERATOR) and silent:
+        # at once, not blended: a safe stop, the drive on its brake (its command ignored),
+        # the reference on the last measured angle so that the PID's error rests at zero
+        switch(HOLD)
+        x[S_HOLD], x[S_HOLD_AT], x[S_RAMP_AT] = boom[0], t, -math.inf
+    elif mode == HOLD and not silent:
+        switch(wanted)
+    elif mode in (AUTO, OPERATOR) and mode != wanted:
+        switch(wanted)
+    x[S_PREV] = x[S_REF]
+    ref, _, limited = reference(x, t, h, law, operator, safety)
+    x[S_REF] = ref
+    x[S_LIMITED] += 1.0 if limited else 0.0
+    return x
+
+
+class Supervisor(LeafSystem):
+    """The safety layer as a LeafSystem (module docstring), updated every ``period`` [s].
+
+    Input ports: ``law_reference`` [beta, beta', beta''], ``boom`` [beta, beta'] (measured),
+    ``received`` [timestamp, arrived] and ``sensors`` (the ``SENSORS`` fields) of the sensor
+    channel, ``operator`` [wants manual, beta_operator] (unconnected: the law).
+    Output ports: ``reference`` [beta, beta', 0] for the boom's PID; ``status`` [mode,
+    seconds since the last new sensor message, when the hold began (-inf: never), refused
+    field's index (-1: none), ticks a limit acted]; ``hold`` [1 when the controller is not
+    driving the boom (waiting, hold, refused): the command's ``hold`` field, the drive's
+    brake].
+    """
+
+    def __init__(self, safety: Safety, period: float, luff0: float):
+        super().__init__()
+        require(isinstance(safety, Safety), "safety", "a realtime.supervisor.Safety", safety)
+        require(math.isfinite(period) and period > 0, "period", "> 0 s", period)
+        self.safety, self.period = safety, period
+        self.law_input = self.DeclareVectorInputPort("law_reference", 3)
+        self.boom_input = self.DeclareVectorInputPort("boom", 2)
+        self.received_input = self.DeclareVectorInputPort("received", 2)
+        self.sensors_input = self.DeclareVectorInputPort("sensors", SENSORS.size)
+        self.operator_input = self.DeclareVectorInputPort("operator", 2)
+        self._state = self.DeclareDiscreteState(start_state(luff0))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort("reference", 3, self._reference)
+        self.DeclareVectorOutputPort("status", 5, self._status,
+                                     {self.xd_ticket(), self.time_ticket()})  # fmt: skip
+        self.DeclareVectorOutputPort("hold", 1, self._hold, {self.xd_ticket()})
+
+    def _update(self, context, state):
+        operator = self._operator(context)
+        x = supervise(
+            context.get_discrete_state(self._state).get_value(),
+            context.get_time(),
+            self.period,
+            self.law_input.Eval(context),
+            self.boom_input.Eval(context),
+            self.received_input.Eval(context),
+            self.sensors_input.Eval(context),
+            operator,
+            self.safety,
+        )
+        state.get_mutable_vector(self._state).SetFromVector(x)
+
+    def _x(self, context):
+        return context.get_discrete_state(self._state).get_value()
+
+    def _operator(self, context):
+        op = self.operator_input
+        return op.Eval(context) if op.HasValue(context) else np.zeros(2)
+
+    def _reference(self, context, output: BasicVector):
+        ref, rate, _ = reference(self._x(context), context.get_time(), self.period,
+                                 self.law_input.Eval(context), self._operator(context),
+                                 self.safety)  # fmt: skip
+        output.SetFromVector([ref, rate, 0.0])
+
+    def _status(self, context, output: BasicVector):
+        x = self._x(context)
+        quiet = context.get_time() - x[S_FRESH_AT] if np.isfinite(x[S_FRESH_AT]) else -1.0
+        output.SetFromVector([x[S_MODE], quiet, x[S_HOLD_AT], x[S_REFUSED], x[S_LIMITED]])
+
+    def _hold(self, context, output: BasicVector):
+        output.SetFromVector([0.0 if int(self._x(context)[S_MODE]) in (AUTO, OPERATOR) else 1.0])
+
+    def refusal(self, context) -> str | None:
+        """Why the controller refused to start (the field, its value and its range), or None."""
+        return refusal_text(self._x(context), self.safety)
+
+
+def refusal_text(x, safety: Safety) -> str | None:
+    """The refusal of a supervisor's state ``x`` (``Supervisor.refusal``)."""
+    if int(x[S_MODE]) != REFUSED:
+        return None
+    i = int(x[S_REFUSED])
+    name, unit = SENSORS.fields[i], SENSORS.units[i]
+    lo, hi = safety.all_ranges()[name]
+    return (f"the controller refused to start: sensor {name} = {x[S_REFUSED_VALUE]:.6g} {unit} "
+            f"is outside its range [{lo:.6g}, {hi:.6g}] {unit}")  # fmt: skip

@@ -1,0 +1,193 @@
+"""The controller's safety layer (issue 29): the watchdog's hold and the ramp back, the bumpless
+transfer between the operator and the law, the limits on the command, the refusal to start
+on a sensor out of range; tick by tick on ``supervise``, as a LeafSystem, and in the loop over
+memq:// with the crane's sensors going silent."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from cranedrake import params
+from cranedrake.params import ParameterError
+from cranedrake.realtime.crane_loop import run_hil
+from cranedrake.realtime.message_log import MessageLog, replay
+from cranedrake.realtime.messages import SENSORS
+from cranedrake.realtime.supervisor import (
+    AUTO,
+    HOLD,
+    OPERATOR,
+    REFUSED,
+    S_LIMITED,
+    S_MODE,
+    S_REF,
+    Safety,
+    Supervisor,
+    crane_safety,
+    start_state,
+    supervise,
+)
+
+H = 0.01  # the controller's period
+CRANE = params.tacs1()
+
+
+def _sensors(theta=0.0, beta=0.6):
+    v = np.zeros(SENSORS.size)
+    v[0], v[3] = theta, beta
+    return v
+
+
+def _run(safety, horizon, law, stamps, operator=lambda t: (0.0, 0.0), beta0=0.6, sensors=None):
+    """Tick ``supervise`` every H to ``horizon``: ``law(t)`` -> (beta, beta'), ``stamps(t)``
+    the last sensor timestamp the controller has (None: none yet), the boom measured on the
+    reference. Returns the times, the references and the states."""
+    x = start_state(beta0)
+    times, refs, states = [], [], []
+    boom = (beta0, 0.0)
+    for k in range(int(round(horizon / H)) + 1):
+        t = k * H
+        stamp = stamps(t)
+        received = (0.0, 0.0) if stamp is None else (stamp, 1.0)
+        b, bd = law(t)
+        s = _sensors(beta=boom[0]) if sensors is None else sensors
+        x = supervise(x, t, H, (b, bd, 0.0), boom, received, s, operator(t), safety)
+        boom = (x[S_REF], 0.0)
+        times.append(t)
+        refs.append(x[S_REF])
+        states.append(x.copy())
+    return np.array(times), np.array(refs), np.array(states)
+
+
+def _law(t):
+    return 0.6 + 0.01 * t, 0.01
+
+
+def test_the_watchdog_holds_the_boom_and_ramps_back_when_the_sensors_return():
+    """Sensors every 5 ms until 1 s, silent to 2 s: the hold comes at the first tick more than
+    N = 4 sensor periods after the last new message (1.03 s), the boom held at its angle then
+    (the law off: the reference still while the law moves on); from 2 s the reference blends
+    back onto the law over ramp_s, neither it nor its rate stepping."""
+    safety = crane_safety(CRANE, ramp_s=1.0)
+
+    def stamps(t):
+        if t < 1.0 + 1e-9 or t >= 2.0 - 1e-9:
+            return math.floor(t / SENSORS.period + 1e-9) * SENSORS.period
+        return 1.0
+
+    t, ref, x = _run(safety, 4.0, _law, stamps)
+    modes = x[:, S_MODE].astype(int)
+    hold = t[np.argmax(modes == HOLD)]
+    assert hold == pytest.approx(1.03)
+    assert np.all(modes[(t > 0) & (t < hold - 1e-9)] == AUTO)
+    held = (t >= hold) & (t < 2.0)
+    assert np.ptp(ref[held]) < 1e-12  # the law moves on; the boom is held
+    assert ref[held][0] == pytest.approx(_law(1.02)[0], abs=1e-12)  # where the boom was
+    assert np.all(modes[t >= 2.0] == AUTO)
+    law = np.array([_law(v)[0] for v in t])
+    # no step: each tick within the law's motion and the blend's (w' <= 1.5 / ramp_s)
+    gap = abs(_law(2.0 + safety.ramp_s)[0] - _law(1.02)[0])  # the law moves on meanwhile
+    assert np.max(np.abs(np.diff(ref))) < (0.01 + 1.5 * gap / safety.ramp_s) * H * 1.01
+    back = t >= 2.0 - 2 * H  # nor does its rate, on the way back (the hold stops it at once)
+    assert np.max(np.abs(np.diff(np.diff(ref[back])))) < 0.1 * gap * H
+    assert np.allclose(ref[t >= 3.0], law[t >= 3.0], atol=1e-12)  # back on the law
+    assert abs(ref[t == 2.5][0] - law[t == 2.5][0]) > 1e-4  # still fading at 2.5 s
+
+
+def test_operator_and_law_hand_over_without_a_step_and_within_the_rate_limit():
+    """The operator takes the boom at 1 s (to 0.9 rad) and gives it back at 8 s: the
+    reference moves off the law at once at no more than luff_rate, reaches the operator's
+    angle, and returns to the law as smoothly; the limit's ticks are counted."""
+    safety = crane_safety(CRANE, ramp_s=2.0)
+
+    def operator(t):
+        return (1.0, 0.9) if 1.0 <= t < 8.0 else (0.0, 0.0)
+
+    t, ref, x = _run(safety, 16.0, _law, lambda t: t, operator)
+    modes = x[:, S_MODE].astype(int)
+    assert np.all(modes[(t >= 1.0) & (t < 8.0)] == OPERATOR)
+    assert np.max(np.abs(np.diff(ref))) <= safety.luff_rate * H * (1 + 1e-9)
+    assert ref[np.argmin(np.abs(t - 7.9))] == pytest.approx(0.9, abs=1e-9)
+    law = np.array([_law(v)[0] for v in t])
+    assert np.allclose(ref[t >= 15.0], law[t >= 15.0], atol=1e-12)
+    assert x[-1, S_LIMITED] > 0
+
+
+def test_the_reference_stays_within_the_luff_range():
+    """A law that asks for 2 rad (beyond the boom's 85 deg stop): the reference stops at the
+    stop, each tick there counted."""
+    safety = crane_safety(CRANE, luff_rate=math.inf, ramp_s=0.1)
+    t, ref, x = _run(safety, 1.0, lambda t: (2.0, 0.0), lambda t: t)
+    assert np.all(ref <= safety.luff_max) and ref[-1] == safety.luff_max
+    assert x[-1, S_LIMITED] >= 0.9 * len(t) - 10
+
+
+@pytest.mark.parametrize("theta", [0.5, float("nan")])
+def test_a_sensor_out_of_range_at_the_start_is_refused_by_name(theta):
+    """The first message reads the cable at 0.5 rad (beyond 20 deg), or NaN: the supervisor
+    refuses, holds the start angle whatever the law asks, and says which sensor, its value
+    and its range."""
+    safety = crane_safety(CRANE)
+    builder = DiagramBuilder()
+    guard = builder.AddSystem(Supervisor(safety, H, 0.6))
+    sources = {
+        "law_reference": [0.8, 0.0, 0.0],
+        "boom": [0.6, 0.0],
+        "received": [0.0, 1.0],
+        "sensors": _sensors(theta=theta),
+    }
+    for name, value in sources.items():
+        src = builder.AddSystem(ConstantVectorSource(np.asarray(value, dtype=float)))
+        builder.Connect(src.get_output_port(), guard.GetInputPort(name))
+    diagram = builder.Build()
+    sim = Simulator(diagram)
+    sim.AdvanceTo(1.0)
+    ctx = guard.GetMyContextFromRoot(sim.get_context())
+    assert guard.GetOutputPort("status").Eval(ctx)[0] == REFUSED
+    assert guard.GetOutputPort("reference").Eval(ctx)[0] == 0.6
+    text = guard.refusal(ctx)
+    assert text.startswith(f"the controller refused to start: sensor theta = {theta:.6g} rad")
+    assert "outside its range [-0.349066, 0.349066] rad" in text
+
+
+def test_bad_safety_settings_are_refused_by_name():
+    with pytest.raises(ParameterError, match="watchdog_periods must be an integer >= 1"):
+        crane_safety(CRANE, watchdog_periods=0)
+    with pytest.raises(ParameterError, match="luff range must be 0 < luff_min < luff_max"):
+        Safety(1.0, 0.5)
+    with pytest.raises(ParameterError, match="ranges must be sensor fields"):
+        Safety(0.1, 1.0, ranges={"wind": (0.0, 1.0)})
+    with pytest.raises(ParameterError, match="ramp_s must be > 0 s"):
+        Safety(0.1, 1.0, ramp_s=0.0)
+
+
+def test_in_the_loop_the_crane_s_silence_puts_the_boom_on_hold_and_the_log_replays(tmp_path):
+    """Over memq:// at half real-time, the crane's sensors silent from 2 s to 3 s: the
+    controller holds within the watchdog's N sensor periods plus the loop's latency (a
+    command period and the messages' delivery), holds the boom still, and takes up the law
+    again when the sensors return; the message log replays into a record whose cable angle
+    is the crane's at every sensor message, with the silence as a gap."""
+    crane, law = params.tacs1(), params.TACS_CONTROL
+    motion = params.tacs1_resonant_motion(crane)
+    safety = crane_safety(crane)
+    log = MessageLog()
+    hil = run_hil(crane, motion, law, 5.0, realtime_rate=0.5, silent=[(2.0, 3.0)], log=log)
+    after = hil.hold_after(2.0)
+    assert safety.watchdog_s < after <= safety.watchdog_s + 4 * law.sample_period
+    modes = hil.modes()
+    assert np.all(modes[(hil.status_t > 0.0) & (hil.status_t < 2.0)] == AUTO)
+    held = (hil.status_t > 2.0 + after + 0.5) & (hil.status_t < 3.0)
+    assert np.all(modes[held] == HOLD)
+    assert np.all(modes[hil.status_t > 3.05] == AUTO)
+    hold_t = (hil.t > 2.5) & (hil.t < 3.0)
+    auto_t = (hil.t > 1.0) & (hil.t < 1.5)
+    assert np.ptp(hil.beta[hold_t]) < 0.2 * np.ptp(hil.beta[auto_t])
+    rec = replay(log.save(tmp_path / "log.npz"))
+    stamps = rec.t
+    assert not np.any((stamps > 2.0 + 1e-9) & (stamps < 3.0 - 1e-9))
+    theta = np.interp(stamps, hil.t, hil.theta)
+    assert np.max(np.abs(rec["theta"] - theta)) < 1e-9
+    assert np.nanmedian(rec["command_latency"]) < 2 * law.sample_period
