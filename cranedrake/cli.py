@@ -271,6 +271,135 @@ def _rao(args) -> int:
     return 0
 
 
+def _realtime_note(scenario, alone: bool) -> None:
+    url = scenario.realtime.lcm_url
+    if alone and url.startswith("memq://"):
+        print(
+            f"  note: {url} is this process's bus only: nothing outside it is heard. Give "
+            "realtime.lcm_url your network's udpm:// URL to reach a crane or another "
+            "program, or run both halves here with cranedrake hil.",
+            file=sys.stderr,
+        )
+
+
+def _load_realtime(path):
+    from cranedrake.files.scenario import ScenarioError, load_scenario
+
+    scenario = load_scenario(path)
+    if scenario.realtime is None:
+        raise ScenarioError(
+            f"{scenario.name}: no realtime section; add one (realtime: {{}} takes the "
+            "defaults: memq://, 5 ms sensors, the controller's period for the commands)"
+        )
+    return scenario
+
+
+def _controller(args) -> int:
+    from cranedrake.realtime.programs import run_controller
+
+    scenario = _load_realtime(args.config)
+    duration = args.duration or scenario.horizon
+    out = output_folder(args.out)
+    log = out / f"{scenario.name}_controller_log.npz"
+    rt = scenario.realtime
+    print(f"cranedrake controller: {scenario.name} on {rt.lcm_url}, commands every "
+          f"{rt.command_period * 1e3:g} ms, for {duration:g} s", flush=True)  # fmt: skip
+    _realtime_note(scenario, alone=True)
+    progress = Progress(scenario.name)
+    try:
+        run = run_controller(scenario, duration, args.realtime_rate, log, progress)
+    finally:
+        progress.close()
+    modes = run.modes()
+    changes = [f"{run.t[0]:.3f} s {modes[0]}"] + [
+        f"{run.t[i]:.3f} s {modes[i]}" for i in range(1, len(modes)) if modes[i] != modes[i - 1]
+    ]
+    print(f"  modes: {'; '.join(changes)}")
+    print(f"  real-time rate achieved: {run.rate_achieved:.3f}")
+    print(f"wrote {log}")
+    return 0
+
+
+def _plant_sim(args) -> int:
+    from cranedrake.files.outputs import save_png
+    from cranedrake.realtime.programs import parse_silent, record_figure, run_plant_sim
+
+    scenario = _load_realtime(args.scenario)
+    duration = args.duration or scenario.horizon
+    out = output_folder(args.out)
+    print(f"cranedrake plant-sim: {scenario.name} on {scenario.realtime.lcm_url}, sensors "
+          f"every {scenario.realtime.sensor_period * 1e3:g} ms, for {duration:g} s",
+          flush=True)  # fmt: skip
+    _realtime_note(scenario, alone=True)
+    progress = Progress(scenario.name)
+    try:
+        rec = run_plant_sim(scenario, duration, args.realtime_rate, parse_silent(args.silent),
+                            progress)  # fmt: skip
+    finally:
+        progress.close()
+    files = [rec.to_csv(out / f"{scenario.name}_plant_sim.csv"),
+             save_png(out / f"{scenario.name}_plant_sim.png",
+                      record_figure(rec, f"{scenario.name}: the simulated crane"))]  # fmt: skip
+    print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
+def _hil(args) -> int:
+    import json
+
+    import numpy as np
+
+    from cranedrake.files.outputs import save_png, write_text
+    from cranedrake.realtime.message_log import MessageLog, replay
+    from cranedrake.realtime.programs import parse_silent, record_figure, run_scenario_hil
+
+    scenario = _load_realtime(args.scenario)
+    duration = args.duration or scenario.horizon
+    silent = parse_silent(args.silent)
+    out = output_folder(args.out)
+    rt = scenario.realtime
+    print(f"cranedrake hil: {scenario.name}, the controller and the simulated crane over "
+          f"{rt.lcm_url} in real time for {duration:g} s", flush=True)  # fmt: skip
+    log = MessageLog()
+    hil = run_scenario_hil(scenario, duration, args.realtime_rate, silent, log)
+    log_path = log.save(out / f"{scenario.name}_hil_log.npz")
+    rec = replay(log_path)
+    jitter = hil.jitter_ms(rt.command_period)
+    summary = {
+        "rate_achieved": min(hil.rate_achieved.values()),
+        "latency_ms_median": float(np.median(hil.latency)) * 1e3,
+        "jitter_ms_median": jitter["median"],
+        "jitter_ms_p99": jitter["p99"],
+        "watchdog_hold_after_s": [hil.hold_after(a, rt.sensor_period) for a, _ in silent],
+        "peak_cable_angle_rad": float(np.max(np.abs(hil.theta))),
+    }
+    for key, value in summary.items():
+        print(f"  {key:32s} {value}")
+    files = [log_path, rec.to_csv(out / f"{scenario.name}_hil.csv"),
+             save_png(out / f"{scenario.name}_hil.png",
+                      record_figure(rec, f"{scenario.name}: the message log replayed")),
+             write_text(out / f"{scenario.name}_hil_summary.json",
+                        json.dumps(summary, indent=2) + "\n")]  # fmt: skip
+    print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
+def _replay(args) -> int:
+    from cranedrake.files.outputs import save_png
+    from cranedrake.realtime.message_log import replay
+    from cranedrake.realtime.programs import record_figure
+
+    path = Path(args.log)
+    rec = replay(path)
+    out = output_folder(args.out)
+    stem = path.stem
+    files = [rec.to_csv(out / f"{stem}.csv"),
+             save_png(out / f"{stem}.png", record_figure(rec, f"{stem}: replayed"))]  # fmt: skip
+    print(f"cranedrake replay: {rec.t.size} sensor messages over {rec.horizon:.3f} s")
+    print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cranedrake",
@@ -365,6 +494,35 @@ def build_parser() -> argparse.ArgumentParser:
     rao.add_argument("hull", help="the hull file, e.g. cranedrake/data/hulls/tacs1.yaml")
     rao.add_argument("--out", default="results", help="output folder (default: results/)")
     rao.set_defaults(func=_rao)
+    for name, key, what in (
+        ("controller", "config", "the controller alone, reading the crane's sensors and "
+         "publishing its commands over LCM in real time"),
+        ("plant-sim", "scenario", "the simulated crane alone (the hardware's stand-in), "
+         "publishing its sensors and applying the commands it receives, in real time"),
+        ("hil", "scenario", "the controller and the simulated crane together in this process "
+         "over the scenario's bus, in real time: the message log, its record and the loop's "
+         "figures"),
+    ):  # fmt: skip
+        cmd = sub.add_parser(name, help=what, description=f"Run {what} (a scenario file with "
+                             "a realtime section; docs/realtime.md).")  # fmt: skip
+        cmd.add_argument(key, help="the scenario file with a realtime section")
+        cmd.add_argument("--duration", type=float, default=None,
+                         help="seconds to run (default: the scenario's horizon_s)")  # fmt: skip
+        cmd.add_argument("--realtime-rate", type=float, default=1.0,
+                         help="the pace against the wall clock (default 1)")  # fmt: skip
+        cmd.add_argument("--out", default="results", help="output folder (default: results/)")
+        if name != "controller":
+            cmd.add_argument("--silent", default="",
+                             help="the crane's sensors silent in START:END[,START:END] s "
+                             "(the watchdog's test)")  # fmt: skip
+        cmd.set_defaults(func={"controller": _controller, "plant-sim": _plant_sim,
+                               "hil": _hil}[name])  # fmt: skip
+    rep_log = sub.add_parser("replay", help="a message log as a record (CSV) and a plot",
+                             description="Replay a message log (cranedrake controller or hil) "
+                             "into a record: its CSV and a plot.")  # fmt: skip
+    rep_log.add_argument("log", help="the message log (.npz)")
+    rep_log.add_argument("--out", default="results", help="output folder (default: results/)")
+    rep_log.set_defaults(func=_replay)
     return parser
 
 

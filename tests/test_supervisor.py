@@ -41,7 +41,16 @@ def _sensors(theta=0.0, beta=0.6):
     return v
 
 
-def _run(safety, horizon, law, stamps, operator=lambda t: (0.0, 0.0), beta0=0.6, sensors=None):
+def _run(
+    safety,
+    horizon,
+    law,
+    stamps,
+    operator=lambda t: (0.0, 0.0),
+    beta0=0.6,
+    sensors=None,
+    refill=0.0,
+):
     """Tick ``supervise`` every H to ``horizon``: ``law(t)`` -> (beta, beta'), ``stamps(t)``
     the last sensor timestamp the controller has (None: none yet), the boom measured on the
     reference. Returns the times, the references and the states."""
@@ -54,7 +63,7 @@ def _run(safety, horizon, law, stamps, operator=lambda t: (0.0, 0.0), beta0=0.6,
         received = (0.0, 0.0) if stamp is None else (stamp, 1.0)
         b, bd = law(t)
         s = _sensors(beta=boom[0]) if sensors is None else sensors
-        x = supervise(x, t, H, (b, bd, 0.0), boom, received, s, operator(t), safety)
+        x = supervise(x, t, H, (b, bd, 0.0), boom, received, s, operator(t), safety, refill)
         boom = (x[S_REF], 0.0)
         times.append(t)
         refs.append(x[S_REF])
@@ -95,6 +104,22 @@ def test_the_watchdog_holds_the_boom_and_ramps_back_when_the_sensors_return():
     assert np.max(np.abs(np.diff(np.diff(ref[back])))) < 0.1 * gap * H
     assert np.allclose(ref[t >= 3.0], law[t >= 3.0], atol=1e-12)  # back on the law
     assert abs(ref[t == 2.5][0] - law[t == 2.5][0]) > 1e-4  # still fading at 2.5 s
+
+
+def test_after_a_hold_the_law_waits_for_its_delay_line_to_refill():
+    """With the law's delay tau = 0.5 s: the sensors back at 2 s, the law is taken up at
+    2.5 s (its delay line then holds no sample of the silence), not before."""
+    safety = crane_safety(CRANE, ramp_s=1.0)
+
+    def stamps(t):
+        if t < 1.0 + 1e-9 or t >= 2.0 - 1e-9:
+            return math.floor(t / SENSORS.period + 1e-9) * SENSORS.period
+        return 1.0
+
+    t, _, x = _run(safety, 4.0, _law, stamps, refill=0.5)
+    modes = x[:, S_MODE].astype(int)
+    assert np.all(modes[(t > 1.03) & (t < 2.5 - 1e-9)] == HOLD)
+    assert np.all(modes[t >= 2.5 - 1e-9] == AUTO)
 
 
 def test_operator_and_law_hand_over_without_a_step_and_within_the_rate_limit():
@@ -165,29 +190,32 @@ def test_bad_safety_settings_are_refused_by_name():
 
 
 def test_in_the_loop_the_crane_s_silence_puts_the_boom_on_hold_and_the_log_replays(tmp_path):
-    """Over memq:// at half real-time, the crane's sensors silent from 2 s to 3 s: the
+    """Over memq:// at half real-time, the crane's sensors silent from 1 s to 1.5 s: the
     controller holds within the watchdog's N sensor periods plus the loop's latency (a
-    command period and the messages' delivery), holds the boom still, and takes up the law
-    again when the sensors return; the message log replays into a record whose cable angle
-    is the crane's at every sensor message, with the silence as a gap."""
+    command period and the messages' delivery), the drive holds the boom still on its brake,
+    and the law is taken up again once its delay line holds no sample of the silence
+    (tau = 2.5 s after the sensors return); the message log replays into a record whose
+    cable angle is the crane's at every sensor message, with the silence as a gap."""
     crane, law = params.tacs1(), params.TACS_CONTROL
     motion = params.tacs1_resonant_motion(crane)
     safety = crane_safety(crane)
     log = MessageLog()
-    hil = run_hil(crane, motion, law, 5.0, realtime_rate=0.5, silent=[(2.0, 3.0)], log=log)
-    after = hil.hold_after(2.0)
+    hil = run_hil(crane, motion, law, 5.0, realtime_rate=0.5, silent=[(1.0, 1.5)], log=log)
+    after = hil.hold_after(1.0)
     assert safety.watchdog_s < after <= safety.watchdog_s + 4 * law.sample_period
-    modes = hil.modes()
-    assert np.all(modes[(hil.status_t > 0.0) & (hil.status_t < 2.0)] == AUTO)
-    held = (hil.status_t > 2.0 + after + 0.5) & (hil.status_t < 3.0)
-    assert np.all(modes[held] == HOLD)
-    assert np.all(modes[hil.status_t > 3.05] == AUTO)
-    hold_t = (hil.t > 2.5) & (hil.t < 3.0)
-    auto_t = (hil.t > 1.0) & (hil.t < 1.5)
-    assert np.ptp(hil.beta[hold_t]) < 0.2 * np.ptp(hil.beta[auto_t])
+    modes, t = hil.modes(), hil.status_t
+    assert np.all(modes[(t > 0.0) & (t < 1.0)] == AUTO)
+    assert np.all(modes[(t > 1.0 + after + 0.01) & (t < 1.5 + law.delay - 0.03)] == HOLD)
+    assert np.all(modes[t > 1.5 + law.delay + 0.03] == AUTO)
+    hold_t = (hil.t > 1.1) & (hil.t < 3.9)
+    auto_t = (hil.t > 0.0) & (hil.t < 1.0)
+    # braked: the boom stopped from its motion then and held (measured: 0.074 of the luff's
+    # travel in the second before, 1.4e-3 rad, the brake's stopping distance)
+    assert np.ptp(hil.beta[hold_t]) < 0.1 * np.ptp(hil.beta[auto_t])
     rec = replay(log.save(tmp_path / "log.npz"))
     stamps = rec.t
-    assert not np.any((stamps > 2.0 + 1e-9) & (stamps < 3.0 - 1e-9))
+    assert not np.any((stamps > 1.0 + 1e-9) & (stamps < 1.5 - 1e-9))
+    assert np.all(rec["hold"][(stamps > 1.2) & (stamps < 3.9)] == 1.0)
     theta = np.interp(stamps, hil.t, hil.theta)
     assert np.max(np.abs(rec["theta"] - theta)) < 1e-9
     assert np.nanmedian(rec["command_latency"]) < 2 * law.sample_period

@@ -124,7 +124,8 @@ everything is SI as elsewhere. Every key:
       sensor_period_s: 0.005           # the crane's sensor messages
       command_period_s: null           # the commands; null: the controller's sample period
       watchdog_periods: 4              # sensor periods of silence before the safe hold
-      ramp_s: 2.0                      # the bumpless ramp between reference sources
+      ramp_s: null                     # the bumpless blend between reference sources;
+                                       #   null: the pendulum's period
       luff_min_deg: 5                  # the reference's luff range
       luff_max_deg: 85
       luff_rate_rad_s: null            # the reference's rate limit; null: 0.05 rad/s
@@ -563,10 +564,11 @@ def _realtime(spec: RealtimeSpec, crane, feedback) -> RealtimeSettings:
             raise ScenarioError(f"realtime.{key} = {excerpt(v)}: must be in [0.0001, 1] s")
     changes = dict(
         watchdog_periods=spec.watchdog_periods,
-        ramp_s=spec.ramp_s,
         luff_min=math.radians(spec.luff_min_deg),
         luff_max=math.radians(spec.luff_max_deg),
     )
+    if spec.ramp_s is not None:
+        changes["ramp_s"] = spec.ramp_s
     if spec.luff_rate_rad_s is not None:
         changes["luff_rate"] = spec.luff_rate_rad_s
     if spec.luff_torque_Nm is not None:

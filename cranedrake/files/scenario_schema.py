@@ -351,7 +351,7 @@ class RealtimeSpec:
     sensor_period_s: float = 0.005
     command_period_s: float | None = None  # null: the controller's sample period
     watchdog_periods: int = 4
-    ramp_s: float = 2.0
+    ramp_s: float | None = None  # null: the pendulum's period
     luff_min_deg: float = 5.0
     luff_max_deg: float = 85.0
     luff_rate_rad_s: float | None = None  # null: the T-ACS drive's 0.05 rad/s

@@ -115,7 +115,8 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     delay = AddCableDelay(builder, feedback, split.get_output_port(0), law)
     safety = crane_safety(crane) if safety is None else safety
     guard = builder.AddNamedSystem(
-        "supervisor", Supervisor(safety, feedback.sample_period, crane.boom.luff_angle)
+        "supervisor",
+        Supervisor(safety, feedback.sample_period, crane.boom.luff_angle, feedback.delay),
     )
     builder.Connect(reference, guard.GetInputPort("law_reference"))
     builder.Connect(split.get_output_port(1), guard.GetInputPort("boom"))

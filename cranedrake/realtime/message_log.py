@@ -7,8 +7,9 @@ sender's timestamp and its values. ``save`` writes them to one ``.npz`` (atomica
 holds. ``replay`` reads such a file back as a ``RunRecord`` on the sensors' time base:
 
 * every sensor field as a signal (``theta``, ``beta``, ``roll``, ...);
-* ``luff_torque``: the last command that had arrived when each sensor message did (what the
-  drive was applying);
+* ``luff_torque`` and ``hold``: the last command that had arrived when each sensor message did
+  (the drive applied its torque while ``hold`` was 0, and held the boom on its brake while it
+  was 1);
 * ``command_latency``: that command's arrival less the timestamp of the sensor message it was
   computed from, on the wall clock of the process that logged (so only for a log of one process
   or of clocks in step).
@@ -103,14 +104,16 @@ def replay(path) -> RunRecord:
     c_wall, c_values = arrays[f"{c}.wall"], arrays[f"{c}.values"]
     torque = np.full(stamp.size, np.nan)
     latency = np.full(stamp.size, np.nan)
+    hold = np.full(stamp.size, np.nan)
     if c_wall.size:
         at = np.searchsorted(c_wall, wall, side="right") - 1  # the last command arrived
         has = at >= 0
         torque[has] = c_values[at[has], 0]
+        hold[has] = c_values[at[has], 2]
         # the command's arrival less its sensor message's arrival (one wall clock)
         sensor_wall = np.interp(c_values[at[has], 1], stamp, wall)
         latency[has] = c_wall[at[has]] - sensor_wall
-    signals.update(luff_torque=torque, command_latency=latency)
-    units.update(luff_torque="N m", command_latency="s")
+    signals.update(luff_torque=torque, command_latency=latency, hold=hold)
+    units.update(luff_torque="N m", command_latency="s", hold="1")
     t = stamp - stamp[0]
     return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]))

@@ -173,3 +173,53 @@ def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=
             signals[name], units[name] = row, unit
     signals["luff_torque"], units["luff_torque"] = logs["torque"].data()[0], "N m"
     return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)
+
+
+def run_scenario_hil(scenario, duration: float, realtime_rate: float = 1.0, silent=(),
+                     log: MessageLog | None = None):  # fmt: skip
+    """``crane_loop.run_hil`` on a scenario's crane, sea, law and ``realtime`` settings (the
+    controller already running at t = 0, as the one diagram's)."""
+    rt = _settings(scenario)
+    from cranedrake.realtime.crane_loop import run_hil
+
+    return run_hil(scenario.crane, scenario.motion, scenario.feedback, duration,
+                   realtime_rate=realtime_rate, lcm_url=rt.lcm_url,
+                   sensor_period=rt.sensor_period, command_period=rt.command_period,
+                   safety=rt.safety, silent=silent, log=log)  # fmt: skip
+
+
+def record_figure(record: RunRecord, title: str):
+    """The cable angle, the boom's luff angle and the luff torque of a real-time record (a
+    replayed log or the simulated crane's) against time."""
+    import matplotlib.pyplot as plt
+
+    rows = [("theta", "cable angle [deg]", np.degrees), ("beta", "luff angle [deg]", np.degrees),
+            ("luff_torque", "luff torque [MN m]", lambda v: np.asarray(v) * 1e-6)]  # fmt: skip
+    rows = [r for r in rows if r[0] in record]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 2.2 * len(rows) + 0.8), sharex=True)
+    t = np.asarray(record.t, dtype=float)
+    # a silence in the messages is a gap, not a line across it
+    gaps = np.nonzero(np.diff(t) > 2.5 * np.median(np.diff(t)))[0] + 1 if t.size > 2 else []
+    for ax, (key, label, convert) in zip(np.atleast_1d(axes), rows, strict=True):
+        ax.plot(np.insert(t, gaps, np.nan), np.insert(convert(record[key]), gaps, np.nan), lw=0.9)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def parse_silent(text: str) -> tuple:
+    """``--silent 2:3,10:12`` as ((2.0, 3.0), (10.0, 12.0)) [s]; refused by name if not."""
+    out = []
+    for part in filter(None, (p.strip() for p in (text or "").split(","))):
+        a, sep, b = part.partition(":")
+        try:
+            start, end = float(a), float(b)
+        except ValueError:
+            start = end = float("nan")
+        require(sep == ":" and 0 <= start < end, "--silent", "START:END[,START:END...] in s "
+                "with 0 <= START < END", part)  # fmt: skip
+        out.append((start, end))
+    return tuple(out)

@@ -9,9 +9,12 @@ whole logic):
   than ``Safety.watchdog_periods`` sensor periods, the controller holds: the law is off, and
   the command's ``hold`` field tells the drive to hold the boom where it is, on its own brake
   and encoder (the controller's measurements have stopped, so its PID cannot). Its own
-  reference rests at the boom's last measured angle (mode ``HOLD``), so the PID's error stays
-  at zero and nothing winds up. When messages come again, the reference blends from the held
-  angle back onto the law over ``ramp_s``.
+  reference follows the boom as measured (mode ``HOLD``), so the PID's error stays at zero,
+  nothing winds up, and its torque stays the one that held the boom, which the brake took
+  over. When messages come again, the controller waits the law's
+  delay tau (its delay line then holds no sample of the silence: a stale sample would reach
+  the law tau later as a step), then blends from the held angle back onto the law over
+  ``ramp_s``.
 * **Bumpless transfer.** The ``operator`` input [wants manual (0/1), the operator's luff angle]
   switches between the operator (``OPERATOR``) and the law (``AUTO``). Every change of source
   but the hold (start, operator, law, back from the hold) blends the old source into the new
@@ -104,8 +107,10 @@ class Safety:
 
 def crane_safety(crane, **changes) -> Safety:
     """A planar crane's safety settings: the luff range 5-85 deg (ASSUMPTION: a luffing boom's
-    stops) and the drive limits of its 3-D twin's rules (``params.slewing``: the T-ACS's luff
-    rate, 1.5 times the static luff moment), with ``changes``."""
+    stops), the drive limits of its 3-D twin's rules (``params.slewing``: the T-ACS's luff
+    rate, 1.5 times the static luff moment) and blends as long as the pendulum's period (a
+    blend much shorter would move the boom fast enough to set the cargo swinging), with
+    ``changes``."""
     from cranedrake.params.crane3d import (
         LUFF_TORQUE_OVER_STATIC,
         TACS_LUFF_RATE,
@@ -113,6 +118,7 @@ def crane_safety(crane, **changes) -> Safety:
     )
 
     base = dict(
+        ramp_s=crane.cargo.period,
         luff_min=math.radians(5.0),
         luff_max=math.radians(85.0),
         luff_rate=TACS_LUFF_RATE,
@@ -136,8 +142,8 @@ def out_of_range(sensors, safety: Safety):
 
 # The supervisor's state (``supervise``):
 (S_MODE, S_STAMP, S_FRESH_AT, S_HOLD, S_RAMP_AT, S_OFFSET, S_REF, S_PREV, S_HOLD_AT,
- S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM) = range(13)  # fmt: skip
-STATE_SIZE = 13
+ S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM, S_BACK_AT) = range(14)  # fmt: skip
+STATE_SIZE = 14
 
 
 def start_state(luff0: float) -> np.ndarray:
@@ -146,6 +152,7 @@ def start_state(luff0: float) -> np.ndarray:
     x[S_MODE] = WAITING
     x[S_HOLD] = x[S_REF] = x[S_PREV] = luff0
     x[S_FRESH_AT] = x[S_HOLD_AT] = x[S_RAMP_AT] = -math.inf
+    x[S_BACK_AT] = math.inf
     x[S_REFUSED] = -1
     return x
 
@@ -159,19 +166,32 @@ def running_state(luff0: float, t0: float = 0.0) -> np.ndarray:
     return x
 
 
-def target(mode, x, law, operator) -> tuple:
-    """(beta, beta') of the source of ``mode``: the law's, the operator's, or the held angle
-    (waiting, hold, refused)."""
+def target(mode, x, law, operator, boom) -> tuple:
+    """(beta, beta') of the source of ``mode``: the law's, the operator's, in the hold the
+    boom's as measured (the PID's error then rests at zero: its integrator keeps the torque
+    that held the boom, which the drive's brake took over), or the start angle (waiting,
+    refused)."""
     if mode == AUTO:
         return law[0], law[1]
     if mode == OPERATOR:
         return operator[1], 0.0
+    if mode == HOLD:
+        return boom[0], boom[1]
     return x[S_HOLD], 0.0
 
 
-def reference(x, t, h, law, operator, safety: Safety) -> tuple:
+def _source_from(x, law, operator, boom) -> tuple:
+    """The source a blend starts from: the old mode's, the hold's as the angle the boom was
+    held at when it ended (a blend from the boom's own motion would chase itself)."""
+    if int(x[S_FROM]) == HOLD:
+        return x[S_HOLD], 0.0
+    return target(int(x[S_FROM]), x, law, operator, boom)
+
+
+def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
     """(beta, beta', limited): the reference the supervisor in state ``x`` gives at time ``t``
-    for the law's ``law`` [beta, beta', beta''] and the ``operator``'s [wants manual, beta].
+    for the law's ``law`` [beta, beta', beta''], the ``operator``'s [wants manual, beta] and
+    the measured ``boom`` [beta, beta'].
     After a change of source at t_s, from source a (and the offset d the reference had from
     it then: a ramp cut short) to source b, it blends them,
 
@@ -182,10 +202,10 @@ def reference(x, t, h, law, operator, safety: Safety) -> tuple:
     Then the reference stays within the luff range and moves at most ``luff_rate`` h from the
     last tick's."""
     mode = int(x[S_MODE])
-    goal, rate = target(mode, x, law, operator)
+    goal, rate = target(mode, x, law, operator, boom)
     s = min(1.0, max(0.0, (t - x[S_RAMP_AT]) / safety.ramp_s))
     if s < 1.0:
-        old, old_rate = target(int(x[S_FROM]), x, law, operator)
+        old, old_rate = _source_from(x, law, operator, boom)
         old += x[S_OFFSET]
         w, w_dot = s * s * (3.0 - 2.0 * s), 6.0 * s * (1.0 - s) / safety.ramp_s
         ref = (1.0 - w) * old + w * goal
@@ -203,11 +223,14 @@ def reference(x, t, h, law, operator, safety: Safety) -> tuple:
     return ref, ref_rate, limited
 
 
-def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety) -> np.ndarray:
+def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
+              refill: float = 0.0) -> np.ndarray:  # fmt: skip
     """The supervisor's state after the tick at time ``t`` (period ``h``; module docstring):
     ``law`` the law's [beta, beta', beta''], ``boom`` the measured [beta, beta'],
     ``received`` [the last sensor message's timestamp, whether one has arrived], ``sensors``
-    its fields, ``operator`` [wants manual, the operator's beta]."""
+    its fields, ``operator`` [wants manual, the operator's beta]; ``refill`` [s] the law's
+    delay: after a hold the law is taken up again only once the sensors have been back that
+    long, so that its delay line holds no sample of the silence."""
     x = np.array(x, dtype=float)
     mode = int(x[S_MODE])
     arrived = received[1] > 0.5
@@ -217,8 +240,10 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety) -
     wanted = OPERATOR if operator[0] > 0.5 else AUTO
 
     def switch(to):
+        if int(x[S_MODE]) == HOLD:
+            x[S_HOLD] = boom[0]  # where the brake holds it now
         x[S_FROM], x[S_MODE], x[S_RAMP_AT] = x[S_MODE], to, t
-        x[S_OFFSET] = x[S_REF] - target(int(x[S_FROM]), x, law, operator)[0]
+        x[S_OFFSET] = x[S_REF] - _source_from(x, law, operator, boom)[0]
 
     if mode == WAITING and arrived:
         bad = out_of_range(sensors, safety)
@@ -229,22 +254,28 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety) -
             switch(wanted)
     elif mode in (AUTO, OPERATOR) and silent:
         # at once, not blended: a safe stop, the drive on its brake (its command ignored),
-        # the reference on the last measured angle so that the PID's error rests at zero
+        # the reference on the measured angle so that the PID's error rests at zero
         switch(HOLD)
         x[S_HOLD], x[S_HOLD_AT], x[S_RAMP_AT] = boom[0], t, -math.inf
     elif mode == HOLD and not silent:
-        switch(wanted)
+        x[S_BACK_AT] = min(x[S_BACK_AT], t)
+        if t - x[S_BACK_AT] >= refill - 1e-9:
+            switch(wanted)
+            x[S_BACK_AT] = math.inf
+    elif mode == HOLD:  # silent again before the law was taken up
+        x[S_BACK_AT] = math.inf
     elif mode in (AUTO, OPERATOR) and mode != wanted:
         switch(wanted)
     x[S_PREV] = x[S_REF]
-    ref, _, limited = reference(x, t, h, law, operator, safety)
+    ref, _, limited = reference(x, t, h, law, operator, boom, safety)
     x[S_REF] = ref
     x[S_LIMITED] += 1.0 if limited else 0.0
     return x
 
 
 class Supervisor(LeafSystem):
-    """The safety layer as a LeafSystem (module docstring), updated every ``period`` [s].
+    """The safety layer as a LeafSystem (module docstring), updated every ``period`` [s];
+    ``luff0`` the boom's start angle, ``refill`` the law's delay (``supervise``).
 
     Input ports: ``law_reference`` [beta, beta', beta''], ``boom`` [beta, beta'] (measured),
     ``received`` [timestamp, arrived] and ``sensors`` (the ``SENSORS`` fields) of the sensor
@@ -256,11 +287,12 @@ class Supervisor(LeafSystem):
     brake].
     """
 
-    def __init__(self, safety: Safety, period: float, luff0: float):
+    def __init__(self, safety: Safety, period: float, luff0: float, refill: float = 0.0):
         super().__init__()
         require(isinstance(safety, Safety), "safety", "a realtime.supervisor.Safety", safety)
         require(math.isfinite(period) and period > 0, "period", "> 0 s", period)
-        self.safety, self.period = safety, period
+        require(math.isfinite(refill) and refill >= 0, "refill", ">= 0 s", refill)
+        self.safety, self.period, self.refill = safety, period, refill
         self.law_input = self.DeclareVectorInputPort("law_reference", 3)
         self.boom_input = self.DeclareVectorInputPort("boom", 2)
         self.received_input = self.DeclareVectorInputPort("received", 2)
@@ -285,6 +317,7 @@ class Supervisor(LeafSystem):
             self.sensors_input.Eval(context),
             operator,
             self.safety,
+            self.refill,
         )
         state.get_mutable_vector(self._state).SetFromVector(x)
 
@@ -298,7 +331,7 @@ class Supervisor(LeafSystem):
     def _reference(self, context, output: BasicVector):
         ref, rate, _ = reference(self._x(context), context.get_time(), self.period,
                                  self.law_input.Eval(context), self._operator(context),
-                                 self.safety)  # fmt: skip
+                                 self.boom_input.Eval(context), self.safety)  # fmt: skip
         output.SetFromVector([ref, rate, 0.0])
 
     def _status(self, context, output: BasicVector):
