@@ -33,6 +33,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.lcm import LcmInterfaceSystem
 from pydrake.systems.primitives import (
+    Adder,
     Demultiplexer,
     LogVectorOutput,
     MatrixGain,
@@ -57,6 +58,7 @@ from cranedrake.realtime.supervisor import (
     running_state,
     start_state,
 )
+from cranedrake.systems.boom_cargo_plant import holding_torque
 
 
 def check_lcm_url(url: str) -> None:
@@ -116,7 +118,13 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     safety = crane_safety(crane) if safety is None else safety
     guard = builder.AddNamedSystem(
         "supervisor",
-        Supervisor(safety, feedback.sample_period, crane.boom.luff_angle, feedback.delay),
+        Supervisor(
+            safety,
+            feedback.sample_period,
+            crane.boom.luff_angle,
+            feedback.delay,
+            lambda beta, theta: holding_torque(beta, theta, crane),
+        ),  # fmt: skip
     )
     builder.Connect(reference, guard.GetInputPort("law_reference"))
     builder.Connect(split.get_output_port(1), guard.GetInputPort("boom"))
@@ -128,7 +136,10 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     torque = builder.AddNamedSystem(
         "luff_torque_limit", Saturation([-safety.luff_torque], [safety.luff_torque])
     )
-    builder.Connect(pid.get_output_port_control(), torque.get_input_port())
+    total = builder.AddNamedSystem("luff_torque_demand", Adder(2, 1))
+    builder.Connect(pid.get_output_port_control(), total.get_input_port(0))
+    builder.Connect(guard.GetOutputPort("feedforward"), total.get_input_port(1))
+    builder.Connect(total.get_output_port(), torque.get_input_port())
     stamp = builder.AddNamedSystem("sensor_time", MatrixGain(np.array([[1.0, 0.0]])))
     builder.Connect(sensors.GetOutputPort("received"), stamp.get_input_port())
     command = builder.AddNamedSystem("command_fields", Multiplexer([1, 1, 1]))
@@ -177,11 +188,13 @@ class LuffDrive(LeafSystem):
 
     def _torque(self, context, output):
         x = context.get_discrete_state(self._state).get_value()
-        if x[0] < 0.5:
-            output.SetFromVector([self.command_input.Eval(context)[0]])
+        cmd = self.command_input.Eval(context)
+        if cmd[2] <= 0.5:
+            output.SetFromVector([cmd[0]])
             return
         beta, rate = self.boom_input.Eval(context)
-        output.SetFromVector([x[2] + self.kp * (x[1] - beta) - self.kd * rate])
+        held = x[1] if x[0] > 0.5 else beta  # latched at its first cycle, here until then
+        output.SetFromVector([x[2] + self.kp * (held - beta) - self.kd * rate])
 
 
 @dataclass
@@ -293,12 +306,13 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     ctx_c = sim_c.get_mutable_context()
     # the supervisor starts from the boom's reference, as the one diagram's boom does
     beta0 = one.plant.boom_state_output.Eval(one.plant.GetMyContextFromRoot(start))[0]
-    first = running_state(beta0) if running else start_state(beta0)
+    first = running_state(beta0, holding) if running else start_state(beta0)
     ctrl.supervisor.GetMyMutableContextFromRoot(ctx_c).SetDiscreteState(first)
     ctrl.delay.GetMyMutableContextFromRoot(ctx_c).SetDiscreteState(
         0, one.delay.GetMyContextFromRoot(start).get_discrete_state(0).CopyToVector()
     )
-    ctrl.pid.GetMyMutableContextFromRoot(ctx_c).SetContinuousState(pid_state)
+    # the one diagram's integral (the holding torque) as the supervisor's feed-forward
+    ctrl.pid.GetMyMutableContextFromRoot(ctx_c).SetContinuousState(np.zeros_like(pid_state))
     crane_sim = build_crane_plant_sim(crane, motion, lcm, holding, sensor_period=sensor_period,
                                       silent=silent)  # fmt: skip
     sim_p = Simulator(crane_sim.diagram)

@@ -5,10 +5,10 @@
   on the scenario's bus, paced to real time. It starts as a controller on a crane does: waiting
   for the first sensor message, checking it (``supervisor``: a sensor out of range stops the
   program with ``RefusedStart``, naming the sensor), then fading onto the law.
-  ASSUMPTION: its PID's integrator starts at the torque that holds the boom still at its
-  nominal angle (the model's, ``holding_torque``), since the message set carries no drive
-  torque to start from. The drive holds the boom on its brake until the controller drives
-  (the commands' ``hold``).
+  ASSUMPTION: the torque's feed-forward is the model's holding torque at the first message's
+  boom and cable angles (``holding_torque``), since the message set carries no drive torque
+  to start from; the PID's integral starts at 0 and corrects the model's error. The drive
+  holds the boom on its brake until the controller drives (the commands' ``hold``).
 * ``run_plant_sim``: the simulated crane (``build_crane_plant_sim``) of the scenario's sea and
   crane, started at rest with the cable at its initial angle, paced to real time: the
   hardware's stand-in. Returns its ``RunRecord``.
@@ -115,10 +115,6 @@ def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_pa
                                   safety=rt.safety)  # fmt: skip
     sim = Simulator(ctrl.diagram)
     context = sim.get_mutable_context()
-    tau = holding_torque(crane.boom.luff_angle, 0.0, crane)
-    ki = crane.pid.ki
-    if ki > 0:
-        ctrl.pid.GetMyMutableContextFromRoot(context).SetContinuousState([tau / ki])
     sim.set_target_realtime_rate(realtime_rate)
     sim.Initialize()
     guard_context = ctrl.supervisor.GetMyContextFromRoot(context)

@@ -142,8 +142,8 @@ def out_of_range(sensors, safety: Safety):
 
 # The supervisor's state (``supervise``):
 (S_MODE, S_STAMP, S_FRESH_AT, S_HOLD, S_RAMP_AT, S_OFFSET, S_REF, S_PREV, S_HOLD_AT,
- S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM, S_BACK_AT) = range(14)  # fmt: skip
-STATE_SIZE = 14
+ S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM, S_BACK_AT, S_FEEDFORWARD) = range(15)  # fmt: skip
+STATE_SIZE = 15
 
 
 def start_state(luff0: float) -> np.ndarray:
@@ -153,16 +153,18 @@ def start_state(luff0: float) -> np.ndarray:
     x[S_HOLD] = x[S_REF] = x[S_PREV] = luff0
     x[S_FRESH_AT] = x[S_HOLD_AT] = x[S_RAMP_AT] = -math.inf
     x[S_BACK_AT] = math.inf
+    x[S_STAMP] = -math.inf  # no message yet: the first one, whatever its timestamp, is new
     x[S_REFUSED] = -1
     return x
 
 
-def running_state(luff0: float, t0: float = 0.0) -> np.ndarray:
+def running_state(luff0: float, feedforward: float = 0.0, t0: float = 0.0) -> np.ndarray:
     """Already running on the law at ``t0`` (its last sensor message then), the reference at
-    ``luff0``: a controller that was on before the record starts (the hardware-in-the-loop
-    check's start, as the one diagram's)."""
+    ``luff0``, the torque's feed-forward ``feedforward``: a controller that was on before the
+    record starts (the hardware-in-the-loop check's start, as the one diagram's)."""
     x = start_state(luff0)
-    x[S_MODE], x[S_FRESH_AT], x[S_STAMP] = AUTO, t0, -1.0
+    x[S_MODE], x[S_FRESH_AT] = AUTO, t0
+    x[S_FEEDFORWARD] = feedforward
     return x
 
 
@@ -224,13 +226,15 @@ def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
 
 
 def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
-              refill: float = 0.0) -> np.ndarray:  # fmt: skip
+              refill: float = 0.0, holding=None) -> np.ndarray:  # fmt: skip
     """The supervisor's state after the tick at time ``t`` (period ``h``; module docstring):
     ``law`` the law's [beta, beta', beta''], ``boom`` the measured [beta, beta'],
     ``received`` [the last sensor message's timestamp, whether one has arrived], ``sensors``
     its fields, ``operator`` [wants manual, the operator's beta]; ``refill`` [s] the law's
     delay: after a hold the law is taken up again only once the sensors have been back that
-    long, so that its delay line holds no sample of the silence."""
+    long, so that its delay line holds no sample of the silence; ``holding(beta, theta)`` the
+    torque that holds the boom still there (None: 0), taken as the torque's feed-forward at
+    the first message (the start is bumpless for the drive: the PID's integral starts at 0)."""
     x = np.array(x, dtype=float)
     mode = int(x[S_MODE])
     arrived = received[1] > 0.5
@@ -251,6 +255,8 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
             x[S_MODE], x[S_REFUSED] = REFUSED, SENSORS.fields.index(bad[0])
             x[S_REFUSED_VALUE] = bad[1]
         else:
+            if holding is not None:
+                x[S_FEEDFORWARD] = holding(sensors[SENSORS.fields.index("beta")], sensors[0])
             switch(wanted)
     elif mode in (AUTO, OPERATOR) and silent:
         # at once, not blended: a safe stop, the drive on its brake (its command ignored),
@@ -275,7 +281,8 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
 
 class Supervisor(LeafSystem):
     """The safety layer as a LeafSystem (module docstring), updated every ``period`` [s];
-    ``luff0`` the boom's start angle, ``refill`` the law's delay (``supervise``).
+    ``luff0`` the boom's start angle, ``refill`` the law's delay, ``holding`` the holding
+    torque's function (``supervise``).
 
     Input ports: ``law_reference`` [beta, beta', beta''], ``boom`` [beta, beta'] (measured),
     ``received`` [timestamp, arrived] and ``sensors`` (the ``SENSORS`` fields) of the sensor
@@ -284,11 +291,14 @@ class Supervisor(LeafSystem):
     seconds since the last new sensor message, when the hold began (-inf: never), refused
     field's index (-1: none), ticks a limit acted]; ``hold`` [1 when the controller is not
     driving the boom (waiting, hold, refused): the command's ``hold`` field, the drive's
-    brake].
+    brake]; ``feedforward`` [the torque that held the boom at the first sensor message,
+    added to the PID's].
     """
 
-    def __init__(self, safety: Safety, period: float, luff0: float, refill: float = 0.0):
+    def __init__(self, safety: Safety, period: float, luff0: float, refill: float = 0.0,
+                 holding=None):  # fmt: skip
         super().__init__()
+        self.holding = holding
         require(isinstance(safety, Safety), "safety", "a realtime.supervisor.Safety", safety)
         require(math.isfinite(period) and period > 0, "period", "> 0 s", period)
         require(math.isfinite(refill) and refill >= 0, "refill", ">= 0 s", refill)
@@ -304,6 +314,7 @@ class Supervisor(LeafSystem):
         self.DeclareVectorOutputPort("status", 5, self._status,
                                      {self.xd_ticket(), self.time_ticket()})  # fmt: skip
         self.DeclareVectorOutputPort("hold", 1, self._hold, {self.xd_ticket()})
+        self.DeclareVectorOutputPort("feedforward", 1, self._feedforward, {self.xd_ticket()})
 
     def _update(self, context, state):
         operator = self._operator(context)
@@ -318,6 +329,7 @@ class Supervisor(LeafSystem):
             operator,
             self.safety,
             self.refill,
+            self.holding,
         )
         state.get_mutable_vector(self._state).SetFromVector(x)
 
@@ -338,6 +350,9 @@ class Supervisor(LeafSystem):
         x = self._x(context)
         quiet = context.get_time() - x[S_FRESH_AT] if np.isfinite(x[S_FRESH_AT]) else -1.0
         output.SetFromVector([x[S_MODE], quiet, x[S_HOLD_AT], x[S_REFUSED], x[S_LIMITED]])
+
+    def _feedforward(self, context, output: BasicVector):
+        output.SetFromVector([self._x(context)[S_FEEDFORWARD]])
 
     def _hold(self, context, output: BasicVector):
         output.SetFromVector([0.0 if int(self._x(context)[S_MODE]) in (AUTO, OPERATOR) else 1.0])
