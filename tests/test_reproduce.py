@@ -125,6 +125,7 @@ REQUIRED = {
         "latency_ms",
         "jitter_p99_ms",
         "hil_vs_diagram_peak_rel_diff",
+        "watchdog_hold_after_s",
     ],
 }
 
