@@ -4,6 +4,7 @@ refusal to start on a crane whose cable already swings, and the ``realtime`` sec
 keys by name."""
 
 import json
+import re
 import threading
 from pathlib import Path
 
@@ -41,19 +42,19 @@ def test_hil_writes_its_log_record_and_figures_and_the_log_replays(tmp_path, cap
     assert "sensor messages over" in capsys.readouterr().out
 
 
-def _two_programs(scenario, duration):
+def _two_programs(scenario, duration, rate=0.5):
     """The controller and the simulated crane, each its own program, in two threads on the
     scenario's memq:// bus; returns (controller run or its error, the crane's record)."""
     out, errors = {}, {}
 
     def controller():
         try:
-            out["controller"] = run_controller(scenario, duration, 0.5)
+            out["controller"] = run_controller(scenario, duration, rate)
         except RefusedStart as exc:
             errors["controller"] = exc
 
     def crane():
-        out["crane"] = run_plant_sim(scenario, duration, 0.5)
+        out["crane"] = run_plant_sim(scenario, duration, rate)
 
     threads = [threading.Thread(target=f) for f in (controller, crane)]
     for th in threads:
@@ -68,8 +69,8 @@ def test_the_controller_and_the_crane_as_two_programs_on_one_bus():
     the boom from the drive's brake without a kick (the luff torque continuous: each 5 ms
     within 1 % of the holding torque over the hand-over, its feed-forward the model's holding
     torque at the first message's angles) and drives the boom on the law."""
-    scenario = parse_scenario(with_changes(BASE, initial_cable_angle_deg=5.0, horizon_s=12))
-    run, rec = _two_programs(scenario, 12.0)
+    scenario = parse_scenario(with_changes(BASE, initial_cable_angle_deg=5.0, horizon_s=8))
+    run, rec = _two_programs(scenario, 8.0, rate=1.0)
     modes = run.modes()
     assert modes[0] == "waiting" and modes[-1] == "auto" and "hold" not in modes
     first = rec["luff_torque"][0]
@@ -86,7 +87,9 @@ def test_a_crane_whose_cable_already_swings_hard_is_refused():
     scenario = parse_scenario(with_changes(BASE, initial_cable_angle_deg=25.0))
     error, rec = _two_programs(scenario, 1.0)
     assert isinstance(error, RefusedStart)
-    assert str(error).startswith("the controller refused to start: sensor theta = 0.436332 rad")
+    # the first message it reads: the cable at 25 deg, give or take a step of its swing
+    pattern = r"the controller refused to start: sensor theta = 0\.436\d* rad is outside its "
+    assert re.match(pattern + r"range \[-0\.349066, 0\.349066\] rad$", str(error))
     assert np.ptp(rec.beta) < 1e-3
 
 

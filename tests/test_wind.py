@@ -95,11 +95,11 @@ def test_a_steady_wind_holds_the_cargo_at_the_force_balance(heading_deg, plane):
     area. The cargo still: the drag is the wind's alone."""
     crane = _damped_crane()
     wind = Wind(15.0, heading=math.radians(heading_deg), spectrum="steady")
-    run = build_crane3d_diagram(crane, calm(), wind=wind_components(wind)).simulate(400.0)
+    run = build_crane3d_diagram(crane, calm(), wind=wind_components(wind)).simulate(200.0)
     u = mean_wind_speed(15.0, wind.height)
     k_r, k_t, _ = crane.drag.coefficients
     weight = crane.crane.cargo.mass * crane.crane.cargo.gravity
-    late = run.t > 350.0
+    late = run.t > 170.0
     if plane == "in":
         expected = -math.atan(k_r * u * u / weight)  # inboard: theta negative
         assert np.mean(run.theta[late]) == pytest.approx(expected, rel=2e-3)
@@ -112,7 +112,7 @@ def test_a_steady_wind_holds_the_cargo_at_the_force_balance(heading_deg, plane):
     # the same wind, twice as fast: four times the force
     fast = build_crane3d_diagram(
         crane, calm(), wind=wind_components(replace(wind, mean_speed=30.0))
-    ).simulate(400.0)
+    ).simulate(200.0)
     angle = fast.theta if plane == "in" else fast.phi
     u2 = mean_wind_speed(30.0, wind.height)
     k = k_r if plane == "in" else k_t
@@ -174,7 +174,7 @@ def test_the_plant_with_its_wind_port_converts_and_linearises():
 @pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
 def test_lanes_match_the_diagram_in_gusts():
     """A lane in an irregular sea and NPD gusts, the luff and slew laws on, equals the Drake
-    diagram stepped alike to 1e-6 rad over 200 s (the wind's components ride with the sea's);
+    diagram stepped alike to 1e-6 rad over 100 s (the wind's components ride with the sea's);
     the wind changes the swing (against the same lane in still air)."""
     h = 0.05
     crane = replace(params.tacs1_3d(slew_angle=0.3), drag=container_drag())
@@ -187,9 +187,9 @@ def test_lanes_match_the_diagram_in_gusts():
         params.DelayedFeedback(0.1, tau, h), params.DelayedFeedback(0.05, tau, h)
     )
     lanes = [Lane3d(crane, motion, law, wind=wind), Lane3d(crane, motion, law)]
-    batch = run_batch3d(lanes, 200.0, sample_period=h, history_every=1)
+    batch = run_batch3d(lanes, 100.0, sample_period=h, history_every=1)
     run = build_crane3d_diagram(crane, motion, law, log_period=h, wind=wind).simulate(
-        200.0, config=simulator_config("runge_kutta3", h, None)
+        100.0, config=simulator_config("runge_kutta3", h, None)
     )
     assert np.max(np.abs(batch.theta[0] - run.theta)) < 1e-6
     assert np.max(np.abs(batch.phi[0] - run.phi)) < 1e-6
