@@ -294,18 +294,23 @@ def _load_realtime(path):
     return scenario
 
 
+def _realtime_start(args, path: str, what: str) -> tuple:
+    """(scenario, duration, output folder, progress) of a real-time program, announced."""
+    scenario = _load_realtime(path)
+    duration = args.duration or scenario.horizon
+    out = output_folder(args.out)
+    print(f"cranedrake {args.command}: {scenario.name} on {scenario.realtime.lcm_url}, {what}, "
+          f"for {duration:g} s", flush=True)  # fmt: skip
+    _realtime_note(scenario, alone=args.command != "hil")
+    return scenario, duration, out, Progress(scenario.name)
+
+
 def _controller(args) -> int:
     from cranedrake.realtime.programs import run_controller
 
-    scenario = _load_realtime(args.config)
-    duration = args.duration or scenario.horizon
-    out = output_folder(args.out)
+    scenario, duration, out, progress = _realtime_start(args, args.config, "commands every "
+                                                        "command period")  # fmt: skip
     log = out / f"{scenario.name}_controller_log.npz"
-    rt = scenario.realtime
-    print(f"cranedrake controller: {scenario.name} on {rt.lcm_url}, commands every "
-          f"{rt.command_period * 1e3:g} ms, for {duration:g} s", flush=True)  # fmt: skip
-    _realtime_note(scenario, alone=True)
-    progress = Progress(scenario.name)
     try:
         run = run_controller(scenario, duration, args.realtime_rate, log, progress)
     finally:
@@ -324,14 +329,8 @@ def _plant_sim(args) -> int:
     from cranedrake.files.outputs import save_png
     from cranedrake.realtime.programs import parse_silent, record_figure, run_plant_sim
 
-    scenario = _load_realtime(args.scenario)
-    duration = args.duration or scenario.horizon
-    out = output_folder(args.out)
-    print(f"cranedrake plant-sim: {scenario.name} on {scenario.realtime.lcm_url}, sensors "
-          f"every {scenario.realtime.sensor_period * 1e3:g} ms, for {duration:g} s",
-          flush=True)  # fmt: skip
-    _realtime_note(scenario, alone=True)
-    progress = Progress(scenario.name)
+    scenario, duration, out, progress = _realtime_start(args, args.scenario, "the crane's "
+                                                        "sensors out, its commands in")  # fmt: skip
     try:
         rec = run_plant_sim(scenario, duration, args.realtime_rate, parse_silent(args.silent),
                             progress)  # fmt: skip
@@ -353,13 +352,10 @@ def _hil(args) -> int:
     from cranedrake.realtime.message_log import MessageLog, replay
     from cranedrake.realtime.programs import parse_silent, record_figure, run_scenario_hil
 
-    scenario = _load_realtime(args.scenario)
-    duration = args.duration or scenario.horizon
     silent = parse_silent(args.silent)
-    out = output_folder(args.out)
+    scenario, duration, out, _ = _realtime_start(args, args.scenario, "the controller and "
+                                                 "the simulated crane")  # fmt: skip
     rt = scenario.realtime
-    print(f"cranedrake hil: {scenario.name}, the controller and the simulated crane over "
-          f"{rt.lcm_url} in real time for {duration:g} s", flush=True)  # fmt: skip
     log = MessageLog()
     hil = run_scenario_hil(scenario, duration, args.realtime_rate, silent, log)
     log_path = log.save(out / f"{scenario.name}_hil_log.npz")

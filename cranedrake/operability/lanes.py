@@ -58,21 +58,18 @@ class OperabilityLanes:
         runs["rao"] = (rao.omega.tobytes(), rao.heading.tobytes(), rao.rao.tobytes())
         return hashlib.sha256(pickle.dumps((runs, self.feedbacks), protocol=4)).hexdigest()
 
-    def _unit(self, j: int, i: int, s: int) -> MotionComponents:
-        key = (j, i, s)
+    def _cached(self, key, make):
         if key not in self._cache:
             if len(self._cache) > 64:
                 self._cache.clear()
-            self._cache[key] = self.study.unit_motion(j, i, s)
+            self._cache[key] = make()
         return self._cache[key]
 
+    def _unit(self, j: int, i: int, s: int) -> MotionComponents:
+        return self._cached((j, i, s), lambda: self.study.unit_motion(j, i, s))
+
     def _wind(self, j: int, s: int):
-        key = ("wind", j, s)
-        if key not in self._cache:
-            if len(self._cache) > 64:
-                self._cache.clear()
-            self._cache[key] = self.study.unit_wind(j, s)
-        return self._cache[key]
+        return self._cached(("wind", j, s), lambda: self.study.unit_wind(j, s))
 
     def lanes(self, start: int, stop: int) -> list:
         st = self.study
@@ -120,14 +117,6 @@ class SelectedLanes:
         digest = hashlib.sha256(self.source.fingerprint().encode())
         digest.update(self.selection.tobytes())
         return digest.hexdigest()
-
-    def _wind(self, j: int, s: int):
-        key = ("wind", j, s)
-        if key not in self._cache:
-            if len(self._cache) > 64:
-                self._cache.clear()
-            self._cache[key] = self.study.unit_wind(j, s)
-        return self._cache[key]
 
     def lanes(self, start: int, stop: int) -> list:
         return [self.source.lanes(int(i), int(i) + 1)[0] for i in self.selection[start:stop]]
