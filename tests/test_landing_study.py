@@ -83,3 +83,50 @@ def test_the_table_s_seas_take_the_most_probable_period_of_their_band():
     assert [x.tp for x in seas] == [7.5, 8.8, 16.4]
     assert [x.hs for x in seas] == [0.875, 1.875, 20.0]
     assert all(x.heading == s.sea.heading and x.spectrum == s.sea.spectrum for x in seas)
+
+
+def test_a_sea_state_s_period_spread_is_three_periods_of_its_lognormal():
+    """Sea state 3's Tp from its 5th to its 95th percentile (Bales) as a lognormal, at
+    Gauss-Hermite's three points: their weights sum to 1, and they give log Tp's mean and
+    variance exactly (the moments the swing study's ``spread`` puts on its 41 cells);
+    ``table_seas`` gives them in order at each Hs."""
+    import numpy as np
+
+    from cranedrake.seas.sea_tables import SPREAD_Z95, period_points, spread
+
+    table = north_atlantic()
+    row = table.labels.index(next(x for x in table.labels if "3" in x))
+    points = period_points(table, row)
+    tps, ws = np.array([p for p, _ in points]), np.array([w for _, w in points])
+    assert ws.sum() == pytest.approx(1.0) and tps[0] < tps[1] < tps[2]
+    lo, hi = np.log(table.tp_range[row])
+    mu, sd = (lo + hi) / 2, (hi - lo) / (2 * SPREAD_Z95)
+    assert np.sum(ws * np.log(tps)) == pytest.approx(mu, rel=1e-12)
+    assert np.sum(ws * (np.log(tps) - mu) ** 2) == pytest.approx(sd**2, rel=1e-12)
+    # against the 41-cell spread of the same row: the same mean log period within its cells
+    cells = spread(table)
+    mine = [i for i, label in enumerate(cells.labels) if label.startswith(table.labels[row])]
+    occ = np.asarray(cells.occurrence_pct)[mine]
+    logs = np.log(np.asarray(cells.tp)[mine])
+    assert np.sum(occ * logs) / np.sum(occ) == pytest.approx(mu, abs=1e-3)
+    s = load_scenario("scenarios/tacs_landing_ss3.yaml").landing
+    seas = study.table_seas(table, [0.875, 1.875], s.sea, period_spread=True)
+    assert [x.hs for x in seas] == [0.875] * 3 + [1.875] * 3
+    assert [x.tp for x in seas[:3]] == pytest.approx(tps.tolist())
+    assert study.period_weights(table, True) == pytest.approx(tuple(ws))
+    assert study.period_weights(table, False) == (1.0,)
+
+
+def test_a_hs_s_share_is_its_periods_weighted():
+    """``transfer_limit`` over the three periods of each Hs: the share the weighted mean of
+    the periods' shares, by hand."""
+    rows = []
+    safe = {"naive": [(1, 1), (1, 0), (1, 1), (0, 0), (1, 1), (1, 1)]}  # per sea, two landings
+    for sea, landings in enumerate(safe["naive"]):
+        for ok in landings:
+            rows.append({**SAFE, "mode": "naive", "sea": sea,
+                         "impact_speed_m_s": 0.3 if ok else 0.9})  # fmt: skip
+    w = (1 / 6, 2 / 3, 1 / 6)
+    cell = study.transfer_limit(rows, [0.5, 1.0], north_atlantic(), study.TransferCriteria(),
+                                C, "naive", 0, w)  # fmt: skip
+    assert cell["transfer_safe"] == pytest.approx([w[0] + w[1] * 0.5 + w[2], w[1] + w[2]])

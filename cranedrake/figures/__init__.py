@@ -56,7 +56,7 @@ COST = {
     "experiment_model": 52,
     "fig6_5": 34,
     "hull": 26,
-    "landing": 20,
+    "landing": 40,
     "realtime": 21,
     "fig4_9": 26,
     "seas": 23,

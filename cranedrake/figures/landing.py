@@ -2,7 +2,8 @@
 ``scenarios/tacs_landing_ss3.yaml``: the T-ACS, a barge alongside, beam seas), many times.
 
 Per landing mode (naive, routine, routine_ahc) and sea state of Bales's North-Atlantic table
-(``landing.study.table_seas``: each Hs at its band's most probable Tp), ``SEEDS`` landings in
+(``landing.study.table_seas``: each Hs at its band's most probable Tp, and at the three
+periods of its Tp spread), ``SEEDS`` landings in
 the landing lanes (``lanes.landing``) over the transfer's window:
 
 * at sea states 3 and 4 (their mean Hs, 0.875 and 1.875 m): the impact velocity's most
@@ -13,7 +14,10 @@ the landing lanes (``lanes.landing``) over the transfer's window:
   the limiting Hs of a transfer (95 % safe) and the percent of the North-Atlantic time a
   transfer is possible, without a swing criterion (``pct_transfer``) and with the swing
   studies' 5 deg (``pct_transfer_5deg``; the boom is held still in the reduced model: the
-  swing is the one no controller damps);
+  swing is the one no controller damps). The share at each Hs is over its sea state's Tp
+  spread: the landings at the three periods that stand for it (``table_seas`` with
+  ``period_spread``), weighted; ``pct_transfer_most_probable_tp`` is the same from the most
+  probable Tp alone, for comparison;
 * the contact's check: a container dropped flat 0.1 m on a still deck in the MultibodyPlant
   scene, its peak force against the energy balance (``drop_test_rel_err``);
 * the reduced model against the MultibodyPlant scene on the same realisations
@@ -70,9 +74,12 @@ def drop_test_rel_err(container) -> float:
 def run(out="results", seeds: int = SEEDS) -> FigureResult:
     setup = load_scenario(SCENARIO).landing
     table = north_atlantic()
+    # the Hs at their bands' most probable Tp, then each at the three periods of its spread
     seas = study.table_seas(table, HS, setup.sea)
+    spread = study.table_seas(table, HS, setup.sea, period_spread=True)
+    weights = study.period_weights(table, True)
     criteria = study.TransferCriteria()
-    rows = study.run_transfers(setup, seas, seeds, MODES, criteria)
+    rows = study.run_transfers(setup, seas + spread, seeds, MODES, criteria)
     summary = study.summarise(rows, len(seas))
     swing = replace(criteria, swing_limit_deg=5.0)
     result = FigureResult(
@@ -82,7 +89,7 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
     r = result.rows
     for mode in MODES:
         for label, hs in SEA_STATES.items():
-            mine = [x for x in rows if x["mode"] == mode and HS[x["sea"]] == hs]
+            mine = [x for x in rows if x["mode"] == mode and x["sea"] == HS.index(hs)]
             note = f"{len(mine)} landings, Hs {hs:g} m"
             r.append(Row(f"impact_velocity_mpm_{mode}_{label}",
                          mpm([x["impact_speed_m_s"] for x in mine]), "m/s", note=note,
@@ -95,10 +102,17 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
                          f"{criteria.snap(setup.container):.2f}",
                          path=("snap_load_factor", mode, label)))  # fmt: skip
         for name, crit in (("pct_transfer", criteria), ("pct_transfer_5deg", swing)):
-            cell = study.transfer_limit(rows, HS, table, crit, setup.container, mode)
+            cell = study.transfer_limit(rows, HS, table, crit, setup.container, mode,
+                                        len(seas), weights)  # fmt: skip
             r.append(Row(f"{name}_{mode}", cell["pct_transfer"], "%",
                          note=f"limiting Hs {cell['limiting_hs_m']:.2f} m "
-                         f"({crit.required:.0%} safe)", path=(name, mode)))  # fmt: skip
+                         f"({crit.required:.0%} safe), over each sea state's Tp spread",
+                         path=(name, mode)))  # fmt: skip
+        cell = study.transfer_limit(rows, HS, table, criteria, setup.container, mode)
+        r.append(Row(f"pct_transfer_most_probable_tp_{mode}", cell["pct_transfer"], "%",
+                     note=f"limiting Hs {cell['limiting_hs_m']:.2f} m, each Hs at its band's "
+                     "most probable Tp alone",
+                     path=("pct_transfer_most_probable_tp", mode)))  # fmt: skip
     r.append(Row("drop_test_rel_err", drop_test_rel_err(setup.container), "",
                  note="MultibodyPlant, undamped flat drop of 0.1 m"))  # fmt: skip
     pairs = compare_with_reduced(setup, seeds=(1,))

@@ -36,6 +36,7 @@ import numpy as np
 from cranedrake.params import require
 from cranedrake.params.landing import MODES, Container
 from cranedrake.physics.hoist import dynamic_amplification
+from cranedrake.seas.sea_tables import period_points
 
 #: ASSUMPTION: the largest safe touchdown speed [m/s], 2 ft/s: the sources at hand give no
 #: standard's number for a container on a lighter's deck; set the one your operation uses.
@@ -200,17 +201,27 @@ def percent_transfer(table, limit: float) -> float:
     return table.percent_operable(np.full(len(table.labels), float(limit)))
 
 
-def table_seas(table, hs_points, base):
+def table_seas(table, hs_points, base, period_spread: bool = False):
     """A ``SeaState`` at each of ``hs_points`` [m]: ``base``'s spectrum, heading and spreading,
     at the most probable Tp of the ``table``'s row whose band holds that Hs (the top row's
-    above the table)."""
+    above the table); with ``period_spread``, at each Hs the three periods that stand for the
+    row's Tp spread instead (``seas.sea_tables.period_points``), in their order. The seas'
+    weights: ``period_weights``."""
     out = []
     for hs in hs_points:
         require(math.isfinite(hs) and hs > 0, "hs_points", "> 0 m", hs)
         rows = np.flatnonzero((table.hs_min <= hs) & (hs <= table.hs_max))
         row = int(rows[-1]) if rows.size else int(np.argmax(table.hs_max))
-        out.append(replace(base, hs=float(hs), tp=float(table.tp[row])))
+        periods = [tp for tp, _ in period_points(table, row)] if period_spread else [table.tp[row]]
+        out += [replace(base, hs=float(hs), tp=float(tp)) for tp in periods]
     return out
+
+
+def period_weights(table, period_spread: bool) -> tuple:
+    """The weights of the seas ``table_seas`` gives at one Hs: (1,), or the spread's three."""
+    if not period_spread or table.tp_range is None:
+        return (1.0,)
+    return tuple(w for _, w in period_points(table, 0))
 
 
 @dataclass(frozen=True)
@@ -225,6 +236,7 @@ class TransferStudy:
     seeds: int = 8
     modes: tuple = MODES
     criteria: TransferCriteria = TransferCriteria()
+    period_spread: bool = True  # each Hs at three periods for its Tp spread (table_seas)
 
     def __post_init__(self):
         hs = tuple(float(h) for h in self.hs)
@@ -241,15 +253,19 @@ class TransferStudy:
 
 
 def transfer_limit(rows: list, hs, table, criteria: TransferCriteria, container: Container,
-                   mode: str, first: int = 0) -> dict:  # fmt: skip
-    """For one ``mode``, the seas ``first`` .. ``first + len(hs) - 1`` of ``run_transfers``'
-    ``rows`` (one a Hs of ``hs``) judged by ``criteria``: the share of safe transfers at each
-    Hs, the limiting Hs (``limiting_hs``) and the percent of ``table``'s time below it."""
-    share = [
-        float(np.mean([transfer_verdict(r, criteria, container)["transfer_safe"]
-                       for r in rows if r["mode"] == mode and r["sea"] == first + k]))
-        for k in range(len(hs))
-    ]  # fmt: skip
+                   mode: str, first: int = 0, weights=(1.0,)) -> dict:  # fmt: skip
+    """For one ``mode``, the seas from ``first`` of ``run_transfers``' ``rows``, ``len(weights)``
+    at each Hs of ``hs`` (``table_seas``' order), judged by ``criteria``: the share of safe
+    transfers at each Hs (over its seas, with their ``weights``), the limiting Hs
+    (``limiting_hs``) and the percent of ``table``'s time below it."""
+    m = len(weights)
+
+    def safe(sea):
+        return np.mean([transfer_verdict(r, criteria, container)["transfer_safe"]
+                        for r in rows if r["mode"] == mode and r["sea"] == sea])  # fmt: skip
+
+    share = [float(sum(w * safe(first + k * m + p) for p, w in enumerate(weights)))
+             for k in range(len(hs))]  # fmt: skip
     limit = limiting_hs(hs, share, criteria.required)
     return {"transfer_safe": share, "limiting_hs_m": limit,
             "pct_transfer": percent_transfer(table, limit)}  # fmt: skip
@@ -264,11 +280,16 @@ def transfer_operability(ts: TransferStudy, table, headings, probability=None,
     headings = [float(h) for h in headings]
     p = np.full(len(headings), 1.0 / len(headings)) if probability is None else np.asarray(
         probability, dtype=float)  # fmt: skip
-    seas = [s for h in headings for s in table_seas(table, ts.hs, replace(ts.setup.sea, heading=h))]
+    seas = [s for h in headings for s in table_seas(table, ts.hs, replace(ts.setup.sea, heading=h),
+                                                    ts.period_spread)]  # fmt: skip
     rows = run_transfers(ts.setup, seas, ts.seeds, ts.modes, ts.criteria, progress=progress)
     summary = summarise(rows, len(seas), ts.modes)
-    n = len(ts.hs)
+    weights = period_weights(table, ts.period_spread)
+    m = len(weights)
+    mid = m // 2  # the statistics by Hs: at the spread's middle period
+    n = len(ts.hs) * m
     out = {"hs_m": list(ts.hs), "by_heading": {}, "pct_transfer": {}, "seeds": ts.seeds,
+           "period_spread": ts.period_spread, "period_weights": list(weights),
            "criteria": {"impact_limit_m_s": ts.criteria.impact_limit,
                         "snap_limit": ts.criteria.snap(ts.setup.container),
                         "window_s": ts.criteria.window_s, "required": ts.criteria.required,
@@ -277,14 +298,14 @@ def transfer_operability(ts: TransferStudy, table, headings, probability=None,
         total = 0.0
         for j, h in enumerate(headings):
             cell = transfer_limit(rows, ts.hs, table, ts.criteria, ts.setup.container, mode,
-                                  j * n)  # fmt: skip
+                                  j * n, weights)  # fmt: skip
             total += p[j] * cell["pct_transfer"]
+            at = [j * n + k * m + mid for k in range(len(ts.hs))]
             out["by_heading"].setdefault(f"{math.degrees(h):g}", {})[mode] = {
                 **cell,
-                "impact_p95_m_s": [summary[(j * n + k, mode)]["impact_p95_m_s"]
-                                   for k in range(n)],
-                "rehit_probability": [summary[(j * n + k, mode)]["rehit_probability"]
-                                      for k in range(n)],
+                "impact_p95_m_s": [summary[(i, mode)]["impact_p95_m_s"] for i in at],
+                "rehit_probability": [summary[(i, mode)]["rehit_probability"] for i in at],
+                "tp_s": [seas[i].tp for i in at],
             }  # fmt: skip
         out["pct_transfer"][mode] = float(total)
     return out

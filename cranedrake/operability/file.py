@@ -95,7 +95,7 @@ key:
       scenario: ../scenarios/tacs_landing_ss3.yaml   # required: a scenario with a landing
                                        #   section (its lighter, hoist, container, routine),
                                        #   relative to this file; its sea turned to each heading
-      hs_m: [0.5, 0.875, 1.25, 1.875, 2.5]   # the Hs simulated, each at the table's Tp
+      hs_m: [0.5, 0.875, 1.25, 1.875, 2.5]   # the Hs simulated
       seeds: 8                         # landings per Hs, heading and mode
       modes: [naive, routine, routine_ahc]
       impact_limit_m_s: 0.61           # the criteria (landing.study.TransferCriteria;
@@ -103,6 +103,9 @@ key:
       window_s: 600
       required: 0.95                   # the share of safe transfers of a landing sea
       swing_limit_deg: null            # the cargo's swing down and up (null: none)
+      period_spread: true              # each Hs at three periods for its sea state's Tp
+                                       #   spread (a table's tp_min_s-tp_max_s, lognormal,
+                                       #   Gauss-Hermite); false: its most probable Tp only
 
 No ``from __future__ import annotations``: ``yaml_load_typed`` reads the field types.
 """
@@ -256,6 +259,7 @@ class TransferSpec:
     window_s: float = 600.0
     required: float = 0.95
     swing_limit_deg: float | None = None
+    period_spread: bool = True
 
 
 @dataclass
@@ -307,8 +311,9 @@ def _transfer(spec: TransferSpec | None, folder: Path):
             spec.swing_limit_deg,
         )  # fmt: skip
         return TransferStudy(
-            scenario.landing, tuple(spec.hs_m), spec.seeds, tuple(spec.modes), criteria
-        )
+            scenario.landing, tuple(spec.hs_m), spec.seeds, tuple(spec.modes), criteria,
+            spec.period_spread,
+        )  # fmt: skip
     except ParameterError as exc:
         raise StudyFileError(f"transfer.{keys.get(exc.field, exc.field)}: {exc}") from None
 

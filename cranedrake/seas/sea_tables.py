@@ -309,6 +309,23 @@ def spread(table: SeaStateTable, hs_cells: int = 8, tp_cells: int = 41) -> SeaSt
     )
 
 
+#: Gauss-Hermite's three points and weights (a standard normal's): exact for its moments up
+#: to the fifth, so three periods of a lognormal stand for all of its spread.
+HERMITE3 = ((-math.sqrt(3.0), 1.0 / 6.0), (0.0, 2.0 / 3.0), (math.sqrt(3.0), 1.0 / 6.0))
+
+
+def period_points(table: SeaStateTable, row: int) -> tuple:
+    """((Tp, weight), ...): three peak periods [s] and their weights that stand for the Tp
+    spread of the bins table's ``row``, the lognormal of ``spread`` (through the row's 5th and
+    95th percentile periods, ASSUMPTION) at Gauss-Hermite's three points (``HERMITE3``); a
+    table without Tp ranges, its one period with weight 1."""
+    if table.tp_range is None:
+        return ((float(table.tp[row]), 1.0),)
+    lo, hi = np.log(table.tp_range[row])
+    mu, sd = 0.5 * (lo + hi), (hi - lo) / (2 * SPREAD_Z95)
+    return tuple((float(np.exp(mu + z * sd)), w) for z, w in HERMITE3)
+
+
 def periods_outside(table: SeaStateTable, lo: float, hi: float, tp_cells: int = 41):
     """The share of the table's time at peak periods outside [``lo``, ``hi``] (a study grid's),
     and the cells it was counted on: a bins table with Tp ranges spread over its periods
