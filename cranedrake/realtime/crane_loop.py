@@ -3,17 +3,20 @@
 crane or against a simulated one over the same messages, ``realtime.messages``).
 
 * ``build_crane_controller``: the sensors in (``SENSORS``), the delayed-feedback law (eqs
-  5.4, 5.14, ``builders.parts.AddBoomReference``), its delay line (``DiscreteTimeDelay``) and
-  the boom's PID (``AddBoomPid``), the luff torque out (``COMMANDS``) every sample period:
-  the controller half of ``builders.build_crane_diagram``'s PID crane, built from the same
-  parts.
-* ``build_crane_plant_sim``: the ship's motion and the boom-cargo plant
-  (``AddShipMotion``, ``AddBoomCargoPlant``), the commands in, the sensors out every
-  ``SENSORS.period``: the plant half, the hardware's stand-in.
+  5.4, 5.14, ``builders.parts.AddBoomReference``), its delay line (``DiscreteTimeDelay``),
+  the safety layer (``realtime.supervisor``) and the boom's PID (``AddBoomPid``) with the
+  supervisor's feed-forward, the luff torque (saturated) and the hold flag out
+  (``COMMANDS``) every sample period: the controller half of
+  ``builders.build_crane_diagram``'s PID crane, built from the same parts.
+* ``build_crane_plant_sim``: the ship's motion, the boom-cargo plant
+  (``AddShipMotion``, ``AddBoomCargoPlant``) and the luff drive as its PLC runs it
+  (``LuffDrive``), the commands in, the sensors out every ``SENSORS.period``: the plant
+  half, the hardware's stand-in.
 * ``run_hil``: both in one process over ``memq://`` (or the URL given), each in its own
   simulator at a real-time rate, in two threads, started as the one diagram starts
-  (``CraneDiagram.initial_context``: the boom on its reference, the PID's integrator at the
-  holding torque, the delay line full); returns the simulated crane's record and the loop's
+  (``CraneDiagram.initial_context``: the boom on its reference, the holding torque (the one
+  diagram's PID integral) as the supervisor's feed-forward, the delay line full, the
+  controller already on its law); returns the simulated crane's record and the loop's
   figures (``HilResult``).
 
 Each diagram carries its own ``LcmInterfaceSystem`` on the shared ``DrakeLcm``, which hands

@@ -11,10 +11,9 @@ whole logic):
   and encoder (the controller's measurements have stopped, so its PID cannot). Its own
   reference follows the boom as measured (mode ``HOLD``), so the PID's error stays at zero,
   nothing winds up, and its torque stays the one that held the boom, which the brake took
-  over. When messages come again, the controller waits the law's
-  delay tau (its delay line then holds no sample of the silence: a stale sample would reach
-  the law tau later as a step), then blends from the held angle back onto the law over
-  ``ramp_s``.
+  over. When messages come again, the controller waits the law's delay tau (its delay line
+  then holds no sample of the silence: a stale sample would reach the law tau later as a
+  step), then blends from the held angle back onto the law over ``ramp_s``.
 * **Bumpless transfer.** The ``operator`` input [wants manual (0/1), the operator's luff angle]
   switches between the operator (``OPERATOR``) and the law (``AUTO``). Every change of source
   but the hold (start, operator, law, back from the hold) blends the old source into the new
@@ -64,7 +63,7 @@ class Safety:
 
     watchdog_periods: N, the sensor periods without a new message that put the controller in
         its hold (an integer >= 1).
-    ramp_s: the ramp from one reference source to the next [s] (> 0).
+    ramp_s: the blend from one reference source to the next [s] (> 0).
     luff_min, luff_max: the boom's luff range [rad] (0 < luff_min < luff_max < pi/2).
     luff_rate: the reference's largest rate [rad/s] (> 0, ``inf``: none).
     luff_torque: the torque command's largest magnitude [N m] (> 0, ``inf``: none).
