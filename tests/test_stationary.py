@@ -159,3 +159,49 @@ def test_stationary_lane_refuses_a_released_cable():
         planar.Lane(st.crane, calm(), None, theta0=0.1, stationary=True)
     with pytest.raises(ParameterError, match="theta0"):
         lanes3d.Lane3d(studies()[1].crane3d, calm(), None, phi0=0.1, stationary=True)
+
+
+def test_a_3d_run_in_a_wind_starts_on_the_mean_wind_s_equilibrium_and_its_gusts():
+    """In a steady beam wind on a calm sea the stationary lane starts where the drives hold
+    the deflected cargo, and stays there (100 s, to 1e-9 rad), at the force balance
+    equilibrium's Newton tolerance) tan theta = k_r U^2 / (m g); in gusts and a small sea (Hs
+    0.1 m, 135 deg) it follows the
+    linear response about that equilibrium (the gusts' force 2 k U u' and the drag's damping
+    linearised at the mean) within 10 % RMS of its swing (measured 7.4 %: the drag's quadratic
+    part, u'^2 against 2 U u', with the gusts' intensity near 0.1), which a run from still
+    air's rest does not (41 %)."""
+    from cranedrake.lanes.stepping import sensed
+    from cranedrake.params.wind import Wind, container_drag
+    from cranedrake.physics.wind import mean_wind_speed
+    from cranedrake.seas.wind import wind_components
+
+    _, st = studies()
+    crane = replace(st.crane3d, drag=container_drag())
+    fb = SwingFeedback(FEEDBACK, FEEDBACK)
+    steady = wind_components(Wind(12.0, heading=math.radians(270), spectrum="steady"))
+    lane = lanes3d.Lane3d(crane, calm(), fb, stationary=True, wind=steady)
+    run = lanes3d.run_batch3d([lane], 100.0, sample_period=H, history_every=10)
+    theta = run.theta[0]
+    u = mean_wind_speed(12.0, 25.0)
+    weight = crane.crane.cargo.mass * crane.crane.cargo.gravity
+    assert theta[0] == pytest.approx(-math.atan(crane.drag.coefficients[0] * u * u / weight),
+                                     rel=1e-7)  # fmt: skip
+    assert np.max(np.abs(theta - theta[0])) < 1e-9
+    assert np.max(np.abs(run.phi[0])) < 1e-9
+    # gusts and a small sea, about the same mean
+    sea = st.grid.sea(0.1, 10.0, math.radians(135), 0)
+    motion = crane_motion(sea, st.rao, st.crane_position, 0.0, STARBOARD)
+    gusty = wind_components(Wind(12.0, heading=math.radians(270), components=40, seed=3))
+    lane = lanes3d.Lane3d(crane, motion, fb, stationary=True, wind=gusty)
+    mean, gusts = stationary._windy(lane)
+    assert np.allclose(mean, steady.c[:, 0].real)
+    rows = lanes3d.FLOW_ROWS_WIND
+    lin = stationary.lane_linearization(lane, prepare3d, lanes3d._flow, rows, lanes3d._lines,
+                                        tuple(mean))  # fmt: skip
+    both = stationary._with_gusts(sensed(lane), gusts)
+    t = np.arange(0.0, 200.0 + 1e-9, 0.1)
+    run = lanes3d.run_batch3d([lane], 200.0, sample_period=H, history_every=10)
+    rest = lanes3d.run_batch3d([replace(lane, stationary=False)], 200.0, H, 10)
+    want = lin.x_rest[2] + _predicted(lin, both, t, 2)
+    assert _rel_rms(run.theta[0], want) < 0.1
+    assert _rel_rms(rest.theta[0], want) > 0.3

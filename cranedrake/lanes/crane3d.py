@@ -660,8 +660,9 @@ def _all_lanes(
 def _flow(arrays):
     """The continuous flow x' = f(x, u, d) of the first lane of ``arrays`` (``prepare``'s),
     for its stationary start (``lanes.stationary``): u the ship's six motions' triples
-    (surge, sway, heave, roll, pitch, yaw) and the same six measured (``FLOW_ROWS``), d the
-    samples its two delay lines release; the
+    (surge, sway, heave, roll, pitch, yaw) and the same six measured (``FLOW_ROWS``), and in
+    a wind the air's two rows (``FLOW_ROWS_WIND``), d the samples its two delay lines
+    release; the
     kernel's own ``_frame``, ``_references``, ``_terms`` and ``_derivatives``."""
     names = ("numbers", "laws", "gains", "limits", "hoists")
     p, law, gains, limits, hoist = _constants(*(arrays[name] for name in names), 0)
@@ -676,9 +677,9 @@ def _flow(arrays):
         refs = _references(
             _law_frame(ship, seen, law), tuple(d[0]), tuple(d[1]), hoist, p, law, level
         )
-        # ASSUMPTION: the stationary start is the sea's alone, in still air (the wind's mean
-        # deflection and gusts then grow from the start, as a released cable's swing does)
-        terms = _terms(x, ship, motion[5], hoist, p, (0.0, 0.0, 0.0))
+        # the air at the cargo: u's wind rows when it carries them (``FLOW_ROWS_WIND``)
+        wind = (u[36], 0.0, u[39]) if len(u) > 36 else (0.0, 0.0, 0.0)
+        terms = _terms(x, ship, motion[5], hoist, p, wind)
         return np.array(_derivatives(x, refs, terms, law, gains, limits)[0])
 
     return flow
@@ -693,6 +694,8 @@ def _lines(arrays):
 
 #: The motion rows (of ``stepping.sensed``) the flow's u carries: the six true, the six measured.
 FLOW_ROWS = tuple(_MOTION) + tuple(SENSED + d for d in _MOTION)
+#: The same and the air's velocity at the cargo (``stepping.WIND_ROWS``), for a lane in a wind.
+FLOW_ROWS_WIND = FLOW_ROWS + WIND_ROWS
 
 jitable(
     _drive,
@@ -733,7 +736,7 @@ def run_batch3d(
     arrays = prepare(lanes, components)
     h = sample_period_of(arrays, sample_period, history_every)
     steps, k_from = check_steps(h, horizon, statistics_from)
-    stationary.apply(lanes, arrays, h, prepare, _flow, FLOW_ROWS, _lines)
+    stationary.apply(lanes, arrays, h, prepare, _flow, FLOW_ROWS, _lines, FLOW_ROWS_WIND)
     n = len(arrays["hoists"])
     stats = np.zeros((n, len(STATISTICS)))
     k = steps // history_every + 1 if history_every > 0 else 1

@@ -72,12 +72,43 @@ class Linearization:
     x_rest: np.ndarray
 
 
-def linearize(flow, x_rest, dofs, lines) -> Linearization:
+def held(x, lines) -> np.ndarray:
+    """(lines, 3): what each delay line releases when the state ``x`` has long been still:
+    its angle's value, with no rate and no acceleration."""
+    return np.array([[x[i_val], 0.0, 0.0] for i_val, _, _ in lines])
+
+
+def equilibrium(flow, x0, u0, lines, iterations: int = 30) -> np.ndarray:
+    """The state where ``flow`` is still under the constant input ``u0`` (a mean wind), its
+    delay lines holding its own angles (``held``): Newton's method from ``x0`` (the rest in
+    still air) on central-difference Jacobians; refuses one that does not converge."""
+    x = np.asarray(x0, dtype=float).copy()
+
+    def f(z):
+        return np.asarray(flow(z, u0, held(z, lines)), dtype=float)
+
+    scale = max(1.0, float(np.max(np.abs(x))))
+    for _ in range(iterations):
+        r = f(x)
+        if float(np.max(np.abs(r))) <= 1e-10 * scale:
+            return x
+        jac = np.stack([(f(x + dz) - f(x - dz)) / (2 * STEP) for dz in STEP * np.eye(x.size)],
+                       axis=1)  # fmt: skip
+        x = x - np.linalg.lstsq(jac, r, rcond=None)[0]
+    require(float(np.max(np.abs(f(x)))) <= 1e-6 * scale, "stationary start in a wind",
+            "a crane that comes to rest under the mean wind (Newton converging)",
+            f"|x'| = {float(np.max(np.abs(f(x)))):.3g}")  # fmt: skip
+    return x
+
+
+def linearize(flow, x_rest, dofs, lines, u_rest=None) -> Linearization:
     """Central differences of ``flow(x, u, d)`` (x (nx,), u (3 len(dofs),), d (lines, 3))
-    at (x_rest, 0, 0); refuses a rest that is not one (|f| beyond round-off)."""
+    at (x_rest, u_rest, ``held(x_rest)``), u_rest zero by default (a calm sea, still air);
+    refuses a rest that is not one (|f| beyond round-off)."""
     x_rest = np.asarray(x_rest, dtype=float)
     nx, nu, nl = x_rest.size, 3 * len(dofs), len(lines)
-    u0, d0 = np.zeros(nu), np.zeros((nl, 3))
+    u0 = np.zeros(nu) if u_rest is None else np.asarray(u_rest, dtype=float)
+    d0 = held(x_rest, lines) if u_rest is not None else np.zeros((nl, 3))
     f0 = np.asarray(flow(x_rest, u0, d0), dtype=float)
     scale = max(1.0, float(np.max(np.abs(x_rest))))
     require(
@@ -136,7 +167,8 @@ def response(lin: Linearization, motion, h: float) -> np.ndarray:
 
 def start(lin: Linearization, motion, h: float, x_out, rings_out) -> None:
     """Write the stationary start (module docstring, step 3) of one lane: its state into
-    ``x_out`` and each line's samples into ``rings_out[line]``."""
+    ``x_out`` and each line's samples into ``rings_out[line]`` (about the linearisation's
+    rest: in a wind, the mean wind's equilibrium)."""
     m = motion_components(motion)
     x = response(lin, m, h)
     x_out[:] = lin.x_rest + x.sum(axis=0).real
@@ -144,28 +176,72 @@ def start(lin: Linearization, motion, h: float, x_out, rings_out) -> None:
         # The angle's value, rate and acceleration at the line's times, as a motion's are
         # evaluated (its rate state's amplitude is i w times the angle's: the flow's row).
         angle = MotionComponents(c=x[:, i_val][None, :], omega=m.omega)
-        ring_start(rings_out[line], n, samples=angle.evaluate(ring_times(n, h))[0].T)
+        samples = angle.evaluate(ring_times(n, h))[0].T
+        samples[:, 0] += lin.x_rest[i_val]
+        ring_start(rings_out[line], n, samples=samples)
 
 
-def apply(lanes, arrays: dict, h: float, prepare, flow_of, dofs, lines_of) -> None:
+def _windy(lane):
+    """The lane's wind, split: (its mean's velocity [x, z], its gusts as components on the
+    ``stepping.WIND_ROWS``), or None in still air or without drag."""
+    wind = getattr(lane, "wind", None)
+    if wind is None or not any(lane.crane.drag.coefficients):
+        return None
+    still = np.asarray(wind.omega) == 0.0
+    mean = np.asarray(wind.c)[:, still].real.sum(axis=1)
+    return mean, MotionComponents(c=np.asarray(wind.c)[:, ~still],
+                                  omega=np.asarray(wind.omega)[~still])  # fmt: skip
+
+
+def _with_gusts(motion: MotionComponents, gusts: MotionComponents) -> MotionComponents:
+    """The sensed motion's rows and, below them, the gusts' two rows, each set of components
+    zero on the other's rows."""
+    rows, n = np.asarray(motion.c).shape
+    c = np.zeros((rows + 2, n + gusts.omega.size), dtype=complex)
+    c[:rows, :n] = motion.c
+    c[rows:, n:] = gusts.c
+    return MotionComponents(c=c, omega=np.concatenate([motion.omega, gusts.omega]))
+
+
+def apply(lanes, arrays: dict, h: float, prepare, flow_of, dofs, lines_of,
+          wind_dofs=None) -> None:  # fmt: skip
     """Give every lane of ``lanes`` with ``stationary`` set its stationary start in the
     kernel's ``arrays`` (``x_init`` and ``rings``), the others untouched. A lane kind passes
     its ``prepare``, ``flow_of(arrays)`` (the flow of the first lane of a prepared batch),
     the motion rows its flow reads (of ``stepping.sensed``'s: the measured rows too) and
-    ``lines_of(arrays)`` (its lines as in ``Linearization``). One linearisation per (crane,
-    feedback, MRU)."""
+    ``lines_of(arrays)`` (its lines as in ``Linearization``); a kind whose cargo feels the
+    wind, also ``wind_dofs``, those rows and the wind's (``stepping.WIND_ROWS``). One
+    linearisation per (crane, feedback, MRU, mean wind).
+
+    In a wind the start is about the mean wind's equilibrium (``equilibrium``: the cargo
+    deflected, the drives holding it there, the lines full of the deflected angles), and the
+    gusts join the sea in the linear response (the quadratic drag linearised at the mean:
+    the gusts' force 2 k U u' and the drag's damping)."""
     cache: dict = {}
     for i, lane in enumerate(lanes):
         if not lane.stationary:
             continue
-        key = pickle.dumps((lane.crane, lane.feedback, getattr(lane, "mru", None)), protocol=4)
+        windy = _windy(lane) if wind_dofs is not None else None
+        mean = None if windy is None else tuple(windy[0])
+        key = pickle.dumps((lane.crane, lane.feedback, getattr(lane, "mru", None), mean),
+                           protocol=4)  # fmt: skip
         if key not in cache:
-            cache[key] = lane_linearization(lane, prepare, flow_of, dofs, lines_of)
-        start(cache[key], sensed(lane), h, arrays["x_init"][i], arrays["rings"][i])
+            cache[key] = lane_linearization(lane, prepare, flow_of,
+                                            dofs if windy is None else wind_dofs, lines_of,
+                                            mean)  # fmt: skip
+        motion = sensed(lane) if windy is None else _with_gusts(sensed(lane), windy[1])
+        start(cache[key], motion, h, arrays["x_init"][i], arrays["rings"][i])
 
 
-def lane_linearization(lane, prepare, flow_of, dofs, lines_of) -> Linearization:
+def lane_linearization(lane, prepare, flow_of, dofs, lines_of, wind=None) -> Linearization:
     """The ``Linearization`` of one lane's crane and feedback at rest (its motion ignored; the
-    arguments as ``apply``'s): the stationary start's and the 3-D gain design's."""
+    arguments as ``apply``'s): the stationary start's and the 3-D gain design's. ``wind``:
+    the mean wind's velocity [x, z] at the cargo, u's last two triples' values; then at the
+    equilibrium under it (``equilibrium``)."""
     rest = prepare([replace(lane, motion=calm(), stationary=False)])  # the crane at rest
-    return linearize(flow_of(rest), rest["x_init"][0], dofs, lines_of(rest))
+    flow, lines, x0 = flow_of(rest), lines_of(rest), rest["x_init"][0]
+    if wind is None:
+        return linearize(flow, x0, dofs, lines)
+    u0 = np.zeros(3 * len(dofs))
+    u0[-6], u0[-3] = wind
+    return linearize(flow, equilibrium(flow, x0, u0, lines), dofs, lines, u0)
