@@ -97,9 +97,9 @@ def test_the_watchdog_holds_the_boom_and_ramps_back_when_the_sensors_return():
     assert ref[held][0] == pytest.approx(_law(1.02)[0], abs=1e-12)  # where the boom was
     assert np.all(modes[t >= 2.0] == AUTO)
     law = np.array([_law(v)[0] for v in t])
-    # no step: each tick within the law's motion and the blend's (w' <= 1.5 / ramp_s)
+    # no step: each tick within the law's motion and the blend's (w' <= 1.875 / ramp_s)
     gap = abs(_law(2.0 + safety.ramp_s)[0] - _law(1.02)[0])  # the law moves on meanwhile
-    assert np.max(np.abs(np.diff(ref))) < (0.01 + 1.5 * gap / safety.ramp_s) * H * 1.01
+    assert np.max(np.abs(np.diff(ref))) < (0.01 + 1.875 * gap / safety.ramp_s) * H * 1.01
     back = t >= 2.0 - 2 * H  # nor does its rate, on the way back (the hold stops it at once)
     assert np.max(np.abs(np.diff(np.diff(ref[back])))) < 0.1 * gap * H
     assert np.allclose(ref[t >= 3.0], law[t >= 3.0], atol=1e-12)  # back on the law
@@ -219,3 +219,58 @@ def test_in_the_loop_the_crane_s_silence_puts_the_boom_on_hold_and_the_log_repla
     theta = np.interp(stamps, hil.t, hil.theta)
     assert np.max(np.abs(rec["theta"] - theta)) < 1e-9
     assert np.nanmedian(rec["command_latency"]) < 2 * law.sample_period
+
+
+def test_in_the_loop_the_operator_s_panel_takes_the_boom_and_gives_it_back(tmp_path):
+    """Over memq:// the operator's panel (``OPERATOR`` messages) takes the boom at 0.5 s to
+    0.005 rad above its angle and gives it back at 3 s, with 2 s blends: the controller
+    follows it to the operator's angle (within 3e-3 rad by 2.9 s), goes back to the law, and
+    the luff torque never steps (each 5 ms within 1 % of the holding torque; no limit acts);
+    the replayed log says when the operator had it."""
+    crane, law = params.tacs1(), params.TACS_CONTROL
+    motion = params.tacs1_resonant_motion(crane)
+    beta_op = crane.boom.luff_angle + 0.005
+    log = MessageLog()
+    hil = run_hil(crane, motion, law, 4.0, realtime_rate=0.5, log=log,
+                  safety=crane_safety(crane, ramp_s=2.0),
+                  operator=[(0.5, 1.0, beta_op), (3.0, 0.0, 0.0)])  # fmt: skip
+    modes, t = hil.modes(), hil.status_t
+    assert np.all(modes[(t > 0.7) & (t < 3.0)] == OPERATOR)
+    assert np.all(modes[t > 3.2] == AUTO)
+    # at the operator's angle but for the PID's tracking with the cargo swinging (1.4e-3
+    # rad measured), from the law's 0.0145 rad below it
+    assert abs(np.interp(2.9, hil.t, hil.beta) - beta_op) < 3e-3
+    assert hil.status[4][-1] == 0  # no limit acted
+    rec = replay(log.save(tmp_path / "log.npz"))
+    assert np.all(rec["manual"][(rec.t > 0.7) & (rec.t < 3.0)] == 1.0)
+    assert np.all(rec["manual"][rec.t < 0.45] == 0.0) and np.all(rec["manual"][rec.t > 3.2] == 0.0)
+    # each command's torque (one per command period) changes at the two hand-overs no more
+    # than the boom's own motion makes it change around them: no step, no kink
+    fresh = np.r_[True, np.diff(rec["luff_torque"]) != 0]
+    t_c, torque = rec.t[fresh], rec["luff_torque"][fresh]
+    change = np.abs(np.diff(torque))
+    for switch in (0.5, 3.0):
+        near = (t_c[1:] > switch) & (t_c[1:] < switch + 0.05)
+        around = (t_c[1:] > switch - 0.5) & (t_c[1:] < switch + 0.5)
+        assert np.max(change[near]) < 3.0 * np.median(change[around])
+
+
+def test_the_rate_limit_counts_the_time_since_the_reference_it_counts_from():
+    """The reference is read between the supervisor's ticks (the PID integrates through the
+    period) and at a tick before its update: a law moving at 0.8 of the luff rate is never
+    limited there. (The limit once counted one tick's motion from a reference two ticks old,
+    clipped the rate to the limit's and gave the drive a 7 MN m kick, about one run in five.)"""
+    from cranedrake.realtime.supervisor import reference
+
+    safety = crane_safety(CRANE, ramp_s=0.2)  # the start's blend over by 1 s
+    rate = 0.8 * safety.luff_rate
+
+    def law(t):
+        return 0.6 + rate * t, rate
+
+    _, _, x = _run(safety, 1.0, law, lambda t: t)
+    last = x[-1]  # after the tick at 1.0 s
+    for t in (1.0, 1.005, 1.01):  # at the tick, between ticks, the next tick before its update
+        ref, ref_rate, limited = reference(last, t, H, (*law(t), 0.0), (0.0, 0.0), (0.6, 0.0),
+                                           safety)  # fmt: skip
+        assert not limited and ref == pytest.approx(law(t)[0]) and ref_rate == pytest.approx(rate)

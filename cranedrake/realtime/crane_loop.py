@@ -42,7 +42,9 @@ from pydrake.systems.primitives import (
     MatrixGain,
     Multiplexer,
     Saturation,
+    TrajectorySource,
 )
+from pydrake.trajectories import PiecewisePolynomial
 
 from cranedrake.builders.crane import BoomDrive, build_crane_diagram
 from cranedrake.builders.parts import (
@@ -53,7 +55,15 @@ from cranedrake.builders.parts import (
     AddShipMotion,
 )
 from cranedrake.params import Crane, DelayedFeedback, require
-from cranedrake.realtime.messages import COMMANDS, SENSORS, AddChannelInput, AddChannelOutput
+from cranedrake.realtime.messages import (
+    COMMANDS,
+    OPERATOR,
+    SENSORS,
+    AddChannelInput,
+    AddChannelOutput,
+    ChannelPublisher,
+    MessageEncoder,
+)
 from cranedrake.realtime.supervisor import (
     Safety,
     Supervisor,
@@ -101,9 +111,9 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     """The controller (module docstring) on ``lcm`` (a ``DrakeLcm``), publishing every
     ``command_period`` [s] (default: the law's sample period), its law's reference through
     the safety layer (``realtime.supervisor``; ``safety`` None: ``crane_safety(crane)``) and
-    its torque saturated at ``safety.luff_torque``. The diagram's input port ``operator``
-    [wants manual, the operator's luff angle] (unconnected: the law) and output port
-    ``status`` are the supervisor's."""
+    its torque saturated at ``safety.luff_torque``. The operator's panel (``OPERATOR``:
+    none yet, the law) feeds the supervisor's ``operator`` input; its ``status`` is the
+    diagram's output port."""
     period = feedback.sample_period if command_period is None else command_period
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
@@ -133,7 +143,8 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     builder.Connect(split.get_output_port(1), guard.GetInputPort("boom"))
     builder.Connect(sensors.GetOutputPort("received"), guard.GetInputPort("received"))
     builder.Connect(sensors.GetOutputPort("value"), guard.GetInputPort("sensors"))
-    builder.ExportInput(guard.GetInputPort("operator"), "operator")
+    panel = AddChannelInput(builder, lcm, OPERATOR, [0.0, beta0])
+    builder.Connect(panel.GetOutputPort("value"), guard.GetInputPort("operator"))
     builder.ExportOutput(guard.GetOutputPort("status"), "status")
     pid = AddBoomPid(builder, crane.pid, guard.GetOutputPort("reference"), split.get_output_port(1))
     torque = builder.AddNamedSystem(
@@ -207,13 +218,37 @@ class PlantSimDiagram:
     logs: dict
 
 
+def AddOperatorPanel(builder, lcm, moves, period: float = 0.1):
+    """An operator's panel on ``lcm``: ``moves`` [(t, manual, beta_operator), ...] (times
+    increasing) held from each time on, published as ``OPERATOR`` every ``period`` [s] from
+    the first move (a stand-in for the crane's panel in tests and examples)."""
+    moves = [tuple(float(v) for v in m) for m in moves]
+    require(len(moves) >= 1 and all(len(m) == 3 for m in moves)
+            and all(b[0] > a[0] for a, b in zip(moves, moves[1:])), "operator moves",
+            "[(t, manual, beta_operator), ...] with increasing t", moves)  # fmt: skip
+    times = [m[0] for m in moves] + [moves[-1][0] + 1.0]
+    values = np.array([[m[1], m[2]] for m in moves] + [[moves[-1][1], moves[-1][2]]]).T
+    source = builder.AddNamedSystem(
+        "operator_panel", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, values))
+    )
+    encoder = builder.AddNamedSystem("operator_encoder", MessageEncoder(OPERATOR))
+    builder.Connect(source.get_output_port(), encoder.get_input_port())
+    before = [(0.0, times[0])] if times[0] > 0 else []  # nothing said before the first move
+    pub = builder.AddNamedSystem(
+        "operator_publisher", ChannelPublisher(OPERATOR, lcm, period, before)
+    )
+    builder.Connect(encoder.get_output_port(), pub.get_input_port())
+    return pub
+
+
 def build_crane_plant_sim(crane: Crane, motion, lcm, holding_torque: float = 0.0,
                           compiled: bool = True, sensor_period: float = SENSORS.period,
-                          silent=()) -> PlantSimDiagram:  # fmt: skip
+                          silent=(), operator=()) -> PlantSimDiagram:  # fmt: skip
     """The simulated crane (module docstring) on ``lcm``: ``motion`` as
     ``AddShipMotion`` takes it; ``holding_torque`` [N m] until the first command arrives;
     its sensors every ``sensor_period`` [s], except within the ``silent`` intervals
-    [(start, end), ...] (a sensor bridge that stops: the watchdog's test)."""
+    [(start, end), ...] (a sensor bridge that stops: the watchdog's test); with ``operator``
+    moves, an operator's panel beside it (``AddOperatorPanel``)."""
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
     ship = AddShipMotion(builder, motion)
@@ -231,6 +266,8 @@ def build_crane_plant_sim(crane: Crane, motion, lcm, holding_torque: float = 0.0
     builder.Connect(ship.roll_output, fields.get_input_port(2))
     builder.Connect(ship.sway_output, fields.get_input_port(3))
     AddChannelOutput(builder, lcm, SENSORS, fields.get_output_port(), sensor_period, silent)
+    if operator:
+        AddOperatorPanel(builder, lcm, operator)
     logs = {
         "cable": LogVectorOutput(plant.cable_output, builder, sensor_period),
         "boom": LogVectorOutput(plant.boom_state_output, builder, sensor_period),
@@ -283,12 +320,13 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
             realtime_rate: float = 1.0, lcm_url: str = "memq://",
             sensor_period: float = SENSORS.period, command_period: float | None = None,
             safety: Safety | None = None, silent=(), log=None,
-            running: bool = True) -> HilResult:  # fmt: skip
+            running: bool = True, operator=()) -> HilResult:  # fmt: skip
     """The controller and the simulated crane together (module docstring) for ``horizon``
     seconds, each at ``realtime_rate``; the sensors every ``sensor_period`` except within the
     ``silent`` intervals, the commands every ``command_period`` (default: the law's sample
     period), the controller's safety layer ``safety`` (None: ``crane_safety(crane)``).
     ``log``: a ``realtime.message_log.MessageLog`` to record every message on the bus.
+    ``operator``: an operator's panel's moves (``AddOperatorPanel``).
     ``running``: the controller is already on the law at t = 0, as the one diagram's is
     (``supervisor.running_state``); False: it starts waiting for the first sensor message,
     checks it and ramps onto the law (``supervisor.start_state``)."""
@@ -316,8 +354,9 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     )
     # the one diagram's integral (the holding torque) as the supervisor's feed-forward
     ctrl.pid.GetMyMutableContextFromRoot(ctx_c).SetContinuousState(np.zeros_like(pid_state))
-    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding, sensor_period=sensor_period,
-                                      silent=silent)  # fmt: skip
+    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding,
+                                      sensor_period=sensor_period, silent=silent,
+                                      operator=operator)  # fmt: skip
     sim_p = Simulator(crane_sim.diagram)
     ctx_p = sim_p.get_mutable_context()
     crane_sim.plant.GetMyMutableContextFromRoot(ctx_p).SetContinuousState(

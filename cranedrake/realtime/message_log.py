@@ -10,6 +10,8 @@ holds. ``replay`` reads such a file back as a ``RunRecord`` on the sensors' time
 * ``luff_torque`` and ``hold``: the last command that had arrived when each sensor message did
   (the drive applied its torque while ``hold`` was 0, and held the boom on its brake while it
   was 1);
+* ``manual``: the operator panel's last word when each sensor message arrived (1: the
+  operator had the boom);
 * ``command_latency``: that command's arrival less the timestamp of the sensor message it was
   computed from, on the wall clock of the process that logged (so only for a log of one process
   or of clocks in step).
@@ -29,9 +31,9 @@ from drake import lcmt_drake_signal
 from cranedrake.files.outputs import save_npz
 from cranedrake.files.record import RunRecord
 from cranedrake.params import require
-from cranedrake.realtime.messages import COMMANDS, SENSORS, Channel
+from cranedrake.realtime.messages import COMMANDS, OPERATOR, SENSORS, Channel
 
-CHANNELS = (SENSORS, COMMANDS)
+CHANNELS = (SENSORS, COMMANDS, OPERATOR)
 
 
 class MessageLog:
@@ -115,5 +117,11 @@ def replay(path) -> RunRecord:
         latency[has] = c_wall[at[has]] - sensor_wall
     signals.update(luff_torque=torque, command_latency=latency, hold=hold)
     units.update(luff_torque="N m", command_latency="s", hold="1")
+    o_wall, o_values = arrays[f"{OPERATOR.name}.wall"], arrays[f"{OPERATOR.name}.values"]
+    manual = np.zeros(stamp.size)  # no panel message yet: the law
+    if o_wall.size:
+        at = np.searchsorted(o_wall, wall, side="right") - 1
+        manual[at >= 0] = o_values[at[at >= 0], 0]
+    signals["manual"], units["manual"] = manual, "1"
     t = stamp - stamp[0]
     return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]))

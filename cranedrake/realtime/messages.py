@@ -12,6 +12,10 @@ sender. A crane's PLC or a sensor bridge implements the interface by publishing
   beta_dot [rad/s] (the boom's luff encoder); roll [rad], roll_rate [rad/s],
   roll_acceleration [rad/s^2], sway [m], sway_rate [m/s], sway_acceleration [m/s^2] (the
   motion reference unit).
+* ``CRANEDRAKE_CRANE_OPERATOR``, from the operator's panel when the operator acts: manual
+  [1 or 0] (1: the operator takes the boom, 0: the law has it) and beta_operator [rad] (the
+  luff angle the operator asks for); the controller blends between them without a step
+  (``realtime.supervisor``).
 * ``CRANEDRAKE_CRANE_COMMANDS``, from the controller every control period: luff_torque
   [N m] (the luff drive's command); sensor_time [s] (the timestamp of the sensor message it
   was computed from: the crane measures the loop's latency from it); hold [1 or 0] (1: the
@@ -93,6 +97,14 @@ COMMANDS = Channel(
     ("N m", "s", "1"),
     None,
     "controller",
+)
+
+
+#: The operator's panel: take the boom by hand (manual 1, to the luff angle beta_operator)
+#: or give it to the law (manual 0); sent when the operator acts (the controller keeps the
+#: last one; none yet: the law).
+OPERATOR = Channel(
+    "CRANEDRAKE_CRANE_OPERATOR", ("manual", "beta_operator"), ("1", "rad"), None, "operator"
 )
 
 

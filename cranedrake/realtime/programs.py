@@ -15,9 +15,9 @@
 * ``run_hil``'s CLI twin, ``cranedrake hil``, is in ``cli``.
 
 A program's bus is ``bus(url)``: within one process every program given the same
-``memq://`` URL shares one ``DrakeLcm`` (so the controller and the simulated crane can run in
-two threads of one process, as the tests do); ``udpm://`` URLs, given by the user for their
-own network, reach other processes and machines.
+``memq://`` URL shares one ``DrakeLcm`` (so that the controller and the simulated crane can
+run in two threads of one process, as the tests do); ``udpm://`` URLs, given by the user
+for their own network, reach other processes and machines.
 
 Each program advances its simulator in slices of ``SLICE`` seconds, so that a refusal or an
 interrupt (Ctrl-C) stops it between slices, and its message log is then written whole

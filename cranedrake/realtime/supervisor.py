@@ -17,11 +17,16 @@ whole logic):
 * **Bumpless transfer.** The ``operator`` input [wants manual (0/1), the operator's luff angle]
   switches between the operator (``OPERATOR``) and the law (``AUTO``). Every change of source
   but the hold (start, operator, law, back from the hold) blends the old source into the new
-  one over ``ramp_s`` (``reference``), so that neither the reference nor its rate steps.
+  one over ``ramp_s`` (``reference``), so that neither the reference nor its rate nor its
+  acceleration steps.
 * **Limits on every command.** The reference stays within the boom's luff range
-  [``luff_min``, ``luff_max``] and moves at most ``luff_rate`` per second. The luff torque is
-  saturated at ``luff_torque`` (a Drake ``Saturation`` after the PID,
-  ``realtime.crane_loop``). Each tick a limit acts is counted (``status``).
+  [``luff_min``, ``luff_max``] and moves at most ``luff_rate`` per second (its rate then the
+  limit's). The luff torque is saturated at ``luff_torque`` (a Drake ``Saturation`` after the
+  PID, ``realtime.crane_loop``). Each tick a limit acts is counted (``status``). The limits
+  are a safety stop, not a trajectory shaper: where the rate limit takes hold or lets go, the
+  reference's rate steps and the PID's derivative term with it (a torque step of k_d times
+  the change). The blends are sized so that they do not reach it (one pendulum period by
+  default); an acceleration limit is not built.
 * **Refusal to start.** The first sensor message is checked against ``Safety.ranges`` before
   the law may act. A sensor out of its range puts the controller in ``REFUSED``: the boom is
   held at its start angle for good, and ``refusal`` names the field, its value and its range.
@@ -141,16 +146,17 @@ def out_of_range(sensors, safety: Safety):
 
 # The supervisor's state (``supervise``):
 (S_MODE, S_STAMP, S_FRESH_AT, S_HOLD, S_RAMP_AT, S_OFFSET, S_REF, S_PREV, S_HOLD_AT,
- S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM, S_BACK_AT, S_FEEDFORWARD) = range(15)  # fmt: skip
-STATE_SIZE = 15
+ S_REFUSED, S_REFUSED_VALUE, S_LIMITED, S_FROM, S_BACK_AT, S_FEEDFORWARD,
+ S_OPERATOR, S_REF_AT, S_PREV_AT) = range(18)  # fmt: skip
+STATE_SIZE = 18
 
 
 def start_state(luff0: float) -> np.ndarray:
     """Waiting for the first sensor message, the reference at the start angle ``luff0``."""
     x = np.zeros(STATE_SIZE)
     x[S_MODE] = WAITING
-    x[S_HOLD] = x[S_REF] = x[S_PREV] = luff0
-    x[S_FRESH_AT] = x[S_HOLD_AT] = x[S_RAMP_AT] = -math.inf
+    x[S_HOLD] = x[S_REF] = x[S_PREV] = x[S_OPERATOR] = luff0
+    x[S_FRESH_AT] = x[S_HOLD_AT] = x[S_RAMP_AT] = x[S_REF_AT] = x[S_PREV_AT] = -math.inf
     x[S_BACK_AT] = math.inf
     x[S_STAMP] = -math.inf  # no message yet: the first one, whatever its timestamp, is new
     x[S_REFUSED] = -1
@@ -174,8 +180,8 @@ def target(mode, x, law, operator, boom) -> tuple:
     refused)."""
     if mode == AUTO:
         return law[0], law[1]
-    if mode == OPERATOR:
-        return operator[1], 0.0
+    if mode == OPERATOR:  # the angle the operator last asked for while holding the boom
+        return x[S_OPERATOR], 0.0
     if mode == HOLD:
         return boom[0], boom[1]
     return x[S_HOLD], 0.0
@@ -196,10 +202,12 @@ def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
     After a change of source at t_s, from source a (and the offset d the reference had from
     it then: a ramp cut short) to source b, it blends them,
 
-        r = (1 - w) (a + d) + w b,   w = 3 s^2 - 2 s^3,   s = (t - t_s) / ramp_s in [0, 1],
+        r = (1 - w) (a + d) + w b,   w = 10 s^3 - 15 s^4 + 6 s^5,   s = (t - t_s) / ramp_s,
 
-    so that both the reference and its rate pass from the old source's to the new one's
-    without a step (the PID's derivative term sees the rate: a step in it is a torque kick).
+    s in [0, 1], so that the reference, its rate and its acceleration pass from the old
+    source's to the new one's without a step (the PID's derivative term sees the rate: a step
+    in it is a torque kick; with a boom's large k_d, a step in the acceleration is a kink in
+    the torque).
     Then the reference stays within the luff range and moves at most ``luff_rate`` h from the
     last tick's."""
     mode = int(x[S_MODE])
@@ -208,15 +216,19 @@ def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
     if s < 1.0:
         old, old_rate = _source_from(x, law, operator, boom)
         old += x[S_OFFSET]
-        w, w_dot = s * s * (3.0 - 2.0 * s), 6.0 * s * (1.0 - s) / safety.ramp_s
+        w = s * s * s * (10.0 + s * (6.0 * s - 15.0))
+        w_dot = 30.0 * s * s * (1.0 - s) * (1.0 - s) / safety.ramp_s
         ref = (1.0 - w) * old + w * goal
         ref_rate = (1.0 - w) * old_rate + w * rate + w_dot * (goal - old)
     else:
         ref, ref_rate = goal, rate
     limited = False
-    step = safety.luff_rate * h
-    if abs(ref - x[S_PREV]) > step:
+    # the motion allowed since the reference the limit counts from was given: from the last
+    # tick's, a tick's worth (or, evaluated before this tick's update, the time since)
+    step = safety.luff_rate * max(h, t - x[S_PREV_AT])
+    if abs(ref - x[S_PREV]) > step:  # moving at the limit: its rate is the limit's
         ref, limited = x[S_PREV] + math.copysign(step, ref - x[S_PREV]), True
+        ref_rate = math.copysign(safety.luff_rate, ref - x[S_PREV])
     if not (safety.luff_min <= ref <= safety.luff_max):
         ref, ref_rate, limited = min(max(ref, safety.luff_min), safety.luff_max), 0.0, True
     if abs(ref_rate) > safety.luff_rate:
@@ -241,12 +253,19 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
         x[S_STAMP], x[S_FRESH_AT] = received[0], t
     silent = arrived and (t - x[S_FRESH_AT]) > safety.watchdog_s + 1e-9
     wanted = OPERATOR if operator[0] > 0.5 else AUTO
+    if wanted == OPERATOR:  # a panel that lets go says nothing more about the angle
+        x[S_OPERATOR] = operator[1]
 
     def switch(to):
+        # the reference the old source would give now (not the last tick's: a tick's motion
+        # lost at the switch is a step), then blended from there
+        before = x.copy()
+        before[S_PREV], before[S_PREV_AT] = x[S_REF], x[S_REF_AT]
+        now = reference(before, t, h, law, operator, boom, safety)[0]
         if int(x[S_MODE]) == HOLD:
             x[S_HOLD] = boom[0]  # where the brake holds it now
         x[S_FROM], x[S_MODE], x[S_RAMP_AT] = x[S_MODE], to, t
-        x[S_OFFSET] = x[S_REF] - _source_from(x, law, operator, boom)[0]
+        x[S_OFFSET] = now - _source_from(x, law, operator, boom)[0]
 
     if mode == WAITING and arrived:
         bad = out_of_range(sensors, safety)
@@ -271,9 +290,9 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
         x[S_BACK_AT] = math.inf
     elif mode in (AUTO, OPERATOR) and mode != wanted:
         switch(wanted)
-    x[S_PREV] = x[S_REF]
+    x[S_PREV], x[S_PREV_AT] = x[S_REF], x[S_REF_AT]
     ref, _, limited = reference(x, t, h, law, operator, boom, safety)
-    x[S_REF] = ref
+    x[S_REF], x[S_REF_AT] = ref, t
     x[S_LIMITED] += 1.0 if limited else 0.0
     return x
 
