@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
@@ -36,8 +37,18 @@ from cranedrake.landing.routine import (
 )
 from cranedrake.metrics import significant
 from cranedrake.params import require
-from cranedrake.params.landing import Container, Hoist, LandingRoutine, landing_numbers
+from cranedrake.params.landing import (
+    SWING_OFF,
+    Container,
+    Hoist,
+    LandingRoutine,
+    LandingSwing,
+    SwingNumbers,
+    landing_numbers,
+    swing_numbers,
+)
 from cranedrake.physics.hoist import dynamic_amplification, required_hoist_speed
+from cranedrake.physics.landing import luff_reference, luff_servo_rate, luffed_tip, rope_angle
 from cranedrake.seas.rao import DOFS, RaoTable
 from cranedrake.seas.ship_motion import (
     STARBOARD,
@@ -48,6 +59,8 @@ from cranedrake.seas.ship_motion import (
 )
 from cranedrake.seas.two_vessels import waves_at
 from cranedrake.seas.waves import SeaState, WaveComponents, realise
+from cranedrake.systems.delayed_feedback import make_cable_delay
+from cranedrake.systems.landing_luff import LandingLuff
 from cranedrake.systems.landing_plant import LandingPlant
 from cranedrake.units import THESIS_GRAVITY
 
@@ -114,21 +127,27 @@ class LandingRecord:
     command: np.ndarray  # (n,): the winch's commanded rate
     tip: np.ndarray | None = None  # (4, n): the boom tip's x, y, x', y' (the crane's plane)
     deck: np.ndarray | None = None  # (3, n): the deck's height, its rate, its horizontal rate
+    boom: np.ndarray | None = None  # (3, n): the luff, its rate, the law's reference (swing law)
     metrics: dict = field(default_factory=dict)
 
 
 def point_motions(sea, crane: RaoTable, lighter: RaoTable, scene: LandingScene):
     """The boom tip's and the landing point's motion in the crane's plane (module docstring)
-    in ``sea`` (a ``SeaState``, realised, or its ``WaveComponents``): the complex amplitudes
-    (4, n) of [tip outboard, tip up, deck outboard, deck up] and the frequencies."""
+    in ``sea`` (a ``SeaState``, realised, or its ``WaveComponents``), and the crane ship's roll
+    and sway there at its centre of gravity (what the swing law measures): the complex
+    amplitudes (6, n) of [tip outboard, tip up, deck outboard, deck up, roll, sway] and the
+    frequencies."""
     waves = sea if isinstance(sea, WaveComponents) else realise(sea)
     tip = planar_crane_motion(motion_at_point(waves, crane, scene.tip), scene.slew)
     deck = planar_crane_motion(
         motion_at_point(waves_at(waves, scene.lighter), lighter, scene.landing_point),
         scene.slew,
     )
-    sway, heave = DOFS.index("sway"), DOFS.index("heave")
-    c = np.vstack([tip.c[sway], tip.c[heave], deck.c[sway], deck.c[heave]])
+    ship = planar_crane_motion(motion_at_point(waves, crane, (0.0, 0.0, 0.0)), scene.slew)
+    sway, heave, roll = DOFS.index("sway"), DOFS.index("heave"), DOFS.index("roll")
+    c = np.vstack(
+        [tip.c[sway], tip.c[heave], deck.c[sway], deck.c[heave], ship.c[roll], ship.c[sway]]
+    )
     return c, tip.omega
 
 
@@ -138,29 +157,50 @@ def scene_offsets(scene: LandingScene) -> np.ndarray:
     return np.array([scene.tip[1], -scene.tip[2], -(scene.lighter[2] + scene.landing_point[2])])
 
 
-def landing_start(c, omega, scene: LandingScene, container: Container, p) -> np.ndarray:
-    """The plant's state at t = 0 (``systems.LandingPlant``): the cargo hanging under the
-    tip, its bottom ``start_height`` above the deck, the rope stretched by its weight, moving
-    with the tip (a cargo at rest under a moving tip would start with a jerk of the rope: a
-    start-up transient no landing has); ``c``, ``omega``: ``point_motions``'."""
+class LandingStart(NamedTuple):
+    """``landing_start``'s: the plant's ``state``, the boom's ``luff`` [rad] and the tip's
+    height above the ship's carrying of it, ``tip_offset`` [m] (zero without the swing law;
+    ``relative_before``'s offset)."""
+
+    state: np.ndarray
+    luff: float
+    tip_offset: float
+
+
+def landing_start(c, omega, scene: LandingScene, container: Container, p,
+                  swing: SwingNumbers = SWING_OFF):  # fmt: skip
+    """The plant's state at t = 0 (``systems.LandingPlant``) and the boom's luff: the cargo
+    hanging under the tip, its bottom ``start_height`` above the deck, the rope stretched by
+    its weight, moving with the tip (a cargo at rest under a moving tip would start with a jerk
+    of the rope: a start-up transient no landing has); with the swing law, the boom on the
+    law's first reference (the rope plumb, its target is x_0 whatever l), the tip where that
+    puts it. ``c``, ``omega``: ``point_motions``'. Returns a ``LandingStart``."""
     tip_x0, tip_y0, deck0 = scene_offsets(scene)
-    (tip_x, tip_y, _, deck_y), (tip_vx, tip_vy, _, _) = (
-        MotionComponents(c, omega).evaluate([0.0])[:, :2, 0].T
-    )
-    y0 = deck0 + deck_y + scene.start_height + 0.5 * container.height
-    length = (tip_y0 + tip_y - y0) / (1.0 + p.mass * p.gravity / p.ea)
-    return np.array([tip_x0 + tip_x, y0, tip_vx, tip_vy, length, 0.0])
+    values, rates = MotionComponents(c, omega).evaluate([0.0])[:, :2, 0].T
+    ship_tip = (tip_x0 + values[0], tip_y0 + values[1], rates[0], rates[1])
+    beta, tip = swing.luff, ship_tip
+    if swing.on > 0.5:
+        roll, sway = (values[4], rates[4]), (values[5], rates[5])
+        beta, ref_rate = luff_reference((0.0, 0.0), roll, sway, 0.0, swing)
+        tip = luffed_tip(ship_tip, roll, beta, luff_servo_rate(beta, beta, ref_rate, swing), swing)
+    y0 = deck0 + values[3] + scene.start_height + 0.5 * container.height
+    length = (tip[1] - y0) / (1.0 + p.mass * p.gravity / p.ea)
+    state = np.array([tip[0], y0, tip[2], tip[3], length, 0.0])
+    return LandingStart(state, float(beta), float(tip[1] - ship_tip[1]))
 
 
-def relative_before(c, omega, scene, routine: LandingRoutine, hoist: Hoist, weight: float):
+def relative_before(c, omega, scene, routine: LandingRoutine, hoist: Hoist, weight: float,
+                    offset: float = 0.0):  # fmt: skip
     """The tip's height over the deck, r, at the routine's ``record_times`` before the start
-    (``routine.measured_before``), or None; ``c``, ``omega``: ``point_motions``'."""
+    (``routine.measured_before``), or None; ``c``, ``omega``: ``point_motions``'; ``offset``
+    [m]: the tip's height above the ship's carrying of it (ASSUMPTION: with the swing law, the
+    boom held before the start where its first reference puts it)."""
     if not routine.measured_before:
         return None
     q = routine_numbers(routine, hoist, weight)
     _, tip_y0, deck0 = scene_offsets(scene)
-    values = MotionComponents(c, omega).evaluate(record_times(q))[:, 0, :]  # rows: 4
-    return (tip_y0 - deck0) + values[TIP_Y // 3] - values[DECK_Y // 3]
+    values = MotionComponents(c, omega).evaluate(record_times(q))[:, 0, :]  # rows: 6
+    return (tip_y0 + offset - deck0) + values[TIP_Y // 3] - values[DECK_Y // 3]
 
 
 def _rows(n: int, picks) -> np.ndarray:
@@ -180,19 +220,24 @@ def _affine(builder, D, y0):
 
 @dataclass
 class LandingMotionPorts:
-    """``AddLandingMotion``'s output ports: ``sums`` (the four rows' value, rate and
-    acceleration, 12), the boom ``tip`` [x, y, x', y'], the ``deck`` under the cargo [y_D,
-    y_D', x_D'] and the tip's height over it, ``relative`` [r, r'], in the crane's plane."""
+    """``AddLandingMotion``'s output ports: ``sums`` (the six rows' value, rate and
+    acceleration, 18), the boom ``tip`` [x, y, x', y'] as the ship carries it, the ``deck``
+    under the cargo [y_D, y_D', x_D'], the tip's height over it, ``relative`` [r, r'], and
+    what the swing law reads, ``ship`` (``systems.landing_luff.SHIP``), in the crane's
+    plane."""
 
     sums: object
     tip: object
     deck: object
     relative: object
+    ship: object
 
 
 #: The rows of ``AddLandingMotion``'s sums: tip x (0, its rate 1, acceleration 2), tip y
-#: (3, 4, 5), deck x (6, 7, 8), deck y (9, 10, 11).
-TIP_X, TIP_Y, DECK_X, DECK_Y = 0, 3, 6, 9
+#: (3, 4, 5), deck x (6, 7, 8), deck y (9, 10, 11), the crane ship's roll (12, 13, 14) and
+#: sway (15, 16, 17).
+TIP_X, TIP_Y, DECK_X, DECK_Y, ROLL, SWAY = 0, 3, 6, 9, 12, 15
+SUMS = 18
 
 
 def AddLandingMotion(builder, c, omega, scene: LandingScene) -> LandingMotionPorts:
@@ -201,16 +246,60 @@ def AddLandingMotion(builder, c, omega, scene: LandingScene) -> LandingMotionPor
     scene's nominal places (``scene_offsets``)."""
     sums = AddComponentSum(builder, c, omega, "landing_motion")
     *tip0, deck0 = scene_offsets(scene)
-    tip = _affine(builder, _rows(12, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]),
+    tip = _affine(builder, _rows(SUMS, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]),
                   [tip0[0], tip0[1], 0.0, 0.0])  # fmt: skip
-    deck = _affine(builder, _rows(12, [DECK_Y, DECK_Y + 1, DECK_X + 1]), [deck0, 0.0, 0.0])
-    relative = _affine(builder, _rows(12, [TIP_Y, TIP_Y + 1]) - _rows(12, [DECK_Y, DECK_Y + 1]),
-                       [tip0[1] - deck0, 0.0])  # fmt: skip
-    for system in (tip, deck, relative):
+    deck = _affine(builder, _rows(SUMS, [DECK_Y, DECK_Y + 1, DECK_X + 1]), [deck0, 0.0, 0.0])
+    relative = _affine(
+        builder, _rows(SUMS, [TIP_Y, TIP_Y + 1]) - _rows(SUMS, [DECK_Y, DECK_Y + 1]),
+        [tip0[1] - deck0, 0.0],
+    )  # fmt: skip
+    ship = _affine(
+        builder,
+        _rows(SUMS, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1, ROLL, ROLL + 1, SWAY, SWAY + 1]),
+        [tip0[0], tip0[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    )
+    for system in (tip, deck, relative, ship):
         builder.Connect(sums, system.get_input_port())
     return LandingMotionPorts(
-        sums, tip.get_output_port(), deck.get_output_port(), relative.get_output_port()
-    )
+        sums, tip.get_output_port(), deck.get_output_port(), relative.get_output_port(),
+        ship.get_output_port(),
+    )  # fmt: skip
+
+
+@dataclass
+class LandingTip:
+    """``AddLandingTip``'s ports: the boom ``tip`` [x, y, x', y'] the plant hangs from, the
+    ``relative`` [r, r'] height of it over the deck, and (with the swing law) the ``luff``
+    system (``systems.LandingLuff``) and its ``boom`` port [beta, beta', beta_r]; None
+    without."""
+
+    tip: object
+    relative: object
+    luff: object = None
+    boom: object = None
+
+
+def AddLandingTip(builder, motion: LandingMotionPorts, plant_state, swing: LandingSwing | None,
+                  scene: LandingScene) -> LandingTip:  # fmt: skip
+    """The boom tip of a landing: the ship's carrying of it (``motion.tip``), or, with the
+    ``swing`` law, the luffing boom under it (``systems.LandingLuff``) on the rope's angle
+    delayed by Drake's ``DiscreteTimeDelay`` (``make_cable_delay``) and the plant's
+    ``plant_state``, with the tip's height over the deck from that tip."""
+    if swing is None:
+        return LandingTip(motion.tip, motion.relative)
+    tip0 = scene_offsets(scene)
+    luff = builder.AddSystem(LandingLuff(swing_numbers(swing, tip0[0], tip0[1])))
+    builder.Connect(motion.ship, luff.ship_input)
+    builder.Connect(plant_state, luff.cargo_input)
+    delay = builder.AddSystem(make_cable_delay(swing.feedback))
+    builder.Connect(luff.cable_output, delay.get_input_port())
+    builder.Connect(delay.get_output_port(), luff.delayed_cable_input)
+    both = builder.AddSystem(Multiplexer([4, 3]))
+    builder.Connect(luff.tip_output, both.get_input_port(0))
+    builder.Connect(motion.deck, both.get_input_port(1))
+    relative = _affine(builder, _rows(7, [1, 3]) - _rows(7, [4, 5]), [0.0, 0.0])
+    builder.Connect(both.get_output_port(), relative.get_input_port())
+    return LandingTip(luff.tip_output, relative.get_output_port(), luff, luff.boom_output)
 
 
 def AddLandingRoutine(
@@ -219,9 +308,10 @@ def AddLandingRoutine(
 ) -> LandingRoutineController:  # fmt: skip
     """The landing routine (``LandingRoutineController``) on the measured gap [g, g'], the
     tip's height over the deck [r, r'] and the winch [L, L'], its record of r before the
-    start from ``motion`` = (c, omega, scene) (``relative_before``); returns it (its
+    start from ``motion`` = (c, omega, scene, offset) (``relative_before``); returns it (its
     ``command_output`` is left to the caller)."""
-    before = relative_before(*motion, routine, hoist, weight)
+    c, omega, scene, *offset = motion
+    before = relative_before(c, omega, scene, routine, hoist, weight, *offset)
     ctrl = builder.AddSystem(LandingRoutineController(routine, hoist, weight, before))
     builder.Connect(gap_port, ctrl.gap_input)
     builder.Connect(relative_port, ctrl.relative_input)
@@ -237,16 +327,18 @@ def build_landing(
     container: Container = Container(),
     hoist: Hoist = Hoist(),
     routine: LandingRoutine = LandingRoutine(),
-):
-    """The landing's diagram (module docstring); returns (diagram, plant, loggers, initial
-    state of the plant)."""
+    swing: LandingSwing | None = None,
+) -> LandingDiagram:
+    """The landing's diagram (module docstring), with the in-plane ``swing`` law on the luff
+    (``params.landing.LandingSwing``) or the boom held (None)."""
     g = THESIS_GRAVITY
     p = landing_numbers(container, hoist, g)
     builder = DiagramBuilder()
     c, omega = point_motions(sea, crane, lighter, scene)
     motion = AddLandingMotion(builder, c, omega, scene)
     plant = builder.AddSystem(LandingPlant(p))
-    builder.Connect(motion.tip, plant.tip_input)
+    tip = AddLandingTip(builder, motion, plant.state_output, swing, scene)
+    builder.Connect(tip.tip, plant.tip_input)
     builder.Connect(motion.deck, plant.deck_input)
     # the routine's measurements: the gap (the cargo's bottom above the deck) and the winch
     both = builder.AddSystem(Multiplexer([6, 3]))
@@ -257,9 +349,13 @@ def build_landing(
     builder.Connect(both.get_output_port(), gap.get_input_port())
     winch = builder.AddSystem(MatrixGain(_rows(6, [4, 5])))
     builder.Connect(plant.state_output, winch.get_input_port())
+    tip0 = scene_offsets(scene)
+    numbers = swing_numbers(swing, tip0[0], tip0[1])
+    start = landing_start(c, omega, scene, container, p, numbers)
     ctrl = AddLandingRoutine(
-        builder, routine, hoist, p.mass * g, (c, omega, scene), gap.get_output_port(),
-        motion.relative, winch.get_output_port(),
+        builder, routine, hoist, p.mass * g, (c, omega, scene, start.tip_offset),
+        gap.get_output_port(),
+        tip.relative, winch.get_output_port(),
     )  # fmt: skip
     builder.Connect(ctrl.command_output, plant.winch_input)
     logs = {
@@ -268,11 +364,25 @@ def build_landing(
         "gap": LogVectorOutput(gap.get_output_port(), builder, LOG_PERIOD),
         "phase": LogVectorOutput(ctrl.phase_output, builder, LOG_PERIOD),
         "command": LogVectorOutput(ctrl.command_output, builder, LOG_PERIOD),
-        "tip": LogVectorOutput(motion.tip, builder, LOG_PERIOD),
+        "tip": LogVectorOutput(tip.tip, builder, LOG_PERIOD),
         "deck": LogVectorOutput(motion.deck, builder, LOG_PERIOD),
     }
-    start = landing_start(c, omega, scene, container, p)
-    return builder.Build(), plant, logs, start
+    if tip.boom is not None:
+        logs["boom"] = LogVectorOutput(tip.boom, builder, LOG_PERIOD)
+    return LandingDiagram(builder.Build(), plant, tip.luff, logs, start.state, start.luff)
+
+
+@dataclass
+class LandingDiagram:
+    """``build_landing``'s diagram, its ``plant`` and ``luff`` (None: the boom held), its
+    loggers, and the start: the plant's state and the luff [rad]."""
+
+    diagram: object
+    plant: object
+    luff: object
+    logs: dict
+    start: np.ndarray
+    start_luff: float
 
 
 def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> dict:
@@ -323,17 +433,23 @@ def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> d
 
 def swing_metrics(rec: LandingRecord, first: int, leave: int) -> dict:
     """The cargo's largest swing [deg] (the rope's angle from the vertical in the crane's
-    plane, atan((x - x_P) / (y_P - y))) on its way down, before it first touches the deck
+    plane, ``physics.landing.rope_angle``) on its way down, before it first touches the deck
     (sample ``first``), and on its way up, from its lift-off (sample ``leave``); NaN where
-    there is no such stretch."""
+    there is no such stretch. With the swing law, also the luff's range [deg] and its largest
+    rate over the drive's limit."""
     if rec.tip is None:
         return {}
-    angle = np.degrees(np.abs(np.arctan2(rec.state[0] - rec.tip[0], rec.tip[1] - rec.state[1])))
+    theta, _ = rope_angle(*rec.state[:4], *rec.tip)
+    angle = np.degrees(np.abs(theta))
     down, up = angle[:first], angle[leave:]
-    return {
+    out = {
         "approach_swing_deg": float(np.max(down)) if down.size else math.nan,
         "lift_swing_deg": float(np.max(up)) if up.size else math.nan,
     }
+    if rec.boom is not None:
+        out["luff_range_deg"] = float(np.degrees(np.ptp(rec.boom[0])))
+        out["luff_rate_peak_rad_s"] = float(np.max(np.abs(rec.boom[1])))
+    return out
 
 
 def lift_off_metrics(rec: LandingRecord, contact, lift_start: int, leave: int,
@@ -374,17 +490,19 @@ def simulate_landing(
     routine: LandingRoutine = LandingRoutine(),
     accuracy: float = 1e-6,
     step: float | None = None,
+    swing: LandingSwing | None = None,
 ) -> LandingRecord:
-    """Build and run one landing for ``horizon`` seconds (module docstring): Drake's RK3 at
-    ``accuracy`` with steps of at most 10 ms, or (``step``) in fixed steps of that size, as
-    the landing lanes step (``lanes.landing``)."""
+    """Build and run one landing for ``horizon`` seconds (module docstring), with the in-plane
+    ``swing`` law on the luff or the boom held (None): Drake's RK3 at ``accuracy`` with steps
+    of at most 10 ms, or (``step``) in fixed steps of that size, as the landing lanes step
+    (``lanes.landing``)."""
     require(math.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
-    diagram, plant, logs, start = build_landing(
-        sea, crane, lighter, scene, container, hoist, routine
-    )
-    sim = Simulator(diagram)
+    built = build_landing(sea, crane, lighter, scene, container, hoist, routine, swing)
+    sim = Simulator(built.diagram)
     ctx = sim.get_mutable_context()
-    plant.set_state(plant.GetMyMutableContextFromRoot(ctx), start)
+    built.plant.set_state(built.plant.GetMyMutableContextFromRoot(ctx), built.start)
+    if built.luff is not None:
+        built.luff.set_luff(built.luff.GetMyMutableContextFromRoot(ctx), built.start_luff)
     integrator = sim.get_mutable_integrator()
     if step is None:
         integrator.set_target_accuracy(accuracy)
@@ -394,7 +512,7 @@ def simulate_landing(
         integrator.set_fixed_step_mode(True)
         integrator.set_maximum_step_size(step)
     sim.AdvanceTo(horizon)
-    data = {k: log.FindLog(ctx) for k, log in logs.items()}
+    data = {k: log.FindLog(ctx) for k, log in built.logs.items()}
     rec = LandingRecord(
         t=data["state"].sample_times(),
         state=data["state"].data(),
@@ -404,6 +522,7 @@ def simulate_landing(
         command=data["command"].data()[0],
         tip=data["tip"].data(),
         deck=data["deck"].data(),
+        boom=data["boom"].data() if "boom" in data else None,
     )
     rec.metrics = landing_metrics(rec, container, hoist)
     return rec

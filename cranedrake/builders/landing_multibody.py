@@ -194,7 +194,7 @@ def simulate_multibody_landing(
     sim = Simulator(diagram)
     ctx = sim.get_mutable_context()
     # the reduced model's start, in the deck's frame: less the deck's place and velocity
-    start = landing_start(c, omega, scene, container, p)
+    start = landing_start(c, omega, scene, container, p).state
     d = MotionComponents(c, omega).evaluate([0.0])[:, :2, 0]  # rows x (value, rate)
     x0, z0 = start[0] - (tip_x0 + d[2, 0]), start[1] - (deck0 + d[3, 0])
     pc = plant.GetMyMutableContextFromRoot(ctx)

@@ -58,10 +58,14 @@ from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
     advance,
     commit,
+    delayed_slot,
+    held_slot,
     jitable,
     numba,
     phasors,
     prange,
+    ring_read,
+    ring_write,
     rk3_stage2,
     rk3_stage3,
     rk3_update,
@@ -74,11 +78,23 @@ from cranedrake.params.landing import (
     Hoist,
     LandingNumbers,
     LandingRoutine,
+    LandingSwing,
+    SwingNumbers,
     landing_numbers,
+    swing_numbers,
 )
 from cranedrake.physics import hoist as _hoist
+from cranedrake.physics import kinematics as _kinematics
 from cranedrake.physics import landing as _landing
-from cranedrake.physics.landing import bottom_gap, planar_derivatives, planar_loads
+from cranedrake.physics.landing import (
+    bottom_gap,
+    luff_reference,
+    luff_servo_rate,
+    luffed_tip,
+    planar_derivatives,
+    planar_loads,
+    rope_angle,
+)
 from cranedrake.seas.rao import RaoTable
 from cranedrake.units import THESIS_GRAVITY
 
@@ -89,8 +105,8 @@ STEP = 0.0025
 #: Lanes run at once (a chunk's records: lanes x 19 channels x samples).
 CHUNK = 16
 #: The log's channels, in ``LandingRecord``'s order: state (6), loads (2), gap (2), phase,
-#: command, tip (4), deck (3).
-CHANNELS = 19
+#: command, tip (4), deck (3), boom (3: the luff, its rate, the law's reference).
+CHANNELS = 22
 
 
 @dataclass(frozen=True)
@@ -106,6 +122,7 @@ class LandingLane:
     container: Container = Container()
     hoist: Hoist = Hoist()
     routine: LandingRoutine = LandingRoutine()
+    swing: LandingSwing | None = None
 
 
 #: The physics the lanes call, registered with numba as they are.
@@ -113,7 +130,10 @@ PHYSICS = (
     _hoist.pos, _hoist.one_sided_force, _hoist.rope_stiffness, _hoist.rope_frequency,
     _hoist.rope_dissipation, _landing.rope_force,
     bottom_gap, _landing.deck_force, _landing.winch_acceleration, planar_loads,
-    planar_derivatives,
+    planar_derivatives, rope_angle, luffed_tip, luff_reference, luff_servo_rate,
+    _kinematics.tip_from_pivot, _kinematics.reach_ratio, _kinematics.luff_for_tip_x,
+    _kinematics.feedback_tip_target, _kinematics.law_motion, _kinematics.law_view,
+    _kinematics.cancelling_luff, _kinematics.feedback_boom_reference,
 )  # fmt: skip
 jitable(*PHYSICS)
 
@@ -122,6 +142,13 @@ def _plant(a, lane):
     return LandingNumbers(
         a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5], a[lane, 6],
         a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11],
+    )  # fmt: skip
+
+
+def _swing(a, lane):
+    return SwingNumbers(
+        a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5], a[lane, 6],
+        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10],
     )  # fmt: skip
 
 
@@ -134,10 +161,12 @@ def _routine(a, lane):
     )  # fmt: skip
 
 
-def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel):
+def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip, deck, rel):
     """The tip [x, y, x', y'], the deck [y_D, y_D', x_D'] and the tip over the deck [r, r']
-    at the phasors z (``builders.landing.build_landing``'s AffineSystems); ``m`` (4, 2) holds
-    the four rows' values and rates."""
+    at the phasors z (``builders.landing.build_landing``'s AffineSystems and, with the swing
+    law, ``systems.LandingLuff`` at the state ``x`` and the ``delayed`` rope angle); ``m``
+    (rows, 2) holds the rows' values and rates (4 rows without the law, 6 with it). Returns
+    the luff's rate."""
     values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
     tip[0] = o[lane, 0] + m[0, 0]
     tip[1] = o[lane, 1] + m[1, 0]
@@ -146,22 +175,40 @@ def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel):
     deck[0] = o[lane, 2] + m[3, 0]
     deck[1] = m[3, 1]
     deck[2] = m[2, 1]
+    rate = 0.0
+    if sw.on > 0.5:
+        roll = (m[4, 0], m[4, 1])
+        ref, ref_rate = luff_reference(delayed, roll, (m[5, 0], m[5, 1]), x[4], sw)
+        rate = luff_servo_rate(x[6], ref, ref_rate, sw)
+        t = luffed_tip((tip[0], tip[1], tip[2], tip[3]), roll, x[6], rate, sw)
+        for j in range(4):
+            tip[j] = t[j]
+        rel[0] = tip[1] - deck[0]
+        rel[1] = tip[3] - deck[1]
+        return rate, ref
     rel[0] = (o[lane, 1] - o[lane, 2]) + (m[1, 0] - m[3, 0])
     rel[1] = m[1, 1] - m[3, 1]
+    return rate, x[6]
 
 
-def _derivatives(x, tip, deck, u, p, out):
-    d = planar_derivatives(x, (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]), u, p)
+def _derivatives(x, tip, deck, u, p, rate, out):
+    d = planar_derivatives(
+        (x[0], x[1], x[2], x[3], x[4], x[5]), (tip[0], tip[1], tip[2], tip[3]),
+        (deck[0], deck[1], deck[2]), u, p,
+    )  # fmt: skip
     for j in range(6):
         out[j] = d[j]
+    out[6] = rate
 
 
-def _log(logs, lane, i, x, tip, deck, s, u, p):
-    """Sample ``i`` of the lane's record (``CHANNELS``); ``u`` the command in force."""
+def _log(logs, lane, i, x, tip, deck, s, u, p, rate, ref):
+    """Sample ``i`` of the lane's record (``CHANNELS``); ``u`` the command in force, ``rate``
+    and ``ref`` the luff's rate and reference."""
     row = logs[lane]
     for j in range(6):
         row[j, i] = x[j]
-    loads = planar_loads(x, (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]), p)
+    state = (x[0], x[1], x[2], x[3], x[4], x[5])
+    loads = planar_loads(state, (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]), p)
     row[6, i] = loads[2]
     row[7, i] = loads[5]
     row[8, i] = bottom_gap(x[1], p.height, deck[0])
@@ -172,21 +219,29 @@ def _log(logs, lane, i, x, tip, deck, s, u, p):
         row[12 + j, i] = tip[j]
     for j in range(3):
         row[16 + j, i] = deck[j]
+    row[19, i] = x[6]
+    row[20, i] = rate
+    row[21, i] = ref
 
 
-def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine, x0,
-          state, logs, stop_after, kept):  # fmt: skip
+def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
+          routine, swing, delay_steps, x0, state, logs, stop_after, kept, flags):  # fmt: skip
     p = _plant(plant, lane)
     q = _routine(routine, lane)
+    sw = _swing(swing, lane)
+    n = delay_steps[lane]
+    line = np.zeros((n + 1, 3))  # the rope's angle delayed: Drake's DiscreteTimeDelay, from 0
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
     zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
     x = x0[lane].copy()
     s = state[lane]
-    tip, deck, rel, m = np.empty(4), np.empty(3), np.empty(2), np.empty((4, 2))
-    k1, k2, k3, xs = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
-    _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, tip, deck, rel)
-    _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p)
+    tip, deck, rel = np.empty(4), np.empty(3), np.empty(2)
+    m = np.empty((6 if sw.on > 0.5 else 4, 2))
+    k1, k2, k3, xs = np.empty(7), np.empty(7), np.empty(7), np.empty(7)
+    delayed = (0.0, 0.0)
+    rate, ref = _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip, deck, rel)
+    _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p, rate, ref)
     kept[lane] = steps // log_every + 1
     lifted_at = -1.0
     for k in range(steps):
@@ -194,19 +249,39 @@ def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, 
         advance(z_re, z_im, half_re, half_im, zs_re, zs_im)
         if k % update_every == 0:
             update(s, k * h, bottom_gap(x[1], p.height, deck[0]), rel[0], x[4], x[5], q)
-        _derivatives(x, tip, deck, command(s, rel[1], q), p, k1)
+        if sw.on > 0.5 and k % sample_every == 0:
+            # the delay line's update at t_k (with the routine's: both see the inputs before
+            # either), then the inputs again with the sample it releases
+            j = k // sample_every
+            theta, theta_rate = rope_angle(x[0], x[1], x[2], x[3], tip[0], tip[1], tip[2],
+                                           tip[3])  # fmt: skip
+            ring_write(line, held_slot(j, n), theta, theta_rate, 0.0)
+            released = ring_read(line, delayed_slot(j, n))
+            delayed = (released[0], released[1])
+            rate, ref = _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip,
+                                deck, rel)  # fmt: skip
+            if rate != rate:  # the law asked for a tip beyond the boom's reach
+                flags[lane] = 1.0
+                kept[lane] = k // log_every + 1
+                break
+        _derivatives(x, tip, deck, command(s, rel[1], q), p, rate, k1)
         rk3_stage2(x, k1, h, xs)
-        _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, m, tip, deck, rel)
-        _derivatives(xs, tip, deck, command(s, rel[1], q), p, k2)
+        rate, ref = _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, m, xs, delayed, sw,
+                            tip, deck, rel)  # fmt: skip
+        _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, k2)
         rk3_stage3(x, k1, k2, h, xs)
-        _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, m, tip, deck, rel)
-        u = command(s, rel[1], q)  # at t + h: the log's, as the diagram's output port gives it
-        _derivatives(xs, tip, deck, u, p, k3)
+        rate, ref = _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, m, xs, delayed, sw,
+                            tip, deck, rel)  # fmt: skip
+        _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
+        if sw.on > 0.5:  # the tip at t + h from the state there (the stage's at its estimate)
+            rate, ref = _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip,
+                                deck, rel)  # fmt: skip
+        u = command(s, rel[1], q)  # at t + h: the log's, as the diagram's output port gives it
         if (k + 1) % log_every == 0:
             i = (k + 1) // log_every
-            _log(logs, lane, i, x, tip, deck, s, u, p)
+            _log(logs, lane, i, x, tip, deck, s, u, p, rate, ref)
             if stop_after >= 0.0:  # the transfer is over: stop this long after it
                 if lifted_at < 0.0 and int(s[PHASE]) == LIFTED:
                     lifted_at = (k + 1) * h
@@ -215,14 +290,15 @@ def _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, 
                     break
 
 
-def _all_lanes(steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine, x0,
-               state, logs, stop_after, kept):  # fmt: skip
+def _all_lanes(steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
+               routine, swing, delay_steps, x0, state, logs, stop_after, kept,
+               flags):  # fmt: skip
     for lane in prange(plant.shape[0]):
-        _lane(lane, steps, h, update_every, log_every, c_re, c_im, omega, o, plant, routine,
-              x0, state, logs, stop_after, kept)  # fmt: skip
+        _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
+              routine, swing, delay_steps, x0, state, logs, stop_after, kept, flags)  # fmt: skip
 
 
-jitable(_plant, _routine, _inputs, _derivatives, _log, _lane)
+jitable(_plant, _routine, _swing, _inputs, _derivatives, _log, _lane)
 #: The kernel compiled serially and releasing the GIL, its lanes split over threads
 #: (``run_landing_lanes``): numba's parallel compile of this kernel (the routine's
 #: least-squares fit inside) takes 35 s against 15 s serial, measured.
@@ -269,47 +345,57 @@ def prepare(lanes, h: float) -> dict:
     motions = [point_motions(lane.sea, lane.crane, lane.lighter, lane.scene) for lane in lanes]
     width = max(m[1].size for m in motions)
     n = len(lanes)
-    c = np.zeros((n, 4, width), complex)
+    c = np.zeros((n, 6, width), complex)
     omega = np.zeros((n, width))
     offsets = np.zeros((n, 3))
     plant = np.zeros((n, len(LandingNumbers._fields)))
     routine = np.zeros((n, len(RoutineNumbers._fields)))
-    x0 = np.zeros((n, 6))
+    swing = np.zeros((n, len(SwingNumbers._fields)))
+    delay_steps = np.ones(n, dtype=np.int64)
+    x0 = np.zeros((n, 7))
     numbers = [routine_numbers(lane.routine, lane.hoist, lane.container.mass * g) for lane in lanes]
     state = np.zeros((n, HEAD + max(q.window for q in numbers)))
-    periods = set()
+    periods, samples = set(), set()
     for i, (lane, (ci, wi), q) in enumerate(zip(lanes, motions, numbers, strict=True)):
         c[i, :, : wi.size], omega[i, : wi.size] = ci, wi
         offsets[i] = scene_offsets(lane.scene)
         p = landing_numbers(lane.container, lane.hoist, g)
         plant[i] = p
         routine[i] = [float(v) for v in q]
-        x0[i] = landing_start(ci, wi, lane.scene, lane.container, p)
-        s0 = start_state(
-            q, relative_before(ci, wi, lane.scene, lane.routine, lane.hoist, p.mass * g)
-        )
+        sw = swing_numbers(lane.swing, offsets[i, 0], offsets[i, 1])
+        swing[i] = sw
+        if lane.swing is not None:
+            delay_steps[i] = lane.swing.feedback.delay_steps
+            samples.add(lane.swing.feedback.sample_period)
+        start = landing_start(ci, wi, lane.scene, lane.container, p, sw)
+        x0[i, :6], x0[i, 6] = start.state, start.luff
+        s0 = start_state(q, relative_before(ci, wi, lane.scene, lane.routine, lane.hoist,
+                                            p.mass * g, start.tip_offset))  # fmt: skip
         state[i, : s0.size] = s0
         periods.add(lane.routine.period)
     require(len(periods) == 1, "lanes' routine periods", "one period", sorted(periods))
+    require(len(samples) <= 1, "lanes' swing-law sample periods", "one period", sorted(samples))
+    sample_every = _whole(samples.pop(), h, "swing.feedback.sample_period") if samples else 1
     return {
         "c_re": np.ascontiguousarray(c.real), "c_im": np.ascontiguousarray(c.imag),
-        "omega": omega, "offsets": offsets, "plant": plant, "routine": routine, "x0": x0,
-        "state": state, "update_every": _whole(periods.pop(), h, "routine.period"),
-        "log_every": _whole(LOG_PERIOD, h, "LOG_PERIOD"),
+        "omega": omega, "offsets": offsets, "plant": plant, "routine": routine,
+        "swing": swing, "delay_steps": delay_steps, "x0": x0, "state": state,
+        "update_every": _whole(periods.pop(), h, "routine.period"),
+        "sample_every": sample_every, "log_every": _whole(LOG_PERIOD, h, "LOG_PERIOD"),
     }  # fmt: skip
 
 
-def records(logs: np.ndarray, kept) -> list:
+def records(logs: np.ndarray, kept, swings) -> list:
     """Each lane's log, its first ``kept`` samples, as a ``LandingRecord`` (without its
-    metrics)."""
+    metrics); the boom's channels where the lane has a swing law (``swings``: a flag each)."""
     out = []
-    for log, n in zip(logs, kept, strict=True):
+    for log, n, swing in zip(logs, kept, swings, strict=True):
         log = log[:, : int(n)]
         out.append(
             LandingRecord(
                 t=np.arange(log.shape[1]) * LOG_PERIOD, state=log[0:6], loads=log[6:8],
                 gap=log[8:10], phase=log[10], command=log[11], tip=log[12:16],
-                deck=log[16:19],
+                deck=log[16:19], boom=log[19:22] if swing else None,
             )
         )  # fmt: skip
     return out
@@ -339,18 +425,23 @@ def run_landing_lanes(
         samples = steps // a["log_every"] + 1
         logs = np.zeros((len(chunk), CHANNELS, samples))
         lengths = np.zeros(len(chunk), dtype=np.int64)
+        flags = np.zeros(len(chunk))
 
-        def run(lo, hi, a=a, logs=logs, lengths=lengths):
+        def run(lo, hi, a=a, logs=logs, lengths=lengths, flags=flags):
             run_kernel(
-                kernel(compiled), steps, float(h), a["update_every"], a["log_every"],
+                kernel(compiled), steps, float(h), a["update_every"], a["sample_every"],
+                a["log_every"],
                 *(a[k][lo:hi] for k in ("c_re", "c_im", "omega", "offsets", "plant", "routine",
-                                         "x0", "state")),
-                logs[lo:hi], stop, lengths[lo:hi],
+                                         "swing", "delay_steps", "x0", "state")),
+                logs[lo:hi], stop, lengths[lo:hi], flags[lo:hi],
             )  # fmt: skip
 
         _run_split(run, len(chunk), compiled)
-        for lane, rec in zip(chunk, records(logs, lengths), strict=True):
+        swings = [lane.swing is not None for lane in chunk]
+        for lane, rec, flag in zip(chunk, records(logs, lengths, swings), flags, strict=True):
             rec.metrics = landing_metrics(rec, lane.container, lane.hoist)
+            if lane.swing is not None:  # the law asked for a tip beyond reach: ended there
+                rec.metrics["unreachable"] = bool(flag)
             out.append(rec.metrics)
             if keep:
                 kept.append(rec)

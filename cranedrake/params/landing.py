@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from cranedrake.params._checks import require
+from cranedrake.params.crane import DelayedFeedback
 from cranedrake.units import ft, lb
 
 #: ASSUMPTION: a corner's contact stiffness [N/m]: a steel corner casting on a steel or timber
@@ -240,3 +241,80 @@ class LandingRoutine:
     @property
     def decimation(self) -> int:
         return int(round(self.predictor_period / self.period))
+
+
+#: ASSUMPTION: the luff drive's position-loop gain [1/s] while it damps the swing of a
+#: landing: its speed loop follows the reference's rate plus this gain times the angle's error
+#: (a time constant of 0.5 s, against the pendulum's 9-11 s period).
+LUFF_SERVO_GAIN = 2.0
+
+
+@dataclass(frozen=True)
+class LandingSwing:
+    """The in-plane swing law in a landing's loop (``physics.landing.landing_luff``): the
+    thesis's delayed cable-angle feedback (eq 5.4, ``feedback``: k, tau, h and the
+    cancellation w of the ship's measured roll and sway) on the luff of a boom of
+    ``boom_length`` [m] at its nominal luff angle ``luff`` [rad] (the one that puts the tip at
+    the scene's place), its drive a speed loop limited to ``luff_rate`` [rad/s] that follows
+    the law's reference with the position gain ``servo_gain`` [1/s]. The law's l is the
+    paid-out length (the winch's encoder), so that k l follows the hoist."""
+
+    feedback: DelayedFeedback
+    boom_length: float
+    luff: float
+    luff_rate: float = 0.05  # params.crane3d.TACS_LUFF_RATE
+    servo_gain: float = LUFF_SERVO_GAIN
+
+    def __post_init__(self):
+        require(isinstance(self.feedback, DelayedFeedback), "feedback",
+                "a params.DelayedFeedback", type(self.feedback).__name__)  # fmt: skip
+        require(math.isfinite(self.boom_length) and 1.0 <= self.boom_length <= 200.0,
+                "boom_length", "in [1, 200] m", self.boom_length)  # fmt: skip
+        require(math.isfinite(self.luff) and 0.0 < self.luff < math.pi / 2, "luff",
+                "in (0, pi/2) rad (the boom above the horizontal)", self.luff)  # fmt: skip
+        require(math.isfinite(self.luff_rate) and 0.0 < self.luff_rate <= 1.0, "luff_rate",
+                "in (0, 1] rad/s", self.luff_rate)  # fmt: skip
+        require(math.isfinite(self.servo_gain) and 0.0 < self.servo_gain <= 100.0,
+                "servo_gain", "in (0, 100] 1/s", self.servo_gain)  # fmt: skip
+
+
+class SwingNumbers(NamedTuple):
+    """``LandingSwing`` with the scene's geometry as plain floats (``physics.landing``;
+    numba takes a NamedTuple): ``on`` (1: the law drives the luff, 0: the boom held at its
+    nominal luff), k, the tip's nominal outreach x_0 [m], the pivot's distance d [m] and angle
+    phi [rad] from the crane ship's centre of gravity in the crane's plane, the boom's length
+    and nominal luff, w, whether the law cancels the sway (1.0 / 0.0), the luff's rate limit and
+    the servo's gain."""
+
+    on: float
+    gain: float
+    x0: float
+    d: float
+    phi: float
+    boom_length: float
+    luff: float
+    weight: float
+    cancel_translation: float
+    luff_rate: float
+    servo_gain: float
+
+
+#: A landing without the swing law: the boom held at its luff (the numbers are then unread).
+SWING_OFF = SwingNumbers(0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0, 1.0)
+
+
+def swing_numbers(swing: LandingSwing | None, tip_x: float, tip_y: float) -> SwingNumbers:
+    """The law's numbers for the boom tip at (``tip_x``, ``tip_y``) in the crane's plane from
+    the crane ship's centre of gravity: the pivot is the tip less the boom at its nominal
+    luff, (x_P - L cos beta_0, y_P - L sin beta_0) = d (cos phi, sin phi)."""
+    if swing is None:
+        return SWING_OFF
+    f = swing.feedback
+    px = tip_x - swing.boom_length * math.cos(swing.luff)
+    py = tip_y - swing.boom_length * math.sin(swing.luff)
+    return SwingNumbers(
+        on=1.0, gain=f.gain, x0=tip_x, d=math.hypot(px, py), phi=math.atan2(py, px),
+        boom_length=swing.boom_length, luff=swing.luff, weight=f.cancellation,
+        cancel_translation=1.0 if f.cancel_translation else 0.0, luff_rate=swing.luff_rate,
+        servo_gain=swing.servo_gain,
+    )  # fmt: skip

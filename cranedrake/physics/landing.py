@@ -18,6 +18,17 @@ is its full counterpart; both call ``physics.hoist.one_sided_force``.
   clipped to the winch's speed, at a first-order gain, its acceleration clipped to the
   winch's: L'' = clip(K (clip(u, +-V) - L'), +-A).
 
+* **The boom's luff, with the swing law** (``landing_luff``, issue 28's "swing controllers
+  in the loop while lowering"): the tip's motion as the ship carries it, with the boom at its
+  nominal luff beta_0, is the scene's; a luff beta moves the tip by L (cos, sin)(alpha + beta)
+  less the same at beta_0 (eq 5.12's boom term, ``kinematics.tip_from_pivot``;
+  ``luffed_tip``). The law is the thesis's, eqs 5.4 and 5.14 (``feedback_boom_reference``) on
+  the rope's angle from the vertical (``rope_angle``) delayed by tau, with l the paid-out
+  length; the drive a speed loop, beta' = clip(beta_r' + K (beta_r - beta), +-rate)
+  (``luff_servo_rate``). ASSUMPTION: the drive is stiff: the rope's pull on the boom does not
+  slow it (the planar crane's coupled boom, ``BoomCargoPlant``, is the check of that in the
+  thesis's runs).
+
 ``planar_derivatives`` is the whole model's right-hand side: the cargo's (x', y', x'', y'')
 and the winch's (L', L''); ``planar_loads`` its forces (the rope's tension, the deck's
 push). Scalar-generic (``min``, ``max``, ``abs``, ``np.tanh``, ``np.sqrt``): float,
@@ -29,6 +40,10 @@ from __future__ import annotations
 import numpy as np
 
 from cranedrake.physics.hoist import one_sided_force, rope_dissipation
+from cranedrake.physics.kinematics import feedback_boom_reference, tip_from_pivot
+
+#: The pivot of ``luffed_tip``'s boom terms: the difference of two tips from one pivot.
+_ORIGIN = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 #: ASSUMPTION: the slip speed of the regularised friction [m/s]: below it, friction is
 #: viscous (a sticking cargo creeps at a few mm/s).
@@ -91,3 +106,51 @@ def planar_derivatives(state, tip, deck, command, p):
         rate,
         winch_acceleration(rate, command, p.winch_speed, p.winch_acceleration, p.winch_gain),
     )
+
+
+def rope_angle(x, y, vx, vy, tip_x, tip_y, tip_vx, tip_vy):
+    """The rope's angle from the downward vertical, theta = atan2(x - x_P, y_P - y) (eq 5.1's
+    cable angle, positive outboard), and its rate [rad, rad/s], from the cargo's and the
+    tip's places and velocities."""
+    dx, dy = x - tip_x, tip_y - y
+    return np.arctan2(dx, dy), (dy * (vx - tip_vx) + dx * (vy - tip_vy)) / (dx * dx + dy * dy)
+
+
+def luffed_tip(tip, roll, luff, luff_rate, swing):
+    """The boom tip [x, y, x', y'] with the boom at ``luff`` [rad] turning at ``luff_rate``,
+    from ``tip``, the tip as the ship carries it at the nominal luff, and the ship's ``roll``
+    (alpha, alpha') in the crane's plane (module docstring); ``swing``:
+    ``params.landing.SwingNumbers``."""
+    r = (roll[0], roll[1], 0.0)
+    at = tip_from_pivot(_ORIGIN, r, (luff, luff_rate, 0.0), swing.boom_length)
+    at0 = tip_from_pivot(_ORIGIN, r, (swing.luff, 0.0, 0.0), swing.boom_length)
+    return (
+        tip[0] + (at[0] - at0[0]),
+        tip[1] + (at[1] - at0[1]),
+        tip[2] + (at[2] - at0[2]),
+        tip[3] + (at[3] - at0[3]),
+    )
+
+
+def luff_reference(delayed, roll, sway, paid_out, swing):
+    """The swing law's luff reference (beta_r, beta_r') [rad, rad/s]: eqs 5.4 and 5.14
+    (``kinematics.feedback_boom_reference``) on the ``delayed`` rope angle (theta, theta') at
+    t - tau, with k l = k L for the ``paid_out`` length L (its rate left out of the reference's
+    rate: L' / L is at most 0.02 1/s), the ship's measured ``roll`` and ``sway`` (value, rate)
+    in the crane's plane at its centre of gravity; ``swing``: ``SwingNumbers``. Out of the
+    boom's reach it is NaN (``kinematics.luff_for_tip_x``): the LeafSystem refuses it first."""
+    ref = feedback_boom_reference(
+        (delayed[0], delayed[1], 0.0), (roll[0], roll[1], 0.0), swing.x0,
+        swing.gain * paid_out, swing.d, swing.phi, swing.boom_length, (sway[0], sway[1], 0.0),
+        swing.weight, swing.cancel_translation > 0.5,
+    )  # fmt: skip
+    return ref[0], ref[1]
+
+
+def luff_servo_rate(luff, reference, reference_rate, swing):
+    """The luff drive's rate beta' = clip(beta_r' + K (beta_r - beta), +-rate) (module
+    docstring); zero where the law is off (``swing.on``: the boom held at its luff)."""
+    if swing.on < 0.5:
+        return 0.0 * luff
+    rate = reference_rate + swing.servo_gain * (reference - luff)
+    return min(max(rate, -swing.luff_rate), swing.luff_rate)
