@@ -33,6 +33,7 @@ from cranedrake.builders.landing import (
     DECK_X,
     DECK_Y,
     LOG_PERIOD,
+    SUMS,
     TIP_X,
     TIP_Y,
     AddLandingMotion,
@@ -157,9 +158,9 @@ def simulate_multibody_landing(
     tip_x0, tip_y0, deck0 = scene_offsets(scene)
     # the deck's place [x_D, y_D, x_D', y_D'] and acceleration, and the tip relative to it
     deck_rows = [DECK_X, DECK_Y, DECK_X + 1, DECK_Y + 1]
-    place = _affine(builder, _rows(12, deck_rows), [tip_x0, deck0, 0.0, 0.0])
-    deck_acc = _affine(builder, _rows(12, [DECK_X + 2, DECK_Y + 2]), [0.0, 0.0])
-    tip = _affine(builder, _rows(12, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]) - _rows(12, deck_rows),
+    place = _affine(builder, _rows(SUMS, deck_rows), [tip_x0, deck0, 0.0, 0.0])
+    deck_acc = _affine(builder, _rows(SUMS, [DECK_X + 2, DECK_Y + 2]), [0.0, 0.0])
+    tip = _affine(builder, _rows(SUMS, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]) - _rows(SUMS, deck_rows),
                   [0.0, tip_y0 - deck0, 0.0, 0.0])  # fmt: skip
     for system in (place, deck_acc, tip):
         builder.Connect(motion.sums, system.get_input_port())

@@ -18,6 +18,11 @@ the landing lanes (``lanes.landing``) over the transfer's window:
   spread: the landings at the three periods that stand for it (``table_seas`` with
   ``period_spread``), weighted; ``pct_transfer_most_probable_tp`` is the same from the most
   probable Tp alone, for comparison;
+* the same with the thesis's swing law on the luff while lowering and lifting
+  (``SWING_SCENARIO``: k 0.3, tau 4 s, the ship's roll cancelled, the drive limited to 0.05
+  rad/s): ``pct_transfer_swing_law`` and ``pct_transfer_5deg_swing_law``, and at sea states 3
+  and 4 the approach swing's most probable maximum with the boom held and with the law
+  (``approach_swing_mpm_*``), and the impact velocity's with the law;
 * the contact's check: a container dropped flat 0.1 m on a still deck in the MultibodyPlant
   scene, its peak force against the energy balance (``drop_test_rel_err``);
 * the reduced model against the MultibodyPlant scene on the same realisations
@@ -46,6 +51,8 @@ from cranedrake.seas.sea_tables import north_atlantic
 #: The shipped scenario (the repository's ``scenarios/``, beside the package: an editable
 #: install, as the README's).
 SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "tacs_landing_ss3.yaml"
+#: The same landing with the swing law on the luff (its ``controller``: k 0.3, tau 4 s).
+SWING_SCENARIO = SCENARIO.with_name("tacs_landing_ss3_swing_law.yaml")
 #: The Hs simulated [m]: the bands' edges and sea states 3 and 4's means.
 HS = (0.5, 0.875, 1.25, 1.875, 2.5)
 SEA_STATES = {"ss3": 0.875, "ss4": 1.875}
@@ -113,6 +120,27 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
                      note=f"limiting Hs {cell['limiting_hs_m']:.2f} m, each Hs at its band's "
                      "most probable Tp alone",
                      path=("pct_transfer_most_probable_tp", mode)))  # fmt: skip
+    law = load_scenario(SWING_SCENARIO).landing
+    law_rows = study.run_transfers(law, seas + spread, seeds, MODES, criteria)
+    for mode in MODES:
+        for label, hs in SEA_STATES.items():
+            note = f"{seeds} landings, Hs {hs:g} m"
+            for tag, these in (("held", rows), ("swing_law", law_rows)):
+                mine = [x for x in these if x["mode"] == mode and x["sea"] == HS.index(hs)]
+                r.append(Row(f"approach_swing_mpm_{tag}_{mode}_{label}",
+                             mpm([x["approach_swing_deg"] for x in mine]), "deg", note=note,
+                             path=("approach_swing_mpm_deg", tag, mode, label)))  # fmt: skip
+            mine = [x for x in law_rows if x["mode"] == mode and x["sea"] == HS.index(hs)]
+            r.append(Row(f"impact_velocity_mpm_swing_law_{mode}_{label}",
+                         mpm([x["impact_speed_m_s"] for x in mine]), "m/s", note=note,
+                         path=("impact_velocity_mpm_m_s", "swing_law", mode, label)))  # fmt: skip
+        for name, crit in (("pct_transfer", criteria), ("pct_transfer_5deg", swing)):
+            cell = study.transfer_limit(law_rows, HS, table, crit, law.container, mode,
+                                        len(seas), weights)  # fmt: skip
+            r.append(Row(f"{name}_swing_law_{mode}", cell["pct_transfer"], "%",
+                         note=f"limiting Hs {cell['limiting_hs_m']:.2f} m, the swing law on "
+                         "the luff, over each sea state's Tp spread",
+                         path=(f"{name}_swing_law", mode)))  # fmt: skip
     r.append(Row("drop_test_rel_err", drop_test_rel_err(setup.container), "",
                  note="MultibodyPlant, undamped flat drop of 0.1 m"))  # fmt: skip
     pairs = compare_with_reduced(setup, seeds=(1,))

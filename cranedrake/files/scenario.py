@@ -498,7 +498,8 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
     statistics_from = spec.statistics_from_s
     if statistics_from is None:  # the one default window (metrics.SEA_STATISTICS_FROM)
         statistics_from = min(SEA_STATISTICS_FROM, 0.5 * spec.horizon_s) if irregular else 0.0
-    earned = notes + _advice(crane, motion, sea_and_table, feedback, spec)
+    judged = crane if landing is None else _lowering_crane(crane, landing)
+    earned = notes + _advice(judged, motion, sea_and_table, feedback, spec)
     warn(earned)
     with _section("", spec, keys):
         return Scenario(
@@ -588,7 +589,7 @@ def _realtime(spec: RealtimeSpec, crane, feedback) -> RealtimeSettings:
 
 def _landing(spec: ScenarioFile, crane, sea_and_table, slew_deg, folder, feedback):
     """The ``landing`` section (``files.scenario_landing``): a sea state only, the boom held
-    at its luff angle (the landing's swing controllers are the 3-D crane's: not yet)."""
+    at its luff angle or, with a ``controller``, luffed by its law (the in-plane swing law)."""
     from cranedrake.files.scenario_landing import build_landing
     from cranedrake.files.scenario_motion import ship_table
 
@@ -598,20 +599,20 @@ def _landing(spec: ScenarioFile, crane, sea_and_table, slew_deg, folder, feedbac
             "come from the same wave components"
         )
     for key, given in (
-        ("controller", feedback is not None),
         ("crane3d", spec.crane3d is not None),
         ("platform", spec.platform),
         ("boom", spec.boom not in (None, "fixed")),
     ):
         if given:
             raise ScenarioError(
-                f"{key}: not with a landing (the reduced landing model holds the boom at its "
-                f"luff angle and lowers straight down); remove {key}"
+                f"{key}: not with a landing (the reduced landing model is the crane's plane: "
+                "its boom held at its luff angle, or luffed by the controller's law); "
+                f"remove {key}"
             )
     ship = spec.ship if spec.ship is not None else ShipSpec()
     _, position = ship_table(ship, spec.crane.preset, folder)
     sea, table = sea_and_table
-    return build_landing(spec.landing, crane, sea, table, position[0], slew_deg, folder)
+    return build_landing(spec.landing, crane, sea, table, position[0], slew_deg, folder, feedback)
 
 
 def _slew(spec: ScenarioFile, notes: list) -> float:
@@ -638,6 +639,17 @@ def _slew(spec: ScenarioFile, notes: list) -> float:
             "(remove slew_deg, or use a sea state or a crane3d section)"
         )
     return spec.slew_deg
+
+
+def _lowering_crane(crane, landing):
+    """The crane with its cable at a landing's rope length halfway down (from the start to the
+    deck): the length at which the advice judges the controller's delay (the landing's rope
+    is not the preset's cable)."""
+    from cranedrake.builders.landing import scene_offsets
+
+    _, tip_y, deck_y = scene_offsets(landing.scene)
+    length = tip_y - deck_y - 0.5 * landing.container.height - 0.5 * landing.scene.start_height
+    return replace(crane, cargo=replace(crane.cargo, cable_length=length))
 
 
 def _advice(crane, motion, sea_and_table, feedback, spec) -> list[str]:

@@ -20,7 +20,7 @@ from cranedrake.builders.landing import LandingScene
 from cranedrake.files.scenario_motion import rao_table
 from cranedrake.files.scenario_schema import LandingSpec, ScenarioError, _section
 from cranedrake.params import excerpt
-from cranedrake.params.landing import Container, Hoist, LandingRoutine
+from cranedrake.params.landing import Container, Hoist, LandingRoutine, LandingSwing
 from cranedrake.seas.rao import RaoTable, check_coverage
 from cranedrake.seas.waves import SeaState
 from cranedrake.units import ft
@@ -41,6 +41,7 @@ class LandingSetup:
     hoist: Hoist
     routine: LandingRoutine
     lighter_beam: float = 21.95  # [m], for the animation
+    swing: LandingSwing | None = None  # the in-plane swing law on the luff (None: held)
 
 
 #: Each parameter dataclass's field and the file's key for it, in each section.
@@ -79,8 +80,11 @@ def build_landing(
     station_x: float,
     slew_deg: float,
     folder: Path,
+    feedback: params.DelayedFeedback | None = None,
 ) -> LandingSetup:
-    """The ``LandingSetup`` of a scenario's ``landing`` section (module docstring)."""
+    """The ``LandingSetup`` of a scenario's ``landing`` section (module docstring), with the
+    controller's law (``feedback``) on the luff of the crane's boom (its ``luff_drive``), or
+    the boom held (None)."""
     lighter = spec.lighter
     table = rao_table(lighter.rao, folder)
     with _section("landing.lighter", lighter, {"tp": "rao", "heading": "rao"}):
@@ -147,6 +151,14 @@ def build_landing(
             f"routine's hover height ({routine.hover_height:g} m, "
             "landing.routine.hover_height_m)"
         )
+    swing = None
+    if feedback is not None:
+        drive = spec.luff_drive
+        keys = {"luff_rate": "rate_rad_s", "servo_gain": "servo_gain_per_s"}
+        with _section("landing.luff_drive", drive, keys):
+            swing = LandingSwing(feedback, b.length, b.luff_angle, drive.rate_rad_s,
+                                 drive.servo_gain_per_s)  # fmt: skip
     return LandingSetup(
-        sea, crane_table, table, scene, container, hoist, routine, lighter_beam=lighter.beam_m
-    )
+        sea, crane_table, table, scene, container, hoist, routine, lighter_beam=lighter.beam_m,
+        swing=swing,
+    )  # fmt: skip

@@ -332,14 +332,25 @@ class RoutineSpec:
 
 
 @dataclass
+class LuffDriveSpec:
+    """The luff drive under a landing's swing law (``params.landing.LandingSwing``; read
+    where the scenario has a ``controller``)."""
+
+    rate_rad_s: float = 0.05  # params.crane3d.TACS_LUFF_RATE
+    servo_gain_per_s: float = landing_params.LUFF_SERVO_GAIN
+
+
+@dataclass
 class LandingSpec:
-    """A landing on a lighter (``cranedrake.builders.landing``): with a sea state only."""
+    """A landing on a lighter (``cranedrake.builders.landing``): with a sea state only; with
+    a ``controller``, its law damps the swing on the luff while lowering."""
 
     lighter: LighterSpec | None = _required("a lighter section (its rao at least)")
     start_height_m: float = 8.0  # the cargo's bottom above the deck at the start
     container: ContainerSpec = field(default_factory=ContainerSpec)
     hoist: HoistSpec = field(default_factory=HoistSpec)
     routine: RoutineSpec = field(default_factory=RoutineSpec)
+    luff_drive: LuffDriveSpec = field(default_factory=LuffDriveSpec)
 
 
 @dataclass

@@ -169,7 +169,9 @@ def _landing_csv(rec, period: float) -> str:
 
 def _run_landing(scenario: Scenario, out, echo) -> dict:
     """A landing scenario (``files.scenario_landing``): the landing and, unless it is the
-    naive one, the naive landing in the same sea as its reference; the same set of files."""
+    naive one, the naive landing in the same sea as its reference (with the swing law, the
+    same landing with the boom held too, ``boom_held`` in the summary); the same set of
+    files."""
     from dataclasses import replace
 
     from cranedrake.builders.landing import simulate_landing
@@ -178,10 +180,10 @@ def _run_landing(scenario: Scenario, out, echo) -> dict:
 
     s = scenario.landing
 
-    def run(routine):
+    def run(routine, swing=s.swing):
         return simulate_landing(
             s.sea, s.crane_table, s.lighter_table, scenario.horizon, s.scene, s.container,
-            s.hoist, routine,
+            s.hoist, routine, swing=swing,
         )  # fmt: skip
 
     rec = run(s.routine)
@@ -193,10 +195,14 @@ def _run_landing(scenario: Scenario, out, echo) -> dict:
         "name": scenario.name,
         "horizon_s": scenario.horizon,
         "mode": s.routine.mode,
+        "swing_law": s.swing is not None,
         "landing": rec.metrics,
     }
     if reference is not None:
         summary["naive"] = reference.metrics
+    if s.swing is not None:
+        echo(f"{scenario.name}: the same landing with the boom held, for comparison")
+        summary["boom_held"] = run(s.routine, swing=None).metrics
     with staged(out, replaces=files_of(scenario.name)) as stage:
         stem = stage.path / scenario.name
         if scenario.outputs.csv:

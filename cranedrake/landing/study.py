@@ -139,6 +139,7 @@ def run_transfers(setup, seas, seeds: int, modes=MODES, criteria=TransferCriteri
                 lanes.append(LandingLane(
                     replace(sea, seed=seed), setup.crane_table, setup.lighter_table,
                     setup.scene, setup.container, setup.hoist, replace(setup.routine, mode=mode),
+                    setup.swing,
                 ))  # fmt: skip
     metrics = run_landing_lanes(lanes, criteria.window_s, compiled=compiled, progress=progress,
                                 stop_after_lifted=AFTER_LIFTED_S)  # fmt: skip

@@ -161,13 +161,13 @@ def _routine(a, lane):
     )  # fmt: skip
 
 
-def _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip, deck, rel):
+def _inputs(m, o, lane, x, delayed, sw, tip, deck, rel):
     """The tip [x, y, x', y'], the deck [y_D, y_D', x_D'] and the tip over the deck [r, r']
-    at the phasors z (``builders.landing.build_landing``'s AffineSystems and, with the swing
-    law, ``systems.LandingLuff`` at the state ``x`` and the ``delayed`` rope angle); ``m``
-    (rows, 2) holds the rows' values and rates (4 rows without the law, 6 with it). Returns
-    the luff's rate."""
-    values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
+    from the motion rows' values and rates ``m`` (rows, 2; ``values_and_rates`` at the
+    phasors of the instant: 4 rows without the swing law, 6 with it)
+    (``builders.landing.build_landing``'s AffineSystems and, with the law,
+    ``systems.LandingLuff`` at the state ``x`` and the ``delayed`` rope angle). Returns the
+    luff's rate and reference."""
     tip[0] = o[lane, 0] + m[0, 0]
     tip[1] = o[lane, 1] + m[1, 0]
     tip[2] = m[0, 1]
@@ -240,7 +240,8 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
     m = np.empty((6 if sw.on > 0.5 else 4, 2))
     k1, k2, k3, xs = np.empty(7), np.empty(7), np.empty(7), np.empty(7)
     delayed = (0.0, 0.0)
-    rate, ref = _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip, deck, rel)
+    values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
+    rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
     _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p, rate, ref)
     kept[lane] = steps // log_every + 1
     lifted_at = -1.0
@@ -258,26 +259,24 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
             ring_write(line, held_slot(j, n), theta, theta_rate, 0.0)
             released = ring_read(line, delayed_slot(j, n))
             delayed = (released[0], released[1])
-            rate, ref = _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip,
-                                deck, rel)  # fmt: skip
+            rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
             if rate != rate:  # the law asked for a tip beyond the boom's reach
                 flags[lane] = 1.0
                 kept[lane] = k // log_every + 1
                 break
         _derivatives(x, tip, deck, command(s, rel[1], q), p, rate, k1)
         rk3_stage2(x, k1, h, xs)
-        rate, ref = _inputs(c_re, c_im, omega, zs_re[1], zs_im[1], lane, o, m, xs, delayed, sw,
-                            tip, deck, rel)  # fmt: skip
+        values_and_rates(c_re, c_im, omega, zs_re[1], zs_im[1], lane, m)
+        rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, k2)
         rk3_stage3(x, k1, k2, h, xs)
-        rate, ref = _inputs(c_re, c_im, omega, zs_re[2], zs_im[2], lane, o, m, xs, delayed, sw,
-                            tip, deck, rel)  # fmt: skip
+        values_and_rates(c_re, c_im, omega, zs_re[2], zs_im[2], lane, m)  # at t + h
+        rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if sw.on > 0.5:  # the tip at t + h from the state there (the stage's at its estimate)
-            rate, ref = _inputs(c_re, c_im, omega, z_re, z_im, lane, o, m, x, delayed, sw, tip,
-                                deck, rel)  # fmt: skip
+            rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
         u = command(s, rel[1], q)  # at t + h: the log's, as the diagram's output port gives it
         if (k + 1) % log_every == 0:
             i = (k + 1) // log_every
