@@ -160,8 +160,8 @@ def simulate_multibody_landing(
     deck_rows = [DECK_X, DECK_Y, DECK_X + 1, DECK_Y + 1]
     place = _affine(builder, _rows(SUMS, deck_rows), [tip_x0, deck0, 0.0, 0.0])
     deck_acc = _affine(builder, _rows(SUMS, [DECK_X + 2, DECK_Y + 2]), [0.0, 0.0])
-    tip = _affine(builder, _rows(SUMS, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]) - _rows(SUMS, deck_rows),
-                  [0.0, tip_y0 - deck0, 0.0, 0.0])  # fmt: skip
+    tip_rows = _rows(SUMS, [TIP_X, TIP_Y, TIP_X + 1, TIP_Y + 1]) - _rows(SUMS, deck_rows)
+    tip = _affine(builder, tip_rows, [0.0, tip_y0 - deck0, 0.0, 0.0])
     for system in (place, deck_acc, tip):
         builder.Connect(motion.sums, system.get_input_port())
     rope = builder.AddSystem(RopeWinch(body, p))
