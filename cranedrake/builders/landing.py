@@ -4,9 +4,10 @@ winch commanded by the landing routine (``landing.routine``), wired in a Diagram
 simulated.
 
 The scene (``LandingScene``) is in the crane ship's axes (MSS: x forward, y starboard, z down,
-from its centre of gravity): the boom tip's point (the boom held still: the swing
-controllers are the 3-D crane's, ``builders.crane3d``), the lighter's centre of gravity
-alongside, and the landing point on its deck (its own axes, parallel). Both motions come from
+from its centre of gravity): the boom tip's point at the boom's nominal luff, the lighter's
+centre of gravity alongside, and the landing point on its deck (its own axes, parallel). The
+boom is held there, or luffed by the in-plane swing law (``params.landing.LandingSwing``:
+``AddLandingTip``, ``systems.LandingLuff``). Both motions come from
 the same wave components (``seas.two_vessels``), taken in the crane's plane slewed toward the
 lighter (x outboard, y up: ``seas.ship_motion.planar_crane_motion``).
 

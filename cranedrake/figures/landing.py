@@ -13,8 +13,7 @@ the landing lanes (``lanes.landing``) over the transfer's window:
 * over the Hs simulated: the share of safe transfers (``landing.study.TransferCriteria``),
   the limiting Hs of a transfer (95 % safe) and the percent of the North-Atlantic time a
   transfer is possible, without a swing criterion (``pct_transfer``) and with the swing
-  studies' 5 deg (``pct_transfer_5deg``; the boom is held still in the reduced model: the
-  swing is the one no controller damps). The share at each Hs is over its sea state's Tp
+  studies' 5 deg (``pct_transfer_5deg``; the boom held: the swing no controller damps). The share at each Hs is over its sea state's Tp
   spread: the landings at the three periods that stand for it (``table_seas`` with
   ``period_spread``), weighted; ``pct_transfer_most_probable_tp`` is the same from the most
   probable Tp alone, for comparison;

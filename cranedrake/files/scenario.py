@@ -101,7 +101,8 @@ everything is SI as elsewhere. Every key:
                                        #   20 ft container's, its length across the boom
     landing:                           # optional: land the cargo on a lighter alongside
                                        #   (cranedrake.builders.landing; a sea state only,
-                                       #   the boom held at its luff angle)
+                                       #   the boom held at its luff angle, or luffed by
+                                       #   the controller's law: the in-plane swing law)
       lighter: {rao: tacs1_proxy, beam_m: 21.95, gap_m: 2.0, deck_height_m: 1.88}
                                        # its RAO table (as ship.rao), beam, the gap between
                                        #   the hulls, its deck above its centre of gravity
@@ -117,6 +118,9 @@ everything is SI as elsewhere. Every key:
                                        # mode: naive | routine | routine_ahc; lift_off: lift
                                        #   the cargo again after dwell_s on the deck;
                                        #   measured_before: r recorded window_s before t = 0
+      luff_drive: {rate_rad_s: 0.05, servo_gain_per_s: 2}
+                                       # the luff's drive under the controller's law (read
+                                       #   with a controller section only)
     realtime:                          # optional: the controller as a real-time program
                                        #   (cranedrake controller | plant-sim | hil; the
                                        #   planar crane under a controller)

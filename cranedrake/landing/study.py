@@ -12,8 +12,8 @@ limiting Hs of a transfer and the percent of a sea-state table's time a transfer
   again (a re-hit), the rope's peak tension from the lift's start within the same limit;
 * a safe transfer: both, the cargo clear of the deck within ``window_s`` of the start;
 * with a ``swing_limit_deg``, also the cargo's swing on its way down and up within it (the
-  swing studies' criterion: 5 deg; the boom is held still in the reduced model, so this is the
-  swing no controller damps).
+  swing studies' criterion: 5 deg; with the boom held, the swing no controller damps; with a
+  landing scenario's ``controller``, the swing its law on the luff leaves).
 
 ``transfer_verdict(metrics, criteria, container)`` says which of these a landing's metrics
 (``builders.landing.landing_metrics``) meet. ``run_transfers`` runs the landings of one setup

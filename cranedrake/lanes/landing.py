@@ -14,7 +14,12 @@ Drake's ``RungeKutta3Integrator`` in fixed-step mode):
   the tip's height over the deck and the winch, and steps its state: ``landing.routine.update``,
   the LeafSystem's own function. Its command (``landing.routine.command``) is evaluated at each
   of RK3's stages, as the diagram's output port is.
-* The derivatives are ``physics.landing.planar_derivatives``, the LeafSystem's own.
+* The derivatives are ``physics.landing.planar_derivatives``, the LeafSystem's own; with
+  the swing law (``LandingLane.swing``) also the luff's, and the tip it moves
+  (``physics.landing.luff_reference``, ``luff_servo_rate``, ``luffed_tip``:
+  ``systems.LandingLuff``'s), the rope's angle sampled into a delay line every sample period
+  as Drake's ``DiscreteTimeDelay`` samples it (at the routine's update instants both see the
+  inputs before either updates).
 * The log: every ``builders.landing.LOG_PERIOD`` after the step that reaches it (before that
   instant's update, as Drake publishes), and at t = 0 before any update; the same channels as
   ``LandingRecord``, so that ``builders.landing.landing_metrics``, the diagram's own, gives each
