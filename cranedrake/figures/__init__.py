@@ -56,7 +56,7 @@ COST = {
     "experiment_model": 52,
     "fig6_5": 34,
     "hull": 26,
-    "landing": 40,
+    "landing": 70,  # with the swing law's transfers (153 s on 2026-12-25's slower machine)
     "realtime": 21,
     "fig4_9": 26,
     "seas": 23,

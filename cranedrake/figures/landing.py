@@ -13,10 +13,11 @@ the landing lanes (``lanes.landing``) over the transfer's window:
 * over the Hs simulated: the share of safe transfers (``landing.study.TransferCriteria``),
   the limiting Hs of a transfer (95 % safe) and the percent of the North-Atlantic time a
   transfer is possible, without a swing criterion (``pct_transfer``) and with the swing
-  studies' 5 deg (``pct_transfer_5deg``; the boom held: the swing no controller damps). The share at each Hs is over its sea state's Tp
-  spread: the landings at the three periods that stand for it (``table_seas`` with
-  ``period_spread``), weighted; ``pct_transfer_most_probable_tp`` is the same from the most
-  probable Tp alone, for comparison;
+  studies' 5 deg (``pct_transfer_5deg``; the boom held: the swing no controller damps).
+  The share at each Hs is over its sea state's Tp spread: the landings at the three
+  periods that stand for it (``table_seas`` with ``period_spread``), weighted;
+  ``pct_transfer_most_probable_tp`` is the same from the most probable Tp alone, for
+  comparison;
 * the same with the thesis's swing law on the luff while lowering and lifting
   (``SWING_SCENARIO``: k 0.3, tau 4 s, the ship's roll cancelled, the drive limited to 0.05
   rad/s): ``pct_transfer_swing_law`` and ``pct_transfer_5deg_swing_law``, and at sea states 3
@@ -119,23 +120,25 @@ def run(out="results", seeds: int = SEEDS) -> FigureResult:
                      note=f"limiting Hs {cell['limiting_hs_m']:.2f} m, each Hs at its band's "
                      "most probable Tp alone",
                      path=("pct_transfer_most_probable_tp", mode)))  # fmt: skip
+    # the law at sea states 3 and 4's most probable Tp (their rows 0, 1), then the spread
     law = load_scenario(SWING_SCENARIO).landing
-    law_rows = study.run_transfers(law, seas + spread, seeds, MODES, criteria)
+    at = [HS.index(hs) for hs in SEA_STATES.values()]
+    law_rows = study.run_transfers(law, [seas[i] for i in at] + spread, seeds, MODES, criteria)
     for mode in MODES:
-        for label, hs in SEA_STATES.items():
+        for j, (label, hs) in enumerate(SEA_STATES.items()):
             note = f"{seeds} landings, Hs {hs:g} m"
-            for tag, these in (("held", rows), ("swing_law", law_rows)):
-                mine = [x for x in these if x["mode"] == mode and x["sea"] == HS.index(hs)]
+            for tag, these, sea in (("held", rows, at[j]), ("swing_law", law_rows, j)):
+                mine = [x for x in these if x["mode"] == mode and x["sea"] == sea]
                 r.append(Row(f"approach_swing_mpm_{tag}_{mode}_{label}",
                              mpm([x["approach_swing_deg"] for x in mine]), "deg", note=note,
                              path=("approach_swing_mpm_deg", tag, mode, label)))  # fmt: skip
-            mine = [x for x in law_rows if x["mode"] == mode and x["sea"] == HS.index(hs)]
+            mine = [x for x in law_rows if x["mode"] == mode and x["sea"] == j]
             r.append(Row(f"impact_velocity_mpm_swing_law_{mode}_{label}",
                          mpm([x["impact_speed_m_s"] for x in mine]), "m/s", note=note,
                          path=("impact_velocity_mpm_m_s", "swing_law", mode, label)))  # fmt: skip
         for name, crit in (("pct_transfer", criteria), ("pct_transfer_5deg", swing)):
             cell = study.transfer_limit(law_rows, HS, table, crit, law.container, mode,
-                                        len(seas), weights)  # fmt: skip
+                                        len(at), weights)  # fmt: skip
             r.append(Row(f"{name}_swing_law_{mode}", cell["pct_transfer"], "%",
                          note=f"limiting Hs {cell['limiting_hs_m']:.2f} m, the swing law on "
                          "the luff, over each sea state's Tp spread",
