@@ -48,8 +48,10 @@ from cranedrake.params.landing import (
     landing_numbers,
     swing_numbers,
 )
+from cranedrake.params.wind import CargoDrag, Wind, container_drag
 from cranedrake.physics.hoist import dynamic_amplification, required_hoist_speed
 from cranedrake.physics.landing import luff_reference, luff_servo_rate, luffed_tip, rope_angle
+from cranedrake.physics.wind import cargo_air_force
 from cranedrake.seas.rao import DOFS, RaoTable
 from cranedrake.seas.ship_motion import (
     STARBOARD,
@@ -60,6 +62,7 @@ from cranedrake.seas.ship_motion import (
 )
 from cranedrake.seas.two_vessels import waves_at
 from cranedrake.seas.waves import SeaState, WaveComponents, realise
+from cranedrake.seas.wind import WindComponents, wind_components
 from cranedrake.systems.delayed_feedback import make_cable_delay
 from cranedrake.systems.landing_luff import LandingLuff
 from cranedrake.systems.landing_plant import LandingPlant
@@ -159,35 +162,54 @@ def scene_offsets(scene: LandingScene) -> np.ndarray:
 
 
 class LandingStart(NamedTuple):
-    """``landing_start``'s: the plant's ``state``, the boom's ``luff`` [rad] and the tip's
-    height above the ship's carrying of it, ``tip_offset`` [m] (zero without the swing law;
-    ``relative_before``'s offset)."""
+    """``landing_start``'s: the plant's ``state``, the boom's ``luff`` [rad], the tip's height
+    above the ship's carrying of it, ``tip_offset`` [m] (zero without the swing law;
+    ``relative_before``'s offset), and the rope's angle ``rope_angle`` [rad] (the mean wind's
+    deflection; the swing law's delay line is filled with it)."""
 
     state: np.ndarray
     luff: float
     tip_offset: float
+    rope_angle: float = 0.0
+
+
+def mean_wind_deflection(wind: tuple, p) -> float:
+    """The rope's angle [rad] that balances the air's drag in the mean wind ``wind`` = (w_x,
+    w_z) on a cargo at rest (``physics.wind.cargo_air_force``, ``planar_derivatives``' own)
+    against its weight: atan(F_x / (m g - F_y))."""
+    air = cargo_air_force((wind[0], 0.0, wind[1]), (0.0, 0.0, 0.0), 0.0, p.k_r, p.k_t, p.k_v)
+    return math.atan2(air[0], p.mass * p.gravity - air[1])
 
 
 def landing_start(c, omega, scene: LandingScene, container: Container, p,
-                  swing: SwingNumbers = SWING_OFF):  # fmt: skip
+                  swing: SwingNumbers = SWING_OFF, wind=(0.0, 0.0)):  # fmt: skip
     """The plant's state at t = 0 (``systems.LandingPlant``) and the boom's luff: the cargo
-    hanging under the tip, its bottom ``start_height`` above the deck, the rope stretched by
-    its weight, moving with the tip (a cargo at rest under a moving tip would start with a jerk
-    of the rope: a start-up transient no landing has); with the swing law, the boom on the
-    law's first reference (the rope plumb, its target is x_0 whatever l), the tip where that
+    hanging under the tip, deflected by the mean ``wind`` (w_x, w_z) to its balance
+    (``mean_wind_deflection``), its bottom ``start_height`` above the deck, the rope stretched
+    by its tension, moving with the tip (a cargo at rest under a moving tip would start with a
+    jerk of the rope: a start-up transient no landing has); with the swing law, the boom on
+    the law's first reference (its delay line full of the rope's angle), the tip where that
     puts it. ``c``, ``omega``: ``point_motions``'. Returns a ``LandingStart``."""
     tip_x0, tip_y0, deck0 = scene_offsets(scene)
     values, rates = MotionComponents(c, omega).evaluate([0.0])[:, :2, 0].T
     ship_tip = (tip_x0 + values[0], tip_y0 + values[1], rates[0], rates[1])
+    y0 = deck0 + values[3] + scene.start_height + 0.5 * container.height
+    phi = mean_wind_deflection(wind, p)
+    stretch = p.mass * p.gravity / (p.ea * math.cos(phi))  # T / EA, T = m g / cos(phi)
     beta, tip = swing.luff, ship_tip
     if swing.on > 0.5:
         roll, sway = (values[4], rates[4]), (values[5], rates[5])
-        beta, ref_rate = luff_reference((0.0, 0.0), roll, sway, 0.0, swing)
-        tip = luffed_tip(ship_tip, roll, beta, luff_servo_rate(beta, beta, ref_rate, swing), swing)
-    y0 = deck0 + values[3] + scene.start_height + 0.5 * container.height
-    length = (tip[1] - y0) / (1.0 + p.mass * p.gravity / p.ea)
-    state = np.array([tip[0], y0, tip[2], tip[3], length, 0.0])
-    return LandingStart(state, float(beta), float(tip[1] - ship_tip[1]))
+        length = (tip[1] - y0) / (math.cos(phi) * (1.0 + stretch))
+        for _ in range(3):  # k l sin(phi) moves the tip, and the tip the length: a fixed point
+            beta, ref_rate = luff_reference((phi, 0.0), roll, sway, length, swing)
+            rate = luff_servo_rate(beta, beta, ref_rate, swing)
+            tip = luffed_tip(ship_tip, roll, beta, rate, swing)
+            length = (tip[1] - y0) / (math.cos(phi) * (1.0 + stretch))
+    drop = tip[1] - y0
+    length = drop / (math.cos(phi) * (1.0 + stretch)) if phi != 0.0 else drop / (1.0 + stretch)
+    x0 = tip[0] + drop * math.tan(phi) if phi != 0.0 else tip[0]
+    state = np.array([x0, y0, tip[2], tip[3], length, 0.0])
+    return LandingStart(state, float(beta), float(tip[1] - ship_tip[1]), float(phi))
 
 
 def relative_before(c, omega, scene, routine: LandingRoutine, hoist: Hoist, weight: float,
@@ -278,6 +300,7 @@ class LandingTip:
     relative: object
     luff: object = None
     boom: object = None
+    delay: object = None
 
 
 def AddLandingTip(builder, motion: LandingMotionPorts, plant_state, swing: LandingSwing | None,
@@ -300,7 +323,36 @@ def AddLandingTip(builder, motion: LandingMotionPorts, plant_state, swing: Landi
     builder.Connect(motion.deck, both.get_input_port(1))
     relative = _affine(builder, _rows(7, [1, 3]) - _rows(7, [4, 5]), [0.0, 0.0])
     builder.Connect(both.get_output_port(), relative.get_input_port())
-    return LandingTip(luff.tip_output, relative.get_output_port(), luff, luff.boom_output)
+    return LandingTip(luff.tip_output, relative.get_output_port(), luff, luff.boom_output, delay)
+
+
+def landing_wind(wind: Wind | None, scene: LandingScene) -> WindComponents | None:
+    """The realisation of ``wind`` at the cargo in the crane's frame (``seas.wind``), or
+    None."""
+    return None if wind is None else wind_components(wind, scene.slew)
+
+
+def landing_drag(wind: Wind | None, drag: CargoDrag | None, container: Container):
+    """The air's drag on the cargo: ``drag``, or the container's (``params.wind.container_drag``)
+    in a wind; None in still air."""
+    if wind is None:
+        return None
+    return container_drag(container) if drag is None else drag
+
+
+def mean_wind(wind: WindComponents | None) -> tuple:
+    """(w_x, w_z) [m/s]: the realisation's mean (its first component, at omega 0), or still
+    air."""
+    return (0.0, 0.0) if wind is None else (float(wind.c[0, 0].real), float(wind.c[1, 0].real))
+
+
+def AddLandingWind(builder, wind: WindComponents, plant) -> None:
+    """The air's velocity at the cargo [w_x, w_z] as Drake primitives (``AddComponentSum`` and
+    a ``MatrixGain`` that picks the two rows' values) into the plant's ``wind`` input."""
+    sums = AddComponentSum(builder, wind.c, wind.omega, "landing_wind")
+    pick = builder.AddSystem(MatrixGain(_rows(6, [0, 3])))
+    builder.Connect(sums, pick.get_input_port())
+    builder.Connect(pick.get_output_port(), plant.wind_input)
 
 
 def AddLandingRoutine(
@@ -329,15 +381,21 @@ def build_landing(
     hoist: Hoist = Hoist(),
     routine: LandingRoutine = LandingRoutine(),
     swing: LandingSwing | None = None,
+    wind: Wind | None = None,
+    drag: CargoDrag | None = None,
 ) -> LandingDiagram:
     """The landing's diagram (module docstring), with the in-plane ``swing`` law on the luff
-    (``params.landing.LandingSwing``) or the boom held (None)."""
+    (``params.landing.LandingSwing``) or the boom held (None), in a ``wind``
+    (``params.wind.Wind``, on the cargo's ``drag``: ``landing_drag``) or still air."""
     g = THESIS_GRAVITY
-    p = landing_numbers(container, hoist, g)
+    p = landing_numbers(container, hoist, g, landing_drag(wind, drag, container))
     builder = DiagramBuilder()
     c, omega = point_motions(sea, crane, lighter, scene)
     motion = AddLandingMotion(builder, c, omega, scene)
     plant = builder.AddSystem(LandingPlant(p))
+    air = landing_wind(wind, scene)
+    if air is not None:
+        AddLandingWind(builder, air, plant)
     tip = AddLandingTip(builder, motion, plant.state_output, swing, scene)
     builder.Connect(tip.tip, plant.tip_input)
     builder.Connect(motion.deck, plant.deck_input)
@@ -352,7 +410,7 @@ def build_landing(
     builder.Connect(plant.state_output, winch.get_input_port())
     tip0 = scene_offsets(scene)
     numbers = swing_numbers(swing, tip0[0], tip0[1])
-    start = landing_start(c, omega, scene, container, p, numbers)
+    start = landing_start(c, omega, scene, container, p, numbers, mean_wind(air))
     ctrl = AddLandingRoutine(
         builder, routine, hoist, p.mass * g, (c, omega, scene, start.tip_offset),
         gap.get_output_port(),
@@ -370,20 +428,32 @@ def build_landing(
     }
     if tip.boom is not None:
         logs["boom"] = LogVectorOutput(tip.boom, builder, LOG_PERIOD)
-    return LandingDiagram(builder.Build(), plant, tip.luff, logs, start.state, start.luff)
+    return LandingDiagram(builder.Build(), plant, tip.luff, tip.delay, logs, start)
 
 
 @dataclass
 class LandingDiagram:
-    """``build_landing``'s diagram, its ``plant`` and ``luff`` (None: the boom held), its
-    loggers, and the start: the plant's state and the luff [rad]."""
+    """``build_landing``'s diagram, its ``plant``, ``luff`` and its ``delay`` (None: the boom
+    held), its loggers, and the ``start`` (``LandingStart``)."""
 
     diagram: object
     plant: object
     luff: object
+    delay: object
     logs: dict
-    start: np.ndarray
-    start_luff: float
+    start: LandingStart
+
+    def initial_context(self, simulator) -> None:
+        """Put the start in ``simulator``'s context: the plant's state and, with the swing law,
+        the luff and the delay line full of the rope's angle."""
+        ctx = simulator.get_mutable_context()
+        self.plant.set_state(self.plant.GetMyMutableContextFromRoot(ctx), self.start.state)
+        if self.luff is not None:
+            self.luff.set_luff(self.luff.GetMyMutableContextFromRoot(ctx), self.start.luff)
+            rows = self.delay.GetMyContextFromRoot(ctx).get_discrete_state(0).size() // 3
+            self.delay.GetMyMutableContextFromRoot(ctx).SetDiscreteState(
+                0, np.tile([self.start.rope_angle, 0.0, 0.0], rows)
+            )
 
 
 def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> dict:
@@ -492,18 +562,18 @@ def simulate_landing(
     accuracy: float = 1e-6,
     step: float | None = None,
     swing: LandingSwing | None = None,
+    wind: Wind | None = None,
+    drag: CargoDrag | None = None,
 ) -> LandingRecord:
     """Build and run one landing for ``horizon`` seconds (module docstring), with the in-plane
-    ``swing`` law on the luff or the boom held (None): Drake's RK3 at ``accuracy`` with steps
-    of at most 10 ms, or (``step``) in fixed steps of that size, as the landing lanes step
-    (``lanes.landing``)."""
+    ``swing`` law on the luff or the boom held (None), in a ``wind`` (on the cargo's ``drag``)
+    or still air: Drake's RK3 at ``accuracy`` with steps of at most 10 ms, or (``step``) in
+    fixed steps of that size, as the landing lanes step (``lanes.landing``)."""
     require(math.isfinite(horizon) and 0 < horizon <= 3600, "horizon", "in (0, 3600] s", horizon)
-    built = build_landing(sea, crane, lighter, scene, container, hoist, routine, swing)
+    built = build_landing(sea, crane, lighter, scene, container, hoist, routine, swing, wind, drag)
     sim = Simulator(built.diagram)
     ctx = sim.get_mutable_context()
-    built.plant.set_state(built.plant.GetMyMutableContextFromRoot(ctx), built.start)
-    if built.luff is not None:
-        built.luff.set_luff(built.luff.GetMyMutableContextFromRoot(ctx), built.start_luff)
+    built.initial_context(sim)
     integrator = sim.get_mutable_integrator()
     if step is None:
         integrator.set_target_accuracy(accuracy)

@@ -121,6 +121,8 @@ everything is SI as elsewhere. Every key:
       luff_drive: {rate_rad_s: 0.05, servo_gain_per_s: 2}
                                        # the luff's drive under the controller's law (read
                                        #   with a controller section only)
+      wind: null                       # optional: crane3d.wind's keys, on the container
+                                       #   (its own drag areas unless drag_areas_m2)
     realtime:                          # optional: the controller as a real-time program
                                        #   (cranedrake controller | plant-sim | hil; the
                                        #   planar crane under a controller)

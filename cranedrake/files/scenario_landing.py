@@ -17,10 +17,12 @@ from pathlib import Path
 
 from cranedrake import params
 from cranedrake.builders.landing import LandingScene
+from cranedrake.files.scenario_crane3d import build_wind
 from cranedrake.files.scenario_motion import rao_table
 from cranedrake.files.scenario_schema import LandingSpec, ScenarioError, _section
 from cranedrake.params import excerpt
 from cranedrake.params.landing import Container, Hoist, LandingRoutine, LandingSwing
+from cranedrake.params.wind import CargoDrag, Wind, container_drag
 from cranedrake.seas.rao import RaoTable, check_coverage
 from cranedrake.seas.waves import SeaState
 from cranedrake.units import ft
@@ -42,6 +44,9 @@ class LandingSetup:
     routine: LandingRoutine
     lighter_beam: float = 21.95  # [m], for the animation
     swing: LandingSwing | None = None  # the in-plane swing law on the luff (None: held)
+    wind: Wind | None = None  # the wind on the container (None: still air)
+    drag: CargoDrag | None = None  # its drag areas (with a wind)
+    wind_along_sea: bool = False  # the wind's heading is the sea's (a study turns both)
 
 
 #: Each parameter dataclass's field and the file's key for it, in each section.
@@ -158,7 +163,14 @@ def build_landing(
         with _section("landing.luff_drive", drive, keys):
             swing = LandingSwing(feedback, b.length, b.luff_angle, drive.rate_rad_s,
                                  drive.servo_gain_per_s)  # fmt: skip
+    wind = drag = None
+    if spec.wind is not None:
+        drag, wind = build_wind(spec.wind, sea, "landing.wind")
+        if spec.wind.drag_areas_m2 is None:  # the landing's own container
+            with _section("landing.wind", spec.wind, {"drag_coefficient": "drag_coefficient"}):
+                drag = container_drag(container, spec.wind.drag_coefficient)
     return LandingSetup(
         sea, crane_table, table, scene, container, hoist, routine, lighter_beam=lighter.beam_m,
-        swing=swing,
+        swing=swing, wind=wind, drag=drag,
+        wind_along_sea=spec.wind is not None and spec.wind.heading_deg is None,
     )  # fmt: skip

@@ -351,6 +351,7 @@ class LandingSpec:
     hoist: HoistSpec = field(default_factory=HoistSpec)
     routine: RoutineSpec = field(default_factory=RoutineSpec)
     luff_drive: LuffDriveSpec = field(default_factory=LuffDriveSpec)
+    wind: WindSpec | None = None  # the wind on the container (its areas by default)
 
 
 @dataclass

@@ -183,7 +183,7 @@ def _run_landing(scenario: Scenario, out, echo) -> dict:
     def run(routine, swing=s.swing):
         return simulate_landing(
             s.sea, s.crane_table, s.lighter_table, scenario.horizon, s.scene, s.container,
-            s.hoist, routine, swing=swing,
+            s.hoist, routine, swing=swing, wind=s.wind, drag=s.drag,
         )  # fmt: skip
 
     rec = run(s.routine)

@@ -120,6 +120,17 @@ def transfer_verdict(metrics: dict, criteria: TransferCriteria, container: Conta
             "transfer_safe": landing and liftoff and done}  # fmt: skip
 
 
+def landing_wind_for(setup, sea, seed: int):
+    """The setup's wind (or None) for a landing in ``sea`` with ``seed``: the seed replaces the
+    wind's as it replaces the sea's, and a wind along the sea (``wind_along_sea``: its heading
+    null in the file) turns with the sea's heading."""
+    wind = getattr(setup, "wind", None)
+    if wind is None:
+        return None
+    wind = replace(wind, seed=seed)
+    return replace(wind, heading=sea.heading) if setup.wind_along_sea else wind
+
+
 def run_transfers(setup, seas, seeds: int, modes=MODES, criteria=TransferCriteria(),
                   compiled: bool = True, progress=None) -> list:  # fmt: skip
     """Each landing of ``setup`` (``files.scenario_landing.LandingSetup``) in each of ``seas``
@@ -139,7 +150,7 @@ def run_transfers(setup, seas, seeds: int, modes=MODES, criteria=TransferCriteri
                 lanes.append(LandingLane(
                     replace(sea, seed=seed), setup.crane_table, setup.lighter_table,
                     setup.scene, setup.container, setup.hoist, replace(setup.routine, mode=mode),
-                    setup.swing,
+                    setup.swing, landing_wind_for(setup, sea, seed), setup.drag,
                 ))  # fmt: skip
     metrics = run_landing_lanes(lanes, criteria.window_s, compiled=compiled, progress=progress,
                                 stop_after_lifted=AFTER_LIFTED_S)  # fmt: skip

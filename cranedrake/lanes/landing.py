@@ -43,8 +43,11 @@ from cranedrake.builders.landing import (
     LOG_PERIOD,
     LandingRecord,
     LandingScene,
+    landing_drag,
     landing_metrics,
     landing_start,
+    landing_wind,
+    mean_wind,
     point_motions,
     relative_before,
     scene_offsets,
@@ -88,9 +91,12 @@ from cranedrake.params.landing import (
     landing_numbers,
     swing_numbers,
 )
+from cranedrake.params.wind import CargoDrag, Wind
+from cranedrake.physics import frames3d as _frames3d
 from cranedrake.physics import hoist as _hoist
 from cranedrake.physics import kinematics as _kinematics
 from cranedrake.physics import landing as _landing
+from cranedrake.physics import wind as _wind
 from cranedrake.physics.landing import (
     bottom_gap,
     luff_reference,
@@ -128,6 +134,8 @@ class LandingLane:
     hoist: Hoist = Hoist()
     routine: LandingRoutine = LandingRoutine()
     swing: LandingSwing | None = None
+    wind: Wind | None = None
+    drag: CargoDrag | None = None
 
 
 #: The physics the lanes call, registered with numba as they are.
@@ -139,6 +147,8 @@ PHYSICS = (
     _kinematics.tip_from_pivot, _kinematics.reach_ratio, _kinematics.luff_for_tip_x,
     _kinematics.feedback_tip_target, _kinematics.law_motion, _kinematics.law_view,
     _kinematics.cancelling_luff, _kinematics.feedback_boom_reference,
+    _frames3d.add, _frames3d.sub, _frames3d.scale, _frames3d.dot, _frames3d.rot_y,
+    _wind.cargo_air_force,
 )  # fmt: skip
 jitable(*PHYSICS)
 
@@ -146,8 +156,17 @@ jitable(*PHYSICS)
 def _plant(a, lane):
     return LandingNumbers(
         a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5], a[lane, 6],
-        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11],
+        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11], a[lane, 12],
+        a[lane, 13], a[lane, 14],
     )  # fmt: skip
+
+
+def _air(m):
+    """The air's velocity at the cargo (w_x, w_z): the motion rows 6 and 7 where the lane has a
+    wind (``m`` then has 8 rows), else still air."""
+    if m.shape[0] > 6:
+        return (m[6, 0], m[7, 0])
+    return (0.0, 0.0)
 
 
 def _swing(a, lane):
@@ -196,10 +215,10 @@ def _inputs(m, o, lane, x, delayed, sw, tip, deck, rel):
     return rate, x[6]
 
 
-def _derivatives(x, tip, deck, u, p, rate, out):
+def _derivatives(x, tip, deck, u, p, rate, air, out):
     d = planar_derivatives(
         (x[0], x[1], x[2], x[3], x[4], x[5]), (tip[0], tip[1], tip[2], tip[3]),
-        (deck[0], deck[1], deck[2]), u, p,
+        (deck[0], deck[1], deck[2]), u, p, air,
     )  # fmt: skip
     for j in range(6):
         out[j] = d[j]
@@ -230,21 +249,24 @@ def _log(logs, lane, i, x, tip, deck, s, u, p, rate, ref):
 
 
 def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
-          routine, swing, delay_steps, x0, state, logs, stop_after, kept, flags):  # fmt: skip
+          routine, swing, delay_steps, rows, phi0, x0, state, logs, stop_after, kept,
+          flags):  # fmt: skip
     p = _plant(plant, lane)
     q = _routine(routine, lane)
     sw = _swing(swing, lane)
     n = delay_steps[lane]
-    line = np.zeros((n + 1, 3))  # the rope's angle delayed: Drake's DiscreteTimeDelay, from 0
+    line = np.zeros((n + 1, 3))  # the rope's angle delayed: Drake's DiscreteTimeDelay, full
+    for j in range(n + 1):  # of the start's angle (the mean wind's deflection)
+        line[j, 0] = phi0[lane]
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
     zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
     x = x0[lane].copy()
     s = state[lane]
     tip, deck, rel = np.empty(4), np.empty(3), np.empty(2)
-    m = np.empty((6 if sw.on > 0.5 else 4, 2))
+    m = np.empty((rows[lane], 2))
     k1, k2, k3, xs = np.empty(7), np.empty(7), np.empty(7), np.empty(7)
-    delayed = (0.0, 0.0)
+    delayed = (phi0[lane], 0.0)
     values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
     rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
     _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p, rate, ref)
@@ -269,15 +291,15 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
                 flags[lane] = 1.0
                 kept[lane] = k // log_every + 1
                 break
-        _derivatives(x, tip, deck, command(s, rel[1], q), p, rate, k1)
+        _derivatives(x, tip, deck, command(s, rel[1], q), p, rate, _air(m), k1)
         rk3_stage2(x, k1, h, xs)
         values_and_rates(c_re, c_im, omega, zs_re[1], zs_im[1], lane, m)
         rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
-        _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, k2)
+        _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, _air(m), k2)
         rk3_stage3(x, k1, k2, h, xs)
         values_and_rates(c_re, c_im, omega, zs_re[2], zs_im[2], lane, m)  # at t + h
         rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
-        _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, k3)
+        _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, _air(m), k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if sw.on > 0.5:  # the tip at t + h from the state there (the stage's at its estimate)
@@ -295,14 +317,15 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
 
 
 def _all_lanes(steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
-               routine, swing, delay_steps, x0, state, logs, stop_after, kept,
+               routine, swing, delay_steps, rows, phi0, x0, state, logs, stop_after, kept,
                flags):  # fmt: skip
     for lane in prange(plant.shape[0]):
         _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
-              routine, swing, delay_steps, x0, state, logs, stop_after, kept, flags)  # fmt: skip
+              routine, swing, delay_steps, rows, phi0, x0, state, logs, stop_after, kept,
+              flags)  # fmt: skip
 
 
-jitable(_plant, _routine, _swing, _inputs, _derivatives, _log, _lane)
+jitable(_plant, _air, _routine, _swing, _inputs, _derivatives, _log, _lane)
 #: The kernel compiled serially and releasing the GIL, its lanes split over threads
 #: (``run_landing_lanes``): numba's parallel compile of this kernel (the routine's
 #: least-squares fit inside) takes 35 s against 15 s serial, measured.
@@ -347,9 +370,13 @@ def prepare(lanes, h: float) -> dict:
     """The kernel's arrays for ``lanes`` (module docstring)."""
     g = THESIS_GRAVITY
     motions = [point_motions(lane.sea, lane.crane, lane.lighter, lane.scene) for lane in lanes]
-    width = max(m[1].size for m in motions)
+    winds = [landing_wind(lane.wind, lane.scene) for lane in lanes]
+    width = max(m[1].size + (0 if w is None else w.omega.size)
+                for m, w in zip(motions, winds, strict=True))  # fmt: skip
     n = len(lanes)
-    c = np.zeros((n, 6, width), complex)
+    c = np.zeros((n, 8, width), complex)  # the sea's rows, then the wind's after its components
+    rows = np.full(n, 4, dtype=np.int64)
+    phi0 = np.zeros(n)
     omega = np.zeros((n, width))
     offsets = np.zeros((n, 3))
     plant = np.zeros((n, len(LandingNumbers._fields)))
@@ -360,10 +387,18 @@ def prepare(lanes, h: float) -> dict:
     numbers = [routine_numbers(lane.routine, lane.hoist, lane.container.mass * g) for lane in lanes]
     state = np.zeros((n, HEAD + max(q.window for q in numbers)))
     periods, samples = set(), set()
-    for i, (lane, (ci, wi), q) in enumerate(zip(lanes, motions, numbers, strict=True)):
-        c[i, :, : wi.size], omega[i, : wi.size] = ci, wi
+    for i, (lane, (ci, wi), q, air) in enumerate(zip(lanes, motions, numbers, winds,
+                                                       strict=True)):  # fmt: skip
+        c[i, :6, : wi.size], omega[i, : wi.size] = ci, wi
+        if lane.swing is not None:
+            rows[i] = 6
+        if air is not None:
+            c[i, 6:, wi.size : wi.size + air.omega.size] = air.c
+            omega[i, wi.size : wi.size + air.omega.size] = air.omega
+            rows[i] = 8
         offsets[i] = scene_offsets(lane.scene)
-        p = landing_numbers(lane.container, lane.hoist, g)
+        p = landing_numbers(lane.container, lane.hoist, g,
+                            landing_drag(lane.wind, lane.drag, lane.container))  # fmt: skip
         plant[i] = p
         routine[i] = [float(v) for v in q]
         sw = swing_numbers(lane.swing, offsets[i, 0], offsets[i, 1])
@@ -371,8 +406,8 @@ def prepare(lanes, h: float) -> dict:
         if lane.swing is not None:
             delay_steps[i] = lane.swing.feedback.delay_steps
             samples.add(lane.swing.feedback.sample_period)
-        start = landing_start(ci, wi, lane.scene, lane.container, p, sw)
-        x0[i, :6], x0[i, 6] = start.state, start.luff
+        start = landing_start(ci, wi, lane.scene, lane.container, p, sw, mean_wind(air))
+        x0[i, :6], x0[i, 6], phi0[i] = start.state, start.luff, start.rope_angle
         s0 = start_state(q, relative_before(ci, wi, lane.scene, lane.routine, lane.hoist,
                                             p.mass * g, start.tip_offset))  # fmt: skip
         state[i, : s0.size] = s0
@@ -383,7 +418,8 @@ def prepare(lanes, h: float) -> dict:
     return {
         "c_re": np.ascontiguousarray(c.real), "c_im": np.ascontiguousarray(c.imag),
         "omega": omega, "offsets": offsets, "plant": plant, "routine": routine,
-        "swing": swing, "delay_steps": delay_steps, "x0": x0, "state": state,
+        "swing": swing, "delay_steps": delay_steps, "rows": rows, "phi0": phi0, "x0": x0,
+        "state": state,
         "update_every": _whole(periods.pop(), h, "routine.period"),
         "sample_every": sample_every, "log_every": _whole(LOG_PERIOD, h, "LOG_PERIOD"),
     }  # fmt: skip
@@ -436,7 +472,8 @@ def run_landing_lanes(
                 kernel(compiled), steps, float(h), a["update_every"], a["sample_every"],
                 a["log_every"],
                 *(a[k][lo:hi] for k in ("c_re", "c_im", "omega", "offsets", "plant", "routine",
-                                         "swing", "delay_steps", "x0", "state")),
+                                         "swing", "delay_steps", "rows", "phi0", "x0",
+                                         "state")),
                 logs[lo:hi], stop, lengths[lo:hi], flags[lo:hi],
             )  # fmt: skip
 

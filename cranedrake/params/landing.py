@@ -130,6 +130,9 @@ class LandingNumbers(NamedTuple):
     winch_speed: float
     winch_acceleration: float
     winch_gain: float
+    k_r: float = 0.0  # the air's drag, rho C_D A / 2 [kg/m] (params.wind.CargoDrag)
+    k_t: float = 0.0
+    k_v: float = 0.0
 
 
 def corner_contact(container: Container) -> tuple[float, float]:
@@ -139,10 +142,12 @@ def corner_contact(container: Container) -> tuple[float, float]:
     return 0.5 * container.corner_stiffness, container.corner_dissipation
 
 
-def landing_numbers(container: Container, hoist: Hoist, gravity: float) -> LandingNumbers:
+def landing_numbers(container: Container, hoist: Hoist, gravity: float,
+                    drag=None) -> LandingNumbers:  # fmt: skip
     """The numbers of a container on a hoist, its four corners landing together
-    (``corner_contact``)."""
+    (``corner_contact``), in the air's ``drag`` (a ``params.wind.CargoDrag``; None: none)."""
     k, d = corner_contact(container)
+    k_r, k_t, k_v = (0.0, 0.0, 0.0) if drag is None else drag.coefficients
     return LandingNumbers(
         mass=container.mass,
         height=container.height,
@@ -156,6 +161,9 @@ def landing_numbers(container: Container, hoist: Hoist, gravity: float) -> Landi
         winch_speed=hoist.winch_speed,
         winch_acceleration=hoist.winch_acceleration,
         winch_gain=hoist.winch_gain,
+        k_r=k_r,
+        k_t=k_t,
+        k_v=k_v,
     )
 
 

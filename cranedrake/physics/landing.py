@@ -41,6 +41,7 @@ import numpy as np
 
 from cranedrake.physics.hoist import one_sided_force, rope_dissipation
 from cranedrake.physics.kinematics import feedback_boom_reference, tip_from_pivot
+from cranedrake.physics.wind import cargo_air_force
 
 #: The pivot of ``luffed_tip``'s boom terms: the difference of two tips from one pivot.
 _ORIGIN = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -91,18 +92,24 @@ def planar_loads(state, tip, deck, p):
     return (*rope, *on_deck)
 
 
-def planar_derivatives(state, tip, deck, command, p):
+def planar_derivatives(state, tip, deck, command, p, wind=(0.0, 0.0)):
     """The reduced model's d/dt of ``state`` = (x, y, x', y', L, L') for the boom ``tip`` =
     (x, y, x', y'), the ``deck`` under the cargo = (y_D, y_D', x_D'), the winch's commanded
-    rate ``command`` [m/s] (positive pays out: lowers) and the numbers ``p``
-    (``params.landing.LandingNumbers``). Returns (x', y', x'', y'', L', L'')."""
+    rate ``command`` [m/s] (positive pays out: lowers), the numbers ``p``
+    (``params.landing.LandingNumbers``) and the air's velocity at the cargo ``wind`` = (w_x,
+    w_z) [m/s] along the crane frame's x (outboard) and z (the plane's normal): the air's drag
+    is ``physics.wind.cargo_air_force``, the 3-D crane's, its in-plane part (ASSUMPTION: the
+    out-of-plane push is left out; the wind across the plane still counts in the relative
+    speed). Returns (x', y', x'', y'', L', L'')."""
     fx, fy, _, gx, gy, _ = planar_loads(state, tip, deck, p)
+    air = cargo_air_force((wind[0], 0.0, wind[1]), (state[2], state[3], 0.0), 0.0, p.k_r,
+                          p.k_t, p.k_v)  # fmt: skip
     rate = state[5]
     return (
         state[2],
         state[3],
-        (fx + gx) / p.mass,
-        (fy + gy) / p.mass - p.gravity,
+        (fx + gx + air[0]) / p.mass,
+        (fy + gy + air[1]) / p.mass - p.gravity,
         rate,
         winch_acceleration(rate, command, p.winch_speed, p.winch_acceleration, p.winch_gain),
     )

@@ -23,7 +23,9 @@ def LandingPlant_(T):
 
         Input ports: ``tip`` [x, y, x', y'] of the boom tip in the crane's plane (x outboard,
         y up) [m, m/s]; ``deck`` [y_D, y_D', x_D'] of the lighter's deck under the cargo
-        [m, m/s]; ``winch_command`` [u], the commanded pay-out rate [m/s] (positive lowers).
+        [m, m/s]; ``winch_command`` [u], the commanded pay-out rate [m/s] (positive lowers);
+        ``wind`` [w_x, w_z], the air's velocity at the cargo [m/s] (``seas.wind``; unconnected:
+        still air).
         State: [x, y, x', y', L, L'] (``STATE``: the cargo's centre, the paid-out length).
         Output ports: ``state``; ``loads`` [T, N] the rope's tension and the deck's push [N].
         """
@@ -40,6 +42,7 @@ def LandingPlant_(T):
             self.tip_input = self.DeclareVectorInputPort("tip", 4)
             self.deck_input = self.DeclareVectorInputPort("deck", 3)
             self.winch_input = self.DeclareVectorInputPort("winch_command", 1)
+            self.wind_input = self.DeclareVectorInputPort("wind", 2)
             self.state_output = self.DeclareVectorOutputPort(
                 "state", 6, self.CalcState, prerequisites_of_calc={self.all_state_ticket()}
             )
@@ -58,8 +61,10 @@ def LandingPlant_(T):
         def DoCalcTimeDerivatives(self, context, derivatives):
             x = context.get_continuous_state_vector().CopyToVector()
             tip, deck, command = self._inputs(context)
+            still = not self.wind_input.HasValue(context)
+            wind = (0.0, 0.0) if still else tuple(self.wind_input.Eval(context))
             derivatives.get_mutable_vector().SetFromVector(
-                np.array(planar_derivatives(x, tip, deck, command, self.numbers))
+                np.array(planar_derivatives(x, tip, deck, command, self.numbers, wind))
             )
 
         def CalcState(self, context, output):
