@@ -198,3 +198,23 @@ def test_the_scenario_s_controller_drives_the_landing_s_luff(tmp_path):
     del data["controller"]
     data["landing"].pop("luff_drive")
     assert parse_scenario(data).landing.swing is None
+
+
+def test_a_delay_that_follows_the_rope_is_the_scheduled_delay_line_s(setup):
+    """``scale_delay``: the lane's delay of round(N sqrt(L / L_h)) samples at each stage's
+    paid-out length is the diagram's ``ScheduledDelayLine`` (measured: 1.3e-10 m over 60 s),
+    and it does change the run (the rope pays out from 35 to 43 m)."""
+    scaled = replace(setup.swing, scale_delay=True)
+    lanes = [LandingLane(replace(setup.sea, seed=1), setup.crane_table, setup.lighter_table,
+                         setup.scene, setup.container, setup.hoist, setup.routine, swing)
+             for swing in (setup.swing, scaled)]  # fmt: skip
+    _, (fixed, rec) = run_landing_lanes(lanes, 60.0, keep=True)
+    ref = simulate_landing(lanes[1].sea, setup.crane_table, setup.lighter_table, 60.0,
+                           setup.scene, setup.container, setup.hoist, setup.routine, step=STEP,
+                           swing=scaled)  # fmt: skip
+    np.testing.assert_allclose(rec.state, ref.state, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(rec.boom, ref.boom, rtol=0, atol=1e-9)
+    assert np.max(np.abs(rec.boom[2] - fixed.boom[2])) > 1e-4  # another reference
+    data = load_yaml_file(SCENARIO)
+    data["landing"]["scale_delay_with_period"] = True
+    assert parse_scenario(data).landing.swing.scale_delay is True

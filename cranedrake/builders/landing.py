@@ -66,6 +66,7 @@ from cranedrake.seas.wind import WindComponents, wind_components
 from cranedrake.systems.delayed_feedback import make_cable_delay
 from cranedrake.systems.landing_luff import LandingLuff
 from cranedrake.systems.landing_plant import LandingPlant
+from cranedrake.systems.scheduled_delay import ScheduledDelayLine, steps_at
 from cranedrake.units import THESIS_GRAVITY
 
 #: The log's sample period [s].
@@ -303,21 +304,60 @@ class LandingTip:
     delay: object = None
 
 
+def halfway_length(scene: LandingScene, container: Container) -> float:
+    """The rope's length [m] with the cargo halfway down from its start to the deck (the
+    nominal places, the rope unstretched): where the advice judges a landing's delay, and
+    where a scaled delay is the law's (``LandingSwing.scale_delay``)."""
+    _, tip_y, deck_y = scene_offsets(scene)
+    return float(tip_y - deck_y - 0.5 * container.height - 0.5 * scene.start_height)
+
+
+def delay_capacity(swing: LandingSwing, scene: LandingScene, container: Container) -> int:
+    """The samples a landing's delay line holds: tau / h, or with a scaled delay its length at
+    twice the tip's height over the deck (no rope in the scene is longer)."""
+    n = swing.feedback.delay_steps
+    if not swing.scale_delay:
+        return n
+    _, tip_y, deck_y = scene_offsets(scene)
+    return int(steps_at(2.0 * (tip_y - deck_y), halfway_length(scene, container), n, 10**9))
+
+
+def landing_swing_numbers(swing: LandingSwing | None, scene: LandingScene,
+                          container: Container) -> SwingNumbers:  # fmt: skip
+    """``params.landing.swing_numbers`` for the scene's tip (``scene_offsets``) and its
+    ``halfway_length``."""
+    tip0 = scene_offsets(scene)
+    return swing_numbers(swing, tip0[0], tip0[1], halfway_length(scene, container))
+
+
 def AddLandingTip(builder, motion: LandingMotionPorts, plant_state, swing: LandingSwing | None,
-                  scene: LandingScene) -> LandingTip:  # fmt: skip
+                  scene: LandingScene, container: Container) -> LandingTip:  # fmt: skip
     """The boom tip of a landing: the ship's carrying of it (``motion.tip``), or, with the
     ``swing`` law, the luffing boom under it (``systems.LandingLuff``) on the rope's angle
-    delayed by Drake's ``DiscreteTimeDelay`` (``make_cable_delay``) and the plant's
-    ``plant_state``, with the tip's height over the deck from that tip."""
+    delayed by Drake's ``DiscreteTimeDelay`` (``make_cable_delay``), or with a scaled delay by
+    ``systems.ScheduledDelayLine`` on the paid-out length, and the plant's ``plant_state``,
+    with the tip's height over the deck from that tip."""
     if swing is None:
         return LandingTip(motion.tip, motion.relative)
-    tip0 = scene_offsets(scene)
-    luff = builder.AddSystem(LandingLuff(swing_numbers(swing, tip0[0], tip0[1])))
+    numbers = landing_swing_numbers(swing, scene, container)
+    luff = builder.AddSystem(LandingLuff(numbers))
     builder.Connect(motion.ship, luff.ship_input)
     builder.Connect(plant_state, luff.cargo_input)
-    delay = builder.AddSystem(make_cable_delay(swing.feedback))
-    builder.Connect(luff.cable_output, delay.get_input_port())
-    builder.Connect(delay.get_output_port(), luff.delayed_cable_input)
+    if swing.scale_delay:
+        f = swing.feedback
+        delay = builder.AddSystem(ScheduledDelayLine(
+            f.sample_period, f.delay_steps, numbers.delay_length,
+            delay_capacity(swing, scene, container), 3,
+        ))  # fmt: skip
+        builder.Connect(luff.cable_output, delay.signal_input)
+        hoist = _affine(builder, np.vstack([_rows(6, [4, 5]), np.zeros((1, 6))]), np.zeros(3))
+        builder.Connect(plant_state, hoist.get_input_port())
+        builder.Connect(hoist.get_output_port(), delay.hoist_input)
+        builder.Connect(delay.delayed_output, luff.delayed_cable_input)
+    else:
+        delay = builder.AddSystem(make_cable_delay(swing.feedback))
+        builder.Connect(luff.cable_output, delay.get_input_port())
+        builder.Connect(delay.get_output_port(), luff.delayed_cable_input)
     both = builder.AddSystem(Multiplexer([4, 3]))
     builder.Connect(luff.tip_output, both.get_input_port(0))
     builder.Connect(motion.deck, both.get_input_port(1))
@@ -396,7 +436,7 @@ def build_landing(
     air = landing_wind(wind, scene)
     if air is not None:
         AddLandingWind(builder, air, plant)
-    tip = AddLandingTip(builder, motion, plant.state_output, swing, scene)
+    tip = AddLandingTip(builder, motion, plant.state_output, swing, scene, container)
     builder.Connect(tip.tip, plant.tip_input)
     builder.Connect(motion.deck, plant.deck_input)
     # the routine's measurements: the gap (the cargo's bottom above the deck) and the winch
@@ -408,8 +448,7 @@ def build_landing(
     builder.Connect(both.get_output_port(), gap.get_input_port())
     winch = builder.AddSystem(MatrixGain(_rows(6, [4, 5])))
     builder.Connect(plant.state_output, winch.get_input_port())
-    tip0 = scene_offsets(scene)
-    numbers = swing_numbers(swing, tip0[0], tip0[1])
+    numbers = landing_swing_numbers(swing, scene, container)
     start = landing_start(c, omega, scene, container, p, numbers, mean_wind(air))
     ctrl = AddLandingRoutine(
         builder, routine, hoist, p.mass * g, (c, omega, scene, start.tip_offset),
@@ -453,7 +492,7 @@ class LandingDiagram:
             rows = self.delay.GetMyContextFromRoot(ctx).get_discrete_state(0).size() // 3
             self.delay.GetMyMutableContextFromRoot(ctx).SetDiscreteState(
                 0, np.tile([self.start.rope_angle, 0.0, 0.0], rows)
-            )
+            )  # both delay lines: one discrete state of (samples x 3)
 
 
 def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> dict:

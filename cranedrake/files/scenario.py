@@ -121,6 +121,8 @@ everything is SI as elsewhere. Every key:
       luff_drive: {rate_rad_s: 0.05, servo_gain_per_s: 2}
                                        # the luff's drive under the controller's law (read
                                        #   with a controller section only)
+      scale_delay_with_period: false   # the law's delay follows the rope's period: tau at
+                                       #   the rope's length halfway down, tau sqrt(L / L_h)
       wind: null                       # optional: crane3d.wind's keys, on the container
                                        #   (its own drag areas unless drag_areas_m2)
     realtime:                          # optional: the controller as a real-time program
@@ -651,10 +653,9 @@ def _lowering_crane(crane, landing):
     """The crane with its cable at a landing's rope length halfway down (from the start to the
     deck): the length at which the advice judges the controller's delay (the landing's rope
     is not the preset's cable)."""
-    from cranedrake.builders.landing import scene_offsets
+    from cranedrake.builders.landing import halfway_length
 
-    _, tip_y, deck_y = scene_offsets(landing.scene)
-    length = tip_y - deck_y - 0.5 * landing.container.height - 0.5 * landing.scene.start_height
+    length = halfway_length(landing.scene, landing.container)
     return replace(crane, cargo=replace(crane.cargo, cable_length=length))
 
 

@@ -162,7 +162,7 @@ def build_landing(
         keys = {"luff_rate": "rate_rad_s", "servo_gain": "servo_gain_per_s"}
         with _section("landing.luff_drive", drive, keys):
             swing = LandingSwing(feedback, b.length, b.luff_angle, drive.rate_rad_s,
-                                 drive.servo_gain_per_s)  # fmt: skip
+                                 drive.servo_gain_per_s, spec.scale_delay_with_period)  # fmt: skip
     wind = drag = None
     if spec.wind is not None:
         drag, wind = build_wind(spec.wind, sea, "landing.wind")

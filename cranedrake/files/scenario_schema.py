@@ -351,6 +351,7 @@ class LandingSpec:
     hoist: HoistSpec = field(default_factory=HoistSpec)
     routine: RoutineSpec = field(default_factory=RoutineSpec)
     luff_drive: LuffDriveSpec = field(default_factory=LuffDriveSpec)
+    scale_delay_with_period: bool = False  # the law's delay follows the rope's period
     wind: WindSpec | None = None  # the wind on the container (its areas by default)
 
 

@@ -43,9 +43,11 @@ from cranedrake.builders.landing import (
     LOG_PERIOD,
     LandingRecord,
     LandingScene,
+    delay_capacity,
     landing_drag,
     landing_metrics,
     landing_start,
+    landing_swing_numbers,
     landing_wind,
     mean_wind,
     point_motions,
@@ -66,8 +68,6 @@ from cranedrake.lanes.stepping import (
     HAVE_NUMBA,
     advance,
     commit,
-    delayed_slot,
-    held_slot,
     jitable,
     numba,
     phasors,
@@ -89,7 +89,6 @@ from cranedrake.params.landing import (
     LandingSwing,
     SwingNumbers,
     landing_numbers,
-    swing_numbers,
 )
 from cranedrake.params.wind import CargoDrag, Wind
 from cranedrake.physics import frames3d as _frames3d
@@ -107,6 +106,7 @@ from cranedrake.physics.landing import (
     rope_angle,
 )
 from cranedrake.seas.rao import RaoTable
+from cranedrake.systems.scheduled_delay import steps_at
 from cranedrake.units import THESIS_GRAVITY
 
 #: The lanes' fixed step [s]: RK3 is stable to h w < 1.7 on the corners' contact (w = 100
@@ -148,7 +148,7 @@ PHYSICS = (
     _kinematics.feedback_tip_target, _kinematics.law_motion, _kinematics.law_view,
     _kinematics.cancelling_luff, _kinematics.feedback_boom_reference,
     _frames3d.add, _frames3d.sub, _frames3d.scale, _frames3d.dot, _frames3d.rot_y,
-    _wind.cargo_air_force,
+    _wind.cargo_air_force, steps_at,
 )  # fmt: skip
 jitable(*PHYSICS)
 
@@ -159,6 +159,16 @@ def _plant(a, lane):
         a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11], a[lane, 12],
         a[lane, 13], a[lane, 14],
     )  # fmt: skip
+
+
+def _released(line, j, n, cap, length, sw):
+    """The delay line's output (theta, theta') after its update ``j``: the sample of n updates
+    before (``DiscreteTimeDelay``), or with a scaled delay (``sw.delay_length`` > 0) of
+    ``steps_at`` the paid-out ``length`` (``ScheduledDelayLine``); ``line`` holds ``cap`` + 1
+    samples, update j's in row j mod (cap + 1)."""
+    back = n if sw.delay_length <= 0.0 else steps_at(length, sw.delay_length, n, cap)
+    r = ring_read(line, (j - back) % (cap + 1))
+    return (r[0], r[1])
 
 
 def _air(m):
@@ -172,7 +182,7 @@ def _air(m):
 def _swing(a, lane):
     return SwingNumbers(
         a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5], a[lane, 6],
-        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10],
+        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11],
     )  # fmt: skip
 
 
@@ -249,15 +259,19 @@ def _log(logs, lane, i, x, tip, deck, s, u, p, rate, ref):
 
 
 def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
-          routine, swing, delay_steps, rows, phi0, x0, state, logs, stop_after, kept,
+          routine, swing, delay_steps, capacity, rows, phi0, x0, state, logs, stop_after, kept,
           flags):  # fmt: skip
     p = _plant(plant, lane)
     q = _routine(routine, lane)
     sw = _swing(swing, lane)
     n = delay_steps[lane]
-    line = np.zeros((n + 1, 3))  # the rope's angle delayed: Drake's DiscreteTimeDelay, full
-    for j in range(n + 1):  # of the start's angle (the mean wind's deflection)
-        line[j, 0] = phi0[lane]
+    cap = capacity[lane]
+    # the rope's angle delayed (Drake's DiscreteTimeDelay, or ScheduledDelayLine's shift
+    # register), full of the start's angle (the mean wind's deflection)
+    line = np.zeros((cap + 1, 3))
+    for i in range(cap + 1):
+        line[i, 0] = phi0[lane]
+    j = 0  # the delay line's last update
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
     zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
@@ -266,7 +280,7 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
     tip, deck, rel = np.empty(4), np.empty(3), np.empty(2)
     m = np.empty((rows[lane], 2))
     k1, k2, k3, xs = np.empty(7), np.empty(7), np.empty(7), np.empty(7)
-    delayed = (phi0[lane], 0.0)
+    delayed = _released(line, j, n, cap, x[4], sw)
     values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
     rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
     _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p, rate, ref)
@@ -283,9 +297,8 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
             j = k // sample_every
             theta, theta_rate = rope_angle(x[0], x[1], x[2], x[3], tip[0], tip[1], tip[2],
                                            tip[3])  # fmt: skip
-            ring_write(line, held_slot(j, n), theta, theta_rate, 0.0)
-            released = ring_read(line, delayed_slot(j, n))
-            delayed = (released[0], released[1])
+            ring_write(line, j % (cap + 1), theta, theta_rate, 0.0)
+            delayed = _released(line, j, n, cap, x[4], sw)
             rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
             if rate != rate:  # the law asked for a tip beyond the boom's reach
                 flags[lane] = 1.0
@@ -294,15 +307,18 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
         _derivatives(x, tip, deck, command(s, rel[1], q), p, rate, _air(m), k1)
         rk3_stage2(x, k1, h, xs)
         values_and_rates(c_re, c_im, omega, zs_re[1], zs_im[1], lane, m)
+        delayed = _released(line, j, n, cap, xs[4], sw)
         rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, _air(m), k2)
         rk3_stage3(x, k1, k2, h, xs)
         values_and_rates(c_re, c_im, omega, zs_re[2], zs_im[2], lane, m)  # at t + h
+        delayed = _released(line, j, n, cap, xs[4], sw)
         rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, _air(m), k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if sw.on > 0.5:  # the tip at t + h from the state there (the stage's at its estimate)
+            delayed = _released(line, j, n, cap, x[4], sw)
             rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
         u = command(s, rel[1], q)  # at t + h: the log's, as the diagram's output port gives it
         if (k + 1) % log_every == 0:
@@ -317,15 +333,15 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
 
 
 def _all_lanes(steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
-               routine, swing, delay_steps, rows, phi0, x0, state, logs, stop_after, kept,
+               routine, swing, delay_steps, capacity, rows, phi0, x0, state, logs, stop_after, kept,
                flags):  # fmt: skip
     for lane in prange(plant.shape[0]):
         _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, omega, o, plant,
-              routine, swing, delay_steps, rows, phi0, x0, state, logs, stop_after, kept,
+              routine, swing, delay_steps, capacity, rows, phi0, x0, state, logs, stop_after, kept,
               flags)  # fmt: skip
 
 
-jitable(_plant, _air, _routine, _swing, _inputs, _derivatives, _log, _lane)
+jitable(_plant, _released, _air, _routine, _swing, _inputs, _derivatives, _log, _lane)
 #: The kernel compiled serially and releasing the GIL, its lanes split over threads
 #: (``run_landing_lanes``): numba's parallel compile of this kernel (the routine's
 #: least-squares fit inside) takes 35 s against 15 s serial, measured.
@@ -383,6 +399,7 @@ def prepare(lanes, h: float) -> dict:
     routine = np.zeros((n, len(RoutineNumbers._fields)))
     swing = np.zeros((n, len(SwingNumbers._fields)))
     delay_steps = np.ones(n, dtype=np.int64)
+    capacity = np.ones(n, dtype=np.int64)
     x0 = np.zeros((n, 7))
     numbers = [routine_numbers(lane.routine, lane.hoist, lane.container.mass * g) for lane in lanes]
     state = np.zeros((n, HEAD + max(q.window for q in numbers)))
@@ -401,10 +418,11 @@ def prepare(lanes, h: float) -> dict:
                             landing_drag(lane.wind, lane.drag, lane.container))  # fmt: skip
         plant[i] = p
         routine[i] = [float(v) for v in q]
-        sw = swing_numbers(lane.swing, offsets[i, 0], offsets[i, 1])
+        sw = landing_swing_numbers(lane.swing, lane.scene, lane.container)
         swing[i] = sw
         if lane.swing is not None:
             delay_steps[i] = lane.swing.feedback.delay_steps
+            capacity[i] = delay_capacity(lane.swing, lane.scene, lane.container)
             samples.add(lane.swing.feedback.sample_period)
         start = landing_start(ci, wi, lane.scene, lane.container, p, sw, mean_wind(air))
         x0[i, :6], x0[i, 6], phi0[i] = start.state, start.luff, start.rope_angle
@@ -418,8 +436,8 @@ def prepare(lanes, h: float) -> dict:
     return {
         "c_re": np.ascontiguousarray(c.real), "c_im": np.ascontiguousarray(c.imag),
         "omega": omega, "offsets": offsets, "plant": plant, "routine": routine,
-        "swing": swing, "delay_steps": delay_steps, "rows": rows, "phi0": phi0, "x0": x0,
-        "state": state,
+        "swing": swing, "delay_steps": delay_steps, "capacity": capacity, "rows": rows,
+        "phi0": phi0, "x0": x0, "state": state,
         "update_every": _whole(periods.pop(), h, "routine.period"),
         "sample_every": sample_every, "log_every": _whole(LOG_PERIOD, h, "LOG_PERIOD"),
     }  # fmt: skip
@@ -472,7 +490,7 @@ def run_landing_lanes(
                 kernel(compiled), steps, float(h), a["update_every"], a["sample_every"],
                 a["log_every"],
                 *(a[k][lo:hi] for k in ("c_re", "c_im", "omega", "offsets", "plant", "routine",
-                                         "swing", "delay_steps", "rows", "phi0", "x0",
+                                         "swing", "delay_steps", "capacity", "rows", "phi0", "x0",
                                          "state")),
                 logs[lo:hi], stop, lengths[lo:hi], flags[lo:hi],
             )  # fmt: skip

@@ -265,13 +265,18 @@ class LandingSwing:
     ``boom_length`` [m] at its nominal luff angle ``luff`` [rad] (the one that puts the tip at
     the scene's place), its drive a speed loop limited to ``luff_rate`` [rad/s] that follows
     the law's reference with the position gain ``servo_gain`` [1/s]. The law's l is the
-    paid-out length (the winch's encoder), so that k l follows the hoist."""
+    paid-out length (the winch's encoder), so that k l follows the hoist. ``scale_delay``:
+    the delay follows the pendulum's period as the rope pays out, tau(L) = tau sqrt(L / L_h)
+    with tau the feedback's at L_h, the rope's length halfway down
+    (``builders.landing.halfway_length``; ``systems.ScheduledDelayLine``, the 3-D crane's
+    ``scale_delay_with_period``); False: tau fixed."""
 
     feedback: DelayedFeedback
     boom_length: float
     luff: float
     luff_rate: float = 0.05  # params.crane3d.TACS_LUFF_RATE
     servo_gain: float = LUFF_SERVO_GAIN
+    scale_delay: bool = False
 
     def __post_init__(self):
         require(isinstance(self.feedback, DelayedFeedback), "feedback",
@@ -284,6 +289,8 @@ class LandingSwing:
                 "in (0, 1] rad/s", self.luff_rate)  # fmt: skip
         require(math.isfinite(self.servo_gain) and 0.0 < self.servo_gain <= 100.0,
                 "servo_gain", "in (0, 100] 1/s", self.servo_gain)  # fmt: skip
+        require(isinstance(self.scale_delay, bool), "scale_delay", "true or false",
+                self.scale_delay)  # fmt: skip
 
 
 class SwingNumbers(NamedTuple):
@@ -292,7 +299,8 @@ class SwingNumbers(NamedTuple):
     nominal luff), k, the tip's nominal outreach x_0 [m], the pivot's distance d [m] and angle
     phi [rad] from the crane ship's centre of gravity in the crane's plane, the boom's length
     and nominal luff, w, whether the law cancels the sway (1.0 / 0.0), the luff's rate limit and
-    the servo's gain."""
+    the servo's gain; the length ``delay_length`` [m] at which the delay is the feedback's
+    (0: the delay fixed, ``LandingSwing.scale_delay`` off)."""
 
     on: float
     gain: float
@@ -305,16 +313,19 @@ class SwingNumbers(NamedTuple):
     cancel_translation: float
     luff_rate: float
     servo_gain: float
+    delay_length: float = 0.0
 
 
 #: A landing without the swing law: the boom held at its luff (the numbers are then unread).
-SWING_OFF = SwingNumbers(0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0, 1.0)
+SWING_OFF = SwingNumbers(0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0, 1.0, 0.0)
 
 
-def swing_numbers(swing: LandingSwing | None, tip_x: float, tip_y: float) -> SwingNumbers:
+def swing_numbers(swing: LandingSwing | None, tip_x: float, tip_y: float,
+                  halfway: float = 0.0) -> SwingNumbers:  # fmt: skip
     """The law's numbers for the boom tip at (``tip_x``, ``tip_y``) in the crane's plane from
     the crane ship's centre of gravity: the pivot is the tip less the boom at its nominal
-    luff, (x_P - L cos beta_0, y_P - L sin beta_0) = d (cos phi, sin phi)."""
+    luff, (x_P - L cos beta_0, y_P - L sin beta_0) = d (cos phi, sin phi); ``halfway`` [m]: the
+    rope's length halfway down, where a scaled delay is the feedback's."""
     if swing is None:
         return SWING_OFF
     f = swing.feedback
@@ -324,5 +335,5 @@ def swing_numbers(swing: LandingSwing | None, tip_x: float, tip_y: float) -> Swi
         on=1.0, gain=f.gain, x0=tip_x, d=math.hypot(px, py), phi=math.atan2(py, px),
         boom_length=swing.boom_length, luff=swing.luff, weight=f.cancellation,
         cancel_translation=1.0 if f.cancel_translation else 0.0, luff_rate=swing.luff_rate,
-        servo_gain=swing.servo_gain,
+        servo_gain=swing.servo_gain, delay_length=halfway if swing.scale_delay else 0.0,
     )  # fmt: skip

@@ -12,10 +12,17 @@ from cranedrake._scalar import SCALARS
 from cranedrake._scalar import value_of as _value
 
 
+def steps_at(l, l0, steps0, most):
+    """n = floor(N_0 sqrt(l / l_0) + 1/2), in [1, ``most``]: the delay in sample periods at
+    cable length ``l`` [m] (a float) for N_0 periods at l_0 (plain arithmetic: it runs compiled
+    in the landing lanes)."""
+    n = int(np.floor(steps0 * np.sqrt(l / l0) + 0.5))
+    return min(max(n, 1), most)
+
+
 def scheduled_steps(l, l0: float, steps0: int, most: int) -> int:
-    """n = round(N_0 sqrt(l / l_0)), in [1, ``most``]: the delay in sample periods at cable
-    length ``l`` (a value) for N_0 periods at l_0."""
-    return int(min(max(round(steps0 * np.sqrt(_value(l) / l0)), 1), most))
+    """``steps_at`` of the value of ``l`` (a float or an AutoDiffXd)."""
+    return int(steps_at(_value(l), l0, steps0, most))
 
 
 @TemplateSystem.define("ScheduledDelayLine_", T_list=SCALARS)
