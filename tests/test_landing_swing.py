@@ -87,6 +87,7 @@ def _luff_context(system, delayed_theta=0.0):
     system.ship_input.FixValue(ctx, [q.x0, 40.0, 0.1, 0.0, 0.01, 0.002, 0.0, 0.0])
     system.cargo_input.FixValue(ctx, [q.x0 + 1.0, 2.0, 0.2, 0.0, 38.0, 0.0])
     system.delayed_cable_input.FixValue(ctx, [delayed_theta, 0.01, 0.0])
+    system.tension_input.FixValue(ctx, [2e5])
     system.set_luff(ctx, q.luff)
     return ctx
 
@@ -94,7 +95,7 @@ def _luff_context(system, delayed_theta=0.0):
 def test_the_luff_system_converts_to_autodiff_and_agrees():
     """``LandingLuff`` converts to AutoDiffXd (DESIGN.md section 4) and gives the float
     system's derivatives and outputs on the same inputs."""
-    plain = LandingLuff(_numbers())
+    plain = LandingLuff(_numbers(), 0.01)
     ad = plain.ToAutoDiffXd()
     for system in (plain, ad):
         ctx = _luff_context(system)
@@ -113,7 +114,7 @@ def test_the_luff_system_converts_to_autodiff_and_agrees():
 def test_a_target_beyond_the_boom_s_reach_is_refused_by_name():
     """k 0.9, L 38 m and a delayed angle of 0.6 rad ask for the tip 19 m outboard of x_0: a
     36.9 m boom at 50 deg reaches 13 m farther."""
-    system = LandingLuff(_numbers(replace(SWING, feedback=replace(LAW, gain=0.9))))
+    system = LandingLuff(_numbers(replace(SWING, feedback=replace(LAW, gain=0.9))), 0.01)
     ctx = _luff_context(system, delayed_theta=0.6)
     with pytest.raises(UnreachableTipTarget, match="beyond the boom's reach"):
         system.EvalTimeDerivatives(ctx)
@@ -218,3 +219,23 @@ def test_a_delay_that_follows_the_rope_is_the_scheduled_delay_line_s(setup):
     data = load_yaml_file(SCENARIO)
     data["landing"]["scale_delay_with_period"] = True
     assert parse_scenario(data).landing.swing.scale_delay is True
+
+
+def test_the_feedback_waits_while_the_load_cell_reads_the_cargo_on_the_deck():
+    """Below half the weight on the load cell (the cargo on the deck, the rope slack) the
+    sampled gate closes: the reference is the cancelling one of k = 0; above it, the law's."""
+    numbers = swing_numbers(SWING, 18.0, 40.0, 0.0, gate_tension=1e5)
+    system = LandingLuff(numbers, 0.01)
+    idle = LandingLuff(swing_numbers(replace(SWING, feedback=replace(LAW, gain=0.0)), 18.0,
+                                     40.0), 0.01)  # fmt: skip
+    want = {}
+    for name, s in (("law", system), ("idle", idle)):
+        ctx = _luff_context(s, delayed_theta=0.05)
+        want[name] = s.boom_output.Eval(ctx)[2]
+    assert abs(want["law"] - want["idle"]) > 1e-3
+    for tension, expect in ((2e5, "law"), (5e4, "idle")):
+        ctx = _luff_context(system, delayed_theta=0.05)
+        system.tension_input.FixValue(ctx, [tension])
+        update = system.EvalUniquePeriodicDiscreteUpdate(ctx)
+        ctx.SetDiscreteState(update)
+        assert system.boom_output.Eval(ctx)[2] == pytest.approx(want[expect], abs=1e-12)

@@ -50,7 +50,13 @@ from cranedrake.params.landing import (
 )
 from cranedrake.params.wind import CargoDrag, Wind, container_drag
 from cranedrake.physics.hoist import dynamic_amplification, required_hoist_speed
-from cranedrake.physics.landing import luff_reference, luff_servo_rate, luffed_tip, rope_angle
+from cranedrake.physics.landing import (
+    LOAD_GATE,
+    luff_reference,
+    luff_servo_rate,
+    luffed_tip,
+    rope_angle,
+)
 from cranedrake.physics.wind import cargo_air_force
 from cranedrake.seas.rao import DOFS, RaoTable
 from cranedrake.seas.ship_motion import (
@@ -324,25 +330,30 @@ def delay_capacity(swing: LandingSwing, scene: LandingScene, container: Containe
 
 def landing_swing_numbers(swing: LandingSwing | None, scene: LandingScene,
                           container: Container) -> SwingNumbers:  # fmt: skip
-    """``params.landing.swing_numbers`` for the scene's tip (``scene_offsets``) and its
-    ``halfway_length``."""
+    """``params.landing.swing_numbers`` for the scene's tip (``scene_offsets``), its
+    ``halfway_length`` and the load cell's gate at ``LOAD_GATE`` of the container's weight."""
     tip0 = scene_offsets(scene)
-    return swing_numbers(swing, tip0[0], tip0[1], halfway_length(scene, container))
+    gate = LOAD_GATE * container.mass * THESIS_GRAVITY
+    return swing_numbers(swing, tip0[0], tip0[1], halfway_length(scene, container), gate)
 
 
-def AddLandingTip(builder, motion: LandingMotionPorts, plant_state, swing: LandingSwing | None,
-                  scene: LandingScene, container: Container) -> LandingTip:  # fmt: skip
+def AddLandingTip(builder, motion: LandingMotionPorts, plant_state, plant_loads,
+                  swing: LandingSwing | None, scene: LandingScene,
+                  container: Container) -> LandingTip:  # fmt: skip
     """The boom tip of a landing: the ship's carrying of it (``motion.tip``), or, with the
     ``swing`` law, the luffing boom under it (``systems.LandingLuff``) on the rope's angle
     delayed by Drake's ``DiscreteTimeDelay`` (``make_cable_delay``), or with a scaled delay by
-    ``systems.ScheduledDelayLine`` on the paid-out length, and the plant's ``plant_state``,
-    with the tip's height over the deck from that tip."""
+    ``systems.ScheduledDelayLine`` on the paid-out length, the plant's ``plant_state`` and its
+    load cell (``plant_loads``' tension), with the tip's height over the deck from that tip."""
     if swing is None:
         return LandingTip(motion.tip, motion.relative)
     numbers = landing_swing_numbers(swing, scene, container)
-    luff = builder.AddSystem(LandingLuff(numbers))
+    luff = builder.AddSystem(LandingLuff(numbers, swing.feedback.sample_period))
     builder.Connect(motion.ship, luff.ship_input)
     builder.Connect(plant_state, luff.cargo_input)
+    tension = builder.AddSystem(MatrixGain(_rows(2, [0])))  # the load cell: the rope's tension
+    builder.Connect(plant_loads, tension.get_input_port())
+    builder.Connect(tension.get_output_port(), luff.tension_input)
     if swing.scale_delay:
         f = swing.feedback
         delay = builder.AddSystem(ScheduledDelayLine(
@@ -436,7 +447,8 @@ def build_landing(
     air = landing_wind(wind, scene)
     if air is not None:
         AddLandingWind(builder, air, plant)
-    tip = AddLandingTip(builder, motion, plant.state_output, swing, scene, container)
+    tip = AddLandingTip(builder, motion, plant.state_output, plant.loads_output, swing, scene,
+                        container)  # fmt: skip
     builder.Connect(tip.tip, plant.tip_input)
     builder.Connect(motion.deck, plant.deck_input)
     # the routine's measurements: the gap (the cargo's bottom above the deck) and the winch

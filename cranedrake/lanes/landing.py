@@ -98,6 +98,7 @@ from cranedrake.physics import landing as _landing
 from cranedrake.physics import wind as _wind
 from cranedrake.physics.landing import (
     bottom_gap,
+    load_gate,
     luff_reference,
     luff_servo_rate,
     luffed_tip,
@@ -148,7 +149,7 @@ PHYSICS = (
     _kinematics.feedback_tip_target, _kinematics.law_motion, _kinematics.law_view,
     _kinematics.cancelling_luff, _kinematics.feedback_boom_reference,
     _frames3d.add, _frames3d.sub, _frames3d.scale, _frames3d.dot, _frames3d.rot_y,
-    _wind.cargo_air_force, steps_at,
+    _wind.cargo_air_force, steps_at, _landing.load_gate,
 )  # fmt: skip
 jitable(*PHYSICS)
 
@@ -182,7 +183,7 @@ def _air(m):
 def _swing(a, lane):
     return SwingNumbers(
         a[lane, 0], a[lane, 1], a[lane, 2], a[lane, 3], a[lane, 4], a[lane, 5], a[lane, 6],
-        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11],
+        a[lane, 7], a[lane, 8], a[lane, 9], a[lane, 10], a[lane, 11], a[lane, 12],
     )  # fmt: skip
 
 
@@ -195,7 +196,7 @@ def _routine(a, lane):
     )  # fmt: skip
 
 
-def _inputs(m, o, lane, x, delayed, sw, tip, deck, rel):
+def _inputs(m, o, lane, x, delayed, sw, gate, tip, deck, rel):
     """The tip [x, y, x', y'], the deck [y_D, y_D', x_D'] and the tip over the deck [r, r']
     from the motion rows' values and rates ``m`` (rows, 2; ``values_and_rates`` at the
     phasors of the instant: 4 rows without the swing law, 6 with it)
@@ -212,7 +213,7 @@ def _inputs(m, o, lane, x, delayed, sw, tip, deck, rel):
     rate = 0.0
     if sw.on > 0.5:
         roll = (m[4, 0], m[4, 1])
-        ref, ref_rate = luff_reference(delayed, roll, (m[5, 0], m[5, 1]), x[4], sw)
+        ref, ref_rate = luff_reference(delayed, roll, (m[5, 0], m[5, 1]), x[4], sw, gate)
         rate = luff_servo_rate(x[6], ref, ref_rate, sw)
         t = luffed_tip((tip[0], tip[1], tip[2], tip[3]), roll, x[6], rate, sw)
         for j in range(4):
@@ -272,6 +273,7 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
     for i in range(cap + 1):
         line[i, 0] = phi0[lane]
     j = 0  # the delay line's last update
+    gate = 1.0  # the load cell's gate on the law's feedback (the rope holds the cargo)
     ncomp = omega.shape[1]
     z_re, z_im, half_re, half_im = phasors(omega, lane, h)
     zs_re, zs_im = np.empty((3, ncomp)), np.empty((3, ncomp))
@@ -282,7 +284,7 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
     k1, k2, k3, xs = np.empty(7), np.empty(7), np.empty(7), np.empty(7)
     delayed = _released(line, j, n, cap, x[4], sw)
     values_and_rates(c_re, c_im, omega, z_re, z_im, lane, m)
-    rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
+    rate, ref = _inputs(m, o, lane, x, delayed, sw, gate, tip, deck, rel)
     _log(logs, lane, 0, x, tip, deck, s, command(s, rel[1], q), p, rate, ref)
     kept[lane] = steps // log_every + 1
     lifted_at = -1.0
@@ -297,9 +299,13 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
             j = k // sample_every
             theta, theta_rate = rope_angle(x[0], x[1], x[2], x[3], tip[0], tip[1], tip[2],
                                            tip[3])  # fmt: skip
+            loads = planar_loads((x[0], x[1], x[2], x[3], x[4], x[5]),
+                                 (tip[0], tip[1], tip[2], tip[3]), (deck[0], deck[1], deck[2]),
+                                 p)  # fmt: skip
+            gate = load_gate(loads[2], sw.gate_tension)
             ring_write(line, j % (cap + 1), theta, theta_rate, 0.0)
             delayed = _released(line, j, n, cap, x[4], sw)
-            rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
+            rate, ref = _inputs(m, o, lane, x, delayed, sw, gate, tip, deck, rel)
             if rate != rate:  # the law asked for a tip beyond the boom's reach
                 flags[lane] = 1.0
                 kept[lane] = k // log_every + 1
@@ -308,18 +314,18 @@ def _lane(lane, steps, h, update_every, sample_every, log_every, c_re, c_im, ome
         rk3_stage2(x, k1, h, xs)
         values_and_rates(c_re, c_im, omega, zs_re[1], zs_im[1], lane, m)
         delayed = _released(line, j, n, cap, xs[4], sw)
-        rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
+        rate, ref = _inputs(m, o, lane, xs, delayed, sw, gate, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, _air(m), k2)
         rk3_stage3(x, k1, k2, h, xs)
         values_and_rates(c_re, c_im, omega, zs_re[2], zs_im[2], lane, m)  # at t + h
         delayed = _released(line, j, n, cap, xs[4], sw)
-        rate, ref = _inputs(m, o, lane, xs, delayed, sw, tip, deck, rel)
+        rate, ref = _inputs(m, o, lane, xs, delayed, sw, gate, tip, deck, rel)
         _derivatives(xs, tip, deck, command(s, rel[1], q), p, rate, _air(m), k3)
         rk3_update(x, k1, k2, k3, h)
         commit(z_re, z_im, zs_re, zs_im)
         if sw.on > 0.5:  # the tip at t + h from the state there (the stage's at its estimate)
             delayed = _released(line, j, n, cap, x[4], sw)
-            rate, ref = _inputs(m, o, lane, x, delayed, sw, tip, deck, rel)
+            rate, ref = _inputs(m, o, lane, x, delayed, sw, gate, tip, deck, rel)
         u = command(s, rel[1], q)  # at t + h: the log's, as the diagram's output port gives it
         if (k + 1) % log_every == 0:
             i = (k + 1) // log_every

@@ -300,7 +300,8 @@ class SwingNumbers(NamedTuple):
     phi [rad] from the crane ship's centre of gravity in the crane's plane, the boom's length
     and nominal luff, w, whether the law cancels the sway (1.0 / 0.0), the luff's rate limit and
     the servo's gain; the length ``delay_length`` [m] at which the delay is the feedback's
-    (0: the delay fixed, ``LandingSwing.scale_delay`` off)."""
+    (0: the delay fixed, ``LandingSwing.scale_delay`` off); the rope's tension [N] below which
+    the feedback waits (``physics.landing.load_gate``; 0: it never waits)."""
 
     on: float
     gain: float
@@ -314,18 +315,20 @@ class SwingNumbers(NamedTuple):
     luff_rate: float
     servo_gain: float
     delay_length: float = 0.0
+    gate_tension: float = 0.0
 
 
 #: A landing without the swing law: the boom held at its luff (the numbers are then unread).
-SWING_OFF = SwingNumbers(0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0, 1.0, 0.0)
+SWING_OFF = SwingNumbers(0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0)
 
 
 def swing_numbers(swing: LandingSwing | None, tip_x: float, tip_y: float,
-                  halfway: float = 0.0) -> SwingNumbers:  # fmt: skip
+                  halfway: float = 0.0, gate_tension: float = 0.0) -> SwingNumbers:  # fmt: skip
     """The law's numbers for the boom tip at (``tip_x``, ``tip_y``) in the crane's plane from
     the crane ship's centre of gravity: the pivot is the tip less the boom at its nominal
     luff, (x_P - L cos beta_0, y_P - L sin beta_0) = d (cos phi, sin phi); ``halfway`` [m]: the
-    rope's length halfway down, where a scaled delay is the feedback's."""
+    rope's length halfway down, where a scaled delay is the feedback's; ``gate_tension`` [N]:
+    the load cell's reading below which the feedback waits."""
     if swing is None:
         return SWING_OFF
     f = swing.feedback
@@ -336,4 +339,5 @@ def swing_numbers(swing: LandingSwing | None, tip_x: float, tip_y: float,
         boom_length=swing.boom_length, luff=swing.luff, weight=f.cancellation,
         cancel_translation=1.0 if f.cancel_translation else 0.0, luff_rate=swing.luff_rate,
         servo_gain=swing.servo_gain, delay_length=halfway if swing.scale_delay else 0.0,
+        gate_tension=gate_tension,
     )  # fmt: skip

@@ -25,9 +25,11 @@ is its full counterpart; both call ``physics.hoist.one_sided_force``.
   ``luffed_tip``). The law is the thesis's, eqs 5.4 and 5.14 (``feedback_boom_reference``) on
   the rope's angle from the vertical (``rope_angle``) delayed by tau, with l the paid-out
   length; the drive a speed loop, beta' = clip(beta_r' + K (beta_r - beta), +-rate)
-  (``luff_servo_rate``). ASSUMPTION: the drive is stiff: the rope's pull on the boom does not
-  slow it (the planar crane's coupled boom, ``BoomCargoPlant``, is the check of that in the
-  thesis's runs).
+  (``luff_servo_rate``). While the load cell reads less than half the weight (the cargo on
+  the deck, the rope slack: ``load_gate``, sampled with the law) the feedback waits and the
+  boom only cancels the ship's motion. ASSUMPTION: the drive is stiff: the rope's pull on the
+  boom does not slow it (the planar crane's coupled boom, ``BoomCargoPlant``, is the check of
+  that in the thesis's runs).
 
 ``planar_derivatives`` is the whole model's right-hand side: the cargo's (x', y', x'', y'')
 and the winch's (L', L''); ``planar_loads`` its forces (the rope's tension, the deck's
@@ -139,17 +141,30 @@ def luffed_tip(tip, roll, luff, luff_rate, swing):
     )
 
 
-def luff_reference(delayed, roll, sway, paid_out, swing):
+#: ASSUMPTION: the load cell's share of the weight above which the swing law acts (below it the
+#: cargo rests on the deck, the rope slack: its angle is not a pendulum's).
+LOAD_GATE = 0.5
+
+
+def load_gate(tension, gate_tension):
+    """1 where the rope's ``tension`` [N] (the load cell) is above ``gate_tension`` [N]
+    (``LOAD_GATE`` of the weight: the cargo hangs), else 0 (it rests on the deck): the swing
+    law's feedback then waits, and the boom only cancels the ship's motion."""
+    return 1.0 if tension > gate_tension else 0.0
+
+
+def luff_reference(delayed, roll, sway, paid_out, swing, gate=1.0):
     """The swing law's luff reference (beta_r, beta_r') [rad, rad/s]: eqs 5.4 and 5.14
     (``kinematics.feedback_boom_reference``) on the ``delayed`` rope angle (theta, theta') at
     t - tau, with k l = k L for the ``paid_out`` length L (its rate left out of the reference's
     rate: L' / L is at most 0.02 1/s), the ship's measured ``roll`` and ``sway`` (value, rate)
-    in the crane's plane at its centre of gravity; ``swing``: ``SwingNumbers``. Out of the
-    boom's reach it is NaN (``kinematics.luff_for_tip_x``): the LeafSystem refuses it first."""
+    in the crane's plane at its centre of gravity; ``swing``: ``SwingNumbers``; ``gate``: the
+    feedback's weight (``load_gate``: 0 while the cargo rests on the deck). Out of the boom's
+    reach it is NaN (``kinematics.luff_for_tip_x``): the LeafSystem refuses it first."""
     ref = feedback_boom_reference(
         (delayed[0], delayed[1], 0.0), (roll[0], roll[1], 0.0), swing.x0,
-        swing.gain * paid_out, swing.d, swing.phi, swing.boom_length, (sway[0], sway[1], 0.0),
-        swing.weight, swing.cancel_translation > 0.5,
+        swing.gain * gate * paid_out, swing.d, swing.phi, swing.boom_length,
+        (sway[0], sway[1], 0.0), swing.weight, swing.cancel_translation > 0.5,
     )  # fmt: skip
     return ref[0], ref[1]
 
