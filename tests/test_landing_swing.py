@@ -99,6 +99,7 @@ def test_the_luff_system_converts_to_autodiff_and_agrees():
     ad = plain.ToAutoDiffXd()
     for system in (plain, ad):
         ctx = _luff_context(system)
+        ctx.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(ctx))  # the gate too
         d = system.EvalTimeDerivatives(ctx).CopyToVector()
         tip = system.tip_output.Eval(ctx)
         if system is ad:

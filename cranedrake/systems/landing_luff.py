@@ -77,7 +77,7 @@ def LandingLuff_(T):
 
         def _sample_gate(self, context, state):
             tension = self.tension_input.Eval(context)[0]
-            gate = load_gate(tension, self.numbers.gate_tension)
+            gate = load_gate(tension, self.numbers.gate_tension) + 0.0 * tension  # T-typed
             state.get_mutable_vector(self.gate_index).SetFromVector(np.array([gate]))
 
         def _boom(self, context):
