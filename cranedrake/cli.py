@@ -350,13 +350,18 @@ def _hil(args) -> int:
 
     from cranedrake.files.outputs import save_png, write_text
     from cranedrake.realtime.message_log import MessageLog, replay
-    from cranedrake.realtime.programs import parse_silent, record_figure, run_scenario_hil
+    from cranedrake.realtime.programs import (
+        message_set,
+        parse_silent,
+        record_figure,
+        run_scenario_hil,
+    )
 
     silent = parse_silent(args.silent)
     scenario, duration, out, _ = _realtime_start(args, args.scenario, "the controller and "
                                                  "the simulated crane")  # fmt: skip
     rt = scenario.realtime
-    log = MessageLog()
+    log = MessageLog(message_set(scenario))
     hil = run_scenario_hil(scenario, duration, args.realtime_rate, silent, log)
     log_path = log.save(out / f"{scenario.name}_hil_log.npz")
     rec = replay(log_path)
@@ -369,6 +374,8 @@ def _hil(args) -> int:
         "watchdog_hold_after_s": [hil.hold_after(a, rt.sensor_period) for a, _ in silent],
         "peak_cable_angle_rad": float(np.max(np.abs(hil.theta))),
     }
+    if hil.phi is not None:
+        summary["peak_out_of_plane_angle_rad"] = float(np.max(np.abs(hil.phi)))
     for key, value in summary.items():
         print(f"  {key:32s} {value}")
     files = [log_path, rec.to_csv(out / f"{scenario.name}_hil.csv"),

@@ -105,7 +105,7 @@ def test_a_crane_whose_cable_already_swings_hard_is_refused():
             {"controller": KeyError, "boom": "fixed"},
             r"^realtime: the real-time controller runs a law",
         ),
-        ({"crane3d": {}}, r"^realtime: the message set is the planar crane's"),
+        ({"platform": True}, r"^realtime: the message sets are the planar and the 3-D"),
     ],
 )
 def test_bad_realtime_sections_are_refused_by_their_key(changes, message):

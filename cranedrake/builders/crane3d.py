@@ -203,12 +203,8 @@ class Crane3dDiagram:
                 context, [theta0, 0.0, 0.0, phi0, 0.0, 0.0]
             )
         for plane, delay in self.delays.items():
-            law = getattr(self.feedback, plane)
             start = theta0 if plane == "luff" else phi0
-            if isinstance(delay, DiscreteTimeDelay):
-                fill_delay_line(context, delay, law, start)
-            else:
-                delay.fill(delay.GetMyMutableContextFromRoot(context), [start, 0.0, 0.0])
+            fill_swing_delay(context, delay, getattr(self.feedback, plane), start)
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         # The references depend on the cable's delayed history only, not the plant's state.
         refs = self.references.Eval(self.references.get_system().GetMyContextFromRoot(context))
@@ -280,6 +276,38 @@ class Crane3dDiagram:
         run.events.update(saturation_times(run, self.crane))
         run.events["min_boom_clearance_m"] = min_boom_clearance_3d(run, self.crane)
         return run
+
+
+def AddSwingDelay(builder: DiagramBuilder, plane: str, feedback, signal_port, delayed_port,
+                  hoist_port=None, l0: float | None = None, longest: float | None = None):  # fmt: skip
+    """The delay line of one plane's law (``feedback``, a ``DelayedFeedback``) from
+    ``signal_port`` [x, x', x''] to ``delayed_port``: Drake's ``DiscreteTimeDelay`` of tau, or
+    with ``hoist_port`` [l, l', l''] a ``ScheduledDelayLine`` (tau sqrt(l / ``l0``)) long
+    enough for cables up to ``longest`` [m]. Returns the delay line."""
+    if hoist_port is None:
+        delay = builder.AddNamedSystem(
+            f"{plane}_delay", DiscreteTimeDelay(feedback.sample_period, feedback.delay_steps, 3)
+        )
+        builder.Connect(signal_port, delay.get_input_port())
+        builder.Connect(delay.get_output_port(), delayed_port)
+        return delay
+    most = scheduled_steps(max(longest, l0), l0, feedback.delay_steps, 10**9)
+    delay = builder.AddNamedSystem(
+        f"{plane}_delay",
+        ScheduledDelayLine(feedback.sample_period, feedback.delay_steps, l0, most, 3),
+    )
+    builder.Connect(signal_port, delay.signal_input)
+    builder.Connect(hoist_port, delay.hoist_input)
+    builder.Connect(delay.delayed_output, delayed_port)
+    return delay
+
+
+def fill_swing_delay(context, delay, feedback, start: float) -> None:
+    """The constant history [``start``, 0, 0] in a delay line of ``AddSwingDelay``."""
+    if isinstance(delay, DiscreteTimeDelay):
+        fill_delay_line(context, delay, feedback, start)
+    else:
+        delay.fill(delay.GetMyMutableContextFromRoot(context), [start, 0.0, 0.0])
 
 
 def build_crane3d_diagram(
@@ -364,26 +392,12 @@ def build_crane3d_diagram(
             elif fb is None:
                 zero = builder.AddNamedSystem(f"{plane}_unused", ConstantVectorSource(np.zeros(3)))
                 builder.Connect(zero.get_output_port(), delayed)
-            elif feedback.scale_delay_with_period and operator.hoist:
-                lengths = [cargo.cable_length] + [m.target for m in operator.hoist]
-                most = max(
-                    scheduled_steps(x, cargo.cable_length, fb.delay_steps, 10**9) for x in lengths
-                )
-                delays[plane] = builder.AddNamedSystem(
-                    f"{plane}_delay",
-                    ScheduledDelayLine(
-                        fb.sample_period, fb.delay_steps, cargo.cable_length, most, 3
-                    ),
-                )
-                builder.Connect(signal, delays[plane].signal_input)
-                builder.Connect(hoist, delays[plane].hoist_input)
-                builder.Connect(delays[plane].delayed_output, delayed)
             else:
-                delays[plane] = builder.AddNamedSystem(
-                    f"{plane}_delay", DiscreteTimeDelay(fb.sample_period, fb.delay_steps, 3)
-                )
-                builder.Connect(signal, delays[plane].get_input_port())
-                builder.Connect(delays[plane].get_output_port(), delayed)
+                scheduled = feedback.scale_delay_with_period and operator.hoist
+                longest = max([cargo.cable_length] + [m.target for m in operator.hoist])
+                delays[plane] = AddSwingDelay(builder, plane, fb, signal, delayed,
+                                              hoist if scheduled else None,
+                                              cargo.cable_length, longest)  # fmt: skip
         references = law.references_output
     split = builder.AddNamedSystem("references", Demultiplexer([3, 3]))
     builder.Connect(references, split.get_input_port())

@@ -127,7 +127,7 @@ everything is SI as elsewhere. Every key:
                                        #   (its own drag areas unless drag_areas_m2)
     realtime:                          # optional: the controller as a real-time program
                                        #   (cranedrake controller | plant-sim | hil; the
-                                       #   planar crane under a controller)
+                                       #   planar or the 3-D crane under its laws)
       lcm_url: memq://                 # memq:// (this process) or your network's udpm:// URL
       sensor_period_s: 0.005           # the crane's sensor messages
       command_period_s: null           # the commands; null: the controller's sample period
@@ -138,6 +138,8 @@ everything is SI as elsewhere. Every key:
       luff_max_deg: 85
       luff_rate_rad_s: null            # the reference's rate limit; null: 0.05 rad/s
       luff_torque_Nm: null             # the torque's limit; null: 1.5 x the static moment
+      slew_rate_rad_s: null            # 3-D crane: the slew's; null: crane3d's limits
+      slew_torque_Nm: null
     outputs: {csv: true, csv_period_s: 0.1, npz: true, figures: true, animation: false}
                                        # the CSV every csv_period_s (the NPZ: every sample);
                                        #   animation: a Meshcat HTML
@@ -452,13 +454,13 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
         three_d = _crane3d(spec.crane3d, crane, feedback, slew_deg, notes, sea)
     realtime = None
     if spec.realtime is not None:
-        if spec.crane3d is not None or spec.platform or spec.landing is not None:
+        if spec.platform or spec.landing is not None:
             raise ScenarioError(
-                "realtime: the message set is the planar crane's on its ship (the 3-D crane's, "
-                "the scale experiment's and the landing's are not built); remove crane3d, "
-                "platform or landing"
+                "realtime: the message sets are the planar and the 3-D crane's on their ship "
+                "(the scale experiment's and the landing's are not built); remove platform "
+                "or landing"
             )
-        realtime = _realtime(spec.realtime, crane, feedback)
+        realtime = _realtime(spec.realtime, crane, feedback, three_d)
     landing = None
     if spec.landing is not None:
         landing = _landing(spec, crane, sea_and_table, slew_deg, folder, feedback)
@@ -554,8 +556,11 @@ class RealtimeSettings:
     safety: object
 
 
-def _realtime(spec: RealtimeSpec, crane, feedback) -> RealtimeSettings:
-    """The ``realtime`` section (``RealtimeSettings``): the planar crane under a controller."""
+def _realtime(spec: RealtimeSpec, crane, feedback, three_d=None) -> RealtimeSettings:
+    """The ``realtime`` section (``RealtimeSettings``): the planar crane under a controller,
+    or with ``three_d`` (``_crane3d``'s) the 3-D crane under its laws
+    (``realtime.crane3d_loop``: no slew or luff moves of the operator)."""
+    from cranedrake.realtime.crane3d_loop import crane3d_safety
     from cranedrake.realtime.crane_loop import check_lcm_url
     from cranedrake.realtime.supervisor import crane_safety
 
@@ -563,6 +568,21 @@ def _realtime(spec: RealtimeSpec, crane, feedback) -> RealtimeSettings:
         raise ScenarioError(
             "realtime: the real-time controller runs a law; give a controller section "
             "(type: delayed_feedback)"
+        )
+    if three_d is not None:
+        operator = three_d[2]
+        for key, given in (("crane3d.operator.slew", operator.slew),
+                           ("crane3d.operator.luff", operator.luff)):  # fmt: skip
+            if given:
+                raise ScenarioError(
+                    f"{key}: not with realtime (over the bus the law's slew and luff commands "
+                    "are the start angles; the operator takes the boom on the panel, "
+                    "CRANEDRAKE_CRANE3D_OPERATOR); remove the moves or the realtime section"
+                )
+    elif spec.slew_rate_rad_s is not None or spec.slew_torque_Nm is not None:
+        raise ScenarioError(
+            "realtime.slew_rate_rad_s, realtime.slew_torque_Nm: the slew drive's limits are "
+            "the 3-D crane's (a crane3d section); remove them"
         )
     keys = {"lcm_url": "lcm_url"}
     with _section("realtime", spec, keys):
@@ -582,16 +602,28 @@ def _realtime(spec: RealtimeSpec, crane, feedback) -> RealtimeSettings:
         changes["luff_rate"] = spec.luff_rate_rad_s
     if spec.luff_torque_Nm is not None:
         changes["luff_torque"] = spec.luff_torque_Nm
+    for key in ("slew_rate", "slew_torque"):
+        v = getattr(spec, "slew_rate_rad_s" if key == "slew_rate" else "slew_torque_Nm")
+        if v is not None:
+            changes[key] = v
     keys = {
         "watchdog_periods": "watchdog_periods",
         "ramp_s": "ramp_s",
         "luff_min": "luff_min_deg",
         "luff_rate": "luff_rate_rad_s",
         "luff_torque": "luff_torque_Nm",
+        "slew_rate": "slew_rate_rad_s",
+        "slew_torque": "slew_torque_Nm",
     }
     with _section("realtime", spec, keys):
-        safety = crane_safety(crane, **changes)
-    command = feedback.sample_period if spec.command_period_s is None else spec.command_period_s
+        if three_d is None:
+            safety = crane_safety(crane, **changes)
+        else:
+            safety = crane3d_safety(three_d[0], **changes)
+    periods = [feedback.sample_period]
+    if three_d is not None and three_d[1].slew is not None:
+        periods.append(three_d[1].slew.sample_period)
+    command = min(periods) if spec.command_period_s is None else spec.command_period_s
     return RealtimeSettings(spec.lcm_url, spec.sensor_period_s, command, safety)
 
 

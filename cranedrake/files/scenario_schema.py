@@ -369,6 +369,8 @@ class RealtimeSpec:
     luff_max_deg: float = 85.0
     luff_rate_rad_s: float | None = None  # null: the T-ACS drive's 0.05 rad/s
     luff_torque_Nm: float | None = None  # null: 1.5 times the static luff moment
+    slew_rate_rad_s: float | None = None  # 3-D crane: null: its slew drive's (crane3d)
+    slew_torque_Nm: float | None = None  # 3-D crane: null: its slew drive's (crane3d)
 
 
 @dataclass

@@ -10,7 +10,7 @@ crane or against a simulated one over the same messages, ``realtime.messages``).
   ``builders.build_crane_diagram``'s PID crane, built from the same parts.
 * ``build_crane_plant_sim``: the ship's motion, the boom-cargo plant
   (``AddShipMotion``, ``AddBoomCargoPlant``) and the luff drive as its PLC runs it
-  (``LuffDrive``), the commands in, the sensors out every ``SENSORS.period``: the plant
+  (``AxisDrive``), the commands in, the sensors out every ``SENSORS.period``: the plant
   half, the hardware's stand-in.
 * ``run_hil``: both in one process over ``memq://`` (or the URL given), each in its own
   simulator at a real-time rate, in two threads, started as the one diagram starts
@@ -58,6 +58,7 @@ from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.realtime.messages import (
     COMMANDS,
     OPERATOR,
+    PLANAR,
     SENSORS,
     AddChannelInput,
     AddChannelOutput,
@@ -136,7 +137,7 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
             feedback.sample_period,
             crane.boom.luff_angle,
             feedback.delay,
-            lambda beta, theta: holding_torque(beta, theta, crane),
+            lambda s: holding_torque(s[PLANAR.encoder("luff")], s[0], crane),
         ),  # fmt: skip
     )
     builder.Connect(reference, guard.GetInputPort("law_reference"))
@@ -168,25 +169,28 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     return ControllerDiagram(diagram, delay, pid, clock, guard, status_log)
 
 
-class LuffDrive(LeafSystem):
-    """The crane's luff drive as its PLC runs it (the simulated crane's side of ``COMMANDS``):
-    the commanded torque while the command's ``hold`` is 0 (``torque0`` before any command);
-    from the first cycle with
-    ``hold`` 1, the boom held where it is then on the drive's own encoder,
-    tau = tau_0 + k_p (beta_h - beta) - k_d beta' (tau_0 the last torque commanded before the
-    hold: it carried the boom's weight), until ``hold`` is 0 again. ASSUMPTION: the drive's
-    brake as a stiff local position loop with the boom PID's P and D gains (``pid``), its
-    cycle ``period``. Doubles only (outside every linearised loop).
+class AxisDrive(LeafSystem):
+    """A crane's drive as its PLC runs it (the simulated crane's side of the commands): the
+    commanded torque while the command's hold flag is 0 (``torque0`` before any command);
+    from the first cycle with the flag 1, the axis held where it is then on the drive's own
+    encoder, tau = tau_0 + k_p (x_h - x) - k_d x' (tau_0 the last torque commanded before the
+    hold: it carried the load), until the flag is 0 again. ASSUMPTION: the drive's brake as a
+    stiff local position loop with the axis PID's P and D gains (``pid``), its cycle
+    ``period``. ``commands`` is the command channel, ``torque`` and ``hold`` the indices of
+    this drive's fields in it (the planar crane's luff drive by default). Doubles only
+    (outside every linearised loop).
 
-    Input ports: ``command`` (the ``COMMANDS`` fields), ``boom`` [beta, beta'] (the drive's
+    Input ports: ``command`` (the command channel's fields), ``boom`` [x, x'] (the drive's
     encoder). Output port: ``torque`` [N m]."""
 
-    def __init__(self, pid, period: float, torque0: float = 0.0):
+    def __init__(self, pid, period: float, torque0: float = 0.0, commands=COMMANDS,
+                 torque: int = 0, hold: int = 2):  # fmt: skip
         super().__init__()
         self.kp, self.kd = float(pid.kp), float(pid.kd)
-        self.command_input = self.DeclareVectorInputPort("command", COMMANDS.size)
+        self.fields = (int(torque), int(hold))
+        self.command_input = self.DeclareVectorInputPort("command", commands.size)
         self.boom_input = self.DeclareVectorInputPort("boom", 2)
-        # [holding (0/1), beta_h, tau_0]: tau_0 from ``torque0`` until a command comes
+        # [holding (0/1), x_h, tau_0]: tau_0 from ``torque0`` until a command comes
         self._state = self.DeclareDiscreteState([0.0, 0.0, float(torque0)])
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareVectorOutputPort("torque", 1, self._torque)
@@ -194,21 +198,22 @@ class LuffDrive(LeafSystem):
     def _update(self, context, state):
         x = context.get_discrete_state(self._state).CopyToVector()
         cmd = self.command_input.Eval(context)
-        if cmd[2] > 0.5 and x[0] < 0.5:
+        torque, hold = cmd[self.fields[0]], cmd[self.fields[1]]
+        if hold > 0.5 and x[0] < 0.5:
             x[:] = (1.0, self.boom_input.Eval(context)[0], x[2])
-        elif cmd[2] <= 0.5:
-            x[:] = (0.0, x[1], cmd[0])
+        elif hold <= 0.5:
+            x[:] = (0.0, x[1], torque)
         state.get_mutable_vector(self._state).SetFromVector(x)
 
     def _torque(self, context, output):
         x = context.get_discrete_state(self._state).get_value()
         cmd = self.command_input.Eval(context)
-        if cmd[2] <= 0.5:
-            output.SetFromVector([cmd[0]])
+        if cmd[self.fields[1]] <= 0.5:
+            output.SetFromVector([cmd[self.fields[0]]])
             return
-        beta, rate = self.boom_input.Eval(context)
-        held = x[1] if x[0] > 0.5 else beta  # latched at its first cycle, here until then
-        output.SetFromVector([x[2] + self.kp * (held - beta) - self.kd * rate])
+        angle, rate = self.boom_input.Eval(context)
+        held = x[1] if x[0] > 0.5 else angle  # latched at its first cycle, here until then
+        output.SetFromVector([x[2] + self.kp * (held - angle) - self.kd * rate])
 
 
 @dataclass
@@ -255,7 +260,7 @@ def build_crane_plant_sim(crane: Crane, motion, lcm, holding_torque: float = 0.0
     plant = AddBoomCargoPlant(builder, crane, ship, compiled=compiled)
     commands = AddChannelInput(builder, lcm, COMMANDS, [holding_torque, 0.0, 0.0])
     drive = builder.AddNamedSystem(
-        "luff_drive", LuffDrive(crane.pid, sensor_period, holding_torque)
+        "luff_drive", AxisDrive(crane.pid, sensor_period, holding_torque)
     )
     builder.Connect(commands.GetOutputPort("value"), drive.GetInputPort("command"))
     builder.Connect(plant.boom_state_output, drive.GetInputPort("boom"))
@@ -294,7 +299,10 @@ class HilResult:
     ticks: np.ndarray
     rate_achieved: dict
     status_t: np.ndarray  # the controller's supervisor, every command period
-    status: np.ndarray  # (5, n): ``Supervisor``'s status
+    status: np.ndarray  # (5, n): ``Supervisor``'s status (the 3-D crane's: its luff's)
+    phi: np.ndarray | None = None  # the 3-D crane's out-of-plane angle (crane3d_loop)
+    sigma: np.ndarray | None = None  # ... its slew angle
+    slew_status: np.ndarray | None = None  # ... its slew supervisor's status
 
     def modes(self) -> np.ndarray:
         """The supervisor's mode at each ``status_t`` (``supervisor.MODES``' indices)."""
@@ -362,8 +370,23 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     crane_sim.plant.GetMyMutableContextFromRoot(ctx_p).SetContinuousState(
         one.plant.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
     )
-    config = one.default_config()
-    sims = {"controller": sim_c, "crane": sim_p}
+    rates = run_together({"controller": sim_c, "crane": sim_p}, horizon, realtime_rate,
+                         one.default_config())  # fmt: skip
+    data = {k: log.FindLog(ctx_p) for k, log in crane_sim.logs.items()}
+    status = ctrl.status_log.FindLog(ctx_c)
+    return HilResult(
+        t=data["cable"].sample_times(), theta=data["cable"].data()[0],
+        beta=data["boom"].data()[0],
+        latency=sent_latency(data["received"].data(), data["command"].data()[1]),
+        ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
+        status_t=status.sample_times(), status=status.data(),
+    )  # fmt: skip
+
+
+def run_together(sims: dict, horizon: float, realtime_rate: float, config) -> dict:
+    """Advance each of ``sims`` {name: Simulator} to ``horizon`` in its own thread, each with
+    ``config`` and paced at ``realtime_rate``; returns each one's achieved real-time rate
+    (the first error in either, raised after both have stopped)."""
     rates, errors = {}, []
     for sim in sims.values():
         ApplySimulatorConfig(config, sim)
@@ -385,17 +408,14 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
         th.join()
     if errors:
         raise errors[0]
-    data = {k: log.FindLog(ctx_p) for k, log in crane_sim.logs.items()}
-    t = data["cable"].sample_times()
-    got, cmd = data["received"].data(), data["command"].data()
-    # per command received: its publication time less its sensor message's timestamp
-    arrived = got[1] > 0.5
-    sent, measured = got[0][arrived], cmd[1][arrived]
+    return rates
+
+
+def sent_latency(received, sensor_time) -> np.ndarray:
+    """Per command the crane received (``received``: the decoder's log [publication time,
+    arrived]), its publication time less the timestamp of the sensor message it was computed
+    from (``sensor_time``, the commands' field, logged alongside) [s]."""
+    arrived = received[1] > 0.5
+    sent, measured = received[0][arrived], np.asarray(sensor_time)[arrived]
     first = np.r_[True, np.diff(sent) != 0]
-    latency = (sent - measured)[first]
-    status = ctrl.status_log.FindLog(ctx_c)
-    return HilResult(
-        t=t, theta=data["cable"].data()[0], beta=data["boom"].data()[0], latency=latency,
-        ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
-        status_t=status.sample_times(), status=status.data(),
-    )  # fmt: skip
+    return (sent - measured)[first]

@@ -7,16 +7,19 @@ sender's timestamp and its values. ``save`` writes them to one ``.npz`` (atomica
 holds. ``replay`` reads such a file back as a ``RunRecord`` on the sensors' time base:
 
 * every sensor field as a signal (``theta``, ``beta``, ``roll``, ...);
-* ``luff_torque`` and ``hold``: the last command that had arrived when each sensor message did
-  (the drive applied its torque while ``hold`` was 0, and held the boom on its brake while it
-  was 1);
+* the command's fields but its ``sensor_time`` (the planar crane's ``luff_torque`` and
+  ``hold``; the 3-D crane's ``slew_torque``, ``luff_torque``, ``slew_hold`` and
+  ``luff_hold``): the last command that had arrived when each sensor message did (a drive
+  applied its torque while its hold was 0, and held its axis on its brake while it was 1);
 * ``manual``: the operator panel's last word when each sensor message arrived (1: the
   operator had the boom);
 * ``command_latency``: that command's arrival less the timestamp of the sensor message it was
   computed from, on the wall clock of the process that logged (so only for a log of one process
   or of clocks in step).
 
-``cranedrake replay LOG.npz`` writes the record's CSV and a plot of it.
+A log is of one message set (``realtime.messages.PLANAR`` or ``CRANE3D``); ``replay`` tells
+which from the channels it holds. ``cranedrake replay LOG.npz`` writes the record's CSV and a
+plot of it.
 """
 
 from __future__ import annotations
@@ -31,16 +34,24 @@ from drake import lcmt_drake_signal
 from cranedrake.files.outputs import save_npz
 from cranedrake.files.record import RunRecord
 from cranedrake.params import require
-from cranedrake.realtime.messages import COMMANDS, OPERATOR, SENSORS, Channel
+from cranedrake.realtime.messages import CRANE3D, PLANAR, Channel, MessageSet
 
-CHANNELS = (SENSORS, COMMANDS, OPERATOR)
+#: The message sets a log can hold.
+SETS = (PLANAR, CRANE3D)
+
+
+def _channels(messages: MessageSet) -> tuple:
+    return (messages.sensors, messages.commands, messages.operator)
 
 
 class MessageLog:
-    """Every message of ``channels`` (module docstring), once ``attach``ed to a bus."""
+    """Every message of ``messages``' channels (module docstring), once ``attach``ed to a
+    bus."""
 
-    def __init__(self, channels=CHANNELS):
-        self.channels = tuple(channels)
+    def __init__(self, messages: MessageSet = PLANAR):
+        require(isinstance(messages, MessageSet), "messages", "a realtime.messages.MessageSet",
+                messages)  # fmt: skip
+        self.channels = _channels(messages)
         for c in self.channels:
             require(isinstance(c, Channel), "channels", "realtime.messages.Channel", c)
         self.rows = {c.name: [] for c in self.channels}
@@ -87,37 +98,44 @@ def replay(path) -> RunRecord:
     path = Path(path)
     with np.load(path, allow_pickle=False) as data:
         arrays = {k: data[k] for k in data.files}
-    for c in CHANNELS:
+    held = [m for m in SETS if f"{m.sensors.name}.values" in arrays]
+    require(len(held) == 1, "message log", "a cranedrake message log of one message set ("
+            + " or ".join(m.sensors.name for m in SETS) + ")", path.name)  # fmt: skip
+    messages = held[0]
+    sensors, commands, operator = _channels(messages)
+    for c in _channels(messages):
         for key in ("wall", "stamp", "values", "fields"):
             require(f"{c.name}.{key}" in arrays, "message log", f"a cranedrake message log with "
                     f"{c.name}", path.name)  # fmt: skip
         fields = tuple(str(f) for f in arrays[f"{c.name}.fields"])
         require(fields == c.fields, f"{c.name} fields", f"{c.fields}", fields)
-    s = SENSORS.name
+    s = sensors.name
     stamp, wall, values = arrays[f"{s}.stamp"], arrays[f"{s}.wall"], arrays[f"{s}.values"]
     require(stamp.size >= 2, "message log", "at least two sensor messages", stamp.size)
     order = np.argsort(stamp, kind="stable")
     stamp, wall, values = stamp[order], wall[order], values[order]
     keep = np.r_[True, np.diff(stamp) > 0]  # one sample per sensor timestamp
     stamp, wall, values = stamp[keep], wall[keep], values[keep]
-    signals = {name: values[:, i] for i, name in enumerate(SENSORS.fields)}
-    units = dict(zip(SENSORS.fields, SENSORS.units, strict=True))
-    c = COMMANDS.name
+    signals = {name: values[:, i] for i, name in enumerate(sensors.fields)}
+    units = dict(zip(sensors.fields, sensors.units, strict=True))
+    c = commands.name
     c_wall, c_values = arrays[f"{c}.wall"], arrays[f"{c}.values"]
-    torque = np.full(stamp.size, np.nan)
+    stamp_at = commands.fields.index("sensor_time")
+    last = {name: np.full(stamp.size, np.nan) for name in commands.fields}
     latency = np.full(stamp.size, np.nan)
-    hold = np.full(stamp.size, np.nan)
     if c_wall.size:
         at = np.searchsorted(c_wall, wall, side="right") - 1  # the last command arrived
         has = at >= 0
-        torque[has] = c_values[at[has], 0]
-        hold[has] = c_values[at[has], 2]
+        for i, name in enumerate(commands.fields):
+            last[name][has] = c_values[at[has], i]
         # the command's arrival less its sensor message's arrival (one wall clock)
-        sensor_wall = np.interp(c_values[at[has], 1], stamp, wall)
+        sensor_wall = np.interp(c_values[at[has], stamp_at], stamp, wall)
         latency[has] = c_wall[at[has]] - sensor_wall
-    signals.update(luff_torque=torque, command_latency=latency, hold=hold)
-    units.update(luff_torque="N m", command_latency="s", hold="1")
-    o_wall, o_values = arrays[f"{OPERATOR.name}.wall"], arrays[f"{OPERATOR.name}.values"]
+    for name, unit in zip(commands.fields, commands.units, strict=True):
+        if name != "sensor_time":
+            signals[name], units[name] = last[name], unit
+    signals["command_latency"], units["command_latency"] = latency, "s"
+    o_wall, o_values = arrays[f"{operator.name}.wall"], arrays[f"{operator.name}.values"]
     manual = np.zeros(stamp.size)  # no panel message yet: the law
     if o_wall.size:
         at = np.searchsorted(o_wall, wall, side="right") - 1

@@ -23,7 +23,16 @@ sender. A crane's PLC or a sensor bridge implements the interface by publishing
   ``realtime.supervisor``), so the drive holds the boom where it is on its own brake and
   encoder, and luff_torque is to be ignored).
 
-The same table is in docs/realtime.md.
+The 3-D crane (``realtime.crane3d_loop``) has its own set (``CRANE3D``), on channels
+``CRANEDRAKE_CRANE3D_*``: its sensors every 5 ms are the planar crane's cable angle with
+the out-of-plane angle phi and its rates, the slew encoder sigma [rad], sigma_dot [rad/s],
+the luff encoder, the hoist's paid-out length l [m], l_dot, l_ddot (the law acts on the
+current pendulum), and the motion reference unit's six motions surge, sway, heave [m], roll,
+pitch, yaw [rad], each with ``_rate`` and ``_acceleration``; its commands are slew_torque and
+luff_torque [N m], sensor_time [s], and a hold flag per drive (slew_hold, luff_hold); its
+operator's panel is manual, sigma_operator and beta_operator [rad].
+
+The same tables are in docs/realtime.md.
 
 ASSUMPTION: the rates are the sensor bridge's (the tip encoders' angle differentiated, the
 motion reference unit's rates and accelerations): the law (eq 5.14) takes the delayed cable
@@ -106,6 +115,87 @@ COMMANDS = Channel(
 OPERATOR = Channel(
     "CRANEDRAKE_CRANE_OPERATOR", ("manual", "beta_operator"), ("1", "rad"), None, "operator"
 )
+
+#: The ship's six motions at the crane's station as the 3-D crane's motion reference unit
+#: gives them (``systems.crane3d_plant.SHIP_PORTS``' order), each with its rate and
+#: acceleration.
+_SHIP = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+_SHIP_UNITS = {"surge": "m", "sway": "m", "heave": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
+
+#: The 3-D crane's sensors (module docstring): the cable's in-plane angle theta and
+#: out-of-plane angle phi (the tip encoders), each with its two rates; the slew encoder
+#: (sigma, sigma_dot) and the luff encoder (beta, beta_dot); the hoist's paid-out length l
+#: with its two rates (the winch's encoder); the motion reference unit's six motions with
+#: their rates and accelerations.
+SENSORS_3D = Channel(
+    "CRANEDRAKE_CRANE3D_SENSORS",
+    ("theta", "theta_dot", "theta_ddot", "phi", "phi_dot", "phi_ddot", "sigma", "sigma_dot",
+     "beta", "beta_dot", "l", "l_dot", "l_ddot")
+    + tuple(f"{n}{s}" for n in _SHIP for s in ("", "_rate", "_acceleration")),
+    ("rad", "rad/s", "rad/s^2") * 2 + ("rad", "rad/s") * 2 + ("m", "m/s", "m/s^2")
+    + tuple(f"{_SHIP_UNITS[n]}{s}" for n in _SHIP for s in ("", "/s", "/s^2")),
+    0.005,
+    "crane",
+)  # fmt: skip
+#: The 3-D crane's commands: each drive's torque and its own hold flag (as ``COMMANDS``'
+#: ``hold``: the drive holds its axis on its brake and ignores the torque), and the sensor
+#: message's timestamp.
+COMMANDS_3D = Channel(
+    "CRANEDRAKE_CRANE3D_COMMANDS",
+    ("slew_torque", "luff_torque", "sensor_time", "slew_hold", "luff_hold"),
+    ("N m", "N m", "s", "1", "1"),
+    None,
+    "controller",
+)
+#: The 3-D crane's operator panel: manual 1 takes both drives, to sigma_operator and
+#: beta_operator (as ``OPERATOR``).
+OPERATOR_3D = Channel(
+    "CRANEDRAKE_CRANE3D_OPERATOR",
+    ("manual", "sigma_operator", "beta_operator"),
+    ("1", "rad", "rad"),
+    None,
+    "operator",
+)
+
+
+#: Each drive's encoder field.
+ENCODERS = {"luff": "beta", "slew": "sigma"}
+
+
+@dataclass(frozen=True)
+class MessageSet:
+    """A crane's three channels (sensors, commands, operator) and, per drive, the fields
+    that are its command (``torque``, ``hold``), its encoder (``encoder``: angle, rate) and
+    its operator angle (``operator``): the planar crane's luff drive, the 3-D crane's slew
+    and luff drives."""
+
+    sensors: Channel
+    commands: Channel
+    operator: Channel
+    axes: tuple  # the drives' names, in the commands' order
+
+    def torque(self, axis: str) -> int:
+        """The index of the axis's torque in the commands."""
+        return self.commands.fields.index(f"{axis}_torque")
+
+    def hold(self, axis: str) -> int:
+        """The index of the axis's hold flag in the commands."""
+        name = f"{axis}_hold" if f"{axis}_hold" in self.commands.fields else "hold"
+        return self.commands.fields.index(name)
+
+    def encoder(self, axis: str) -> int:
+        """The index of the axis's angle in the sensors (its rate follows it)."""
+        return self.sensors.fields.index(ENCODERS[axis])
+
+    def operator_angle(self, axis: str) -> int:
+        """The index of the axis's angle in the operator's panel."""
+        return self.operator.fields.index(f"{ENCODERS[axis]}_operator")
+
+
+#: The planar crane's message set (its luff drive).
+PLANAR = MessageSet(SENSORS, COMMANDS, OPERATOR, ("luff",))
+#: The 3-D crane's message set (its slew and luff drives).
+CRANE3D = MessageSet(SENSORS_3D, COMMANDS_3D, OPERATOR_3D, ("slew", "luff"))
 
 
 class MessageEncoder(LeafSystem):

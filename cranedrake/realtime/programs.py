@@ -41,6 +41,7 @@ from cranedrake.realtime.crane_loop import (
     check_lcm_url,
 )
 from cranedrake.realtime.message_log import MessageLog
+from cranedrake.realtime.messages import CRANE3D, PLANAR
 from cranedrake.realtime.supervisor import MODES
 from cranedrake.systems.boom_cargo_plant import holding_torque
 
@@ -63,6 +64,12 @@ def bus(url: str) -> DrakeLcm:
         if url not in _BUSES:
             _BUSES[url] = DrakeLcm(url)
         return _BUSES[url]
+
+
+def message_set(scenario):
+    """The scenario's crane's message set (``realtime.messages``): the 3-D crane's with a
+    ``crane3d`` section, else the planar crane's."""
+    return CRANE3D if scenario.crane3d is not None else PLANAR
 
 
 def _settings(scenario):
@@ -108,21 +115,30 @@ def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_pa
     lcm = bus(rt.lcm_url)
     log = None
     if log_path is not None:
-        log = MessageLog()
+        log = MessageLog(message_set(scenario))
         log.attach(lcm)
-    crane, law = scenario.crane, scenario.feedback
-    ctrl = build_crane_controller(crane, law, lcm, command_period=rt.command_period,
-                                  safety=rt.safety)  # fmt: skip
+    if scenario.crane3d is not None:
+        from cranedrake.realtime.crane3d_loop import build_crane3d_controller
+
+        ctrl = build_crane3d_controller(scenario.crane3d, scenario.swing, lcm,
+                                        rt.command_period, rt.safety)  # fmt: skip
+        guards, status_port = list(ctrl.supervisors.values()), "luff"
+        ctrl.warm_up(ctrl.diagram.CreateDefaultContext())  # its kernel, before the clock
+    else:
+        ctrl = build_crane_controller(scenario.crane, scenario.feedback, lcm,
+                                      command_period=rt.command_period,
+                                      safety=rt.safety)  # fmt: skip
+        guards, status_port = [ctrl.supervisor], None
     sim = Simulator(ctrl.diagram)
     context = sim.get_mutable_context()
     sim.set_target_realtime_rate(realtime_rate)
     sim.Initialize()
-    guard_context = ctrl.supervisor.GetMyContextFromRoot(context)
 
     def check():
-        why = ctrl.supervisor.refusal(guard_context)
-        if why is not None:
-            raise RefusedStart(why)
+        for guard in guards:
+            why = guard.refusal(guard.GetMyContextFromRoot(context))
+            if why is not None:
+                raise RefusedStart(why)
 
     wall = time.perf_counter()
     try:
@@ -130,7 +146,8 @@ def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_pa
     finally:
         if log is not None:
             log.save(log_path)
-    status = ctrl.status_log.FindLog(context)
+    log_of = ctrl.status_log if status_port is None else ctrl.status_logs[status_port]
+    status = log_of.FindLog(context)
     return ControllerRun(status.sample_times(), status.data(),
                          sim.get_context().get_time() / (time.perf_counter() - wall))  # fmt: skip
 
@@ -149,6 +166,8 @@ def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=
     rt = _settings(scenario)
     require(np.isfinite(duration) and 0 < duration <= 86400, "duration", "in (0, 86400] s",
             duration)  # fmt: skip
+    if scenario.crane3d is not None:
+        return _run_plant_sim3d(scenario, duration, realtime_rate, silent, progress)
     crane = scenario.crane
     hold = holding_torque(crane.boom.luff_angle, scenario.theta0, crane)
     sim_diagram = build_crane_plant_sim(crane, scenario.motion, bus(rt.lcm_url), hold,
@@ -171,11 +190,63 @@ def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=
     return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)
 
 
+PLANT_3D = {
+    "cable": PLANT["cable"],
+    "cable_out_of_plane": Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2")),
+    "slew": Channel(("sigma", "sigma_dot"), ("rad", "rad/s")),
+    "boom": PLANT["boom"],
+}
+
+
+def _run_plant_sim3d(scenario, duration, realtime_rate, silent, progress) -> RunRecord:
+    """``run_plant_sim`` of a 3-D crane: started at rest at its slew and luff angles, the
+    cable at (theta0, phi0); its record also has phi, sigma and both drives' torques."""
+    from cranedrake.realtime.crane3d_loop import build_crane3d_plant_sim
+    from cranedrake.systems.crane3d_plant import holding_torques_3d
+
+    rt, crane = scenario.realtime, scenario.crane3d
+    slew, luff = crane.slew_angle, crane.crane.boom.luff_angle
+    sim_diagram = build_crane3d_plant_sim(
+        crane, scenario.motion, bus(rt.lcm_url), holding_torques_3d(crane, slew, luff),
+        scenario.operator, scenario.mru, scenario.wind, rt.sensor_period, silent,
+    )  # fmt: skip
+    sim = Simulator(sim_diagram.diagram)
+    context = sim.get_mutable_context()
+    sim_diagram.plant.set_state(sim_diagram.plant.GetMyMutableContextFromRoot(context),
+                                (slew, luff, scenario.theta0, scenario.phi0))  # fmt: skip
+    from cranedrake.builders.parts import start_mru
+
+    start_mru(context, sim_diagram.mru, scenario.motion)
+    # its compiled kernels loaded before the clock starts: a first step that loads them
+    # would fall behind real time, and the controller's watchdog would see a silence
+    sim_diagram.warm_up(context)
+    sim.set_target_realtime_rate(realtime_rate)
+    sim.Initialize()
+    _advance(sim, duration, progress)
+    logs = {k: lg.FindLog(context) for k, lg in sim_diagram.logs.items()}
+    t = logs["cable"].sample_times()
+    signals, units = {}, {}
+    for key, channel in PLANT_3D.items():
+        for name, unit, row in zip(channel.names, channel.units, logs[key].data(), strict=True):
+            signals[name], units[name] = row, unit
+    for axis in ("slew", "luff"):
+        signals[f"{axis}_torque"], units[f"{axis}_torque"] = logs[f"{axis}_torque"].data()[0], "N m"
+    return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)
+
+
 def run_scenario_hil(scenario, duration: float, realtime_rate: float = 1.0, silent=(),
                      log: MessageLog | None = None):  # fmt: skip
     """``crane_loop.run_hil`` on a scenario's crane, sea, law and ``realtime`` settings (the
-    controller already running at t = 0, as the one diagram's)."""
+    controller already running at t = 0, as the one diagram's); a 3-D crane's
+    ``crane3d_loop.run_hil3d`` with its operator's hoist, MRU, wind and start angles."""
     rt = _settings(scenario)
+    if scenario.crane3d is not None:
+        from cranedrake.realtime.crane3d_loop import run_hil3d
+
+        return run_hil3d(scenario.crane3d, scenario.motion, scenario.swing, duration,
+                         scenario.operator, scenario.mru, scenario.wind, scenario.theta0,
+                         scenario.phi0, realtime_rate, rt.lcm_url, rt.sensor_period,
+                         rt.command_period, rt.safety, silent, log)  # fmt: skip
     from cranedrake.realtime.crane_loop import run_hil
 
     return run_hil(scenario.crane, scenario.motion, scenario.feedback, duration,
@@ -186,11 +257,16 @@ def run_scenario_hil(scenario, duration: float, realtime_rate: float = 1.0, sile
 
 def record_figure(record: RunRecord, title: str):
     """The cable angle, the boom's luff angle and the luff torque of a real-time record (a
-    replayed log or the simulated crane's) against time."""
+    replayed log or the simulated crane's) against time; a 3-D crane's also the
+    out-of-plane angle, the slew angle and the slew torque."""
     import matplotlib.pyplot as plt
 
-    rows = [("theta", "cable angle [deg]", np.degrees), ("beta", "luff angle [deg]", np.degrees),
-            ("luff_torque", "luff torque [MN m]", lambda v: np.asarray(v) * 1e-6)]  # fmt: skip
+    mega = lambda v: np.asarray(v) * 1e-6  # noqa: E731
+    rows = [("theta", "cable angle [deg]", np.degrees),
+            ("phi", "out-of-plane angle [deg]", np.degrees),
+            ("beta", "luff angle [deg]", np.degrees), ("sigma", "slew angle [deg]", np.degrees),
+            ("luff_torque", "luff torque [MN m]", mega),
+            ("slew_torque", "slew torque [MN m]", mega)]  # fmt: skip
     rows = [r for r in rows if r[0] in record]
     fig, axes = plt.subplots(len(rows), 1, figsize=(9, 2.2 * len(rows) + 0.8), sharex=True)
     t = np.asarray(record.t, dtype=float)

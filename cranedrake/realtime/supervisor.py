@@ -45,7 +45,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from cranedrake.params import require
-from cranedrake.realtime.messages import SENSORS
+from cranedrake.realtime.messages import SENSORS, SENSORS_3D
 
 #: The supervisor's modes (``status[0]``).
 WAITING, AUTO, HOLD, OPERATOR, REFUSED = 0, 1, 2, 3, 4
@@ -53,10 +53,13 @@ MODES = ("waiting", "auto", "hold", "operator", "refused")
 
 #: ASSUMPTION: the sensors' plausible ranges at the start (a sensor beyond them is broken, or
 #: the load is already swinging hard): the cable within 20 deg of the vertical and slower than
-#: 0.5 rad/s, the deck within 20 deg and the MRU's sway within 5 m.
+#: 0.5 rad/s (in and, on the 3-D crane, out of the plane), the deck within 20 deg and the
+#: MRU's sway within 5 m. A channel's check takes those of its fields.
 DEFAULT_RANGES = {
     "theta": (-math.radians(20.0), math.radians(20.0)),
     "theta_dot": (-0.5, 0.5),
+    "phi": (-math.radians(20.0), math.radians(20.0)),
+    "phi_dot": (-0.5, 0.5),
     "roll": (-math.radians(20.0), math.radians(20.0)),
     "sway": (-5.0, 5.0),
 }
@@ -73,7 +76,9 @@ class Safety:
     luff_rate: the reference's largest rate [rad/s] (> 0, ``inf``: none).
     luff_torque: the torque command's largest magnitude [N m] (> 0, ``inf``: none).
     ranges: {sensor field: (low, high)} checked on the first message (``DEFAULT_RANGES``;
-        the luff range is added for ``beta``).
+        the luff range is added for ``beta``, the slew range for ``sigma``).
+    slew_min, slew_max, slew_rate, slew_torque: the same for the 3-D crane's slew drive
+        (-pi <= slew_min < slew_max <= pi rad; by default the whole turn and no limit).
     """
 
     luff_min: float
@@ -83,6 +88,10 @@ class Safety:
     luff_rate: float = math.inf
     luff_torque: float = math.inf
     ranges: dict = field(default_factory=lambda: dict(DEFAULT_RANGES))
+    slew_min: float = -math.pi
+    slew_max: float = math.pi
+    slew_rate: float = math.inf
+    slew_torque: float = math.inf
 
     def __post_init__(self):
         require(isinstance(self.watchdog_periods, int) and self.watchdog_periods >= 1,
@@ -91,12 +100,15 @@ class Safety:
         require(0 < self.luff_min < self.luff_max < math.pi / 2, "luff range",
                 "0 < luff_min < luff_max < pi/2 rad", (self.luff_min, self.luff_max),
                 "luff_min")  # fmt: skip
-        for name in ("luff_rate", "luff_torque"):
+        require(-math.pi <= self.slew_min < self.slew_max <= math.pi, "slew range",
+                "-pi <= slew_min < slew_max <= pi rad", (self.slew_min, self.slew_max),
+                "slew_min")  # fmt: skip
+        for name in ("luff_rate", "luff_torque", "slew_rate", "slew_torque"):
             v = getattr(self, name)
             require(not math.isnan(v) and v > 0, name, "> 0 (inf: no limit)", v)
+        known = dict.fromkeys(SENSORS.fields + SENSORS_3D.fields)
         for key, (lo, hi) in self.ranges.items():
-            require(key in SENSORS.fields, "ranges", f"sensor fields ({', '.join(SENSORS.fields)})",
-                    key)  # fmt: skip
+            require(key in known, "ranges", f"sensor fields ({', '.join(known)})", key)
             require(lo < hi, f"ranges[{key}]", "(low, high) with low < high", (lo, hi), "ranges")
 
     @property
@@ -104,9 +116,24 @@ class Safety:
         """The silence that trips the watchdog [s]: N sensor periods."""
         return self.watchdog_periods * SENSORS.period
 
-    def all_ranges(self) -> dict:
-        """``ranges`` with the luff range for ``beta``."""
-        return {**self.ranges, "beta": (self.luff_min, self.luff_max)}
+    def limits(self, axis: str = "luff") -> tuple:
+        """(low, high, rate) of ``axis``'s reference ("luff" or "slew")."""
+        require(axis in ("luff", "slew"), "axis", "luff or slew", axis)
+        return tuple(getattr(self, f"{axis}_{k}") for k in ("min", "max", "rate"))
+
+    def torque(self, axis: str = "luff") -> float:
+        """``axis``'s torque limit [N m]."""
+        require(axis in ("luff", "slew"), "axis", "luff or slew", axis)
+        return getattr(self, f"{axis}_torque")
+
+    def all_ranges(self, channel=SENSORS) -> dict:
+        """``ranges`` (those of ``channel``'s fields) with the luff range for ``beta`` and,
+        where ``channel`` has it, the slew range for ``sigma``."""
+        out = {k: v for k, v in self.ranges.items() if k in channel.fields}
+        out["beta"] = (self.luff_min, self.luff_max)
+        if "sigma" in channel.fields:
+            out["sigma"] = (self.slew_min, self.slew_max)
+        return out
 
 
 def crane_safety(crane, **changes) -> Safety:
@@ -131,11 +158,11 @@ def crane_safety(crane, **changes) -> Safety:
     return Safety(**{**base, **changes})
 
 
-def out_of_range(sensors, safety: Safety):
-    """The first sensor field (``SENSORS`` order) outside its range, as (field, value,
+def out_of_range(sensors, safety: Safety, channel=SENSORS):
+    """The first sensor field (``channel``'s order) outside its range, as (field, value,
     (low, high)); None when every one is within."""
-    ranges = safety.all_ranges()
-    for i, name in enumerate(SENSORS.fields):
+    ranges = safety.all_ranges(channel)
+    for i, name in enumerate(channel.fields):
         if name in ranges:
             lo, hi = ranges[name]
             v = float(sensors[i])
@@ -195,7 +222,7 @@ def _source_from(x, law, operator, boom) -> tuple:
     return target(int(x[S_FROM]), x, law, operator, boom)
 
 
-def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
+def reference(x, t, h, law, operator, boom, safety: Safety, axis: str = "luff") -> tuple:
     """(beta, beta', limited): the reference the supervisor in state ``x`` gives at time ``t``
     for the law's ``law`` [beta, beta', beta''], the ``operator``'s [wants manual, beta] and
     the measured ``boom`` [beta, beta'].
@@ -208,8 +235,9 @@ def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
     source's to the new one's without a step (the PID's derivative term sees the rate: a step
     in it is a torque kick; with a boom's large k_d, a step in the acceleration is a kink in
     the torque).
-    Then the reference stays within the luff range and moves at most ``luff_rate`` h from the
-    last tick's."""
+    Then the reference stays within ``axis``'s range and moves at most its rate limit times h
+    from the last tick's (``Safety.limits``; the luff's by default)."""
+    low, high, most = safety.limits(axis)
     mode = int(x[S_MODE])
     goal, rate = target(mode, x, law, operator, boom)
     s = min(1.0, max(0.0, (t - x[S_RAMP_AT]) / safety.ramp_s))
@@ -225,27 +253,30 @@ def reference(x, t, h, law, operator, boom, safety: Safety) -> tuple:
     limited = False
     # the motion allowed since the reference the limit counts from was given: from the last
     # tick's, a tick's worth (or, evaluated before this tick's update, the time since)
-    step = safety.luff_rate * max(h, t - x[S_PREV_AT])
+    step = most * max(h, t - x[S_PREV_AT])
     if abs(ref - x[S_PREV]) > step:  # moving at the limit: its rate is the limit's
         ref, limited = x[S_PREV] + math.copysign(step, ref - x[S_PREV]), True
-        ref_rate = math.copysign(safety.luff_rate, ref - x[S_PREV])
-    if not (safety.luff_min <= ref <= safety.luff_max):
-        ref, ref_rate, limited = min(max(ref, safety.luff_min), safety.luff_max), 0.0, True
-    if abs(ref_rate) > safety.luff_rate:
-        ref_rate, limited = math.copysign(safety.luff_rate, ref_rate), True
+        ref_rate = math.copysign(most, ref - x[S_PREV])
+    if not (low <= ref <= high):
+        ref, ref_rate, limited = min(max(ref, low), high), 0.0, True
+    if abs(ref_rate) > most:
+        ref_rate, limited = math.copysign(most, ref_rate), True
     return ref, ref_rate, limited
 
 
 def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
-              refill: float = 0.0, holding=None) -> np.ndarray:  # fmt: skip
+              refill: float = 0.0, holding=None, axis: str = "luff",
+              channel=SENSORS) -> np.ndarray:  # fmt: skip
     """The supervisor's state after the tick at time ``t`` (period ``h``; module docstring):
     ``law`` the law's [beta, beta', beta''], ``boom`` the measured [beta, beta'],
     ``received`` [the last sensor message's timestamp, whether one has arrived], ``sensors``
     its fields, ``operator`` [wants manual, the operator's beta]; ``refill`` [s] the law's
     delay: after a hold the law is taken up again only once the sensors have been back that
-    long, so that its delay line holds no sample of the silence; ``holding(beta, theta)`` the
-    torque that holds the boom still there (None: 0), taken as the torque's feed-forward at
-    the first message (the start is bumpless for the drive: the PID's integral starts at 0)."""
+    long, so that its delay line holds no sample of the silence; ``holding(sensors)`` the
+    torque that holds the drive's axis still at the first message's sensors (None: 0), taken
+    as the torque's feed-forward (the start is bumpless for the drive: the PID's integral
+    starts at 0). ``axis`` ("luff" or "slew") picks the limits (``Safety.limits``), and
+    ``channel`` is the sensor channel ``sensors`` are the fields of."""
     x = np.array(x, dtype=float)
     mode = int(x[S_MODE])
     arrived = received[1] > 0.5
@@ -261,20 +292,20 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
         # lost at the switch is a step), then blended from there
         before = x.copy()
         before[S_PREV], before[S_PREV_AT] = x[S_REF], x[S_REF_AT]
-        now = reference(before, t, h, law, operator, boom, safety)[0]
+        now = reference(before, t, h, law, operator, boom, safety, axis)[0]
         if int(x[S_MODE]) == HOLD:
             x[S_HOLD] = boom[0]  # where the brake holds it now
         x[S_FROM], x[S_MODE], x[S_RAMP_AT] = x[S_MODE], to, t
         x[S_OFFSET] = now - _source_from(x, law, operator, boom)[0]
 
     if mode == WAITING and arrived:
-        bad = out_of_range(sensors, safety)
+        bad = out_of_range(sensors, safety, channel)
         if bad is not None:
-            x[S_MODE], x[S_REFUSED] = REFUSED, SENSORS.fields.index(bad[0])
+            x[S_MODE], x[S_REFUSED] = REFUSED, channel.fields.index(bad[0])
             x[S_REFUSED_VALUE] = bad[1]
         else:
             if holding is not None:
-                x[S_FEEDFORWARD] = holding(sensors[SENSORS.fields.index("beta")], sensors[0])
+                x[S_FEEDFORWARD] = holding(sensors)
             switch(wanted)
     elif mode in (AUTO, OPERATOR) and silent:
         # at once, not blended: a safe stop, the drive on its brake (its command ignored),
@@ -291,7 +322,7 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
     elif mode in (AUTO, OPERATOR) and mode != wanted:
         switch(wanted)
     x[S_PREV], x[S_PREV_AT] = x[S_REF], x[S_REF_AT]
-    ref, _, limited = reference(x, t, h, law, operator, boom, safety)
+    ref, _, limited = reference(x, t, h, law, operator, boom, safety, axis)
     x[S_REF], x[S_REF_AT] = ref, t
     x[S_LIMITED] += 1.0 if limited else 0.0
     return x
@@ -299,12 +330,15 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
 
 class Supervisor(LeafSystem):
     """The safety layer as a LeafSystem (module docstring), updated every ``period`` [s];
-    ``luff0`` the boom's start angle, ``refill`` the law's delay, ``holding`` the holding
-    torque's function (``supervise``).
+    ``luff0`` the drive's start angle, ``refill`` the law's delay, ``holding`` the holding
+    torque's function, ``axis`` the drive and ``channel`` the sensor channel
+    (``supervise``). The 3-D crane has one per drive (``realtime.crane3d_loop``), each with
+    its own hold; both read the same sensor messages, so their watchdogs trip together.
 
-    Input ports: ``law_reference`` [beta, beta', beta''], ``boom`` [beta, beta'] (measured),
-    ``received`` [timestamp, arrived] and ``sensors`` (the ``SENSORS`` fields) of the sensor
-    channel, ``operator`` [wants manual, beta_operator] (unconnected: the law).
+    Input ports: ``law_reference`` [beta, beta', beta''], ``boom`` [beta, beta'] (the
+    drive's encoder), ``received`` [timestamp, arrived] and ``sensors`` (``channel``'s
+    fields) of the sensor channel, ``operator`` [wants manual, the operator's angle]
+    (unconnected: the law).
     Output ports: ``reference`` [beta, beta', 0] for the boom's PID; ``status`` [mode,
     seconds since the last new sensor message, when the hold began (-inf: never), refused
     field's index (-1: none), ticks a limit acted]; ``hold`` [1 when the controller is not
@@ -314,17 +348,18 @@ class Supervisor(LeafSystem):
     """
 
     def __init__(self, safety: Safety, period: float, luff0: float, refill: float = 0.0,
-                 holding=None):  # fmt: skip
+                 holding=None, axis: str = "luff", channel=SENSORS):  # fmt: skip
         super().__init__()
-        self.holding = holding
+        self.holding, self.axis, self.channel = holding, axis, channel
         require(isinstance(safety, Safety), "safety", "a realtime.supervisor.Safety", safety)
+        safety.limits(axis)  # an unknown axis refused by name
         require(math.isfinite(period) and period > 0, "period", "> 0 s", period)
         require(math.isfinite(refill) and refill >= 0, "refill", ">= 0 s", refill)
         self.safety, self.period, self.refill = safety, period, refill
         self.law_input = self.DeclareVectorInputPort("law_reference", 3)
         self.boom_input = self.DeclareVectorInputPort("boom", 2)
         self.received_input = self.DeclareVectorInputPort("received", 2)
-        self.sensors_input = self.DeclareVectorInputPort("sensors", SENSORS.size)
+        self.sensors_input = self.DeclareVectorInputPort("sensors", channel.size)
         self.operator_input = self.DeclareVectorInputPort("operator", 2)
         self._state = self.DeclareDiscreteState(start_state(luff0))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
@@ -348,6 +383,8 @@ class Supervisor(LeafSystem):
             self.safety,
             self.refill,
             self.holding,
+            self.axis,
+            self.channel,
         )
         state.get_mutable_vector(self._state).SetFromVector(x)
 
@@ -361,7 +398,8 @@ class Supervisor(LeafSystem):
     def _reference(self, context, output: BasicVector):
         ref, rate, _ = reference(self._x(context), context.get_time(), self.period,
                                  self.law_input.Eval(context), self._operator(context),
-                                 self.boom_input.Eval(context), self.safety)  # fmt: skip
+                                 self.boom_input.Eval(context), self.safety,
+                                 self.axis)  # fmt: skip
         output.SetFromVector([ref, rate, 0.0])
 
     def _status(self, context, output: BasicVector):
@@ -377,15 +415,15 @@ class Supervisor(LeafSystem):
 
     def refusal(self, context) -> str | None:
         """Why the controller refused to start (the field, its value and its range), or None."""
-        return refusal_text(self._x(context), self.safety)
+        return refusal_text(self._x(context), self.safety, self.channel)
 
 
-def refusal_text(x, safety: Safety) -> str | None:
-    """The refusal of a supervisor's state ``x`` (``Supervisor.refusal``)."""
+def refusal_text(x, safety: Safety, channel=SENSORS) -> str | None:
+    """The refusal of a supervisor's state ``x`` (``Supervisor.refusal``) on ``channel``."""
     if int(x[S_MODE]) != REFUSED:
         return None
     i = int(x[S_REFUSED])
-    name, unit = SENSORS.fields[i], SENSORS.units[i]
-    lo, hi = safety.all_ranges()[name]
+    name, unit = channel.fields[i], channel.units[i]
+    lo, hi = safety.all_ranges(channel)[name]
     return (f"the controller refused to start: sensor {name} = {x[S_REFUSED_VALUE]:.6g} {unit} "
             f"is outside its range [{lo:.6g}, {hi:.6g}] {unit}")  # fmt: skip
