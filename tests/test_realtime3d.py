@@ -3,14 +3,18 @@ drive, hardware in the loop over memq:// against the one diagram, the watchdog's
 drives, the log's replay, and the scenario's ``realtime`` section on a ``crane3d`` crane."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
+from conftest import with_changes
+from test_realtime_programs import _two_programs
 
 from cranedrake import params
 from cranedrake.builders.crane3d import OperatorCommands, build_crane3d_diagram
 from cranedrake.builders.operator import Move
-from cranedrake.files.scenario import ScenarioError, load_scenario
+from cranedrake.files.scenario import ScenarioError, load_scenario, parse_scenario
 from cranedrake.params import ParameterError
 from cranedrake.params.crane3d import SwingFeedback
 from cranedrake.realtime.crane3d_loop import check_realtime_3d, crane3d_safety, run_hil3d
@@ -22,6 +26,7 @@ from cranedrake.realtime.supervisor import (
     REFUSED,
     S_MODE,
     S_REF,
+    refusal_text,
     start_state,
     supervise,
 )
@@ -76,8 +81,6 @@ def test_the_slew_supervisor_keeps_the_slew_s_range_and_rate_and_refuses_on_sigm
     x = supervise(start_state(0.0), 0.0, h, (0.0, 0.0, 0.0), (0.3, 0.0), (0.0, 1.0), bad,
                   (0.0, 0.0), safety, axis="slew", channel=SENSORS_3D)  # fmt: skip
     assert x[S_MODE] == REFUSED
-    from cranedrake.realtime.supervisor import refusal_text
-
     assert "sensor sigma = 0.3 rad is outside its range [-0.2, 0.2] rad" in refusal_text(
         x, safety, SENSORS_3D
     )
@@ -188,14 +191,6 @@ def test_the_3d_controller_and_crane_as_two_programs_take_both_drives_without_a_
     crane's record has the 3-D signals. Each program loads its compiled kernels before its
     clock starts (``warm_up``): loaded on the first tick, the crane's stalled and the
     controller's watchdog held both drives 0.1 s in."""
-    from pathlib import Path
-
-    import yaml
-    from conftest import with_changes
-
-    from cranedrake.files.scenario import parse_scenario
-    from test_realtime_programs import _two_programs
-
     example = Path(__file__).resolve().parents[1] / "scenarios" / "tacs_3d_realtime_hil.yaml"
     base = yaml.safe_load(example.read_text())
     scenario = parse_scenario(with_changes(base, initial_cable_angle_deg=3.0, horizon_s=4))

@@ -51,7 +51,12 @@ from cranedrake.builders.crane3d import (
 )
 from cranedrake.builders.crane3d_parts import AddDrive
 from cranedrake.builders.operator import AddOperatorProfile
-from cranedrake.builders.parts import AddMotionReferenceUnit, AddShipMotion, start_mru
+from cranedrake.builders.parts import (
+    AddMotionReferenceUnit,
+    AddShipMotion,
+    simulator_config,
+    start_mru,
+)
 from cranedrake.params import Cargo, require
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
 from cranedrake.realtime.crane_loop import (
@@ -125,6 +130,17 @@ class Controller3dDiagram:
     supervisors: dict  # {"slew": Supervisor, "luff": Supervisor}
     clock: LoopClock
     status_logs: dict
+    period: float  # its command period [s]
+
+    def config(self):
+        """Its integrators (the PIDs' and the rate limiters') stepped at fixed RK3 steps of
+        the command period, as a discrete controller steps them. Error control, with the
+        rate limiters' saturations switching while the cargo swings, took steps so small
+        that the loop fell behind real time (achieved 0.98, a 43 ms stall, the watchdog's
+        hold). Against the one diagram at a quarter of real time the fixed steps differ no
+        more than error control did (0.014 % and 0.11 % of the swing's peak in and out of the
+        plane at 10 ms commands, halving at 5 ms; two, four steps a period: the same)."""
+        return simulator_config("runge_kutta3", self.period, None)
 
     def warm_up(self, context) -> None:
         """Load the law's compiled kernel (numba) before the real-time clock starts: loaded
@@ -239,7 +255,8 @@ def build_crane3d_controller(crane: Crane3d, swing: SwingFeedback, lcm,
     clock = builder.AddNamedSystem("loop_clock", LoopClock(period))
     diagram = builder.Build()
     diagram.set_name("crane3d_controller")
-    return Controller3dDiagram(diagram, law, delays, drives, supervisors, clock, status_logs)
+    return Controller3dDiagram(diagram, law, delays, drives, supervisors, clock, status_logs,
+                               period)  # fmt: skip
 
 
 @dataclass
@@ -411,7 +428,7 @@ def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
     for plane, delay in ctrl.delays.items():
         fill_swing_delay(ctx_c, delay, getattr(swing, plane), theta0 if plane == "luff" else phi0)
     rates = run_together({"controller": sim_c, "crane": sim_p}, horizon, realtime_rate,
-                         one.default_config())  # fmt: skip
+                         {"controller": ctrl.config(), "crane": one.default_config()})  # fmt: skip
     data = {k: lg.FindLog(ctx_p) for k, lg in crane_sim.logs.items()}
     status = {axis: lg.FindLog(ctx_c) for axis, lg in ctrl.status_logs.items()}
     return HilResult(
@@ -422,4 +439,5 @@ def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
         status_t=status["luff"].sample_times(), status=status["luff"].data(),
         phi=data["cable_out_of_plane"].data()[0], sigma=data["slew"].data()[0],
         slew_status=status["slew"].data(),
+        torques={axis: data[f"{axis}_torque"].data()[0] for axis in ("slew", "luff")},
     )  # fmt: skip

@@ -303,6 +303,7 @@ class HilResult:
     phi: np.ndarray | None = None  # the 3-D crane's out-of-plane angle (crane3d_loop)
     sigma: np.ndarray | None = None  # ... its slew angle
     slew_status: np.ndarray | None = None  # ... its slew supervisor's status
+    torques: dict | None = None  # {axis: the torque its drive applied [N m]} at ``t``
 
     def modes(self) -> np.ndarray:
         """The supervisor's mode at each ``status_t`` (``supervisor.MODES``' indices)."""
@@ -380,16 +381,18 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
         latency=sent_latency(data["received"].data(), data["command"].data()[1]),
         ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
         status_t=status.sample_times(), status=status.data(),
+        torques={"luff": data["torque"].data()[0]},
     )  # fmt: skip
 
 
 def run_together(sims: dict, horizon: float, realtime_rate: float, config) -> dict:
     """Advance each of ``sims`` {name: Simulator} to ``horizon`` in its own thread, each with
-    ``config`` and paced at ``realtime_rate``; returns each one's achieved real-time rate
-    (the first error in either, raised after both have stopped)."""
+    ``config`` (one ``SimulatorConfig``, or {name: config}) and paced at ``realtime_rate``;
+    returns each one's achieved real-time rate (the first error in either, raised after both
+    have stopped)."""
     rates, errors = {}, []
-    for sim in sims.values():
-        ApplySimulatorConfig(config, sim)
+    for name, sim in sims.items():
+        ApplySimulatorConfig(config[name] if isinstance(config, dict) else config, sim)
         sim.set_target_realtime_rate(realtime_rate)
         sim.Initialize()
 

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.lcm import DrakeLcm
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from cranedrake.files.record import Channel, RunRecord
 from cranedrake.params import require
@@ -124,12 +124,15 @@ def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_pa
                                         rt.command_period, rt.safety)  # fmt: skip
         guards, status_port = list(ctrl.supervisors.values()), "luff"
         ctrl.warm_up(ctrl.diagram.CreateDefaultContext())  # its kernel, before the clock
+        config = ctrl.config()
     else:
         ctrl = build_crane_controller(scenario.crane, scenario.feedback, lcm,
                                       command_period=rt.command_period,
                                       safety=rt.safety)  # fmt: skip
-        guards, status_port = [ctrl.supervisor], None
+        guards, status_port, config = [ctrl.supervisor], None, None
     sim = Simulator(ctrl.diagram)
+    if config is not None:
+        ApplySimulatorConfig(config, sim)
     context = sim.get_mutable_context()
     sim.set_target_realtime_rate(realtime_rate)
     sim.Initialize()
