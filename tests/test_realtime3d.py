@@ -44,10 +44,11 @@ def _oblique(crane):
 
 
 def test_the_3d_message_set_names_every_sensor_and_both_drives():
-    """31 sensor fields (the cable in and out of the plane, both encoders, the hoist, the MRU's
-    six motions with their rates), each with a unit; the commands carry each drive's torque
-    and hold."""
-    assert SENSORS_3D.size == 13 + 3 * len(SHIP_PORTS) == 31
+    """33 sensor fields (the cable in and out of the plane, both encoders, the hoist, the MRU's
+    six motions with their rates, each drive's reported torque), each with a unit; the
+    commands carry each drive's torque and hold."""
+    assert SENSORS_3D.size == 13 + 3 * len(SHIP_PORTS) + 2 == 33
+    assert SENSORS_3D.units[CRANE3D.drive_torque("slew")] == "N m"
     assert SENSORS_3D.fields[:6] == ("theta", "theta_dot", "theta_ddot", "phi", "phi_dot",
                                      "phi_ddot")  # fmt: skip
     assert SENSORS_3D.units[SENSORS_3D.fields.index("heave_acceleration")] == "m/s^2"
@@ -186,8 +187,8 @@ def test_the_3d_controller_and_crane_as_two_programs_take_both_drives_without_a_
     """``scenarios/tacs_3d_realtime_hil.yaml`` started apart, as on a crane, the cargo
     released at 3 deg: the 3-D controller waits for the sensors, checks them and takes both
     drives from their brakes without a kick (the luff torque every 5 ms within 1 % of its
-    holding torque over the first second, the feed-forward the model's holding torques at the
-    first message's angles; the slew's below), then drives both on the laws; the simulated
+    holding torque over the first second, each feed-forward seated on the torque its drive
+    reports; the slew's below), then drives both on the laws; the simulated
     crane's record has the 3-D signals. Each program loads its compiled kernels before its
     clock starts (``warm_up``): loaded on the first tick, the crane's stalled and the
     controller's watchdog held both drives 0.1 s in."""

@@ -67,8 +67,8 @@ def _two_programs(scenario, duration, rate=0.5):
 def test_the_controller_and_the_crane_as_two_programs_on_one_bus():
     """Started apart, as on a crane: the controller waits for the sensors, checks them, takes
     the boom from the drive's brake without a kick (the luff torque continuous: each 5 ms
-    within 1 % of the holding torque over the hand-over, its feed-forward the model's holding
-    torque at the first message's angles) and drives the boom on the law."""
+    within 1 % of the holding torque over the hand-over, its feed-forward seated on the
+    torque the drive reports) and drives the boom on the law."""
     scenario = parse_scenario(with_changes(BASE, initial_cable_angle_deg=5.0, horizon_s=8))
     run, rec = _two_programs(scenario, 8.0, rate=1.0)
     modes = run.modes()

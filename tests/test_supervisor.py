@@ -194,7 +194,8 @@ def test_in_the_loop_the_crane_s_silence_puts_the_boom_on_hold_and_the_log_repla
     controller holds within the watchdog's N sensor periods plus the loop's latency (a
     command period and the messages' delivery), the drive holds the boom still on its brake,
     and the law is taken up again once its delay line holds no sample of the silence
-    (tau = 2.5 s after the sensors return); the message log replays into a record whose
+    (tau = 2.5 s after the sensors return), the drive taking the command back from its brake
+    without a kick; the message log replays into a record whose
     cable angle is the crane's at every sensor message, with the silence as a gap."""
     crane, law = params.tacs1(), params.TACS_CONTROL
     motion = params.tacs1_resonant_motion(crane)
@@ -212,6 +213,15 @@ def test_in_the_loop_the_crane_s_silence_puts_the_boom_on_hold_and_the_log_repla
     # braked: the boom stopped from its motion then and held (measured: 0.074 of the luff's
     # travel in the second before, 1.4e-3 rad, the brake's stopping distance)
     assert np.ptp(hil.beta[hold_t]) < 0.1 * np.ptp(hil.beta[auto_t])
+    # the drive takes the command back from its brake at the torque it applied: seated on
+    # its reported torque, the largest 5 ms change around the return is within 1.5 % of the
+    # holding torque (measured 0.77 %: the brake's torque changes over the loop's latency;
+    # seated on the PID's integral instead, 3.3 %)
+    torque = hil.torques["luff"]
+    change = np.abs(np.diff(torque))
+    back = (hil.t[1:] > 1.5 + law.delay - 0.05) & (hil.t[1:] < 1.5 + law.delay + 0.1)
+    assert np.any(modes[(t > 1.5 + law.delay - 0.05) & (t < 1.5 + law.delay + 0.1)] == AUTO)
+    assert np.max(change[back]) < 0.015 * np.median(np.abs(torque))
     rec = replay(log.save(tmp_path / "log.npz"))
     stamps = rec.t
     assert not np.any((stamps > 1.0 + 1e-9) & (stamps < 1.5 - 1e-9))

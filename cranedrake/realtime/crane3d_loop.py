@@ -40,6 +40,7 @@ from pydrake.systems.primitives import (
     LogVectorOutput,
     MatrixGain,
     Multiplexer,
+    PassThrough,
     Saturation,
 )
 
@@ -88,8 +89,8 @@ from cranedrake.systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_t
 from cranedrake.systems.swing_feedback3d import SwingFeedbackLaw3d
 
 #: The sensor channel's blocks, in its order: the cable in and out of the plane, the slew and
-#: luff encoders, the hoist, the six motions.
-_BLOCKS = [3, 3, 2, 2, 3] + [3] * len(SHIP_PORTS)
+#: luff encoders, the hoist, the six motions, the two drives' torques.
+_BLOCKS = [3, 3, 2, 2, 3] + [3] * len(SHIP_PORTS) + [1, 1]
 _THETA, _PHI, _SLEW, _LUFF, _HOIST = range(5)
 _AXES = {"slew": _SLEW, "luff": _LUFF}
 
@@ -207,20 +208,9 @@ def build_crane3d_controller(crane: Crane3d, swing: SwingFeedback, lcm,
     supervisors, drives, status_logs = {}, {}, {}
     pids = {"slew": crane.slew.pid, "luff": crane.crane.pid}
     rates = {"slew": crane.limits.slew_rate, "luff": crane.limits.luff_rate}
-    sigma, beta, l = (CRANE3D.encoder("slew"), CRANE3D.encoder("luff"),
-                      SENSORS_3D.fields.index("l"))  # fmt: skip
     for i, axis in enumerate(("slew", "luff")):
         guard = builder.AddNamedSystem(
-            f"{axis}_supervisor",
-            Supervisor(
-                safety,
-                period,
-                start[axis],
-                refill,
-                lambda s, i=i: holding_torques_3d(crane, s[sigma], s[beta], s[l])[i],
-                axis,
-                SENSORS_3D,
-            ),  # fmt: skip
+            f"{axis}_supervisor", Supervisor(safety, period, start[axis], refill, axis, SENSORS_3D)
         )
         builder.Connect(refs.get_output_port(i), guard.GetInputPort("law_reference"))
         encoder = split.get_output_port(_AXES[axis])
@@ -234,9 +224,12 @@ def build_crane3d_controller(crane: Crane3d, swing: SwingFeedback, lcm,
         builder.Connect(choice.get_output_port(), guard.GetInputPort("operator"))
         limit = safety.torque(axis)
         total = builder.AddNamedSystem(f"{axis}_torque_demand", Adder(2, 1))
+        pid_torque = builder.AddNamedSystem(f"{axis}_pid_torque", PassThrough(1))
         drives[axis] = AddDrive(builder, axis, pids[axis], rates[axis], limit, gain,
                                 guard.GetOutputPort("reference"), encoder,
-                                total.get_input_port(0))  # fmt: skip
+                                pid_torque.get_input_port())  # fmt: skip
+        builder.Connect(pid_torque.get_output_port(), total.get_input_port(0))
+        builder.Connect(pid_torque.get_output_port(), guard.GetInputPort("pid_torque"))
         builder.Connect(guard.GetOutputPort("feedforward"), total.get_input_port(1))
         if drives[axis].limiter is not None:  # its limited reference starts at the start angle
             drives[axis].limiter.set_default_integral_value([start[axis]])
@@ -353,6 +346,7 @@ def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
     for i, port in enumerate(
         [plant.cable_output, plant.cable_out_of_plane_output, plant.slew_state_output,
          plant.boom_state_output, hoist] + [measured[n] for n in SHIP_PORTS]
+        + [torques["slew"], torques["luff"]]
     ):  # fmt: skip
         builder.Connect(port, fields.get_input_port(i))
     AddChannelOutput(builder, lcm, SENSORS_3D, fields.get_output_port(), sensor_period, silent)

@@ -58,7 +58,6 @@ from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.realtime.messages import (
     COMMANDS,
     OPERATOR,
-    PLANAR,
     SENSORS,
     AddChannelInput,
     AddChannelOutput,
@@ -72,7 +71,6 @@ from cranedrake.realtime.supervisor import (
     running_state,
     start_state,
 )
-from cranedrake.systems.boom_cargo_plant import holding_torque
 
 
 def check_lcm_url(url: str) -> None:
@@ -122,7 +120,7 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     rest = np.zeros(SENSORS.size)
     rest[3] = beta0
     sensors = AddChannelInput(builder, lcm, SENSORS, rest)
-    split = builder.AddNamedSystem("sensor_fields", Demultiplexer([3, 2, 3, 3]))
+    split = builder.AddNamedSystem("sensor_fields", Demultiplexer([3, 2, 3, 3, 1]))
     builder.Connect(sensors.GetOutputPort("value"), split.get_input_port())
     # the law reads the roll and the sway as [value, rate, acceleration]
     motion = {"roll": split.get_output_port(2), "sway": split.get_output_port(3)}
@@ -132,13 +130,7 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     safety = crane_safety(crane) if safety is None else safety
     guard = builder.AddNamedSystem(
         "supervisor",
-        Supervisor(
-            safety,
-            feedback.sample_period,
-            crane.boom.luff_angle,
-            feedback.delay,
-            lambda s: holding_torque(s[PLANAR.encoder("luff")], s[0], crane),
-        ),  # fmt: skip
+        Supervisor(safety, feedback.sample_period, crane.boom.luff_angle, feedback.delay),
     )
     builder.Connect(reference, guard.GetInputPort("law_reference"))
     builder.Connect(split.get_output_port(1), guard.GetInputPort("boom"))
@@ -153,6 +145,7 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     )
     total = builder.AddNamedSystem("luff_torque_demand", Adder(2, 1))
     builder.Connect(pid.get_output_port_control(), total.get_input_port(0))
+    builder.Connect(pid.get_output_port_control(), guard.GetInputPort("pid_torque"))
     builder.Connect(guard.GetOutputPort("feedforward"), total.get_input_port(1))
     builder.Connect(total.get_output_port(), torque.get_input_port())
     stamp = builder.AddNamedSystem("sensor_time", MatrixGain(np.array([[1.0, 0.0]])))
@@ -265,11 +258,12 @@ def build_crane_plant_sim(crane: Crane, motion, lcm, holding_torque: float = 0.0
     builder.Connect(commands.GetOutputPort("value"), drive.GetInputPort("command"))
     builder.Connect(plant.boom_state_output, drive.GetInputPort("boom"))
     builder.Connect(drive.GetOutputPort("torque"), plant.torque_input)
-    fields = builder.AddNamedSystem("sensor_fields", Multiplexer([3, 2, 3, 3]))
+    fields = builder.AddNamedSystem("sensor_fields", Multiplexer([3, 2, 3, 3, 1]))
     builder.Connect(plant.cable_output, fields.get_input_port(0))
     builder.Connect(plant.boom_state_output, fields.get_input_port(1))
     builder.Connect(ship.roll_output, fields.get_input_port(2))
     builder.Connect(ship.sway_output, fields.get_input_port(3))
+    builder.Connect(drive.GetOutputPort("torque"), fields.get_input_port(4))
     AddChannelOutput(builder, lcm, SENSORS, fields.get_output_port(), sensor_period, silent)
     if operator:
         AddOperatorPanel(builder, lcm, operator)

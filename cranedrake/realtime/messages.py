@@ -11,7 +11,8 @@ sender. A crane's PLC or a sensor bridge implements the interface by publishing
   theta_ddot [rad/s^2] (the cable angle from the tip encoders, and its rates); beta [rad],
   beta_dot [rad/s] (the boom's luff encoder); roll [rad], roll_rate [rad/s],
   roll_acceleration [rad/s^2], sway [m], sway_rate [m/s], sway_acceleration [m/s^2] (the
-  motion reference unit).
+  motion reference unit); luff_drive_torque [N m] (the torque the luff drive applies, as
+  it reports it: the commanded one, or its brake's while it holds).
 * ``CRANEDRAKE_CRANE_OPERATOR``, from the operator's panel when the operator acts: manual
   [1 or 0] (1: the operator takes the boom, 0: the law has it) and beta_operator [rad] (the
   luff angle the operator asks for); the controller blends between them without a step
@@ -28,7 +29,8 @@ The 3-D crane (``realtime.crane3d_loop``) has its own set (``CRANE3D``), on chan
 the out-of-plane angle phi and its rates, the slew encoder sigma [rad], sigma_dot [rad/s],
 the luff encoder, the hoist's paid-out length l [m], l_dot, l_ddot (the law acts on the
 current pendulum), and the motion reference unit's six motions surge, sway, heave [m], roll,
-pitch, yaw [rad], each with ``_rate`` and ``_acceleration``; its commands are slew_torque and
+pitch, yaw [rad], each with ``_rate`` and ``_acceleration``, and each drive's applied torque,
+slew_drive_torque and luff_drive_torque [N m]; its commands are slew_torque and
 luff_torque [N m], sensor_time [s], and a hold flag per drive (slew_hold, luff_hold); its
 operator's panel is manual, sigma_operator and beta_operator [rad].
 
@@ -94,8 +96,22 @@ SENSORS = Channel(
         "sway",
         "sway_rate",
         "sway_acceleration",
+        "luff_drive_torque",
     ),
-    ("rad", "rad/s", "rad/s^2", "rad", "rad/s", "rad", "rad/s", "rad/s^2", "m", "m/s", "m/s^2"),
+    (
+        "rad",
+        "rad/s",
+        "rad/s^2",
+        "rad",
+        "rad/s",
+        "rad",
+        "rad/s",
+        "rad/s^2",
+        "m",
+        "m/s",
+        "m/s^2",
+        "N m",
+    ),  # fmt: skip
     0.005,
     "crane",
 )
@@ -131,9 +147,10 @@ SENSORS_3D = Channel(
     "CRANEDRAKE_CRANE3D_SENSORS",
     ("theta", "theta_dot", "theta_ddot", "phi", "phi_dot", "phi_ddot", "sigma", "sigma_dot",
      "beta", "beta_dot", "l", "l_dot", "l_ddot")
-    + tuple(f"{n}{s}" for n in _SHIP for s in ("", "_rate", "_acceleration")),
+    + tuple(f"{n}{s}" for n in _SHIP for s in ("", "_rate", "_acceleration"))
+    + ("slew_drive_torque", "luff_drive_torque"),
     ("rad", "rad/s", "rad/s^2") * 2 + ("rad", "rad/s") * 2 + ("m", "m/s", "m/s^2")
-    + tuple(f"{_SHIP_UNITS[n]}{s}" for n in _SHIP for s in ("", "/s", "/s^2")),
+    + tuple(f"{_SHIP_UNITS[n]}{s}" for n in _SHIP for s in ("", "/s", "/s^2")) + ("N m", "N m"),
     0.005,
     "crane",
 )  # fmt: skip
@@ -182,6 +199,10 @@ class MessageSet:
         """The index of the axis's hold flag in the commands."""
         name = f"{axis}_hold" if f"{axis}_hold" in self.commands.fields else "hold"
         return self.commands.fields.index(name)
+
+    def drive_torque(self, axis: str) -> int:
+        """The index of the torque the axis's drive reports in the sensors."""
+        return self.sensors.fields.index(f"{axis}_drive_torque")
 
     def encoder(self, axis: str) -> int:
         """The index of the axis's angle in the sensors (its rate follows it)."""

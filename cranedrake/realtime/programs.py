@@ -5,10 +5,9 @@
   on the scenario's bus, paced to real time. It starts as a controller on a crane does: waiting
   for the first sensor message, checking it (``supervisor``: a sensor out of range stops the
   program with ``RefusedStart``, naming the sensor), then fading onto the law.
-  ASSUMPTION: the torque's feed-forward is the model's holding torque at the first message's
-  boom and cable angles (``holding_torque``), since the message set carries no drive torque
-  to start from; the PID's integral starts at 0 and corrects the model's error. The drive
-  holds the boom on its brake until the controller drives (the commands' ``hold``).
+  The torque's feed-forward is seated on the torque the drive reports at the first message
+  (``supervisor``); the PID's integral starts at 0. The drive holds the boom on its brake
+  until the controller drives (the commands' ``hold``).
 * ``run_plant_sim``: the simulated crane (``build_crane_plant_sim``) of the scenario's sea and
   crane, started at rest with the cable at its initial angle, paced to real time: the
   hardware's stand-in. Returns its ``RunRecord``.

@@ -10,10 +10,15 @@ whole logic):
   the command's ``hold`` field tells the drive to hold the boom where it is, on its own brake
   and encoder (the controller's measurements have stopped, so its PID cannot). Its own
   reference follows the boom as measured (mode ``HOLD``), so the PID's error stays at zero,
-  nothing winds up, and its torque stays the one that held the boom, which the brake took
-  over. When messages come again, the controller waits the law's delay tau (its delay line
-  then holds no sample of the silence: a stale sample would reach the law tau later as a
-  step), then blends from the held angle back onto the law over ``ramp_s``.
+  nothing winds up. When messages come again, the controller waits the law's delay tau (its
+  delay line then holds no sample of the silence: a stale sample would reach the law tau
+  later as a step), then blends from the held angle back onto the law over ``ramp_s``.
+* **Seated on the drive's torque.** At the first sensor message and on the return from a
+  hold, the torque's feed-forward is set to the torque the drive reports (the sensors'
+  ``<axis>_drive_torque``: its brake's while it held) less the PID's torque then, so that
+  the command the drive takes over from its brake is the torque it was applying. (Seated on
+  the PID's integral instead, the planar controller's return stepped the drive's torque by
+  0.46 MN m in one 5 ms sample, against 3 to 4 kN m per sample otherwise.)
 * **Bumpless transfer.** The ``operator`` input [wants manual (0/1), the operator's luff angle]
   switches between the operator (``OPERATOR``) and the law (``AUTO``). Every change of source
   but the hold (start, operator, law, back from the hold) blends the old source into the new
@@ -265,18 +270,19 @@ def reference(x, t, h, law, operator, boom, safety: Safety, axis: str = "luff") 
 
 
 def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
-              refill: float = 0.0, holding=None, axis: str = "luff",
+              refill: float = 0.0, pid_torque: float | None = None, axis: str = "luff",
               channel=SENSORS) -> np.ndarray:  # fmt: skip
     """The supervisor's state after the tick at time ``t`` (period ``h``; module docstring):
     ``law`` the law's [beta, beta', beta''], ``boom`` the measured [beta, beta'],
     ``received`` [the last sensor message's timestamp, whether one has arrived], ``sensors``
     its fields, ``operator`` [wants manual, the operator's beta]; ``refill`` [s] the law's
     delay: after a hold the law is taken up again only once the sensors have been back that
-    long, so that its delay line holds no sample of the silence; ``holding(sensors)`` the
-    torque that holds the drive's axis still at the first message's sensors (None: 0), taken
-    as the torque's feed-forward (the start is bumpless for the drive: the PID's integral
-    starts at 0). ``axis`` ("luff" or "slew") picks the limits (``Safety.limits``), and
-    ``channel`` is the sensor channel ``sensors`` are the fields of."""
+    long, so that its delay line holds no sample of the silence; ``pid_torque`` the PID's
+    torque before the feed-forward at this tick: at the first message and on the return from
+    a hold the feed-forward becomes the drive's reported torque less it (module docstring;
+    None: the feed-forward is left as it is). ``axis`` ("luff" or "slew") picks the limits
+    (``Safety.limits``) and the drive's torque field, and ``channel`` is the sensor channel
+    ``sensors`` are the fields of."""
     x = np.array(x, dtype=float)
     mode = int(x[S_MODE])
     arrived = received[1] > 0.5
@@ -286,6 +292,11 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
     wanted = OPERATOR if operator[0] > 0.5 else AUTO
     if wanted == OPERATOR:  # a panel that lets go says nothing more about the angle
         x[S_OPERATOR] = operator[1]
+
+    def seat():  # the command the drive takes over: the torque it applies now
+        name = f"{axis}_drive_torque"
+        if pid_torque is not None and name in channel.fields:
+            x[S_FEEDFORWARD] = sensors[channel.fields.index(name)] - pid_torque
 
     def switch(to):
         # the reference the old source would give now (not the last tick's: a tick's motion
@@ -304,8 +315,7 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
             x[S_MODE], x[S_REFUSED] = REFUSED, channel.fields.index(bad[0])
             x[S_REFUSED_VALUE] = bad[1]
         else:
-            if holding is not None:
-                x[S_FEEDFORWARD] = holding(sensors)
+            seat()
             switch(wanted)
     elif mode in (AUTO, OPERATOR) and silent:
         # at once, not blended: a safe stop, the drive on its brake (its command ignored),
@@ -315,6 +325,7 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
     elif mode == HOLD and not silent:
         x[S_BACK_AT] = min(x[S_BACK_AT], t)
         if t - x[S_BACK_AT] >= refill - 1e-9:
+            seat()
             switch(wanted)
             x[S_BACK_AT] = math.inf
     elif mode == HOLD:  # silent again before the law was taken up
@@ -330,27 +341,29 @@ def supervise(x, t, h, law, boom, received, sensors, operator, safety: Safety,
 
 class Supervisor(LeafSystem):
     """The safety layer as a LeafSystem (module docstring), updated every ``period`` [s];
-    ``luff0`` the drive's start angle, ``refill`` the law's delay, ``holding`` the holding
-    torque's function, ``axis`` the drive and ``channel`` the sensor channel
-    (``supervise``). The 3-D crane has one per drive (``realtime.crane3d_loop``), each with
-    its own hold; both read the same sensor messages, so their watchdogs trip together.
+    ``luff0`` the drive's start angle, ``refill`` the law's delay, ``axis`` the drive and
+    ``channel`` the sensor channel (``supervise``). The 3-D crane has one per drive
+    (``realtime.crane3d_loop``), each with its own hold; both read the same sensor messages,
+    so their watchdogs trip together.
 
     Input ports: ``law_reference`` [beta, beta', beta''], ``boom`` [beta, beta'] (the
     drive's encoder), ``received`` [timestamp, arrived] and ``sensors`` (``channel``'s
     fields) of the sensor channel, ``operator`` [wants manual, the operator's angle]
-    (unconnected: the law).
+    (unconnected: the law), ``pid_torque`` [the drive's PID's torque before the feed-forward]
+    (unconnected: the feed-forward is never seated; read at the updates only, so that the
+    PID can follow ``reference`` without an algebraic loop).
     Output ports: ``reference`` [beta, beta', 0] for the boom's PID; ``status`` [mode,
     seconds since the last new sensor message, when the hold began (-inf: never), refused
     field's index (-1: none), ticks a limit acted]; ``hold`` [1 when the controller is not
     driving the boom (waiting, hold, refused): the command's ``hold`` field, the drive's
-    brake]; ``feedforward`` [the torque that held the boom at the first sensor message,
-    added to the PID's].
+    brake]; ``feedforward`` [added to the PID's torque: seated on the drive's reported torque
+    at the first sensor message and on the return from a hold].
     """
 
     def __init__(self, safety: Safety, period: float, luff0: float, refill: float = 0.0,
-                 holding=None, axis: str = "luff", channel=SENSORS):  # fmt: skip
+                 axis: str = "luff", channel=SENSORS):  # fmt: skip
         super().__init__()
-        self.holding, self.axis, self.channel = holding, axis, channel
+        self.axis, self.channel = axis, channel
         require(isinstance(safety, Safety), "safety", "a realtime.supervisor.Safety", safety)
         safety.limits(axis)  # an unknown axis refused by name
         require(math.isfinite(period) and period > 0, "period", "> 0 s", period)
@@ -361,9 +374,13 @@ class Supervisor(LeafSystem):
         self.received_input = self.DeclareVectorInputPort("received", 2)
         self.sensors_input = self.DeclareVectorInputPort("sensors", channel.size)
         self.operator_input = self.DeclareVectorInputPort("operator", 2)
+        self.pid_torque_input = self.DeclareVectorInputPort("pid_torque", 1)
         self._state = self.DeclareDiscreteState(start_state(luff0))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.DeclareVectorOutputPort("reference", 3, self._reference)
+        inputs = (self.law_input, self.boom_input, self.operator_input)
+        self.DeclareVectorOutputPort("reference", 3, self._reference,
+                                     {self.xd_ticket(), self.time_ticket(),
+                                      *(p.ticket() for p in inputs)})  # fmt: skip
         self.DeclareVectorOutputPort("status", 5, self._status,
                                      {self.xd_ticket(), self.time_ticket()})  # fmt: skip
         self.DeclareVectorOutputPort("hold", 1, self._hold, {self.xd_ticket()})
@@ -382,14 +399,18 @@ class Supervisor(LeafSystem):
             operator,
             self.safety,
             self.refill,
-            self.holding,
-            self.axis,
-            self.channel,
+            pid_torque=self._pid_torque(context),
+            axis=self.axis,
+            channel=self.channel,
         )
         state.get_mutable_vector(self._state).SetFromVector(x)
 
     def _x(self, context):
         return context.get_discrete_state(self._state).get_value()
+
+    def _pid_torque(self, context):
+        p = self.pid_torque_input
+        return float(p.Eval(context)[0]) if p.HasValue(context) else None
 
     def _operator(self, context):
         op = self.operator_input
