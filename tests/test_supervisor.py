@@ -284,3 +284,22 @@ def test_the_rate_limit_counts_the_time_since_the_reference_it_counts_from():
         ref, ref_rate, limited = reference(last, t, H, (*law(t), 0.0), (0.0, 0.0), (0.6, 0.0),
                                            safety)  # fmt: skip
         assert not limited and ref == pytest.approx(law(t)[0]) and ref_rate == pytest.approx(rate)
+
+
+def test_the_watchdog_counts_the_crane_s_own_sensor_period():
+    """At 40 ms sensors the watchdog waits 4 of them (160 ms), not 4 of the message set's
+    5 ms (a crane publishing slower than every 20 ms would be held between every two
+    messages); a safety layer counting another period than the sensors' is refused by name."""
+    slow = crane_safety(CRANE, sensor_period=0.04)
+    assert slow.watchdog_s == pytest.approx(0.16)
+    x = start_state(0.6)
+    for k in range(40):  # 0.4 s, a message every 40 ms: never silent
+        t = k * H
+        stamp = 0.04 * math.floor(t / 0.04 + 1e-9)
+        x = supervise(x, t, H, (0.6, 0.0, 0.0), (0.6, 0.0), (stamp, 1.0), _sensors(), (0.0, 0.0),
+                      slow)  # fmt: skip
+        assert x[S_MODE] == AUTO
+    with pytest.raises(ParameterError, match="safety.sensor_period must be the sensors' period"):
+        slow.check_sensor_period(0.005)
+    with pytest.raises(ParameterError, match="sensor_period must be > 0 s"):
+        crane_safety(CRANE, sensor_period=0.0)

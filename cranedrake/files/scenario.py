@@ -592,6 +592,7 @@ def _realtime(spec: RealtimeSpec, crane, feedback, three_d=None) -> RealtimeSett
         if v is not None and not (math.isfinite(v) and 1e-4 <= v <= 1.0):
             raise ScenarioError(f"realtime.{key} = {excerpt(v)}: must be in [0.0001, 1] s")
     changes = dict(
+        sensor_period=spec.sensor_period_s,
         watchdog_periods=spec.watchdog_periods,
         luff_min=math.radians(spec.luff_min_deg),
         luff_max=math.radians(spec.luff_max_deg),
@@ -608,6 +609,7 @@ def _realtime(spec: RealtimeSpec, crane, feedback, three_d=None) -> RealtimeSett
             changes[key] = v
     keys = {
         "watchdog_periods": "watchdog_periods",
+        "sensor_period": "sensor_period_s",
         "ramp_s": "ramp_s",
         "luff_min": "luff_min_deg",
         "luff_rate": "luff_rate_rad_s",

@@ -387,6 +387,8 @@ def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
             "in (0, 10]", realtime_rate)  # fmt: skip
     check_lcm_url(lcm_url)
     check_realtime_3d(swing, operator)
+    safety = crane3d_safety(crane, sensor_period=sensor_period) if safety is None else safety
+    safety.check_sensor_period(sensor_period)
     one = build_crane3d_diagram(crane, motion, swing, operator, mru=mru, wind=wind)
     start = one.initial_context(theta0, phi0)
     lcm = DrakeLcm(lcm_url)

@@ -327,7 +327,8 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     """The controller and the simulated crane together (module docstring) for ``horizon``
     seconds, each at ``realtime_rate``; the sensors every ``sensor_period`` except within the
     ``silent`` intervals, the commands every ``command_period`` (default: the law's sample
-    period), the controller's safety layer ``safety`` (None: ``crane_safety(crane)``).
+    period), the controller's safety layer ``safety`` (None: ``crane_safety(crane)`` at the
+    sensors' period; another sensor period than the sensors' is refused).
     ``log``: a ``realtime.message_log.MessageLog`` to record every message on the bus.
     ``operator``: an operator's panel's moves (``AddOperatorPanel``).
     ``running``: the controller is already on the law at t = 0, as the one diagram's is
@@ -337,6 +338,8 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     require(np.isfinite(realtime_rate) and 0 < realtime_rate <= 10, "realtime_rate",
             "in (0, 10]", realtime_rate)  # fmt: skip
     check_lcm_url(lcm_url)
+    safety = crane_safety(crane, sensor_period=sensor_period) if safety is None else safety
+    safety.check_sensor_period(sensor_period)
     one = build_crane_diagram(crane, motion, feedback, BoomDrive.PID)
     start = one.initial_context()
     lcm = DrakeLcm(lcm_url)

@@ -84,6 +84,8 @@ class Safety:
         the luff range is added for ``beta``, the slew range for ``sigma``).
     slew_min, slew_max, slew_rate, slew_torque: the same for the 3-D crane's slew drive
         (-pi <= slew_min < slew_max <= pi rad; by default the whole turn and no limit).
+    sensor_period: the period the crane publishes its sensors at [s] (> 0; the message set's
+        5 ms by default): the watchdog counts N of them.
     """
 
     luff_min: float
@@ -97,6 +99,7 @@ class Safety:
     slew_max: float = math.pi
     slew_rate: float = math.inf
     slew_torque: float = math.inf
+    sensor_period: float = SENSORS.period
 
     def __post_init__(self):
         require(isinstance(self.watchdog_periods, int) and self.watchdog_periods >= 1,
@@ -108,6 +111,8 @@ class Safety:
         require(-math.pi <= self.slew_min < self.slew_max <= math.pi, "slew range",
                 "-pi <= slew_min < slew_max <= pi rad", (self.slew_min, self.slew_max),
                 "slew_min")  # fmt: skip
+        require(math.isfinite(self.sensor_period) and self.sensor_period > 0, "sensor_period",
+                "> 0 s", self.sensor_period)  # fmt: skip
         for name in ("luff_rate", "luff_torque", "slew_rate", "slew_torque"):
             v = getattr(self, name)
             require(not math.isnan(v) and v > 0, name, "> 0 (inf: no limit)", v)
@@ -119,7 +124,14 @@ class Safety:
     @property
     def watchdog_s(self) -> float:
         """The silence that trips the watchdog [s]: N sensor periods."""
-        return self.watchdog_periods * SENSORS.period
+        return self.watchdog_periods * self.sensor_period
+
+    def check_sensor_period(self, period: float) -> None:
+        """Refuse, by name, a crane that publishes its sensors at another ``period`` [s] than
+        the watchdog counts (it would hold between messages, or wait too long)."""
+        require(abs(period - self.sensor_period) < 1e-12, "safety.sensor_period",
+                f"the sensors' period ({period:g} s), so that the watchdog counts N of them",
+                self.sensor_period)  # fmt: skip
 
     def limits(self, axis: str = "luff") -> tuple:
         """(low, high, rate) of ``axis``'s reference ("luff" or "slew")."""
