@@ -47,16 +47,16 @@ FIGURES = {
 
 
 #: Each entry's wall time [s] as measured in a whole reproduce on two cores (``summary.json``'s
-#: ``wall_s``, 2026-12-24), so that the pool starts the longest first and ``estimate`` can
-#: say at the start how long the run will take.
+#: ``wall_s``; the five longest 2026-12-25, the rest 2026-12-24), so that the pool starts the
+#: longest first and ``estimate`` can say at the start how long the run will take.
 COST = {
-    "operability": 199,
-    "scale_experiment": 93,
-    "crane3d_checks": 64,
-    "experiment_model": 52,
+    "operability": 182,
+    "scale_experiment": 106,
+    "crane3d_checks": 76,
+    "experiment_model": 55,
     "fig6_5": 34,
     "hull": 26,
-    "landing": 70,  # with the swing law's transfers (153 s on 2026-12-25's slower machine)
+    "landing": 106,  # with the swing law's transfers (2026-12-25, kernels compiled)
     "realtime": 21,
     "fig4_9": 26,
     "seas": 23,
