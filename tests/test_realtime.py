@@ -15,6 +15,7 @@ from cranedrake.builders.crane import BoomDrive, build_crane_diagram
 from cranedrake.params import ParameterError
 from cranedrake.realtime.crane_loop import check_lcm_url, run_hil
 from cranedrake.realtime.messages import COMMANDS, SENSORS, MessageDecoder, MessageEncoder
+from cranedrake.realtime.supervisor import AUTO, crane_safety
 
 
 def test_a_message_carries_its_channel_s_fields_and_a_wrong_one_is_refused():
@@ -67,9 +68,12 @@ def test_hardware_in_the_loop_matches_the_one_diagram_within_what_the_latency_ex
     peak = np.max(np.abs(ref.theta))
     diffs = []
     for sensor, command in ((0.005, 0.01), (0.0025, 0.005)):
-        # at half real-time: the test shares two cores with the rest of the suite
+        # at half real-time: the test shares two cores with the rest of the suite; the
+        # watchdog at 20 ms in both (it counts sensor periods), as the latency is tested here
+        safety = crane_safety(crane, sensor_period=sensor, watchdog_periods=int(0.02 / sensor))
         hil = run_hil(crane, motion, law, horizon, realtime_rate=0.5, sensor_period=sensor,
-                      command_period=command)  # fmt: skip
+                      command_period=command, safety=safety)  # fmt: skip
+        assert np.all(hil.modes() == AUTO)
         assert hil.latency.size >= 0.95 * horizon / command  # (nearly) every command seen
         assert np.median(hil.latency) <= command + sensor + 1e-9
         assert np.all(hil.latency >= 0.0)

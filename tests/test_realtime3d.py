@@ -142,8 +142,12 @@ def test_3d_hardware_in_the_loop_matches_the_one_diagram_and_holds_both_drives(t
     assert np.all(rec["slew_hold"][rec.t < quiet[0] - 0.05] == 0.0)
     assert np.max(np.abs(rec["phi"] - np.interp(rec.t, hil.t, hil.phi))) < 1e-9
     # the difference shrinks with the latency (the margin: the threads' meeting times)
-    fast = differences(run_hil3d(crane, motion, law, quiet[0], realtime_rate=0.25,
-                                 sensor_period=0.0025, command_period=0.005, **start))  # fmt: skip
+    # (the watchdog at 20 ms, 8 of these sensor periods, as above: the latency is tested)
+    safety = crane3d_safety(crane, sensor_period=0.0025, watchdog_periods=8)
+    hil = run_hil3d(crane, motion, law, quiet[0], realtime_rate=0.25, sensor_period=0.0025,
+                    command_period=0.005, safety=safety, **start)  # fmt: skip
+    assert np.all(hil.modes() == AUTO)
+    fast = differences(hil)
     assert fast["theta"] < 0.8 * diff["theta"] and fast["phi"] < 0.8 * diff["phi"]
 
 
