@@ -9,7 +9,8 @@ wave height Hs = 4 sqrt(m0). (A spectrum in Hz is S(f) = 2 pi S(w).)
 * ``jonswap``: the same shape times the peak enhancement gamma^r, r = exp(-(w - wp)^2 /
   (2 sigma^2 wp^2)), sigma = sigma_a below wp and sigma_b above, normalised numerically so that
   its m0 gives exactly the asked Hs (the usual closed-form factor 1 - 0.287 ln gamma is only
-  approximate).
+  approximate). The normalisation depends on gamma and the widths alone (both factors are
+  functions of w / wp): it is integrated once per (gamma, sigma_a, sigma_b).
 * ``spreading``: cos-2s directional spreading D(b) = G(s) cos^(2s)(b / 2), |b| <= pi, with
   G(s) = 2^(2s-1) Gamma(s+1)^2 / (pi Gamma(2s+1)) evaluated through log-gamma so that large s
   (a narrow spread) gives no overflow or NaN; a long-crested sea is ``s = None`` (all energy
@@ -18,6 +19,7 @@ wave height Hs = 4 sqrt(m0). (A spectrum in Hz is S(f) = 2 pi S(w).)
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -57,17 +59,28 @@ def jonswap(
     require(math.isfinite(gamma) and 1.0 <= gamma <= 10.0, "gamma", "in [1, 10]", gamma)
     for name, v in (("sigma_a", sigma_a), ("sigma_b", sigma_b)):
         require(math.isfinite(v) and 0 < v < 1, name, "in (0, 1)", v)
-    wp = 2 * np.pi / tp
+    w = np.asarray(omega, dtype=float)
+    shape = pierson_moskowitz(w, hs, tp) * _peak_enhancement(w, 2 * np.pi / tp, gamma, sigma_a,
+                                                             sigma_b)  # fmt: skip
+    return shape / _enhanced_m0(float(gamma), float(sigma_a), float(sigma_b))
+
+
+@functools.lru_cache(maxsize=256)
+def _enhanced_m0(gamma: float, sigma_a: float, sigma_b: float) -> float:
+    """m0 of Pierson-Moskowitz's shape times the peak enhancement over m0 of the shape alone
+    (Hs^2 / 16): a number of gamma and the widths alone, since both are functions of w / wp.
+    Integrated once per (gamma, sigma_a, sigma_b) at wp = 1 rad/s and Hs = 4 m (m0 = 1)."""
 
     def shape(w):
-        return pierson_moskowitz(w, hs, tp) * _peak_enhancement(w, wp, gamma, sigma_a, sigma_b)
+        return pierson_moskowitz(w, 4.0, 2 * np.pi) * _peak_enhancement(
+            w, 1.0, gamma, sigma_a, sigma_b
+        )
 
-    m0 = (
-        quad(shape, 0.0, wp, limit=200)[0]
-        + quad(shape, wp, 3 * wp, limit=200)[0]
-        + quad(shape, 3 * wp, np.inf, limit=200)[0]
+    return (
+        quad(shape, 0.0, 1.0, limit=200)[0]
+        + quad(shape, 1.0, 3.0, limit=200)[0]
+        + quad(shape, 3.0, np.inf, limit=200)[0]
     )
-    return shape(np.asarray(omega, dtype=float)) * (hs**2 / 16.0) / m0
 
 
 def spectrum(name: str, omega, hs: float, tp: float, gamma: float = 3.3):
