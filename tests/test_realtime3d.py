@@ -23,6 +23,7 @@ from cranedrake.realtime.messages import CRANE3D, SENSORS_3D
 from cranedrake.realtime.supervisor import (
     AUTO,
     HOLD,
+    OPERATOR,
     REFUSED,
     S_MODE,
     S_REF,
@@ -212,3 +213,33 @@ def test_the_3d_controller_and_crane_as_two_programs_take_both_drives_without_a_
     assert step < 0.02 * scenario.crane3d.limits.slew_torque
     assert {"phi", "sigma", "slew_torque"} <= set(rec.signals)
     assert np.ptp(rec.beta[rec.t > 2.0]) > 1e-3  # on the law, blended in over a period
+
+
+def test_the_3d_operator_panel_takes_both_drives_and_gives_them_back(tmp_path):
+    """Over memq:// the 3-D panel (``OPERATOR_3D``) takes both drives at 0.2 s to 0.01 rad of
+    slew and 0.005 rad of luff from their start angles, and gives them back at 2.6 s, with
+    2 s blends: both supervisors follow the operator (the slew and the luff within 2e-3 rad
+    of the panel's angles by 2.5 s; measured 1e-4 and 4e-4), no limit acts, the luff torque
+    changes by at most 2 % of its holding torque in a sensor period (measured 1.0 %; with
+    1 s blends the blend reached the luff's rate limit and kicked the torque by 10 MN m, the
+    limits' documented step), and the log says when the operator had them."""
+    crane = params.tacs1_3d(slew_angle=math.radians(45.0))
+    motion, law = _oblique(crane), SwingFeedback(LAW, LAW)
+    sigma_op, beta_op = crane.slew_angle + 0.01, crane.crane.boom.luff_angle + 0.005
+    log = MessageLog(CRANE3D)
+    hil = run_hil3d(crane, motion, law, 3.2, realtime_rate=0.5, command_period=0.01,
+                    safety=crane3d_safety(crane, ramp_s=2.0), log=log,
+                    panel=[(0.2, 1.0, sigma_op, beta_op), (2.6, 0.0, 0.0, 0.0)])  # fmt: skip
+    t = hil.status_t
+    for status in (hil.status, hil.slew_status):
+        modes = status[0].astype(int)
+        assert np.all(modes[(t > 0.4) & (t < 2.6)] == OPERATOR)
+        assert np.all(modes[t > 2.8] == AUTO)
+        assert status[4][-1] == 0  # no limit acted
+    assert abs(np.interp(2.5, hil.t, hil.sigma) - sigma_op) < 2e-3
+    assert abs(np.interp(2.5, hil.t, hil.beta) - beta_op) < 2e-3
+    luff = hil.torques["luff"]
+    assert np.max(np.abs(np.diff(luff))) < 0.02 * np.median(np.abs(luff))
+    rec = replay(log.save(tmp_path / "panel.npz"))
+    assert np.all(rec["manual"][(rec.t > 0.4) & (rec.t < 2.55)] == 1.0)
+    assert np.all(rec["manual"][rec.t > 2.8] == 0.0)

@@ -61,6 +61,7 @@ from cranedrake.builders.parts import (
 from cranedrake.params import Cargo, require
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
 from cranedrake.realtime.crane_loop import (
+    AddOperatorPanel,
     AxisDrive,
     HilResult,
     LoopClock,
@@ -75,8 +76,6 @@ from cranedrake.realtime.messages import (
     SENSORS_3D,
     AddChannelInput,
     AddChannelOutput,
-    ChannelPublisher,
-    MessageEncoder,
 )
 from cranedrake.realtime.supervisor import (
     Safety,
@@ -267,33 +266,6 @@ class PlantSim3dDiagram:
         fields.get_output_port().Eval(fields.GetMyContextFromRoot(context))
 
 
-def AddOperatorPanel3d(builder, lcm, moves, period: float = 0.1):
-    """The 3-D crane's operator panel (``OPERATOR_3D``) on ``lcm``, as
-    ``crane_loop.AddOperatorPanel``: ``moves`` [(t, manual, sigma_operator, beta_operator),
-    ...] held from each time on, published every ``period`` [s] from the first move."""
-    from pydrake.systems.primitives import TrajectorySource
-    from pydrake.trajectories import PiecewisePolynomial
-
-    moves = [tuple(float(v) for v in m) for m in moves]
-    require(len(moves) >= 1 and all(len(m) == 4 for m in moves)
-            and all(b[0] > a[0] for a, b in zip(moves, moves[1:])), "operator moves",
-            "[(t, manual, sigma_operator, beta_operator), ...] with increasing t",
-            moves)  # fmt: skip
-    times = [m[0] for m in moves] + [moves[-1][0] + 1.0]
-    values = np.array([m[1:] for m in moves] + [moves[-1][1:]]).T
-    source = builder.AddNamedSystem(
-        "operator_panel", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, values))
-    )
-    encoder = builder.AddNamedSystem("operator_encoder", MessageEncoder(OPERATOR_3D))
-    builder.Connect(source.get_output_port(), encoder.get_input_port())
-    before = [(0.0, times[0])] if times[0] > 0 else []
-    pub = builder.AddNamedSystem(
-        "operator_publisher", ChannelPublisher(OPERATOR_3D, lcm, period, before)
-    )
-    builder.Connect(encoder.get_output_port(), pub.get_input_port())
-    return pub
-
-
 def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
                             operator: OperatorCommands | None = None, mru=None, wind=None,
                             sensor_period: float = SENSORS_3D.period, silent=(),
@@ -303,7 +275,8 @@ def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
     measures it (None: exactly), the ``wind`` at the cargo (None: still air); ``holding``
     (slew, luff) [N m] until the first command arrives; its sensors every ``sensor_period``
     [s] except within the ``silent`` intervals; with ``panel`` moves an operator's panel
-    beside it (``AddOperatorPanel3d``)."""
+    beside it (``crane_loop.AddOperatorPanel`` on ``OPERATOR_3D``: (t, manual,
+    sigma_operator, beta_operator))."""
     operator = OperatorCommands() if operator is None else operator
     require(not operator.slew and not operator.luff, "operator slew and luff moves",
             "none over the bus (module docstring)", (len(operator.slew), len(operator.luff)),
@@ -351,7 +324,7 @@ def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
         builder.Connect(port, fields.get_input_port(i))
     AddChannelOutput(builder, lcm, SENSORS_3D, fields.get_output_port(), sensor_period, silent)
     if panel:
-        AddOperatorPanel3d(builder, lcm, panel)
+        AddOperatorPanel(builder, lcm, panel, channel=OPERATOR_3D)
     logs = {
         "cable": LogVectorOutput(plant.cable_output, builder, sensor_period),
         "cable_out_of_plane": LogVectorOutput(

@@ -216,24 +216,27 @@ class PlantSimDiagram:
     logs: dict
 
 
-def AddOperatorPanel(builder, lcm, moves, period: float = 0.1):
-    """An operator's panel on ``lcm``: ``moves`` [(t, manual, beta_operator), ...] (times
-    increasing) held from each time on, published as ``OPERATOR`` every ``period`` [s] from
-    the first move (a stand-in for the crane's panel in tests and examples)."""
+def AddOperatorPanel(builder, lcm, moves, period: float = 0.1, channel=OPERATOR):
+    """An operator's panel on ``lcm``: ``moves`` [(t, manual, angle...), ...] (times
+    increasing; the planar ``OPERATOR``'s (t, manual, beta_operator), the 3-D crane's
+    ``OPERATOR_3D``'s (t, manual, sigma_operator, beta_operator)) held from each time on,
+    published as ``channel`` every ``period`` [s] from the first move (a stand-in for the
+    crane's panel in tests and examples)."""
     moves = [tuple(float(v) for v in m) for m in moves]
-    require(len(moves) >= 1 and all(len(m) == 3 for m in moves)
+    fields = ", ".join(channel.fields)
+    require(len(moves) >= 1 and all(len(m) == 1 + channel.size for m in moves)
             and all(b[0] > a[0] for a, b in zip(moves, moves[1:])), "operator moves",
-            "[(t, manual, beta_operator), ...] with increasing t", moves)  # fmt: skip
+            f"[(t, {fields}), ...] with increasing t", moves)  # fmt: skip
     times = [m[0] for m in moves] + [moves[-1][0] + 1.0]
-    values = np.array([[m[1], m[2]] for m in moves] + [[moves[-1][1], moves[-1][2]]]).T
+    values = np.array([m[1:] for m in moves] + [moves[-1][1:]]).T
     source = builder.AddNamedSystem(
         "operator_panel", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, values))
     )
-    encoder = builder.AddNamedSystem("operator_encoder", MessageEncoder(OPERATOR))
+    encoder = builder.AddNamedSystem("operator_encoder", MessageEncoder(channel))
     builder.Connect(source.get_output_port(), encoder.get_input_port())
     before = [(0.0, times[0])] if times[0] > 0 else []  # nothing said before the first move
     pub = builder.AddNamedSystem(
-        "operator_publisher", ChannelPublisher(OPERATOR, lcm, period, before)
+        "operator_publisher", ChannelPublisher(channel, lcm, period, before)
     )
     builder.Connect(encoder.get_output_port(), pub.get_input_port())
     return pub
