@@ -32,6 +32,8 @@ import numpy as np
 from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
+from cranedrake.builders.crane3d import CABLE_IN, CABLE_OUT, LUFF, SLEW
+from cranedrake.builders.parts import start_mru
 from cranedrake.files.record import Channel, RunRecord
 from cranedrake.params import require
 from cranedrake.realtime.crane_loop import (
@@ -192,12 +194,8 @@ def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=
     return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)
 
 
-PLANT_3D = {
-    "cable": PLANT["cable"],
-    "cable_out_of_plane": Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2")),
-    "slew": Channel(("sigma", "sigma_dot"), ("rad", "rad/s")),
-    "boom": PLANT["boom"],
-}
+#: The simulated 3-D crane's record: the 3-D diagram's channels (``builders.crane3d``).
+PLANT_3D = {"cable": CABLE_IN, "cable_out_of_plane": CABLE_OUT, "slew": SLEW, "boom": LUFF}
 
 
 def _run_plant_sim3d(scenario, duration, realtime_rate, silent, progress) -> RunRecord:
@@ -216,8 +214,6 @@ def _run_plant_sim3d(scenario, duration, realtime_rate, silent, progress) -> Run
     context = sim.get_mutable_context()
     sim_diagram.plant.set_state(sim_diagram.plant.GetMyMutableContextFromRoot(context),
                                 (slew, luff, scenario.theta0, scenario.phi0))  # fmt: skip
-    from cranedrake.builders.parts import start_mru
-
     start_mru(context, sim_diagram.mru, scenario.motion)
     # its compiled kernels loaded before the clock starts: a first step that loads them
     # would fall behind real time, and the controller's watchdog would see a silence
