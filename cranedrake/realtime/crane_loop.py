@@ -102,6 +102,12 @@ class ControllerDiagram:
     clock: LoopClock
     supervisor: Supervisor
     status_log: object
+    reference: object = None  # the law's reference output port
+
+    def warm_up(self, context) -> None:
+        """Load the law's compiled kernel before the real-time clock starts (loaded on the
+        first tick, it would stall the loop: ``crane3d_loop.Controller3dDiagram.warm_up``)."""
+        self.reference.Eval(self.reference.get_system().GetMyContextFromRoot(context))
 
 
 def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None,
@@ -159,7 +165,7 @@ def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None
     status_log = LogVectorOutput(guard.GetOutputPort("status"), builder, period)
     diagram = builder.Build()
     diagram.set_name("crane_controller")
-    return ControllerDiagram(diagram, delay, pid, clock, guard, status_log)
+    return ControllerDiagram(diagram, delay, pid, clock, guard, status_log, reference)
 
 
 class AxisDrive(LeafSystem):
@@ -214,6 +220,12 @@ class PlantSimDiagram:
     diagram: object
     plant: object
     logs: dict
+
+    def warm_up(self, context) -> None:
+        """Load the plant's compiled kernels before the real-time clock starts."""
+        self.diagram.EvalTimeDerivatives(context)
+        fields = self.diagram.GetSubsystemByName("sensor_fields")
+        fields.get_output_port().Eval(fields.GetMyContextFromRoot(context))
 
 
 def AddOperatorPanel(builder, lcm, moves, period: float = 0.1, channel=OPERATOR):

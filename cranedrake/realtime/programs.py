@@ -124,13 +124,13 @@ def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_pa
         ctrl = build_crane3d_controller(scenario.crane3d, scenario.swing, lcm,
                                         rt.command_period, rt.safety)  # fmt: skip
         guards, status_port = list(ctrl.supervisors.values()), "luff"
-        ctrl.warm_up(ctrl.diagram.CreateDefaultContext())  # its kernel, before the clock
         config = ctrl.config()
     else:
         ctrl = build_crane_controller(scenario.crane, scenario.feedback, lcm,
                                       command_period=rt.command_period,
                                       safety=rt.safety)  # fmt: skip
         guards, status_port, config = [ctrl.supervisor], None, None
+    ctrl.warm_up(ctrl.diagram.CreateDefaultContext())  # its kernel, before the clock
     sim = Simulator(ctrl.diagram)
     if config is not None:
         ApplySimulatorConfig(config, sim)
@@ -180,6 +180,7 @@ def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=
     context = sim.get_mutable_context()
     plant_context = sim_diagram.plant.GetMyMutableContextFromRoot(context)
     sim_diagram.plant.set_state(plant_context, crane.boom.luff_angle, scenario.theta0)
+    sim_diagram.warm_up(context)  # its kernels, before the clock
     sim.set_target_realtime_rate(realtime_rate)
     sim.Initialize()
     _advance(sim, duration, progress)
