@@ -176,6 +176,9 @@ realtime: {slew_torque_Nm: 1.0e6}
     path.write_text(moved)
     with pytest.raises(ScenarioError, match="crane3d.operator.slew: not with realtime"):
         load_scenario(path)
+    path.write_text(text + "sensors: {mru: {}}\n")
+    with pytest.raises(ScenarioError, match="sensors.mru: not with realtime"):
+        load_scenario(path)
     planar = text.split("slew_deg: 45")[0] + "horizon_s: 5\nrealtime: {slew_rate_rad_s: 0.1}\n"
     path.write_text(planar)
     with pytest.raises(ScenarioError, match="realtime.slew_rate_rad_s"):

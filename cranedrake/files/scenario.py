@@ -460,6 +460,11 @@ def build_scenario(spec: ScenarioFile, source: str = "") -> Scenario:
                 "(the scale experiment's and the landing's are not built); remove platform "
                 "or landing"
             )
+        if spec.sensors is not None and spec.sensors.mru is not None:
+            raise ScenarioError(
+                "sensors.mru: not with realtime (the simulated crane publishes the ship's exact "
+                "motion; a motion reference unit over the bus is not built); remove one"
+            )
         realtime = _realtime(spec.realtime, crane, feedback, three_d)
     landing = None
     if spec.landing is not None:
