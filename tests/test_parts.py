@@ -36,7 +36,7 @@ def test_a_user_wired_crane_matches_the_builder_bit_for_bit():
     loggers = AddLoggers(builder, {"cable": (plant.cable_output, CABLE)}, law.sample_period)
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    fill_delay_line(context, delay, law, 0.2)
+    fill_delay_line(context, delay, 0.2)
     start_boom_on_reference(context, plant, reference, pid, crane, crane.pid.ki, 0.2)
     handles = build_crane_diagram(crane, motion, law, BoomDrive.PID)
     simulator = run_simulation(diagram, context, 5.0, handles.default_config())

@@ -217,10 +217,10 @@ def test_the_3d_operator_panel_takes_both_drives_and_gives_them_back(tmp_path):
     slew and 0.005 rad of luff from their start angles, and gives them back at 2.6 s, with
     2 s blends: both supervisors follow the operator (the slew and the luff within 2e-3 rad
     of the panel's angles by 2.5 s; measured 1e-4 and 4e-4), no limit acts, the luff torque
-    does not step at either hand-over (on an idle machine it changed by at most 1.0 % of its
-    holding torque per 5 ms over the whole run; with 1 s blends the blend reached the luff's
-    rate limit and kicked it by 10 MN m, the limits' documented step), and the log says when
-    the operator had them."""
+    does not step at either hand-over (its largest change per 5 ms over the whole run was
+    1.0 % and 2.8 % of its holding torque in two runs; with 1 s blends the blend reached the
+    luff's rate limit, 55 ticks, and kicked it by 10 MN m, the limits' documented step), and
+    the log says when the operator had them."""
     crane = params.tacs1_3d(slew_angle=math.radians(45.0))
     motion, law = _oblique(crane), SwingFeedback(LAW, LAW)
     sigma_op, beta_op = crane.slew_angle + 0.01, crane.crane.boom.luff_angle + 0.005
@@ -236,14 +236,16 @@ def test_the_3d_operator_panel_takes_both_drives_and_gives_them_back(tmp_path):
         assert status[4][-1] == 0  # no limit acted
     assert abs(np.interp(2.5, hil.t, hil.sigma) - sigma_op) < 2e-3
     assert abs(np.interp(2.5, hil.t, hil.beta) - beta_op) < 2e-3
-    # no step at either hand-over: the luff torque's changes just after each are no larger
-    # than its changes around it (as the planar panel's test)
+    # no step at either hand-over: the luff torque's largest change just after each is at
+    # most 3 times the median change around it, as the planar panel's test (the changes of
+    # each command: the 5 ms record repeats a 10 ms command's torque; measured 0.39 and 0.77;
+    # with 1 s blends 49.6 at the take-over)
     luff = hil.torques["luff"]
     change, tc = np.abs(np.diff(luff)), hil.t[1:]
     for switch in (0.2, 2.6):
         near = (tc > switch) & (tc < switch + 0.05)
-        around = (tc > switch - 0.2) & (tc < switch + 0.5)
-        assert np.max(change[near]) <= 3.0 * np.percentile(change[around], 90)
+        around = (tc > switch - 0.2) & (tc < switch + 0.5) & (change > 0)
+        assert np.max(change[near]) <= 3.0 * np.median(change[around])
     rec = replay(log.save(tmp_path / "panel.npz"))
     assert np.all(rec["manual"][(rec.t > 0.4) & (rec.t < 2.55)] == 1.0)
     assert np.all(rec["manual"][rec.t > 2.8] == 0.0)

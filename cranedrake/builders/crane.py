@@ -107,7 +107,7 @@ class CraneDiagram:
         if self.feedback is not None and self.delay is None:  # open loop: fix the input
             self.diagram.get_input_port().FixValue(context, [theta0, 0.0, 0.0])
         if self.delay is not None:
-            fill_delay_line(context, self.delay, self.feedback, theta0)
+            fill_delay_line(context, self.delay, theta0)
         if self.drive is BoomDrive.PID:
             start_boom_on_reference(
                 context,

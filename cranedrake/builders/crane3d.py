@@ -44,6 +44,8 @@ from cranedrake.builders.operator import (
     check_moves,
 )
 from cranedrake.builders.parts import (
+    BOOM_STATE,
+    CABLE,
     AddLoggers,
     AddMotionReferenceUnit,
     AddShipMotion,
@@ -60,14 +62,19 @@ from cranedrake.params._checks import require
 from cranedrake.params.crane3d import Crane3d, SwingFeedback
 from cranedrake.params.mru import Mru
 from cranedrake.seas.wind import AddWind, WindComponents
-from cranedrake.systems.crane3d_plant import SHIP_PORTS, Crane3dPlant, holding_torques_3d
+from cranedrake.systems.crane3d_plant import (
+    SHIP_PORTS,
+    SHIP_UNITS,
+    Crane3dPlant,
+    holding_torques_3d,
+)
 from cranedrake.systems.scheduled_delay import ScheduledDelayLine, scheduled_steps
 from cranedrake.systems.swing_feedback3d import SwingFeedbackLaw3d
 
-CABLE_IN = Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2"))
+CABLE_IN = CABLE  # the planar crane's cable channel (builders.parts)
 CABLE_OUT = Channel(("phi", "phi_dot", "phi_ddot"), ("rad", "rad/s", "rad/s^2"))
 SLEW = Channel(("sigma", "sigma_dot"), ("rad", "rad/s"))
-LUFF = Channel(("beta", "beta_dot"), ("rad", "rad/s"))
+LUFF = BOOM_STATE
 REFERENCES = Channel(
     ("sigma_ref", "sigma_ref_dot", "sigma_ref_ddot", "beta_ref", "beta_ref_dot", "beta_ref_ddot"),
     ("rad", "rad/s", "rad/s^2") * 2,
@@ -204,7 +211,7 @@ class Crane3dDiagram:
             )
         for plane, delay in self.delays.items():
             start = theta0 if plane == "luff" else phi0
-            fill_swing_delay(context, delay, getattr(self.feedback, plane), start)
+            fill_delay_line(context, delay, start)
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         # The references depend on the cable's delayed history only, not the plant's state.
         refs = self.references.Eval(self.references.get_system().GetMyContextFromRoot(context))
@@ -300,14 +307,6 @@ def AddSwingDelay(builder: DiagramBuilder, plane: str, feedback, signal_port, de
     builder.Connect(hoist_port, delay.hoist_input)
     builder.Connect(delay.delayed_output, delayed_port)
     return delay
-
-
-def fill_swing_delay(context, delay, feedback, start: float) -> None:
-    """The constant history [``start``, 0, 0] in a delay line of ``AddSwingDelay``."""
-    if isinstance(delay, DiscreteTimeDelay):
-        fill_delay_line(context, delay, feedback, start)
-    else:
-        delay.fill(delay.GetMyMutableContextFromRoot(context), [start, 0.0, 0.0])
 
 
 def build_crane3d_diagram(
@@ -447,9 +446,8 @@ def build_crane3d_diagram(
     for axis, drive in drives.items():
         channels[f"{axis}_demands"] = (drive.demand, DEMANDS[axis])
         channels[f"{axis}_command"] = (drive.desired, COMMANDS[axis])
-    units = {"surge": "m", "sway": "m", "heave": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
     for name in SHIP_PORTS:
-        channels[name] = (getattr(ship, f"{name}_output"), motion_channel(name, units[name]))
+        channels[name] = (getattr(ship, f"{name}_output"), motion_channel(name, SHIP_UNITS[name]))
     loggers = AddLoggers(builder, channels, log_period)
     diagram = builder.Build()
     diagram.set_name("crane3d")

@@ -104,7 +104,7 @@ class ExperimentDiagram:
             self.diagram.SetRandomContext(context, RandomGenerator(self.sensors.noise_seed))
         self.platform.set_home(context)
         if self.delay is not None:
-            fill_delay_line(context, self.delay, self.feedback, theta0)
+            fill_delay_line(context, self.delay, theta0)
         ki = self.pid_gains.ki if self.pid is not None else 0.0  # computed torque: no integral
         # With an observer the law's start reads its estimate, which reads the encoders, which
         # read the boom's start: from a guess at the nominal luff angle, a second pass starts

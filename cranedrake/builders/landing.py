@@ -30,6 +30,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, LogVectorOutput, MatrixGain, Multiplexer
 
+from cranedrake.builders.parts import fill_delay_line
 from cranedrake.landing.routine import (
     PHASES,
     LandingRoutineController,
@@ -203,19 +204,19 @@ def landing_start(c, omega, scene: LandingScene, container: Container, p,
     y0 = deck0 + values[3] + scene.start_height + 0.5 * container.height
     phi = mean_wind_deflection(wind, p)
     stretch = p.mass * p.gravity / (p.ea * math.cos(phi))  # T / EA, T = m g / cos(phi)
+
+    def rope(tip):  # the paid-out length that hangs the cargo at y0 below ``tip``, leaning phi
+        return (tip[1] - y0) / (math.cos(phi) * (1.0 + stretch))
+
     beta, tip = swing.luff, ship_tip
     if swing.on > 0.5:
         roll, sway = (values[4], rates[4]), (values[5], rates[5])
-        length = (tip[1] - y0) / (math.cos(phi) * (1.0 + stretch))
         for _ in range(3):  # k l sin(phi) moves the tip, and the tip the length: a fixed point
-            beta, ref_rate = luff_reference((phi, 0.0), roll, sway, length, swing)
+            beta, ref_rate = luff_reference((phi, 0.0), roll, sway, rope(tip), swing)
             rate = luff_servo_rate(beta, beta, ref_rate, swing)
             tip = luffed_tip(ship_tip, roll, beta, rate, swing)
-            length = (tip[1] - y0) / (math.cos(phi) * (1.0 + stretch))
-    drop = tip[1] - y0
-    length = drop / (math.cos(phi) * (1.0 + stretch)) if phi != 0.0 else drop / (1.0 + stretch)
-    x0 = tip[0] + drop * math.tan(phi) if phi != 0.0 else tip[0]
-    state = np.array([x0, y0, tip[2], tip[3], length, 0.0])
+    x0 = tip[0] + (tip[1] - y0) * math.tan(phi)
+    state = np.array([x0, y0, tip[2], tip[3], rope(tip), 0.0])
     return LandingStart(state, float(beta), float(tip[1] - ship_tip[1]), float(phi))
 
 
@@ -501,10 +502,7 @@ class LandingDiagram:
         self.plant.set_state(self.plant.GetMyMutableContextFromRoot(ctx), self.start.state)
         if self.luff is not None:
             self.luff.set_luff(self.luff.GetMyMutableContextFromRoot(ctx), self.start.luff)
-            rows = self.delay.GetMyContextFromRoot(ctx).get_discrete_state(0).size() // 3
-            self.delay.GetMyMutableContextFromRoot(ctx).SetDiscreteState(
-                0, np.tile([self.start.rope_angle, 0.0, 0.0], rows)
-            )  # both delay lines: one discrete state of (samples x 3)
+            fill_delay_line(ctx, self.delay, self.start.rope_angle)
 
 
 def landing_metrics(rec: LandingRecord, container: Container, hoist: Hoist) -> dict:

@@ -247,13 +247,15 @@ def AddLoggers(builder: DiagramBuilder, channels: dict, period: float) -> dict:
 # ---------------------------------------------------------------------------------------
 
 
-def fill_delay_line(context, delay, feedback: DelayedFeedback, theta0: float) -> None:
-    """The constant history theta = theta0, theta' = theta'' = 0 in a ``DiscreteTimeDelay``,
-    which holds N + 1 samples (ASSUMPTION: a released cargo was held at theta0 long enough
-    for the controller to settle to it)."""
-    delay.GetMyMutableContextFromRoot(context).SetDiscreteState(
-        0, np.tile([theta0, 0.0, 0.0], feedback.delay_steps + 1)
-    )
+def fill_delay_line(context, delay, theta0: float) -> None:
+    """The constant history theta = theta0, theta' = theta'' = 0 in every sample of a delay
+    line of [theta, theta', theta''] (Drake's ``DiscreteTimeDelay``, N + 1 samples, or a
+    ``systems.ScheduledDelayLine``, its capacity's: either one discrete state of samples x 3)
+    in the root ``context`` (ASSUMPTION: a released cargo was held at theta0 long enough for
+    the controller to settle to it)."""
+    mine = delay.GetMyMutableContextFromRoot(context)
+    samples = mine.get_discrete_state(0).size() // 3
+    mine.SetDiscreteState(0, np.tile([theta0, 0.0, 0.0], samples))
 
 
 def start_boom_on_reference(

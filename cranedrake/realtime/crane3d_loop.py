@@ -48,13 +48,13 @@ from cranedrake.builders.crane3d import (
     AddSwingDelay,
     OperatorCommands,
     build_crane3d_diagram,
-    fill_swing_delay,
 )
 from cranedrake.builders.crane3d_parts import AddDrive
 from cranedrake.builders.operator import AddOperatorProfile
 from cranedrake.builders.parts import (
     AddMotionReferenceUnit,
     AddShipMotion,
+    fill_delay_line,
     simulator_config,
     start_mru,
 )
@@ -65,6 +65,7 @@ from cranedrake.realtime.crane_loop import (
     AxisDrive,
     HilResult,
     LoopClock,
+    PlantSimDiagram,
     check_lcm_url,
     run_together,
     sent_latency,
@@ -115,10 +116,15 @@ def check_realtime_3d(swing: SwingFeedback | None, operator: OperatorCommands | 
             "false over the bus (its feedback part would bypass the safety layer)",
             swing.saturation_aware)  # fmt: skip
     if operator is not None:
-        require(not operator.slew and not operator.luff, "operator slew and luff moves",
-                "none over the bus (the law's commands are the start angles; the operator "
-                "takes the boom on the panel, OPERATOR_3D)",
-                (len(operator.slew), len(operator.luff)), "operator")  # fmt: skip
+        check_operator_3d(operator)
+
+
+def check_operator_3d(operator: OperatorCommands) -> None:
+    """No slew or luff moves over the bus (module docstring), refused by name."""
+    require(not operator.slew and not operator.luff, "operator slew and luff moves",
+            "none over the bus (the law's commands are the start angles; the operator takes "
+            "the boom on the panel, OPERATOR_3D)", (len(operator.slew), len(operator.luff)),
+            "operator")  # fmt: skip
 
 
 @dataclass
@@ -251,25 +257,10 @@ def build_crane3d_controller(crane: Crane3d, swing: SwingFeedback, lcm,
                                period)  # fmt: skip
 
 
-@dataclass
-class PlantSim3dDiagram:
-    diagram: object
-    plant: object
-    mru: object | None
-    logs: dict
-
-    def warm_up(self, context) -> None:
-        """Load the plant's compiled kernels (its derivatives and its sensors' outputs)
-        before the real-time clock starts (``Controller3dDiagram.warm_up``)."""
-        self.diagram.EvalTimeDerivatives(context)
-        fields = self.diagram.GetSubsystemByName("sensor_fields")
-        fields.get_output_port().Eval(fields.GetMyContextFromRoot(context))
-
-
 def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
                             operator: OperatorCommands | None = None, mru=None, wind=None,
                             sensor_period: float = SENSORS_3D.period, silent=(),
-                            panel=()) -> PlantSim3dDiagram:  # fmt: skip
+                            panel=()) -> PlantSimDiagram:  # fmt: skip
     """The simulated 3-D crane (module docstring) on ``lcm``: ``motion`` as
     ``AddShipMotion`` takes it, the ``operator``'s hoist moves, the ship's motion as ``mru``
     measures it (None: exactly), the ``wind`` at the cargo (None: still air); ``holding``
@@ -278,9 +269,7 @@ def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
     beside it (``crane_loop.AddOperatorPanel`` on ``OPERATOR_3D``: (t, manual,
     sigma_operator, beta_operator))."""
     operator = OperatorCommands() if operator is None else operator
-    require(not operator.slew and not operator.luff, "operator slew and luff moves",
-            "none over the bus (module docstring)", (len(operator.slew), len(operator.luff)),
-            "operator")  # fmt: skip
+    check_operator_3d(operator)
     cargo = crane.crane.cargo
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
@@ -339,7 +328,7 @@ def build_crane3d_plant_sim(crane: Crane3d, motion, lcm, holding=(0.0, 0.0),
         logs[f"{axis}_torque"] = LogVectorOutput(port, builder, sensor_period)
     diagram = builder.Build()
     diagram.set_name("crane3d_plant_sim")
-    return PlantSim3dDiagram(diagram, plant, unit, logs)
+    return PlantSimDiagram(diagram, plant, logs, unit)
 
 
 def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
@@ -378,9 +367,8 @@ def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
     )
     start_mru(ctx_p, crane_sim.mru, motion)
     # the controller was running: until the first message it has the crane's sensors at t = 0
-    fields = crane_sim.diagram.GetSubsystemByName("sensor_fields")
-    now = fields.get_output_port().Eval(fields.GetMyContextFromRoot(ctx_p))
-    ctrl = build_crane3d_controller(crane, swing, lcm, command_period, safety, now)
+    ctrl = build_crane3d_controller(crane, swing, lcm, command_period, safety,
+                                    crane_sim.sensors(ctx_p))  # fmt: skip
     sim_c = Simulator(ctrl.diagram)
     ctx_c = sim_c.get_mutable_context()
     for axis, index in (("slew", 0), ("luff", 3)):
@@ -395,7 +383,7 @@ def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
                     b.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
                 )
     for plane, delay in ctrl.delays.items():
-        fill_swing_delay(ctx_c, delay, getattr(swing, plane), theta0 if plane == "luff" else phi0)
+        fill_delay_line(ctx_c, delay, theta0 if plane == "luff" else phi0)
     rates = run_together({"controller": sim_c, "crane": sim_p}, horizon, realtime_rate,
                          {"controller": ctrl.config(), "crane": one.default_config()})  # fmt: skip
     data = {k: lg.FindLog(ctx_p) for k, lg in crane_sim.logs.items()}
@@ -403,7 +391,8 @@ def run_hil3d(crane: Crane3d, motion, swing: SwingFeedback, horizon: float,
     return HilResult(
         t=data["cable"].sample_times(), theta=data["cable"].data()[0],
         beta=data["boom"].data()[0],
-        latency=sent_latency(data["received"].data(), data["command"].data()[2]),
+        latency=sent_latency(data["received"].data(),
+                             data["command"].data()[COMMANDS_3D.fields.index("sensor_time")]),
         ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
         status_t=status["luff"].sample_times(), status=status["luff"].data(),
         phi=data["cable_out_of_plane"].data()[0], sigma=data["slew"].data()[0],

@@ -58,6 +58,7 @@ from cranedrake.params import Crane, DelayedFeedback, require
 from cranedrake.realtime.messages import (
     COMMANDS,
     OPERATOR,
+    PLANAR,
     SENSORS,
     AddChannelInput,
     AddChannelOutput,
@@ -112,19 +113,24 @@ class ControllerDiagram:
 
 def build_crane_controller(crane: Crane, feedback: DelayedFeedback, lcm, x0=None,
                            compiled: bool = True, command_period: float | None = None,
-                           safety: Safety | None = None) -> ControllerDiagram:  # fmt: skip
+                           safety: Safety | None = None,
+                           last_sensors=None) -> ControllerDiagram:  # fmt: skip
     """The controller (module docstring) on ``lcm`` (a ``DrakeLcm``), publishing every
     ``command_period`` [s] (default: the law's sample period), its law's reference through
     the safety layer (``realtime.supervisor``; ``safety`` None: ``crane_safety(crane)``) and
     its torque saturated at ``safety.luff_torque``. The operator's panel (``OPERATOR``:
     none yet, the law) feeds the supervisor's ``operator`` input; its ``status`` is the
-    diagram's output port."""
+    diagram's output port. ``last_sensors``: the sensor fields it reads until the first
+    message arrives (a controller that was already running, ``run_hil``); None: the boom at
+    its nominal angle, everything else 0."""
     period = feedback.sample_period if command_period is None else command_period
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
     beta0 = crane.boom.luff_angle
     rest = np.zeros(SENSORS.size)
-    rest[3] = beta0
+    rest[PLANAR.encoder("luff")] = beta0
+    if last_sensors is not None:
+        rest = np.asarray(last_sensors, dtype=float)
     sensors = AddChannelInput(builder, lcm, SENSORS, rest)
     split = builder.AddNamedSystem("sensor_fields", Demultiplexer([3, 2, 3, 3, 1]))
     builder.Connect(sensors.GetOutputPort("value"), split.get_input_port())
@@ -217,15 +223,24 @@ class AxisDrive(LeafSystem):
 
 @dataclass
 class PlantSimDiagram:
+    """A simulated crane (``build_crane_plant_sim``, ``crane3d_loop.build_crane3d_plant_sim``)."""
+
     diagram: object
     plant: object
     logs: dict
+    mru: object | None = None  # its systems.MotionReferenceUnit (None: exact motion)
+
+    def sensors(self, context) -> np.ndarray:
+        """The sensor fields it publishes in ``context`` (the root's)."""
+        fields = self.diagram.GetSubsystemByName("sensor_fields")
+        return fields.get_output_port().Eval(fields.GetMyContextFromRoot(context))
 
     def warm_up(self, context) -> None:
-        """Load the plant's compiled kernels before the real-time clock starts."""
+        """Load the plant's compiled kernels (its derivatives and its sensors' outputs) before
+        the real-time clock starts: a first step that loads them would fall behind real time,
+        and the controller's watchdog would see a silence."""
         self.diagram.EvalTimeDerivatives(context)
-        fields = self.diagram.GetSubsystemByName("sensor_fields")
-        fields.get_output_port().Eval(fields.GetMyContextFromRoot(context))
+        self.sensors(context)
 
 
 def AddOperatorPanel(builder, lcm, moves, period: float = 0.1, channel=OPERATOR):
@@ -362,8 +377,18 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     holding = float(crane.pid.ki * pid_state[0]) if pid_state.size else 0.0
     if log is not None:
         log.attach(lcm)
+    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding,
+                                      sensor_period=sensor_period, silent=silent,
+                                      operator=operator)  # fmt: skip
+    sim_p = Simulator(crane_sim.diagram)
+    ctx_p = sim_p.get_mutable_context()
+    crane_sim.plant.GetMyMutableContextFromRoot(ctx_p).SetContinuousState(
+        one.plant.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
+    )
+    # the controller was running: until the first message it has the crane's sensors at t = 0
     ctrl = build_crane_controller(crane, feedback, lcm, command_period=command_period,
-                                  safety=safety)  # fmt: skip
+                                  safety=safety,
+                                  last_sensors=crane_sim.sensors(ctx_p))  # fmt: skip
     sim_c = Simulator(ctrl.diagram)
     ctx_c = sim_c.get_mutable_context()
     # the supervisor starts from the boom's reference, as the one diagram's boom does
@@ -375,14 +400,6 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     )
     # the one diagram's integral (the holding torque) as the supervisor's feed-forward
     ctrl.pid.GetMyMutableContextFromRoot(ctx_c).SetContinuousState(np.zeros_like(pid_state))
-    crane_sim = build_crane_plant_sim(crane, motion, lcm, holding,
-                                      sensor_period=sensor_period, silent=silent,
-                                      operator=operator)  # fmt: skip
-    sim_p = Simulator(crane_sim.diagram)
-    ctx_p = sim_p.get_mutable_context()
-    crane_sim.plant.GetMyMutableContextFromRoot(ctx_p).SetContinuousState(
-        one.plant.GetMyContextFromRoot(start).get_continuous_state_vector().CopyToVector()
-    )
     rates = run_together({"controller": sim_c, "crane": sim_p}, horizon, realtime_rate,
                          one.default_config())  # fmt: skip
     data = {k: log.FindLog(ctx_p) for k, log in crane_sim.logs.items()}
@@ -390,7 +407,8 @@ def run_hil(crane: Crane, motion, feedback: DelayedFeedback, horizon: float,
     return HilResult(
         t=data["cable"].sample_times(), theta=data["cable"].data()[0],
         beta=data["boom"].data()[0],
-        latency=sent_latency(data["received"].data(), data["command"].data()[1]),
+        latency=sent_latency(data["received"].data(),
+                             data["command"].data()[COMMANDS.fields.index("sensor_time")]),
         ticks=np.array(ctrl.clock.ticks), rate_achieved=rates,
         status_t=status.sample_times(), status=status.data(),
         torques={"luff": data["torque"].data()[0]},

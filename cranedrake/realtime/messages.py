@@ -58,6 +58,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from pydrake.systems.lcm import LcmSubscriberSystem
 
 from cranedrake.params import require
+from cranedrake.systems.crane3d_plant import SHIP_PORTS, SHIP_UNITS
 
 
 @dataclass(frozen=True)
@@ -132,11 +133,6 @@ OPERATOR = Channel(
     "CRANEDRAKE_CRANE_OPERATOR", ("manual", "beta_operator"), ("1", "rad"), None, "operator"
 )
 
-#: The ship's six motions at the crane's station as the 3-D crane's motion reference unit
-#: gives them (``systems.crane3d_plant.SHIP_PORTS``' order), each with its rate and
-#: acceleration.
-_SHIP = ("surge", "sway", "heave", "roll", "pitch", "yaw")
-_SHIP_UNITS = {"surge": "m", "sway": "m", "heave": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
 
 #: The 3-D crane's sensors (module docstring): the cable's in-plane angle theta and
 #: out-of-plane angle phi (the tip encoders), each with its two rates; the slew encoder
@@ -147,10 +143,11 @@ SENSORS_3D = Channel(
     "CRANEDRAKE_CRANE3D_SENSORS",
     ("theta", "theta_dot", "theta_ddot", "phi", "phi_dot", "phi_ddot", "sigma", "sigma_dot",
      "beta", "beta_dot", "l", "l_dot", "l_ddot")
-    + tuple(f"{n}{s}" for n in _SHIP for s in ("", "_rate", "_acceleration"))
+    + tuple(f"{n}{s}" for n in SHIP_PORTS for s in ("", "_rate", "_acceleration"))
     + ("slew_drive_torque", "luff_drive_torque"),
     ("rad", "rad/s", "rad/s^2") * 2 + ("rad", "rad/s") * 2 + ("m", "m/s", "m/s^2")
-    + tuple(f"{_SHIP_UNITS[n]}{s}" for n in _SHIP for s in ("", "/s", "/s^2")) + ("N m", "N m"),
+    + tuple(f"{SHIP_UNITS[n]}{s}" for n in SHIP_PORTS for s in ("", "/s", "/s^2"))
+    + ("N m", "N m"),
     0.005,
     "crane",
 )  # fmt: skip
@@ -189,7 +186,6 @@ class MessageSet:
     sensors: Channel
     commands: Channel
     operator: Channel
-    axes: tuple  # the drives' names, in the commands' order
 
     def torque(self, axis: str) -> int:
         """The index of the axis's torque in the commands."""
@@ -214,9 +210,9 @@ class MessageSet:
 
 
 #: The planar crane's message set (its luff drive).
-PLANAR = MessageSet(SENSORS, COMMANDS, OPERATOR, ("luff",))
+PLANAR = MessageSet(SENSORS, COMMANDS, OPERATOR)
 #: The 3-D crane's message set (its slew and luff drives).
-CRANE3D = MessageSet(SENSORS_3D, COMMANDS_3D, OPERATOR_3D, ("slew", "luff"))
+CRANE3D = MessageSet(SENSORS_3D, COMMANDS_3D, OPERATOR_3D)
 
 
 class MessageEncoder(LeafSystem):

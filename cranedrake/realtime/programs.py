@@ -32,9 +32,9 @@ import numpy as np
 from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
-from cranedrake.builders.crane3d import CABLE_IN, CABLE_OUT, LUFF, SLEW
-from cranedrake.builders.parts import start_mru
-from cranedrake.files.record import Channel, RunRecord
+from cranedrake.builders.crane3d import CABLE_OUT, SLEW
+from cranedrake.builders.parts import BOOM_STATE, CABLE, start_mru
+from cranedrake.files.record import RunRecord
 from cranedrake.params import require
 from cranedrake.realtime.crane_loop import (
     build_crane_controller,
@@ -156,80 +156,58 @@ def run_controller(scenario, duration: float, realtime_rate: float = 1.0, log_pa
                          sim.get_context().get_time() / (time.perf_counter() - wall))  # fmt: skip
 
 
-PLANT = {
-    "cable": Channel(("theta", "theta_dot", "theta_ddot"), ("rad", "rad/s", "rad/s^2")),
-    "boom": Channel(("beta", "beta_dot"), ("rad", "rad/s")),
-}
+#: The simulated cranes' records: the one diagrams' channels (``builders.parts``,
+#: ``builders.crane3d``), and each drive's applied torque.
+PLANT = {"cable": CABLE, "boom": BOOM_STATE}
+PLANT_3D = {"cable": CABLE, "cable_out_of_plane": CABLE_OUT, "slew": SLEW, "boom": BOOM_STATE}
 
 
 def run_plant_sim(scenario, duration: float, realtime_rate: float = 1.0, silent=(),
                   progress=None) -> RunRecord:  # fmt: skip
     """The simulated crane of ``scenario`` for ``duration`` seconds (module docstring),
-    silent within ``silent`` [(start, end), ...]; its record: the cable, the boom and the
-    torque its drive applied (the commanded one, or its brake's)."""
+    silent within ``silent`` [(start, end), ...], started at rest at its luff (and slew)
+    angle with the cable at ``theta0`` (and ``phi0``); its record: the cable, the boom (the
+    3-D crane's also phi and sigma) and the torque each drive applied (the commanded one, or
+    its brake's)."""
     rt = _settings(scenario)
     require(np.isfinite(duration) and 0 < duration <= 86400, "duration", "in (0, 86400] s",
             duration)  # fmt: skip
+    lcm = bus(rt.lcm_url)
     if scenario.crane3d is not None:
-        return _run_plant_sim3d(scenario, duration, realtime_rate, silent, progress)
-    crane = scenario.crane
-    hold = holding_torque(crane.boom.luff_angle, scenario.theta0, crane)
-    sim_diagram = build_crane_plant_sim(crane, scenario.motion, bus(rt.lcm_url), hold,
-                                        sensor_period=rt.sensor_period, silent=silent)  # fmt: skip
-    sim = Simulator(sim_diagram.diagram)
+        from cranedrake.realtime.crane3d_loop import build_crane3d_plant_sim
+        from cranedrake.systems.crane3d_plant import holding_torques_3d
+
+        crane = scenario.crane3d
+        slew, luff = crane.slew_angle, crane.crane.boom.luff_angle
+        built = build_crane3d_plant_sim(
+            crane, scenario.motion, lcm, holding_torques_3d(crane, slew, luff),
+            scenario.operator, scenario.mru, scenario.wind, rt.sensor_period, silent,
+        )  # fmt: skip
+        start = ((slew, luff, scenario.theta0, scenario.phi0),)  # set_state's q
+        channels, torques = PLANT_3D, {"slew_torque": "slew_torque", "luff_torque": "luff_torque"}
+    else:
+        crane = scenario.crane
+        hold = holding_torque(crane.boom.luff_angle, scenario.theta0, crane)
+        built = build_crane_plant_sim(crane, scenario.motion, lcm, hold,
+                                      sensor_period=rt.sensor_period, silent=silent)  # fmt: skip
+        start = (crane.boom.luff_angle, scenario.theta0)  # set_state's beta, theta
+        channels, torques = PLANT, {"luff_torque": "torque"}
+    sim = Simulator(built.diagram)
     context = sim.get_mutable_context()
-    plant_context = sim_diagram.plant.GetMyMutableContextFromRoot(context)
-    sim_diagram.plant.set_state(plant_context, crane.boom.luff_angle, scenario.theta0)
-    sim_diagram.warm_up(context)  # its kernels, before the clock
+    built.plant.set_state(built.plant.GetMyMutableContextFromRoot(context), *start)
+    start_mru(context, built.mru, scenario.motion)
+    built.warm_up(context)  # its kernels, before the clock
     sim.set_target_realtime_rate(realtime_rate)
     sim.Initialize()
     _advance(sim, duration, progress)
-    logs = {k: sim_diagram.logs[k].FindLog(context) for k in ("cable", "boom", "torque")}
-    t = logs["cable"].sample_times()
-    signals = {}
-    units = {}
-    for key, channel in PLANT.items():
-        for name, unit, row in zip(channel.names, channel.units, logs[key].data(), strict=True):
-            signals[name], units[name] = row, unit
-    signals["luff_torque"], units["luff_torque"] = logs["torque"].data()[0], "N m"
-    return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)
-
-
-#: The simulated 3-D crane's record: the 3-D diagram's channels (``builders.crane3d``).
-PLANT_3D = {"cable": CABLE_IN, "cable_out_of_plane": CABLE_OUT, "slew": SLEW, "boom": LUFF}
-
-
-def _run_plant_sim3d(scenario, duration, realtime_rate, silent, progress) -> RunRecord:
-    """``run_plant_sim`` of a 3-D crane: started at rest at its slew and luff angles, the
-    cable at (theta0, phi0); its record also has phi, sigma and both drives' torques."""
-    from cranedrake.realtime.crane3d_loop import build_crane3d_plant_sim
-    from cranedrake.systems.crane3d_plant import holding_torques_3d
-
-    rt, crane = scenario.realtime, scenario.crane3d
-    slew, luff = crane.slew_angle, crane.crane.boom.luff_angle
-    sim_diagram = build_crane3d_plant_sim(
-        crane, scenario.motion, bus(rt.lcm_url), holding_torques_3d(crane, slew, luff),
-        scenario.operator, scenario.mru, scenario.wind, rt.sensor_period, silent,
-    )  # fmt: skip
-    sim = Simulator(sim_diagram.diagram)
-    context = sim.get_mutable_context()
-    sim_diagram.plant.set_state(sim_diagram.plant.GetMyMutableContextFromRoot(context),
-                                (slew, luff, scenario.theta0, scenario.phi0))  # fmt: skip
-    start_mru(context, sim_diagram.mru, scenario.motion)
-    # its compiled kernels loaded before the clock starts: a first step that loads them
-    # would fall behind real time, and the controller's watchdog would see a silence
-    sim_diagram.warm_up(context)
-    sim.set_target_realtime_rate(realtime_rate)
-    sim.Initialize()
-    _advance(sim, duration, progress)
-    logs = {k: lg.FindLog(context) for k, lg in sim_diagram.logs.items()}
+    logs = {k: lg.FindLog(context) for k, lg in built.logs.items()}
     t = logs["cable"].sample_times()
     signals, units = {}, {}
-    for key, channel in PLANT_3D.items():
+    for key, channel in channels.items():
         for name, unit, row in zip(channel.names, channel.units, logs[key].data(), strict=True):
             signals[name], units[name] = row, unit
-    for axis in ("slew", "luff"):
-        signals[f"{axis}_torque"], units[f"{axis}_torque"] = logs[f"{axis}_torque"].data()[0], "N m"
+    for name, key in torques.items():
+        signals[name], units[name] = logs[key].data()[0], "N m"
     return RunRecord(t=t, signals=signals, units=units, horizon=float(t[-1]) if t.size else 0.0)
 
 

@@ -257,6 +257,8 @@ def float_kernel(name: str):
 
 #: Input ports of the 3-D plant that carry the ship's motion, in ``crane3d_accelerations``'s order.
 SHIP_PORTS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+#: Their units (each port [value, rate, acceleration]: these, per s, per s^2).
+SHIP_UNITS = {"surge": "m", "sway": "m", "heave": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
 
 
 @TemplateSystem.define("Crane3dPlant_", T_list=SCALARS)

@@ -84,12 +84,6 @@ def ScheduledDelayLine_(T):
             samples = context.get_discrete_state(self.state_index).CopyToVector()
             output.SetFromVector(samples[self.size * n : self.size * (n + 1)])
 
-        def fill(self, context, value) -> None:
-            """The constant history ``value`` in every sample."""
-            context.SetDiscreteState(
-                self.state_index, np.tile(np.asarray(value, float), self.most + 1)
-            )
-
     return Impl
 
 
